@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(berann VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(BERANN_WITH_EGL "Build the EGL display/context adapters (surfaceless, pbuffer)" ON)
+option(BERANN_WITH_BAKE "Build berann-bake and its library (OSM, CityGML, CityJSON, DEM)" ON)
+option(BERANN_WITH_GPIOD "Build the libgpiod GPIO adapter" ON)
+option(BERANN_WITH_TESTS "Build the tests" ON)
+option(BERANN_WITH_WERROR "Treat warnings as errors on Berann targets" ON)
+
+# One INTERFACE target carries the warning policy for every target we own.
+add_library(berann_options INTERFACE)
+target_compile_options(berann_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(BERANN_WITH_WERROR)
+  target_compile_options(berann_options INTERFACE -Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_subdirectory(shaders)
+add_subdirectory(runtime)
+add_subdirectory(platform)
+add_subdirectory(tools)
+if(BERANN_WITH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,7 @@
+if(BERANN_WITH_EGL)
+  find_library(EGL_LIBRARY EGL REQUIRED)
+  target_sources(berann_platform PRIVATE egl/egl_device.cpp)
+  target_link_libraries(berann_platform PRIVATE ${EGL_LIBRARY} ${GLESV2_LIBRARY})
+else()
+  target_sources(berann_platform PRIVATE egl/egl_device_none.cpp)
+endif()

@@ -1,0 +1,4 @@
+target_sources(berann_runtime PRIVATE
+  core/log.cpp
+  core/file_io.cpp
+)

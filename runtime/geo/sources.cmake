@@ -1,0 +1,3 @@
+target_sources(berann_runtime PRIVATE
+  geo/local_frame.cpp
+)

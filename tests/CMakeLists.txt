@@ -1,0 +1,26 @@
+# Tests grouped by what they need: *_test (pure CPU), *_gltest (EGL surfaceless GLES),
+# hardware tests skip unless BERANN_REQUIRE_HW=1. Each folder lists its tests in tests.cmake.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the real data lives (tests skip with a message when it is absent).
+set(BERANN_SHARED_DATA ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH "Real test data folder")
+
+# berann_add_test(name SOURCES ... LIBS ... [LABELS ...])
+function(berann_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE berann_options GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    BERANN_SHARED_DATA="${BERANN_SHARED_DATA}"
+    BERANN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+file(GLOB BERANN_TEST_GROUPS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+list(SORT BERANN_TEST_GROUPS)
+foreach(group ${BERANN_TEST_GROUPS})
+  include(${group})
+endforeach()

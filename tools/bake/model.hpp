@@ -1,0 +1,115 @@
+// The bake's in-memory city model: what importers (OSM, CityGML, CityJSON, DEM) produce and
+// the geometry stages (clip, triangulate, tessellate, LoA, pack) consume. Local ENU metres
+// around the scene origin (berann::LocalFrame), +Z up. Offline only: never linked by the runtime.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "scene/feature_class.hpp"
+
+namespace berann::bake {
+
+// A closed ring without the closing duplicate point. Outer rings counter-clockwise, holes
+// clockwise (importers normalise winding).
+using Ring = std::vector<glm::dvec2>;
+
+struct Polygon {
+  Ring outer;
+  std::vector<Ring> holes;
+};
+
+// One extruded prism: footprint from base_z_m + min_height_m up to base_z_m + height_m.
+struct BuildingPart {
+  Polygon footprint;
+  double min_height_m = 0.0;
+  double height_m = 0.0;
+  std::string roof_shape;  // OSM roof:shape where tagged ("flat", "gabled", ...); "" = flat
+};
+
+// A triangulated 3D surface (LoD2 city models): triangles in ENU, counter-clockwise seen from
+// outside.
+struct Triangle {
+  glm::dvec3 a, b, c;
+};
+
+// How a building height was obtained (the rule is documented in the README).
+enum class HeightSource : std::uint8_t { tagged_height, levels, model, default_value };
+
+struct Building {
+  std::string source_id;  // "osm:way/123", "cityjson:NL.IMBAG.Pand.0503...", "citygml:..."
+  std::string name;
+  std::vector<BuildingPart> parts;     // always set: footprint(s) with heights
+  std::vector<Triangle> surfaces;      // set for LoD2 models; empty = extrude the parts
+  HeightSource height_source = HeightSource::default_value;
+  bool landmark = false;
+  std::map<std::string, std::string> tags;  // the source's attributes worth keeping
+};
+
+// Street classes by importance (drives width, colour and the G2 major-street network).
+enum class StreetClass : std::uint8_t {
+  motorway, trunk, primary, secondary, tertiary, residential, service, pedestrian, path, rail
+};
+
+struct Street {
+  std::string source_id;
+  std::string name;
+  StreetClass street_class = StreetClass::residential;
+  std::vector<glm::dvec2> centerline;
+  double width_m = 6.0;
+  int layer = 0;  // OSM layer: bridges > 0, tunnels < 0
+  bool bridge = false;
+  bool tunnel = false;
+};
+
+struct Area {  // water, green spaces, landuse
+  std::string source_id;
+  std::string name;
+  FeatureClass feature_class = FeatureClass::green;
+  std::string kind;  // "park", "grass", "wood", "forest", "water", "river", "sea", ...
+  std::string leaf_type;  // "broadleaved", "needleleaved", "mixed", "" if untagged
+  Polygon polygon;
+};
+
+struct Waterway {  // rivers and streams as lines (their areas are Areas)
+  std::string source_id;
+  std::string name;
+  std::vector<glm::dvec2> centerline;
+  double width_m = 8.0;
+};
+
+struct Landmark {  // a point landmark without its own building (a tower, an attraction)
+  std::string source_id;
+  std::string name;
+  std::string kind;
+  glm::dvec2 position{0.0};
+  double height_m = 20.0;
+};
+
+// A regular height grid in ENU: sample (i, j) at origin + (i * spacing_x, j * spacing_y).
+struct TerrainGrid {
+  glm::dvec2 origin{0.0};
+  double spacing_x_m = 0.0;
+  double spacing_y_m = 0.0;
+  int columns = 0;
+  int rows = 0;
+  std::vector<float> heights_m;  // rows * columns, row-major, no voids left
+  bool empty() const { return columns == 0 || rows == 0; }
+};
+
+struct CityModel {
+  std::vector<Building> buildings;
+  std::vector<Street> streets;
+  std::vector<Area> areas;
+  std::vector<Waterway> waterways;
+  std::vector<Landmark> landmarks;
+  TerrainGrid terrain;
+};
+
+}  // namespace berann::bake

@@ -1,0 +1,6 @@
+add_executable(berann-bench
+  bench/bench_main.cpp
+  bench/bench_output.cpp
+  bench/bench_render.cpp
+)
+target_link_libraries(berann-bench PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)

@@ -1,0 +1,16 @@
+// The benchmark suites of berann-bench: one declaration list. Each suite is a function
+// `int bench_<name>(const BenchContext&)` in its own bench_<name>.cpp that writes
+// out/bench/<name>*.csv and a gnuplot chart beside it.
+#pragma once
+
+#include "bench_output.hpp"
+
+//  X(name, what it measures)
+#define BERANN_BENCH_SUITES(X) \
+  X(render, "plain vs bent frame time; LUT resolution vs deformation error vs frame time")
+
+namespace berann::bench {
+#define BERANN_X(name, text) int bench_##name(const BenchContext& context);
+BERANN_BENCH_SUITES(BERANN_X)
+#undef BERANN_X
+}  // namespace berann::bench
