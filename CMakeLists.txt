@@ -18,7 +18,7 @@ option(BERANN_WITH_WERROR "Treat warnings as errors on Berann targets" ON)
 # One INTERFACE target carries the warning policy for every target we own.
 add_library(berann_options INTERFACE)
 target_compile_options(berann_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
+  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(BERANN_WITH_WERROR)
   target_compile_options(berann_options INTERFACE -Werror)

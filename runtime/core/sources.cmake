@@ -1,4 +1,5 @@
 target_sources(berann_runtime PRIVATE
   core/log.cpp
   core/file_io.cpp
+  core/stats.cpp
 )

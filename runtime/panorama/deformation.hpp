@@ -1,0 +1,63 @@
+// The panorama deformation on the CPU (DESIGN §3): the same mapping the vertex shader applies
+// (shaders/bend.glsl), used for culling with bent bounds, label placement, tests and
+// benchmarks. Works in doubles relative to the camera, so it does not lose precision far
+// from the scene origin. Never returns NaN or infinity.
+//
+// Defined behaviour:
+// - start_m < 0 is treated as 0; end_m - start_m < kMinTransitionM (or non-finite values)
+//   disables the bend (identity): a zero-length transition would be a hinge;
+// - points at or behind the camera (d < s) are unchanged;
+// - a non-finite input point maps to the camera's ground point;
+// - coincident or collinear control points give the curve ArcLengthCurve defines.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "panorama/arc_length_curve.hpp"
+#include "panorama/preset.hpp"
+#include "scene/mesh.hpp"
+
+namespace berann::panorama {
+
+inline constexpr double kMinTransitionM = 0.01;
+
+// Where the bend is anchored: the camera's position and its horizontal axes in ENU.
+struct BendFrame {
+  glm::dvec3 camera_enu{0.0};
+  glm::dvec2 forward{0.0, 1.0};  // horizontal unit vector
+  double ground_z_m = 0.0;       // the reference plane R
+  glm::dvec2 right() const { return {forward.y, -forward.x}; }
+  // heading: clockwise from north (ENU +Y), as a compass.
+  static BendFrame from_heading(const glm::dvec3& camera_enu, double heading_rad, double ground_z_m);
+};
+
+class Deformation {
+ public:
+  // Identity (no bend).
+  explicit Deformation(const BendFrame& frame);
+  Deformation(const PanoramaConfig& config, const BendFrame& frame);
+
+  bool enabled() const { return enabled_; }
+  double start_m() const { return start_m_; }
+  double end_m() const { return end_m_; }
+  const BendFrame& frame() const { return frame_; }
+  const ArcLengthCurve& curve() const { return curve_; }
+
+  // Bent position of a world point (ENU), and the normal rotated with the curve.
+  glm::dvec3 point(const glm::dvec3& p_enu) const;
+  glm::dvec3 normal(const glm::dvec3& p_enu, const glm::dvec3& n) const;
+  // (forward, up-above-R) of a ground distance d ahead and height h: the bend in its plane.
+  glm::dvec2 bend_plane(double d, double h) const;
+  // Conservative world AABB of the bent box: every bent point of `box` lies inside.
+  Aabb bent_bounds(const Aabb& box) const;
+
+ private:
+  BendFrame frame_;
+  bool enabled_ = false;
+  double start_m_ = 0.0;
+  double end_m_ = 0.0;
+  ArcLengthCurve curve_;
+};
+
+}  // namespace berann::panorama

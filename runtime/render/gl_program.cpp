@@ -1,0 +1,90 @@
+#include "render/gl_program.hpp"
+
+#include <vector>
+
+#include "berann_shaders.hpp"
+
+namespace berann {
+
+GlProgram::~GlProgram() {
+  if (id_) glDeleteProgram(id_);
+}
+
+GlProgram& GlProgram::operator=(GlProgram&& o) noexcept {
+  if (this != &o) {
+    if (id_) glDeleteProgram(id_);
+    id_ = o.id_;
+    o.id_ = 0;
+  }
+  return *this;
+}
+
+std::string_view embedded_shader(std::string_view name) {
+  for (const auto& s : shaders::kAll)
+    if (s.name == name) return s.text;
+  return {};
+}
+
+std::string gl_error_name(GLenum code) {
+  switch (code) {
+    case GL_NO_ERROR: return "GL_NO_ERROR";
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    default: return "GL error " + std::to_string(code);
+  }
+}
+
+namespace {
+Result<GLuint> compile(GLenum stage, std::string_view name) {
+  const std::string_view text = embedded_shader(name);
+  if (text.empty()) return Error{"shader " + std::string(name) + " is not embedded"};
+  GLuint shader = glCreateShader(stage);
+  const char* src = text.data();
+  const GLint len = static_cast<GLint>(text.size());
+  glShaderSource(shader, 1, &src, &len);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    GLint log_len = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &log_len);
+    std::vector<char> log(std::size_t(std::max(log_len, 1)), '\0');
+    glGetShaderInfoLog(shader, log_len, nullptr, log.data());
+    glDeleteShader(shader);
+    return Error{"glCompileShader(" + std::string(name) + "): " + log.data()};
+  }
+  return shader;
+}
+}  // namespace
+
+Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name) {
+  auto vs = compile(GL_VERTEX_SHADER, vertex_name);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, fragment_name);
+  if (!fs) {
+    glDeleteShader(*vs);
+    return fs.error();
+  }
+  GlProgram program(glCreateProgram());
+  glAttachShader(program.id(), *vs);
+  glAttachShader(program.id(), *fs);
+  glLinkProgram(program.id());
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint log_len = 0;
+    glGetProgramiv(program.id(), GL_INFO_LOG_LENGTH, &log_len);
+    std::vector<char> log(std::size_t(std::max(log_len, 1)), '\0');
+    glGetProgramInfoLog(program.id(), log_len, nullptr, log.data());
+    return Error{"glLinkProgram(" + std::string(vertex_name) + " + " + std::string(fragment_name) +
+                 "): " + log.data()};
+  }
+  return program;
+}
+
+}  // namespace berann

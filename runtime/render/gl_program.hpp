@@ -1,0 +1,38 @@
+// Compiling and linking GLES 3.0 programs from the embedded shaders, with errors that name
+// the shader and carry the driver's log. Requires a current context.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <GLES3/gl3.h>
+
+#include "core/result.hpp"
+
+namespace berann {
+
+// An owned GL program name; deletes on destruction.
+class GlProgram {
+ public:
+  GlProgram() = default;
+  explicit GlProgram(GLuint id) : id_(id) {}
+  ~GlProgram();
+  GlProgram(GlProgram&& o) noexcept : id_(o.id_) { o.id_ = 0; }
+  GlProgram& operator=(GlProgram&& o) noexcept;
+  GlProgram(const GlProgram&) = delete;
+  GlProgram& operator=(const GlProgram&) = delete;
+  GLuint id() const { return id_; }
+  GLint uniform(const char* name) const { return glGetUniformLocation(id_, name); }
+
+ private:
+  GLuint id_ = 0;
+};
+
+// vertex_name/fragment_name are the shader file names (for messages and the embedded table).
+Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name);
+// Source of an embedded shader by file name, or an empty view.
+std::string_view embedded_shader(std::string_view name);
+// "GL_INVALID_OPERATION" etc.
+std::string gl_error_name(GLenum code);
+
+}  // namespace berann

@@ -1,0 +1,174 @@
+// Suite "render": (1) plain perspective vs bent frame time on the same geometry, modes
+// interleaved in one run; (2) curve LUT resolution vs the deformation error it causes
+// (px at the frame size, against the exact CPU deformation) vs frame time, with the
+// analytic circular-arc evaluation as one more row.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/stats.hpp"
+#include "panorama/curve_lut.hpp"
+#include "panorama/deformation.hpp"
+#include "render_fixture.hpp"
+#include "suites.hpp"
+
+namespace berann::bench {
+namespace {
+
+using gl_layout::BendMode;
+
+// Bent point with the curve given by `sample` (the GPU's LUT or arc evaluation).
+template <typename Sampler>
+glm::dvec3 bend_with(const panorama::Deformation& def, const glm::dvec3& p, Sampler sample) {
+  const auto& fr = def.frame();
+  const glm::dvec2 rel(p.x - fr.camera_enu.x, p.y - fr.camera_enu.y);
+  const double d = glm::dot(rel, fr.forward), l = glm::dot(rel, fr.right());
+  const double h = p.z - fr.ground_z_m;
+  if (!def.enabled() || d < def.start_m()) return p;
+  const double a = d - def.start_m(), len = def.curve().length();
+  panorama::CurveSample cs = sample(std::min(a, len));
+  glm::dvec2 fu = glm::dvec2(def.start_m(), 0.0) + cs.point + h * cs.normal;
+  if (a > len) fu += (a - len) * glm::dvec2(cs.normal.y, -cs.normal.x);
+  const glm::dvec2 xy = glm::dvec2(fr.camera_enu.x, fr.camera_enu.y) + l * fr.right() + fu.x * fr.forward;
+  return {xy.x, xy.y, fr.ground_z_m + fu.y};
+}
+
+struct ErrorStats {
+  double max_px = 0.0, mean_px = 0.0;
+};
+
+// Max/mean pixel distance between the exact bent point and the sampled one, over a grid of
+// points ahead of the camera (ground to 100 m high), at three view angles.
+template <typename Sampler>
+ErrorStats deformation_error(const RenderFixture& fx, BendMode mode, Sampler make_sampler) {
+  ErrorStats e;
+  std::size_t n = 0;
+  for (double alpha : {10.0, 30.0, 60.0}) {
+    const FrameParams f = fx.frame(0, alpha, mode);
+    Camera cam = f.camera;
+    const auto bf = panorama::BendFrame::from_heading(cam.position_enu, cam.heading_rad, 0.0);
+    const panorama::Deformation def(f.config, bf);
+    auto sample = make_sampler(def);
+    for (double d = 0.0; d <= 2000.0; d += 7.3) {
+      for (double l = -300.0; l <= 300.0; l += 60.0) {
+        for (double h : {0.0, 30.0, 100.0}) {
+          const glm::dvec2 xy = glm::dvec2(bf.camera_enu.x, bf.camera_enu.y) + d * bf.forward + l * bf.right();
+          const glm::dvec3 p(xy.x, xy.y, h);
+          const auto exact = cam.project(def.point(p));
+          const auto approx = cam.project(bend_with(def, p, sample));
+          if (!exact || !approx) continue;
+          if (exact->x < 0 || exact->y < 0 || exact->x > cam.viewport.x || exact->y > cam.viewport.y) continue;
+          const double err = glm::length(*exact - *approx);
+          e.max_px = std::max(e.max_px, err);
+          e.mean_px += err;
+          ++n;
+        }
+      }
+    }
+  }
+  if (n) e.mean_px /= double(n);
+  return e;
+}
+
+}  // namespace
+
+int bench_render(const BenchContext& context) {
+  auto fx_result = make_render_fixture(context.width, context.height, 256);
+  if (!fx_result) {
+    std::fprintf(stderr, "render: %s\n", fx_result.error().message.c_str());
+    return 1;
+  }
+  RenderFixture& fx = *fx_result;
+  const int rounds = context.quick ? 8 : 40;
+  const double alpha = 25.0;
+  // Warm up.
+  for (int i = 0; i < 3; ++i) (void)fx.renderer->draw(fx.frame(i, alpha, BendMode::lut));
+
+  // (1) Overhead: plain vs LUT vs arcs, interleaved.
+  struct ModeRow {
+    const char* name;
+    BendMode mode;
+    std::vector<double> ms, cpu, gpu;
+  };
+  std::vector<ModeRow> modes = {{"plain", BendMode::off, {}, {}, {}},
+                                {"lut256", BendMode::lut, {}, {}, {}},
+                                {"arcs16", BendMode::arcs, {}, {}, {}}};
+  for (int r = 0; r < rounds; ++r) {
+    for (ModeRow& m : modes) {
+      auto s = fx.renderer->draw(fx.frame(r, alpha, m.mode));
+      if (!s) {
+        std::fprintf(stderr, "render: %s\n", s.error().message.c_str());
+        return 1;
+      }
+      m.ms.push_back(s->cpu_ms + s->gpu_ms);
+      m.cpu.push_back(s->cpu_ms);
+      m.gpu.push_back(s->gpu_ms);
+    }
+  }
+  const double plain_median = median(modes[0].ms);
+  CsvTable overhead({"mode", "frames", "vertices", "median_ms", "p99_ms", "cpu_median_ms",
+                     "gpu_median_ms", "ratio_to_plain"});
+  for (const ModeRow& m : modes) {
+    overhead.add_row({m.name, std::to_string(m.ms.size()), std::to_string(fx.vertices), fmt(median(m.ms)),
+                      fmt(percentile(m.ms, 99.0)), fmt(median(m.cpu)), fmt(median(m.gpu)),
+                      fmt(median(m.ms) / plain_median)});
+    std::printf("  %-7s median %7.2f ms  p99 %7.2f ms  x%.3f of plain\n", m.name, median(m.ms),
+                percentile(m.ms, 99.0), median(m.ms) / plain_median);
+  }
+  overhead.write(context.out_dir + "/render_overhead.csv");
+
+  // (2) LUT resolution vs deformation error vs frame time (+ the analytic arcs row).
+  CsvTable accuracy({"evaluation", "lut_texels", "lut_bytes", "max_error_px", "mean_error_px",
+                     "median_frame_ms", "ratio_to_plain"});
+  const int lut_sizes[] = {4, 8, 16, 32, 64, 128, 256, 1024};
+  for (int texels : lut_sizes) {
+    fx.renderer->set_lut_resolution(texels);
+    std::vector<double> ms;
+    for (int r = 0; r < rounds / 2 + 2; ++r) {
+      auto s = fx.renderer->draw(fx.frame(r, alpha, BendMode::lut));
+      if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
+    }
+    const ErrorStats e = deformation_error(fx, BendMode::lut, [texels](const panorama::Deformation& def) {
+      auto lut = std::make_shared<std::vector<glm::vec4>>(panorama::build_curve_lut(def.curve(), texels));
+      const double len = def.curve().length();
+      return [lut, len](double a) { return panorama::sample_lut(*lut, len, a); };
+    });
+    accuracy.add_row({"lut", std::to_string(texels), std::to_string(texels * 16), fmt(e.max_px, 4),
+                      fmt(e.mean_px, 4), fmt(median(ms)), fmt(median(ms) / plain_median)});
+    std::printf("  lut %5d texels: max error %8.4f px, mean %8.4f px, %7.2f ms\n", texels, e.max_px,
+                e.mean_px, median(ms));
+  }
+  fx.renderer->set_lut_resolution(256);
+  {
+    std::vector<double> ms;
+    for (int r = 0; r < rounds / 2 + 2; ++r) {
+      auto s = fx.renderer->draw(fx.frame(r, alpha, BendMode::arcs));
+      if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
+    }
+    const ErrorStats e = deformation_error(fx, BendMode::arcs, [](const panorama::Deformation& def) {
+      const auto arcs = panorama::build_arc_pieces(def.curve());
+      const double len = def.curve().length();
+      return [arcs, len](double a) { return panorama::sample_arcs(arcs, len, a); };
+    });
+    accuracy.add_row({"arcs", std::to_string(panorama::kArcPieces), std::to_string(panorama::kArcPieces * 16),
+                      fmt(e.max_px, 4), fmt(e.mean_px, 4), fmt(median(ms)), fmt(median(ms) / plain_median)});
+    std::printf("  arcs %4d pieces: max error %8.4f px, mean %8.4f px, %7.2f ms\n", panorama::kArcPieces,
+                e.max_px, e.mean_px, median(ms));
+  }
+  const std::string csv = context.out_dir + "/render_lut.csv";
+  accuracy.write(csv);
+  run_gnuplot("set datafile separator ','\n"
+              "set title 'Bend evaluation: deformation error vs frame time (" +
+                  std::to_string(context.width) + "x" + std::to_string(context.height) +
+                  ", procedural city)'\n"
+              "set xlabel 'max deformation error (px, log)'\nset ylabel 'median frame time (ms)'\n"
+              "set logscale x\nset grid\nset key top right\n"
+              "plot '" + csv + "' using 4:6:2 every ::0::7 with linespoints pt 7 title 'LUT (label: texels)', "
+              "'' using 4:6:2 every ::0::7 with labels offset 1.5,0.8 notitle, "
+              "'' using 4:6 every ::8::8 with points pt 5 ps 2 title 'analytic arcs (16)', "
+              "" + fmt(plain_median) + " with lines dt 2 title 'plain perspective'\n",
+              context.out_dir + "/render_lut.png");
+  return 0;
+}
+
+}  // namespace berann::bench

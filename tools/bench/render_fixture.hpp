@@ -1,0 +1,27 @@
+// The render benchmarks' shared set-up: an EGL surfaceless device, a renderer and the
+// procedural city uploaded, the shipped view-angle preset table, and the chase camera path.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/result.hpp"
+#include "panorama/preset.hpp"
+#include "render/follow_camera.hpp"
+#include "render/gpu_device.hpp"
+#include "render/renderer.hpp"
+
+namespace berann::bench {
+
+struct RenderFixture {
+  std::unique_ptr<GpuDevice> device;
+  std::unique_ptr<Renderer> renderer;
+  panorama::PresetSet presets;
+  std::size_t vertices = 0;
+  // Frame params for step i of the path at view angle alpha.
+  FrameParams frame(int i, double alpha_deg, gl_layout::BendMode mode) const;
+};
+
+Result<RenderFixture> make_render_fixture(int width, int height, int lut_texels);
+
+}  // namespace berann::bench

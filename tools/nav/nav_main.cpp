@@ -1,0 +1,145 @@
+// berann-nav: the runtime executable. Renders a camera path over a scene headless (EGL
+// surfaceless by default) and writes PNG frames, frames.csv and a one-line summary.
+#include <malloc.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "egl/egl_device.hpp"
+#include "panorama/preset.hpp"
+#include "render/follow_camera.hpp"
+#include "render/renderer.hpp"
+#include "scene/procedural_city.hpp"
+
+namespace {
+
+using namespace berann;
+
+struct NavOptions {
+  std::string preset = "routes/presets/view_angle_table.json";
+  double view_angle_deg = 25.0;
+  std::string sweep;  // "A:B": view angle from A to B over the frames
+  std::string size = "1280x720";
+  int frames = 60;
+  int png_every = 1;  // write every k-th frame as PNG (0 = none)
+  std::string out = "out/nav";
+  std::string mode = "lut";
+  int lut = 256;
+  std::string egl = "surfaceless";
+  double speed_mps = 14.0;
+  std::uint64_t seed = 1;
+};
+
+Result<glm::ivec2> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
+    return Error{"--size " + s + ": expected WxH, e.g. 1280x720"};
+  return glm::ivec2(w, h);
+}
+
+Result<gl_layout::BendMode> parse_mode(const std::string& s) {
+  if (s == "lut") return gl_layout::BendMode::lut;
+  if (s == "arcs") return gl_layout::BendMode::arcs;
+  if (s == "off" || s == "plain") return gl_layout::BendMode::off;
+  return Error{"--mode " + s + ": expected lut, arcs or off"};
+}
+
+int run(const NavOptions& o) {
+  auto size = parse_size(o.size);
+  if (!size) return std::fprintf(stderr, "berann-nav: %s\n", size.error().message.c_str()), 2;
+  auto mode = parse_mode(o.mode);
+  if (!mode) return std::fprintf(stderr, "berann-nav: %s\n", mode.error().message.c_str()), 2;
+  double sweep_from = o.view_angle_deg, sweep_to = o.view_angle_deg;
+  if (!o.sweep.empty() && std::sscanf(o.sweep.c_str(), "%lf:%lf", &sweep_from, &sweep_to) != 2)
+    return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n", o.sweep.c_str()), 2;
+  auto presets = panorama::load_preset_set(o.preset);
+  if (!presets) return std::fprintf(stderr, "berann-nav: %s\n", presets.error().message.c_str()), 2;
+  if (auto st = make_directories(o.out); !st.ok())
+    return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
+
+  EglOptions egl;
+  egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
+  egl.width = size->x;
+  egl.height = size->y;
+  auto device = create_egl_device(egl);
+  if (!device) return std::fprintf(stderr, "berann-nav: %s\n", device.error().message.c_str()), 3;
+  RendererOptions ropt;
+  ropt.size = *size;
+  ropt.lut_resolution = o.lut;
+  auto renderer = Renderer::create(ropt);
+  if (!renderer) return std::fprintf(stderr, "berann-nav: %s\n", renderer.error().message.c_str()), 3;
+
+  ProceduralCityOptions city_options;
+  city_options.seed = o.seed;
+  const ProceduralCity city = build_procedural_city(city_options);
+  for (const Mesh& tile : city.tiles) (*renderer)->upload(tile);
+  BERANN_LOG_INFO("scene: procedural city, %zu buildings, %zu tiles, %zu vertices; %s",
+                  city.building_count, city.tiles.size(), (*renderer)->vertex_count(),
+                  (*device)->description().c_str());
+
+  std::ofstream csv(o.out + "/frames.csv");
+  csv << "frame,view_angle_deg,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
+  std::vector<double> frame_ms;
+  // The path: east along the street at y = -50 m, from x = -900 m.
+  for (int i = 0; i < o.frames; ++i) {
+    const double t = i / 30.0;
+    const double alpha = o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
+    const glm::dvec3 target(-900.0 + o.speed_mps * t, -50.0 - 2.0, 0.0);
+    FrameParams frame;
+    frame.camera = chase_camera(target, std::numbers::pi / 2.0, Degrees(alpha), *size);
+    frame.config = panorama::interpolate(*presets, Degrees(alpha));
+    frame.mode = *mode;
+    auto stats = (*renderer)->draw(frame);
+    if (!stats) return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()), 4;
+    const double total = stats->cpu_ms + stats->gpu_ms;
+    frame_ms.push_back(total);
+    csv << i << ',' << alpha << ',' << stats->cpu_ms << ',' << stats->gpu_ms << ',' << total << ','
+        << stats->meshes_drawn << ',' << stats->meshes_culled << ',' << stats->triangles_drawn << '\n';
+    if (auto st = (*renderer)->present(**device); !st.ok())
+      return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    if (o.png_every > 0 && i % o.png_every == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%04d.png", i);
+      if (auto st = write_png(o.out + name, (*renderer)->read_color()); !st.ok())
+        return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    }
+  }
+  const double med = median(frame_ms), p99 = percentile(frame_ms, 99.0);
+  std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
+              o.frames, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
+              o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Keep llvmpipe's per-frame allocations instead of returning them to the OS every frame.
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+  CLI::App app{"berann-nav: multi-perspective 3D panorama navigation display (headless)"};
+  NavOptions o;
+  app.add_option("--preset", o.preset, "panorama preset set (JSON)")->capture_default_str();
+  app.add_option("--view-angle", o.view_angle_deg, "camera view angle, degrees below the horizon")
+      ->capture_default_str();
+  app.add_option("--sweep", o.sweep, "view angle sweep FROM:TO over the frames");
+  app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
+  app.add_option("--frames", o.frames, "frames to render")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")->capture_default_str();
+  app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--mode", o.mode, "bend evaluation: lut, arcs (analytic) or off (plain perspective)")
+      ->capture_default_str();
+  app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
+  app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
+  app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  return run(o);
+}

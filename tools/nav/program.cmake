@@ -1,0 +1,4 @@
+add_executable(berann-nav
+  nav/nav_main.cpp
+)
+target_link_libraries(berann-nav PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)
