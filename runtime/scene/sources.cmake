@@ -1,3 +1,6 @@
 target_sources(berann_runtime PRIVATE
   scene/mesh.cpp
 )
+target_sources(berann_runtime PRIVATE
+  scene/procedural_city.cpp
+)
