@@ -21,6 +21,12 @@ endfunction()
 file(GLOB BERANN_TEST_GROUPS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
 list(SORT BERANN_TEST_GROUPS)
+# Developers may build a subset: -DBERANN_TEST_ONLY="panorama;render".
+set(BERANN_TEST_ONLY "" CACHE STRING "Test groups (folders) to build; empty = all")
 foreach(group ${BERANN_TEST_GROUPS})
+  get_filename_component(group_dir ${group} DIRECTORY)
+  if(BERANN_TEST_ONLY AND NOT group_dir IN_LIST BERANN_TEST_ONLY)
+    continue()
+  endif()
   include(${group})
 endforeach()

@@ -108,13 +108,16 @@ bool has_extension(const char* list, const char* name) {
 
 Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions& options) {
   EglCalls egl{options};
+  // Mesa's surfaceless platform serves both kinds (pbuffers need no window system); other
+  // EGLs get the default display for pbuffers.
   EGLDisplay display = EGL_NO_DISPLAY;
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (options.kind == EglSurfaceKind::surfaceless) {
-    if (!has_extension(client_ext, "EGL_MESA_platform_surfaceless") ||
-        !has_extension(client_ext, "EGL_EXT_platform_base"))
-      return Error{"eglQueryString: EGL_MESA_platform_surfaceless is not offered by this EGL "
-                   "(install Mesa's libegl-mesa0 or use a pbuffer)"};
+  const bool has_surfaceless = has_extension(client_ext, "EGL_MESA_platform_surfaceless") &&
+                               has_extension(client_ext, "EGL_EXT_platform_base");
+  if (options.kind == EglSurfaceKind::surfaceless && !has_surfaceless)
+    return Error{"eglQueryString: EGL_MESA_platform_surfaceless is not offered by this EGL "
+                 "(install Mesa's libegl-mesa0 or use a pbuffer)"};
+  if (has_surfaceless) {
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_platform_display) return Error{"eglGetProcAddress(eglGetPlatformDisplayEXT): null"};

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
 namespace berann {
 namespace {
 

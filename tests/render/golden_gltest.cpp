@@ -1,0 +1,77 @@
+// Golden image of the procedural city through the view-angle preset table. On a mismatch the
+// actual frame and a diff image are written beside the build; BERANN_UPDATE_GOLDEN=1
+// accepts the current frame as the new golden.
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/file_io.hpp"
+#include "render/follow_camera.hpp"
+#include "render/gl_fixture.hpp"
+#include "scene/procedural_city.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::test {
+namespace {
+
+class GoldenGlTest : public GlTest {};
+
+Image render_city(Renderer& renderer, double alpha) {
+  const ProceduralCity city = build_procedural_city({});
+  for (const Mesh& tile : city.tiles) renderer.upload(tile);
+  auto set = panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
+  EXPECT_TRUE(set.ok());
+  FrameParams fp;
+  fp.camera = chase_camera({-600.0, -52.0, 0.0}, 1.5707963267948966, Degrees(alpha), renderer.size());
+  fp.config = panorama::interpolate(*set, Degrees(alpha));
+  auto stats = renderer.draw(fp);
+  EXPECT_TRUE(stats.ok()) << (stats.ok() ? "" : stats.error().message);
+  return renderer.read_color();
+}
+
+TEST_F(GoldenGlTest, ProceduralCityMatchesGolden) {
+  auto renderer = make_renderer(320, 180);
+  ASSERT_TRUE(renderer);
+  const Image actual = render_city(*renderer, 20.0);
+  const std::string golden_path = std::string(BERANN_GOLDEN_DIR) + "/procedural_city_20deg.png";
+  const char* update = std::getenv("BERANN_UPDATE_GOLDEN");
+  if (update && std::string(update) == "1") {
+    ASSERT_TRUE(write_png(golden_path, actual).ok());
+    GTEST_SKIP() << "accepted new golden " << golden_path;
+  }
+  auto golden = read_png(golden_path);
+  ASSERT_TRUE(golden.ok()) << golden.error().message << " (BERANN_UPDATE_GOLDEN=1 accepts the current frame)";
+  const ImageDiff diff = compare_images(*golden, actual, 12);
+  if (diff.differing_fraction > 0.005) {
+    const std::string out = BERANN_TEST_OUT_DIR;
+    (void)make_directories(out);
+    (void)write_png(out + "/procedural_city_20deg.actual.png", actual);
+    (void)write_png(out + "/procedural_city_20deg.diff.png", diff.diff);
+    ADD_FAILURE() << diff.differing_pixels << " pixels (" << 100.0 * diff.differing_fraction
+                  << "%) differ by more than 12; see " << out
+                  << "/procedural_city_20deg.{actual,diff}.png; BERANN_UPDATE_GOLDEN=1 accepts";
+  }
+  // The frame is not trivially empty: sky on top, city below.
+  const std::uint8_t* top = actual.pixel(160, 2);
+  const std::uint8_t* bottom = actual.pixel(160, 170);
+  EXPECT_NE(top[2], bottom[2]);
+}
+
+TEST_F(GoldenGlTest, CompareDetectsAChange) {
+  Image a;
+  a.width = a.height = 4;
+  a.rgba.assign(64, 100);
+  Image b = a;
+  b.rgba[0] = 200;
+  const ImageDiff d = compare_images(a, b, 12);
+  EXPECT_EQ(d.differing_pixels, 1u);
+  EXPECT_EQ(d.max_channel_delta, 100);
+  EXPECT_EQ(d.diff.rgba[0], 255);
+}
+
+}  // namespace
+}  // namespace berann::test
