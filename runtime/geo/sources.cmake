@@ -1,3 +1,4 @@
 target_sources(berann_runtime PRIVATE
   geo/local_frame.cpp
+  geo/route_file.cpp
 )

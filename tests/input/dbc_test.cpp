@@ -1,0 +1,160 @@
+#include "input/dbc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace berann {
+namespace {
+
+constexpr const char* kDbc = R"(VERSION ""
+NS_ :
+  CM_
+BS_:
+BU_: ECU
+CM_ "a comment that
+spans lines; BO_ 1 FAKE: 8 X inside it";
+BO_ 256 SPEEDS: 8 ECU
+ SG_ SPEED : 7|16@0+ (0.01,0) [0|250] "kph" ECU
+ SG_ YAW : 16|12@1- (0.1,0) [-204.8|204.7] "deg/s" ECU
+ SG_ GEAR : 60|3@1+ (1,0) [0|7] "" ECU
+
+BO_ 2147484672 EXT: 8 ECU
+ SG_ MODE M : 0|8@1+ (1,0) [0|255] "" ECU
+ SG_ A m1 : 8|16@1+ (1,0) [0|65535] "" ECU
+ SG_ B m2 : 8|16@1- (0.5,-10) [0|0] "" ECU
+
+CM_ SG_ 256 SPEED "speed";
+BA_DEF_ SG_ "GenSigStartValue" INT 0 10000;
+VAL_ 256 GEAR 0 "P" 1 "R" 2 "N" 3 "D" ;
+VAL_ 256 SPEED 65535 "invalid"
+)";
+
+TEST(Dbc, ParsesMessagesSignalsMuxAndValues) {
+  Result<DbcDatabase> db = DbcDatabase::parse(kDbc, "t.dbc");
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  EXPECT_TRUE(db->warnings().empty()) << db->warnings().front();
+  ASSERT_EQ(db->messages().size(), 2u);
+  const DbcMessage* m = db->message(256, false);
+  ASSERT_NE(m, nullptr);
+  const DbcSignal* speed = m->signal("SPEED");
+  ASSERT_NE(speed, nullptr);
+  EXPECT_FALSE(speed->little_endian);
+  EXPECT_EQ(speed->unit, "kph");
+  const DbcSignal* gear = m->signal("GEAR");
+  ASSERT_NE(gear, nullptr);
+  ASSERT_NE(gear->value_name(3), nullptr);
+  EXPECT_EQ(*gear->value_name(3), "D");
+  EXPECT_EQ(gear->value_name(7), nullptr);
+  const DbcMessage* ext = db->message(1024, true);
+  ASSERT_NE(ext, nullptr);
+  EXPECT_EQ(ext->multiplexer, 0);
+  EXPECT_EQ(ext->signal("B")->mux_value, 2);
+}
+
+TEST(Dbc, DecodesMotorolaIntelSignedAndMultiplexed) {
+  Result<DbcDatabase> db = DbcDatabase::parse(kDbc, "t.dbc");
+  ASSERT_TRUE(db.ok());
+  const DbcMessage& m = *db->message(256, false);
+  // SPEED big-endian 0x1388 = 5000 -> 50.00 kph; YAW little-endian 12 bit signed 0xF9C = -100.
+  const std::uint8_t data[8] = {0x13, 0x88, 0x9C, 0x0F, 0, 0, 0, 0x30};
+  EXPECT_NEAR(*decode_signal(m, *m.signal("SPEED"), data, 8), 50.0, 1e-9);
+  EXPECT_NEAR(*decode_signal(m, *m.signal("YAW"), data, 8), -10.0, 1e-9);
+  EXPECT_NEAR(*decode_signal(m, *m.signal("GEAR"), data, 8), 3.0, 1e-9);
+  EXPECT_FALSE(decode_signal(m, *m.signal("SPEED"), data, 1).has_value());  // too short
+  const DbcMessage& ext = *db->message(1024, true);
+  const std::uint8_t mux1[8] = {1, 0x34, 0x12};
+  EXPECT_NEAR(*decode_signal(ext, *ext.signal("A"), mux1, 8), 0x1234, 1e-9);
+  EXPECT_FALSE(decode_signal(ext, *ext.signal("B"), mux1, 8).has_value());  // other group
+}
+
+struct Layout {
+  int start, length;
+  bool little, is_signed;
+  double factor, offset, value;
+};
+
+class DbcRoundTrip : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(DbcRoundTrip, EncodeThenDecodeGivesTheValueBack) {
+  const Layout& l = GetParam();
+  DbcSignal s;
+  s.start_bit = l.start;
+  s.length = l.length;
+  s.little_endian = l.little;
+  s.is_signed = l.is_signed;
+  s.factor = l.factor;
+  s.offset = l.offset;
+  DbcMessage m;
+  std::uint8_t data[8];
+  for (std::uint8_t fill : {std::uint8_t{0x00}, std::uint8_t{0xFF}}) {
+    std::fill(std::begin(data), std::end(data), fill);
+    ASSERT_TRUE(encode_signal(s, l.value, data, 8));
+    EXPECT_NEAR(*decode_signal(m, s, data, 8), l.value, std::fabs(l.factor) * 0.5 + 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, DbcRoundTrip,
+    ::testing::Values(Layout{7, 16, false, false, 0.01, 0, 123.45},
+                      Layout{8, 15, false, false, 0.01, 0, 88.8},   // Honda wheel speed
+                      Layout{39, 16, false, true, -0.1, 0, -321.5},
+                      Layout{0, 64, true, false, 1, 0, 12345678.0},
+                      Layout{3, 1, true, false, 1, 0, 1},
+                      Layout{12, 12, true, true, 0.0625, 0, -100.5},
+                      Layout{35, 12, false, true, 0.625, 0, -60.0},
+                      Layout{27, 4, false, false, 1, 0, 15},
+                      Layout{20, 10, true, false, 0.5, -100, 25.5},
+                      Layout{63, 8, false, false, 1, 0, 200}));
+
+TEST(Dbc, EncodeReportsClamping) {
+  DbcSignal s;
+  s.start_bit = 0;
+  s.length = 8;
+  s.factor = 1.0;
+  std::uint8_t data[8] = {};
+  EXPECT_FALSE(encode_signal(s, 300.0, data, 8));
+  EXPECT_EQ(data[0], 255);
+  EXPECT_FALSE(encode_signal(s, std::nan(""), data, 8));
+}
+
+struct BadDbc {
+  const char* text;
+  const char* message_part;
+};
+
+class DbcBad : public ::testing::TestWithParam<BadDbc> {};
+
+TEST_P(DbcBad, WarnsWithFileLineAndReason) {
+  const std::string text = std::string("BO_ 1 OK: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n") +
+                           GetParam().text;
+  Result<DbcDatabase> db = DbcDatabase::parse(text, "bad.dbc");
+  ASSERT_TRUE(db.ok());
+  ASSERT_EQ(db->warnings().size(), 1u);
+  EXPECT_NE(db->warnings()[0].find("bad.dbc:3:"), std::string::npos) << db->warnings()[0];
+  EXPECT_NE(db->warnings()[0].find(GetParam().message_part), std::string::npos) << db->warnings()[0];
+  EXPECT_NE(db->message(1, false), nullptr);  // the good data around it stays
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Lines, DbcBad,
+    ::testing::Values(BadDbc{" SG_ T : 0|8@2+ (1,0) [0|1] \"\" X", "byte order 0 or 1"},
+                      BadDbc{" SG_ T : 0|0@1+ (1,0) [0|1] \"\" X", "length of 1..64"},
+                      BadDbc{" SG_ T : 0|8@1+ 1,0 [0|1] \"\" X", "(factor,offset)"},
+                      BadDbc{" SG_ T : 0|8@1+ (1,0) 0|1 \"\" X", "[min|max]"},
+                      BadDbc{" SG_ T : 0|8@1+ (1,0) [0|1] X", "quoted unit"},
+                      BadDbc{" SG_ T Q : 0|8@1+ (1,0) [0|1] \"\" X", "multiplexer indicator"},
+                      BadDbc{" SG_ T : 0|8@1+ (0,0) [0|1] \"\" X", "non-zero factor"},
+                      BadDbc{"BO_ x OK2: 8 X", "BO_: expected"},
+                      BadDbc{"BO_ 1 DUP: 8 X", "already defined"},
+                      BadDbc{"VAL_ 1 NOPE 0 \"a\";", "no BO_/SG_ defines"},
+                      BadDbc{"VAL_ 1 S 0 a;", "pairs of an integer and a quoted name"}));
+
+TEST(Dbc, NoMessageIsAnError) {
+  Result<DbcDatabase> db = DbcDatabase::parse("VERSION \"\"\n", "empty.dbc");
+  ASSERT_FALSE(db.ok());
+  EXPECT_NE(db.error().message.find("empty.dbc: no BO_"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace berann

@@ -1,0 +1,110 @@
+#include "geo/route_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/test_data.hpp"
+
+namespace berann {
+namespace {
+
+TEST(RouteFile, RealGpxTrackNearFrascati) {
+  BERANN_REQUIRE_DATA(path, "gpx/mtk_logger_m241.gpx");
+  Result<Route> r = load_route(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->name, "track-1");
+  EXPECT_EQ(r->points.size(), 1199u);  // the <trkpt>s; the 7 <wpt>s are not the route
+  EXPECT_EQ(r->skipped_points, 0);
+  EXPECT_NEAR(r->points.front().lat_deg, 41.8, 0.01);
+  EXPECT_NEAR(r->points.front().lon_deg, 12.68, 0.03);
+  EXPECT_GT(r->points.front().alt_m, 300.0);  // <ele>
+  const LocalFrame frame(r->points.front());
+  const RoutePolyline line = to_enu_polyline(*r, frame);
+  EXPECT_NEAR(line.length_m(), 10500.0, 600.0);  // "10.5 km"
+  EXPECT_LT(line.pos_enu.size(), r->points.size());  // stationary repeats dropped
+  EXPECT_NEAR(line.pos_enu.front().x, 0.0, 1e-6);
+}
+
+TEST(RouteFile, PrefersRteAndReadsAttributesEntitiesCommentsCdata) {
+  const char* gpx = R"(<?xml version="1.0"?>
+<gpx:gpx xmlns:gpx="http://www.topografix.com/GPX/1/1"><!-- <rtept lat="1" lon="1"/> -->
+ <gpx:metadata><gpx:name>doc</gpx:name></gpx:metadata>
+ <gpx:trk><gpx:name>track</gpx:name><gpx:trkseg><gpx:trkpt lat="10" lon="10"/><gpx:trkpt lat="10.1" lon="10"/></gpx:trkseg></gpx:trk>
+ <gpx:rte><gpx:name><![CDATA[Main & Co]]> &amp; more</gpx:name>
+  <gpx:rtept lon='7.42' lat='43.73'><gpx:ele>12.5</gpx:ele></gpx:rtept>
+  <gpx:rtept lat="43.74" lon="7.43"/>
+  <gpx:rtept lat="95" lon="7.43"/>
+ </gpx:rte>
+</gpx:gpx>)";
+  Result<Route> r = parse_gpx(gpx, "t.gpx");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->name, "Main & Co & more");
+  ASSERT_EQ(r->points.size(), 2u);
+  EXPECT_DOUBLE_EQ(r->points[0].lat_deg, 43.73);
+  EXPECT_DOUBLE_EQ(r->points[0].alt_m, 12.5);
+  EXPECT_EQ(r->skipped_points, 1);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_NE(r->warnings[0].find("t.gpx:8: <rtept> needs lat in [-90, 90]"), std::string::npos)
+      << r->warnings[0];
+}
+
+TEST(RouteFile, GpxRoundTrip) {
+  Route r;
+  r.name = "a<b";
+  r.points = {{43.7, 7.4, 10.0}, {43.71, 7.41, 11.0}, {43.72, 7.42, 12.0}};
+  Result<Route> back = parse_gpx(route_to_gpx(r), "rt.gpx");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->name, "a<b");
+  ASSERT_EQ(back->points.size(), 3u);
+  EXPECT_NEAR(back->points[2].lon_deg, 7.42, 1e-8);
+}
+
+TEST(RouteFile, GeoJsonLineStringFeatureCollection) {
+  const char* gj = R"({"type": "FeatureCollection", "features": [
+    {"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}},
+    {"type": "Feature", "properties": {"name": "corniche"},
+     "geometry": {"type": "LineString", "coordinates": [[7.42, 43.73], [7.43, 43.74, 5], [7.44, 91]]}}]})";
+  Result<Route> r = parse_geojson(gj, "r.geojson");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->name, "corniche");
+  ASSERT_EQ(r->points.size(), 2u);
+  EXPECT_DOUBLE_EQ(r->points[1].lat_deg, 43.74);
+  EXPECT_DOUBLE_EQ(r->points[1].alt_m, 5.0);
+  EXPECT_EQ(r->skipped_points, 1);
+}
+
+struct BadRoute {
+  const char* text;
+  bool gpx;
+  const char* message_part;
+};
+
+class RouteFileBad : public ::testing::TestWithParam<BadRoute> {};
+
+TEST_P(RouteFileBad, SaysWhatWasExpected) {
+  const BadRoute& c = GetParam();
+  Result<Route> r = c.gpx ? parse_gpx(c.text, "bad") : parse_geojson(c.text, "bad");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(c.message_part), std::string::npos) << r.error().message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, RouteFileBad,
+    ::testing::Values(BadRoute{"<gpx><wpt lat=\"1\" lon=\"2\"/></gpx>", true, "found 0"},
+                      BadRoute{"<gpx><rte><rtept lat=\"1\" lon=\"2\"/></rte></gpx>", true, "at least 2"},
+                      BadRoute{"<gpx><!-- never closed", true, "bad:1: unterminated comment"},
+                      BadRoute{"<gpx\n<trk", true, "unterminated tag"},
+                      BadRoute{"{nope", false, "not a JSON object"},
+                      BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false, "expected a LineString"},
+                      BadRoute{R"({"type": "FeatureCollection", "features": []})", false,
+                               "no LineString"},
+                      BadRoute{R"({"type": "LineString", "coordinates": [[1, 2]]})", false,
+                               "at least 2 valid"}));
+
+TEST(RouteFile, MissingFileAndUnknownKind) {
+  Result<Route> r = load_route("/nonexistent/route.gpx");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("/nonexistent/route.gpx"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace berann
