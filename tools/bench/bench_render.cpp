@@ -4,18 +4,24 @@
 // analytic circular-arc evaluation as one more row.
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 #include <vector>
 
 #include "core/stats.hpp"
 #include "panorama/curve_lut.hpp"
 #include "panorama/deformation.hpp"
 #include "render_fixture.hpp"
+#include "scene/procedural_city.hpp"
 #include "suites.hpp"
 
 namespace berann::bench {
 namespace {
 
 using gl_layout::BendMode;
+
+// A straight "bend": the shader does all its work, the image equals plain perspective. Its
+// frame time against plain is the cost of the bend itself on identical rasterisation.
+const std::vector<glm::dvec2> kFlatCurve = {{0, 0}, {0.3, 0}, {0.6, 0}, {0.85, 0}, {1.0, 0}};
 
 // Bent point with the curve given by `sample` (the GPU's LUT or arc evaluation).
 template <typename Sampler>
@@ -85,17 +91,27 @@ int bench_render(const BenchContext& context) {
   for (int i = 0; i < 3; ++i) (void)fx.renderer->draw(fx.frame(i, alpha, BendMode::lut));
 
   // (1) Overhead: plain vs LUT vs arcs, interleaved.
+  // Without culling every mode draws the same vertices: the ratio is the bend's own cost.
+  // With culling (as shipped) the bent view also changes what is visible.
   struct ModeRow {
     const char* name;
     BendMode mode;
+    bool cull;
     std::vector<double> ms, cpu, gpu;
   };
-  std::vector<ModeRow> modes = {{"plain", BendMode::off, {}, {}, {}},
-                                {"lut256", BendMode::lut, {}, {}, {}},
-                                {"arcs16", BendMode::arcs, {}, {}, {}}};
+  std::vector<ModeRow> modes = {{"plain", BendMode::off, false, {}, {}, {}},
+                                {"lut256", BendMode::lut, false, {}, {}, {}},
+                                {"arcs16", BendMode::arcs, false, {}, {}, {}},
+                                {"lut256_flat", BendMode::lut, false, {}, {}, {}},
+                                {"arcs16_flat", BendMode::arcs, false, {}, {}, {}},
+                                {"plain_culled", BendMode::off, true, {}, {}, {}},
+                                {"lut256_culled", BendMode::lut, true, {}, {}, {}}};
   for (int r = 0; r < rounds; ++r) {
     for (ModeRow& m : modes) {
-      auto s = fx.renderer->draw(fx.frame(r, alpha, m.mode));
+      FrameParams fp = fx.frame(r, alpha, m.mode);
+      fp.cull = m.cull;
+      if (std::string_view(m.name).ends_with("_flat")) fp.config.control_points = kFlatCurve;
+      auto s = fx.renderer->draw(fp);
       if (!s) {
         std::fprintf(stderr, "render: %s\n", s.error().message.c_str());
         return 1;
@@ -106,14 +122,42 @@ int bench_render(const BenchContext& context) {
     }
   }
   const double plain_median = median(modes[0].ms);
-  CsvTable overhead({"mode", "frames", "vertices", "median_ms", "p99_ms", "cpu_median_ms",
+  CsvTable overhead({"mode", "culling", "frames", "scene_vertices", "median_ms", "p99_ms", "cpu_median_ms",
                      "gpu_median_ms", "ratio_to_plain"});
   for (const ModeRow& m : modes) {
-    overhead.add_row({m.name, std::to_string(m.ms.size()), std::to_string(fx.vertices), fmt(median(m.ms)),
-                      fmt(percentile(m.ms, 99.0)), fmt(median(m.cpu)), fmt(median(m.gpu)),
-                      fmt(median(m.ms) / plain_median)});
-    std::printf("  %-7s median %7.2f ms  p99 %7.2f ms  x%.3f of plain\n", m.name, median(m.ms),
-                percentile(m.ms, 99.0), median(m.ms) / plain_median);
+    const double base = m.cull ? median(modes[5].ms) : plain_median;
+    overhead.add_row({m.name, m.cull ? "bent bounds" : "off", std::to_string(m.ms.size()), std::to_string(fx.vertices),
+                      fmt(median(m.ms)), fmt(percentile(m.ms, 99.0)), fmt(median(m.cpu)), fmt(median(m.gpu)),
+                      fmt(median(m.ms) / base)});
+    std::printf("  %-14s median %7.2f ms  p99 %7.2f ms  x%.3f of plain (%s)\n", m.name, median(m.ms),
+                percentile(m.ms, 99.0), median(m.ms) / base, m.cull ? "culled" : "all geometry");
+  }
+  // Vertex-bound: the same geometry into a 160x90 target, where fill costs almost nothing.
+  {
+    RendererOptions small_options;
+    small_options.size = {160, 90};
+    auto small = Renderer::create(small_options);  // same context, second target
+    if (small) {
+      for (const Mesh& tile : build_procedural_city({}).tiles) (*small)->upload(tile);
+      std::vector<double> plain_ms, lut_ms, arcs_ms;
+      for (int r = 0; r < rounds; ++r) {
+        for (auto [mode, out] : {std::pair{BendMode::off, &plain_ms}, std::pair{BendMode::lut, &lut_ms},
+                                 std::pair{BendMode::arcs, &arcs_ms}}) {
+          FrameParams fp = fx.frame(r, alpha, mode);
+          fp.cull = false;
+          fp.config.control_points = kFlatCurve;
+          if (auto st = (*small)->draw(fp)) out->push_back(st->cpu_ms + st->gpu_ms);
+        }
+      }
+      const double base = median(plain_ms);
+      for (auto [name, v] : {std::pair{"plain_vertex_bound", &plain_ms}, std::pair{"lut256_flat_vertex_bound", &lut_ms},
+                             std::pair{"arcs16_flat_vertex_bound", &arcs_ms}}) {
+        overhead.add_row({name, "off", std::to_string(v->size()), std::to_string((*small)->vertex_count()), fmt(median(*v)),
+                          fmt(percentile(*v, 99.0)), "", "", fmt(median(*v) / base)});
+        std::printf("  %-20s median %7.2f ms  x%.3f of plain (160x90, all geometry)\n", name, median(*v),
+                    median(*v) / base);
+      }
+    }
   }
   overhead.write(context.out_dir + "/render_overhead.csv");
 
@@ -125,7 +169,9 @@ int bench_render(const BenchContext& context) {
     fx.renderer->set_lut_resolution(texels);
     std::vector<double> ms;
     for (int r = 0; r < rounds / 2 + 2; ++r) {
-      auto s = fx.renderer->draw(fx.frame(r, alpha, BendMode::lut));
+      FrameParams fp = fx.frame(r, alpha, BendMode::lut);
+      fp.cull = false;
+      auto s = fx.renderer->draw(fp);
       if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
     }
     const ErrorStats e = deformation_error(fx, BendMode::lut, [texels](const panorama::Deformation& def) {
@@ -142,7 +188,9 @@ int bench_render(const BenchContext& context) {
   {
     std::vector<double> ms;
     for (int r = 0; r < rounds / 2 + 2; ++r) {
-      auto s = fx.renderer->draw(fx.frame(r, alpha, BendMode::arcs));
+      FrameParams fp = fx.frame(r, alpha, BendMode::arcs);
+      fp.cull = false;
+      auto s = fx.renderer->draw(fp);
       if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
     }
     const ErrorStats e = deformation_error(fx, BendMode::arcs, [](const panorama::Deformation& def) {
