@@ -164,16 +164,19 @@ int bench_render(const BenchContext& context) {
   // (2) LUT resolution vs deformation error vs frame time (+ the analytic arcs row).
   CsvTable accuracy({"evaluation", "lut_texels", "lut_bytes", "max_error_px", "mean_error_px",
                      "median_frame_ms", "ratio_to_plain"});
+  auto frame_times = [&](BendMode mode) {
+    std::vector<double> ms;
+    for (int r = 0; r < rounds / 2 + 2; ++r) {
+      FrameParams fp = fx.frame(r, alpha, mode);
+      fp.cull = false;
+      if (auto s = fx.renderer->draw(fp)) ms.push_back(s->cpu_ms + s->gpu_ms);
+    }
+    return ms;
+  };
   const int lut_sizes[] = {4, 8, 16, 32, 64, 128, 256, 1024};
   for (int texels : lut_sizes) {
     fx.renderer->set_lut_resolution(texels);
-    std::vector<double> ms;
-    for (int r = 0; r < rounds / 2 + 2; ++r) {
-      FrameParams fp = fx.frame(r, alpha, BendMode::lut);
-      fp.cull = false;
-      auto s = fx.renderer->draw(fp);
-      if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
-    }
+    const std::vector<double> ms = frame_times(BendMode::lut);
     const ErrorStats e = deformation_error(fx, BendMode::lut, [texels](const panorama::Deformation& def) {
       auto lut = std::make_shared<std::vector<glm::vec4>>(panorama::build_curve_lut(def.curve(), texels));
       const double len = def.curve().length();
@@ -186,13 +189,7 @@ int bench_render(const BenchContext& context) {
   }
   fx.renderer->set_lut_resolution(256);
   {
-    std::vector<double> ms;
-    for (int r = 0; r < rounds / 2 + 2; ++r) {
-      FrameParams fp = fx.frame(r, alpha, BendMode::arcs);
-      fp.cull = false;
-      auto s = fx.renderer->draw(fp);
-      if (s) ms.push_back(s->cpu_ms + s->gpu_ms);
-    }
+    const std::vector<double> ms = frame_times(BendMode::arcs);
     const ErrorStats e = deformation_error(fx, BendMode::arcs, [](const panorama::Deformation& def) {
       const auto arcs = panorama::build_arc_pieces(def.curve());
       const double len = def.curve().length();
