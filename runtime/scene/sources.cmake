@@ -4,3 +4,6 @@ target_sources(berann_runtime PRIVATE
 target_sources(berann_runtime PRIVATE
   scene/procedural_city.cpp
 )
+target_sources(berann_runtime PRIVATE
+  scene/scene_pack.cpp
+)

@@ -1,0 +1,21 @@
+// The scene pack's on-disk constants, shared by the writer (berann-bake) and the loader:
+// the format version, file names and the Draco attribute layout of every tile. The format is
+// described in docs/scene_pack.md. Change kScenePackVersion with any incompatible change.
+#pragma once
+
+namespace berann::scene_pack {
+
+inline constexpr int kVersion = 1;
+inline constexpr const char* kFormatName = "berann-scene-pack";
+inline constexpr const char* kSceneFile = "scene.json";
+inline constexpr const char* kTileFolder = "tiles";
+
+// Draco attribute unique ids in each tile (the encoder writes them in this order).
+inline constexpr int kPositionAttribute = 0;  // float32 x3, metres from the tile origin
+inline constexpr int kNormalAttribute = 1;    // float32 x3, unit
+inline constexpr int kFeatureIdAttribute = 2; // uint32 x1, index into the feature table
+inline constexpr int kFeatureClassAttribute = 3;  // uint8 x1, FeatureClass
+
+inline constexpr int kNormalQuantizationBits = 10;
+
+}  // namespace berann::scene_pack

@@ -1,0 +1,82 @@
+// berann-bake: offline preparation of a scene pack from OSM (+ DEM, route corridor, city
+// models), and the synthetic default city's sources. Progress on stderr, summary on stdout.
+//   berann-bake synth --out DIR
+//   berann-bake --osm X [--dem Y] [--route Z --corridor-m N] [--citymodel F ...] --out PACK
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "bake/bake_pipeline.hpp"
+#include "bake/synth/synth_city.hpp"
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"berann-bake: bake OSM, DEM, city models and a route corridor into a scene pack"};
+  berann::bake::BakeInputs in;
+  app.add_option("--osm", in.osm_path, "OpenStreetMap .osm.pbf / .osm (required to bake)");
+  app.add_option("--dem", in.dem_path, "SRTM .hgt or .hgt.zip");
+  app.add_option("--route", in.route_path, "GPX (rte or trk) or GeoJSON LineString");
+  app.add_option("--corridor-m", in.corridor_m, "keep what lies within this distance of the route");
+  app.add_option("--citymodel,--cityjson,--citygml", in.city_model_paths,
+                 "CityJSON / CityGML files; their buildings replace OSM buildings in their extent");
+  app.add_option("--citymodel-crs", in.city_model_crs, "CRS of city models that name none");
+  app.add_option("--presets", in.preset_paths, "preset files the tessellation must follow")
+      ->default_str("routes/presets/{degressive,progressive,view_angle_table}.json");
+  app.add_option("--tolerance-m", in.tolerance_m, "chord sag / quantization budget (0 = derived)");
+  app.add_flag("--no-tessellation", in.no_tessellation, "do not split edges for the bend");
+  app.add_option("--tile-m", in.tile_size_m, "tile size in metres");
+  app.add_flag("--no-loa", in.no_loa, "bake G0 only (no block cells)");
+  app.add_flag("--no-labels", in.no_labels, "no street labels or glyph atlas");
+  app.add_option("--out", in.out_dir, "output scene pack folder")->required();
+
+  auto* synth = app.add_subcommand("synth", "write the synthetic city's OSM, GPX and DEM");
+  berann::bake::SynthOptions synth_options;
+  std::string synth_out;
+  synth->add_option("--out", synth_out, "output folder")->required();
+  synth->add_option("--seed", synth_options.seed, "generator seed");
+  synth->add_option("--buildings", synth_options.target_buildings, "about this many buildings");
+  app.require_subcommand(0, 1);
+  // `synth --out` must not require the bake's --out.
+  if (argc > 1 && std::string(argv[1]) == "synth") app.get_option("--out")->required(false);
+
+  CLI11_PARSE(app, argc, argv);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  if (synth->parsed()) {
+    auto files = berann::bake::write_synth_city(synth_out, synth_options);
+    if (!files.ok()) {
+      std::fprintf(stderr, "berann-bake synth: %s\n", files.error().message.c_str());
+      return 1;
+    }
+    std::printf("synthetic city: %s, %s, %s (%zu buildings) in %.2f s\n", files->osm_path.c_str(),
+                files->route_path.c_str(), files->dem_path.c_str(), files->buildings,
+                seconds_since(t0));
+    return 0;
+  }
+  if (in.osm_path.empty()) {
+    std::fprintf(stderr, "berann-bake: --osm is required to bake (or use `berann-bake synth`)\n");
+    return 2;
+  }
+  in.progress = [](const std::string& step, double fraction) {
+    std::fprintf(stderr, "\rberann-bake: %-12s %3.0f%%", step.c_str(), fraction * 100.0);
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+  auto result = berann::bake::bake(in);
+  if (!result.ok()) {
+    std::fprintf(stderr, "\nberann-bake: %s\n", result.error().message.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("%s", berann::bake::bake_summary(*result, seconds_since(t0)).c_str());
+  return 0;
+}

@@ -1,0 +1,251 @@
+#include "bake/bake_pipeline.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "bake/geometry/corridor.hpp"
+#include "bake/geometry/polygon_math.hpp"
+#include "bake/labels/glyph_atlas.hpp"
+#include "bake/osm/osm_import.hpp"
+#include "bake/scene/scene_builder.hpp"
+#include "core/file_io.hpp"
+#include "geo/route_file.hpp"
+
+#if __has_include("bake/citymodel/city_model_import.hpp")
+#include "bake/citymodel/city_model_import.hpp"
+#define BERANN_BAKE_HAS_CITYMODEL 1
+#endif
+#if __has_include("bake/dem/srtm.hpp")
+#include "bake/dem/srtm.hpp"
+#include "bake/dem/terrain_grid.hpp"
+#define BERANN_BAKE_HAS_DEM 1
+#endif
+
+namespace berann::bake {
+
+namespace {
+
+Bounds2 model_bounds(const CityModel& model) {
+  Bounds2 b;
+  for (const auto& bl : model.buildings) {
+    for (const auto& p : bl.parts) {
+      for (const auto& q : p.footprint.outer) b.add(q);
+    }
+  }
+  for (const auto& s : model.streets) {
+    for (const auto& q : s.centerline) b.add(q);
+  }
+  for (const auto& a : model.areas) {
+    for (const auto& q : a.polygon.outer) b.add(q);
+  }
+  return b;
+}
+
+#ifdef BERANN_BAKE_HAS_CITYMODEL
+Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel& model,
+                       ImportReport& report) {
+  CityModelOptions options;
+  options.crs_if_missing = in.city_model_crs;
+  for (const std::string& path : in.city_model_paths) {
+    auto buildings = import_city_model(path, frame, report, options);
+    if (!buildings.ok()) return buildings.error();
+    Bounds2 extent;
+    for (const Building& b : *buildings) {
+      for (const auto& part : b.parts) {
+        for (const auto& q : part.footprint.outer) extent.add(q);
+      }
+    }
+    // City-model buildings replace OSM buildings whose centroid lies in their extent.
+    std::vector<Building> kept;
+    for (Building& b : model.buildings) {
+      const glm::dvec2 c = b.parts.empty() ? glm::dvec2(0.0) : polygon_centroid(b.parts.front().footprint);
+      const bool inside = !extent.empty() && c.x >= extent.min.x && c.x <= extent.max.x &&
+                          c.y >= extent.min.y && c.y <= extent.max.y;
+      if (inside) {
+        report.count("osm_building_replaced_by_city_model");
+      } else {
+        kept.push_back(std::move(b));
+      }
+    }
+    model.buildings = std::move(kept);
+    for (Building& b : *buildings) model.buildings.push_back(std::move(b));
+  }
+  return ok_status();
+}
+#endif
+
+std::string class_name(FeatureClass c) { return std::string(feature_class_name(c)); }
+
+}  // namespace
+
+std::vector<std::string> shipped_preset_paths(const std::string& root) {
+  std::vector<std::string> out;
+  for (const char* name : {"degressive", "progressive", "view_angle_table"}) {
+    out.push_back(root + "/routes/presets/" + name + ".json");
+  }
+  return out;
+}
+
+Result<BakeResult> bake(const BakeInputs& in) {
+  BakeResult result;
+  ImportReport& report = result.report;
+  auto progress = [&](const std::string& step, double f) {
+    if (in.progress) in.progress(step, f);
+  };
+
+  // Origin: the route's first point, else the OSM extent's centre.
+  Route route;
+  if (!in.route_path.empty()) {
+    auto r = load_route(in.route_path);
+    if (!r.ok()) return r.error();
+    if (r->points.empty()) return Error{in.route_path + ": route has no points"};
+    route = std::move(r).value();
+    result.origin = GeoPoint{route.points.front().lat_deg, route.points.front().lon_deg, 0.0};
+  } else {
+    auto c = osm_extent_center(in.osm_path);
+    if (!c.ok()) return c.error();
+    result.origin = *c;
+  }
+  const LocalFrame frame(result.origin);
+
+  progress("osm", 0.0);
+  auto imported = import_osm(in.osm_path, frame, report);
+  if (!imported.ok()) return imported.error();
+  CityModel model = std::move(imported->model);
+  progress("osm", 1.0);
+
+  if (!in.city_model_paths.empty()) {
+#ifdef BERANN_BAKE_HAS_CITYMODEL
+    progress("citymodel", 0.0);
+    if (Status s = add_city_models(in, frame, model, report); !s.ok()) return s.error();
+    progress("citymodel", 1.0);
+#else
+    return Error{"this berann-bake was built without the city model importers"};
+#endif
+  }
+
+  std::unique_ptr<Corridor> corridor;
+  if (!route.points.empty()) {
+    const RoutePolyline line = to_enu_polyline(route, frame);
+    if (line.pos_enu.size() >= 2) {
+      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
+      clip_model(model, *corridor, report);
+    }
+  }
+
+  SceneBuildOptions options;
+  Mesh terrain_mesh;
+  if (!in.dem_path.empty()) {
+#ifdef BERANN_BAKE_HAS_DEM
+    progress("dem", 0.0);
+    Bounds2 extent = corridor ? corridor->bounds() : model_bounds(model);
+    if (extent.empty()) extent = Bounds2{glm::dvec2(-500.0), glm::dvec2(500.0)};
+    auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
+                            extent.max + glm::dvec2(50.0), report);
+    if (!grid.ok()) return grid.error();
+    model.terrain = std::move(grid).value();
+    terrain_mesh = build_terrain_mesh(model.terrain, 0);
+    options.terrain_mesh = &terrain_mesh;
+    const TerrainGrid* g = &model.terrain;
+    options.ground = [g](const glm::dvec2& p) { return terrain_height_at(*g, p.x, p.y); };
+    progress("dem", 1.0);
+#else
+    return Error{"this berann-bake was built without the DEM importer"};
+#endif
+  }
+
+  // Tessellation budget from the shipped presets.
+  std::vector<std::string> presets = in.preset_paths;
+  if (presets.empty()) {
+    presets = shipped_preset_paths(".");
+    if (!std::filesystem::exists(presets.front())) presets = shipped_preset_paths(BERANN_SOURCE_DIR);
+  }
+  auto budget = tessellation_budget_from_presets(presets);
+  if (!budget.ok()) return budget.error();
+  result.budget = *budget;
+  if (in.tolerance_m > 0.0 && result.budget.tolerance_m > 0.0) {
+    // edge ~ sqrt(tolerance): scale the derived budget to the requested sag.
+    result.budget.max_edge_m *= std::sqrt(in.tolerance_m / result.budget.tolerance_m);
+    result.budget.quantization_m *= in.tolerance_m / result.budget.tolerance_m;
+    result.budget.tolerance_m = in.tolerance_m;
+  }
+  options.max_edge_m = in.no_tessellation ? 0.0 : result.budget.max_edge_m;
+  options.tile_size_m = in.tile_size_m;
+  options.build_loas = !in.no_loa;
+  options.progress = in.progress;
+
+  auto scene = build_scene(model, options, report);
+  if (!scene.ok()) return scene.error();
+  result.tessellation = scene->tessellation;
+  result.uniform_pieces = result.tessellation.uniform_pieces(result.budget.max_edge_m);
+  result.features = scene->features.size() - 1;
+  result.labels = scene->labels.size();
+  std::map<std::string, std::size_t> per_class;
+  for (std::size_t i = 1; i < scene->features.size(); ++i) {
+    ++per_class[class_name(scene->features[i].feature_class)];
+  }
+  result.features_per_class.assign(per_class.begin(), per_class.end());
+
+  GlyphAtlas atlas;
+  if (Status s = make_directories(in.out_dir); !s.ok()) return s.error();
+  if (!in.no_labels && !scene->labels.empty()) {
+    progress("glyphs", 0.0);
+    auto a = write_glyph_atlas(scene->labels, in.out_dir, "glyphs.png");
+    if (a.ok()) {
+      atlas = std::move(a).value();
+    } else {
+      report.count("warning:glyph_atlas");
+      report.warn(a.error().message);
+    }
+    progress("glyphs", 1.0);
+  }
+  progress("pack", 0.0);
+  PackOptions pack_options;
+  pack_options.tolerance_m = result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
+  auto pack = write_scene_pack(*scene, result.origin, atlas, in.out_dir, pack_options);
+  if (!pack.ok()) return pack.error();
+  result.pack = *pack;
+  progress("pack", 1.0);
+  return result;
+}
+
+std::string bake_summary(const BakeResult& r, double seconds) {
+  char line[256];
+  std::string out = "berann-bake summary\n";
+  std::snprintf(line, sizeof line, "  origin: %.6f, %.6f\n", r.origin.lat_deg, r.origin.lon_deg);
+  out += line;
+  out += "  features: " + std::to_string(r.features) + " (";
+  for (std::size_t i = 0; i < r.features_per_class.size(); ++i) {
+    out += (i ? ", " : "") + r.features_per_class[i].first + " " +
+           std::to_string(r.features_per_class[i].second);
+  }
+  out += "), labels: " + std::to_string(r.labels) + "\n";
+  std::snprintf(line, sizeof line,
+                "  tessellation: max edge %.2f m (sag %.4f m allowed at %.0f m ahead; max kappa %.5f 1/m); "
+                "quantization step %.4f m\n",
+                r.budget.max_edge_m, r.budget.tolerance_m, r.budget.binding_distance_m,
+                r.budget.curvature_per_m, r.budget.quantization_m);
+  out += line;
+  std::snprintf(line, sizeof line,
+                "  vertices: unsplit %zu, adaptive %zu (+%zu), uniform x%zu %zu (+%zu)\n",
+                r.tessellation.base_vertices, r.tessellation.adaptive_vertices,
+                r.tessellation.adaptive_vertices - std::min(r.tessellation.adaptive_vertices, r.tessellation.base_vertices),
+                r.uniform_pieces, r.tessellation.uniform_vertices(r.uniform_pieces),
+                r.tessellation.uniform_vertices(r.uniform_pieces) - r.tessellation.base_vertices);
+  out += line;
+  std::snprintf(line, sizeof line,
+                "  pack: %zu tiles, %zu vertices, %zu triangles, %zu bytes (tiles %zu, json %zu, "
+                "atlas %zu); raw vertex+index bytes %zu (%.1fx)\n",
+                r.pack.tiles, r.pack.vertices, r.pack.triangles, r.pack.total_bytes(),
+                r.pack.tile_bytes, r.pack.json_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
+                r.pack.tile_bytes > 0 ? static_cast<double>(r.pack.raw_bytes) / r.pack.tile_bytes : 0.0);
+  out += line;
+  std::snprintf(line, sizeof line, "  time: %.2f s\n", seconds);
+  out += line;
+  out += "  import report:\n" + r.report.summary(8);
+  return out;
+}
+
+}  // namespace berann::bake

@@ -1,0 +1,55 @@
+// The whole bake as one call, what berann-bake and the tests run: choose the origin (route
+// start, else the OSM extent's centre), import OSM, city models (replacing OSM buildings in
+// their extent) and the DEM, clip to the route corridor, derive the tessellation budget from
+// the shipped presets, build LoAs and labels, write the scene pack, and report.
+// Not the importers themselves (osm/, citymodel/, dem/) nor the pack format (pack/).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bake/geometry/tessellation.hpp"
+#include "bake/geometry/triangulate.hpp"
+#include "bake/import_report.hpp"
+#include "bake/pack/pack_writer.hpp"
+#include "core/result.hpp"
+#include "geo/local_frame.hpp"
+
+namespace berann::bake {
+
+struct BakeInputs {
+  std::string osm_path;
+  std::string dem_path;
+  std::string route_path;
+  double corridor_m = 300.0;
+  std::vector<std::string> city_model_paths;
+  std::string city_model_crs;
+  std::vector<std::string> preset_paths;  // empty: routes/presets/*.json of the source tree
+  double tolerance_m = 0.0;               // 0: derived from the presets (tessellation.hpp)
+  bool no_tessellation = false;
+  double tile_size_m = 500.0;
+  bool no_loa = false;
+  bool no_labels = false;
+  std::string out_dir;
+  std::function<void(const std::string& step, double fraction)> progress;
+};
+
+struct BakeResult {
+  GeoPoint origin;
+  ImportReport report;
+  TessellationBudget budget;
+  TessellationStats tessellation;
+  std::size_t uniform_pieces = 1;  // per edge, for the comparison
+  PackSummary pack;
+  std::size_t features = 0;
+  std::size_t labels = 0;
+  std::vector<std::pair<std::string, std::size_t>> features_per_class;
+};
+
+Result<BakeResult> bake(const BakeInputs& inputs);
+std::string bake_summary(const BakeResult& result, double seconds);
+// The shipped preset files (degressive, progressive, view_angle_table) under `root`.
+std::vector<std::string> shipped_preset_paths(const std::string& root);
+
+}  // namespace berann::bake

@@ -1,0 +1,161 @@
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "bake/geometry/mesh_builder.hpp"
+#include "bake/geometry/polygon_math.hpp"
+
+namespace berann::bake {
+
+namespace {
+
+void add_cap(const Triangulation2& tri, double z_m, bool facing_up, MeshBuilder& out) {
+  const glm::vec3 normal{0.0f, 0.0f, facing_up ? 1.0f : -1.0f};
+  const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
+  for (const auto& p : tri.points) out.add_vertex({p.x, p.y, z_m}, normal);
+  for (std::size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
+    const std::uint32_t a = first + tri.indices[t];
+    const std::uint32_t b = first + tri.indices[t + 1];
+    const std::uint32_t c = first + tri.indices[t + 2];
+    if (facing_up) {
+      out.add_triangle(a, b, c);
+    } else {
+      out.add_triangle(a, c, b);
+    }
+  }
+}
+
+// Walls of one ring: outer rings are counter-clockwise and holes clockwise, so (dy, -dx) of
+// each edge points out of the solid in both cases.
+void add_walls(const Ring& ring, double bottom_z, double top_z, double max_edge_m,
+               MeshBuilder& out, TessellationStats* stats) {
+  const Ring dense = densify_ring(ring, max_edge_m);
+  const std::size_t n = dense.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 a = dense[i];
+    const glm::dvec2 b = dense[(i + 1) % n];
+    const glm::dvec2 d = b - a;
+    const double length = glm::length(d);
+    if (length < 1e-6) continue;
+    const glm::vec3 normal{static_cast<float>(d.y / length), static_cast<float>(-d.x / length),
+                           0.0f};
+    const std::uint32_t v0 = out.add_vertex({a.x, a.y, bottom_z}, normal);
+    const std::uint32_t v1 = out.add_vertex({b.x, b.y, bottom_z}, normal);
+    const std::uint32_t v2 = out.add_vertex({b.x, b.y, top_z}, normal);
+    const std::uint32_t v3 = out.add_vertex({a.x, a.y, top_z}, normal);
+    out.add_triangle(v0, v1, v2);
+    out.add_triangle(v0, v2, v3);
+  }
+  if (stats != nullptr) {
+    // Unsplit: 4 vertices, 5 edges, 2 faces per ring edge.
+    double longest = 0.0;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      longest = std::max(longest, glm::length(ring[(i + 1) % ring.size()] - ring[i]));
+    }
+    stats->add_base(4 * ring.size(), 5 * ring.size(), 2 * ring.size(), longest);
+    stats->adaptive_vertices += 4 * n;
+  }
+}
+
+}  // namespace
+
+Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, double max_edge_m,
+                                 MeshBuilder& out, TessellationStats* stats) {
+  auto tri = triangulate(part.footprint, max_edge_m, stats);
+  if (!tri.ok()) return tri.error();
+  const double bottom = base_z_m + part.min_height_m;
+  const double top = base_z_m + std::max(part.height_m, part.min_height_m + 0.5);
+  add_cap(*tri, top, true, out);
+  if (part.min_height_m > 0.0) add_cap(*tri, bottom, false, out);
+  add_walls(part.footprint.outer, bottom, top, max_edge_m, out, stats);
+  for (const Ring& hole : part.footprint.holes) add_walls(hole, bottom, top, max_edge_m, out, stats);
+  return tri->area_m2();
+}
+
+Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& ground,
+                                  double z_offset_m, double max_edge_m, MeshBuilder& out,
+                                  TessellationStats* stats) {
+  auto tri = triangulate(polygon, max_edge_m, stats);
+  if (!tri.ok()) return tri.error();
+  const glm::vec3 up{0.0f, 0.0f, 1.0f};
+  const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
+  for (const auto& p : tri->points) out.add_vertex({p.x, p.y, ground(p) + z_offset_m}, up);
+  for (std::size_t t = 0; t + 2 < tri->indices.size(); t += 3) {
+    out.add_triangle(first + tri->indices[t], first + tri->indices[t + 1],
+                     first + tri->indices[t + 2]);
+  }
+  return tri->area_m2();
+}
+
+void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
+                const GroundHeight& ground, double z_offset_m, double max_edge_m,
+                MeshBuilder& out, TessellationStats* stats) {
+  const std::vector<glm::dvec2> line = densify_polyline(centerline, max_edge_m);
+  if (line.size() < 2) return;
+  const double half = 0.5 * width_m;
+  const glm::vec3 up{0.0f, 0.0f, 1.0f};
+  auto direction = [&](std::size_t i) {
+    const glm::dvec2 d = line[i + 1] - line[i];
+    const double length = glm::length(d);
+    return length > 1e-9 ? d / length : glm::dvec2{1.0, 0.0};
+  };
+  std::uint32_t prev_left = 0;
+  std::uint32_t prev_right = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    glm::dvec2 normal;  // left-pointing offset direction, mitred
+    double scale = 1.0;
+    if (i == 0) {
+      const glm::dvec2 d = direction(0);
+      normal = {-d.y, d.x};
+    } else if (i + 1 == line.size()) {
+      const glm::dvec2 d = direction(i - 1);
+      normal = {-d.y, d.x};
+    } else {
+      const glm::dvec2 d0 = direction(i - 1);
+      const glm::dvec2 d1 = direction(i);
+      const glm::dvec2 n0{-d0.y, d0.x};
+      const glm::dvec2 n1{-d1.y, d1.x};
+      glm::dvec2 sum = n0 + n1;
+      const double length = glm::length(sum);
+      normal = length > 1e-9 ? sum / length : n0;
+      const double cos_half = glm::dot(normal, n0);
+      scale = std::min(1.0 / std::max(cos_half, 1e-3), 3.0);  // miter limit 3
+    }
+    const glm::dvec2 left = line[i] + normal * (half * scale);
+    const glm::dvec2 right = line[i] - normal * (half * scale);
+    const std::uint32_t l = out.add_vertex({left.x, left.y, ground(left) + z_offset_m}, up);
+    const std::uint32_t r = out.add_vertex({right.x, right.y, ground(right) + z_offset_m}, up);
+    if (i > 0) {
+      out.add_triangle(prev_right, r, l);
+      out.add_triangle(prev_right, l, prev_left);
+    }
+    prev_left = l;
+    prev_right = r;
+  }
+  if (stats != nullptr) {
+    double longest = 0.0;
+    for (std::size_t i = 0; i + 1 < centerline.size(); ++i) {
+      longest = std::max(longest, glm::length(centerline[i + 1] - centerline[i]));
+    }
+    const std::size_t segments = centerline.size() - 1;
+    stats->add_base(2 * centerline.size(), 1 + 3 * segments, 2 * segments, longest);
+    stats->adaptive_vertices += 2 * line.size();
+  }
+}
+
+void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out) {
+  const glm::dvec3 shift{0.0, 0.0, z_offset_m};
+  for (const Triangle& t : surfaces) {
+    const glm::dvec3 cross = glm::cross(t.b - t.a, t.c - t.a);
+    const double length = glm::length(cross);
+    if (length < 1e-9) continue;
+    const glm::vec3 normal = glm::vec3(cross / length);
+    const std::uint32_t a = out.add_vertex(t.a + shift, normal);
+    const std::uint32_t b = out.add_vertex(t.b + shift, normal);
+    const std::uint32_t c = out.add_vertex(t.c + shift, normal);
+    out.add_triangle(a, b, c);
+  }
+}
+
+}  // namespace berann::bake

@@ -1,0 +1,75 @@
+// MeshBuilder: appends vertices and triangles to a berann::Mesh (positions relative to the
+// mesh's origin_enu, the layout the renderer draws), stamping the current feature id and
+// class on every vertex. Also the shapes the bake makes: extruded building parts, flat
+// polygons draped on the ground, street ribbons, LoD2 triangle surfaces (extrude.cpp).
+// Does not decide heights, classes or which LoA a shape goes to (scene_builder.hpp does).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "bake/geometry/triangulate.hpp"
+#include "bake/model.hpp"
+#include "core/result.hpp"
+#include "scene/mesh.hpp"
+
+namespace berann::bake {
+
+// Ground height (m) under an ENU point; returns 0 without terrain.
+using GroundHeight = std::function<double(const glm::dvec2&)>;
+
+class MeshBuilder {
+ public:
+  explicit MeshBuilder(Mesh& mesh) : mesh_(mesh) {}
+
+  void set_feature(std::uint32_t feature_id, FeatureClass feature_class) {
+    feature_id_ = feature_id;
+    feature_class_ = static_cast<std::uint8_t>(feature_class);
+  }
+  std::uint32_t add_vertex(const glm::dvec3& pos_enu, const glm::vec3& normal) {
+    MeshVertex v;
+    v.position = glm::vec3(pos_enu - mesh_.origin_enu);
+    v.normal = normal;
+    v.feature_id = feature_id_;
+    v.feature_class = feature_class_;
+    mesh_.vertices.push_back(v);
+    return static_cast<std::uint32_t>(mesh_.vertices.size() - 1);
+  }
+  void add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    mesh_.indices.insert(mesh_.indices.end(), {a, b, c});
+  }
+  std::size_t vertex_count() const { return mesh_.vertices.size(); }
+  Mesh& mesh() { return mesh_; }
+
+ private:
+  Mesh& mesh_;
+  std::uint32_t feature_id_ = 0;
+  std::uint8_t feature_class_ = 0;
+};
+
+// A prism from base_z_m + part.min_height_m to base_z_m + part.height_m: flat roof cap
+// (refined to max_edge_m), walls with outward normals, a bottom cap when min_height > 0.
+// Returns the roof cap's area (the baked footprint).
+Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, double max_edge_m,
+                                 MeshBuilder& out, TessellationStats* stats);
+
+// A flat polygon (water, green, block cells' ground) draped on the ground: every vertex at
+// ground(p) + z_offset_m, normal up. Returns its triangulated area.
+Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& ground,
+                                  double z_offset_m, double max_edge_m, MeshBuilder& out,
+                                  TessellationStats* stats);
+
+// A ribbon of width_m along a polyline (mitred joins, limited at sharp turns), draped on the
+// ground at z_offset_m (bridges pass a larger offset), split to max_edge_m along its length.
+void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
+                const GroundHeight& ground, double z_offset_m, double max_edge_m,
+                MeshBuilder& out, TessellationStats* stats);
+
+// Triangles as given (LoD2 models) with face normals, shifted up by z_offset_m.
+void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out);
+
+}  // namespace berann::bake

@@ -1,0 +1,27 @@
+// Levels of abstraction for buildings (paper §3.3): G1 building-block cells, the blocks the
+// street network cuts out of the extent, one prism per block that holds buildings, at the
+// footprint-area-weighted mean height of its buildings; G2 the same with the major streets
+// only (tertiary and above), so cells are coarse. Landmarks are not merged (they are kept
+// as they are in every LoA by the scene builder). Street areas come from Clipper offsets.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bake/model.hpp"
+
+namespace berann::bake {
+
+struct BlockCell {
+  Polygon polygon;
+  double height_m = 0.0;
+  std::size_t building_count = 0;
+};
+
+// Streets of the network are buffered by their half width (paths and railways excluded;
+// major_only keeps tertiary and above); blocks with no building are dropped.
+std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
+                                         const std::vector<Building>& buildings,
+                                         bool major_only);
+
+}  // namespace berann::bake

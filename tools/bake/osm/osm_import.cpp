@@ -1,0 +1,329 @@
+#include "bake/osm/osm_import.hpp"
+
+#include <exception>
+#include <filesystem>
+
+#include <osmium/area/assembler.hpp>
+#include <osmium/area/multipolygon_manager.hpp>
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/relations/relations_manager.hpp>
+#include <osmium/tags/tags_filter.hpp>
+#include <osmium/visitor.hpp>
+
+#include "bake/geometry/polygon_math.hpp"
+#include "bake/osm/osm_tags.hpp"
+
+namespace berann::bake {
+
+namespace {
+
+using osm::TagLookup;
+
+TagLookup lookup(const osmium::TagList& tags) {
+  return [&tags](const char* key) { return tags.get_value_by_key(key); };
+}
+
+std::string object_name(const osmium::OSMObject& o) {
+  return std::string(osmium::item_type_to_name(o.type())) + "/" + std::to_string(o.id());
+}
+
+std::string area_source(const osmium::Area& area) {
+  return std::string("osm:") + (area.from_way() ? "way/" : "relation/") +
+         std::to_string(area.orig_id());
+}
+
+int parse_layer(const char* value) {
+  if (value == nullptr) return 0;
+  return static_cast<int>(std::strtol(value, nullptr, 10));
+}
+
+std::string value_or_empty(const char* v) { return v != nullptr ? v : ""; }
+
+class Handler : public osmium::handler::Handler {
+ public:
+  Handler(const LocalFrame& frame, ImportReport& report, std::string file)
+      : frame_(frame), report_(report), file_(std::move(file)) {}
+
+  OsmImport result;
+  std::vector<Building> parts;  // building:part areas, attached to their building at the end
+
+  void node(const osmium::Node& node) {
+    const TagLookup tags = lookup(node.tags());
+    if (node.tags().empty()) return;
+    const std::string kind = osm::landmark_kind(tags);
+    if (kind.empty() || osm::is_building(tags)) return;
+    Landmark lm;
+    lm.source_id = "osm:node/" + std::to_string(node.id());
+    lm.name = value_or_empty(node.tags()["name"]);
+    lm.kind = kind;
+    lm.position = to_enu(node.location());
+    if (auto h = osm::parse_length_m(value_or_empty(node.tags()["height"]))) lm.height_m = *h;
+    result.model.landmarks.push_back(std::move(lm));
+    report_.count("landmark_point");
+  }
+
+  void way(const osmium::Way& way) {
+    const TagLookup tags = lookup(way.tags());
+    const bool highway = osm::is_highway(tags);
+    const bool railway = osm::is_railway(tags);
+    double waterway_width = 0.0;
+    const bool waterway = osm::is_waterway_line(tags, &waterway_width);
+    const bool coastline = osm::is_coastline(tags);
+    if (!highway && !railway && !waterway && !coastline) return;
+    std::vector<glm::dvec2> line;
+    line.reserve(way.nodes().size());
+    for (const auto& nr : way.nodes()) {
+      if (!nr.location().valid()) continue;
+      line.push_back(to_enu(nr.location()));
+    }
+    const std::string kind = highway ? "highway" : railway ? "railway" : waterway ? "waterway" : "coastline";
+    if (line.size() < 2) {
+      report_.count("rejected:" + kind + ":missing_nodes");
+      report_.warn(file_ + ": " + object_name(way) + ": " + kind +
+                   " has fewer than 2 nodes with locations, dropped");
+      return;
+    }
+    if (coastline) {
+      result.coastlines.push_back(std::move(line));
+      report_.count("coastline");
+      return;
+    }
+    if (waterway) {
+      Waterway w;
+      w.source_id = "osm:way/" + std::to_string(way.id());
+      w.name = value_or_empty(way.tags()["name"]);
+      w.centerline = std::move(line);
+      w.width_m = waterway_width;
+      result.model.waterways.push_back(std::move(w));
+      report_.count("waterway");
+      return;
+    }
+    auto cls = osm::street_class(tags);
+    if (!cls) {
+      report_.count("skipped:highway:" + value_or_empty(way.tags()["highway"]));
+      return;
+    }
+    Street s;
+    s.source_id = "osm:way/" + std::to_string(way.id());
+    s.name = value_or_empty(way.tags()["name"]);
+    s.street_class = *cls;
+    s.centerline = std::move(line);
+    s.width_m = osm::street_width_m(*cls, tags);
+    s.layer = parse_layer(way.tags()["layer"]);
+    s.bridge = way.tags()["bridge"] != nullptr && std::string_view(way.tags()["bridge"]) != "no";
+    s.tunnel = way.tags()["tunnel"] != nullptr && std::string_view(way.tags()["tunnel"]) != "no";
+    if (s.bridge && s.layer <= 0) s.layer = 1;
+    if (s.tunnel && s.layer >= 0) s.layer = -1;
+    result.model.streets.push_back(std::move(s));
+    report_.count(*cls == StreetClass::rail ? "railway" : "street");
+  }
+
+  void area(const osmium::Area& area) {
+    const TagLookup tags = lookup(area.tags());
+    const bool building = osm::is_building(tags);
+    const bool part = !building && osm::is_building_part(tags);
+    std::string water_kind;
+    std::string green_kind;
+    const bool water = !building && !part && osm::is_water_area(tags, &water_kind);
+    const bool green = !building && !part && !water && osm::is_green_area(tags, &green_kind);
+    if (!building && !part && !water && !green) return;
+    const std::string kind = building ? "building" : part ? "building_part" : water ? "water" : "green";
+    std::vector<Polygon> polygons = to_polygons(area);
+    if (polygons.empty()) {
+      report_.count("rejected:" + kind + ":invalid_geometry");
+      report_.warn(file_ + ": " + area_source(area).substr(4) + ": " + kind +
+                   " polygon could not be assembled (open or self-crossing ring), dropped");
+      return;
+    }
+    if (building || part) {
+      add_building(area, tags, std::move(polygons), part);
+      report_.count(kind);
+      return;
+    }
+    for (Polygon& p : polygons) {
+      Area a;
+      a.source_id = area_source(area);
+      a.name = value_or_empty(area.tags()["name"]);
+      a.feature_class = water ? FeatureClass::water : FeatureClass::green;
+      a.kind = water ? water_kind : green_kind;
+      a.leaf_type = value_or_empty(area.tags()["leaf_type"]);
+      a.polygon = std::move(p);
+      result.model.areas.push_back(std::move(a));
+    }
+    report_.count(kind);
+  }
+
+ private:
+  glm::dvec2 to_enu(const osmium::Location& loc) const {
+    const glm::dvec3 p = frame_.to_enu({loc.lat(), loc.lon(), 0.0});
+    return {p.x, p.y};
+  }
+
+  Ring to_ring(const osmium::NodeRefList& nodes) const {
+    Ring ring;
+    ring.reserve(nodes.size());
+    for (const auto& nr : nodes) ring.push_back(to_enu(nr.location()));
+    return ring;
+  }
+
+  std::vector<Polygon> to_polygons(const osmium::Area& area) const {
+    std::vector<Polygon> out;
+    for (const auto& outer : area.outer_rings()) {
+      Polygon p;
+      p.outer = to_ring(outer);
+      for (const auto& inner : area.inner_rings(outer)) p.holes.push_back(to_ring(inner));
+      if (normalize_polygon(p)) out.push_back(std::move(p));
+    }
+    return out;
+  }
+
+  void add_building(const osmium::Area& area, const TagLookup& tags,
+                    std::vector<Polygon> polygons, bool part) {
+    const osm::HeightRule h = osm::building_height(tags);
+    if (!h.problem.empty()) {
+      report_.count("warning:building:height_tag");
+      report_.warn(file_ + ": " + area_source(area).substr(4) + ": " + h.problem +
+                   ", height from the next rule");
+    }
+    Building b;
+    b.source_id = area_source(area);
+    b.name = value_or_empty(area.tags()["name"]);
+    b.height_source = h.source;
+    b.landmark = osm::is_landmark(tags, h.height_m);
+    for (const auto& tag : area.tags()) {
+      const std::string_view key(tag.key());
+      if (key == "building" || key == "building:part" || key == "amenity" || key == "wikidata" ||
+          key == "tourism" || key == "historic" || key == "man_made" || key.rfind("roof:", 0) == 0) {
+        b.tags.emplace(tag.key(), tag.value());
+      }
+    }
+    const std::string kind = osm::landmark_kind(tags);
+    if (!kind.empty()) b.tags["landmark"] = kind;
+    for (Polygon& p : polygons) {
+      BuildingPart bp;
+      bp.footprint = std::move(p);
+      bp.height_m = h.height_m;
+      bp.min_height_m = h.min_height_m;
+      bp.roof_shape = value_or_empty(area.tags()["roof:shape"]);
+      b.parts.push_back(std::move(bp));
+    }
+    if (part) {
+      parts.push_back(std::move(b));
+    } else {
+      result.model.buildings.push_back(std::move(b));
+    }
+  }
+
+  const LocalFrame& frame_;
+  ImportReport& report_;
+  std::string file_;
+};
+
+// building:part replaces its building's outline: each part goes to the building whose
+// footprint contains the part's centroid; parts without one become buildings of their own.
+void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts,
+                  ImportReport& report) {
+  std::vector<Bounds2> bounds;
+  bounds.reserve(buildings.size());
+  for (const Building& b : buildings) {
+    Bounds2 bb;
+    for (const auto& part : b.parts) {
+      for (const auto& p : part.footprint.outer) bb.add(p);
+    }
+    bounds.push_back(bb);
+  }
+  std::vector<std::vector<BuildingPart>> replaced(buildings.size());
+  for (Building& part : parts) {
+    const glm::dvec2 c = polygon_centroid(part.parts.front().footprint);
+    std::size_t owner = buildings.size();
+    for (std::size_t i = 0; i < buildings.size() && owner == buildings.size(); ++i) {
+      if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
+          c.y > bounds[i].max.y) {
+        continue;
+      }
+      for (const auto& bp : buildings[i].parts) {
+        if (point_in_polygon(bp.footprint, c)) {
+          owner = i;
+          break;
+        }
+      }
+    }
+    if (owner == buildings.size()) {
+      report.count("building_part:standalone");
+      buildings.push_back(std::move(part));
+      continue;
+    }
+    for (auto& bp : part.parts) replaced[owner].push_back(std::move(bp));
+    if (part.landmark) buildings[owner].landmark = true;
+    report.count("building_part:attached");
+  }
+  for (std::size_t i = 0; i < replaced.size(); ++i) {
+    if (!replaced[i].empty()) buildings[i].parts = std::move(replaced[i]);
+  }
+}
+
+using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+
+}  // namespace
+
+Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
+                             ImportReport& report) {
+  if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
+  const std::string file = std::filesystem::path(path).filename().string();
+  try {
+    osmium::io::File input{path};
+    osmium::area::Assembler::config_type config;
+    config.create_empty_areas = false;
+    osmium::TagsFilter filter{false};
+    for (const char* key : {"building", "building:part", "natural", "waterway", "landuse",
+                            "leisure", "water"}) {
+      filter.add_rule(true, osmium::TagMatcher{key});
+    }
+    osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
+    osmium::relations::read_relations(input, manager);
+
+    LocationIndex index;
+    osmium::handler::NodeLocationsForWays<LocationIndex> locations{index};
+    locations.ignore_errors();
+    Handler handler(frame, report, file);
+    osmium::io::Reader reader{input};
+    osmium::apply(reader, locations, handler,
+                  manager.handler([&handler](osmium::memory::Buffer&& buffer) {
+                    osmium::apply(buffer, handler);
+                  }));
+    reader.close();
+    attach_parts(handler.result.model.buildings, handler.parts, report);
+    return std::move(handler.result);
+  } catch (const std::exception& e) {
+    return Error{path + ": not a readable OSM file (" + e.what() + ")"};
+  }
+}
+
+Result<GeoPoint> osm_extent_center(const std::string& path) {
+  if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
+  try {
+    osmium::io::File input{path};
+    osmium::io::Reader header_reader{input, osmium::osm_entity_bits::nothing};
+    osmium::Box box = header_reader.header().joined_boxes();
+    header_reader.close();
+    if (!box.valid()) {
+      osmium::io::Reader reader{input, osmium::osm_entity_bits::node};
+      while (osmium::memory::Buffer buffer = reader.read()) {
+        for (const auto& node : buffer.select<osmium::Node>()) {
+          if (node.location().valid()) box.extend(node.location());
+        }
+      }
+      reader.close();
+    }
+    if (!box.valid()) return Error{path + ": no nodes with locations, cannot place the scene"};
+    return GeoPoint{0.5 * (box.bottom_left().lat() + box.top_right().lat()),
+                    0.5 * (box.bottom_left().lon() + box.top_right().lon()), 0.0};
+  } catch (const std::exception& e) {
+    return Error{path + ": not a readable OSM file (" + e.what() + ")"};
+  }
+}
+
+}  // namespace berann::bake

@@ -1,0 +1,184 @@
+#include "bake/pack/pack_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <draco/compression/encode.h>
+#include <glm/common.hpp>
+#include <draco/mesh/mesh.h>
+#include <nlohmann/json.hpp>
+
+#include "core/file_io.hpp"
+#include "scene/scene_pack_format.hpp"
+
+namespace berann::bake {
+
+namespace {
+
+using nlohmann::json;
+
+json to_json(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
+
+// Centimetre rounding keeps scene.json small; positions in tiles carry full precision.
+double round_cm(double v) { return std::round(v * 100.0) / 100.0; }
+json to_json_cm(const glm::dvec3& v) {
+  return json::array({round_cm(v.x), round_cm(v.y), round_cm(v.z)});
+}
+
+json bounds_json(const Aabb& b) { return {{"min", to_json_cm(b.min)}, {"max", to_json_cm(b.max)}}; }
+
+json feature_json(const SceneFeature& f) {
+  json j{{"id", f.id},
+         {"class", std::string(feature_class_name(f.feature_class))},
+         {"centroid_enu", to_json_cm(f.centroid_enu)}};
+  if (!f.kind.empty()) j["kind"] = f.kind;
+  if (!f.name.empty()) j["name"] = f.name;
+  if (f.height_m > 0.0) j["height_m"] = round_cm(f.height_m);
+  if (f.area_m2 > 0.0) j["area_m2"] = round_cm(f.area_m2);
+  if (f.landmark) j["landmark"] = true;
+  if (!f.source_id.empty()) j["source"] = f.source_id;
+  return j;
+}
+
+int add_attribute(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int components,
+                  draco::DataType data_type, std::size_t bytes_per_component) {
+  draco::GeometryAttribute attribute;
+  attribute.Init(type, nullptr, static_cast<std::uint8_t>(components), data_type, false,
+                 static_cast<std::int64_t>(bytes_per_component * components), 0);
+  return mesh.AddAttribute(attribute, true, mesh.num_points());
+}
+
+}  // namespace
+
+int position_bits_for(double extent_m, double tolerance_m) {
+  for (int bits = 8; bits < 30; ++bits) {
+    if (extent_m / (std::ldexp(1.0, bits) - 1.0) <= tolerance_m) return bits;
+  }
+  return 30;
+}
+
+double position_error_m(double extent_m, int bits) {
+  return 0.5 * extent_m / (std::ldexp(1.0, bits) - 1.0);
+}
+
+Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int position_bits,
+                                                    int encoder_speed) {
+  draco::Mesh dm;
+  dm.set_num_points(static_cast<std::uint32_t>(mesh.vertices.size()));
+  const int pos = add_attribute(dm, draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, 4);
+  const int nrm = add_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, 4);
+  const int fid = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT32, 4);
+  const int cls = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, 1);
+  BERANN_CHECK(pos == scene_pack::kPositionAttribute && nrm == scene_pack::kNormalAttribute &&
+                   fid == scene_pack::kFeatureIdAttribute &&
+                   cls == scene_pack::kFeatureClassAttribute,
+               "Draco attribute order must match scene_pack_format.hpp");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const MeshVertex& v = mesh.vertices[i];
+    const draco::AttributeValueIndex index(static_cast<std::uint32_t>(i));
+    dm.attribute(pos)->SetAttributeValue(index, &v.position[0]);
+    dm.attribute(nrm)->SetAttributeValue(index, &v.normal[0]);
+    dm.attribute(fid)->SetAttributeValue(index, &v.feature_id);
+    dm.attribute(cls)->SetAttributeValue(index, &v.feature_class);
+  }
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    dm.AddFace({draco::PointIndex(mesh.indices[t]), draco::PointIndex(mesh.indices[t + 1]),
+                draco::PointIndex(mesh.indices[t + 2])});
+  }
+  draco::Encoder encoder;
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, position_bits);
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL,
+                                   scene_pack::kNormalQuantizationBits);
+  encoder.SetSpeedOptions(encoder_speed, encoder_speed);
+  draco::EncoderBuffer buffer;
+  const draco::Status status = encoder.EncodeMeshToBuffer(dm, &buffer);
+  if (!status.ok()) return Error{std::string("Draco encoding failed: ") + status.error_msg()};
+  return std::vector<std::uint8_t>(buffer.data(), buffer.data() + buffer.size());
+}
+
+Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
+                                     const GlyphAtlas& atlas, const std::string& dir,
+                                     const PackOptions& options) {
+  if (Status s = make_directories(dir + "/" + scene_pack::kTileFolder); !s.ok()) return s.error();
+  PackSummary summary;
+  Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
+  json tiles = json::array();
+  for (const BakedTile& tile : scene.tiles) {
+    const Aabb b = tile.mesh.bounds_enu();
+    all.min = glm::min(all.min, b.min);
+    all.max = glm::max(all.max, b.max);
+    const glm::dvec3 size = b.max - b.min;
+    // Draco quantizes over the largest extent of the tile's positions.
+    const double extent = std::max({size.x, size.y, size.z, 1e-3});
+    const int bits = position_bits_for(extent, options.tolerance_m);
+    auto bytes = encode_scene_tile(tile.mesh, bits, options.encoder_speed);
+    if (!bytes.ok()) {
+      return Error{dir + ": tile " + tile.layer + " " + std::to_string(tile.ix) + "," +
+                   std::to_string(tile.iy) + ": " + bytes.error().message};
+    }
+    const std::string file = std::string(scene_pack::kTileFolder) + "/" + tile.layer + "_" +
+                             std::to_string(tile.ix) + "_" + std::to_string(tile.iy) + ".drc";
+    if (Status s = write_binary_file(dir + "/" + file, bytes->data(), bytes->size()); !s.ok()) {
+      return s.error();
+    }
+    tiles.push_back({{"file", file},
+                     {"layer", tile.layer},
+                     {"origin_enu", to_json(tile.mesh.origin_enu)},
+                     {"bounds_enu", bounds_json(b)},
+                     {"bytes", bytes->size()},
+                     {"vertices", tile.mesh.vertices.size()},
+                     {"triangles", tile.mesh.indices.size() / 3},
+                     {"position_bits", bits},
+                     {"position_error_m", position_error_m(extent, bits)}});
+    ++summary.tiles;
+    summary.vertices += tile.mesh.vertices.size();
+    summary.triangles += tile.mesh.indices.size() / 3;
+    summary.tile_bytes += bytes->size();
+    summary.raw_bytes += tile.mesh.vertices.size() * sizeof(MeshVertex) +
+                         tile.mesh.indices.size() * sizeof(std::uint32_t);
+  }
+  if (scene.tiles.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
+
+  json features = json::array();
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    features.push_back(feature_json(scene.features[i]));
+  }
+  json labels = json::array();
+  for (const SceneLabel& l : scene.labels) {
+    json line = json::array();
+    for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
+    labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
+  }
+  json loas = json::array();
+  for (const SceneLoa& l : scene.loas) loas.push_back({{"name", l.name}, {"description", l.description}});
+
+  json root{{"format", scene_pack::kFormatName},
+            {"version", scene_pack::kVersion},
+            {"origin", {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
+            {"bounds_enu", bounds_json(all)},
+            {"tolerance_m", options.tolerance_m},
+            {"loas", loas},
+            {"tiles", tiles},
+            {"features", features},
+            {"labels", labels}};
+  if (!atlas.image_file.empty()) {
+    json glyphs = json::array();
+    for (const GlyphInfo& g : atlas.glyphs) {
+      glyphs.push_back({g.codepoint, g.x, g.y, g.width, g.height, g.bearing_x, g.bearing_y, g.advance});
+    }
+    root["glyph_atlas"] = {{"image", atlas.image_file}, {"width", atlas.width},
+                           {"height", atlas.height},    {"pixel_size", atlas.pixel_size},
+                           {"spread_px", atlas.spread_px}, {"glyphs", glyphs}};
+    std::error_code ec;
+    summary.atlas_bytes = std::filesystem::file_size(dir + "/" + atlas.image_file, ec);
+  }
+  const std::string text = root.dump();
+  summary.json_bytes = text.size();
+  if (Status s = write_text_file(dir + "/" + scene_pack::kSceneFile, text); !s.ok()) {
+    return s.error();
+  }
+  return summary;
+}
+
+}  // namespace berann::bake

@@ -1,0 +1,51 @@
+// Writing a scene pack folder: scene.json (format version, origin, bounds, LoA list, tiles
+// with bounds and quantization, feature table, labels, glyph atlas) and one Draco file per
+// tile (position, normal, feature id, feature class). Position quantization bits are chosen
+// per tile from the tolerance: the smallest count whose step (tile extent / (2^bits - 1))
+// is at most the tolerance, so every decoded position is within tolerance / 2.
+// Format: docs/scene_pack.md. Does not build meshes (scene_builder.hpp) or glyphs (labels/).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bake/scene/scene_builder.hpp"
+#include "core/result.hpp"
+#include "geo/local_frame.hpp"
+#include "scene/mesh.hpp"
+#include "scene/scene.hpp"
+
+namespace berann::bake {
+
+struct PackOptions {
+  double tolerance_m = 0.02;
+  int encoder_speed = 5;  // Draco 0 (smallest) .. 10 (fastest)
+};
+
+struct PackSummary {
+  std::size_t tiles = 0;
+  std::size_t vertices = 0;
+  std::size_t triangles = 0;
+  std::size_t tile_bytes = 0;
+  std::size_t json_bytes = 0;
+  std::size_t atlas_bytes = 0;
+  // What the same meshes take as the runtime's MeshVertex + uint32 indices, uncompressed.
+  std::size_t raw_bytes = 0;
+  std::size_t total_bytes() const { return tile_bytes + json_bytes + atlas_bytes; }
+};
+
+// Smallest bits in [8, 30] with extent_m / (2^bits - 1) <= tolerance_m.
+int position_bits_for(double extent_m, double tolerance_m);
+// Max position error of Draco quantization with `bits` over `extent_m`.
+double position_error_m(double extent_m, int bits);
+
+Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int position_bits,
+                                                    int encoder_speed);
+
+// `atlas` may be empty (no labels baked); its image is already written into `dir`.
+Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
+                                     const GlyphAtlas& atlas, const std::string& dir,
+                                     const PackOptions& options);
+
+}  // namespace berann::bake

@@ -1,0 +1,309 @@
+#include "bake/scene/scene_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "bake/geometry/polygon_math.hpp"
+#include "bake/loa/block_cells.hpp"
+#include "bake/osm/osm_tags.hpp"
+
+namespace berann::bake {
+
+namespace {
+
+// Stacking of flat ground features above the terrain (m), so they never z-fight.
+constexpr double kWaterOffsetM = 0.05;
+constexpr double kGreenOffsetM = 0.10;
+constexpr double kWaterwayOffsetM = 0.15;
+constexpr double kStreetOffsetM = 0.20;
+constexpr double kRailOffsetM = 0.25;
+constexpr double kBridgeDeckPerLayerM = 6.0;
+constexpr double kLandmarkPointSideM = 8.0;
+
+std::string kind_of(const Building& b) {
+  if (const auto it = b.tags.find("landmark"); it != b.tags.end()) return it->second;
+  if (const auto it = b.tags.find("building"); it != b.tags.end()) return it->second;
+  return "building";
+}
+
+class Builder {
+ public:
+  Builder(const SceneBuildOptions& options, ImportReport& report)
+      : options_(options), report_(report) {
+    scene_.features.push_back(SceneFeature{});  // id 0: none
+    if (!options_.ground) options_.ground = [](const glm::dvec2&) { return 0.0; };
+  }
+
+  BakedScene finish() {
+    for (auto& [key, tile] : tiles_) {
+      if (!tile.mesh.vertices.empty()) scene_.tiles.push_back(std::move(tile));
+    }
+    return std::move(scene_);
+  }
+
+  std::uint32_t add_feature(FeatureClass cls, std::string kind, std::string name,
+                            double height_m, bool landmark, glm::dvec3 centroid,
+                            std::string source) {
+    SceneFeature f;
+    f.id = static_cast<std::uint32_t>(scene_.features.size());
+    f.feature_class = cls;
+    f.kind = std::move(kind);
+    f.name = std::move(name);
+    f.height_m = height_m;
+    f.landmark = landmark;
+    f.centroid_enu = centroid;
+    f.source_id = std::move(source);
+    scene_.features.push_back(std::move(f));
+    return scene_.features.back().id;
+  }
+
+  MeshBuilder builder_for(const std::string& layer, const glm::dvec2& at, std::uint32_t id,
+                          FeatureClass cls) {
+    const int ix = static_cast<int>(std::floor(at.x / options_.tile_size_m));
+    const int iy = static_cast<int>(std::floor(at.y / options_.tile_size_m));
+    BakedTile& tile = tiles_[{layer, ix, iy}];
+    if (tile.layer.empty()) {
+      tile.layer = layer;
+      tile.ix = ix;
+      tile.iy = iy;
+      tile.mesh.origin_enu = {ix * options_.tile_size_m, iy * options_.tile_size_m, 0.0};
+    }
+    MeshBuilder b(tile.mesh);
+    b.set_feature(id, cls);
+    return b;
+  }
+
+  double min_ground(const Polygon& p) const {
+    double z = 1e300;
+    for (const auto& q : p.outer) z = std::min(z, options_.ground(q));
+    return z == 1e300 ? 0.0 : z;
+  }
+
+  // One building into `layer`; reuses `id` when given (landmarks in every LoA).
+  std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id) {
+    if (b.parts.empty()) return 0;
+    double base_z = 1e300;
+    double top = 0.0;
+    double area = 0.0;
+    glm::dvec2 centroid{0.0};
+    for (const auto& part : b.parts) {
+      base_z = std::min(base_z, min_ground(part.footprint));
+      top = std::max(top, part.height_m);
+      const double a = polygon_area(part.footprint);
+      centroid += a * polygon_centroid(part.footprint);
+      area += a;
+    }
+    centroid = area > 0.0 ? centroid / area : polygon_centroid(b.parts.front().footprint);
+    const bool fresh = id == 0;
+    if (fresh) {
+      id = add_feature(FeatureClass::building, kind_of(b), b.name, top, b.landmark,
+                       {centroid.x, centroid.y, base_z}, b.source_id);
+    }
+    MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
+    double baked_area = 0.0;
+    if (!b.surfaces.empty()) {
+      add_surfaces(b.surfaces, 0.0, out);
+      baked_area = area;
+    } else {
+      for (const auto& part : b.parts) {
+        auto a = add_extruded_part(part, base_z, options_.max_edge_m, out, stats());
+        if (!a.ok()) {
+          report_.count("rejected:building_part:triangulation");
+          report_.warn(b.source_id + ": " + a.error().message);
+          continue;
+        }
+        baked_area += *a;
+      }
+    }
+    if (fresh) scene_.features[id].area_m2 = baked_area;
+    return id;
+  }
+
+  void add_landmark_point(const Landmark& l, const std::string& layer, std::uint32_t& id) {
+    const double z = options_.ground(l.position);
+    if (id == 0) {
+      id = add_feature(FeatureClass::landmark, l.kind, l.name, l.height_m, true,
+                       {l.position.x, l.position.y, z}, l.source_id);
+    }
+    BuildingPart part;
+    const double h = 0.5 * kLandmarkPointSideM;
+    part.footprint.outer = {l.position + glm::dvec2(-h, -h), l.position + glm::dvec2(h, -h),
+                            l.position + glm::dvec2(h, h), l.position + glm::dvec2(-h, h)};
+    part.height_m = l.height_m;
+    MeshBuilder out = builder_for(layer, l.position, id, FeatureClass::landmark);
+    (void)add_extruded_part(part, z, options_.max_edge_m, out, stats());
+  }
+
+  void add_area(const Area& a) {
+    const glm::dvec2 c = polygon_centroid(a.polygon);
+    const bool water = a.feature_class == FeatureClass::water;
+    const std::uint32_t id = add_feature(a.feature_class, a.kind, a.name, 0.0, false,
+                                         {c.x, c.y, options_.ground(c)}, a.source_id);
+    MeshBuilder out = builder_for(kBaseLayer, c, id, a.feature_class);
+    auto area = add_draped_polygon(a.polygon, options_.ground,
+                                   water ? kWaterOffsetM : kGreenOffsetM, options_.max_edge_m,
+                                   out, stats());
+    if (!area.ok()) {
+      report_.count("rejected:area:triangulation");
+      report_.warn(a.source_id + ": " + area.error().message);
+      return;
+    }
+    scene_.features[id].area_m2 = *area;
+  }
+
+  void add_street(const Street& s) {
+    const bool rail = s.street_class == StreetClass::rail;
+    const glm::dvec2 mid = s.centerline[s.centerline.size() / 2];
+    const FeatureClass cls = rail ? FeatureClass::railway : FeatureClass::street;
+    std::string kind = osm::street_class_name(s.street_class);
+    if (s.bridge) kind += ":bridge";
+    if (s.tunnel) kind += ":tunnel";
+    const std::uint32_t id = add_feature(cls, kind, s.name, 0.0, false,
+                                         {mid.x, mid.y, options_.ground(mid)}, s.source_id);
+    if (!s.name.empty() && !rail) scene_.labels.push_back({s.name, id, s.centerline});
+    if (s.tunnel) {
+      report_.count("street:tunnel_not_drawn");
+      return;  // underground: kept in the feature table and labels, not drawn
+    }
+    const double offset = (rail ? kRailOffsetM : kStreetOffsetM) +
+                          (s.layer > 0 ? kBridgeDeckPerLayerM * s.layer : 0.0);
+    MeshBuilder out = builder_for(kBaseLayer, mid, id, cls);
+    add_ribbon(s.centerline, s.width_m, options_.ground, offset, options_.max_edge_m, out,
+               stats());
+  }
+
+  void add_waterway(const Waterway& w) {
+    const glm::dvec2 mid = w.centerline[w.centerline.size() / 2];
+    const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
+                                         {mid.x, mid.y, options_.ground(mid)}, w.source_id);
+    MeshBuilder out = builder_for(kBaseLayer, mid, id, FeatureClass::water);
+    add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m,
+               out, stats());
+  }
+
+  void add_cells(const std::vector<BlockCell>& cells, const std::string& layer,
+                 const std::string& kind) {
+    for (const BlockCell& cell : cells) {
+      Building b;
+      b.source_id = "loa:" + layer;
+      b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
+      b.tags["building"] = kind;
+      const std::uint32_t id = add_building(b, layer, 0);
+      if (id != 0) report_.count("loa:" + layer + ":cells");
+    }
+  }
+
+  void add_terrain(const Mesh& terrain) {
+    const std::uint32_t id =
+        add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem");
+    // Split the DEM mesh by triangle centroid into the base tiles.
+    std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
+    for (std::size_t t = 0; t + 2 < terrain.indices.size(); t += 3) {
+      const glm::dvec3 c = terrain.origin_enu +
+                           glm::dvec3(terrain.vertices[terrain.indices[t]].position +
+                                      terrain.vertices[terrain.indices[t + 1]].position +
+                                      terrain.vertices[terrain.indices[t + 2]].position) / 3.0;
+      by_tile[{static_cast<int>(std::floor(c.x / options_.tile_size_m)),
+               static_cast<int>(std::floor(c.y / options_.tile_size_m))}]
+          .push_back(static_cast<std::uint32_t>(t));
+    }
+    for (const auto& [key, triangles] : by_tile) {
+      const glm::dvec2 at{(key.first + 0.5) * options_.tile_size_m,
+                          (key.second + 0.5) * options_.tile_size_m};
+      MeshBuilder out = builder_for(kBaseLayer, at, id, FeatureClass::terrain);
+      std::map<std::uint32_t, std::uint32_t> remap;
+      for (std::uint32_t t : triangles) {
+        std::uint32_t v[3];
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t src = terrain.indices[t + k];
+          auto [it, inserted] = remap.try_emplace(src, 0);
+          if (inserted) {
+            const MeshVertex& mv = terrain.vertices[src];
+            it->second = out.add_vertex(terrain.origin_enu + glm::dvec3(mv.position), mv.normal);
+          }
+          v[k] = it->second;
+        }
+        out.add_triangle(v[0], v[1], v[2]);
+      }
+    }
+  }
+
+  TessellationStats* stats() { return &scene_.tessellation; }
+  BakedScene& scene() { return scene_; }
+
+ private:
+  SceneBuildOptions options_;
+  ImportReport& report_;
+  BakedScene scene_;
+  std::map<std::tuple<std::string, int, int>, BakedTile> tiles_;
+};
+
+}  // namespace
+
+std::size_t BakedScene::vertex_count() const {
+  std::size_t n = 0;
+  for (const auto& t : tiles) n += t.mesh.vertices.size();
+  return n;
+}
+
+std::size_t BakedScene::triangle_count() const {
+  std::size_t n = 0;
+  for (const auto& t : tiles) n += t.mesh.indices.size() / 3;
+  return n;
+}
+
+Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options,
+                               ImportReport& report) {
+  if (!(options.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  Builder builder(options, report);
+  auto progress = [&](const char* step, double f) {
+    if (options.progress) options.progress(step, f);
+  };
+  progress("terrain", 0.0);
+  if (options.terrain_mesh != nullptr) builder.add_terrain(*options.terrain_mesh);
+  progress("areas", 0.0);
+  for (const Area& a : model.areas) builder.add_area(a);
+  for (const Waterway& w : model.waterways) builder.add_waterway(w);
+  progress("streets", 0.0);
+  for (const Street& s : model.streets) builder.add_street(s);
+  std::vector<std::pair<std::size_t, std::uint32_t>> landmark_ids;  // building index, id
+  const std::size_t n = model.buildings.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Building& b = model.buildings[i];
+    const std::uint32_t id = builder.add_building(b, "G0", 0);
+    if (b.landmark && id != 0) landmark_ids.emplace_back(i, id);
+    if (i % 500 == 0) progress("buildings", static_cast<double>(i) / std::max<std::size_t>(n, 1));
+  }
+  progress("buildings", 1.0);
+  std::vector<std::uint32_t> point_ids(model.landmarks.size(), 0);
+  for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
+    builder.add_landmark_point(model.landmarks[i], "G0", point_ids[i]);
+  }
+  builder.scene().loas.push_back({"G0", "original buildings"});
+  if (options.build_loas) {
+    struct Level {
+      const char* name;
+      const char* description;
+      bool major_only;
+    };
+    for (const Level& level : {Level{"G1", "building-block cells", false},
+                               Level{"G2", "coarse cells of the major streets", true}}) {
+      progress(level.name, 0.0);
+      builder.scene().loas.push_back({level.name, level.description});
+      builder.add_cells(build_block_cells(model.streets, model.buildings, level.major_only),
+                        level.name, level.major_only ? "coarse_cell" : "block");
+      // Landmarks survive every LoA: the same feature id, drawn again in this layer.
+      for (const auto& [index, id] : landmark_ids) {
+        builder.add_building(model.buildings[index], level.name, id);
+      }
+      for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
+        builder.add_landmark_point(model.landmarks[i], level.name, point_ids[i]);
+      }
+    }
+  }
+  return builder.finish();
+}
+
+}  // namespace berann::bake

@@ -1,0 +1,52 @@
+// Turns the bake's CityModel into what a scene pack stores: the feature table, street labels
+// and meshes per layer and tile ("base": terrain, water, green, streets, railways; "G0"
+// original buildings and landmarks; "G1" building-block cells; "G2" coarse cells of the
+// major streets; landmarks kept in every LoA). Buildings and streets sit on the terrain when
+// the model has one; every edge is split to max_edge_m for the bend (0: no splitting).
+// Does not import (osm/, citymodel/, dem/), clip (corridor.hpp) or write files (pack/).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bake/geometry/mesh_builder.hpp"
+#include "bake/geometry/triangulate.hpp"
+#include "bake/import_report.hpp"
+#include "bake/model.hpp"
+#include "core/result.hpp"
+#include "scene/scene.hpp"
+
+namespace berann::bake {
+
+struct SceneBuildOptions {
+  double max_edge_m = 0.0;    // longest horizontal edge the bend allows (tessellation.hpp)
+  double tile_size_m = 500.0;
+  bool build_loas = true;     // G1/G2 block cells
+  GroundHeight ground;        // terrain height; null = flat at 0
+  // Optional terrain surface, already meshed by the DEM stage (scene ENU, origin 0).
+  const Mesh* terrain_mesh = nullptr;
+  std::function<void(const std::string& step, double fraction)> progress;
+};
+
+struct BakedTile {
+  std::string layer;
+  int ix = 0, iy = 0;
+  Mesh mesh;  // origin_enu at the tile's south-west corner
+};
+
+struct BakedScene {
+  std::vector<SceneFeature> features;  // index == id, [0] = none
+  std::vector<SceneLabel> labels;
+  std::vector<SceneLoa> loas;
+  std::vector<BakedTile> tiles;
+  TessellationStats tessellation;
+  std::size_t vertex_count() const;
+  std::size_t triangle_count() const;
+};
+
+Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options,
+                               ImportReport& report);
+
+}  // namespace berann::bake

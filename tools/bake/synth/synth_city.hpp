@@ -1,0 +1,38 @@
+// The deterministic synthetic city of the shipped default scene, written as real input files
+// so it goes through the same importers as real data: an OSM XML file (a street grid of
+// secondary and residential streets, a curved primary arterial, a river with riverbanks and
+// bridges, parks with a pond (a multipolygon with a hole) and a wood, landmarks, a few
+// thousand buildings with building:levels or height), a route GPX along the arterial, and an
+// SRTM3 .hgt tile with hills. Same options, same bytes (own PRNG, no std distributions).
+// Not a city simulator: no addresses, no land use beyond the above.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/result.hpp"
+#include "geo/local_frame.hpp"
+
+namespace berann::bake {
+
+struct SynthOptions {
+  std::uint32_t seed = 1;
+  std::size_t target_buildings = 3000;
+  GeoPoint center{43.55, 6.55, 0.0};  // inside SRTM tile N43E006
+  double half_size_m = 1300.0;
+};
+
+struct SynthFiles {
+  std::string osm_path;    // city.osm
+  std::string route_path;  // route.gpx
+  std::string dem_path;    // N43E006.hgt
+  std::size_t buildings = 0;
+  std::size_t streets = 0;
+};
+
+Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& options = {});
+
+// The synthetic terrain height (m) at an ENU point of the city's frame (what the .hgt holds).
+double synth_terrain_height_m(double x_m, double y_m);
+
+}  // namespace berann::bake
