@@ -39,6 +39,7 @@ bool run_gnuplot(const std::string& script, const std::string& png_path) {
     std::ofstream out(script_path);
     out << "set terminal pngcairo size 1100,700 font 'DejaVu Sans,11'\n"
         << "set output '" << png_path << "'\n"
+        << "set termoption noenhanced\n"
         << script;
   }
   const std::string cmd = "gnuplot '" + script_path + "' 2>&1";

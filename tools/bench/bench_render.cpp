@@ -159,7 +159,15 @@ int bench_render(const BenchContext& context) {
       }
     }
   }
-  overhead.write(context.out_dir + "/render_overhead.csv");
+  const std::string overhead_csv = context.out_dir + "/render_overhead.csv";
+  overhead.write(overhead_csv);
+  run_gnuplot("set datafile separator ','\nset title 'Frame time by bend mode, procedural city (" +
+                  std::to_string(context.width) + "x" + std::to_string(context.height) + " and 160x90)'\n"
+              "set style data histograms\nset style fill solid 0.8\nset boxwidth 0.8\n"
+              "set ylabel 'median frame time (ms)'\nset xtics rotate by -30\nset grid ytics\nset key off\n"
+              "plot '" + overhead_csv + "' every ::1 using 5:xticlabels(1) lc rgb '#4a7fb5', "
+              "'' every ::1 using 0:5:(sprintf('x%.2f', $9)) with labels offset 0,1 notitle\n",
+              context.out_dir + "/render_overhead.png");
 
   // (2) LUT resolution vs deformation error vs frame time (+ the analytic arcs row).
   CsvTable accuracy({"evaluation", "lut_texels", "lut_bytes", "max_error_px", "mean_error_px",
@@ -208,9 +216,9 @@ int bench_render(const BenchContext& context) {
                   ", procedural city)'\n"
               "set xlabel 'max deformation error (px, log)'\nset ylabel 'median frame time (ms)'\n"
               "set logscale x\nset grid\nset key top right\n"
-              "plot '" + csv + "' using 4:6:2 every ::0::7 with linespoints pt 7 title 'LUT (label: texels)', "
-              "'' using 4:6:2 every ::0::7 with labels offset 1.5,0.8 notitle, "
-              "'' using 4:6 every ::8::8 with points pt 5 ps 2 title 'analytic arcs (16)', "
+              "plot '" + csv + "' using 4:6:2 every ::1::8 with linespoints pt 7 title 'LUT (label: texels)', "
+              "'' using 4:6:2 every ::1::8 with labels offset 1.5,0.8 notitle, "
+              "'' using 4:6 every ::9::9 with points pt 5 ps 2 title 'analytic arcs (16)', "
               "" + fmt(plain_median) + " with lines dt 2 title 'plain perspective'\n",
               context.out_dir + "/render_lut.png");
   return 0;
