@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "core/file_io.hpp"
@@ -16,7 +17,7 @@
 #include "panorama/preset.hpp"
 #include "render/follow_camera.hpp"
 #include "render/renderer.hpp"
-#include "scene/procedural_city.hpp"
+#include "nav_scene.hpp"
 
 namespace {
 
@@ -34,7 +35,10 @@ struct NavOptions {
   int lut = 256;
   std::string egl = "surfaceless";
   double speed_mps = 14.0;
+  double fps = 30.0;  // simulated clock: frame i is at t = start + i / fps
   std::uint64_t seed = 1;
+  std::string scene;  // scene pack folder; empty = the procedural city
+  std::string loa = "G0";
 };
 
 Result<glm::ivec2> parse_size(const std::string& s) {
@@ -77,32 +81,44 @@ int run(const NavOptions& o) {
   auto renderer = Renderer::create(ropt);
   if (!renderer) return std::fprintf(stderr, "berann-nav: %s\n", renderer.error().message.c_str()), 3;
 
-  ProceduralCityOptions city_options;
-  city_options.seed = o.seed;
-  const ProceduralCity city = build_procedural_city(city_options);
-  for (const Mesh& tile : city.tiles) (*renderer)->upload(tile);
-  BERANN_LOG_INFO("scene: procedural city, %zu buildings, %zu tiles, %zu vertices; %s",
-                  city.building_count, city.tiles.size(), (*renderer)->vertex_count(),
+  nav::NavScene scene;
+  if (o.scene.empty()) {
+    scene = nav::upload_procedural_scene(o.seed, **renderer);
+  } else {
+    auto pack = nav::upload_scene_pack(o.scene, o.loa, **renderer);
+    if (!pack) return std::fprintf(stderr, "berann-nav: %s\n", pack.error().message.c_str()), 2;
+    scene = std::move(pack).value();
+  }
+  BERANN_LOG_INFO("scene: %s, %zu vertices; %s", scene.description.c_str(), (*renderer)->vertex_count(),
                   (*device)->description().c_str());
+  // The procedural city's path runs east along the street at y = -52 m; a pack's runs south
+  // to north through the middle.
+  std::unique_ptr<nav::CameraPath> path =
+      o.scene.empty() ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
+                      : nav::scene_path(scene, o.speed_mps);
 
   std::ofstream csv(o.out + "/frames.csv");
-  csv << "frame,view_angle_deg,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
+  csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
   std::vector<double> frame_ms;
-  // The path: east along the street at y = -50 m, from x = -900 m.
+  int rendered = 0;
   for (int i = 0; i < o.frames; ++i) {
-    const double t = i / 30.0;
+    const double t = path->start_time_s() + i / o.fps;
+    nav::PathPose pose;
+    if (!path->pose_at(t, pose)) break;
     const double alpha = o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
-    const glm::dvec3 target(-900.0 + o.speed_mps * t, -50.0 - 2.0, 0.0);
     FrameParams frame;
-    frame.camera = chase_camera(target, std::numbers::pi / 2.0, Degrees(alpha), *size);
+    frame.camera = chase_camera(pose.target_enu, pose.heading_rad, Degrees(alpha), *size);
     frame.config = panorama::interpolate(*presets, Degrees(alpha));
     frame.mode = *mode;
+    frame.ground_z_m = scene.ground_z_m;
     auto stats = (*renderer)->draw(frame);
     if (!stats) return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()), 4;
     const double total = stats->cpu_ms + stats->gpu_ms;
     frame_ms.push_back(total);
-    csv << i << ',' << alpha << ',' << stats->cpu_ms << ',' << stats->gpu_ms << ',' << total << ','
-        << stats->meshes_drawn << ',' << stats->meshes_culled << ',' << stats->triangles_drawn << '\n';
+    ++rendered;
+    csv << i << ',' << t << ',' << alpha << ',' << pose.status << ',' << stats->cpu_ms << ',' << stats->gpu_ms
+        << ',' << total << ',' << stats->meshes_drawn << ',' << stats->meshes_culled << ','
+        << stats->triangles_drawn << '\n';
     if (auto st = (*renderer)->present(**device); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     if (o.png_every > 0 && i % o.png_every == 0) {
@@ -114,7 +130,7 @@ int run(const NavOptions& o) {
   }
   const double med = median(frame_ms), p99 = percentile(frame_ms, 99.0);
   std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
-              o.frames, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
+              rendered, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
               o.out.c_str());
   return 0;
 }
@@ -140,6 +156,10 @@ int main(int argc, char** argv) {
   app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
+  app.add_option("--scene", o.scene, "scene pack folder (berann-bake); default: the procedural city");
+  app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")->capture_default_str();
+  app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")->capture_default_str();
+  app.add_option("--fps", o.fps, "simulated frames per second of the camera path")->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   return run(o);
 }

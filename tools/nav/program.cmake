@@ -1,4 +1,5 @@
 add_executable(berann-nav
   nav/nav_main.cpp
+  nav/nav_scene.cpp
 )
 target_link_libraries(berann-nav PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)

@@ -1,0 +1,54 @@
+// What berann-nav draws and where its camera goes: a scene (the procedural city or a baked
+// scene pack, uploaded to the renderer) and a path (a straight drive through the scene, or
+// the fused pose of a replayed drive folder).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "core/result.hpp"
+#include "render/renderer.hpp"
+#include "scene/mesh.hpp"
+#include "geo/local_frame.hpp"
+
+namespace berann::nav {
+
+struct NavScene {
+  std::string description;
+  Aabb bounds_enu;
+  double ground_z_m = 0.0;  // the reference plane of the bend
+  std::optional<GeoPoint> origin;  // the pack's ENU origin (none for the procedural city)
+  std::size_t tiles = 0;
+  std::size_t tiles_failed = 0;
+};
+
+// Uploads the procedural city (seeded).
+NavScene upload_procedural_scene(std::uint64_t seed, Renderer& renderer);
+// Loads a scene pack and uploads its base layer and the named LoA ("G0", "G1", "G2"). Tiles
+// that fail to load are reported and skipped; the rest still draws.
+Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& loa, Renderer& renderer);
+
+// Where the vehicle is at time t: the chase camera looks at it.
+struct PathPose {
+  glm::dvec3 target_enu{0.0};
+  double heading_rad = 0.0;  // compass: clockwise from north
+  std::string status;        // for the frame log ("straight", "fused", "dead_reckoning", ...)
+};
+
+class CameraPath {
+ public:
+  virtual ~CameraPath() = default;
+  virtual double start_time_s() const = 0;
+  // False when the path is over.
+  virtual bool pose_at(double t_s, PathPose& out) = 0;
+};
+
+// A straight drive: from `start` along `heading_rad` (compass) at speed_mps.
+std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad, double speed_mps);
+// The path through a scene's middle, south to north (what --scene uses without --drive).
+std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps);
+
+}  // namespace berann::nav
