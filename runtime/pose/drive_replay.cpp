@@ -1,0 +1,222 @@
+#include "pose/drive_replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "core/file_io.hpp"
+#include "input/text_fields.hpp"
+
+namespace berann {
+
+namespace {
+
+bool exists(const std::string& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+
+// truth.csv: t_s,lat_deg,lon_deg,alt_m,heading_rad,speed_mps,yaw_rate_rps,s_m,outage
+Result<std::vector<TruthSample>> read_truth(const std::string& path) {
+  Result<std::string> text = read_text_file(path);
+  if (!text.ok()) return text.error();
+  std::vector<TruthSample> out;
+  int line_no = 0;
+  std::string problem;
+  text::for_each_field(*text, '\n', [&](std::string_view line) {
+    ++line_no;
+    line = text::trim(line);
+    if (line.empty() || line_no == 1) return true;
+    double v[9] = {};
+    int n = 0;
+    text::for_each_field(line, ',', [&](std::string_view f) {
+      if (n < 9) {
+        const auto d = text::to_double(text::trim(f));
+        v[n] = d.value_or(std::nan(""));
+      }
+      ++n;
+      return true;
+    });
+    if (n < 9 || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) {
+      if (problem.empty())
+        problem = path + ":" + std::to_string(line_no) +
+                  ": expected 9 numbers t_s,lat_deg,lon_deg,alt_m,heading_rad,speed_mps,"
+                  "yaw_rate_rps,s_m,outage";
+      return true;
+    }
+    TruthSample s;
+    s.t_s = v[0];
+    s.geo = {v[1], v[2], v[3]};
+    s.heading_rad = v[4];
+    s.speed_mps = v[5];
+    s.s_m = v[7];
+    s.in_outage = v[8] != 0.0;
+    out.push_back(s);
+    return true;
+  });
+  if (out.empty()) return Error{problem.empty() ? path + ": no truth rows" : problem};
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text, double offset_s) {
+  std::vector<std::string> sentences;
+  NmeaSplitter splitter;
+  auto keep = [&](std::string_view s) { sentences.emplace_back(s); };
+  splitter.feed(text, keep);
+  splitter.finish(keep);
+  std::vector<NmeaParse> parsed;
+  parsed.reserve(sentences.size());
+  std::int32_t first_date = -1;
+  for (const std::string& s : sentences) {
+    parsed.push_back(parse_nmea_sentence(s));
+    const NmeaRecord& r = parsed.back().record;
+    if (first_date < 0 && parsed.back().verdict == NmeaVerdict::parsed && r.date_days >= 0)
+      first_date = r.date_days;
+  }
+  std::vector<std::pair<double, std::string>> out;
+  out.reserve(sentences.size());
+  std::int32_t date = std::max(first_date, 0);
+  double last_tod = std::nan("");
+  double t = std::nan("");
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
+    const NmeaRecord& r = parsed[i].record;
+    if (parsed[i].verdict == NmeaVerdict::parsed) {
+      if (r.date_days >= 0) date = r.date_days;
+      if (!std::isnan(r.time_of_day_s)) {
+        if (r.date_days < 0 && !std::isnan(last_tod) && r.time_of_day_s < last_tod - 43200.0) ++date;
+        last_tod = r.time_of_day_s;
+        t = static_cast<double>(date) * 86400.0 + r.time_of_day_s + offset_s;
+      }
+    }
+    out.emplace_back(t, std::move(sentences[i]));
+  }
+  // Sentences before the first timed one take its time.
+  double first_t = std::nan("");
+  for (const auto& [ts, s] : out)
+    if (!std::isnan(ts)) {
+      first_t = ts;
+      break;
+    }
+  for (auto& [ts, s] : out)
+    if (std::isnan(ts)) ts = std::isnan(first_t) ? 0.0 : first_t;
+    else break;
+  return out;
+}
+
+Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayOptions& options) {
+  const std::string nmea_path = dir + "/drive.nmea";
+  Result<std::string> nmea_text = read_text_file(nmea_path);
+  if (!nmea_text.ok()) return Error{"drive folder " + dir + ": " + nmea_text.error().message};
+
+  DriveReplayInfo info;
+  std::optional<VehicleCodec> codec;
+  std::vector<CandumpLog::Entry> can;
+  const std::string can_path = dir + "/drive.candump";
+  if (options.use_can && exists(can_path)) {
+    Result<DbcDatabase> dbc = DbcDatabase::load(dir + "/vehicle.dbc");
+    if (!dbc.ok()) return Error{"drive folder " + dir + ": " + dbc.error().message};
+    Result<VehicleProfile> profile = load_vehicle_profile(dir + "/vehicle.json");
+    if (!profile.ok()) return Error{"drive folder " + dir + ": " + profile.error().message};
+    Result<VehicleCodec> c = VehicleCodec::create(*profile, *dbc);
+    if (!c.ok()) return Error{dir + "/vehicle.json: " + c.error().message};
+    codec.emplace(std::move(*c));
+    Result<CandumpLog> log = read_candump_file(can_path);
+    if (!log.ok()) return Error{"drive folder " + dir + ": " + log.error().message};
+    info.candump_bad_lines = log->bad_lines;
+    for (auto& w : log->first_errors) info.warnings.push_back(std::move(w));
+    for (auto& w : dbc->warnings()) info.warnings.push_back(w);
+    can = std::move(log->frames);
+  }
+
+  std::optional<Route> route;
+  const std::string route_path = options.route_path.empty() ? dir + "/route.gpx" : options.route_path;
+  if (!options.route_path.empty() || exists(route_path)) {
+    Result<Route> r = load_route(route_path);
+    if (!r.ok()) return r.error();
+    route.emplace(std::move(*r));
+  }
+
+  PoseSessionConfig config = options.session;
+  std::vector<TruthSample> truth;
+  if (exists(dir + "/truth.csv")) {
+    Result<std::vector<TruthSample>> t = read_truth(dir + "/truth.csv");
+    if (!t.ok()) return t.error();
+    truth = std::move(*t);
+    // Without a scene or route origin, use the truth's first point so frames agree.
+    if (!config.origin && !route) config.origin = truth.front().geo;
+  }
+  DriveReplay replay(PoseSession(config, std::move(codec), std::move(route)));
+  for (auto& [t, s] : time_nmea_log(*nmea_text, options.gnss_time_offset_s))
+    replay.nmea_.push_back({t, std::move(s)});
+  replay.can_ = std::move(can);
+  replay.truth_ = std::move(truth);
+  info.nmea_sentences = replay.nmea_.size();
+  info.can_frames = replay.can_.size();
+  replay.info_ = std::move(info);
+  double lo = 1e300;
+  double hi = -1e300;
+  if (!replay.nmea_.empty()) {
+    lo = std::min(lo, replay.nmea_.front().t_s);
+    hi = std::max(hi, replay.nmea_.back().t_s);
+  }
+  if (!replay.can_.empty()) {
+    lo = std::min(lo, replay.can_.front().time_s);
+    hi = std::max(hi, replay.can_.back().time_s);
+  }
+  if (lo > hi) return Error{"drive folder " + dir + ": no NMEA sentence and no CAN frame"};
+  replay.start_s_ = lo;
+  replay.end_s_ = hi;
+  return replay;
+}
+
+bool DriveReplay::step_until(double t_s) {
+  // Two sorted-as-recorded streams merged by time; ties go to CAN (odometry before the fix).
+  while (true) {
+    const bool has_nmea = next_nmea_ < nmea_.size() && nmea_[next_nmea_].t_s <= t_s;
+    const bool has_can = next_can_ < can_.size() && can_[next_can_].time_s <= t_s;
+    if (!has_nmea && !has_can) break;
+    if (has_can && (!has_nmea || can_[next_can_].time_s <= nmea_[next_nmea_].t_s)) {
+      session_.on_can_frame(can_[next_can_].time_s, can_[next_can_].frame);
+      ++next_can_;
+    } else {
+      session_.on_nmea_sentence(nmea_[next_nmea_].t_s, nmea_[next_nmea_].text);
+      ++next_nmea_;
+    }
+  }
+  const bool more = next_nmea_ < nmea_.size() || next_can_ < can_.size();
+  if (!more && !finished_nmea_) {
+    finished_nmea_ = true;
+    session_.finish_nmea(end_s_);
+  }
+  session_.advance_to(t_s);
+  return more;
+}
+
+std::optional<TruthSample> DriveReplay::truth_at(double t_s) const {
+  if (truth_.empty() || t_s < truth_.front().t_s || t_s > truth_.back().t_s) return std::nullopt;
+  const auto it = std::lower_bound(truth_.begin(), truth_.end(), t_s,
+                                   [](const TruthSample& s, double t) { return s.t_s < t; });
+  const std::size_t i1 = static_cast<std::size_t>(it - truth_.begin());
+  const std::size_t i0 = i1 == 0 ? 0 : i1 - 1;
+  const TruthSample& a = truth_[i0];
+  const TruthSample& b = truth_[std::min(i1, truth_.size() - 1)];
+  const double u = b.t_s > a.t_s ? (t_s - a.t_s) / (b.t_s - a.t_s) : 0.0;
+  TruthSample s = a;
+  s.t_s = t_s;
+  s.geo.lat_deg = a.geo.lat_deg + u * (b.geo.lat_deg - a.geo.lat_deg);
+  s.geo.lon_deg = a.geo.lon_deg + u * (b.geo.lon_deg - a.geo.lon_deg);
+  s.geo.alt_m = a.geo.alt_m + u * (b.geo.alt_m - a.geo.alt_m);
+  s.heading_rad = a.heading_rad + u * std::remainder(b.heading_rad - a.heading_rad, 2.0 * std::numbers::pi);
+  s.speed_mps = a.speed_mps + u * (b.speed_mps - a.speed_mps);
+  s.s_m = a.s_m + u * (b.s_m - a.s_m);
+  if (session_.frame()) {
+    const glm::dvec3 e = session_.frame()->to_enu(s.geo);
+    s.pos_enu = {e.x, e.y};
+  }
+  return s;
+}
+
+}  // namespace berann

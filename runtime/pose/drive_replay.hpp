@@ -1,0 +1,84 @@
+// DriveReplay: replays a drive folder (drive.nmea, drive.candump, vehicle.dbc, vehicle.json,
+// optional truth.csv and route.gpx) through a PoseSession — the same code path as live input —
+// merging NMEA sentences (timed by their own UTC epoch) and CAN frames (timed by the candump
+// log) on a simulated clock. The caller owns the clock: step_until(t) as fast as it likes, or
+// in real time from its own wall clock. It does not sleep and does not render.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "input/candump.hpp"
+#include "pose/pose_session.hpp"
+
+namespace berann {
+
+struct DriveReplayOptions {
+  PoseSessionConfig session;  // session.origin: the scene origin (default: route, else fix)
+  std::string route_path;     // empty: <dir>/route.gpx when present
+  double gnss_time_offset_s = 0.0;  // added to NMEA UTC times (logger clock vs GNSS time)
+  bool use_can = true;              // false: ignore drive.candump (GNSS only)
+};
+
+struct TruthSample {
+  double t_s = 0.0;
+  GeoPoint geo;
+  glm::dvec2 pos_enu{0.0};  // in the replay's ENU frame
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  double s_m = 0.0;
+  bool in_outage = false;
+};
+
+struct DriveReplayInfo {
+  std::size_t nmea_sentences = 0;
+  std::size_t can_frames = 0;
+  std::uint64_t candump_bad_lines = 0;
+  std::vector<std::string> warnings;  // first problems seen while opening, with file:line
+};
+
+class DriveReplay {
+ public:
+  // Errors name the file and what was wrong. drive.nmea is required; drive.candump,
+  // vehicle.dbc and vehicle.json go together (all or none).
+  static Result<DriveReplay> open(const std::string& dir, const DriveReplayOptions& options = {});
+
+  double start_time_s() const { return start_s_; }
+  double end_time_s() const { return end_s_; }
+  // Feeds every event with time <= t_s, then predicts the pose to t_s. Returns false once the
+  // drive is over (t_s past the last event).
+  bool step_until(double t_s);
+  const PoseEstimate& pose() const { return session_.pose(); }
+  const PoseSession& session() const { return session_; }
+  const DriveReplayInfo& info() const { return info_; }
+  // Interpolated ground truth from truth.csv, when the folder has one.
+  std::optional<TruthSample> truth_at(double t_s) const;
+  bool has_truth() const { return !truth_.empty(); }
+
+ private:
+  DriveReplay(PoseSession session) : session_(std::move(session)) {}  // NOLINT
+
+  struct Sentence {
+    double t_s;
+    std::string text;
+  };
+  PoseSession session_;
+  std::vector<Sentence> nmea_;
+  std::vector<CandumpLog::Entry> can_;
+  std::vector<TruthSample> truth_;
+  std::size_t next_nmea_ = 0;
+  std::size_t next_can_ = 0;
+  double start_s_ = 0.0;
+  double end_s_ = 0.0;
+  bool finished_nmea_ = false;
+  DriveReplayInfo info_;
+};
+
+// Times every sentence of an NMEA log by its receiver epoch (RMC date + UTC time; sentences
+// without a time take their epoch's). Sentences before the first date take the first date.
+std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text,
+                                                          double offset_s = 0.0);
+
+}  // namespace berann

@@ -1,0 +1,76 @@
+// RouteMatcher: snaps the displayed pose onto the route polyline when it is inside the
+// corridor and heading-consistent, with hysteresis (a wider corridor and heading tolerance to
+// stay matched than to become matched, and a search window around the last match) so it does
+// not flicker at junctions or jump to a parallel stretch of the same route. Reports progress:
+// distance travelled and remaining, the next turn and its distance. It does not filter.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "geo/route_file.hpp"
+
+namespace berann {
+
+struct RouteMatcherConfig {
+  double enter_m = 12.0;               // become matched within this lateral distance
+  double exit_m = 25.0;                // stay matched within this
+  double enter_heading_rad = 0.6;      // ~35 deg between vehicle and route direction
+  double exit_heading_rad = 1.2;       // ~70 deg
+  double search_back_m = 30.0;         // matched: search this far behind the last match
+  double search_ahead_m = 120.0;       // ... and this far ahead (plus the distance driven)
+  double turn_min_angle_rad = 0.5;     // ~30 deg over turn_window_m counts as a turn
+  double turn_window_m = 15.0;
+  double min_match_speed_mps = 1.0;    // below, the heading test is skipped (heading noisy)
+};
+
+struct RouteTurn {
+  double s_m = 0.0;
+  double angle_rad = 0.0;  // positive: left
+  glm::dvec2 pos_enu{0.0};
+};
+
+struct RouteProgress {
+  bool matched = false;
+  double s_m = 0.0;          // along the route (last matched value when unmatched)
+  double remaining_m = 0.0;
+  double lateral_m = 0.0;    // signed distance to the route, positive left of it
+  glm::dvec2 pos_enu{0.0};   // the snapped position (the input position when unmatched)
+  double heading_rad = 0.0;  // route direction there (the input heading when unmatched)
+  bool has_next_turn = false;
+  RouteTurn next_turn;
+  double next_turn_m = 0.0;  // distance to the next turn
+};
+
+class RouteMatcher {
+ public:
+  explicit RouteMatcher(RoutePolyline route, const RouteMatcherConfig& config = {});
+
+  RouteProgress update(glm::dvec2 pos_enu, double heading_rad, double speed_mps);
+  const std::vector<RouteTurn>& turns() const { return turns_; }
+  const RoutePolyline& route() const { return route_; }
+  std::uint64_t switches() const { return switches_; }  // matched <-> unmatched changes
+
+ private:
+  struct Candidate {
+    bool found = false;
+    std::size_t segment = 0;
+    double t = 0.0;
+    double dist_m = 0.0;
+    double heading_diff = 0.0;
+  };
+  Candidate best(glm::dvec2 pos, double heading, bool use_heading, std::size_t first,
+                 std::size_t last, double max_dist, double max_heading) const;
+  double direction(std::size_t segment) const;
+
+  RoutePolyline route_;
+  RouteMatcherConfig config_;
+  std::vector<RouteTurn> turns_;
+  bool matched_ = false;
+  double s_m_ = 0.0;
+  std::uint64_t switches_ = 0;
+};
+
+}  // namespace berann

@@ -1,0 +1,7 @@
+target_sources(berann_runtime PRIVATE
+  pose/input_sources.cpp
+  pose/pose_filter.cpp
+  pose/route_matcher.cpp
+  pose/pose_session.cpp
+  pose/drive_replay.cpp
+)

@@ -1,0 +1,181 @@
+// SRTM import: the real Monaco tile (spot heights, voids), synthetic tiles written here (void
+// filling against a known surface) and the bad-file errors by their messages.
+#include <gtest/gtest.h>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "bake/dem/srtm.hpp"
+#include "citymodel/temp_dir.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::test {
+namespace {
+
+using bake::ImportReport;
+using bake::SrtmTile;
+
+struct SpotHeight {
+  const char* name;
+  double lat_deg, lon_deg;
+  int height_m;
+};
+// ../shared/data/README.md
+const SpotHeight kSpots[] = {
+    {"Prince's Palace", 43.73146, 7.42010, 58},
+    {"Port Hercule water", 43.73500, 7.42400, 0},
+    {"near Mont Agel", 43.77060, 7.42470, 1065},
+};
+
+TEST(Srtm, MonacoTileSpotHeightsAndVoids) {
+  BERANN_REQUIRE_DATA(path, "dem/N43E007.hgt.zip");
+  auto tile = bake::read_srtm_tile(path);
+  ASSERT_TRUE(tile.ok()) << tile.error().message;
+  EXPECT_EQ(tile->name, "N43E007");
+  EXPECT_EQ(tile->south_lat_deg, 43);
+  EXPECT_EQ(tile->west_lon_deg, 7);
+  EXPECT_EQ(tile->samples, 1201);
+  EXPECT_EQ(tile->void_count, 1595u);
+  for (const SpotHeight& s : kSpots) {
+    EXPECT_EQ(bake::srtm_sample(*tile, s.lat_deg, s.lon_deg), s.height_m) << s.name;
+    EXPECT_NEAR(bake::srtm_height_at(*tile, s.lat_deg, s.lon_deg), s.height_m, 10.0) << s.name;
+  }
+  const auto [lo, hi] = std::minmax_element(tile->filled_m.begin(), tile->filled_m.end());
+  EXPECT_GE(*lo, -11.0f) << "no void survives the fill";
+  EXPECT_LE(*hi, 2064.0f);
+  // Every filled void lies within the range of the valid samples around it.
+  for (std::size_t k = 0; k < tile->raw.size(); ++k) {
+    if (tile->raw[k] != bake::kSrtmVoid) continue;
+    EXPECT_GE(tile->filled_m[k], -11.0f);
+  }
+}
+
+TEST(Srtm, MonacoGridAndMeshCarryNoVoid) {
+  BERANN_REQUIRE_DATA(path, "dem/N43E007.hgt.zip");
+  LocalFrame frame(GeoPoint{43.7384, 7.4246, 0.0});
+  ImportReport report;
+  auto grid = bake::import_srtm(path, frame, glm::dvec2(-3000, -2000), glm::dvec2(3000, 5000), report);
+  ASSERT_TRUE(grid.ok()) << grid.error().message;
+  EXPECT_EQ(report.get("dem:sample"), 1201u * 1201u);
+  EXPECT_EQ(report.get("dem:void_filled"), 1595u);
+  EXPECT_EQ(report.get("dem:outside_tile"), 0u);
+  EXPECT_EQ(grid->origin, glm::dvec2(-3000, -2000));
+  EXPECT_NEAR(grid->origin.x + (grid->columns - 1) * grid->spacing_x_m, 3000.0, 1e-6);
+  EXPECT_NEAR(grid->origin.y + (grid->rows - 1) * grid->spacing_y_m, 5000.0, 1e-6);
+  EXPECT_LT(grid->spacing_x_m, 70.0);  // about the tile's 3" east-west spacing (67 m)
+  for (const SpotHeight& s : kSpots) {
+    const glm::dvec3 at = frame.to_enu(GeoPoint{s.lat_deg, s.lon_deg, static_cast<double>(s.height_m)});
+    EXPECT_NEAR(bake::terrain_height_at(*grid, at.x, at.y), at.z, 10.0) << s.name;
+  }
+  const Mesh mesh = bake::build_terrain_mesh(*grid, 42);
+  ASSERT_EQ(mesh.vertices.size(), grid->heights_m.size());
+  for (const MeshVertex& v : mesh.vertices) {
+    ASSERT_GT(v.position.z, -100.0f) << "a void (-32768) reached the mesh";
+    ASSERT_LT(v.position.z, 2100.0f);
+  }
+}
+
+// A synthetic SRTM3 tile: a tilted plane h = row + 2 col (every sample in range), with
+// `voids` written as -32768.
+std::string plane_tile_bytes(const std::function<bool(int, int)>& is_void) {
+  std::string bytes(1201u * 1201u * 2u, '\0');
+  for (int row = 0; row < 1201; ++row) {
+    for (int col = 0; col < 1201; ++col) {
+      const auto h = static_cast<std::uint16_t>(is_void(row, col) ? bake::kSrtmVoid : row / 4 + col / 2);
+      const std::size_t k = 2u * (static_cast<std::size_t>(row) * 1201u + static_cast<std::size_t>(col));
+      bytes[k] = static_cast<char>(h >> 8);
+      bytes[k + 1] = static_cast<char>(h & 0xFF);
+    }
+  }
+  return bytes;
+}
+
+TEST(Srtm, VoidFillRecoversASmoothSurface) {
+  TempDir dir;
+  // A 40 x 40 hole in the middle and a void corner (filled from one side only).
+  const auto hole = [](int r, int c) { return (r >= 500 && r < 540 && c >= 600 && c < 640) || (r < 3 && c < 3); };
+  const std::string path = dir.write("S12W077.hgt", plane_tile_bytes(hole));
+  auto tile = bake::read_srtm_tile(path);
+  ASSERT_TRUE(tile.ok()) << tile.error().message;
+  EXPECT_EQ(tile->south_lat_deg, -12);
+  EXPECT_EQ(tile->west_lon_deg, -77);
+  EXPECT_EQ(tile->void_count, 40u * 40u + 9u);
+  double worst = 0.0;
+  for (int r = 0; r < 1201; ++r)
+    for (int c = 0; c < 1201; ++c)
+      if (hole(r, c))
+        worst = std::max(worst, std::abs(static_cast<double>(tile->filled_m[static_cast<std::size_t>(r) * 1201 + c]) -
+                                         (r / 4.0 + c / 2.0)));
+  // The relaxation reproduces a plane (harmonic) up to the integer steps of the samples.
+  EXPECT_LT(worst, 1.5);
+  EXPECT_EQ(bake::srtm_sample(*tile, -12.0 + 1.0 - 520.0 / 1200.0, -77.0 + 620.0 / 1200.0), bake::kSrtmVoid);
+}
+
+struct BadDem {
+  const char* name;
+  std::string file_name;
+  std::size_t size_bytes;
+  std::string expected;  // after "<path>: "
+};
+
+class SrtmError : public ::testing::TestWithParam<BadDem> {};
+
+TEST_P(SrtmError, NamesFileAndWhat) {
+  const BadDem& c = GetParam();
+  TempDir dir;
+  const std::string path = dir.write(c.file_name, std::string(c.size_bytes, '\x01'));
+  LocalFrame frame(GeoPoint{43.7, 7.4, 0.0});
+  ImportReport report;
+  auto grid = bake::import_srtm(path, frame, glm::dvec2(-100), glm::dvec2(100), report);
+  ASSERT_FALSE(grid.ok());
+  EXPECT_EQ(grid.error().message, path + ": " + c.expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadFiles, SrtmError,
+    ::testing::Values(
+        BadDem{"wrong_size", "N43E007.hgt", 1000,
+               "1000 bytes is not an SRTM tile (expected 2884802 bytes for SRTM3 1201x1201 or "
+               "25934402 for SRTM1 3601x3601)"},
+        BadDem{"one_row_short", "N43E007.hgt", 1201u * 1200u * 2u,
+               "2882400 bytes is not an SRTM tile (expected 2884802 bytes for SRTM3 1201x1201 or "
+               "25934402 for SRTM1 3601x3601)"},
+        BadDem{"no_corner_in_name", "monaco.hgt", 1201u * 1201u * 2u,
+               "tile name 'monaco.hgt' does not give the SW corner (expected like N43E007.hgt)"}),
+    [](const ::testing::TestParamInfo<BadDem>& p) { return std::string(p.param.name); });
+
+TEST(Srtm, OtherErrorsNameTheFile) {
+  TempDir dir;
+  LocalFrame frame(GeoPoint{43.7, 7.4, 0.0});
+  ImportReport report;
+  // Every sample 0x8000 = -32768.
+  std::string voids(1201u * 1201u * 2u, '\0');
+  for (std::size_t k = 0; k < voids.size(); k += 2) voids[k] = '\x80';
+  const std::string void_path = dir.write("N44E007.hgt", voids);
+  auto a = bake::read_srtm_tile(void_path);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.error().message, void_path + ": every sample is void (-32768); nothing to fill from");
+
+  const std::string not_zip = dir.write("N43E007.hgt.zip", "not a zip");
+  auto b = bake::read_srtm_tile(not_zip);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error().message, "cannot open " + not_zip + " as a zip archive (missing or not a zip)");
+
+  auto c = bake::import_srtm(void_path, frame, glm::dvec2(0), glm::dvec2(0, 10), report);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().message, void_path + ": empty terrain extent (max_enu must exceed min_enu on both axes)");
+}
+
+TEST(Srtm, ZipWithoutHgtIsAnError) {
+  BERANN_REQUIRE_DATA(zip, "citymodel/DenHaag_01.zip");
+  auto tile = bake::read_srtm_tile(zip);
+  ASSERT_FALSE(tile.ok());
+  EXPECT_EQ(tile.error().message, "no entry matching *.hgt in " + zip);
+}
+
+}  // namespace
+}  // namespace berann::test

@@ -1,0 +1,213 @@
+// Simulated drives through files and back: the CAN signals decode to what was encoded, and
+// the filter's errors against truth stay within bounds (justified next to each).
+#include "pose/drive_replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "core/file_io.hpp"
+
+#include "sim/drive_eval.hpp"
+#include "sim/drive_synth.hpp"
+#include "support/test_data.hpp"
+
+namespace berann {
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("berann_pose_" + name + "_" + std::to_string(::getpid())))
+                              .string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+struct TempDir {
+  std::string path;
+  explicit TempDir(const std::string& name) : path(temp_dir(name)) {}
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+sim::SimDrive simulate(const sim::SimConfig& c, const Route& route = sim::city_route()) {
+  Result<sim::SimDrive> d = sim::synthesize_drive(route, c);
+  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
+  return std::move(*d);
+}
+
+TEST(DriveRoundTrip, DecodedCanEqualsWhatWasEncoded) {
+  sim::SimConfig c;
+  c.seed = 7;
+  const sim::SimDrive drive = simulate(c);
+  TempDir dir("roundtrip");
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  // Read the folder back the way the replay does.
+  Result<DbcDatabase> dbc = DbcDatabase::load(dir.path + "/vehicle.dbc");
+  ASSERT_TRUE(dbc.ok()) << dbc.error().message;
+  EXPECT_TRUE(dbc->warnings().empty());
+  Result<VehicleProfile> profile = load_vehicle_profile(dir.path + "/vehicle.json");
+  ASSERT_TRUE(profile.ok()) << profile.error().message;
+  Result<VehicleCodec> codec = VehicleCodec::create(*profile, *dbc);
+  ASSERT_TRUE(codec.ok()) << codec.error().message;
+  Result<CandumpLog> log = read_candump_file(dir.path + "/drive.candump");
+  ASSERT_TRUE(log.ok());
+  ASSERT_EQ(log->bad_lines, 0u);
+  ASSERT_EQ(log->frames.size(), 2 * drive.encoded.size());
+  constexpr double kph = 1.0 / 3.6;
+  constexpr double deg = std::numbers::pi / 180.0;
+  std::size_t checked = 0;
+  VehicleSample s;
+  for (std::size_t i = 0; i < drive.encoded.size(); ++i) {
+    const sim::EncodedSample& e = drive.encoded[i];
+    const auto& dyn = log->frames[2 * i];
+    const auto& wheels = log->frames[2 * i + 1];
+    EXPECT_NEAR(dyn.time_s, e.t_s, 1e-6);
+    ASSERT_TRUE(codec->decode(dyn.frame, s));
+    // Within half a DBC step: 0.005 kph, 0.005 deg/s, 0.05 deg.
+    EXPECT_NEAR(s.get(VehicleSignal::speed), e.speed_mps, 0.0051 * kph);
+    EXPECT_NEAR(s.get(VehicleSignal::yaw_rate), e.yaw_rate_rps, 0.0051 * deg);
+    EXPECT_NEAR(s.get(VehicleSignal::steering_angle), e.steering_rad, 0.051 * deg);
+    EXPECT_EQ(s.gear, e.gear);
+    ASSERT_TRUE(codec->decode(wheels.frame, s));
+    EXPECT_NEAR(s.get(VehicleSignal::wheel_speed_rl), e.wheel_rl_mps, 0.0051 * kph);
+    EXPECT_NEAR(s.get(VehicleSignal::wheel_speed_rr), e.wheel_rr_mps, 0.0051 * kph);
+    ++checked;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_EQ(codec->counts().out_of_range, 0u);
+}
+
+TEST(DriveRoundTrip, SameSeedSameDriveOtherSeedOtherNoise) {
+  sim::SimConfig c;
+  c.seed = 3;
+  const sim::SimDrive a = simulate(c);
+  const sim::SimDrive b = simulate(c);
+  c.seed = 4;
+  const sim::SimDrive other = simulate(c);
+  ASSERT_EQ(a.nmea.size(), b.nmea.size());
+  EXPECT_EQ(a.nmea[40].second, b.nmea[40].second);
+  EXPECT_NE(a.nmea[40].second, other.nmea[40].second);
+}
+
+struct FilterCase {
+  const char* name;
+  double gnss_hz;
+  double sigma_m;
+  double multipath_per_min;
+  std::vector<sim::Outage> outages;
+  YawSource yaw;
+  bool use_can;
+  double max_rms_m;           // bound on the filtered position RMS
+  double max_heading_deg;     // bound on the heading RMS above 3 m/s
+  double max_drift_pct;       // bound on the outage drift, % of distance driven in it
+};
+
+class SimulatedDrive : public ::testing::TestWithParam<FilterCase> {};
+
+// Bounds: GNSS noise 2 m + 1 m bias per axis (2.24 m claimed) -> a raw fix is ~3.2 m off on
+// average (2D). The EKF must beat the raw fixes (RMS well under 3 m); the bias it cannot
+// see, so ~1.5 m RMS is the floor. Heading from CAN yaw + GNSS course: a few degrees.
+// A 30 s outage at ~14 m/s (420 m) with a 0.001 rad/s yaw bias and 0.5 % speed error drifts
+// ~0.5 * 0.001 * 30^2 * 14 = 6 m + 2 m + the bias at entry: < 5 % of the distance.
+TEST_P(SimulatedDrive, ErrorAgainstTruthWithinBounds) {
+  const FilterCase& fc = GetParam();
+  sim::SimConfig c;
+  c.seed = 11;
+  c.gnss_rate_hz = fc.gnss_hz;
+  c.gnss_sigma_m = fc.sigma_m;
+  c.multipath_per_min = fc.multipath_per_min;
+  c.outages = fc.outages;
+  c.yaw_source = fc.yaw;
+  const sim::SimDrive drive = simulate(c);
+  TempDir dir(fc.name);
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  DriveReplayOptions options;
+  options.use_can = fc.use_can;
+  options.session.filter.use_can = fc.use_can;
+  Result<DriveReplay> replay = DriveReplay::open(dir.path, options);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  const sim::DriveErrors e = sim::evaluate(*replay);
+  const PoseFilterCounts& fcnt = replay->session().filter().counts();
+  std::printf("%s: rms %.2f m, p95 %.2f m, max %.2f m, heading rms %.2f deg, outage drift %.2f m "
+              "(%.2f %%), gated %llu of %d multipath\n",
+              fc.name, e.pos_rms_m, e.pos_p95_m, e.pos_max_m, e.heading_rms_deg, e.outage_drift_m,
+              e.outage_drift_pct, static_cast<unsigned long long>(fcnt.fixes_gated),
+              drive.multipath_epochs);
+  EXPECT_GT(e.samples, 1000);
+  EXPECT_LT(e.pos_rms_m, fc.max_rms_m);
+  EXPECT_LT(e.heading_rms_deg, fc.max_heading_deg);
+  if (!fc.outages.empty()) {
+    EXPECT_LT(e.outage_drift_pct, fc.max_drift_pct);
+  }
+  // Every multipath jump is rejected (and few good fixes with it).
+  if (fc.use_can) {
+    EXPECT_GE(fcnt.fixes_gated, static_cast<std::uint64_t>(drive.multipath_epochs));
+    EXPECT_LE(fcnt.fixes_gated, static_cast<std::uint64_t>(drive.multipath_epochs) + 10u);
+  }
+  EXPECT_EQ(fcnt.resets, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Drives, SimulatedDrive,
+    ::testing::Values(
+        FilterCase{"yaw_rate_5hz", 5, 2.0, 2.0, {}, YawSource::yaw_rate, true, 2.5, 4.0, 0},
+        FilterCase{"yaw_rate_1hz", 1, 2.0, 2.0, {}, YawSource::yaw_rate, true, 2.5, 4.0, 0},
+        FilterCase{"steering_10hz", 10, 2.0, 2.0, {}, YawSource::steering, true, 2.5, 4.0, 0},
+        FilterCase{"wheels_5hz", 5, 2.0, 2.0, {}, YawSource::wheel_speeds, true, 2.5, 4.0, 0},
+        FilterCase{"outage_30s", 5, 2.0, 0.0, {{60.0, 30.0}}, YawSource::yaw_rate, true, 3.0, 4.0, 5.0},
+        FilterCase{"gnss_only_5hz", 5, 2.0, 0.0, {}, YawSource::yaw_rate, false, 3.5, 15.0, 0}),
+    [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
+
+TEST(DriveReplay, MissingFolderNamesTheFile) {
+  Result<DriveReplay> r = DriveReplay::open("/nonexistent/drive");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("/nonexistent/drive/drive.nmea"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(DriveReplay, BadProfileNamesTheKey) {
+  sim::SimConfig c;
+  const sim::SimDrive drive = simulate(c);
+  TempDir dir("badprofile");
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  ASSERT_TRUE(write_text_file(dir.path + "/vehicle.json",
+                              R"({"signals": {"speed": {"message": "NOPE", "signal": "X"}}})")
+                  .ok());
+  Result<DriveReplay> r = DriveReplay::open(dir.path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("signals.speed: message 'NOPE' is not in the DBC"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(DriveReplay, RealGpxRouteDriveMatchesTheRoute) {
+  BERANN_REQUIRE_DATA(gpx, "gpx/mtk_logger_m241.gpx");
+  Result<Route> route = load_route(gpx);
+  ASSERT_TRUE(route.ok());
+  sim::SimConfig c;
+  c.seed = 5;
+  const sim::SimDrive drive = simulate(c, *route);
+  TempDir dir("gpx");
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  Result<DriveReplay> replay = DriveReplay::open(dir.path);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  int matched = 0, samples = 0;
+  for (double t = replay->start_time_s(); replay->step_until(t); t += 1.0) {
+    if (replay->pose().status != PoseStatus::tracking) continue;
+    ++samples;
+    matched += replay->pose().route.matched;
+  }
+  const RouteProgress& end = replay->pose().route;
+  EXPECT_GT(samples, 500);
+  EXPECT_GT(matched, samples * 95 / 100);  // the drive follows its route
+  EXPECT_NEAR(end.s_m, replay->session().matcher()->route().length_m(), 60.0);
+  EXPECT_LT(end.remaining_m, 60.0);
+}
+
+}  // namespace
+}  // namespace berann

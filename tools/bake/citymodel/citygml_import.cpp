@@ -1,0 +1,371 @@
+// CityGML reader: libcitygml's object tree -> SourceBuildings -> assemble_building().
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <expat.h>
+#include <glm/common.hpp>
+
+#include <citygml/citygml.h>
+#include <citygml/citygmllogger.h>
+#include <citygml/citymodel.h>
+#include <citygml/cityobject.h>
+#include <citygml/geometry.h>
+#include <citygml/linearring.h>
+#include <citygml/polygon.h>
+
+#include "bake/citymodel/building_assembly.hpp"
+#include "bake/citymodel/city_model_common.hpp"
+
+namespace berann::bake {
+namespace {
+
+using CityObjectType = citygml::CityObject::CityObjectsType;
+
+// Keeps libcitygml's errors for the Result message, counts its warnings. libcitygml's logger
+// base has a non-virtual destructor; it is only ever held as shared_ptr<CapturingLogger>'s
+// control block, which destroys the derived type.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
+class CapturingLogger final : public citygml::CityGMLLogger {
+ public:
+  CapturingLogger() : CityGMLLogger(LOGLEVEL::LL_WARNING) {}
+  void log(LOGLEVEL level, const std::string& message, const char* /*file*/,
+           int /*line*/) const override {
+    if (level == LOGLEVEL::LL_ERROR) {
+      if (errors_.size() < 3) errors_.push_back(message);
+    } else if (warnings_++ == 0) {
+      first_warning_ = message;
+    }
+  }
+  std::string errors() const {
+    std::string out;
+    for (const std::string& e : errors_) out += (out.empty() ? "" : "; ") + e;
+    return out.empty() ? "libcitygml found no city model in it" : out;
+  }
+  std::size_t warnings() const { return warnings_; }
+  const std::string& first_warning() const { return first_warning_; }
+
+ private:
+  mutable std::vector<std::string> errors_;
+  mutable std::size_t warnings_ = 0;
+  mutable std::string first_warning_;
+};
+#pragma GCC diagnostic pop
+
+struct LoadedModel {
+  std::shared_ptr<const citygml::CityModel> model;
+  std::size_t parser_warnings = 0;
+  std::string first_warning;
+};
+
+// libcitygml reports malformed XML only by throwing Xerces' exception type, whose headers we do
+// not build against; expat checks well-formedness first and says where the file breaks.
+Status check_citygml_xml(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{"cannot open " + path};
+  std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreateNS(nullptr, ' '),
+                                                                      &XML_ParserFree);
+  std::string root;
+  XML_SetUserData(parser.get(), &root);
+  XML_SetStartElementHandler(parser.get(), [](void* data, const XML_Char* name, const XML_Char**) {
+    auto* first = static_cast<std::string*>(data);
+    if (first->empty()) *first = name;
+  });
+  std::vector<char> chunk(1 << 20);
+  bool last = false;
+  while (!last) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto n = static_cast<int>(in.gcount());
+    last = n < static_cast<int>(chunk.size());
+    if (XML_Parse(parser.get(), chunk.data(), n, last ? 1 : 0) == XML_STATUS_ERROR)
+      return Error{path + ": not a valid CityGML file: line " +
+                   std::to_string(XML_GetCurrentLineNumber(parser.get())) + ", column " +
+                   std::to_string(XML_GetCurrentColumnNumber(parser.get())) + ": " +
+                   XML_ErrorString(XML_GetErrorCode(parser.get()))};
+  }
+  const std::string local = root.substr(root.find_last_of(' ') + 1);
+  if (local != "CityModel")
+    return Error{path + ": not a valid CityGML file: the root element is <" + local +
+                 ">, expected <CityModel>"};
+  return ok_status();
+}
+
+Result<LoadedModel> load_citygml(const std::string& path) {
+  if (Status xml = check_citygml_xml(path); !xml) return xml.error();
+  citygml::ParserParams params;
+  params.tesselate = false;   // we triangulate ourselves, the same way as CityJSON
+  params.keepVertices = true;  // keep the rings (outer and holes)
+  params.optimize = false;
+  auto logger = std::make_shared<CapturingLogger>();
+  LoadedModel loaded;
+  try {
+    loaded.model = citygml::load(path, params, logger);
+  } catch (const std::exception& e) {
+    return Error{path + ": not a valid CityGML file: " + e.what()};
+  } catch (...) {  // Xerces' exceptions are not std::exceptions
+    return Error{path + ": not a valid CityGML file: " + logger->errors()};
+  }
+  if (!loaded.model) return Error{path + ": not a valid CityGML file: " + logger->errors()};
+  loaded.parser_warnings = logger->warnings();
+  loaded.first_warning = logger->first_warning();
+  return loaded;
+}
+
+// The srsName of the file's first gml:Envelope (or any srsName), and its corners, read from
+// the head of the file without parsing it.
+struct DeclaredEnvelope {
+  std::string srs;
+  bool has_corners = false;
+  glm::dvec3 lower{0.0}, upper{0.0};
+};
+
+DeclaredEnvelope declared_envelope(const std::string& path) {
+  DeclaredEnvelope env;
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::smatch m;
+  if (std::regex_search(head, m, std::regex(R"(srsName\s*=\s*"([^"]+)\")"))) env.srs = m[1].str();
+  static const std::regex corners(
+      R"(<gml:lowerCorner[^>]*>\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)\s*([-+0-9.eE]*)\s*</gml:lowerCorner>\s*)"
+      R"(<gml:upperCorner[^>]*>\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)\s*([-+0-9.eE]*)\s*</gml:upperCorner>)");
+  if (std::regex_search(head, m, corners)) {
+    auto num = [&](int i) { return m[i].length() > 0 ? std::atof(m[i].str().c_str()) : 0.0; };
+    env.lower = glm::dvec3(num(1), num(2), num(3));
+    env.upper = glm::dvec3(num(4), num(5), num(6));
+    env.has_corners = true;
+  }
+  return env;
+}
+
+std::string model_srs(const citygml::CityModel& model, const std::string& path) {
+  if (!model.getSRSName().empty()) return model.getSRSName();
+  return declared_envelope(path).srs;
+}
+
+bool is_boundary_surface(CityObjectType t) {
+  switch (t) {
+    case CityObjectType::COT_WallSurface:
+    case CityObjectType::COT_RoofSurface:
+    case CityObjectType::COT_GroundSurface:
+    case CityObjectType::COT_ClosureSurface:
+    case CityObjectType::COT_OuterCeilingSurface:
+    case CityObjectType::COT_OuterFloorSurface: return true;
+    default: return false;
+  }
+}
+
+SurfaceKind kind_of(CityObjectType t) {
+  switch (t) {
+    case CityObjectType::COT_GroundSurface:
+    case CityObjectType::COT_OuterFloorSurface: return SurfaceKind::ground;
+    case CityObjectType::COT_RoofSurface: return SurfaceKind::roof;
+    case CityObjectType::COT_WallSurface: return SurfaceKind::wall;
+    default: return SurfaceKind::other;
+  }
+}
+
+SurfaceKind kind_of(citygml::Geometry::GeometryType t) {
+  using G = citygml::Geometry::GeometryType;
+  switch (t) {
+    case G::GT_Ground: return SurfaceKind::ground;
+    case G::GT_Roof: return SurfaceKind::roof;
+    case G::GT_Wall: return SurfaceKind::wall;
+    case G::GT_Unknown: return SurfaceKind::unknown;
+    default: return SurfaceKind::other;
+  }
+}
+
+template <typename Fn>
+void for_each_polygon(const citygml::Geometry& g, SurfaceKind kind, const Fn& fn) {
+  const SurfaceKind own = kind_of(g.getType());
+  const SurfaceKind k = own != SurfaceKind::unknown ? own : kind;
+  for (unsigned i = 0; i < g.getPolygonsCount(); ++i) fn(*g.getPolygon(i), k, g.getLOD());
+  for (unsigned i = 0; i < g.getGeometriesCount(); ++i) for_each_polygon(g.getGeometry(i), k, fn);
+}
+
+// Calls fn(polygon, kind, lod) for the polygons of `object` and its boundary surfaces (not
+// its BuildingParts, which are parts of their own).
+template <typename Fn>
+void for_each_own_polygon(const citygml::CityObject& object, SurfaceKind kind, const Fn& fn) {
+  for (unsigned i = 0; i < object.getGeometriesCount(); ++i)
+    for_each_polygon(object.getGeometry(i), kind, fn);
+  for (unsigned i = 0; i < object.getChildCityObjectsCount(); ++i) {
+    const citygml::CityObject& child = object.getChildCityObject(i);
+    if (is_boundary_surface(child.getType())) for_each_own_polygon(child, kind_of(child.getType()), fn);
+  }
+}
+
+class BuildingReader {
+ public:
+  BuildingReader(const std::string& path, const Reprojector& reprojector, ImportReport& report)
+      : path_(path), reprojector_(reprojector), report_(report) {}
+
+  SourceBuilding read(const citygml::CityObject& building) {
+    SourceBuilding source;
+    source.source_id = "citygml:" + building.getId();
+    for (const auto& [key, value] : building.getAttributes()) source.tags[key] = value.asString();
+    if (auto it = source.tags.find("name"); it != source.tags.end()) source.name = it->second;
+    std::vector<const citygml::CityObject*> objects;
+    collect_parts(building, objects);
+    max_lod_ = 0;
+    for (const citygml::CityObject* o : objects)
+      for_each_own_polygon(*o, SurfaceKind::unknown,
+                           [&](const citygml::Polygon&, SurfaceKind, unsigned lod) {
+                             max_lod_ = std::max(max_lod_, lod);
+                           });
+    seen_.clear();
+    for (const citygml::CityObject* o : objects) {
+      SourcePart part = read_part(*o);
+      if (!part.faces.empty()) source.parts.push_back(std::move(part));
+    }
+    return source;
+  }
+
+ private:
+  void collect_parts(const citygml::CityObject& object,
+                     std::vector<const citygml::CityObject*>& out) {
+    out.push_back(&object);
+    for (unsigned i = 0; i < object.getChildCityObjectsCount(); ++i) {
+      const citygml::CityObject& child = object.getChildCityObject(i);
+      if (child.getType() == CityObjectType::COT_BuildingPart) {
+        report_.count("building_part");
+        collect_parts(child, out);
+      } else if (!is_boundary_surface(child.getType())) {
+        report_.count(skipped_key(child.getTypeAsString()));
+      }
+    }
+  }
+
+  SourcePart read_part(const citygml::CityObject& object) {
+    SourcePart part;
+    part.id = object.getId();
+    // A polygon may appear twice (a boundary surface and an xlinked lod2Solid member): keep
+    // one face, with the most specific kind.
+    std::map<const citygml::Polygon*, std::size_t> index;
+    for_each_own_polygon(object, SurfaceKind::unknown,
+                         [&](const citygml::Polygon& polygon, SurfaceKind kind, unsigned lod) {
+                           if (lod != max_lod_) return;
+                           if (auto it = index.find(&polygon); it != index.end()) {
+                             if (it->second != kNoFace && kind != SurfaceKind::unknown)
+                               part.faces[it->second].kind = kind;
+                             return;
+                           }
+                           if (!seen_.insert(&polygon).second) return;  // another part's
+                           index[&polygon] = add_face(polygon, kind, part.faces);
+                         });
+    return part;
+  }
+
+  static constexpr std::size_t kNoFace = static_cast<std::size_t>(-1);
+
+  bool to_ring(const citygml::LinearRing* ring, Ring3& out) {
+    out.clear();
+    if (ring == nullptr) return false;
+    for (const TVec3d& v : ring->getVertices()) {
+      const glm::dvec3 p = reprojector_.to_enu(v.x, v.y, v.z);
+      if (!std::isfinite(p.x)) return false;
+      out.push_back(p);
+    }
+    out = clean_ring(out);
+    return true;
+  }
+
+  std::size_t add_face(const citygml::Polygon& polygon, SurfaceKind kind,
+                       std::vector<SourceFace>& faces) {
+    SourceFace face;
+    face.kind = kind;
+    bool ok = to_ring(polygon.exteriorRing().get(), face.face.outer);
+    for (const auto& ring : polygon.interiorRings()) {
+      Ring3 hole;
+      ok = ok && to_ring(ring.get(), hole);
+      if (hole.size() >= 3) face.face.holes.push_back(std::move(hole));
+    }
+    if (!ok) {
+      report_.count("rejected:face:bad_vertex");
+      report_.warn(path_ + ": polygon " + polygon.getId() +
+                   ": a vertex does not transform to WGS84, face dropped");
+      return kNoFace;
+    }
+    faces.push_back(std::move(face));
+    return faces.size() - 1;
+  }
+
+  const std::string& path_;
+  const Reprojector& reprojector_;
+  ImportReport& report_;
+  unsigned max_lod_ = 0;
+  std::set<const citygml::Polygon*> seen_;
+};
+
+}  // namespace
+
+Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options) {
+  const DeclaredEnvelope env = declared_envelope(path);
+  if (env.has_corners) {
+    Result<std::string> crs = resolve_crs(env.srs, path, options);
+    if (!crs) return crs.error();
+    return SourceBounds{env.lower, env.upper, *crs};
+  }
+  Result<LoadedModel> loaded = load_citygml(path);
+  if (!loaded) return loaded.error();
+  Result<std::string> crs = resolve_crs(model_srs(*loaded->model, path), path, options);
+  if (!crs) return crs.error();
+  SourceBounds b{glm::dvec3(1e300), glm::dvec3(-1e300), *crs};
+  for (const citygml::CityObject* root : loaded->model->getRootCityObjects()) {
+    std::vector<const citygml::CityObject*> stack{root};
+    while (!stack.empty()) {
+      const citygml::CityObject* o = stack.back();
+      stack.pop_back();
+      for (unsigned i = 0; i < o->getChildCityObjectsCount(); ++i)
+        stack.push_back(&o->getChildCityObject(i));
+      for (unsigned i = 0; i < o->getGeometriesCount(); ++i)
+        for_each_polygon(o->getGeometry(i), SurfaceKind::unknown,
+                         [&](const citygml::Polygon& p, SurfaceKind, unsigned) {
+                           if (!p.exteriorRing()) return;
+                           for (const TVec3d& v : p.exteriorRing()->getVertices()) {
+                             b.min = glm::min(b.min, glm::dvec3(v.x, v.y, v.z));
+                             b.max = glm::max(b.max, glm::dvec3(v.x, v.y, v.z));
+                           }
+                         });
+    }
+  }
+  if (b.min.x > b.max.x) return Error{path + ": no envelope and no geometry, so no extent"};
+  return b;
+}
+
+Result<std::vector<Building>> import_citygml(const std::string& path, const LocalFrame& frame,
+                                             ImportReport& report,
+                                             const CityModelOptions& options) {
+  Result<LoadedModel> loaded = load_citygml(path);
+  if (!loaded) return loaded.error();
+  const citygml::CityModel& model = *loaded->model;
+  Result<Reprojector> reprojector = make_reprojector(model_srs(model, path), path, options, frame);
+  if (!reprojector) return reprojector.error();
+  if (loaded->parser_warnings > 0) {
+    report.count("citygml:parser_warning", loaded->parser_warnings);
+    report.warn(path + ": libcitygml: " + loaded->first_warning + " (" +
+                std::to_string(loaded->parser_warnings) + " parser warnings in all)");
+  }
+
+  BuildingReader reader(path, *reprojector, report);
+  FaceTriangulator triangulator;
+  std::vector<Building> buildings;
+  for (const citygml::CityObject* root : model.getRootCityObjects()) {
+    if (root->getType() != CityObjectType::COT_Building) {
+      report.count(skipped_key(root->getTypeAsString()));
+      continue;
+    }
+    if (std::optional<Building> b = assemble_building(reader.read(*root), path, triangulator, report))
+      buildings.push_back(std::move(*b));
+  }
+  return buildings;
+}
+
+}  // namespace berann::bake

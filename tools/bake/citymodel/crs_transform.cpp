@@ -1,0 +1,83 @@
+#include "bake/citymodel/crs_transform.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <regex>
+
+#include <proj.h>
+
+namespace berann::bake {
+
+std::string normalize_crs_name(const std::string& crs) {
+  // "EPSG/0/7415" (OGC URL), "EPSG::7415" / "EPSG:7415" (URN, short form).
+  static const std::regex epsg(R"(EPSG(?:/[0-9.]+/|::?|:[0-9.]+:)([0-9]+)\s*$)",
+                               std::regex::icase);
+  std::smatch m;
+  if (std::regex_search(crs, m, epsg)) return "EPSG:" + m[1].str();
+  return crs;
+}
+
+namespace {
+struct ContextDeleter {
+  void operator()(PJ_CONTEXT* c) const { proj_context_destroy(c); }
+};
+struct PjDeleter {
+  void operator()(PJ* p) const { proj_destroy(p); }
+};
+using ContextPtr = std::unique_ptr<PJ_CONTEXT, ContextDeleter>;
+using PjPtr = std::unique_ptr<PJ, PjDeleter>;
+
+std::string proj_reason(PJ_CONTEXT* ctx) {
+  const int err = proj_context_errno(ctx);
+  const char* text = err != 0 ? proj_context_errno_string(ctx, err) : nullptr;
+  return text != nullptr ? text : "not a CRS PROJ knows";
+}
+}  // namespace
+
+struct CrsTransform::Impl {
+  ContextPtr ctx;
+  PjPtr transform;
+};
+
+CrsTransform::CrsTransform(std::unique_ptr<Impl> impl, std::string crs)
+    : impl_(std::move(impl)), crs_(std::move(crs)) {}
+CrsTransform::CrsTransform(CrsTransform&&) noexcept = default;
+CrsTransform& CrsTransform::operator=(CrsTransform&&) noexcept = default;
+CrsTransform::~CrsTransform() = default;
+
+Result<CrsTransform> CrsTransform::create(const std::string& crs) {
+  const std::string name = normalize_crs_name(crs);
+  auto impl = std::make_unique<Impl>();
+  impl->ctx.reset(proj_context_create());
+  if (!impl->ctx) return Error{"PROJ: cannot create a context"};
+  proj_log_level(impl->ctx.get(), PJ_LOG_NONE);  // errors are reported through Result
+  PJ_CONTEXT* ctx = impl->ctx.get();
+
+  PjPtr source(proj_create(ctx, name.c_str()));
+  if (!source || proj_is_crs(source.get()) == 0)
+    return Error{"unknown CRS '" + crs + "': " + proj_reason(ctx)};
+  if (proj_get_type(source.get()) == PJ_TYPE_COMPOUND_CRS) {
+    PjPtr horizontal(proj_crs_get_sub_crs(ctx, source.get(), 0));
+    if (!horizontal) return Error{"CRS '" + crs + "': compound CRS without a horizontal part"};
+    source = std::move(horizontal);
+  }
+  PjPtr target(proj_create(ctx, "EPSG:4326"));
+  if (!target) return Error{"PROJ: EPSG:4326 unavailable (is proj.db installed?)"};
+  PjPtr raw(proj_create_crs_to_crs_from_pj(ctx, source.get(), target.get(), nullptr, nullptr));
+  if (!raw)
+    return Error{"CRS '" + crs + "': no transformation to WGS84: " + proj_reason(ctx)};
+  impl->transform.reset(proj_normalize_for_visualization(ctx, raw.get()));  // lon, lat order
+  if (!impl->transform) return Error{"CRS '" + crs + "': " + proj_reason(ctx)};
+  return CrsTransform(std::move(impl), name);
+}
+
+GeoPoint CrsTransform::to_wgs84(double x, double y, double z) const {
+  const PJ_COORD out = proj_trans(impl_->transform.get(), PJ_FWD, proj_coord(x, y, 0.0, 0.0));
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(out.lp.lam) || !std::isfinite(out.lp.phi) || out.lp.lam == HUGE_VAL)
+    return GeoPoint{nan, nan, nan};
+  return GeoPoint{out.xy.y, out.xy.x, z};
+}
+
+}  // namespace berann::bake
