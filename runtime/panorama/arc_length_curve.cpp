@@ -25,31 +25,38 @@ double speed_integral(const BSpline& s, double u0, double u1) {
 }
 
 // Cumulative arc length at u = i / m for i = 0..m.
-std::vector<double> cumulative_lengths(const BSpline& s, int m) {
-  std::vector<double> cum(m + 1, 0.0);
+void cumulative_lengths(const BSpline& s, int m, std::vector<double>& cum) {
+  cum.assign(std::size_t(m + 1), 0.0);
   for (int i = 0; i < m; ++i) cum[i + 1] = cum[i] + speed_integral(s, double(i) / m, double(i + 1) / m);
-  return cum;
 }
 
 double sinc(double x) { return std::abs(x) < 1e-4 ? 1.0 - x * x / 6.0 : std::sin(x) / x; }
 
 }  // namespace
 
-ArcLengthCurve::ArcLengthCurve(double length_m)
-    : length_(std::isfinite(length_m) && length_m > 0.0 ? length_m : 0.0) {
+ArcLengthCurve::ArcLengthCurve(double length_m) { rebuild_straight(length_m); }
+
+ArcLengthCurve::ArcLengthCurve(const BSpline& spline, double length_m, double tolerance_rel) {
+  rebuild(spline, length_m, tolerance_rel);
+}
+
+void ArcLengthCurve::rebuild_straight(double length_m) {
+  length_ = std::isfinite(length_m) && length_m > 0.0 ? length_m : 0.0;
+  tolerance_rel_ = 0.0;
   angle_.assign(kSamples + 1, 0.0);
   build_from_angles();
 }
 
-ArcLengthCurve::ArcLengthCurve(const BSpline& spline, double length_m, double tolerance_rel)
-    : length_(std::isfinite(length_m) && length_m > 0.0 ? length_m : 0.0) {
+void ArcLengthCurve::rebuild(const BSpline& spline, double length_m, double tolerance_rel) {
+  length_ = std::isfinite(length_m) && length_m > 0.0 ? length_m : 0.0;
   // Integrate the spline's length, doubling the resolution until it converges.
-  int m = 256;
-  std::vector<double> cum = cumulative_lengths(spline, m);
+  int m = 128;  // final resolution >= 256 intervals: the arc-length -> parameter map is interpolated in them
+  std::vector<double>& cum = cum_;
+  cumulative_lengths(spline, m, cum);
   for (;;) {
-    std::vector<double> finer = cumulative_lengths(spline, 2 * m);
-    const double change = std::abs(finer.back() - cum.back());
-    cum = std::move(finer);
+    cumulative_lengths(spline, 2 * m, finer_);
+    const double change = std::abs(finer_.back() - cum.back());
+    std::swap(cum, finer_);
     m *= 2;
     if (change <= tolerance_rel * std::max(cum.back(), 1e-300) || m >= 65536) {
       tolerance_rel_ = cum.back() > 0.0 ? change / cum.back() : 0.0;
@@ -60,13 +67,13 @@ ArcLengthCurve::ArcLengthCurve(const BSpline& spline, double length_m, double to
   double extent = 0.0;
   for (const glm::dvec2& p : spline.control_points()) extent = std::max(extent, glm::length(p));
   if (!(total > 1e-9 * (1.0 + extent))) {  // all control points coincide: straight ground
-    angle_.assign(kSamples + 1, 0.0);
-    build_from_angles();
+    rebuild_straight(length_m);
     return;
   }
 
   // Arc-length samples: parameter u_j where the length reaches j / kSamples of the total.
-  std::vector<glm::dvec2> raw(kSamples + 1);
+  std::vector<glm::dvec2>& raw = raw_;
+  raw.resize(kSamples + 1);
   angle_.resize(kSamples + 1);
   int interval = 0;
   for (int j = 0; j <= kSamples; ++j) {
@@ -102,7 +109,7 @@ void ArcLengthCurve::build_from_angles() {
   // Points are integrated from the tangent angles by circular arcs between samples, so
   // point(), tangent() and the GPU's analytic pieces agree exactly at every sample.
   step_ = length_ / kSamples;
-  points_.assign(kSamples + 1, glm::dvec2(0.0));
+  points_.assign(std::size_t(kSamples + 1), glm::dvec2(0.0));
   max_curvature_ = 0.0;
   for (int j = 0; j < kSamples; ++j) {
     const double dtheta = angle_[j + 1] - angle_[j];

@@ -20,6 +20,9 @@ class ArcLengthCurve {
   // Samples `spline` densely (adaptive, to tolerance_rel of its length), rotates and
   // translates it so it starts at (0, 0) heading along +forward, and scales it to length_m.
   ArcLengthCurve(const BSpline& spline, double length_m, double tolerance_rel = 1e-7);
+  // The same as constructing anew, reusing the storage (the frame loop rebuilds every frame).
+  void rebuild(const BSpline& spline, double length_m, double tolerance_rel = 1e-7);
+  void rebuild_straight(double length_m);
 
   double length() const { return length_; }
   // a in metres of arc; clamped to [0, length]. Beyond the end, deformation.hpp extends
@@ -42,6 +45,9 @@ class ArcLengthCurve {
   double step_ = 1.0;
   std::vector<double> angle_;       // tangent angle per sample (unwrapped)
   std::vector<glm::dvec2> points_;  // point per sample (integrated from angles)
+  // Scratch of rebuild(): cumulative spline lengths and raw samples.
+  std::vector<double> cum_, finer_;
+  std::vector<glm::dvec2> raw_;
 };
 
 }  // namespace berann::panorama

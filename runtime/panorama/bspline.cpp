@@ -6,14 +6,17 @@
 
 namespace berann::panorama {
 
-BSpline::BSpline(std::vector<glm::dvec2> control_points) : control_(std::move(control_points)) {
+BSpline::BSpline(std::vector<glm::dvec2> control_points) { reset(control_points); }
+
+void BSpline::reset(const std::vector<glm::dvec2>& control_points) {
+  control_.assign(control_points.begin(), control_points.end());
   if (control_.empty()) control_.push_back(glm::dvec2(0.0));
   if (control_.size() < 2) control_.push_back(control_.back());
   const int n = static_cast<int>(control_.size());
   degree_ = std::min(3, n - 1);
   // Clamped uniform knots: p+1 zeros, n-p-1 interior knots, p+1 ones.
   const int interior = n - degree_ - 1;
-  knots_.assign(degree_ + 1, 0.0);
+  knots_.assign(std::size_t(degree_ + 1), 0.0);
   for (int i = 1; i <= interior; ++i) knots_.push_back(static_cast<double>(i) / (interior + 1));
   knots_.insert(knots_.end(), degree_ + 1, 1.0);
   // The derivative is a B-spline of degree p-1 on knots_[1 .. end-1] with control points

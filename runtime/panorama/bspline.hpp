@@ -15,6 +15,8 @@ class BSpline {
   // the point (0, 0)). Degree min(3, n - 1); clamped, so it starts at the first point
   // tangent to (p1 - p0) and ends at the last point.
   explicit BSpline(std::vector<glm::dvec2> control_points);
+  // Rebuilds from new control points, reusing the storage (no allocation once grown).
+  void reset(const std::vector<glm::dvec2>& control_points);
 
   glm::dvec2 point(double u) const;
   glm::dvec2 derivative(double u) const;

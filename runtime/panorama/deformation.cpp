@@ -24,8 +24,18 @@ BendFrame BendFrame::from_heading(const glm::dvec3& camera_enu, double heading_r
 
 Deformation::Deformation(const BendFrame& frame) : frame_(frame), curve_(1.0) {}
 
-Deformation::Deformation(const PanoramaConfig& config, const BendFrame& frame)
-    : frame_(frame), curve_(1.0) {
+Deformation::Deformation(const PanoramaConfig& config, const BendFrame& frame) : curve_(1.0) {
+  reset(config, frame);
+}
+
+void Deformation::reset_identity(const BendFrame& frame) {
+  frame_ = frame;
+  enabled_ = false;
+  start_m_ = end_m_ = 0.0;
+}
+
+void Deformation::reset(const PanoramaConfig& config, const BendFrame& frame) {
+  frame_ = frame;
   start_m_ = std::max(config.start_m, 0.0);
   end_m_ = config.end_m;
   bool ok = std::isfinite(start_m_) && std::isfinite(end_m_) && end_m_ - start_m_ >= kMinTransitionM;
@@ -33,12 +43,12 @@ Deformation::Deformation(const PanoramaConfig& config, const BendFrame& frame)
   ok = ok && finite(frame.camera_enu) && std::isfinite(frame.forward.x) && std::isfinite(frame.forward.y) &&
        glm::length(frame.forward) > 0.5;
   if (!ok || config.control_points.size() < 2) {
-    enabled_ = false;
-    start_m_ = end_m_ = 0.0;
+    reset_identity(frame);
     return;
   }
   frame_.forward = glm::normalize(frame.forward);
-  curve_ = ArcLengthCurve(BSpline(config.control_points), end_m_ - start_m_);
+  spline_.reset(config.control_points);
+  curve_.rebuild(spline_, end_m_ - start_m_);
   enabled_ = true;
 }
 

@@ -37,6 +37,9 @@ class Deformation {
   // Identity (no bend).
   explicit Deformation(const BendFrame& frame);
   Deformation(const PanoramaConfig& config, const BendFrame& frame);
+  // Rebuild in place for a new frame (no allocation once the storage has grown).
+  void reset(const PanoramaConfig& config, const BendFrame& frame);
+  void reset_identity(const BendFrame& frame);
 
   bool enabled() const { return enabled_; }
   double start_m() const { return start_m_; }
@@ -57,6 +60,7 @@ class Deformation {
   bool enabled_ = false;
   double start_m_ = 0.0;
   double end_m_ = 0.0;
+  BSpline spline_{{}};
   ArcLengthCurve curve_;
 };
 

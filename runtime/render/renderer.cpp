@@ -74,6 +74,7 @@ struct Renderer::Impl {
   std::vector<GpuMesh> meshes;
   std::size_t vertices = 0;
   std::vector<glm::vec4> lut_scratch;
+  panorama::Deformation deformation{panorama::BendFrame{}};  // rebuilt in place every frame
   std::vector<std::pair<double, std::size_t>> order_scratch;
 
   ~Impl() {
@@ -248,9 +249,11 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   camera.viewport = m.options.size;
   const glm::dvec3 cam = camera.position_enu;
   const auto bend_frame = panorama::BendFrame::from_heading(cam, camera.heading_rad, frame.ground_z_m);
-  const panorama::Deformation deformation =
-      frame.mode == gl_layout::BendMode::off ? panorama::Deformation(bend_frame)
-                                            : panorama::Deformation(frame.config, bend_frame);
+  panorama::Deformation& deformation = m.deformation;
+  if (frame.mode == gl_layout::BendMode::off)
+    deformation.reset_identity(bend_frame);
+  else
+    deformation.reset(frame.config, bend_frame);
   const bool bend = deformation.enabled();
 
   gl_layout::BendUniforms u{};
