@@ -96,6 +96,9 @@ Result<Triangulation2> triangulate_impl(const Polygon& polygon, double max_edge_
       cdt.insert(steiner.begin(), steiner.end());
     }
   }
+  if (cdt.dimension() < 2) {
+    return Error{"triangulation covers nothing (degenerate or zero-area rings)"};
+  }
   mark_nesting(cdt);
 
   Triangulation2 out;

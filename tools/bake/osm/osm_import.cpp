@@ -261,7 +261,9 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
     report.count("building_part:attached");
   }
   for (std::size_t i = 0; i < replaced.size(); ++i) {
-    if (!replaced[i].empty()) buildings[i].parts = std::move(replaced[i]);
+    if (replaced[i].empty()) continue;
+    buildings[i].parts = std::move(replaced[i]);
+    buildings[i].tags["outline_replaced_by_parts"] = "yes";
   }
 }
 
@@ -276,7 +278,7 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
   try {
     osmium::io::File input{path};
     osmium::area::Assembler::config_type config;
-    config.create_empty_areas = false;
+    config.create_empty_areas = true;  // broken polygons arrive empty and are counted
     osmium::TagsFilter filter{false};
     for (const char* key : {"building", "building:part", "natural", "waterway", "landuse",
                             "leisure", "water"}) {
@@ -295,6 +297,19 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
                     osmium::apply(buffer, handler);
                   }));
     reader.close();
+    // Multipolygons whose member ways are not all in the extract never assemble.
+    manager.for_each_incomplete_relation([&](const osmium::relations::RelationHandle& handle) {
+      const TagLookup tags = lookup(handle->tags());
+      const char* kind = osm::is_building(tags)        ? "building"
+                         : osm::is_building_part(tags) ? "building_part"
+                         : osm::is_water_area(tags)    ? "water"
+                         : osm::is_green_area(tags)    ? "green"
+                                                       : nullptr;
+      if (kind == nullptr) return;
+      report.count(std::string("rejected:") + kind + ":incomplete_relation");
+      report.warn(file + ": relation/" + std::to_string(handle->id()) + ": " + kind +
+                  " multipolygon has members outside the extract, dropped");
+    });
     attach_parts(handler.result.model.buildings, handler.parts, report);
     return std::move(handler.result);
   } catch (const std::exception& e) {

@@ -1,0 +1,212 @@
+// Monaco 2023 through the OSM importer, checked against libosmium's own reading of the file:
+// feature counts for the same tags, the height rule, footprint areas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/visitor.hpp>
+
+#include "bake/geometry/polygon_math.hpp"
+#include "bake/osm/osm_import.hpp"
+#include "bake/osm/osm_tags.hpp"
+#include "bake/scene/scene_builder.hpp"
+#include "bake_test_support.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::bake {
+namespace {
+
+constexpr const char* kMonaco = "osm/monaco_2023-11-21.osm.pbf";
+
+bool has(const osmium::TagList& t, const char* key, const char* value = nullptr) {
+  const char* v = t[key];
+  if (v == nullptr) return false;
+  return value == nullptr ? std::string_view(v) != "no" : std::string_view(v) == value;
+}
+
+// Counts written against the raw tags, independently of osm_tags.cpp.
+struct RawCounts : osmium::handler::Handler {
+  explicit RawCounts(const LocalFrame& f) : frame(f) {}
+  const LocalFrame& frame;
+  std::size_t buildings = 0, highways = 0, water = 0, green = 0;
+  std::map<std::string, double> way_area_m2;       // closed building ways: "osm:way/ID"
+  std::map<std::string, std::string> way_levels;   // building:levels where height is absent
+
+  static bool is_water(const osmium::TagList& t) {
+    return has(t, "natural", "water") || has(t, "waterway", "riverbank") ||
+           has(t, "landuse", "reservoir") || has(t, "landuse", "basin") || has(t, "natural", "bay");
+  }
+  static bool is_green(const osmium::TagList& t) {
+    for (const char* v : {"park", "garden", "golf_course", "pitch", "nature_reserve"}) {
+      if (has(t, "leisure", v)) return true;
+    }
+    for (const char* v : {"grass", "forest", "meadow", "recreation_ground", "village_green",
+                          "cemetery", "orchard"}) {
+      if (has(t, "landuse", v)) return true;
+    }
+    for (const char* v : {"wood", "scrub", "grassland", "heath"}) {
+      if (has(t, "natural", v)) return true;
+    }
+    return false;
+  }
+  void count_area(const osmium::TagList& t) {
+    if (has(t, "building")) {
+      ++buildings;
+    } else if (!has(t, "building:part")) {
+      if (is_water(t)) ++water;
+      else if (is_green(t)) ++green;
+    }
+  }
+  void way(const osmium::Way& w) {
+    if (has(w.tags(), "highway")) ++highways;
+    if (!w.is_closed() || w.nodes().size() < 4) return;
+    count_area(w.tags());
+    if (!has(w.tags(), "building")) return;
+    Ring ring;
+    for (const auto& n : w.nodes()) {
+      const glm::dvec3 p = frame.to_enu({n.location().lat(), n.location().lon(), 0.0});
+      ring.emplace_back(p.x, p.y);
+    }
+    ring.pop_back();  // the closing node
+    const std::string id = "osm:way/" + std::to_string(w.id());
+    way_area_m2[id] = std::abs(signed_area(ring));
+    if (w.tags()["height"] == nullptr && w.tags()["building:levels"] != nullptr) {
+      way_levels[id] = w.tags()["building:levels"];
+    }
+  }
+  void relation(const osmium::Relation& r) {
+    if (has(r.tags(), "type", "multipolygon")) count_area(r.tags());
+  }
+};
+
+class Monaco : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = test::shared_data(kMonaco);
+    if (!std::filesystem::exists(path_)) GTEST_SKIP() << "real data absent: " << path_;
+    auto center = osm_extent_center(path_);
+    ASSERT_TRUE(center.ok()) << center.error().message;
+    frame_ = std::make_unique<LocalFrame>(*center);
+  }
+  RawCounts raw() {
+    RawCounts counts(*frame_);
+    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+    Index index;
+    osmium::handler::NodeLocationsForWays<Index> locations(index);
+    osmium::io::Reader reader(path_);
+    osmium::apply(reader, locations, counts);
+    reader.close();
+    return counts;
+  }
+  std::string path_;
+  std::unique_ptr<LocalFrame> frame_;
+};
+
+std::size_t with_prefix(const ImportReport& r, const std::string& prefix) {
+  std::size_t n = 0;
+  for (const auto& [key, count] : r.counts) {
+    if (key.rfind(prefix, 0) == 0) n += count;
+  }
+  return n;
+}
+
+TEST_F(Monaco, FeatureCountsAgreeWithLibosmium) {
+  ImportReport report;
+  auto imported = import_osm(path_, *frame_, report);
+  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const RawCounts counts = raw();
+  // Every raw object is either baked or counted as dropped with its reason.
+  const std::size_t rejected_buildings = with_prefix(report, "rejected:building:");
+  EXPECT_EQ(report.get("building") + rejected_buildings, counts.buildings);
+  EXPECT_LE(rejected_buildings, counts.buildings / 100);
+  EXPECT_EQ(report.get("street") + with_prefix(report, "skipped:highway:") +
+                with_prefix(report, "rejected:highway:"),
+            counts.highways);
+  EXPECT_EQ(report.get("water") + with_prefix(report, "rejected:water:"), counts.water);
+  EXPECT_EQ(report.get("green") + with_prefix(report, "rejected:green:"), counts.green);
+  EXPECT_GT(counts.buildings, 1200u);
+  EXPECT_GT(counts.highways, 2800u);
+  // Streets and parts in the model match the report.
+  EXPECT_EQ(imported->model.streets.size(), report.get("street") + report.get("railway"));
+  EXPECT_EQ(imported->model.buildings.size(),
+            report.get("building") + report.get("building_part:standalone"));
+}
+
+TEST_F(Monaco, HeightsFromLevelsWhereHeightIsAbsent) {
+  ImportReport report;
+  auto imported = import_osm(path_, *frame_, report);
+  ASSERT_TRUE(imported.ok());
+  const RawCounts counts = raw();
+  std::size_t checked = 0;
+  for (const Building& b : imported->model.buildings) {
+    const auto it = counts.way_levels.find(b.source_id);
+    if (it == counts.way_levels.end() || b.tags.count("roof:levels") || b.tags.count("roof:height")) continue;
+    if (b.tags.count("outline_replaced_by_parts")) continue;  // heights are the parts'
+    const auto levels = osm::parse_length_m(it->second);
+    if (!levels) continue;
+    EXPECT_EQ(b.height_source, HeightSource::levels) << b.source_id;
+    EXPECT_NEAR(b.parts[0].height_m, *levels * osm::kMetresPerLevel, 1e-9) << b.source_id;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100u);
+}
+
+TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
+  ImportReport report;
+  auto imported = import_osm(path_, *frame_, report);
+  ASSERT_TRUE(imported.ok());
+  SceneBuildOptions options;
+  options.build_loas = false;
+  options.max_edge_m = 17.0;
+  auto scene = build_scene(imported->model, options, report);
+  ASSERT_TRUE(scene.ok());
+  const RawCounts counts = raw();
+  std::map<std::string, const Building*> by_id;
+  for (const Building& b : imported->model.buildings) by_id[b.source_id] = &b;
+  std::size_t checked = 0;
+  for (const SceneFeature& f : scene->features) {
+    if (f.feature_class != FeatureClass::building) continue;
+    const auto raw_area = counts.way_area_m2.find(f.source_id);
+    if (raw_area == counts.way_area_m2.end()) continue;  // multipolygon buildings
+    const Building* b = by_id[f.source_id];
+    if (b->tags.count("outline_replaced_by_parts")) continue;  // the parts' area, not the outline's
+    EXPECT_NEAR(f.area_m2, raw_area->second, 0.01 * raw_area->second) << f.source_id;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
+TEST(OsmImport, TruncatedPbfIsAnErrorNamingTheFile) {
+  BERANN_REQUIRE_DATA(path, kMonaco);
+  const std::string dir = test::fresh_temp_dir("truncated_pbf");
+  const std::string cut = dir + "/cut.osm.pbf";
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    bytes.resize(bytes.size() / 2);
+    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  const LocalFrame frame({43.73, 7.42, 0.0});
+  ImportReport report;
+  auto imported = import_osm(cut, frame, report);
+  ASSERT_FALSE(imported.ok());
+  EXPECT_NE(imported.error().message.find("cut.osm.pbf"), std::string::npos) << imported.error().message;
+  EXPECT_NE(imported.error().message.find("not a readable OSM file"), std::string::npos);
+}
+
+TEST(OsmImport, MissingFileIsAnErrorNamingIt) {
+  const LocalFrame frame({43.73, 7.42, 0.0});
+  ImportReport report;
+  auto imported = import_osm("/nonexistent/x.osm.pbf", frame, report);
+  ASSERT_FALSE(imported.ok());
+  EXPECT_EQ(imported.error().message, "/nonexistent/x.osm.pbf: no such file");
+}
+
+}  // namespace
+}  // namespace berann::bake

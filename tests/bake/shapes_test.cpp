@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "bake/geometry/mesh_builder.hpp"
+#include "bake/geometry/polygon_math.hpp"
+#include "bake_test_support.hpp"
+
+namespace berann::bake {
+namespace {
+
+const GroundHeight kFlat = [](const glm::dvec2&) { return 0.0; };
+
+TEST(Extrude, WallNormalsPointOutOfTheSolidAndTheRoofIsUp) {
+  BuildingPart part;
+  part.footprint = {test::rectangle(0, 0, 20, 10), {test::rectangle(5, 3, 8, 6)}};
+  ASSERT_TRUE(normalize_polygon(part.footprint));
+  part.height_m = 12.0;
+  Mesh mesh;
+  mesh.origin_enu = {100.0, 50.0, 0.0};
+  MeshBuilder out(mesh);
+  out.set_feature(7, FeatureClass::building);
+  auto area = add_extruded_part(part, 2.0, 0.0, out, nullptr);
+  ASSERT_TRUE(area.ok());
+  EXPECT_NEAR(*area, 200.0 - 9.0, 1e-9);
+  for (const MeshVertex& v : mesh.vertices) {
+    EXPECT_EQ(v.feature_id, 7u);
+    EXPECT_EQ(v.feature_class, static_cast<std::uint8_t>(FeatureClass::building));
+    const glm::dvec3 p = mesh.origin_enu + glm::dvec3(v.position);
+    EXPECT_GE(p.z, 2.0 - 1e-4);
+    EXPECT_LE(p.z, 14.0 + 1e-4);
+    if (v.normal.z > 0.5f) {
+      EXPECT_NEAR(p.z, 14.0, 1e-4);  // the roof
+    }
+  }
+  int walls = 0;
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const MeshVertex& a = mesh.vertices[mesh.indices[t]];
+    if (std::abs(a.normal.z) > 0.5f) continue;
+    ++walls;
+    // A wall triangle's centre lies inside its wall edge: a step along the normal leaves the
+    // footprint, a step against it enters (outer ring and hole alike).
+    glm::dvec3 c{0.0};
+    for (int k = 0; k < 3; ++k) c += glm::dvec3(mesh.vertices[mesh.indices[t + k]].position);
+    const glm::dvec2 at = glm::dvec2(mesh.origin_enu) + glm::dvec2(c / 3.0);
+    const glm::dvec2 n{a.normal.x, a.normal.y};
+    EXPECT_FALSE(point_in_polygon(part.footprint, at + 0.01 * n)) << at.x << "," << at.y;
+    EXPECT_TRUE(point_in_polygon(part.footprint, at - 0.01 * n)) << at.x << "," << at.y;
+  }
+  EXPECT_EQ(walls, 2 * 8);
+}
+
+TEST(Extrude, RaisedPartGetsABottomCapFacingDown) {
+  BuildingPart part;
+  part.footprint.outer = test::rectangle(0, 0, 10, 10);
+  part.min_height_m = 5.0;
+  part.height_m = 9.0;
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  ASSERT_TRUE(add_extruded_part(part, 0.0, 0.0, out, nullptr).ok());
+  int down = 0;
+  for (const auto& v : mesh.vertices) {
+    if (v.normal.z < -0.5f) {
+      ++down;
+      EXPECT_NEAR(v.position.z, 5.0f, 1e-5f);
+    }
+  }
+  EXPECT_EQ(down, 4);
+}
+
+TEST(Ribbon, HasTheStreetWidthAndFollowsTheGround) {
+  const GroundHeight slope = [](const glm::dvec2& p) { return 0.1 * p.x; };
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  TessellationStats stats;
+  add_ribbon({{0, 0}, {100, 0}}, 8.0, slope, 0.2, 10.0, out, &stats);
+  ASSERT_EQ(mesh.vertices.size(), 22u);  // 11 stations x 2 sides
+  for (const auto& v : mesh.vertices) {
+    EXPECT_NEAR(std::abs(v.position.y), 4.0f, 1e-4f);
+    EXPECT_NEAR(v.position.z, 0.1f * v.position.x + 0.2f, 1e-4f);
+  }
+  EXPECT_EQ(stats.base_vertices, 4u);
+  EXPECT_EQ(stats.adaptive_vertices, 22u);
+  EXPECT_EQ(mesh.indices.size(), 20u * 3u);
+}
+
+TEST(DrapedPolygon, EveryVertexSitsOnTheGround) {
+  const GroundHeight hill = [](const glm::dvec2& p) { return 0.01 * p.x * p.y; };
+  Polygon park{test::rectangle(0, 0, 60, 40), {}};
+  normalize_polygon(park);
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  auto area = add_draped_polygon(park, hill, 0.1, 8.0, out, nullptr);
+  ASSERT_TRUE(area.ok());
+  EXPECT_NEAR(*area, 2400.0, 1e-6);
+  EXPECT_GT(mesh.vertices.size(), 40u);  // refined inside, so the drape can follow the hill
+  for (const auto& v : mesh.vertices) {
+    EXPECT_NEAR(v.position.z, 0.01f * v.position.x * v.position.y + 0.1f, 1e-3f);
+  }
+}
+
+TEST(Surfaces, FaceNormalsFromWinding) {
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  add_surfaces({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}}, 0.0, out);
+  ASSERT_EQ(mesh.vertices.size(), 6u);
+  EXPECT_NEAR(mesh.vertices[0].normal.z, 1.0f, 1e-6f);
+  EXPECT_NEAR(mesh.vertices[3].normal.y, 1.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace berann::bake
