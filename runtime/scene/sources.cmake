@@ -3,6 +3,7 @@ target_sources(berann_runtime PRIVATE
 )
 target_sources(berann_runtime PRIVATE
   scene/procedural_city.cpp
+  scene/height_field.cpp
 )
 target_sources(berann_runtime PRIVATE
   scene/scene_pack.cpp

@@ -55,9 +55,13 @@ std::string gml_ring(std::initializer_list<glm::dvec3> corners) {
 }
 
 std::string gml_surface(const std::string& type, const std::string& ring) {
-  return "<bldg:boundedBy><bldg:" + type + "><bldg:lod2MultiSurface><gml:MultiSurface>"
-         "<gml:surfaceMember>" + ring + "</gml:surfaceMember></gml:MultiSurface>"
-         "</bldg:lod2MultiSurface></bldg:" + type + "></bldg:boundedBy>";
+  return "<bldg:boundedBy><bldg:" + type +
+         "><bldg:lod2MultiSurface><gml:MultiSurface>"
+         "<gml:surfaceMember>" +
+         ring +
+         "</gml:surfaceMember></gml:MultiSurface>"
+         "</bldg:lod2MultiSurface></bldg:" +
+         type + "></bldg:boundedBy>";
 }
 }  // namespace
 
@@ -75,21 +79,29 @@ std::string box_citygml(const std::string& version, bool with_srs) {
   using V = glm::dvec3;
   const std::string surfaces =
       gml_surface("GroundSurface", gml_ring({V(0, 0, 0), V(0, 10, 0), V(10, 10, 0), V(10, 0, 0)})) +
-      gml_surface("RoofSurface", gml_ring({V(0, 0, 10), V(10, 0, 10), V(10, 10, 10), V(0, 10, 10)})) +
+      gml_surface("RoofSurface",
+                  gml_ring({V(0, 0, 10), V(10, 0, 10), V(10, 10, 10), V(0, 10, 10)})) +
       gml_surface("WallSurface", gml_ring({V(0, 0, 0), V(10, 0, 0), V(10, 0, 10), V(0, 0, 10)})) +
-      gml_surface("WallSurface", gml_ring({V(10, 0, 0), V(10, 10, 0), V(10, 10, 10), V(10, 0, 10)})) +
-      gml_surface("WallSurface", gml_ring({V(10, 10, 0), V(0, 10, 0), V(0, 10, 10), V(10, 10, 10)})) +
+      gml_surface("WallSurface",
+                  gml_ring({V(10, 0, 0), V(10, 10, 0), V(10, 10, 10), V(10, 0, 10)})) +
+      gml_surface("WallSurface",
+                  gml_ring({V(10, 10, 0), V(0, 10, 0), V(0, 10, 10), V(10, 10, 10)})) +
       gml_surface("WallSurface", gml_ring({V(0, 10, 0), V(0, 0, 0), V(0, 0, 10), V(0, 10, 10)}));
   return R"(<?xml version="1.0" encoding="UTF-8"?>
-<core:CityModel xmlns:core="http://www.opengis.net/citygml/)" + ns + R"("
-  xmlns:bldg="http://www.opengis.net/citygml/building/)" + ns + R"("
-  xmlns:gml=")" + gml + R"(">
-  <gml:boundedBy><gml:Envelope)" + srs + R"(>
+<core:CityModel xmlns:core="http://www.opengis.net/citygml/)" +
+         ns + R"("
+  xmlns:bldg="http://www.opengis.net/citygml/building/)" +
+         ns + R"("
+  xmlns:gml=")" +
+         gml + R"(">
+  <gml:boundedBy><gml:Envelope)" +
+         srs + R"(>
     <gml:lowerCorner>85000 447500 0</gml:lowerCorner>
     <gml:upperCorner>85010 447510 10</gml:upperCorner>
   </gml:Envelope></gml:boundedBy>
   <core:cityObjectMember>
-    <bldg:Building gml:id="box">)" + surfaces + R"(</bldg:Building>
+    <bldg:Building gml:id="box">)" +
+         surfaces + R"(</bldg:Building>
   </core:cityObjectMember>
 </core:CityModel>
 )";
@@ -115,7 +127,8 @@ glm::dvec2 footprint_centroid(const bake::Building& b) {
 
 double surface_area_m2(const bake::Building& b) {
   double area = 0.0;
-  for (const bake::Triangle& t : b.surfaces) area += 0.5 * glm::length(glm::cross(t.b - t.a, t.c - t.a));
+  for (const bake::Triangle& t : b.surfaces)
+    area += 0.5 * glm::length(glm::cross(t.b - t.a, t.c - t.a));
   return area;
 }
 

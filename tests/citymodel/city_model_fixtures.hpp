@@ -16,7 +16,9 @@ namespace berann::test {
 // LocalFrame origin the tests use.
 inline constexpr double kBoxX = 85000.0;
 inline constexpr double kBoxY = 447500.0;
-inline GeoPoint delft_origin() { return GeoPoint{52.0116, 4.3571, 0.0}; }
+inline GeoPoint delft_origin() {
+  return GeoPoint{52.0116, 4.3571, 0.0};
+}
 // ENU z includes the earth's curvature: about 1 mm across the box at its ~1 km from the origin.
 inline constexpr double kCurvatureSlack_m = 0.005;
 
@@ -29,8 +31,8 @@ std::string box_cityjson(const std::string& header, const std::string& objects =
 // boundary surfaces.
 std::string box_citygml(const std::string& version, bool with_srs = true);
 
-double footprint_area_m2(const bake::Building& b);           // holes subtracted
-glm::dvec2 footprint_centroid(const bake::Building& b);      // area-weighted
-double surface_area_m2(const bake::Building& b);             // sum of the triangles
+double footprint_area_m2(const bake::Building& b);       // holes subtracted
+glm::dvec2 footprint_centroid(const bake::Building& b);  // area-weighted
+double surface_area_m2(const bake::Building& b);         // sum of the triangles
 
 }  // namespace berann::test

@@ -20,8 +20,9 @@ class CityGmlBox : public ::testing::TestWithParam<const char*> {};
 TEST_P(CityGmlBox, MatchesTheCityJsonBox) {
   TempDir dir;
   const std::string gml = dir.write("box.gml", box_citygml(GetParam()));
-  const std::string json = dir.write("box.city.json", box_cityjson(
-      R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
+  const std::string json = dir.write(
+      "box.city.json", box_cityjson(
+                           R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
          "transform": {"scale": [0.001, 0.001, 0.001], "translate": [85000, 447500, 0]})"));
   LocalFrame frame(delft_origin());
   ImportReport gml_report, json_report;
@@ -35,7 +36,8 @@ TEST_P(CityGmlBox, MatchesTheCityJsonBox) {
   ASSERT_EQ(b.parts.size(), 1u) << "the GroundSurface is the footprint";
   EXPECT_EQ(b.surfaces.size(), 12u);
   EXPECT_NEAR(footprint_area_m2(b), footprint_area_m2(from_json.value()[0]), 1e-6);
-  EXPECT_NEAR(glm::distance(footprint_centroid(b), footprint_centroid(from_json.value()[0])), 0.0, 1e-6);
+  EXPECT_NEAR(glm::distance(footprint_centroid(b), footprint_centroid(from_json.value()[0])), 0.0,
+              1e-6);
   EXPECT_NEAR(b.parts[0].height_m, 10.0, kCurvatureSlack_m);
   EXPECT_NEAR(surface_area_m2(b), 600.0, 0.1);
   EXPECT_EQ(gml_report.get("building"), 1u);
@@ -60,8 +62,10 @@ TEST(CityGml, NoSrsNeedsTheFallback) {
   ImportReport report;
   auto missing = bake::import_citygml(gml, frame, report);
   ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.error().message, gml + ": the file names no CRS; give it (berann-bake "
-                                           "--citymodel-crs EPSG:28992, CityModelOptions::crs_if_missing)");
+  EXPECT_EQ(missing.error().message,
+            gml +
+                ": the file names no CRS; give it (berann-bake "
+                "--citymodel-crs EPSG:28992, CityModelOptions::crs_if_missing)");
   auto filled = bake::import_citygml(gml, frame, report, bake::CityModelOptions{"EPSG:28992", ""});
   ASSERT_TRUE(filled.ok()) << filled.error().message;
   EXPECT_EQ(filled->size(), 1u);
@@ -88,13 +92,15 @@ TEST_P(CityGmlError, NamesFileAndWhat) {
 
 INSTANTIATE_TEST_SUITE_P(
     BadFiles, CityGmlError,
-    ::testing::Values(
-        BadGml{"truncated", box_citygml("2.0").substr(0, 700), "not a valid CityGML file"},
-        BadGml{"not_xml", "this is not xml at all", "not a valid CityGML file"},
-        BadGml{"unknown_srs", [] {
-                 std::string text = box_citygml("2.0");
-                 return text.replace(text.find("EPSG::28992"), 11, "EPSG::999999");
-               }(), "unknown CRS 'urn:ogc:def:crs:EPSG::999999'"}),
+    ::testing::Values(BadGml{"truncated", box_citygml("2.0").substr(0, 700),
+                             "not a valid CityGML file"},
+                      BadGml{"not_xml", "this is not xml at all", "not a valid CityGML file"},
+                      BadGml{"unknown_srs",
+                             [] {
+                               std::string text = box_citygml("2.0");
+                               return text.replace(text.find("EPSG::28992"), 11, "EPSG::999999");
+                             }(),
+                             "unknown CRS 'urn:ogc:def:crs:EPSG::999999'"}),
     [](const ::testing::TestParamInfo<BadGml>& p) { return std::string(p.param.name); });
 
 TEST(CityModel, FormatIsSniffedFromContent) {

@@ -15,10 +15,16 @@ namespace {
 using bake::Building;
 using bake::ImportReport;
 
-const char* kTransform = R"("transform": {"scale": [0.001, 0.001, 0.001], "translate": [85000, 447500, 0]})";
+const char* kTransform =
+    R"("transform": {"scale": [0.001, 0.001, 0.001], "translate": [85000, 447500, 0]})";
 
 std::string header(const std::string& version, const std::string& crs_member) {
   return R"("version": ")" + version + R"(", )" + crs_member + ", " + kTransform;
+}
+
+// The header most tests use: RD New by its short name.
+std::string rd_header(const std::string& version = "2.0") {
+  return header(version, R"("metadata": {"referenceSystem": "EPSG:28992"})");
 }
 
 struct Imported {
@@ -38,7 +44,8 @@ Imported import_text(const std::string& json, const bake::CityModelOptions& opti
 // Where the box's SW corner lands in the test frame (from the 2.0 file, the reference).
 glm::dvec2 reference_corner() {
   static const glm::dvec2 corner = [] {
-    Imported r = import_text(box_cityjson(header("2.0",
+    Imported r = import_text(box_cityjson(header(
+        "2.0",
         R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/28992"})")));
     glm::dvec2 c(1e300);
     for (const glm::dvec2& p : r.buildings.value()[0].parts[0].footprint.outer) c = glm::min(c, p);
@@ -81,15 +88,20 @@ TEST_P(CityJsonCrsSpelling, GivesTheSameBox) {
 INSTANTIATE_TEST_SUITE_P(
     Versions, CityJsonCrsSpelling,
     ::testing::Values(
-        CrsCase{"v2_0_url", "2.0", R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/28992"})"},
-        CrsCase{"v1_1_url_compound", "1.1", R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/7415"})"},
-        CrsCase{"v1_0_urn", "1.0", R"("metadata": {"referenceSystem": "urn:ogc:def:crs:EPSG::7415"})"},
+        CrsCase{
+            "v2_0_url", "2.0",
+            R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/28992"})"},
+        CrsCase{
+            "v1_1_url_compound", "1.1",
+            R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/7415"})"},
+        CrsCase{"v1_0_urn", "1.0",
+                R"("metadata": {"referenceSystem": "urn:ogc:def:crs:EPSG::7415"})"},
         CrsCase{"v0_8_epsg_number", "0.8", R"("metadata": {"crs": {"epsg": 28992}})"},
         CrsCase{"v0_6_top_level_crs", "0.6", R"("CRS": "EPSG:28992")"}),
     [](const ::testing::TestParamInfo<CrsCase>& p) { return std::string(p.param.name); });
 
 TEST(CityJson, WindingIsNormalisedAndSurfacesFaceOutward) {
-  Imported r = import_text(box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "EPSG:28992"})")));
+  Imported r = import_text(box_cityjson(rd_header()));
   ASSERT_TRUE(r.buildings.ok());
   const Building& b = r.buildings.value()[0];
   // Outward normals: every triangle's normal points away from the box centre.
@@ -114,8 +126,7 @@ TEST(CityJson, HolesAreKeptInFacesAndFootprints) {
     "type": "MultiSurface", "lod": 2,
     "boundaries": [[[0,3,2,1],[4,7,6,5]], [[8,9,10,11],[12,13,14,15]]],
     "semantics": {"surfaces": [{"type": "GroundSurface"}, {"type": "RoofSurface"}], "values": [0, 1]}}]}})";
-  Imported r = import_text(box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "EPSG:28992"})"),
-                                        objects, vertices));
+  Imported r = import_text(box_cityjson(rd_header(), objects, vertices));
   ASSERT_TRUE(r.buildings.ok()) << r.buildings.error().message;
   const Building& b = r.buildings.value()[0];
   ASSERT_EQ(b.parts.size(), 1u);
@@ -125,16 +136,40 @@ TEST(CityJson, HolesAreKeptInFacesAndFootprints) {
   EXPECT_NEAR(b.parts[0].height_m, 5.0, kCurvatureSlack_m);
 }
 
+TEST(CityJson, GroundSemanticsDecideTheFootprint) {
+  // A 10 x 10 ground face wound the wrong way (looking up) under a 12 x 12 overhanging roof:
+  // with semantics the footprint is the ground (100 m^2), without them the faces looking up.
+  const std::string vertices =
+      "[[0,0,0],[10000,0,0],[10000,10000,0],[0,10000,0],"
+      "[-1000,-1000,5000],[11000,-1000,5000],[11000,11000,5000],[-1000,11000,5000]]";
+  const std::string geometry = R"("type": "MultiSurface", "lod": 2,
+      "boundaries": [[[0,1,2,3]], [[4,5,6,7]]])";
+  const std::string semantics =
+      R"(, "semantics": {"surfaces": [{"type": "GroundSurface"}, {"type": "RoofSurface"}],
+                         "values": [0, 1]})";
+  for (const bool with_semantics : {true, false}) {
+    const std::string objects = R"({"eaves": {"type": "Building", "geometry": [{)" + geometry +
+                                (with_semantics ? semantics : "") + "}]}}";
+    Imported r = import_text(box_cityjson(rd_header(), objects, vertices));
+    ASSERT_TRUE(r.buildings.ok()) << r.buildings.error().message;
+    EXPECT_NEAR(footprint_area_m2(r.buildings.value()[0]), with_semantics ? 100.0 : 144.0, 0.05)
+        << (with_semantics ? "with" : "without") << " semantics";
+  }
+}
+
 TEST(CityJson, PartsBelongToTheirBuildingHoweverLinked) {
   // 1.x: "children" on the parent and "parents" on the part; 0.8: only "parent" on the part.
-  const std::string solid = R"([{"type": "Solid", "lod": 1, "boundaries": [[[[0,3,2,1]], [[4,5,6,7]],
+  const std::string solid =
+      R"([{"type": "Solid", "lod": 1, "boundaries": [[[[0,3,2,1]], [[4,5,6,7]],
       [[0,1,5,4]], [[1,2,6,5]], [[2,3,7,6]], [[3,0,4,7]]]]}])";
   const std::string linked_both_ways = R"({"b": {"type": "Building", "children": ["p"]},
-      "p": {"type": "BuildingPart", "parents": ["b"], "geometry": )" + solid + "}}";
+      "p": {"type": "BuildingPart", "parents": ["b"], "geometry": )" +
+                                       solid + "}}";
   const std::string linked_by_parent = R"({"b": {"type": "Building"},
-      "p": {"type": "BuildingPart", "parent": "b", "geometry": )" + solid + "}}";
+      "p": {"type": "BuildingPart", "parent": "b", "geometry": )" +
+                                       solid + "}}";
   for (const std::string& objects : {linked_both_ways, linked_by_parent}) {
-    Imported r = import_text(box_cityjson(header("1.0", R"("metadata": {"referenceSystem": "EPSG:28992"})"), objects));
+    Imported r = import_text(box_cityjson(rd_header("1.0"), objects));
     ASSERT_TRUE(r.buildings.ok()) << r.buildings.error().message;
     ASSERT_EQ(r.buildings->size(), 1u) << objects;
     EXPECT_EQ(r.buildings.value()[0].source_id, "cityjson:b");
@@ -153,8 +188,7 @@ TEST(CityJson, TheHighestLodIsUsed) {
   const std::string objects = R"({"box": {"type": "Building", "geometry": [
     {"type": "Solid", "lod": "1", "boundaries": [[[[0,3,2,1]], [[4,5,6,7]], [[0,1,5,4]], [[1,2,6,5]], [[2,3,7,6]], [[3,0,4,7]]]]},
     {"type": "MultiSurface", "lod": "2.2", "boundaries": [[[8,9,10,11]]]}]}})";
-  Imported r = import_text(box_cityjson(header("1.1", R"("metadata": {"referenceSystem": "EPSG:28992"})"),
-                                        objects, vertices));
+  Imported r = import_text(box_cityjson(rd_header("1.1"), objects, vertices));
   ASSERT_TRUE(r.buildings.ok());
   const Building& b = r.buildings.value()[0];
   EXPECT_EQ(b.surfaces.size(), 2u);
@@ -163,13 +197,13 @@ TEST(CityJson, TheHighestLodIsUsed) {
 
 TEST(CityJson, MissingVertexIndexDropsTheFaceAndNamesIt) {
   // Two buildings; the second's roof names vertex 99 of 8.
-  const std::string objects = R"({"good": {"type": "Building", "geometry": [{"type": "MultiSurface", "lod": 1,
+  const std::string objects =
+      R"({"good": {"type": "Building", "geometry": [{"type": "MultiSurface", "lod": 1,
       "boundaries": [[[0,3,2,1]]]}]},
     "bad": {"type": "Building", "geometry": [{"type": "MultiSurface", "lod": 1,
       "boundaries": [[[4,5,6,99]]]}]}})";
   TempDir dir;
-  const std::string path = dir.write("broken.city.json",
-      box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "EPSG:28992"})"), objects));
+  const std::string path = dir.write("broken.city.json", box_cityjson(rd_header(), objects));
   LocalFrame frame(delft_origin());
   ImportReport report;
   auto buildings = bake::import_cityjson(path, frame, report);
@@ -180,8 +214,9 @@ TEST(CityJson, MissingVertexIndexDropsTheFaceAndNamesIt) {
   EXPECT_EQ(report.get("rejected:building:no_geometry"), 1u);
   ASSERT_GE(report.warnings.size(), 2u);
   EXPECT_EQ(report.warnings[0],
-            path + ": CityObjects[\"bad\"].geometry[0].boundaries[0][0][3]: vertex index 99 out of "
-                   "range (the file has 8 vertices), face dropped");
+            path +
+                ": CityObjects[\"bad\"].geometry[0].boundaries[0][0][3]: vertex index 99 out of "
+                "range (the file has 8 vertices), face dropped");
   EXPECT_EQ(report.warnings[1].find(path + ": cityjson:bad: no usable faces"), 0u);
 }
 
@@ -210,16 +245,30 @@ TEST_P(CityJsonError, NamesFileAndWhat) {
 INSTANTIATE_TEST_SUITE_P(
     BadFiles, CityJsonError,
     ::testing::Values(
-        ErrorCase{"truncated_json", R"({"type": "CityJSON", "version": "2.0", "CityObjects": {)", {},
-                  "invalid JSON: [json.exception.parse_error.101] parse error at line 1, column 56"},
+        ErrorCase{
+            "truncated_json",
+            R"({"type": "CityJSON", "version": "2.0", "CityObjects": {)",
+            {},
+            "invalid JSON: [json.exception.parse_error.101] parse error at line 1, column 56"},
         ErrorCase{"not_cityjson", R"({"type": "FeatureCollection"})", {}, "not CityJSON"},
-        ErrorCase{"future_version", box_cityjson(R"("version": "3.1")"), {},
+        ErrorCase{"future_version",
+                  box_cityjson(R"("version": "3.1")"),
+                  {},
                   "CityJSON version '\"3.1\"' not supported"},
-        ErrorCase{"unknown_crs", box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/999999"})")),
-                  {}, "unknown CRS 'https://www.opengis.net/def/crs/EPSG/0/999999'"},
-        ErrorCase{"gibberish_crs", box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "my own grid"})")),
-                  {}, "unknown CRS 'my own grid'"},
-        ErrorCase{"no_crs", box_cityjson(header("2.0", R"("metadata": {})")), {},
+        ErrorCase{
+            "unknown_crs",
+            box_cityjson(header(
+                "2.0",
+                R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/999999"})")),
+            {},
+            "unknown CRS 'https://www.opengis.net/def/crs/EPSG/0/999999'"},
+        ErrorCase{"gibberish_crs",
+                  box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "my own grid"})")),
+                  {},
+                  "unknown CRS 'my own grid'"},
+        ErrorCase{"no_crs",
+                  box_cityjson(header("2.0", R"("metadata": {})")),
+                  {},
                   "the file names no CRS; give it (berann-bake --citymodel-crs"},
         ErrorCase{"unknown_fallback_crs", box_cityjson(header("2.0", R"("metadata": {})")),
                   bake::CityModelOptions{"EPSG:999999", ""}, "unknown CRS 'EPSG:999999'"}),
@@ -237,19 +286,22 @@ TEST(CityJson, CrsIfMissingAndOverride) {
   const std::string no_crs = box_cityjson(header("0.8", R"("metadata": {})"));
   Imported filled = import_text(no_crs, bake::CityModelOptions{"EPSG:28992", ""});
   ASSERT_TRUE(filled.buildings.ok());
-  EXPECT_NEAR(glm::distance(filled.buildings.value()[0].parts[0].footprint.outer[0],
-                            reference_corner()), 0.0, 20.0);
+  EXPECT_NEAR(
+      glm::distance(filled.buildings.value()[0].parts[0].footprint.outer[0], reference_corner()),
+      0.0, 20.0);
   // Overriding RD New with Belgian Lambert 72 moves the box far from Delft.
-  Imported moved = import_text(box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "EPSG:28992"})")),
-                               bake::CityModelOptions{"", "EPSG:31370"});
+  Imported moved = import_text(box_cityjson(rd_header()), bake::CityModelOptions{"", "EPSG:31370"});
   ASSERT_TRUE(moved.buildings.ok());
   EXPECT_GT(glm::length(moved.buildings.value()[0].parts[0].footprint.outer[0]), 10000.0);
 }
 
 TEST(CityJson, ExtentIsInWgs84AroundTheBox) {
   TempDir dir;
-  const std::string path = dir.write("box.city.json",
-      box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/7415"})")));
+  const std::string path = dir.write(
+      "box.city.json",
+      box_cityjson(header(
+          "2.0",
+          R"("metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/7415"})")));
   auto extent = bake::city_model_extent(path);
   ASSERT_TRUE(extent.ok()) << extent.error().message;
   EXPECT_EQ(extent->crs, "EPSG:7415");

@@ -49,18 +49,20 @@ TEST(Delft, CityJsonGives160Buildings) {
 }
 
 // Unzips the Den Haag tile's two files into `dir` (never into the project).
-bool unzip_den_haag(const std::string& zip, const TempDir& dir, std::string& json,
-                    std::string& gml, std::string& why) {
+bool unzip_den_haag(const std::string& zip, const TempDir& dir, std::string& json, std::string& gml,
+                    std::string& why) {
   for (const auto& [name, out] : {std::pair{std::string("DenHaag/DenHaag_01.json"), &json},
                                   std::pair{std::string("DenHaag/DenHaag_01.xml"), &gml}}) {
-    auto bytes = bake::read_zip_entry(zip, [&](const std::string& e) { return e == name; }, name);
+    auto bytes = bake::read_zip_entry(
+        zip, [&](const std::string& e) { return e == name; }, name);
     if (!bytes) {
       why = bytes.error().message;
       return false;
     }
     *out = dir.path(name.substr(name.find('/') + 1));
     std::ofstream(*out, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+        .write(reinterpret_cast<const char*>(bytes->data()),
+               static_cast<std::streamsize>(bytes->size()));
   }
   return true;
 }
@@ -82,7 +84,8 @@ TEST(DenHaag, CityGmlAndCityJsonFootprintsAgree) {
   auto from_json = bake::import_cityjson(json, frame, json_report);
   ASSERT_FALSE(from_json.ok());
   EXPECT_NE(from_json.error().message.find("names no CRS"), std::string::npos);
-  from_json = bake::import_cityjson(json, frame, json_report, bake::CityModelOptions{"EPSG:28992", ""});
+  from_json =
+      bake::import_cityjson(json, frame, json_report, bake::CityModelOptions{"EPSG:28992", ""});
   ASSERT_TRUE(from_json.ok()) << from_json.error().message;
   auto from_gml = bake::import_citygml(gml, frame, gml_report);
   ASSERT_TRUE(from_gml.ok()) << from_gml.error().message;

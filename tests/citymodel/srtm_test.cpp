@@ -58,7 +58,8 @@ TEST(Srtm, MonacoGridAndMeshCarryNoVoid) {
   BERANN_REQUIRE_DATA(path, "dem/N43E007.hgt.zip");
   LocalFrame frame(GeoPoint{43.7384, 7.4246, 0.0});
   ImportReport report;
-  auto grid = bake::import_srtm(path, frame, glm::dvec2(-3000, -2000), glm::dvec2(3000, 5000), report);
+  auto grid =
+      bake::import_srtm(path, frame, glm::dvec2(-3000, -2000), glm::dvec2(3000, 5000), report);
   ASSERT_TRUE(grid.ok()) << grid.error().message;
   EXPECT_EQ(report.get("dem:sample"), 1201u * 1201u);
   EXPECT_EQ(report.get("dem:void_filled"), 1595u);
@@ -68,7 +69,8 @@ TEST(Srtm, MonacoGridAndMeshCarryNoVoid) {
   EXPECT_NEAR(grid->origin.y + (grid->rows - 1) * grid->spacing_y_m, 5000.0, 1e-6);
   EXPECT_LT(grid->spacing_x_m, 70.0);  // about the tile's 3" east-west spacing (67 m)
   for (const SpotHeight& s : kSpots) {
-    const glm::dvec3 at = frame.to_enu(GeoPoint{s.lat_deg, s.lon_deg, static_cast<double>(s.height_m)});
+    const glm::dvec3 at =
+        frame.to_enu(GeoPoint{s.lat_deg, s.lon_deg, static_cast<double>(s.height_m)});
     EXPECT_NEAR(bake::terrain_height_at(*grid, at.x, at.y), at.z, 10.0) << s.name;
   }
   const Mesh mesh = bake::build_terrain_mesh(*grid, 42);
@@ -85,8 +87,10 @@ std::string plane_tile_bytes(const std::function<bool(int, int)>& is_void) {
   std::string bytes(1201u * 1201u * 2u, '\0');
   for (int row = 0; row < 1201; ++row) {
     for (int col = 0; col < 1201; ++col) {
-      const auto h = static_cast<std::uint16_t>(is_void(row, col) ? bake::kSrtmVoid : row / 4 + col / 2);
-      const std::size_t k = 2u * (static_cast<std::size_t>(row) * 1201u + static_cast<std::size_t>(col));
+      const auto h =
+          static_cast<std::uint16_t>(is_void(row, col) ? bake::kSrtmVoid : row / 4 + col / 2);
+      const std::size_t k =
+          2u * (static_cast<std::size_t>(row) * 1201u + static_cast<std::size_t>(col));
       bytes[k] = static_cast<char>(h >> 8);
       bytes[k + 1] = static_cast<char>(h & 0xFF);
     }
@@ -97,7 +101,9 @@ std::string plane_tile_bytes(const std::function<bool(int, int)>& is_void) {
 TEST(Srtm, VoidFillRecoversASmoothSurface) {
   TempDir dir;
   // A 40 x 40 hole in the middle and a void corner (filled from one side only).
-  const auto hole = [](int r, int c) { return (r >= 500 && r < 540 && c >= 600 && c < 640) || (r < 3 && c < 3); };
+  const auto hole = [](int r, int c) {
+    return (r >= 500 && r < 540 && c >= 600 && c < 640) || (r < 3 && c < 3);
+  };
   const std::string path = dir.write("S12W077.hgt", plane_tile_bytes(hole));
   auto tile = bake::read_srtm_tile(path);
   ASSERT_TRUE(tile.ok()) << tile.error().message;
@@ -108,11 +114,14 @@ TEST(Srtm, VoidFillRecoversASmoothSurface) {
   for (int r = 0; r < 1201; ++r)
     for (int c = 0; c < 1201; ++c)
       if (hole(r, c))
-        worst = std::max(worst, std::abs(static_cast<double>(tile->filled_m[static_cast<std::size_t>(r) * 1201 + c]) -
-                                         (r / 4.0 + c / 2.0)));
+        worst = std::max(
+            worst,
+            std::abs(static_cast<double>(tile->filled_m[static_cast<std::size_t>(r) * 1201 + c]) -
+                     (r / 4.0 + c / 2.0)));
   // The relaxation reproduces a plane (harmonic) up to the integer steps of the samples.
   EXPECT_LT(worst, 1.5);
-  EXPECT_EQ(bake::srtm_sample(*tile, -12.0 + 1.0 - 520.0 / 1200.0, -77.0 + 620.0 / 1200.0), bake::kSrtmVoid);
+  EXPECT_EQ(bake::srtm_sample(*tile, -12.0 + 1.0 - 520.0 / 1200.0, -77.0 + 620.0 / 1200.0),
+            bake::kSrtmVoid);
 }
 
 struct BadDem {
@@ -163,11 +172,13 @@ TEST(Srtm, OtherErrorsNameTheFile) {
   const std::string not_zip = dir.write("N43E007.hgt.zip", "not a zip");
   auto b = bake::read_srtm_tile(not_zip);
   ASSERT_FALSE(b.ok());
-  EXPECT_EQ(b.error().message, "cannot open " + not_zip + " as a zip archive (missing or not a zip)");
+  EXPECT_EQ(b.error().message,
+            "cannot open " + not_zip + " as a zip archive (missing or not a zip)");
 
   auto c = bake::import_srtm(void_path, frame, glm::dvec2(0), glm::dvec2(0, 10), report);
   ASSERT_FALSE(c.ok());
-  EXPECT_EQ(c.error().message, void_path + ": empty terrain extent (max_enu must exceed min_enu on both axes)");
+  EXPECT_EQ(c.error().message,
+            void_path + ": empty terrain extent (max_enu must exceed min_enu on both axes)");
 }
 
 TEST(Srtm, ZipWithoutHgtIsAnError) {

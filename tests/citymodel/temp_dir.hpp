@@ -2,11 +2,11 @@
 // real data); removed with everything in it when the test ends.
 #pragma once
 
+#include <unistd.h>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace berann::test {
 

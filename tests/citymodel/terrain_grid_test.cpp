@@ -18,7 +18,8 @@ bake::TerrainGrid plane_grid() {
   g.rows = 3;
   for (int j = 0; j < g.rows; ++j)
     for (int i = 0; i < g.columns; ++i)
-      g.heights_m.push_back(static_cast<float>(2.0 * (g.origin.x + i * 5.0) + 3.0 * (g.origin.y + j * 10.0) + 5.0));
+      g.heights_m.push_back(
+          static_cast<float>(2.0 * (g.origin.x + i * 5.0) + 3.0 * (g.origin.y + j * 10.0) + 5.0));
   return g;
 }
 
@@ -29,12 +30,12 @@ struct HeightCase {
 TEST(TerrainGrid, BilinearInsideClampedOutside) {
   const bake::TerrainGrid g = plane_grid();
   const HeightCase cases[] = {
-      {10.0, 20.0, 2 * 10.0 + 3 * 20.0 + 5},   // first sample
-      {12.5, 27.0, 2 * 12.5 + 3 * 27.0 + 5},   // inside a cell: a plane is exact
-      {25.0, 40.0, 2 * 25.0 + 3 * 40.0 + 5},   // last sample
-      {0.0, 30.0, 2 * 10.0 + 3 * 30.0 + 5},    // west of the grid: its west edge
-      {100.0, 100.0, 2 * 25.0 + 3 * 40.0 + 5}, // beyond the NE corner
-      {17.0, -5.0, 2 * 17.0 + 3 * 20.0 + 5},   // south of the grid
+      {10.0, 20.0, 2 * 10.0 + 3 * 20.0 + 5},    // first sample
+      {12.5, 27.0, 2 * 12.5 + 3 * 27.0 + 5},    // inside a cell: a plane is exact
+      {25.0, 40.0, 2 * 25.0 + 3 * 40.0 + 5},    // last sample
+      {0.0, 30.0, 2 * 10.0 + 3 * 30.0 + 5},     // west of the grid: its west edge
+      {100.0, 100.0, 2 * 25.0 + 3 * 40.0 + 5},  // beyond the NE corner
+      {17.0, -5.0, 2 * 17.0 + 3 * 20.0 + 5},    // south of the grid
   };
   for (const HeightCase& c : cases)
     EXPECT_NEAR(bake::terrain_height_at(g, c.x, c.y), c.expected, 1e-4) << c.x << ", " << c.y;

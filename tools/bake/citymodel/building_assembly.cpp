@@ -33,7 +33,8 @@ Ring3 clean_ring(const Ring3& ring) {
   for (const glm::dvec3& p : ring) {
     if (out.empty() || glm::dot(p - out.back(), p - out.back()) > kMinStep2) out.push_back(p);
   }
-  while (out.size() > 1 && glm::dot(out.front() - out.back(), out.front() - out.back()) <= kMinStep2)
+  while (out.size() > 1 &&
+         glm::dot(out.front() - out.back(), out.front() - out.back()) <= kMinStep2)
     out.pop_back();
   return out;
 }
@@ -67,7 +68,8 @@ std::vector<Polygon> footprint_polygons(const std::vector<const Face3*>& faces) 
   std::vector<Polygon> merged;
   for (Polygon& p : clip::to_polygons(tree)) {
     if (std::abs(signed_area(p.outer)) < kMinFootprintArea_m2) continue;
-    std::erase_if(p.holes, [](const Ring& h) { return std::abs(signed_area(h)) < kMinFootprintArea_m2; });
+    std::erase_if(p.holes,
+                  [](const Ring& h) { return std::abs(signed_area(h)) < kMinFootprintArea_m2; });
     merged.push_back(std::move(p));
   }
   return merged;

@@ -34,6 +34,8 @@ Result<SourceBounds> cityjson_bounds(const std::string& path, const CityModelOpt
 Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options);
 
 // "Building", "BuildingPart": the CityJSON/CityGML type names of what the importers keep.
-inline std::string skipped_key(const std::string& type) { return "skipped:" + type; }
+inline std::string skipped_key(const std::string& type) {
+  return "skipped:" + type;
+}
 
 }  // namespace berann::bake

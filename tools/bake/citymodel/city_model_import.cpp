@@ -12,8 +12,9 @@ Result<std::string> resolve_crs(const std::string& declared, const std::string& 
   if (!options.crs_override.empty()) return options.crs_override;
   if (!declared.empty()) return declared;
   if (!options.crs_if_missing.empty()) return options.crs_if_missing;
-  return Error{path + ": the file names no CRS; give it (berann-bake --citymodel-crs EPSG:28992, "
-                      "CityModelOptions::crs_if_missing)"};
+  return Error{path +
+               ": the file names no CRS; give it (berann-bake --citymodel-crs EPSG:28992, "
+               "CityModelOptions::crs_if_missing)"};
 }
 
 Result<Reprojector> make_reprojector(const std::string& declared, const std::string& path,
@@ -36,9 +37,9 @@ Result<GeoExtent> extent_from_bounds(const SourceBounds& bounds, const std::stri
   extent.max_alt_m = bounds.max.z;
   for (double fx : {0.0, 0.5, 1.0}) {
     for (double fy : {0.0, 0.5, 1.0}) {
-      const GeoPoint p = transform->to_wgs84(bounds.min.x + fx * (bounds.max.x - bounds.min.x),
-                                             bounds.min.y + fy * (bounds.max.y - bounds.min.y),
-                                             bounds.min.z);
+      const GeoPoint p =
+          transform->to_wgs84(bounds.min.x + fx * (bounds.max.x - bounds.min.x),
+                              bounds.min.y + fy * (bounds.max.y - bounds.min.y), bounds.min.z);
       if (!validate(p).ok())
         return Error{path + ": extent corner (" + std::to_string(bounds.min.x) + ", " +
                      std::to_string(bounds.min.y) + ") does not transform from " + extent.crs +
@@ -75,9 +76,12 @@ Result<std::vector<Building>> import_city_model(const std::string& path, const L
                                                 ImportReport& report,
                                                 const CityModelOptions& options) {
   switch (sniff(path)) {
-    case Format::cityjson: return import_cityjson(path, frame, report, options);
-    case Format::citygml: return import_citygml(path, frame, report, options);
-    case Format::unknown: break;
+    case Format::cityjson:
+      return import_cityjson(path, frame, report, options);
+    case Format::citygml:
+      return import_citygml(path, frame, report, options);
+    case Format::unknown:
+      break;
   }
   return unknown_format(path);
 }
@@ -85,9 +89,14 @@ Result<std::vector<Building>> import_city_model(const std::string& path, const L
 Result<GeoExtent> city_model_extent(const std::string& path, const CityModelOptions& options) {
   Result<SourceBounds> bounds = Error{};
   switch (sniff(path)) {
-    case Format::cityjson: bounds = cityjson_bounds(path, options); break;
-    case Format::citygml: bounds = citygml_bounds(path, options); break;
-    case Format::unknown: return unknown_format(path);
+    case Format::cityjson:
+      bounds = cityjson_bounds(path, options);
+      break;
+    case Format::citygml:
+      bounds = citygml_bounds(path, options);
+      break;
+    case Format::unknown:
+      return unknown_format(path);
   }
   if (!bounds) return bounds.error();
   return extent_from_bounds(*bounds, path);

@@ -68,8 +68,8 @@ struct LoadedModel {
 Status check_citygml_xml(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot open " + path};
-  std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreateNS(nullptr, ' '),
-                                                                      &XML_ParserFree);
+  std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(
+      XML_ParserCreateNS(nullptr, ' '), &XML_ParserFree);
   std::string root;
   XML_SetUserData(parser.get(), &root);
   XML_SetStartElementHandler(parser.get(), [](void* data, const XML_Char* name, const XML_Char**) {
@@ -98,7 +98,7 @@ Status check_citygml_xml(const std::string& path) {
 Result<LoadedModel> load_citygml(const std::string& path) {
   if (Status xml = check_citygml_xml(path); !xml) return xml.error();
   citygml::ParserParams params;
-  params.tesselate = false;   // we triangulate ourselves, the same way as CityJSON
+  params.tesselate = false;    // we triangulate ourselves, the same way as CityJSON
   params.keepVertices = true;  // keep the rings (outer and holes)
   params.optimize = false;
   auto logger = std::make_shared<CapturingLogger>();
@@ -156,29 +156,26 @@ bool is_boundary_surface(CityObjectType t) {
     case CityObjectType::COT_GroundSurface:
     case CityObjectType::COT_ClosureSurface:
     case CityObjectType::COT_OuterCeilingSurface:
-    case CityObjectType::COT_OuterFloorSurface: return true;
-    default: return false;
-  }
-}
-
-SurfaceKind kind_of(CityObjectType t) {
-  switch (t) {
-    case CityObjectType::COT_GroundSurface:
-    case CityObjectType::COT_OuterFloorSurface: return SurfaceKind::ground;
-    case CityObjectType::COT_RoofSurface: return SurfaceKind::roof;
-    case CityObjectType::COT_WallSurface: return SurfaceKind::wall;
-    default: return SurfaceKind::other;
+    case CityObjectType::COT_OuterFloorSurface:
+      return true;
+    default:
+      return false;
   }
 }
 
 SurfaceKind kind_of(citygml::Geometry::GeometryType t) {
   using G = citygml::Geometry::GeometryType;
   switch (t) {
-    case G::GT_Ground: return SurfaceKind::ground;
-    case G::GT_Roof: return SurfaceKind::roof;
-    case G::GT_Wall: return SurfaceKind::wall;
-    case G::GT_Unknown: return SurfaceKind::unknown;
-    default: return SurfaceKind::other;
+    case G::GT_Ground:
+      return SurfaceKind::ground;
+    case G::GT_Roof:
+      return SurfaceKind::roof;
+    case G::GT_Wall:
+      return SurfaceKind::wall;
+    case G::GT_Unknown:
+      return SurfaceKind::unknown;
+    default:
+      return SurfaceKind::other;
   }
 }
 
@@ -198,7 +195,8 @@ void for_each_own_polygon(const citygml::CityObject& object, SurfaceKind kind, c
     for_each_polygon(object.getGeometry(i), kind, fn);
   for (unsigned i = 0; i < object.getChildCityObjectsCount(); ++i) {
     const citygml::CityObject& child = object.getChildCityObject(i);
-    if (is_boundary_surface(child.getType())) for_each_own_polygon(child, kind_of(child.getType()), fn);
+    if (is_boundary_surface(child.getType()))
+      for_each_own_polygon(child, surface_kind_from_name(child.getTypeAsString()), fn);
   }
 }
 
@@ -362,7 +360,8 @@ Result<std::vector<Building>> import_citygml(const std::string& path, const Loca
       report.count(skipped_key(root->getTypeAsString()));
       continue;
     }
-    if (std::optional<Building> b = assemble_building(reader.read(*root), path, triangulator, report))
+    if (std::optional<Building> b =
+            assemble_building(reader.read(*root), path, triangulator, report))
       buildings.push_back(std::move(*b));
   }
   return buildings;

@@ -105,8 +105,7 @@ double lod_value(const json& geometry) {
 // Walks one geometry's boundaries into SourceFaces.
 class GeometryReader {
  public:
-  GeometryReader(const std::string& path, const std::vector<glm::dvec3>& enu,
-                 ImportReport& report)
+  GeometryReader(const std::string& path, const std::vector<glm::dvec3>& enu, ImportReport& report)
       : path_(path), enu_(enu), report_(report) {}
 
   // Appends the faces of `geometry` (a member of CityObjects[id].geometry[index]).
@@ -114,9 +113,12 @@ class GeometryReader {
     where_ = where;
     const std::string type = geometry.value("type", "");
     int depth = 0;  // array levels above a surface
-    if (type == "MultiSurface" || type == "CompositeSurface") depth = 1;
-    else if (type == "Solid") depth = 2;
-    else if (type == "MultiSolid" || type == "CompositeSolid") depth = 3;
+    if (type == "MultiSurface" || type == "CompositeSurface")
+      depth = 1;
+    else if (type == "Solid")
+      depth = 2;
+    else if (type == "MultiSolid" || type == "CompositeSolid")
+      depth = 3;
     else {
       report_.count(skipped_key("geometry:" + (type.empty() ? std::string("untyped") : type)));
       return;
@@ -150,15 +152,15 @@ class GeometryReader {
       return;
     }
     for (std::size_t i = 0; i < node.size(); ++i) {
-      const json* sub = values != nullptr && values->is_array() && i < values->size()
-                            ? &(*values)[i]
-                            : nullptr;
+      const json* sub =
+          values != nullptr && values->is_array() && i < values->size() ? &(*values)[i] : nullptr;
       const std::string sub_at = at + "[" + std::to_string(i) + "]";
       if (depth > 1) {
         walk(node[i], sub, depth - 1, sub_at, out);
       } else {
         SurfaceKind kind = SurfaceKind::unknown;
-        if (sub != nullptr && sub->is_number_unsigned() && sub->get<std::size_t>() < semantic_types_.size())
+        if (sub != nullptr && sub->is_number_unsigned() &&
+            sub->get<std::size_t>() < semantic_types_.size())
           kind = surface_kind_from_name(semantic_types_[sub->get<std::size_t>()]);
         surface(node[i], kind, sub_at, out);
       }
@@ -176,8 +178,8 @@ class GeometryReader {
       if (!index.is_number_unsigned() || index.get<std::size_t>() >= enu_.size()) {
         report_.count("rejected:face:bad_vertex_index");
         report_.warn(path_ + ": " + at + "[" + std::to_string(k) + "]: vertex index " +
-                     index.dump() + " out of range (the file has " +
-                     std::to_string(enu_.size()) + " vertices), face dropped");
+                     index.dump() + " out of range (the file has " + std::to_string(enu_.size()) +
+                     " vertices), face dropped");
         return false;
       }
       const glm::dvec3& p = enu_[index.get<std::size_t>()];
@@ -225,7 +227,8 @@ SourcePart read_part(const std::string& id, const json& object, GeometryReader& 
   const json& geometries = object["geometry"];
   double best = -1.0;
   for (const json& g : geometries)
-    if (g.is_object() && g.value("type", "") != "GeometryInstance") best = std::max(best, lod_value(g));
+    if (g.is_object() && g.value("type", "") != "GeometryInstance")
+      best = std::max(best, lod_value(g));
   for (std::size_t i = 0; i < geometries.size(); ++i) {
     const json& g = geometries[i];
     if (!g.is_object()) continue;
@@ -243,8 +246,10 @@ std::map<std::string, std::string> scalar_attributes(const json& object, std::st
   std::map<std::string, std::string> tags;
   if (!object.contains("attributes") || !object["attributes"].is_object()) return tags;
   for (const auto& [key, value] : object["attributes"].items()) {
-    if (value.is_string()) tags[key] = value.get<std::string>();
-    else if (value.is_number() || value.is_boolean()) tags[key] = value.dump();
+    if (value.is_string())
+      tags[key] = value.get<std::string>();
+    else if (value.is_number() || value.is_boolean())
+      tags[key] = value.dump();
   }
   if (auto it = tags.find("name"); it != tags.end()) name = it->second;
   return tags;
@@ -261,7 +266,9 @@ std::vector<std::string> id_list(const json& object, const char* key) {
   return ids;
 }
 
-bool is_building_part(const json& o) { return o.is_object() && o.value("type", "") == "BuildingPart"; }
+bool is_building_part(const json& o) {
+  return o.is_object() && o.value("type", "") == "BuildingPart";
+}
 
 }  // namespace
 
@@ -351,7 +358,8 @@ Result<std::vector<Building>> import_cityjson(const std::string& path, const Loc
     SourcePart own = read_part(id, object, reader);
     if (!own.faces.empty()) source.parts.push_back(std::move(own));
     add_parts(id_list(object, "children"), source);
-    if (auto it = parts_by_parent.find(id); it != parts_by_parent.end()) add_parts(it->second, source);
+    if (auto it = parts_by_parent.find(id); it != parts_by_parent.end())
+      add_parts(it->second, source);
     if (std::optional<Building> b = assemble_building(source, path, triangulator, report))
       buildings.push_back(std::move(*b));
   }

@@ -11,8 +11,7 @@ namespace berann::bake {
 
 std::string normalize_crs_name(const std::string& crs) {
   // "EPSG/0/7415" (OGC URL), "EPSG::7415" / "EPSG:7415" (URN, short form).
-  static const std::regex epsg(R"(EPSG(?:/[0-9.]+/|::?|:[0-9.]+:)([0-9]+)\s*$)",
-                               std::regex::icase);
+  static const std::regex epsg(R"(EPSG(?:/[0-9.]+/|::?|:[0-9.]+:)([0-9]+)\s*$)", std::regex::icase);
   std::smatch m;
   if (std::regex_search(crs, m, epsg)) return "EPSG:" + m[1].str();
   return crs;
@@ -65,8 +64,7 @@ Result<CrsTransform> CrsTransform::create(const std::string& crs) {
   PjPtr target(proj_create(ctx, "EPSG:4326"));
   if (!target) return Error{"PROJ: EPSG:4326 unavailable (is proj.db installed?)"};
   PjPtr raw(proj_create_crs_to_crs_from_pj(ctx, source.get(), target.get(), nullptr, nullptr));
-  if (!raw)
-    return Error{"CRS '" + crs + "': no transformation to WGS84: " + proj_reason(ctx)};
+  if (!raw) return Error{"CRS '" + crs + "': no transformation to WGS84: " + proj_reason(ctx)};
   impl->transform.reset(proj_normalize_for_visualization(ctx, raw.get()));  // lon, lat order
   if (!impl->transform) return Error{"CRS '" + crs + "': " + proj_reason(ctx)};
   return CrsTransform(std::move(impl), name);

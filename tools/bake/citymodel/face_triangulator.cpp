@@ -55,7 +55,9 @@ FaceTriangulator::FaceTriangulator() : tess_(gluNewTess()) {
   gluTessProperty(tess_, GLU_TESS_WINDING_RULE, GLU_TESS_WINDING_ODD);
 }
 
-FaceTriangulator::~FaceTriangulator() { gluDeleteTess(tess_); }
+FaceTriangulator::~FaceTriangulator() {
+  gluDeleteTess(tess_);
+}
 
 bool FaceTriangulator::triangulate(const Face3& face, std::vector<Triangle>& out) {
   const glm::dvec3 normal = newell_normal(face.outer);

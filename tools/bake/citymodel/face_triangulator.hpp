@@ -41,7 +41,7 @@ class FaceTriangulator {
  private:
   friend struct TessCallbacks;
   GLUtesselator* tess_ = nullptr;
-  std::deque<glm::dvec3> vertices_;  // stable addresses handed to GLU
+  std::deque<glm::dvec3> vertices_;         // stable addresses handed to GLU
   std::vector<const glm::dvec3*> corners_;  // the current face's triangle corners
   bool failed_ = false;
 };

@@ -90,8 +90,10 @@ void fill_voids(SrtmTile& t) {
           weight += w;
         }
       }
-      if (weight > 0.0) layer.emplace_back(k, static_cast<float>(sum / weight));
-      else next.push_back(k);
+      if (weight > 0.0)
+        layer.emplace_back(k, static_cast<float>(sum / weight));
+      else
+        next.push_back(k);
     }
     if (layer.empty()) break;  // cannot happen while one valid sample exists
     for (const auto& [k, h] : layer) {
@@ -152,9 +154,10 @@ Result<SrtmTile> read_srtm_tile(const std::string& path) {
   } else if (bytes.size() == kSrtm1Bytes) {
     tile.samples = 3601;
   } else {
-    return Error{path + (file_name != std::filesystem::path(path).filename().string()
-                             ? " (" + file_name + ")"
-                             : std::string()) +
+    return Error{path +
+                 (file_name != std::filesystem::path(path).filename().string()
+                      ? " (" + file_name + ")"
+                      : std::string()) +
                  ": " + std::to_string(bytes.size()) +
                  " bytes is not an SRTM tile (expected 2884802 bytes for SRTM3 1201x1201 or "
                  "25934402 for SRTM1 3601x3601)"};
@@ -174,10 +177,10 @@ Result<SrtmTile> read_srtm_tile(const std::string& path) {
 }
 
 std::int16_t srtm_sample(const SrtmTile& tile, double lat_deg, double lon_deg) {
-  const int row = std::clamp(static_cast<int>(std::lround(fractional_row(tile, lat_deg))), 0,
-                             tile.samples - 1);
-  const int col = std::clamp(static_cast<int>(std::lround(fractional_col(tile, lon_deg))), 0,
-                             tile.samples - 1);
+  const int row =
+      std::clamp(static_cast<int>(std::lround(fractional_row(tile, lat_deg))), 0, tile.samples - 1);
+  const int col =
+      std::clamp(static_cast<int>(std::lround(fractional_col(tile, lon_deg))), 0, tile.samples - 1);
   return tile.raw[index_of(tile, row, col)];
 }
 
@@ -188,7 +191,9 @@ double srtm_height_at(const SrtmTile& tile, double lat_deg, double lon_deg) {
   const int r0 = std::min(static_cast<int>(r), tile.samples - 2);
   const int c0 = std::min(static_cast<int>(c), tile.samples - 2);
   const double fr = r - r0, fc = c - c0;
-  auto h = [&](int row, int col) { return static_cast<double>(tile.filled_m[index_of(tile, row, col)]); };
+  auto h = [&](int row, int col) {
+    return static_cast<double>(tile.filled_m[index_of(tile, row, col)]);
+  };
   return (h(r0, c0) * (1.0 - fc) + h(r0, c0 + 1) * fc) * (1.0 - fr) +
          (h(r0 + 1, c0) * (1.0 - fc) + h(r0 + 1, c0 + 1) * fc) * fr;
 }
@@ -216,7 +221,8 @@ Result<TerrainGrid> import_srtm(const std::string& path, const LocalFrame& frame
   grid.rows = std::max(2, static_cast<int>(std::ceil((max_enu.y - min_enu.y) / spacing)) + 1);
   grid.spacing_x_m = (max_enu.x - min_enu.x) / (grid.columns - 1);
   grid.spacing_y_m = (max_enu.y - min_enu.y) / (grid.rows - 1);
-  grid.heights_m.resize(static_cast<std::size_t>(grid.columns) * static_cast<std::size_t>(grid.rows));
+  grid.heights_m.resize(static_cast<std::size_t>(grid.columns) *
+                        static_cast<std::size_t>(grid.rows));
 
   std::size_t outside = 0;
   for (int j = 0; j < grid.rows; ++j) {

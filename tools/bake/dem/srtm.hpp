@@ -25,10 +25,10 @@ namespace berann::bake {
 inline constexpr std::int16_t kSrtmVoid = -32768;
 
 struct SrtmTile {
-  std::string name;        // "N43E007"
-  int south_lat_deg = 0;   // SW corner
+  std::string name;       // "N43E007"
+  int south_lat_deg = 0;  // SW corner
   int west_lon_deg = 0;
-  int samples = 0;         // per row and per column: 1201 (3") or 3601 (1")
+  int samples = 0;                // per row and per column: 1201 (3") or 3601 (1")
   std::vector<std::int16_t> raw;  // as in the file, voids included; row 0 = north edge
   std::vector<float> filled_m;    // the same samples, voids filled
   std::size_t void_count = 0;

@@ -50,10 +50,11 @@ Mesh build_terrain_mesh(const TerrainGrid& grid, std::uint32_t feature_id) {
       const double dy = (j1 - j0) * grid.spacing_y_m;
       const double dzdx = dx > 0.0 ? (at(grid, i1, j) - at(grid, i0, j)) / dx : 0.0;
       const double dzdy = dy > 0.0 ? (at(grid, i, j1) - at(grid, i, j0)) / dy : 0.0;
-      MeshVertex& vertex = mesh.vertices[static_cast<std::size_t>(j) * cols + static_cast<std::size_t>(i)];
-      vertex.position = glm::vec3(static_cast<float>(i * grid.spacing_x_m),
-                                  static_cast<float>(j * grid.spacing_y_m),
-                                  static_cast<float>(at(grid, i, j)));
+      MeshVertex& vertex =
+          mesh.vertices[static_cast<std::size_t>(j) * cols + static_cast<std::size_t>(i)];
+      vertex.position =
+          glm::vec3(static_cast<float>(i * grid.spacing_x_m),
+                    static_cast<float>(j * grid.spacing_y_m), static_cast<float>(at(grid, i, j)));
       vertex.normal = glm::vec3(glm::normalize(glm::dvec3(-dzdx, -dzdy, 1.0)));
       vertex.feature_id = feature_id;
       vertex.feature_class = static_cast<std::uint8_t>(FeatureClass::terrain);
@@ -64,9 +65,9 @@ Mesh build_terrain_mesh(const TerrainGrid& grid, std::uint32_t feature_id) {
   for (std::size_t j = 0; j + 1 < rows; ++j) {
     for (std::size_t i = 0; i + 1 < cols; ++i) {
       const auto a = static_cast<std::uint32_t>(j * cols + i);  // (i, j)
-      const auto b = a + 1;                                       // (i + 1, j)
-      const auto c = static_cast<std::uint32_t>(a + cols);        // (i, j + 1)
-      const auto d = c + 1;                                       // (i + 1, j + 1)
+      const auto b = a + 1;                                     // (i + 1, j)
+      const auto c = static_cast<std::uint32_t>(a + cols);      // (i, j + 1)
+      const auto d = c + 1;                                     // (i + 1, j + 1)
       mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, c});
     }
   }

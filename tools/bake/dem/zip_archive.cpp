@@ -72,7 +72,8 @@ Result<std::vector<std::uint8_t>> read_zip_entry(
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(chosen.size_bytes));
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const unsigned chunk = static_cast<unsigned>(std::min<std::size_t>(bytes.size() - done, 1u << 20));
+    const unsigned chunk =
+        static_cast<unsigned>(std::min<std::size_t>(bytes.size() - done, 1u << 20));
     const int n = unzReadCurrentFile(zip->get(), bytes.data() + done, chunk);
     if (n <= 0) break;
     done += static_cast<std::size_t>(n);

@@ -13,7 +13,7 @@
 namespace berann::bake {
 
 struct ZipEntry {
-  std::string name;  // path inside the archive, '/' separated
+  std::string name;              // path inside the archive, '/' separated
   std::uint64_t size_bytes = 0;  // uncompressed
 };
 
