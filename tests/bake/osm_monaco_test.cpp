@@ -13,6 +13,7 @@
 #include <osmium/visitor.hpp>
 
 #include "bake/geometry/polygon_math.hpp"
+#include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
 #include "bake/osm/osm_tags.hpp"
 #include "bake/scene/scene_builder.hpp"
@@ -180,6 +181,31 @@ TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
     ++checked;
   }
   EXPECT_GT(checked, 1000u);
+}
+
+// The coastline crosses the extract: the port is sea, the palace on its rock is not.
+TEST_F(Monaco, SeaWhereTheCoastlineCrossesTheExtract) {
+  ImportReport report;
+  auto imported = import_osm(path_, *frame_, report);
+  ASSERT_TRUE(imported.ok());
+  ASSERT_FALSE(imported->coastlines.empty());
+  Bounds2 extent;
+  for (const Street& s : imported->model.streets) {
+    for (const auto& p : s.centerline) extent.add(p);
+  }
+  const auto sea = sea_polygons(imported->coastlines, extent, report);
+  ASSERT_FALSE(sea.empty());
+  auto in_sea = [&](double lat, double lon) {
+    const glm::dvec3 p = frame_->to_enu({lat, lon, 0.0});
+    for (const Polygon& poly : sea) {
+      if (point_in_polygon(poly, {p.x, p.y})) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(in_sea(43.73500, 7.42400)) << "Port Hercule";
+  EXPECT_TRUE(in_sea(43.7300, 7.4350)) << "open sea south-east of the port";
+  EXPECT_FALSE(in_sea(43.73146, 7.42010)) << "Prince's Palace";
+  EXPECT_FALSE(in_sea(43.7396, 7.4275)) << "Monte Carlo, inland";
 }
 
 TEST(OsmImport, TruncatedPbfIsAnErrorNamingTheFile) {

@@ -8,6 +8,7 @@
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/labels/glyph_atlas.hpp"
+#include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
 #include "bake/scene/scene_builder.hpp"
 #include "core/file_io.hpp"
@@ -114,6 +115,15 @@ Result<BakeResult> bake(const BakeInputs& in) {
   auto imported = import_osm(in.osm_path, frame, report);
   if (!imported.ok()) return imported.error();
   CityModel model = std::move(imported->model);
+  // The sea, where coastlines cross the data's extent.
+  for (Polygon& p : sea_polygons(imported->coastlines, model_bounds(model), report)) {
+    Area sea;
+    sea.source_id = "osm:coastline";
+    sea.feature_class = FeatureClass::water;
+    sea.kind = "sea";
+    sea.polygon = std::move(p);
+    model.areas.push_back(std::move(sea));
+  }
   progress("osm", 1.0);
 
   if (!in.city_model_paths.empty()) {
