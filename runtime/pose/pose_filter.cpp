@@ -68,6 +68,9 @@ void PoseFilter::predict(double dt) {
     const double h = std::fmin(dt, kMaxStep_s);
     dt -= h;
     const double v = x_[V];
+    // Unobserved (no odometry lately), yaw rate relaxes to zero: a Gauss-Markov process, so a
+    // GNSS-only filter does not spiral through an outage on the last turn's yaw rate.
+    if (t_s_ - last_odometry_t_s_ > 0.5) x_[W] *= std::exp(-h / config_.yaw_rate_tau_s);
     // Process noise on the odometry states in every mode.
     P_[V][V] += config_.accel_sigma_mps2 * config_.accel_sigma_mps2 * h;
     P_[W][W] += config_.yaw_accel_sigma_rps2 * config_.yaw_accel_sigma_rps2 * h;
@@ -292,6 +295,7 @@ void PoseFilter::odometry(double t_s, double speed_mps, double speed_sigma, doub
     const double y[1] = {yaw_rate_rps - x_[W]};
     (void)update(y, H, R, 1, 0.0);
   }
+  last_odometry_t_s_ = t_s;
   ++counts_.odometry_used;
 }
 

@@ -35,9 +35,10 @@ struct PoseFilterConfig {
   double outage_s = 2.0;              // no accepted fix for longer: dead_reckoning
   double max_speed_mps = 90.0;        // above (324 km/h) a value is absurd: rejected
   double max_yaw_rate_rps = 2.0;
-  double clock_jump_s = 30.0;         // a forward step longer than this is a clock jump
+  double clock_jump_s = 120.0;        // a forward step longer than this is a clock jump
   double out_of_order_tolerance_s = 1.0;  // further back than this is a backward clock jump
   double reset_after_rejected_s = 5.0;    // a fix stream rejected this long re-anchors the filter
+  double yaw_rate_tau_s = 3.0;            // without odometry, yaw rate decays with this time constant
   bool use_can = true;                    // false: GNSS-only (a benchmark baseline)
 };
 
@@ -103,6 +104,7 @@ class PoseFilter {
   double last_fix_t_s_ = -1e300;
   double last_accepted_fix_t_s_ = -1e300;
   double first_rejected_t_s_ = -1.0;
+  double last_odometry_t_s_ = -1e300;
   bool reversing_ = false;
   PoseFilterCounts counts_;
 };

@@ -117,7 +117,12 @@ void PoseSession::on_gpio(const GpioEvent& e) {
 }
 
 const PoseEstimate& PoseSession::advance_to(double t_s) {
-  PoseFilter ahead = filter_;  // a copy: display-time prediction must not move the filter
+  // Display-time prediction runs on a copy, so a measurement stamped a little before t_s
+  // (live input latency) is still taken. In a long silence (an outage without CAN) the filter
+  // itself follows to kLag_s behind, so each call predicts at most that far.
+  constexpr double kLag_s = 0.5;
+  if (std::isfinite(t_s) && t_s - filter_.state().t_s > 2.0 * kLag_s) filter_.predict_to(t_s - kLag_s);
+  PoseFilter ahead = filter_;
   ahead.predict_to(t_s);
   const FilterState st = ahead.state();
   PoseEstimate& e = estimate_;

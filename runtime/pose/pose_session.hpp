@@ -45,11 +45,14 @@ struct PoseEstimate {
   bool reversing = false;
   bool night = false;
   std::uint32_t view_presses = 0;
-  RouteProgress route;  // route.pos_enu / route.heading_rad: what to display
+  RouteProgress route;  // the route match and progress (route.matched, s_m, next turn, ...)
 
   bool valid() const { return status != PoseStatus::no_fix; }
+  // What to display: the position snapped onto the route when matched. The heading stays the
+  // filter's (smoother and more accurate than a route tangent through a corner; see
+  // docs/pose.md for the measurement); route.heading_rad has the route's own direction.
   glm::dvec2 display_pos_enu() const { return route.matched ? route.pos_enu : pos_enu; }
-  double display_heading_rad() const { return route.matched ? route.heading_rad : heading_rad; }
+  double display_heading_rad() const { return heading_rad; }
 };
 
 struct PoseSessionCounts {

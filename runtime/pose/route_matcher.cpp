@@ -104,7 +104,10 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
     const glm::dvec2 a = route_.pos_enu[i];
     const glm::dvec2 ab = route_.pos_enu[i + 1] - a;
     p.pos_enu = a + c.t * ab;
-    p.heading_rad = direction(i);
+    // The tangent over a chord of +-tangent_half_m: smooth through vertices, as a car turns.
+    const glm::dvec2 chord = point_at(route_, s_m_ + config_.tangent_half_m) -
+                             point_at(route_, s_m_ - config_.tangent_half_m);
+    p.heading_rad = glm::length(chord) > 1e-6 ? std::atan2(chord.y, chord.x) : direction(i);
     const glm::dvec2 rel = pos - p.pos_enu;
     p.lateral_m = (ab.x * rel.y - ab.y * rel.x) / std::max(glm::length(ab), 1e-9);
   }

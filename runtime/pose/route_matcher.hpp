@@ -24,6 +24,7 @@ struct RouteMatcherConfig {
   double turn_min_angle_rad = 0.5;     // ~30 deg over turn_window_m counts as a turn
   double turn_window_m = 15.0;
   double min_match_speed_mps = 1.0;    // below, the heading test is skipped (heading noisy)
+  double tangent_half_m = 8.0;         // displayed heading: the route chord over +-this
 };
 
 struct RouteTurn {
@@ -38,7 +39,7 @@ struct RouteProgress {
   double remaining_m = 0.0;
   double lateral_m = 0.0;    // signed distance to the route, positive left of it
   glm::dvec2 pos_enu{0.0};   // the snapped position (the input position when unmatched)
-  double heading_rad = 0.0;  // route direction there (the input heading when unmatched)
+  double heading_rad = 0.0;  // route tangent there (the input heading when unmatched)
   bool has_next_turn = false;
   RouteTurn next_turn;
   double next_turn_m = 0.0;  // distance to the next turn

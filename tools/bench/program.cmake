@@ -3,6 +3,7 @@ add_executable(berann-bench
   bench/bench_output.cpp
   bench/render_fixture.cpp
   bench/bench_render.cpp
+  bench/bench_pose.cpp
 )
 target_link_libraries(berann-bench PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)
 target_compile_definitions(berann-bench PRIVATE BERANN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,7 +7,8 @@
 
 //  X(name, what it measures)
 #define BERANN_BENCH_SUITES(X) \
-  X(render, "plain vs bent frame time; LUT resolution vs deformation error vs frame time")
+  X(render, "plain vs bent frame time; LUT resolution vs deformation error vs frame time") \
+  X(pose, "pose error vs GNSS noise and outage length: GNSS fix, EKF, EKF + route; CPU per update")
 
 namespace berann::bench {
 #define BERANN_X(name, text) int bench_##name(const BenchContext& context);
