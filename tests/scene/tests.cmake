@@ -3,3 +3,7 @@ berann_add_test(berann_scene_test
   SOURCES scene/scene_pack_test.cpp
   LIBS berann_bake
   LABELS cpu)
+berann_add_test(berann_scene_gltest
+  SOURCES scene/scene_render_gltest.cpp render/gl_fixture.cpp
+  LIBS berann_bake berann_platform berann_shaders ${GLESV2_LIBRARY}
+  LABELS gl)

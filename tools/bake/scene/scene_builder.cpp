@@ -5,6 +5,8 @@
 #include <map>
 #include <tuple>
 
+#include <glm/common.hpp>
+
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
 #include "bake/osm/osm_tags.hpp"
@@ -14,6 +16,7 @@ namespace berann::bake {
 namespace {
 
 // Stacking of flat ground features above the terrain (m), so they never z-fight.
+constexpr double kFlatGroundZ = -1.0;  // below the ground features: no z-fighting far away
 constexpr double kWaterOffsetM = 0.05;
 constexpr double kGreenOffsetM = 0.10;
 constexpr double kWaterwayOffsetM = 0.15;
@@ -230,6 +233,41 @@ class Builder {
     }
   }
 
+  // Without a DEM: a flat ground sheet over the extent, one grid per tile, cells no longer
+  // than max_edge_m so it bends with the panorama like everything on it.
+  void add_flat_ground(const Bounds2& extent) {
+    const std::uint32_t id =
+        add_feature(FeatureClass::ground, "ground", "", 0.0, false, glm::dvec3(0.0), "extent");
+    const double size = options_.tile_size_m;
+    const double cell = options_.max_edge_m > 0.0 ? options_.max_edge_m : size;
+    const glm::vec3 up{0.0f, 0.0f, 1.0f};
+    for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y; ++iy) {
+      for (int ix = static_cast<int>(std::floor(extent.min.x / size)); ix * size < extent.max.x; ++ix) {
+        const glm::dvec2 lo = glm::max(extent.min, glm::dvec2(ix * size, iy * size));
+        const glm::dvec2 hi = glm::min(extent.max, glm::dvec2((ix + 1) * size, (iy + 1) * size));
+        if (hi.x <= lo.x || hi.y <= lo.y) continue;
+        const int nx = std::max(1, static_cast<int>(std::ceil((hi.x - lo.x) / cell)));
+        const int ny = std::max(1, static_cast<int>(std::ceil((hi.y - lo.y) / cell)));
+        MeshBuilder out = builder_for(kBaseLayer, 0.5 * (lo + hi), id, FeatureClass::ground);
+        const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
+        for (int j = 0; j <= ny; ++j) {
+          for (int i = 0; i <= nx; ++i) {
+            const glm::dvec2 p = lo + (hi - lo) * glm::dvec2(static_cast<double>(i) / nx,
+                                                             static_cast<double>(j) / ny);
+            out.add_vertex({p.x, p.y, kFlatGroundZ}, up);
+          }
+        }
+        const auto at = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * (nx + 1) + i); };
+        for (int j = 0; j < ny; ++j) {
+          for (int i = 0; i < nx; ++i) {
+            out.add_triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            out.add_triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+          }
+        }
+      }
+    }
+  }
+
   TessellationStats* stats() { return &scene_.tessellation; }
   BakedScene& scene() { return scene_; }
 
@@ -262,7 +300,20 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
     if (options.progress) options.progress(step, f);
   };
   progress("terrain", 0.0);
-  if (options.terrain_mesh != nullptr) builder.add_terrain(*options.terrain_mesh);
+  if (options.terrain_mesh != nullptr) {
+    builder.add_terrain(*options.terrain_mesh);
+  } else {
+    Bounds2 extent;
+    for (const Street& s : model.streets) {
+      for (const auto& p : s.centerline) extent.add(p);
+    }
+    for (const Building& b : model.buildings) {
+      for (const auto& part : b.parts) {
+        for (const auto& p : part.footprint.outer) extent.add(p);
+      }
+    }
+    if (!extent.empty()) builder.add_flat_ground(extent);
+  }
   progress("areas", 0.0);
   for (const Area& a : model.areas) builder.add_area(a);
   for (const Waterway& w : model.waterways) builder.add_waterway(w);
