@@ -76,6 +76,27 @@ class DriveReplay {
   DriveReplayInfo info_;
 };
 
+// Maps a wall clock onto drive time for real-time replay: drive_time_s(wall) anchors at its
+// first call, then runs at `rate` (1 = real time, 2 = twice as fast). As fast as possible
+// needs no clock: step_until in fixed steps.
+class ReplayClock {
+ public:
+  ReplayClock(double drive_start_s, double rate) : start_s_(drive_start_s), rate_(rate) {}
+  double drive_time_s(double wall_now_s) {
+    if (!anchored_) {
+      anchored_ = true;
+      wall0_s_ = wall_now_s;
+    }
+    return start_s_ + (wall_now_s - wall0_s_) * rate_;
+  }
+
+ private:
+  double start_s_;
+  double rate_;
+  double wall0_s_ = 0.0;
+  bool anchored_ = false;
+};
+
 // Times every sentence of an NMEA log by its receiver epoch (RMC date + UTC time; sentences
 // without a time take their epoch's). Sentences before the first date take the first date.
 std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text,

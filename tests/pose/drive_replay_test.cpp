@@ -81,6 +81,23 @@ TEST(DriveRoundTrip, DecodedCanEqualsWhatWasEncoded) {
   }
   EXPECT_GT(checked, 1000u);
   EXPECT_EQ(codec->counts().out_of_range, 0u);
+  // And through DriveReplay itself: every frame decoded, every sentence parsed.
+  Result<DriveReplay> replay = DriveReplay::open(dir.path);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  while (replay->step_until(replay->end_time_s() + 1.0)) {
+  }
+  const PoseSession& session = replay->session();
+  EXPECT_EQ(session.codec()->counts().frames_used, log->frames.size());
+  EXPECT_EQ(session.codec()->counts().out_of_range, 0u);
+  EXPECT_EQ(session.counts().nmea.parsed, drive.nmea.size());
+  EXPECT_EQ(session.counts().nmea.sentences(), drive.nmea.size());
+  EXPECT_EQ(replay->pose().gear, Gear::park);  // parked at the end
+}
+
+TEST(ReplayClock, RunsAtItsRateFromTheFirstCall) {
+  ReplayClock clock(1000.0, 2.0);
+  EXPECT_DOUBLE_EQ(clock.drive_time_s(50.0), 1000.0);
+  EXPECT_DOUBLE_EQ(clock.drive_time_s(51.5), 1003.0);
 }
 
 TEST(DriveRoundTrip, SameSeedSameDriveOtherSeedOtherNoise) {
