@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "bake/geometry/polygon_math.hpp"
+
 namespace berann::test {
 
 namespace {
@@ -18,27 +20,6 @@ const char* kBoxObjects = R"({"box": {"type": "Building", "attributes": {"name":
     "semantics": {"surfaces": [{"type": "GroundSurface"}, {"type": "RoofSurface"},
                                {"type": "WallSurface"}],
                   "values": [[0, 1, 2, 2, 2, 2]]}}]}})";
-
-double ring_area(const bake::Ring& r) {
-  double twice = 0.0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const glm::dvec2& a = r[i];
-    const glm::dvec2& b = r[(i + 1) % r.size()];
-    twice += a.x * b.y - b.x * a.y;
-  }
-  return 0.5 * twice;
-}
-
-glm::dvec2 ring_moment(const bake::Ring& r) {  // integral of (x, y) over the signed area
-  glm::dvec2 m(0.0);
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const glm::dvec2& a = r[i];
-    const glm::dvec2& b = r[(i + 1) % r.size()];
-    const double cross = a.x * b.y - b.x * a.y;
-    m += (a + b) * cross / 6.0;
-  }
-  return m;
-}
 
 // GML corner list of one face of the box: corners given as (x, y, z) offsets in metres.
 std::string gml_ring(std::initializer_list<glm::dvec3> corners) {
@@ -109,19 +90,14 @@ std::string box_citygml(const std::string& version, bool with_srs) {
 
 double footprint_area_m2(const bake::Building& b) {
   double area = 0.0;
-  for (const bake::BuildingPart& p : b.parts) {
-    area += ring_area(p.footprint.outer);
-    for (const bake::Ring& h : p.footprint.holes) area += ring_area(h);  // holes are clockwise
-  }
+  for (const bake::BuildingPart& p : b.parts) area += bake::polygon_area(p.footprint);
   return area;
 }
 
 glm::dvec2 footprint_centroid(const bake::Building& b) {
   glm::dvec2 moment(0.0);
-  for (const bake::BuildingPart& p : b.parts) {
-    moment += ring_moment(p.footprint.outer);
-    for (const bake::Ring& h : p.footprint.holes) moment += ring_moment(h);
-  }
+  for (const bake::BuildingPart& p : b.parts)
+    moment += bake::polygon_area(p.footprint) * bake::polygon_centroid(p.footprint);
   return moment / footprint_area_m2(b);
 }
 
