@@ -47,7 +47,8 @@ TEST(SynthCity, BakesIntoAPackWithEveryKindOfFeature) {
   auto baked = bake(in);
   ASSERT_TRUE(baked.ok()) << baked.error().message;
   EXPECT_GT(baked->tessellation.adaptive_vertices, baked->tessellation.base_vertices);
-  EXPECT_LT(baked->tessellation.adaptive_vertices,
+  EXPECT_LT(baked->tessellation.adaptive_vertices, baked->tessellation.uniform_per_shape_vertices);
+  EXPECT_LT(baked->tessellation.uniform_per_shape_vertices,
             baked->tessellation.uniform_vertices(baked->uniform_pieces));
 
   LoadReport report;

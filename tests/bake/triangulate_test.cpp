@@ -76,7 +76,9 @@ TEST(Triangulate, SelfCrossingRingDoesNotThrow) {
 
 TEST(TessellationStats, UniformVerticesFollowTheSplittingFormula) {
   TessellationStats s;
-  s.add_base(3, 3, 1, 10.0);  // one triangle
+  s.max_edge_m = 5.0;
+  s.add_base(3, 3, 1, 10.0);  // one triangle, longest edge 10 m: 2 pieces per edge per shape
+  EXPECT_EQ(s.uniform_per_shape_vertices, 6u);
   EXPECT_EQ(s.uniform_vertices(1), 3u);
   EXPECT_EQ(s.uniform_vertices(2), 6u);   // 3 + 3 midpoints
   EXPECT_EQ(s.uniform_vertices(3), 10u);  // 3 + 6 + 1 inside

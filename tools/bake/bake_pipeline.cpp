@@ -239,11 +239,13 @@ std::string bake_summary(const BakeResult& r, double seconds) {
                 r.budget.curvature_per_m, r.budget.quantization_m);
   out += line;
   std::snprintf(line, sizeof line,
-                "  vertices: unsplit %zu, adaptive %zu (+%zu), uniform x%zu %zu (+%zu)\n",
+                "  vertices: unsplit %zu, adaptive %zu (+%zu), uniform per shape %zu (+%zu), "
+                "uniform over the scene (x%zu per edge) %zu\n",
                 r.tessellation.base_vertices, r.tessellation.adaptive_vertices,
                 r.tessellation.adaptive_vertices - std::min(r.tessellation.adaptive_vertices, r.tessellation.base_vertices),
-                r.uniform_pieces, r.tessellation.uniform_vertices(r.uniform_pieces),
-                r.tessellation.uniform_vertices(r.uniform_pieces) - r.tessellation.base_vertices);
+                r.tessellation.uniform_per_shape_vertices,
+                r.tessellation.uniform_per_shape_vertices - r.tessellation.base_vertices,
+                r.uniform_pieces, r.tessellation.uniform_vertices(r.uniform_pieces));
   out += line;
   std::snprintf(line, sizeof line,
                 "  pack: %zu tiles, %zu vertices, %zu triangles, %zu bytes (tiles %zu, json %zu, "

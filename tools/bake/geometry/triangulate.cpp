@@ -162,15 +162,23 @@ double longest_edge_xy(const std::vector<glm::dvec2>& points,
   return longest;
 }
 
-std::size_t TessellationStats::uniform_vertices(std::size_t pieces) const {
+namespace {
+std::size_t split_vertices(std::size_t v, std::size_t e, std::size_t f, std::size_t pieces) {
   const std::size_t k = std::max<std::size_t>(pieces, 1);
-  return base_vertices + base_edges * (k - 1) + base_faces * (k - 1) * (k > 1 ? k - 2 : 0) / 2;
+  return v + e * (k - 1) + f * (k - 1) * (k > 1 ? k - 2 : 0) / 2;
+}
+std::size_t pieces_for(double longest_m, double max_edge_m) {
+  if (max_edge_m <= 0.0) return 1;
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(longest_m / max_edge_m)));
+}
+}  // namespace
+
+std::size_t TessellationStats::uniform_vertices(std::size_t pieces) const {
+  return split_vertices(base_vertices, base_edges, base_faces, pieces);
 }
 
-std::size_t TessellationStats::uniform_pieces(double max_edge_m) const {
-  if (max_edge_m <= 0.0) return 1;
-  return std::max<std::size_t>(1, static_cast<std::size_t>(
-                                      std::ceil(longest_base_edge_m / max_edge_m)));
+std::size_t TessellationStats::uniform_pieces(double max_edge) const {
+  return pieces_for(longest_base_edge_m, max_edge);
 }
 
 void TessellationStats::add_base(std::size_t vertices, std::size_t edges, std::size_t faces,
@@ -178,11 +186,16 @@ void TessellationStats::add_base(std::size_t vertices, std::size_t edges, std::s
   base_vertices += vertices;
   base_edges += edges;
   base_faces += faces;
+  uniform_per_shape_vertices += split_vertices(vertices, edges, faces, pieces_for(longest_m, max_edge_m));
   longest_base_edge_m = std::max(longest_base_edge_m, longest_m);
 }
 
 void TessellationStats::merge(const TessellationStats& other) {
-  add_base(other.base_vertices, other.base_edges, other.base_faces, other.longest_base_edge_m);
+  base_vertices += other.base_vertices;
+  base_edges += other.base_edges;
+  base_faces += other.base_faces;
+  longest_base_edge_m = std::max(longest_base_edge_m, other.longest_base_edge_m);
+  uniform_per_shape_vertices += other.uniform_per_shape_vertices;
   adaptive_vertices += other.adaptive_vertices;
 }
 

@@ -26,10 +26,14 @@ struct Triangulation2 {
 // would be with no splitting (base_*), what the adaptive rule made, and the longest edge of
 // the unsplit meshes (what uniform splitting of everything has to meet).
 struct TessellationStats {
+  double max_edge_m = 0.0;  // the budget the adaptive rule used (set by the scene builder)
   std::size_t base_vertices = 0;
   std::size_t base_edges = 0;
   std::size_t base_faces = 0;
   std::size_t adaptive_vertices = 0;
+  // Uniform splitting per shape (one polygon, wall ring or ribbon): every edge of the shape
+  // split into as many pieces as its longest edge needs for max_edge_m.
+  std::size_t uniform_per_shape_vertices = 0;
   double longest_base_edge_m = 0.0;
   // Vertices if every edge were split into `pieces` (the same count everywhere) and every
   // triangle filled accordingly: V + E (k - 1) + F (k - 1)(k - 2) / 2.

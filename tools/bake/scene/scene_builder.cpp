@@ -36,6 +36,7 @@ class Builder {
   Builder(const SceneBuildOptions& options, ImportReport& report)
       : options_(options), report_(report) {
     scene_.features.push_back(SceneFeature{});  // id 0: none
+    scene_.tessellation.max_edge_m = options_.max_edge_m;
     if (!options_.ground) options_.ground = [](const glm::dvec2&) { return 0.0; };
   }
 
