@@ -93,16 +93,11 @@ std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text,
     }
     out.emplace_back(t, std::move(sentences[i]));
   }
-  // Sentences before the first timed one take its time.
-  double first_t = std::nan("");
-  for (const auto& [ts, s] : out)
-    if (!std::isnan(ts)) {
-      first_t = ts;
-      break;
-    }
-  for (auto& [ts, s] : out)
-    if (std::isnan(ts)) ts = std::isnan(first_t) ? 0.0 : first_t;
-    else break;
+  // Sentences before the first timed one take its time (0 when nothing is timed).
+  const auto first_timed = std::find_if(out.begin(), out.end(),
+                                        [](const auto& e) { return !std::isnan(e.first); });
+  const double first_t = first_timed == out.end() ? 0.0 : first_timed->first;
+  for (auto it = out.begin(); it != first_timed; ++it) it->first = first_t;
   return out;
 }
 

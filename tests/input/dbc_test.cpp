@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace berann {
 namespace {
@@ -149,6 +150,32 @@ INSTANTIATE_TEST_SUITE_P(
                       BadDbc{"BO_ 1 DUP: 8 X", "already defined"},
                       BadDbc{"VAL_ 1 NOPE 0 \"a\";", "no BO_/SG_ defines"},
                       BadDbc{"VAL_ 1 S 0 a;", "pairs of an integer and a quoted name"}));
+
+TEST(DbcFuzz, MutatedFilesNeverCrashAndKeepWhatTheyCan) {
+  std::mt19937 rng(2024);
+  const std::string base = kDbc;
+  int parsed = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string s = base;
+    for (int e = 0; e < 4; ++e) {
+      const std::size_t at = rng() % s.size();
+      switch (rng() % 3) {
+        case 0: s[at] = "|@()[]\":;\n -+0M"[rng() % 15]; break;
+        case 1: s.erase(at, 1 + rng() % 8); break;
+        default: s.insert(at, 1, "\"\n:|"[rng() % 4]); break;
+      }
+    }
+    Result<DbcDatabase> db = DbcDatabase::parse(s, "fuzz.dbc");
+    if (!db.ok()) continue;
+    ++parsed;
+    EXPECT_LE(db->messages().size(), 2u);
+    // Decoding whatever survived stays within the payload.
+    const std::uint8_t data[8] = {0xFF, 0, 0xFF, 0, 0xFF, 0, 0xFF, 0};
+    for (const DbcMessage& m : db->messages())
+      for (const DbcSignal& sig : m.signals) (void)decode_signal(m, sig, data, 8);
+  }
+  EXPECT_GT(parsed, 100);
+}
 
 TEST(Dbc, NoMessageIsAnError) {
   Result<DbcDatabase> db = DbcDatabase::parse("VERSION \"\"\n", "empty.dbc");
