@@ -53,10 +53,14 @@ std::string box_cityjson(const std::string& header, const std::string& objects,
          (vertices.empty() ? kBoxVertices : vertices) + "}";
 }
 
-std::string box_citygml(const std::string& version, bool with_srs) {
+std::string box_citygml(const std::string& version, bool with_srs, bool with_envelope) {
   const std::string ns = version == "1.0" ? "1.0" : "2.0";
   const std::string gml = "http://www.opengis.net/gml";
   const std::string srs = with_srs ? R"( srsName="urn:ogc:def:crs:EPSG::28992")" : "";
+  const std::string envelope = "<gml:boundedBy><gml:Envelope" + srs +
+                               "><gml:lowerCorner>85000 447500 0</gml:lowerCorner>"
+                               "<gml:upperCorner>85010 447510 10</gml:upperCorner>"
+                               "</gml:Envelope></gml:boundedBy>";
   using V = glm::dvec3;
   const std::string surfaces =
       gml_surface("GroundSurface", gml_ring({V(0, 0, 0), V(0, 10, 0), V(10, 10, 0), V(10, 0, 0)})) +
@@ -75,11 +79,8 @@ std::string box_citygml(const std::string& version, bool with_srs) {
          ns + R"("
   xmlns:gml=")" +
          gml + R"(">
-  <gml:boundedBy><gml:Envelope)" +
-         srs + R"(>
-    <gml:lowerCorner>85000 447500 0</gml:lowerCorner>
-    <gml:upperCorner>85010 447510 10</gml:upperCorner>
-  </gml:Envelope></gml:boundedBy>
+  )" + (with_envelope ? envelope : "") +
+         R"(
   <core:cityObjectMember>
     <bldg:Building gml:id="box">)" +
          surfaces + R"(</bldg:Building>

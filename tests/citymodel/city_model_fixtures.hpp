@@ -27,9 +27,10 @@ inline constexpr double kCurvatureSlack_m = 0.005;
 std::string box_cityjson(const std::string& header, const std::string& objects = "",
                          const std::string& vertices = "");
 
-// The box as CityGML (`version` "1.0" or "2.0"), with or without an srsName, with semantic
-// boundary surfaces.
-std::string box_citygml(const std::string& version, bool with_srs = true);
+// The box as CityGML (`version` "1.0" or "2.0") with semantic boundary surfaces, with or
+// without the model's gml:Envelope and its srsName (the file's only one).
+std::string box_citygml(const std::string& version, bool with_srs = true,
+                        bool with_envelope = true);
 
 double footprint_area_m2(const bake::Building& b);       // holes subtracted
 glm::dvec2 footprint_centroid(const bake::Building& b);  // area-weighted

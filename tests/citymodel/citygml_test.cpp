@@ -55,6 +55,19 @@ TEST(CityGml, ExtentComesFromTheEnvelope) {
   EXPECT_NEAR(extent->center().lon_deg, 4.36, 0.1);
 }
 
+TEST(CityGml, ExtentWithoutEnvelopeComesFromTheGeometry) {
+  TempDir dir;
+  const bake::CityModelOptions rd{"EPSG:28992", ""};
+  auto declared = bake::city_model_extent(dir.write("env.gml", box_citygml("2.0")));
+  auto measured =
+      bake::city_model_extent(dir.write("bare.gml", box_citygml("2.0", false, false)), rd);
+  ASSERT_TRUE(declared.ok()) << declared.error().message;
+  ASSERT_TRUE(measured.ok()) << measured.error().message;
+  EXPECT_NEAR(measured->min_lat_deg, declared->min_lat_deg, 1e-9);
+  EXPECT_NEAR(measured->max_lon_deg, declared->max_lon_deg, 1e-9);
+  EXPECT_NEAR(measured->max_alt_m, 10.0, 1e-9);
+}
+
 TEST(CityGml, NoSrsNeedsTheFallback) {
   TempDir dir;
   const std::string gml = dir.write("nosrs.gml", box_citygml("2.0", false));

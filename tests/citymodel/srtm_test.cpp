@@ -124,6 +124,28 @@ TEST(Srtm, VoidFillRecoversASmoothSurface) {
             bake::kSrtmVoid);
 }
 
+TEST(Srtm, Srtm1TilesAreReadByTheirSize) {
+  TempDir dir;
+  // 3601 x 3601 samples of 0x0102 = 258 m, one void at row 100, column 200.
+  std::string bytes(3601u * 3601u * 2u, '\0');
+  for (std::size_t k = 0; k < bytes.size(); k += 2) {
+    bytes[k] = '\x01';
+    bytes[k + 1] = '\x02';
+  }
+  const std::size_t void_at = 2u * (100u * 3601u + 200u);
+  bytes[void_at] = '\x80';
+  bytes[void_at + 1] = '\0';
+  auto tile = bake::read_srtm_tile(dir.write("n47e008.hgt", bytes));
+  ASSERT_TRUE(tile.ok()) << tile.error().message;
+  EXPECT_EQ(tile->samples, 3601);
+  EXPECT_EQ(tile->south_lat_deg, 47);
+  EXPECT_EQ(tile->west_lon_deg, 8);
+  EXPECT_EQ(tile->void_count, 1u);
+  EXPECT_EQ(bake::srtm_sample(*tile, 48.0 - 100.0 / 3600.0, 8.0 + 200.0 / 3600.0), bake::kSrtmVoid);
+  EXPECT_EQ(bake::srtm_sample(*tile, 47.5, 8.5), 258);
+  EXPECT_FLOAT_EQ(tile->filled_m[100u * 3601u + 200u], 258.0f);
+}
+
 struct BadDem {
   const char* name;
   std::string file_name;
