@@ -1,6 +1,7 @@
-// Monaco 2023 baked into a pack, loaded by the runtime loader and drawn with the degressive
-// preset at 1280x720: the frame is not empty and its feature ids include buildings, streets
-// and water. Also prints the median frame time (llvmpipe here: not a benchmark, a sanity line).
+// Baked packs, loaded by the runtime loader and drawn with the degressive preset at 1280x720:
+// Monaco 2023 (real data) and the synthetic default city (with its DEM). Each frame is not
+// empty and its feature ids include buildings, streets and water. Prints the median frame time
+// (llvmpipe here: a sanity line, not a benchmark) and writes the frame as a PNG.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include "../bake/bake_test_support.hpp"
 #include "bake/bake_pipeline.hpp"
+#include "bake/synth/synth_city.hpp"
 #include "panorama/preset.hpp"
 #include "render/follow_camera.hpp"
 #include "render/gl_fixture.hpp"
@@ -19,60 +21,89 @@
 namespace berann::test {
 namespace {
 
-class SceneRenderGlTest : public GlTest {};
+class SceneRenderGlTest : public GlTest {
+ protected:
+  // Bakes, loads, draws base + G0 looking along heading_rad over `target`; returns pixels per
+  // feature class of the id buffer.
+  std::map<FeatureClass, std::size_t> bake_and_draw(bake::BakeInputs in, const GeoPoint& target,
+                                                    double heading_rad, const std::string& name) {
+    in.no_labels = true;
+    in.preset_paths = bake::shipped_preset_paths(source_dir());
+    in.out_dir = fresh_temp_dir(name + "_pack");
+    auto baked = bake::bake(in);
+    EXPECT_TRUE(baked.ok()) << (baked.ok() ? "" : baked.error().message);
+    if (!baked.ok()) return {};
+    LoadReport load_report;
+    auto scene = load_scene_pack(in.out_dir, load_report);
+    EXPECT_TRUE(scene.ok() && load_report.tiles_failed == 0);
+    if (!scene.ok()) return {};
+    auto renderer = make_renderer(1280, 720);
+    if (!renderer) return {};
+    for (const SceneTile& tile : scene->tiles) {
+      if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == "G0")) renderer->upload(tile.mesh);
+    }
+    auto presets = panorama::load_preset_set(source_dir() + "/routes/presets/degressive.json");
+    EXPECT_TRUE(presets.ok());
+    if (!presets.ok()) return {};
+    const LocalFrame local(scene->origin);
+    glm::dvec3 at = local.to_enu(target);
+    FrameParams frame;
+    frame.camera = chase_camera(at, heading_rad, Degrees{30.0}, {1280, 720});
+    frame.config = panorama::interpolate(*presets, Degrees{30.0});
+    std::vector<double> times;
+    for (int i = 0; i < 5; ++i) {
+      auto stats = renderer->draw(frame);
+      EXPECT_TRUE(stats.ok());
+      if (!stats.ok()) return {};
+      times.push_back(stats->cpu_ms + stats->gpu_ms);
+    }
+    std::sort(times.begin(), times.end());
+    const std::string png = fresh_temp_dir(name + "_frame") + "/" + name + "_degressive.png";
+    EXPECT_TRUE(write_png(png, renderer->read_color()).ok());
+    std::printf("%s 1280x720 degressive: %zu vertices, median frame %.1f ms, frame %s\n",
+                name.c_str(), renderer->vertex_count(), times[times.size() / 2], png.c_str());
+    std::map<FeatureClass, std::size_t> pixels;
+    for (std::uint32_t id : renderer->read_feature_ids()) {
+      if (id != 0 && id < scene->features.size()) ++pixels[scene->features[id].feature_class];
+    }
+    return pixels;
+  }
+};
+
+std::size_t covered(const std::map<FeatureClass, std::size_t>& pixels) {
+  std::size_t n = 0;
+  for (const auto& [cls, count] : pixels) n += count;
+  return n;
+}
 
 TEST_F(SceneRenderGlTest, MonacoDrawsBuildingsStreetsAndWater) {
   BERANN_REQUIRE_DATA(osm, "osm/monaco_2023-11-21.osm.pbf");
   bake::BakeInputs in;
   in.osm_path = osm;
-  in.no_labels = true;
-  in.preset_paths = bake::shipped_preset_paths(source_dir());
-  in.out_dir = fresh_temp_dir("monaco_render_pack");
-  auto baked = bake::bake(in);
-  ASSERT_TRUE(baked.ok()) << baked.error().message;
-  LoadReport load_report;
-  auto scene = load_scene_pack(in.out_dir, load_report);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  ASSERT_EQ(load_report.tiles_failed, 0u);
-
-  auto renderer = make_renderer(1280, 720);
-  ASSERT_TRUE(renderer);
-  for (const SceneTile& tile : scene->tiles) {
-    if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == "G0")) renderer->upload(tile.mesh);
-  }
-  auto presets = panorama::load_preset_set(source_dir() + "/routes/presets/degressive.json");
-  ASSERT_TRUE(presets.ok()) << presets.error().message;
-  FrameParams frame;
   // Behind the port, looking north-east over Monte Carlo.
-  const LocalFrame local(scene->origin);
-  const glm::dvec3 target = local.to_enu({43.7340, 7.4210, 0.0});
-  frame.camera = chase_camera(target, 0.9, Degrees{30.0}, {1280, 720});
-  frame.config = panorama::interpolate(*presets, Degrees{30.0});
-  std::vector<double> times;
-  for (int i = 0; i < 5; ++i) {
-    auto stats = renderer->draw(frame);
-    ASSERT_TRUE(stats.ok()) << stats.error().message;
-    times.push_back(stats->cpu_ms + stats->gpu_ms);
-  }
-  std::sort(times.begin(), times.end());
-  std::printf("monaco 1280x720 degressive: %zu vertices uploaded, median frame %.1f ms\n",
-              renderer->vertex_count(), times[times.size() / 2]);
-
-  const std::string png = fresh_temp_dir("monaco_render_frame") + "/monaco_degressive.png";
-  EXPECT_TRUE(write_png(png, renderer->read_color()).ok());
-  std::printf("frame written to %s\n", png.c_str());
-
-  std::map<FeatureClass, std::size_t> pixels;
-  std::size_t covered = 0;
-  for (std::uint32_t id : renderer->read_feature_ids()) {
-    if (id == 0 || id >= scene->features.size()) continue;
-    ++covered;
-    ++pixels[scene->features[id].feature_class];
-  }
-  EXPECT_GT(covered, 1280u * 720u / 10u) << "the frame is (nearly) empty";
+  auto pixels = bake_and_draw(in, {43.7340, 7.4210, 0.0}, 0.9, "monaco");
+  EXPECT_GT(covered(pixels), 1280u * 720u / 2u) << "the frame is (nearly) empty";
   EXPECT_GT(pixels[FeatureClass::building], 1000u);
   EXPECT_GT(pixels[FeatureClass::street], 1000u);
   EXPECT_GT(pixels[FeatureClass::water], 1000u);
+}
+
+TEST_F(SceneRenderGlTest, DefaultSyntheticCityDrawsOnItsTerrain) {
+  auto files = bake::write_synth_city(fresh_temp_dir("default_src"));
+  ASSERT_TRUE(files.ok());
+  bake::BakeInputs in;
+  in.osm_path = files->osm_path;
+  in.dem_path = files->dem_path;
+  in.route_path = files->route_path;
+  in.corridor_m = 2000.0;
+  const bake::SynthOptions defaults;
+  const LocalFrame city(defaults.center);
+  // West of the river, looking east along the arterial.
+  auto pixels = bake_and_draw(in, city.to_geo({-300.0, -250.0, 0.0}), 1.4, "default");
+  EXPECT_GT(covered(pixels), 1280u * 720u / 2u);
+  EXPECT_GT(pixels[FeatureClass::building], 1000u);
+  EXPECT_GT(pixels[FeatureClass::street], 1000u);
+  EXPECT_GT(pixels[FeatureClass::terrain], 1000u);
 }
 
 }  // namespace

@@ -145,27 +145,6 @@ Result<BakeResult> bake(const BakeInputs& in) {
     }
   }
 
-  SceneBuildOptions options;
-  Mesh terrain_mesh;
-  if (!in.dem_path.empty()) {
-#ifdef BERANN_BAKE_HAS_DEM
-    progress("dem", 0.0);
-    Bounds2 extent = corridor ? corridor->bounds() : model_bounds(model);
-    if (extent.empty()) extent = Bounds2{glm::dvec2(-500.0), glm::dvec2(500.0)};
-    auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
-                            extent.max + glm::dvec2(50.0), report);
-    if (!grid.ok()) return grid.error();
-    model.terrain = std::move(grid).value();
-    terrain_mesh = build_terrain_mesh(model.terrain, 0);
-    options.terrain_mesh = &terrain_mesh;
-    const TerrainGrid* g = &model.terrain;
-    options.ground = [g](const glm::dvec2& p) { return terrain_height_at(*g, p.x, p.y); };
-    progress("dem", 1.0);
-#else
-    return Error{"this berann-bake was built without the DEM importer"};
-#endif
-  }
-
   // Tessellation budget from the shipped presets.
   std::vector<std::string> presets = in.preset_paths;
   if (presets.empty()) {
@@ -181,6 +160,31 @@ Result<BakeResult> bake(const BakeInputs& in) {
     result.budget.quantization_m *= in.tolerance_m / result.budget.tolerance_m;
     result.budget.tolerance_m = in.tolerance_m;
   }
+  SceneBuildOptions options;
+  Mesh terrain_mesh;
+  if (!in.dem_path.empty()) {
+#ifdef BERANN_BAKE_HAS_DEM
+    progress("dem", 0.0);
+    Bounds2 extent = corridor ? corridor->bounds() : model_bounds(model);
+    if (extent.empty()) extent = Bounds2{glm::dvec2(-500.0), glm::dvec2(500.0)};
+    // The terrain grid is as fine as the bend needs (and so close to the bilinear heights
+    // streets are draped with); never coarser than the tile's own samples.
+    SrtmOptions srtm;
+    if (!in.no_tessellation && result.budget.max_edge_m > 0.0) srtm.spacing_m = result.budget.max_edge_m;
+    auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
+                            extent.max + glm::dvec2(50.0), report, srtm);
+    if (!grid.ok()) return grid.error();
+    model.terrain = std::move(grid).value();
+    terrain_mesh = build_terrain_mesh(model.terrain, 0);
+    options.terrain_mesh = &terrain_mesh;
+    const TerrainGrid* g = &model.terrain;
+    options.ground = [g](const glm::dvec2& p) { return terrain_height_at(*g, p.x, p.y); };
+    progress("dem", 1.0);
+#else
+    return Error{"this berann-bake was built without the DEM importer"};
+#endif
+  }
+
   options.max_edge_m = in.no_tessellation ? 0.0 : result.budget.max_edge_m;
   options.tile_size_m = in.tile_size_m;
   options.build_loas = !in.no_loa;
