@@ -39,6 +39,7 @@ struct NavOptions {
   std::uint64_t seed = 1;
   std::string scene;  // scene pack folder; empty = the procedural city
   std::string loa = "G0";
+  std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
 };
 
 Result<glm::ivec2> parse_size(const std::string& s) {
@@ -96,6 +97,11 @@ int run(const NavOptions& o) {
   std::unique_ptr<nav::CameraPath> path =
       o.scene.empty() ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
                       : nav::scene_path(scene, o.speed_mps);
+  if (!o.drive.empty()) {
+    auto drive = nav::drive_path(o.drive, scene.origin, scene.ground_z_m);
+    if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
+    path = std::move(drive).value();
+  }
 
   std::ofstream csv(o.out + "/frames.csv");
   csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
@@ -106,6 +112,7 @@ int run(const NavOptions& o) {
     nav::PathPose pose;
     if (!path->pose_at(t, pose)) break;
     const double alpha = o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
+    pose.target_enu.z = scene.ground_height_at(glm::dvec2(pose.target_enu));
     FrameParams frame;
     frame.camera = chase_camera(pose.target_enu, pose.heading_rad, Degrees(alpha), *size);
     frame.config = panorama::interpolate(*presets, Degrees(alpha));
@@ -116,7 +123,7 @@ int run(const NavOptions& o) {
     const double total = stats->cpu_ms + stats->gpu_ms;
     frame_ms.push_back(total);
     ++rendered;
-    csv << i << ',' << t << ',' << alpha << ',' << pose.status << ',' << stats->cpu_ms << ',' << stats->gpu_ms
+    csv << i << ',' << (t - path->start_time_s()) << ',' << alpha << ',' << pose.status << ',' << stats->cpu_ms << ',' << stats->gpu_ms
         << ',' << total << ',' << stats->meshes_drawn << ',' << stats->meshes_culled << ','
         << stats->triangles_drawn << '\n';
     if (auto st = (*renderer)->present(**device); !st.ok())
@@ -157,6 +164,7 @@ int main(int argc, char** argv) {
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
   app.add_option("--scene", o.scene, "scene pack folder (berann-bake); default: the procedural city");
+  app.add_option("--drive", o.drive, "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
   app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")->capture_default_str();
   app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")->capture_default_str();
   app.add_option("--fps", o.fps, "simulated frames per second of the camera path")->capture_default_str()->check(CLI::PositiveNumber);

@@ -39,11 +39,14 @@ Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& lo
   scene.origin = pack->origin;
   scene.bounds_enu = pack->bounds_enu;
   scene.tiles_failed = report.tiles_failed;
+  std::vector<const Mesh*> drawn;
   for (const SceneTile& tile : pack->tiles) {
     if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
     renderer.upload(tile.mesh);
+    drawn.push_back(&tile.mesh);
     ++scene.tiles;
   }
+  scene.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
   scene.ground_z_m = std::clamp(pack->bounds_enu.min.z, -500.0, 500.0);
   scene.description = "scene pack " + dir + " (" + loa + ", " + std::to_string(pack->features.size()) +
                       " features, " + std::to_string(scene.tiles) + " tiles" +

@@ -13,6 +13,7 @@
 #include "render/renderer.hpp"
 #include "scene/mesh.hpp"
 #include "geo/local_frame.hpp"
+#include "scene/height_field.hpp"
 
 namespace berann::nav {
 
@@ -23,6 +24,10 @@ struct NavScene {
   std::optional<GeoPoint> origin;  // the pack's ENU origin (none for the procedural city)
   std::size_t tiles = 0;
   std::size_t tiles_failed = 0;
+  HeightField terrain;  // empty: flat ground at ground_z_m
+  double ground_height_at(const glm::dvec2& xy) const {
+    return terrain.height_at(xy.x, xy.y).value_or(ground_z_m);
+  }
 };
 
 // Uploads the procedural city (seeded).
@@ -51,4 +56,11 @@ std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double headin
 // The path through a scene's middle, south to north (what --scene uses without --drive).
 std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps);
 
+}  // namespace berann::nav
+
+namespace berann::nav {
+// The fused, route-matched pose of a replayed drive folder (DriveReplay: the same code path
+// as live input), in the scene's ENU frame when `scene_origin` is given. Errors name the file.
+Result<std::unique_ptr<CameraPath>> drive_path(const std::string& dir, const std::optional<GeoPoint>& scene_origin,
+                                               double ground_z_m);
 }  // namespace berann::nav
