@@ -4,4 +4,5 @@ target_sources(berann_runtime PRIVATE
   pose/route_matcher.cpp
   pose/pose_session.cpp
   pose/drive_replay.cpp
+  pose/input_pump.cpp
 )

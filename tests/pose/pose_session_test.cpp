@@ -3,7 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+
+#include "pose/drive_replay.hpp"
+#include "pose/input_pump.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/test_data.hpp"
 
 namespace berann {
 namespace {
@@ -70,6 +77,75 @@ TEST(PoseSession, CanErrorFramesAreCountedNotDecoded) {
   EXPECT_TRUE(s.advance_to(1.1).can_fresh);
   EXPECT_FALSE(s.advance_to(5.0).can_fresh);  // the signal stopped
   EXPECT_NEAR(s.pose().can_age_s, 4.0, 1e-9);
+}
+
+// In-memory sources: what a test or a file-backed twin hands the pump.
+struct MemoryBytes final : ByteStream {
+  std::string data;
+  std::size_t at = 0;
+  std::size_t chunk = 7;
+  Result<std::size_t> read_some(std::span<char> out) override {
+    const std::size_t n = std::min({chunk, out.size(), data.size() - at});
+    data.copy(out.data(), n, at);
+    at += n;
+    return n;
+  }
+};
+
+struct MemoryCan final : CanFrameSource {
+  std::deque<TimedCanFrame> frames;
+  CanSourceCounts c;
+  Result<std::size_t> read_frames(std::span<TimedCanFrame> out) override {
+    std::size_t n = 0;
+    while (n < out.size() && !frames.empty()) {
+      out[n++] = frames.front();
+      frames.pop_front();
+    }
+    return n;
+  }
+  const CanSourceCounts& counts() const override { return c; }
+};
+
+struct FailingGpio final : GpioEventSource {
+  Result<std::size_t> read_events(std::span<GpioEvent>) override {
+    return Error{"gpiod_line_event_read: Bad file descriptor"};
+  }
+};
+
+TEST(InputPump, HandsEverythingWaitingToTheSession) {
+  PoseSession s(PoseSessionConfig{}, std::nullopt, std::nullopt);
+  MemoryBytes bytes;
+  bytes.data = nmea_with_checksum("GPRMC,101500.00,A,4345.000,N,00725.000,E,0.0,,140526,,,A") + "\r\n";
+  Result<std::size_t> n = pump_nmea(bytes, s, 1.0);
+  ASSERT_TRUE(n.ok());
+  EXPECT_EQ(*n, bytes.data.size());
+  EXPECT_EQ(s.counts().nmea.parsed, 1u);
+  MemoryCan can;
+  for (int i = 0; i < 100; ++i) can.frames.push_back({0.01 * i, CanFrame{}});
+  ASSERT_EQ(*pump_can(can, s), 100u);
+  EXPECT_EQ(s.counts().can_frames, 100u);
+  FailingGpio gpio;
+  Result<std::size_t> g = pump_gpio(gpio, s);
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.error().message.find("gpiod_line_event_read"), std::string::npos);
+}
+
+TEST(DriveReplay, ARealReceiverLogReplaysGnssOnly) {
+  BERANN_REQUIRE_DATA(log, "nmea/gpsd_nl2008u.log");
+  const std::string dir = (std::filesystem::temp_directory_path() / "berann_pose_nl2008u").string();
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(log, dir + "/drive.nmea", std::filesystem::copy_options::overwrite_existing);
+  Result<DriveReplay> replay = DriveReplay::open(dir);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  int tracking = 0;
+  for (double t = replay->start_time_s(); replay->step_until(t); t += 0.5)
+    tracking += replay->pose().status == PoseStatus::tracking;
+  const PoseSessionCounts& c = replay->session().counts();
+  EXPECT_EQ(c.nmea.parsed, 45u);  // the same counts as parsing the log directly
+  EXPECT_EQ(c.nmea.unsupported, 82u);
+  EXPECT_EQ(c.fixes - c.fixes_invalid, 9u);
+  EXPECT_GT(tracking, 0);  // the car moved: a course gave the heading
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Debouncer, BouncesShorterThanTheHoldAreIgnored) {
