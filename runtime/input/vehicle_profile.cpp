@@ -76,8 +76,9 @@ std::optional<double> unit_to_si(std::string_view u) {
   if (u.empty() || u == "m/s" || u == "rad" || u == "rad/s") return 1.0;
   if (u == "km/h" || u == "kph" || u == "kmh") return 1.0 / 3.6;
   if (u == "mph") return 0.44704;
-  if (u == "deg" || u == "deg/s" || u == "degree" || u == "degrees") return deg;
-  if (u == "grad/s") return std::numbers::pi / 200.0;
+  // "grad" is German for degree (GM DBCs write "grad/s"); gradians would be "gon".
+  if (u == "deg" || u == "deg/s" || u == "degree" || u == "degrees" || u == "grad" || u == "grad/s")
+    return deg;
   return std::nullopt;
 }
 

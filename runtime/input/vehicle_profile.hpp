@@ -79,7 +79,8 @@ Result<VehicleProfile> parse_vehicle_profile(std::string_view json_text,
 Result<VehicleProfile> load_vehicle_profile(const std::string& path);
 std::string vehicle_profile_to_json(const VehicleProfile& p);
 
-// SI factor of a unit name ("km/h", "kph", "mph", "m/s", "deg", "rad", "deg/s", "rad/s", ""),
+// SI factor of a unit name ("km/h", "kph", "mph", "m/s", "deg", "rad", "deg/s", "rad/s",
+// "grad/s" as GM DBCs write degrees per second, ""),
 // or nullopt for a unit we do not know.
 std::optional<double> unit_to_si(std::string_view unit);
 

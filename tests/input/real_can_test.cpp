@@ -107,7 +107,7 @@ TEST(RealCan, CamaroYawSteeringInRangeAndGearUnknown) {
   Result<DbcDatabase> dbc = DbcDatabase::load(dbc_path);
   ASSERT_TRUE(dbc.ok());
   const char* profile_json = R"({"yaw_source": "yaw_rate", "signals": {
-      "yaw_rate": {"message": "EBCMVehicleDynamic", "signal": "YawRate2", "unit": "deg/s"},
+      "yaw_rate": {"message": "EBCMVehicleDynamic", "signal": "YawRate2"},
       "steering_angle": {"message": "PSCMSteeringAngle", "signal": "SteeringWheelAngle"},
       "gear": {"message": "ECMPRDNL2", "signal": "PRNDL2",
                "values": {"P": "park", "R": "reverse", "N": "neutral", "D": "drive", "L": "drive"}}}})";
