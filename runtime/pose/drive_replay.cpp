@@ -128,7 +128,7 @@ Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayO
 
   std::optional<Route> route;
   const std::string route_path = options.route_path.empty() ? dir + "/route.gpx" : options.route_path;
-  if (!options.route_path.empty() || exists(route_path)) {
+  if (options.match_route && (!options.route_path.empty() || exists(route_path))) {
     Result<Route> r = load_route(route_path);
     if (!r.ok()) return r.error();
     route.emplace(std::move(*r));

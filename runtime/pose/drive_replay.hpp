@@ -18,6 +18,7 @@ namespace berann {
 struct DriveReplayOptions {
   PoseSessionConfig session;  // session.origin: the scene origin (default: route, else fix)
   std::string route_path;     // empty: <dir>/route.gpx when present
+  bool match_route = true;    // false: no route matching even when a route is there
   double gnss_time_offset_s = 0.0;  // added to NMEA UTC times (logger clock vs GNSS time)
   bool use_can = true;              // false: ignore drive.candump (GNSS only)
 };

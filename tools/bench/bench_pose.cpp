@@ -115,6 +115,7 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
     DriveReplayOptions o;
     o.use_can = false;
     o.session.filter.use_can = false;
+    o.session.origin = drive->route.points.front();
     Result<DriveReplay> replay = DriveReplay::open(dir, o);
     if (!replay.ok()) {
       std::fprintf(stderr, "pose: %s\n", replay.error().message.c_str());
@@ -151,21 +152,20 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
         add_sample(out[1], o_ekf, truth, p.pos_enu, p.heading_rad, true);
     });
   }
-  // GNSS + CAN, filtered and route-matched (the same replay: the match is on top).
-  {
-    Result<DriveReplay> replay = DriveReplay::open(dir, DriveReplayOptions{});
+  // GNSS + CAN, without and with route matching (two replays, so each has its own CPU time).
+  for (const bool match : {false, true}) {
+    DriveReplayOptions o;
+    o.match_route = match;
+    // The truth frame must not depend on the route: anchor both at the route's first point.
+    o.session.origin = drive->route.points.front();
+    Result<DriveReplay> replay = DriveReplay::open(dir, o);
     if (!replay.ok()) return false;
-    OutageTracker o_ekf, o_match;
-    Errors cost;
-    run_replay(*replay, cost, [&](const PoseEstimate& p, const TruthSample& truth) {
+    OutageTracker tracker;
+    Errors& e = out[match ? 3 : 2];
+    run_replay(*replay, e, [&](const PoseEstimate& p, const TruthSample& truth) {
       if (p.status != PoseStatus::tracking && p.status != PoseStatus::dead_reckoning) return;
-      add_sample(out[2], o_ekf, truth, p.pos_enu, p.heading_rad, true);
-      add_sample(out[3], o_match, truth, p.display_pos_enu(), p.display_heading_rad(), true);
+      add_sample(e, tracker, truth, p.display_pos_enu(), p.display_heading_rad(), true);
     });
-    out[2].cpu_s += cost.cpu_s;
-    out[2].updates += cost.updates;
-    out[3].cpu_s += cost.cpu_s;  // matching runs per display step, inside the same replay
-    out[3].updates += cost.updates;
   }
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
