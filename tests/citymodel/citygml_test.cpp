@@ -45,6 +45,26 @@ TEST_P(CityGmlBox, MatchesTheCityJsonBox) {
 
 INSTANTIATE_TEST_SUITE_P(Versions, CityGmlBox, ::testing::Values("1.0", "2.0"));
 
+TEST(CityGml, TheHighestLodIsUsed) {
+  // The box's LoD2 surfaces plus an LoD1 roof 5 m higher: only the LoD2 faces are kept.
+  std::string text = box_citygml("2.0");
+  const std::string lod1_roof =
+      "<bldg:lod1MultiSurface><gml:MultiSurface><gml:surfaceMember><gml:Polygon><gml:exterior>"
+      "<gml:LinearRing><gml:posList srsDimension=\"3\">85000 447500 15 85010 447500 15 "
+      "85010 447510 15 85000 447510 15 85000 447500 15</gml:posList></gml:LinearRing>"
+      "</gml:exterior></gml:Polygon></gml:surfaceMember></gml:MultiSurface>"
+      "</bldg:lod1MultiSurface>";
+  const std::string building = R"(<bldg:Building gml:id="box">)";
+  text.insert(text.find(building) + building.size(), lod1_roof);
+  TempDir dir;
+  LocalFrame frame(delft_origin());
+  ImportReport report;
+  auto buildings = bake::import_citygml(dir.write("lods.gml", text), frame, report);
+  ASSERT_TRUE(buildings.ok()) << buildings.error().message;
+  EXPECT_EQ(buildings.value()[0].surfaces.size(), 12u);
+  EXPECT_NEAR(buildings.value()[0].parts[0].height_m, 10.0, kCurvatureSlack_m);
+}
+
 TEST(CityGml, ExtentComesFromTheEnvelope) {
   TempDir dir;
   const std::string gml = dir.write("box.gml", box_citygml("2.0"));

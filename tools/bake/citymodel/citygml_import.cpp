@@ -212,12 +212,6 @@ class BuildingReader {
     if (auto it = source.tags.find("name"); it != source.tags.end()) source.name = it->second;
     std::vector<const citygml::CityObject*> objects;
     collect_parts(building, objects);
-    max_lod_ = 0;
-    for (const citygml::CityObject* o : objects)
-      for_each_own_polygon(*o, SurfaceKind::unknown,
-                           [&](const citygml::Polygon&, SurfaceKind, unsigned lod) {
-                             max_lod_ = std::max(max_lod_, lod);
-                           });
     seen_.clear();
     for (const citygml::CityObject* o : objects) {
       SourcePart part = read_part(*o);
@@ -241,7 +235,14 @@ class BuildingReader {
     }
   }
 
+  // The faces of the highest LoD `object` has (as for CityJSON: per object, so a part's LoD2
+  // does not hide its building's LoD1).
   SourcePart read_part(const citygml::CityObject& object) {
+    unsigned max_lod = 0;
+    for_each_own_polygon(object, SurfaceKind::unknown,
+                         [&](const citygml::Polygon&, SurfaceKind, unsigned lod) {
+                           max_lod = std::max(max_lod, lod);
+                         });
     SourcePart part;
     part.id = object.getId();
     // A polygon may appear twice (a boundary surface and an xlinked lod2Solid member): keep
@@ -249,7 +250,7 @@ class BuildingReader {
     std::map<const citygml::Polygon*, std::size_t> index;
     for_each_own_polygon(object, SurfaceKind::unknown,
                          [&](const citygml::Polygon& polygon, SurfaceKind kind, unsigned lod) {
-                           if (lod != max_lod_) return;
+                           if (lod != max_lod) return;
                            if (auto it = index.find(&polygon); it != index.end()) {
                              if (it->second != kNoFace && kind != SurfaceKind::unknown)
                                part.faces[it->second].kind = kind;
@@ -298,7 +299,6 @@ class BuildingReader {
   const std::string& path_;
   const Reprojector& reprojector_;
   ImportReport& report_;
-  unsigned max_lod_ = 0;
   std::set<const citygml::Polygon*> seen_;
 };
 
