@@ -86,11 +86,31 @@ Result<Triangulation2> triangulate_impl(const Polygon& polygon, double max_edge_
     const int nx = static_cast<int>(width / step);
     const int ny = static_cast<int>(height / step);
     if (nx > 0 && ny > 0 && static_cast<double>(nx) * ny < 4e6) {
+      // Scanlines: each grid row's even-odd intervals from the rings' crossings, so the cost is
+      // rows x ring edges + points, not points x ring edges.
       std::vector<Point> steiner;
+      std::vector<double> crossings;
       for (int j = 1; j <= ny; ++j) {
-        for (int i = 1; i <= nx; ++i) {
-          const glm::dvec2 p{b.min.x + (width / (nx + 1)) * i, b.min.y + (height / (ny + 1)) * j};
-          if (point_in_polygon(polygon, p)) steiner.emplace_back(p.x, p.y);
+        const double y = b.min.y + (height / (ny + 1)) * j;
+        crossings.clear();
+        auto cross = [&](const Ring& r) {
+          for (std::size_t k = 0; k < r.size(); ++k) {
+            const glm::dvec2& p0 = r[k];
+            const glm::dvec2& p1 = r[(k + 1) % r.size()];
+            if ((p0.y > y) != (p1.y > y)) {
+              crossings.push_back(p0.x + (y - p0.y) * (p1.x - p0.x) / (p1.y - p0.y));
+            }
+          }
+        };
+        cross(polygon.outer);
+        for (const Ring& hole : polygon.holes) cross(hole);
+        std::sort(crossings.begin(), crossings.end());
+        const double dx = width / (nx + 1);
+        for (std::size_t k = 0; k + 1 < crossings.size(); k += 2) {
+          // Grid columns strictly inside [crossings[k], crossings[k + 1]], half a step clear.
+          const int i0 = std::max(1, static_cast<int>(std::ceil((crossings[k] - b.min.x) / dx + 0.5)));
+          const int i1 = std::min(nx, static_cast<int>(std::floor((crossings[k + 1] - b.min.x) / dx - 0.5)));
+          for (int i = i0; i <= i1; ++i) steiner.emplace_back(b.min.x + dx * i, y);
         }
       }
       cdt.insert(steiner.begin(), steiner.end());
@@ -204,11 +224,24 @@ Result<Triangulation2> triangulate(const Polygon& polygon, double max_edge_m,
   try {
     auto refined = triangulate_impl(polygon, max_edge_m);
     if (!refined.ok() || stats == nullptr) return refined;
-    auto base = max_edge_m > 0.0 ? triangulate_impl(polygon, 0.0) : refined;
-    if (base.ok()) {
-      stats->add_base(base->points.size(), count_unique_edges(base->indices),
-                      base->indices.size() / 3, longest_edge_xy(base->points, base->indices));
+    // The unsplit triangulation by Euler's formula (no second CDT): n ring points and h holes
+    // give n - 2 + 2h triangles and n + F - 1 + h edges; its longest edge is taken from the
+    // rings (interior diagonals are not measured).
+    std::size_t n = polygon.outer.size();
+    double longest = 0.0;
+    auto ring_longest = [&longest](const Ring& r) {
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        longest = std::max(longest, glm::length(r[(i + 1) % r.size()] - r[i]));
+      }
+    };
+    ring_longest(polygon.outer);
+    for (const Ring& hole : polygon.holes) {
+      n += hole.size();
+      ring_longest(hole);
     }
+    const std::size_t h = polygon.holes.size();
+    const std::size_t faces = n + 2 * h >= 2 ? n + 2 * h - 2 : 0;
+    stats->add_base(n, n + faces + h - 1, faces, longest);
     stats->adaptive_vertices += refined->points.size();
     return refined;
   } catch (const std::exception& e) {
