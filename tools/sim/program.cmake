@@ -6,8 +6,3 @@ target_link_libraries(berann_sim PUBLIC berann_runtime PRIVATE berann_options)
 
 add_executable(berann-sim sim/berann_sim.cpp)
 target_link_libraries(berann-sim PRIVATE berann_options berann_sim CLI11::CLI11)
-
-# The pose suite of berann-bench (tools/bench/bench_pose.cpp) simulates its drives.
-if(TARGET berann-bench)
-  target_link_libraries(berann-bench PRIVATE berann_sim)
-endif()
