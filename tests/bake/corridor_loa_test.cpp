@@ -45,7 +45,7 @@ TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
       test::box_building("a", 20, 20, 40, 40, 10), test::box_building("b", 50, 50, 90, 70, 20),
       test::box_building("c", 120, 20, 180, 80, 30), test::box_building("d", 220, 220, 260, 260, 6),
       test::box_building("e", 120, 220, 150, 250, 9)};
-  const auto g1 = build_block_cells(streets, buildings, false);
+  const auto g1 = build_block_cells(streets, buildings, {}, false);
   ASSERT_EQ(g1.size(), 4u);
   std::size_t total = 0;
   for (const auto& cell : g1) {
@@ -53,20 +53,37 @@ TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
     if (cell.building_count == 2) {
       // (400 * 10 + 800 * 20) / 1200
       EXPECT_NEAR(cell.height_m, 20000.0 / 1200.0, 1e-9);
-      EXPECT_GT(polygon_area(cell.polygon), 80.0 * 80.0);
-      EXPECT_LT(polygon_area(cell.polygon), 100.0 * 100.0);
+      // The buildings grown by kCellReachM, within the block (80.5 m square inside the extent).
+      EXPECT_GT(polygon_area(cell.polygon), 1200.0 + 2000.0);
+      EXPECT_LT(polygon_area(cell.polygon), 80.5 * 80.5);
     }
   }
   EXPECT_EQ(total, buildings.size());
-  const auto g2 = build_block_cells(streets, buildings, true);
-  ASSERT_EQ(g2.size(), 1u);
-  EXPECT_EQ(g2[0].building_count, buildings.size());
+  // G2: one block (the inner streets are residential); its cells are the pieces of the grown
+  // footprints, all at the block's mean height.
+  const auto g2 = build_block_cells(streets, buildings, {}, true);
+  ASSERT_FALSE(g2.empty());
+  const double mean = (400 * 10 + 800 * 20 + 3600 * 30 + 1600 * 6 + 900 * 9) / 7300.0;
+  for (const auto& cell : g2) {
+    EXPECT_EQ(cell.building_count, buildings.size());
+    EXPECT_NEAR(cell.height_m, mean, 1e-9);
+  }
+}
+
+TEST(BlockCells, WaterIsNotFilled) {
+  std::vector<Building> buildings{test::box_building("pier", 40, 40, 50, 50, 6)};
+  Area sea;
+  sea.feature_class = FeatureClass::water;
+  sea.polygon.outer = test::rectangle(0, 0, 45, 100);
+  const auto cells = build_block_cells({test::street("s", {-50, -20}, {150, -20})}, buildings, {sea}, false);
+  ASSERT_EQ(cells.size(), 1u);
+  for (const auto& p : cells[0].polygon.outer) EXPECT_GE(p.x, 45.0 - 1e-3);
 }
 
 TEST(BlockCells, LandmarksAreNotMerged) {
   std::vector<Building> buildings{test::box_building("tower", 20, 20, 40, 40, 120)};
   buildings[0].landmark = true;
-  EXPECT_TRUE(build_block_cells({test::street("s", {-50, 0}, {50, 0})}, buildings, false).empty());
+  EXPECT_TRUE(build_block_cells({test::street("s", {-50, 0}, {50, 0})}, buildings, {}, false).empty());
 }
 
 }  // namespace

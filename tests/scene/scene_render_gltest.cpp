@@ -26,7 +26,8 @@ class SceneRenderGlTest : public GlTest {
   // Bakes, loads, draws base + G0 looking along heading_rad over `target`; returns pixels per
   // feature class of the id buffer.
   std::map<FeatureClass, std::size_t> bake_and_draw(bake::BakeInputs in, const GeoPoint& target,
-                                                    double heading_rad, const std::string& name) {
+                                                    double heading_rad, const std::string& name,
+                                                    const std::string& loa = "G0") {
     in.no_labels = true;
     in.preset_paths = bake::shipped_preset_paths(source_dir());
     in.out_dir = fresh_temp_dir(name + "_pack");
@@ -40,7 +41,7 @@ class SceneRenderGlTest : public GlTest {
     auto renderer = make_renderer(1280, 720);
     if (!renderer) return {};
     for (const SceneTile& tile : scene->tiles) {
-      if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == "G0")) renderer->upload(tile.mesh);
+      if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == loa)) renderer->upload(tile.mesh);
     }
     auto presets = panorama::load_preset_set(source_dir() + "/routes/presets/degressive.json");
     EXPECT_TRUE(presets.ok());
@@ -86,6 +87,18 @@ TEST_F(SceneRenderGlTest, MonacoDrawsBuildingsStreetsAndWater) {
   EXPECT_GT(pixels[FeatureClass::building], 1000u);
   EXPECT_GT(pixels[FeatureClass::street], 1000u);
   EXPECT_GT(pixels[FeatureClass::water], 1000u);
+}
+
+// The block cells (G1) and coarse cells (G2) draw in place of the buildings.
+TEST_F(SceneRenderGlTest, MonacoLevelsOfAbstractionDraw) {
+  BERANN_REQUIRE_DATA(osm, "osm/monaco_2023-11-21.osm.pbf");
+  bake::BakeInputs in;
+  in.osm_path = osm;
+  for (const char* loa : {"G1", "G2"}) {
+    auto pixels = bake_and_draw(in, {43.7340, 7.4210, 0.0}, 0.9, std::string("monaco_") + loa, loa);
+    EXPECT_GT(pixels[FeatureClass::building], 20000u) << loa;
+    EXPECT_GT(pixels[FeatureClass::street], 1000u) << loa;
+  }
 }
 
 TEST_F(SceneRenderGlTest, DefaultSyntheticCityDrawsOnItsTerrain) {

@@ -10,7 +10,7 @@ namespace berann::bake {
 
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
-                                         bool major_only) {
+                                         const std::vector<Area>& areas, bool major_only) {
   Bounds2 extent;
   for (const Building& b : buildings) {
     if (b.landmark) continue;
@@ -38,6 +38,9 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   ClipperLib::Clipper c;
   c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
   c.AddPaths(network, ClipperLib::ptClip, true);
+  for (const Area& a : areas) {
+    if (a.feature_class == FeatureClass::water) c.AddPaths(clip::to_paths(a.polygon), ClipperLib::ptClip, true);
+  }
   ClipperLib::PolyTree tree;
   c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   std::vector<Polygon> blocks = clip::to_polygons(tree);
@@ -48,6 +51,7 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   std::vector<double> weighted_height(blocks.size(), 0.0);
   std::vector<double> weight(blocks.size(), 0.0);
   std::vector<std::size_t> count(blocks.size(), 0);
+  std::vector<ClipperLib::Paths> reach(blocks.size());  // grown footprints per block
   for (const Building& b : buildings) {
     if (b.landmark || b.parts.empty()) continue;
     const glm::dvec2 c2 = polygon_centroid(b.parts.front().footprint);
@@ -65,13 +69,27 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       weighted_height[i] += height;
       weight[i] += area;
       ++count[i];
+      ClipperLib::ClipperOffset grow(2.0, 0.25 * clip::kScale);
+      for (const auto& part : b.parts) {
+        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+      }
+      ClipperLib::Paths grown;
+      grow.Execute(grown, kCellReachM * clip::kScale);
+      reach[i].insert(reach[i].end(), grown.begin(), grown.end());
       break;
     }
   }
   std::vector<BlockCell> cells;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     if (count[i] == 0 || weight[i] <= 0.0) continue;
-    cells.push_back({std::move(blocks[i]), weighted_height[i] / weight[i], count[i]});
+    ClipperLib::Clipper limit;
+    limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
+    limit.AddPaths(reach[i], ClipperLib::ptClip, true);
+    ClipperLib::PolyTree limited;
+    limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    for (Polygon& p : clip::to_polygons(limited)) {
+      cells.push_back({std::move(p), weighted_height[i] / weight[i], count[i]});
+    }
   }
   return cells;
 }

@@ -19,9 +19,12 @@ struct BlockCell {
 };
 
 // Streets of the network are buffered by their half width (paths and railways excluded;
-// major_only keeps tertiary and above); blocks with no building are dropped.
+// major_only keeps tertiary and above) and water areas are cut out too; blocks with no
+// building are dropped, and each cell is limited to its buildings' surroundings (footprints
+// grown by kCellReachM), so a block that is open to fields or hills does not fill them.
+inline constexpr double kCellReachM = 12.0;
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
-                                         bool major_only);
+                                         const std::vector<Area>& areas, bool major_only);
 
 }  // namespace berann::bake

@@ -344,7 +344,7 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
                                Level{"G2", "coarse cells of the major streets", true}}) {
       progress(level.name, 0.0);
       builder.scene().loas.push_back({level.name, level.description});
-      builder.add_cells(build_block_cells(model.streets, model.buildings, level.major_only),
+      builder.add_cells(build_block_cells(model.streets, model.buildings, model.areas, level.major_only),
                         level.name, level.major_only ? "coarse_cell" : "block");
       // Landmarks survive every LoA: the same feature id, drawn again in this layer.
       for (const auto& [index, id] : landmark_ids) {
