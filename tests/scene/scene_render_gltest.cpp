@@ -101,6 +101,14 @@ TEST_F(SceneRenderGlTest, MonacoLevelsOfAbstractionDraw) {
   }
 }
 
+TEST_F(SceneRenderGlTest, DelftCityModelDraws) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  bake::BakeInputs in;
+  in.city_model_paths = {delft};
+  auto pixels = bake_and_draw(in, {52.0122, 4.3658, 0.0}, 0.5, "delft");
+  EXPECT_GT(pixels[FeatureClass::building], 20000u);
+}
+
 TEST_F(SceneRenderGlTest, DefaultSyntheticCityDrawsOnItsTerrain) {
   auto files = bake::write_synth_city(fresh_temp_dir("default_src"));
   ASSERT_TRUE(files.ok());

@@ -2,6 +2,7 @@
 // models), and the synthetic default city's sources. Progress on stderr, summary on stdout.
 //   berann-bake synth --out DIR
 //   berann-bake --osm X [--dem Y] [--route Z --corridor-m N] [--citymodel F ...] --out PACK
+//   berann-bake --citymodel F [...] --out PACK      (city models alone)
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -22,7 +23,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 int main(int argc, char** argv) {
   CLI::App app{"berann-bake: bake OSM, DEM, city models and a route corridor into a scene pack"};
   berann::bake::BakeInputs in;
-  app.add_option("--osm", in.osm_path, "OpenStreetMap .osm.pbf / .osm (required to bake)");
+  app.add_option("--osm", in.osm_path, "OpenStreetMap .osm.pbf / .osm");
   app.add_option("--dem", in.dem_path, "SRTM .hgt or .hgt.zip");
   app.add_option("--route", in.route_path, "GPX (rte or trk) or GeoJSON LineString");
   app.add_option("--corridor-m", in.corridor_m, "keep what lies within this distance of the route");
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
                 seconds_since(t0));
     return 0;
   }
-  if (in.osm_path.empty()) {
-    std::fprintf(stderr, "berann-bake: --osm is required to bake (or use `berann-bake synth`)\n");
+  if (in.osm_path.empty() && in.city_model_paths.empty()) {
+    std::fprintf(stderr, "berann-bake: --osm (or --citymodel) is required to bake, or use `berann-bake synth`\n");
     return 2;
   }
   in.progress = [](const std::string& step, double fraction) {

@@ -96,7 +96,7 @@ Result<BakeResult> bake(const BakeInputs& in) {
     if (in.progress) in.progress(step, f);
   };
 
-  // Origin: the route's first point, else the OSM extent's centre.
+  // Origin: the route's first point, else the OSM extent's centre, else the first city model's.
   Route route;
   if (!in.route_path.empty()) {
     auto r = load_route(in.route_path);
@@ -104,27 +104,43 @@ Result<BakeResult> bake(const BakeInputs& in) {
     if (r->points.empty()) return Error{in.route_path + ": route has no points"};
     route = std::move(r).value();
     result.origin = GeoPoint{route.points.front().lat_deg, route.points.front().lon_deg, 0.0};
-  } else {
+  } else if (!in.osm_path.empty()) {
     auto c = osm_extent_center(in.osm_path);
     if (!c.ok()) return c.error();
     result.origin = *c;
+  } else if (!in.city_model_paths.empty()) {
+#ifdef BERANN_BAKE_HAS_CITYMODEL
+    CityModelOptions options;
+    options.crs_if_missing = in.city_model_crs;
+    auto extent = city_model_extent(in.city_model_paths.front(), options);
+    if (!extent.ok()) return extent.error();
+    result.origin = extent->center();
+    result.origin.alt_m = 0.0;  // ENU z stays the models' orthometric height
+#else
+    return Error{"this berann-bake was built without the city model importers"};
+#endif
+  } else {
+    return Error{"nothing to bake: give --osm (and optionally --citymodel, --dem, --route)"};
   }
   const LocalFrame frame(result.origin);
 
-  progress("osm", 0.0);
-  auto imported = import_osm(in.osm_path, frame, report);
-  if (!imported.ok()) return imported.error();
-  CityModel model = std::move(imported->model);
-  // The sea, where coastlines cross the data's extent.
-  for (Polygon& p : sea_polygons(imported->coastlines, model_bounds(model), report)) {
-    Area sea;
-    sea.source_id = "osm:coastline";
-    sea.feature_class = FeatureClass::water;
-    sea.kind = "sea";
-    sea.polygon = std::move(p);
-    model.areas.push_back(std::move(sea));
+  CityModel model;
+  if (!in.osm_path.empty()) {
+    progress("osm", 0.0);
+    auto imported = import_osm(in.osm_path, frame, report);
+    if (!imported.ok()) return imported.error();
+    model = std::move(imported->model);
+    // The sea, where coastlines cross the data's extent.
+    for (Polygon& p : sea_polygons(imported->coastlines, model_bounds(model), report)) {
+      Area sea;
+      sea.source_id = "osm:coastline";
+      sea.feature_class = FeatureClass::water;
+      sea.kind = "sea";
+      sea.polygon = std::move(p);
+      model.areas.push_back(std::move(sea));
+    }
+    progress("osm", 1.0);
   }
-  progress("osm", 1.0);
 
   if (!in.city_model_paths.empty()) {
 #ifdef BERANN_BAKE_HAS_CITYMODEL

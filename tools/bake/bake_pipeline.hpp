@@ -2,6 +2,7 @@
 // start, else the OSM extent's centre), import OSM, city models (replacing OSM buildings in
 // their extent) and the DEM, clip to the route corridor, derive the tessellation budget from
 // the shipped presets, build LoAs and labels, write the scene pack, and report.
+// With no OSM file, city models alone are baked (origin at the first model's centre).
 // Not the importers themselves (osm/, citymodel/, dem/) nor the pack format (pack/).
 #pragma once
 

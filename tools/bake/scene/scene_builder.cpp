@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <tuple>
 
@@ -236,7 +237,7 @@ class Builder {
 
   // Without a DEM: a flat ground sheet over the extent, one grid per tile, cells no longer
   // than max_edge_m so it bends with the panorama like everything on it.
-  void add_flat_ground(const Bounds2& extent) {
+  void add_flat_ground(const Bounds2& extent, double z_m) {
     const std::uint32_t id =
         add_feature(FeatureClass::ground, "ground", "", 0.0, false, glm::dvec3(0.0), "extent");
     const double size = options_.tile_size_m;
@@ -255,7 +256,7 @@ class Builder {
           for (int i = 0; i <= nx; ++i) {
             const glm::dvec2 p = lo + (hi - lo) * glm::dvec2(static_cast<double>(i) / nx,
                                                              static_cast<double>(j) / ny);
-            out.add_vertex({p.x, p.y, kFlatGroundZ}, up);
+            out.add_vertex({p.x, p.y, z_m}, up);
           }
         }
         const auto at = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * (nx + 1) + i); };
@@ -305,6 +306,7 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
     builder.add_terrain(*options.terrain_mesh);
   } else {
     Bounds2 extent;
+    double lowest_base_m = 0.0;  // city models stand at their own heights (tags["base_z_m"])
     for (const Street& s : model.streets) {
       for (const auto& p : s.centerline) extent.add(p);
     }
@@ -312,8 +314,11 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
       for (const auto& part : b.parts) {
         for (const auto& p : part.footprint.outer) extent.add(p);
       }
+      if (const auto it = b.tags.find("base_z_m"); it != b.tags.end()) {
+        lowest_base_m = std::min(lowest_base_m, std::strtod(it->second.c_str(), nullptr));
+      }
     }
-    if (!extent.empty()) builder.add_flat_ground(extent);
+    if (!extent.empty()) builder.add_flat_ground(extent, lowest_base_m + kFlatGroundZ);
   }
   progress("areas", 0.0);
   for (const Area& a : model.areas) builder.add_area(a);
