@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <type_traits>
 
 #include <draco/compression/decode.h>
 #include <nlohmann/json.hpp>
@@ -95,35 +96,74 @@ class Reader {
   std::optional<std::string> error_;
 };
 
+// The feature table is columnar: features.count rows, one array per field (ids are implicit,
+// 1..count), classes and kinds as indices into the "classes" and "kinds" dictionaries.
+const json* column(Reader& r, const json& table, const char* key, std::size_t count,
+                   std::size_t per_row = 1) {
+  const json* c = r.field(table, "features", key, json::value_t::array);
+  if (c != nullptr && c->size() != count * per_row) {
+    r.fail(std::string("features.") + key, std::to_string(c->size()) + " values, expected " +
+                                               std::to_string(count * per_row) + " (features.count)");
+    return nullptr;
+  }
+  return c;
+}
+
+template <typename T>
+T entry(Reader& r, const json& c, std::size_t i, const char* key) {
+  const json& v = c[i];
+  const bool ok = std::is_same_v<T, std::string> ? v.is_string() : v.is_number();
+  if (!ok) {
+    r.fail(std::string("features.") + key + "[" + std::to_string(i) + "]", "wrong type");
+    return T{};
+  }
+  return v.get<T>();
+}
+
 void read_features(Reader& r, const json& root, Scene& scene) {
-  const json* features = r.field(root, "", "features", json::value_t::array);
-  if (features == nullptr) return;
-  scene.features.reserve(features->size() + 1);
-  scene.features.push_back(SceneFeature{});  // id 0: none
-  for (std::size_t i = 0; i < features->size() && !r.failed(); ++i) {
-    const json& f = (*features)[i];
-    const std::string where = "features[" + std::to_string(i) + "]";
-    SceneFeature out;
-    const double id = r.number(f, where, "id");
-    if (!r.failed() && id != static_cast<double>(i + 1)) {
-      r.fail(where + ".id", "expected " + std::to_string(i + 1) +
-                                " (ids run 1..n in order), found " + std::to_string(id));
+  const json* table = r.field(root, "", "features", json::value_t::object);
+  if (table == nullptr) return;
+  const double count_value = r.number(*table, "features", "count");
+  if (r.failed()) return;
+  if (count_value < 0.0 || count_value > 1e8) return r.fail("features.count", "out of range");
+  const auto count = static_cast<std::size_t>(count_value);
+  const json* classes = r.field(*table, "features", "classes", json::value_t::array);
+  const json* kinds = r.field(*table, "features", "kinds", json::value_t::array);
+  const json* cls = column(r, *table, "class", count);
+  const json* kind = column(r, *table, "kind", count);
+  const json* name = column(r, *table, "name", count);
+  const json* source = column(r, *table, "source", count);
+  const json* height = column(r, *table, "height_m", count);
+  const json* area = column(r, *table, "area_m2", count);
+  const json* landmark = column(r, *table, "landmark", count);
+  const json* centroid = column(r, *table, "centroid_enu", count, 3);
+  if (r.failed()) return;
+  std::vector<FeatureClass> class_of;
+  for (std::size_t k = 0; k < classes->size(); ++k) {
+    const json& c = (*classes)[k];
+    const auto parsed = c.is_string() ? feature_class_from_name(c.get<std::string>()) : std::nullopt;
+    if (!parsed) {
+      return r.fail("features.classes[" + std::to_string(k) + "]",
+                    "unknown feature class " + c.dump());
     }
-    out.id = static_cast<std::uint32_t>(i + 1);
-    const std::string cls = r.text(f, where, "class");
-    if (auto c = feature_class_from_name(cls)) {
-      out.feature_class = *c;
-    } else if (!r.failed()) {
-      r.fail(where + ".class", "unknown feature class \"" + cls + "\"");
-    }
-    out.kind = r.optional_text(f, "kind");
-    out.name = r.optional_text(f, "name");
-    out.source_id = r.optional_text(f, "source");
-    out.height_m = f.value("height_m", 0.0);
-    out.area_m2 = f.value("area_m2", 0.0);
-    out.landmark = f.value("landmark", false);
-    out.centroid_enu = r.vec3(f, where, "centroid_enu");
-    scene.features.push_back(std::move(out));
+    class_of.push_back(*parsed);
+  }
+  scene.features.resize(count + 1);  // [0]: none
+  for (std::size_t i = 0; i < count && !r.failed(); ++i) {
+    SceneFeature& f = scene.features[i + 1];
+    f.id = static_cast<std::uint32_t>(i + 1);
+    const auto c = entry<std::size_t>(r, *cls, i, "class");
+    const auto k = entry<std::size_t>(r, *kind, i, "kind");
+    if (c >= class_of.size()) return r.fail("features.class[" + std::to_string(i) + "]", "no such entry in features.classes");
+    if (k >= kinds->size() || !(*kinds)[k].is_string()) return r.fail("features.kind[" + std::to_string(i) + "]", "no such entry in features.kinds");
+    f.feature_class = class_of[c];
+    f.kind = (*kinds)[k].get<std::string>();
+    f.name = entry<std::string>(r, *name, i, "name");
+    f.source_id = entry<std::string>(r, *source, i, "source");
+    f.height_m = entry<double>(r, *height, i, "height_m");
+    f.area_m2 = entry<double>(r, *area, i, "area_m2");
+    f.landmark = entry<int>(r, *landmark, i, "landmark") != 0;
+    for (int a = 0; a < 3; ++a) f.centroid_enu[a] = entry<double>(r, *centroid, 3 * i + a, "centroid_enu");
   }
 }
 

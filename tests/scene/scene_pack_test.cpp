@@ -153,8 +153,9 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
   const Case cases[] = {
       {"version", "\"version\":1", "\"version\":7", "scene.json: version: this runtime reads version 1"},
       {"bounds", "\"bounds_enu\":{\"max\":[", "\"bounds_enu\":{\"max\":[-1e9,", "bounds_enu: min is above max"},
-      {"class", "\"class\":\"street\"", "\"class\":\"volcano\"", "class: unknown feature class \"volcano\""},
-      {"ids", "\"id\":2,", "\"id\":5,", "features[1].id: expected 2"},
+      {"class", "\"classes\":[\"", "\"classes\":[\"volcano\",\"", "features.classes[0]: unknown feature class \"volcano\""},
+      {"count", "\"count\":", "\"count\":1", "values, expected"},
+      {"label", "\"feature\":", "\"feature\":9999", "labels[0].feature: no such feature id 9999"},
       {"json", "{", "{{", "scene.json: not valid JSON"},
   };
   const BakedScene baked = small_scene();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include <draco/compression/encode.h>
 #include <glm/common.hpp>
@@ -28,17 +29,33 @@ json to_json_cm(const glm::dvec3& v) {
 
 json bounds_json(const Aabb& b) { return {{"min", to_json_cm(b.min)}, {"max", to_json_cm(b.max)}}; }
 
-json feature_json(const SceneFeature& f) {
-  json j{{"id", f.id},
-         {"class", std::string(feature_class_name(f.feature_class))},
-         {"centroid_enu", to_json_cm(f.centroid_enu)}};
-  if (!f.kind.empty()) j["kind"] = f.kind;
-  if (!f.name.empty()) j["name"] = f.name;
-  if (f.height_m > 0.0) j["height_m"] = round_cm(f.height_m);
-  if (f.area_m2 > 0.0) j["area_m2"] = round_cm(f.area_m2);
-  if (f.landmark) j["landmark"] = true;
-  if (!f.source_id.empty()) j["source"] = f.source_id;
-  return j;
+// The columnar feature table (see the loader, scene_pack.cpp, and docs/scene_pack.md).
+json feature_table(const std::vector<SceneFeature>& features) {
+  std::map<std::string, std::size_t> class_index, kind_index;
+  json classes = json::array(), kinds = json::array();
+  json cls = json::array(), kind = json::array(), name = json::array(), source = json::array();
+  json height = json::array(), area = json::array(), landmark = json::array();
+  json centroid = json::array();
+  auto intern = [](std::map<std::string, std::size_t>& index, json& table, const std::string& v) {
+    auto [it, inserted] = index.try_emplace(v, index.size());
+    if (inserted) table.push_back(v);
+    return it->second;
+  };
+  for (std::size_t i = 1; i < features.size(); ++i) {
+    const SceneFeature& f = features[i];
+    cls.push_back(intern(class_index, classes, std::string(feature_class_name(f.feature_class))));
+    kind.push_back(intern(kind_index, kinds, f.kind));
+    name.push_back(f.name);
+    source.push_back(f.source_id);
+    height.push_back(round_cm(f.height_m));
+    area.push_back(round_cm(f.area_m2));
+    landmark.push_back(f.landmark ? 1 : 0);
+    for (int a = 0; a < 3; ++a) centroid.push_back(round_cm(f.centroid_enu[a]));
+  }
+  return {{"count", features.size() - 1}, {"classes", classes}, {"kinds", kinds},
+          {"class", cls}, {"kind", kind}, {"name", name}, {"source", source},
+          {"height_m", height}, {"area_m2", area}, {"landmark", landmark},
+          {"centroid_enu", centroid}};
 }
 
 int add_attribute(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int components,
@@ -140,10 +157,7 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   }
   if (scene.tiles.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
 
-  json features = json::array();
-  for (std::size_t i = 1; i < scene.features.size(); ++i) {
-    features.push_back(feature_json(scene.features[i]));
-  }
+  const json features = feature_table(scene.features);
   json labels = json::array();
   for (const SceneLabel& l : scene.labels) {
     json line = json::array();
