@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include "bake/model.hpp"
 
 namespace berann::test {
@@ -36,9 +38,11 @@ inline bake::Street street(const std::string& id, glm::dvec2 a, glm::dvec2 b,
   return s;
 }
 
-// A fresh folder under the system temp dir, removed first if it exists.
+// A fresh folder under the system temp dir (per process, so parallel runs do not collide),
+// removed first if it exists.
 inline std::string fresh_temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("berann_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("berann_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
