@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,12 @@ int main(int argc, char** argv) {
     ran = true;
     std::printf("== %s: %s\n", s.name, s.what);
     std::fflush(stdout);
-    if (s.run(context) != 0) ++failures;
+    try {
+      if (s.run(context) != 0) ++failures;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "berann-bench: %s: unexpected error: %s\n", s.name, e.what());
+      ++failures;
+    }
   }
   if (!ran) {
     std::fprintf(stderr, "berann-bench: no suite matches; --list shows them\n");

@@ -3,6 +3,8 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <exception>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include "render/follow_camera.hpp"
 #include "render/renderer.hpp"
 #include "nav_scene.hpp"
+#include "pose/drive_replay.hpp"
 
 namespace {
 
@@ -36,6 +39,7 @@ struct NavOptions {
   std::string egl = "surfaceless";
   double speed_mps = 14.0;
   double fps = 30.0;  // simulated clock: frame i is at t = start + i / fps
+  double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
   std::uint64_t seed = 1;
   std::string scene;  // scene pack folder; empty = the procedural city
   std::string loa = "G0";
@@ -107,8 +111,12 @@ int run(const NavOptions& o) {
   csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
   std::vector<double> frame_ms;
   int rendered = 0;
+  // As fast as possible (frame i at i / fps), or in real time from the wall clock.
+  ReplayClock clock(path->start_time_s(), o.realtime);
+  const auto wall0 = std::chrono::steady_clock::now();
   for (int i = 0; i < o.frames; ++i) {
-    const double t = path->start_time_s() + i / o.fps;
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double t = o.realtime > 0.0 ? clock.drive_time_s(wall_s) : path->start_time_s() + i / o.fps;
     nav::PathPose pose;
     if (!path->pose_at(t, pose)) break;
     const double alpha = o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
@@ -167,7 +175,14 @@ int main(int argc, char** argv) {
   app.add_option("--drive", o.drive, "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
   app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")->capture_default_str();
   app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")->capture_default_str();
+  app.add_option("--realtime", o.realtime, "follow the wall clock at this rate (1 = real time; 0 = as fast as possible)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--fps", o.fps, "simulated frames per second of the camera path")->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  return run(o);
+  try {
+    return run(o);
+  } catch (const std::exception& e) {  // a library that throws on bad input: report, do not abort
+    std::fprintf(stderr, "berann-nav: unexpected error: %s\n", e.what());
+    return 5;
+  }
 }
