@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Bad input gives one line naming what and where, and a non-zero exit; never a crash.
+set -uo pipefail
+nav=$1 out=$2 src=$3
+mkdir -p "$out"
+fail=0
+expect() {  # expect EXIT_CODE MESSAGE_SUBSTRING ARGS...
+  local code=$1 msg=$2; shift 2
+  local err rc
+  err=$("$nav" "$@" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -ne "$code" ] || [[ "$err" != *"$msg"* ]]; then
+    echo "FAIL: berann-nav $*: exit $rc (want $code), stderr: $err (want: $msg)"; fail=1
+  else
+    echo "ok: $msg"
+  fi
+}
+echo '{"presets": [{"view_angle_deg": 10, "start_m": 60, "end_m": 40, "curve": [[0,0],[1,0]]}]}' > "$out/bad.json"
+expect 2 "bad.json: presets[0].end_m: must be greater than start_m (40 <= 60)" --preset "$out/bad.json" --out "$out/o"
+expect 2 "cannot open /nonexistent/p.json" --preset /nonexistent/p.json --out "$out/o"
+expect 2 "--size 12: expected WxH" --size 12 --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "--mode fancy: expected lut, arcs or off" --mode fancy --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "scene.json" --scene /nonexistent/pack --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "drive.nmea" --drive /nonexistent/drive --size 64x36 --preset "$src/routes/presets/degressive.json" --out "$out/o"
+exit $fail

@@ -1,0 +1,13 @@
+# The command-line tools as a user runs them (smoke tests of the README's commands).
+set(BERANN_TOOL_TEST_OUT ${CMAKE_BINARY_DIR}/test-out/tools)
+add_test(NAME tools.nav_renders_frames
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nav_smoke.sh $<TARGET_FILE:berann-nav>
+                 ${BERANN_TOOL_TEST_OUT}/nav ${PROJECT_SOURCE_DIR})
+add_test(NAME tools.nav_bad_input_is_one_clear_line
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nav_errors.sh $<TARGET_FILE:berann-nav>
+                 ${BERANN_TOOL_TEST_OUT}/nav_errors ${PROJECT_SOURCE_DIR})
+add_test(NAME tools.bench_lists_and_runs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_smoke.sh $<TARGET_FILE:berann-bench>
+                 ${BERANN_TOOL_TEST_OUT}/bench)
+set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_line PROPERTIES LABELS gl)
+set_tests_properties(tools.bench_lists_and_runs PROPERTIES LABELS "gl;bench" TIMEOUT 600)
