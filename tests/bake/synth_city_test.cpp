@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -70,11 +71,40 @@ TEST(SynthCity, BakesIntoAPackWithEveryKindOfFeature) {
   EXPECT_GE(per_class[FeatureClass::landmark], 1);
   EXPECT_TRUE(kinds.count("primary:bridge")) << "the arterial crosses the river on a bridge";
   EXPECT_TRUE(kinds.count("place_of_worship"));
+  EXPECT_TRUE(kinds.count("wood:broadleaved")) << "green kinds carry their leaf type";
   std::set<std::string> layers;
   for (const auto& t : scene->tiles) layers.insert(t.layer);
   EXPECT_EQ(layers, (std::set<std::string>{"base", "G0", "G1", "G2"}));
   EXPECT_FALSE(scene->labels.empty());
   EXPECT_FALSE(scene->atlas.glyphs.empty());
+}
+
+// Without a route, --extent-m keeps a square around the origin (the OSM extent's centre).
+TEST(SynthCity, ExtentKeepsASquareAroundTheOrigin) {
+  auto files = write_synth_city(test::fresh_temp_dir("synth_extent_src"));
+  ASSERT_TRUE(files.ok());
+  BakeInputs in;
+  in.osm_path = files->osm_path;
+  in.extent_m = 400.0;
+  in.no_loa = true;
+  in.no_labels = true;
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.out_dir = test::fresh_temp_dir("synth_extent_pack");
+  auto baked = bake(in);
+  ASSERT_TRUE(baked.ok()) << baked.error().message;
+  EXPECT_GT(baked->report.get("corridor:dropped:building"), 1000u);
+  LoadReport report;
+  auto scene = load_scene_pack(in.out_dir, report);
+  ASSERT_TRUE(scene.ok());
+  std::size_t buildings = 0;
+  for (const auto& f : scene->features) {
+    if (f.feature_class != FeatureClass::building) continue;
+    ++buildings;
+    EXPECT_LE(std::abs(f.centroid_enu.x), 400.0) << f.source_id;
+    EXPECT_LE(std::abs(f.centroid_enu.y), 400.0) << f.source_id;
+  }
+  EXPECT_GT(buildings, 100u);
+  EXPECT_LT(buildings, files->buildings / 2);
 }
 
 }  // namespace

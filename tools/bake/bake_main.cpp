@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--dem", in.dem_path, "SRTM .hgt or .hgt.zip");
   app.add_option("--route", in.route_path, "GPX (rte or trk) or GeoJSON LineString");
   app.add_option("--corridor-m", in.corridor_m, "keep what lies within this distance of the route");
+  app.add_option("--extent-m", in.extent_m,
+                 "without a route: keep a square of +-N m around the origin (default: everything)");
   app.add_option("--citymodel,--cityjson,--citygml", in.city_model_paths,
                  "CityJSON / CityGML files; their buildings replace OSM buildings in their extent");
   app.add_option("--citymodel-crs", in.city_model_crs, "CRS of city models that name none");

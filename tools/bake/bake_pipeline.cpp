@@ -155,11 +155,11 @@ Result<BakeResult> bake(const BakeInputs& in) {
   std::unique_ptr<Corridor> corridor;
   if (!route.points.empty()) {
     const RoutePolyline line = to_enu_polyline(route, frame);
-    if (line.pos_enu.size() >= 2) {
-      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
-      clip_model(model, *corridor, report);
-    }
+    if (line.pos_enu.size() >= 2) corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
+  } else if (in.extent_m > 0.0) {
+    corridor = std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
   }
+  if (corridor) clip_model(model, *corridor, report);
 
   // Tessellation budget from the shipped presets.
   std::vector<std::string> presets = in.preset_paths;

@@ -24,6 +24,7 @@ struct BakeInputs {
   std::string dem_path;
   std::string route_path;
   double corridor_m = 300.0;
+  double extent_m = 0.0;  // without a route: keep a square of +-extent_m around the origin (0: all)
   std::vector<std::string> city_model_paths;
   std::string city_model_crs;
   std::vector<std::string> preset_paths;  // empty: routes/presets/*.json of the source tree

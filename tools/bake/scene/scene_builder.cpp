@@ -144,7 +144,9 @@ class Builder {
   void add_area(const Area& a) {
     const glm::dvec2 c = polygon_centroid(a.polygon);
     const bool water = a.feature_class == FeatureClass::water;
-    const std::uint32_t id = add_feature(a.feature_class, a.kind, a.name, 0.0, false,
+    // Green spaces carry their leaf type in the kind: "wood:broadleaved".
+    const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
+    const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
                                          {c.x, c.y, options_.ground(c)}, a.source_id);
     MeshBuilder out = builder_for(kBaseLayer, c, id, a.feature_class);
     auto area = add_draped_polygon(a.polygon, options_.ground,
