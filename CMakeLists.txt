@@ -21,7 +21,9 @@ target_compile_options(berann_options INTERFACE -Wall -Wextra -Wpedantic -Wshado
   -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(BERANN_WITH_WERROR)
-  target_compile_options(berann_options INTERFACE -Werror)
+  # GCC 12's -Wmaybe-uninitialized gives false positives at -O3 (Release) on fixed-size
+  # matrix code; it stays a warning.
+  target_compile_options(berann_options INTERFACE -Werror -Wno-error=maybe-uninitialized)
 endif()
 
 find_package(Threads REQUIRED)
