@@ -7,7 +7,7 @@
 
 #include "bake/citymodel/city_model_import.hpp"
 #include "citymodel/city_model_fixtures.hpp"
-#include "citymodel/temp_dir.hpp"
+#include "support/temp_dir.hpp"
 
 namespace berann::test {
 namespace {
@@ -271,8 +271,75 @@ INSTANTIATE_TEST_SUITE_P(
                   {},
                   "the file names no CRS; give it (berann-bake --citymodel-crs"},
         ErrorCase{"unknown_fallback_crs", box_cityjson(header("2.0", R"("metadata": {})")),
-                  bake::CityModelOptions{"EPSG:999999", ""}, "unknown CRS 'EPSG:999999'"}),
+                  bake::CityModelOptions{"EPSG:999999", ""}, "unknown CRS 'EPSG:999999'"},
+        // Wrongly typed members are errors naming the JSON path, never nlohmann's type_error.
+        ErrorCase{"type_not_a_string", R"({"type": 1})", {}, "type is 1, expected a string"},
+        ErrorCase{"scale_an_object",
+                  box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
+                      "transform": {"scale": {"x": 1, "y": 1, "z": 1}, "translate": [0, 0, 0]})"),
+                  {},
+                  R"(transform.scale is {"x":1,"y":1,"z":1}, expected an array of 3 numbers)"},
+        ErrorCase{"translate_strings",
+                  box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
+                      "transform": {"scale": [1, 1, 1], "translate": ["0", "0", "0"]})"),
+                  {},
+                  R"(transform.translate is ["0","0","0"], expected an array of 3 numbers)"},
+        ErrorCase{"reference_system_an_array",
+                  box_cityjson(header("2.0", R"("metadata": {"referenceSystem": [28992]})")),
+                  {},
+                  "metadata.referenceSystem is [28992], expected a CRS name or EPSG code"},
+        ErrorCase{"number_beyond_double",
+                  box_cityjson(rd_header(), "", "[[1e999, 0, 0]]"),
+                  {},
+                  "invalid JSON: [json.exception.out_of_range.406] number overflow"}),
     [](const ::testing::TestParamInfo<ErrorCase>& p) { return std::string(p.param.name); });
+
+TEST(CityJson, WronglyTypedObjectsAreSkippedAndTheGoodOnesKept) {
+  // "good" is the box; around it an object that is a number, one whose type is a number, a
+  // geometry whose type is an array and a semantic surface whose type is an object.
+  const std::string objects = R"({
+    "a_number": 5,
+    "b_typed_5": {"type": 5},
+    "good": {"type": "Building", "geometry": [
+      {"type": ["Solid"], "boundaries": []},
+      {"type": "Solid", "lod": 1,
+       "boundaries": [[[[0,3,2,1]], [[4,5,6,7]], [[0,1,5,4]], [[1,2,6,5]], [[2,3,7,6]], [[3,0,4,7]]]],
+       "semantics": {"surfaces": [{"type": {"kind": "GroundSurface"}}], "values": [[0]]}}]}})";
+  TempDir dir;
+  const std::string path = dir.write("typed.city.json", box_cityjson(rd_header(), objects));
+  LocalFrame frame(delft_origin());
+  ImportReport report;
+  auto buildings = bake::import_cityjson(path, frame, report);
+  ASSERT_TRUE(buildings.ok()) << buildings.error().message;
+  ASSERT_EQ(buildings->size(), 1u);
+  EXPECT_EQ(buildings.value()[0].source_id, "cityjson:good");
+  EXPECT_NEAR(footprint_area_m2(buildings.value()[0]), 100.0, 0.05);
+  EXPECT_EQ(report.get("rejected:object:malformed"), 2u);
+  EXPECT_EQ(report.get("rejected:geometry:malformed"), 1u);
+  EXPECT_EQ(report.get("rejected:semantics:malformed"), 1u);
+  const std::vector<std::string> expected = {
+      path + R"(: CityObjects["a_number"] is 5, expected an object; object skipped)",
+      path + R"(: CityObjects["b_typed_5"].type is 5, expected a string; object skipped)",
+      path + R"(: CityObjects["good"].geometry[0].type is ["Solid"], expected a string; )"
+             "geometry skipped",
+      path + R"(: CityObjects["good"].geometry[1].semantics.surfaces[0].type is )"
+             R"({"kind":"GroundSurface"}, expected a string; its faces get no semantics)"};
+  ASSERT_GE(report.warnings.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(report.warnings[i], expected[i]);
+}
+
+TEST(CityJson, WronglyTypedExtentIsAnErrorNamingIt) {
+  TempDir dir;
+  const std::string path =
+      dir.write("extent.city.json",
+                box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992",
+          "geographicalExtent": ["85000", "447500", "0", "85010", "447510", "10"]})"));
+  auto extent = bake::city_model_extent(path);
+  ASSERT_FALSE(extent.ok());
+  EXPECT_EQ(extent.error().message,
+            path + R"(: metadata.geographicalExtent is ["85000","447500","0","85010","447510)"
+                   R"(..., expected an array of 6 numbers)");
+}
 
 TEST(CityJson, MissingFileIsAnErrorNamingIt) {
   LocalFrame frame(delft_origin());
