@@ -11,7 +11,7 @@
 #include "bake/citymodel/city_model_import.hpp"
 #include "bake/dem/zip_archive.hpp"
 #include "citymodel/city_model_fixtures.hpp"
-#include "citymodel/temp_dir.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {
@@ -48,13 +48,15 @@ TEST(Delft, CityJsonGives160Buildings) {
   }
 }
 
-// Unzips the Den Haag tile's two files into `dir` (never into the project).
+// Unzips the Den Haag tile's two files into `dir` (never into the project); each is about
+// 24 MB.
+constexpr std::uint64_t kMaxEntryBytes = 64u << 20;
 bool unzip_den_haag(const std::string& zip, const TempDir& dir, std::string& json, std::string& gml,
                     std::string& why) {
   for (const auto& [name, out] : {std::pair{std::string("DenHaag/DenHaag_01.json"), &json},
                                   std::pair{std::string("DenHaag/DenHaag_01.xml"), &gml}}) {
     auto bytes = bake::read_zip_entry(
-        zip, [&](const std::string& e) { return e == name; }, name);
+        zip, [&](const std::string& e) { return e == name; }, name, kMaxEntryBytes);
     if (!bytes) {
       why = bytes.error().message;
       return false;

@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "bake/dem/srtm.hpp"
-#include "citymodel/temp_dir.hpp"
+#include "bake/dem/zip_archive.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {
@@ -31,6 +34,46 @@ const SpotHeight kSpots[] = {
     {"near Mont Agel", 43.77060, 7.42470, 1065},
 };
 
+// A void and the lowest and highest valid samples on its rim (8-connected both ways).
+struct VoidRegion {
+  std::vector<std::size_t> samples;
+  float lowest_rim_m = 1e9f;
+  float highest_rim_m = -1e9f;
+};
+
+std::vector<VoidRegion> void_regions(const SrtmTile& tile) {
+  const int n = tile.samples;
+  std::vector<std::uint8_t> seen(tile.raw.size());
+  std::vector<VoidRegion> regions;
+  for (std::size_t start = 0; start < tile.raw.size(); ++start) {
+    if (tile.raw[start] != bake::kSrtmVoid || seen[start]) continue;
+    VoidRegion region;
+    std::vector<std::size_t> stack{start};
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      region.samples.push_back(k);
+      const int row = static_cast<int>(k) / n, col = static_cast<int>(k) % n;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int r = row + dr, c = col + dc;
+          if (r < 0 || c < 0 || r >= n || c >= n) continue;
+          const auto q = static_cast<std::size_t>(r * n + c);
+          if (tile.raw[q] != bake::kSrtmVoid) {
+            region.lowest_rim_m = std::min(region.lowest_rim_m, static_cast<float>(tile.raw[q]));
+            region.highest_rim_m = std::max(region.highest_rim_m, static_cast<float>(tile.raw[q]));
+          } else if (!seen[q]) {
+            seen[q] = 1;
+            stack.push_back(q);
+          }
+        }
+    }
+    regions.push_back(std::move(region));
+  }
+  return regions;
+}
+
 TEST(Srtm, MonacoTileSpotHeightsAndVoids) {
   BERANN_REQUIRE_DATA(path, "dem/N43E007.hgt.zip");
   auto tile = bake::read_srtm_tile(path);
@@ -47,11 +90,17 @@ TEST(Srtm, MonacoTileSpotHeightsAndVoids) {
   const auto [lo, hi] = std::minmax_element(tile->filled_m.begin(), tile->filled_m.end());
   EXPECT_GE(*lo, -11.0f) << "no void survives the fill";
   EXPECT_LE(*hi, 2064.0f);
-  // Every filled void lies within the range of the valid samples around it.
-  for (std::size_t k = 0; k < tile->raw.size(); ++k) {
-    if (tile->raw[k] != bake::kSrtmVoid) continue;
-    EXPECT_GE(tile->filled_m[k], -11.0f);
+  // Every filled void lies within the range of the valid samples around its void (the fill
+  // and the relaxation only average known neighbours: the maximum principle).
+  std::size_t checked = 0;
+  for (const VoidRegion& region : void_regions(*tile)) {
+    for (std::size_t k : region.samples) {
+      EXPECT_GE(tile->filled_m[k], region.lowest_rim_m - 0.01f) << "sample " << k;
+      EXPECT_LE(tile->filled_m[k], region.highest_rim_m + 0.01f) << "sample " << k;
+    }
+    checked += region.samples.size();
   }
+  EXPECT_EQ(checked, 1595u);
 }
 
 TEST(Srtm, MonacoGridAndMeshCarryNoVoid) {
@@ -201,6 +250,106 @@ TEST(Srtm, OtherErrorsNameTheFile) {
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.error().message,
             void_path + ": empty terrain extent (max_enu must exceed min_enu on both axes)");
+}
+
+TEST(Srtm, GridSpacingAndSizeAreChecked) {
+  TempDir dir;
+  const std::string path =
+      dir.write("N43E007.hgt", plane_tile_bytes([](int, int) { return false; }));
+  LocalFrame frame(GeoPoint{43.7, 7.4, 0.0});
+  const std::string spacing_error =
+      " is not usable (expected 0 for the tile's own spacing, or at least 0.1 m)";
+  struct Case {
+    double spacing_m;
+    glm::dvec2 max_enu;
+    std::string expected;  // after "<path>: "
+  };
+  const Case cases[] = {
+      {1e-9, glm::dvec2(100), "terrain grid spacing_m 1e-09" + spacing_error},
+      {-5.0, glm::dvec2(100), "terrain grid spacing_m -5" + spacing_error},
+      {std::nan(""), glm::dvec2(100), "terrain grid spacing_m nan" + spacing_error},
+      {1.0, glm::dvec2(1e5),
+       "terrain grid of 100001 x 100001 points at spacing 1 m exceeds 16777216 points "
+       "(expected a smaller extent or a larger spacing_m)"},
+      {30.0, glm::dvec2(INFINITY, 100),
+       "empty terrain extent (max_enu must exceed min_enu on both axes)"},
+  };
+  for (const Case& c : cases) {
+    ImportReport report;
+    auto grid = bake::import_srtm(path, frame, glm::dvec2(0), c.max_enu, report, {c.spacing_m});
+    ASSERT_FALSE(grid.ok()) << c.expected;
+    EXPECT_EQ(grid.error().message, path + ": " + c.expected);
+  }
+  ImportReport report;
+  auto fine = bake::import_srtm(path, frame, glm::dvec2(0), glm::dvec2(100), report, {0.5});
+  ASSERT_TRUE(fine.ok()) << fine.error().message;
+  EXPECT_EQ(fine->columns, 201);
+}
+
+// A stored (uncompressed) zip of one entry, written byte by byte; its headers claim
+// `claimed_bytes` uncompressed.
+std::uint32_t crc32_of(const std::string& bytes) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (const char ch : bytes) {
+    crc ^= static_cast<std::uint8_t>(ch);
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+std::string stored_zip(const std::string& name, const std::string& data,
+                       std::uint32_t claimed_bytes) {
+  std::string out;
+  auto u16 = [&](std::uint32_t v) {
+    for (int i = 0; i < 2; ++i) out += static_cast<char>((v >> (8 * i)) & 0xFF);
+  };
+  auto u32 = [&](std::uint64_t v) {
+    for (int i = 0; i < 4; ++i) out += static_cast<char>((v >> (8 * i)) & 0xFF);
+  };
+  const std::uint32_t crc = crc32_of(data);
+  u32(0x04034b50);  // local file header
+  u16(20), u16(0), u16(0), u16(0), u16(0), u32(crc), u32(data.size());
+  u32(claimed_bytes);
+  u16(static_cast<std::uint32_t>(name.size())), u16(0);
+  out += name + data;
+  const std::size_t directory_at = out.size();
+  u32(0x02014b50);  // central directory record
+  u16(45), u16(45), u16(0), u16(0), u16(0), u16(0), u32(crc), u32(data.size());
+  u32(claimed_bytes);
+  u16(static_cast<std::uint32_t>(name.size())), u16(0), u16(0), u16(0), u16(0);
+  u32(0), u32(0);
+  out += name;
+  const std::size_t directory_bytes = out.size() - directory_at;
+  u32(0x06054b50);  // end of central directory
+  u16(0), u16(0), u16(1), u16(1), u32(directory_bytes), u32(directory_at), u16(0);
+  return out;
+}
+
+TEST(Srtm, ZipClaimingGigabytesIsAnErrorBeforeAllocating) {
+  TempDir dir;
+  const std::string data = "not a tile, only 30 bytes long";
+  // The writer is right: an honest archive reads back.
+  const std::string honest = dir.write(
+      "honest.zip", stored_zip("N43E007.hgt", data, static_cast<std::uint32_t>(data.size())));
+  auto bytes = bake::read_zip_entry(
+      honest, [](const std::string&) { return true; }, "*", 1000);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+  EXPECT_EQ(std::string(bytes->begin(), bytes->end()), data);
+
+  // 4 GiB less a byte: the most a directory record claims without a zip64 extra field.
+  const std::string zip =
+      dir.write("N43E007.hgt.zip", stored_zip("N43E007.hgt", data, 0xFFFFFFFFu));
+  auto tile = bake::read_srtm_tile(zip);
+  ASSERT_FALSE(tile.ok());
+  EXPECT_EQ(tile.error().message, zip +
+                                      ": entry N43E007.hgt claims 4294967295 bytes uncompressed, "
+                                      "more than the 25934402 expected of *.hgt");
+  // A claim under the limit but longer than the data is caught by the read itself.
+  const std::string lying = dir.write("N44E007.hgt.zip", stored_zip("N44E007.hgt", data, 1000));
+  auto short_tile = bake::read_srtm_tile(lying);
+  ASSERT_FALSE(short_tile.ok());
+  EXPECT_EQ(short_tile.error().message,
+            lying + ": entry N44E007.hgt is truncated or fails its CRC check");
 }
 
 TEST(Srtm, ZipWithoutHgtIsAnError) {

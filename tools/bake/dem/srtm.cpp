@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <regex>
@@ -46,6 +47,24 @@ Status parse_tile_name(const std::string& file_name, const std::string& path, Sr
   tile.west_lon_deg = west ? -lon : lon;
   tile.name = m[0].str();
   return ok_status();
+}
+
+// "<path> (<entry>): <n> bytes is not an SRTM tile (expected ...)".
+Error wrong_size(const std::string& path, const std::string& file_name, std::uintmax_t size) {
+  return Error{path +
+               (file_name != std::filesystem::path(path).filename().string()
+                    ? " (" + file_name + ")"
+                    : std::string()) +
+               ": " + std::to_string(size) +
+               " bytes is not an SRTM tile (expected 2884802 bytes for SRTM3 1201x1201 or "
+               "25934402 for SRTM1 3601x3601)"};
+}
+
+// 1e-09, 0.5, 66.7: for messages.
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", v);
+  return text;
 }
 
 std::size_t index_of(const SrtmTile& t, int row, int col) {
@@ -139,11 +158,15 @@ Result<SrtmTile> read_srtm_tile(const std::string& path) {
   std::string file_name = std::filesystem::path(path).filename().string();
   if (ends_with_zip(path)) {
     std::string entry;
-    Result<std::vector<std::uint8_t>> read = read_zip_entry(path, ends_with_hgt, "*.hgt", &entry);
+    Result<std::vector<std::uint8_t>> read =
+        read_zip_entry(path, ends_with_hgt, "*.hgt", kSrtm1Bytes, &entry);
     if (!read) return read.error();
     bytes = std::move(*read);
     file_name = std::filesystem::path(entry).filename().string();
   } else {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kSrtm1Bytes) return wrong_size(path, file_name, size);  // not read at all
     Result<std::vector<std::uint8_t>> read = read_binary_file(path);
     if (!read) return read.error();
     bytes = std::move(*read);
@@ -154,13 +177,7 @@ Result<SrtmTile> read_srtm_tile(const std::string& path) {
   } else if (bytes.size() == kSrtm1Bytes) {
     tile.samples = 3601;
   } else {
-    return Error{path +
-                 (file_name != std::filesystem::path(path).filename().string()
-                      ? " (" + file_name + ")"
-                      : std::string()) +
-                 ": " + std::to_string(bytes.size()) +
-                 " bytes is not an SRTM tile (expected 2884802 bytes for SRTM3 1201x1201 or "
-                 "25934402 for SRTM1 3601x3601)"};
+    return wrong_size(path, file_name, bytes.size());
   }
   Status named = parse_tile_name(file_name, path, tile);
   if (!named) return named.error();
@@ -201,8 +218,13 @@ double srtm_height_at(const SrtmTile& tile, double lat_deg, double lon_deg) {
 Result<TerrainGrid> import_srtm(const std::string& path, const LocalFrame& frame,
                                 const glm::dvec2& min_enu, const glm::dvec2& max_enu,
                                 ImportReport& report, const SrtmOptions& options) {
-  if (!(max_enu.x > min_enu.x) || !(max_enu.y > min_enu.y))
+  if (!std::isfinite(min_enu.x) || !std::isfinite(min_enu.y) || !std::isfinite(max_enu.x) ||
+      !std::isfinite(max_enu.y) || !(max_enu.x > min_enu.x) || !(max_enu.y > min_enu.y))
     return Error{path + ": empty terrain extent (max_enu must exceed min_enu on both axes)"};
+  if (options.spacing_m != 0.0 && !(options.spacing_m >= kMinSpacing_m))
+    return Error{path + ": terrain grid spacing_m " + number_text(options.spacing_m) +
+                 " is not usable (expected 0 for the tile's own spacing, or at least " +
+                 number_text(kMinSpacing_m) + " m)"};
   Result<SrtmTile> read = read_srtm_tile(path);
   if (!read) return read.error();
   const SrtmTile& tile = *read;
@@ -215,10 +237,18 @@ Result<TerrainGrid> import_srtm(const std::string& path, const LocalFrame& frame
     spacing = tile.step_deg() * kMetresPerDegree *
               std::cos(frame.origin().lat_deg * std::numbers::pi / 180.0);
   }
+  // In doubles first: a fine spacing over a wide extent must not overflow an int.
+  const double columns = std::max(2.0, std::ceil((max_enu.x - min_enu.x) / spacing) + 1.0);
+  const double rows = std::max(2.0, std::ceil((max_enu.y - min_enu.y) / spacing) + 1.0);
+  if (columns * rows > static_cast<double>(kMaxGridPoints))
+    return Error{path + ": terrain grid of " + number_text(columns) + " x " + number_text(rows) +
+                 " points at spacing " + number_text(spacing) + " m exceeds " +
+                 std::to_string(kMaxGridPoints) +
+                 " points (expected a smaller extent or a larger spacing_m)"};
   TerrainGrid grid;
   grid.origin = min_enu;
-  grid.columns = std::max(2, static_cast<int>(std::ceil((max_enu.x - min_enu.x) / spacing)) + 1);
-  grid.rows = std::max(2, static_cast<int>(std::ceil((max_enu.y - min_enu.y) / spacing)) + 1);
+  grid.columns = static_cast<int>(columns);
+  grid.rows = static_cast<int>(rows);
   grid.spacing_x_m = (max_enu.x - min_enu.x) / (grid.columns - 1);
   grid.spacing_y_m = (max_enu.y - min_enu.y) / (grid.rows - 1);
   grid.heights_m.resize(static_cast<std::size_t>(grid.columns) *

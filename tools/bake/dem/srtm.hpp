@@ -51,6 +51,11 @@ struct SrtmOptions {
   double spacing_m = 0.0;  // grid spacing; 0 = the tile's east-west sample spacing there
 };
 
+// Limits import_srtm() checks before it allocates: a spacing below kMinSpacing_m (other than
+// 0) or a grid of more than kMaxGridPoints samples (4096 x 4096, 64 MiB of heights) is an error.
+inline constexpr double kMinSpacing_m = 0.1;
+inline constexpr std::size_t kMaxGridPoints = 4096u * 4096u;
+
 // The tile resampled onto a TerrainGrid whose first sample is min_enu and last max_enu.
 // Counts "dem:sample" (tile samples), "dem:void_filled", "dem:outside_tile" (grid points
 // clamped to the tile's edge, with one warning) and "terrain_grid_point".

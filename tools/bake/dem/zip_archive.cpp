@@ -54,7 +54,7 @@ Result<std::vector<ZipEntry>> list_zip_entries(const std::string& zip_path) {
 
 Result<std::vector<std::uint8_t>> read_zip_entry(
     const std::string& zip_path, const std::function<bool(const std::string&)>& match,
-    const std::string& what, std::string* entry_name) {
+    const std::string& what, std::uint64_t max_bytes, std::string* entry_name) {
   Result<UnzPtr> zip = open_zip(zip_path);
   if (!zip) return zip.error();
   bool found = false;
@@ -67,6 +67,10 @@ Result<std::vector<std::uint8_t>> read_zip_entry(
   });
   if (!st) return st.error();
   if (!found) return Error{"no entry matching " + what + " in " + zip_path};
+  if (chosen.size_bytes > max_bytes)
+    return Error{zip_path + ": entry " + chosen.name + " claims " +
+                 std::to_string(chosen.size_bytes) + " bytes uncompressed, more than the " +
+                 std::to_string(max_bytes) + " expected of " + what};
   if (unzOpenCurrentFile(zip->get()) != UNZ_OK)
     return Error{zip_path + ": cannot open entry " + chosen.name};
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(chosen.size_bytes));

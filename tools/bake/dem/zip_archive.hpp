@@ -21,9 +21,12 @@ struct ZipEntry {
 Result<std::vector<ZipEntry>> list_zip_entries(const std::string& zip_path);
 
 // The first entry whose name satisfies `match`, uncompressed; its name goes to `entry_name`
-// when given. "no entry matching <what> in <zip>" when there is none.
+// when given. "no entry matching <what> in <zip>" when there is none. An entry whose directory
+// record claims more than `max_bytes` is an error before anything is allocated (a corrupt or
+// hostile archive must not ask for gigabytes); one whose data is shorter than claimed or
+// fails its CRC is an error too.
 Result<std::vector<std::uint8_t>> read_zip_entry(
     const std::string& zip_path, const std::function<bool(const std::string&)>& match,
-    const std::string& what, std::string* entry_name = nullptr);
+    const std::string& what, std::uint64_t max_bytes, std::string* entry_name = nullptr);
 
 }  // namespace berann::bake
