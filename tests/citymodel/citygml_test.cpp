@@ -7,7 +7,7 @@
 
 #include "bake/citymodel/city_model_import.hpp"
 #include "citymodel/city_model_fixtures.hpp"
-#include "citymodel/temp_dir.hpp"
+#include "support/temp_dir.hpp"
 
 namespace berann::test {
 namespace {
@@ -86,6 +86,44 @@ TEST(CityGml, ExtentWithoutEnvelopeComesFromTheGeometry) {
   EXPECT_NEAR(measured->min_lat_deg, declared->min_lat_deg, 1e-9);
   EXPECT_NEAR(measured->max_lon_deg, declared->max_lon_deg, 1e-9);
   EXPECT_NEAR(measured->max_alt_m, 10.0, 1e-9);
+}
+
+TEST(CityGml, ExtentWithoutModelEnvelopeIsNotTheFirstBuildingsBox) {
+  // Two boxes 100 m apart, no CityModel/boundedBy; the first box has its own gml:Envelope
+  // (its box, not the file's), which also carries the file's only srsName.
+  std::string text = box_citygml("2.0", true, false);
+  const std::string open = "<core:cityObjectMember>";
+  const std::string close = "</core:cityObjectMember>";
+  const std::size_t at = text.find(open);
+  std::string second = text.substr(at, text.find(close) + close.size() - at);
+  second.replace(second.find("gml:id=\"box\""), 12, "gml:id=\"far\"");
+  for (const auto& [from, to] :
+       {std::pair{"85000.000 ", "85100.000 "}, std::pair{"85010.000 ", "85110.000 "}})
+    for (std::size_t p = second.find(from); p != std::string::npos; p = second.find(from, p + 10))
+      second.replace(p, 10, to);
+  text.insert(text.find(close) + close.size(), second);
+  const std::string building = R"(<bldg:Building gml:id="box">)";
+  text.insert(text.find(building) + building.size(),
+              R"(<gml:boundedBy><gml:Envelope srsName="urn:ogc:def:crs:EPSG::28992">)"
+              "<gml:lowerCorner>85000 447500 0</gml:lowerCorner>"
+              "<gml:upperCorner>85010 447510 10</gml:upperCorner></gml:Envelope></gml:boundedBy>");
+  TempDir dir;
+  const std::string path = dir.write("two.gml", text);
+  auto extent = bake::city_model_extent(path);
+  ASSERT_TRUE(extent.ok()) << extent.error().message;
+  EXPECT_EQ(extent->crs, "EPSG:28992") << "the object's srsName when the model has none";
+  // 110 m east-west at 52 deg N: 110 / (111,320 m cos 52 deg) = 0.00160 deg.
+  EXPECT_NEAR(extent->max_lon_deg - extent->min_lon_deg, 0.00160, 0.00002);
+  EXPECT_NEAR(extent->max_lat_deg - extent->min_lat_deg, 0.00009, 0.00002);
+
+  LocalFrame frame(delft_origin());
+  ImportReport report;
+  auto buildings = bake::import_citygml(path, frame, report);
+  ASSERT_TRUE(buildings.ok()) << buildings.error().message;
+  ASSERT_EQ(buildings->size(), 2u);
+  EXPECT_NEAR(
+      footprint_centroid(buildings.value()[1]).x - footprint_centroid(buildings.value()[0]).x,
+      100.0, 0.1);
 }
 
 TEST(CityGml, NoSrsNeedsTheFallback) {

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <regex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -57,25 +57,109 @@ class CapturingLogger final : public citygml::CityGMLLogger {
 };
 #pragma GCC diagnostic pop
 
-struct LoadedModel {
-  std::shared_ptr<const citygml::CityModel> model;
-  std::size_t parser_warnings = 0;
-  std::string first_warning;
+// What expat sees of a CityGML file: the model's own gml:Envelope (CityModel/boundedBy,
+// before the first cityObjectMember; an object's boundedBy is that object's box, not the
+// file's) and the first srsName anywhere, the CRS fallback when the model names none.
+struct DeclaredEnvelope {
+  std::string model_srs;  // CityModel/boundedBy/Envelope/@srsName
+  std::string first_srs;  // the first srsName of any element
+  bool has_corners = false;
+  glm::dvec3 lower{0.0}, upper{0.0};
+};
+
+// "85000 447500 0" (2 or 3 finite numbers) -> a point; nullopt otherwise.
+std::optional<glm::dvec3> corner_point(const std::string& text) {
+  std::istringstream in(text);
+  glm::dvec3 p(0.0);
+  int n = 0;
+  double v = 0.0;
+  while (in >> v) {
+    if (n == 3 || !std::isfinite(v)) return std::nullopt;
+    p[n++] = v;
+  }
+  if (!in.eof() || n < 2) return std::nullopt;
+  return p;
+}
+
+class EnvelopeScanner {
+ public:
+  static void start(void* data, const XML_Char* name, const XML_Char** attributes) {
+    auto* self = static_cast<EnvelopeScanner*>(data);
+    const std::string local = local_name(name);
+    const int depth = ++self->depth_;
+    if (self->root_.empty()) self->root_ = local;
+    std::string srs;
+    for (const XML_Char** a = attributes; a[0] != nullptr; a += 2)
+      if (local_name(a[0]) == "srsName") srs = a[1];
+    if (!srs.empty() && self->env_.first_srs.empty()) self->env_.first_srs = srs;
+    if (depth == 2 && local == "cityObjectMember") self->past_header_ = true;
+    if (self->past_header_) return;
+    self->path_.resize(static_cast<std::size_t>(depth - 1));
+    self->path_.push_back(local);
+    if (depth == 3 && self->in_model_envelope()) self->env_.model_srs = srs;
+    if (depth == 4 && self->in_model_envelope()) self->text_.clear();
+  }
+
+  static void end(void* data, const XML_Char* name) {
+    auto* self = static_cast<EnvelopeScanner*>(data);
+    if (!self->past_header_ && self->depth_ == 4 && self->in_model_envelope()) {
+      const std::string local = local_name(name);
+      if (local == "lowerCorner" || local == "upperCorner" || local == "pos")
+        self->corners_.push_back(corner_point(self->text_));
+    }
+    --self->depth_;
+  }
+
+  static void text(void* data, const XML_Char* s, int length) {
+    auto* self = static_cast<EnvelopeScanner*>(data);
+    if (!self->past_header_ && self->depth_ == 4 && self->in_model_envelope())
+      self->text_.append(s, static_cast<std::size_t>(length));
+  }
+
+  const std::string& root() const { return root_; }
+
+  DeclaredEnvelope envelope() const {
+    DeclaredEnvelope env = env_;
+    if (corners_.size() == 2 && corners_[0] && corners_[1]) {
+      env.lower = *corners_[0];
+      env.upper = *corners_[1];
+      env.has_corners = true;
+    }
+    return env;
+  }
+
+ private:
+  // expat's namespace-qualified names are "uri local".
+  static std::string local_name(const XML_Char* name) {
+    const std::string n = name;
+    return n.substr(n.find_last_of(' ') + 1);
+  }
+  bool in_model_envelope() const {
+    return path_.size() >= 3 && path_[0] == "CityModel" && path_[1] == "boundedBy" &&
+           path_[2] == "Envelope";
+  }
+
+  int depth_ = 0;
+  bool past_header_ = false;
+  std::string root_;
+  std::vector<std::string> path_;  // element names from the root, in the header only
+  std::string text_;
+  std::vector<std::optional<glm::dvec3>> corners_;
+  DeclaredEnvelope env_;
 };
 
 // libcitygml reports malformed XML only by throwing Xerces' exception type, whose headers we do
-// not build against; expat checks well-formedness first and says where the file breaks.
-Status check_citygml_xml(const std::string& path) {
+// not build against; expat checks well-formedness first and says where the file breaks. The
+// same pass finds the model's envelope and srsName.
+Result<DeclaredEnvelope> scan_citygml(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot open " + path};
   std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(
       XML_ParserCreateNS(nullptr, ' '), &XML_ParserFree);
-  std::string root;
-  XML_SetUserData(parser.get(), &root);
-  XML_SetStartElementHandler(parser.get(), [](void* data, const XML_Char* name, const XML_Char**) {
-    auto* first = static_cast<std::string*>(data);
-    if (first->empty()) *first = name;
-  });
+  EnvelopeScanner scanner;
+  XML_SetUserData(parser.get(), &scanner);
+  XML_SetElementHandler(parser.get(), &EnvelopeScanner::start, &EnvelopeScanner::end);
+  XML_SetCharacterDataHandler(parser.get(), &EnvelopeScanner::text);
   std::vector<char> chunk(1 << 20);
   bool last = false;
   while (!last) {
@@ -88,21 +172,29 @@ Status check_citygml_xml(const std::string& path) {
                    std::to_string(XML_GetCurrentColumnNumber(parser.get())) + ": " +
                    XML_ErrorString(XML_GetErrorCode(parser.get()))};
   }
-  const std::string local = root.substr(root.find_last_of(' ') + 1);
-  if (local != "CityModel")
-    return Error{path + ": not a valid CityGML file: the root element is <" + local +
+  if (scanner.root() != "CityModel")
+    return Error{path + ": not a valid CityGML file: the root element is <" + scanner.root() +
                  ">, expected <CityModel>"};
-  return ok_status();
+  return scanner.envelope();
 }
 
+struct LoadedModel {
+  std::shared_ptr<const citygml::CityModel> model;
+  std::size_t parser_warnings = 0;
+  std::string first_warning;
+  DeclaredEnvelope declared;
+};
+
 Result<LoadedModel> load_citygml(const std::string& path) {
-  if (Status xml = check_citygml_xml(path); !xml) return xml.error();
+  Result<DeclaredEnvelope> scanned = scan_citygml(path);
+  if (!scanned) return scanned.error();
   citygml::ParserParams params;
   params.tesselate = false;    // we triangulate ourselves, the same way as CityJSON
   params.keepVertices = true;  // keep the rings (outer and holes)
   params.optimize = false;
   auto logger = std::make_shared<CapturingLogger>();
   LoadedModel loaded;
+  loaded.declared = *scanned;
   try {
     loaded.model = citygml::load(path, params, logger);
   } catch (const std::exception& e) {
@@ -116,37 +208,12 @@ Result<LoadedModel> load_citygml(const std::string& path) {
   return loaded;
 }
 
-// The srsName of the file's first gml:Envelope (or any srsName), and its corners, read from
-// the head of the file without parsing it.
-struct DeclaredEnvelope {
-  std::string srs;
-  bool has_corners = false;
-  glm::dvec3 lower{0.0}, upper{0.0};
-};
-
-DeclaredEnvelope declared_envelope(const std::string& path) {
-  DeclaredEnvelope env;
-  std::ifstream in(path, std::ios::binary);
-  std::string head(64 * 1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  std::smatch m;
-  if (std::regex_search(head, m, std::regex(R"(srsName\s*=\s*"([^"]+)\")"))) env.srs = m[1].str();
-  static const std::regex corners(
-      R"(<gml:lowerCorner[^>]*>\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)\s*([-+0-9.eE]*)\s*</gml:lowerCorner>\s*)"
-      R"(<gml:upperCorner[^>]*>\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)\s*([-+0-9.eE]*)\s*</gml:upperCorner>)");
-  if (std::regex_search(head, m, corners)) {
-    auto num = [&](int i) { return m[i].length() > 0 ? std::atof(m[i].str().c_str()) : 0.0; };
-    env.lower = glm::dvec3(num(1), num(2), num(3));
-    env.upper = glm::dvec3(num(4), num(5), num(6));
-    env.has_corners = true;
-  }
-  return env;
-}
-
-std::string model_srs(const citygml::CityModel& model, const std::string& path) {
-  if (!model.getSRSName().empty()) return model.getSRSName();
-  return declared_envelope(path).srs;
+// The model's srsName: its envelope's, else libcitygml's, else the file's first srsName (a
+// CityGML file's geometries share one CRS; files mixing several are not supported).
+std::string model_srs(const LoadedModel& loaded) {
+  if (!loaded.declared.model_srs.empty()) return loaded.declared.model_srs;
+  if (!loaded.model->getSRSName().empty()) return loaded.model->getSRSName();
+  return loaded.declared.first_srs;
 }
 
 bool is_boundary_surface(CityObjectType t) {
@@ -305,15 +372,18 @@ class BuildingReader {
 }  // namespace
 
 Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options) {
-  const DeclaredEnvelope env = declared_envelope(path);
-  if (env.has_corners) {
-    Result<std::string> crs = resolve_crs(env.srs, path, options);
+  Result<DeclaredEnvelope> env = scan_citygml(path);
+  if (!env) return env.error();
+  if (env->has_corners) {
+    Result<std::string> crs =
+        resolve_crs(env->model_srs.empty() ? env->first_srs : env->model_srs, path, options);
     if (!crs) return crs.error();
-    return SourceBounds{env.lower, env.upper, *crs};
+    return SourceBounds{glm::min(env->lower, env->upper), glm::max(env->lower, env->upper), *crs};
   }
+  // No model envelope: the box of every polygon (an object's own boundedBy is not the file's).
   Result<LoadedModel> loaded = load_citygml(path);
   if (!loaded) return loaded.error();
-  Result<std::string> crs = resolve_crs(model_srs(*loaded->model, path), path, options);
+  Result<std::string> crs = resolve_crs(model_srs(*loaded), path, options);
   if (!crs) return crs.error();
   SourceBounds b{glm::dvec3(1e300), glm::dvec3(-1e300), *crs};
   for (const citygml::CityObject* root : loaded->model->getRootCityObjects()) {
@@ -344,7 +414,7 @@ Result<std::vector<Building>> import_citygml(const std::string& path, const Loca
   Result<LoadedModel> loaded = load_citygml(path);
   if (!loaded) return loaded.error();
   const citygml::CityModel& model = *loaded->model;
-  Result<Reprojector> reprojector = make_reprojector(model_srs(model, path), path, options, frame);
+  Result<Reprojector> reprojector = make_reprojector(model_srs(*loaded), path, options, frame);
   if (!reprojector) return reprojector.error();
   if (loaded->parser_warnings > 0) {
     report.count("citygml:parser_warning", loaded->parser_warnings);
