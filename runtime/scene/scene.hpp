@@ -62,6 +62,9 @@ struct SceneTile {
   double position_error_m = 0.0;  // the quantization bound of this tile's positions
   bool loaded = false;            // false: the file was missing or corrupt (see LoadReport)
   Mesh mesh;                      // origin_enu = the tile's origin
+  // Per-vertex class parameter, parallel to mesh.vertices (scene_pack_format.hpp,
+  // kClassParamAttribute); empty when the tile has none.
+  std::vector<float> class_params;
 };
 
 struct SceneLoa {

@@ -261,7 +261,8 @@ void load_tiles(const std::string& dir, const json& root, Scene& scene, LoadRepo
         mesh = Error{path + ": truncated or altered tile: " + std::to_string(bytes->size()) +
                      " bytes, scene.json says " + std::to_string(expected)};
       } else {
-        mesh = decode_scene_tile(bytes->data(), bytes->size(), path, scene.features.size());
+        mesh = decode_scene_tile(bytes->data(), bytes->size(), path, scene.features.size(),
+                                 &tile.class_params);
       }
     }
     if (!mesh.ok()) {
@@ -280,7 +281,8 @@ void load_tiles(const std::string& dir, const json& root, Scene& scene, LoadRepo
 }  // namespace
 
 Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
-                               const std::string& name, std::size_t feature_count) {
+                               const std::string& name, std::size_t feature_count,
+                               std::vector<float>* class_params) {
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;
@@ -298,6 +300,11 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
       pos->num_components() != 3 || nrm->num_components() != 3) {
     return Error{name + ": Draco mesh lacks the scene pack attributes (position, normal, "
                         "feature id, feature class; docs/scene_pack.md)"};
+  }
+  const draco::PointAttribute* param = dm->GetAttributeByUniqueId(scene_pack::kClassParamAttribute);
+  if (class_params != nullptr) {
+    class_params->clear();
+    if (param != nullptr && param->num_components() == 1) class_params->resize(dm->num_points());
   }
   Mesh mesh;
   mesh.vertices.resize(dm->num_points());
@@ -323,6 +330,9 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
     }
     v.feature_id = id;
     v.feature_class = c;
+    if (class_params != nullptr && !class_params->empty()) {
+      param->ConvertValue<float, 1>(param->mapped_index(p), &(*class_params)[p.value()]);
+    }
   }
   mesh.indices.reserve(static_cast<std::size_t>(dm->num_faces()) * 3);
   for (draco::FaceIndex f(0); f < dm->num_faces(); ++f) {

@@ -15,6 +15,11 @@ inline constexpr int kPositionAttribute = 0;  // float32 x3, metres from the til
 inline constexpr int kNormalAttribute = 1;    // float32 x3, unit
 inline constexpr int kFeatureIdAttribute = 2; // uint32 x1, index into the feature table
 inline constexpr int kFeatureClassAttribute = 3;  // uint8 x1, FeatureClass
+// float32 x1, per class: buildings metres above their base, ribbons (streets, railways,
+// waterways) -1 at the left edge .. +1 at the right, areas and terrain 0. Optional.
+inline constexpr int kClassParamAttribute = 4;
+// Over a tile's range: 0.3 m steps for a 300 m tower; ribbon edges -1 / +1 stay exact.
+inline constexpr int kClassParamQuantizationBits = 10;
 
 inline constexpr int kNormalQuantizationBits = 10;
 

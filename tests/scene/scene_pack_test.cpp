@@ -88,6 +88,21 @@ TEST(ScenePack, RoundTripKeepsPositionsWithinTheQuantizationBoundAndIds) {
       EXPECT_EQ(v.feature_class,
                 static_cast<std::uint8_t>(scene->features[v.feature_id].feature_class));
     }
+    // The class parameter: height above the base on buildings, -1 / +1 across streets.
+    ASSERT_EQ(tile.class_params.size(), tile.mesh.vertices.size()) << tile.file;
+    for (std::size_t i = 0; i < tile.mesh.vertices.size(); ++i) {
+      const auto& v = tile.mesh.vertices[i];
+      const float param = tile.class_params[i];
+      if (v.feature_class == static_cast<std::uint8_t>(FeatureClass::building)) {
+        const float height = static_cast<float>(scene->features[v.feature_id].height_m);
+        EXPECT_GE(param, -1e-4f);
+        EXPECT_LE(param, height + 0.05f);
+        // 10-bit quantization over the tile's range (up to 30 m here).
+        EXPECT_NEAR(param, v.position.z, 0.05f) << "buildings stand at z = 0 here";
+      } else if (v.feature_class == static_cast<std::uint8_t>(FeatureClass::street)) {
+        EXPECT_EQ(std::abs(param), 1.0f);
+      }
+    }
     std::set<std::uint32_t> original_ids;
     for (const auto& [id, points] : by_feature) original_ids.insert(id);
     EXPECT_EQ(decoded_ids, original_ids);

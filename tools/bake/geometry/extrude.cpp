@@ -10,10 +10,12 @@ namespace berann::bake {
 
 namespace {
 
-void add_cap(const Triangulation2& tri, double z_m, bool facing_up, MeshBuilder& out) {
+void add_cap(const Triangulation2& tri, double z_m, double base_z_m, bool facing_up,
+             MeshBuilder& out) {
   const glm::vec3 normal{0.0f, 0.0f, facing_up ? 1.0f : -1.0f};
   const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
-  for (const auto& p : tri.points) out.add_vertex({p.x, p.y, z_m}, normal);
+  const auto above = static_cast<float>(z_m - base_z_m);
+  for (const auto& p : tri.points) out.add_vertex({p.x, p.y, z_m}, normal, above);
   for (std::size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
     const std::uint32_t a = first + tri.indices[t];
     const std::uint32_t b = first + tri.indices[t + 1];
@@ -28,8 +30,10 @@ void add_cap(const Triangulation2& tri, double z_m, bool facing_up, MeshBuilder&
 
 // Walls of one ring: outer rings are counter-clockwise and holes clockwise, so (dy, -dx) of
 // each edge points out of the solid in both cases.
-void add_walls(const Ring& ring, double bottom_z, double top_z, double max_edge_m,
+void add_walls(const Ring& ring, double bottom_z, double top_z, double base_z, double max_edge_m,
                MeshBuilder& out, TessellationStats* stats) {
+  const auto bottom_above = static_cast<float>(bottom_z - base_z);
+  const auto top_above = static_cast<float>(top_z - base_z);
   const Ring dense = densify_ring(ring, max_edge_m);
   const std::size_t n = dense.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -40,10 +44,10 @@ void add_walls(const Ring& ring, double bottom_z, double top_z, double max_edge_
     if (length < 1e-6) continue;
     const glm::vec3 normal{static_cast<float>(d.y / length), static_cast<float>(-d.x / length),
                            0.0f};
-    const std::uint32_t v0 = out.add_vertex({a.x, a.y, bottom_z}, normal);
-    const std::uint32_t v1 = out.add_vertex({b.x, b.y, bottom_z}, normal);
-    const std::uint32_t v2 = out.add_vertex({b.x, b.y, top_z}, normal);
-    const std::uint32_t v3 = out.add_vertex({a.x, a.y, top_z}, normal);
+    const std::uint32_t v0 = out.add_vertex({a.x, a.y, bottom_z}, normal, bottom_above);
+    const std::uint32_t v1 = out.add_vertex({b.x, b.y, bottom_z}, normal, bottom_above);
+    const std::uint32_t v2 = out.add_vertex({b.x, b.y, top_z}, normal, top_above);
+    const std::uint32_t v3 = out.add_vertex({a.x, a.y, top_z}, normal, top_above);
     out.add_triangle(v0, v1, v2);
     out.add_triangle(v0, v2, v3);
   }
@@ -66,10 +70,12 @@ Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, doub
   if (!tri.ok()) return tri.error();
   const double bottom = base_z_m + part.min_height_m;
   const double top = base_z_m + std::max(part.height_m, part.min_height_m + 0.5);
-  add_cap(*tri, top, true, out);
-  if (part.min_height_m > 0.0) add_cap(*tri, bottom, false, out);
-  add_walls(part.footprint.outer, bottom, top, max_edge_m, out, stats);
-  for (const Ring& hole : part.footprint.holes) add_walls(hole, bottom, top, max_edge_m, out, stats);
+  add_cap(*tri, top, base_z_m, true, out);
+  if (part.min_height_m > 0.0) add_cap(*tri, bottom, base_z_m, false, out);
+  add_walls(part.footprint.outer, bottom, top, base_z_m, max_edge_m, out, stats);
+  for (const Ring& hole : part.footprint.holes) {
+    add_walls(hole, bottom, top, base_z_m, max_edge_m, out, stats);
+  }
   return tri->area_m2();
 }
 
@@ -124,8 +130,8 @@ void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
     }
     const glm::dvec2 left = line[i] + normal * (half * scale);
     const glm::dvec2 right = line[i] - normal * (half * scale);
-    const std::uint32_t l = out.add_vertex({left.x, left.y, ground(left) + z_offset_m}, up);
-    const std::uint32_t r = out.add_vertex({right.x, right.y, ground(right) + z_offset_m}, up);
+    const std::uint32_t l = out.add_vertex({left.x, left.y, ground(left) + z_offset_m}, up, -1.0f);
+    const std::uint32_t r = out.add_vertex({right.x, right.y, ground(right) + z_offset_m}, up, 1.0f);
     if (i > 0) {
       out.add_triangle(prev_right, r, l);
       out.add_triangle(prev_right, l, prev_left);
@@ -146,14 +152,17 @@ void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
 
 void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out) {
   const glm::dvec3 shift{0.0, 0.0, z_offset_m};
+  double base_z = 1e300;  // the model's lowest point: its class parameter is height above it
+  for (const Triangle& t : surfaces) base_z = std::min({base_z, t.a.z, t.b.z, t.c.z});
+  auto above = [base_z](const glm::dvec3& p) { return static_cast<float>(p.z - base_z); };
   for (const Triangle& t : surfaces) {
     const glm::dvec3 cross = glm::cross(t.b - t.a, t.c - t.a);
     const double length = glm::length(cross);
     if (length < 1e-9) continue;
     const glm::vec3 normal = glm::vec3(cross / length);
-    const std::uint32_t a = out.add_vertex(t.a + shift, normal);
-    const std::uint32_t b = out.add_vertex(t.b + shift, normal);
-    const std::uint32_t c = out.add_vertex(t.c + shift, normal);
+    const std::uint32_t a = out.add_vertex(t.a + shift, normal, above(t.a));
+    const std::uint32_t b = out.add_vertex(t.b + shift, normal, above(t.b));
+    const std::uint32_t c = out.add_vertex(t.c + shift, normal, above(t.c));
     out.add_triangle(a, b, c);
   }
 }

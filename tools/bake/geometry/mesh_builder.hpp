@@ -1,6 +1,8 @@
 // MeshBuilder: appends vertices and triangles to a berann::Mesh (positions relative to the
 // mesh's origin_enu, the layout the renderer draws), stamping the current feature id and
-// class on every vertex. Also the shapes the bake makes: extruded building parts, flat
+// class on every vertex, and optionally each vertex's per-class parameter into a parallel
+// array (buildings: metres above the building's base; ribbons: -1 left edge .. +1 right edge;
+// areas and terrain: 0), which the pack stores as a fifth Draco attribute. Also the shapes the bake makes: extruded building parts, flat
 // polygons draped on the ground, street ribbons, LoD2 triangle surfaces (extrude.cpp).
 // Does not decide heights, classes or which LoA a shape goes to (scene_builder.hpp does).
 #pragma once
@@ -24,13 +26,16 @@ using GroundHeight = std::function<double(const glm::dvec2&)>;
 
 class MeshBuilder {
  public:
-  explicit MeshBuilder(Mesh& mesh) : mesh_(mesh) {}
+  explicit MeshBuilder(Mesh& mesh, std::vector<float>* class_params = nullptr)
+      : mesh_(mesh), class_params_(class_params) {}
 
   void set_feature(std::uint32_t feature_id, FeatureClass feature_class) {
     feature_id_ = feature_id;
     feature_class_ = static_cast<std::uint8_t>(feature_class);
   }
-  std::uint32_t add_vertex(const glm::dvec3& pos_enu, const glm::vec3& normal) {
+  std::uint32_t add_vertex(const glm::dvec3& pos_enu, const glm::vec3& normal,
+                           float class_param = 0.0f) {
+    if (class_params_ != nullptr) class_params_->push_back(class_param);
     MeshVertex v;
     v.position = glm::vec3(pos_enu - mesh_.origin_enu);
     v.normal = normal;
@@ -47,6 +52,7 @@ class MeshBuilder {
 
  private:
   Mesh& mesh_;
+  std::vector<float>* class_params_;
   std::uint32_t feature_id_ = 0;
   std::uint8_t feature_class_ = 0;
 };

@@ -79,14 +79,22 @@ double position_error_m(double extent_m, int bits) {
   return 0.5 * extent_m / (std::ldexp(1.0, bits) - 1.0);
 }
 
-Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int position_bits,
-                                                    int encoder_speed) {
+Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
+                                                    const std::vector<float>& class_params,
+                                                    int position_bits, int encoder_speed) {
+  BERANN_CHECK(class_params.empty() || class_params.size() == mesh.vertices.size(),
+               "one class parameter per vertex");
   draco::Mesh dm;
   dm.set_num_points(static_cast<std::uint32_t>(mesh.vertices.size()));
   const int pos = add_attribute(dm, draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, 4);
   const int nrm = add_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, 4);
   const int fid = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT32, 4);
   const int cls = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, 1);
+  const int param = class_params.empty()
+                        ? -1
+                        : add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_FLOAT32, 4);
+  BERANN_CHECK(param == -1 || param == scene_pack::kClassParamAttribute,
+               "Draco attribute order must match scene_pack_format.hpp");
   BERANN_CHECK(pos == scene_pack::kPositionAttribute && nrm == scene_pack::kNormalAttribute &&
                    fid == scene_pack::kFeatureIdAttribute &&
                    cls == scene_pack::kFeatureClassAttribute,
@@ -98,6 +106,7 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int positi
     dm.attribute(nrm)->SetAttributeValue(index, &v.normal[0]);
     dm.attribute(fid)->SetAttributeValue(index, &v.feature_id);
     dm.attribute(cls)->SetAttributeValue(index, &v.feature_class);
+    if (param != -1) dm.attribute(param)->SetAttributeValue(index, &class_params[i]);
   }
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     dm.AddFace({draco::PointIndex(mesh.indices[t]), draco::PointIndex(mesh.indices[t + 1]),
@@ -107,6 +116,9 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int positi
   encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, position_bits);
   encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL,
                                    scene_pack::kNormalQuantizationBits);
+  // Draco quantizes only float attributes: this touches the class parameter, not the ids.
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::GENERIC,
+                                   scene_pack::kClassParamQuantizationBits);
   encoder.SetSpeedOptions(encoder_speed, encoder_speed);
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodeMeshToBuffer(dm, &buffer);
@@ -129,7 +141,7 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
     // Draco quantizes over the largest extent of the tile's positions.
     const double extent = std::max({size.x, size.y, size.z, 1e-3});
     const int bits = position_bits_for(extent, options.tolerance_m);
-    auto bytes = encode_scene_tile(tile.mesh, bits, options.encoder_speed);
+    auto bytes = encode_scene_tile(tile.mesh, tile.class_params, bits, options.encoder_speed);
     if (!bytes.ok()) {
       return Error{dir + ": tile " + tile.layer + " " + std::to_string(tile.ix) + "," +
                    std::to_string(tile.iy) + ": " + bytes.error().message};

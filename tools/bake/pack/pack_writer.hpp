@@ -40,8 +40,10 @@ int position_bits_for(double extent_m, double tolerance_m);
 // Max position error of Draco quantization with `bits` over `extent_m`.
 double position_error_m(double extent_m, int bits);
 
-Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh, int position_bits,
-                                                    int encoder_speed);
+// class_params: one per vertex, or empty (no class parameter attribute).
+Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
+                                                    const std::vector<float>& class_params,
+                                                    int position_bits, int encoder_speed);
 
 // `atlas` may be empty (no labels baked); its image is already written into `dir`.
 Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,

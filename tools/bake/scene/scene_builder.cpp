@@ -75,7 +75,7 @@ class Builder {
       tile.iy = iy;
       tile.mesh.origin_enu = {ix * options_.tile_size_m, iy * options_.tile_size_m, 0.0};
     }
-    MeshBuilder b(tile.mesh);
+    MeshBuilder b(tile.mesh, &tile.class_params);
     b.set_feature(id, cls);
     return b;
   }

@@ -34,6 +34,7 @@ struct BakedTile {
   std::string layer;
   int ix = 0, iy = 0;
   Mesh mesh;  // origin_enu at the tile's south-west corner
+  std::vector<float> class_params;  // one per mesh vertex (mesh_builder.hpp)
 };
 
 struct BakedScene {
