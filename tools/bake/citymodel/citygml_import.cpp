@@ -83,6 +83,10 @@ std::optional<glm::dvec3> corner_point(const std::string& text) {
 
 class EnvelopeScanner {
  public:
+  // With `parser`, parsing stops at the first cityObjectMember once the model's envelope and
+  // an srsName are known (the extent needs no more of the file).
+  explicit EnvelopeScanner(XML_Parser stop_early = nullptr) : stop_early_(stop_early) {}
+
   static void start(void* data, const XML_Char* name, const XML_Char** attributes) {
     auto* self = static_cast<EnvelopeScanner*>(data);
     const std::string local = local_name(name);
@@ -92,7 +96,14 @@ class EnvelopeScanner {
     for (const XML_Char** a = attributes; a[0] != nullptr; a += 2)
       if (local_name(a[0]) == "srsName") srs = a[1];
     if (!srs.empty() && self->env_.first_srs.empty()) self->env_.first_srs = srs;
-    if (depth == 2 && local == "cityObjectMember") self->past_header_ = true;
+    if (depth == 2 && local == "cityObjectMember") {
+      self->past_header_ = true;
+      if (self->stop_early_ != nullptr && self->envelope().has_corners &&
+          !self->env_.first_srs.empty()) {
+        self->stopped_ = true;
+        XML_StopParser(self->stop_early_, XML_FALSE);
+      }
+    }
     if (self->past_header_) return;
     self->path_.resize(static_cast<std::size_t>(depth - 1));
     self->path_.push_back(local);
@@ -117,6 +128,7 @@ class EnvelopeScanner {
   }
 
   const std::string& root() const { return root_; }
+  bool stopped() const { return stopped_; }
 
   DeclaredEnvelope envelope() const {
     DeclaredEnvelope env = env_;
@@ -139,6 +151,8 @@ class EnvelopeScanner {
            path_[2] == "Envelope";
   }
 
+  XML_Parser stop_early_;
+  bool stopped_ = false;
   int depth_ = 0;
   bool past_header_ = false;
   std::string root_;
@@ -150,13 +164,14 @@ class EnvelopeScanner {
 
 // libcitygml reports malformed XML only by throwing Xerces' exception type, whose headers we do
 // not build against; expat checks well-formedness first and says where the file breaks. The
-// same pass finds the model's envelope and srsName.
-Result<DeclaredEnvelope> scan_citygml(const std::string& path) {
+// same pass finds the model's envelope and srsName. With `header_only`, it stops where the
+// objects begin when the model declares its envelope (and does not check the rest).
+Result<DeclaredEnvelope> scan_citygml(const std::string& path, bool header_only = false) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot open " + path};
   std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(
       XML_ParserCreateNS(nullptr, ' '), &XML_ParserFree);
-  EnvelopeScanner scanner;
+  EnvelopeScanner scanner(header_only ? parser.get() : nullptr);
   XML_SetUserData(parser.get(), &scanner);
   XML_SetElementHandler(parser.get(), &EnvelopeScanner::start, &EnvelopeScanner::end);
   XML_SetCharacterDataHandler(parser.get(), &EnvelopeScanner::text);
@@ -166,7 +181,9 @@ Result<DeclaredEnvelope> scan_citygml(const std::string& path) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
     const auto n = static_cast<int>(in.gcount());
     last = n < static_cast<int>(chunk.size());
-    if (XML_Parse(parser.get(), chunk.data(), n, last ? 1 : 0) == XML_STATUS_ERROR)
+    const XML_Status status = XML_Parse(parser.get(), chunk.data(), n, last ? 1 : 0);
+    if (scanner.stopped()) break;
+    if (status == XML_STATUS_ERROR)
       return Error{path + ": not a valid CityGML file: line " +
                    std::to_string(XML_GetCurrentLineNumber(parser.get())) + ", column " +
                    std::to_string(XML_GetCurrentColumnNumber(parser.get())) + ": " +
@@ -372,7 +389,7 @@ class BuildingReader {
 }  // namespace
 
 Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options) {
-  Result<DeclaredEnvelope> env = scan_citygml(path);
+  Result<DeclaredEnvelope> env = scan_citygml(path, /*header_only=*/true);
   if (!env) return env.error();
   if (env->has_corners) {
     Result<std::string> crs =
