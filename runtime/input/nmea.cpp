@@ -33,9 +33,14 @@ std::int32_t days_from_civil(int y, int m, int d) {
   return era * 146097 + doe - 719468;
 }
 
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// hhmmss or hhmmss.s...: six digits (no sign), then an optional fraction.
 bool parse_time(std::string_view s, double& out) {
   if (s.empty()) return true;
-  if (s.size() < 6) return false;
+  if (s.size() < 6 || (s.size() > 6 && s[6] != '.')) return false;
+  for (std::size_t i = 0; i < 6; ++i)
+    if (!is_digit(s[i])) return false;
   const auto hh = text::to_int(s.substr(0, 2));
   const auto mm = text::to_int(s.substr(2, 2));
   const auto ss = text::to_double(s.substr(4));

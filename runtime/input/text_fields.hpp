@@ -1,9 +1,11 @@
 // Small, allocation-free helpers the input parsers share: splitting on a separator and
-// strict number parsing (std::from_chars, no locale, the whole field must be consumed).
+// strict number parsing (std::from_chars, no locale, the whole field must be consumed; "nan"
+// and "inf" are not numbers here, so no parser downstream ever sees a non-finite value).
 // Not a general tokenizer: no quoting, no escapes.
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -41,7 +43,7 @@ inline std::optional<double> to_double(std::string_view s) {
   if (s.front() == '+') s.remove_prefix(1);
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 

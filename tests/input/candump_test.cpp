@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <random>
 
 namespace berann {
@@ -14,6 +15,9 @@ struct GoodLine {
   int len;
   std::uint8_t first_byte;
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const GoodLine& c, std::ostream* os) { *os << c.line; }
 
 class CandumpGood : public ::testing::TestWithParam<GoodLine> {};
 
@@ -59,6 +63,9 @@ struct BadLine {
   const char* message_part;
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const BadLine& c, std::ostream* os) { *os << c.line; }
+
 class CandumpBad : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(CandumpBad, SaysWhatWasExpected) {
@@ -73,6 +80,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"1436509052.249713 can0 123#00", "expected '(seconds.micros)'"},
                       BadLine{"(1436509052.249713 can0 123#00", "expected ')'"},
                       BadLine{"(abc) can0 123#00", "time: expected"},
+                      BadLine{"(nan) can0 123#00", "time: expected"},
+                      BadLine{"(inf) can0 123#00", "time: expected"},
+                      BadLine{"(-1.5) can0 123#00", "time: expected"},
                       BadLine{"(1.0) can0", "interface name and a frame"},
                       BadLine{"(1.0) can0 12300", "frame: expected 'id#data'"},
                       BadLine{"(1.0) can0 1234#00", "3 (standard) or 8 (extended)"},

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <vector>
 
 #include "core/file_io.hpp"
@@ -51,6 +52,9 @@ struct LogCase {
   std::uint64_t parsed, bad_checksum, no_checksum, unsupported, invalid, void_rmc;
   std::size_t valid_fixes;
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const LogCase& c, std::ostream* os) { *os << c.file; }
 
 class GpsdLog : public ::testing::TestWithParam<LogCase> {};
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -27,6 +29,9 @@ struct VerdictCase {
   NmeaVerdict verdict;
   const char* message_part;  // in describe(); "" for parsed
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const VerdictCase& c, std::ostream* os) { *os << c.name; }
 
 class NmeaVerdictTable : public ::testing::TestWithParam<VerdictCase> {};
 
@@ -72,6 +77,18 @@ INSTANTIATE_TEST_SUITE_P(
                     NmeaVerdict::invalid, "GGA field 2"},
         VerdictCase{"time", nmea_with_checksum("GPGGA,25x519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
                     NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{"time_nan", nmea_with_checksum("GPGGA,1235nan,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+                    NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{"time_negative", nmea_with_checksum("GPGGA,-10000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+                    NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{"time_minus_minutes", nmea_with_checksum("GPRMC,10-100,A,4807.038,N,01131.000,E,1.0,084.4,230394,,,A"),
+                    NmeaVerdict::invalid, "RMC field 1 (time"},
+        VerdictCase{"time_trailing", nmea_with_checksum("GPGGA,123519x,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+                    NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{"latitude_nan", nmea_with_checksum("GPGGA,123519,48nan,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+                    NmeaVerdict::invalid, "GGA field 2 (latitude"},
+        VerdictCase{"longitude_inf", nmea_with_checksum("GPRMC,123519,A,4807.038,N,011inf,E,1.0,084.4,230394,,,A"),
+                    NmeaVerdict::invalid, "RMC field 5 (longitude"},
         VerdictCase{"quality", nmea_with_checksum("GPGGA,123519,4807.038,N,01131.000,E,9,08,0.9,545.4,M,46.9,M,,"),
                     NmeaVerdict::invalid, "fix quality"},
         VerdictCase{"speed_text", nmea_with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,fast,084.4,230394,,,A"),
@@ -169,6 +186,84 @@ TEST(NmeaFuzz, RandomMutationsNeverCrashAndAreAllCounted) {
     EXPECT_LE(counts.parsed, 2u);
     EXPECT_EQ(counts.sentences(), emitted);  // every sentence got exactly one verdict
   }
+}
+
+std::vector<std::string> split_fields(const std::string& body) {
+  std::vector<std::string> out(1);
+  for (const char c : body) {
+    if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// A field that is present parses to a value in its range; an empty one stays unset.
+void expect_field(const std::string& text, double value, double lo, double hi, const std::string& s) {
+  if (text.empty()) {
+    EXPECT_TRUE(std::isnan(value)) << s;
+  } else {
+    EXPECT_TRUE(value >= lo && value <= hi) << value << " from '" << text << "' in " << s;
+  }
+}
+
+// Mutates fields inside valid checksums, so every sentence reaches the field parsers.
+TEST(NmeaFuzz, FieldMutationsParseToFiniteInRangeValuesOrAreInvalid) {
+  std::mt19937 rng(4321);
+  const std::vector<std::string> bases = {
+      "GPGGA,123519.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",
+      "GNRMC,123519.00,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W,A",
+      "GPGST,172814.0,0.006,0.023,0.020,273.6,0.023,0.020,0.031",
+      "GPVTG,054.7,T,034.4,M,005.5,N,010.2,K,A",
+  };
+  const char* tokens[] = {"nan", "inf", "-inf", "NaN", "1e999", "-1", "-0", "+5", "", "0x1F",
+                          "12nan", "48nan", "1235nan", "-10000", "10-100", "235960", "4860.000",
+                          "9000.000", "18000.001", "1.5e3", " 7", "7 ", "..", "-", "999999999"};
+  NmeaCounts counts;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::vector<std::string> f = split_fields(bases[rng() % bases.size()]);
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      std::string& field = f[1 + rng() % (f.size() - 1)];
+      if (rng() % 3 == 0 && !field.empty()) {
+        field[rng() % field.size()] = "0123456789.-+eE"[rng() % 15];
+      } else {
+        field = tokens[rng() % std::size(tokens)];
+      }
+    }
+    std::string body = f[0];
+    for (std::size_t i = 1; i < f.size(); ++i) body += "," + f[i];
+    const std::string s = nmea_with_checksum(body);
+    const NmeaParse p = parse_nmea_sentence(s);
+    counts.add(p.verdict);
+    ASSERT_NE(p.verdict, NmeaVerdict::bad_checksum) << s;
+    if (p.verdict != NmeaVerdict::parsed) continue;
+    const NmeaRecord& r = p.record;
+    for (const double v : {r.time_of_day_s, r.lat_deg, r.lon_deg, r.alt_msl_m, r.geoid_sep_m,
+                           r.speed_mps, r.course_deg, r.hdop, r.pdop, r.vdop, r.sigma_lat_m,
+                           r.sigma_lon_m, r.sigma_alt_m})
+      EXPECT_FALSE(std::isinf(v)) << s;
+    const bool has_time = r.type != NmeaType::vtg;
+    if (has_time) expect_field(f[1], r.time_of_day_s, 0.0, 86401.0, s);
+    if (r.type == NmeaType::gga) {
+      expect_field(f[2], r.lat_deg, -90.0, 90.0, s);
+      expect_field(f[4], r.lon_deg, -180.0, 180.0, s);
+      expect_field(f[8], r.hdop, 0.0, 100.0, s);
+    } else if (r.type == NmeaType::rmc) {
+      expect_field(f[3], r.lat_deg, -90.0, 90.0, s);
+      expect_field(f[5], r.lon_deg, -180.0, 180.0, s);
+      expect_field(f[8], r.course_deg, 0.0, 360.0, s);
+    } else if (r.type == NmeaType::gst) {
+      expect_field(f[6], r.sigma_lat_m, 0.0, 1e5, s);
+    } else if (r.type == NmeaType::vtg) {
+      expect_field(f[1], r.course_deg, 0.0, 360.0, s);
+    }
+  }
+  // Both outcomes are exercised: the mutations reach the field parsers.
+  EXPECT_GT(counts.parsed, 400u);
+  EXPECT_GT(counts.invalid, 400u);
 }
 
 TEST(GnssFixAssembler, MergesAnEpochAndTakesSigmaFromGst) {
