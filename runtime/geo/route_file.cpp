@@ -1,14 +1,15 @@
 #include "geo/route_file.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cmath>
+#include <optional>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.hpp"
+#include "input/text_fields.hpp"
 
 namespace berann {
 
@@ -74,12 +75,15 @@ bool attribute(std::string_view tag, std::string_view name, std::string_view& va
 }
 
 bool parse_double(std::string_view s, double& out) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\n' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\n' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
+  const std::optional<double> v = text::to_double(text::trim(s));
+  if (v) out = *v;
+  return v.has_value();
+}
+
+// The string at j[key]; "" when absent or not a string (nlohmann's value() would throw).
+std::string string_member(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 void warn(Route& r, std::string text) {
@@ -176,8 +180,10 @@ Result<Route> parse_gpx(std::string_view text, const std::string& where) {
                  validate(point).ok();
       if (!point_ok) {
         ++route.skipped_points;
-        warn(route, where + ":" + std::to_string(line_of(text, lt)) + ": <" + std::string(name) +
-                        "> needs lat in [-90, 90] and lon in [-180, 180] (point skipped)");
+        // Only the kept warnings pay for their line number (line_of scans from the start).
+        if (route.warnings.size() < kMaxWarnings)
+          warn(route, where + ":" + std::to_string(line_of(text, lt)) + ": <" + std::string(name) +
+                          "> needs lat in [-90, 90] and lon in [-180, 180] (point skipped)");
       }
       if (self_closing) close_point(name);
     }
@@ -205,12 +211,12 @@ Result<Route> parse_geojson(std::string_view text, const std::string& where) {
   Route route;
   const json* geometry = &j;
   const json* properties = nullptr;
-  if (j.value("type", "") == "FeatureCollection") {
+  if (string_member(j, "type") == "FeatureCollection") {
     geometry = nullptr;
     if (j.contains("features") && j["features"].is_array()) {
       for (const json& f : j["features"]) {
         if (!f.is_object() || !f.contains("geometry") || !f["geometry"].is_object()) continue;
-        const std::string t = f["geometry"].value("type", "");
+        const std::string t = string_member(f["geometry"], "type");
         if (t == "LineString" || t == "MultiLineString") {
           geometry = &f["geometry"];
           if (f.contains("properties")) properties = &f["properties"];
@@ -220,7 +226,7 @@ Result<Route> parse_geojson(std::string_view text, const std::string& where) {
     }
     if (geometry == nullptr)
       return Error{where + ": the FeatureCollection has no LineString or MultiLineString feature"};
-  } else if (j.value("type", "") == "Feature") {
+  } else if (string_member(j, "type") == "Feature") {
     if (!j.contains("geometry") || !j["geometry"].is_object())
       return Error{where + ": the Feature has no geometry object"};
     geometry = &j["geometry"];
@@ -229,7 +235,7 @@ Result<Route> parse_geojson(std::string_view text, const std::string& where) {
   if (properties != nullptr && properties->is_object() && properties->contains("name") &&
       (*properties)["name"].is_string())
     route.name = (*properties)["name"].get<std::string>();
-  const std::string type = geometry->value("type", "");
+  const std::string type = string_member(*geometry, "type");
   if ((type != "LineString" && type != "MultiLineString") || !geometry->contains("coordinates") ||
       !(*geometry)["coordinates"].is_array())
     return Error{where + ": expected a LineString or MultiLineString with 'coordinates', got '" +
@@ -246,7 +252,8 @@ Result<Route> parse_geojson(std::string_view text, const std::string& where) {
       }
       if (!ok || !validate(p).ok()) {
         ++route.skipped_points;
-        warn(route, where + ": coordinate " + c.dump() +
+        if (route.warnings.size() < kMaxWarnings)
+          warn(route, where + ": coordinate " + c.dump() +
                         ": expected [lon, lat] with lon in [-180, 180], lat in [-90, 90]");
         continue;
       }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <ostream>
+
 #include "support/test_data.hpp"
 
 namespace berann {
@@ -78,6 +81,9 @@ struct BadRoute {
   const char* message_part;
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const BadRoute& c, std::ostream* os) { *os << c.text; }
+
 class RouteFileBad : public ::testing::TestWithParam<BadRoute> {};
 
 TEST_P(RouteFileBad, SaysWhatWasExpected) {
@@ -97,6 +103,12 @@ INSTANTIATE_TEST_SUITE_P(
                       BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false, "expected a LineString"},
                       BadRoute{R"({"type": "FeatureCollection", "features": []})", false,
                                "no LineString"},
+                      BadRoute{R"({"type": 1, "coordinates": [[1, 2], [3, 4]]})", false,
+                               "expected a LineString or MultiLineString with 'coordinates', got ''"},
+                      BadRoute{R"({"type": "Feature", "geometry": {"type": ["LineString"]}})", false,
+                               "got ''"},
+                      BadRoute{R"({"type": "FeatureCollection", "features": [{"geometry": {"type": 7}}]})",
+                               false, "no LineString"},
                       BadRoute{R"({"type": "LineString", "coordinates": [[1, 2]]})", false,
                                "at least 2 valid"}));
 
@@ -104,6 +116,24 @@ TEST(RouteFile, MissingFileAndUnknownKind) {
   Result<Route> r = load_route("/nonexistent/route.gpx");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("/nonexistent/route.gpx"), std::string::npos);
+}
+
+TEST(RouteFile, ManyBadGpxPointsAreCountedWithoutRescanningTheFile) {
+  // 40,000 bad points: numbering every warning's line would rescan the text for each
+  // (tens of GB of reading); only the kept warnings are numbered.
+  std::string gpx = "<gpx><trk><trkseg>\n";
+  for (int i = 0; i < 40000; ++i) gpx += "<trkpt lat=\"nan\" lon=\"2\"/>\n";
+  gpx += "<trkpt lat=\"1\" lon=\"2\"/>\n<trkpt lat=\"1.001\" lon=\"2\"/>\n</trkseg></trk></gpx>\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<Route> r = parse_gpx(gpx, "many.gpx");
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->skipped_points, 40000);
+  EXPECT_EQ(r->points.size(), 2u);
+  ASSERT_EQ(r->warnings.size(), 8u);
+  EXPECT_NE(r->warnings[7].find("many.gpx:9:"), std::string::npos) << r->warnings[7];
+  EXPECT_LT(elapsed_s, 2.0);
 }
 
 }  // namespace
