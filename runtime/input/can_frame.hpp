@@ -19,4 +19,10 @@ struct CanFrame {
   std::array<std::uint8_t, 64> data{};
 };
 
+// One lookup key for an identifier and its format (an 11-bit 0x123 and a 29-bit 0x123 are
+// different messages).
+constexpr std::uint64_t can_id_key(std::uint32_t id, bool extended) {
+  return (static_cast<std::uint64_t>(extended) << 32) | id;
+}
+
 }  // namespace berann

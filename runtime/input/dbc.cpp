@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/file_io.hpp"
+#include "input/can_frame.hpp"
 #include "input/text_fields.hpp"
 
 namespace berann {
@@ -10,10 +11,6 @@ namespace berann {
 namespace {
 
 constexpr std::uint32_t kExtendedFlag = 0x80000000u;
-
-std::uint64_t key(std::uint32_t id, bool extended) {
-  return (static_cast<std::uint64_t>(extended) << 32) | id;
-}
 
 // A cursor over one statement: identifiers, numbers, punctuation and quoted strings.
 class Cursor {
@@ -72,7 +69,10 @@ const char* parse_signal(Cursor& c, DbcSignal& s) {
     } else if (mux.size() >= 2 && mux[0] == 'm') {
       // "m3" or "m3M" (extended multiplexing: a multiplexed multiplexer).
       std::string_view digits = mux.substr(1);
-      if (digits.back() == 'M') digits.remove_suffix(1);
+      if (digits.back() == 'M') {
+        digits.remove_suffix(1);
+        s.mux_is_multiplexer = true;
+      }
       const auto v = text::to_int(digits);
       if (!v) return "expected the multiplexer indicator M or mN";
       s.mux = DbcMux::multiplexed;
@@ -151,7 +151,7 @@ const DbcSignal* DbcMessage::signal(std::string_view n) const {
 }
 
 const DbcMessage* DbcDatabase::message(std::uint32_t id, bool extended) const {
-  const auto it = by_id_.find(key(id, extended));
+  const auto it = by_id_.find(can_id_key(id, extended));
   return it == by_id_.end() ? nullptr : &messages_[it->second];
 }
 
@@ -185,7 +185,7 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
   };
   auto split_id = [](std::uint64_t raw) {
     const bool ext = (raw & kExtendedFlag) != 0;
-    return key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)), ext);
+    return can_id_key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)), ext);
   };
   auto handle = [&](std::string_view line) -> std::string {
     Cursor c(line);
@@ -222,8 +222,11 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
       if (current == nullptr) return "SG_: outside a valid BO_ message (skipped)";
       DbcSignal s;
       if (const char* problem = parse_signal(c, s)) return std::string("SG_ ") + s.name + ": " + problem;
-      if (s.mux == DbcMux::multiplexer)
+      if (s.mux == DbcMux::multiplexer) {
+        if (current->multiplexer >= 0) current->extended_multiplexing = true;  // a second M
         current->multiplexer = static_cast<int>(current->signals.size());
+      }
+      if (s.mux_is_multiplexer) current->extended_multiplexing = true;
       current->signals.push_back(std::move(s));
       return {};
     }
@@ -242,6 +245,15 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
         if (!v || !label) return "VAL_: expected pairs of an integer and a quoted name";
         s->values.emplace_back(*v, std::string(*label));
       }
+      return {};
+    }
+    if (keyword == "SG_MUL_VAL_") {
+      // Extended multiplexing: which multiplexer selects a signal. Not decoded; the message's
+      // multiplexed signals are skipped rather than decoded against the wrong selector.
+      const auto raw_id = text::to_uint(c.word());
+      if (!raw_id) return "SG_MUL_VAL_: expected 'SG_MUL_VAL_ <id> <signal> <multiplexer> <ranges>;'";
+      const auto it = db.by_id_.find(split_id(*raw_id));
+      if (it != db.by_id_.end()) db.messages_[it->second].extended_multiplexing = true;
       return {};
     }
     if (keyword == "SIG_VALTYPE_") {
@@ -325,7 +337,7 @@ std::optional<double> decode_signal(const DbcMessage& m, const DbcSignal& s,
                                     const std::uint8_t* data, std::size_t len) {
   if (s.is_float) return std::nullopt;
   if (s.mux == DbcMux::multiplexed) {
-    if (m.multiplexer < 0) return std::nullopt;
+    if (m.multiplexer < 0 || m.extended_multiplexing) return std::nullopt;
     const DbcSignal& mux = m.signals[static_cast<std::size_t>(m.multiplexer)];
     const auto sel = extract_raw(mux, data, len);
     if (!sel || raw_to_integer(mux, *sel) != s.mux_value) return std::nullopt;
@@ -338,11 +350,23 @@ std::optional<double> decode_signal(const DbcMessage& m, const DbcSignal& s,
 bool encode_signal(const DbcSignal& s, double physical, std::uint8_t* data, std::size_t len) {
   if (s.is_float || !std::isfinite(physical)) return false;
   const double wanted = std::round((physical - s.offset) / s.factor);
-  const double lo = s.is_signed ? -std::ldexp(1.0, s.length - 1) : 0.0;
-  const double hi = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
-  const double clamped = std::fmin(std::fmax(wanted, lo), hi);
-  const std::uint64_t raw = s.is_signed ? static_cast<std::uint64_t>(static_cast<std::int64_t>(clamped))
-                                        : static_cast<std::uint64_t>(clamped);
+  if (std::isnan(wanted)) return false;
+  // Clamp in the integer domain: 2^64 - 1 (or 2^63 - 1) is not a double, and converting the
+  // double it rounds to would overflow. `bound` (a power of two) is exact.
+  const int magnitude_bits = s.is_signed ? s.length - 1 : s.length;
+  const double bound = std::ldexp(1.0, magnitude_bits);
+  const std::uint64_t top = magnitude_bits == 64 ? ~0ull : (1ull << magnitude_bits) - 1;
+  bool clamped = true;
+  std::uint64_t raw = 0;
+  if (wanted >= bound) {
+    raw = top;  // the largest value: 2^bits - 1
+  } else if (wanted < (s.is_signed ? -bound : 0.0)) {
+    raw = s.is_signed ? ~top : 0;  // the smallest: -2^bits, two's complement
+  } else {
+    clamped = false;
+    raw = s.is_signed ? static_cast<std::uint64_t>(static_cast<std::int64_t>(wanted))
+                      : static_cast<std::uint64_t>(wanted);
+  }
   int i = s.length - 1;
   const bool fits = for_each_bit_msb_first(s, len, [&](int pos) {
     const auto mask = static_cast<std::uint8_t>(1u << (pos % 8));
@@ -353,7 +377,7 @@ bool encode_signal(const DbcSignal& s, double physical, std::uint8_t* data, std:
     }
     --i;
   });
-  return fits && clamped == wanted;
+  return fits && !clamped;
 }
 
 }  // namespace berann

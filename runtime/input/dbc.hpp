@@ -1,7 +1,9 @@
 // DBC files, the subset real DBCs use: BO_ messages, SG_ signals (start bit, length, Intel or
 // Motorola byte order, signed, factor/offset, min/max, unit, multiplexer M and multiplexed mN),
 // VAL_ value tables, SIG_VALTYPE_ (float signals are marked and not decoded). Everything else
-// (CM_, BA_*, BU_, VAL_TABLE_, SG_MUL_VAL_, ...) is skipped, multi-line strings included.
+// (CM_, BA_*, BU_, VAL_TABLE_, ...) is skipped, multi-line strings included. Extended
+// multiplexing (mNM, SG_MUL_VAL_) is recognised, not decoded: those messages' multiplexed
+// signals decode to nothing.
 // Decoding and encoding of signals from/to payload bytes live here too. It does not know
 // which signal means what: the vehicle profile says that.
 #pragma once
@@ -34,6 +36,7 @@ struct DbcSignal {
   std::string unit;
   DbcMux mux = DbcMux::none;
   int mux_value = -1;  // for multiplexed signals
+  bool mux_is_multiplexer = false;  // "mNM": multiplexed and itself a multiplexer (extended)
   std::vector<std::pair<std::int64_t, std::string>> values;  // VAL_ table (raw -> name)
 
   bool has_range() const { return max > min; }
@@ -51,6 +54,9 @@ struct DbcMessage {
   int dlc = 8;
   std::vector<DbcSignal> signals;
   int multiplexer = -1;  // index of the multiplexer signal, -1 if none
+  // Extended multiplexing (a second multiplexer, an mNM signal or SG_MUL_VAL_): its
+  // multiplexed signals are not decoded (decode_signal gives nullopt), the rest are.
+  bool extended_multiplexing = false;
 
   const DbcSignal* signal(std::string_view name) const;
 };
@@ -78,7 +84,8 @@ std::optional<std::uint64_t> extract_raw(const DbcSignal& s, const std::uint8_t*
 // Raw bits to the signed or unsigned integer the signal stands for.
 std::int64_t raw_to_integer(const DbcSignal& s, std::uint64_t raw);
 // The physical value, or nullopt when it does not fit the payload, is a float signal, or is a
-// multiplexed signal whose multiplexer currently selects another group.
+// multiplexed signal whose multiplexer currently selects another group (or of a message with
+// extended multiplexing, which is skipped).
 std::optional<double> decode_signal(const DbcMessage& m, const DbcSignal& s,
                                     const std::uint8_t* data, std::size_t len);
 // Writes the physical value (rounded, clamped to the raw range) into the payload. Returns

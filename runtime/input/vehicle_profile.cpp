@@ -20,10 +20,6 @@ constexpr const char* kSignalKeys[] = {
 #undef BERANN_X
 };
 
-std::uint64_t frame_key(std::uint32_t id, bool extended) {
-  return (static_cast<std::uint64_t>(extended) << 32) | id;
-}
-
 std::optional<Gear> gear_from_name(std::string_view s) {
   if (s == "park") return Gear::park;
   if (s == "reverse") return Gear::reverse;
@@ -125,6 +121,8 @@ Result<VehicleProfile> parse_vehicle_profile(std::string_view text, const std::s
       sb.unit = b["unit"].get<std::string>();
     }
     if (Status st = read_number(b, "scale", -1e6, 1e6, sb.scale, at); !st.ok()) return st.error();
+    if (std::fabs(sb.scale) < 1e-9)
+      return Error{at + ".scale: expected a non-zero number (|scale| >= 1e-9; encoding divides by it)"};
     if (b.contains("values")) {
       if (!b["values"].is_object()) return Error{at + ".values: expected {\"<VAL_ name>\": \"park\"|...}"};
       for (auto v = b["values"].begin(); v != b["values"].end(); ++v) {
@@ -229,7 +227,7 @@ Result<VehicleCodec> VehicleCodec::create(const VehicleProfile& profile, const D
     bd.message = mi;
     bd.signal = static_cast<std::size_t>(copy.signal(b.signal) - copy.signals.data());
     bd.to_si = si.value_or(1.0) * b.scale;
-    c.by_frame_[frame_key(copy.id, copy.extended)].push_back(static_cast<std::uint8_t>(i));
+    c.by_frame_[can_id_key(copy.id, copy.extended)].push_back(static_cast<std::uint8_t>(i));
   }
   return c;
 }
@@ -247,7 +245,7 @@ Gear VehicleCodec::gear_of(std::int64_t raw) const {
 
 bool VehicleCodec::decode(const CanFrame& frame, VehicleSample& out) {
   if (frame.error || frame.rtr) return false;
-  const auto it = by_frame_.find(frame_key(frame.id, frame.extended));
+  const auto it = by_frame_.find(can_id_key(frame.id, frame.extended));
   if (it == by_frame_.end()) return false;
   out.present = 0;
   bool any = false;

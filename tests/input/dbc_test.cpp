@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <ostream>
 #include <random>
 
 namespace berann {
@@ -69,11 +71,70 @@ TEST(Dbc, DecodesMotorolaIntelSignedAndMultiplexed) {
   EXPECT_FALSE(decode_signal(ext, *ext.signal("B"), mux1, 8).has_value());  // other group
 }
 
+TEST(Dbc, ExtendedMultiplexingIsSkippedCleanly) {
+  // MODE (M) selects a group; in group 1, SUB (m1M) selects again. SG_MUL_VAL_ says so.
+  const char* dbc = R"(BO_ 512 EXT: 8 X
+ SG_ MODE M : 0|8@1+ (1,0) [0|255] "" X
+ SG_ PLAIN : 56|8@1+ (1,0) [0|255] "" X
+ SG_ SUB m1M : 8|8@1+ (1,0) [0|255] "" X
+ SG_ DEEP m2 : 16|16@1+ (1,0) [0|65535] "" X
+ SG_ FLAT m1 : 32|8@1+ (1,0) [0|255] "" X
+SG_MUL_VAL_ 512 DEEP SUB 2-2;
+
+BO_ 513 SIMPLE: 8 X
+ SG_ MODE M : 0|8@1+ (1,0) [0|255] "" X
+ SG_ ONE m1 : 8|8@1+ (1,0) [0|255] "" X
+)";
+  Result<DbcDatabase> db = DbcDatabase::parse(dbc, "ext.dbc");
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  EXPECT_TRUE(db->warnings().empty()) << db->warnings().front();
+  const DbcMessage& ext = *db->message(512, false);
+  EXPECT_TRUE(ext.extended_multiplexing);
+  EXPECT_TRUE(ext.signal("SUB")->mux_is_multiplexer);
+  // MODE = 2, SUB = 3: DEEP (m2 under SUB) is not selected, but judged against MODE it would
+  // be. Its message's multiplexed signals are skipped, the rest decode.
+  const std::uint8_t mode2[8] = {2, 3, 0x34, 0x12, 9, 0, 0, 77};
+  EXPECT_FALSE(decode_signal(ext, *ext.signal("DEEP"), mode2, 8).has_value());
+  EXPECT_FALSE(decode_signal(ext, *ext.signal("FLAT"), mode2, 8).has_value());
+  EXPECT_FALSE(decode_signal(ext, *ext.signal("SUB"), mode2, 8).has_value());
+  EXPECT_NEAR(*decode_signal(ext, *ext.signal("PLAIN"), mode2, 8), 77.0, 1e-9);  // not multiplexed
+  EXPECT_NEAR(*decode_signal(ext, *ext.signal("MODE"), mode2, 8), 2.0, 1e-9);
+  // A message with one multiplexer still decodes its groups.
+  const DbcMessage& simple = *db->message(513, false);
+  EXPECT_FALSE(simple.extended_multiplexing);
+  const std::uint8_t one[8] = {1, 42};
+  EXPECT_NEAR(*decode_signal(simple, *simple.signal("ONE"), one, 8), 42.0, 1e-9);
+}
+
+TEST(Dbc, SixtyFourBitSignalsClampInTheIntegerDomain) {
+  Result<DbcDatabase> db = DbcDatabase::parse(R"(BO_ 1 WIDE: 8 X
+ SG_ U : 0|64@1+ (1,0) [0|0] "" X
+ SG_ S : 0|64@1- (1,0) [0|0] "" X
+)", "wide.dbc");
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const DbcMessage& m = *db->message(1, false);
+  std::uint8_t data[8] = {};
+  EXPECT_FALSE(encode_signal(*m.signal("U"), 1e30, data, 8));  // clamped
+  EXPECT_EQ(*extract_raw(*m.signal("U"), data, 8), ~0ull);
+  EXPECT_FALSE(encode_signal(*m.signal("U"), -5.0, data, 8));
+  EXPECT_EQ(*extract_raw(*m.signal("U"), data, 8), 0ull);
+  EXPECT_FALSE(encode_signal(*m.signal("S"), -1e30, data, 8));
+  EXPECT_EQ(raw_to_integer(*m.signal("S"), *extract_raw(*m.signal("S"), data, 8)), INT64_MIN);
+  EXPECT_FALSE(encode_signal(*m.signal("S"), 1e30, data, 8));
+  EXPECT_EQ(raw_to_integer(*m.signal("S"), *extract_raw(*m.signal("S"), data, 8)), INT64_MAX);
+  EXPECT_TRUE(encode_signal(*m.signal("S"), -123456.0, data, 8));
+  EXPECT_NEAR(*decode_signal(m, *m.signal("S"), data, 8), -123456.0, 1e-9);
+  EXPECT_FALSE(encode_signal(*m.signal("S"), std::nan(""), data, 8));
+}
+
 struct Layout {
   int start, length;
   bool little, is_signed;
   double factor, offset, value;
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const Layout& c, std::ostream* os) { *os << "start " << c.start << " length " << c.length << (c.little ? " intel" : " motorola") << (c.is_signed ? " signed" : ""); }
 
 class DbcRoundTrip : public ::testing::TestWithParam<Layout> {};
 
@@ -123,6 +184,9 @@ struct BadDbc {
   const char* text;
   const char* message_part;
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const BadDbc& c, std::ostream* os) { *os << c.text; }
 
 class DbcBad : public ::testing::TestWithParam<BadDbc> {};
 

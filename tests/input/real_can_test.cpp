@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "input/candump.hpp"
@@ -53,6 +54,8 @@ TEST(RealCan, HondaSpeedsAgree) {
   const DbcMessage* engine = dbc->message("ENGINE_DATA");
   ASSERT_NE(engine, nullptr);
   const DbcSignal* xmission = engine->signal("XMISSION_SPEED");
+  ASSERT_NE(xmission, nullptr);
+  int xm_undecoded = 0;
   // Sample the 26 Hz wheel and transmission speeds at each (3 Hz) CAR_SPEED frame while moving:
   // the sums must agree within 5 %.
   using Series = std::vector<std::pair<double, double>>;
@@ -60,7 +63,12 @@ TEST(RealCan, HondaSpeedsAgree) {
   VehicleSample s;
   for (const auto& e : log->frames) {
     if (e.frame.id == engine->id) {
-      xm.emplace_back(e.time_s, *decode_signal(*engine, *xmission, e.frame.data.data(), e.frame.len) / 3.6);
+      const std::optional<double> kph = decode_signal(*engine, *xmission, e.frame.data.data(), e.frame.len);
+      if (kph) {
+        xm.emplace_back(e.time_s, *kph / 3.6);
+      } else {
+        ++xm_undecoded;  // a frame too short for the signal
+      }
       continue;
     }
     if (!codec->decode(e.frame, s)) continue;
@@ -95,6 +103,7 @@ TEST(RealCan, HondaSpeedsAgree) {
   EXPECT_NEAR(sum_wheels / sum_car, 1.0, 0.05);
   EXPECT_NEAR(sum_xm / sum_car, 1.0, 0.05);
   EXPECT_EQ(codec->counts().out_of_range, 0u);
+  EXPECT_EQ(xm_undecoded, 0);
   std::printf("Honda: %d moving CAR_SPEED samples, wheels/CAR_SPEED %.3f, XMISSION/CAR_SPEED %.3f\n",
               moving, sum_wheels / sum_car, sum_xm / sum_car);
 }
@@ -111,7 +120,9 @@ TEST(RealCan, CamaroYawSteeringInRangeAndGearUnknown) {
       "steering_angle": {"message": "PSCMSteeringAngle", "signal": "SteeringWheelAngle"},
       "gear": {"message": "ECMPRDNL2", "signal": "PRNDL2",
                "values": {"P": "park", "R": "reverse", "N": "neutral", "D": "drive", "L": "drive"}}}})";
-  Result<VehicleCodec> codec = VehicleCodec::create(*parse_vehicle_profile(profile_json, "gm.json"), *dbc);
+  Result<VehicleProfile> profile = parse_vehicle_profile(profile_json, "gm.json");
+  ASSERT_TRUE(profile.ok()) << profile.error().message;
+  Result<VehicleCodec> codec = VehicleCodec::create(*profile, *dbc);
   ASSERT_TRUE(codec.ok()) << codec.error().message;
   double steer_min = 1e9, steer_max = -1e9, yaw_abs_max = 0.0;
   int gears = 0, unknown = 0, yaws = 0;

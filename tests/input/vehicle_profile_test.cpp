@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 
 namespace berann {
 namespace {
@@ -85,6 +86,9 @@ struct BadProfile {
   const char* message_part;
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const BadProfile& c, std::ostream* os) { *os << c.json; }
+
 class VehicleProfileBad : public ::testing::TestWithParam<BadProfile> {};
 
 TEST_P(VehicleProfileBad, SaysWhichKeyAndWhy) {
@@ -113,6 +117,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "unit": "furlong"}}})",
                    "signals.speed.unit"},
         BadProfile{R"({"wheelbase_m": 100, "signals": {}})", "'wheelbase_m' = 100"},
+        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": 0}}})",
+                   "signals.speed.scale: expected a non-zero number"},
+        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": -1e-12}}})",
+                   "signals.speed.scale: expected a non-zero number"},
         BadProfile{R"({"yaw_source": "steering", "signals": {}})", "needs its signal"},
         BadProfile{R"({"yaw_source": "magic", "signals": {}})", "yaw_source: expected"},
         BadProfile{R"({"signals": {"gear": {"message": "DYN", "signal": "GEAR", "values": {"P": "parked"}}}})",
