@@ -1,5 +1,7 @@
 #include "pose/pose_filter.hpp"
 
+#include "pose/wrap_angle.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -9,11 +11,6 @@ namespace {
 
 constexpr int X = 0, Y = 1, PSI = 2, V = 3, W = 4;
 constexpr double kMaxStep_s = 0.05;
-
-double wrap_pi(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a;
-}
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -188,6 +185,17 @@ void PoseFilter::init_position(double t_s, glm::dvec2 pos, double sigma_m) {
   first_rejected_t_s_ = -1.0;
 }
 
+bool PoseFilter::gated_long_enough(double t_s) {
+  ++counts_.fixes_gated;
+  if (first_rejected_t_s_ < 0.0) first_rejected_t_s_ = t_s;
+  if (t_s - first_rejected_t_s_ < config_.reset_after_rejected_s ||
+      t_s - last_accepted_fix_t_s_ < config_.reset_after_rejected_s)
+    return false;
+  // A consistent stream of "outliers" means the filter, not the receiver, is wrong.
+  ++counts_.resets;
+  return true;
+}
+
 bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_mps,
                       double course_rad) {
   if (!finite(t_s) || !finite(pos.x) || !finite(pos.y)) {
@@ -216,15 +224,23 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   if (status_ == PoseStatus::no_fix) {
     init_position(t_s, pos, sigma_m);
     status_ = PoseStatus::position_only;
-    ++counts_.fixes_used;
-    if (!moving) return true;
+    if (!moving) {
+      ++counts_.fixes_used;
+      return true;
+    }
+    // Moving: the same fix gives the heading below, counted once there.
   }
   if (status_ == PoseStatus::position_only) {
     const double R[4] = {sigma_m * sigma_m, 0.0, 0.0, sigma_m * sigma_m};
     const double H[2][5] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}};
     const double y[2] = {pos.x - x_[X], pos.y - x_[Y]};
-    if (!update(y, H, R, 2, config_.gate_chi2)) init_position(t_s, pos, sigma_m);
+    if (!update(y, H, R, 2, config_.gate_chi2)) {
+      // No heading yet, but a jump is still an outlier until the receiver insists on it.
+      if (!gated_long_enough(t_s)) return false;
+      init_position(t_s, pos, sigma_m);
+    }
     last_accepted_fix_t_s_ = t_s;
+    first_rejected_t_s_ = -1.0;
     if (moving) {
       x_[PSI] = course_yaw;
       for (int i = 0; i < 5; ++i) P_[PSI][i] = P_[i][PSI] = 0.0;
@@ -240,12 +256,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   const double H[2][5] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}};
   const double y[2] = {pos.x - x_[X], pos.y - x_[Y]};
   if (!update(y, H, R, 2, config_.gate_chi2)) {
-    ++counts_.fixes_gated;
-    if (first_rejected_t_s_ < 0.0) first_rejected_t_s_ = t_s;
-    if (t_s - first_rejected_t_s_ >= config_.reset_after_rejected_s &&
-        t_s - last_accepted_fix_t_s_ >= config_.reset_after_rejected_s) {
-      // A consistent stream of "outliers" means the filter, not the receiver, is wrong.
-      ++counts_.resets;
+    if (gated_long_enough(t_s)) {
       init_position(t_s, pos, sigma_m);
       P_[PSI][PSI] += 0.25;
     }

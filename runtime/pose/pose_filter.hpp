@@ -94,6 +94,9 @@ class PoseFilter {
   bool update(const double* y, const double (*H)[5], const double* R, int m,
               double gate);
   void init_position(double t_s, glm::dvec2 pos, double sigma_m);
+  // Counts a gated fix; true when fixes have been gated for reset_after_rejected_s (the
+  // caller re-anchors on this one, counted as a reset).
+  bool gated_long_enough(double t_s);
 
   PoseFilterConfig config_;
   PoseStatus status_ = PoseStatus::no_fix;

@@ -6,11 +6,11 @@
 
 #include <glm/geometric.hpp>
 
+#include "pose/wrap_angle.hpp"
+
 namespace berann {
 
 namespace {
-
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 // The polyline position at distance s (clamped).
 glm::dvec2 point_at(const RoutePolyline& r, double s) {
@@ -28,6 +28,7 @@ glm::dvec2 point_at(const RoutePolyline& r, double s) {
 
 RouteMatcher::RouteMatcher(RoutePolyline route, const RouteMatcherConfig& config)
     : route_(std::move(route)), config_(config) {
+  build_grid();
   // Turns: the direction change between the stretch before and after each vertex, over
   // turn_window_m each way; keep the strongest vertex of each run above the threshold.
   const double w = config_.turn_window_m;
@@ -56,21 +57,62 @@ double RouteMatcher::direction(std::size_t i) const {
   return std::atan2(d.y, d.x);
 }
 
-RouteMatcher::Candidate RouteMatcher::best(glm::dvec2 pos, double heading, bool use_heading,
-                                           std::size_t first, std::size_t last, double max_dist,
-                                           double max_heading) const {
+void RouteMatcher::consider(Candidate& c, std::size_t i, const Query& q) const {
+  ++segments_tested_;
+  const glm::dvec2 a = route_.pos_enu[i];
+  const glm::dvec2 ab = route_.pos_enu[i + 1] - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(glm::dot(q.pos - a, ab) / len2, 0.0, 1.0) : 0.0;
+  const double d = glm::distance(q.pos, a + t * ab);
+  if (!(d <= q.max_dist)) return;
+  // The nearest wins; on a tie the earlier segment, whatever order they are tested in.
+  if (c.found && (d > c.dist_m || (d == c.dist_m && i >= c.segment))) return;
+  const double hd = std::fabs(wrap_pi(q.heading - direction(i)));
+  if (q.use_heading && hd > q.max_heading) return;
+  c = {true, i, t, d, hd};
+}
+
+RouteMatcher::Candidate RouteMatcher::best(const Query& q, std::size_t first,
+                                           std::size_t last) const {
   Candidate c;
-  for (std::size_t i = first; i < last; ++i) {
+  for (std::size_t i = first; i < last; ++i) consider(c, i, q);
+  return c;
+}
+
+std::uint64_t RouteMatcher::cell_key(std::int64_t ix, std::int64_t iy) {
+  return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint32_t>(iy);
+}
+
+void RouteMatcher::build_grid() {
+  cell_m_ = std::max(2.0 * config_.enter_m, 10.0);
+  for (std::size_t i = 0; i + 1 < route_.pos_enu.size(); ++i) {
     const glm::dvec2 a = route_.pos_enu[i];
-    const glm::dvec2 ab = route_.pos_enu[i + 1] - a;
-    const double len2 = glm::dot(ab, ab);
-    const double t = len2 > 0.0 ? std::clamp(glm::dot(pos - a, ab) / len2, 0.0, 1.0) : 0.0;
-    const double d = glm::distance(pos, a + t * ab);
-    if (d > max_dist || (c.found && d >= c.dist_m)) continue;
-    const double hd = std::fabs(wrap_pi(heading - direction(i)));
-    if (use_heading && hd > max_heading) continue;
-    c = {true, i, t, d, hd};
+    const glm::dvec2 b = route_.pos_enu[i + 1];
+    const auto x0 = static_cast<std::int64_t>(std::floor(std::min(a.x, b.x) / cell_m_));
+    const auto x1 = static_cast<std::int64_t>(std::floor(std::max(a.x, b.x) / cell_m_));
+    const auto y0 = static_cast<std::int64_t>(std::floor(std::min(a.y, b.y) / cell_m_));
+    const auto y1 = static_cast<std::int64_t>(std::floor(std::max(a.y, b.y) / cell_m_));
+    for (std::int64_t ix = x0; ix <= x1; ++ix)
+      for (std::int64_t iy = y0; iy <= y1; ++iy)
+        grid_.emplace_back(cell_key(ix, iy), static_cast<std::uint32_t>(i));
   }
+  std::sort(grid_.begin(), grid_.end());
+}
+
+RouteMatcher::Candidate RouteMatcher::best_near(const Query& q) const {
+  // Every segment within max_dist of pos has a point in a cell overlapping the query box.
+  Candidate c;
+  const double r = q.max_dist;
+  const auto x0 = static_cast<std::int64_t>(std::floor((q.pos.x - r) / cell_m_));
+  const auto x1 = static_cast<std::int64_t>(std::floor((q.pos.x + r) / cell_m_));
+  const auto y0 = static_cast<std::int64_t>(std::floor((q.pos.y - r) / cell_m_));
+  const auto y1 = static_cast<std::int64_t>(std::floor((q.pos.y + r) / cell_m_));
+  for (std::int64_t ix = x0; ix <= x1; ++ix)
+    for (std::int64_t iy = y0; iy <= y1; ++iy) {
+      const std::uint64_t key = cell_key(ix, iy);
+      auto it = std::lower_bound(grid_.begin(), grid_.end(), std::make_pair(key, std::uint32_t{0}));
+      for (; it != grid_.end() && it->first == key; ++it) consider(c, it->second, q);
+    }
   return c;
 }
 
@@ -80,6 +122,12 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
   p.heading_rad = heading;
   const std::size_t n = route_.pos_enu.size();
   if (n < 2) return p;
+  if (!std::isfinite(pos.x) || !std::isfinite(pos.y) || !std::isfinite(heading)) {
+    // Nothing to match: report the last progress, unmatched, and keep the state.
+    p.s_m = s_m_;
+    p.remaining_m = std::max(0.0, route_.length_m() - s_m_);
+    return p;
+  }
   const bool use_heading = std::fabs(speed_mps) >= config_.min_match_speed_mps;
   Candidate c;
   if (matched_) {
@@ -92,9 +140,9 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
     const auto last = std::min<std::size_t>(
         n - 1, static_cast<std::size_t>(std::upper_bound(route_.s_m.begin(), route_.s_m.end(), hi) -
                                         route_.s_m.begin()));
-    c = best(pos, heading, use_heading, first, last, config_.exit_m, config_.exit_heading_rad);
+    c = best({pos, heading, use_heading, config_.exit_m, config_.exit_heading_rad}, first, last);
   } else {
-    c = best(pos, heading, use_heading, 0, n - 1, config_.enter_m, config_.enter_heading_rad);
+    c = best_near({pos, heading, use_heading, config_.enter_m, config_.enter_heading_rad});
   }
   if (c.found != matched_) ++switches_;
   matched_ = c.found;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -53,6 +54,9 @@ class RouteMatcher {
   const std::vector<RouteTurn>& turns() const { return turns_; }
   const RoutePolyline& route() const { return route_; }
   std::uint64_t switches() const { return switches_; }  // matched <-> unmatched changes
+  // Segments distance-tested so far: the matching cost (unmatched, only those in the grid
+  // cells near the position; matched, only those in the window around the last match).
+  std::uint64_t segments_tested() const { return segments_tested_; }
 
  private:
   struct Candidate {
@@ -62,8 +66,18 @@ class RouteMatcher {
     double dist_m = 0.0;
     double heading_diff = 0.0;
   };
-  Candidate best(glm::dvec2 pos, double heading, bool use_heading, std::size_t first,
-                 std::size_t last, double max_dist, double max_heading) const;
+  struct Query {
+    glm::dvec2 pos;
+    double heading;
+    bool use_heading;
+    double max_dist;
+    double max_heading;
+  };
+  void consider(Candidate& c, std::size_t segment, const Query& q) const;
+  Candidate best(const Query& q, std::size_t first, std::size_t last) const;
+  Candidate best_near(const Query& q) const;  // through the grid
+  void build_grid();
+  static std::uint64_t cell_key(std::int64_t ix, std::int64_t iy);
   double direction(std::size_t segment) const;
 
   RoutePolyline route_;
@@ -72,6 +86,9 @@ class RouteMatcher {
   bool matched_ = false;
   double s_m_ = 0.0;
   std::uint64_t switches_ = 0;
+  mutable std::uint64_t segments_tested_ = 0;
+  double cell_m_ = 10.0;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> grid_;  // (cell, segment), sorted
 };
 
 }  // namespace berann

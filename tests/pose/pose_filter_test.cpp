@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 
 namespace berann {
 namespace {
@@ -135,6 +136,9 @@ struct AbsurdCase {
   double fix_speed;
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const AbsurdCase& c, std::ostream* os) { *os << c.name; }
+
 class PoseFilterAbsurd : public ::testing::TestWithParam<AbsurdCase> {};
 
 TEST_P(PoseFilterAbsurd, NaNAndAbsurdValuesAreRejectedAndCounted) {
@@ -185,6 +189,23 @@ TEST(PoseFilter, AConsistentStreamOfOutliersReAnchors) {
   EXPECT_EQ(s.f.counts().resets, 1u);
   EXPECT_GE(s.f.counts().fixes_gated, 5u);
   EXPECT_NEAR(s.f.state().pos_enu.y, 60.0, 3.0);
+}
+
+TEST(PoseFilter, A50mJumpBeforeTheHeadingIsKnownIsGatedUntilTheReceiverInsists) {
+  PoseFilter f;
+  ASSERT_TRUE(f.gnss(0.0, {0.0, 0.0}, 2.0, 0.0, kNaN));
+  ASSERT_TRUE(f.gnss(1.0, {0.5, 0.0}, 2.0, 0.0, kNaN));
+  EXPECT_FALSE(f.gnss(2.0, {50.0, 0.0}, 2.0, 0.0, kNaN));  // multipath, standing still
+  EXPECT_EQ(f.state().status, PoseStatus::position_only);
+  EXPECT_LT(f.state().pos_enu.x, 2.0);
+  EXPECT_EQ(f.counts().fixes_gated, 1u);
+  EXPECT_EQ(f.counts().fixes_used, 2u);
+  EXPECT_TRUE(f.gnss(3.0, {0.4, 0.0}, 2.0, 0.0, kNaN));
+  // A receiver that keeps saying 80 m is believed after reset_after_rejected_s (5 s).
+  for (int t = 4; t <= 10; ++t) (void)f.gnss(t, {80.0, 0.0}, 2.0, 0.0, kNaN);
+  EXPECT_EQ(f.counts().resets, 1u);
+  EXPECT_EQ(f.counts().fixes_gated, 1u + 6u);  // t = 4..9 gated, 9 re-anchors, 10 is taken
+  EXPECT_NEAR(f.state().pos_enu.x, 80.0, 1.0);
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <initializer_list>
 #include <numbers>
+#include <ostream>
 
 #include <glm/geometric.hpp>
 
@@ -56,6 +58,9 @@ struct MatchCase {
   bool matched;
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const MatchCase& c, std::ostream* os) { *os << c.name; }
+
 class RouteMatcherEnter : public ::testing::TestWithParam<MatchCase> {};
 
 TEST_P(RouteMatcherEnter, CorridorAndHeadingDecide) {
@@ -101,6 +106,38 @@ TEST(RouteMatcher, DoesNotJumpToAParallelStretchOfTheSameRoute) {
 TEST(RouteMatcher, StandingStillSkipsTheHeadingTest) {
   RouteMatcher m(zigzag());
   EXPECT_TRUE(m.update({50.0, 1.0}, kPi, 0.0).matched);
+}
+
+TEST(RouteMatcher, ANaNPositionIsUnmatchedAndKeepsTheMatch) {
+  RouteMatcher m(zigzag());
+  ASSERT_TRUE(m.update({50.0, 1.0}, 0.0, 10.0).matched);
+  const double nan = std::nan("");
+  for (const glm::dvec2 p : {glm::dvec2(nan, 1.0), glm::dvec2(50.0, nan)}) {
+    const RouteProgress r = m.update(p, 0.0, 10.0);
+    EXPECT_FALSE(r.matched);
+    EXPECT_NEAR(r.s_m, 50.0, 1e-9);
+  }
+  EXPECT_FALSE(m.update({50.0, 1.0}, nan, 10.0).matched);
+  const RouteProgress r = m.update({51.0, 1.0}, 0.0, 10.0);
+  EXPECT_TRUE(r.matched);
+  EXPECT_NEAR(r.s_m, 51.0, 1e-9);
+}
+
+TEST(RouteMatcher, UnmatchedSearchTestsOnlyNearbySegmentsOfALongRoute) {
+  // 100 km east in 1 m segments: a brute-force search would test 100,000 per update.
+  RoutePolyline r;
+  for (int i = 0; i <= 100000; ++i) {
+    r.pos_enu.push_back({static_cast<double>(i), 0.0});
+    r.s_m.push_back(static_cast<double>(i));
+  }
+  RouteMatcher m(std::move(r));
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(m.update({50000.5, 100.0}, 0.0, 10.0).matched);
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(m.update({60000.5, 5.0}, kPi, 10.0).matched);  // wrong way
+  EXPECT_LT(m.segments_tested(), 200u * 100u);  // about 50 per call next to the route, 0 away
+  const RouteProgress p = m.update({73000.5, 3.0}, 0.0, 10.0);
+  ASSERT_TRUE(p.matched);
+  EXPECT_NEAR(p.s_m, 73000.5, 1e-6);
+  EXPECT_NEAR(p.lateral_m, 3.0, 1e-6);
 }
 
 }  // namespace
