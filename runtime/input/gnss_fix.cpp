@@ -16,7 +16,16 @@ double GnssFix::horizontal_sigma_m(double uere_m) const {
   return 10.0;
 }
 
-void GnssFixAssembler::add_record(const NmeaRecord& r, std::optional<GnssFix>& closed,
+double UtcDayClock::utc_s(double time_of_day_s) {
+  if (date_days_ >= 0 && !dated_ && has(last_tod_s_) && time_of_day_s < last_tod_s_ - 43200.0)
+    ++date_days_;
+  dated_ = false;
+  last_tod_s_ = time_of_day_s;
+  if (date_days_ < 0) return kNmeaUnset;
+  return static_cast<double>(date_days_) * 86400.0 + time_of_day_s;
+}
+
+void GnssFixAssembler::add_record(const NmeaRecord& r, double t_s, std::optional<GnssFix>& closed,
                                   std::optional<GnssFix>& early) {
   const bool timed = has(r.time_of_day_s);
   if (timed && open_ && has(epoch_tod_s_) && r.time_of_day_s != epoch_tod_s_) {
@@ -31,13 +40,13 @@ void GnssFixAssembler::add_record(const NmeaRecord& r, std::optional<GnssFix>& c
     current_ = GnssFix{};
     mask_ = 0;
     gga_position_ = false;
-    date_in_epoch_ = false;
     emitted_ = false;
     open_ = true;
     epoch_tod_s_ = kNmeaUnset;
   }
   if (timed) epoch_tod_s_ = r.time_of_day_s;
   merge(r);
+  current_.received_s = t_s;
   mask_ |= bit(r.type);
   if (expected_mask_ != 0 && (mask_ & expected_mask_) == expected_mask_ && has(epoch_tod_s_)) {
     // Everything this receiver sends per epoch has arrived: emit now.
@@ -74,10 +83,7 @@ void GnssFixAssembler::merge(const NmeaRecord& r) {
       if (r.quality == 0) f.quality = 0;  // a void RMC voids the epoch
       if (has(r.speed_mps)) f.speed_mps = r.speed_mps;
       if (has(r.course_deg)) f.course_deg = r.course_deg;
-      if (r.date_days >= 0) {
-        date_days_ = r.date_days;
-        date_in_epoch_ = true;
-      }
+      if (r.date_days >= 0) clock_.set_date(r.date_days);
       break;
     case NmeaType::vtg:
       if (!has(f.speed_mps) && has(r.speed_mps)) f.speed_mps = r.speed_mps;
@@ -103,12 +109,7 @@ std::optional<GnssFix> GnssFixAssembler::take() {
   if (mask_ != 0) expected_mask_ = mask_;
   GnssFix f = current_;
   if (!has(f.time_of_day_s)) return std::nullopt;  // VTG/GSA alone: no epoch to stamp
-  if (date_days_ >= 0) {
-    // A time of day that falls back by more than half a day crossed midnight.
-    if (!date_in_epoch_ && has(last_tod_s_) && f.time_of_day_s < last_tod_s_ - 43200.0) ++date_days_;
-    f.utc_s = static_cast<double>(date_days_) * 86400.0 + f.time_of_day_s;
-  }
-  last_tod_s_ = f.time_of_day_s;
+  f.utc_s = clock_.utc_s(f.time_of_day_s);
   return f;
 }
 

@@ -16,6 +16,7 @@ namespace berann {
 
 struct GnssFix {
   double utc_s = kNmeaUnset;          // seconds since 1970-01-01 UTC; NaN until a date is known
+  double received_s = kNmeaUnset;     // the caller's time of the epoch's last sentence
   double time_of_day_s = kNmeaUnset;  // UTC seconds since midnight
   GeoPoint position;                  // altitude above the ellipsoid where GGA gives it
   bool has_position = false;
@@ -35,16 +36,38 @@ struct GnssFix {
   double horizontal_sigma_m(double uere_m = 2.5) const;
 };
 
+// A receiver's UTC from its date and time of day: the last date seen, moved on by a day when
+// the time of day falls back by more than half a day with no new date (midnight passed).
+class UtcDayClock {
+ public:
+  void set_date(std::int32_t date_days) {
+    date_days_ = date_days;
+    dated_ = true;
+  }
+  // Seconds since 1970 of `time_of_day_s` on the current date; NaN until a date is known.
+  double utc_s(double time_of_day_s);
+
+ private:
+  std::int32_t date_days_ = -1;
+  double last_tod_s_ = kNmeaUnset;
+  bool dated_ = false;  // set_date since the last utc_s
+};
+
 class GnssFixAssembler {
  public:
-  // Adds a parsed record; calls on_fix(const GnssFix&) when an epoch completes.
+  // Adds a parsed record received at the caller's time t_s; calls on_fix(const GnssFix&) when
+  // an epoch completes, with received_s the time of that epoch's last record.
   template <typename Fn>
-  void add(const NmeaRecord& r, Fn&& on_fix) {
+  void add(const NmeaRecord& r, double t_s, Fn&& on_fix) {
     std::optional<GnssFix> closed;
     std::optional<GnssFix> early;
-    add_record(r, closed, early);
+    add_record(r, t_s, closed, early);
     if (closed) on_fix(*closed);
     if (early) on_fix(*early);
+  }
+  template <typename Fn>
+  void add(const NmeaRecord& r, Fn&& on_fix) {
+    add(r, kNmeaUnset, on_fix);
   }
   // End of input: emits the epoch in progress, if any.
   template <typename Fn>
@@ -55,7 +78,7 @@ class GnssFixAssembler {
 
  private:
   // closed: the previous epoch, ended by r's new time; early: r's epoch, complete already.
-  void add_record(const NmeaRecord& r, std::optional<GnssFix>& closed,
+  void add_record(const NmeaRecord& r, double t_s, std::optional<GnssFix>& closed,
                   std::optional<GnssFix>& early);
   std::optional<GnssFix> take();
   void merge(const NmeaRecord& r);
@@ -66,10 +89,8 @@ class GnssFixAssembler {
   bool open_ = false;           // current_ holds an epoch not yet emitted
   bool emitted_ = false;        // current epoch already emitted early
   double epoch_tod_s_ = kNmeaUnset;
-  std::int32_t date_days_ = -1;
-  double last_tod_s_ = kNmeaUnset;
+  UtcDayClock clock_;
   bool gga_position_ = false;
-  bool date_in_epoch_ = false;
   std::uint64_t late_records_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/file_io.hpp"
+#include "input/gnss_fix.hpp"
 #include "input/text_fields.hpp"
 
 namespace berann {
@@ -61,7 +62,7 @@ Result<std::vector<TruthSample>> read_truth(const std::string& path) {
 
 }  // namespace
 
-std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text, double offset_s) {
+TimedNmeaLog time_nmea_log(std::string_view text, const NmeaLogTiming& timing) {
   std::vector<std::string> sentences;
   NmeaSplitter splitter;
   auto keep = [&](std::string_view s) { sentences.emplace_back(s); };
@@ -69,35 +70,50 @@ std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text,
   splitter.finish(keep);
   std::vector<NmeaParse> parsed;
   parsed.reserve(sentences.size());
-  std::int32_t first_date = -1;
+  UtcDayClock day;
   for (const std::string& s : sentences) {
     parsed.push_back(parse_nmea_sentence(s));
     const NmeaRecord& r = parsed.back().record;
-    if (first_date < 0 && parsed.back().verdict == NmeaVerdict::parsed && r.date_days >= 0)
-      first_date = r.date_days;
+    if (parsed.back().verdict == NmeaVerdict::parsed && r.date_days >= 0) {
+      day.set_date(r.date_days);  // sentences before the first date take the first date
+      break;
+    }
   }
-  std::vector<std::pair<double, std::string>> out;
-  out.reserve(sentences.size());
-  std::int32_t date = std::max(first_date, 0);
-  double last_tod = std::nan("");
+  for (std::size_t i = parsed.size(); i < sentences.size(); ++i)
+    parsed.push_back(parse_nmea_sentence(sentences[i]));
+
+  TimedNmeaLog out;
+  out.sentences.reserve(sentences.size());
+  double last_raw_s = std::nan("");  // the receiver's time of the previous timed sentence
+  double shift_s = 0.0;              // added to the receiver's time since the last jump
+  double step_s = 1.0;               // the last regular epoch step
   double t = std::nan("");
   for (std::size_t i = 0; i < sentences.size(); ++i) {
     const NmeaRecord& r = parsed[i].record;
     if (parsed[i].verdict == NmeaVerdict::parsed) {
-      if (r.date_days >= 0) date = r.date_days;
+      if (r.date_days >= 0) day.set_date(r.date_days);
       if (!std::isnan(r.time_of_day_s)) {
-        if (r.date_days < 0 && !std::isnan(last_tod) && r.time_of_day_s < last_tod - 43200.0) ++date;
-        last_tod = r.time_of_day_s;
-        t = static_cast<double>(date) * 86400.0 + r.time_of_day_s + offset_s;
+        double raw_s = day.utc_s(r.time_of_day_s);
+        if (std::isnan(raw_s)) raw_s = r.time_of_day_s;  // no date anywhere: day 0
+        const double dt = raw_s - last_raw_s;
+        if (dt < -timing.max_backward_s || dt > timing.max_forward_s) {
+          // A clock jump: carry on one regular step after the last good epoch.
+          ++out.clock_jumps;
+          shift_s = (last_raw_s + shift_s + step_s) - raw_s;
+        } else if (dt > 0.0) {
+          step_s = dt;
+        }
+        last_raw_s = raw_s;
+        t = raw_s + shift_s + timing.offset_s;
       }
     }
-    out.emplace_back(t, std::move(sentences[i]));
+    out.sentences.emplace_back(t, std::move(sentences[i]));
   }
   // Sentences before the first timed one take its time (0 when nothing is timed).
-  const auto first_timed = std::find_if(out.begin(), out.end(),
+  const auto first_timed = std::find_if(out.sentences.begin(), out.sentences.end(),
                                         [](const auto& e) { return !std::isnan(e.first); });
-  const double first_t = first_timed == out.end() ? 0.0 : first_timed->first;
-  for (auto it = out.begin(); it != first_timed; ++it) it->first = first_t;
+  const double first_t = first_timed == out.sentences.end() ? 0.0 : first_timed->first;
+  for (auto it = out.sentences.begin(); it != first_timed; ++it) it->first = first_t;
   return out;
 }
 
@@ -144,22 +160,27 @@ Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayO
     if (!config.origin && !route) config.origin = truth.front().geo;
   }
   DriveReplay replay(PoseSession(config, std::move(codec), std::move(route)));
-  for (auto& [t, s] : time_nmea_log(*nmea_text, options.gnss_time_offset_s))
-    replay.nmea_.push_back({t, std::move(s)});
+  NmeaLogTiming timing;
+  timing.offset_s = options.gnss_time_offset_s;
+  timing.max_backward_s = config.filter.out_of_order_tolerance_s;
+  TimedNmeaLog timed = time_nmea_log(*nmea_text, timing);
+  info.nmea_clock_jumps = timed.clock_jumps;
+  for (auto& [t, s] : timed.sentences) replay.nmea_.push_back({t, std::move(s)});
   replay.can_ = std::move(can);
   replay.truth_ = std::move(truth);
   info.nmea_sentences = replay.nmea_.size();
   info.can_frames = replay.can_.size();
   replay.info_ = std::move(info);
+  // Over every event: a log's times need not be sorted (a backward step, a logger's clock).
   double lo = 1e300;
   double hi = -1e300;
-  if (!replay.nmea_.empty()) {
-    lo = std::min(lo, replay.nmea_.front().t_s);
-    hi = std::max(hi, replay.nmea_.back().t_s);
+  for (const Sentence& s : replay.nmea_) {
+    lo = std::min(lo, s.t_s);
+    hi = std::max(hi, s.t_s);
   }
-  if (!replay.can_.empty()) {
-    lo = std::min(lo, replay.can_.front().time_s);
-    hi = std::max(hi, replay.can_.back().time_s);
+  for (const CandumpLog::Entry& e : replay.can_) {
+    lo = std::min(lo, e.time_s);
+    hi = std::max(hi, e.time_s);
   }
   if (lo > hi) return Error{"drive folder " + dir + ": no NMEA sentence and no CAN frame"};
   replay.start_s_ = lo;

@@ -37,6 +37,7 @@ struct DriveReplayInfo {
   std::size_t nmea_sentences = 0;
   std::size_t can_frames = 0;
   std::uint64_t candump_bad_lines = 0;
+  std::uint64_t nmea_clock_jumps = 0;  // re-based jumps of the receiver clock (time_nmea_log)
   std::vector<std::string> warnings;  // first problems seen while opening, with file:line
 };
 
@@ -98,9 +99,23 @@ class ReplayClock {
   bool anchored_ = false;
 };
 
+struct NmeaLogTiming {
+  double offset_s = 0.0;         // added to every time (logger clock vs GNSS time)
+  double max_forward_s = 3600.0;  // an epoch step longer than this is a clock jump (a logger
+                                  // paused for minutes is not: that gap is replayed)
+  double max_backward_s = 1.0;   // a step back further than this is a clock jump
+};
+
+struct TimedNmeaLog {
+  std::vector<std::pair<double, std::string>> sentences;  // (time, sentence) in file order
+  std::uint64_t clock_jumps = 0;                          // epochs re-based after a jump
+};
+
 // Times every sentence of an NMEA log by its receiver epoch (RMC date + UTC time; sentences
 // without a time take their epoch's). Sentences before the first date take the first date.
-std::vector<std::pair<double, std::string>> time_nmea_log(std::string_view text,
-                                                          double offset_s = 0.0);
+// A clock jump (a receiver that boots in 2006, then finds 2019) is re-based: the time
+// carries on one regular epoch step after the last good epoch, and the jump is counted, so
+// the replay's clock stays continuous and its start and end bracket the drive.
+TimedNmeaLog time_nmea_log(std::string_view text, const NmeaLogTiming& timing = {});
 
 }  // namespace berann

@@ -30,15 +30,18 @@ void PoseSession::on_nmea_sentence(double t_s, std::string_view sentence) {
   const NmeaParse p = parse_nmea_sentence(sentence);
   counts_.nmea.add(p.verdict);
   if (p.verdict != NmeaVerdict::parsed) return;
-  assembler_.add(p.record, [&](const GnssFix& fix) { on_fix(t_s, fix); });
+  // A fix is stamped with the arrival of its epoch's last sentence, not with the sentence of
+  // the next epoch that closed it (a whole epoch later).
+  assembler_.add(p.record, t_s, [&](const GnssFix& fix) { on_fix(fix.received_s, fix); });
 }
 
 void PoseSession::finish_nmea(double t_s) {
   splitter_.finish([&](std::string_view s) { on_nmea_sentence(t_s, s); });
-  assembler_.finish([&](const GnssFix& fix) { on_fix(t_s, fix); });
+  assembler_.finish([&](const GnssFix& fix) { on_fix(fix.received_s, fix); });
 }
 
 void PoseSession::on_fix(double t_s, const GnssFix& fix) {
+  ++measurements_;
   ++counts_.fixes;
   if (!fix.valid() || !validate(fix.position).ok()) {
     ++counts_.fixes_invalid;
@@ -101,6 +104,7 @@ void PoseSession::on_sample(double t_s, const VehicleSample& s) {
     case YawSource::none:
       break;
   }
+  ++measurements_;
   if (std::isnan(speed) && std::isnan(yaw)) return;
   filter_.odometry(t_s, speed, prof.speed_sigma_mps, yaw, prof.yaw_rate_sigma_rps);
 }
@@ -117,14 +121,16 @@ void PoseSession::on_gpio(const GpioEvent& e) {
 }
 
 const PoseEstimate& PoseSession::advance_to(double t_s) {
-  // Display-time prediction runs on a copy, so a measurement stamped a little before t_s
-  // (live input latency) is still taken. In a long silence (an outage without CAN) the filter
-  // itself follows to kLag_s behind, so each call predicts at most that far.
-  constexpr double kLag_s = 0.5;
-  if (std::isfinite(t_s) && t_s - filter_.state().t_s > 2.0 * kLag_s) filter_.predict_to(t_s - kLag_s);
-  PoseFilter ahead = filter_;
-  ahead.predict_to(t_s);
-  const FilterState st = ahead.state();
+  // Display-time prediction runs on a copy and never moves the filter, so a measurement
+  // stamped a little before t_s (live input latency) is still taken. The copy is kept between
+  // calls while no measurement arrives, so in a long silence (an outage without CAN) each call
+  // predicts only the time since the previous call.
+  if (!display_ || display_measurements_ != measurements_) {
+    display_ = filter_;
+    display_measurements_ = measurements_;
+  }
+  display_->predict_to(t_s);
+  const FilterState st = display_->state();
   PoseEstimate& e = estimate_;
   e.t_s = std::isfinite(t_s) ? std::fmax(t_s, st.t_s) : st.t_s;
   e.status = st.status;

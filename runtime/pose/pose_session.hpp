@@ -77,7 +77,8 @@ class PoseSession {
   // End of an input stream: flushes a partial NMEA epoch.
   void finish_nmea(double t_s);
 
-  // The pose predicted to t_s (the filter itself is not advanced), route-matched.
+  // The pose predicted to t_s, route-matched. The filter itself is not advanced: a
+  // measurement older than t_s but newer than the last one is still taken.
   const PoseEstimate& advance_to(double t_s);
   const PoseEstimate& pose() const { return estimate_; }
 
@@ -98,6 +99,9 @@ class PoseSession {
   std::optional<LocalFrame> frame_;
   std::optional<RouteMatcher> matcher_;
   PoseFilter filter_;
+  std::optional<PoseFilter> display_;  // filter_ predicted to the last display time
+  std::uint64_t measurements_ = 0;     // fixes and vehicle samples handed to filter_
+  std::uint64_t display_measurements_ = 0;
   NmeaSplitter splitter_;
   GnssFixAssembler assembler_;
   PoseSessionCounts counts_;

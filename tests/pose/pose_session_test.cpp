@@ -4,16 +4,26 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <numbers>
+#include <optional>
+#include <vector>
 
 #include "pose/drive_replay.hpp"
 #include "pose/input_pump.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann {
 namespace {
+
+constexpr double kPi = std::numbers::pi;
+// 2019 -> 2006, 2006 -> 2010, 19:35 -> 23:59 the same day, 2010 -> 1999 (docs/pose.md).
+constexpr std::uint64_t kColdbootClockJumps = 4;
 
 TEST(PoseSession, NmeaBytesInAnySplitGiveTheSamePose) {
   sim::SimConfig c;
@@ -40,6 +50,42 @@ TEST(PoseSession, NmeaBytesInAnySplitGiveTheSamePose) {
   EXPECT_DOUBLE_EQ(a.pos_enu.x, b.pos_enu.x);
   EXPECT_NEAR(a.pos_enu.x, 805.0, 10.0);  // 0.01 deg of longitude at 43.74 N
   EXPECT_FALSE(a.can_fresh);              // GNSS only
+}
+
+// An RMC at 10:15:ss UTC on 2026-05-14 at 43.75 N, `east_m` east of 7 deg 25' E, driving
+// east at 10 m/s.
+std::string rmc_east(int ss, double east_m) {
+  char body[128];
+  const double lon_min = 25.0 + east_m / (111320.0 * std::cos(43.75 * kPi / 180.0)) * 60.0;
+  std::snprintf(body, sizeof body, "GPRMC,1015%02d.00,A,4345.0000,N,007%07.4f,E,19.438,090.0,140526,,,A",
+                ss, lon_min);
+  return nmea_with_checksum(body);
+}
+
+TEST(PoseSession, AFixIsStampedWithItsOwnEpochNotWithTheSentenceThatClosedIt) {
+  PoseSession s(PoseSessionConfig{}, std::nullopt, std::nullopt);
+  s.on_nmea_sentence(100.0, rmc_east(0, 0.0));
+  s.on_nmea_sentence(100.2, nmea_with_checksum("GPGGA,101500.00,4345.0000,N,00725.0000,E,1,08,0.9,50.0,M,48.0,M,,"));
+  EXPECT_EQ(s.counts().fixes, 0u);  // the first epoch closes only when the next begins
+  s.on_nmea_sentence(101.0, rmc_east(1, 10.0));
+  ASSERT_EQ(s.counts().fixes, 1u);
+  EXPECT_DOUBLE_EQ(s.filter().state().t_s, 100.2);  // its last sentence, not 101.0
+}
+
+TEST(PoseSession, DisplayPredictionDoesNotMoveTheFilter) {
+  PoseSession s(PoseSessionConfig{}, std::nullopt, std::nullopt);
+  s.on_nmea_sentence(100.0, rmc_east(0, 0.0));
+  s.on_nmea_sentence(101.0, rmc_east(1, 10.0));  // closes 10:15:00; 10:15:01 is complete
+  ASSERT_EQ(s.filter().counts().fixes_used, 2u);
+  const double x1 = s.advance_to(103.0).pos_enu.x;  // two seconds of silence
+  EXPECT_DOUBLE_EQ(s.filter().state().t_s, 101.0);
+  EXPECT_NEAR(x1, 30.0, 3.0);
+  // A fix stamped a second before the display time is still taken.
+  s.on_nmea_sentence(102.0, rmc_east(2, 20.0));
+  EXPECT_EQ(s.filter().counts().out_of_order, 0u);
+  EXPECT_EQ(s.filter().counts().fixes_used, 3u);
+  EXPECT_NEAR(s.advance_to(103.0).pos_enu.x, 30.0, 3.0);
+  EXPECT_NEAR(s.advance_to(103.5).pos_enu.x, 35.0, 3.0);
 }
 
 TEST(PoseSession, GpioEdgesSetNightReverseAndCountViewPresses) {
@@ -130,22 +176,77 @@ TEST(InputPump, HandsEverythingWaitingToTheSession) {
   EXPECT_NE(g.error().message.find("gpiod_line_event_read"), std::string::npos);
 }
 
+// Replays a copy of a real receiver log as a drive folder (GNSS only), 0.5 s steps.
+struct LogReplay {
+  PoseSessionCounts counts;
+  DriveReplayInfo info;
+  int steps = 0;
+  int tracking = 0;
+  double duration_s = 0.0;
+};
+
+std::optional<LogReplay> replay_log(const std::string& log) {
+  test::TempDir dir("log_replay");
+  std::filesystem::copy_file(log, dir.path("drive.nmea"));
+  Result<DriveReplay> replay = DriveReplay::open(dir.root());
+  EXPECT_TRUE(replay.ok()) << replay.error().message;
+  if (!replay.ok()) return std::nullopt;
+  LogReplay r;
+  r.duration_s = replay->end_time_s() - replay->start_time_s();
+  for (double t = replay->start_time_s(); replay->step_until(t) && r.steps < 100000; t += 0.5) {
+    ++r.steps;
+    r.tracking += replay->pose().status == PoseStatus::tracking;
+  }
+  r.counts = replay->session().counts();
+  r.info = replay->info();
+  return r;
+}
+
 TEST(DriveReplay, ARealReceiverLogReplaysGnssOnly) {
   BERANN_REQUIRE_DATA(log, "nmea/gpsd_nl2008u.log");
-  const std::string dir = (std::filesystem::temp_directory_path() / "berann_pose_nl2008u").string();
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(log, dir + "/drive.nmea", std::filesystem::copy_options::overwrite_existing);
-  Result<DriveReplay> replay = DriveReplay::open(dir);
-  ASSERT_TRUE(replay.ok()) << replay.error().message;
-  int tracking = 0;
-  for (double t = replay->start_time_s(); replay->step_until(t); t += 0.5)
-    tracking += replay->pose().status == PoseStatus::tracking;
-  const PoseSessionCounts& c = replay->session().counts();
-  EXPECT_EQ(c.nmea.parsed, 45u);  // the same counts as parsing the log directly
-  EXPECT_EQ(c.nmea.unsupported, 82u);
-  EXPECT_EQ(c.fixes - c.fixes_invalid, 9u);
-  EXPECT_GT(tracking, 0);  // the car moved: a course gave the heading
-  std::filesystem::remove_all(dir);
+  const std::optional<LogReplay> r = replay_log(log);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->counts.nmea.parsed, 45u);  // the same counts as parsing the log directly
+  EXPECT_EQ(r->counts.nmea.unsupported, 82u);
+  EXPECT_EQ(r->counts.fixes - r->counts.fixes_invalid, 9u);
+  EXPECT_EQ(r->info.nmea_clock_jumps, 0u);
+  EXPECT_GT(r->tracking, 0);  // the car moved: a course gave the heading
+}
+
+TEST(DriveReplay, TheColdbootLogReplaysWithItsClockJumpsCounted) {
+  // Its receiver's date bounces 2019 -> 2006 -> 2010 -> 1999 while it boots.
+  BERANN_REQUIRE_DATA(log, "nmea/gpsd_gp-320fw-2019-04-07-coldboot.log");
+  const std::optional<LogReplay> r = replay_log(log);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->info.nmea_clock_jumps, kColdbootClockJumps);
+  EXPECT_EQ(r->counts.nmea.parsed, 51u);  // as parsed directly (gpsd_logs_test)
+  // Re-based, the drive is its epochs plus the 4-minute gap at 00:00:02 -> 00:04:10 that the
+  // receiver reports (a gap, not a jump): 519 s, where the raw times spanned 20 years.
+  EXPECT_GT(r->duration_s, 400.0);
+  EXPECT_LT(r->duration_s, 600.0);
+  EXPECT_LE(r->steps, r->duration_s / 0.5 + 2.0);
+}
+
+TEST(TimeNmeaLog, ClockJumpsAreReBasedAndCounted) {
+  // 2019-04-07 00:03:44, :45, then the receiver says 2006-12-16 23:59:48 and 2006 goes on;
+  // then forward by years to 2030-01-01.
+  const std::string log =
+      nmea_with_checksum("GPRMC,000344.00,A,4808.9992,N,01135.0798,E,0.1,0.0,070419,,,A") + "\n" +
+      nmea_with_checksum("GPGGA,000344.00,4808.9992,N,01135.0798,E,1,04,1.4,460.0,M,46.2,M,,") + "\n" +
+      nmea_with_checksum("GPRMC,000345.00,A,4808.9992,N,01135.0798,E,0.1,0.0,070419,,,A") + "\n" +
+      nmea_with_checksum("GPRMC,235948.00,V,0000.0000,N,00000.0000,E,,,161206,,,N") + "\n" +
+      nmea_with_checksum("GPGGA,235948.00,0000.0000,N,00000.0000,E,0,00,0.0,,M,,M,,") + "\n" +
+      nmea_with_checksum("GPRMC,235949.00,V,0000.0000,N,00000.0000,E,,,161206,,,N") + "\n" +
+      nmea_with_checksum("GPRMC,120000.00,V,0000.0000,N,00000.0000,E,,,010130,,,N") + "\n" +
+      nmea_with_checksum("GPRMC,120000.50,V,0000.0000,N,00000.0000,E,,,010130,,,N") + "\n";
+  const TimedNmeaLog timed = time_nmea_log(log);
+  EXPECT_EQ(timed.clock_jumps, 2u);
+  ASSERT_EQ(timed.sentences.size(), 8u);
+  const double t0 = timed.sentences[0].first;
+  const std::vector<double> expected = {0.0, 0.0, 1.0, 2.0, 2.0, 3.0, 4.0, 4.5};
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_DOUBLE_EQ(timed.sentences[i].first - t0, expected[i]) << "sentence " << i;
+  EXPECT_DOUBLE_EQ(t0, 1554595424.0);  // 2019-04-07 00:03:44 UTC
 }
 
 TEST(Debouncer, BouncesShorterThanTheHoldAreIgnored) {
