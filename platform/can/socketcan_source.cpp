@@ -9,22 +9,11 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 
 #include "core/log.hpp"
 
 namespace berann {
-
-namespace {
-
-std::string sys_error(const std::string& call) { return call + ": " + std::strerror(errno); }
-
-double steady_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
 
 SocketCanSource::SocketCanSource(int fd, std::string name, std::function<double()> clock)
     : fd_(fd), name_(std::move(name)), clock_(clock ? std::move(clock) : steady_now_s) {}
@@ -44,12 +33,12 @@ Result<std::unique_ptr<SocketCanSource>> SocketCanSource::open(const std::string
     return Error{"SocketCAN: interface name '" + interface + "' must have 1.." +
                  std::to_string(IFNAMSIZ - 1) + " characters"};
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (fd < 0) return Error{sys_error("socket(PF_CAN, SOCK_RAW, CAN_RAW)")};
+  if (fd < 0) return sys_error("socket(PF_CAN, SOCK_RAW, CAN_RAW)");
   auto source = adopt(fd, interface, options);
   if (options.fd_frames) {
     const int on = 1;
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
-      BERANN_LOG_WARN("%s: CAN FD frames unavailable", sys_error("setsockopt(CAN_RAW_FD_FRAMES)").c_str());
+      BERANN_LOG_WARN("%s: CAN FD frames unavailable", sys_error("setsockopt(CAN_RAW_FD_FRAMES)").message.c_str());
   }
   if (!options.filters.empty()) {
     std::vector<can_filter> f;
@@ -57,21 +46,21 @@ Result<std::unique_ptr<SocketCanSource>> SocketCanSource::open(const std::string
       f.push_back({x.id | (x.extended ? CAN_EFF_FLAG : 0u), x.mask | (x.extended ? CAN_EFF_FLAG : 0u)});
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(),
                      static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0)
-      return Error{sys_error("setsockopt(" + interface + ", CAN_RAW_FILTER)")};
+      return sys_error("setsockopt(" + interface + ", CAN_RAW_FILTER)");
   }
   if (options.error_frames) {
     const can_err_mask_t mask = CAN_ERR_MASK;
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask) != 0)
-      return Error{sys_error("setsockopt(" + interface + ", CAN_RAW_ERR_FILTER)")};
+      return sys_error("setsockopt(" + interface + ", CAN_RAW_ERR_FILTER)");
   }
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, interface.c_str(), interface.size() + 1);
-  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return Error{sys_error("ioctl(SIOCGIFINDEX, " + interface + ")")};
+  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return sys_error("ioctl(SIOCGIFINDEX, " + interface + ")");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
   if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-    return Error{sys_error("bind(" + interface + ")")};
+    return sys_error("bind(" + interface + ")");
   return source;
 }
 
@@ -83,7 +72,7 @@ Result<std::size_t> SocketCanSource::read_frames(std::span<TimedCanFrame> out) {
     if (got < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) break;
       if (errno == EINTR) continue;
-      return Error{sys_error("read(" + name_ + ")")};
+      return sys_error("read(" + name_ + ")");
     }
     if (got == 0) return Error{"read(" + name_ + "): end of stream"};
     const bool fd = got == static_cast<ssize_t>(CANFD_MTU);

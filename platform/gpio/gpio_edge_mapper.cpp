@@ -2,6 +2,13 @@
 
 namespace berann {
 
+double gpio_edge_time_s(double event_s, double now_s) {
+  // On the same clock an edge is a little in the past; anything else is another clock.
+  constexpr double kMaxAge_s = 60.0;
+  if (event_s <= now_s + 1e-3 && event_s >= now_s - kMaxAge_s) return event_s;
+  return now_s;
+}
+
 GpioEdgeMapper::GpioEdgeMapper(const GpioConfig& config) {
   for (const GpioLineConfig& l : config.lines) lines_.push_back({l, Debouncer(config.debounce_s)});
 }

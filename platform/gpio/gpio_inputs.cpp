@@ -1,7 +1,8 @@
 #include <gpiod.h>
+#include <sys/epoll.h>
+#include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 
 #include "core/log.hpp"
@@ -9,18 +10,14 @@
 
 namespace berann {
 
-namespace {
-double steady_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
-
 struct GpioInputs::Impl {
   gpiod_chip* chip = nullptr;
   std::vector<std::pair<gpiod_line*, unsigned>> lines;
   GpioEdgeMapper mapper;
+  int epoll_fd = -1;
   explicit Impl(const GpioConfig& c) : mapper(c) {}
   ~Impl() {
+    if (epoll_fd >= 0 && ::close(epoll_fd) != 0) BERANN_LOG_WARN("close(epoll): %s", std::strerror(errno));
     for (auto& [line, offset] : lines) gpiod_line_release(line);
     if (chip != nullptr) gpiod_chip_close(chip);
   }
@@ -31,6 +28,8 @@ GpioInputs::~GpioInputs() = default;
 
 Result<std::unique_ptr<GpioInputs>> GpioInputs::open(const GpioConfig& config) {
   auto impl = std::make_unique<Impl>(config);
+  impl->epoll_fd = ::epoll_create1(EPOLL_CLOEXEC);
+  if (impl->epoll_fd < 0) return sys_error("epoll_create1");
   impl->chip = gpiod_chip_open_lookup(config.chip.c_str());
   if (impl->chip == nullptr)
     return Error{"gpiod_chip_open_lookup(" + config.chip + "): " + std::strerror(errno)};
@@ -44,6 +43,11 @@ Result<std::unique_ptr<GpioInputs>> GpioInputs::open(const GpioConfig& config) {
       return Error{"gpiod_line_request_both_edges_events(" + config.chip + ":" +
                    std::to_string(l.offset) + ", " + to_string(l.role) + "): " + std::strerror(errno)};
     impl->lines.emplace_back(line, l.offset);
+    epoll_event watch{};
+    watch.events = EPOLLIN;
+    watch.data.u32 = l.offset;
+    if (::epoll_ctl(impl->epoll_fd, EPOLL_CTL_ADD, gpiod_line_event_get_fd(line), &watch) != 0)
+      return sys_error("epoll_ctl(" + config.chip + ":" + std::to_string(l.offset) + ")");
     // The current level is the first edge, so the state is known before anything changes.
     const int v = gpiod_line_get_value(line);
     if (v >= 0) impl->mapper.edge(l.offset, -1e9, v == 1);
@@ -61,10 +65,15 @@ Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent> out) {
       gpiod_line_event ev{};
       if (gpiod_line_event_read(line, &ev) != 0)
         return Error{std::string("gpiod_line_event_read: ") + std::strerror(errno)};
-      impl_->mapper.edge(offset, steady_now_s(), ev.event_type == GPIOD_LINE_EVENT_RISING_EDGE);
+      // Debounce on when the edge happened, not on when we got round to reading it.
+      const double event_s = static_cast<double>(ev.ts.tv_sec) + 1e-9 * static_cast<double>(ev.ts.tv_nsec);
+      impl_->mapper.edge(offset, gpio_edge_time_s(event_s, steady_now_s()),
+                         ev.event_type == GPIOD_LINE_EVENT_RISING_EDGE);
     }
   }
   return impl_->mapper.poll(steady_now_s(), out);
 }
+
+int GpioInputs::poll_fd() const { return impl_->epoll_fd; }
 
 }  // namespace berann

@@ -45,6 +45,11 @@ class GpioEdgeMapper {
   std::vector<Line> lines_;
 };
 
+// The time of a line event on the steady clock: the kernel's edge timestamp (event_s, its
+// CLOCK_MONOTONIC since Linux 5.7) when it is on that clock, else now_s (older kernels stamp
+// with CLOCK_REALTIME, which cannot be compared with the debouncer's clock).
+double gpio_edge_time_s(double event_s, double now_s);
+
 class GpioInputs final : public GpioEventSource {
  public:
   // "gpiod_chip_open_lookup(gpiochip9): No such file or directory"-style errors.
@@ -54,6 +59,9 @@ class GpioInputs final : public GpioEventSource {
   GpioInputs& operator=(const GpioInputs&) = delete;
 
   Result<std::size_t> read_events(std::span<GpioEvent> out) override;
+  // An epoll descriptor that is readable while any line has an edge waiting. A debounced
+  // event settles debounce_s after its edge: after an edge, poll again with that timeout.
+  int poll_fd() const override;
 
  private:
   struct Impl;

@@ -13,5 +13,6 @@ Result<std::unique_ptr<GpioInputs>> GpioInputs::open(const GpioConfig& config) {
 }
 
 Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent>) { return std::size_t{0}; }
+int GpioInputs::poll_fd() const { return -1; }
 
 }  // namespace berann

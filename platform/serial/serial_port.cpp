@@ -14,8 +14,6 @@ namespace berann {
 
 namespace {
 
-std::string sys_error(const std::string& call) { return call + ": " + std::strerror(errno); }
-
 bool baud_constant(int baud, speed_t& out) {
   static constexpr std::pair<int, speed_t> kRates[] = {
       {4800, B4800},     {9600, B9600},     {19200, B19200},   {38400, B38400},  {57600, B57600},
@@ -36,17 +34,17 @@ Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& device, 
     return Error{"serial " + device + ": baud " + std::to_string(baud) +
                  ": expected 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800 or 921600"};
   const int fd = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return Error{sys_error("open(" + device + ")")};
+  if (fd < 0) return sys_error("open(" + device + ")");
   std::unique_ptr<SerialPort> port(new SerialPort(fd, device));
   termios tio{};
-  if (::tcgetattr(fd, &tio) != 0) return Error{sys_error("tcgetattr(" + device + ")")};
+  if (::tcgetattr(fd, &tio) != 0) return sys_error("tcgetattr(" + device + ")");
   ::cfmakeraw(&tio);
   tio.c_cflag |= CLOCAL | CREAD;
   tio.c_cc[VMIN] = 0;
   tio.c_cc[VTIME] = 0;
   if (::cfsetispeed(&tio, speed) != 0 || ::cfsetospeed(&tio, speed) != 0)
-    return Error{sys_error("cfsetspeed(" + device + ", " + std::to_string(baud) + ")")};
-  if (::tcsetattr(fd, TCSANOW, &tio) != 0) return Error{sys_error("tcsetattr(" + device + ")")};
+    return sys_error("cfsetspeed(" + device + ", " + std::to_string(baud) + ")");
+  if (::tcsetattr(fd, TCSANOW, &tio) != 0) return sys_error("tcsetattr(" + device + ")");
   return port;
 }
 
@@ -67,7 +65,7 @@ Result<std::size_t> SerialPort::read_some(std::span<char> out) {
       return std::size_t{0};
     }
     if (errno == EAGAIN || errno == EWOULDBLOCK) return std::size_t{0};
-    if (errno != EINTR) return Error{sys_error("read(" + device_ + ")")};
+    if (errno != EINTR) return sys_error("read(" + device_ + ")");
   }
 }
 

@@ -1,6 +1,16 @@
 #include "pose/input_sources.hpp"
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
 namespace berann {
+
+double steady_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Error sys_error(const std::string& call) { return Error{call + ": " + std::strerror(errno)}; }
 
 const char* to_string(GpioLine l) {
   switch (l) {

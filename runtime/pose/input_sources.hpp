@@ -7,11 +7,18 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "core/result.hpp"
 #include "input/can_frame.hpp"
 
 namespace berann {
+
+// The clock live sources stamp their inputs with: monotonic seconds (std::steady_clock).
+double steady_now_s();
+// The error of a failed system call, named and decoded: "bind(can0): No such device". Reads
+// errno, so call it right after the failing call.
+Error sys_error(const std::string& call);
 
 // Non-blocking bytes: read_some returns 0 when nothing is waiting, an error when the stream
 // is gone (the message names the device and the call).

@@ -33,6 +33,29 @@ TEST(GpioEdgeMapper, DebouncedEdgesBecomeRoleEvents) {
   EXPECT_EQ(m.poll(2.0, out), 0u);  // nothing new
 }
 
+TEST(GpioEdgeMapper, EdgesAreTimedByTheKernelStampWhenItIsOnTheSteadyClock) {
+  struct Case {
+    double event_s, now_s, expected_s;
+  };
+  for (const Case& c : {Case{100.00, 100.05, 100.00},           // read 50 ms late: the edge time
+                        Case{100.0, 100.0, 100.0},
+                        Case{1.7e9, 100.0, 100.0},              // CLOCK_REALTIME (old kernels)
+                        Case{10.0, 100.0, 100.0},               // older than a minute: not ours
+                        Case{100.5, 100.0, 100.0}}) {           // in the future: not ours
+    EXPECT_DOUBLE_EQ(gpio_edge_time_s(c.event_s, c.now_s), c.expected_s)
+        << c.event_s << " read at " << c.now_s;
+  }
+  // A press that bounced before a late read still settles from its real edge.
+  GpioConfig config;
+  config.lines = {{GpioLine::view_button, 4, false}};
+  config.debounce_s = 0.03;
+  GpioEdgeMapper m(config);
+  m.edge(4, gpio_edge_time_s(10.000, 10.040), true);  // read 40 ms after the edge
+  std::array<GpioEvent, 4> out{};
+  ASSERT_EQ(m.poll(10.040, out), 1u);  // settled 30 ms after the edge, already
+  EXPECT_TRUE(out[0].active);
+}
+
 TEST(GpioInputs, ANonexistentChipIsAnErrorNamingIt) {
   GpioConfig c = config();
   c.chip = "gpiochip-berann-none";

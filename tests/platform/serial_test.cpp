@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <ostream>
 #include <string>
 
 #include "input/nmea.hpp"
@@ -88,6 +89,9 @@ struct OpenCase {
   int baud;
   const char* message_part;
 };
+
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const OpenCase& c, std::ostream* os) { *os << c.device << " at " << c.baud; }
 
 class SerialPortOpen : public ::testing::TestWithParam<OpenCase> {};
 
