@@ -4,35 +4,24 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
+#include <cmath>
 #include <filesystem>
+#include <optional>
+#include <ostream>
+
+#include <glm/geometric.hpp>
 
 #include "core/file_io.hpp"
 
 #include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann {
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("berann_pose_" + name + "_" + std::to_string(::getpid())))
-                              .string();
-  std::filesystem::remove_all(dir);
-  return dir;
-}
-
-struct TempDir {
-  std::string path;
-  explicit TempDir(const std::string& name) : path(temp_dir(name)) {}
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
+using test::TempDir;
 
 sim::SimDrive simulate(const sim::SimConfig& c, const Route& route = sim::city_route()) {
   Result<sim::SimDrive> d = sim::synthesize_drive(route, c);
@@ -45,16 +34,16 @@ TEST(DriveRoundTrip, DecodedCanEqualsWhatWasEncoded) {
   c.seed = 7;
   const sim::SimDrive drive = simulate(c);
   TempDir dir("roundtrip");
-  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
   // Read the folder back the way the replay does.
-  Result<DbcDatabase> dbc = DbcDatabase::load(dir.path + "/vehicle.dbc");
+  Result<DbcDatabase> dbc = DbcDatabase::load(dir.root() + "/vehicle.dbc");
   ASSERT_TRUE(dbc.ok()) << dbc.error().message;
   EXPECT_TRUE(dbc->warnings().empty());
-  Result<VehicleProfile> profile = load_vehicle_profile(dir.path + "/vehicle.json");
+  Result<VehicleProfile> profile = load_vehicle_profile(dir.root() + "/vehicle.json");
   ASSERT_TRUE(profile.ok()) << profile.error().message;
   Result<VehicleCodec> codec = VehicleCodec::create(*profile, *dbc);
   ASSERT_TRUE(codec.ok()) << codec.error().message;
-  Result<CandumpLog> log = read_candump_file(dir.path + "/drive.candump");
+  Result<CandumpLog> log = read_candump_file(dir.root() + "/drive.candump");
   ASSERT_TRUE(log.ok());
   ASSERT_EQ(log->bad_lines, 0u);
   ASSERT_EQ(log->frames.size(), 2 * drive.encoded.size());
@@ -82,7 +71,7 @@ TEST(DriveRoundTrip, DecodedCanEqualsWhatWasEncoded) {
   EXPECT_GT(checked, 1000u);
   EXPECT_EQ(codec->counts().out_of_range, 0u);
   // And through DriveReplay itself: every frame decoded, every sentence parsed.
-  Result<DriveReplay> replay = DriveReplay::open(dir.path);
+  Result<DriveReplay> replay = DriveReplay::open(dir.root());
   ASSERT_TRUE(replay.ok()) << replay.error().message;
   while (replay->step_until(replay->end_time_s() + 1.0)) {
   }
@@ -125,6 +114,9 @@ struct FilterCase {
   double max_drift_pct;       // bound on the outage drift, % of distance driven in it
 };
 
+// What gtest prints for a case (instead of its bytes).
+void PrintTo(const FilterCase& c, std::ostream* os) { *os << c.name; }
+
 class SimulatedDrive : public ::testing::TestWithParam<FilterCase> {};
 
 // Bounds: GNSS noise 2 m + 1 m bias per axis (2.24 m claimed) -> a raw fix is ~3.2 m off on
@@ -143,11 +135,11 @@ TEST_P(SimulatedDrive, ErrorAgainstTruthWithinBounds) {
   c.yaw_source = fc.yaw;
   const sim::SimDrive drive = simulate(c);
   TempDir dir(fc.name);
-  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
   DriveReplayOptions options;
   options.use_can = fc.use_can;
   options.session.filter.use_can = fc.use_can;
-  Result<DriveReplay> replay = DriveReplay::open(dir.path, options);
+  Result<DriveReplay> replay = DriveReplay::open(dir.root(), options);
   ASSERT_TRUE(replay.ok()) << replay.error().message;
   const sim::DriveErrors e = sim::evaluate(*replay);
   const PoseFilterCounts& fcnt = replay->session().filter().counts();
@@ -162,10 +154,20 @@ TEST_P(SimulatedDrive, ErrorAgainstTruthWithinBounds) {
   if (!fc.outages.empty()) {
     EXPECT_LT(e.outage_drift_pct, fc.max_drift_pct);
   }
-  // Every multipath jump is rejected (and few good fixes with it).
+  // Every multipath jump is rejected (and few good fixes with it): right after each outlier
+  // epoch the pose is still within 5 m of the truth (a 50 m jump taken would be ~25 m off).
+  ASSERT_EQ(drive.multipath_utc_s.size(), static_cast<std::size_t>(drive.multipath_epochs));
   if (fc.use_can) {
     EXPECT_GE(fcnt.fixes_gated, static_cast<std::uint64_t>(drive.multipath_epochs));
     EXPECT_LE(fcnt.fixes_gated, static_cast<std::uint64_t>(drive.multipath_epochs) + 10u);
+    Result<DriveReplay> again = DriveReplay::open(dir.root(), options);
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    for (const double t : drive.multipath_utc_s) {
+      again->step_until(t + 0.01);  // the outlier's epoch has been applied
+      const std::optional<TruthSample> truth = again->truth_at(t + 0.01);
+      ASSERT_TRUE(truth);
+      EXPECT_LT(glm::distance(again->pose().pos_enu, truth->pos_enu), 5.0) << "multipath at " << t;
+    }
   }
   EXPECT_EQ(fcnt.resets, 0u);
 }
@@ -181,6 +183,45 @@ INSTANTIATE_TEST_SUITE_P(
         FilterCase{"gnss_only_5hz", 5, 2.0, 0.0, {}, YawSource::yaw_rate, false, 3.5, 15.0, 0}),
     [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
 
+TEST(DriveSynth, AngleFieldsRoundBeforeSplittingDegreesAndMinutes) {
+  struct Case {
+    double deg;
+    int digits;
+    const char* expected;
+  };
+  for (const Case& c : {Case{48.9999999999, 2, "4900.000000,N"}, Case{-7.99999999999, 3, "00800.000000,W"},
+                        Case{43.5, 2, "4330.000000,N"}, Case{-0.0000001, 2, "0000.000006,S"},
+                        Case{11.516666666, 3, "01131.000000,E"}}) {
+    const std::string f = sim::nmea_angle_field(c.deg, c.digits, c.digits == 2 ? 'N' : 'E',
+                                                c.digits == 2 ? 'S' : 'W');
+    EXPECT_EQ(f, c.expected) << c.deg;
+    // The minutes never read 60, and a parser takes the field back.
+    const NmeaParse p = parse_nmea_sentence(nmea_with_checksum(
+        c.digits == 2 ? "GPGGA,120000," + f + ",01131.000000,E,1,08,0.9,545.4,M,46.9,M,,"
+                      : "GPGGA,120000,4807.038000,N," + f + ",1,08,0.9,545.4,M,46.9,M,,"));
+    ASSERT_EQ(p.verdict, NmeaVerdict::parsed) << f;
+    EXPECT_NEAR(c.digits == 2 ? p.record.lat_deg : p.record.lon_deg, c.deg, 1e-7);
+  }
+}
+
+TEST(DriveReplay, ANaNCandumpLineIsCountedAndTheReplayEnds) {
+  TempDir dir("nan_candump");
+  ASSERT_TRUE(sim::write_drive_folder(simulate(sim::SimConfig{}), dir.root()).ok());
+  Result<std::string> can = read_text_file(dir.path("drive.candump"));
+  ASSERT_TRUE(can.ok());
+  ASSERT_TRUE(write_text_file(dir.path("drive.candump"),
+                              *can + "(nan) can0 1A0#0000000000000000\n(inf) can0 1A0#00\n")
+                  .ok());
+  Result<DriveReplay> replay = DriveReplay::open(dir.root());
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  EXPECT_EQ(replay->info().candump_bad_lines, 2u);
+  const double steps_needed = (replay->end_time_s() - replay->start_time_s()) / 0.5 + 2.0;
+  int steps = 0;
+  for (double t = replay->start_time_s(); replay->step_until(t) && steps < 100000; t += 0.5) ++steps;
+  EXPECT_LE(steps, steps_needed);  // it ended (a NaN time never compared as due)
+  EXPECT_TRUE(std::isfinite(replay->end_time_s()));
+}
+
 TEST(DriveReplay, MissingFolderNamesTheFile) {
   Result<DriveReplay> r = DriveReplay::open("/nonexistent/drive");
   ASSERT_FALSE(r.ok());
@@ -192,11 +233,11 @@ TEST(DriveReplay, BadProfileNamesTheKey) {
   sim::SimConfig c;
   const sim::SimDrive drive = simulate(c);
   TempDir dir("badprofile");
-  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
-  ASSERT_TRUE(write_text_file(dir.path + "/vehicle.json",
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
+  ASSERT_TRUE(write_text_file(dir.root() + "/vehicle.json",
                               R"({"signals": {"speed": {"message": "NOPE", "signal": "X"}}})")
                   .ok());
-  Result<DriveReplay> r = DriveReplay::open(dir.path);
+  Result<DriveReplay> r = DriveReplay::open(dir.root());
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("signals.speed: message 'NOPE' is not in the DBC"), std::string::npos)
       << r.error().message;
@@ -210,8 +251,8 @@ TEST(DriveReplay, RealGpxRouteDriveMatchesTheRoute) {
   c.seed = 5;
   const sim::SimDrive drive = simulate(c, *route);
   TempDir dir("gpx");
-  ASSERT_TRUE(sim::write_drive_folder(drive, dir.path).ok());
-  Result<DriveReplay> replay = DriveReplay::open(dir.path);
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
+  Result<DriveReplay> replay = DriveReplay::open(dir.root());
   ASSERT_TRUE(replay.ok()) << replay.error().message;
   int matched = 0, samples = 0;
   for (double t = replay->start_time_s(); replay->step_until(t); t += 1.0) {

@@ -2,13 +2,16 @@
 // vehicle.dbc, vehicle.json, truth.csv, route.gpx) that berann-nav --drive replays.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
 #include "geo/route_file.hpp"
 #include "sim/drive_synth.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"berann-sim: synthesise a drive (GNSS NMEA, CAN candump through a DBC, truth) from a route"};
   std::string route_path;
   std::string out_dir = "out/drive";
@@ -75,4 +78,16 @@ int main(int argc, char** argv) {
               drive->length_m, drive->duration_s, drive->nmea.size(), drive->multipath_epochs,
               drive->outage_epochs, drive->can.size());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The last resort: a library that throws (allocation, a JSON type) ends in one line.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "berann-sim: internal error: %s\n", e.what());
+    return 1;
+  }
 }

@@ -10,6 +10,7 @@
 
 #include "core/file_io.hpp"
 #include "input/nmea.hpp"
+#include "pose/wrap_angle.hpp"
 
 namespace berann::sim {
 
@@ -18,7 +19,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMpsToKnots = 3600.0 / 1852.0;
 
-double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 
 // The driven path: the route resampled every metre and smoothed, with its heading,
 // curvature and altitude per sample.
@@ -199,17 +199,8 @@ std::string ddmmyy(double utc_s) {
   return buf;
 }
 
-// ddmm.mmmmmm,N (deg_digits 2) or dddmm.mmmmmm,E (deg_digits 3).
-std::string angle_field(double value, int deg_digits, char positive, char negative) {
-  const double a = std::fabs(value);
-  const int deg = static_cast<int>(a);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%0*d%09.6f,%c", deg_digits, deg, (a - deg) * 60.0,
-                value >= 0 ? positive : negative);
-  return buf;
-}
-std::string lat_field(double lat) { return angle_field(lat, 2, 'N', 'S'); }
-std::string lon_field(double lon) { return angle_field(lon, 3, 'E', 'W'); }
+std::string lat_field(double lat) { return nmea_angle_field(lat, 2, 'N', 'S'); }
+std::string lon_field(double lon) { return nmea_angle_field(lon, 3, 'E', 'W'); }
 
 bool in_outage(const SimConfig& c, double tau) {
   for (const Outage& o : c.outages)
@@ -218,6 +209,18 @@ bool in_outage(const SimConfig& c, double tau) {
 }
 
 }  // namespace
+
+std::string nmea_angle_field(double value_deg, int deg_digits, char positive, char negative) {
+  // Round to the written 1e-6 minute first, then split: 48.9999999999 deg is 4900.000000,
+  // never 4859.999999... printed as 4860.000000 (60 minutes is rejected by a parser).
+  const long long micro_min = std::llround(std::fabs(value_deg) * 60.0e6);
+  const long long deg = micro_min / 60000000;
+  const long long rest = micro_min % 60000000;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%0*lld%02lld.%06lld,%c", deg_digits, deg, rest / 1000000,
+                rest % 1000000, value_deg >= 0 ? positive : negative);
+  return buf;
+}
 
 std::string sim_dbc_text() {
   return R"dbc(VERSION "berann-sim 1"
@@ -390,6 +393,7 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     glm::dvec2 meas = st.pos + bias + glm::dvec2(c.gnss_sigma_m * normal(rng), c.gnss_sigma_m * normal(rng));
     if (u < p_multipath) {
       ++drive.multipath_epochs;
+      drive.multipath_utc_s.push_back(utc);
       meas += c.multipath_jump_m * glm::dvec2(std::cos(dir), std::sin(dir));
     }
     const GeoPoint g = frame.to_geo({meas.x, meas.y, st.alt});

@@ -83,6 +83,7 @@ struct SimDrive {
   std::string dbc_text;
   VehicleProfile profile;
   int multipath_epochs = 0;
+  std::vector<double> multipath_utc_s;  // the UTC time of each multipath epoch
   int outage_epochs = 0;
   double length_m = 0.0;
   double duration_s = 0.0;
@@ -91,6 +92,9 @@ struct SimDrive {
 // The DBC and profile the simulator's vehicle has.
 std::string sim_dbc_text();
 VehicleProfile sim_vehicle_profile(YawSource yaw_source);
+
+// An NMEA latitude (deg_digits 2: "ddmm.mmmmmm,N") or longitude (3: "dddmm.mmmmmm,E") field.
+std::string nmea_angle_field(double value_deg, int deg_digits, char positive, char negative);
 
 Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& config);
 // Writes drive.nmea, drive.candump, vehicle.dbc, vehicle.json, truth.csv and route.gpx.
