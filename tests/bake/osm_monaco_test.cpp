@@ -94,6 +94,9 @@ class Monaco : public ::testing::Test {
     auto center = osm_extent_center(path_);
     ASSERT_TRUE(center.ok()) << center.error().message;
     frame_ = std::make_unique<LocalFrame>(*center);
+    auto imported = import_osm(path_, *frame_, report_);
+    ASSERT_TRUE(imported.ok()) << imported.error().message;
+    imported_ = std::move(imported).value();
   }
   RawCounts raw() {
     RawCounts counts(*frame_);
@@ -107,6 +110,8 @@ class Monaco : public ::testing::Test {
   }
   std::string path_;
   std::unique_ptr<LocalFrame> frame_;
+  ImportReport report_;
+  OsmImport imported_;
 };
 
 std::size_t with_prefix(const ImportReport& r, const std::string& prefix) {
@@ -118,9 +123,8 @@ std::size_t with_prefix(const ImportReport& r, const std::string& prefix) {
 }
 
 TEST_F(Monaco, FeatureCountsAgreeWithLibosmium) {
-  ImportReport report;
-  auto imported = import_osm(path_, *frame_, report);
-  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const ImportReport& report = report_;
+  const OsmImport* imported = &imported_;
   const RawCounts counts = raw();
   // Every raw object is either baked or counted as dropped with its reason.
   const std::size_t rejected_buildings = with_prefix(report, "rejected:building:");
@@ -140,9 +144,7 @@ TEST_F(Monaco, FeatureCountsAgreeWithLibosmium) {
 }
 
 TEST_F(Monaco, HeightsFromLevelsWhereHeightIsAbsent) {
-  ImportReport report;
-  auto imported = import_osm(path_, *frame_, report);
-  ASSERT_TRUE(imported.ok());
+  const OsmImport* imported = &imported_;
   const RawCounts counts = raw();
   std::size_t checked = 0;
   for (const Building& b : imported->model.buildings) {
@@ -159,9 +161,8 @@ TEST_F(Monaco, HeightsFromLevelsWhereHeightIsAbsent) {
 }
 
 TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
-  ImportReport report;
-  auto imported = import_osm(path_, *frame_, report);
-  ASSERT_TRUE(imported.ok());
+  ImportReport& report = report_;
+  const OsmImport* imported = &imported_;
   SceneBuildOptions options;
   options.build_loas = false;
   options.max_edge_m = 17.0;
@@ -185,9 +186,8 @@ TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
 
 // The coastline crosses the extract: the port is sea, the palace on its rock is not.
 TEST_F(Monaco, SeaWhereTheCoastlineCrossesTheExtract) {
-  ImportReport report;
-  auto imported = import_osm(path_, *frame_, report);
-  ASSERT_TRUE(imported.ok());
+  ImportReport& report = report_;
+  const OsmImport* imported = &imported_;
   ASSERT_FALSE(imported->coastlines.empty());
   Bounds2 extent;
   for (const Street& s : imported->model.streets) {
