@@ -19,7 +19,8 @@ SocketCanSource::SocketCanSource(int fd, std::string name, std::function<double(
     : fd_(fd), name_(std::move(name)), clock_(clock ? std::move(clock) : steady_now_s) {}
 
 SocketCanSource::~SocketCanSource() {
-  if (fd_ >= 0 && ::close(fd_) != 0) BERANN_LOG_WARN("close(%s): %s", name_.c_str(), std::strerror(errno));
+  if (fd_ >= 0 && ::close(fd_) != 0)
+    BERANN_LOG_WARN("close(%s): %s", name_.c_str(), std::strerror(errno));
 }
 
 std::unique_ptr<SocketCanSource> SocketCanSource::adopt(int fd, std::string name,
@@ -38,12 +39,14 @@ Result<std::unique_ptr<SocketCanSource>> SocketCanSource::open(const std::string
   if (options.fd_frames) {
     const int on = 1;
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
-      BERANN_LOG_WARN("%s: CAN FD frames unavailable", sys_error("setsockopt(CAN_RAW_FD_FRAMES)").message.c_str());
+      BERANN_LOG_WARN("%s: CAN FD frames unavailable",
+                      sys_error("setsockopt(CAN_RAW_FD_FRAMES)").message.c_str());
   }
   if (!options.filters.empty()) {
     std::vector<can_filter> f;
     for (const CanIdFilter& x : options.filters)
-      f.push_back({x.id | (x.extended ? CAN_EFF_FLAG : 0u), x.mask | (x.extended ? CAN_EFF_FLAG : 0u)});
+      f.push_back(
+          {x.id | (x.extended ? CAN_EFF_FLAG : 0u), x.mask | (x.extended ? CAN_EFF_FLAG : 0u)});
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(),
                      static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0)
       return sys_error("setsockopt(" + interface + ", CAN_RAW_FILTER)");
@@ -55,7 +58,8 @@ Result<std::unique_ptr<SocketCanSource>> SocketCanSource::open(const std::string
   }
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, interface.c_str(), interface.size() + 1);
-  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return sys_error("ioctl(SIOCGIFINDEX, " + interface + ")");
+  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0)
+    return sys_error("ioctl(SIOCGIFINDEX, " + interface + ")");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;

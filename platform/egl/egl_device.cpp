@@ -115,8 +115,9 @@ Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions& options) 
   const bool has_surfaceless = has_extension(client_ext, "EGL_MESA_platform_surfaceless") &&
                                has_extension(client_ext, "EGL_EXT_platform_base");
   if (options.kind == EglSurfaceKind::surfaceless && !has_surfaceless)
-    return Error{"eglQueryString: EGL_MESA_platform_surfaceless is not offered by this EGL "
-                 "(install Mesa's libegl-mesa0 or use a pbuffer)"};
+    return Error{
+        "eglQueryString: EGL_MESA_platform_surfaceless is not offered by this EGL "
+        "(install Mesa's libegl-mesa0 or use a pbuffer)"};
   if (has_surfaceless) {
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
@@ -144,10 +145,20 @@ Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions& options) 
   if (!eglBindAPI(EGL_OPENGL_ES_API) || egl.forced("eglBindAPI")) return egl.fail_now("eglBindAPI");
 
   const bool pbuffer = options.kind == EglSurfaceKind::pbuffer;
-  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, pbuffer ? EGL_PBUFFER_BIT : 0,
-                                   EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
-                                   EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
-                                   EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, pbuffer ? 24 : 0,
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                   pbuffer ? EGL_PBUFFER_BIT : 0,
+                                   EGL_RENDERABLE_TYPE,
+                                   EGL_OPENGL_ES3_BIT,
+                                   EGL_RED_SIZE,
+                                   8,
+                                   EGL_GREEN_SIZE,
+                                   8,
+                                   EGL_BLUE_SIZE,
+                                   8,
+                                   EGL_ALPHA_SIZE,
+                                   8,
+                                   EGL_DEPTH_SIZE,
+                                   pbuffer ? 24 : 0,
                                    EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;

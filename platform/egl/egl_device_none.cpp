@@ -7,6 +7,8 @@ Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions&) {
   return Error{"create_egl_device: this build has no EGL (configured with BERANN_WITH_EGL=OFF)"};
 }
 
-std::string egl_error_name(int code) { return "EGL error " + std::to_string(code); }
+std::string egl_error_name(int code) {
+  return "EGL error " + std::to_string(code);
+}
 
 }  // namespace berann

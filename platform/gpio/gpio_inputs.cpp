@@ -17,7 +17,8 @@ struct GpioInputs::Impl {
   int epoll_fd = -1;
   explicit Impl(const GpioConfig& c) : mapper(c) {}
   ~Impl() {
-    if (epoll_fd >= 0 && ::close(epoll_fd) != 0) BERANN_LOG_WARN("close(epoll): %s", std::strerror(errno));
+    if (epoll_fd >= 0 && ::close(epoll_fd) != 0)
+      BERANN_LOG_WARN("close(epoll): %s", std::strerror(errno));
     for (auto& [line, offset] : lines) gpiod_line_release(line);
     if (chip != nullptr) gpiod_chip_close(chip);
   }
@@ -41,7 +42,8 @@ Result<std::unique_ptr<GpioInputs>> GpioInputs::open(const GpioConfig& config) {
     const int flags = l.active_low ? GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW : 0;
     if (gpiod_line_request_both_edges_events_flags(line, "berann", flags) != 0)
       return Error{"gpiod_line_request_both_edges_events(" + config.chip + ":" +
-                   std::to_string(l.offset) + ", " + to_string(l.role) + "): " + std::strerror(errno)};
+                   std::to_string(l.offset) + ", " + to_string(l.role) +
+                   "): " + std::strerror(errno)};
     impl->lines.emplace_back(line, l.offset);
     epoll_event watch{};
     watch.events = EPOLLIN;
@@ -66,7 +68,8 @@ Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent> out) {
       if (gpiod_line_event_read(line, &ev) != 0)
         return Error{std::string("gpiod_line_event_read: ") + std::strerror(errno)};
       // Debounce on when the edge happened, not on when we got round to reading it.
-      const double event_s = static_cast<double>(ev.ts.tv_sec) + 1e-9 * static_cast<double>(ev.ts.tv_nsec);
+      const double event_s =
+          static_cast<double>(ev.ts.tv_sec) + 1e-9 * static_cast<double>(ev.ts.tv_nsec);
       impl_->mapper.edge(offset, gpio_edge_time_s(event_s, steady_now_s()),
                          ev.event_type == GPIOD_LINE_EVENT_RISING_EDGE);
     }
@@ -74,6 +77,8 @@ Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent> out) {
   return impl_->mapper.poll(steady_now_s(), out);
 }
 
-int GpioInputs::poll_fd() const { return impl_->epoll_fd; }
+int GpioInputs::poll_fd() const {
+  return impl_->epoll_fd;
+}
 
 }  // namespace berann

@@ -18,8 +18,8 @@ namespace berann {
 
 struct GpioLineConfig {
   GpioLine role = GpioLine::day_night;
-  unsigned offset = 0;       // line number on the chip
-  bool active_low = false;   // true: a low level means night / reverse / pressed
+  unsigned offset = 0;      // line number on the chip
+  bool active_low = false;  // true: a low level means night / reverse / pressed
 };
 
 struct GpioConfig {

@@ -12,7 +12,11 @@ Result<std::unique_ptr<GpioInputs>> GpioInputs::open(const GpioConfig& config) {
   return Error{"GPIO " + config.chip + ": this build has no libgpiod (BERANN_WITH_GPIOD=OFF)"};
 }
 
-Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent>) { return std::size_t{0}; }
-int GpioInputs::poll_fd() const { return -1; }
+Result<std::size_t> GpioInputs::read_events(std::span<GpioEvent>) {
+  return std::size_t{0};
+}
+int GpioInputs::poll_fd() const {
+  return -1;
+}
 
 }  // namespace berann

@@ -49,7 +49,8 @@ Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& device, 
 }
 
 SerialPort::~SerialPort() {
-  if (fd_ >= 0 && ::close(fd_) != 0) BERANN_LOG_WARN("close(%s): %s", device_.c_str(), std::strerror(errno));
+  if (fd_ >= 0 && ::close(fd_) != 0)
+    BERANN_LOG_WARN("close(%s): %s", device_.c_str(), std::strerror(errno));
 }
 
 Result<std::size_t> SerialPort::read_some(std::span<char> out) {

@@ -19,6 +19,8 @@ struct Radians {
   constexpr Degrees degrees() const { return Degrees(value * 180.0 / std::numbers::pi); }
 };
 
-constexpr Radians Degrees::radians() const { return Radians(value * std::numbers::pi / 180.0); }
+constexpr Radians Degrees::radians() const {
+  return Radians(value * std::numbers::pi / 180.0);
+}
 
 }  // namespace berann

@@ -13,7 +13,7 @@ namespace berann::detail {
 }
 }  // namespace berann::detail
 
-#define BERANN_CHECK(cond, msg)                                           \
-  do {                                                                    \
+#define BERANN_CHECK(cond, msg)                                                  \
+  do {                                                                           \
     if (!(cond)) ::berann::detail::check_failed(#cond, msg, __FILE__, __LINE__); \
   } while (0)

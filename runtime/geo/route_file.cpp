@@ -1,8 +1,8 @@
 #include "geo/route_file.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -18,7 +18,8 @@ namespace {
 constexpr std::size_t kMaxWarnings = 8;
 
 int line_of(std::string_view text, std::size_t pos) {
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+  return 1 +
+         static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
 std::string decode_entities(std::string_view s) {
@@ -125,13 +126,15 @@ Result<Route> parse_gpx(std::string_view text, const std::string& where) {
     pending_text.append(text.substr(i, lt - i));
     if (text.substr(lt, 4) == "<!--") {
       const std::size_t end = text.find("-->", lt + 4);
-      if (end == std::string_view::npos) return Error{where + ":" + std::to_string(line_of(text, lt)) + ": unterminated comment"};
+      if (end == std::string_view::npos)
+        return Error{where + ":" + std::to_string(line_of(text, lt)) + ": unterminated comment"};
       i = end + 3;
       continue;
     }
     if (text.substr(lt, 9) == "<![CDATA[") {
       const std::size_t end = text.find("]]>", lt + 9);
-      if (end == std::string_view::npos) return Error{where + ":" + std::to_string(line_of(text, lt)) + ": unterminated CDATA"};
+      if (end == std::string_view::npos)
+        return Error{where + ":" + std::to_string(line_of(text, lt)) + ": unterminated CDATA"};
       pending_text.append(text.substr(lt + 9, end - lt - 9));
       i = end + 3;
       continue;
@@ -152,7 +155,8 @@ Result<Route> parse_gpx(std::string_view text, const std::string& where) {
         if (parse_double(text_here, ele)) point.alt_m = ele;
       } else if (name == "name") {
         std::string n = text_here;
-        while (!n.empty() && (n.back() == ' ' || n.back() == '\n' || n.back() == '\r')) n.pop_back();
+        while (!n.empty() && (n.back() == ' ' || n.back() == '\n' || n.back() == '\r'))
+          n.pop_back();
         while (!n.empty() && (n.front() == ' ' || n.front() == '\n')) n.erase(n.begin());
         if (parent == "rte" && in_first_rte && rte_name.empty()) rte_name = n;
         if (parent == "trk" && trk_name.empty()) trk_name = n;
@@ -198,8 +202,9 @@ Result<Route> parse_gpx(std::string_view text, const std::string& where) {
   }
   if (route.name.empty()) route.name = doc_name;
   if (route.points.size() < 2)
-    return Error{where + ": expected a <rte> with <rtept> or a <trk> with <trkpt> points "
-                         "(at least 2 with lat/lon), found " +
+    return Error{where +
+                 ": expected a <rte> with <rtept> or a <trk> with <trkpt> points "
+                 "(at least 2 with lat/lon), found " +
                  std::to_string(route.points.size())};
   return route;
 }
@@ -254,7 +259,7 @@ Result<Route> parse_geojson(std::string_view text, const std::string& where) {
         ++route.skipped_points;
         if (route.warnings.size() < kMaxWarnings)
           warn(route, where + ": coordinate " + c.dump() +
-                        ": expected [lon, lat] with lon in [-180, 180], lat in [-90, 90]");
+                          ": expected [lon, lat] with lon in [-180, 180], lat in [-90, 90]");
         continue;
       }
       route.points.push_back(p);
@@ -276,7 +281,8 @@ Result<Route> load_route(const std::string& path) {
   Result<std::string> text = read_text_file(path);
   if (!text.ok()) return text.error();
   const auto ends_with = [&path](std::string_view ext) {
-    return path.size() >= ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+    return path.size() >= ext.size() &&
+           path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
   };
   if (ends_with(".gpx")) return parse_gpx(*text, path);
   if (ends_with(".geojson") || ends_with(".json")) return parse_geojson(*text, path);
@@ -293,10 +299,17 @@ std::string route_to_gpx(const Route& route) {
       "  <rte>\n    <name>";
   for (const char c : route.name) {
     switch (c) {
-      case '&': s += "&amp;"; break;
-      case '<': s += "&lt;"; break;
-      case '>': s += "&gt;"; break;
-      default: s += c;
+      case '&':
+        s += "&amp;";
+        break;
+      case '<':
+        s += "&lt;";
+        break;
+      case '>':
+        s += "&gt;";
+        break;
+      default:
+        s += c;
     }
   }
   s += "</name>\n";

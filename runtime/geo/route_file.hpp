@@ -18,9 +18,9 @@
 namespace berann {
 
 struct Route {
-  std::string name;               // <rte>/<trk>/<metadata> name or GeoJSON properties.name
-  std::vector<GeoPoint> points;   // WGS84, in travel order; alt_m 0 where the file has none
-  int skipped_points = 0;         // points with missing or out-of-range coordinates
+  std::string name;                   // <rte>/<trk>/<metadata> name or GeoJSON properties.name
+  std::vector<GeoPoint> points;       // WGS84, in travel order; alt_m 0 where the file has none
+  int skipped_points = 0;             // points with missing or out-of-range coordinates
   std::vector<std::string> warnings;  // the first few reasons, with file:line
 };
 

@@ -13,9 +13,9 @@ struct CanFrame {
   std::uint8_t len = 0;  // payload bytes: 0..8 (classic), 0..64 (FD)
   bool extended = false;
   bool fd = false;
-  bool rtr = false;            // remote transmission request (classic only)
-  bool error = false;          // an error frame (id holds the error class bits)
-  std::uint8_t fd_flags = 0;   // CAN FD flags nibble (BRS = 1, ESI = 2)
+  bool rtr = false;           // remote transmission request (classic only)
+  bool error = false;         // an error frame (id holds the error class bits)
+  std::uint8_t fd_flags = 0;  // CAN FD flags nibble (BRS = 1, ESI = 2)
   std::array<std::uint8_t, 64> data{};
 };
 

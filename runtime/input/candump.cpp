@@ -78,7 +78,8 @@ Result<CandumpLine> parse_candump_line(std::string_view line) {
     f.rtr = true;
     if (payload.size() >= 2) {
       const int dlc = text::hex_digit(payload[1]);
-      if (dlc < 0 || dlc > 8 || payload.size() > 2) return line_error("RTR: expected R or R0..R8", line);
+      if (dlc < 0 || dlc > 8 || payload.size() > 2)
+        return line_error("RTR: expected R or R0..R8", line);
       f.len = static_cast<std::uint8_t>(dlc);
     }
     return out;
@@ -89,7 +90,8 @@ Result<CandumpLine> parse_candump_line(std::string_view line) {
       return line_error("data: expected '_9'..'_F' as the length code suffix", line);
     payload = payload.substr(0, us);
   }
-  if (!parse_payload(payload, 8, f)) return line_error("data: expected up to 8 hex byte pairs", line);
+  if (!parse_payload(payload, 8, f))
+    return line_error("data: expected up to 8 hex byte pairs", line);
   return out;
 }
 

@@ -185,7 +185,8 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
   };
   auto split_id = [](std::uint64_t raw) {
     const bool ext = (raw & kExtendedFlag) != 0;
-    return can_id_key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)), ext);
+    return can_id_key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)),
+                      ext);
   };
   auto handle = [&](std::string_view line) -> std::string {
     Cursor c(line);
@@ -221,7 +222,8 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
     if (keyword == "SG_") {
       if (current == nullptr) return "SG_: outside a valid BO_ message (skipped)";
       DbcSignal s;
-      if (const char* problem = parse_signal(c, s)) return std::string("SG_ ") + s.name + ": " + problem;
+      if (const char* problem = parse_signal(c, s))
+        return std::string("SG_ ") + s.name + ": " + problem;
       if (s.mux == DbcMux::multiplexer) {
         if (current->multiplexer >= 0) current->extended_multiplexing = true;  // a second M
         current->multiplexer = static_cast<int>(current->signals.size());
@@ -234,7 +236,8 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
     if (keyword == "VAL_") {
       const auto raw_id = text::to_uint(c.word());
       const std::string_view sig = c.word();
-      if (!raw_id || sig.empty()) return "VAL_: expected 'VAL_ <id> <signal> <value> \"<name>\" ... ;'";
+      if (!raw_id || sig.empty())
+        return "VAL_: expected 'VAL_ <id> <signal> <value> \"<name>\" ... ;'";
       DbcSignal* s = find_signal(split_id(*raw_id), sig);
       if (s == nullptr)
         return "VAL_: names " + std::to_string(*raw_id) + " " + std::string(sig) +
@@ -251,7 +254,8 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
       // Extended multiplexing: which multiplexer selects a signal. Not decoded; the message's
       // multiplexed signals are skipped rather than decoded against the wrong selector.
       const auto raw_id = text::to_uint(c.word());
-      if (!raw_id) return "SG_MUL_VAL_: expected 'SG_MUL_VAL_ <id> <signal> <multiplexer> <ranges>;'";
+      if (!raw_id)
+        return "SG_MUL_VAL_: expected 'SG_MUL_VAL_ <id> <signal> <multiplexer> <ranges>;'";
       const auto it = db.by_id_.find(split_id(*raw_id));
       if (it != db.by_id_.end()) db.messages_[it->second].extended_multiplexing = true;
       return {};
@@ -319,9 +323,8 @@ bool for_each_bit_msb_first(const DbcSignal& s, std::size_t len, Fn&& fn) {
 std::optional<std::uint64_t> extract_raw(const DbcSignal& s, const std::uint8_t* data,
                                          std::size_t len) {
   std::uint64_t v = 0;
-  const bool fits = for_each_bit_msb_first(s, len, [&](int pos) {
-    v = (v << 1) | ((data[pos / 8] >> (pos % 8)) & 1u);
-  });
+  const bool fits = for_each_bit_msb_first(
+      s, len, [&](int pos) { v = (v << 1) | ((data[pos / 8] >> (pos % 8)) & 1u); });
   if (!fits) return std::nullopt;
   return v;
 }

@@ -35,7 +35,7 @@ struct DbcSignal {
   double max = 0.0;
   std::string unit;
   DbcMux mux = DbcMux::none;
-  int mux_value = -1;  // for multiplexed signals
+  int mux_value = -1;               // for multiplexed signals
   bool mux_is_multiplexer = false;  // "mNM": multiplexed and itself a multiplexer (extended)
   std::vector<std::pair<std::int64_t, std::string>> values;  // VAL_ table (raw -> name)
 

@@ -5,8 +5,12 @@
 namespace berann {
 
 namespace {
-unsigned bit(NmeaType t) { return 1u << static_cast<unsigned>(t); }
-bool has(double v) { return !std::isnan(v); }
+unsigned bit(NmeaType t) {
+  return 1u << static_cast<unsigned>(t);
+}
+bool has(double v) {
+  return !std::isnan(v);
+}
 }  // namespace
 
 double GnssFix::horizontal_sigma_m(double uere_m) const {
@@ -64,8 +68,8 @@ void GnssFixAssembler::merge(const NmeaRecord& r) {
       if (has(r.lat_deg) && has(r.lon_deg)) {
         f.position.lat_deg = r.lat_deg;
         f.position.lon_deg = r.lon_deg;
-        f.position.alt_m = has(r.alt_msl_m) ? r.alt_msl_m + (has(r.geoid_sep_m) ? r.geoid_sep_m : 0.0)
-                                            : 0.0;
+        f.position.alt_m =
+            has(r.alt_msl_m) ? r.alt_msl_m + (has(r.geoid_sep_m) ? r.geoid_sep_m : 0.0) : 0.0;
         f.has_position = true;
         gga_position_ = true;
       }

@@ -33,7 +33,9 @@ std::int32_t days_from_civil(int y, int m, int d) {
   return era * 146097 + doe - 719468;
 }
 
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 // hhmmss or hhmmss.s...: six digits (no sign), then an optional fraction.
 bool parse_time(std::string_view s, double& out) {
@@ -155,8 +157,7 @@ Failure parse_gsa(const Fields& f, NmeaRecord& r) {
 Failure parse_gst(const Fields& f, NmeaRecord& r) {
   if (!parse_time(f[1], r.time_of_day_s)) return {"time: expected hhmmss.ss", 1};
   if (!parse_number(f[6], 0.0, 1e5, r.sigma_lat_m)) return {"latitude sigma: expected m >= 0", 6};
-  if (!parse_number(f[7], 0.0, 1e5, r.sigma_lon_m))
-    return {"longitude sigma: expected m >= 0", 7};
+  if (!parse_number(f[7], 0.0, 1e5, r.sigma_lon_m)) return {"longitude sigma: expected m >= 0", 7};
   if (!parse_number(f[8], 0.0, 1e5, r.sigma_alt_m)) return {"altitude sigma: expected m >= 0", 8};
   return {nullptr, -1};
 }
@@ -165,22 +166,37 @@ Failure parse_gst(const Fields& f, NmeaRecord& r) {
 
 const char* to_string(NmeaVerdict v) {
   switch (v) {
-    case NmeaVerdict::parsed: return "parsed";
-    case NmeaVerdict::bad_checksum: return "bad checksum";
-    case NmeaVerdict::no_checksum: return "no checksum";
-    case NmeaVerdict::unsupported: return "unsupported";
-    case NmeaVerdict::invalid: return "invalid";
+    case NmeaVerdict::parsed:
+      return "parsed";
+    case NmeaVerdict::bad_checksum:
+      return "bad checksum";
+    case NmeaVerdict::no_checksum:
+      return "no checksum";
+    case NmeaVerdict::unsupported:
+      return "unsupported";
+    case NmeaVerdict::invalid:
+      return "invalid";
   }
   return "?";
 }
 
 void NmeaCounts::add(NmeaVerdict v) {
   switch (v) {
-    case NmeaVerdict::parsed: ++parsed; break;
-    case NmeaVerdict::bad_checksum: ++bad_checksum; break;
-    case NmeaVerdict::no_checksum: ++no_checksum; break;
-    case NmeaVerdict::unsupported: ++unsupported; break;
-    case NmeaVerdict::invalid: ++invalid; break;
+    case NmeaVerdict::parsed:
+      ++parsed;
+      break;
+    case NmeaVerdict::bad_checksum:
+      ++bad_checksum;
+      break;
+    case NmeaVerdict::no_checksum:
+      ++no_checksum;
+      break;
+    case NmeaVerdict::unsupported:
+      ++unsupported;
+      break;
+    case NmeaVerdict::invalid:
+      ++invalid;
+      break;
   }
 }
 
@@ -257,8 +273,7 @@ NmeaParse parse_nmea_sentence(std::string_view s) {
 std::string describe(const NmeaParse& p, std::string_view sentence) {
   std::string text = to_string(p.verdict);
   text += ": ";
-  const std::string_view address =
-      sentence.size() > 1 ? sentence.substr(1, 5) : std::string_view();
+  const std::string_view address = sentence.size() > 1 ? sentence.substr(1, 5) : std::string_view();
   if (p.field >= 0) {
     text += std::string(address.substr(address.size() >= 3 ? address.size() - 3 : 0));
     text += " field " + std::to_string(p.field) + " (";

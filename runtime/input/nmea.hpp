@@ -43,7 +43,7 @@ struct NmeaRecord {
   double hdop = kNmeaUnset;
   double pdop = kNmeaUnset;
   double vdop = kNmeaUnset;
-  int fix_dim = 0;                   // GSA: 1 none, 2 2D, 3 3D
+  int fix_dim = 0;                  // GSA: 1 none, 2 2D, 3 3D
   double sigma_lat_m = kNmeaUnset;  // GST 1-sigma errors
   double sigma_lon_m = kNmeaUnset;
   double sigma_alt_m = kNmeaUnset;

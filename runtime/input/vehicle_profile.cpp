@@ -44,25 +44,36 @@ Status read_number(const json& j, const char* k, double lo, double hi, double& o
 
 }  // namespace
 
-const char* to_string(VehicleSignal s) { return kSignalKeys[static_cast<std::size_t>(s)]; }
+const char* to_string(VehicleSignal s) {
+  return kSignalKeys[static_cast<std::size_t>(s)];
+}
 
 const char* to_string(Gear g) {
   switch (g) {
-    case Gear::unknown: return "unknown";
-    case Gear::park: return "park";
-    case Gear::reverse: return "reverse";
-    case Gear::neutral: return "neutral";
-    case Gear::drive: return "drive";
+    case Gear::unknown:
+      return "unknown";
+    case Gear::park:
+      return "park";
+    case Gear::reverse:
+      return "reverse";
+    case Gear::neutral:
+      return "neutral";
+    case Gear::drive:
+      return "drive";
   }
   return "?";
 }
 
 const char* to_string(YawSource s) {
   switch (s) {
-    case YawSource::yaw_rate: return "yaw_rate";
-    case YawSource::steering: return "steering";
-    case YawSource::wheel_speeds: return "wheel_speeds";
-    case YawSource::none: return "none";
+    case YawSource::yaw_rate:
+      return "yaw_rate";
+    case YawSource::steering:
+      return "steering";
+    case YawSource::wheel_speeds:
+      return "wheel_speeds";
+    case YawSource::none:
+      return "none";
   }
   return "?";
 }
@@ -94,8 +105,9 @@ Result<VehicleProfile> parse_vehicle_profile(std::string_view text, const std::s
     if (Status st = read_number(j, k, lo, hi, *out, where); !st.ok()) return st.error();
   }
   if (!j.contains("signals") || !j["signals"].is_object())
-    return Error{where + ": expected an object 'signals' naming the DBC message and signal of "
-                         "each vehicle signal (speed, yaw_rate, ...)"};
+    return Error{where +
+                 ": expected an object 'signals' naming the DBC message and signal of "
+                 "each vehicle signal (speed, yaw_rate, ...)"};
   const json& sigs = j["signals"];
   for (auto it = sigs.begin(); it != sigs.end(); ++it) {
     std::size_t index = kVehicleSignalCount;
@@ -122,12 +134,14 @@ Result<VehicleProfile> parse_vehicle_profile(std::string_view text, const std::s
     }
     if (Status st = read_number(b, "scale", -1e6, 1e6, sb.scale, at); !st.ok()) return st.error();
     if (std::fabs(sb.scale) < 1e-9)
-      return Error{at + ".scale: expected a non-zero number (|scale| >= 1e-9; encoding divides by it)"};
+      return Error{at +
+                   ".scale: expected a non-zero number (|scale| >= 1e-9; encoding divides by it)"};
     if (b.contains("values")) {
-      if (!b["values"].is_object()) return Error{at + ".values: expected {\"<VAL_ name>\": \"park\"|...}"};
+      if (!b["values"].is_object())
+        return Error{at + ".values: expected {\"<VAL_ name>\": \"park\"|...}"};
       for (auto v = b["values"].begin(); v != b["values"].end(); ++v) {
-        const auto g = v.value().is_string() ? gear_from_name(v.value().get<std::string>())
-                                             : std::nullopt;
+        const auto g =
+            v.value().is_string() ? gear_from_name(v.value().get<std::string>()) : std::nullopt;
         if (!g)
           return Error{at + ".values." + v.key() +
                        ": expected \"park\", \"reverse\", \"neutral\", \"drive\" or \"unknown\""};
@@ -295,8 +309,9 @@ bool VehicleCodec::encode_gear(Gear g, CanFrame& frame) const {
     if (mapped != g) continue;
     std::optional<std::int64_t> raw = sig.value_of(key);
     if (!raw) raw = text::to_int(key);
-    if (raw) return encode_signal(sig, static_cast<double>(*raw) * sig.factor + sig.offset,
-                                  frame.data.data(), frame.len);
+    if (raw)
+      return encode_signal(sig, static_cast<double>(*raw) * sig.factor + sig.offset,
+                           frame.data.data(), frame.len);
   }
   return false;
 }

@@ -20,14 +20,14 @@ namespace berann {
 
 // X(name, what): the vehicle signals a profile may bind. One list, expanded for the enum,
 // the JSON keys and the names.
-#define BERANN_VEHICLE_SIGNALS(X)                                          \
-  X(speed, "vehicle speed over ground")                                    \
-  X(yaw_rate, "yaw rate, positive turning left (counter-clockwise)")       \
-  X(steering_angle, "steering wheel angle, positive to the left")          \
-  X(wheel_speed_fl, "front-left wheel speed")                              \
-  X(wheel_speed_fr, "front-right wheel speed")                             \
-  X(wheel_speed_rl, "rear-left wheel speed")                               \
-  X(wheel_speed_rr, "rear-right wheel speed")                              \
+#define BERANN_VEHICLE_SIGNALS(X)                                    \
+  X(speed, "vehicle speed over ground")                              \
+  X(yaw_rate, "yaw rate, positive turning left (counter-clockwise)") \
+  X(steering_angle, "steering wheel angle, positive to the left")    \
+  X(wheel_speed_fl, "front-left wheel speed")                        \
+  X(wheel_speed_fr, "front-right wheel speed")                       \
+  X(wheel_speed_rl, "rear-left wheel speed")                         \
+  X(wheel_speed_rr, "rear-right wheel speed")                        \
   X(gear, "selected gear (through the signal's VAL_ names)")
 
 enum class VehicleSignal : std::uint8_t {
@@ -52,8 +52,8 @@ struct SignalBinding {
   bool bound = false;
   std::string message;
   std::string signal;
-  std::string unit;      // empty: the DBC signal's unit
-  double scale = 1.0;    // extra factor after the unit conversion (-1 flips a sign convention)
+  std::string unit;    // empty: the DBC signal's unit
+  double scale = 1.0;  // extra factor after the unit conversion (-1 flips a sign convention)
   std::vector<std::pair<std::string, Gear>> gear_values;  // VAL_ name or raw integer -> gear
 };
 

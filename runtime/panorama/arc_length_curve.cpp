@@ -12,29 +12,35 @@ namespace {
 constexpr int kSamples = 2048;  // arc-length samples (intervals) of every curve
 
 // 5-point Gauss-Legendre nodes/weights on [-1, 1].
-constexpr double kGlNode[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
-                               -0.9061798459386640, 0.9061798459386640};
+constexpr double kGlNode[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
+                               0.9061798459386640};
 constexpr double kGlWeight[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
                                  0.2369268850561891, 0.2369268850561891};
 
 double speed_integral(const BSpline& s, double u0, double u1) {
   const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
   double sum = 0.0;
-  for (int i = 0; i < 5; ++i) sum += kGlWeight[i] * glm::length(s.derivative(mid + half * kGlNode[i]));
+  for (int i = 0; i < 5; ++i)
+    sum += kGlWeight[i] * glm::length(s.derivative(mid + half * kGlNode[i]));
   return sum * half;
 }
 
 // Cumulative arc length at u = i / m for i = 0..m.
 void cumulative_lengths(const BSpline& s, int m, std::vector<double>& cum) {
   cum.assign(std::size_t(m + 1), 0.0);
-  for (int i = 0; i < m; ++i) cum[i + 1] = cum[i] + speed_integral(s, double(i) / m, double(i + 1) / m);
+  for (int i = 0; i < m; ++i)
+    cum[i + 1] = cum[i] + speed_integral(s, double(i) / m, double(i + 1) / m);
 }
 
-double sinc(double x) { return std::abs(x) < 1e-4 ? 1.0 - x * x / 6.0 : std::sin(x) / x; }
+double sinc(double x) {
+  return std::abs(x) < 1e-4 ? 1.0 - x * x / 6.0 : std::sin(x) / x;
+}
 
 }  // namespace
 
-ArcLengthCurve::ArcLengthCurve(double length_m) { rebuild_straight(length_m); }
+ArcLengthCurve::ArcLengthCurve(double length_m) {
+  rebuild_straight(length_m);
+}
 
 ArcLengthCurve::ArcLengthCurve(const BSpline& spline, double length_m, double tolerance_rel) {
   rebuild(spline, length_m, tolerance_rel);
@@ -50,7 +56,8 @@ void ArcLengthCurve::rebuild_straight(double length_m) {
 void ArcLengthCurve::rebuild(const BSpline& spline, double length_m, double tolerance_rel) {
   length_ = std::isfinite(length_m) && length_m > 0.0 ? length_m : 0.0;
   // Integrate the spline's length, doubling the resolution until it converges.
-  int m = 128;  // final resolution >= 256 intervals: the arc-length -> parameter map is interpolated in them
+  int m = 128;  // final resolution >= 256 intervals: the arc-length -> parameter map is
+                // interpolated in them
   std::vector<double>& cum = cum_;
   cumulative_lengths(spline, m, cum);
   for (;;) {
@@ -114,7 +121,8 @@ void ArcLengthCurve::build_from_angles() {
   for (int j = 0; j < kSamples; ++j) {
     const double dtheta = angle_[j + 1] - angle_[j];
     const double mid = angle_[j] + 0.5 * dtheta;
-    points_[j + 1] = points_[j] + step_ * sinc(0.5 * dtheta) * glm::dvec2(std::cos(mid), std::sin(mid));
+    points_[j + 1] =
+        points_[j] + step_ * sinc(0.5 * dtheta) * glm::dvec2(std::cos(mid), std::sin(mid));
     if (step_ > 0.0) max_curvature_ = std::max(max_curvature_, std::abs(dtheta) / step_);
   }
 }

@@ -6,7 +6,9 @@
 
 namespace berann::panorama {
 
-BSpline::BSpline(std::vector<glm::dvec2> control_points) { reset(control_points); }
+BSpline::BSpline(std::vector<glm::dvec2> control_points) {
+  reset(control_points);
+}
 
 void BSpline::reset(const std::vector<glm::dvec2>& control_points) {
   control_.assign(control_points.begin(), control_points.end());
@@ -25,8 +27,9 @@ void BSpline::reset(const std::vector<glm::dvec2>& control_points) {
   derivative_control_.resize(std::size_t(n - 1));
   for (int i = 0; i < n - 1; ++i) {
     const double denom = knots_[i + p + 1] - knots_[i + 1];
-    derivative_control_[i] = denom > 0.0 ? (static_cast<double>(p) / denom) * (control_[i + 1] - control_[i])
-                                         : glm::dvec2(0.0);
+    derivative_control_[i] =
+        denom > 0.0 ? (static_cast<double>(p) / denom) * (control_[i + 1] - control_[i])
+                    : glm::dvec2(0.0);
   }
   derivative_knots_.assign(knots_.begin() + 1, knots_.end() - 1);
 }

@@ -55,7 +55,8 @@ CurveSample sample_arcs(const std::array<glm::vec4, kArcPieces>& arcs, double le
   const float half = 0.5f * arc.w * delta;
   const float sinc = std::abs(half) < 1e-3f ? 1.0f - half * half / 6.0f : std::sin(half) / half;
   const float mid = arc.z + half;
-  const glm::vec2 p = glm::vec2(arc.x, arc.y) + delta * sinc * glm::vec2(std::cos(mid), std::sin(mid));
+  const glm::vec2 p =
+      glm::vec2(arc.x, arc.y) + delta * sinc * glm::vec2(std::cos(mid), std::sin(mid));
   const float theta = arc.z + arc.w * delta;
   return {glm::dvec2(p), glm::dvec2(-std::sin(theta), std::cos(theta))};
 }

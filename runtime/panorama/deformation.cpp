@@ -38,10 +38,12 @@ void Deformation::reset(const PanoramaConfig& config, const BendFrame& frame) {
   frame_ = frame;
   start_m_ = std::max(config.start_m, 0.0);
   end_m_ = config.end_m;
-  bool ok = std::isfinite(start_m_) && std::isfinite(end_m_) && end_m_ - start_m_ >= kMinTransitionM;
-  for (const glm::dvec2& p : config.control_points) ok = ok && std::isfinite(p.x) && std::isfinite(p.y);
-  ok = ok && finite(frame.camera_enu) && std::isfinite(frame.forward.x) && std::isfinite(frame.forward.y) &&
-       glm::length(frame.forward) > 0.5;
+  bool ok =
+      std::isfinite(start_m_) && std::isfinite(end_m_) && end_m_ - start_m_ >= kMinTransitionM;
+  for (const glm::dvec2& p : config.control_points)
+    ok = ok && std::isfinite(p.x) && std::isfinite(p.y);
+  ok = ok && finite(frame.camera_enu) && std::isfinite(frame.forward.x) &&
+       std::isfinite(frame.forward.y) && glm::length(frame.forward) > 0.5;
   if (!ok || config.control_points.size() < 2) {
     reset_identity(frame);
     return;
@@ -124,7 +126,8 @@ Aabb Deformation::bent_bounds(const Aabb& box) const {
       const int n = std::clamp(static_cast<int>((a1 - a0) / 16.0), 2, 16);
       const double spacing = (a1 - a0) / n;
       const double margin =
-          0.5 * spacing * (1.0 + std::max(std::abs(h0), std::abs(h1)) * curve_.max_curvature()) + 1e-6;
+          0.5 * spacing * (1.0 + std::max(std::abs(h0), std::abs(h1)) * curve_.max_curvature()) +
+          1e-6;
       for (int i = 0; i <= n; ++i) add(start_m_ + a0 + i * spacing, margin);
     }
     // The hinge points s and e themselves (segments between are linear in d).

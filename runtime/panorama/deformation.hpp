@@ -29,7 +29,8 @@ struct BendFrame {
   double ground_z_m = 0.0;       // the reference plane R
   glm::dvec2 right() const { return {forward.y, -forward.x}; }
   // heading: clockwise from north (ENU +Y), as a compass.
-  static BendFrame from_heading(const glm::dvec3& camera_enu, double heading_rad, double ground_z_m);
+  static BendFrame from_heading(const glm::dvec3& camera_enu, double heading_rad,
+                                double ground_z_m);
 };
 
 class Deformation {

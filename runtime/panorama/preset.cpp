@@ -24,7 +24,8 @@ std::string num(double v) {
 Result<double> number_field(const json& obj, const char* key, const std::string& where) {
   auto it = obj.find(key);
   if (it == obj.end()) return Error{where + "." + key + ": missing (expected a number)"};
-  if (!it->is_number()) return Error{where + "." + key + ": expected a number, got " + it->type_name()};
+  if (!it->is_number())
+    return Error{where + "." + key + ": expected a number, got " + it->type_name()};
   const double v = it->get<double>();
   if (!std::isfinite(v)) return Error{where + "." + key + ": not finite"};
   return v;
@@ -44,7 +45,8 @@ Result<Preset> parse_preset(const json& p, const std::string& where) {
   if (!end) return end.error();
   if (*start < 0.0) return Error{where + ".start_m: " + num(*start) + " must be >= 0"};
   if (*end <= *start)
-    return Error{where + ".end_m: must be greater than start_m (" + num(*end) + " <= " + num(*start) + ")"};
+    return Error{where + ".end_m: must be greater than start_m (" + num(*end) +
+                 " <= " + num(*start) + ")"};
   preset.start_m = *start;
   preset.end_m = *end;
 
@@ -65,7 +67,8 @@ Result<Preset> parse_preset(const json& p, const std::string& where) {
   if (preset.control_points[0] != glm::dvec2(0.0))
     return Error{where + ".curve[0]: must be [0, 0] (the bend starts on the ground at s)"};
   if (preset.control_points[1].y != 0.0 || preset.control_points[1].x <= 0.0)
-    return Error{where + ".curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, got [" +
+    return Error{where +
+                 ".curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, got [" +
                  num(preset.control_points[1].x) + ", " + num(preset.control_points[1].y) + "]"};
   return preset;
 }
@@ -91,12 +94,12 @@ Result<PresetSet> parse_preset_set(const std::string& json_text, const std::stri
       const Preset& prev = set.presets.back();
       if (p->view_angle.value <= prev.view_angle.value)
         return Error{source + ": presets[" + std::to_string(i) +
-                     "].view_angle_deg: must increase (" + num(p->view_angle.value) +
-                     " after " + num(prev.view_angle.value) + ")"};
+                     "].view_angle_deg: must increase (" + num(p->view_angle.value) + " after " +
+                     num(prev.view_angle.value) + ")"};
       if (p->control_points.size() != prev.control_points.size())
-        return Error{source + ": presets[" + std::to_string(i) + "].curve: " +
-                     std::to_string(p->control_points.size()) + " points, but presets[0] has " +
-                     std::to_string(prev.control_points.size()) +
+        return Error{source + ": presets[" + std::to_string(i) +
+                     "].curve: " + std::to_string(p->control_points.size()) +
+                     " points, but presets[0] has " + std::to_string(prev.control_points.size()) +
                      " (presets of one set interpolate point by point)"};
     }
     set.presets.push_back(std::move(p).value());

@@ -143,7 +143,8 @@ Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayO
   }
 
   std::optional<Route> route;
-  const std::string route_path = options.route_path.empty() ? dir + "/route.gpx" : options.route_path;
+  const std::string route_path =
+      options.route_path.empty() ? dir + "/route.gpx" : options.route_path;
   if (options.match_route && (!options.route_path.empty() || exists(route_path))) {
     Result<Route> r = load_route(route_path);
     if (!r.ok()) return r.error();
@@ -225,7 +226,8 @@ std::optional<TruthSample> DriveReplay::truth_at(double t_s) const {
   s.geo.lat_deg = a.geo.lat_deg + u * (b.geo.lat_deg - a.geo.lat_deg);
   s.geo.lon_deg = a.geo.lon_deg + u * (b.geo.lon_deg - a.geo.lon_deg);
   s.geo.alt_m = a.geo.alt_m + u * (b.geo.alt_m - a.geo.alt_m);
-  s.heading_rad = a.heading_rad + u * std::remainder(b.heading_rad - a.heading_rad, 2.0 * std::numbers::pi);
+  s.heading_rad =
+      a.heading_rad + u * std::remainder(b.heading_rad - a.heading_rad, 2.0 * std::numbers::pi);
   s.speed_mps = a.speed_mps + u * (b.speed_mps - a.speed_mps);
   s.s_m = a.s_m + u * (b.s_m - a.s_m);
   if (session_.frame()) {

@@ -16,9 +16,9 @@
 namespace berann {
 
 struct DriveReplayOptions {
-  PoseSessionConfig session;  // session.origin: the scene origin (default: route, else fix)
-  std::string route_path;     // empty: <dir>/route.gpx when present
-  bool match_route = true;    // false: no route matching even when a route is there
+  PoseSessionConfig session;        // session.origin: the scene origin (default: route, else fix)
+  std::string route_path;           // empty: <dir>/route.gpx when present
+  bool match_route = true;          // false: no route matching even when a route is there
   double gnss_time_offset_s = 0.0;  // added to NMEA UTC times (logger clock vs GNSS time)
   bool use_can = true;              // false: ignore drive.candump (GNSS only)
 };
@@ -38,7 +38,7 @@ struct DriveReplayInfo {
   std::size_t can_frames = 0;
   std::uint64_t candump_bad_lines = 0;
   std::uint64_t nmea_clock_jumps = 0;  // re-based jumps of the receiver clock (time_nmea_log)
-  std::vector<std::string> warnings;  // first problems seen while opening, with file:line
+  std::vector<std::string> warnings;   // first problems seen while opening, with file:line
 };
 
 class DriveReplay {
@@ -100,10 +100,10 @@ class ReplayClock {
 };
 
 struct NmeaLogTiming {
-  double offset_s = 0.0;         // added to every time (logger clock vs GNSS time)
+  double offset_s = 0.0;          // added to every time (logger clock vs GNSS time)
   double max_forward_s = 3600.0;  // an epoch step longer than this is a clock jump (a logger
                                   // paused for minutes is not: that gap is replayed)
-  double max_backward_s = 1.0;   // a step back further than this is a clock jump
+  double max_backward_s = 1.0;    // a step back further than this is a clock jump
 };
 
 struct TimedNmeaLog {

@@ -4,7 +4,8 @@
 
 namespace berann {
 
-Result<std::size_t> pump_nmea(ByteStream& stream, PoseSession& session, double now_s, int max_reads) {
+Result<std::size_t> pump_nmea(ByteStream& stream, PoseSession& session, double now_s,
+                              int max_reads) {
   std::array<char, 512> buf;
   std::size_t total = 0;
   for (int i = 0; i < max_reads; ++i) {

@@ -10,13 +10,18 @@ double steady_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Error sys_error(const std::string& call) { return Error{call + ": " + std::strerror(errno)}; }
+Error sys_error(const std::string& call) {
+  return Error{call + ": " + std::strerror(errno)};
+}
 
 const char* to_string(GpioLine l) {
   switch (l) {
-    case GpioLine::day_night: return "day_night";
-    case GpioLine::reverse: return "reverse";
-    case GpioLine::view_button: return "view_button";
+    case GpioLine::day_night:
+      return "day_night";
+    case GpioLine::reverse:
+      return "reverse";
+    case GpioLine::view_button:
+      return "view_button";
   }
   return "?";
 }

@@ -12,16 +12,22 @@ namespace {
 constexpr int X = 0, Y = 1, PSI = 2, V = 3, W = 4;
 constexpr double kMaxStep_s = 0.05;
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
 
 }  // namespace
 
 const char* to_string(PoseStatus s) {
   switch (s) {
-    case PoseStatus::no_fix: return "no_fix";
-    case PoseStatus::position_only: return "position_only";
-    case PoseStatus::tracking: return "tracking";
-    case PoseStatus::dead_reckoning: return "dead_reckoning";
+    case PoseStatus::no_fix:
+      return "no_fix";
+    case PoseStatus::position_only:
+      return "position_only";
+    case PoseStatus::tracking:
+      return "tracking";
+    case PoseStatus::dead_reckoning:
+      return "dead_reckoning";
   }
   return "?";
 }
@@ -114,8 +120,8 @@ void PoseFilter::predict(double dt) {
   }
 }
 
-bool PoseFilter::update(const double* y, const double (*H)[5],
-                        const double* R, int m, double gate) {
+bool PoseFilter::update(const double* y, const double (*H)[5], const double* R, int m,
+                        double gate) {
   // S = H P H^T + R (m <= 2), K = P H^T S^-1.
   double PHt[5][2] = {};
   for (int i = 0; i < 5; ++i)
@@ -214,8 +220,8 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
     ++counts_.absurd;
     speed_mps = std::nan("");  // the position may still be good; the speed is not
   }
-  const bool moving = finite(speed_mps) && speed_mps >= config_.course_min_speed_mps &&
-                      finite(course_rad);
+  const bool moving =
+      finite(speed_mps) && speed_mps >= config_.course_min_speed_mps && finite(course_rad);
   // GNSS course is clockwise from north; ENU yaw is counter-clockwise from east.
   double course_yaw = std::numbers::pi / 2.0 - course_rad;
   if (reversing_) course_yaw += std::numbers::pi;

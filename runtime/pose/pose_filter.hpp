@@ -35,11 +35,11 @@ struct PoseFilterConfig {
   double outage_s = 2.0;              // no accepted fix for longer: dead_reckoning
   double max_speed_mps = 90.0;        // above (324 km/h) a value is absurd: rejected
   double max_yaw_rate_rps = 2.0;
-  double clock_jump_s = 120.0;        // a forward step longer than this is a clock jump
+  double clock_jump_s = 120.0;            // a forward step longer than this is a clock jump
   double out_of_order_tolerance_s = 1.0;  // further back than this is a backward clock jump
   double reset_after_rejected_s = 5.0;    // a fix stream rejected this long re-anchors the filter
-  double yaw_rate_tau_s = 3.0;            // without odometry, yaw rate decays with this time constant
-  bool use_can = true;                    // false: GNSS-only (a benchmark baseline)
+  double yaw_rate_tau_s = 3.0;  // without odometry, yaw rate decays with this time constant
+  bool use_can = true;          // false: GNSS-only (a benchmark baseline)
 };
 
 struct PoseFilterCounts {
@@ -49,7 +49,7 @@ struct PoseFilterCounts {
   std::uint64_t out_of_order = 0;     // older than the filter time: dropped
   std::uint64_t absurd = 0;           // NaN or out-of-range values: dropped
   std::uint64_t clock_jumps = 0;
-  std::uint64_t resets = 0;           // re-anchored after a long rejected stream
+  std::uint64_t resets = 0;  // re-anchored after a long rejected stream
   std::uint64_t odometry_used = 0;
 };
 
@@ -91,8 +91,7 @@ class PoseFilter {
   enum class Time : std::uint8_t { ok, drop, jumped };
   Time advance(double t_s);
   void predict(double dt);
-  bool update(const double* y, const double (*H)[5], const double* R, int m,
-              double gate);
+  bool update(const double* y, const double (*H)[5], const double* R, int m, double gate);
   void init_position(double t_s, glm::dvec2 pos, double sigma_m);
   // Counts a gated fix; true when fixes have been gated for reset_after_rejected_s (the
   // caller re-anchors on this one, counted as a reset).

@@ -112,8 +112,12 @@ void PoseSession::on_sample(double t_s, const VehicleSample& s) {
 void PoseSession::on_gpio(const GpioEvent& e) {
   ++counts_.gpio_events;
   switch (e.line) {
-    case GpioLine::day_night: night_ = e.active; break;
-    case GpioLine::reverse: reverse_gpio_ = e.active; break;
+    case GpioLine::day_night:
+      night_ = e.active;
+      break;
+    case GpioLine::reverse:
+      reverse_gpio_ = e.active;
+      break;
     case GpioLine::view_button:
       if (e.active) ++view_presses_;
       break;

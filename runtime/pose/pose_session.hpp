@@ -31,7 +31,7 @@ struct PoseSessionConfig {
 struct PoseEstimate {
   double t_s = 0.0;
   PoseStatus status = PoseStatus::no_fix;
-  glm::dvec2 pos_enu{0.0};  // filtered
+  glm::dvec2 pos_enu{0.0};   // filtered
   double heading_rad = 0.0;  // ENU yaw, counter-clockwise from east
   double speed_mps = 0.0;    // negative when reversing
   double yaw_rate_rps = 0.0;
@@ -57,7 +57,7 @@ struct PoseEstimate {
 
 struct PoseSessionCounts {
   NmeaCounts nmea;
-  std::uint64_t fixes = 0;         // assembled epochs
+  std::uint64_t fixes = 0;          // assembled epochs
   std::uint64_t fixes_invalid = 0;  // epochs without a usable position (no fix, V, quality 0)
   std::uint64_t can_frames = 0;
   std::uint64_t can_error_frames = 0;

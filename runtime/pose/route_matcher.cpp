@@ -134,9 +134,8 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
     // Stay on the stretch we were on: a window around the last match, wider thresholds.
     const double lo = s_m_ - config_.search_back_m;
     const double hi = s_m_ + config_.search_ahead_m + std::fabs(speed_mps) * 2.0;
-    const auto first = static_cast<std::size_t>(
-        std::max<std::ptrdiff_t>(0, std::lower_bound(route_.s_m.begin(), route_.s_m.end(), lo) -
-                                        route_.s_m.begin() - 1));
+    const auto first = static_cast<std::size_t>(std::max<std::ptrdiff_t>(
+        0, std::lower_bound(route_.s_m.begin(), route_.s_m.end(), lo) - route_.s_m.begin() - 1));
     const auto last = std::min<std::size_t>(
         n - 1, static_cast<std::size_t>(std::upper_bound(route_.s_m.begin(), route_.s_m.end(), hi) -
                                         route_.s_m.begin()));

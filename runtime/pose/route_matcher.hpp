@@ -16,16 +16,16 @@
 namespace berann {
 
 struct RouteMatcherConfig {
-  double enter_m = 12.0;               // become matched within this lateral distance
-  double exit_m = 25.0;                // stay matched within this
-  double enter_heading_rad = 0.6;      // ~35 deg between vehicle and route direction
-  double exit_heading_rad = 1.2;       // ~70 deg
-  double search_back_m = 30.0;         // matched: search this far behind the last match
-  double search_ahead_m = 120.0;       // ... and this far ahead (plus the distance driven)
-  double turn_min_angle_rad = 0.5;     // ~30 deg over turn_window_m counts as a turn
+  double enter_m = 12.0;            // become matched within this lateral distance
+  double exit_m = 25.0;             // stay matched within this
+  double enter_heading_rad = 0.6;   // ~35 deg between vehicle and route direction
+  double exit_heading_rad = 1.2;    // ~70 deg
+  double search_back_m = 30.0;      // matched: search this far behind the last match
+  double search_ahead_m = 120.0;    // ... and this far ahead (plus the distance driven)
+  double turn_min_angle_rad = 0.5;  // ~30 deg over turn_window_m counts as a turn
   double turn_window_m = 15.0;
-  double min_match_speed_mps = 1.0;    // below, the heading test is skipped (heading noisy)
-  double tangent_half_m = 8.0;         // displayed heading: the route chord over +-this
+  double min_match_speed_mps = 1.0;  // below, the heading test is skipped (heading noisy)
+  double tangent_half_m = 8.0;       // displayed heading: the route chord over +-this
 };
 
 struct RouteTurn {
@@ -36,7 +36,7 @@ struct RouteTurn {
 
 struct RouteProgress {
   bool matched = false;
-  double s_m = 0.0;          // along the route (last matched value when unmatched)
+  double s_m = 0.0;  // along the route (last matched value when unmatched)
   double remaining_m = 0.0;
   double lateral_m = 0.0;    // signed distance to the route, positive left of it
   glm::dvec2 pos_enu{0.0};   // the snapped position (the input position when unmatched)

@@ -7,6 +7,8 @@
 
 namespace berann {
 
-inline double wrap_pi(double a_rad) { return std::remainder(a_rad, 2.0 * std::numbers::pi); }
+inline double wrap_pi(double a_rad) {
+  return std::remainder(a_rad, 2.0 * std::numbers::pi);
+}
 
 }  // namespace berann

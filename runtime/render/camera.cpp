@@ -34,7 +34,8 @@ glm::dmat4 Camera::view() const {
 }
 
 glm::dmat4 Camera::projection() const {
-  const double fov = std::clamp(std::isfinite(vertical_fov.value) ? vertical_fov.value : 50.0, 1.0, 170.0);
+  const double fov =
+      std::clamp(std::isfinite(vertical_fov.value) ? vertical_fov.value : 50.0, 1.0, 170.0);
   const double aspect = viewport.y > 0 ? double(viewport.x) / viewport.y : 1.0;
   return glm::perspective(Degrees(fov).radians().value, aspect, near_m, far_m);
 }

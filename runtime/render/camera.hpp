@@ -17,8 +17,8 @@ namespace berann {
 
 struct Camera {
   glm::dvec3 position_enu{0.0};
-  double heading_rad = 0.0;   // clockwise from north
-  Degrees view_angle{30.0};   // clamped to [0, 90]; NaN = 0
+  double heading_rad = 0.0;  // clockwise from north
+  Degrees view_angle{30.0};  // clamped to [0, 90]; NaN = 0
   Degrees vertical_fov{50.0};
   double near_m = 2.0;
   double far_m = 30000.0;

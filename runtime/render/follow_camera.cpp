@@ -8,9 +8,11 @@ namespace berann {
 Camera chase_camera(const glm::dvec3& target_enu, double heading_rad, Degrees view_angle,
                     glm::ivec2 viewport, const ChaseParams& params) {
   Camera cam;
-  const double alpha_deg = std::isfinite(view_angle.value) ? std::clamp(view_angle.value, 0.0, 90.0) : 0.0;
+  const double alpha_deg =
+      std::isfinite(view_angle.value) ? std::clamp(view_angle.value, 0.0, 90.0) : 0.0;
   const double alpha = Degrees(alpha_deg).radians().value;
-  const double dist = params.distance_m + (params.steep_distance_m - params.distance_m) * std::sin(alpha);
+  const double dist =
+      params.distance_m + (params.steep_distance_m - params.distance_m) * std::sin(alpha);
   cam.heading_rad = heading_rad;
   cam.view_angle = Degrees(alpha_deg);
   cam.viewport = viewport;

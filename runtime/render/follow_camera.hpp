@@ -12,7 +12,7 @@
 namespace berann {
 
 struct ChaseParams {
-  double distance_m = 160.0;       // eye to target at alpha = 0
+  double distance_m = 160.0;        // eye to target at alpha = 0
   double steep_distance_m = 420.0;  // at alpha = 90
   double min_height_m = 12.0;
 };

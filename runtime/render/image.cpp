@@ -61,7 +61,8 @@ Result<Image> read_png(const std::string& path) {
 ImageDiff compare_images(const Image& expected, const Image& actual, int channel_tolerance) {
   ImageDiff d;
   if (expected.width != actual.width || expected.height != actual.height) {
-    d.differing_pixels = std::size_t(std::max(expected.width * expected.height, actual.width * actual.height));
+    d.differing_pixels =
+        std::size_t(std::max(expected.width * expected.height, actual.width * actual.height));
     d.differing_fraction = 1.0;
     d.max_channel_delta = 255;
     d.diff = actual;
@@ -72,7 +73,8 @@ ImageDiff compare_images(const Image& expected, const Image& actual, int channel
   for (std::size_t i = 0; i < n; ++i) {
     int delta = 0;
     for (int c = 0; c < 3; ++c)
-      delta = std::max(delta, std::abs(int(expected.rgba[i * 4 + c]) - int(actual.rgba[i * 4 + c])));
+      delta =
+          std::max(delta, std::abs(int(expected.rgba[i * 4 + c]) - int(actual.rgba[i * 4 + c])));
     d.max_channel_delta = std::max(d.max_channel_delta, delta);
     std::uint8_t* px = &d.diff.rgba[i * 4];
     if (delta > channel_tolerance) {

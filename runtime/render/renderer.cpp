@@ -23,17 +23,28 @@ double ms_since(Clock::time_point t0) {
 // Class colours (linear-ish RGB), indexed by FeatureClass.
 glm::vec4 class_color(int c) {
   switch (static_cast<FeatureClass>(c)) {
-    case FeatureClass::ground: return {0.86f, 0.84f, 0.78f, 1.0f};
-    case FeatureClass::building: return {0.93f, 0.88f, 0.80f, 1.0f};
-    case FeatureClass::street: return {0.99f, 0.96f, 0.86f, 1.0f};
-    case FeatureClass::water: return {0.56f, 0.74f, 0.90f, 1.0f};
-    case FeatureClass::green: return {0.64f, 0.80f, 0.55f, 1.0f};
-    case FeatureClass::terrain: return {0.80f, 0.78f, 0.68f, 1.0f};
-    case FeatureClass::landmark: return {0.95f, 0.62f, 0.40f, 1.0f};
-    case FeatureClass::railway: return {0.55f, 0.52f, 0.55f, 1.0f};
-    case FeatureClass::route: return {0.15f, 0.45f, 0.95f, 1.0f};
-    case FeatureClass::marker: return {1.0f, 0.0f, 1.0f, 1.0f};
-    default: return {0.7f, 0.7f, 0.7f, 1.0f};
+    case FeatureClass::ground:
+      return {0.86f, 0.84f, 0.78f, 1.0f};
+    case FeatureClass::building:
+      return {0.93f, 0.88f, 0.80f, 1.0f};
+    case FeatureClass::street:
+      return {0.99f, 0.96f, 0.86f, 1.0f};
+    case FeatureClass::water:
+      return {0.56f, 0.74f, 0.90f, 1.0f};
+    case FeatureClass::green:
+      return {0.64f, 0.80f, 0.55f, 1.0f};
+    case FeatureClass::terrain:
+      return {0.80f, 0.78f, 0.68f, 1.0f};
+    case FeatureClass::landmark:
+      return {0.95f, 0.62f, 0.40f, 1.0f};
+    case FeatureClass::railway:
+      return {0.55f, 0.52f, 0.55f, 1.0f};
+    case FeatureClass::route:
+      return {0.15f, 0.45f, 0.95f, 1.0f};
+    case FeatureClass::marker:
+      return {1.0f, 0.0f, 1.0f, 1.0f};
+    default:
+      return {0.7f, 0.7f, 0.7f, 1.0f};
   }
 }
 
@@ -51,8 +62,8 @@ bool outside_frustum(const glm::dmat4& vp, const glm::dvec3& cam, const Aabb& bo
     const glm::dvec3 p((i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y,
                        (i & 4) ? box.max.z : box.min.z);
     const glm::dvec4 c = vp * glm::dvec4(p - cam, 1.0);
-    out[0] += c.x < -c.w, out[1] += c.x > c.w, out[2] += c.y < -c.w;
-    out[3] += c.y > c.w, out[4] += c.z < -c.w, out[5] += c.z > c.w;
+    out[0] += c.x<-c.w, out[1] += c.x> c.w, out[2] += c.y < -c.w;
+    out[3] += c.y > c.w, out[4] += c.z<-c.w, out[5] += c.z> c.w;
   }
   for (int k : out)
     if (k == 8) return true;
@@ -181,7 +192,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   glGenVertexArrays(1, &impl->empty_vao);
   std::unique_ptr<Renderer> r(new Renderer(std::move(impl)));
   r->set_lut_resolution(options.lut_resolution);
-  if (GLenum e = glGetError(); e != GL_NO_ERROR) return Error{"Renderer::create: " + gl_error_name(e)};
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Error{"Renderer::create: " + gl_error_name(e)};
   return r;
 }
 
@@ -237,9 +249,15 @@ void Renderer::clear_meshes() {
   impl_->vertices = 0;
 }
 
-std::size_t Renderer::mesh_count() const { return impl_->meshes.size(); }
-std::size_t Renderer::vertex_count() const { return impl_->vertices; }
-glm::ivec2 Renderer::size() const { return impl_->options.size; }
+std::size_t Renderer::mesh_count() const {
+  return impl_->meshes.size();
+}
+std::size_t Renderer::vertex_count() const {
+  return impl_->vertices;
+}
+glm::ivec2 Renderer::size() const {
+  return impl_->options.size;
+}
 
 Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   Impl& m = *impl_;
@@ -248,7 +266,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   Camera camera = frame.camera;
   camera.viewport = m.options.size;
   const glm::dvec3 cam = camera.position_enu;
-  const auto bend_frame = panorama::BendFrame::from_heading(cam, camera.heading_rad, frame.ground_z_m);
+  const auto bend_frame =
+      panorama::BendFrame::from_heading(cam, camera.heading_rad, frame.ground_z_m);
   panorama::Deformation& deformation = m.deformation;
   if (frame.mode == gl_layout::BendMode::off)
     deformation.reset_identity(bend_frame);
@@ -264,7 +283,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   u.axes = glm::vec4(glm::dvec4(fwd.x, fwd.y, right.x, right.y));
   u.ground = glm::vec4(float(frame.ground_z_m - cam.z), float(m.lut_texels), 0.0f, 0.0f);
   if (bend) {
-    const glm::dvec2 end_p = deformation.curve().point(length), end_n = deformation.curve().normal(length);
+    const glm::dvec2 end_p = deformation.curve().point(length),
+                     end_n = deformation.curve().normal(length);
     u.end = glm::vec4(glm::dvec4(end_p.x, end_p.y, end_n.x, end_n.y));
     if (frame.mode == gl_layout::BendMode::arcs) {
       const auto arcs = panorama::build_arc_pieces(deformation.curve());
@@ -272,7 +292,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
     } else {
       panorama::build_curve_lut(deformation.curve(), m.lut_texels, m.lut_scratch);
       glBindTexture(GL_TEXTURE_2D, m.lut_tex);
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, m.lut_texels, 1, GL_RGBA, GL_FLOAT, m.lut_scratch.data());
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, m.lut_texels, 1, GL_RGBA, GL_FLOAT,
+                      m.lut_scratch.data());
     }
   }
   glBindBuffer(GL_UNIFORM_BUFFER, m.bend_ubo);
@@ -340,7 +361,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   const auto t1 = Clock::now();
   glFinish();
   stats.gpu_ms = ms_since(t1);
-  if (GLenum e = glGetError(); e != GL_NO_ERROR) return Error{"Renderer::draw: " + gl_error_name(e)};
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Error{"Renderer::draw: " + gl_error_name(e)};
   return stats;
 }
 
@@ -396,7 +418,8 @@ Status Renderer::present(GpuDevice& device) const {
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   glBlitFramebuffer(0, 0, s.x, s.y, 0, 0, surface.x, surface.y, GL_COLOR_BUFFER_BIT, GL_LINEAR);
-  if (GLenum e = glGetError(); e != GL_NO_ERROR) return Error{"glBlitFramebuffer: " + gl_error_name(e)};
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Error{"glBlitFramebuffer: " + gl_error_name(e)};
   return device.present();
 }
 

@@ -29,9 +29,9 @@ struct RendererOptions {
 
 struct FrameParams {
   Camera camera;
-  panorama::PanoramaConfig config;  // the interpolated preset for this frame
+  panorama::PanoramaConfig config;                      // the interpolated preset for this frame
   gl_layout::BendMode mode = gl_layout::BendMode::lut;  // off = plain perspective
-  double ground_z_m = 0.0;  // reference plane R
+  double ground_z_m = 0.0;                              // reference plane R
   bool cull = true;
 };
 

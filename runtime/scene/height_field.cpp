@@ -8,8 +8,8 @@
 
 namespace berann {
 
-HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes, FeatureClass feature_class,
-                                     double cell_m) {
+HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes,
+                                     FeatureClass feature_class, double cell_m) {
   HeightField f;
   if (!(cell_m > 0.0)) return f;
   const auto cls = static_cast<std::uint8_t>(feature_class);
@@ -32,8 +32,10 @@ HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes, Fea
     for (const MeshVertex& v : m->vertices)
       if (v.feature_class == cls) {
         const glm::dvec3 p = m->origin_enu + glm::dvec3(v.position);
-        const int i = std::clamp(static_cast<int>(std::lround((p.x - lo.x) / cell_m)), 0, f.columns_ - 1);
-        const int j = std::clamp(static_cast<int>(std::lround((p.y - lo.y) / cell_m)), 0, f.rows_ - 1);
+        const int i =
+            std::clamp(static_cast<int>(std::lround((p.x - lo.x) / cell_m)), 0, f.columns_ - 1);
+        const int j =
+            std::clamp(static_cast<int>(std::lround((p.y - lo.y) / cell_m)), 0, f.rows_ - 1);
         sum[std::size_t(j) * f.columns_ + i] += p.z;
         ++count[std::size_t(j) * f.columns_ + i];
       }
@@ -72,7 +74,8 @@ std::optional<double> HeightField::height_at(double x_m, double y_m) const {
   const int i1 = std::min(i + 1, columns_ - 1), j1 = std::min(j + 1, rows_ - 1);
   const double fx = x - i, fy = y - j;
   auto h = [this](int a, int b) { return heights_[std::size_t(b) * columns_ + a]; };
-  return (1 - fy) * ((1 - fx) * h(i, j) + fx * h(i1, j)) + fy * ((1 - fx) * h(i, j1) + fx * h(i1, j1));
+  return (1 - fy) * ((1 - fx) * h(i, j) + fx * h(i1, j)) +
+         fy * ((1 - fx) * h(i, j1) + fx * h(i1, j1));
 }
 
 }  // namespace berann

@@ -19,7 +19,8 @@ class HeightField {
   HeightField() = default;
   // Averages the z of every vertex of `feature_class` into cells of cell_m; empty when no
   // mesh has such vertices.
-  static HeightField from_meshes(const std::vector<const Mesh*>& meshes, FeatureClass feature_class, double cell_m);
+  static HeightField from_meshes(const std::vector<const Mesh*>& meshes, FeatureClass feature_class,
+                                 double cell_m);
 
   bool empty() const { return columns_ == 0; }
   // Height at (x, y) ENU, clamped to the grid's edge; nullopt when the field is empty.

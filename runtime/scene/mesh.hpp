@@ -15,7 +15,7 @@ namespace berann {
 struct MeshVertex {
   glm::vec3 position{0.0f};  // metres, relative to Mesh::origin_enu
   glm::vec3 normal{0.0f, 0.0f, 1.0f};
-  std::uint32_t feature_id = 0;  // index into the scene's feature table (0 = none)
+  std::uint32_t feature_id = 0;    // index into the scene's feature table (0 = none)
   std::uint8_t feature_class = 0;  // FeatureClass
   std::uint8_t pad[3] = {0, 0, 0};
 };
@@ -31,7 +31,7 @@ struct Mesh {
   glm::dvec3 origin_enu{0.0};  // ENU metres of the scene origin frame
   std::vector<MeshVertex> vertices;
   std::vector<std::uint32_t> indices;  // triangles
-  Aabb bounds_enu() const;  // in scene ENU (origin added)
+  Aabb bounds_enu() const;             // in scene ENU (origin added)
 };
 
 }  // namespace berann

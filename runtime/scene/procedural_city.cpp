@@ -25,7 +25,9 @@ int cells(double length, double max_edge) {
 }
 
 // The river's centreline: y = f(x), a gentle meander.
-double river_y(double x) { return 180.0 * std::sin(x / 700.0) + 60.0; }
+double river_y(double x) {
+  return 180.0 * std::sin(x / 700.0) + 60.0;
+}
 constexpr double kRiverHalfWidth = 28.0;
 
 }  // namespace
@@ -68,7 +70,8 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
   for (int ty = 0; ty < tiles_per_side; ++ty) {
     for (int tx = 0; tx < tiles_per_side; ++tx) {
       Mesh& tile = city.tiles[std::size_t(ty) * tiles_per_side + tx];
-      tile.origin_enu = glm::dvec3(-half + (tx + 0.5) * o.tile_m, -half + (ty + 0.5) * o.tile_m, 0.0);
+      tile.origin_enu =
+          glm::dvec3(-half + (tx + 0.5) * o.tile_m, -half + (ty + 0.5) * o.tile_m, 0.0);
     }
   }
   auto tile_at = [&](double x, double y) -> Mesh& {
@@ -85,8 +88,8 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
   for (Mesh& tile : city.tiles) {
     const double x0 = tile.origin_enu.x - 0.5 * o.tile_m, y0 = tile.origin_enu.y - 0.5 * o.tile_m;
     const int n = cells(o.tile_m, o.max_edge_m);
-    append_quad_grid(tile, local(tile, x0, y0, 0.0), glm::vec3(o.tile_m, 0, 0), glm::vec3(0, o.tile_m, 0),
-                     n, n, ground, FeatureClass::ground);
+    append_quad_grid(tile, local(tile, x0, y0, 0.0), glm::vec3(o.tile_m, 0, 0),
+                     glm::vec3(0, o.tile_m, 0), n, n, ground, FeatureClass::ground);
   }
 
   // Streets: a grid of ribbons, one feature per street line, pieces per tile.
@@ -104,11 +107,11 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
         const glm::vec3 across = axis == 0 ? glm::vec3(0, w, 0) : glm::vec3(w, 0, 0);
         const double z = 0.15 + 0.05 * axis;  // crossing streets do not z-fight
         if (axis == 0)
-          append_quad_grid(tile, local(tile, x, y, z), along, across, cells(len, o.max_edge_m), 1, id,
-                           FeatureClass::street);
+          append_quad_grid(tile, local(tile, x, y, z), along, across, cells(len, o.max_edge_m), 1,
+                           id, FeatureClass::street);
         else
-          append_quad_grid(tile, local(tile, x, y, z), across, along, 1, cells(len, o.max_edge_m), id,
-                           FeatureClass::street);
+          append_quad_grid(tile, local(tile, x, y, z), across, along, 1, cells(len, o.max_edge_m),
+                           id, FeatureClass::street);
       }
     }
   }
@@ -140,8 +143,8 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
       Mesh& tile = tile_at(px + 0.5 * o.block_m, py + 0.5 * o.block_m);
       const double inner = o.block_m - w;
       append_quad_grid(tile, local(tile, px + 0.5 * w, py + 0.5 * w, 0.3), glm::vec3(inner, 0, 0),
-                       glm::vec3(0, inner, 0), cells(inner, o.max_edge_m), cells(inner, o.max_edge_m),
-                       park, FeatureClass::green);
+                       glm::vec3(0, inner, 0), cells(inner, o.max_edge_m),
+                       cells(inner, o.max_edge_m), park, FeatureClass::green);
     }
   }
   auto in_park = [&](double x, double y) {
@@ -163,9 +166,11 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
           const double fy = y0 + ly * lot + rng.uniform(1.0, 4.0);
           const double fw = lot - rng.uniform(3.0, 8.0), fd = lot - rng.uniform(3.0, 8.0);
           const double cx = fx + 0.5 * fw, cy = fy + 0.5 * fd;
-          if (std::abs(cy - river_y(cx)) < kRiverHalfWidth + 0.5 * fd + 6.0 || in_park(cx, cy)) continue;
+          if (std::abs(cy - river_y(cx)) < kRiverHalfWidth + 0.5 * fd + 6.0 || in_park(cx, cy))
+            continue;
           // Taller towards the centre, with a few towers.
-          double height = rng.uniform(6.0, 24.0) + 50.0 * std::exp(-centre_dist / 500.0) * rng.uniform(0.0, 1.0);
+          double height = rng.uniform(6.0, 24.0) +
+                          50.0 * std::exp(-centre_dist / 500.0) * rng.uniform(0.0, 1.0);
           if (rng.uniform(0.0, 1.0) < 0.03) height += rng.uniform(40.0, 110.0);
           const std::uint32_t id = new_feature(FeatureClass::building);
           ++city.building_count;
@@ -174,11 +179,12 @@ ProceduralCity build_procedural_city(const ProceduralCityOptions& o) {
           const glm::vec3 c0 = local(tile, fx, fy, 0.0);
           const glm::vec3 ex(float(fw), 0, 0), ey(0, float(fd), 0), ez(0, 0, h);
           const int nx = cells(fw, o.max_edge_m), ny = cells(fd, o.max_edge_m);
-          append_quad_grid(tile, c0 + ez, ex, ey, nx, ny, id, FeatureClass::building);          // roof
-          append_quad_grid(tile, c0, ex, ez, nx, 1, id, FeatureClass::building);                // south
-          append_quad_grid(tile, c0 + ex + ey, -ex, ez, nx, 1, id, FeatureClass::building);     // north
-          append_quad_grid(tile, c0 + ey, -ey, ez, ny, 1, id, FeatureClass::building);          // west
-          append_quad_grid(tile, c0 + ex, ey, ez, ny, 1, id, FeatureClass::building);           // east
+          append_quad_grid(tile, c0 + ez, ex, ey, nx, ny, id, FeatureClass::building);  // roof
+          append_quad_grid(tile, c0, ex, ez, nx, 1, id, FeatureClass::building);        // south
+          append_quad_grid(tile, c0 + ex + ey, -ex, ez, nx, 1, id,
+                           FeatureClass::building);                                     // north
+          append_quad_grid(tile, c0 + ey, -ey, ez, ny, 1, id, FeatureClass::building);  // west
+          append_quad_grid(tile, c0 + ex, ey, ez, ny, 1, id, FeatureClass::building);   // east
         }
       }
     }

@@ -27,8 +27,8 @@ struct SceneFeature {
   double height_m = 0.0;
   bool landmark = false;
   glm::dvec3 centroid_enu{0.0};
-  double area_m2 = 0.0;    // baked footprint area (buildings, areas); 0 for lines
-  std::string source_id;   // "osm:way/123", "cityjson:...", "synth:..."
+  double area_m2 = 0.0;   // baked footprint area (buildings, areas); 0 for lines
+  std::string source_id;  // "osm:way/123", "cityjson:...", "synth:..."
 };
 
 struct SceneLabel {
@@ -39,7 +39,7 @@ struct SceneLabel {
 
 struct GlyphInfo {
   std::uint32_t codepoint = 0;
-  int x = 0, y = 0, width = 0, height = 0;  // pixels in the atlas image
+  int x = 0, y = 0, width = 0, height = 0;                   // pixels in the atlas image
   float bearing_x = 0.0f, bearing_y = 0.0f, advance = 0.0f;  // pixels at pixel_size
 };
 

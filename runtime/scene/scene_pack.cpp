@@ -84,12 +84,18 @@ class Reader {
  private:
   static const char* type_name(json::value_t t) {
     switch (t) {
-      case json::value_t::object: return "an object";
-      case json::value_t::array: return "an array";
-      case json::value_t::string: return "a string";
-      case json::value_t::boolean: return "a boolean";
-      case json::value_t::number_integer: return "an integer";
-      default: return "a number";
+      case json::value_t::object:
+        return "an object";
+      case json::value_t::array:
+        return "an array";
+      case json::value_t::string:
+        return "a string";
+      case json::value_t::boolean:
+        return "a boolean";
+      case json::value_t::number_integer:
+        return "an integer";
+      default:
+        return "a number";
     }
   }
   std::string file_;
@@ -103,7 +109,8 @@ const json* column(Reader& r, const json& table, const char* key, std::size_t co
   const json* c = r.field(table, "features", key, json::value_t::array);
   if (c != nullptr && c->size() != count * per_row) {
     r.fail(std::string("features.") + key, std::to_string(c->size()) + " values, expected " +
-                                               std::to_string(count * per_row) + " (features.count)");
+                                               std::to_string(count * per_row) +
+                                               " (features.count)");
     return nullptr;
   }
   return c;
@@ -141,7 +148,8 @@ void read_features(Reader& r, const json& root, Scene& scene) {
   std::vector<FeatureClass> class_of;
   for (std::size_t k = 0; k < classes->size(); ++k) {
     const json& c = (*classes)[k];
-    const auto parsed = c.is_string() ? feature_class_from_name(c.get<std::string>()) : std::nullopt;
+    const auto parsed =
+        c.is_string() ? feature_class_from_name(c.get<std::string>()) : std::nullopt;
     if (!parsed) {
       return r.fail("features.classes[" + std::to_string(k) + "]",
                     "unknown feature class " + c.dump());
@@ -154,8 +162,11 @@ void read_features(Reader& r, const json& root, Scene& scene) {
     f.id = static_cast<std::uint32_t>(i + 1);
     const auto c = entry<std::size_t>(r, *cls, i, "class");
     const auto k = entry<std::size_t>(r, *kind, i, "kind");
-    if (c >= class_of.size()) return r.fail("features.class[" + std::to_string(i) + "]", "no such entry in features.classes");
-    if (k >= kinds->size() || !(*kinds)[k].is_string()) return r.fail("features.kind[" + std::to_string(i) + "]", "no such entry in features.kinds");
+    if (c >= class_of.size())
+      return r.fail("features.class[" + std::to_string(i) + "]",
+                    "no such entry in features.classes");
+    if (k >= kinds->size() || !(*kinds)[k].is_string())
+      return r.fail("features.kind[" + std::to_string(i) + "]", "no such entry in features.kinds");
     f.feature_class = class_of[c];
     f.kind = (*kinds)[k].get<std::string>();
     f.name = entry<std::string>(r, *name, i, "name");
@@ -163,7 +174,8 @@ void read_features(Reader& r, const json& root, Scene& scene) {
     f.height_m = entry<double>(r, *height, i, "height_m");
     f.area_m2 = entry<double>(r, *area, i, "area_m2");
     f.landmark = entry<int>(r, *landmark, i, "landmark") != 0;
-    for (int a = 0; a < 3; ++a) f.centroid_enu[a] = entry<double>(r, *centroid, 3 * i + a, "centroid_enu");
+    for (int a = 0; a < 3; ++a)
+      f.centroid_enu[a] = entry<double>(r, *centroid, 3 * i + a, "centroid_enu");
   }
 }
 
@@ -280,9 +292,8 @@ void load_tiles(const std::string& dir, const json& root, Scene& scene, LoadRepo
 
 }  // namespace
 
-Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
-                               const std::string& name, std::size_t feature_count,
-                               std::vector<float>* class_params) {
+Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const std::string& name,
+                               std::size_t feature_count, std::vector<float>* class_params) {
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;
@@ -294,12 +305,12 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
   const draco::PointAttribute* pos = dm->GetAttributeByUniqueId(scene_pack::kPositionAttribute);
   const draco::PointAttribute* nrm = dm->GetAttributeByUniqueId(scene_pack::kNormalAttribute);
   const draco::PointAttribute* fid = dm->GetAttributeByUniqueId(scene_pack::kFeatureIdAttribute);
-  const draco::PointAttribute* cls =
-      dm->GetAttributeByUniqueId(scene_pack::kFeatureClassAttribute);
+  const draco::PointAttribute* cls = dm->GetAttributeByUniqueId(scene_pack::kFeatureClassAttribute);
   if (pos == nullptr || nrm == nullptr || fid == nullptr || cls == nullptr ||
       pos->num_components() != 3 || nrm->num_components() != 3) {
-    return Error{name + ": Draco mesh lacks the scene pack attributes (position, normal, "
-                        "feature id, feature class; docs/scene_pack.md)"};
+    return Error{name +
+                 ": Draco mesh lacks the scene pack attributes (position, normal, "
+                 "feature id, feature class; docs/scene_pack.md)"};
   }
   const draco::PointAttribute* param = dm->GetAttributeByUniqueId(scene_pack::kClassParamAttribute);
   if (class_params != nullptr) {

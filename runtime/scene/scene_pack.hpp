@@ -26,8 +26,8 @@ Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report);
 // Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
 // feature_count > 0: every vertex's feature id must be below it. class_params (optional)
 // receives the per-vertex class parameter, or is left empty when the tile has none.
-Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size,
-                               const std::string& name, std::size_t feature_count,
+Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const std::string& name,
+                               std::size_t feature_count,
                                std::vector<float>* class_params = nullptr);
 
 }  // namespace berann

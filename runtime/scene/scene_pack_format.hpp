@@ -11,9 +11,9 @@ inline constexpr const char* kSceneFile = "scene.json";
 inline constexpr const char* kTileFolder = "tiles";
 
 // Draco attribute unique ids in each tile (the encoder writes them in this order).
-inline constexpr int kPositionAttribute = 0;  // float32 x3, metres from the tile origin
-inline constexpr int kNormalAttribute = 1;    // float32 x3, unit
-inline constexpr int kFeatureIdAttribute = 2; // uint32 x1, index into the feature table
+inline constexpr int kPositionAttribute = 0;      // float32 x3, metres from the tile origin
+inline constexpr int kNormalAttribute = 1;        // float32 x3, unit
+inline constexpr int kFeatureIdAttribute = 2;     // uint32 x1, index into the feature table
 inline constexpr int kFeatureClassAttribute = 3;  // uint8 x1, FeatureClass
 // float32 x1, per class: buildings metres above their base, ribbons (streets, railways,
 // waterways) -1 at the left edge .. +1 at the right, areas and terrain 0. Optional.

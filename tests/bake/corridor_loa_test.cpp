@@ -75,7 +75,8 @@ TEST(BlockCells, WaterIsNotFilled) {
   Area sea;
   sea.feature_class = FeatureClass::water;
   sea.polygon.outer = test::rectangle(0, 0, 45, 100);
-  const auto cells = build_block_cells({test::street("s", {-50, -20}, {150, -20})}, buildings, {sea}, false);
+  const auto cells =
+      build_block_cells({test::street("s", {-50, -20}, {150, -20})}, buildings, {sea}, false);
   ASSERT_EQ(cells.size(), 1u);
   for (const auto& p : cells[0].polygon.outer) EXPECT_GE(p.x, 45.0 - 1e-3);
 }
@@ -83,7 +84,8 @@ TEST(BlockCells, WaterIsNotFilled) {
 TEST(BlockCells, LandmarksAreNotMerged) {
   std::vector<Building> buildings{test::box_building("tower", 20, 20, 40, 40, 120)};
   buildings[0].landmark = true;
-  EXPECT_TRUE(build_block_cells({test::street("s", {-50, 0}, {50, 0})}, buildings, {}, false).empty());
+  EXPECT_TRUE(
+      build_block_cells({test::street("s", {-50, 0}, {50, 0})}, buildings, {}, false).empty());
 }
 
 }  // namespace

@@ -12,14 +12,21 @@ TEST(GlyphAtlas, DecodeUtf8) {
   EXPECT_EQ(decode_utf8("Ab"), (std::vector<std::uint32_t>{'A', 'b'}));
   EXPECT_EQ(decode_utf8("\xC3\x89"), (std::vector<std::uint32_t>{0xC9}));        // É
   EXPECT_EQ(decode_utf8("\xE2\x82\xAC"), (std::vector<std::uint32_t>{0x20AC}));  // €
-  EXPECT_EQ(decode_utf8("\xFF" "a"), (std::vector<std::uint32_t>{0xFFFD, 'a'}));
+  EXPECT_EQ(decode_utf8("\xFF"
+                        "a"),
+            (std::vector<std::uint32_t>{0xFFFD, 'a'}));
   EXPECT_EQ(decode_utf8("\xC3"), (std::vector<std::uint32_t>{0xFFFD}));  // truncated
 }
 
 TEST(GlyphAtlas, HoldsEveryLabelCodepointAsAnSdf) {
-  if (!std::filesystem::exists(kDefaultFontPath)) GTEST_SKIP() << "no DejaVu font: " << kDefaultFontPath;
+  if (!std::filesystem::exists(kDefaultFontPath))
+    GTEST_SKIP() << "no DejaVu font: " << kDefaultFontPath;
   const std::string dir = test::fresh_temp_dir("atlas");
-  std::vector<SceneLabel> labels{{"Quai de l'\xC3\x89" "cluse", 1, {}}};
+  std::vector<SceneLabel> labels{
+      {"Quai de l'\xC3\x89"
+       "cluse",
+       1,
+       {}}};
   auto atlas = write_glyph_atlas(labels, dir, "glyphs.png");
   ASSERT_TRUE(atlas.ok()) << atlas.error().message;
   EXPECT_TRUE(std::filesystem::file_size(dir + "/glyphs.png") > 1000);

@@ -36,8 +36,8 @@ struct RawCounts : osmium::handler::Handler {
   explicit RawCounts(const LocalFrame& f) : frame(f) {}
   const LocalFrame& frame;
   std::size_t buildings = 0, highways = 0, water = 0, green = 0;
-  std::map<std::string, double> way_area_m2;       // closed building ways: "osm:way/ID"
-  std::map<std::string, std::string> way_levels;   // building:levels where height is absent
+  std::map<std::string, double> way_area_m2;      // closed building ways: "osm:way/ID"
+  std::map<std::string, std::string> way_levels;  // building:levels where height is absent
 
   static bool is_water(const osmium::TagList& t) {
     return has(t, "natural", "water") || has(t, "waterway", "riverbank") ||
@@ -60,8 +60,10 @@ struct RawCounts : osmium::handler::Handler {
     if (has(t, "building")) {
       ++buildings;
     } else if (!has(t, "building:part")) {
-      if (is_water(t)) ++water;
-      else if (is_green(t)) ++green;
+      if (is_water(t))
+        ++water;
+      else if (is_green(t))
+        ++green;
     }
   }
   void way(const osmium::Way& w) {
@@ -149,7 +151,8 @@ TEST_F(Monaco, HeightsFromLevelsWhereHeightIsAbsent) {
   std::size_t checked = 0;
   for (const Building& b : imported->model.buildings) {
     const auto it = counts.way_levels.find(b.source_id);
-    if (it == counts.way_levels.end() || b.tags.count("roof:levels") || b.tags.count("roof:height")) continue;
+    if (it == counts.way_levels.end() || b.tags.count("roof:levels") || b.tags.count("roof:height"))
+      continue;
     if (b.tags.count("outline_replaced_by_parts")) continue;  // heights are the parts'
     const auto levels = osm::parse_length_m(it->second);
     if (!levels) continue;
@@ -216,13 +219,15 @@ TEST(OsmImport, TruncatedPbfIsAnErrorNamingTheFile) {
     std::ifstream in(path, std::ios::binary);
     std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     bytes.resize(bytes.size() / 2);
-    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(cut, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   }
   const LocalFrame frame({43.73, 7.42, 0.0});
   ImportReport report;
   auto imported = import_osm(cut, frame, report);
   ASSERT_FALSE(imported.ok());
-  EXPECT_NE(imported.error().message.find("cut.osm.pbf"), std::string::npos) << imported.error().message;
+  EXPECT_NE(imported.error().message.find("cut.osm.pbf"), std::string::npos)
+      << imported.error().message;
   EXPECT_NE(imported.error().message.find("not a readable OSM file"), std::string::npos);
 }
 

@@ -19,9 +19,9 @@ TEST(OsmTags, ParseLength) {
     const char* text;
     std::optional<double> metres;
   };
-  const Case cases[] = {{"12", 12.0},   {"12.5 m", 12.5}, {"12,5", 12.5}, {"40'", 12.192},
-                        {"10 ft", 3.048}, {"4m", 4.0},    {"tall", std::nullopt},
-                        {"-3", std::nullopt}, {"12 storeys", std::nullopt}};
+  const Case cases[] = {{"12", 12.0},           {"12.5 m", 12.5},     {"12,5", 12.5},
+                        {"40'", 12.192},        {"10 ft", 3.048},     {"4m", 4.0},
+                        {"tall", std::nullopt}, {"-3", std::nullopt}, {"12 storeys", std::nullopt}};
   for (const Case& c : cases) {
     const auto v = parse_length_m(c.text);
     ASSERT_EQ(v.has_value(), c.metres.has_value()) << c.text;
@@ -39,16 +39,34 @@ TEST(OsmTags, BuildingHeightRule) {
     HeightSource source;
   };
   const std::vector<Case> cases = {
-      {{{"building", "yes"}, {"height", "21"}, {"building:levels", "3"}}, 21.0, 0.0, HeightSource::tagged_height},
+      {{{"building", "yes"}, {"height", "21"}, {"building:levels", "3"}},
+       21.0,
+       0.0,
+       HeightSource::tagged_height},
       {{{"building", "yes"}, {"building:levels", "4"}}, 12.0, 0.0, HeightSource::levels},
-      {{{"building", "yes"}, {"building:levels", "4"}, {"roof:levels", "1"}}, 15.0, 0.0, HeightSource::levels},
-      {{{"building", "yes"}, {"building:levels", "4"}, {"roof:height", "2.5"}}, 14.5, 0.0, HeightSource::levels},
-      {{{"building", "yes"}, {"height", "bad"}, {"building:levels", "2"}}, 6.0, 0.0, HeightSource::levels},
+      {{{"building", "yes"}, {"building:levels", "4"}, {"roof:levels", "1"}},
+       15.0,
+       0.0,
+       HeightSource::levels},
+      {{{"building", "yes"}, {"building:levels", "4"}, {"roof:height", "2.5"}},
+       14.5,
+       0.0,
+       HeightSource::levels},
+      {{{"building", "yes"}, {"height", "bad"}, {"building:levels", "2"}},
+       6.0,
+       0.0,
+       HeightSource::levels},
       {{{"building", "garage"}}, 3.0, 0.0, HeightSource::default_value},
       {{{"building", "house"}}, 6.0, 0.0, HeightSource::default_value},
       {{{"building", "yes"}}, 9.0, 0.0, HeightSource::default_value},
-      {{{"building:part", "yes"}, {"height", "30"}, {"min_height", "10"}}, 30.0, 10.0, HeightSource::tagged_height},
-      {{{"building:part", "yes"}, {"building:levels", "6"}, {"building:min_level", "2"}}, 18.0, 6.0, HeightSource::levels},
+      {{{"building:part", "yes"}, {"height", "30"}, {"min_height", "10"}},
+       30.0,
+       10.0,
+       HeightSource::tagged_height},
+      {{{"building:part", "yes"}, {"building:levels", "6"}, {"building:min_level", "2"}},
+       18.0,
+       6.0,
+       HeightSource::levels},
   };
   for (const Case& c : cases) {
     const HeightRule r = building_height(tags_of(c.tags));

@@ -62,12 +62,13 @@ TEST(SynthCity, BakesIntoAPackWithEveryKindOfFeature) {
     ++per_class[f.feature_class];
     kinds.insert(f.kind);
   }
-  EXPECT_EQ(per_class[FeatureClass::building], static_cast<int>(files->buildings) +
-                                                   static_cast<int>(baked->report.get("loa:G1:cells") +
-                                                                    baked->report.get("loa:G2:cells")));
+  EXPECT_EQ(
+      per_class[FeatureClass::building],
+      static_cast<int>(files->buildings) +
+          static_cast<int>(baked->report.get("loa:G1:cells") + baked->report.get("loa:G2:cells")));
   EXPECT_GT(per_class[FeatureClass::street], 40);
-  EXPECT_GE(per_class[FeatureClass::water], 3);   // river area, river line, pond
-  EXPECT_GE(per_class[FeatureClass::green], 3);   // park, wood, grass
+  EXPECT_GE(per_class[FeatureClass::water], 3);  // river area, river line, pond
+  EXPECT_GE(per_class[FeatureClass::green], 3);  // park, wood, grass
   EXPECT_GE(per_class[FeatureClass::landmark], 1);
   EXPECT_TRUE(kinds.count("primary:bridge")) << "the arterial crosses the river on a bridge";
   EXPECT_TRUE(kinds.count("place_of_worship"));

@@ -19,13 +19,28 @@ struct PolygonCase {
 std::vector<PolygonCase> polygon_cases() {
   Polygon l_shape{{{0, 0}, {30, 0}, {30, 10}, {10, 10}, {10, 40}, {0, 40}}, {}};
   Polygon with_hole{rectangle(0, 0, 50, 50), {rectangle(10, 10, 20, 20)}};
-  Polygon two_holes{rectangle(0, 0, 100, 40), {rectangle(10, 10, 30, 30), rectangle(60, 5, 90, 35)}};
-  Polygon comb{{{0, 0}, {50, 0}, {50, 30}, {40, 30}, {40, 5}, {30, 5}, {30, 30}, {20, 30},
-                {20, 5}, {10, 5}, {10, 30}, {0, 30}}, {}};
+  Polygon two_holes{rectangle(0, 0, 100, 40),
+                    {rectangle(10, 10, 30, 30), rectangle(60, 5, 90, 35)}};
+  Polygon comb{{{0, 0},
+                {50, 0},
+                {50, 30},
+                {40, 30},
+                {40, 5},
+                {30, 5},
+                {30, 30},
+                {20, 30},
+                {20, 5},
+                {10, 5},
+                {10, 30},
+                {0, 30}},
+               {}};
   Polygon far_away{rectangle(1.0e5, -2.0e5, 1.0e5 + 12.5, -2.0e5 + 7.25), {}};
   for (Polygon* p : {&l_shape, &with_hole, &two_holes, &comb, &far_away}) normalize_polygon(*p);
-  return {{"l_shape", l_shape}, {"square_with_hole", with_hole}, {"two_holes", two_holes},
-          {"comb", comb}, {"far_from_origin", far_away}};
+  return {{"l_shape", l_shape},
+          {"square_with_hole", with_hole},
+          {"two_holes", two_holes},
+          {"comb", comb},
+          {"far_from_origin", far_away}};
 }
 
 TEST(Triangulate, AreaMatchesThePolygonForEveryCase) {

@@ -15,8 +15,10 @@ TEST(HeightField, SamplesTerrainAndFillsGaps) {
   terrain.origin_enu = {1000.0, 2000.0, 5.0};
   append_quad_grid(terrain, {0, 0, 0}, {200, 0, 20}, {0, 100, 0}, 20, 10, 1, FeatureClass::terrain);
   Mesh building;
-  append_quad_grid(building, {1050, 2050, 300}, {10, 0, 0}, {0, 10, 0}, 1, 1, 2, FeatureClass::building);
-  const HeightField f = HeightField::from_meshes({&terrain, &building}, FeatureClass::terrain, 10.0);
+  append_quad_grid(building, {1050, 2050, 300}, {10, 0, 0}, {0, 10, 0}, 1, 1, 2,
+                   FeatureClass::building);
+  const HeightField f =
+      HeightField::from_meshes({&terrain, &building}, FeatureClass::terrain, 10.0);
   ASSERT_FALSE(f.empty());
   EXPECT_NEAR(*f.height_at(1100.0, 2050.0), 5.0 + 10.0, 0.6);
   EXPECT_NEAR(*f.height_at(1010.0, 2010.0), 5.0 + 1.0, 0.6);

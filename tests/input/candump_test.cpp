@@ -17,7 +17,9 @@ struct GoodLine {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const GoodLine& c, std::ostream* os) { *os << c.line; }
+void PrintTo(const GoodLine& c, std::ostream* os) {
+  *os << c.line;
+}
 
 class CandumpGood : public ::testing::TestWithParam<GoodLine> {};
 
@@ -48,15 +50,19 @@ TEST_P(CandumpGood, ParsesAndFormatsBack) {
 
 INSTANTIATE_TEST_SUITE_P(
     Lines, CandumpGood,
-    ::testing::Values(GoodLine{"(1436509052.249713) can0 123#DEADBEEF", 0x123, false, false, false, false, 4, 0xDE},
-                      GoodLine{"(1.000000) can0 1D0#", 0x1D0, false, false, false, false, 0, 0},
-                      GoodLine{"(2.5) can0 12345678#0102030405060708", 0x12345678, true, false, false, false, 8, 1},
-                      GoodLine{"(3.0) can0 123##1112233445566778899AABBCC", 0x123, false, true, false, false, 12, 0x11},
-                      GoodLine{"(4.0) can0 321#R", 0x321, false, false, true, false, 0, 0},
-                      GoodLine{"(4.0) can0 321#R3", 0x321, false, false, true, false, 3, 0},
-                      GoodLine{"(5.0) can0 20000080#0000000000000000", 0x80, true, false, false, true, 8, 0},
-                      GoodLine{"(6.0) can0 123#11.22.33", 0x123, false, false, false, false, 3, 0x11},
-                      GoodLine{"(7.0) can0 123#1122334455667788_C", 0x123, false, false, false, false, 8, 0x11}));
+    ::testing::Values(
+        GoodLine{"(1436509052.249713) can0 123#DEADBEEF", 0x123, false, false, false, false, 4,
+                 0xDE},
+        GoodLine{"(1.000000) can0 1D0#", 0x1D0, false, false, false, false, 0, 0},
+        GoodLine{"(2.5) can0 12345678#0102030405060708", 0x12345678, true, false, false, false, 8,
+                 1},
+        GoodLine{"(3.0) can0 123##1112233445566778899AABBCC", 0x123, false, true, false, false, 12,
+                 0x11},
+        GoodLine{"(4.0) can0 321#R", 0x321, false, false, true, false, 0, 0},
+        GoodLine{"(4.0) can0 321#R3", 0x321, false, false, true, false, 3, 0},
+        GoodLine{"(5.0) can0 20000080#0000000000000000", 0x80, true, false, false, true, 8, 0},
+        GoodLine{"(6.0) can0 123#11.22.33", 0x123, false, false, false, false, 3, 0x11},
+        GoodLine{"(7.0) can0 123#1122334455667788_C", 0x123, false, false, false, false, 8, 0x11}));
 
 struct BadLine {
   const char* line;
@@ -64,14 +70,17 @@ struct BadLine {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const BadLine& c, std::ostream* os) { *os << c.line; }
+void PrintTo(const BadLine& c, std::ostream* os) {
+  *os << c.line;
+}
 
 class CandumpBad : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(CandumpBad, SaysWhatWasExpected) {
   Result<CandumpLine> r = parse_candump_line(GetParam().line);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find(GetParam().message_part), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find(GetParam().message_part), std::string::npos)
+      << r.error().message;
 }
 
 INSTANTIATE_TEST_SUITE_P(

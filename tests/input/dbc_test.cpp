@@ -110,7 +110,8 @@ TEST(Dbc, SixtyFourBitSignalsClampInTheIntegerDomain) {
   Result<DbcDatabase> db = DbcDatabase::parse(R"(BO_ 1 WIDE: 8 X
  SG_ U : 0|64@1+ (1,0) [0|0] "" X
  SG_ S : 0|64@1- (1,0) [0|0] "" X
-)", "wide.dbc");
+)",
+                                              "wide.dbc");
   ASSERT_TRUE(db.ok()) << db.error().message;
   const DbcMessage& m = *db->message(1, false);
   std::uint8_t data[8] = {};
@@ -134,7 +135,10 @@ struct Layout {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const Layout& c, std::ostream* os) { *os << "start " << c.start << " length " << c.length << (c.little ? " intel" : " motorola") << (c.is_signed ? " signed" : ""); }
+void PrintTo(const Layout& c, std::ostream* os) {
+  *os << "start " << c.start << " length " << c.length << (c.little ? " intel" : " motorola")
+      << (c.is_signed ? " signed" : "");
+}
 
 class DbcRoundTrip : public ::testing::TestWithParam<Layout> {};
 
@@ -158,16 +162,13 @@ TEST_P(DbcRoundTrip, EncodeThenDecodeGivesTheValueBack) {
 
 INSTANTIATE_TEST_SUITE_P(
     Layouts, DbcRoundTrip,
-    ::testing::Values(Layout{7, 16, false, false, 0.01, 0, 123.45},
-                      Layout{8, 15, false, false, 0.01, 0, 88.8},   // Honda wheel speed
-                      Layout{39, 16, false, true, -0.1, 0, -321.5},
-                      Layout{0, 64, true, false, 1, 0, 12345678.0},
-                      Layout{3, 1, true, false, 1, 0, 1},
-                      Layout{12, 12, true, true, 0.0625, 0, -100.5},
-                      Layout{35, 12, false, true, 0.625, 0, -60.0},
-                      Layout{27, 4, false, false, 1, 0, 15},
-                      Layout{20, 10, true, false, 0.5, -100, 25.5},
-                      Layout{63, 8, false, false, 1, 0, 200}));
+    ::testing::Values(
+        Layout{7, 16, false, false, 0.01, 0, 123.45},
+        Layout{8, 15, false, false, 0.01, 0, 88.8},  // Honda wheel speed
+        Layout{39, 16, false, true, -0.1, 0, -321.5}, Layout{0, 64, true, false, 1, 0, 12345678.0},
+        Layout{3, 1, true, false, 1, 0, 1}, Layout{12, 12, true, true, 0.0625, 0, -100.5},
+        Layout{35, 12, false, true, 0.625, 0, -60.0}, Layout{27, 4, false, false, 1, 0, 15},
+        Layout{20, 10, true, false, 0.5, -100, 25.5}, Layout{63, 8, false, false, 1, 0, 200}));
 
 TEST(Dbc, EncodeReportsClamping) {
   DbcSignal s;
@@ -186,18 +187,21 @@ struct BadDbc {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const BadDbc& c, std::ostream* os) { *os << c.text; }
+void PrintTo(const BadDbc& c, std::ostream* os) {
+  *os << c.text;
+}
 
 class DbcBad : public ::testing::TestWithParam<BadDbc> {};
 
 TEST_P(DbcBad, WarnsWithFileLineAndReason) {
-  const std::string text = std::string("BO_ 1 OK: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n") +
-                           GetParam().text;
+  const std::string text =
+      std::string("BO_ 1 OK: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n") + GetParam().text;
   Result<DbcDatabase> db = DbcDatabase::parse(text, "bad.dbc");
   ASSERT_TRUE(db.ok());
   ASSERT_EQ(db->warnings().size(), 1u);
   EXPECT_NE(db->warnings()[0].find("bad.dbc:3:"), std::string::npos) << db->warnings()[0];
-  EXPECT_NE(db->warnings()[0].find(GetParam().message_part), std::string::npos) << db->warnings()[0];
+  EXPECT_NE(db->warnings()[0].find(GetParam().message_part), std::string::npos)
+      << db->warnings()[0];
   EXPECT_NE(db->message(1, false), nullptr);  // the good data around it stays
 }
 
@@ -224,9 +228,15 @@ TEST(DbcFuzz, MutatedFilesNeverCrashAndKeepWhatTheyCan) {
     for (int e = 0; e < 4; ++e) {
       const std::size_t at = rng() % s.size();
       switch (rng() % 3) {
-        case 0: s[at] = "|@()[]\":;\n -+0M"[rng() % 15]; break;
-        case 1: s.erase(at, 1 + rng() % 8); break;
-        default: s.insert(at, 1, "\"\n:|"[rng() % 4]); break;
+        case 0:
+          s[at] = "|@()[]\":;\n -+0M"[rng() % 15];
+          break;
+        case 1:
+          s.erase(at, 1 + rng() % 8);
+          break;
+        default:
+          s.insert(at, 1, "\"\n:|"[rng() % 4]);
+          break;
       }
     }
     Result<DbcDatabase> db = DbcDatabase::parse(s, "fuzz.dbc");

@@ -54,7 +54,9 @@ struct LogCase {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const LogCase& c, std::ostream* os) { *os << c.file; }
+void PrintTo(const LogCase& c, std::ostream* os) {
+  *os << c.file;
+}
 
 class GpsdLog : public ::testing::TestWithParam<LogCase> {};
 
@@ -71,14 +73,15 @@ TEST_P(GpsdLog, EverySentenceIsCounted) {
   std::size_t valid = 0;
   for (const GnssFix& f : r.fixes) valid += f.valid();
   EXPECT_EQ(valid, c.valid_fixes);
-  std::printf("%s: %llu parsed, %llu bad checksum, %llu no checksum, %llu unsupported, "
-              "%llu invalid, %llu garbage bytes, %zu valid fixes\n",
-              c.file, static_cast<unsigned long long>(r.counts.parsed),
-              static_cast<unsigned long long>(r.counts.bad_checksum),
-              static_cast<unsigned long long>(r.counts.no_checksum),
-              static_cast<unsigned long long>(r.counts.unsupported),
-              static_cast<unsigned long long>(r.counts.invalid),
-              static_cast<unsigned long long>(r.counts.garbage_bytes), valid);
+  std::printf(
+      "%s: %llu parsed, %llu bad checksum, %llu no checksum, %llu unsupported, "
+      "%llu invalid, %llu garbage bytes, %zu valid fixes\n",
+      c.file, static_cast<unsigned long long>(r.counts.parsed),
+      static_cast<unsigned long long>(r.counts.bad_checksum),
+      static_cast<unsigned long long>(r.counts.no_checksum),
+      static_cast<unsigned long long>(r.counts.unsupported),
+      static_cast<unsigned long long>(r.counts.invalid),
+      static_cast<unsigned long long>(r.counts.garbage_bytes), valid);
 }
 
 // Counts checked by hand against the files (grep of the '$' sentences; see docs/pose.md).

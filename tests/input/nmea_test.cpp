@@ -31,7 +31,9 @@ struct VerdictCase {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const VerdictCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const VerdictCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class NmeaVerdictTable : public ::testing::TestWithParam<VerdictCase> {};
 
@@ -53,51 +55,78 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         VerdictCase{"good_rmc", kRmc, NmeaVerdict::parsed, ""},
         VerdictCase{"good_gga_gn",
-                    nmea_with_checksum("GNGGA,092750.000,5321.6802,N,00630.3372,W,1,8,1.03,61.7,M,55.2,M,,"),
+                    nmea_with_checksum(
+                        "GNGGA,092750.000,5321.6802,N,00630.3372,W,1,8,1.03,61.7,M,55.2,M,,"),
                     NmeaVerdict::parsed, ""},
         VerdictCase{"good_vtg_ga", nmea_with_checksum("GAVTG,054.7,T,034.4,M,005.5,N,010.2,K,A"),
                     NmeaVerdict::parsed, ""},
         VerdictCase{"good_gsa_gb41", nmea_with_checksum("GBGSA,A,3,01,02,,,,,,,,,,,1.8,1.0,1.5,4"),
                     NmeaVerdict::parsed, ""},
-        VerdictCase{"good_gst_qz", nmea_with_checksum("QZGST,172814.0,0.006,0.023,0.020,273.6,0.023,0.020,0.031"),
+        VerdictCase{"good_gst_qz",
+                    nmea_with_checksum("QZGST,172814.0,0.006,0.023,0.020,273.6,0.023,0.020,0.031"),
                     NmeaVerdict::parsed, ""},
-        VerdictCase{"gsv_unsupported", nmea_with_checksum("GPGSV,1,1,00"), NmeaVerdict::unsupported, ""},
+        VerdictCase{"gsv_unsupported", nmea_with_checksum("GPGSV,1,1,00"), NmeaVerdict::unsupported,
+                    ""},
         VerdictCase{"proprietary", nmea_with_checksum("PUBX,00,1"), NmeaVerdict::unsupported, ""},
         VerdictCase{"wrong_checksum", kRmc.substr(0, kRmc.size() - 2) + "00",
                     NmeaVerdict::bad_checksum, "does not match"},
         VerdictCase{"checksum_not_hex", kRmc.substr(0, kRmc.size() - 2) + "G1",
                     NmeaVerdict::bad_checksum, "two hex digits"},
-        VerdictCase{"checksum_spliced", kRmc + "0,*4E", NmeaVerdict::bad_checksum, "two hex digits"},
+        VerdictCase{"checksum_spliced", kRmc + "0,*4E", NmeaVerdict::bad_checksum,
+                    "two hex digits"},
         VerdictCase{"truncated", kRmc.substr(0, 30), NmeaVerdict::no_checksum, "no '*hh'"},
         VerdictCase{"empty", "", NmeaVerdict::no_checksum, "starting with '$'"},
-        VerdictCase{"latitude_91",
-                    nmea_with_checksum("GPRMC,123519,A,9100.000,N,01131.000,E,022.4,084.4,230394,,,A"),
-                    NmeaVerdict::invalid, "RMC field 3 (latitude"},
-        VerdictCase{"hemisphere", nmea_with_checksum("GPGGA,123519,4807.038,X,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 2"},
-        VerdictCase{"time", nmea_with_checksum("GPGGA,25x519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 1 (time"},
-        VerdictCase{"time_nan", nmea_with_checksum("GPGGA,1235nan,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 1 (time"},
-        VerdictCase{"time_negative", nmea_with_checksum("GPGGA,-10000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 1 (time"},
-        VerdictCase{"time_minus_minutes", nmea_with_checksum("GPRMC,10-100,A,4807.038,N,01131.000,E,1.0,084.4,230394,,,A"),
-                    NmeaVerdict::invalid, "RMC field 1 (time"},
-        VerdictCase{"time_trailing", nmea_with_checksum("GPGGA,123519x,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 1 (time"},
-        VerdictCase{"latitude_nan", nmea_with_checksum("GPGGA,123519,48nan,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "GGA field 2 (latitude"},
-        VerdictCase{"longitude_inf", nmea_with_checksum("GPRMC,123519,A,4807.038,N,011inf,E,1.0,084.4,230394,,,A"),
+        VerdictCase{
+            "latitude_91",
+            nmea_with_checksum("GPRMC,123519,A,9100.000,N,01131.000,E,022.4,084.4,230394,,,A"),
+            NmeaVerdict::invalid, "RMC field 3 (latitude"},
+        VerdictCase{
+            "hemisphere",
+            nmea_with_checksum("GPGGA,123519,4807.038,X,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 2"},
+        VerdictCase{
+            "time",
+            nmea_with_checksum("GPGGA,25x519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{
+            "time_nan",
+            nmea_with_checksum("GPGGA,1235nan,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{
+            "time_negative",
+            nmea_with_checksum("GPGGA,-10000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{
+            "time_minus_minutes",
+            nmea_with_checksum("GPRMC,10-100,A,4807.038,N,01131.000,E,1.0,084.4,230394,,,A"),
+            NmeaVerdict::invalid, "RMC field 1 (time"},
+        VerdictCase{
+            "time_trailing",
+            nmea_with_checksum("GPGGA,123519x,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 1 (time"},
+        VerdictCase{
+            "latitude_nan",
+            nmea_with_checksum("GPGGA,123519,48nan,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "GGA field 2 (latitude"},
+        VerdictCase{"longitude_inf",
+                    nmea_with_checksum("GPRMC,123519,A,4807.038,N,011inf,E,1.0,084.4,230394,,,A"),
                     NmeaVerdict::invalid, "RMC field 5 (longitude"},
-        VerdictCase{"quality", nmea_with_checksum("GPGGA,123519,4807.038,N,01131.000,E,9,08,0.9,545.4,M,46.9,M,,"),
-                    NmeaVerdict::invalid, "fix quality"},
-        VerdictCase{"speed_text", nmea_with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,fast,084.4,230394,,,A"),
-                    NmeaVerdict::invalid, "RMC field 7 (speed"},
-        VerdictCase{"date", nmea_with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,1.0,084.4,320394,,,A"),
-                    NmeaVerdict::invalid, "date"},
-        VerdictCase{"gsa_fix", nmea_with_checksum("GPGSA,A,7,,,,,,,,,,,,,1,1,1"), NmeaVerdict::invalid,
-                    "fix type"},
-        VerdictCase{"gst_sigma", nmea_with_checksum("GPGST,172814.0,0.006,0.023,0.020,273.6,-1,0.020,0.031"),
+        VerdictCase{
+            "quality",
+            nmea_with_checksum("GPGGA,123519,4807.038,N,01131.000,E,9,08,0.9,545.4,M,46.9,M,,"),
+            NmeaVerdict::invalid, "fix quality"},
+        VerdictCase{
+            "speed_text",
+            nmea_with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,fast,084.4,230394,,,A"),
+            NmeaVerdict::invalid, "RMC field 7 (speed"},
+        VerdictCase{
+            "date",
+            nmea_with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,1.0,084.4,320394,,,A"),
+            NmeaVerdict::invalid, "date"},
+        VerdictCase{"gsa_fix", nmea_with_checksum("GPGSA,A,7,,,,,,,,,,,,,1,1,1"),
+                    NmeaVerdict::invalid, "fix type"},
+        VerdictCase{"gst_sigma",
+                    nmea_with_checksum("GPGST,172814.0,0.006,0.023,0.020,273.6,-1,0.020,0.031"),
                     NmeaVerdict::invalid, "latitude sigma"}),
     [](const ::testing::TestParamInfo<VerdictCase>& i) { return std::string(i.param.name); });
 
@@ -156,18 +185,24 @@ TEST(NmeaSplitter, OverlongRunIsCutAndResyncs) {
 
 TEST(NmeaFuzz, RandomMutationsNeverCrashAndAreAllCounted) {
   std::mt19937 rng(1234);
-  const std::string base = kRmc + "\r\n" +
-                           nmea_with_checksum("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,") +
-                           "\r\n";
+  const std::string base =
+      kRmc + "\r\n" +
+      nmea_with_checksum("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,") + "\r\n";
   for (int trial = 0; trial < 2000; ++trial) {
     std::string s = base;
     const int edits = 1 + static_cast<int>(rng() % 6);
     for (int e = 0; e < edits; ++e) {
       const std::size_t at = rng() % s.size();
       switch (rng() % 3) {
-        case 0: s[at] = static_cast<char>(rng() % 256); break;
-        case 1: s.erase(at, 1 + rng() % 5); break;
-        default: s.insert(at, 1, static_cast<char>("$*,\r\n0A"[rng() % 7])); break;
+        case 0:
+          s[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          s.erase(at, 1 + rng() % 5);
+          break;
+        default:
+          s.insert(at, 1, static_cast<char>("$*,\r\n0A"[rng() % 7]));
+          break;
       }
       if (s.empty()) s = "$";
     }
@@ -201,7 +236,8 @@ std::vector<std::string> split_fields(const std::string& body) {
 }
 
 // A field that is present parses to a value in its range; an empty one stays unset.
-void expect_field(const std::string& text, double value, double lo, double hi, const std::string& s) {
+void expect_field(const std::string& text, double value, double lo, double hi,
+                  const std::string& s) {
   if (text.empty()) {
     EXPECT_TRUE(std::isnan(value)) << s;
   } else {
@@ -218,9 +254,11 @@ TEST(NmeaFuzz, FieldMutationsParseToFiniteInRangeValuesOrAreInvalid) {
       "GPGST,172814.0,0.006,0.023,0.020,273.6,0.023,0.020,0.031",
       "GPVTG,054.7,T,034.4,M,005.5,N,010.2,K,A",
   };
-  const char* tokens[] = {"nan", "inf", "-inf", "NaN", "1e999", "-1", "-0", "+5", "", "0x1F",
-                          "12nan", "48nan", "1235nan", "-10000", "10-100", "235960", "4860.000",
-                          "9000.000", "18000.001", "1.5e3", " 7", "7 ", "..", "-", "999999999"};
+  const char* tokens[] = {"nan",    "inf",      "-inf",     "NaN",       "1e999",
+                          "-1",     "-0",       "+5",       "",          "0x1F",
+                          "12nan",  "48nan",    "1235nan",  "-10000",    "10-100",
+                          "235960", "4860.000", "9000.000", "18000.001", "1.5e3",
+                          " 7",     "7 ",       "..",       "-",         "999999999"};
   NmeaCounts counts;
   for (int trial = 0; trial < 4000; ++trial) {
     std::vector<std::string> f = split_fields(bases[rng() % bases.size()]);
@@ -241,9 +279,9 @@ TEST(NmeaFuzz, FieldMutationsParseToFiniteInRangeValuesOrAreInvalid) {
     ASSERT_NE(p.verdict, NmeaVerdict::bad_checksum) << s;
     if (p.verdict != NmeaVerdict::parsed) continue;
     const NmeaRecord& r = p.record;
-    for (const double v : {r.time_of_day_s, r.lat_deg, r.lon_deg, r.alt_msl_m, r.geoid_sep_m,
-                           r.speed_mps, r.course_deg, r.hdop, r.pdop, r.vdop, r.sigma_lat_m,
-                           r.sigma_lon_m, r.sigma_alt_m})
+    for (const double v :
+         {r.time_of_day_s, r.lat_deg, r.lon_deg, r.alt_msl_m, r.geoid_sep_m, r.speed_mps,
+          r.course_deg, r.hdop, r.pdop, r.vdop, r.sigma_lat_m, r.sigma_lon_m, r.sigma_alt_m})
       EXPECT_FALSE(std::isinf(v)) << s;
     const bool has_time = r.type != NmeaType::vtg;
     if (has_time) expect_field(f[1], r.time_of_day_s, 0.0, 86401.0, s);

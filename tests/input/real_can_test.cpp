@@ -63,7 +63,8 @@ TEST(RealCan, HondaSpeedsAgree) {
   VehicleSample s;
   for (const auto& e : log->frames) {
     if (e.frame.id == engine->id) {
-      const std::optional<double> kph = decode_signal(*engine, *xmission, e.frame.data.data(), e.frame.len);
+      const std::optional<double> kph =
+          decode_signal(*engine, *xmission, e.frame.data.data(), e.frame.len);
       if (kph) {
         xm.emplace_back(e.time_s, *kph / 3.6);
       } else {
@@ -73,10 +74,10 @@ TEST(RealCan, HondaSpeedsAgree) {
     }
     if (!codec->decode(e.frame, s)) continue;
     if (s.has(VehicleSignal::wheel_speed_fl))
-      wheels.emplace_back(e.time_s, 0.25 * (s.get(VehicleSignal::wheel_speed_fl) +
-                                            s.get(VehicleSignal::wheel_speed_fr) +
-                                            s.get(VehicleSignal::wheel_speed_rl) +
-                                            s.get(VehicleSignal::wheel_speed_rr)));
+      wheels.emplace_back(
+          e.time_s,
+          0.25 * (s.get(VehicleSignal::wheel_speed_fl) + s.get(VehicleSignal::wheel_speed_fr) +
+                  s.get(VehicleSignal::wheel_speed_rl) + s.get(VehicleSignal::wheel_speed_rr)));
     if (s.has(VehicleSignal::speed)) car.emplace_back(e.time_s, s.get(VehicleSignal::speed));
   }
   auto at = [](const Series& series, double t) {
@@ -98,14 +99,15 @@ TEST(RealCan, HondaSpeedsAgree) {
     sum_xm += x;
     ++moving;
   }
-  EXPECT_GT(moving, 50);                        // it moved, for a while
-  EXPECT_NEAR(max_speed * 3.6, 9.0, 3.0);       // "a slow drive, to about 9 km/h"
+  EXPECT_GT(moving, 50);                   // it moved, for a while
+  EXPECT_NEAR(max_speed * 3.6, 9.0, 3.0);  // "a slow drive, to about 9 km/h"
   EXPECT_NEAR(sum_wheels / sum_car, 1.0, 0.05);
   EXPECT_NEAR(sum_xm / sum_car, 1.0, 0.05);
   EXPECT_EQ(codec->counts().out_of_range, 0u);
   EXPECT_EQ(xm_undecoded, 0);
-  std::printf("Honda: %d moving CAR_SPEED samples, wheels/CAR_SPEED %.3f, XMISSION/CAR_SPEED %.3f\n",
-              moving, sum_wheels / sum_car, sum_xm / sum_car);
+  std::printf(
+      "Honda: %d moving CAR_SPEED samples, wheels/CAR_SPEED %.3f, XMISSION/CAR_SPEED %.3f\n",
+      moving, sum_wheels / sum_car, sum_xm / sum_car);
 }
 
 TEST(RealCan, CamaroYawSteeringInRangeAndGearUnknown) {
@@ -147,11 +149,11 @@ TEST(RealCan, CamaroYawSteeringInRangeAndGearUnknown) {
   }
   EXPECT_EQ(codec->counts().out_of_range, 0u);  // everything within the DBC's ranges
   EXPECT_GT(yaws, 100);
-  EXPECT_LT(yaw_abs_max, 0.1);                    // stationary: no yaw to speak of
-  EXPECT_NEAR(steer_min, -90.0, 15.0);            // swept -90..+190 deg
+  EXPECT_LT(yaw_abs_max, 0.1);          // stationary: no yaw to speak of
+  EXPECT_NEAR(steer_min, -90.0, 15.0);  // swept -90..+190 deg
   EXPECT_NEAR(steer_max, 190.0, 15.0);
   EXPECT_GT(gears, 100);
-  EXPECT_EQ(unknown, gears);                      // PRNDL2 = 15: not in the table
+  EXPECT_EQ(unknown, gears);  // PRNDL2 = 15: not in the table
   EXPECT_EQ(raw_gear, 15);
   std::printf("Camaro: steering %.1f..%.1f deg, |yaw| <= %.4f rad/s, gear raw %lld -> unknown\n",
               steer_min, steer_max, yaw_abs_max, static_cast<long long>(raw_gear));

@@ -22,7 +22,7 @@ TEST(RouteFile, RealGpxTrackNearFrascati) {
   EXPECT_GT(r->points.front().alt_m, 300.0);  // <ele>
   const LocalFrame frame(r->points.front());
   const RoutePolyline line = to_enu_polyline(*r, frame);
-  EXPECT_NEAR(line.length_m(), 10500.0, 600.0);  // "10.5 km"
+  EXPECT_NEAR(line.length_m(), 10500.0, 600.0);      // "10.5 km"
   EXPECT_LT(line.pos_enu.size(), r->points.size());  // stationary repeats dropped
   EXPECT_NEAR(line.pos_enu.front().x, 0.0, 1e-6);
 }
@@ -82,7 +82,9 @@ struct BadRoute {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const BadRoute& c, std::ostream* os) { *os << c.text; }
+void PrintTo(const BadRoute& c, std::ostream* os) {
+  *os << c.text;
+}
 
 class RouteFileBad : public ::testing::TestWithParam<BadRoute> {};
 
@@ -95,22 +97,20 @@ TEST_P(RouteFileBad, SaysWhatWasExpected) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, RouteFileBad,
-    ::testing::Values(BadRoute{"<gpx><wpt lat=\"1\" lon=\"2\"/></gpx>", true, "found 0"},
-                      BadRoute{"<gpx><rte><rtept lat=\"1\" lon=\"2\"/></rte></gpx>", true, "at least 2"},
-                      BadRoute{"<gpx><!-- never closed", true, "bad:1: unterminated comment"},
-                      BadRoute{"<gpx\n<trk", true, "unterminated tag"},
-                      BadRoute{"{nope", false, "not a JSON object"},
-                      BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false, "expected a LineString"},
-                      BadRoute{R"({"type": "FeatureCollection", "features": []})", false,
-                               "no LineString"},
-                      BadRoute{R"({"type": 1, "coordinates": [[1, 2], [3, 4]]})", false,
-                               "expected a LineString or MultiLineString with 'coordinates', got ''"},
-                      BadRoute{R"({"type": "Feature", "geometry": {"type": ["LineString"]}})", false,
-                               "got ''"},
-                      BadRoute{R"({"type": "FeatureCollection", "features": [{"geometry": {"type": 7}}]})",
-                               false, "no LineString"},
-                      BadRoute{R"({"type": "LineString", "coordinates": [[1, 2]]})", false,
-                               "at least 2 valid"}));
+    ::testing::Values(
+        BadRoute{"<gpx><wpt lat=\"1\" lon=\"2\"/></gpx>", true, "found 0"},
+        BadRoute{"<gpx><rte><rtept lat=\"1\" lon=\"2\"/></rte></gpx>", true, "at least 2"},
+        BadRoute{"<gpx><!-- never closed", true, "bad:1: unterminated comment"},
+        BadRoute{"<gpx\n<trk", true, "unterminated tag"},
+        BadRoute{"{nope", false, "not a JSON object"},
+        BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false, "expected a LineString"},
+        BadRoute{R"({"type": "FeatureCollection", "features": []})", false, "no LineString"},
+        BadRoute{R"({"type": 1, "coordinates": [[1, 2], [3, 4]]})", false,
+                 "expected a LineString or MultiLineString with 'coordinates', got ''"},
+        BadRoute{R"({"type": "Feature", "geometry": {"type": ["LineString"]}})", false, "got ''"},
+        BadRoute{R"({"type": "FeatureCollection", "features": [{"geometry": {"type": 7}}]})", false,
+                 "no LineString"},
+        BadRoute{R"({"type": "LineString", "coordinates": [[1, 2]]})", false, "at least 2 valid"}));
 
 TEST(RouteFile, MissingFileAndUnknownKind) {
   Result<Route> r = load_route("/nonexistent/route.gpx");

@@ -43,7 +43,8 @@ TEST(VehicleProfile, ParsesAndRoundTripsThroughJson) {
 TEST(VehicleCodec, DecodesToSiAndEncodesBack) {
   Result<DbcDatabase> dbc = DbcDatabase::parse(kDbc, "v.dbc");
   ASSERT_TRUE(dbc.ok());
-  Result<VehicleCodec> codec = VehicleCodec::create(*parse_vehicle_profile(kProfile, "v.json"), *dbc);
+  Result<VehicleCodec> codec =
+      VehicleCodec::create(*parse_vehicle_profile(kProfile, "v.json"), *dbc);
   ASSERT_TRUE(codec.ok()) << codec.error().message;
   CanFrame f;
   f.id = codec->message_of(VehicleSignal::speed)->id;
@@ -68,7 +69,8 @@ TEST(VehicleCodec, DecodesToSiAndEncodesBack) {
 
 TEST(VehicleCodec, OutOfRangeValuesAreDroppedAndCounted) {
   Result<DbcDatabase> dbc = DbcDatabase::parse(kDbc, "v.dbc");
-  Result<VehicleCodec> codec = VehicleCodec::create(*parse_vehicle_profile(kProfile, "v.json"), *dbc);
+  Result<VehicleCodec> codec =
+      VehicleCodec::create(*parse_vehicle_profile(kProfile, "v.json"), *dbc);
   ASSERT_TRUE(codec.ok());
   CanFrame f;
   f.id = 256;
@@ -87,7 +89,9 @@ struct BadProfile {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const BadProfile& c, std::ostream* os) { *os << c.json; }
+void PrintTo(const BadProfile& c, std::ostream* os) {
+  *os << c.json;
+}
 
 class VehicleProfileBad : public ::testing::TestWithParam<BadProfile> {};
 
@@ -108,23 +112,25 @@ TEST_P(VehicleProfileBad, SaysWhichKeyAndWhy) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, VehicleProfileBad,
     ::testing::Values(
-        BadProfile{"{", "v.json: not valid JSON"},
-        BadProfile{"[]", "expected a JSON object"},
+        BadProfile{"{", "v.json: not valid JSON"}, BadProfile{"[]", "expected a JSON object"},
         BadProfile{"{}", "expected an object 'signals'"},
         BadProfile{R"({"signals": {"speeed": {"message": "DYN", "signal": "SPEED"}}})",
                    "signals.speeed: unknown vehicle signal"},
         BadProfile{R"({"signals": {"speed": {"message": "DYN"}}})", "signals.speed: expected {"},
-        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "unit": "furlong"}}})",
-                   "signals.speed.unit"},
+        BadProfile{
+            R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "unit": "furlong"}}})",
+            "signals.speed.unit"},
         BadProfile{R"({"wheelbase_m": 100, "signals": {}})", "'wheelbase_m' = 100"},
         BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": 0}}})",
                    "signals.speed.scale: expected a non-zero number"},
-        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": -1e-12}}})",
-                   "signals.speed.scale: expected a non-zero number"},
+        BadProfile{
+            R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": -1e-12}}})",
+            "signals.speed.scale: expected a non-zero number"},
         BadProfile{R"({"yaw_source": "steering", "signals": {}})", "needs its signal"},
         BadProfile{R"({"yaw_source": "magic", "signals": {}})", "yaw_source: expected"},
-        BadProfile{R"({"signals": {"gear": {"message": "DYN", "signal": "GEAR", "values": {"P": "parked"}}}})",
-                   "values.P: expected"},
+        BadProfile{
+            R"({"signals": {"gear": {"message": "DYN", "signal": "GEAR", "values": {"P": "parked"}}}})",
+            "values.P: expected"},
         BadProfile{R"({"signals": {"speed": {"message": "NOPE", "signal": "SPEED"}}})",
                    "signals.speed: message 'NOPE' is not in the DBC"},
         BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "NOPE"}}})",

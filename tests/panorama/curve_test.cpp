@@ -11,7 +11,8 @@
 namespace berann::panorama {
 namespace {
 
-const std::vector<glm::dvec2> kDegressive = {{0, 0}, {0.3, 0}, {0.6, 0.05}, {0.85, 0.2}, {1.0, 0.45}};
+const std::vector<glm::dvec2> kDegressive = {
+    {0, 0}, {0.3, 0}, {0.6, 0.05}, {0.85, 0.2}, {1.0, 0.45}};
 
 TEST(BSpline, ClampedEndsAndStartTangent) {
   BSpline s(kDegressive);
@@ -36,7 +37,9 @@ TEST(ArcLengthCurve, PreservesArcLengthAndShape) {
   // Brute force: the spline's arc length by a fine polyline, then the point at half length.
   const int n = 200000;
   std::vector<double> cum(n + 1, 0.0);
-  for (int i = 0; i < n; ++i) cum[i + 1] = cum[i] + glm::length(spline.point(double(i + 1) / n) - spline.point(double(i) / n));
+  for (int i = 0; i < n; ++i)
+    cum[i + 1] =
+        cum[i] + glm::length(spline.point(double(i + 1) / n) - spline.point(double(i) / n));
   const double scale = length / cum[n];
   for (double frac : {0.25, 0.5, 0.9}) {
     const auto it = std::lower_bound(cum.begin(), cum.end(), frac * cum[n]);
@@ -47,7 +50,8 @@ TEST(ArcLengthCurve, PreservesArcLengthAndShape) {
   }
   // Chords of a fine walk along arc length add up to the length (the sheet does not stretch).
   double walked = 0.0;
-  for (int i = 0; i < 10000; ++i) walked += glm::length(c.point((i + 1) * length / 10000) - c.point(i * length / 10000));
+  for (int i = 0; i < 10000; ++i)
+    walked += glm::length(c.point((i + 1) * length / 10000) - c.point(i * length / 10000));
   EXPECT_NEAR(walked, length, 1e-6 * length);
   // Starts at the origin, tangent to the ground; normal is the tangent turned left.
   EXPECT_NEAR(glm::length(c.point(0.0)), 0.0, 1e-12);
@@ -79,7 +83,8 @@ TEST(ArcLengthCurve, DegenerateControlPointsAreDefined) {
     ArcLengthCurve c(BSpline(tc.points), 500.0);
     for (double a = -10.0; a <= 520.0; a += 7.0) {
       const glm::dvec2 p = c.point(a), n = c.normal(a);
-      ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(n.x) && std::isfinite(n.y))
+      ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(n.x) &&
+                  std::isfinite(n.y))
           << tc.name << " a=" << a;
     }
     if (tc.straight) {
@@ -98,7 +103,8 @@ TEST(CurveLut, ErrorShrinksWithResolutionAndNodesAreExact) {
     const auto lut = build_curve_lut(c, texels);
     ASSERT_EQ(lut.size(), std::size_t(texels));
     double worst = 0.0;
-    for (double a = 0.0; a <= 750.0; a += 0.37) worst = std::max(worst, glm::length(sample_lut(lut, 750.0, a).point - c.point(a)));
+    for (double a = 0.0; a <= 750.0; a += 0.37)
+      worst = std::max(worst, glm::length(sample_lut(lut, 750.0, a).point - c.point(a)));
     EXPECT_LT(worst, previous) << texels;
     previous = worst;
     const double node = 750.0 * 1 / (texels - 1);
@@ -107,7 +113,8 @@ TEST(CurveLut, ErrorShrinksWithResolutionAndNodesAreExact) {
   EXPECT_LT(previous, 0.05);  // 256 texels over 750 m: centimetres
   const auto arcs = build_arc_pieces(c);
   double worst = 0.0;
-  for (double a = 0.0; a <= 750.0; a += 0.37) worst = std::max(worst, glm::length(sample_arcs(arcs, 750.0, a).point - c.point(a)));
+  for (double a = 0.0; a <= 750.0; a += 0.37)
+    worst = std::max(worst, glm::length(sample_arcs(arcs, 750.0, a).point - c.point(a)));
   EXPECT_LT(worst, 0.5);
 }
 

@@ -26,7 +26,9 @@ glm::dvec3 ahead(const BendFrame& f, double d, double l, double h) {
   return {xy.x, xy.y, h};
 }
 
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 TEST(Deformation, IdentityBeforeStartAndBehindCamera) {
   for (const PanoramaConfig& cfg : {degressive(), progressive()}) {
@@ -37,7 +39,9 @@ TEST(Deformation, IdentityBeforeStartAndBehindCamera) {
       for (double h : {0.0, 25.0, -3.0}) {
         const glm::dvec3 p = ahead(f, d, 17.0, h);
         EXPECT_NEAR(glm::length(def.point(p) - p), 0.0, 1e-9) << "d=" << d;
-        EXPECT_NEAR(glm::length(def.normal(p, {0.3, 0.1, 0.9}) - glm::normalize(glm::dvec3(0.3, 0.1, 0.9))), 0.0, 1e-12);
+        EXPECT_NEAR(
+            glm::length(def.normal(p, {0.3, 0.1, 0.9}) - glm::normalize(glm::dvec3(0.3, 0.1, 0.9))),
+            0.0, 1e-12);
       }
     }
   }
@@ -53,14 +57,17 @@ TEST(Deformation, ContinuousInPositionAndSlopeAtStartAndEnd) {
       const double eps = 1e-4;
       for (double h : {0.0, 40.0}) {
         const glm::dvec2 below = def.bend_plane(at - eps, h), above = def.bend_plane(at + eps, h);
-        EXPECT_NEAR(glm::length(below - above), 0.0, 3e-4) << "C0 at " << at;  // |dP/dd| <= 1 + h*kappa
+        EXPECT_NEAR(glm::length(below - above), 0.0, 3e-4)
+            << "C0 at " << at;  // |dP/dd| <= 1 + h*kappa
         const glm::dvec3 n_below = def.normal(ahead(def.frame(), at - eps, 0, h), {0, 0, 1});
         const glm::dvec3 n_above = def.normal(ahead(def.frame(), at + eps, 0, h), {0, 0, 1});
         EXPECT_NEAR(glm::length(n_below - n_above), 0.0, 1e-3) << "normal C0 at " << at;
       }
       const double step = 0.05;
-      const glm::dvec2 slope_below = (def.bend_plane(at - eps, 0.0) - def.bend_plane(at - eps - step, 0.0)) / step;
-      const glm::dvec2 slope_above = (def.bend_plane(at + eps + step, 0.0) - def.bend_plane(at + eps, 0.0)) / step;
+      const glm::dvec2 slope_below =
+          (def.bend_plane(at - eps, 0.0) - def.bend_plane(at - eps - step, 0.0)) / step;
+      const glm::dvec2 slope_above =
+          (def.bend_plane(at + eps + step, 0.0) - def.bend_plane(at + eps, 0.0)) / step;
       EXPECT_NEAR(glm::length(slope_below - slope_above), 0.0, 1e-3) << "C1 at " << at;
       EXPECT_NEAR(glm::length(slope_below), 1.0, 1e-3);  // unit speed: the sheet does not stretch
     }
@@ -162,8 +169,9 @@ TEST(Deformation, BentBoundsContainEveryBentPoint) {
       for (int k = 0; k < 200; ++k) {
         const glm::dvec3 p = lo + glm::dvec3(u01(rng), u01(rng), u01(rng)) * size;
         const glm::dvec3 q = def.point(p);
-        ASSERT_TRUE(q.x >= bent.min.x - 1e-9 && q.x <= bent.max.x + 1e-9 && q.y >= bent.min.y - 1e-9 &&
-                    q.y <= bent.max.y + 1e-9 && q.z >= bent.min.z - 1e-9 && q.z <= bent.max.z + 1e-9)
+        ASSERT_TRUE(q.x >= bent.min.x - 1e-9 && q.x <= bent.max.x + 1e-9 &&
+                    q.y >= bent.min.y - 1e-9 && q.y <= bent.max.y + 1e-9 &&
+                    q.z >= bent.min.z - 1e-9 && q.z <= bent.max.z + 1e-9)
             << "box " << box_i << " point " << k;
       }
     }

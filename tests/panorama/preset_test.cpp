@@ -11,7 +11,9 @@
 namespace berann::panorama {
 namespace {
 
-std::string preset_path(const char* name) { return test::source_dir() + "/routes/presets/" + name; }
+std::string preset_path(const char* name) {
+  return test::source_dir() + "/routes/presets/" + name;
+}
 
 TEST(PresetSet, ShippedFilesLoad) {
   for (const char* name : {"degressive.json", "progressive.json", "view_angle_table.json"}) {
@@ -90,8 +92,10 @@ TEST(PresetSet, BadFilesNameFileFieldAndReason) {
        "presets[0].end_m: must be greater than start_m (40 <= 60)"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 60, "end_m": 60}]})",
        "presets[0].end_m: must be greater than start_m (60 <= 60)"},
-      {R"({"presets": [{"view_angle_deg": 10, "start_m": -5, "end_m": 60}]})", "presets[0].start_m: -5 must be >= 0"},
-      {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60}]})", "presets[0].curve: missing"},
+      {R"({"presets": [{"view_angle_deg": 10, "start_m": -5, "end_m": 60}]})",
+       "presets[0].start_m: -5 must be >= 0"},
+      {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60}]})",
+       "presets[0].curve: missing"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0]]}]})",
        "presets[0].curve: 1 points, expected 2 to 16"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1]]}]})",
@@ -99,7 +103,8 @@ TEST(PresetSet, BadFilesNameFileFieldAndReason) {
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[1,0],[2,0]]}]})",
        "presets[0].curve[0]: must be [0, 0]"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0.3]]}]})",
-       "presets[0].curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, got [1, 0.3]"},
+       "presets[0].curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, got [1, "
+       "0.3]"},
       {R"({"presets": [{"view_angle_deg": 30, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0]]},
                        {"view_angle_deg": 20, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0]]}]})",
        "presets[1].view_angle_deg: must increase (20 after 30)"},

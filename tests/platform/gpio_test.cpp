@@ -10,7 +10,9 @@ namespace {
 
 GpioConfig config() {
   GpioConfig c;
-  c.lines = {{GpioLine::day_night, 3, false}, {GpioLine::reverse, 5, true}, {GpioLine::view_button, 7, false}};
+  c.lines = {{GpioLine::day_night, 3, false},
+             {GpioLine::reverse, 5, true},
+             {GpioLine::view_button, 7, false}};
   c.debounce_s = 0.03;
   return c;
 }
@@ -18,11 +20,11 @@ GpioConfig config() {
 TEST(GpioEdgeMapper, DebouncedEdgesBecomeRoleEvents) {
   GpioEdgeMapper m(config());
   std::array<GpioEvent, 4> out{};
-  m.edge(7, 1.000, true);   // button press with contact bounce
+  m.edge(7, 1.000, true);  // button press with contact bounce
   m.edge(7, 1.004, false);
   m.edge(7, 1.008, true);
-  m.edge(5, 1.010, true);   // reverse engaged
-  m.edge(9, 1.010, true);   // a line we do not map: ignored
+  m.edge(5, 1.010, true);  // reverse engaged
+  m.edge(9, 1.010, true);  // a line we do not map: ignored
   EXPECT_EQ(m.poll(1.02, out), 0u);
   ASSERT_EQ(m.poll(1.05, out), 2u);
   EXPECT_EQ(out[0].line, GpioLine::reverse);
@@ -37,11 +39,11 @@ TEST(GpioEdgeMapper, EdgesAreTimedByTheKernelStampWhenItIsOnTheSteadyClock) {
   struct Case {
     double event_s, now_s, expected_s;
   };
-  for (const Case& c : {Case{100.00, 100.05, 100.00},           // read 50 ms late: the edge time
-                        Case{100.0, 100.0, 100.0},
-                        Case{1.7e9, 100.0, 100.0},              // CLOCK_REALTIME (old kernels)
-                        Case{10.0, 100.0, 100.0},               // older than a minute: not ours
-                        Case{100.5, 100.0, 100.0}}) {           // in the future: not ours
+  for (const Case& c :
+       {Case{100.00, 100.05, 100.00},                          // read 50 ms late: the edge time
+        Case{100.0, 100.0, 100.0}, Case{1.7e9, 100.0, 100.0},  // CLOCK_REALTIME (old kernels)
+        Case{10.0, 100.0, 100.0},                              // older than a minute: not ours
+        Case{100.5, 100.0, 100.0}}) {                          // in the future: not ours
     EXPECT_DOUBLE_EQ(gpio_edge_time_s(c.event_s, c.now_s), c.expected_s)
         << c.event_s << " read at " << c.now_s;
   }

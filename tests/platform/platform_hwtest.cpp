@@ -24,10 +24,10 @@ bool hw_required() {
   return v != nullptr && std::string(v) == "1";
 }
 
-#define BERANN_REQUIRE_HW_OR_SKIP(ok, what)                                          \
-  if (!(ok)) {                                                                        \
-    if (hw_required()) FAIL() << what << " (BERANN_REQUIRE_HW=1)";                    \
-    GTEST_SKIP() << what << "; set BERANN_REQUIRE_HW=1 to make this a failure";       \
+#define BERANN_REQUIRE_HW_OR_SKIP(ok, what)                                     \
+  if (!(ok)) {                                                                  \
+    if (hw_required()) FAIL() << what << " (BERANN_REQUIRE_HW=1)";              \
+    GTEST_SKIP() << what << "; set BERANN_REQUIRE_HW=1 to make this a failure"; \
   }
 
 TEST(HwSocketCan, Vcan0LoopbackWithFilter) {
@@ -66,7 +66,8 @@ TEST(HwGpio, Gpiochip0Opens) {
   GpioConfig c;
   c.lines = {{GpioLine::view_button, 0, false}};
   Result<std::unique_ptr<GpioInputs>> g = GpioInputs::open(c);
-  BERANN_REQUIRE_HW_OR_SKIP(g.ok(), "no GPIO chip: " + (g.ok() ? std::string() : g.error().message));
+  BERANN_REQUIRE_HW_OR_SKIP(g.ok(),
+                            "no GPIO chip: " + (g.ok() ? std::string() : g.error().message));
   std::array<GpioEvent, 4> out{};
   EXPECT_TRUE((*g)->read_events(out).ok());
 }

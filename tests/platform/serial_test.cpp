@@ -91,21 +91,25 @@ struct OpenCase {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const OpenCase& c, std::ostream* os) { *os << c.device << " at " << c.baud; }
+void PrintTo(const OpenCase& c, std::ostream* os) {
+  *os << c.device << " at " << c.baud;
+}
 
 class SerialPortOpen : public ::testing::TestWithParam<OpenCase> {};
 
 TEST_P(SerialPortOpen, ErrorsNameTheCallAndDevice) {
   Result<std::unique_ptr<SerialPort>> port = SerialPort::open(GetParam().device, GetParam().baud);
   ASSERT_FALSE(port.ok());
-  EXPECT_NE(port.error().message.find(GetParam().message_part), std::string::npos) << port.error().message;
+  EXPECT_NE(port.error().message.find(GetParam().message_part), std::string::npos)
+      << port.error().message;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, SerialPortOpen,
-    ::testing::Values(OpenCase{"/dev/nonexistent-gnss", 9600, "open(/dev/nonexistent-gnss): No such file"},
-                      OpenCase{"/dev/null", 12345, "baud 12345: expected 4800"},
-                      OpenCase{"/dev/null", 9600, "tcgetattr(/dev/null)"}));
+INSTANTIATE_TEST_SUITE_P(Cases, SerialPortOpen,
+                         ::testing::Values(OpenCase{"/dev/nonexistent-gnss", 9600,
+                                                    "open(/dev/nonexistent-gnss): No such file"},
+                                           OpenCase{"/dev/null", 12345,
+                                                    "baud 12345: expected 4800"},
+                                           OpenCase{"/dev/null", 9600, "tcgetattr(/dev/null)"}));
 
 }  // namespace
 }  // namespace berann

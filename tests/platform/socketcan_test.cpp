@@ -107,7 +107,9 @@ TEST(SocketCan, OpenNamesTheInterfaceOnFailure) {
   ASSERT_FALSE(s.ok());
   // socket() itself may be refused in a container; otherwise the ioctl names the interface.
   const std::string& m = s.error().message;
-  EXPECT_TRUE(m.find("nosuchcan9") != std::string::npos || m.find("socket(PF_CAN") != std::string::npos) << m;
+  EXPECT_TRUE(m.find("nosuchcan9") != std::string::npos ||
+              m.find("socket(PF_CAN") != std::string::npos)
+      << m;
   EXPECT_FALSE(SocketCanSource::open("a_name_longer_than_ifnamsiz").ok());
 }
 

@@ -109,13 +109,15 @@ struct FilterCase {
   std::vector<sim::Outage> outages;
   YawSource yaw;
   bool use_can;
-  double max_rms_m;           // bound on the filtered position RMS
-  double max_heading_deg;     // bound on the heading RMS above 3 m/s
-  double max_drift_pct;       // bound on the outage drift, % of distance driven in it
+  double max_rms_m;        // bound on the filtered position RMS
+  double max_heading_deg;  // bound on the heading RMS above 3 m/s
+  double max_drift_pct;    // bound on the outage drift, % of distance driven in it
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const FilterCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const FilterCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class SimulatedDrive : public ::testing::TestWithParam<FilterCase> {};
 
@@ -143,11 +145,12 @@ TEST_P(SimulatedDrive, ErrorAgainstTruthWithinBounds) {
   ASSERT_TRUE(replay.ok()) << replay.error().message;
   const sim::DriveErrors e = sim::evaluate(*replay);
   const PoseFilterCounts& fcnt = replay->session().filter().counts();
-  std::printf("%s: rms %.2f m, p95 %.2f m, max %.2f m, heading rms %.2f deg, outage drift %.2f m "
-              "(%.2f %%), gated %llu of %d multipath\n",
-              fc.name, e.pos_rms_m, e.pos_p95_m, e.pos_max_m, e.heading_rms_deg, e.outage_drift_m,
-              e.outage_drift_pct, static_cast<unsigned long long>(fcnt.fixes_gated),
-              drive.multipath_epochs);
+  std::printf(
+      "%s: rms %.2f m, p95 %.2f m, max %.2f m, heading rms %.2f deg, outage drift %.2f m "
+      "(%.2f %%), gated %llu of %d multipath\n",
+      fc.name, e.pos_rms_m, e.pos_p95_m, e.pos_max_m, e.heading_rms_deg, e.outage_drift_m,
+      e.outage_drift_pct, static_cast<unsigned long long>(fcnt.fixes_gated),
+      drive.multipath_epochs);
   EXPECT_GT(e.samples, 1000);
   EXPECT_LT(e.pos_rms_m, fc.max_rms_m);
   EXPECT_LT(e.heading_rms_deg, fc.max_heading_deg);
@@ -179,7 +182,8 @@ INSTANTIATE_TEST_SUITE_P(
         FilterCase{"yaw_rate_1hz", 1, 2.0, 2.0, {}, YawSource::yaw_rate, true, 2.5, 4.0, 0},
         FilterCase{"steering_10hz", 10, 2.0, 2.0, {}, YawSource::steering, true, 2.5, 4.0, 0},
         FilterCase{"wheels_5hz", 5, 2.0, 2.0, {}, YawSource::wheel_speeds, true, 2.5, 4.0, 0},
-        FilterCase{"outage_30s", 5, 2.0, 0.0, {{60.0, 30.0}}, YawSource::yaw_rate, true, 3.0, 4.0, 5.0},
+        FilterCase{
+            "outage_30s", 5, 2.0, 0.0, {{60.0, 30.0}}, YawSource::yaw_rate, true, 3.0, 4.0, 5.0},
         FilterCase{"gnss_only_5hz", 5, 2.0, 0.0, {}, YawSource::yaw_rate, false, 3.5, 15.0, 0}),
     [](const ::testing::TestParamInfo<FilterCase>& i) { return std::string(i.param.name); });
 
@@ -189,9 +193,10 @@ TEST(DriveSynth, AngleFieldsRoundBeforeSplittingDegreesAndMinutes) {
     int digits;
     const char* expected;
   };
-  for (const Case& c : {Case{48.9999999999, 2, "4900.000000,N"}, Case{-7.99999999999, 3, "00800.000000,W"},
-                        Case{43.5, 2, "4330.000000,N"}, Case{-0.0000001, 2, "0000.000006,S"},
-                        Case{11.516666666, 3, "01131.000000,E"}}) {
+  for (const Case& c :
+       {Case{48.9999999999, 2, "4900.000000,N"}, Case{-7.99999999999, 3, "00800.000000,W"},
+        Case{43.5, 2, "4330.000000,N"}, Case{-0.0000001, 2, "0000.000006,S"},
+        Case{11.516666666, 3, "01131.000000,E"}}) {
     const std::string f = sim::nmea_angle_field(c.deg, c.digits, c.digits == 2 ? 'N' : 'E',
                                                 c.digits == 2 ? 'S' : 'W');
     EXPECT_EQ(f, c.expected) << c.deg;
@@ -217,7 +222,8 @@ TEST(DriveReplay, ANaNCandumpLineIsCountedAndTheReplayEnds) {
   EXPECT_EQ(replay->info().candump_bad_lines, 2u);
   const double steps_needed = (replay->end_time_s() - replay->start_time_s()) / 0.5 + 2.0;
   int steps = 0;
-  for (double t = replay->start_time_s(); replay->step_until(t) && steps < 100000; t += 0.5) ++steps;
+  for (double t = replay->start_time_s(); replay->step_until(t) && steps < 100000; t += 0.5)
+    ++steps;
   EXPECT_LE(steps, steps_needed);  // it ended (a NaN time never compared as due)
   EXPECT_TRUE(std::isfinite(replay->end_time_s()));
 }
@@ -239,7 +245,8 @@ TEST(DriveReplay, BadProfileNamesTheKey) {
                   .ok());
   Result<DriveReplay> r = DriveReplay::open(dir.root());
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("signals.speed: message 'NOPE' is not in the DBC"), std::string::npos)
+  EXPECT_NE(r.error().message.find("signals.speed: message 'NOPE' is not in the DBC"),
+            std::string::npos)
       << r.error().message;
 }
 

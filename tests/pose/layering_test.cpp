@@ -12,9 +12,9 @@ namespace berann {
 namespace {
 
 TEST(Layering, RuntimePoseAndInputIncludeNoPlatformHeader) {
-  const char* forbidden[] = {"linux/can", "sys/socket.h", "net/if.h", "termios.h", "gpiod.h",
-                             "EGL/",      "wayland",      "gbm.h",    "osmium",    "citygml",
-                             "proj.h",    "draco/compression/encode"};
+  const char* forbidden[] = {"linux/can", "sys/socket.h", "net/if.h", "termios.h",
+                             "gpiod.h",   "EGL/",         "wayland",  "gbm.h",
+                             "osmium",    "citygml",      "proj.h",   "draco/compression/encode"};
   const std::filesystem::path root = std::filesystem::path(test::source_dir()) / "runtime";
   int files = 0;
   for (const char* dir : {"input", "pose", "geo"}) {

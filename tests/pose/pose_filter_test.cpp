@@ -137,7 +137,9 @@ struct AbsurdCase {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const AbsurdCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const AbsurdCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class PoseFilterAbsurd : public ::testing::TestWithParam<AbsurdCase> {};
 
@@ -150,7 +152,8 @@ TEST_P(PoseFilterAbsurd, NaNAndAbsurdValuesAreRejectedAndCounted) {
   (void)s.f.gnss(10.04, c.fix, 2.0, c.fix_speed, kPi / 2.0);
   EXPECT_GE(s.f.counts().absurd, 1u);
   const FilterState st = s.f.state();
-  EXPECT_TRUE(std::isfinite(st.pos_enu.x) && std::isfinite(st.heading_rad) && std::isfinite(st.speed_mps));
+  EXPECT_TRUE(std::isfinite(st.pos_enu.x) && std::isfinite(st.heading_rad) &&
+              std::isfinite(st.speed_mps));
   EXPECT_NEAR(st.speed_mps, before.speed_mps, 0.5);
   EXPECT_NEAR(st.pos_enu.y, 0.0, 2.0);
 }

@@ -28,8 +28,8 @@ constexpr std::uint64_t kColdbootClockJumps = 4;
 TEST(PoseSession, NmeaBytesInAnySplitGiveTheSamePose) {
   sim::SimConfig c;
   c.multipath_per_min = 0.0;
-  Result<sim::SimDrive> drive = sim::synthesize_drive(
-      Route{"r", {{43.7384, 7.4246, 0.0}, {43.7384, 7.4346, 0.0}}, 0, {}}, c);
+  Result<sim::SimDrive> drive =
+      sim::synthesize_drive(Route{"r", {{43.7384, 7.4246, 0.0}, {43.7384, 7.4346, 0.0}}, 0, {}}, c);
   ASSERT_TRUE(drive.ok()) << drive.error().message;
   PoseSessionConfig config;
   config.origin = GeoPoint{43.7384, 7.4246, 0.0};
@@ -57,15 +57,17 @@ TEST(PoseSession, NmeaBytesInAnySplitGiveTheSamePose) {
 std::string rmc_east(int ss, double east_m) {
   char body[128];
   const double lon_min = 25.0 + east_m / (111320.0 * std::cos(43.75 * kPi / 180.0)) * 60.0;
-  std::snprintf(body, sizeof body, "GPRMC,1015%02d.00,A,4345.0000,N,007%07.4f,E,19.438,090.0,140526,,,A",
-                ss, lon_min);
+  std::snprintf(body, sizeof body,
+                "GPRMC,1015%02d.00,A,4345.0000,N,007%07.4f,E,19.438,090.0,140526,,,A", ss, lon_min);
   return nmea_with_checksum(body);
 }
 
 TEST(PoseSession, AFixIsStampedWithItsOwnEpochNotWithTheSentenceThatClosedIt) {
   PoseSession s(PoseSessionConfig{}, std::nullopt, std::nullopt);
   s.on_nmea_sentence(100.0, rmc_east(0, 0.0));
-  s.on_nmea_sentence(100.2, nmea_with_checksum("GPGGA,101500.00,4345.0000,N,00725.0000,E,1,08,0.9,50.0,M,48.0,M,,"));
+  s.on_nmea_sentence(
+      100.2,
+      nmea_with_checksum("GPGGA,101500.00,4345.0000,N,00725.0000,E,1,08,0.9,50.0,M,48.0,M,,"));
   EXPECT_EQ(s.counts().fixes, 0u);  // the first epoch closes only when the next begins
   s.on_nmea_sentence(101.0, rmc_east(1, 10.0));
   ASSERT_EQ(s.counts().fixes, 1u);
@@ -106,7 +108,8 @@ TEST(PoseSession, GpioEdgesSetNightReverseAndCountViewPresses) {
 TEST(PoseSession, CanErrorFramesAreCountedNotDecoded) {
   Result<DbcDatabase> dbc = DbcDatabase::parse(sim::sim_dbc_text(), "sim.dbc");
   ASSERT_TRUE(dbc.ok());
-  Result<VehicleCodec> codec = VehicleCodec::create(sim::sim_vehicle_profile(YawSource::yaw_rate), *dbc);
+  Result<VehicleCodec> codec =
+      VehicleCodec::create(sim::sim_vehicle_profile(YawSource::yaw_rate), *dbc);
   ASSERT_TRUE(codec.ok());
   PoseSession s(PoseSessionConfig{}, std::move(*codec), std::nullopt);
   CanFrame err;
@@ -161,7 +164,8 @@ struct FailingGpio final : GpioEventSource {
 TEST(InputPump, HandsEverythingWaitingToTheSession) {
   PoseSession s(PoseSessionConfig{}, std::nullopt, std::nullopt);
   MemoryBytes bytes;
-  bytes.data = nmea_with_checksum("GPRMC,101500.00,A,4345.000,N,00725.000,E,0.0,,140526,,,A") + "\r\n";
+  bytes.data =
+      nmea_with_checksum("GPRMC,101500.00,A,4345.000,N,00725.000,E,0.0,,140526,,,A") + "\r\n";
   Result<std::size_t> n = pump_nmea(bytes, s, 1.0);
   ASSERT_TRUE(n.ok());
   EXPECT_EQ(*n, bytes.data.size());
@@ -232,9 +236,9 @@ TEST(TimeNmeaLog, ClockJumpsAreReBasedAndCounted) {
   // then forward by years to 2030-01-01.
   const std::string log =
       nmea_with_checksum("GPRMC,000344.00,A,4808.9992,N,01135.0798,E,0.1,0.0,070419,,,A") + "\n" +
-      nmea_with_checksum("GPGGA,000344.00,4808.9992,N,01135.0798,E,1,04,1.4,460.0,M,46.2,M,,") + "\n" +
-      nmea_with_checksum("GPRMC,000345.00,A,4808.9992,N,01135.0798,E,0.1,0.0,070419,,,A") + "\n" +
-      nmea_with_checksum("GPRMC,235948.00,V,0000.0000,N,00000.0000,E,,,161206,,,N") + "\n" +
+      nmea_with_checksum("GPGGA,000344.00,4808.9992,N,01135.0798,E,1,04,1.4,460.0,M,46.2,M,,") +
+      "\n" + nmea_with_checksum("GPRMC,000345.00,A,4808.9992,N,01135.0798,E,0.1,0.0,070419,,,A") +
+      "\n" + nmea_with_checksum("GPRMC,235948.00,V,0000.0000,N,00000.0000,E,,,161206,,,N") + "\n" +
       nmea_with_checksum("GPGGA,235948.00,0000.0000,N,00000.0000,E,0,00,0.0,,M,,M,,") + "\n" +
       nmea_with_checksum("GPRMC,235949.00,V,0000.0000,N,00000.0000,E,,,161206,,,N") + "\n" +
       nmea_with_checksum("GPRMC,120000.00,V,0000.0000,N,00000.0000,E,,,010130,,,N") + "\n" +

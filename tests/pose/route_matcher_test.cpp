@@ -59,7 +59,9 @@ struct MatchCase {
 };
 
 // What gtest prints for a case (instead of its bytes).
-void PrintTo(const MatchCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const MatchCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class RouteMatcherEnter : public ::testing::TestWithParam<MatchCase> {};
 
@@ -68,14 +70,15 @@ TEST_P(RouteMatcherEnter, CorridorAndHeadingDecide) {
   EXPECT_EQ(m.update(GetParam().pos, GetParam().heading_rad, 10.0).matched, GetParam().matched);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, RouteMatcherEnter,
-    ::testing::Values(MatchCase{"on_road", {50, 1}, 0.0, true},
-                      MatchCase{"outside_corridor", {50, 20}, 0.0, false},
-                      MatchCase{"wrong_way", {50, 1}, kPi, false},
-                      MatchCase{"crossing", {50, 1}, kPi / 2.0, false},
-                      MatchCase{"second_leg", {201, 150}, kPi / 2.0, true}),
-    [](const ::testing::TestParamInfo<MatchCase>& i) { return std::string(i.param.name); });
+INSTANTIATE_TEST_SUITE_P(Cases, RouteMatcherEnter,
+                         ::testing::Values(MatchCase{"on_road", {50, 1}, 0.0, true},
+                                           MatchCase{"outside_corridor", {50, 20}, 0.0, false},
+                                           MatchCase{"wrong_way", {50, 1}, kPi, false},
+                                           MatchCase{"crossing", {50, 1}, kPi / 2.0, false},
+                                           MatchCase{"second_leg", {201, 150}, kPi / 2.0, true}),
+                         [](const ::testing::TestParamInfo<MatchCase>& i) {
+                           return std::string(i.param.name);
+                         });
 
 TEST(RouteMatcher, HysteresisKeepsTheMatchThroughNoiseWithoutFlicker) {
   RouteMatcher m(zigzag());
@@ -132,7 +135,8 @@ TEST(RouteMatcher, UnmatchedSearchTestsOnlyNearbySegmentsOfALongRoute) {
   }
   RouteMatcher m(std::move(r));
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(m.update({50000.5, 100.0}, 0.0, 10.0).matched);
-  for (int i = 0; i < 100; ++i) EXPECT_FALSE(m.update({60000.5, 5.0}, kPi, 10.0).matched);  // wrong way
+  for (int i = 0; i < 100; ++i)
+    EXPECT_FALSE(m.update({60000.5, 5.0}, kPi, 10.0).matched);  // wrong way
   EXPECT_LT(m.segments_tested(), 200u * 100u);  // about 50 per call next to the route, 0 away
   const RouteProgress p = m.update({73000.5, 3.0}, 0.0, 10.0);
   ASSERT_TRUE(p.matched);

@@ -6,9 +6,9 @@
 
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
 #include <map>
 
 #include "panorama/deformation.hpp"
@@ -27,14 +27,17 @@ struct Marker {
 
 // Area centroid of the projected quadrilateral of the bent corners (what the GPU rasterises:
 // vertices are bent, edges between them are straight).
-std::optional<glm::dvec2> cpu_centroid(const Camera& cam, const panorama::Deformation& def, const Marker& m) {
+std::optional<glm::dvec2> cpu_centroid(const Camera& cam, const panorama::Deformation& def,
+                                       const Marker& m) {
   const double hs = 0.5 * m.size;
-  const glm::dvec3 corners[4] = {m.centre + glm::dvec3(-hs, -hs, 0), m.centre + glm::dvec3(hs, -hs, 0),
-                                 m.centre + glm::dvec3(hs, hs, 0), m.centre + glm::dvec3(-hs, hs, 0)};
+  const glm::dvec3 corners[4] = {
+      m.centre + glm::dvec3(-hs, -hs, 0), m.centre + glm::dvec3(hs, -hs, 0),
+      m.centre + glm::dvec3(hs, hs, 0), m.centre + glm::dvec3(-hs, hs, 0)};
   glm::dvec2 px[4];
   for (int i = 0; i < 4; ++i) {
     auto p = cam.project(def.point(corners[i]));
-    if (!p || p->x < 2 || p->y < 2 || p->x > cam.viewport.x - 2 || p->y > cam.viewport.y - 2) return std::nullopt;
+    if (!p || p->x < 2 || p->y < 2 || p->x > cam.viewport.x - 2 || p->y > cam.viewport.y - 2)
+      return std::nullopt;
     px[i] = *p;
   }
   double area = 0.0;
@@ -57,8 +60,8 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
   double worst_px = 0.0;
   std::size_t total_checked = 0;
   // Each preset family at three view angles it is meant for.
-  const std::pair<const char*, std::array<double, 3>> cases[] = {{"degressive.json", {10.0, 35.0, 60.0}},
-                                                                 {"progressive.json", {40.0, 60.0, 80.0}}};
+  const std::pair<const char*, std::array<double, 3>> cases[] = {
+      {"degressive.json", {10.0, 35.0, 60.0}}, {"progressive.json", {40.0, 60.0, 80.0}}};
   for (const auto& [file, alphas] : cases) {
     auto set = panorama::load_preset_set(source_dir() + "/routes/presets/" + file);
     ASSERT_TRUE(set.ok()) << set.error().message;
@@ -73,13 +76,15 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
       Mesh mesh;
       mesh.origin_enu = cam.position_enu;
       std::uint32_t id = 1;
-      for (double d : {0.6 * s, s + 0.2 * len, s + 0.45 * len, s + 0.7 * len, s + 0.95 * len, e + 0.3 * len}) {
+      for (double d :
+           {0.6 * s, s + 0.2 * len, s + 0.45 * len, s + 0.7 * len, s + 0.95 * len, e + 0.3 * len}) {
         const double size = std::max(2.0, 0.035 * glm::length(glm::dvec2(d, cam.position_enu.z)));
         for (double slot : {-4.0, 0.0, 4.0}) {
           for (double h : {0.0, 15.0}) {
             // Markers stand four sizes apart, elevated ones halfway between: none hides another.
             const double lateral = (slot + (h > 0.0 ? 2.0 : 0.0)) * size;
-            const glm::dvec2 xy = glm::dvec2(cam.position_enu) + d * frame.forward + lateral * frame.right();
+            const glm::dvec2 xy =
+                glm::dvec2(cam.position_enu) + d * frame.forward + lateral * frame.right();
             Marker m{id++, {xy.x, xy.y, h}, size};
             append_marker(mesh, m.centre, m.size, m.id);
             markers.push_back(m);
@@ -112,12 +117,15 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
           const glm::dvec2 got = it->second.first / double(it->second.second);
           const double err = glm::length(got - *expected);
           worst_px = std::max(worst_px, err);
-          EXPECT_LT(err, 0.5) << file << " alpha=" << alpha << " mode=" << int(mode) << " marker " << m.id
-                              << " at d=" << glm::dot(glm::dvec2(m.centre) - glm::dvec2(cam.position_enu), frame.forward)
+          EXPECT_LT(err, 0.5) << file << " alpha=" << alpha << " mode=" << int(mode) << " marker "
+                              << m.id << " at d="
+                              << glm::dot(glm::dvec2(m.centre) - glm::dvec2(cam.position_enu),
+                                          frame.forward)
                               << " h=" << m.centre.z << " pixels=" << it->second.second;
           ++checked;
         }
-        EXPECT_GE(checked, 8u) << file << " alpha=" << alpha << ": too few markers visible to compare";
+        EXPECT_GE(checked, 8u) << file << " alpha=" << alpha
+                               << ": too few markers visible to compare";
         total_checked += checked;
       }
     }

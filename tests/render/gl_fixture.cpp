@@ -12,8 +12,10 @@ void GlTest::SetUp() {
   auto device = create_egl_device(EglOptions{});
   if (!device) {
     const char* skip = std::getenv("BERANN_SKIP_GL");
-    if (skip && std::string(skip) == "1") GTEST_SKIP() << "no EGL device (BERANN_SKIP_GL=1): " << device.error().message;
-    FAIL() << "no EGL device: " << device.error().message << " (set BERANN_SKIP_GL=1 to skip GL tests)";
+    if (skip && std::string(skip) == "1")
+      GTEST_SKIP() << "no EGL device (BERANN_SKIP_GL=1): " << device.error().message;
+    FAIL() << "no EGL device: " << device.error().message
+           << " (set BERANN_SKIP_GL=1 to skip GL tests)";
   }
   device_ = std::move(device).value();
 }
@@ -30,7 +32,8 @@ std::unique_ptr<Renderer> GlTest::make_renderer(int width, int height, int lut_t
 void append_marker(Mesh& mesh, const glm::dvec3& centre, double size, std::uint32_t feature_id) {
   const glm::vec3 corner(centre - mesh.origin_enu - glm::dvec3(0.5 * size, 0.5 * size, 0.0));
   const float s = static_cast<float>(size);
-  append_quad_grid(mesh, corner, glm::vec3(s, 0, 0), glm::vec3(0, s, 0), 1, 1, feature_id, FeatureClass::marker);
+  append_quad_grid(mesh, corner, glm::vec3(s, 0, 0), glm::vec3(0, s, 0), 1, 1, feature_id,
+                   FeatureClass::marker);
 }
 
 }  // namespace berann::test

@@ -26,7 +26,8 @@ Image render_city(Renderer& renderer, double alpha) {
   auto set = panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
   EXPECT_TRUE(set.ok());
   FrameParams fp;
-  fp.camera = chase_camera({-600.0, -52.0, 0.0}, 1.5707963267948966, Degrees(alpha), renderer.size());
+  fp.camera =
+      chase_camera({-600.0, -52.0, 0.0}, 1.5707963267948966, Degrees(alpha), renderer.size());
   fp.config = panorama::interpolate(*set, Degrees(alpha));
   auto stats = renderer.draw(fp);
   EXPECT_TRUE(stats.ok()) << (stats.ok() ? "" : stats.error().message);
@@ -44,7 +45,8 @@ TEST_F(GoldenGlTest, ProceduralCityMatchesGolden) {
     GTEST_SKIP() << "accepted new golden " << golden_path;
   }
   auto golden = read_png(golden_path);
-  ASSERT_TRUE(golden.ok()) << golden.error().message << " (BERANN_UPDATE_GOLDEN=1 accepts the current frame)";
+  ASSERT_TRUE(golden.ok()) << golden.error().message
+                           << " (BERANN_UPDATE_GOLDEN=1 accepts the current frame)";
   const ImageDiff diff = compare_images(*golden, actual, 12);
   if (diff.differing_fraction > 0.005) {
     const std::string out = BERANN_TEST_OUT_DIR;

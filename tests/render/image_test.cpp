@@ -14,7 +14,8 @@ TEST(Image, PngRoundTripAndErrors) {
   img.width = 3;
   img.height = 2;
   for (int i = 0; i < 24; ++i) img.rgba.push_back(static_cast<std::uint8_t>(i * 10));
-  const std::string path = (std::filesystem::temp_directory_path() / "berann_image_test.png").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "berann_image_test.png").string();
   ASSERT_TRUE(write_png(path, img).ok());
   auto back = read_png(path);
   ASSERT_TRUE(back.ok()) << back.error().message;

@@ -25,7 +25,8 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
   }
   // Every .vert/.frag in the embedded table belongs to a program above.
   int stages = 0;
-  for (const auto& s : shaders::kAll) stages += s.name.ends_with(".vert") || s.name.ends_with(".frag");
+  for (const auto& s : shaders::kAll)
+    stages += s.name.ends_with(".vert") || s.name.ends_with(".frag");
   EXPECT_EQ(stages, 4);
   // Every geometry vertex shader bends.
   EXPECT_NE(embedded_shader("geometry.vert").find("bend_position("), std::string::npos);

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <map>
 #include <set>
 
@@ -127,12 +127,15 @@ TEST(ScenePack, BrokenTilesAreReportedAndTheRestLoads) {
   const Case cases[] = {
       {"missing", [](const std::string& p) { std::filesystem::remove(p); }, "cannot open"},
       {"truncated",
-       [](const std::string& p) { std::filesystem::resize_file(p, std::filesystem::file_size(p) / 2); },
+       [](const std::string& p) {
+         std::filesystem::resize_file(p, std::filesystem::file_size(p) / 2);
+       },
        "truncated or altered tile"},
       {"garbage",
        [](const std::string& p) {
          std::vector<char> junk(std::filesystem::file_size(p), '\x5a');
-         std::ofstream(p, std::ios::binary).write(junk.data(), static_cast<std::streamsize>(junk.size()));
+         std::ofstream(p, std::ios::binary)
+             .write(junk.data(), static_cast<std::streamsize>(junk.size()));
        },
        "not a valid Draco mesh"},
   };
@@ -151,7 +154,8 @@ TEST(ScenePack, BrokenTilesAreReportedAndTheRestLoads) {
     EXPECT_EQ(report.tiles_loaded, baked.tiles.size() - 1) << c.name;
     ASSERT_EQ(report.errors.size(), 1u);
     EXPECT_NE(report.errors[0].find(victim), std::string::npos) << report.errors[0];
-    EXPECT_NE(report.errors[0].find(c.message), std::string::npos) << c.name << ": " << report.errors[0];
+    EXPECT_NE(report.errors[0].find(c.message), std::string::npos)
+        << c.name << ": " << report.errors[0];
     EXPECT_FALSE(scene->tiles[0].loaded);
     EXPECT_TRUE(scene->tiles[1].loaded);
   }
@@ -166,9 +170,12 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
     const char* message;
   };
   const Case cases[] = {
-      {"version", "\"version\":1", "\"version\":7", "scene.json: version: this runtime reads version 1"},
-      {"bounds", "\"bounds_enu\":{\"max\":[", "\"bounds_enu\":{\"max\":[-1e9,", "bounds_enu: min is above max"},
-      {"class", "\"classes\":[\"", "\"classes\":[\"volcano\",\"", "features.classes[0]: unknown feature class \"volcano\""},
+      {"version", "\"version\":1", "\"version\":7",
+       "scene.json: version: this runtime reads version 1"},
+      {"bounds", "\"bounds_enu\":{\"max\":[", "\"bounds_enu\":{\"max\":[-1e9,",
+       "bounds_enu: min is above max"},
+      {"class", "\"classes\":[\"", "\"classes\":[\"volcano\",\"",
+       "features.classes[0]: unknown feature class \"volcano\""},
       {"count", "\"count\":", "\"count\":1", "values, expected"},
       {"label", "\"feature\":", "\"feature\":9999", "labels[0].feature: no such feature id 9999"},
       {"json", "{", "{{", "scene.json: not valid JSON"},

@@ -41,7 +41,8 @@ class SceneRenderGlTest : public GlTest {
     auto renderer = make_renderer(1280, 720);
     if (!renderer) return {};
     for (const SceneTile& tile : scene->tiles) {
-      if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == loa)) renderer->upload(tile.mesh);
+      if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == loa))
+        renderer->upload(tile.mesh);
     }
     auto presets = panorama::load_preset_set(source_dir() + "/routes/presets/degressive.json");
     EXPECT_TRUE(presets.ok());

@@ -17,9 +17,9 @@ class TempDir {
   // `tag` only makes the folder name readable in a failure message.
   explicit TempDir(const std::string& tag = "tmp") {
     static std::atomic<int> counter{0};
-    root_ = std::filesystem::temp_directory_path() /
-            ("berann-test-" + tag + "-" + std::to_string(::getpid()) + "-" +
-             std::to_string(counter++));
+    root_ =
+        std::filesystem::temp_directory_path() /
+        ("berann-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     std::error_code ec;
     std::filesystem::remove_all(root_, ec);
     std::filesystem::create_directories(root_);

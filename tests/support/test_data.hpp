@@ -17,12 +17,14 @@ inline std::string shared_data(const std::string& relative) {
   return shared_data_dir() + "/" + relative;
 }
 
-inline std::string source_dir() { return BERANN_SOURCE_DIR; }
+inline std::string source_dir() {
+  return BERANN_SOURCE_DIR;
+}
 
 }  // namespace berann::test
 
 // Skips the current test unless the shared data file exists; binds its path to `var`.
-#define BERANN_REQUIRE_DATA(var, relative)                                            \
-  const std::string var = ::berann::test::shared_data(relative);                      \
-  if (!std::filesystem::exists(var))                                                  \
+#define BERANN_REQUIRE_DATA(var, relative)                       \
+  const std::string var = ::berann::test::shared_data(relative); \
+  if (!std::filesystem::exists(var))                             \
   GTEST_SKIP() << "real data absent: " << var << " (see ../shared/data/README.md)"

@@ -11,3 +11,5 @@ add_test(NAME tools.bench_lists_and_runs
                  ${BERANN_TOOL_TEST_OUT}/bench)
 set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_line PROPERTIES LABELS gl)
 set_tests_properties(tools.bench_lists_and_runs PROPERTIES LABELS "gl;bench" TIMEOUT 600)
+add_test(NAME tools.format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/format_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.format_check PROPERTIES LABELS cpu)

@@ -66,7 +66,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (in.osm_path.empty() && in.city_model_paths.empty()) {
-    std::fprintf(stderr, "berann-bake: --osm (or --citymodel) is required to bake, or use `berann-bake synth`\n");
+    std::fprintf(
+        stderr,
+        "berann-bake: --osm (or --citymodel) is required to bake, or use `berann-bake synth`\n");
     return 2;
   }
   in.progress = [](const std::string& step, double fraction) {

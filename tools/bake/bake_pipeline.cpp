@@ -61,7 +61,8 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
     // City-model buildings replace OSM buildings whose centroid lies in their extent.
     std::vector<Building> kept;
     for (Building& b : model.buildings) {
-      const glm::dvec2 c = b.parts.empty() ? glm::dvec2(0.0) : polygon_centroid(b.parts.front().footprint);
+      const glm::dvec2 c =
+          b.parts.empty() ? glm::dvec2(0.0) : polygon_centroid(b.parts.front().footprint);
       const bool inside = !extent.empty() && c.x >= extent.min.x && c.x <= extent.max.x &&
                           c.y >= extent.min.y && c.y <= extent.max.y;
       if (inside) {
@@ -77,7 +78,9 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
 }
 #endif
 
-std::string class_name(FeatureClass c) { return std::string(feature_class_name(c)); }
+std::string class_name(FeatureClass c) {
+  return std::string(feature_class_name(c));
+}
 
 }  // namespace
 
@@ -155,9 +158,11 @@ Result<BakeResult> bake(const BakeInputs& in) {
   std::unique_ptr<Corridor> corridor;
   if (!route.points.empty()) {
     const RoutePolyline line = to_enu_polyline(route, frame);
-    if (line.pos_enu.size() >= 2) corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
+    if (line.pos_enu.size() >= 2)
+      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
   } else if (in.extent_m > 0.0) {
-    corridor = std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
+    corridor =
+        std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
   }
   if (corridor) clip_model(model, *corridor, report);
 
@@ -165,7 +170,8 @@ Result<BakeResult> bake(const BakeInputs& in) {
   std::vector<std::string> presets = in.preset_paths;
   if (presets.empty()) {
     presets = shipped_preset_paths(".");
-    if (!std::filesystem::exists(presets.front())) presets = shipped_preset_paths(BERANN_SOURCE_DIR);
+    if (!std::filesystem::exists(presets.front()))
+      presets = shipped_preset_paths(BERANN_SOURCE_DIR);
   }
   auto budget = tessellation_budget_from_presets(presets);
   if (!budget.ok()) return budget.error();
@@ -186,7 +192,8 @@ Result<BakeResult> bake(const BakeInputs& in) {
     // The terrain grid is as fine as the bend needs (and so close to the bilinear heights
     // streets are draped with); never coarser than the tile's own samples.
     SrtmOptions srtm;
-    if (!in.no_tessellation && result.budget.max_edge_m > 0.0) srtm.spacing_m = result.budget.max_edge_m;
+    if (!in.no_tessellation && result.budget.max_edge_m > 0.0)
+      srtm.spacing_m = result.budget.max_edge_m;
     auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
                             extent.max + glm::dvec2(50.0), report, srtm);
     if (!grid.ok()) return grid.error();
@@ -233,7 +240,8 @@ Result<BakeResult> bake(const BakeInputs& in) {
   }
   progress("pack", 0.0);
   PackOptions pack_options;
-  pack_options.tolerance_m = result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
+  pack_options.tolerance_m =
+      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
   auto pack = write_scene_pack(*scene, result.origin, atlas, in.out_dir, pack_options);
   if (!pack.ok()) return pack.error();
   result.pack = *pack;
@@ -252,27 +260,30 @@ std::string bake_summary(const BakeResult& r, double seconds) {
            std::to_string(r.features_per_class[i].second);
   }
   out += "), labels: " + std::to_string(r.labels) + "\n";
-  std::snprintf(line, sizeof line,
-                "  tessellation: max edge %.2f m (sag %.4f m allowed at %.0f m ahead; max kappa %.5f 1/m); "
-                "quantization step %.4f m\n",
-                r.budget.max_edge_m, r.budget.tolerance_m, r.budget.binding_distance_m,
-                r.budget.curvature_per_m, r.budget.quantization_m);
+  std::snprintf(
+      line, sizeof line,
+      "  tessellation: max edge %.2f m (sag %.4f m allowed at %.0f m ahead; max kappa %.5f 1/m); "
+      "quantization step %.4f m\n",
+      r.budget.max_edge_m, r.budget.tolerance_m, r.budget.binding_distance_m,
+      r.budget.curvature_per_m, r.budget.quantization_m);
   out += line;
   std::snprintf(line, sizeof line,
                 "  vertices: unsplit %zu, adaptive %zu (+%zu), uniform per shape %zu (+%zu), "
                 "uniform over the scene (x%zu per edge) %zu\n",
                 r.tessellation.base_vertices, r.tessellation.adaptive_vertices,
-                r.tessellation.adaptive_vertices - std::min(r.tessellation.adaptive_vertices, r.tessellation.base_vertices),
+                r.tessellation.adaptive_vertices -
+                    std::min(r.tessellation.adaptive_vertices, r.tessellation.base_vertices),
                 r.tessellation.uniform_per_shape_vertices,
                 r.tessellation.uniform_per_shape_vertices - r.tessellation.base_vertices,
                 r.uniform_pieces, r.tessellation.uniform_vertices(r.uniform_pieces));
   out += line;
-  std::snprintf(line, sizeof line,
-                "  pack: %zu tiles, %zu vertices, %zu triangles, %zu bytes (tiles %zu, json %zu, "
-                "atlas %zu); raw vertex+index bytes %zu (%.1fx)\n",
-                r.pack.tiles, r.pack.vertices, r.pack.triangles, r.pack.total_bytes(),
-                r.pack.tile_bytes, r.pack.json_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
-                r.pack.tile_bytes > 0 ? static_cast<double>(r.pack.raw_bytes) / r.pack.tile_bytes : 0.0);
+  std::snprintf(
+      line, sizeof line,
+      "  pack: %zu tiles, %zu vertices, %zu triangles, %zu bytes (tiles %zu, json %zu, "
+      "atlas %zu); raw vertex+index bytes %zu (%.1fx)\n",
+      r.pack.tiles, r.pack.vertices, r.pack.triangles, r.pack.total_bytes(), r.pack.tile_bytes,
+      r.pack.json_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
+      r.pack.tile_bytes > 0 ? static_cast<double>(r.pack.raw_bytes) / r.pack.tile_bytes : 0.0);
   out += line;
   std::snprintf(line, sizeof line, "  time: %.2f s\n", seconds);
   out += line;

@@ -45,8 +45,8 @@ enum class HeightSource : std::uint8_t { tagged_height, levels, model, default_v
 struct Building {
   std::string source_id;  // "osm:way/123", "cityjson:NL.IMBAG.Pand.0503...", "citygml:..."
   std::string name;
-  std::vector<BuildingPart> parts;     // always set: footprint(s) with heights
-  std::vector<Triangle> surfaces;      // set for LoD2 models; empty = extrude the parts
+  std::vector<BuildingPart> parts;  // always set: footprint(s) with heights
+  std::vector<Triangle> surfaces;   // set for LoD2 models; empty = extrude the parts
   HeightSource height_source = HeightSource::default_value;
   bool landmark = false;
   std::map<std::string, std::string> tags;  // the source's attributes worth keeping
@@ -54,7 +54,16 @@ struct Building {
 
 // Street classes by importance (drives width, colour and the G2 major-street network).
 enum class StreetClass : std::uint8_t {
-  motorway, trunk, primary, secondary, tertiary, residential, service, pedestrian, path, rail
+  motorway,
+  trunk,
+  primary,
+  secondary,
+  tertiary,
+  residential,
+  service,
+  pedestrian,
+  path,
+  rail
 };
 
 struct Street {
@@ -72,7 +81,7 @@ struct Area {  // water, green spaces, landuse
   std::string source_id;
   std::string name;
   FeatureClass feature_class = FeatureClass::green;
-  std::string kind;  // "park", "grass", "wood", "forest", "water", "river", "sea", ...
+  std::string kind;       // "park", "grass", "wood", "forest", "water", "river", "sea", ...
   std::string leaf_type;  // "broadleaved", "needleleaved", "mixed", "" if untagged
   Polygon polygon;
 };

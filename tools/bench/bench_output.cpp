@@ -10,7 +10,9 @@ namespace berann::bench {
 
 CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
 
-void CsvTable::add_row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+void CsvTable::add_row(std::vector<std::string> cells) {
+  rows_.push_back(std::move(cells));
+}
 
 bool CsvTable::write(const std::string& path) const {
   std::ofstream out(path);
@@ -45,8 +47,8 @@ bool run_gnuplot(const std::string& script, const std::string& png_path) {
   const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
-    BERANN_LOG_WARN("gnuplot failed on %s (exit %d); the CSV is still written",
-                    script_path.c_str(), rc);
+    BERANN_LOG_WARN("gnuplot failed on %s (exit %d); the CSV is still written", script_path.c_str(),
+                    rc);
     return false;
   }
   return true;

@@ -91,8 +91,8 @@ struct OutageTracker {
   }
 };
 
-void add_sample(Errors& e, OutageTracker& o, const TruthSample& truth, glm::dvec2 pos, double heading,
-                bool has_heading) {
+void add_sample(Errors& e, OutageTracker& o, const TruthSample& truth, glm::dvec2 pos,
+                double heading, bool has_heading) {
   const double err = glm::length(pos - truth.pos_enu);
   e.pos.push_back(err);
   o.step(truth, err, e);
@@ -135,8 +135,9 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
         if (!f.valid()) return;
         const glm::dvec3 e = frame.to_enu(f.position);
         fixes.emplace_back(t, glm::dvec2(e.x, e.y));
-        courses.push_back(std::isnan(f.course_deg) ? std::nan("")
-                                                   : std::numbers::pi / 2.0 - f.course_deg * std::numbers::pi / 180.0);
+        courses.push_back(std::isnan(f.course_deg)
+                              ? std::nan("")
+                              : std::numbers::pi / 2.0 - f.course_deg * std::numbers::pi / 180.0);
       });
     }
     raw_cpu = cpu_now_s() - c0;
@@ -197,10 +198,10 @@ std::string method_titles(const Errors (&e)[kMethods]) {
 
 int bench_pose(const BenchContext& context) {
   const int seeds = context.quick ? 1 : 3;
-  const std::vector<double> sigmas = context.quick ? std::vector<double>{1, 3, 8}
-                                                   : std::vector<double>{0.5, 1, 2, 3, 5, 8};
-  const std::vector<double> outages = context.quick ? std::vector<double>{10, 30, 60}
-                                                    : std::vector<double>{5, 10, 20, 30, 45, 60};
+  const std::vector<double> sigmas =
+      context.quick ? std::vector<double>{1, 3, 8} : std::vector<double>{0.5, 1, 2, 3, 5, 8};
+  const std::vector<double> outages =
+      context.quick ? std::vector<double>{10, 30, 60} : std::vector<double>{5, 10, 20, 30, 45, 60};
   const std::string work = context.out_dir + "/pose_drives";
 
   // Error against GNSS noise (5 Hz, 1 multipath jump a minute, no outage).
@@ -209,8 +210,8 @@ int bench_pose(const BenchContext& context) {
                   "gnss_ekf_heading_deg", "ekf_heading_deg", "ekf_route_heading_deg", "raw_us",
                   "gnss_ekf_us", "ekf_us", "ekf_route_us"});
   Errors noise_all[kMethods];
-  std::printf("%-8s %-20s %8s %8s %10s %10s\n", "sigma_m", "method", "rms_m", "p95_m", "heading_deg",
-              "us/update");
+  std::printf("%-8s %-20s %8s %8s %10s %10s\n", "sigma_m", "method", "rms_m", "p95_m",
+              "heading_deg", "us/update");
   for (const double sigma : sigmas) {
     Errors total[kMethods];
     for (int seed = 1; seed <= seeds; ++seed) {
@@ -230,19 +231,21 @@ int bench_pose(const BenchContext& context) {
     for (int m = 0; m < kMethods; ++m) row.push_back(fmt(total[m].us_per_update(), 3));
     noise.add_row(row);
     for (int m = 0; m < kMethods; ++m) {
-      std::printf("%-8.1f %-20s %8.2f %8.2f %10.2f %10.2f\n", sigma, kMethodNames[m], total[m].rms(),
-                  total[m].p95(), total[m].heading_rms_deg(), total[m].us_per_update());
+      std::printf("%-8.1f %-20s %8.2f %8.2f %10.2f %10.2f\n", sigma, kMethodNames[m],
+                  total[m].rms(), total[m].p95(), total[m].heading_rms_deg(),
+                  total[m].us_per_update());
       noise_all[m].cpu_s += total[m].cpu_s;
       noise_all[m].updates += total[m].updates;
     }
   }
 
   // Error against outage length (2 m noise, one outage 60 s into the drive).
-  CsvTable outage({"outage_s", "driven_m", "raw_end_m", "gnss_ekf_end_m", "ekf_end_m", "ekf_route_end_m",
-                   "raw_pct", "gnss_ekf_pct", "ekf_pct", "ekf_route_pct", "raw_us", "gnss_ekf_us",
-                   "ekf_us", "ekf_route_us"});
+  CsvTable outage({"outage_s", "driven_m", "raw_end_m", "gnss_ekf_end_m", "ekf_end_m",
+                   "ekf_route_end_m", "raw_pct", "gnss_ekf_pct", "ekf_pct", "ekf_route_pct",
+                   "raw_us", "gnss_ekf_us", "ekf_us", "ekf_route_us"});
   Errors outage_all[kMethods];
-  std::printf("%-9s %-20s %10s %10s %8s\n", "outage_s", "method", "end_err_m", "drift_pct", "driven_m");
+  std::printf("%-9s %-20s %10s %10s %8s\n", "outage_s", "method", "end_err_m", "drift_pct",
+              "driven_m");
   for (const double len : outages) {
     Errors total[kMethods];
     for (int seed = 1; seed <= seeds; ++seed) {
@@ -275,30 +278,46 @@ int bench_pose(const BenchContext& context) {
   const std::string outage_csv = context.out_dir + "/pose_outage.csv";
   if (!noise.write(noise_csv) || !outage.write(outage_csv)) return 1;
   const std::string titles = method_titles(noise_all);
-  run_gnuplot("set datafile separator ','\n"
-              "set multiplot layout 1,2 title 'Pose error on simulated drives (city loop, 5 Hz GNSS, "
-              "bias = sigma/2, 1 multipath/min; " + std::to_string(seeds) + " seeds)'\n"
-              "set key top left\nset grid\n"
-              "set xlabel 'GNSS noise sigma per axis (m)'\nset ylabel 'position error RMS (m)'\n"
-              "array T[4] = [" + titles + "]\n"
-              "plot for [i=2:5] '" + noise_csv + "' using 1:i skip 1 with linespoints lw 2 title T[i-1]\n"
-              "set ylabel 'heading error RMS above 3 m/s (deg)'\nset logscale y\n"
-              "plot for [i=10:13] '" + noise_csv + "' using 1:i skip 1 with linespoints lw 2 title T[i-9]\n"
-              "unset multiplot\n",
-              context.out_dir + "/pose_noise.png");
+  run_gnuplot(
+      "set datafile separator ','\n"
+      "set multiplot layout 1,2 title 'Pose error on simulated drives (city loop, 5 Hz GNSS, "
+      "bias = sigma/2, 1 multipath/min; " +
+          std::to_string(seeds) +
+          " seeds)'\n"
+          "set key top left\nset grid\n"
+          "set xlabel 'GNSS noise sigma per axis (m)'\nset ylabel 'position error RMS (m)'\n"
+          "array T[4] = [" +
+          titles +
+          "]\n"
+          "plot for [i=2:5] '" +
+          noise_csv +
+          "' using 1:i skip 1 with linespoints lw 2 title T[i-1]\n"
+          "set ylabel 'heading error RMS above 3 m/s (deg)'\nset logscale y\n"
+          "plot for [i=10:13] '" +
+          noise_csv +
+          "' using 1:i skip 1 with linespoints lw 2 title T[i-9]\n"
+          "unset multiplot\n",
+      context.out_dir + "/pose_noise.png");
   const std::string outage_titles = method_titles(outage_all);
-  run_gnuplot("set datafile separator ','\n"
-              "set multiplot layout 1,2 title 'Dead reckoning through a GNSS outage (2 m noise; error at "
-              "the outage end)'\n"
-              "set key top left\nset grid\n"
-              "set xlabel 'outage length (s)'\nset ylabel 'position error at the end (m)'\n"
-              "set logscale y\n"
-              "array T[4] = [" + outage_titles + "]\n"
-              "plot for [i=3:6] '" + outage_csv + "' using 1:i skip 1 with linespoints lw 2 title T[i-2]\n"
-              "set ylabel 'drift (% of the distance driven in the outage)'\n"
-              "plot for [i=7:10] '" + outage_csv + "' using 1:i skip 1 with linespoints lw 2 title T[i-6]\n"
-              "unset multiplot\n",
-              context.out_dir + "/pose_outage.png");
+  run_gnuplot(
+      "set datafile separator ','\n"
+      "set multiplot layout 1,2 title 'Dead reckoning through a GNSS outage (2 m noise; error at "
+      "the outage end)'\n"
+      "set key top left\nset grid\n"
+      "set xlabel 'outage length (s)'\nset ylabel 'position error at the end (m)'\n"
+      "set logscale y\n"
+      "array T[4] = [" +
+          outage_titles +
+          "]\n"
+          "plot for [i=3:6] '" +
+          outage_csv +
+          "' using 1:i skip 1 with linespoints lw 2 title T[i-2]\n"
+          "set ylabel 'drift (% of the distance driven in the outage)'\n"
+          "plot for [i=7:10] '" +
+          outage_csv +
+          "' using 1:i skip 1 with linespoints lw 2 title T[i-6]\n"
+          "unset multiplot\n",
+      context.out_dir + "/pose_outage.png");
   std::printf("pose: wrote %s, %s and their charts\n", noise_csv.c_str(), outage_csv.c_str());
   return 0;
 }

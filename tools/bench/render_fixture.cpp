@@ -18,7 +18,8 @@ FrameParams RenderFixture::frame(int i, double alpha_deg, gl_layout::BendMode mo
 
 Result<RenderFixture> make_render_fixture(int width, int height, int lut_texels) {
   RenderFixture fx;
-  auto presets = panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
+  auto presets =
+      panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
   if (!presets) return presets.error();
   fx.presets = std::move(presets).value();
   EglOptions egl;

@@ -6,9 +6,11 @@
 #include "bench_output.hpp"
 
 //  X(name, what it measures)
-#define BERANN_BENCH_SUITES(X) \
+#define BERANN_BENCH_SUITES(X)                                                             \
   X(render, "plain vs bent frame time; LUT resolution vs deformation error vs frame time") \
-  X(pose, "pose error vs GNSS noise and outage length: GNSS fix, EKF, EKF + route; CPU per update")
+  X(pose,                                                                                  \
+    "pose error vs GNSS noise and outage length: GNSS fix, EKF, EKF + route; CPU per "     \
+    "update")
 
 namespace berann::bench {
 #define BERANN_X(name, text) int bench_##name(const BenchContext& context);

@@ -9,7 +9,8 @@ namespace {
 
 class DrivePath final : public CameraPath {
  public:
-  DrivePath(DriveReplay replay, double ground_z_m) : replay_(std::move(replay)), ground_z_m_(ground_z_m) {}
+  DrivePath(DriveReplay replay, double ground_z_m)
+      : replay_(std::move(replay)), ground_z_m_(ground_z_m) {}
   double start_time_s() const override { return replay_.start_time_s(); }
   bool pose_at(double t_s, PathPose& out) override {
     if (!replay_.step_until(t_s)) return false;
@@ -18,7 +19,8 @@ class DrivePath final : public CameraPath {
       const glm::dvec2 pos = p.display_pos_enu();
       last_.target_enu = {pos.x, pos.y, ground_z_m_};
       // The pose's yaw is counter-clockwise from east; the camera's heading is a compass.
-      if (p.status != PoseStatus::position_only) last_.heading_rad = std::numbers::pi / 2.0 - p.display_heading_rad();
+      if (p.status != PoseStatus::position_only)
+        last_.heading_rad = std::numbers::pi / 2.0 - p.display_heading_rad();
     }
     last_.status = to_string(p.status);
     if (p.route.matched) last_.status += "+matched";
@@ -34,13 +36,15 @@ class DrivePath final : public CameraPath {
 
 }  // namespace
 
-Result<std::unique_ptr<CameraPath>> drive_path(const std::string& dir, const std::optional<GeoPoint>& scene_origin,
+Result<std::unique_ptr<CameraPath>> drive_path(const std::string& dir,
+                                               const std::optional<GeoPoint>& scene_origin,
                                                double ground_z_m) {
   DriveReplayOptions options;
   options.session.origin = scene_origin;
   auto replay = DriveReplay::open(dir, options);
   if (!replay) return replay.error();
-  return std::unique_ptr<CameraPath>(std::make_unique<DrivePath>(std::move(replay).value(), ground_z_m));
+  return std::unique_ptr<CameraPath>(
+      std::make_unique<DrivePath>(std::move(replay).value(), ground_z_m));
 }
 
 }  // namespace berann::nav

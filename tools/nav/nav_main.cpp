@@ -4,9 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <exception>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <numbers>
@@ -16,11 +16,11 @@
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "egl/egl_device.hpp"
+#include "nav_scene.hpp"
 #include "panorama/preset.hpp"
+#include "pose/drive_replay.hpp"
 #include "render/follow_camera.hpp"
 #include "render/renderer.hpp"
-#include "nav_scene.hpp"
-#include "pose/drive_replay.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ struct NavOptions {
   int lut = 256;
   std::string egl = "surfaceless";
   double speed_mps = 14.0;
-  double fps = 30.0;  // simulated clock: frame i is at t = start + i / fps
+  double fps = 30.0;      // simulated clock: frame i is at t = start + i / fps
   double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
   std::uint64_t seed = 1;
   std::string scene;  // scene pack folder; empty = the procedural city
@@ -49,7 +49,8 @@ struct NavOptions {
 Result<glm::ivec2> parse_size(const std::string& s) {
   int w = 0, h = 0;
   char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
+  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
+      h <= 0)
     return Error{"--size " + s + ": expected WxH, e.g. 1280x720"};
   return glm::ivec2(w, h);
 }
@@ -68,7 +69,9 @@ int run(const NavOptions& o) {
   if (!mode) return std::fprintf(stderr, "berann-nav: %s\n", mode.error().message.c_str()), 2;
   double sweep_from = o.view_angle_deg, sweep_to = o.view_angle_deg;
   if (!o.sweep.empty() && std::sscanf(o.sweep.c_str(), "%lf:%lf", &sweep_from, &sweep_to) != 2)
-    return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n", o.sweep.c_str()), 2;
+    return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n",
+                        o.sweep.c_str()),
+           2;
   auto presets = panorama::load_preset_set(o.preset);
   if (!presets) return std::fprintf(stderr, "berann-nav: %s\n", presets.error().message.c_str()), 2;
   if (auto st = make_directories(o.out); !st.ok())
@@ -84,7 +87,8 @@ int run(const NavOptions& o) {
   ropt.size = *size;
   ropt.lut_resolution = o.lut;
   auto renderer = Renderer::create(ropt);
-  if (!renderer) return std::fprintf(stderr, "berann-nav: %s\n", renderer.error().message.c_str()), 3;
+  if (!renderer)
+    return std::fprintf(stderr, "berann-nav: %s\n", renderer.error().message.c_str()), 3;
 
   nav::NavScene scene;
   if (o.scene.empty()) {
@@ -94,13 +98,14 @@ int run(const NavOptions& o) {
     if (!pack) return std::fprintf(stderr, "berann-nav: %s\n", pack.error().message.c_str()), 2;
     scene = std::move(pack).value();
   }
-  BERANN_LOG_INFO("scene: %s, %zu vertices; %s", scene.description.c_str(), (*renderer)->vertex_count(),
-                  (*device)->description().c_str());
+  BERANN_LOG_INFO("scene: %s, %zu vertices; %s", scene.description.c_str(),
+                  (*renderer)->vertex_count(), (*device)->description().c_str());
   // The procedural city's path runs east along the street at y = -52 m; a pack's runs south
   // to north through the middle.
   std::unique_ptr<nav::CameraPath> path =
-      o.scene.empty() ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
-                      : nav::scene_path(scene, o.speed_mps);
+      o.scene.empty()
+          ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
+          : nav::scene_path(scene, o.speed_mps);
   if (!o.drive.empty()) {
     auto drive = nav::drive_path(o.drive, scene.origin, scene.ground_z_m);
     if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
@@ -108,18 +113,22 @@ int run(const NavOptions& o) {
   }
 
   std::ofstream csv(o.out + "/frames.csv");
-  csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,triangles\n";
+  csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,"
+         "triangles\n";
   std::vector<double> frame_ms;
   int rendered = 0;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
   ReplayClock clock(path->start_time_s(), o.realtime);
   const auto wall0 = std::chrono::steady_clock::now();
   for (int i = 0; i < o.frames; ++i) {
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const double t = o.realtime > 0.0 ? clock.drive_time_s(wall_s) : path->start_time_s() + i / o.fps;
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double t =
+        o.realtime > 0.0 ? clock.drive_time_s(wall_s) : path->start_time_s() + i / o.fps;
     nav::PathPose pose;
     if (!path->pose_at(t, pose)) break;
-    const double alpha = o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
+    const double alpha =
+        o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
     pose.target_enu.z = scene.ground_height_at(glm::dvec2(pose.target_enu));
     FrameParams frame;
     frame.camera = chase_camera(pose.target_enu, pose.heading_rad, Degrees(alpha), *size);
@@ -127,13 +136,15 @@ int run(const NavOptions& o) {
     frame.mode = *mode;
     frame.ground_z_m = scene.ground_z_m;
     auto stats = (*renderer)->draw(frame);
-    if (!stats) return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()), 4;
+    if (!stats)
+      return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()),
+             4;
     const double total = stats->cpu_ms + stats->gpu_ms;
     frame_ms.push_back(total);
     ++rendered;
-    csv << i << ',' << (t - path->start_time_s()) << ',' << alpha << ',' << pose.status << ',' << stats->cpu_ms << ',' << stats->gpu_ms
-        << ',' << total << ',' << stats->meshes_drawn << ',' << stats->meshes_culled << ','
-        << stats->triangles_drawn << '\n';
+    csv << i << ',' << (t - path->start_time_s()) << ',' << alpha << ',' << pose.status << ','
+        << stats->cpu_ms << ',' << stats->gpu_ms << ',' << total << ',' << stats->meshes_drawn
+        << ',' << stats->meshes_culled << ',' << stats->triangles_drawn << '\n';
     if (auto st = (*renderer)->present(**device); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     if (o.png_every > 0 && i % o.png_every == 0) {
@@ -163,21 +174,33 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--sweep", o.sweep, "view angle sweep FROM:TO over the frames");
   app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
-  app.add_option("--frames", o.frames, "frames to render")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")->capture_default_str();
+  app.add_option("--frames", o.frames, "frames to render")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")
+      ->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
-  app.add_option("--mode", o.mode, "bend evaluation: lut, arcs (analytic) or off (plain perspective)")
+  app.add_option("--mode", o.mode,
+                 "bend evaluation: lut, arcs (analytic) or off (plain perspective)")
       ->capture_default_str();
   app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
-  app.add_option("--scene", o.scene, "scene pack folder (berann-bake); default: the procedural city");
-  app.add_option("--drive", o.drive, "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
-  app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")->capture_default_str();
-  app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")->capture_default_str();
-  app.add_option("--realtime", o.realtime, "follow the wall clock at this rate (1 = real time; 0 = as fast as possible)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--fps", o.fps, "simulated frames per second of the camera path")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--scene", o.scene,
+                 "scene pack folder (berann-bake); default: the procedural city");
+  app.add_option("--drive", o.drive,
+                 "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
+  app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")
+      ->capture_default_str();
+  app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")
+      ->capture_default_str();
+  app.add_option("--realtime", o.realtime,
+                 "follow the wall clock at this rate (1 = real time; 0 = as fast as possible)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fps", o.fps, "simulated frames per second of the camera path")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

@@ -23,7 +23,8 @@ NavScene upload_procedural_scene(std::uint64_t seed, Renderer& renderer) {
   return scene;
 }
 
-Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& loa, Renderer& renderer) {
+Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& loa,
+                                   Renderer& renderer) {
   LoadReport report;
   auto pack = load_scene_pack(dir, report);
   if (!pack) return pack.error();
@@ -48,16 +49,18 @@ Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& lo
   }
   scene.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
   scene.ground_z_m = std::clamp(pack->bounds_enu.min.z, -500.0, 500.0);
-  scene.description = "scene pack " + dir + " (" + loa + ", " + std::to_string(pack->features.size()) +
-                      " features, " + std::to_string(scene.tiles) + " tiles" +
-                      (report.tiles_failed ? ", " + std::to_string(report.tiles_failed) + " failed" : "") + ")";
+  scene.description =
+      "scene pack " + dir + " (" + loa + ", " + std::to_string(pack->features.size()) +
+      " features, " + std::to_string(scene.tiles) + " tiles" +
+      (report.tiles_failed ? ", " + std::to_string(report.tiles_failed) + " failed" : "") + ")";
   return scene;
 }
 
 namespace {
 class StraightPath final : public CameraPath {
  public:
-  StraightPath(const glm::dvec3& start, double heading, double speed) : start_(start), heading_(heading), speed_(speed) {}
+  StraightPath(const glm::dvec3& start, double heading, double speed)
+      : start_(start), heading_(heading), speed_(speed) {}
   double start_time_s() const override { return 0.0; }
   bool pose_at(double t_s, PathPose& out) override {
     const glm::dvec3 dir(std::sin(heading_), std::cos(heading_), 0.0);
@@ -74,13 +77,15 @@ class StraightPath final : public CameraPath {
 };
 }  // namespace
 
-std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad, double speed_mps) {
+std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad,
+                                          double speed_mps) {
   return std::make_unique<StraightPath>(start, heading_rad, speed_mps);
 }
 
 std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps) {
   const glm::dvec3 centre = 0.5 * (scene.bounds_enu.min + scene.bounds_enu.max);
-  const double south = scene.bounds_enu.min.y + 0.25 * (scene.bounds_enu.max.y - scene.bounds_enu.min.y);
+  const double south =
+      scene.bounds_enu.min.y + 0.25 * (scene.bounds_enu.max.y - scene.bounds_enu.min.y);
   return straight_path({centre.x, south, scene.ground_z_m}, 0.0, speed_mps);
 }
 

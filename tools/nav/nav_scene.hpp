@@ -10,17 +10,17 @@
 #include <glm/vec3.hpp>
 
 #include "core/result.hpp"
-#include "render/renderer.hpp"
-#include "scene/mesh.hpp"
 #include "geo/local_frame.hpp"
+#include "render/renderer.hpp"
 #include "scene/height_field.hpp"
+#include "scene/mesh.hpp"
 
 namespace berann::nav {
 
 struct NavScene {
   std::string description;
   Aabb bounds_enu;
-  double ground_z_m = 0.0;  // the reference plane of the bend
+  double ground_z_m = 0.0;         // the reference plane of the bend
   std::optional<GeoPoint> origin;  // the pack's ENU origin (none for the procedural city)
   std::size_t tiles = 0;
   std::size_t tiles_failed = 0;
@@ -34,7 +34,8 @@ struct NavScene {
 NavScene upload_procedural_scene(std::uint64_t seed, Renderer& renderer);
 // Loads a scene pack and uploads its base layer and the named LoA ("G0", "G1", "G2"). Tiles
 // that fail to load are reported and skipped; the rest still draws.
-Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& loa, Renderer& renderer);
+Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& loa,
+                                   Renderer& renderer);
 
 // Where the vehicle is at time t: the chase camera looks at it.
 struct PathPose {
@@ -52,7 +53,8 @@ class CameraPath {
 };
 
 // A straight drive: from `start` along `heading_rad` (compass) at speed_mps.
-std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad, double speed_mps);
+std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad,
+                                          double speed_mps);
 // The path through a scene's middle, south to north (what --scene uses without --drive).
 std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps);
 
@@ -61,6 +63,7 @@ std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps);
 namespace berann::nav {
 // The fused, route-matched pose of a replayed drive folder (DriveReplay: the same code path
 // as live input), in the scene's ENU frame when `scene_origin` is given. Errors name the file.
-Result<std::unique_ptr<CameraPath>> drive_path(const std::string& dir, const std::optional<GeoPoint>& scene_origin,
+Result<std::unique_ptr<CameraPath>> drive_path(const std::string& dir,
+                                               const std::optional<GeoPoint>& scene_origin,
                                                double ground_z_m);
 }  // namespace berann::nav

@@ -12,30 +12,36 @@
 namespace {
 
 int run(int argc, char** argv) {
-  CLI::App app{"berann-sim: synthesise a drive (GNSS NMEA, CAN candump through a DBC, truth) from a route"};
+  CLI::App app{
+      "berann-sim: synthesise a drive (GNSS NMEA, CAN candump through a DBC, truth) from a route"};
   std::string route_path;
   std::string out_dir = "out/drive";
   berann::sim::SimConfig c;
   std::vector<std::string> outages;
   std::string yaw = "yaw_rate";
   double max_speed_kmh = c.max_speed_mps * 3.6;
-  app.add_option("route", route_path, "route file (.gpx with <rte> or <trk>, or .geojson LineString)")
+  app.add_option("route", route_path,
+                 "route file (.gpx with <rte> or <trk>, or .geojson LineString)")
       ->required();
   app.add_option("-o,--out", out_dir, "drive folder to write")->capture_default_str();
   app.add_option("--seed", c.seed, "random seed")->capture_default_str();
   app.add_option("--gnss-hz", c.gnss_rate_hz, "GNSS rate (1, 5 or 10 Hz)")
       ->check(CLI::IsMember({1.0, 5.0, 10.0}))
       ->capture_default_str();
-  app.add_option("--gnss-sigma", c.gnss_sigma_m, "GNSS white noise per axis, m")->capture_default_str();
-  app.add_option("--bias-sigma", c.gnss_bias_sigma_m, "GNSS slow bias per axis, m")->capture_default_str();
+  app.add_option("--gnss-sigma", c.gnss_sigma_m, "GNSS white noise per axis, m")
+      ->capture_default_str();
+  app.add_option("--bias-sigma", c.gnss_bias_sigma_m, "GNSS slow bias per axis, m")
+      ->capture_default_str();
   app.add_option("--multipath-per-min", c.multipath_per_min, "multipath outlier epochs per minute")
       ->capture_default_str();
   app.add_option("--multipath-m", c.multipath_jump_m, "multipath jump, m")->capture_default_str();
-  app.add_option("--outage", outages, "GNSS outage START:DURATION in seconds from the start (repeatable)");
+  app.add_option("--outage", outages,
+                 "GNSS outage START:DURATION in seconds from the start (repeatable)");
   app.add_option("--can-hz", c.can_rate_hz, "CAN rate, 50..100 Hz")
       ->check(CLI::Range(50.0, 100.0))
       ->capture_default_str();
-  app.add_option("--can-stop-after", c.can_stop_after_s, "no CAN after this many seconds (-1: never)")
+  app.add_option("--can-stop-after", c.can_stop_after_s,
+                 "no CAN after this many seconds (-1: never)")
       ->capture_default_str();
   app.add_option("--yaw-source", yaw, "what vehicle.json tells the filter to use for yaw")
       ->check(CLI::IsMember({"yaw_rate", "steering", "wheel_speeds"}))
@@ -51,7 +57,8 @@ int run(int argc, char** argv) {
   for (const std::string& o : outages) {
     berann::sim::Outage w;
     if (std::sscanf(o.c_str(), "%lf:%lf", &w.start_s, &w.duration_s) != 2 || w.duration_s <= 0.0) {
-      std::fprintf(stderr, "berann-sim: --outage %s: expected START:DURATION in seconds, e.g. 60:30\n",
+      std::fprintf(stderr,
+                   "berann-sim: --outage %s: expected START:DURATION in seconds, e.g. 60:30\n",
                    o.c_str());
       return 2;
     }
@@ -62,7 +69,8 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "berann-sim: %s\n", route.error().message.c_str());
     return 1;
   }
-  for (const std::string& w : route->warnings) std::fprintf(stderr, "berann-sim: warning: %s\n", w.c_str());
+  for (const std::string& w : route->warnings)
+    std::fprintf(stderr, "berann-sim: warning: %s\n", w.c_str());
   berann::Result<berann::sim::SimDrive> drive = berann::sim::synthesize_drive(*route, c);
   if (!drive.ok()) {
     std::fprintf(stderr, "%s\n", drive.error().message.c_str());
@@ -72,11 +80,12 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "berann-sim: %s\n", st.error().message.c_str());
     return 1;
   }
-  std::printf("berann-sim: %s -> %s: %.0f m in %.0f s, %zu NMEA sentences (%d multipath, %d outage "
-              "epochs), %zu CAN frames\n",
-              route->name.empty() ? route_path.c_str() : route->name.c_str(), out_dir.c_str(),
-              drive->length_m, drive->duration_s, drive->nmea.size(), drive->multipath_epochs,
-              drive->outage_epochs, drive->can.size());
+  std::printf(
+      "berann-sim: %s -> %s: %.0f m in %.0f s, %zu NMEA sentences (%d multipath, %d outage "
+      "epochs), %zu CAN frames\n",
+      route->name.empty() ? route_path.c_str() : route->name.c_str(), out_dir.c_str(),
+      drive->length_m, drive->duration_s, drive->nmea.size(), drive->multipath_epochs,
+      drive->outage_epochs, drive->can.size());
   return 0;
 }
 

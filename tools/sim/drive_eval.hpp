@@ -77,9 +77,9 @@ inline DriveErrors evaluate(DriveReplay& replay, bool displayed = false) {
     errs.push_back(err);
     sum2 += err * err;
     if (truth->speed_mps > 3.0) {
-      const double hd = std::remainder((displayed ? p.display_heading_rad() : p.heading_rad) -
-                                           truth->heading_rad,
-                                       2.0 * std::numbers::pi);
+      const double hd =
+          std::remainder((displayed ? p.display_heading_rad() : p.heading_rad) - truth->heading_rad,
+                         2.0 * std::numbers::pi);
       hsum2 += hd * hd;
       ++hn;
     }

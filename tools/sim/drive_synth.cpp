@@ -19,7 +19,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMpsToKnots = 3600.0 / 1852.0;
 
-
 // The driven path: the route resampled every metre and smoothed, with its heading,
 // curvature and altitude per sample.
 struct Path {
@@ -31,7 +30,8 @@ struct Path {
   void at(double sq, glm::dvec2& pos, double& hd, double& z) const {
     sq = std::clamp(sq, 0.0, length());
     const auto it = std::upper_bound(s.begin(), s.end(), sq);
-    const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(it - s.begin()), s.size() - 1);
+    const std::size_t i =
+        std::min<std::size_t>(static_cast<std::size_t>(it - s.begin()), s.size() - 1);
     const std::size_t a = i == 0 ? 0 : i - 1;
     const double span = s[i] - s[a];
     const double u = span > 0.0 ? (sq - s[a]) / span : 0.0;
@@ -124,12 +124,16 @@ Schedule make_schedule(const Path& path, const SimConfig& c) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const double k = std::fabs(path.curvature[i]);
-    v[i] = stop[i] ? 0.0 : std::min(c.max_speed_mps, k > 1e-6 ? std::sqrt(c.lateral_accel_mps2 / k) : 1e9);
+    v[i] = stop[i]
+               ? 0.0
+               : std::min(c.max_speed_mps, k > 1e-6 ? std::sqrt(c.lateral_accel_mps2 / k) : 1e9);
   }
   for (std::size_t i = 1; i < n; ++i)
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2.0 * c.accel_mps2 * (path.s[i] - path.s[i - 1])));
+    v[i] = std::min(
+        v[i], std::sqrt(v[i - 1] * v[i - 1] + 2.0 * c.accel_mps2 * (path.s[i] - path.s[i - 1])));
   for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * c.decel_mps2 * (path.s[i + 1] - path.s[i])));
+    v[i] = std::min(
+        v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * c.decel_mps2 * (path.s[i + 1] - path.s[i])));
   Schedule sc;
   double t = 0.0;
   sc.t.push_back(t);
@@ -194,13 +198,17 @@ std::string ddmmyy(double utc_s) {
   const long m = mp < 10 ? mp + 3 : mp - 9;
   const long y = yoe + era * 400 + (m <= 2);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%02d%02d%02d", static_cast<int>(d % 100), static_cast<int>(m % 100),
-                static_cast<int>(y % 100));
+  std::snprintf(buf, sizeof buf, "%02d%02d%02d", static_cast<int>(d % 100),
+                static_cast<int>(m % 100), static_cast<int>(y % 100));
   return buf;
 }
 
-std::string lat_field(double lat) { return nmea_angle_field(lat, 2, 'N', 'S'); }
-std::string lon_field(double lon) { return nmea_angle_field(lon, 3, 'E', 'W'); }
+std::string lat_field(double lat) {
+  return nmea_angle_field(lat, 2, 'N', 'S');
+}
+std::string lon_field(double lon) {
+  return nmea_angle_field(lon, 3, 'E', 'W');
+}
 
 bool in_outage(const SimConfig& c, double tau) {
   for (const Outage& o : c.outages)
@@ -341,8 +349,10 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     e.steering_rad = std::atan(drive.profile.wheelbase_m * kappa) * drive.profile.steering_ratio +
                      0.005 * normal(rng);
     const double half_track_yaw = 0.5 * drive.profile.track_width_m * st.yaw_rate;
-    e.wheel_rl_mps = std::max(0.0, (st.speed - half_track_yaw) * scale + c.speed_noise_mps * normal(rng));
-    e.wheel_rr_mps = std::max(0.0, (st.speed + half_track_yaw) * scale + c.speed_noise_mps * normal(rng));
+    e.wheel_rl_mps =
+        std::max(0.0, (st.speed - half_track_yaw) * scale + c.speed_noise_mps * normal(rng));
+    e.wheel_rr_mps =
+        std::max(0.0, (st.speed + half_track_yaw) * scale + c.speed_noise_mps * normal(rng));
     CanFrame f1;
     f1.id = dyn->id;
     f1.len = static_cast<std::uint8_t>(dyn->dlc);
@@ -369,8 +379,8 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
   const double drive_noise = c.gnss_bias_sigma_m * std::sqrt(1.0 - decay * decay);
   glm::dvec2 bias(c.gnss_bias_sigma_m * normal(rng), c.gnss_bias_sigma_m * normal(rng));
   const double p_multipath = c.multipath_per_min / 60.0 * dt;
-  const double claimed_sigma = std::sqrt(c.gnss_sigma_m * c.gnss_sigma_m +
-                                         c.gnss_bias_sigma_m * c.gnss_bias_sigma_m);
+  const double claimed_sigma =
+      std::sqrt(c.gnss_sigma_m * c.gnss_sigma_m + c.gnss_bias_sigma_m * c.gnss_bias_sigma_m);
   const int epochs = static_cast<int>(drive.duration_s * c.gnss_rate_hz) + 1;
   char buf[256];
   for (int k = 0; k < epochs; ++k) {
@@ -381,7 +391,9 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     bias = decay * bias + glm::dvec2(drive_noise * normal(rng), drive_noise * normal(rng));
     const double u = uniform(rng);
     const double dir = 2.0 * kPi * uniform(rng);
-    auto emit = [&](const std::string& body) { drive.nmea.emplace_back(utc, nmea_with_checksum(body)); };
+    auto emit = [&](const std::string& body) {
+      drive.nmea.emplace_back(utc, nmea_with_checksum(body));
+    };
     if (in_outage(c, tau)) {
       ++drive.outage_epochs;
       emit("GNRMC," + time + ",V,,,,,,," + date + ",,,N,V");
@@ -390,7 +402,8 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
       continue;
     }
     const State st = state_at(path, sched, tau);
-    glm::dvec2 meas = st.pos + bias + glm::dvec2(c.gnss_sigma_m * normal(rng), c.gnss_sigma_m * normal(rng));
+    glm::dvec2 meas =
+        st.pos + bias + glm::dvec2(c.gnss_sigma_m * normal(rng), c.gnss_sigma_m * normal(rng));
     if (u < p_multipath) {
       ++drive.multipath_epochs;
       drive.multipath_utc_s.push_back(utc);
@@ -398,8 +411,9 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     }
     const GeoPoint g = frame.to_geo({meas.x, meas.y, st.alt});
     const double speed = std::max(0.0, st.speed + 0.1 * normal(rng));
-    const double course_deg =
-        std::fmod(360.0 + 90.0 - (st.heading + 0.1 / std::max(st.speed, 0.5) * normal(rng)) * 180.0 / kPi, 360.0);
+    const double course_deg = std::fmod(
+        360.0 + 90.0 - (st.heading + 0.1 / std::max(st.speed, 0.5) * normal(rng)) * 180.0 / kPi,
+        360.0);
     const bool moving = speed > 0.3;
     const double geoid = 47.0;
     const double hdop = std::clamp(claimed_sigma / 2.5, 0.5, 20.0);
@@ -408,15 +422,15 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     } else {
       std::snprintf(buf, sizeof buf, "%.3f,", speed * kMpsToKnots);
     }
-    emit("GNRMC," + time + ",A," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + "," + buf + "," +
-         date + ",,,A,V");
+    emit("GNRMC," + time + ",A," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + "," + buf +
+         "," + date + ",,,A,V");
     std::snprintf(buf, sizeof buf, ",1,12,%.1f,%.1f,M,%.1f,M,,", hdop, g.alt_m - geoid, geoid);
     emit("GNGGA," + time + "," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + buf);
     std::snprintf(buf, sizeof buf, "GNGSA,A,3,01,03,07,08,11,14,17,19,22,28,,,%.1f,%.1f,%.1f,1",
                   hdop * 1.6, hdop, hdop * 1.3);
     emit(buf);
-    std::snprintf(buf, sizeof buf, ",%.1f,%.1f,%.1f,0.0,%.2f,%.2f,%.2f", claimed_sigma, claimed_sigma,
-                  claimed_sigma, claimed_sigma, claimed_sigma, 1.5 * claimed_sigma);
+    std::snprintf(buf, sizeof buf, ",%.1f,%.1f,%.1f,0.0,%.2f,%.2f,%.2f", claimed_sigma,
+                  claimed_sigma, claimed_sigma, claimed_sigma, claimed_sigma, 1.5 * claimed_sigma);
     emit("GNGST," + time + buf);
   }
   return drive;
@@ -447,14 +461,14 @@ Status write_drive_folder(const SimDrive& drive, const std::string& dir) {
                   r.yaw_rate_rps, r.s_m, r.outage ? 1 : 0);
     truth += buf;
   }
-  for (const auto& [name, text] :
-       {std::pair<std::string, const std::string*>{"drive.nmea", &nmea},
-        {"drive.candump", &can},
-        {"vehicle.dbc", &drive.dbc_text},
-        {"truth.csv", &truth}}) {
+  for (const auto& [name, text] : {std::pair<std::string, const std::string*>{"drive.nmea", &nmea},
+                                   {"drive.candump", &can},
+                                   {"vehicle.dbc", &drive.dbc_text},
+                                   {"truth.csv", &truth}}) {
     if (Status st = write_text_file(dir + "/" + name, *text); !st.ok()) return st;
   }
-  if (Status st = write_text_file(dir + "/vehicle.json", vehicle_profile_to_json(drive.profile)); !st.ok())
+  if (Status st = write_text_file(dir + "/vehicle.json", vehicle_profile_to_json(drive.profile));
+      !st.ok())
     return st;
   return write_text_file(dir + "/route.gpx", route_to_gpx(drive.route));
 }

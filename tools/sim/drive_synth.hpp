@@ -29,10 +29,10 @@ struct SimConfig {
   double start_utc_s = 1778753700.0;  // 2026-05-14 10:15:00 UTC
   // GNSS
   double gnss_rate_hz = 5.0;
-  double gnss_sigma_m = 2.0;        // white noise per axis
-  double gnss_bias_sigma_m = 1.0;   // slow bias per axis (Gauss-Markov)
+  double gnss_sigma_m = 2.0;       // white noise per axis
+  double gnss_bias_sigma_m = 1.0;  // slow bias per axis (Gauss-Markov)
   double gnss_bias_tau_s = 60.0;
-  double multipath_per_min = 1.0;   // outlier epochs per minute
+  double multipath_per_min = 1.0;  // outlier epochs per minute
   double multipath_jump_m = 50.0;
   std::vector<Outage> outages;
   // CAN
@@ -41,16 +41,16 @@ struct SimConfig {
   double speed_noise_mps = 0.05;
   double yaw_rate_bias_rps = 0.001;  // ~0.06 deg/s
   double yaw_rate_noise_rps = 0.005;
-  double can_stop_after_s = -1.0;    // >= 0: no CAN frame after this time (a bus that stops)
+  double can_stop_after_s = -1.0;  // >= 0: no CAN frame after this time (a bus that stops)
   YawSource yaw_source = YawSource::yaw_rate;  // what vehicle.json tells the filter to use
   // Driving
   double max_speed_mps = 50.0 / 3.6;
   double lateral_accel_mps2 = 2.0;
   double accel_mps2 = 1.5;
   double decel_mps2 = 2.0;
-  double dwell_s = 3.0;               // standing still at the start, the end and each stop
-  std::vector<double> stops_at_m;     // extra stops along the route
-  double smooth_m = 8.0;              // the driven path is the route smoothed over this
+  double dwell_s = 3.0;            // standing still at the start, the end and each stop
+  std::vector<double> stops_at_m;  // extra stops along the route
+  double smooth_m = 8.0;           // the driven path is the route smoothed over this
 };
 
 struct TruthRow {
@@ -76,7 +76,7 @@ struct EncodedSample {
 
 struct SimDrive {
   Route route;
-  std::vector<TruthRow> truth;  // at the CAN rate
+  std::vector<TruthRow> truth;                       // at the CAN rate
   std::vector<std::pair<double, std::string>> nmea;  // (UTC time, sentence)
   std::vector<CandumpLog::Entry> can;
   std::vector<EncodedSample> encoded;

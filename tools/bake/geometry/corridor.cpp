@@ -58,7 +58,8 @@ std::vector<Polygon> Corridor::clip(const Polygon& polygon) const {
   return clip::to_polygons(tree);
 }
 
-std::vector<std::vector<glm::dvec2>> Corridor::clip_line(const std::vector<glm::dvec2>& line) const {
+std::vector<std::vector<glm::dvec2>> Corridor::clip_line(
+    const std::vector<glm::dvec2>& line) const {
   std::vector<std::vector<glm::dvec2>> out;
   if (!ring_bounds(line).overlaps(bounds_)) return out;
   ClipperLib::Clipper c;
@@ -107,11 +108,15 @@ void clip_lines(std::vector<T>& items, const Corridor& corridor, ImportReport& r
 }  // namespace
 
 void clip_model(CityModel& model, const Corridor& corridor, ImportReport& report) {
-  filter(model.buildings, [&](const Building& b) {
-    return !b.parts.empty() && corridor.contains(polygon_centroid(b.parts.front().footprint));
-  }, report, "building");
-  filter(model.landmarks, [&](const Landmark& l) { return corridor.contains(l.position); },
-         report, "landmark");
+  filter(
+      model.buildings,
+      [&](const Building& b) {
+        return !b.parts.empty() && corridor.contains(polygon_centroid(b.parts.front().footprint));
+      },
+      report, "building");
+  filter(
+      model.landmarks, [&](const Landmark& l) { return corridor.contains(l.position); }, report,
+      "landmark");
   clip_lines(model.streets, corridor, report, "street");
   clip_lines(model.waterways, corridor, report, "waterway");
   std::vector<Area> areas;

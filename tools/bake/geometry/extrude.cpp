@@ -95,8 +95,8 @@ Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& gr
 }
 
 void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
-                const GroundHeight& ground, double z_offset_m, double max_edge_m,
-                MeshBuilder& out, TessellationStats* stats) {
+                const GroundHeight& ground, double z_offset_m, double max_edge_m, MeshBuilder& out,
+                TessellationStats* stats) {
   const std::vector<glm::dvec2> line = densify_polyline(centerline, max_edge_m);
   if (line.size() < 2) return;
   const double half = 0.5 * width_m;
@@ -131,7 +131,8 @@ void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
     const glm::dvec2 left = line[i] + normal * (half * scale);
     const glm::dvec2 right = line[i] - normal * (half * scale);
     const std::uint32_t l = out.add_vertex({left.x, left.y, ground(left) + z_offset_m}, up, -1.0f);
-    const std::uint32_t r = out.add_vertex({right.x, right.y, ground(right) + z_offset_m}, up, 1.0f);
+    const std::uint32_t r =
+        out.add_vertex({right.x, right.y, ground(right) + z_offset_m}, up, 1.0f);
     if (i > 0) {
       out.add_triangle(prev_right, r, l);
       out.add_triangle(prev_right, l, prev_left);

@@ -2,9 +2,10 @@
 // mesh's origin_enu, the layout the renderer draws), stamping the current feature id and
 // class on every vertex, and optionally each vertex's per-class parameter into a parallel
 // array (buildings: metres above the building's base; ribbons: -1 left edge .. +1 right edge;
-// areas and terrain: 0), which the pack stores as a fifth Draco attribute. Also the shapes the bake makes: extruded building parts, flat
-// polygons draped on the ground, street ribbons, LoD2 triangle surfaces (extrude.cpp).
-// Does not decide heights, classes or which LoA a shape goes to (scene_builder.hpp does).
+// areas and terrain: 0), which the pack stores as a fifth Draco attribute. Also the shapes the bake
+// makes: extruded building parts, flat polygons draped on the ground, street ribbons, LoD2 triangle
+// surfaces (extrude.cpp). Does not decide heights, classes or which LoA a shape goes to
+// (scene_builder.hpp does).
 #pragma once
 
 #include <cstdint>
@@ -72,8 +73,8 @@ Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& gr
 // A ribbon of width_m along a polyline (mitred joins, limited at sharp turns), draped on the
 // ground at z_offset_m (bridges pass a larger offset), split to max_edge_m along its length.
 void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
-                const GroundHeight& ground, double z_offset_m, double max_edge_m,
-                MeshBuilder& out, TessellationStats* stats);
+                const GroundHeight& ground, double z_offset_m, double max_edge_m, MeshBuilder& out,
+                TessellationStats* stats);
 
 // Triangles as given (LoD2 models) with face normals, shifted up by z_offset_m.
 void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out);

@@ -142,8 +142,7 @@ Ring densify_ring(const Ring& ring, double max_edge_m) {
   return out;
 }
 
-std::vector<glm::dvec2> densify_polyline(const std::vector<glm::dvec2>& line,
-                                         double max_edge_m) {
+std::vector<glm::dvec2> densify_polyline(const std::vector<glm::dvec2>& line, double max_edge_m) {
   std::vector<glm::dvec2> out;
   if (line.empty()) return out;
   out.reserve(line.size());

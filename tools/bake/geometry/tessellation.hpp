@@ -23,12 +23,12 @@ struct ViewBudget {
 };
 
 struct TessellationBudget {
-  double curvature_per_m = 0.0;  // tightest shipped bend
-  double nearest_bend_m = 0.0;   // smallest preset start distance s
-  double tolerance_m = 0.0;      // allowed chord sag where max_edge_m is decided
+  double curvature_per_m = 0.0;     // tightest shipped bend
+  double nearest_bend_m = 0.0;      // smallest preset start distance s
+  double tolerance_m = 0.0;         // allowed chord sag where max_edge_m is decided
   double binding_distance_m = 0.0;  // distance ahead where that is
-  double max_edge_m = 0.0;       // longest edge the bend allows (0: no splitting needed)
-  double quantization_m = 0.0;   // position quantization step budget: the sag allowed at s
+  double max_edge_m = 0.0;          // longest edge the bend allows (0: no splitting needed)
+  double quantization_m = 0.0;      // position quantization step budget: the sag allowed at s
 };
 
 double sag_m(double chord_m, double curvature_per_m);

@@ -108,8 +108,10 @@ Result<Triangulation2> triangulate_impl(const Polygon& polygon, double max_edge_
         const double dx = width / (nx + 1);
         for (std::size_t k = 0; k + 1 < crossings.size(); k += 2) {
           // Grid columns strictly inside [crossings[k], crossings[k + 1]], half a step clear.
-          const int i0 = std::max(1, static_cast<int>(std::ceil((crossings[k] - b.min.x) / dx + 0.5)));
-          const int i1 = std::min(nx, static_cast<int>(std::floor((crossings[k + 1] - b.min.x) / dx - 0.5)));
+          const int i0 =
+              std::max(1, static_cast<int>(std::ceil((crossings[k] - b.min.x) / dx + 0.5)));
+          const int i1 =
+              std::min(nx, static_cast<int>(std::floor((crossings[k + 1] - b.min.x) / dx - 0.5)));
           for (int i = i0; i <= i1; ++i) steiner.emplace_back(b.min.x + dx * i, y);
         }
       }
@@ -175,8 +177,8 @@ double longest_edge_xy(const std::vector<glm::dvec2>& points,
   double longest = 0.0;
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
     for (int k = 0; k < 3; ++k) {
-      longest = std::max(longest, glm::length(points[indices[t + k]] -
-                                              points[indices[t + (k + 1) % 3]]));
+      longest =
+          std::max(longest, glm::length(points[indices[t + k]] - points[indices[t + (k + 1) % 3]]));
     }
   }
   return longest;
@@ -206,7 +208,8 @@ void TessellationStats::add_base(std::size_t vertices, std::size_t edges, std::s
   base_vertices += vertices;
   base_edges += edges;
   base_faces += faces;
-  uniform_per_shape_vertices += split_vertices(vertices, edges, faces, pieces_for(longest_m, max_edge_m));
+  uniform_per_shape_vertices +=
+      split_vertices(vertices, edges, faces, pieces_for(longest_m, max_edge_m));
   longest_base_edge_m = std::max(longest_base_edge_m, longest_m);
 }
 

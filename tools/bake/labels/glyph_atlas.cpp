@@ -152,14 +152,16 @@ Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels, cons
   std::vector<std::uint8_t> image(static_cast<std::size_t>(atlas.width) * atlas.height, 0);
   for (const Bitmap& b : bitmaps) {
     for (int row = 0; row < b.info.height; ++row) {
-      std::copy_n(b.pixels.begin() + static_cast<std::ptrdiff_t>(row) * b.info.width, b.info.width,
-                  image.begin() + static_cast<std::ptrdiff_t>(b.info.y + row) * atlas.width + b.info.x);
+      std::copy_n(
+          b.pixels.begin() + static_cast<std::ptrdiff_t>(row) * b.info.width, b.info.width,
+          image.begin() + static_cast<std::ptrdiff_t>(b.info.y + row) * atlas.width + b.info.x);
     }
     atlas.glyphs.push_back(b.info);
   }
   std::sort(atlas.glyphs.begin(), atlas.glyphs.end(),
             [](const GlyphInfo& a, const GlyphInfo& b) { return a.codepoint < b.codepoint; });
-  if (Status s = write_gray_png(dir + "/" + image_name, atlas.width, atlas.height, image); !s.ok()) {
+  if (Status s = write_gray_png(dir + "/" + image_name, atlas.width, atlas.height, image);
+      !s.ok()) {
     return s.error();
   }
   return atlas;

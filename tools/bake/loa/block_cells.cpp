@@ -39,7 +39,8 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
   c.AddPaths(network, ClipperLib::ptClip, true);
   for (const Area& a : areas) {
-    if (a.feature_class == FeatureClass::water) c.AddPaths(clip::to_paths(a.polygon), ClipperLib::ptClip, true);
+    if (a.feature_class == FeatureClass::water)
+      c.AddPaths(clip::to_paths(a.polygon), ClipperLib::ptClip, true);
   }
   ClipperLib::PolyTree tree;
   c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
@@ -71,7 +72,8 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       ++count[i];
       ClipperLib::ClipperOffset grow(2.0, 0.25 * clip::kScale);
       for (const auto& part : b.parts) {
-        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtRound,
+                     ClipperLib::etClosedPolygon);
       }
       ClipperLib::Paths grown;
       grow.Execute(grown, kCellReachM * clip::kScale);
@@ -86,7 +88,8 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
     limit.AddPaths(reach[i], ClipperLib::ptClip, true);
     ClipperLib::PolyTree limited;
-    limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
+                  ClipperLib::pftNonZero);
     for (Polygon& p : clip::to_polygons(limited)) {
       cells.push_back({std::move(p), weighted_height[i] / weight[i], count[i]});
     }

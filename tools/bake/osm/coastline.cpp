@@ -99,10 +99,14 @@ double border_param(const glm::dvec2& p, const Bounds2& r) {
                        std::abs(p.x - r.min.x)};
   const int side = static_cast<int>(std::min_element(d, d + 4) - d);
   switch (side) {
-    case 0: return std::clamp(p.x - r.min.x, 0.0, w);
-    case 1: return w + std::clamp(p.y - r.min.y, 0.0, h);
-    case 2: return w + h + std::clamp(r.max.x - p.x, 0.0, w);
-    default: return 2 * w + h + std::clamp(r.max.y - p.y, 0.0, h);
+    case 0:
+      return std::clamp(p.x - r.min.x, 0.0, w);
+    case 1:
+      return w + std::clamp(p.y - r.min.y, 0.0, h);
+    case 2:
+      return w + h + std::clamp(r.max.x - p.x, 0.0, w);
+    default:
+      return 2 * w + h + std::clamp(r.max.y - p.y, 0.0, h);
   }
 }
 
@@ -174,7 +178,8 @@ std::vector<Polygon> sea_polygons(const std::vector<std::vector<glm::dvec2>>& co
       for (int lap = 0; lap < 2; ++lap) {
         for (double c : corners) {
           double gap = c + lap * perimeter - exit_t;
-          if (gap > 0.0 && gap < best) ring.push_back(border_point(std::fmod(c, perimeter), extent));
+          if (gap > 0.0 && gap < best)
+            ring.push_back(border_point(std::fmod(c, perimeter), extent));
         }
       }
       if (next == first) break;

@@ -40,7 +40,9 @@ int parse_layer(const char* value) {
   return static_cast<int>(std::strtol(value, nullptr, 10));
 }
 
-std::string value_or_empty(const char* v) { return v != nullptr ? v : ""; }
+std::string value_or_empty(const char* v) {
+  return v != nullptr ? v : "";
+}
 
 class Handler : public osmium::handler::Handler {
  public:
@@ -79,7 +81,10 @@ class Handler : public osmium::handler::Handler {
       if (!nr.location().valid()) continue;
       line.push_back(to_enu(nr.location()));
     }
-    const std::string kind = highway ? "highway" : railway ? "railway" : waterway ? "waterway" : "coastline";
+    const std::string kind = highway    ? "highway"
+                             : railway  ? "railway"
+                             : waterway ? "waterway"
+                                        : "coastline";
     if (line.size() < 2) {
       report_.count("rejected:" + kind + ":missing_nodes");
       report_.warn(file_ + ": " + object_name(way) + ": " + kind +
@@ -130,7 +135,10 @@ class Handler : public osmium::handler::Handler {
     const bool water = !building && !part && osm::is_water_area(tags, &water_kind);
     const bool green = !building && !part && !water && osm::is_green_area(tags, &green_kind);
     if (!building && !part && !water && !green) return;
-    const std::string kind = building ? "building" : part ? "building_part" : water ? "water" : "green";
+    const std::string kind = building ? "building"
+                             : part   ? "building_part"
+                             : water  ? "water"
+                                      : "green";
     std::vector<Polygon> polygons = to_polygons(area);
     if (polygons.empty()) {
       report_.count("rejected:" + kind + ":invalid_geometry");
@@ -180,8 +188,8 @@ class Handler : public osmium::handler::Handler {
     return out;
   }
 
-  void add_building(const osmium::Area& area, const TagLookup& tags,
-                    std::vector<Polygon> polygons, bool part) {
+  void add_building(const osmium::Area& area, const TagLookup& tags, std::vector<Polygon> polygons,
+                    bool part) {
     const osm::HeightRule h = osm::building_height(tags);
     if (!h.problem.empty()) {
       report_.count("warning:building:height_tag");
@@ -196,7 +204,8 @@ class Handler : public osmium::handler::Handler {
     for (const auto& tag : area.tags()) {
       const std::string_view key(tag.key());
       if (key == "building" || key == "building:part" || key == "amenity" || key == "wikidata" ||
-          key == "tourism" || key == "historic" || key == "man_made" || key.rfind("roof:", 0) == 0) {
+          key == "tourism" || key == "historic" || key == "man_made" ||
+          key.rfind("roof:", 0) == 0) {
         b.tags.emplace(tag.key(), tag.value());
       }
     }
@@ -267,7 +276,8 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
   }
 }
 
-using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+using LocationIndex =
+    osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
 
 }  // namespace
 
@@ -280,8 +290,8 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
     osmium::area::Assembler::config_type config;
     config.create_empty_areas = true;  // broken polygons arrive empty and are counted
     osmium::TagsFilter filter{false};
-    for (const char* key : {"building", "building:part", "natural", "waterway", "landuse",
-                            "leisure", "water"}) {
+    for (const char* key :
+         {"building", "building:part", "natural", "waterway", "landuse", "leisure", "water"}) {
       filter.add_rule(true, osmium::TagMatcher{key});
     }
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};

@@ -47,7 +47,7 @@ std::optional<double> parse_length_m(const std::string& text) {
 
 double default_building_height_m(const char* building_value) {
   static constexpr std::array<std::string_view, 7> kSmall{"garage", "garages", "shed", "carport",
-                                                          "hut", "kiosk", "roof"};
+                                                          "hut",    "kiosk",   "roof"};
   if (one_of(building_value, kSmall) != nullptr) return 3.0;
   if (equals(building_value, "house") || equals(building_value, "detached")) return 6.0;
   return 9.0;  // three levels
@@ -103,12 +103,14 @@ bool is_building_part(const TagLookup& tags) {
 
 std::string landmark_kind(const TagLookup& tags) {
   if (equals(tags("amenity"), "place_of_worship")) return "place_of_worship";
-  static constexpr std::array<std::string_view, 6> kWorship{
-      "cathedral", "church", "chapel", "mosque", "temple", "synagogue"};
+  static constexpr std::array<std::string_view, 6> kWorship{"cathedral", "church", "chapel",
+                                                            "mosque",    "temple", "synagogue"};
   if (one_of(tags("building"), kWorship) != nullptr) return "place_of_worship";
-  static constexpr std::array<std::string_view, 3> kTowers{"tower", "lighthouse", "communications_tower"};
+  static constexpr std::array<std::string_view, 3> kTowers{"tower", "lighthouse",
+                                                           "communications_tower"};
   if (const char* v = one_of(tags("man_made"), kTowers)) return v;
-  static constexpr std::array<std::string_view, 4> kHistoric{"castle", "monument", "palace", "fort"};
+  static constexpr std::array<std::string_view, 4> kHistoric{"castle", "monument", "palace",
+                                                             "fort"};
   if (const char* v = one_of(tags("historic"), kHistoric)) return v;
   static constexpr std::array<std::string_view, 3> kTourism{"attraction", "museum", "viewpoint"};
   if (const char* v = one_of(tags("tourism"), kTourism)) return v;
@@ -121,7 +123,9 @@ bool is_landmark(const TagLookup& tags, double height_m) {
   return height_m >= 60.0;
 }
 
-bool is_highway(const TagLookup& tags) { return tags("highway") != nullptr; }
+bool is_highway(const TagLookup& tags) {
+  return tags("highway") != nullptr;
+}
 
 bool is_railway(const TagLookup& tags) {
   static constexpr std::array<std::string_view, 6> kRail{"rail",   "tram",         "light_rail",
@@ -142,16 +146,26 @@ std::optional<StreetClass> street_class(const TagLookup& tags) {
     StreetClass cls;
   };
   static constexpr std::array<Entry, 20> kTable{{
-      {"motorway", StreetClass::motorway},     {"trunk", StreetClass::trunk},
-      {"primary", StreetClass::primary},       {"secondary", StreetClass::secondary},
-      {"tertiary", StreetClass::tertiary},     {"residential", StreetClass::residential},
-      {"unclassified", StreetClass::residential}, {"living_street", StreetClass::residential},
-      {"road", StreetClass::residential},      {"service", StreetClass::service},
-      {"pedestrian", StreetClass::pedestrian}, {"footway", StreetClass::path},
-      {"path", StreetClass::path},             {"cycleway", StreetClass::path},
-      {"steps", StreetClass::path},            {"track", StreetClass::path},
-      {"bridleway", StreetClass::path},        {"corridor", StreetClass::path},
-      {"busway", StreetClass::service},        {"raceway", StreetClass::service},
+      {"motorway", StreetClass::motorway},
+      {"trunk", StreetClass::trunk},
+      {"primary", StreetClass::primary},
+      {"secondary", StreetClass::secondary},
+      {"tertiary", StreetClass::tertiary},
+      {"residential", StreetClass::residential},
+      {"unclassified", StreetClass::residential},
+      {"living_street", StreetClass::residential},
+      {"road", StreetClass::residential},
+      {"service", StreetClass::service},
+      {"pedestrian", StreetClass::pedestrian},
+      {"footway", StreetClass::path},
+      {"path", StreetClass::path},
+      {"cycleway", StreetClass::path},
+      {"steps", StreetClass::path},
+      {"track", StreetClass::path},
+      {"bridleway", StreetClass::path},
+      {"corridor", StreetClass::path},
+      {"busway", StreetClass::service},
+      {"raceway", StreetClass::service},
   }};
   for (const Entry& e : kTable) {
     if (e.value == v) return e.cls;
@@ -165,32 +179,52 @@ double street_width_m(StreetClass street_class, const TagLookup& tags) {
     return *lanes * 3.25;
   }
   switch (street_class) {
-    case StreetClass::motorway: return 14.0;
-    case StreetClass::trunk: return 12.0;
-    case StreetClass::primary: return 10.0;
-    case StreetClass::secondary: return 9.0;
-    case StreetClass::tertiary: return 8.0;
-    case StreetClass::residential: return 6.0;
-    case StreetClass::service: return 4.0;
-    case StreetClass::pedestrian: return 4.0;
-    case StreetClass::path: return 2.0;
-    case StreetClass::rail: return 3.0;
+    case StreetClass::motorway:
+      return 14.0;
+    case StreetClass::trunk:
+      return 12.0;
+    case StreetClass::primary:
+      return 10.0;
+    case StreetClass::secondary:
+      return 9.0;
+    case StreetClass::tertiary:
+      return 8.0;
+    case StreetClass::residential:
+      return 6.0;
+    case StreetClass::service:
+      return 4.0;
+    case StreetClass::pedestrian:
+      return 4.0;
+    case StreetClass::path:
+      return 2.0;
+    case StreetClass::rail:
+      return 3.0;
   }
   return 6.0;
 }
 
 std::string street_class_name(StreetClass street_class) {
   switch (street_class) {
-    case StreetClass::motorway: return "motorway";
-    case StreetClass::trunk: return "trunk";
-    case StreetClass::primary: return "primary";
-    case StreetClass::secondary: return "secondary";
-    case StreetClass::tertiary: return "tertiary";
-    case StreetClass::residential: return "residential";
-    case StreetClass::service: return "service";
-    case StreetClass::pedestrian: return "pedestrian";
-    case StreetClass::path: return "path";
-    case StreetClass::rail: return "rail";
+    case StreetClass::motorway:
+      return "motorway";
+    case StreetClass::trunk:
+      return "trunk";
+    case StreetClass::primary:
+      return "primary";
+    case StreetClass::secondary:
+      return "secondary";
+    case StreetClass::tertiary:
+      return "tertiary";
+    case StreetClass::residential:
+      return "residential";
+    case StreetClass::service:
+      return "service";
+    case StreetClass::pedestrian:
+      return "pedestrian";
+    case StreetClass::path:
+      return "path";
+    case StreetClass::rail:
+      return "rail";
   }
   return "residential";
 }
@@ -240,10 +274,8 @@ bool is_green_area(const TagLookup& tags, std::string* kind) {
   static constexpr std::array<std::string_view, 5> kLeisure{"park", "garden", "golf_course",
                                                             "pitch", "nature_reserve"};
   static constexpr std::array<std::string_view, 7> kLanduse{
-      "grass",          "forest",   "meadow", "recreation_ground",
-      "village_green",  "cemetery", "orchard"};
-  static constexpr std::array<std::string_view, 4> kNatural{"wood", "scrub", "grassland",
-                                                            "heath"};
+      "grass", "forest", "meadow", "recreation_ground", "village_green", "cemetery", "orchard"};
+  static constexpr std::array<std::string_view, 4> kNatural{"wood", "scrub", "grassland", "heath"};
   const char* k = one_of(tags("leisure"), kLeisure);
   if (k == nullptr) k = one_of(tags("landuse"), kLanduse);
   if (k == nullptr) k = one_of(tags("natural"), kNatural);
@@ -252,6 +284,8 @@ bool is_green_area(const TagLookup& tags, std::string* kind) {
   return true;
 }
 
-bool is_coastline(const TagLookup& tags) { return equals(tags("natural"), "coastline"); }
+bool is_coastline(const TagLookup& tags) {
+  return equals(tags("natural"), "coastline");
+}
 
 }  // namespace berann::bake::osm

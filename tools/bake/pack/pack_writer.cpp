@@ -6,8 +6,8 @@
 #include <map>
 
 #include <draco/compression/encode.h>
-#include <glm/common.hpp>
 #include <draco/mesh/mesh.h>
+#include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.hpp"
@@ -19,15 +19,21 @@ namespace {
 
 using nlohmann::json;
 
-json to_json(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
+json to_json(const glm::dvec3& v) {
+  return json::array({v.x, v.y, v.z});
+}
 
 // Centimetre rounding keeps scene.json small; positions in tiles carry full precision.
-double round_cm(double v) { return std::round(v * 100.0) / 100.0; }
+double round_cm(double v) {
+  return std::round(v * 100.0) / 100.0;
+}
 json to_json_cm(const glm::dvec3& v) {
   return json::array({round_cm(v.x), round_cm(v.y), round_cm(v.z)});
 }
 
-json bounds_json(const Aabb& b) { return {{"min", to_json_cm(b.min)}, {"max", to_json_cm(b.max)}}; }
+json bounds_json(const Aabb& b) {
+  return {{"min", to_json_cm(b.min)}, {"max", to_json_cm(b.max)}};
+}
 
 // The columnar feature table (see the loader, scene_pack.cpp, and docs/scene_pack.md).
 json feature_table(const std::vector<SceneFeature>& features) {
@@ -52,9 +58,16 @@ json feature_table(const std::vector<SceneFeature>& features) {
     landmark.push_back(f.landmark ? 1 : 0);
     for (int a = 0; a < 3; ++a) centroid.push_back(round_cm(f.centroid_enu[a]));
   }
-  return {{"count", features.size() - 1}, {"classes", classes}, {"kinds", kinds},
-          {"class", cls}, {"kind", kind}, {"name", name}, {"source", source},
-          {"height_m", height}, {"area_m2", area}, {"landmark", landmark},
+  return {{"count", features.size() - 1},
+          {"classes", classes},
+          {"kinds", kinds},
+          {"class", cls},
+          {"kind", kind},
+          {"name", name},
+          {"source", source},
+          {"height_m", height},
+          {"area_m2", area},
+          {"landmark", landmark},
           {"centroid_enu", centroid}};
 }
 
@@ -90,9 +103,9 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
   const int nrm = add_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, 4);
   const int fid = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT32, 4);
   const int cls = add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, 1);
-  const int param = class_params.empty()
-                        ? -1
-                        : add_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_FLOAT32, 4);
+  const int param = class_params.empty() ? -1
+                                         : add_attribute(dm, draco::GeometryAttribute::GENERIC, 1,
+                                                         draco::DT_FLOAT32, 4);
   BERANN_CHECK(param == -1 || param == scene_pack::kClassParamAttribute,
                "Draco attribute order must match scene_pack_format.hpp");
   BERANN_CHECK(pos == scene_pack::kPositionAttribute && nrm == scene_pack::kNormalAttribute &&
@@ -177,11 +190,13 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
     labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
   }
   json loas = json::array();
-  for (const SceneLoa& l : scene.loas) loas.push_back({{"name", l.name}, {"description", l.description}});
+  for (const SceneLoa& l : scene.loas)
+    loas.push_back({{"name", l.name}, {"description", l.description}});
 
   json root{{"format", scene_pack::kFormatName},
             {"version", scene_pack::kVersion},
-            {"origin", {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
+            {"origin",
+             {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
             {"bounds_enu", bounds_json(all)},
             {"tolerance_m", options.tolerance_m},
             {"loas", loas},
@@ -191,10 +206,11 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   if (!atlas.image_file.empty()) {
     json glyphs = json::array();
     for (const GlyphInfo& g : atlas.glyphs) {
-      glyphs.push_back({g.codepoint, g.x, g.y, g.width, g.height, g.bearing_x, g.bearing_y, g.advance});
+      glyphs.push_back(
+          {g.codepoint, g.x, g.y, g.width, g.height, g.bearing_x, g.bearing_y, g.advance});
     }
-    root["glyph_atlas"] = {{"image", atlas.image_file}, {"width", atlas.width},
-                           {"height", atlas.height},    {"pixel_size", atlas.pixel_size},
+    root["glyph_atlas"] = {{"image", atlas.image_file},    {"width", atlas.width},
+                           {"height", atlas.height},       {"pixel_size", atlas.pixel_size},
                            {"spread_px", atlas.spread_px}, {"glyphs", glyphs}};
     std::error_code ec;
     summary.atlas_bytes = std::filesystem::file_size(dir + "/" + atlas.image_file, ec);

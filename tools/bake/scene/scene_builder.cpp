@@ -48,9 +48,8 @@ class Builder {
     return std::move(scene_);
   }
 
-  std::uint32_t add_feature(FeatureClass cls, std::string kind, std::string name,
-                            double height_m, bool landmark, glm::dvec3 centroid,
-                            std::string source) {
+  std::uint32_t add_feature(FeatureClass cls, std::string kind, std::string name, double height_m,
+                            bool landmark, glm::dvec3 centroid, std::string source) {
     SceneFeature f;
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
@@ -149,9 +148,9 @@ class Builder {
     const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
                                          {c.x, c.y, options_.ground(c)}, a.source_id);
     MeshBuilder out = builder_for(kBaseLayer, c, id, a.feature_class);
-    auto area = add_draped_polygon(a.polygon, options_.ground,
-                                   water ? kWaterOffsetM : kGreenOffsetM, options_.max_edge_m,
-                                   out, stats());
+    auto area =
+        add_draped_polygon(a.polygon, options_.ground, water ? kWaterOffsetM : kGreenOffsetM,
+                           options_.max_edge_m, out, stats());
     if (!area.ok()) {
       report_.count("rejected:area:triangulation");
       report_.warn(a.source_id + ": " + area.error().message);
@@ -177,8 +176,7 @@ class Builder {
     const double offset = (rail ? kRailOffsetM : kStreetOffsetM) +
                           (s.layer > 0 ? kBridgeDeckPerLayerM * s.layer : 0.0);
     MeshBuilder out = builder_for(kBaseLayer, mid, id, cls);
-    add_ribbon(s.centerline, s.width_m, options_.ground, offset, options_.max_edge_m, out,
-               stats());
+    add_ribbon(s.centerline, s.width_m, options_.ground, offset, options_.max_edge_m, out, stats());
   }
 
   void add_waterway(const Waterway& w) {
@@ -186,8 +184,8 @@ class Builder {
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
                                          {mid.x, mid.y, options_.ground(mid)}, w.source_id);
     MeshBuilder out = builder_for(kBaseLayer, mid, id, FeatureClass::water);
-    add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m,
-               out, stats());
+    add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m, out,
+               stats());
   }
 
   void add_cells(const std::vector<BlockCell>& cells, const std::string& layer,
@@ -208,10 +206,11 @@ class Builder {
     // Split the DEM mesh by triangle centroid into the base tiles.
     std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
     for (std::size_t t = 0; t + 2 < terrain.indices.size(); t += 3) {
-      const glm::dvec3 c = terrain.origin_enu +
-                           glm::dvec3(terrain.vertices[terrain.indices[t]].position +
-                                      terrain.vertices[terrain.indices[t + 1]].position +
-                                      terrain.vertices[terrain.indices[t + 2]].position) / 3.0;
+      const glm::dvec3 c =
+          terrain.origin_enu + glm::dvec3(terrain.vertices[terrain.indices[t]].position +
+                                          terrain.vertices[terrain.indices[t + 1]].position +
+                                          terrain.vertices[terrain.indices[t + 2]].position) /
+                                   3.0;
       by_tile[{static_cast<int>(std::floor(c.x / options_.tile_size_m)),
                static_cast<int>(std::floor(c.y / options_.tile_size_m))}]
           .push_back(static_cast<std::uint32_t>(t));
@@ -245,8 +244,10 @@ class Builder {
     const double size = options_.tile_size_m;
     const double cell = options_.max_edge_m > 0.0 ? options_.max_edge_m : size;
     const glm::vec3 up{0.0f, 0.0f, 1.0f};
-    for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y; ++iy) {
-      for (int ix = static_cast<int>(std::floor(extent.min.x / size)); ix * size < extent.max.x; ++ix) {
+    for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y;
+         ++iy) {
+      for (int ix = static_cast<int>(std::floor(extent.min.x / size)); ix * size < extent.max.x;
+           ++ix) {
         const glm::dvec2 lo = glm::max(extent.min, glm::dvec2(ix * size, iy * size));
         const glm::dvec2 hi = glm::min(extent.max, glm::dvec2((ix + 1) * size, (iy + 1) * size));
         if (hi.x <= lo.x || hi.y <= lo.y) continue;
@@ -261,7 +262,9 @@ class Builder {
             out.add_vertex({p.x, p.y, z_m}, up);
           }
         }
-        const auto at = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * (nx + 1) + i); };
+        const auto at = [&](int i, int j) {
+          return first + static_cast<std::uint32_t>(j * (nx + 1) + i);
+        };
         for (int j = 0; j < ny; ++j) {
           for (int i = 0; i < nx; ++i) {
             out.add_triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
@@ -351,8 +354,9 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
                                Level{"G2", "coarse cells of the major streets", true}}) {
       progress(level.name, 0.0);
       builder.scene().loas.push_back({level.name, level.description});
-      builder.add_cells(build_block_cells(model.streets, model.buildings, model.areas, level.major_only),
-                        level.name, level.major_only ? "coarse_cell" : "block");
+      builder.add_cells(
+          build_block_cells(model.streets, model.buildings, model.areas, level.major_only),
+          level.name, level.major_only ? "coarse_cell" : "block");
       // Landmarks survive every LoA: the same feature id, drawn again in this layer.
       for (const auto& [index, id] : landmark_ids) {
         builder.add_building(model.buildings[index], level.name, id);

@@ -21,10 +21,10 @@
 namespace berann::bake {
 
 struct SceneBuildOptions {
-  double max_edge_m = 0.0;    // longest horizontal edge the bend allows (tessellation.hpp)
+  double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
   double tile_size_m = 500.0;
-  bool build_loas = true;     // G1/G2 block cells
-  GroundHeight ground;        // terrain height; null = flat at 0
+  bool build_loas = true;  // G1/G2 block cells
+  GroundHeight ground;     // terrain height; null = flat at 0
   // Optional terrain surface, already meshed by the DEM stage (scene ENU, origin 0).
   const Mesh* terrain_mesh = nullptr;
   std::function<void(const std::string& step, double fraction)> progress;
@@ -33,7 +33,7 @@ struct SceneBuildOptions {
 struct BakedTile {
   std::string layer;
   int ix = 0, iy = 0;
-  Mesh mesh;  // origin_enu at the tile's south-west corner
+  Mesh mesh;                        // origin_enu at the tile's south-west corner
   std::vector<float> class_params;  // one per mesh vertex (mesh_builder.hpp)
 };
 

@@ -29,7 +29,9 @@ class Rng {
   double uniform(double a, double b) {
     return a + (b - a) * static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
   }
-  int range(int a, int b) { return a + static_cast<int>(next() % static_cast<std::uint64_t>(b - a + 1)); }
+  int range(int a, int b) {
+    return a + static_cast<int>(next() % static_cast<std::uint64_t>(b - a + 1));
+  }
 
  private:
   std::uint64_t state_;
@@ -39,12 +41,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -70,15 +83,18 @@ class OsmWriter {
     if (closed) ids.push_back(ids.front());
     ways_ += "  <way id=\"" + std::to_string(next_way_) + "\" version=\"1\">\n";
     for (std::int64_t id : ids) ways_ += "    <nd ref=\"" + std::to_string(id) + "\"/>\n";
-    for (const auto& [k, v] : tags) ways_ += "    <tag k=\"" + k + "\" v=\"" + xml_escape(v) + "\"/>\n";
+    for (const auto& [k, v] : tags)
+      ways_ += "    <tag k=\"" + k + "\" v=\"" + xml_escape(v) + "\"/>\n";
     ways_ += "  </way>\n";
     return next_way_++;
   }
 
   void multipolygon(std::int64_t outer, std::int64_t inner, const Tags& tags) {
     relations_ += "  <relation id=\"" + std::to_string(next_relation_++) + "\" version=\"1\">\n";
-    relations_ += "    <member type=\"way\" ref=\"" + std::to_string(outer) + "\" role=\"outer\"/>\n";
-    relations_ += "    <member type=\"way\" ref=\"" + std::to_string(inner) + "\" role=\"inner\"/>\n";
+    relations_ +=
+        "    <member type=\"way\" ref=\"" + std::to_string(outer) + "\" role=\"outer\"/>\n";
+    relations_ +=
+        "    <member type=\"way\" ref=\"" + std::to_string(inner) + "\" role=\"inner\"/>\n";
     relations_ += "    <tag k=\"type\" v=\"multipolygon\"/>\n";
     for (const auto& [k, v] : tags) {
       relations_ += "    <tag k=\"" + k + "\" v=\"" + xml_escape(v) + "\"/>\n";
@@ -93,7 +109,8 @@ class OsmWriter {
     std::snprintf(bounds, sizeof bounds,
                   "  <bounds minlat=\"%.7f\" minlon=\"%.7f\" maxlat=\"%.7f\" maxlon=\"%.7f\"/>\n",
                   sw.lat_deg, sw.lon_deg, ne.lat_deg, ne.lon_deg);
-    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<osm version=\"0.6\" generator=\"berann-bake synth\">\n" +
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<osm version=\"0.6\" "
+           "generator=\"berann-bake synth\">\n" +
            std::string(bounds) + nodes_ + ways_ + relations_ + "</osm>\n";
   }
 
@@ -104,7 +121,8 @@ class OsmWriter {
       return;
     }
     out += ">\n";
-    for (const auto& [k, v] : tags) out += "    <tag k=\"" + k + "\" v=\"" + xml_escape(v) + "\"/>\n";
+    for (const auto& [k, v] : tags)
+      out += "    <tag k=\"" + k + "\" v=\"" + xml_escape(v) + "\"/>\n";
     out += std::string("  </") + element + ">\n";
   }
 
@@ -116,13 +134,17 @@ class OsmWriter {
 constexpr double kBlockM = 130.0;
 constexpr double kRiverHalfWidthM = 18.0;
 
-double river_x(double y) { return 350.0 + 180.0 * std::sin(y / 420.0); }
-double arterial_y(double x) { return -150.0 + 260.0 * std::sin(x / 520.0 + 0.3); }
+double river_x(double y) {
+  return 350.0 + 180.0 * std::sin(y / 420.0);
+}
+double arterial_y(double x) {
+  return -150.0 + 260.0 * std::sin(x / 520.0 + 0.3);
+}
 
 const char* const kStreetNames[] = {
-    "Rue des Tilleuls", "Avenue du Port", "Rue de la Gare", "Boulevard Berann", "Rue des Écoles",
-    "Quai de l'Écluse", "Rue Haute", "Rue du Moulin", "Avenue des Pins", "Rue Saint-Roch",
-    "Chemin des Vignes", "Rue Neuve", "Rue du Château", "Avenue de la Mer", "Rue des Arts"};
+    "Rue des Tilleuls",  "Avenue du Port", "Rue de la Gare", "Boulevard Berann", "Rue des Écoles",
+    "Quai de l'Écluse",  "Rue Haute",      "Rue du Moulin",  "Avenue des Pins",  "Rue Saint-Roch",
+    "Chemin des Vignes", "Rue Neuve",      "Rue du Château", "Avenue de la Mer", "Rue des Arts"};
 
 std::string street_name(int index) {
   constexpr int n = sizeof(kStreetNames) / sizeof(kStreetNames[0]);
@@ -221,7 +243,8 @@ Status write_dem(const std::string& path, const LocalFrame& frame) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(kSamples) * kSamples * 2);
   // Equirectangular approximation around the origin: the synthetic hills need no geodesy.
   const double m_per_deg_lat = 111132.0;
-  const double m_per_deg_lon = 111320.0 * std::cos(frame.origin().lat_deg * 3.14159265358979 / 180.0);
+  const double m_per_deg_lon =
+      111320.0 * std::cos(frame.origin().lat_deg * 3.14159265358979 / 180.0);
   for (int r = 0; r < kSamples; ++r) {
     const double lat = lat0 + 1.0 - r / 1200.0;
     for (int c = 0; c < kSamples; ++c) {
@@ -245,7 +268,8 @@ double synth_terrain_height_m(double x, double y) {
   };
   const double r = std::abs(x - river_x(y));
   double h = 20.0 + 70.0 * bump(x - 900.0, y - 800.0, 500.0) +
-             55.0 * bump(x + 1000.0, y + 900.0, 450.0) + 10.0 * std::sin(x / 700.0) * std::cos(y / 900.0);
+             55.0 * bump(x + 1000.0, y + 900.0, 450.0) +
+             10.0 * std::sin(x / 700.0) * std::cos(y / 900.0);
   h -= 12.0 * std::exp(-r * r / (2.0 * 90.0 * 90.0));  // the river's valley
   return std::max(h, 2.0);
 }
@@ -284,7 +308,8 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
     std::vector<glm::dvec2> center, bank;
     for (double y = -half - 100.0; y <= half + 100.0; y += 20.0) center.emplace_back(river_x(y), y);
     for (const auto& p : center) bank.emplace_back(p.x + kRiverHalfWidthM, p.y);
-    for (auto it = center.rbegin(); it != center.rend(); ++it) bank.emplace_back(it->x - kRiverHalfWidthM, it->y);
+    for (auto it = center.rbegin(); it != center.rend(); ++it)
+      bank.emplace_back(it->x - kRiverHalfWidthM, it->y);
     osm.way(center, {{"waterway", "river"}, {"name", "La Berane"}}, false);
     osm.way(bank, {{"natural", "water"}, {"water", "river"}, {"name", "La Berane"}}, true);
   }
@@ -293,8 +318,8 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
   const glm::dvec2 park_min{-half + 2 * kBlockM, -half + 13 * kBlockM};
   for (int j = 0; j < lines; ++j) {
     for (int i = 0; i < lines; ++i) {
-      const Block b{-half + i * kBlockM + 8, -half + j * kBlockM + 8,
-                    -half + (i + 1) * kBlockM - 8, -half + (j + 1) * kBlockM - 8};
+      const Block b{-half + i * kBlockM + 8, -half + j * kBlockM + 8, -half + (i + 1) * kBlockM - 8,
+                    -half + (j + 1) * kBlockM - 8};
       const glm::dvec2 c = b.center();
       if (std::abs(c.x - river_x(c.y)) < 110.0) continue;
       if (std::abs(c.y - arterial_y(c.x)) < 90.0) continue;
@@ -326,22 +351,31 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
       }
       if (i == lines / 2 - 2 && j == lines / 2 + 2) {
         osm.way(rect(c.x - 30, c.y - 15, c.x + 30, c.y + 15),
-                {{"building", "cathedral"}, {"amenity", "place_of_worship"}, {"height", "45"},
-                 {"name", "Cathédrale Saint-Berann"}}, true);
+                {{"building", "cathedral"},
+                 {"amenity", "place_of_worship"},
+                 {"height", "45"},
+                 {"name", "Cathédrale Saint-Berann"}},
+                true);
         ++files.buildings;
         continue;
       }
       if (i == lines / 2 + 4 && j == lines / 2 - 1) {
         osm.way(rect(c.x - 15, c.y - 15, c.x + 15, c.y + 15),
-                {{"building", "office"}, {"height", "96"}, {"wikidata", "Q0"},
-                 {"name", "Tour Panorama"}}, true);
+                {{"building", "office"},
+                 {"height", "96"},
+                 {"wikidata", "Q0"},
+                 {"name", "Tour Panorama"}},
+                true);
         ++files.buildings;
         continue;
       }
       if (i == lines / 2 - 5 && j == lines / 2 - 4) {
         osm.way(rect(c.x - 35, c.y - 25, c.x + 35, c.y + 25),
-                {{"building", "museum"}, {"tourism", "museum"}, {"building:levels", "3"},
-                 {"name", "Musée de la Carte"}}, true);
+                {{"building", "museum"},
+                 {"tourism", "museum"},
+                 {"building:levels", "3"},
+                 {"name", "Musée de la Carte"}},
+                true);
         ++files.buildings;
         continue;
       }
@@ -349,7 +383,8 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
     }
   }
   // A TV tower on the eastern hill, as a point landmark.
-  osm.node({900.0, 800.0}, {{"man_made", "tower"}, {"height", "140"}, {"name", "Tour de Télévision"}});
+  osm.node({900.0, 800.0},
+           {{"man_made", "tower"}, {"height", "140"}, {"name", "Tour de Télévision"}});
 
   files.osm_path = dir + "/city.osm";
   if (Status s = write_text_file(files.osm_path, osm.finish(half)); !s.ok()) return s.error();
