@@ -104,10 +104,36 @@ TEST(DrapedPolygon, EveryVertexSitsOnTheGround) {
 TEST(Surfaces, FaceNormalsFromWinding) {
   Mesh mesh;
   MeshBuilder out(mesh);
-  add_surfaces({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}}, 0.0, out);
+  add_surfaces({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}}, 0.0, 0.0,
+               out, nullptr);
   ASSERT_EQ(mesh.vertices.size(), 6u);
   EXPECT_NEAR(mesh.vertices[0].normal.z, 1.0f, 1e-6f);
   EXPECT_NEAR(mesh.vertices[3].normal.y, 1.0f, 1e-6f);
+}
+
+TEST(Surfaces, LongEdgesAreSplitForTheBend) {
+  // A right triangle with 100 m legs and a 10 m budget: its 141 m hypotenuse needs 15 pieces,
+  // so 15 x 15 similar triangles; area and winding kept, no edge longer than the budget.
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  TessellationStats stats;
+  stats.max_edge_m = 10.0;
+  add_surfaces({{{0, 0, 20}, {100, 0, 20}, {0, 100, 20}}}, 0.0, 10.0, out, &stats);
+  EXPECT_EQ(mesh.indices.size(), 3u * 15u * 15u);
+  double area = 0.0, longest = 0.0;
+  for (std::size_t i = 0; i < mesh.indices.size(); i += 3) {
+    const glm::dvec3 a(mesh.vertices[mesh.indices[i]].position),
+        b(mesh.vertices[mesh.indices[i + 1]].position),
+        c(mesh.vertices[mesh.indices[i + 2]].position);
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    EXPECT_GT(n.z, 0.0);  // winding kept
+    area += 0.5 * glm::length(n);
+    longest = std::max({longest, glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+  }
+  EXPECT_NEAR(area, 5000.0, 1e-3);
+  EXPECT_LE(longest, 10.0 + 1e-3);
+  EXPECT_EQ(stats.adaptive_vertices, 16u * 17u / 2u);
+  EXPECT_EQ(stats.base_vertices, 3u);
 }
 
 }  // namespace

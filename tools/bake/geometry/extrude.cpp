@@ -151,20 +151,45 @@ void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
   }
 }
 
-void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out) {
+void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, double max_edge_m,
+                  MeshBuilder& out, TessellationStats* stats) {
   const glm::dvec3 shift{0.0, 0.0, z_offset_m};
   double base_z = 1e300;  // the model's lowest point: its class parameter is height above it
   for (const Triangle& t : surfaces) base_z = std::min({base_z, t.a.z, t.b.z, t.c.z});
   auto above = [base_z](const glm::dvec3& p) { return static_cast<float>(p.z - base_z); };
+  std::vector<std::uint32_t> row, next_row;
   for (const Triangle& t : surfaces) {
     const glm::dvec3 cross = glm::cross(t.b - t.a, t.c - t.a);
     const double length = glm::length(cross);
     if (length < 1e-9) continue;
     const glm::vec3 normal = glm::vec3(cross / length);
-    const std::uint32_t a = out.add_vertex(t.a + shift, normal, above(t.a));
-    const std::uint32_t b = out.add_vertex(t.b + shift, normal, above(t.b));
-    const std::uint32_t c = out.add_vertex(t.c + shift, normal, above(t.c));
-    out.add_triangle(a, b, c);
+    // Split into k x k similar triangles so no edge is longer than the bend's budget: a
+    // long roof or wall edge would otherwise be a chord across the bend.
+    const double longest =
+        std::max({glm::length(t.b - t.a), glm::length(t.c - t.b), glm::length(t.a - t.c)});
+    const int k = max_edge_m > 0.0
+                      ? std::clamp(static_cast<int>(std::ceil(longest / max_edge_m)), 1, 256)
+                      : 1;
+    if (stats) {
+      stats->add_base(3, 3, 1, longest);
+      stats->adaptive_vertices += std::size_t((k + 1) * (k + 2) / 2);
+    }
+    auto vertex = [&](int i, int j) {  // i steps along a->b, j along a->c
+      const glm::dvec3 p = t.a + (t.b - t.a) * (double(i) / k) + (t.c - t.a) * (double(j) / k);
+      return out.add_vertex(p + shift, normal, above(p));
+    };
+    row.clear();
+    for (int i = 0; i <= k; ++i) row.push_back(vertex(i, 0));
+    for (int j = 1; j <= k; ++j) {
+      next_row.clear();
+      for (int i = 0; i <= k - j; ++i) next_row.push_back(vertex(i, j));
+      for (int i = 0; i < k - j + 1; ++i) {
+        out.add_triangle(row[i], row[i + 1], next_row[i]);
+        if (i + 1 < static_cast<int>(next_row.size()))
+          out.add_triangle(row[i + 1], next_row[i + 1], next_row[i]);
+      }
+      std::swap(row, next_row);
+    }
   }
 }
 

@@ -76,7 +76,9 @@ void add_ribbon(const std::vector<glm::dvec2>& centerline, double width_m,
                 const GroundHeight& ground, double z_offset_m, double max_edge_m, MeshBuilder& out,
                 TessellationStats* stats);
 
-// Triangles as given (LoD2 models) with face normals, shifted up by z_offset_m.
-void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, MeshBuilder& out);
+// Triangles as given (LoD2 models) with face normals, shifted up by z_offset_m; each split
+// into k x k similar triangles where its longest edge exceeds max_edge_m (<= 0: as given).
+void add_surfaces(const std::vector<Triangle>& surfaces, double z_offset_m, double max_edge_m,
+                  MeshBuilder& out, TessellationStats* stats);
 
 }  // namespace berann::bake

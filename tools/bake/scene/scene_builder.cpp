@@ -108,7 +108,7 @@ class Builder {
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
     double baked_area = 0.0;
     if (!b.surfaces.empty()) {
-      add_surfaces(b.surfaces, 0.0, out);
+      add_surfaces(b.surfaces, 0.0, options_.max_edge_m, out, stats());
       baked_area = area;
     } else {
       for (const auto& part : b.parts) {
