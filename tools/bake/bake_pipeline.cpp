@@ -1,5 +1,6 @@
 #include "bake/bake_pipeline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -193,7 +194,7 @@ Result<BakeResult> bake(const BakeInputs& in) {
     // streets are draped with); never coarser than the tile's own samples.
     SrtmOptions srtm;
     if (!in.no_tessellation && result.budget.max_edge_m > 0.0)
-      srtm.spacing_m = result.budget.max_edge_m;
+      srtm.spacing_m = std::max(result.budget.max_edge_m, kMinSpacing_m);  // a tiny --tolerance-m
     auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
                             extent.max + glm::dvec2(50.0), report, srtm);
     if (!grid.ok()) return grid.error();
