@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 
 #include "bake/bake_pipeline.hpp"
@@ -76,7 +77,15 @@ int main(int argc, char** argv) {
     if (fraction >= 1.0) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
-  auto result = berann::bake::bake(in);
+  // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
+  // caught here as the last resort and reported in one line.
+  berann::Result<berann::bake::BakeResult> result = berann::Error{"not run"};
+  try {
+    result = berann::bake::bake(in);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nberann-bake: unexpected error: %s\n", e.what());
+    return 3;
+  }
   if (!result.ok()) {
     std::fprintf(stderr, "\nberann-bake: %s\n", result.error().message.c_str());
     return 1;
