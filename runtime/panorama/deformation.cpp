@@ -54,25 +54,8 @@ void Deformation::reset(const PanoramaConfig& config, const BendFrame& frame) {
   enabled_ = true;
 }
 
-glm::dvec2 Deformation::bend_plane(double d, double h) const {
-  if (!enabled_ || d < start_m_) return {d, h};
-  const double a = d - start_m_;
-  const double length = curve_.length();
-  if (a <= length) return glm::dvec2(start_m_, 0.0) + curve_.point(a) + h * curve_.normal(a);
-  return glm::dvec2(start_m_, 0.0) + curve_.point(length) + (a - length) * curve_.tangent(length) +
-         h * curve_.normal(length);
-}
-
 glm::dvec3 Deformation::point(const glm::dvec3& p_enu) const {
-  const glm::dvec3& cam = frame_.camera_enu;
-  if (!finite(p_enu)) return {cam.x, cam.y, frame_.ground_z_m};
-  const glm::dvec2 rel(p_enu.x - cam.x, p_enu.y - cam.y);
-  const glm::dvec2 right = frame_.right();
-  const double d = glm::dot(rel, frame_.forward);
-  const double l = glm::dot(rel, right);
-  const glm::dvec2 fu = bend_plane(d, p_enu.z - frame_.ground_z_m);
-  const glm::dvec2 xy = glm::dvec2(cam.x, cam.y) + l * right + fu.x * frame_.forward;
-  return {xy.x, xy.y, frame_.ground_z_m + fu.y};
+  return point_with(p_enu, [this](double a) { return exact_sample(a); });
 }
 
 glm::dvec3 Deformation::normal(const glm::dvec3& p_enu, const glm::dvec3& n) const {

@@ -11,10 +11,13 @@
 // - coincident or collinear control points give the curve ArcLengthCurve defines.
 #pragma once
 
+#include <cmath>
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "panorama/arc_length_curve.hpp"
+#include "panorama/curve_lut.hpp"
 #include "panorama/preset.hpp"
 #include "scene/mesh.hpp"
 
@@ -52,7 +55,17 @@ class Deformation {
   glm::dvec3 point(const glm::dvec3& p_enu) const;
   glm::dvec3 normal(const glm::dvec3& p_enu, const glm::dvec3& n) const;
   // (forward, up-above-R) of a ground distance d ahead and height h: the bend in its plane.
-  glm::dvec2 bend_plane(double d, double h) const;
+  glm::dvec2 bend_plane(double d, double h) const {
+    return bend_plane_with(d, h, [this](double a) { return exact_sample(a); });
+  }
+  // The same mapping with the curve read through `sample(a) -> CurveSample`, a in [0, L]: the
+  // exact curve, or the GPU's LUT / arc evaluation emulated on the CPU (benchmarks measure
+  // exactly what the shader computes, with this one copy of the mapping).
+  template <typename Sampler>
+  glm::dvec2 bend_plane_with(double d, double h, Sampler sample) const;
+  template <typename Sampler>
+  glm::dvec3 point_with(const glm::dvec3& p_enu, Sampler sample) const;
+  CurveSample exact_sample(double a) const { return {curve_.point(a), curve_.normal(a)}; }
   // Conservative world AABB of the bent box: every bent point of `box` lies inside.
   Aabb bent_bounds(const Aabb& box) const;
 
@@ -64,5 +77,30 @@ class Deformation {
   BSpline spline_{{}};
   ArcLengthCurve curve_;
 };
+
+template <typename Sampler>
+glm::dvec2 Deformation::bend_plane_with(double d, double h, Sampler sample) const {
+  if (!enabled_ || d < start_m_) return {d, h};
+  const double a = d - start_m_;
+  const double length = curve_.length();
+  const CurveSample c = sample(a < length ? a : length);
+  glm::dvec2 fu = glm::dvec2(start_m_, 0.0) + c.point + h * c.normal;
+  if (a > length) fu += (a - length) * glm::dvec2(c.normal.y, -c.normal.x);  // end tangent
+  return fu;
+}
+
+template <typename Sampler>
+glm::dvec3 Deformation::point_with(const glm::dvec3& p_enu, Sampler sample) const {
+  const glm::dvec3& cam = frame_.camera_enu;
+  if (!std::isfinite(p_enu.x) || !std::isfinite(p_enu.y) || !std::isfinite(p_enu.z))
+    return {cam.x, cam.y, frame_.ground_z_m};
+  const glm::dvec2 rel(p_enu.x - cam.x, p_enu.y - cam.y);
+  const glm::dvec2 right = frame_.right();
+  const double d = rel.x * frame_.forward.x + rel.y * frame_.forward.y;
+  const double l = rel.x * right.x + rel.y * right.y;
+  const glm::dvec2 fu = bend_plane_with(d, p_enu.z - frame_.ground_z_m, sample);
+  const glm::dvec2 xy = glm::dvec2(cam.x, cam.y) + l * right + fu.x * frame_.forward;
+  return {xy.x, xy.y, frame_.ground_z_m + fu.y};
+}
 
 }  // namespace berann::panorama

@@ -23,23 +23,6 @@ using gl_layout::BendMode;
 // frame time against plain is the cost of the bend itself on identical rasterisation.
 const std::vector<glm::dvec2> kFlatCurve = {{0, 0}, {0.3, 0}, {0.6, 0}, {0.85, 0}, {1.0, 0}};
 
-// Bent point with the curve given by `sample` (the GPU's LUT or arc evaluation).
-template <typename Sampler>
-glm::dvec3 bend_with(const panorama::Deformation& def, const glm::dvec3& p, Sampler sample) {
-  const auto& fr = def.frame();
-  const glm::dvec2 rel(p.x - fr.camera_enu.x, p.y - fr.camera_enu.y);
-  const double d = glm::dot(rel, fr.forward), l = glm::dot(rel, fr.right());
-  const double h = p.z - fr.ground_z_m;
-  if (!def.enabled() || d < def.start_m()) return p;
-  const double a = d - def.start_m(), len = def.curve().length();
-  panorama::CurveSample cs = sample(std::min(a, len));
-  glm::dvec2 fu = glm::dvec2(def.start_m(), 0.0) + cs.point + h * cs.normal;
-  if (a > len) fu += (a - len) * glm::dvec2(cs.normal.y, -cs.normal.x);
-  const glm::dvec2 xy =
-      glm::dvec2(fr.camera_enu.x, fr.camera_enu.y) + l * fr.right() + fu.x * fr.forward;
-  return {xy.x, xy.y, fr.ground_z_m + fu.y};
-}
-
 struct ErrorStats {
   double max_px = 0.0, mean_px = 0.0;
 };
@@ -63,7 +46,7 @@ ErrorStats deformation_error(const RenderFixture& fx, BendMode mode, Sampler mak
               glm::dvec2(bf.camera_enu.x, bf.camera_enu.y) + d * bf.forward + l * bf.right();
           const glm::dvec3 p(xy.x, xy.y, h);
           const auto exact = cam.project(def.point(p));
-          const auto approx = cam.project(bend_with(def, p, sample));
+          const auto approx = cam.project(def.point_with(p, sample));
           if (!exact || !approx) continue;
           if (exact->x < 0 || exact->y < 0 || exact->x > cam.viewport.x ||
               exact->y > cam.viewport.y)
