@@ -1,5 +1,12 @@
-# berann_runtime: the platform-free core. Each module lists its sources in its own
-# sources.cmake (explicit lists, no globbing). No EGL/Wayland/GBM/SocketCAN/gpiod/termios here.
+# The platform-free core, as libraries split by what they link (no EGL/Wayland/GBM/SocketCAN/
+# gpiod/termios anywhere here; GLES only in berann_render):
+#   berann_core      core/ geo/ input/ pose/ panorama/   glm, nlohmann-json, GeographicLib
+#   berann_scene     scene/                              + Draco (decoder)
+#   berann_render    render/                             + GLES 3.0, libpng, embedded shaders
+#   berann_runtime   all of them (what the tools link)
+# Public headers live under include/berann/<module>/ and are included as <berann/...>; headers
+# beside the sources (runtime/<module>/*.hpp) are private to their library. Each module lists
+# its sources in its own sources.cmake (explicit lists, no globbing).
 find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(draco REQUIRED)
@@ -7,17 +14,39 @@ find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
 find_library(GLESV2_LIBRARY GLESv2 REQUIRED)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
-add_library(berann_runtime STATIC)
-target_include_directories(berann_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(berann_runtime
-  PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE berann_options berann_shaders ${GEOGRAPHICLIB_LIBRARY} ${GLESV2_LIBRARY}
-          PkgConfig::PNG draco::draco)
-target_compile_definitions(berann_runtime PUBLIC GLM_FORCE_CXX17 GLM_ENABLE_EXPERIMENTAL)
+# berann_add_runtime_library(name modules... PUBLIC_LIBS ... PRIVATE_LIBS ...)
+function(berann_add_runtime_library name)
+  cmake_parse_arguments(L "" "" "MODULES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(${name} STATIC)
+  target_include_directories(${name}
+    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC_LIBS} PRIVATE berann_options ${L_PRIVATE_LIBS})
+  foreach(module ${L_MODULES})
+    set(BERANN_MODULE_TARGET ${name})
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
+  endforeach()
+endfunction()
 
-file(GLOB BERANN_RUNTIME_MODULES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
-     ${CMAKE_CURRENT_SOURCE_DIR}/*/sources.cmake)
-list(SORT BERANN_RUNTIME_MODULES)
-foreach(module ${BERANN_RUNTIME_MODULES})
-  include(${module})
-endforeach()
+berann_add_runtime_library(berann_core
+  MODULES core geo input pose panorama
+  PUBLIC_LIBS glm::glm nlohmann_json::nlohmann_json
+  PRIVATE_LIBS ${GEOGRAPHICLIB_LIBRARY})
+target_compile_definitions(berann_core PUBLIC GLM_FORCE_CXX17 GLM_ENABLE_EXPERIMENTAL)
+
+berann_add_runtime_library(berann_scene
+  MODULES scene
+  PUBLIC_LIBS berann_core
+  PRIVATE_LIBS draco::draco)
+
+berann_add_runtime_library(berann_render
+  MODULES render
+  PUBLIC_LIBS berann_core berann_scene
+  PRIVATE_LIBS berann_shaders ${GLESV2_LIBRARY} PkgConfig::PNG)
+
+add_library(berann_runtime INTERFACE)
+target_link_libraries(berann_runtime INTERFACE berann_core berann_scene berann_render)
+
+# White-box tests only: the private headers beside the sources (GL layouts, programs).
+add_library(berann_runtime_internals INTERFACE)
+target_include_directories(berann_runtime_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

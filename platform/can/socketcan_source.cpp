@@ -11,7 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 
 namespace berann {
 

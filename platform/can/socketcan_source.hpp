@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "pose/input_sources.hpp"
+#include <berann/core/result.hpp>
+#include <berann/pose/input_sources.hpp>
 
 namespace berann {
 

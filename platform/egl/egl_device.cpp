@@ -1,4 +1,5 @@
 #include "egl/egl_device.hpp"
+#include "egl/egl_fault_seam.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -6,7 +7,7 @@
 
 #include <cstring>
 
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 
 namespace berann {
 
@@ -83,10 +84,10 @@ class EglDevice final : public GpuDevice {
   int height_;
 };
 
-// Runs an EGL call's result check, with a test hook that forces a failure by call name.
+// Runs an EGL call's result check; the test seam forces a failure by call name.
 struct EglCalls {
-  const EglOptions& options;
-  bool forced(const char* call) const { return options.fail_call_for_test == call; }
+  const EglFaults& faults;
+  bool forced(const char* call) const { return faults.fail_call == call; }
   Error fail(const char* call, EGLint code) const {
     return Error{std::string(call) + ": " + egl_error_name(code)};
   }
@@ -107,7 +108,12 @@ bool has_extension(const char* list, const char* name) {
 }  // namespace
 
 Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions& options) {
-  EglCalls egl{options};
+  return create_egl_device_with_faults(options, EglFaults{});
+}
+
+Result<std::unique_ptr<GpuDevice>> create_egl_device_with_faults(const EglOptions& options,
+                                                                 const EglFaults& faults) {
+  EglCalls egl{faults};
   // Mesa's surfaceless platform serves both kinds (pbuffers need no window system); other
   // EGLs get the default display for pbuffers.
   EGLDisplay display = EGL_NO_DISPLAY;

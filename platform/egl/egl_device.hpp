@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "core/result.hpp"
-#include "render/gpu_device.hpp"
+#include <berann/core/result.hpp>
+#include <berann/render/gpu_device.hpp>
 
 namespace berann {
 
@@ -18,8 +18,6 @@ struct EglOptions {
   EglSurfaceKind kind = EglSurfaceKind::surfaceless;
   int width = 0;  // pbuffer size
   int height = 0;
-  // Test hook: make the named EGL call fail as if the driver returned its error.
-  std::string fail_call_for_test;
 };
 
 Result<std::unique_ptr<GpuDevice>> create_egl_device(const EglOptions& options);

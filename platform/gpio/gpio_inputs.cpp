@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 #include "gpio/gpio_inputs.hpp"
 
 namespace berann {

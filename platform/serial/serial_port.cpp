@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 
 namespace berann {
 

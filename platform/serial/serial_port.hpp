@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "core/result.hpp"
-#include "pose/input_sources.hpp"
+#include <berann/core/result.hpp>
+#include <berann/pose/input_sources.hpp>
 
 namespace berann {
 

@@ -1,4 +1,4 @@
-#include "core/file_io.hpp"
+#include <berann/core/file_io.hpp>
 
 #include <cerrno>
 #include <cstring>

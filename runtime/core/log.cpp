@@ -1,4 +1,4 @@
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 
 #include <atomic>
 #include <cstdio>

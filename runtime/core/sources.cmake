@@ -1,5 +1,6 @@
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   core/log.cpp
   core/file_io.cpp
+  core/json_reader.cpp
   core/stats.cpp
 )

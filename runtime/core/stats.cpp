@@ -1,4 +1,4 @@
-#include "core/stats.hpp"
+#include <berann/core/stats.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "geo/local_frame.hpp"
+#include <berann/geo/local_frame.hpp>
 
 #include <cmath>
 #include <string>
 
 #include <GeographicLib/LocalCartesian.hpp>
 
-#include "core/check.hpp"
+#include <berann/core/check.hpp>
 
 namespace berann {
 

@@ -1,4 +1,4 @@
-#include "geo/route_file.hpp"
+#include <berann/geo/route_file.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <optional>
 
 #include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
-#include "core/file_io.hpp"
-#include "input/text_fields.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/json_reader.hpp>
+#include <berann/core/text_fields.hpp>
 
 namespace berann {
 
@@ -79,12 +79,6 @@ bool parse_double(std::string_view s, double& out) {
   const std::optional<double> v = text::to_double(text::trim(s));
   if (v) out = *v;
   return v.has_value();
-}
-
-// The string at j[key]; "" when absent or not a string (nlohmann's value() would throw).
-std::string string_member(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 void warn(Route& r, std::string text) {
@@ -210,66 +204,71 @@ Result<Route> parse_gpx(std::string_view text, const std::string& where) {
 }
 
 Result<Route> parse_geojson(std::string_view text, const std::string& where) {
-  using nlohmann::json;
-  const json j = json::parse(text.begin(), text.end(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Error{where + ": not a JSON object"};
-  Route route;
-  const json* geometry = &j;
-  const json* properties = nullptr;
-  if (string_member(j, "type") == "FeatureCollection") {
-    geometry = nullptr;
-    if (j.contains("features") && j["features"].is_array()) {
-      for (const json& f : j["features"]) {
-        if (!f.is_object() || !f.contains("geometry") || !f["geometry"].is_object()) continue;
-        const std::string t = string_member(f["geometry"], "type");
-        if (t == "LineString" || t == "MultiLineString") {
-          geometry = &f["geometry"];
-          if (f.contains("properties")) properties = &f["properties"];
-          break;
-        }
-      }
-    }
-    if (geometry == nullptr)
-      return Error{where + ": the FeatureCollection has no LineString or MultiLineString feature"};
-  } else if (string_member(j, "type") == "Feature") {
-    if (!j.contains("geometry") || !j["geometry"].is_object())
-      return Error{where + ": the Feature has no geometry object"};
-    geometry = &j["geometry"];
-    if (j.contains("properties")) properties = &j["properties"];
-  }
-  if (properties != nullptr && properties->is_object() && properties->contains("name") &&
-      (*properties)["name"].is_string())
-    route.name = (*properties)["name"].get<std::string>();
-  const std::string type = string_member(*geometry, "type");
-  if ((type != "LineString" && type != "MultiLineString") || !geometry->contains("coordinates") ||
-      !(*geometry)["coordinates"].is_array())
-    return Error{where + ": expected a LineString or MultiLineString with 'coordinates', got '" +
-                 type + "'"};
-  auto add_line = [&](const json& line) {
-    if (!line.is_array()) return;
-    for (const json& c : line) {
-      GeoPoint p;
-      const bool ok = c.is_array() && c.size() >= 2 && c[0].is_number() && c[1].is_number();
-      if (ok) {
-        p.lon_deg = c[0].get<double>();
-        p.lat_deg = c[1].get<double>();
-        if (c.size() >= 3 && c[2].is_number()) p.alt_m = c[2].get<double>();
-      }
-      if (!ok || !validate(p).ok()) {
-        ++route.skipped_points;
-        if (route.warnings.size() < kMaxWarnings)
-          warn(route, where + ": coordinate " + c.dump() +
-                          ": expected [lon, lat] with lon in [-180, 180], lat in [-90, 90]");
-        continue;
-      }
-      route.points.push_back(p);
-    }
+  JsonReader r(where);
+  const nlohmann::json doc = r.parse(text);
+  if (r.failed()) return r.error();
+  const JsonValue root = r.root(doc);
+  if (!root.object()) return r.error();
+  // A string member's value, "" when it is absent or no string.
+  const auto text_of = [](const JsonValue& j) {
+    return j.is_string() ? j.string() : std::string();
   };
-  const json& coords = (*geometry)["coordinates"];
-  if (type == "LineString") {
-    add_line(coords);
-  } else {
-    for (const json& line : coords) add_line(line);
+  Route route;
+  std::optional<JsonValue> geometry = root;
+  std::optional<JsonValue> properties;
+  if (text_of(root["type"]) == "FeatureCollection") {
+    geometry.reset();
+    const JsonValue features = root["features"];
+    const std::size_t count = features.is_array() ? features.size() : 0;
+    for (std::size_t i = 0; i < count && !geometry; ++i) {
+      const JsonValue f = features[i];
+      if (!f.is_object() || !f["geometry"].is_object()) continue;
+      const std::string t = text_of(f["geometry"]["type"]);
+      if (t == "LineString" || t == "MultiLineString") {
+        geometry = f["geometry"];
+        properties = f["properties"];
+      }
+    }
+    if (!geometry)
+      return Error{where + ": the FeatureCollection has no LineString or MultiLineString feature"};
+  } else if (text_of(root["type"]) == "Feature") {
+    geometry = root["geometry"];
+    properties = root["properties"];
+    if (!geometry->object()) return r.error();
+  }
+  if (properties && properties->is_object() && (*properties)["name"].is_string())
+    route.name = (*properties)["name"].string();
+  enum class Line { single, multi };
+  constexpr JsonName<Line> kLines[] = {{"LineString", Line::single},
+                                       {"MultiLineString", Line::multi}};
+  const std::optional<Line> type = (*geometry)["type"].enumeration(kLines);
+  const JsonValue coordinates = (*geometry)["coordinates"];
+  const std::size_t count = coordinates.array();
+  if (r.failed()) return r.error();
+  // Bad points are skipped and counted; the first few reasons are kept as warnings.
+  auto add_point = [&](const JsonValue& c) {
+    r.begin_item();
+    GeoPoint p;
+    const std::size_t n = c.array(2, JsonValue::kAnySize);
+    if (n >= 2) {
+      p.lon_deg = c[0].number(-180.0, 180.0);
+      p.lat_deg = c[1].number(-90.0, 90.0);
+      if (n >= 3 && c[2].is_number()) p.alt_m = c[2].number();
+    }
+    if (const std::optional<Error> bad = r.end_item()) {
+      ++route.skipped_points;
+      warn(route, bad->message + " (point skipped)");
+      return;
+    }
+    route.points.push_back(p);
+  };
+  for (std::size_t i = 0; i < count; ++i) {
+    const JsonValue c = coordinates[i];
+    if (type != Line::multi) {
+      add_point(c);
+    } else if (c.is_array()) {  // a line of a MultiLineString that is no array is ignored
+      for (std::size_t k = 0; k < c.size(); ++k) add_point(c[k]);
+    }
   }
   if (route.points.size() < 2)
     return Error{where + ": expected at least 2 valid coordinates in the line, found " +

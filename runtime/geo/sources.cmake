@@ -1,4 +1,4 @@
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   geo/local_frame.cpp
   geo/route_file.cpp
 )

@@ -1,9 +1,9 @@
-#include "input/candump.hpp"
+#include <berann/input/candump.hpp>
 
 #include <cstdio>
 
-#include "core/file_io.hpp"
-#include "input/text_fields.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/text_fields.hpp>
 
 namespace berann {
 

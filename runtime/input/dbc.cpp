@@ -1,10 +1,10 @@
-#include "input/dbc.hpp"
+#include <berann/input/dbc.hpp>
 
 #include <cmath>
 
-#include "core/file_io.hpp"
-#include "input/can_frame.hpp"
-#include "input/text_fields.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/text_fields.hpp>
+#include <berann/input/can_frame.hpp>
 
 namespace berann {
 

@@ -1,4 +1,4 @@
-#include "input/gnss_fix.hpp"
+#include <berann/input/gnss_fix.hpp>
 
 #include <cmath>
 

@@ -1,9 +1,9 @@
-#include "input/nmea.hpp"
+#include <berann/input/nmea.hpp>
 
 #include <cmath>
 #include <cstdio>
 
-#include "input/text_fields.hpp"
+#include <berann/core/text_fields.hpp>
 
 namespace berann {
 

@@ -1,4 +1,4 @@
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   input/nmea.cpp
   input/gnss_fix.cpp
   input/candump.cpp

@@ -1,12 +1,13 @@
-#include "input/vehicle_profile.hpp"
+#include <berann/input/vehicle_profile.hpp>
 
 #include <cmath>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
 
-#include "core/file_io.hpp"
-#include "input/text_fields.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/json_reader.hpp>
+#include <berann/core/text_fields.hpp>
 
 namespace berann {
 
@@ -20,26 +21,40 @@ constexpr const char* kSignalKeys[] = {
 #undef BERANN_X
 };
 
-std::optional<Gear> gear_from_name(std::string_view s) {
-  if (s == "park") return Gear::park;
-  if (s == "reverse") return Gear::reverse;
-  if (s == "neutral") return Gear::neutral;
-  if (s == "drive") return Gear::drive;
-  if (s == "unknown") return Gear::unknown;
-  return std::nullopt;
-}
+constexpr JsonName<Gear> kGearNames[] = {{"park", Gear::park},
+                                         {"reverse", Gear::reverse},
+                                         {"neutral", Gear::neutral},
+                                         {"drive", Gear::drive},
+                                         {"unknown", Gear::unknown}};
 
-// Reads an optional number member; the error names the file and key.
-Status read_number(const json& j, const char* k, double lo, double hi, double& out,
-                   const std::string& where) {
-  if (!j.contains(k)) return ok_status();
-  if (!j[k].is_number()) return Error{where + ": '" + k + "' must be a number"};
-  const double v = j[k].get<double>();
-  if (!(v >= lo && v <= hi))
-    return Error{where + ": '" + k + "' = " + std::to_string(v) + " outside [" +
-                 std::to_string(lo) + ", " + std::to_string(hi) + "]"};
-  out = v;
-  return ok_status();
+constexpr JsonName<YawSource> kYawSources[] = {{"yaw_rate", YawSource::yaw_rate},
+                                               {"steering", YawSource::steering},
+                                               {"wheel_speeds", YawSource::wheel_speeds},
+                                               {"none", YawSource::none}};
+
+// One entry of "signals": {"message": ..., "signal": ..., "unit"?, "scale"?, "values"?}.
+void read_binding(const JsonValue& b, SignalBinding& sb) {
+  sb.bound = true;
+  sb.message = b["message"].string();
+  sb.signal = b["signal"].string();
+  const JsonValue unit = b["unit"];
+  sb.unit = unit.optional_string();
+  if (unit.is_string() && !unit_to_si(sb.unit)) {
+    unit.fail("expected one of m/s, km/h, kph, mph, rad, deg, rad/s, deg/s, found " +
+              JsonReader::quoted(sb.unit));
+  }
+  const JsonValue scale = b["scale"];
+  sb.scale = scale.optional_number(sb.scale, -1e6, 1e6);
+  if (!b.failed() && std::fabs(sb.scale) < 1e-9) {
+    scale.fail("expected a non-zero number (|scale| >= 1e-9; encoding divides by it), found " +
+               JsonReader::number_text(sb.scale));
+  }
+  const JsonValue values = b["values"];
+  if (!values.present()) return;
+  for (const JsonMember& v : values.members()) {
+    if (const std::optional<Gear> g = v.value.enumeration(kGearNames))
+      sb.gear_values.emplace_back(v.key, *g);
+  }
 }
 
 }  // namespace
@@ -90,11 +105,13 @@ std::optional<double> unit_to_si(std::string_view u) {
 }
 
 Result<VehicleProfile> parse_vehicle_profile(std::string_view text, const std::string& where) {
-  const json j = json::parse(text.begin(), text.end(), nullptr, false);
-  if (j.is_discarded()) return Error{where + ": not valid JSON"};
-  if (!j.is_object()) return Error{where + ": expected a JSON object at the top"};
+  JsonReader r(where);
+  const nlohmann::json doc = r.parse(text);
+  if (r.failed()) return r.error();
+  const JsonValue root = r.root(doc);
+  if (!root.object()) return r.error();
   VehicleProfile p;
-  if (j.contains("name") && j["name"].is_string()) p.name = j["name"].get<std::string>();
+  if (root["name"].is_string()) p.name = root["name"].string();
   for (const auto& [k, lo, hi, out] :
        {std::tuple{"wheelbase_m", 0.5, 20.0, &p.wheelbase_m},
         std::tuple{"steering_ratio", 1.0, 40.0, &p.steering_ratio},
@@ -102,81 +119,46 @@ Result<VehicleProfile> parse_vehicle_profile(std::string_view text, const std::s
         std::tuple{"signal_timeout_s", 0.01, 10.0, &p.signal_timeout_s},
         std::tuple{"speed_sigma_mps", 0.001, 10.0, &p.speed_sigma_mps},
         std::tuple{"yaw_rate_sigma_rps", 0.0001, 1.0, &p.yaw_rate_sigma_rps}}) {
-    if (Status st = read_number(j, k, lo, hi, *out, where); !st.ok()) return st.error();
+    *out = root[k].optional_number(*out, lo, hi);
   }
-  if (!j.contains("signals") || !j["signals"].is_object())
-    return Error{where +
-                 ": expected an object 'signals' naming the DBC message and signal of "
-                 "each vehicle signal (speed, yaw_rate, ...)"};
-  const json& sigs = j["signals"];
-  for (auto it = sigs.begin(); it != sigs.end(); ++it) {
+  const JsonValue signals = root["signals"];
+  if (!signals.present()) {
+    signals.fail(
+        "missing (an object naming the DBC message and signal of each vehicle signal: speed, "
+        "yaw_rate, ...)");
+  }
+  for (const JsonMember& s : signals.members()) {
     std::size_t index = kVehicleSignalCount;
     for (std::size_t i = 0; i < kVehicleSignalCount; ++i)
-      if (it.key() == kSignalKeys[i]) index = i;
-    const std::string at = where + ": signals." + it.key();
+      if (s.key == kSignalKeys[i]) index = i;
     if (index == kVehicleSignalCount) {
       std::string known;
       for (const char* k : kSignalKeys) known += std::string(known.empty() ? "" : ", ") + k;
-      return Error{at + ": unknown vehicle signal (expected one of " + known + ")"};
+      s.value.fail("unknown vehicle signal (expected one of " + known + ")");
+      break;
     }
-    const json& b = it.value();
-    if (!b.is_object() || !b.contains("message") || !b["message"].is_string() ||
-        !b.contains("signal") || !b["signal"].is_string())
-      return Error{at + ": expected {\"message\": \"<BO_ name>\", \"signal\": \"<SG_ name>\"}"};
-    SignalBinding& sb = p.signals[index];
-    sb.bound = true;
-    sb.message = b["message"].get<std::string>();
-    sb.signal = b["signal"].get<std::string>();
-    if (b.contains("unit")) {
-      if (!b["unit"].is_string() || !unit_to_si(b["unit"].get<std::string>()))
-        return Error{at + ".unit: expected one of m/s, km/h, kph, mph, rad, deg, rad/s, deg/s"};
-      sb.unit = b["unit"].get<std::string>();
-    }
-    if (Status st = read_number(b, "scale", -1e6, 1e6, sb.scale, at); !st.ok()) return st.error();
-    if (std::fabs(sb.scale) < 1e-9)
-      return Error{at +
-                   ".scale: expected a non-zero number (|scale| >= 1e-9; encoding divides by it)"};
-    if (b.contains("values")) {
-      if (!b["values"].is_object())
-        return Error{at + ".values: expected {\"<VAL_ name>\": \"park\"|...}"};
-      for (auto v = b["values"].begin(); v != b["values"].end(); ++v) {
-        const auto g =
-            v.value().is_string() ? gear_from_name(v.value().get<std::string>()) : std::nullopt;
-        if (!g)
-          return Error{at + ".values." + v.key() +
-                       ": expected \"park\", \"reverse\", \"neutral\", \"drive\" or \"unknown\""};
-        sb.gear_values.emplace_back(v.key(), *g);
-      }
-    }
+    read_binding(s.value, p.signals[index]);
   }
-  const std::string yaw = j.contains("yaw_source") && j["yaw_source"].is_string()
-                              ? j["yaw_source"].get<std::string>()
-                              : std::string();
+  // An absent, empty or non-string yaw_source picks the first bound source.
+  const JsonValue yaw = root["yaw_source"];
   using VS = VehicleSignal;
-  if (yaw.empty()) {
+  if (yaw.is_string() && !yaw.string().empty()) {
+    p.yaw_source = yaw.enumeration(kYawSources).value_or(YawSource::none);
+  } else {
     p.yaw_source = p.binding(VS::yaw_rate).bound         ? YawSource::yaw_rate
                    : p.binding(VS::steering_angle).bound ? YawSource::steering
                    : p.binding(VS::wheel_speed_rl).bound ? YawSource::wheel_speeds
                                                          : YawSource::none;
-  } else if (yaw == "yaw_rate") {
-    p.yaw_source = YawSource::yaw_rate;
-  } else if (yaw == "steering") {
-    p.yaw_source = YawSource::steering;
-  } else if (yaw == "wheel_speeds") {
-    p.yaw_source = YawSource::wheel_speeds;
-  } else if (yaw == "none") {
-    p.yaw_source = YawSource::none;
-  } else {
-    return Error{where + ": yaw_source: expected yaw_rate, steering, wheel_speeds or none"};
   }
   const bool needs_ok =
       (p.yaw_source != YawSource::yaw_rate || p.binding(VS::yaw_rate).bound) &&
       (p.yaw_source != YawSource::steering || p.binding(VS::steering_angle).bound) &&
       (p.yaw_source != YawSource::wheel_speeds ||
        (p.binding(VS::wheel_speed_rl).bound && p.binding(VS::wheel_speed_rr).bound));
-  if (!needs_ok)
-    return Error{where + ": yaw_source '" + std::string(to_string(p.yaw_source)) +
-                 "' needs its signal(s) bound in 'signals'"};
+  if (!r.failed() && !needs_ok) {
+    yaw.fail(JsonReader::quoted(to_string(p.yaw_source)) + " needs its signal(s) bound in signals");
+  }
+  if (r.failed()) return r.error();
   return p;
 }
 

@@ -1,4 +1,4 @@
-#include "panorama/arc_length_curve.hpp"
+#include <berann/panorama/arc_length_curve.hpp>
 
 #include <algorithm>
 #include <cmath>

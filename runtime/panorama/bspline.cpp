@@ -1,4 +1,4 @@
-#include "panorama/bspline.hpp"
+#include <berann/panorama/bspline.hpp>
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "panorama/curve_lut.hpp"
+#include <berann/panorama/curve_lut.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "panorama/deformation.hpp"
+#include <berann/panorama/deformation.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +12,11 @@ bool finite(const glm::dvec3& v) {
 }
 }  // namespace
 
-BendFrame BendFrame::from_heading(const glm::dvec3& camera_enu, double heading_rad,
+BendFrame BendFrame::from_compass(const glm::dvec3& camera_enu, double compass_rad,
                                   double ground_z_m) {
   BendFrame f;
   f.camera_enu = camera_enu;
-  const double h = std::isfinite(heading_rad) ? heading_rad : 0.0;
+  const double h = std::isfinite(compass_rad) ? compass_rad : 0.0;
   f.forward = {std::sin(h), std::cos(h)};
   f.ground_z_m = std::isfinite(ground_z_m) ? ground_z_m : 0.0;
   return f;

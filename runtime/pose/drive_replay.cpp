@@ -1,13 +1,14 @@
-#include "pose/drive_replay.hpp"
+#include <berann/core/angle.hpp>
+#include <berann/pose/drive_replay.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 
-#include "core/file_io.hpp"
-#include "input/gnss_fix.hpp"
-#include "input/text_fields.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/text_fields.hpp>
+#include <berann/input/gnss_fix.hpp>
 
 namespace berann {
 
@@ -18,7 +19,7 @@ bool exists(const std::string& p) {
   return std::filesystem::exists(p, ec);
 }
 
-// truth.csv: t_s,lat_deg,lon_deg,alt_m,heading_rad,speed_mps,yaw_rate_rps,s_m,outage
+// truth.csv: t_s,lat_deg,lon_deg,alt_m,yaw_enu_rad,speed_mps,yaw_rate_rps,s_m,outage
 Result<std::vector<TruthSample>> read_truth(const std::string& path) {
   Result<std::string> text = read_text_file(path);
   if (!text.ok()) return text.error();
@@ -42,14 +43,14 @@ Result<std::vector<TruthSample>> read_truth(const std::string& path) {
     if (n < 9 || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) {
       if (problem.empty())
         problem = path + ":" + std::to_string(line_no) +
-                  ": expected 9 numbers t_s,lat_deg,lon_deg,alt_m,heading_rad,speed_mps,"
+                  ": expected 9 numbers t_s,lat_deg,lon_deg,alt_m,yaw_enu_rad,speed_mps,"
                   "yaw_rate_rps,s_m,outage";
       return true;
     }
     TruthSample s;
     s.t_s = v[0];
     s.geo = {v[1], v[2], v[3]};
-    s.heading_rad = v[4];
+    s.yaw_enu_rad = v[4];
     s.speed_mps = v[5];
     s.s_m = v[7];
     s.in_outage = v[8] != 0.0;
@@ -226,8 +227,7 @@ std::optional<TruthSample> DriveReplay::truth_at(double t_s) const {
   s.geo.lat_deg = a.geo.lat_deg + u * (b.geo.lat_deg - a.geo.lat_deg);
   s.geo.lon_deg = a.geo.lon_deg + u * (b.geo.lon_deg - a.geo.lon_deg);
   s.geo.alt_m = a.geo.alt_m + u * (b.geo.alt_m - a.geo.alt_m);
-  s.heading_rad =
-      a.heading_rad + u * std::remainder(b.heading_rad - a.heading_rad, 2.0 * std::numbers::pi);
+  s.yaw_enu_rad = a.yaw_enu_rad + u * wrap_pi(b.yaw_enu_rad - a.yaw_enu_rad);
   s.speed_mps = a.speed_mps + u * (b.speed_mps - a.speed_mps);
   s.s_m = a.s_m + u * (b.s_m - a.s_m);
   if (session_.frame()) {

@@ -1,4 +1,4 @@
-#include "pose/input_pump.hpp"
+#include <berann/pose/input_pump.hpp>
 
 #include <array>
 

@@ -1,4 +1,4 @@
-#include "pose/input_sources.hpp"
+#include <berann/pose/input_sources.hpp>
 
 #include <cerrno>
 #include <chrono>

@@ -1,6 +1,6 @@
-#include "pose/pose_filter.hpp"
+#include <berann/pose/pose_filter.hpp>
 
-#include "pose/wrap_angle.hpp"
+#include <berann/core/angle.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -223,7 +223,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   const bool moving =
       finite(speed_mps) && speed_mps >= config_.course_min_speed_mps && finite(course_rad);
   // GNSS course is clockwise from north; ENU yaw is counter-clockwise from east.
-  double course_yaw = std::numbers::pi / 2.0 - course_rad;
+  double course_yaw = yaw_enu_from_compass(course_rad);
   if (reversing_) course_yaw += std::numbers::pi;
   course_yaw = wrap_pi(course_yaw);
 
@@ -330,7 +330,7 @@ FilterState PoseFilter::state() const {
   if (status_ == PoseStatus::tracking && s.since_fix_s > config_.outage_s)
     s.status = PoseStatus::dead_reckoning;
   s.pos_enu = {x_[X], x_[Y]};
-  s.heading_rad = x_[PSI];
+  s.yaw_enu_rad = x_[PSI];
   s.speed_mps = x_[V];
   s.yaw_rate_rps = x_[W];
   s.pos_cov_m2 = glm::dmat2(P_[X][X], P_[Y][X], P_[X][Y], P_[Y][Y]);

@@ -1,7 +1,9 @@
-#include "pose/pose_session.hpp"
+#include <berann/pose/pose_session.hpp>
 
 #include <cmath>
 #include <numbers>
+
+#include <berann/core/angle.hpp>
 
 namespace berann {
 
@@ -49,7 +51,7 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
   }
   if (!frame_) set_frame(GeoPoint{fix.position.lat_deg, fix.position.lon_deg, fix.position.alt_m});
   const glm::dvec3 e = frame_->to_enu(fix.position);
-  const double course_rad = fix.course_deg * std::numbers::pi / 180.0;
+  const double course_rad = Degrees(fix.course_deg).radians().value;
   filter_.set_reversing(gear_ == Gear::reverse || reverse_gpio_);
   (void)filter_.gnss(t_s, {e.x, e.y}, fix.horizontal_sigma_m(config_.uere_m), fix.speed_mps,
                      course_rad);
@@ -139,7 +141,7 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   e.t_s = std::isfinite(t_s) ? std::fmax(t_s, st.t_s) : st.t_s;
   e.status = st.status;
   e.pos_enu = st.pos_enu;
-  e.heading_rad = st.heading_rad;
+  e.yaw_enu_rad = st.yaw_enu_rad;
   e.speed_mps = st.speed_mps;
   e.yaw_rate_rps = st.yaw_rate_rps;
   e.pos_cov_m2 = st.pos_cov_m2;
@@ -154,9 +156,9 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   e.view_presses = view_presses_;
   e.route = RouteProgress{};
   e.route.pos_enu = e.pos_enu;
-  e.route.heading_rad = e.heading_rad;
+  e.route.yaw_enu_rad = e.yaw_enu_rad;
   if (matcher_ && (st.status == PoseStatus::tracking || st.status == PoseStatus::dead_reckoning))
-    e.route = matcher_->update(e.pos_enu, e.heading_rad, e.speed_mps);
+    e.route = matcher_->update(e.pos_enu, e.yaw_enu_rad, e.speed_mps);
   return e;
 }
 

@@ -1,4 +1,4 @@
-#include "pose/route_matcher.hpp"
+#include <berann/pose/route_matcher.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "pose/wrap_angle.hpp"
+#include <berann/core/angle.hpp>
 
 namespace berann {
 
@@ -119,7 +119,7 @@ RouteMatcher::Candidate RouteMatcher::best_near(const Query& q) const {
 RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_mps) {
   RouteProgress p;
   p.pos_enu = pos;
-  p.heading_rad = heading;
+  p.yaw_enu_rad = heading;
   const std::size_t n = route_.pos_enu.size();
   if (n < 2) return p;
   if (!std::isfinite(pos.x) || !std::isfinite(pos.y) || !std::isfinite(heading)) {
@@ -154,7 +154,7 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
     // The tangent over a chord of +-tangent_half_m: smooth through vertices, as a car turns.
     const glm::dvec2 chord = point_at(route_, s_m_ + config_.tangent_half_m) -
                              point_at(route_, s_m_ - config_.tangent_half_m);
-    p.heading_rad = glm::length(chord) > 1e-6 ? std::atan2(chord.y, chord.x) : direction(i);
+    p.yaw_enu_rad = glm::length(chord) > 1e-6 ? std::atan2(chord.y, chord.x) : direction(i);
     const glm::dvec2 rel = pos - p.pos_enu;
     p.lateral_m = (ab.x * rel.y - ab.y * rel.x) / std::max(glm::length(ab), 1e-9);
   }

@@ -1,4 +1,4 @@
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   pose/input_sources.cpp
   pose/pose_filter.cpp
   pose/route_matcher.cpp

@@ -1,4 +1,4 @@
-#include "render/camera.hpp"
+#include <berann/render/camera.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@ double clamped_pitch_rad(Degrees a) {
 }  // namespace
 
 glm::dvec2 Camera::forward() const {
-  const double h = std::isfinite(heading_rad) ? heading_rad : 0.0;
+  const double h = std::isfinite(compass_rad) ? compass_rad : 0.0;
   return {std::sin(h), std::cos(h)};
 }
 

@@ -1,11 +1,11 @@
-#include "render/follow_camera.hpp"
+#include <berann/render/follow_camera.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace berann {
 
-Camera chase_camera(const glm::dvec3& target_enu, double heading_rad, Degrees view_angle,
+Camera chase_camera(const glm::dvec3& target_enu, double compass_rad, Degrees view_angle,
                     glm::ivec2 viewport, const ChaseParams& params) {
   Camera cam;
   const double alpha_deg =
@@ -13,7 +13,7 @@ Camera chase_camera(const glm::dvec3& target_enu, double heading_rad, Degrees vi
   const double alpha = Degrees(alpha_deg).radians().value;
   const double dist =
       params.distance_m + (params.steep_distance_m - params.distance_m) * std::sin(alpha);
-  cam.heading_rad = heading_rad;
+  cam.compass_rad = compass_rad;
   cam.view_angle = Degrees(alpha_deg);
   cam.viewport = viewport;
   const glm::dvec2 f = cam.forward();

@@ -7,7 +7,8 @@
 
 #include <glm/vec4.hpp>
 
-#include "panorama/curve_lut.hpp"
+#include <berann/panorama/curve_lut.hpp>
+#include <berann/render/bend_mode.hpp>
 
 namespace berann::gl_layout {
 
@@ -18,8 +19,6 @@ inline constexpr int kAttrFeatureClass = 3;
 inline constexpr int kOutColor = 0;
 inline constexpr int kOutFeatureId = 1;
 inline constexpr int kClassColors = 16;
-
-enum class BendMode : int { off = 0, lut = 1, arcs = 2 };
 
 struct alignas(16) BendUniforms {
   glm::vec4 zone{0.0f};    // s, e, curve length, mode

@@ -7,7 +7,7 @@
 
 #include <GLES3/gl3.h>
 
-#include "core/result.hpp"
+#include <berann/core/result.hpp>
 
 namespace berann {
 

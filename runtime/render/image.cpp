@@ -1,4 +1,4 @@
-#include "render/image.hpp"
+#include <berann/render/image.hpp>
 
 #include <png.h>
 

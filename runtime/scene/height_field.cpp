@@ -1,4 +1,4 @@
-#include "scene/height_field.hpp"
+#include <berann/scene/height_field.hpp>
 
 #include <algorithm>
 #include <cmath>

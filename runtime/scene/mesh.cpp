@@ -1,4 +1,4 @@
-#include "scene/mesh.hpp"
+#include <berann/scene/mesh.hpp>
 
 #include <glm/common.hpp>
 

@@ -1,4 +1,4 @@
-#include "scene/procedural_city.hpp"
+#include <berann/scene/procedural_city.hpp>
 
 #include <algorithm>
 #include <cmath>

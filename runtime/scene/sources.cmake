@@ -1,10 +1,10 @@
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   scene/mesh.cpp
 )
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   scene/procedural_city.cpp
   scene/height_field.cpp
 )
-target_sources(berann_runtime PRIVATE
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
   scene/scene_pack.cpp
 )

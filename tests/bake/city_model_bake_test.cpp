@@ -2,9 +2,9 @@
 // feature table holds its 160 buildings with their surfaces drawn.
 #include <gtest/gtest.h>
 
+#include <berann/scene/scene_pack.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake_test_support.hpp"
-#include "scene/scene_pack.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::bake {

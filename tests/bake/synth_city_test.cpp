@@ -5,11 +5,11 @@
 #include <map>
 #include <set>
 
+#include <berann/core/file_io.hpp>
+#include <berann/scene/scene_pack.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bake_test_support.hpp"
-#include "core/file_io.hpp"
-#include "scene/scene_pack.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::bake {

@@ -2,11 +2,11 @@
 
 #include <cmath>
 
+#include <berann/panorama/arc_length_curve.hpp>
+#include <berann/panorama/bspline.hpp>
+#include <berann/panorama/preset.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake/geometry/tessellation.hpp"
-#include "panorama/arc_length_curve.hpp"
-#include "panorama/bspline.hpp"
-#include "panorama/preset.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::bake {

@@ -7,8 +7,8 @@
 
 #include <glm/vec2.hpp>
 
+#include <berann/geo/local_frame.hpp>
 #include "bake/model.hpp"
-#include "geo/local_frame.hpp"
 
 namespace berann::test {
 

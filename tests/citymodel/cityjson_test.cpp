@@ -215,9 +215,35 @@ TEST(CityJson, MissingVertexIndexDropsTheFaceAndNamesIt) {
   ASSERT_GE(report.warnings.size(), 2u);
   EXPECT_EQ(report.warnings[0],
             path +
-                ": CityObjects[\"bad\"].geometry[0].boundaries[0][0][3]: vertex index 99 out of "
+                ": CityObjects.bad.geometry[0].boundaries[0][0][3]: vertex index 99 out of "
                 "range (the file has 8 vertices), face dropped");
   EXPECT_EQ(report.warnings[1].find(path + ": cityjson:bad: no usable faces"), 0u);
+}
+
+TEST(CityJson, MalformedBoundariesAreWarnedAboutByTheirPath) {
+  // One good face among a surface that is a number, indices that are a string, negative, a
+  // fraction, and an empty surface; an id that is no identifier is quoted in the path.
+  const std::string objects = R"({"NL.Pand.1": {"type": "Building", "geometry": [
+    {"type": "MultiSurface", "lod": 1,
+     "boundaries": [[[0,3,2,1]], 7, [["4",5,6,7]], [[4,5,6,-1]], [[4,5,6,7.5]], []]}]}})";
+  TempDir dir;
+  const std::string path = dir.write("boundaries.city.json", box_cityjson(rd_header(), objects));
+  LocalFrame frame(delft_origin());
+  ImportReport report;
+  auto buildings = bake::import_cityjson(path, frame, report);
+  ASSERT_TRUE(buildings.ok()) << buildings.error().message;
+  ASSERT_EQ(buildings->size(), 1u);
+  EXPECT_EQ(report.get("rejected:geometry:malformed"), 2u);
+  EXPECT_EQ(report.get("rejected:face:bad_vertex_index"), 3u);
+  const std::string at = path + R"(: CityObjects["NL.Pand.1"].geometry[0].boundaries)";
+  const std::vector<std::string> expected = {
+      at + "[1]: expected an array, found a number",
+      at + "[2][0][0]: expected an integer, found a string, face dropped",
+      at + "[3][0][3]: vertex index -1 out of range (the file has 8 vertices), face dropped",
+      at + "[4][0][3]: expected an integer, found 7.5, face dropped",
+      at + "[5]: expected at least 1 value, found 0"};
+  ASSERT_GE(report.warnings.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(report.warnings[i], expected[i]);
 }
 
 struct ErrorCase {
@@ -249,12 +275,21 @@ INSTANTIATE_TEST_SUITE_P(
             "truncated_json",
             R"({"type": "CityJSON", "version": "2.0", "CityObjects": {)",
             {},
-            "invalid JSON: [json.exception.parse_error.101] parse error at line 1, column 56"},
+            "not valid JSON (parse error at line 1, column 56: syntax error while parsing object "
+            "key - unexpected end of input; expected string literal)"},
         ErrorCase{"not_cityjson", R"({"type": "FeatureCollection"})", {}, "not CityJSON"},
         ErrorCase{"future_version",
                   box_cityjson(R"("version": "3.1")"),
                   {},
-                  "CityJSON version '\"3.1\"' not supported"},
+                  R"(version: CityJSON "3.1" is not supported (expected "0.6" .. "2.0"))"},
+        ErrorCase{"version_a_number",
+                  box_cityjson(R"("version": 2.0)"),
+                  {},
+                  "version: expected a string, found a number"},
+        ErrorCase{"no_city_objects",
+                  R"({"type": "CityJSON", "version": "2.0", "vertices": []})",
+                  {},
+                  "CityObjects: missing"},
         ErrorCase{
             "unknown_crs",
             box_cityjson(header(
@@ -273,25 +308,35 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"unknown_fallback_crs", box_cityjson(header("2.0", R"("metadata": {})")),
                   bake::CityModelOptions{"EPSG:999999", ""}, "unknown CRS 'EPSG:999999'"},
         // Wrongly typed members are errors naming the JSON path, never nlohmann's type_error.
-        ErrorCase{"type_not_a_string", R"({"type": 1})", {}, "type is 1, expected a string"},
+        ErrorCase{
+            "type_not_a_string", R"({"type": 1})", {}, "type: expected a string, found a number"},
         ErrorCase{"scale_an_object",
                   box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
                       "transform": {"scale": {"x": 1, "y": 1, "z": 1}, "translate": [0, 0, 0]})"),
                   {},
-                  R"(transform.scale is {"x":1,"y":1,"z":1}, expected an array of 3 numbers)"},
+                  "transform.scale: expected an array, found an object"},
         ErrorCase{"translate_strings",
                   box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
                       "transform": {"scale": [1, 1, 1], "translate": ["0", "0", "0"]})"),
                   {},
-                  R"(transform.translate is ["0","0","0"], expected an array of 3 numbers)"},
+                  "transform.translate[0]: expected a number, found a string"},
+        ErrorCase{"scale_of_two",
+                  box_cityjson(R"("version": "2.0", "metadata": {"referenceSystem": "EPSG:28992"},
+                      "transform": {"scale": [1, 1], "translate": [0, 0, 0]})"),
+                  {},
+                  "transform.scale: expected 3 values, found 2"},
         ErrorCase{"reference_system_an_array",
                   box_cityjson(header("2.0", R"("metadata": {"referenceSystem": [28992]})")),
                   {},
-                  "metadata.referenceSystem is [28992], expected a CRS name or EPSG code"},
+                  "metadata.referenceSystem: expected a CRS name or EPSG code, found an array"},
+        ErrorCase{"epsg_a_fraction",
+                  box_cityjson(header("0.8", R"("metadata": {"crs": {"epsg": 28992.5}})")),
+                  {},
+                  "metadata.crs.epsg: expected an integer, found 28992.5"},
         ErrorCase{"number_beyond_double",
                   box_cityjson(rd_header(), "", "[[1e999, 0, 0]]"),
                   {},
-                  "invalid JSON: [json.exception.out_of_range.406] number overflow"}),
+                  "not valid JSON (number overflow parsing '1e999')"}),
     [](const ::testing::TestParamInfo<ErrorCase>& p) { return std::string(p.param.name); });
 
 TEST(CityJson, WronglyTypedObjectsAreSkippedAndTheGoodOnesKept) {
@@ -318,12 +363,14 @@ TEST(CityJson, WronglyTypedObjectsAreSkippedAndTheGoodOnesKept) {
   EXPECT_EQ(report.get("rejected:geometry:malformed"), 1u);
   EXPECT_EQ(report.get("rejected:semantics:malformed"), 1u);
   const std::vector<std::string> expected = {
-      path + R"(: CityObjects["a_number"] is 5, expected an object; object skipped)",
-      path + R"(: CityObjects["b_typed_5"].type is 5, expected a string; object skipped)",
-      path + R"(: CityObjects["good"].geometry[0].type is ["Solid"], expected a string; )"
-             "geometry skipped",
-      path + R"(: CityObjects["good"].geometry[1].semantics.surfaces[0].type is )"
-             R"({"kind":"GroundSurface"}, expected a string; its faces get no semantics)"};
+      path + ": CityObjects.a_number: expected an object, found a number; object skipped",
+      path + ": CityObjects.b_typed_5.type: expected a string, found a number; object skipped",
+      path +
+          ": CityObjects.good.geometry[0].type: expected a string, found an array; geometry "
+          "skipped",
+      path +
+          ": CityObjects.good.geometry[1].semantics.surfaces[0].type: expected a string, found "
+          "an object; its faces get no semantics"};
   ASSERT_GE(report.warnings.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(report.warnings[i], expected[i]);
 }
@@ -337,8 +384,7 @@ TEST(CityJson, WronglyTypedExtentIsAnErrorNamingIt) {
   auto extent = bake::city_model_extent(path);
   ASSERT_FALSE(extent.ok());
   EXPECT_EQ(extent.error().message,
-            path + R"(: metadata.geographicalExtent is ["85000","447500","0","85010","447510)"
-                   R"(..., expected an array of 6 numbers)");
+            path + ": metadata.geographicalExtent[0]: expected a number, found a string");
 }
 
 TEST(CityJson, MissingFileIsAnErrorNamingIt) {

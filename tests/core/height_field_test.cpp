@@ -1,10 +1,10 @@
-#include "scene/height_field.hpp"
+#include <berann/scene/height_field.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "scene/procedural_city.hpp"
+#include <berann/scene/procedural_city.hpp>
 
 namespace berann {
 namespace {

@@ -1,4 +1,4 @@
-#include "geo/local_frame.hpp"
+#include <berann/geo/local_frame.hpp>
 
 #include <gtest/gtest.h>
 

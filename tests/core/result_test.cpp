@@ -1,8 +1,8 @@
-#include "core/result.hpp"
+#include <berann/core/result.hpp>
 
 #include <gtest/gtest.h>
 
-#include "core/file_io.hpp"
+#include <berann/core/file_io.hpp>
 
 namespace berann {
 namespace {

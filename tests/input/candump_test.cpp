@@ -1,4 +1,4 @@
-#include "input/candump.hpp"
+#include <berann/input/candump.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "input/dbc.hpp"
+#include <berann/input/dbc.hpp>
 
 #include <gtest/gtest.h>
 

@@ -7,10 +7,10 @@
 #include <ostream>
 #include <vector>
 
-#include "core/file_io.hpp"
-#include "geo/local_frame.hpp"
-#include "input/gnss_fix.hpp"
-#include "input/nmea.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/geo/local_frame.hpp>
+#include <berann/input/gnss_fix.hpp>
+#include <berann/input/nmea.hpp>
 #include "support/test_data.hpp"
 
 namespace berann {

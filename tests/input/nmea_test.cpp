@@ -1,4 +1,4 @@
-#include "input/nmea.hpp"
+#include <berann/input/nmea.hpp>
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "input/gnss_fix.hpp"
+#include <berann/input/gnss_fix.hpp>
 
 namespace berann {
 namespace {

@@ -8,9 +8,9 @@
 #include <optional>
 #include <vector>
 
-#include "input/candump.hpp"
-#include "input/dbc.hpp"
-#include "input/vehicle_profile.hpp"
+#include <berann/input/candump.hpp>
+#include <berann/input/dbc.hpp>
+#include <berann/input/vehicle_profile.hpp>
 #include "support/test_data.hpp"
 
 namespace berann {

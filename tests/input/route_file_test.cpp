@@ -1,9 +1,11 @@
-#include "geo/route_file.hpp"
+#include <berann/geo/route_file.hpp>
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "support/test_data.hpp"
 
@@ -73,6 +75,26 @@ TEST(RouteFile, GeoJsonLineStringFeatureCollection) {
   EXPECT_DOUBLE_EQ(r->points[1].lat_deg, 43.74);
   EXPECT_DOUBLE_EQ(r->points[1].alt_m, 5.0);
   EXPECT_EQ(r->skipped_points, 1);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_EQ(r->warnings[0],
+            "r.geojson: features[1].geometry.coordinates[2][1]: must be in [-90, 90], found 91 "
+            "(point skipped)");
+}
+
+TEST(RouteFile, GeoJsonBadPointsAreSkippedWithTheirReason) {
+  const char* gj = R"({"type": "MultiLineString", "coordinates": [
+    [[7.42, 43.73], "x", [7.43]], 5, [[200, 43.74], [7.44, 43.75, "high"], [7.45, 43.76, 12]]]})";
+  Result<Route> r = parse_geojson(gj, "m.geojson");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->points.size(), 3u);
+  EXPECT_DOUBLE_EQ(r->points[1].alt_m, 0.0) << "an altitude that is no number is ignored";
+  EXPECT_DOUBLE_EQ(r->points[2].alt_m, 12.0);
+  EXPECT_EQ(r->skipped_points, 3);
+  const std::vector<std::string> expected = {
+      "m.geojson: coordinates[0][1]: expected an array, found a string (point skipped)",
+      "m.geojson: coordinates[0][2]: expected at least 2 values, found 1 (point skipped)",
+      "m.geojson: coordinates[2][0][0]: must be in [-180, 180], found 200 (point skipped)"};
+  EXPECT_EQ(r->warnings, expected);
 }
 
 struct BadRoute {
@@ -102,12 +124,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadRoute{"<gpx><rte><rtept lat=\"1\" lon=\"2\"/></rte></gpx>", true, "at least 2"},
         BadRoute{"<gpx><!-- never closed", true, "bad:1: unterminated comment"},
         BadRoute{"<gpx\n<trk", true, "unterminated tag"},
-        BadRoute{"{nope", false, "not a JSON object"},
-        BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false, "expected a LineString"},
+        BadRoute{"{nope", false, "bad: not valid JSON (parse error at line 1, column 3"},
+        BadRoute{"[[7.4, 43.7], [7.5, 43.8]]", false, "bad: expected an object, found an array"},
+        BadRoute{R"({"type": "Point", "coordinates": [1, 2]})", false,
+                 "bad: type: expected one of LineString, MultiLineString, found \"Point\""},
         BadRoute{R"({"type": "FeatureCollection", "features": []})", false, "no LineString"},
         BadRoute{R"({"type": 1, "coordinates": [[1, 2], [3, 4]]})", false,
-                 "expected a LineString or MultiLineString with 'coordinates', got ''"},
-        BadRoute{R"({"type": "Feature", "geometry": {"type": ["LineString"]}})", false, "got ''"},
+                 "bad: type: expected one of LineString, MultiLineString, found a number"},
+        BadRoute{R"({"type": "Feature", "geometry": {"type": ["LineString"]}})", false,
+                 "bad: geometry.type: expected one of LineString, MultiLineString, found an array"},
+        BadRoute{R"({"type": "Feature", "geometry": [7]})", false,
+                 "bad: geometry: expected an object, found an array"},
+        BadRoute{R"({"type": "LineString", "coordinates": {"0": [1, 2]}})", false,
+                 "bad: coordinates: expected an array, found an object"},
         BadRoute{R"({"type": "FeatureCollection", "features": [{"geometry": {"type": 7}}]})", false,
                  "no LineString"},
         BadRoute{R"({"type": "LineString", "coordinates": [[1, 2]]})", false, "at least 2 valid"}));

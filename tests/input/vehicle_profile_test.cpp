@@ -1,4 +1,4 @@
-#include "input/vehicle_profile.hpp"
+#include <berann/input/vehicle_profile.hpp>
 
 #include <gtest/gtest.h>
 
@@ -85,7 +85,7 @@ TEST(VehicleCodec, OutOfRangeValuesAreDroppedAndCounted) {
 
 struct BadProfile {
   const char* json;
-  const char* message_part;
+  const char* message;  // exactly
 };
 
 // What gtest prints for a case (instead of its bytes).
@@ -106,35 +106,75 @@ TEST_P(VehicleProfileBad, SaysWhichKeyAndWhy) {
     ASSERT_FALSE(c.ok());
     message = c.error().message;
   }
-  EXPECT_NE(message.find(GetParam().message_part), std::string::npos) << message;
+  EXPECT_EQ(message, GetParam().message);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, VehicleProfileBad,
     ::testing::Values(
-        BadProfile{"{", "v.json: not valid JSON"}, BadProfile{"[]", "expected a JSON object"},
-        BadProfile{"{}", "expected an object 'signals'"},
+        BadProfile{"{",
+                   "v.json: not valid JSON (parse error at line 1, column 2: syntax error while "
+                   "parsing object key - unexpected end of input; expected string literal)"},
+        BadProfile{"[]", "v.json: expected an object, found an array"},
+        BadProfile{"{}",
+                   "v.json: signals: missing (an object naming the DBC message and signal of each "
+                   "vehicle signal: speed, yaw_rate, ...)"},
+        BadProfile{R"({"signals": []})", "v.json: signals: expected an object, found an array"},
         BadProfile{R"({"signals": {"speeed": {"message": "DYN", "signal": "SPEED"}}})",
-                   "signals.speeed: unknown vehicle signal"},
-        BadProfile{R"({"signals": {"speed": {"message": "DYN"}}})", "signals.speed: expected {"},
+                   "v.json: signals.speeed: unknown vehicle signal (expected one of speed, "
+                   "yaw_rate, steering_angle, wheel_speed_fl, wheel_speed_fr, wheel_speed_rl, "
+                   "wheel_speed_rr, gear)"},
+        BadProfile{R"({"signals": {"speed": "DYN.SPEED"}})",
+                   "v.json: signals.speed: expected an object, found a string"},
+        BadProfile{R"({"signals": {"speed": {"message": "DYN"}}})",
+                   "v.json: signals.speed.signal: missing"},
+        BadProfile{R"({"signals": {"speed": {"message": 256, "signal": "SPEED"}}})",
+                   "v.json: signals.speed.message: expected a string, found a number"},
         BadProfile{
             R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "unit": "furlong"}}})",
-            "signals.speed.unit"},
-        BadProfile{R"({"wheelbase_m": 100, "signals": {}})", "'wheelbase_m' = 100"},
+            "v.json: signals.speed.unit: expected one of m/s, km/h, kph, mph, rad, deg, rad/s, "
+            "deg/s, found \"furlong\""},
+        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "unit": 3}}})",
+                   "v.json: signals.speed.unit: expected a string, found a number"},
+        BadProfile{R"({"wheelbase_m": 100, "signals": {}})",
+                   "v.json: wheelbase_m: must be in [0.5, 20], found 100"},
+        BadProfile{R"({"yaw_rate_sigma_rps": "0.01", "signals": {}})",
+                   "v.json: yaw_rate_sigma_rps: expected a number, found a string"},
         BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": 0}}})",
-                   "signals.speed.scale: expected a non-zero number"},
+                   "v.json: signals.speed.scale: expected a non-zero number (|scale| >= 1e-9; "
+                   "encoding divides by it), found 0"},
         BadProfile{
             R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": -1e-12}}})",
-            "signals.speed.scale: expected a non-zero number"},
-        BadProfile{R"({"yaw_source": "steering", "signals": {}})", "needs its signal"},
-        BadProfile{R"({"yaw_source": "magic", "signals": {}})", "yaw_source: expected"},
+            "v.json: signals.speed.scale: expected a non-zero number (|scale| >= 1e-9; encoding "
+            "divides by it), found -1e-12"},
+        BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "SPEED", "scale": 2e6}}})",
+                   "v.json: signals.speed.scale: must be in [-1000000, 1000000], found 2000000"},
+        BadProfile{R"({"yaw_source": "steering", "signals": {}})",
+                   "v.json: yaw_source: \"steering\" needs its signal(s) bound in signals"},
+        BadProfile{R"({"yaw_source": "magic", "signals": {}})",
+                   "v.json: yaw_source: expected one of yaw_rate, steering, wheel_speeds, none, "
+                   "found \"magic\""},
         BadProfile{
             R"({"signals": {"gear": {"message": "DYN", "signal": "GEAR", "values": {"P": "parked"}}}})",
-            "values.P: expected"},
+            "v.json: signals.gear.values.P: expected one of park, reverse, neutral, drive, "
+            "unknown, found \"parked\""},
+        BadProfile{
+            R"({"signals": {"gear": {"message": "DYN", "signal": "GEAR", "values": ["park"]}}})",
+            "v.json: signals.gear.values: expected an object, found an array"},
         BadProfile{R"({"signals": {"speed": {"message": "NOPE", "signal": "SPEED"}}})",
-                   "signals.speed: message 'NOPE' is not in the DBC"},
+                   "vehicle profile: signals.speed: message 'NOPE' is not in the DBC"},
         BadProfile{R"({"signals": {"speed": {"message": "DYN", "signal": "NOPE"}}})",
-                   "message 'DYN' has no signal 'NOPE'"}));
+                   "vehicle profile: signals.speed: message 'DYN' has no signal 'NOPE'"}));
+
+// Members that were always optional and ignored unless a string stay so.
+TEST(VehicleProfile, NameAndYawSourceOfAnotherKindAreIgnored) {
+  Result<VehicleProfile> p = parse_vehicle_profile(
+      R"({"name": 7, "yaw_source": 1, "signals": {"yaw_rate": {"message": "DYN", "signal": "YAW"}}})",
+      "v.json");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(p->name, "");
+  EXPECT_EQ(p->yaw_source, YawSource::yaw_rate);
+}
 
 }  // namespace
 }  // namespace berann

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "panorama/arc_length_curve.hpp"
-#include "panorama/bspline.hpp"
-#include "panorama/curve_lut.hpp"
+#include <berann/panorama/arc_length_curve.hpp>
+#include <berann/panorama/bspline.hpp>
+#include <berann/panorama/curve_lut.hpp>
 
 namespace berann::panorama {
 namespace {

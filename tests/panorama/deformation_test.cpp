@@ -2,10 +2,16 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
+#include <string>
 
-#include "panorama/deformation.hpp"
+#include <berann/panorama/deformation.hpp>
+#include <berann/panorama/preset.hpp>
+#include "support/test_data.hpp"
 
 namespace berann::panorama {
 namespace {
@@ -17,8 +23,8 @@ PanoramaConfig progressive() {
   return {{{0, 0}, {0.35, 0}, {0.7, -0.04}, {0.9, -0.12}, {1.0, -0.2}}, 60.0, 500.0};
 }
 
-BendFrame frame_at(const glm::dvec3& cam, double heading_rad = 0.3) {
-  return BendFrame::from_heading(cam, heading_rad, 0.0);
+BendFrame frame_at(const glm::dvec3& cam, double compass_rad = 0.3) {
+  return BendFrame::from_compass(cam, compass_rad, 0.0);
 }
 
 glm::dvec3 ahead(const BendFrame& f, double d, double l, double h) {
@@ -138,6 +144,7 @@ TEST(Deformation, FarFromTheOriginGivesTheSameBend) {
   }
 }
 
+// Never NaN or infinity from the mapping, its normals or its inverse, on +-200 km and +-10 km.
 TEST(Deformation, NoNanOrInfinityOnASweep) {
   std::size_t checked = 0;
   for (const PanoramaConfig& cfg : {degressive(), progressive()}) {
@@ -148,6 +155,11 @@ TEST(Deformation, NoNanOrInfinityOnASweep) {
           const glm::dvec3 p = ahead(def.frame(), d, 0.37 * d, h);
           ASSERT_TRUE(finite(def.point(p)));
           ASSERT_TRUE(finite(def.normal(p, {0.2, -0.5, 0.7})));
+          // The inverse: finite, and a true preimage (point(unbend(q)) == q, 1e-9 relative).
+          const glm::dvec3 pre = def.unbend(p);
+          ASSERT_TRUE(finite(pre)) << d << " " << h;
+          const double scale = glm::length(p - def.frame().camera_enu) + 1.0;
+          ASSERT_LT(glm::length(def.point(pre) - p), 1e-9 * scale) << d << " " << h;
           ++checked;
         }
       }
@@ -176,6 +188,166 @@ TEST(Deformation, BentBoundsContainEveryBentPoint) {
       }
     }
   }
+}
+
+// --- The inverse: unbend() ---
+
+double round_trip_error(const Deformation& def, const glm::dvec3& p) {
+  return glm::length(def.unbend(def.point(p)) - p);
+}
+
+// unbend(point(p)) == p on the shipped presets at view angles 0..90, over the near city, and
+// point(unbend(q)) == q for bent points on the sheet and off it (every answer is a preimage).
+TEST(DeformationInverse, RoundTripsOnTheShippedPresets) {
+  struct Case {
+    const char* file;
+    double heading_rad;
+  };
+  const Case cases[] = {
+      {"degressive.json", 0.3}, {"progressive.json", -2.1}, {"view_angle_table.json", 4.0}};
+  const double alphas[] = {0.0, 10.0, 25.0, 40.0, 55.0, 70.0, 80.0, 90.0};
+  const double laterals[] = {-500.0, -137.0, 0.0, 260.0, 500.0};
+  const double heights[] = {0.0, 3.0, 25.0, 80.0, 140.0, 200.0};
+  double worst_unbend = 0.0, worst_point = 0.0, worst_curvature = 0.0;
+  std::size_t checked = 0;
+  for (const Case& c : cases) {
+    auto set = load_preset_set(test::source_dir() + "/routes/presets/" + c.file);
+    ASSERT_TRUE(set.ok()) << c.file;
+    for (double alpha : alphas) {
+      const BendFrame f = BendFrame::from_compass({2500.0, -1800.0, 47.0}, c.heading_rad, 12.0);
+      const Deformation def(interpolate(*set, Degrees(alpha)), f);
+      ASSERT_TRUE(def.enabled()) << c.file << " alpha " << alpha;
+      worst_curvature = std::max(worst_curvature, def.curve().max_curvature());
+      for (double d = 0.0; d <= 3000.0; d += 10.0) {
+        for (double l : laterals) {
+          for (double h : heights) {
+            const glm::dvec3 p = ahead(f, d, l, f.ground_z_m + h);
+            const double e = round_trip_error(def, p);
+            worst_unbend = std::max(worst_unbend, e);
+            ASSERT_LT(e, 1e-6) << c.file << " alpha " << alpha << " d " << d << " l " << l << " h "
+                               << h;
+            // A bent point on (or, for the f < s, u < 0 part, under) the sheet.
+            const glm::dvec3 q = def.point(p) + glm::dvec3(0.0, 0.0, 0.5 * h - 20.0);
+            const double back = glm::length(def.point(def.unbend(q)) - q);
+            worst_point = std::max(worst_point, back);
+            ASSERT_LT(back, 1e-6) << c.file << " alpha " << alpha << " d " << d;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  std::printf(
+      "[ inverse  ] %zu points; worst |unbend(point(p)) - p| = %.3g m, "
+      "worst |point(unbend(q)) - q| = %.3g m (max curvature %.3g 1/m)\n",
+      checked, worst_unbend, worst_point, worst_curvature);
+  RecordProperty("worst_unbend_error_m", std::to_string(worst_unbend));
+  RecordProperty("worst_point_error_m", std::to_string(worst_point));
+  EXPECT_GT(checked, 100000u);
+}
+
+// Near the sheet the inverse is exact also below the ground and well above the roofs (the
+// bend radius of the shipped presets is kilometres).
+// Near the sheet the inverse is exact also below the ground and well above the roofs: for
+// every h on the side of the sheet away from the bend's centre, and up to 0.9 of the bend
+// radius towards it (beyond the centre of curvature point() itself folds: no inverse exists).
+TEST(DeformationInverse, ExactNearTheSheet) {
+  const double heights[] = {-50.0, -10.0, 0.0, 120.0, 250.0, 500.0};
+  for (const PanoramaConfig& cfg : {degressive(), progressive()}) {
+    const Deformation def(cfg, frame_at({-300.0, 40.0, 90.0}, 1.1));
+    const ArcLengthCurve& c = def.curve();
+    double up = 0.0, down = 0.0;  // max curvature turning up (centre above) and down
+    for (double a = 0.0; a + 1.0 <= c.length(); a += 1.0) {
+      up = std::max(up, c.angle(a + 1.0) - c.angle(a));
+      down = std::max(down, c.angle(a) - c.angle(a + 1.0));
+    }
+    double worst = 0.0;
+    std::size_t checked = 0;
+    for (double h : heights) {
+      if (h * up >= 0.9 || -h * down >= 0.9) continue;
+      for (double d = -100.0; d <= 3000.0; d += 3.1, ++checked)
+        worst = std::max(worst, round_trip_error(def, ahead(def.frame(), d, -42.0, h)));
+    }
+    EXPECT_LT(worst, 1e-6) << cfg.end_m;
+    EXPECT_GE(checked, 5u * 1000u) << cfg.end_m;  // 500 m: only the downward bend
+  }
+}
+
+// Inside a strongly curved bend (a hook: radius ~100 m, turned ~180 degrees) points far from
+// the sheet have several preimages; unbend takes the one with the smallest |h|, the point of
+// the sheet's profile nearest to q. Checked against a brute-force distance to the profile.
+TEST(DeformationInverse, PicksTheNearestPreimageInAStrongBend) {
+  const PanoramaConfig hook{{{0, 0}, {0.5, 0}, {1.0, 0.5}, {0.5, 1.0}, {0.0, 1.0}}, 100.0, 400.0};
+  const Deformation def(hook, frame_at({0, 0, 0}, 0.0));
+  ASSERT_TRUE(def.enabled());
+  const ArcLengthCurve& c = def.curve();
+  ASSERT_GT(c.max_curvature() * 150.0, 1.0);  // the grid reaches past the centre of curvature
+  const glm::dvec2 end_t = c.tangent(c.length()), end_n = c.normal(c.length());
+  std::size_t ambiguous = 0;
+  for (double f = def.start_m(); f <= def.start_m() + 400.0; f += 9.7) {
+    for (double u = -150.0; u <= 400.0; u += 9.3) {
+      const glm::dvec2 q(f - def.start_m(), u);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (double a = 0.0; a <= c.length(); a += 0.25)
+        nearest = std::min(nearest, glm::length(q - c.point(a)));
+      const double t = glm::dot(q - c.point(c.length()), end_t);
+      if (t > 0.0) nearest = std::min(nearest, std::abs(glm::dot(q - c.point(c.length()), end_n)));
+      const glm::dvec2 dh = def.unbend_plane(f, u);
+      EXPECT_LE(std::abs(dh.y), nearest + 1e-6) << "f " << f << " u " << u;
+      EXPECT_LT(glm::length(def.bend_plane(dh.x, dh.y) - glm::dvec2(f, u)), 1e-6)
+          << "f " << f << " u " << u;
+      if (nearest * c.max_curvature() > 1.0) ++ambiguous;
+    }
+  }
+  EXPECT_GT(ambiguous, 10u);
+}
+
+TEST(DeformationInverse, DegenerateCasesAreDefined) {
+  const BendFrame f = frame_at({10, 20, 30});
+  // Identity deformations invert to the identity, exactly.
+  PanoramaConfig equal = degressive();
+  equal.end_m = equal.start_m;
+  PanoramaConfig nan_end = degressive();
+  nan_end.end_m = std::numeric_limits<double>::infinity();
+  PanoramaConfig no_points = degressive();
+  no_points.control_points.clear();
+  for (const Deformation& def : {Deformation(f), Deformation(equal, f), Deformation(nan_end, f),
+                                 Deformation(no_points, f)}) {
+    ASSERT_FALSE(def.enabled());
+    for (double d : {-300.0, 0.0, 155.0, 2000.0}) {
+      const glm::dvec3 q = ahead(f, d, -8.0, 33.0);
+      EXPECT_EQ(def.unbend(q), q);
+      EXPECT_EQ(def.unbend_plane(d, 33.0), glm::dvec2(d, 33.0));
+    }
+  }
+  // Points at or behind the camera, and the rest of the focus zone, are unchanged, exactly.
+  const Deformation def(degressive(), f);
+  for (double d : {-2e5, -500.0, -1.0, 0.0, 10.0, def.start_m() - 1e-6}) {
+    for (double h : {-1e4, -3.0, 0.0, 25.0, 1e4}) {
+      const glm::dvec3 q = ahead(f, d, 17.0, h);
+      EXPECT_EQ(def.unbend(q), q) << d;
+    }
+  }
+  // Straight above (and below) the bend's start: the start, with h = u.
+  EXPECT_NEAR(glm::length(def.unbend_plane(def.start_m(), 40.0) - glm::dvec2(def.start_m(), 40.0)),
+              0.0, 1e-9);
+  EXPECT_NEAR(
+      glm::length(def.unbend_plane(def.start_m(), -40.0) - glm::dvec2(def.start_m(), -40.0)), 0.0,
+      1e-9);
+  // Coincident control points: the straight ground, so the identity again.
+  const Deformation flat({{{0, 0}, {0, 0}, {0, 0}}, 50.0, 300.0}, f);
+  for (double d : {60.0, 200.0, 900.0})
+    EXPECT_NEAR(glm::length(flat.unbend(ahead(f, d, 5.0, 12.0)) - ahead(f, d, 5.0, 12.0)), 0.0,
+                1e-9);
+  // Non-finite input maps to the camera's ground point, as point() does.
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  for (const glm::dvec3& bad : {glm::dvec3(nan, 0, 0), glm::dvec3(0, inf, 0),
+                                glm::dvec3(0, 0, -inf), glm::dvec3(nan, nan, nan)}) {
+    EXPECT_EQ(def.unbend(bad), glm::dvec3(10.0, 20.0, 0.0));
+    EXPECT_EQ(Deformation(f).unbend(bad), glm::dvec3(10.0, 20.0, 0.0));
+  }
+  EXPECT_EQ(def.unbend_plane(nan, 1.0), glm::dvec2(0.0));
+  EXPECT_EQ(def.unbend_plane(300.0, -inf), glm::dvec2(0.0));
 }
 
 }  // namespace

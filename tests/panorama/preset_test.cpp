@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "panorama/deformation.hpp"
-#include "panorama/preset.hpp"
+#include <berann/panorama/deformation.hpp>
+#include <berann/panorama/preset.hpp>
 #include "support/test_data.hpp"
 
 namespace berann::panorama {
@@ -39,7 +39,7 @@ TEST(PresetSet, InterpolationExactAtPresetsAndContinuousBetween) {
   }
   // Continuity: the far point moves in proportion to the change of alpha (no jump): the
   // worst move per step shrinks tenfold with a tenfold smaller step.
-  const BendFrame f = BendFrame::from_heading({0, 0, 100}, 0.0, 0.0);
+  const BendFrame f = BendFrame::from_compass({0, 0, 100}, 0.0, 0.0);
   auto worst_move = [&](double step) {
     glm::dvec3 prev = Deformation(interpolate(*set, Degrees(0.0)), f).point({0, 1200, 0});
     double worst = 0.0;
@@ -74,50 +74,56 @@ TEST(PresetSet, ViewAnglesOutsideTheTableClamp) {
 
 struct BadPreset {
   const char* json;
-  const char* message;  // expected substring
+  const char* message;  // exactly
 };
 
 TEST(PresetSet, BadFilesNameFileFieldAndReason) {
   const BadPreset cases[] = {
-      {"{", "x.json: not valid JSON"},
-      {"[]", "x.json: expected a JSON object"},
-      {R"({"presets": []})", "x.json: presets: missing or empty"},
+      {"{",
+       "x.json: not valid JSON (parse error at line 1, column 2: syntax error while parsing object "
+       "key - unexpected end of input; expected string literal)"},
+      {"[]", "x.json: expected an object, found an array"},
+      {R"({"presets": []})", "x.json: presets: expected at least 1 value, found 0"},
+      {R"({"presets": {}})", "x.json: presets: expected an array, found an object"},
+      {R"({"presets": [7]})", "x.json: presets[0]: expected an object, found a number"},
       {R"({"presets": [{"start_m": 1, "end_m": 2, "curve": [[0,0],[1,0]]}]})",
-       "x.json: presets[0].view_angle_deg: missing (expected a number)"},
+       "x.json: presets[0].view_angle_deg: missing"},
       {R"({"presets": [{"view_angle_deg": "ten", "start_m": 1, "end_m": 2}]})",
-       "presets[0].view_angle_deg: expected a number, got string"},
+       "x.json: presets[0].view_angle_deg: expected a number, found a string"},
       {R"({"presets": [{"view_angle_deg": 95, "start_m": 1, "end_m": 2}]})",
-       "presets[0].view_angle_deg: 95 outside [0, 90]"},
+       "x.json: presets[0].view_angle_deg: must be in [0, 90], found 95"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 60, "end_m": 40}]})",
-       "presets[0].end_m: must be greater than start_m (40 <= 60)"},
+       "x.json: presets[0].end_m: must be greater than start_m (40 <= 60)"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 60, "end_m": 60}]})",
-       "presets[0].end_m: must be greater than start_m (60 <= 60)"},
+       "x.json: presets[0].end_m: must be greater than start_m (60 <= 60)"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": -5, "end_m": 60}]})",
-       "presets[0].start_m: -5 must be >= 0"},
+       "x.json: presets[0].start_m: must be >= 0, found -5"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60}]})",
-       "presets[0].curve: missing"},
+       "x.json: presets[0].curve: missing"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0]]}]})",
-       "presets[0].curve: 1 points, expected 2 to 16"},
+       "x.json: presets[0].curve: expected 2 to 16 values, found 1"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1]]}]})",
-       "presets[0].curve[1]: expected [forward, up] numbers"},
+       "x.json: presets[0].curve[1]: expected 2 values, found 1"},
+      {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,"up"]]}]})",
+       "x.json: presets[0].curve[1][1]: expected a number, found a string"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[1,0],[2,0]]}]})",
-       "presets[0].curve[0]: must be [0, 0]"},
+       "x.json: presets[0].curve[0]: must be [0, 0] (the bend starts on the ground at s)"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0.3]]}]})",
-       "presets[0].curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, got [1, "
-       "0.3]"},
+       "x.json: presets[0].curve[1]: must be [f > 0, 0] so the curve starts tangent to the ground, "
+       "got [1, 0.3]"},
       {R"({"presets": [{"view_angle_deg": 30, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0]]},
                        {"view_angle_deg": 20, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0]]}]})",
-       "presets[1].view_angle_deg: must increase (20 after 30)"},
+       "x.json: presets[1].view_angle_deg: must increase (20 after 30)"},
       {R"({"presets": [{"view_angle_deg": 10, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0]]},
                        {"view_angle_deg": 20, "start_m": 5, "end_m": 60, "curve": [[0,0],[1,0],[2,1]]}]})",
-       "presets[1].curve: 3 points, but presets[0] has 2"},
-      {R"({"name": 3, "presets": []})", "x.json: name: expected a string"},
+       "x.json: presets[1].curve: 3 points, but presets[0] has 2 (presets of one set interpolate "
+       "point by point)"},
+      {R"({"name": 3, "presets": []})", "x.json: name: expected a string, found a number"},
   };
   for (const BadPreset& tc : cases) {
     auto r = parse_preset_set(tc.json, "x.json");
     ASSERT_FALSE(r.ok()) << tc.json;
-    EXPECT_NE(r.error().message.find(tc.message), std::string::npos)
-        << "got: " << r.error().message << "\nexpected: " << tc.message;
+    EXPECT_EQ(r.error().message, tc.message) << tc.json;
   }
   auto missing = load_preset_set("/nonexistent/presets.json");
   ASSERT_FALSE(missing.ok());

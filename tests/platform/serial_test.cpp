@@ -11,7 +11,7 @@
 #include <ostream>
 #include <string>
 
-#include "input/nmea.hpp"
+#include <berann/input/nmea.hpp>
 
 namespace berann {
 namespace {

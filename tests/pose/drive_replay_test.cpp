@@ -1,6 +1,6 @@
 // Simulated drives through files and back: the CAN signals decode to what was encoded, and
 // the filter's errors against truth stay within bounds (justified next to each).
-#include "pose/drive_replay.hpp"
+#include <berann/pose/drive_replay.hpp>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/file_io.hpp"
+#include <berann/core/file_io.hpp>
 
 #include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"

@@ -1,5 +1,5 @@
 // The filter's defined behaviour, each case driven by injected times (no sleeps).
-#include "pose/pose_filter.hpp"
+#include <berann/pose/pose_filter.hpp>
 
 #include <gtest/gtest.h>
 
@@ -44,7 +44,7 @@ TEST(PoseFilter, FirstFixGivesPositionThenCourseGivesHeading) {
   // Moving north-east (course 45 deg clockwise from north = ENU yaw 45 deg).
   ASSERT_TRUE(f.gnss(1.0, {12.0, 12.0}, 2.0, 10.0, kPi / 4.0));
   EXPECT_EQ(f.state().status, PoseStatus::tracking);
-  EXPECT_NEAR(f.state().heading_rad, kPi / 4.0, 1e-9);
+  EXPECT_NEAR(f.state().yaw_enu_rad, kPi / 4.0, 1e-9);
 }
 
 TEST(PoseFilter, TracksAStraightDrive) {
@@ -54,7 +54,7 @@ TEST(PoseFilter, TracksAStraightDrive) {
   EXPECT_EQ(st.status, PoseStatus::tracking);
   EXPECT_NEAR(st.pos_enu.x, 200.0, 1.5);
   EXPECT_NEAR(st.pos_enu.y, 0.0, 1.5);
-  EXPECT_NEAR(st.heading_rad, 0.0, 0.02);
+  EXPECT_NEAR(st.yaw_enu_rad, 0.0, 0.02);
   EXPECT_NEAR(st.speed_mps, 10.0, 0.2);
 }
 
@@ -76,7 +76,7 @@ TEST(PoseFilter, RejectsA50mMultipathJumpButFollowsARealTurn) {
       EXPECT_TRUE(s.f.gnss(t, p, 2.0, 10.0, kPi / 2.0 - a)) << "t " << t;
     }
   }
-  EXPECT_NEAR(s.f.state().heading_rad, kPi / 2.0, 0.05);
+  EXPECT_NEAR(s.f.state().yaw_enu_rad, kPi / 2.0, 0.05);
   EXPECT_EQ(s.f.counts().fixes_gated, 1u);
 }
 
@@ -152,7 +152,7 @@ TEST_P(PoseFilterAbsurd, NaNAndAbsurdValuesAreRejectedAndCounted) {
   (void)s.f.gnss(10.04, c.fix, 2.0, c.fix_speed, kPi / 2.0);
   EXPECT_GE(s.f.counts().absurd, 1u);
   const FilterState st = s.f.state();
-  EXPECT_TRUE(std::isfinite(st.pos_enu.x) && std::isfinite(st.heading_rad) &&
+  EXPECT_TRUE(std::isfinite(st.pos_enu.x) && std::isfinite(st.yaw_enu_rad) &&
               std::isfinite(st.speed_mps));
   EXPECT_NEAR(st.speed_mps, before.speed_mps, 0.5);
   EXPECT_NEAR(st.pos_enu.y, 0.0, 2.0);
@@ -177,7 +177,7 @@ TEST(PoseFilter, ReversingFollowsNegativeSpeedAndFlipsTheGnssCourse) {
   }
   const FilterState st = f.state();
   EXPECT_EQ(st.status, PoseStatus::tracking);
-  EXPECT_NEAR(st.heading_rad, 0.0, 0.05);  // still facing east
+  EXPECT_NEAR(st.yaw_enu_rad, 0.0, 0.05);  // still facing east
   EXPECT_NEAR(st.speed_mps, -3.0, 0.2);
   EXPECT_NEAR(st.pos_enu.x, -30.0, 1.5);
 }

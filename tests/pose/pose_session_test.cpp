@@ -1,5 +1,5 @@
 // The live path: bytes, frames and GPIO edges into one PoseSession.
-#include "pose/pose_session.hpp"
+#include <berann/pose/pose_session.hpp>
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <optional>
 #include <vector>
 
-#include "pose/drive_replay.hpp"
-#include "pose/input_pump.hpp"
+#include <berann/pose/drive_replay.hpp>
+#include <berann/pose/input_pump.hpp>
 #include "sim/drive_synth.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"

@@ -1,4 +1,4 @@
-#include "pose/route_matcher.hpp"
+#include <berann/pose/route_matcher.hpp>
 
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ TEST(RouteMatcher, SnapsAndReportsProgress) {
   ASSERT_TRUE(p.matched);
   EXPECT_NEAR(p.pos_enu.x, 50.0, 1e-9);
   EXPECT_NEAR(p.pos_enu.y, 0.0, 1e-9);
-  EXPECT_NEAR(p.heading_rad, 0.0, 1e-9);
+  EXPECT_NEAR(p.yaw_enu_rad, 0.0, 1e-9);
   EXPECT_NEAR(p.lateral_m, 4.0, 1e-9);
   EXPECT_NEAR(p.s_m, 50.0, 1e-9);
   EXPECT_NEAR(p.remaining_m, 550.0, 1e-9);
@@ -54,7 +54,7 @@ TEST(RouteMatcher, SnapsAndReportsProgress) {
 struct MatchCase {
   const char* name;
   glm::dvec2 pos;
-  double heading_rad;
+  double yaw_enu_rad;
   bool matched;
 };
 
@@ -67,7 +67,7 @@ class RouteMatcherEnter : public ::testing::TestWithParam<MatchCase> {};
 
 TEST_P(RouteMatcherEnter, CorridorAndHeadingDecide) {
   RouteMatcher m(zigzag());
-  EXPECT_EQ(m.update(GetParam().pos, GetParam().heading_rad, 10.0).matched, GetParam().matched);
+  EXPECT_EQ(m.update(GetParam().pos, GetParam().yaw_enu_rad, 10.0).matched, GetParam().matched);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, RouteMatcherEnter,

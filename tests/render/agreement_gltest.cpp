@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <map>
 
-#include "panorama/deformation.hpp"
-#include "render/follow_camera.hpp"
+#include <berann/panorama/deformation.hpp>
+#include <berann/render/follow_camera.hpp>
 #include "render/gl_fixture.hpp"
 #include "support/test_data.hpp"
 
@@ -68,7 +68,7 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
     for (double alpha : alphas) {
       const Camera cam = chase_camera({250.0, -120.0, 0.0}, 0.3, Degrees(alpha), {1280, 720});
       const panorama::PanoramaConfig config = panorama::interpolate(*set, Degrees(alpha));
-      const auto frame = panorama::BendFrame::from_heading(cam.position_enu, cam.heading_rad, 0.0);
+      const auto frame = panorama::BendFrame::from_compass(cam.position_enu, cam.compass_rad, 0.0);
       const panorama::Deformation def(config, frame);
       ASSERT_TRUE(def.enabled());
       const double s = def.start_m(), e = def.end_m(), len = e - s;
@@ -93,7 +93,7 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
       }
       renderer->clear_meshes();
       renderer->upload(mesh);
-      for (gl_layout::BendMode mode : {gl_layout::BendMode::lut, gl_layout::BendMode::arcs}) {
+      for (BendMode mode : {BendMode::lut, BendMode::arcs}) {
         FrameParams fp;
         fp.camera = cam;
         fp.config = config;

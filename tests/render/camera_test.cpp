@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "render/camera.hpp"
-#include "render/follow_camera.hpp"
+#include <berann/render/camera.hpp>
+#include <berann/render/follow_camera.hpp>
 
 namespace berann {
 namespace {
@@ -23,7 +23,7 @@ TEST(Camera, ProjectsTheLookAtPointToTheCentre) {
 
 TEST(Camera, AxesAndExtremeAngles) {
   Camera cam;
-  cam.heading_rad = 0.0;  // north
+  cam.compass_rad = 0.0;  // north
   cam.view_angle = Degrees(0.0);
   // A point ahead and to the right projects right of centre; one behind does not project.
   auto right = cam.project({50.0, 500.0, 0.0});

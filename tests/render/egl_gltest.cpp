@@ -3,6 +3,7 @@
 #include <glm/geometric.hpp>
 
 #include "egl/egl_device.hpp"
+#include "egl/egl_fault_seam.hpp"
 #include "render/gl_fixture.hpp"
 
 namespace berann::test {
@@ -22,9 +23,7 @@ TEST(EglDevice, FailuresNameTheCallAndDecodeTheError) {
       {"eglCreateContext", "eglCreateContext: EGL_BAD_MATCH"},
   };
   for (const EglFailure& tc : cases) {
-    EglOptions o;
-    o.fail_call_for_test = tc.call;
-    auto d = create_egl_device(o);
+    auto d = create_egl_device_with_faults(EglOptions{}, EglFaults{tc.call});
     ASSERT_FALSE(d.ok()) << tc.call;
     EXPECT_EQ(d.error().message, tc.message);
   }

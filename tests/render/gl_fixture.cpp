@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <string>
 
+#include <berann/scene/procedural_city.hpp>
 #include "egl/egl_device.hpp"
-#include "scene/procedural_city.hpp"
 
 namespace berann::test {
 

@@ -6,8 +6,8 @@
 
 #include <memory>
 
-#include "render/gpu_device.hpp"
-#include "render/renderer.hpp"
+#include <berann/render/gpu_device.hpp>
+#include <berann/render/renderer.hpp>
 
 namespace berann::test {
 

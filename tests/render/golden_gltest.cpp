@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <string>
 
-#include "core/file_io.hpp"
-#include "render/follow_camera.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/render/follow_camera.hpp>
+#include <berann/scene/procedural_city.hpp>
 #include "render/gl_fixture.hpp"
-#include "scene/procedural_city.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "render/image.hpp"
+#include <berann/render/image.hpp>
 
 namespace berann {
 namespace {

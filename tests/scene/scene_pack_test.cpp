@@ -4,15 +4,16 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/file_io.hpp>
+#include <berann/scene/scene_pack.hpp>
 #include "../bake/bake_test_support.hpp"
 #include "bake/pack/pack_writer.hpp"
 #include "bake/scene/scene_builder.hpp"
-#include "core/file_io.hpp"
-#include "scene/scene_pack.hpp"
 
 namespace berann {
 namespace {
@@ -161,45 +162,92 @@ TEST(ScenePack, BrokenTilesAreReportedAndTheRestLoads) {
   }
 }
 
-// scene.json problems are the Result's error, naming the file and the field.
+// scene.json problems are the Result's error, naming the file and the JSON path; values that
+// do not fit their field (a float where an index belongs, a string for a size) included.
 TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
   struct Case {
     const char* name;
-    const char* from;
-    const char* to;
-    const char* message;
+    const char* pattern;  // ECMAScript regex; its first match in scene.json is replaced
+    std::string to;
+    const char* message;  // exactly, after "<dir>/scene.json: "
+  };
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  // A glyph atlas of `width` pixels with `glyphs`, before the first member.
+  const auto atlas = [](const char* width, const char* glyphs) {
+    return std::string(R"({"glyph_atlas":{"image":"a.png","width":)") + width +
+           R"(,"height":64,"pixel_size":16,"spread_px":8,"glyphs":)" + glyphs + "},";
   };
   const Case cases[] = {
-      {"version", "\"version\":1", "\"version\":7",
-       "scene.json: version: this runtime reads version 1"},
-      {"bounds", "\"bounds_enu\":{\"max\":[", "\"bounds_enu\":{\"max\":[-1e9,",
+      {"json", R"(^\{)", "{{",
+       "not valid JSON (parse error at line 1, column 2: syntax error while parsing object key - "
+       "unexpected '{'; expected string literal)"},
+      {"format", R"("format":"[^"]*")", R"("format":"other")",
+       R"(format: expected "berann-scene-pack", found "other")"},
+      {"version", R"("version":1)", R"("version":7)",
+       "version: this runtime reads version 1, the pack is version 7 (re-bake it)"},
+      {"version_fraction", R"("version":1)", R"("version":2.5)",
+       "version: expected an integer, found 2.5"},
+      {"bounds", R"("bounds_enu":\{"max":\[[^,]+)", R"("bounds_enu":{"max":[-1e9)",
        "bounds_enu: min is above max"},
-      {"class", "\"classes\":[\"", "\"classes\":[\"volcano\",\"",
-       "features.classes[0]: unknown feature class \"volcano\""},
-      {"count", "\"count\":", "\"count\":1", "values, expected"},
-      {"label", "\"feature\":", "\"feature\":9999", "labels[0].feature: no such feature id 9999"},
-      {"json", "{", "{{", "scene.json: not valid JSON"},
+      {"tolerance_deep", R"("tolerance_m":[^,}]+)", R"("tolerance_m":)" + deep,
+       "tolerance_m: expected a number, found an array"},
+      {"class_name", R"("classes":\[")", R"("classes":["volcano",")",
+       "features.classes[0]: expected one of none, ground, building, street, water, green, "
+       "terrain, landmark, railway, route, marker, found \"volcano\""},
+      {"count", R"("count":(\d+))", R"("count":1$1)", nullptr},
+      {"count_fraction", R"("count":\d+)", R"("count":2.5)",
+       "features.count: expected an integer, found 2.5"},
+      {"class_index_huge", R"("class":\[\d+)", R"("class":[1e30)",
+       "features.class[0]: must be in [0, 18446744073709551615], found 1e+30"},
+      {"class_index_fraction", R"("class":\[\d+)", R"("class":[1.5)",
+       "features.class[0]: expected an integer, found 1.5"},
+      {"class_index_unknown", R"("class":\[\d+)", R"("class":[77)",
+       "features.class[0]: no such entry in features.classes"},
+      {"kind_index_string", R"("kind":\[\d+)", R"("kind":["park")",
+       "features.kind[0]: expected an integer, found a string"},
+      {"landmark_two", R"("landmark":\[\d+)", R"("landmark":[2)",
+       "features.landmark[0]: must be in [0, 1], found 2"},
+      {"label", R"("feature":\d+)", R"("feature":9999)",
+       "labels[0].feature: no such feature id 9999"},
+      {"label_negative", R"("feature":\d+)", R"("feature":-1)",
+       "labels[0].feature: must be in [0, 4294967295], found -1"},
+      {"glyph_string", R"(^\{)", atlas("64", R"([[65,0,0,8,"wide",0,0,8]])"),
+       "glyph_atlas.glyphs[0][4]: expected an integer, found a string"},
+      {"glyph_short", R"(^\{)", atlas("64", "[[65,0,0]]"),
+       "glyph_atlas.glyphs[0]: expected 8 values, found 3"},
+      {"glyph_codepoint", R"(^\{)", atlas("64", "[[1e30,0,0,8,8,0,0,8]]"),
+       "glyph_atlas.glyphs[0][0]: must be in [0, 1114111], found 1e+30"},
+      {"atlas_width", R"(^\{)", atlas("1e30", "[]"),
+       "glyph_atlas.width: must be in [0, 65536], found 1e+30"},
+      {"tile_bytes_string", R"("bytes":\d+)", R"("bytes":"big")",
+       "tiles[0].bytes: expected an integer, found a string"},
+      {"tile_bytes_negative", R"("bytes":\d+)", R"("bytes":-1)",
+       "tiles[0].bytes: must be in [0, 18446744073709551615], found -1"},
+      {"position_bits", R"("position_bits":\d+)", R"("position_bits":99)",
+       "tiles[0].position_bits: must be in [1, 30], found 99"},
+      {"tile_escape", R"("file":")", R"("file":"../)",
+       "tiles[0].file: must stay inside the pack folder"},
   };
   const BakedScene baked = small_scene();
   const std::string dir = write_pack(baked, "bad_json");
   const std::string json = *read_text_file(dir + "/scene.json");
   for (const Case& c : cases) {
-    std::string edited = json;
-    const auto at = edited.find(c.from);
-    ASSERT_NE(at, std::string::npos) << c.name;
-    edited.replace(at, std::string(c.from).size(), c.to);
-    if (std::string(c.name) == "bounds") {
-      // drop the now four-element max array's last number to keep three
-      const auto close = edited.find(']', at);
-      const auto comma = edited.rfind(',', close);
-      edited.erase(comma, close - comma);
-    }
+    const std::regex pattern(c.pattern);
+    ASSERT_TRUE(std::regex_search(json, pattern)) << c.name;
+    const std::string edited =
+        std::regex_replace(json, pattern, c.to, std::regex_constants::format_first_only);
     ASSERT_TRUE(write_text_file(dir + "/scene.json", edited).ok());
     LoadReport report;
     auto scene = load_scene_pack(dir, report);
     ASSERT_FALSE(scene.ok()) << c.name;
-    EXPECT_NE(scene.error().message.find(c.message), std::string::npos)
-        << c.name << ": " << scene.error().message;
+    const std::string prefix = dir + "/scene.json: ";
+    if (c.message == nullptr) {  // count: every column is now shorter than features.count
+      EXPECT_EQ(scene.error().message.find(prefix + "features.class: expected 1"), 0u)
+          << scene.error().message;
+      EXPECT_NE(scene.error().message.find(" values, found "), std::string::npos);
+    } else {
+      EXPECT_EQ(scene.error().message, prefix + c.message) << c.name;
+    }
   }
   LoadReport report;
   auto missing = load_scene_pack(dir + "/nothing_here", report);

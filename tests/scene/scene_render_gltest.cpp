@@ -8,14 +8,14 @@
 #include <cstdio>
 #include <map>
 
+#include <berann/panorama/preset.hpp>
+#include <berann/render/follow_camera.hpp>
+#include <berann/render/image.hpp>
+#include <berann/scene/scene_pack.hpp>
 #include "../bake/bake_test_support.hpp"
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
-#include "panorama/preset.hpp"
-#include "render/follow_camera.hpp"
 #include "render/gl_fixture.hpp"
-#include "render/image.hpp"
-#include "scene/scene_pack.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {
@@ -23,10 +23,10 @@ namespace {
 
 class SceneRenderGlTest : public GlTest {
  protected:
-  // Bakes, loads, draws base + G0 looking along heading_rad over `target`; returns pixels per
+  // Bakes, loads, draws base + G0 looking along compass_rad over `target`; returns pixels per
   // feature class of the id buffer.
   std::map<FeatureClass, std::size_t> bake_and_draw(bake::BakeInputs in, const GeoPoint& target,
-                                                    double heading_rad, const std::string& name,
+                                                    double compass_rad, const std::string& name,
                                                     const std::string& loa = "G0") {
     in.no_labels = true;
     in.preset_paths = bake::shipped_preset_paths(source_dir());
@@ -50,7 +50,7 @@ class SceneRenderGlTest : public GlTest {
     const LocalFrame local(scene->origin);
     glm::dvec3 at = local.to_enu(target);
     FrameParams frame;
-    frame.camera = chase_camera(at, heading_rad, Degrees{30.0}, {1280, 720});
+    frame.camera = chase_camera(at, compass_rad, Degrees{30.0}, {1280, 720});
     frame.config = panorama::interpolate(*presets, Degrees{30.0});
     std::vector<double> times;
     for (int i = 0; i < 5; ++i) {

@@ -6,14 +6,14 @@
 #include <filesystem>
 #include <map>
 
+#include <berann/core/file_io.hpp>
+#include <berann/geo/route_file.hpp>
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/labels/glyph_atlas.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
 #include "bake/scene/scene_builder.hpp"
-#include "core/file_io.hpp"
-#include "geo/route_file.hpp"
 
 #if __has_include("bake/citymodel/city_model_import.hpp")
 #include "bake/citymodel/city_model_import.hpp"

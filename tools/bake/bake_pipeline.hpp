@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
 #include "bake/geometry/tessellation.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
 #include "bake/pack/pack_writer.hpp"
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
 
 namespace berann::bake {
 

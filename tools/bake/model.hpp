@@ -12,7 +12,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "scene/feature_class.hpp"
+#include <berann/scene/feature_class.hpp>
 
 namespace berann::bake {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/file_io.hpp"
+#include <berann/core/file_io.hpp>
 #include "suites.hpp"
 
 int main(int argc, char** argv) {

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "core/log.hpp"
+#include <berann/core/log.hpp>
 
 namespace berann::bench {
 

@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <berann/core/angle.hpp>
+#include <berann/input/gnss_fix.hpp>
+#include <berann/pose/drive_replay.hpp>
 #include "bench_output.hpp"
-#include "input/gnss_fix.hpp"
-#include "pose/drive_replay.hpp"
 #include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"
 #include "suites.hpp"
@@ -56,7 +57,7 @@ struct Errors {
     return v[v.size() * 95 / 100];
   }
   double heading_rms_deg() const {
-    return heading_n ? std::sqrt(heading2 / heading_n) * 180.0 / std::numbers::pi : 0.0;
+    return heading_n ? Radians(std::sqrt(heading2 / heading_n)).degrees().value : 0.0;
   }
   double us_per_update() const { return updates > 0.0 ? cpu_s / updates * 1e6 : 0.0; }
 };
@@ -97,7 +98,7 @@ void add_sample(Errors& e, OutageTracker& o, const TruthSample& truth, glm::dvec
   e.pos.push_back(err);
   o.step(truth, err, e);
   if (has_heading && truth.speed_mps > 3.0) {
-    const double d = std::remainder(heading - truth.heading_rad, 2.0 * std::numbers::pi);
+    const double d = wrap_pi(heading - truth.yaw_enu_rad);
     e.heading2 += d * d;
     ++e.heading_n;
   }
@@ -137,7 +138,7 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
         fixes.emplace_back(t, glm::dvec2(e.x, e.y));
         courses.push_back(std::isnan(f.course_deg)
                               ? std::nan("")
-                              : std::numbers::pi / 2.0 - f.course_deg * std::numbers::pi / 180.0);
+                              : yaw_enu_from_compass(Degrees(f.course_deg).radians().value));
       });
     }
     raw_cpu = cpu_now_s() - c0;
@@ -150,7 +151,7 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
       if (!fixes.empty() && fixes[k].first <= truth.t_s)
         add_sample(out[0], o_raw, truth, fixes[k].second, courses[k], !std::isnan(courses[k]));
       if (p.status == PoseStatus::tracking || p.status == PoseStatus::dead_reckoning)
-        add_sample(out[1], o_ekf, truth, p.pos_enu, p.heading_rad, true);
+        add_sample(out[1], o_ekf, truth, p.pos_enu, p.yaw_enu_rad, true);
     });
   }
   // GNSS + CAN, without and with route matching (two replays, so each has its own CPU time).
@@ -165,7 +166,7 @@ bool evaluate_drive(const sim::SimConfig& config, const std::string& dir, Errors
     Errors& e = out[match ? 3 : 2];
     run_replay(*replay, e, [&](const PoseEstimate& p, const TruthSample& truth) {
       if (p.status != PoseStatus::tracking && p.status != PoseStatus::dead_reckoning) return;
-      add_sample(e, tracker, truth, p.display_pos_enu(), p.display_heading_rad(), true);
+      add_sample(e, tracker, truth, p.display_pos_enu(), p.display_yaw_enu_rad(), true);
     });
   }
   std::error_code ec;

@@ -7,17 +7,15 @@
 #include <string_view>
 #include <vector>
 
-#include "core/stats.hpp"
-#include "panorama/curve_lut.hpp"
-#include "panorama/deformation.hpp"
+#include <berann/core/stats.hpp>
+#include <berann/panorama/curve_lut.hpp>
+#include <berann/panorama/deformation.hpp>
+#include <berann/scene/procedural_city.hpp>
 #include "render_fixture.hpp"
-#include "scene/procedural_city.hpp"
 #include "suites.hpp"
 
 namespace berann::bench {
 namespace {
-
-using gl_layout::BendMode;
 
 // A straight "bend": the shader does all its work, the image equals plain perspective. Its
 // frame time against plain is the cost of the bend itself on identical rasterisation.
@@ -36,7 +34,7 @@ ErrorStats deformation_error(const RenderFixture& fx, BendMode mode, Sampler mak
   for (double alpha : {10.0, 30.0, 60.0}) {
     const FrameParams f = fx.frame(0, alpha, mode);
     Camera cam = f.camera;
-    const auto bf = panorama::BendFrame::from_heading(cam.position_enu, cam.heading_rad, 0.0);
+    const auto bf = panorama::BendFrame::from_compass(cam.position_enu, cam.compass_rad, 0.0);
     const panorama::Deformation def(f.config, bf);
     auto sample = make_sampler(def);
     for (double d = 0.0; d <= 2000.0; d += 7.3) {
@@ -124,6 +122,7 @@ int bench_render(const BenchContext& context) {
   {
     RendererOptions small_options;
     small_options.size = {160, 90};
+    small_options.measure_gpu_time = true;
     auto small = Renderer::create(small_options);  // same context, second target
     if (small) {
       for (const Mesh& tile : build_procedural_city({}).tiles) (*small)->upload(tile);

@@ -2,12 +2,12 @@
 
 #include <numbers>
 
+#include <berann/scene/procedural_city.hpp>
 #include "egl/egl_device.hpp"
-#include "scene/procedural_city.hpp"
 
 namespace berann::bench {
 
-FrameParams RenderFixture::frame(int i, double alpha_deg, gl_layout::BendMode mode) const {
+FrameParams RenderFixture::frame(int i, double alpha_deg, BendMode mode) const {
   FrameParams f;
   const glm::dvec3 target(-900.0 + 2.0 * i, -52.0, 0.0);
   f.camera = chase_camera(target, std::numbers::pi / 2.0, Degrees(alpha_deg), renderer->size());
@@ -27,6 +27,7 @@ Result<RenderFixture> make_render_fixture(int width, int height, int lut_texels)
   if (!device) return device.error();
   fx.device = std::move(device).value();
   RendererOptions ropt;
+  ropt.measure_gpu_time = true;  // frames.csv and the benchmarks report GPU time
   ropt.size = {width, height};
   ropt.lut_resolution = lut_texels;
   auto renderer = Renderer::create(ropt);

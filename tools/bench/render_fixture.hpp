@@ -5,11 +5,11 @@
 #include <memory>
 #include <string>
 
-#include "core/result.hpp"
-#include "panorama/preset.hpp"
-#include "render/follow_camera.hpp"
-#include "render/gpu_device.hpp"
-#include "render/renderer.hpp"
+#include <berann/core/result.hpp>
+#include <berann/panorama/preset.hpp>
+#include <berann/render/follow_camera.hpp>
+#include <berann/render/gpu_device.hpp>
+#include <berann/render/renderer.hpp>
 
 namespace berann::bench {
 
@@ -19,7 +19,7 @@ struct RenderFixture {
   panorama::PresetSet presets;
   std::size_t vertices = 0;
   // Frame params for step i of the path at view angle alpha.
-  FrameParams frame(int i, double alpha_deg, gl_layout::BendMode mode) const;
+  FrameParams frame(int i, double alpha_deg, BendMode mode) const;
 };
 
 Result<RenderFixture> make_render_fixture(int width, int height, int lut_texels);

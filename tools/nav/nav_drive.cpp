@@ -1,8 +1,6 @@
-#include <cmath>
-#include <numbers>
-
+#include <berann/core/angle.hpp>
+#include <berann/pose/drive_replay.hpp>
 #include "nav_scene.hpp"
-#include "pose/drive_replay.hpp"
 
 namespace berann::nav {
 namespace {
@@ -18,9 +16,8 @@ class DrivePath final : public CameraPath {
     if (p.valid()) {
       const glm::dvec2 pos = p.display_pos_enu();
       last_.target_enu = {pos.x, pos.y, ground_z_m_};
-      // The pose's yaw is counter-clockwise from east; the camera's heading is a compass.
       if (p.status != PoseStatus::position_only)
-        last_.heading_rad = std::numbers::pi / 2.0 - p.display_heading_rad();
+        last_.compass_rad = compass_from_yaw_enu(p.display_yaw_enu_rad());
     }
     last_.status = to_string(p.status);
     if (p.route.matched) last_.status += "+matched";

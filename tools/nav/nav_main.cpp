@@ -12,15 +12,15 @@
 #include <numbers>
 #include <string>
 
-#include "core/file_io.hpp"
-#include "core/log.hpp"
-#include "core/stats.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/core/log.hpp>
+#include <berann/core/stats.hpp>
+#include <berann/panorama/preset.hpp>
+#include <berann/pose/drive_replay.hpp>
+#include <berann/render/follow_camera.hpp>
+#include <berann/render/renderer.hpp>
 #include "egl/egl_device.hpp"
 #include "nav_scene.hpp"
-#include "panorama/preset.hpp"
-#include "pose/drive_replay.hpp"
-#include "render/follow_camera.hpp"
-#include "render/renderer.hpp"
 
 namespace {
 
@@ -55,10 +55,10 @@ Result<glm::ivec2> parse_size(const std::string& s) {
   return glm::ivec2(w, h);
 }
 
-Result<gl_layout::BendMode> parse_mode(const std::string& s) {
-  if (s == "lut") return gl_layout::BendMode::lut;
-  if (s == "arcs") return gl_layout::BendMode::arcs;
-  if (s == "off" || s == "plain") return gl_layout::BendMode::off;
+Result<BendMode> parse_mode(const std::string& s) {
+  if (s == "lut") return BendMode::lut;
+  if (s == "arcs") return BendMode::arcs;
+  if (s == "off" || s == "plain") return BendMode::off;
   return Error{"--mode " + s + ": expected lut, arcs or off"};
 }
 
@@ -84,6 +84,7 @@ int run(const NavOptions& o) {
   auto device = create_egl_device(egl);
   if (!device) return std::fprintf(stderr, "berann-nav: %s\n", device.error().message.c_str()), 3;
   RendererOptions ropt;
+  ropt.measure_gpu_time = true;  // frames.csv and the benchmarks report GPU time
   ropt.size = *size;
   ropt.lut_resolution = o.lut;
   auto renderer = Renderer::create(ropt);
@@ -131,7 +132,7 @@ int run(const NavOptions& o) {
         o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
     pose.target_enu.z = scene.ground_height_at(glm::dvec2(pose.target_enu));
     FrameParams frame;
-    frame.camera = chase_camera(pose.target_enu, pose.heading_rad, Degrees(alpha), *size);
+    frame.camera = chase_camera(pose.target_enu, pose.compass_rad, Degrees(alpha), *size);
     frame.config = panorama::interpolate(*presets, Degrees(alpha));
     frame.mode = *mode;
     frame.ground_z_m = scene.ground_z_m;

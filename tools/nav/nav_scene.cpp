@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/log.hpp"
-#include "scene/procedural_city.hpp"
-#include "scene/scene_pack.hpp"
+#include <berann/core/log.hpp>
+#include <berann/scene/procedural_city.hpp>
+#include <berann/scene/scene_pack.hpp>
 
 namespace berann::nav {
 
@@ -65,7 +65,7 @@ class StraightPath final : public CameraPath {
   bool pose_at(double t_s, PathPose& out) override {
     const glm::dvec3 dir(std::sin(heading_), std::cos(heading_), 0.0);
     out.target_enu = start_ + dir * (speed_ * t_s);
-    out.heading_rad = heading_;
+    out.compass_rad = heading_;
     out.status = "straight";
     return true;
   }
@@ -77,9 +77,9 @@ class StraightPath final : public CameraPath {
 };
 }  // namespace
 
-std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad,
+std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double compass_rad,
                                           double speed_mps) {
-  return std::make_unique<StraightPath>(start, heading_rad, speed_mps);
+  return std::make_unique<StraightPath>(start, compass_rad, speed_mps);
 }
 
 std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps) {

@@ -9,11 +9,11 @@
 
 #include <glm/vec3.hpp>
 
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
-#include "render/renderer.hpp"
-#include "scene/height_field.hpp"
-#include "scene/mesh.hpp"
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
+#include <berann/render/renderer.hpp>
+#include <berann/scene/height_field.hpp>
+#include <berann/scene/mesh.hpp>
 
 namespace berann::nav {
 
@@ -40,7 +40,7 @@ Result<NavScene> upload_scene_pack(const std::string& dir, const std::string& lo
 // Where the vehicle is at time t: the chase camera looks at it.
 struct PathPose {
   glm::dvec3 target_enu{0.0};
-  double heading_rad = 0.0;  // compass: clockwise from north
+  double compass_rad = 0.0;  // compass: clockwise from north
   std::string status;        // for the frame log ("straight", "fused", "dead_reckoning", ...)
 };
 
@@ -52,8 +52,8 @@ class CameraPath {
   virtual bool pose_at(double t_s, PathPose& out) = 0;
 };
 
-// A straight drive: from `start` along `heading_rad` (compass) at speed_mps.
-std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double heading_rad,
+// A straight drive: from `start` along `compass_rad` (compass) at speed_mps.
+std::unique_ptr<CameraPath> straight_path(const glm::dvec3& start, double compass_rad,
                                           double speed_mps);
 // The path through a scene's middle, south to north (what --scene uses without --drive).
 std::unique_ptr<CameraPath> scene_path(const NavScene& scene, double speed_mps);

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "geo/route_file.hpp"
+#include <berann/geo/route_file.hpp>
 #include "sim/drive_synth.hpp"
 
 namespace {

@@ -10,8 +10,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "geo/route_file.hpp"
-#include "pose/drive_replay.hpp"
+#include <berann/core/angle.hpp>
+#include <berann/geo/route_file.hpp>
+#include <berann/pose/drive_replay.hpp>
 
 namespace berann::sim {
 
@@ -78,8 +79,7 @@ inline DriveErrors evaluate(DriveReplay& replay, bool displayed = false) {
     sum2 += err * err;
     if (truth->speed_mps > 3.0) {
       const double hd =
-          std::remainder((displayed ? p.display_heading_rad() : p.heading_rad) - truth->heading_rad,
-                         2.0 * std::numbers::pi);
+          wrap_pi((displayed ? p.display_yaw_enu_rad() : p.yaw_enu_rad) - truth->yaw_enu_rad);
       hsum2 += hd * hd;
       ++hn;
     }
@@ -90,7 +90,7 @@ inline DriveErrors evaluate(DriveReplay& replay, bool displayed = false) {
   e.pos_rms_m = std::sqrt(sum2 / static_cast<double>(errs.size()));
   e.pos_p95_m = errs[errs.size() * 95 / 100];
   e.pos_max_m = errs.back();
-  e.heading_rms_deg = hn > 0 ? std::sqrt(hsum2 / hn) * 180.0 / std::numbers::pi : 0.0;
+  e.heading_rms_deg = hn > 0 ? Radians(std::sqrt(hsum2 / hn)).degrees().value : 0.0;
   return e;
 }
 

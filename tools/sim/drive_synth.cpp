@@ -8,9 +8,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/file_io.hpp"
-#include "input/nmea.hpp"
-#include "pose/wrap_angle.hpp"
+#include <berann/core/angle.hpp>
+#include <berann/core/file_io.hpp>
+#include <berann/input/nmea.hpp>
 
 namespace berann::sim {
 
@@ -332,7 +332,7 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     row.t_s = t0 + tau;
     const glm::dvec3 g{st.pos.x, st.pos.y, st.alt};
     row.geo = frame.to_geo(g);
-    row.heading_rad = st.heading;
+    row.yaw_enu_rad = st.heading;
     row.speed_mps = st.speed;
     row.yaw_rate_rps = st.yaw_rate;
     row.s_m = st.s;
@@ -450,14 +450,14 @@ Status write_drive_folder(const SimDrive& drive, const std::string& dir) {
     can += format_candump_line(e.time_s, "can0", e.frame);
     can += '\n';
   }
-  std::string truth = "t_s,lat_deg,lon_deg,alt_m,heading_rad,speed_mps,yaw_rate_rps,s_m,outage\n";
+  std::string truth = "t_s,lat_deg,lon_deg,alt_m,yaw_enu_rad,speed_mps,yaw_rate_rps,s_m,outage\n";
   char buf[256];
   double next_t = -1e300;
   for (const TruthRow& r : drive.truth) {
     if (r.t_s + 1e-9 < next_t) continue;  // 10 Hz is plenty for the truth file
     next_t = r.t_s + 0.1;
     std::snprintf(buf, sizeof buf, "%.3f,%.9f,%.9f,%.2f,%.6f,%.4f,%.6f,%.3f,%d\n", r.t_s,
-                  r.geo.lat_deg, r.geo.lon_deg, r.geo.alt_m, r.heading_rad, r.speed_mps,
+                  r.geo.lat_deg, r.geo.lon_deg, r.geo.alt_m, r.yaw_enu_rad, r.speed_mps,
                   r.yaw_rate_rps, r.s_m, r.outage ? 1 : 0);
     truth += buf;
   }

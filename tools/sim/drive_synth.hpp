@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/result.hpp"
-#include "geo/route_file.hpp"
-#include "input/candump.hpp"
-#include "input/vehicle_profile.hpp"
+#include <berann/core/result.hpp>
+#include <berann/geo/route_file.hpp>
+#include <berann/input/candump.hpp>
+#include <berann/input/vehicle_profile.hpp>
 
 namespace berann::sim {
 
@@ -56,7 +56,7 @@ struct SimConfig {
 struct TruthRow {
   double t_s = 0.0;  // UTC seconds
   GeoPoint geo;
-  double heading_rad = 0.0;  // ENU yaw, counter-clockwise from east
+  double yaw_enu_rad = 0.0;  // ENU yaw, counter-clockwise from east
   double speed_mps = 0.0;
   double yaw_rate_rps = 0.0;
   double s_m = 0.0;

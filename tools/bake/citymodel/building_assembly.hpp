@@ -12,11 +12,11 @@
 #include <string_view>
 #include <vector>
 
+#include <berann/geo/local_frame.hpp>
 #include "bake/citymodel/crs_transform.hpp"
 #include "bake/citymodel/face_triangulator.hpp"
 #include "bake/import_report.hpp"
 #include "bake/model.hpp"
-#include "geo/local_frame.hpp"
 
 namespace berann::bake {
 

@@ -6,9 +6,9 @@
 
 #include <glm/vec3.hpp>
 
+#include <berann/core/result.hpp>
 #include "bake/citymodel/building_assembly.hpp"
 #include "bake/citymodel/city_model_import.hpp"
-#include "core/result.hpp"
 
 namespace berann::bake {
 

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
 
 namespace berann::bake {
 

@@ -4,7 +4,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/check.hpp"
+#include <berann/core/check.hpp>
 
 namespace berann::bake {
 

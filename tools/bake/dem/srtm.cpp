@@ -8,8 +8,9 @@
 #include <numbers>
 #include <regex>
 
+#include <berann/core/angle.hpp>
+#include <berann/core/file_io.hpp>
 #include "bake/dem/zip_archive.hpp"
-#include "core/file_io.hpp"
 
 namespace berann::bake {
 namespace {
@@ -235,7 +236,7 @@ Result<TerrainGrid> import_srtm(const std::string& path, const LocalFrame& frame
   if (!(spacing > 0.0)) {
     constexpr double kMetresPerDegree = 6378137.0 * std::numbers::pi / 180.0;
     spacing = tile.step_deg() * kMetresPerDegree *
-              std::cos(frame.origin().lat_deg * std::numbers::pi / 180.0);
+              std::cos(Degrees(frame.origin().lat_deg).radians().value);
   }
   // In doubles first: a fine spacing over a wide extent must not overflow an int.
   const double columns = std::max(2.0, std::ceil((max_enu.x - min_enu.x) / spacing) + 1.0);

@@ -14,11 +14,11 @@
 
 #include <glm/vec2.hpp>
 
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
 #include "bake/dem/terrain_grid.hpp"
 #include "bake/import_report.hpp"
 #include "bake/model.hpp"
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
 
 namespace berann::bake {
 

@@ -6,8 +6,8 @@
 
 #include <cstdint>
 
+#include <berann/scene/mesh.hpp>
 #include "bake/model.hpp"
-#include "scene/mesh.hpp"
 
 namespace berann::bake {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
+#include <berann/core/result.hpp>
 
 namespace berann::bake {
 

@@ -15,10 +15,10 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <berann/core/result.hpp>
+#include <berann/scene/mesh.hpp>
 #include "bake/geometry/triangulate.hpp"
 #include "bake/model.hpp"
-#include "core/result.hpp"
-#include "scene/mesh.hpp"
 
 namespace berann::bake {
 

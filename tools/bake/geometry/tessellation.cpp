@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "panorama/arc_length_curve.hpp"
-#include "panorama/bspline.hpp"
-#include "panorama/preset.hpp"
+#include <berann/panorama/arc_length_curve.hpp>
+#include <berann/panorama/bspline.hpp>
+#include <berann/panorama/preset.hpp>
 
 namespace berann::bake {
 

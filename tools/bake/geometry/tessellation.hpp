@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
+#include <berann/core/result.hpp>
 
 namespace berann::bake {
 

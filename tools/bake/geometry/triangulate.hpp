@@ -11,8 +11,8 @@
 
 #include <glm/vec2.hpp>
 
+#include <berann/core/result.hpp>
 #include "bake/model.hpp"
-#include "core/result.hpp"
 
 namespace berann::bake {
 

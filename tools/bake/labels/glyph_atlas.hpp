@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "scene/scene.hpp"
+#include <berann/core/result.hpp>
+#include <berann/scene/scene.hpp>
 
 namespace berann::bake {
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
 #include "bake/import_report.hpp"
 #include "bake/model.hpp"
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
 
 namespace berann::bake {
 

@@ -10,8 +10,8 @@
 #include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
-#include "core/file_io.hpp"
-#include "scene/scene_pack_format.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/scene/scene_pack_format.hpp>
 
 namespace berann::bake {
 

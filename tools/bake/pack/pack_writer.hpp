@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include <berann/core/result.hpp>
+#include <berann/geo/local_frame.hpp>
+#include <berann/scene/mesh.hpp>
+#include <berann/scene/scene.hpp>
 #include "bake/scene/scene_builder.hpp"
-#include "core/result.hpp"
-#include "geo/local_frame.hpp"
-#include "scene/mesh.hpp"
-#include "scene/scene.hpp"
 
 namespace berann::bake {
 

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <berann/core/result.hpp>
+#include <berann/scene/scene.hpp>
 #include "bake/geometry/mesh_builder.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
 #include "bake/model.hpp"
-#include "core/result.hpp"
-#include "scene/scene.hpp"
 
 namespace berann::bake {
 

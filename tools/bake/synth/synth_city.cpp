@@ -7,8 +7,8 @@
 
 #include <glm/vec2.hpp>
 
-#include "core/file_io.hpp"
-#include "geo/route_file.hpp"
+#include <berann/core/file_io.hpp>
+#include <berann/geo/route_file.hpp>
 
 namespace berann::bake {
 

@@ -1,0 +1,119 @@
+// PoseSession: the one code path from inputs to a displayed pose, shared by live input and
+// drive replay. It takes NMEA bytes or sentences, CAN frames and GPIO events with their times,
+// decodes them (NMEA parser + fix assembler, DBC through the vehicle profile), feeds the
+// PoseFilter, and snaps the result onto the route. advance_to(t) gives the pose predicted to
+// a display time without disturbing the filter. It does not read devices or files.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include <berann/geo/local_frame.hpp>
+#include <berann/geo/route_file.hpp>
+#include <berann/input/gnss_fix.hpp>
+#include <berann/input/nmea.hpp>
+#include <berann/input/vehicle_profile.hpp>
+#include <berann/pose/input_sources.hpp>
+#include <berann/pose/pose_filter.hpp>
+#include <berann/pose/route_matcher.hpp>
+
+namespace berann {
+
+struct PoseSessionConfig {
+  std::optional<GeoPoint> origin;  // the ENU origin (the scene's); default: the route's first
+                                   // point, else the first valid fix
+  PoseFilterConfig filter;
+  RouteMatcherConfig matcher;
+  double uere_m = 2.5;  // HDOP -> sigma when a receiver sends no GST
+};
+
+struct PoseEstimate {
+  double t_s = 0.0;
+  PoseStatus status = PoseStatus::no_fix;
+  glm::dvec2 pos_enu{0.0};   // filtered
+  double yaw_enu_rad = 0.0;  // ENU yaw, counter-clockwise from east
+  double speed_mps = 0.0;    // negative when reversing
+  double yaw_rate_rps = 0.0;
+  glm::dmat2 pos_cov_m2{0.0};
+  double heading_sigma_rad = 0.0;
+  double speed_sigma_mps = 0.0;
+  double since_fix_s = 0.0;
+  double can_age_s = -1.0;  // since the last decoded vehicle signal; -1 when none yet
+  bool can_fresh = false;   // can_age_s within the profile's signal timeout
+  Gear gear = Gear::unknown;
+  bool reversing = false;
+  bool night = false;
+  std::uint32_t view_presses = 0;
+  RouteProgress route;  // the route match and progress (route.matched, s_m, next turn, ...)
+
+  bool valid() const { return status != PoseStatus::no_fix; }
+  // What to display: the position snapped onto the route when matched. The heading stays the
+  // filter's (smoother and more accurate than a route tangent through a corner; see
+  // docs/pose.md for the measurement); route.yaw_enu_rad has the route's own direction.
+  glm::dvec2 display_pos_enu() const { return route.matched ? route.pos_enu : pos_enu; }
+  double display_yaw_enu_rad() const { return yaw_enu_rad; }
+};
+
+struct PoseSessionCounts {
+  NmeaCounts nmea;
+  std::uint64_t fixes = 0;          // assembled epochs
+  std::uint64_t fixes_invalid = 0;  // epochs without a usable position (no fix, V, quality 0)
+  std::uint64_t can_frames = 0;
+  std::uint64_t can_error_frames = 0;
+  std::uint64_t gpio_events = 0;
+};
+
+class PoseSession {
+ public:
+  // codec: the vehicle's CAN decoding (absent: GNSS only). route: optional.
+  PoseSession(const PoseSessionConfig& config, std::optional<VehicleCodec> codec,
+              std::optional<Route> route);
+
+  void on_nmea_bytes(double t_s, std::string_view bytes);
+  void on_nmea_sentence(double t_s, std::string_view sentence);
+  void on_can_frame(double t_s, const CanFrame& frame);
+  void on_gpio(const GpioEvent& event);
+  // End of an input stream: flushes a partial NMEA epoch.
+  void finish_nmea(double t_s);
+
+  // The pose predicted to t_s, route-matched. The filter itself is not advanced: a
+  // measurement older than t_s but newer than the last one is still taken.
+  const PoseEstimate& advance_to(double t_s);
+  const PoseEstimate& pose() const { return estimate_; }
+
+  const PoseSessionCounts& counts() const { return counts_; }
+  const PoseFilter& filter() const { return filter_; }
+  const VehicleCodec* codec() const { return codec_ ? &*codec_ : nullptr; }
+  const std::optional<LocalFrame>& frame() const { return frame_; }
+  const RouteMatcher* matcher() const { return matcher_ ? &*matcher_ : nullptr; }
+
+ private:
+  void on_fix(double t_s, const GnssFix& fix);
+  void on_sample(double t_s, const VehicleSample& s);
+  void set_frame(const GeoPoint& origin);
+
+  PoseSessionConfig config_;
+  std::optional<VehicleCodec> codec_;
+  std::optional<Route> route_;
+  std::optional<LocalFrame> frame_;
+  std::optional<RouteMatcher> matcher_;
+  PoseFilter filter_;
+  std::optional<PoseFilter> display_;  // filter_ predicted to the last display time
+  std::uint64_t measurements_ = 0;     // fixes and vehicle samples handed to filter_
+  std::uint64_t display_measurements_ = 0;
+  NmeaSplitter splitter_;
+  GnssFixAssembler assembler_;
+  PoseSessionCounts counts_;
+  PoseEstimate estimate_;
+  VehicleSample sample_;
+  double last_can_t_s_ = -1.0;
+  double last_speed_mps_ = 0.0;  // unsigned, for the steering yaw model
+  double last_speed_t_s_ = -1e300;
+  Gear gear_ = Gear::unknown;
+  bool reverse_gpio_ = false;
+  bool night_ = false;
+  std::uint32_t view_presses_ = 0;
+};
+
+}  // namespace berann

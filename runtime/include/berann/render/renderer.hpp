@@ -1,0 +1,87 @@
+// The GLES 3.0 renderer: holds the uploaded meshes and sequences the passes of a frame —
+// bend resources from the CPU twin, the draw list (culled with *bent* bounds, near to far),
+// the geometry pass into a G-buffer (colour RGBA8, feature id R32UI, depth 32F), the
+// composite pass (sky, edges) into the output colour. Each pass is its own small file under
+// runtime/render/. Reads back colour and feature ids. Requires the GpuDevice's context to be
+// current on the calling thread. Does not own windows or EGL (platform/egl), nor decide the
+// camera, the route or what matters (the navigation view does).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include <berann/core/result.hpp>
+#include <berann/panorama/deformation.hpp>
+#include <berann/panorama/preset.hpp>
+#include <berann/render/bend_mode.hpp>
+#include <berann/render/camera.hpp>
+#include <berann/render/gpu_device.hpp>
+#include <berann/render/image.hpp>
+#include <berann/scene/mesh.hpp>
+
+namespace berann {
+
+struct RendererOptions {
+  glm::ivec2 size{1280, 720};
+  int lut_resolution = 256;  // texels of the curve LUT (>= 2)
+  bool composite = true;     // false: output the G-buffer colour as is
+  // Wait for the GPU at the end of each frame to measure FrameStats::gpu_ms (benchmarks and
+  // frame logs). Off: no glFinish on the frame path, gpu_ms stays 0.
+  bool measure_gpu_time = false;
+};
+
+struct FrameParams {
+  Camera camera;
+  panorama::PanoramaConfig config;  // the interpolated preset for this frame
+  BendMode mode = BendMode::lut;    // off = plain perspective
+  double ground_z_m = 0.0;          // reference plane R
+  bool cull = true;
+};
+
+struct FrameStats {
+  double cpu_ms = 0.0;  // culling, uniforms, LUT, command submission
+  double gpu_ms = 0.0;  // submit to finish (glFinish), with RendererOptions::measure_gpu_time
+  std::size_t meshes_drawn = 0;
+  std::size_t meshes_culled = 0;
+  std::size_t triangles_drawn = 0;
+};
+
+class Renderer {
+ public:
+  static Result<std::unique_ptr<Renderer>> create(const RendererOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Returns the mesh's index; empty meshes are accepted and never drawn.
+  std::size_t upload(const Mesh& mesh);
+  void clear_meshes();
+  // Overlay meshes (route ribbon, markers): redrawn in place every frame, drawn after the
+  // scene on its surface with a depth offset. Returns the slot.
+  std::size_t add_overlay();
+  void set_overlay(std::size_t slot, const Mesh& mesh);
+  std::size_t mesh_count() const;
+  std::size_t vertex_count() const;
+  void set_lut_resolution(int texels);
+
+  Result<FrameStats> draw(const FrameParams& frame);
+  // The CPU twin of the last frame's bend (for picking, labels, metrics).
+  const panorama::Deformation& deformation() const;
+
+  glm::ivec2 size() const;
+  Image read_color() const;
+  std::vector<std::uint32_t> read_feature_ids() const;  // row 0 at the top
+  std::uint32_t feature_id_at(int x, int y) const;      // pixel coordinates, top-left origin
+  // Copies the output to the device's default framebuffer and presents it.
+  Status present(GpuDevice& device) const;
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace berann

@@ -1,0 +1,69 @@
+#include "render/gpu_mesh.hpp"
+
+#include "render/gl_layout.hpp"
+
+namespace berann {
+namespace {
+
+void set_attributes() {
+  const GLsizei stride = sizeof(MeshVertex);
+  using namespace gl_layout;
+  glEnableVertexAttribArray(kAttrPosition);
+  glVertexAttribPointer(kAttrPosition, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(offsetof(MeshVertex, position)));
+  glEnableVertexAttribArray(kAttrNormal);
+  glVertexAttribPointer(kAttrNormal, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(offsetof(MeshVertex, normal)));
+  glEnableVertexAttribArray(kAttrFeatureId);
+  glVertexAttribIPointer(kAttrFeatureId, 1, GL_UNSIGNED_INT, stride,
+                         reinterpret_cast<const void*>(offsetof(MeshVertex, feature_id)));
+  glEnableVertexAttribArray(kAttrFeatureClass);
+  glVertexAttribIPointer(kAttrFeatureClass, 1, GL_UNSIGNED_BYTE, stride,
+                         reinterpret_cast<const void*>(offsetof(MeshVertex, feature_class)));
+}
+
+void write(GpuMesh& g, const Mesh& mesh, GLenum usage) {
+  g.origin = mesh.origin_enu;
+  g.index_count = static_cast<GLsizei>(mesh.indices.size());
+  g.vertex_count = mesh.vertices.size();
+  g.bounds = g.index_count > 0 ? mesh.bounds_enu() : Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
+  if (g.index_count == 0) return;
+  if (g.vao == 0) {
+    glGenVertexArrays(1, &g.vao);
+    glGenBuffers(1, &g.vbo);
+    glGenBuffers(1, &g.ibo);
+    glBindVertexArray(g.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+    set_attributes();
+  } else {
+    glBindVertexArray(g.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  }
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * sizeof(MeshVertex)),
+               mesh.vertices.data(), usage);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)),
+               mesh.indices.data(), usage);
+  glBindVertexArray(0);
+}
+
+}  // namespace
+
+GpuMesh upload_gpu_mesh(const Mesh& mesh, GLenum usage) {
+  GpuMesh g;
+  write(g, mesh, usage);
+  return g;
+}
+
+void update_gpu_mesh(GpuMesh& gpu, const Mesh& mesh) {
+  write(gpu, mesh, GL_DYNAMIC_DRAW);
+}
+
+void release_gpu_mesh(GpuMesh& g) {
+  glDeleteVertexArrays(1, &g.vao);
+  glDeleteBuffers(1, &g.vbo);
+  glDeleteBuffers(1, &g.ibo);
+  g = GpuMesh{};
+}
+
+}  // namespace berann
