@@ -3,6 +3,8 @@
 #   berann_core      core/ geo/ input/ pose/ panorama/   glm, nlohmann-json, GeographicLib
 #   berann_scene     scene/                              + Draco (decoder)
 #   berann_render    render/                             + GLES 3.0, libpng, embedded shaders
+#   berann_view      view/   the navigation view a host embeds (follow camera, view-angle
+#                            policy, relevance, route overlay, picking, frame metrics)
 #   berann_runtime   all of them (what the tools link)
 # Public headers live under include/berann/<module>/ and are included as <berann/...>; headers
 # beside the sources (runtime/<module>/*.hpp) are private to their library. Each module lists
@@ -44,8 +46,12 @@ berann_add_runtime_library(berann_render
   PUBLIC_LIBS berann_core berann_scene
   PRIVATE_LIBS berann_shaders ${GLESV2_LIBRARY} PkgConfig::PNG)
 
+berann_add_runtime_library(berann_view
+  MODULES view
+  PUBLIC_LIBS berann_core berann_scene berann_render)
+
 add_library(berann_runtime INTERFACE)
-target_link_libraries(berann_runtime INTERFACE berann_core berann_scene berann_render)
+target_link_libraries(berann_runtime INTERFACE berann_core berann_scene berann_render berann_view)
 
 # White-box tests only: the private headers beside the sources (GL layouts, programs).
 add_library(berann_runtime_internals INTERFACE)

@@ -7,6 +7,7 @@ set(BERANN_SHADER_SOURCES
   geometry.frag
   composite.vert
   composite.frag
+  depth_read.frag
 )
 list(TRANSFORM BERANN_SHADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated/berann_shaders.hpp)

@@ -82,9 +82,11 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
     glDisable(GL_CULL_FACE);
     glDepthFunc(GL_LEQUAL);
     glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(-2.0f, -8.0f);
+    float units = 0.0f;
     for (const GpuMesh& g : overlays) {
+      units -= 8.0f;  // each overlay on top of the ones before it
       if (g.index_count == 0) continue;
+      glPolygonOffset(-2.0f, units);
       draw_mesh(g, camera_enu);
       ++stats.meshes_drawn;
       stats.triangles_drawn += std::size_t(g.index_count / 3);

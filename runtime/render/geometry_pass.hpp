@@ -1,7 +1,8 @@
 // The geometry pass: every mesh of the draw list, bent in the vertex shader, lit, into the
 // G-buffer (colour, feature id, depth), near to far; then the overlay meshes (the route
 // ribbon, markers) on top of the street surface with a depth offset instead of a lift, so
-// they neither z-fight nor float. Owns the program; requires a current context.
+// they neither z-fight nor float; each overlay lies on top of the ones before it. Owns the program;
+// requires a current context.
 #pragma once
 
 #include <vector>

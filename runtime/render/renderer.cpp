@@ -3,11 +3,15 @@
 #include <GLES3/gl3.h>
 
 #include <chrono>
+#include <cmath>
+
+#include <glm/matrix.hpp>
 
 #include <berann/render/draw_list.hpp>
 #include <berann/render/palette.hpp>
 #include "render/bend_resources.hpp"
 #include "render/composite_pass.hpp"
+#include "render/depth_reader.hpp"
 #include "render/gbuffer.hpp"
 #include "render/geometry_pass.hpp"
 #include "render/gl_program.hpp"
@@ -30,6 +34,8 @@ struct Renderer::Impl {
   BendResources bend;
   GeometryPass geometry;
   CompositePass composite;
+  DepthReader depth_reader;
+  Camera last_camera;
   std::vector<GpuMesh> meshes;
   std::vector<Aabb> mesh_bounds;  // parallel to meshes, for the draw list
   std::vector<GpuMesh> overlays;
@@ -59,6 +65,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   if (Status s = impl->geometry.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->composite.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
+  if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();
   impl->bend.create(options.lut_resolution);
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return Error{"Renderer::create: " + gl_error_name(e)};
@@ -112,13 +119,18 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   const auto t0 = Clock::now();
   Camera camera = frame.camera;
   camera.viewport = m.options.size;
+  m.last_camera = camera;
   const glm::dvec3 cam = camera.position_enu;
-  const auto bend_frame =
-      panorama::BendFrame::from_compass(cam, camera.compass_rad, frame.ground_z_m);
-  if (frame.mode == BendMode::off)
-    m.deformation.reset_identity(bend_frame);
-  else
-    m.deformation.reset(frame.config, bend_frame);
+  if (frame.deformation != nullptr) {
+    m.deformation = *frame.deformation;
+  } else {
+    const auto bend_frame =
+        panorama::BendFrame::from_compass(cam, camera.compass_rad, frame.ground_z_m);
+    if (frame.mode == BendMode::off)
+      m.deformation.reset_identity(bend_frame);
+    else
+      m.deformation.reset(frame.config, bend_frame);
+  }
   m.bend.update(m.deformation, frame.mode);
   m.bend.bind();
 
@@ -182,6 +194,23 @@ std::uint32_t Renderer::feature_id_at(int x, int y) const {
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glReadPixels(x, s.y - 1 - y, 1, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, px);
   return px[0];
+}
+
+std::optional<glm::dvec3> Renderer::bent_point_at(int x, int y) const {
+  const glm::ivec2 s = impl_->options.size;
+  if (x < 0 || y < 0 || x >= s.x || y >= s.y) return std::nullopt;
+  const std::optional<float> depth = impl_->depth_reader.depth_at(impl_->gbuffer, x, s.y - 1 - y);
+  if (!depth || !(*depth < 1.0f)) return std::nullopt;
+  const Camera& cam = impl_->last_camera;
+  const glm::dvec4 ndc(2.0 * (x + 0.5) / s.x - 1.0, 1.0 - 2.0 * (y + 0.5) / s.y,
+                       2.0 * double(*depth) - 1.0, 1.0);
+  const glm::dvec4 rel = glm::inverse(cam.view_projection()) * ndc;
+  if (!(std::fabs(rel.w) > 0.0)) return std::nullopt;
+  return cam.position_enu + glm::dvec3(rel) / rel.w;
+}
+
+const Camera& Renderer::last_camera() const {
+  return impl_->last_camera;
 }
 
 Status Renderer::present(GpuDevice& device) const {

@@ -8,6 +8,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   render/draw_list.cpp
   render/geometry_pass.cpp
   render/composite_pass.cpp
+  render/depth_reader.cpp
   render/renderer.cpp
-  render/follow_camera.cpp
 )

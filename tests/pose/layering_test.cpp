@@ -98,6 +98,7 @@ TEST(Layering, ModulesDependOneWay) {
       {"panorama", {"core", "panorama"}},
       {"scene", {"core", "geo", "scene"}},
       {"render", {"core", "geo", "panorama", "scene", "render"}},
+      {"view", {"core", "geo", "input", "pose", "panorama", "scene", "render", "view"}},
   };
   int checked = 0;
   for (const SourceFile& f : runtime_sources()) {

@@ -12,7 +12,7 @@
 #include <map>
 
 #include <berann/panorama/deformation.hpp>
-#include <berann/render/follow_camera.hpp>
+#include <berann/view/follow_camera.hpp>
 #include "render/gl_fixture.hpp"
 #include "support/test_data.hpp"
 
@@ -66,7 +66,8 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
     auto set = panorama::load_preset_set(source_dir() + "/routes/presets/" + file);
     ASSERT_TRUE(set.ok()) << set.error().message;
     for (double alpha : alphas) {
-      const Camera cam = chase_camera({250.0, -120.0, 0.0}, 0.3, Degrees(alpha), {1280, 720});
+      const Camera cam =
+          place_follow_camera({250.0, -120.0, 0.0}, 0.3, Degrees(alpha), {1280, 720});
       const panorama::PanoramaConfig config = panorama::interpolate(*set, Degrees(alpha));
       const auto frame = panorama::BendFrame::from_compass(cam.position_enu, cam.compass_rad, 0.0);
       const panorama::Deformation def(config, frame);

@@ -5,14 +5,14 @@
 #include <cmath>
 
 #include <berann/render/camera.hpp>
-#include <berann/render/follow_camera.hpp>
+#include <berann/view/follow_camera.hpp>
 
 namespace berann {
 namespace {
 
 TEST(Camera, ProjectsTheLookAtPointToTheCentre) {
   for (double alpha : {0.0, 10.0, 45.0, 89.0, 90.0}) {
-    const Camera cam = chase_camera({100.0, 200.0, 0.0}, 0.8, Degrees(alpha), {1280, 720});
+    const Camera cam = place_follow_camera({100.0, 200.0, 0.0}, 0.8, Degrees(alpha), {1280, 720});
     if (alpha < 3.0) continue;  // at 0 degrees the camera keeps a minimum height above the target
     auto p = cam.project({100.0, 200.0, 0.0});
     ASSERT_TRUE(p.has_value()) << alpha;

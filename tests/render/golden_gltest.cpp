@@ -10,8 +10,8 @@
 #include <string>
 
 #include <berann/core/file_io.hpp>
-#include <berann/render/follow_camera.hpp>
 #include <berann/scene/procedural_city.hpp>
+#include <berann/view/follow_camera.hpp>
 #include "render/gl_fixture.hpp"
 #include "support/test_data.hpp"
 
@@ -26,8 +26,8 @@ Image render_city(Renderer& renderer, double alpha) {
   auto set = panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
   EXPECT_TRUE(set.ok());
   FrameParams fp;
-  fp.camera =
-      chase_camera({-600.0, -52.0, 0.0}, 1.5707963267948966, Degrees(alpha), renderer.size());
+  fp.camera = place_follow_camera({-600.0, -52.0, 0.0}, 1.5707963267948966, Degrees(alpha),
+                                  renderer.size());
   fp.config = panorama::interpolate(*set, Degrees(alpha));
   auto stats = renderer.draw(fp);
   EXPECT_TRUE(stats.ok()) << (stats.ok() ? "" : stats.error().message);

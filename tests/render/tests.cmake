@@ -1,6 +1,6 @@
 berann_add_test(berann_render_test
   SOURCES render/camera_test.cpp render/image_test.cpp
-  LIBS berann_render
+  LIBS berann_render berann_view
   LABELS cpu)
 berann_add_test(berann_render_gltest
   SOURCES render/gl_fixture.cpp render/shader_gltest.cpp render/agreement_gltest.cpp

@@ -193,7 +193,7 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
        "tolerance_m: expected a number, found an array"},
       {"class_name", R"("classes":\[")", R"("classes":["volcano",")",
        "features.classes[0]: expected one of none, ground, building, street, water, green, "
-       "terrain, landmark, railway, route, marker, found \"volcano\""},
+       "terrain, landmark, railway, route, marker, route_travelled, vehicle, found \"volcano\""},
       {"count", R"("count":(\d+))", R"("count":1$1)", nullptr},
       {"count_fraction", R"("count":\d+)", R"("count":2.5)",
        "features.count: expected an integer, found 2.5"},

@@ -9,9 +9,9 @@
 #include <map>
 
 #include <berann/panorama/preset.hpp>
-#include <berann/render/follow_camera.hpp>
 #include <berann/render/image.hpp>
 #include <berann/scene/scene_pack.hpp>
+#include <berann/view/follow_camera.hpp>
 #include "../bake/bake_test_support.hpp"
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
@@ -50,7 +50,7 @@ class SceneRenderGlTest : public GlTest {
     const LocalFrame local(scene->origin);
     glm::dvec3 at = local.to_enu(target);
     FrameParams frame;
-    frame.camera = chase_camera(at, compass_rad, Degrees{30.0}, {1280, 720});
+    frame.camera = place_follow_camera(at, compass_rad, Degrees{30.0}, {1280, 720});
     frame.config = panorama::interpolate(*presets, Degrees{30.0});
     std::vector<double> times;
     for (int i = 0; i < 5; ++i) {

@@ -15,10 +15,13 @@ expect() {  # expect EXIT_CODE MESSAGE_SUBSTRING ARGS...
   fi
 }
 echo '{"presets": [{"view_angle_deg": 10, "start_m": 60, "end_m": 40, "curve": [[0,0],[1,0]]}]}' > "$out/bad.json"
-expect 2 "bad.json: presets[0].end_m: must be greater than start_m (40 <= 60)" --preset "$out/bad.json" --out "$out/o"
-expect 2 "cannot open /nonexistent/p.json" --preset /nonexistent/p.json --out "$out/o"
-expect 2 "--size 12: expected WxH" --size 12 --preset "$src/routes/presets/degressive.json" --out "$out/o"
-expect 2 "--mode fancy: expected lut, arcs or off" --mode fancy --preset "$src/routes/presets/degressive.json" --out "$out/o"
-expect 2 "scene.json" --scene /nonexistent/pack --preset "$src/routes/presets/degressive.json" --out "$out/o"
-expect 2 "drive.nmea" --drive /nonexistent/drive --size 64x36 --preset "$src/routes/presets/degressive.json" --out "$out/o"
+pol="$src/routes/presets/view_policy.json"
+echo '{"auto": {"open_road_deg": "low"}}' > "$out/bad_policy.json"
+expect 2 "bad_policy.json: auto.open_road_deg: expected a number, found a string" --policy "$out/bad_policy.json" --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "bad.json: presets[0].end_m: must be greater than start_m (40 <= 60)" --preset "$out/bad.json" --policy "$pol" --out "$out/o"
+expect 2 "cannot open /nonexistent/p.json" --preset /nonexistent/p.json --policy "$pol"  --out "$out/o"
+expect 2 "--size 12: expected WxH" --size 12 --policy "$pol" --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "--mode fancy: expected lut, arcs or off" --mode fancy --policy "$pol" --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "scene.json" --scene /nonexistent/pack --policy "$pol" --preset "$src/routes/presets/degressive.json" --out "$out/o"
+expect 2 "drive.nmea" --drive /nonexistent/drive --policy "$pol" --size 64x36 --preset "$src/routes/presets/degressive.json" --out "$out/o"
 exit $fail

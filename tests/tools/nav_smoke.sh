@@ -3,13 +3,19 @@
 set -euo pipefail
 nav=$1 out=$2 src=$3
 rm -rf "$out"
-summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --sweep 10:80 --frames 3 \
-  --size 160x90 --out "$out" 2>/dev/null)
+pol="$src/routes/presets/view_policy.json"
+summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --policy "$pol" --sweep 10:80 \
+  --frames 3 --size 160x90 --out "$out" 2>/dev/null)
 echo "$summary"
 [[ "$summary" == *"3 frames 160x90 mode=lut: median"*"fps"* ]] || { echo "unexpected summary"; exit 1; }
 [ "$(wc -l < "$out/frames.csv")" -eq 4 ] || { echo "frames.csv should have a header and 3 rows"; exit 1; }
+head -1 "$out/frames.csv" | grep -q "view_angle_deg,view_mode,pose,.*route_visible_px,sky_share" ||
+  { echo "frames.csv lacks the view columns"; exit 1; }
+# The swept view angle is logged per frame: 10, 45, 80.
+[ "$(cut -d, -f3 "$out/frames.csv" | tail -n 3 | tr '\n' ' ')" = "10 45 80 " ] ||
+  { echo "frames.csv view angles: $(cut -d, -f3 "$out/frames.csv" | tr '\n' ' ')"; exit 1; }
 for i in 0000 0001 0002; do [ -s "$out/frame_$i.png" ] || { echo "missing frame_$i.png"; exit 1; }; done
 # Plain perspective and analytic arcs run too.
-"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
-"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
+"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
+"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
 echo "nav smoke: ok"

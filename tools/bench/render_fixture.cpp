@@ -10,7 +10,8 @@ namespace berann::bench {
 FrameParams RenderFixture::frame(int i, double alpha_deg, BendMode mode) const {
   FrameParams f;
   const glm::dvec3 target(-900.0 + 2.0 * i, -52.0, 0.0);
-  f.camera = chase_camera(target, std::numbers::pi / 2.0, Degrees(alpha_deg), renderer->size());
+  f.camera =
+      place_follow_camera(target, std::numbers::pi / 2.0, Degrees(alpha_deg), renderer->size());
   f.config = panorama::interpolate(presets, Degrees(alpha_deg));
   f.mode = mode;
   return f;

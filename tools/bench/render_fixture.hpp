@@ -7,9 +7,9 @@
 
 #include <berann/core/result.hpp>
 #include <berann/panorama/preset.hpp>
-#include <berann/render/follow_camera.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/render/renderer.hpp>
+#include <berann/view/follow_camera.hpp>
 
 namespace berann::bench {
 

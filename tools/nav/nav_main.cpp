@@ -17,10 +17,9 @@
 #include <berann/core/stats.hpp>
 #include <berann/panorama/preset.hpp>
 #include <berann/pose/drive_replay.hpp>
-#include <berann/render/follow_camera.hpp>
-#include <berann/render/renderer.hpp>
+#include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
-#include "nav_scene.hpp"
+#include "nav_paths.hpp"
 
 namespace {
 
@@ -44,6 +43,10 @@ struct NavOptions {
   std::string scene;  // scene pack folder; empty = the procedural city
   std::string loa = "G0";
   std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
+  std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
+  std::string policy = "routes/presets/view_policy.json";
+  bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
+  bool metrics = true;
 };
 
 Result<glm::ivec2> parse_size(const std::string& s) {
@@ -77,45 +80,70 @@ int run(const NavOptions& o) {
   if (auto st = make_directories(o.out); !st.ok())
     return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
 
+  auto policy = load_view_policy(o.policy);
+  if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
+
   EglOptions egl;
   egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
   egl.width = size->x;
   egl.height = size->y;
   auto device = create_egl_device(egl);
   if (!device) return std::fprintf(stderr, "berann-nav: %s\n", device.error().message.c_str()), 3;
-  RendererOptions ropt;
-  ropt.measure_gpu_time = true;  // frames.csv and the benchmarks report GPU time
-  ropt.size = *size;
-  ropt.lut_resolution = o.lut;
-  auto renderer = Renderer::create(ropt);
-  if (!renderer)
-    return std::fprintf(stderr, "berann-nav: %s\n", renderer.error().message.c_str()), 3;
+  ViewOptions vo;
+  vo.size = *size;
+  vo.lut_resolution = o.lut;
+  vo.mode = *mode;
+  vo.measure_gpu_time = true;  // frames.csv reports GPU time
+  vo.metrics = o.metrics;
+  vo.presets = std::move(presets).value();
+  vo.policy = std::move(policy).value();
+  auto view = NavigationView::create(**device, vo);
+  if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
 
-  nav::NavScene scene;
+  std::string description;
   if (o.scene.empty()) {
-    scene = nav::upload_procedural_scene(o.seed, **renderer);
+    (*view)->load_procedural_city(o.seed);
+    description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
-    auto pack = nav::upload_scene_pack(o.scene, o.loa, **renderer);
-    if (!pack) return std::fprintf(stderr, "berann-nav: %s\n", pack.error().message.c_str()), 2;
-    scene = std::move(pack).value();
+    LoadReport report;
+    if (auto st = (*view)->load_scene_pack(o.scene, o.loa, &report); !st.ok())
+      return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
+    description = "scene pack " + o.scene + " (" + o.loa + ", " +
+                  std::to_string((*view)->scene().features.size()) + " features, " +
+                  std::to_string(report.tiles_loaded) + " tiles" +
+                  (report.tiles_failed ? ", " + std::to_string(report.tiles_failed) + " failed"
+                                       : std::string()) +
+                  ")";
   }
-  BERANN_LOG_INFO("scene: %s, %zu vertices; %s", scene.description.c_str(),
-                  (*renderer)->vertex_count(), (*device)->description().c_str());
-  // The procedural city's path runs east along the street at y = -52 m; a pack's runs south
-  // to north through the middle.
-  std::unique_ptr<nav::CameraPath> path =
+  BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
+                  (*view)->renderer().vertex_count(), (*device)->description().c_str());
+  // The procedural city's path runs east along the street at y = -52 m; a pack's runs north
+  // through where its features are.
+  std::unique_ptr<nav::VehiclePath> path =
       o.scene.empty()
           ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
-          : nav::scene_path(scene, o.speed_mps);
+          : nav::straight_path((*view)->suggested_start_enu() - glm::dvec3(0, 300, 0), 0.0,
+                               o.speed_mps);
   if (!o.drive.empty()) {
-    auto drive = nav::drive_path(o.drive, scene.origin, scene.ground_z_m);
+    auto drive = nav::drive_path(o.drive, (*view)->origin(), o.route);
     if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
     path = std::move(drive).value();
   }
+  std::optional<Route> route = path->route();
+  if (!o.route.empty()) {
+    auto r = load_route(o.route);
+    if (!r) return std::fprintf(stderr, "berann-nav: %s\n", r.error().message.c_str()), 2;
+    route = std::move(r).value();
+  }
+  if (route) {
+    if (auto st = (*view)->set_route(*route); !st.ok())
+      return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
+  }
 
   std::ofstream csv(o.out + "/frames.csv");
-  csv << "frame,t_s,view_angle_deg,pose,cpu_ms,gpu_ms,frame_ms,meshes_drawn,meshes_culled,"
-         "triangles\n";
+  csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,gpu_ms,"
+         "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
+         "landmarks_visible\n";
   std::vector<double> frame_ms;
   int rendered = 0;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
@@ -126,32 +154,32 @@ int run(const NavOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const double t =
         o.realtime > 0.0 ? clock.drive_time_s(wall_s) : path->start_time_s() + i / o.fps;
-    nav::PathPose pose;
-    if (!path->pose_at(t, pose)) break;
-    const double alpha =
-        o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
-    pose.target_enu.z = scene.ground_height_at(glm::dvec2(pose.target_enu));
-    FrameParams frame;
-    frame.camera = chase_camera(pose.target_enu, pose.compass_rad, Degrees(alpha), *size);
-    frame.config = panorama::interpolate(*presets, Degrees(alpha));
-    frame.mode = *mode;
-    frame.ground_z_m = scene.ground_z_m;
-    auto stats = (*renderer)->draw(frame);
+    if (!path->step(t, **view)) break;
+    if (o.fixed_angle) {
+      const double alpha =
+          o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
+      (*view)->set_view_angle_override(Degrees(alpha));
+    }
+    auto stats = (*view)->render_frame(t);
     if (!stats)
       return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()),
              4;
-    const double total = stats->cpu_ms + stats->gpu_ms;
+    const FrameStats& r = stats->render;
+    const double total = r.cpu_ms + r.gpu_ms;
     frame_ms.push_back(total);
     ++rendered;
-    csv << i << ',' << (t - path->start_time_s()) << ',' << alpha << ',' << pose.status << ','
-        << stats->cpu_ms << ',' << stats->gpu_ms << ',' << total << ',' << stats->meshes_drawn
-        << ',' << stats->meshes_culled << ',' << stats->triangles_drawn << '\n';
-    if (auto st = (*renderer)->present(**device); !st.ok())
+    csv << i << ',' << (t - path->start_time_s()) << ',' << stats->view_angle.value << ','
+        << to_string(stats->view_mode) << ',' << stats->pose_status << ',' << stats->speed_mps
+        << ',' << stats->route_progress_m << ',' << r.cpu_ms << ',' << stats->view_cpu_ms << ','
+        << r.gpu_ms << ',' << total << ',' << r.meshes_drawn << ',' << r.meshes_culled << ','
+        << r.triangles_drawn << ',' << stats->metrics.route_visible_px << ','
+        << stats->metrics.sky_share << ',' << stats->metrics.landmarks_visible << '\n';
+    if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     if (o.png_every > 0 && i % o.png_every == 0) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04d.png", i);
-      if (auto st = write_png(o.out + name, (*renderer)->read_color()); !st.ok())
+      if (auto st = write_png(o.out + name, (*view)->read_color()); !st.ok())
         return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     }
   }
@@ -171,9 +199,14 @@ int main(int argc, char** argv) {
   CLI::App app{"berann-nav: multi-perspective 3D panorama navigation display (headless)"};
   NavOptions o;
   app.add_option("--preset", o.preset, "panorama preset set (JSON)")->capture_default_str();
-  app.add_option("--view-angle", o.view_angle_deg, "camera view angle, degrees below the horizon")
-      ->capture_default_str();
-  app.add_option("--sweep", o.sweep, "view angle sweep FROM:TO over the frames");
+  app.add_option("--view-angle", o.view_angle_deg,
+                 "fixed camera view angle, degrees below the horizon (overrides the policy)");
+  app.add_option("--sweep", o.sweep,
+                 "view angle sweep FROM:TO over the frames (overrides the policy)");
+  app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
+  app.add_option("--route", o.route,
+                 "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
+  app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
   app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
   app.add_option("--frames", o.frames, "frames to render")
       ->capture_default_str()
@@ -203,6 +236,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
   try {
     return run(o);
   } catch (const std::exception& e) {  // a library that throws on bad input: report, do not abort

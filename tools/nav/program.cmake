@@ -1,6 +1,5 @@
 add_executable(berann-nav
   nav/nav_main.cpp
-  nav/nav_scene.cpp
-  nav/nav_drive.cpp
+  nav/nav_paths.cpp
 )
 target_link_libraries(berann-nav PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -39,6 +40,9 @@ struct FrameParams {
   BendMode mode = BendMode::lut;    // off = plain perspective
   double ground_z_m = 0.0;          // reference plane R
   bool cull = true;
+  // The frame's bend, already built by the caller from `config` and the camera (the view
+  // builds it once for its overlay and culling); null: the renderer builds it.
+  const panorama::Deformation* deformation = nullptr;
 };
 
 struct FrameStats {
@@ -75,6 +79,11 @@ class Renderer {
   Image read_color() const;
   std::vector<std::uint32_t> read_feature_ids() const;  // row 0 at the top
   std::uint32_t feature_id_at(int x, int y) const;      // pixel coordinates, top-left origin
+  // The bent world point (ENU) drawn at pixel (x, y) of the last frame, from its depth;
+  // nullopt for the sky or outside the viewport. Deformation::unbend maps it back.
+  std::optional<glm::dvec3> bent_point_at(int x, int y) const;
+  // The camera of the last frame (its viewport is the renderer's size).
+  const Camera& last_camera() const;
   // Copies the output to the device's default framebuffer and presents it.
   Status present(GpuDevice& device) const;
 

@@ -11,18 +11,20 @@
 namespace berann {
 
 //  X(enum name, id, display name, day colour as linear-ish RGB)
-#define BERANN_FEATURE_CLASSES(X)                 \
-  X(none, 0, "none", 0.70f, 0.70f, 0.70f)         \
-  X(ground, 1, "ground", 0.86f, 0.84f, 0.78f)     \
-  X(building, 2, "building", 0.93f, 0.88f, 0.80f) \
-  X(street, 3, "street", 0.99f, 0.96f, 0.86f)     \
-  X(water, 4, "water", 0.56f, 0.74f, 0.90f)       \
-  X(green, 5, "green", 0.64f, 0.80f, 0.55f)       \
-  X(terrain, 6, "terrain", 0.80f, 0.78f, 0.68f)   \
-  X(landmark, 7, "landmark", 0.95f, 0.62f, 0.40f) \
-  X(railway, 8, "railway", 0.55f, 0.52f, 0.55f)   \
-  X(route, 9, "route", 0.15f, 0.45f, 0.95f)       \
-  X(marker, 10, "marker", 1.00f, 0.00f, 1.00f)
+#define BERANN_FEATURE_CLASSES(X)                                \
+  X(none, 0, "none", 0.70f, 0.70f, 0.70f)                        \
+  X(ground, 1, "ground", 0.86f, 0.84f, 0.78f)                    \
+  X(building, 2, "building", 0.93f, 0.88f, 0.80f)                \
+  X(street, 3, "street", 0.99f, 0.96f, 0.86f)                    \
+  X(water, 4, "water", 0.56f, 0.74f, 0.90f)                      \
+  X(green, 5, "green", 0.64f, 0.80f, 0.55f)                      \
+  X(terrain, 6, "terrain", 0.80f, 0.78f, 0.68f)                  \
+  X(landmark, 7, "landmark", 0.95f, 0.62f, 0.40f)                \
+  X(railway, 8, "railway", 0.55f, 0.52f, 0.55f)                  \
+  X(route, 9, "route", 0.15f, 0.45f, 0.95f)                      \
+  X(marker, 10, "marker", 1.00f, 0.00f, 1.00f)                   \
+  X(route_travelled, 11, "route_travelled", 0.50f, 0.58f, 0.72f) \
+  X(vehicle, 12, "vehicle", 0.85f, 0.12f, 0.12f)
 
 enum class FeatureClass : std::uint8_t {
 #define BERANN_X(name, id, text, r, g, b) name = id,

@@ -1,0 +1,328 @@
+#include <berann/view/navigation_view.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <berann/core/log.hpp>
+#include <berann/scene/height_field.hpp>
+#include <berann/scene/procedural_city.hpp>
+#include "view/view_metrics.hpp"
+
+namespace berann {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The median of a list (copied), or nullopt when empty.
+std::optional<double> median_of(std::vector<double> v) {
+  if (v.empty()) return std::nullopt;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+struct NavigationView::Impl {
+  GpuDevice& device;
+  ViewOptions options;
+  std::unique_ptr<Renderer> renderer;
+  Scene scene;
+  HeightField terrain;
+  double ground_z_m = 0.0;
+  std::optional<LocalFrame> frame;
+  std::optional<RoutePolyline> route;
+  std::size_t route_slot = 0, vehicle_slot = 0;
+  RouteOverlayMeshes overlay;
+  FollowCamera follow;
+  ViewAnglePolicy policy;
+  PoseEstimate pose;
+  bool has_pose = false;
+  glm::dvec3 target_enu{0.0};
+  double target_compass_rad = 0.0;
+  double target_speed_mps = 0.0;
+  panorama::Deformation deformation{panorama::BendFrame{}};
+  ViewMetricsCounter metrics;
+
+  Impl(GpuDevice& d, const ViewOptions& o)
+      : device(d), options(o), follow(o.camera), policy(o.policy) {}
+};
+
+NavigationView::NavigationView(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+NavigationView::~NavigationView() = default;
+
+Result<std::unique_ptr<NavigationView>> NavigationView::create(GpuDevice& device,
+                                                               const ViewOptions& options) {
+  if (options.presets.presets.empty())
+    return Error{"NavigationView: no panorama presets (load_preset_set a preset file)"};
+  if (Status s = device.make_current(); !s.ok()) return s.error();
+  RendererOptions ro;
+  ro.size = options.size;
+  ro.lut_resolution = options.lut_resolution;
+  ro.measure_gpu_time = options.measure_gpu_time;
+  auto renderer = Renderer::create(ro);
+  if (!renderer) return renderer.error();
+  auto impl = std::make_unique<Impl>(device, options);
+  impl->renderer = std::move(renderer).value();
+  impl->route_slot = impl->renderer->add_overlay();
+  impl->vehicle_slot = impl->renderer->add_overlay();
+  return std::unique_ptr<NavigationView>(new NavigationView(std::move(impl)));
+}
+
+Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
+                                       LoadReport* report) {
+  LoadReport local;
+  LoadReport& r = report != nullptr ? *report : local;
+  auto pack = ::berann::load_scene_pack(dir, r);
+  if (!pack) return pack.error();
+  bool known_loa = pack->loas.empty();
+  for (const SceneLoa& l : pack->loas) known_loa = known_loa || l.name == loa;
+  if (!known_loa) {
+    std::string names;
+    for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
+    return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
+  }
+  for (const std::string& e : r.errors) BERANN_LOG_WARN("%s", e.c_str());
+  Impl& m = *impl_;
+  m.renderer->clear_meshes();
+  std::vector<const Mesh*> drawn;
+  for (SceneTile& tile : pack->tiles) {
+    if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
+    m.renderer->upload(tile.mesh);
+    drawn.push_back(&tile.mesh);
+  }
+  m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
+  m.ground_z_m = std::clamp(pack->bounds_enu.min.z, -500.0, 500.0);
+  m.frame.emplace(pack->origin);
+  m.scene = std::move(pack).value();
+  m.route.reset();
+  m.metrics.reset(m.scene);
+  return ok_status();
+}
+
+void NavigationView::load_procedural_city(std::uint64_t seed) {
+  Impl& m = *impl_;
+  ProceduralCityOptions options;
+  options.seed = seed;
+  const ProceduralCity city = build_procedural_city(options);
+  m.renderer->clear_meshes();
+  for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
+  m.scene = Scene{};
+  m.scene.bounds_enu = {glm::dvec3(-0.5 * options.extent_m, -0.5 * options.extent_m, 0.0),
+                        glm::dvec3(0.5 * options.extent_m, 0.5 * options.extent_m, 200.0)};
+  m.scene.features.resize(city.feature_classes.size());
+  for (std::size_t i = 0; i < city.feature_classes.size(); ++i) {
+    m.scene.features[i].id = static_cast<std::uint32_t>(i);
+    m.scene.features[i].feature_class = city.feature_classes[i];
+  }
+  m.terrain = HeightField{};
+  m.ground_z_m = 0.0;
+  m.frame.reset();
+  m.route.reset();
+  m.metrics.reset(m.scene);
+}
+
+const Scene& NavigationView::scene() const {
+  return impl_->scene;
+}
+std::optional<GeoPoint> NavigationView::origin() const {
+  if (!impl_->frame) return std::nullopt;
+  return impl_->frame->origin();
+}
+
+glm::dvec3 NavigationView::suggested_start_enu() const {
+  const Scene& s = impl_->scene;
+  std::vector<double> xs, ys, all_x, all_y;
+  for (const SceneFeature& f : s.features) {
+    if (f.id == 0 || !std::isfinite(f.centroid_enu.x) || !std::isfinite(f.centroid_enu.y)) continue;
+    if (f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0) continue;  // no centroid
+    all_x.push_back(f.centroid_enu.x);
+    all_y.push_back(f.centroid_enu.y);
+    if (f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark) {
+      xs.push_back(f.centroid_enu.x);
+      ys.push_back(f.centroid_enu.y);
+    }
+  }
+  glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
+  if (auto mx = median_of(xs.empty() ? all_x : xs)) at = {*mx, *median_of(xs.empty() ? all_y : ys)};
+  return {at, ground_height_at(at)};
+}
+
+double NavigationView::ground_height_at(const glm::dvec2& xy) const {
+  return impl_->terrain.height_at(xy.x, xy.y).value_or(impl_->ground_z_m);
+}
+
+Status NavigationView::set_route(const Route& route) {
+  Impl& m = *impl_;
+  if (!m.frame)
+    return Error{"set_route: the scene has no geographic origin (load a scene pack first)"};
+  RoutePolyline line = to_enu_polyline(route, *m.frame);
+  if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
+    return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
+  const Aabb& b = m.scene.bounds_enu;
+  const bool on_scene = std::any_of(line.pos_enu.begin(), line.pos_enu.end(), [&](const auto& p) {
+    return p.x >= b.min.x && p.x <= b.max.x && p.y >= b.min.y && p.y <= b.max.y;
+  });
+  if (!on_scene)
+    return Error{"set_route: route \"" + route.name + "\" does not pass through the scene (" +
+                 std::to_string(line.pos_enu.size()) + " points, none inside its bounds)"};
+  m.route = std::move(line);
+  return ok_status();
+}
+
+void NavigationView::clear_route() {
+  impl_->route.reset();
+}
+const RoutePolyline* NavigationView::route() const {
+  return impl_->route ? &*impl_->route : nullptr;
+}
+
+void NavigationView::set_pose(const PoseEstimate& pose) {
+  impl_->pose = pose;
+  impl_->has_pose = true;
+}
+
+void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad,
+                                double speed_mps) {
+  impl_->has_pose = false;
+  impl_->target_enu = target_enu;
+  impl_->target_compass_rad = compass_rad;
+  impl_->target_speed_mps = speed_mps;
+}
+
+void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
+  if (alpha)
+    impl_->policy.set_fixed(*alpha);
+  else
+    impl_->policy.clear_override();
+}
+
+Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  ViewFrameStats stats;
+
+  // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
+  // camera waits at the scene's suggested start.
+  FollowInput follow;
+  if (m.has_pose && m.pose.valid()) {
+    const glm::dvec2 pos = m.pose.display_pos_enu();
+    follow = follow_input(m.pose, ground_height_at(pos), Degrees(0.0), m.options.size);
+    stats.pose_status = to_string(m.pose.status);
+    if (m.pose.route.matched) stats.pose_status += "+matched";
+  } else if (m.has_pose) {
+    follow.target_enu = m.follow.has_camera() ? m.follow.look_at_enu() : suggested_start_enu();
+    follow.heading_valid = false;
+    follow.viewport = m.options.size;
+    stats.pose_status = to_string(m.pose.status);
+  } else {
+    follow.target_enu = m.target_enu;
+    follow.yaw_enu_rad = yaw_enu_from_compass(m.target_compass_rad);
+    follow.speed_mps = m.target_speed_mps;
+    follow.viewport = m.options.size;
+    stats.pose_status = "target";
+  }
+
+  // The view angle: the policy, unless the host overrides it.
+  PolicyInput policy_in;
+  if (m.has_pose) {
+    policy_in = policy_input(m.pose);
+  } else {
+    policy_in.speed_mps = follow.speed_mps;
+  }
+  const PolicyOutput policy_out = m.policy.update(policy_in, t_s);
+  const Degrees alpha = policy_out.view_angle;
+  stats.view_mode = policy_out.mode;
+  stats.view_angle = alpha;
+  stats.speed_mps = follow.speed_mps;
+  follow.view_angle = alpha;
+  const Camera camera = m.follow.update(follow, t_s);
+  stats.camera = camera;
+
+  // The bend of this frame, once: for the overlay widths and for the renderer.
+  const panorama::BendFrame bend_frame =
+      panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, m.ground_z_m);
+  if (m.options.mode == BendMode::off)
+    m.deformation.reset_identity(bend_frame);
+  else
+    m.deformation.reset(panorama::interpolate(m.options.presets, alpha), bend_frame);
+
+  RouteOverlayInput overlay;
+  overlay.route = m.route ? &*m.route : nullptr;
+  if (m.has_pose) {
+    overlay.progress_s_m = m.pose.route.s_m;
+    overlay.has_next_turn = m.pose.route.has_next_turn;
+    overlay.next_turn_s_m = m.pose.route.next_turn.s_m;
+    overlay.vehicle_valid = m.pose.valid();
+    overlay.vehicle_enu = m.pose.display_pos_enu();
+    overlay.vehicle_yaw_enu_rad = m.pose.display_yaw_enu_rad();
+  }
+  stats.route_progress_m = overlay.progress_s_m;
+  overlay.ground_height = [&m](const glm::dvec2& p) {
+    return m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
+  };
+  build_route_overlay(overlay, m.options.route_style, camera, m.deformation, m.overlay);
+  m.renderer->set_overlay(m.route_slot, m.overlay.route);
+  m.renderer->set_overlay(m.vehicle_slot, m.overlay.vehicle);
+
+  FrameParams frame;
+  frame.camera = camera;
+  frame.mode = m.options.mode;
+  frame.ground_z_m = m.ground_z_m;
+  frame.deformation = &m.deformation;
+  stats.view_cpu_ms = ms_since(t0);
+  auto rendered = m.renderer->draw(frame);
+  if (!rendered) return rendered.error();
+  stats.render = *rendered;
+  if (m.options.metrics) stats.metrics = m.metrics.count(m.renderer->read_feature_ids());
+  return stats;
+}
+
+PickResult NavigationView::pick(int x, int y) const {
+  const Impl& m = *impl_;
+  PickResult out;
+  const std::optional<glm::dvec3> bent = m.renderer->bent_point_at(x, y);
+  if (!bent) return out;
+  out.feature_id = m.renderer->feature_id_at(x, y);
+  if (out.feature_id == 0) return out;
+  out.hit = true;
+  out.position_enu = m.renderer->deformation().unbend(*bent);
+  if (m.frame) out.position_wgs84 = m.frame->to_geo(out.position_enu);
+  if (out.feature_id < m.scene.features.size()) {
+    const SceneFeature& f = m.scene.features[out.feature_id];
+    out.feature_class = f.feature_class;
+    out.kind = f.kind;
+    out.name = f.name;
+  } else if (is_overlay_id(out.feature_id)) {
+    out.feature_class = out.feature_id == kVehicleId          ? FeatureClass::vehicle
+                        : out.feature_id == kManoeuvreId      ? FeatureClass::marker
+                        : out.feature_id == kRouteTravelledId ? FeatureClass::route_travelled
+                                                              : FeatureClass::route;
+    out.kind = out.feature_id == kVehicleId     ? "vehicle"
+               : out.feature_id == kManoeuvreId ? "manoeuvre"
+                                                : "route";
+    if (m.route && out.feature_class != FeatureClass::vehicle) out.name = "route";
+  }
+  return out;
+}
+
+Status NavigationView::present() {
+  return impl_->renderer->present(impl_->device);
+}
+Image NavigationView::read_color() const {
+  return impl_->renderer->read_color();
+}
+std::vector<std::uint32_t> NavigationView::read_feature_ids() const {
+  return impl_->renderer->read_feature_ids();
+}
+Renderer& NavigationView::renderer() {
+  return *impl_->renderer;
+}
+const panorama::Deformation& NavigationView::deformation() const {
+  return impl_->deformation;
+}
+
+}  // namespace berann

@@ -1,0 +1,9 @@
+target_sources(${BERANN_MODULE_TARGET} PRIVATE
+  view/route_overlay.cpp
+  view/navigation_view.cpp
+  view/view_metrics.cpp
+  view/follow_camera.cpp
+  view/view_policy.cpp
+  view/relevance.cpp
+  view/relevance_style.cpp
+)

@@ -1,0 +1,10 @@
+# The navigation view: CPU parts (camera, policy, relevance, route overlay geometry).
+berann_add_test(berann_view_test
+  SOURCES view/route_overlay_test.cpp view/follow_camera_test.cpp view/view_policy_test.cpp view/relevance_test.cpp
+  LIBS berann_view
+  LABELS cpu)
+# The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.
+berann_add_test(berann_view_gltest
+  SOURCES view/view_gltest.cpp render/gl_fixture.cpp
+  LIBS berann_view berann_bake berann_platform
+  LABELS gl)

@@ -1,0 +1,263 @@
+// The navigation view on real scenes (EGL surfaceless): picking in deformed space finds the
+// drawn feature and its undeformed surface point, and the route, the manoeuvre and the vehicle
+// reach the screen with the metrics counting them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include <berann/panorama/preset.hpp>
+#include <berann/render/image.hpp>
+#include <berann/view/navigation_view.hpp>
+#include "../bake/bake_test_support.hpp"
+#include "bake/bake_pipeline.hpp"
+#include "bake/synth/synth_city.hpp"
+#include "render/gl_fixture.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::test {
+namespace {
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                               const glm::dvec3& c) {
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The triangles of every feature of the drawn layers, for distance checks.
+class FeatureTriangles {
+ public:
+  FeatureTriangles(const Scene& scene, const std::string& loa) {
+    for (const SceneTile& tile : scene.tiles) {
+      if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
+      const Mesh& m = tile.mesh;
+      for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+        const MeshVertex& v0 = m.vertices[m.indices[i]];
+        auto& list = by_id_[v0.feature_id];
+        for (int k = 0; k < 3; ++k)
+          list.push_back(m.origin_enu + glm::dvec3(m.vertices[m.indices[i + k]].position));
+      }
+    }
+  }
+  // Distance of p to the nearest triangle of the feature; infinity when it has none.
+  double distance(std::uint32_t id, const glm::dvec3& p) const {
+    const auto it = by_id_.find(id);
+    if (it == by_id_.end()) return INFINITY;
+    double best = INFINITY;
+    const auto& t = it->second;
+    for (std::size_t i = 0; i + 2 < t.size(); i += 3)
+      best = std::min(best, glm::length(p - closest_on_triangle(p, t[i], t[i + 1], t[i + 2])));
+    return best;
+  }
+
+ private:
+  std::unordered_map<std::uint32_t, std::vector<glm::dvec3>> by_id_;
+};
+
+class ViewGlTest : public GlTest {
+ protected:
+  std::unique_ptr<NavigationView> make_view(const std::string& presets, glm::ivec2 size) {
+    ViewOptions o;
+    o.size = size;
+    auto set = panorama::load_preset_set(source_dir() + "/routes/presets/" + presets);
+    EXPECT_TRUE(set.ok());
+    if (!set.ok()) return nullptr;
+    o.presets = *set;
+    auto view = NavigationView::create(*device_, o);
+    EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
+    return view.ok() ? std::move(view).value() : nullptr;
+  }
+  std::string bake_pack(bake::BakeInputs in, const std::string& name) {
+    in.no_labels = true;
+    in.preset_paths = bake::shipped_preset_paths(source_dir());
+    in.out_dir = fresh_temp_dir(name + "_pack");
+    auto baked = bake::bake(in);
+    EXPECT_TRUE(baked.ok()) << (baked.ok() ? "" : baked.error().message);
+    return in.out_dir;
+  }
+};
+
+// >= 10,000 pixels of Monaco at four view angles: the picked id is the G-buffer's, and the
+// undeformed position lies on that feature's surface (within 0.5 m) and bends back onto the
+// pixel it was picked at.
+TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
+  BERANN_REQUIRE_DATA(osm, "osm/monaco_2023-11-21.osm.pbf");
+  bake::BakeInputs in;
+  in.osm_path = osm;
+  const std::string pack = bake_pack(in, "view_pick_monaco");
+  auto view = make_view("view_angle_table.json", {640, 360});
+  ASSERT_TRUE(view);
+  ASSERT_TRUE(view->load_scene_pack(pack).ok());
+  const FeatureTriangles triangles(view->scene(), "G0");
+  const LocalFrame local(*view->origin());
+  const glm::dvec3 at = local.to_enu({43.7340, 7.4210, 0.0});
+  std::size_t samples = 0, id_match = 0, on_surface = 0, reprojected = 0, sky = 0;
+  double worst_m = 0.0;
+  for (const double alpha : {10.0, 35.0, 60.0, 85.0}) {
+    view->set_target({glm::dvec2(at), view->ground_height_at(glm::dvec2(at))}, 0.9, 0.0);
+    view->set_view_angle_override(Degrees(alpha));
+    auto stats = view->render_frame(0.0);
+    ASSERT_TRUE(stats.ok()) << stats.error().message;
+    const std::vector<std::uint32_t> ids = view->read_feature_ids();
+    const Camera& cam = stats->camera;
+    for (int y = 2; y < 360; y += 7) {
+      for (int x = 3; x < 640; x += 11) {
+        const PickResult pick = view->pick(x, y);
+        const std::uint32_t drawn = ids[std::size_t(y) * 640 + x];
+        if (!pick.hit) {
+          sky += drawn == 0;
+          continue;
+        }
+        ++samples;
+        id_match += pick.feature_id == drawn;
+        const double d = triangles.distance(pick.feature_id, pick.position_enu);
+        on_surface += d <= 0.5;
+        if (std::isfinite(d)) worst_m = std::max(worst_m, d);
+        const auto px = cam.project(view->deformation().point(pick.position_enu));
+        reprojected +=
+            px && std::fabs(px->x - (x + 0.5)) < 1.0 && std::fabs(px->y - (y + 0.5)) < 1.0;
+        EXPECT_TRUE(pick.position_wgs84.has_value());
+      }
+    }
+  }
+  std::printf(
+      "[ pick ] %zu samples (+%zu sky): id %zu, on the surface (<= 0.5 m) %zu, worst "
+      "%.3f m, reprojected %zu\n",
+      samples, sky, id_match, on_surface, worst_m, reprojected);
+  ASSERT_GE(samples, 10000u);
+  EXPECT_GE(double(id_match) / samples, 0.999);
+  EXPECT_GE(double(on_surface) / samples, 0.999);
+  EXPECT_GE(double(reprojected) / samples, 0.999);
+  // Outside the viewport: no hit, never a crash.
+  EXPECT_FALSE(view->pick(-1, 5).hit);
+  EXPECT_FALSE(view->pick(640, 5).hit);
+  EXPECT_FALSE(view->pick(5, 100000).hit);
+}
+
+// The default city with its route: a pose on the route shows the ribbon ahead, the vehicle and
+// the manoeuvre; the panorama shows more of the route than plain perspective at the same camera.
+TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
+  auto files = bake::write_synth_city(fresh_temp_dir("view_default_src"));
+  ASSERT_TRUE(files.ok());
+  bake::BakeInputs in;
+  in.osm_path = files->osm_path;
+  in.dem_path = files->dem_path;
+  in.route_path = files->route_path;
+  in.corridor_m = 2000.0;
+  const std::string pack = bake_pack(in, "view_default");
+  auto route = load_route(files->route_path);
+  ASSERT_TRUE(route.ok());
+  std::size_t route_px[2] = {0, 0};
+  const std::string png_dir = fresh_temp_dir("view_route");
+  for (const BendMode mode : {BendMode::lut, BendMode::off}) {
+    ViewOptions o;
+    o.size = {640, 360};
+    o.mode = mode;
+    o.presets = *panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
+    auto created = NavigationView::create(*device_, o);
+    ASSERT_TRUE(created.ok());
+    NavigationView& view = **created;
+    ASSERT_TRUE(view.load_scene_pack(pack).ok());
+    ASSERT_TRUE(view.set_route(*route).ok());
+    const RoutePolyline& line = *view.route();
+    const double s = 0.25 * line.length_m();
+    std::size_t seg = 0;
+    while (seg + 2 < line.s_m.size() && line.s_m[seg + 1] < s) ++seg;
+    const glm::dvec2 dir = glm::normalize(line.pos_enu[seg + 1] - line.pos_enu[seg]);
+    PoseEstimate pose;
+    pose.status = PoseStatus::tracking;
+    pose.pos_enu = glm::mix(line.pos_enu[seg], line.pos_enu[seg + 1],
+                            (s - line.s_m[seg]) / (line.s_m[seg + 1] - line.s_m[seg]));
+    pose.yaw_enu_rad = std::atan2(dir.y, dir.x);
+    pose.speed_mps = 12.0;
+    pose.route.matched = true;
+    pose.route.s_m = s;
+    pose.route.pos_enu = pose.pos_enu;
+    view.set_pose(pose);
+    view.set_view_angle_override(Degrees(25.0));
+    auto stats = view.render_frame(0.0);
+    ASSERT_TRUE(stats.ok()) << stats.error().message;
+    std::size_t vehicle = 0, travelled = 0;
+    for (std::uint32_t id : view.read_feature_ids()) {
+      vehicle += id == kVehicleId;
+      travelled += id == kRouteTravelledId;
+    }
+    const int k = mode == BendMode::off ? 1 : 0;
+    route_px[k] = stats->metrics.route_visible_px;
+    EXPECT_GT(vehicle, 30u) << "vehicle marker, mode " << k;
+    EXPECT_GT(stats->metrics.route_visible_px, 500u) << "mode " << k;
+    EXPECT_GT(stats->metrics.sky_share, -1e-9);
+    const std::string png = png_dir + (k ? "/plain.png" : "/panorama.png");
+    EXPECT_TRUE(write_png(png, view.read_color()).ok());
+    std::printf(
+        "[ route ] mode %s: route ahead %zu px, travelled %zu px, vehicle %zu px, sky "
+        "%.3f -> %s\n",
+        k ? "plain" : "lut", stats->metrics.route_visible_px, travelled, vehicle,
+        stats->metrics.sky_share, png.c_str());
+    // Picking the vehicle names it.
+    const auto vehicle_px = stats->camera.project(
+        view.deformation().point({pose.pos_enu, view.ground_height_at(pose.pos_enu)}));
+    ASSERT_TRUE(vehicle_px.has_value());
+    const PickResult picked = view.pick(int(vehicle_px->x), int(vehicle_px->y));
+    EXPECT_EQ(picked.feature_id, kVehicleId);
+    EXPECT_EQ(picked.kind, "vehicle");
+  }
+  EXPECT_GT(route_px[0], route_px[1]) << "the panorama shows more of the route ahead";
+}
+
+TEST_F(ViewGlTest, BadRoutesAreClearErrors) {
+  auto files = bake::write_synth_city(fresh_temp_dir("view_bad_src"));
+  ASSERT_TRUE(files.ok());
+  bake::BakeInputs in;
+  in.osm_path = files->osm_path;
+  in.route_path = files->route_path;
+  const std::string pack = bake_pack(in, "view_bad");
+  auto view = make_view("degressive.json", {160, 90});
+  ASSERT_TRUE(view);
+  Route elsewhere;
+  elsewhere.name = "elsewhere";
+  elsewhere.points = {{48.85, 2.35, 0.0}, {48.86, 2.36, 0.0}};
+  // Before a scene with an origin is loaded.
+  view->load_procedural_city(1);
+  EXPECT_EQ(view->set_route(elsewhere).error().message,
+            "set_route: the scene has no geographic origin (load a scene pack first)");
+  ASSERT_TRUE(view->load_scene_pack(pack).ok());
+  EXPECT_EQ(view->set_route(elsewhere).error().message,
+            "set_route: route \"elsewhere\" does not pass through the scene (2 points, none "
+            "inside its bounds)");
+  Route one;
+  one.name = "one";
+  one.points = {{43.7, 7.4, 0.0}};
+  EXPECT_EQ(view->set_route(one).error().message,
+            "set_route: route \"one\" has fewer than 2 distinct points");
+  EXPECT_EQ(view->route(), nullptr);
+  // A frame without a route, a pose or a fix still renders.
+  PoseEstimate no_fix;
+  view->set_pose(no_fix);
+  EXPECT_TRUE(view->render_frame(0.0).ok());
+  EXPECT_FALSE(view->pick(-5, -5).hit);
+}
+
+}  // namespace
+}  // namespace berann::test
