@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/feature_styles.hpp"
 #include "render/gbuffer.hpp"
 #include "render/gl_layout.hpp"
 
@@ -19,6 +20,9 @@ Status GeometryPass::create(const Palette& palette) {
   u_mesh_offset_ = program_.uniform("u_mesh_offset");
   u_light_dir_ = program_.uniform("u_light_dir");
   u_class_colors_ = program_.uniform("u_class_colors");
+  u_feature_count_ = program_.uniform("u_feature_count");
+  u_camera_z_ = program_.uniform("u_camera_z");
+  u_fade_color_ = program_.uniform("u_fade_color");
   const GLuint block = glGetUniformBlockIndex(g, "BendBlock");
   if (block == GL_INVALID_INDEX) return Error{"geometry program has no BendBlock"};
   GLint block_size = 0;
@@ -29,6 +33,8 @@ Status GeometryPass::create(const Palette& palette) {
   glUniformBlockBinding(g, block, 0);
   glUseProgram(g);
   glUniform1i(program_.uniform("u_bend_lut"), 0);
+  glUniform1i(program_.uniform("u_feature_style"), 2);
+  glUniform1i(program_.uniform("u_feature_base"), 3);
   const glm::vec3 light = glm::normalize(glm::vec3(0.45f, -0.35f, 0.82f));
   glUniform3fv(u_light_dir_, 1, glm::value_ptr(light));
   set_palette(palette);
@@ -40,6 +46,7 @@ void GeometryPass::set_palette(const Palette& palette) {
   glUseProgram(program_.id());
   glUniform4fv(u_class_colors_, static_cast<GLsizei>(palette.class_rgba.size()),
                glm::value_ptr(palette.class_rgba[0]));
+  glUniform3fv(u_fade_color_, 1, glm::value_ptr(palette.fade));
   clear_color_ = palette.sky_horizon;
 }
 
@@ -52,6 +59,7 @@ void GeometryPass::draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) con
 
 GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<GpuMesh>& meshes,
                                      const DrawList& list, const std::vector<GpuMesh>& overlays,
+                                     const FeatureStyleTextures& styles,
                                      const glm::dmat4& view_projection,
                                      const glm::dvec3& camera_enu) const {
   GeometryPassStats stats;
@@ -71,6 +79,9 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   glUseProgram(program_.id());
   const glm::mat4 vpf(view_projection);
   glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vpf));
+  glUniform1ui(u_feature_count_, styles.count());
+  glUniform1f(u_camera_z_, static_cast<float>(camera_enu.z));
+  styles.bind(GL_TEXTURE2, GL_TEXTURE3);
   for (const DrawItem& item : list.items()) {
     const GpuMesh& g = meshes[item.mesh];
     draw_mesh(g, camera_enu);

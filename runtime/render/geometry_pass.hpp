@@ -18,6 +18,7 @@
 namespace berann {
 
 class GBuffer;
+class FeatureStyleTextures;
 
 struct GeometryPassStats {
   std::size_t meshes_drawn = 0;
@@ -31,12 +32,14 @@ class GeometryPass {
   // Clears the G-buffer to the sky (id 0, depth 1) and draws. The bend resources must be bound.
   GeometryPassStats draw(const GBuffer& target, const std::vector<GpuMesh>& meshes,
                          const DrawList& list, const std::vector<GpuMesh>& overlays,
-                         const glm::dmat4& view_projection, const glm::dvec3& camera_enu) const;
+                         const FeatureStyleTextures& styles, const glm::dmat4& view_projection,
+                         const glm::dvec3& camera_enu) const;
 
  private:
   void draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) const;
   GlProgram program_;
   GLint u_view_projection_ = -1, u_mesh_offset_ = -1, u_light_dir_ = -1, u_class_colors_ = -1;
+  GLint u_feature_count_ = -1, u_camera_z_ = -1, u_fade_color_ = -1;
   glm::vec3 clear_color_{0.0f};
 };
 

@@ -19,6 +19,7 @@ inline constexpr int kAttrFeatureClass = 3;
 inline constexpr int kOutColor = 0;
 inline constexpr int kOutFeatureId = 1;
 inline constexpr int kClassColors = 16;
+inline constexpr int kFeatureStyleWidth = 2048;  // texels per row of the feature-id textures
 
 struct alignas(16) BendUniforms {
   glm::vec4 zone{0.0f};    // s, e, curve length, mode

@@ -12,6 +12,7 @@
 #include "render/bend_resources.hpp"
 #include "render/composite_pass.hpp"
 #include "render/depth_reader.hpp"
+#include "render/feature_styles.hpp"
 #include "render/gbuffer.hpp"
 #include "render/geometry_pass.hpp"
 #include "render/gl_program.hpp"
@@ -35,6 +36,7 @@ struct Renderer::Impl {
   GeometryPass geometry;
   CompositePass composite;
   DepthReader depth_reader;
+  FeatureStyleTextures feature_styles;
   Camera last_camera;
   std::vector<GpuMesh> meshes;
   std::vector<Aabb> mesh_bounds;  // parallel to meshes, for the draw list
@@ -67,6 +69,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
   if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();
   impl->bend.create(options.lut_resolution);
+  impl->feature_styles.create();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return Error{"Renderer::create: " + gl_error_name(e)};
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
@@ -98,6 +101,14 @@ std::size_t Renderer::add_overlay() {
 void Renderer::set_overlay(std::size_t slot, const Mesh& mesh) {
   BERANN_CHECK(slot < impl_->overlays.size(), "Renderer::set_overlay: no such slot");
   update_gpu_mesh(impl_->overlays[slot], mesh);
+}
+
+void Renderer::set_feature_bases(std::span<const float> base_z_m) {
+  impl_->feature_styles.set_bases(base_z_m);
+}
+
+void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {
+  impl_->feature_styles.set_styles(styles);
 }
 
 std::size_t Renderer::mesh_count() const {
@@ -136,8 +147,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
 
   m.draw_list.build(m.mesh_bounds, m.deformation, camera, frame.cull);
   stats.meshes_culled = m.draw_list.culled();
-  const GeometryPassStats g =
-      m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays, camera.view_projection(), cam);
+  const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,
+                                              m.feature_styles, camera.view_projection(), cam);
   stats.meshes_drawn = g.meshes_drawn;
   stats.triangles_drawn = g.triangles_drawn;
   if (m.options.composite) m.composite.draw(m.gbuffer);

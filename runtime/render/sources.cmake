@@ -9,5 +9,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   render/geometry_pass.cpp
   render/composite_pass.cpp
   render/depth_reader.cpp
+  render/feature_styles.cpp
   render/renderer.cpp
 )

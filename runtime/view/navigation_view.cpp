@@ -46,6 +46,30 @@ struct NavigationView::Impl {
   double target_speed_mps = 0.0;
   panorama::Deformation deformation{panorama::BendFrame{}};
   ViewMetricsCounter metrics;
+  std::optional<RelevanceModel> relevance;
+  std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
+
+  // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
+  // the GPU lowers buildings towards, and the relevance model over its feature table.
+  void prepare_scene(const std::vector<const Mesh*>& meshes) {
+    const std::size_t n = scene.features.size();
+    std::vector<float> base(n, INFINITY);
+    for (const Mesh* mesh : meshes)
+      for (const MeshVertex& v : mesh->vertices)
+        if (v.feature_id < n)
+          base[v.feature_id] =
+              std::min(base[v.feature_id], float(mesh->origin_enu.z + double(v.position.z)));
+    for (float& b : base)
+      if (!std::isfinite(b)) b = float(ground_z_m);
+    relevance.reset();
+    styles.assign(n, FeatureStyle{});
+    if (options.relevance && n > 0) {
+      relevance.emplace(scene, *options.relevance);
+      renderer->set_feature_bases(base);
+    } else {
+      renderer->set_feature_bases({});
+    }
+  }
 
   Impl(GpuDevice& d, const ViewOptions& o)
       : device(d), options(o), follow(o.camera), policy(o.policy) {}
@@ -88,18 +112,19 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   for (const std::string& e : r.errors) BERANN_LOG_WARN("%s", e.c_str());
   Impl& m = *impl_;
   m.renderer->clear_meshes();
+  m.scene = std::move(pack).value();
   std::vector<const Mesh*> drawn;
-  for (SceneTile& tile : pack->tiles) {
+  for (SceneTile& tile : m.scene.tiles) {
     if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
     m.renderer->upload(tile.mesh);
     drawn.push_back(&tile.mesh);
   }
   m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
-  m.ground_z_m = std::clamp(pack->bounds_enu.min.z, -500.0, 500.0);
-  m.frame.emplace(pack->origin);
-  m.scene = std::move(pack).value();
+  m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -500.0, 500.0);
+  m.frame.emplace(m.scene.origin);
   m.route.reset();
   m.metrics.reset(m.scene);
+  m.prepare_scene(drawn);
   return ok_status();
 }
 
@@ -123,6 +148,9 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   m.frame.reset();
   m.route.reset();
   m.metrics.reset(m.scene);
+  std::vector<const Mesh*> meshes;
+  for (const Mesh& tile : city.tiles) meshes.push_back(&tile);
+  m.prepare_scene(meshes);
 }
 
 const Scene& NavigationView::scene() const {
@@ -170,11 +198,22 @@ Status NavigationView::set_route(const Route& route) {
     return Error{"set_route: route \"" + route.name + "\" does not pass through the scene (" +
                  std::to_string(line.pos_enu.size()) + " points, none inside its bounds)"};
   m.route = std::move(line);
+  if (m.relevance) m.relevance->set_route(*m.route);
   return ok_status();
 }
 
 void NavigationView::clear_route() {
   impl_->route.reset();
+  if (impl_->relevance) impl_->relevance->clear_route();
+}
+
+void NavigationView::set_regions_of_interest(std::vector<RegionOfInterest> regions) {
+  if (impl_->relevance) impl_->relevance->set_regions_of_interest(std::move(regions));
+}
+
+const std::vector<FeatureAppearance>& NavigationView::relevance() const {
+  static const std::vector<FeatureAppearance> kNone;
+  return impl_->relevance ? impl_->relevance->appearance() : kNone;
 }
 const RoutePolyline* NavigationView::route() const {
   return impl_->route ? &*impl_->route : nullptr;
@@ -261,6 +300,16 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
     overlay.vehicle_yaw_enu_rad = m.pose.display_yaw_enu_rad();
   }
   stats.route_progress_m = overlay.progress_s_m;
+  if (m.relevance) {
+    const auto tr = Clock::now();
+    const std::vector<FeatureAppearance>& app =
+        m.relevance->evaluate(camera, m.deformation, overlay.progress_s_m);
+    for (std::size_t i = 0; i < app.size() && i < m.styles.size(); ++i)
+      m.styles[i] = FeatureStyle{app[i].height_scale, app[i].fade};
+    m.renderer->set_feature_styles(m.styles);
+    stats.occluders = m.relevance->last_frame().occluders;
+    stats.relevance_ms = ms_since(tr);
+  }
   overlay.ground_height = [&m](const glm::dvec2& p) {
     return m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
   };

@@ -28,7 +28,8 @@ struct Box {
 class UniformGrid {
  public:
   // Covers the union of the finite boxes with cells of cell_m, grown so that there are at
-  // most max_cells. Boxes that are not finite are left out.
+  // most max_cells. Boxes that are not finite are left out; a union too large for a double
+  // gives an empty grid (callers keep their coordinates within 10,000 km).
   void build(std::span<const Box> items, double cell_m, std::size_t max_cells = 1u << 20) {
     start_.clear();
     ids_.clear();
@@ -39,8 +40,8 @@ class UniformGrid {
       extent.lo = glm::min(extent.lo, b.lo);
       extent.hi = glm::max(extent.hi, b.hi);
     }
-    if (!(extent.lo.x <= extent.hi.x)) return;  // nothing finite
     const glm::dvec2 size = extent.hi - extent.lo;
+    if (!(size.x >= 0.0 && size.y >= 0.0 && size.x + size.y < HUGE_VAL)) return;  // nothing
     double cell = std::max(cell_m, 1e-3);
     while ((size.x / cell + 1.0) * (size.y / cell + 1.0) > static_cast<double>(max_cells))
       cell *= 2.0;

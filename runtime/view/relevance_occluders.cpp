@@ -49,7 +49,8 @@ double BendProfile::max_lean(double d0, double d1) const {
   if (!(x1 < static_cast<double>(table_.size()))) return 1.0;
   double lean = 0.0;
   const auto k1 = static_cast<std::size_t>(x1);
-  for (auto k = static_cast<std::size_t>(std::max(d0 - start_, 0.0) / kStepM); k <= k1; ++k)
+  for (auto k = static_cast<std::size_t>(std::clamp(d0 - start_, 0.0, d1 - start_) / kStepM);
+       k <= k1; ++k)
     lean = std::max(lean, std::abs(table_[k].normal.x));
   return lean;
 }
@@ -66,9 +67,8 @@ void OccluderSearch::build(const FeatureTable& features, const RelevanceParams::
   grid_.build(boxes, kCellM);
   stamp_.assign(features.size(), 0u);
   stamp_now_ = 0;
-  profile_.reserve(static_cast<std::size_t>((params.max_range_m + 2.0 * kLeanCapM) /
-                                            BendProfile::kStepM) +
-                   4);
+  profile_.reserve(
+      static_cast<std::size_t>((params.max_range_m + 2.0 * kLeanCapM) / BendProfile::kStepM) + 4);
   lines_.reserve(static_cast<std::size_t>(params.samples));
 }
 

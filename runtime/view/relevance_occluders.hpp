@@ -51,8 +51,8 @@ class BendProfile {
   glm::dvec2 at(double d, double h) const {
     if (!enabled_ || !(d >= start_)) return {d, h};
     const double x = (d - start_) / kStepM;
+    if (!(x + 1.0 < static_cast<double>(table_.size()))) return bend_->bend_plane(d, h);
     const auto k = static_cast<std::size_t>(x);
-    if (k + 1 >= table_.size()) return bend_->bend_plane(d, h);
     const double f = x - static_cast<double>(k);
     const Sample& a = table_[k];
     const Sample& b = table_[k + 1];

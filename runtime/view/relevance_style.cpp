@@ -38,9 +38,9 @@ void check_members(const JsonValue& v, std::initializer_list<std::string_view> k
   if (!v.is_object()) return;  // the reads report the kind
   for (const JsonMember& m : v.members()) {
     if (std::find(known.begin(), known.end(), m.key) != known.end()) continue;
-    std::string text = "unknown member (expected one of ";
-    for (const std::string_view k : known) text.append(k == *known.begin() ? "" : ", ").append(k);
-    m.value.fail(text + ")");
+    std::string text;
+    for (const std::string_view k : known) text.append(text.empty() ? "" : ", ").append(k);
+    m.value.fail("unknown member (expected one of " + text + ")");
     return;
   }
 }

@@ -5,5 +5,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/follow_camera.cpp
   view/view_policy.cpp
   view/relevance.cpp
+  view/relevance_occluders.cpp
   view/relevance_style.cpp
 )

@@ -54,6 +54,7 @@ TEST_F(ShaderGlTest, AttributeLocationsAndBendBlockMatchTheCpu) {
   EXPECT_EQ(glsl_define("BERANN_OUT_COLOR"), gl_layout::kOutColor);
   EXPECT_EQ(glsl_define("BERANN_OUT_FEATURE_ID"), gl_layout::kOutFeatureId);
   EXPECT_EQ(glsl_define("BERANN_CLASS_COLORS"), gl_layout::kClassColors);
+  EXPECT_EQ(glsl_define("BERANN_FEATURE_STYLE_WIDTH"), gl_layout::kFeatureStyleWidth);
   {
     const std::string bend(embedded_shader("bend.glsl"));
     std::smatch m;

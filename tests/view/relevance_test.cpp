@@ -138,8 +138,26 @@ TEST(RelevanceStyleFile, ShippedFileLoads) {
   EXPECT_FALSE(style.rules_for(FeatureClass::building).empty());
   for (const RelevanceRule& r : style.rules_for(FeatureClass::landmark))
     EXPECT_NE(r.property, RelevanceRule::Property::height_scale) << "landmarks are never lowered";
-  EXPECT_EQ(style.params.occlusion.samples, 21);
-  EXPECT_DOUBLE_EQ(style.params.corridor.zero_m, 70.0);
+  // The header's defaults are the shipped values.
+  const RelevanceParams d, &p = style.params;
+  EXPECT_EQ(p.view.weight, d.view.weight);
+  EXPECT_EQ(p.view.near_m, d.view.near_m);
+  EXPECT_EQ(p.view.far_m, d.view.far_m);
+  EXPECT_EQ(p.view.distance_weight_at_0_deg, d.view.distance_weight_at_0_deg);
+  EXPECT_EQ(p.view.distance_weight_at_90_deg, d.view.distance_weight_at_90_deg);
+  EXPECT_EQ(p.corridor.full_m, d.corridor.full_m);
+  EXPECT_EQ(p.corridor.zero_m, d.corridor.zero_m);
+  EXPECT_EQ(p.corridor.behind_m, d.corridor.behind_m);
+  EXPECT_EQ(p.corridor.ahead_m, d.corridor.ahead_m);
+  EXPECT_EQ(p.regions.falloff_m, d.regions.falloff_m);
+  EXPECT_EQ(p.regions.destination_radius_m, d.regions.destination_radius_m);
+  EXPECT_EQ(p.regions.poi_radius_m, d.regions.poi_radius_m);
+  EXPECT_EQ(p.regions.poi_weight, d.regions.poi_weight);
+  EXPECT_EQ(p.occlusion.ahead_m, d.occlusion.ahead_m);
+  EXPECT_EQ(p.occlusion.samples, d.occlusion.samples);
+  EXPECT_EQ(p.occlusion.lateral_margin_m, d.occlusion.lateral_margin_m);
+  EXPECT_EQ(p.occlusion.cover_m, d.occlusion.cover_m);
+  EXPECT_EQ(p.occlusion.max_range_m, d.occlusion.max_range_m);
   const RegionOfInterest dest = destination_region(style.params, {5.0, 6.0});
   EXPECT_EQ(dest.center_enu, glm::dvec2(5.0, 6.0));
   EXPECT_DOUBLE_EQ(dest.radius_m, 60.0);
@@ -396,7 +414,8 @@ TEST(RelevanceModel, OnePointRouteIsAPointWithOneSightLine) {
   EXPECT_EQ(model.last_frame().sight_lines, 1);
   EXPECT_FLOAT_EQ(out[1].relevance, 1.0f);  // 10 m from the point
   EXPECT_FLOAT_EQ(out[2].occluder, 1.0f);   // hides it
-  // Far along a one-point route is still the point (the window holds s = 0 or not).
+  // Past its end the point leaves the corridor window [s - 40, s + 4000], but it is still the
+  // one sample ahead.
   const auto& later = model.evaluate(view.camera, view.bend, 1000.0);
   EXPECT_LT(later[1].relevance, 1.0f);
   EXPECT_EQ(model.last_frame().sight_lines, 1);
@@ -442,6 +461,15 @@ TEST(RelevanceModel, CorridorFollowsProgressAndMatchesABruteForceScan) {
       EXPECT_NEAR(out[j].relevance, want, 1e-5) << "feature " << j << " at s " << s;
     }
   }
+  // Without s_m (or with one that does not fit the points) the distances are recomputed.
+  RoutePolyline no_s = route;
+  no_s.s_m.pop_back();
+  RelevanceModel recomputed(scene, *style);
+  recomputed.set_route(no_s);
+  const auto& without_s = recomputed.evaluate(view.camera, view.bend, 300.0);
+  const auto& with_s = model.evaluate(view.camera, view.bend, 300.0);
+  for (std::size_t j = 0; j < with_s.size(); ++j)
+    EXPECT_FLOAT_EQ(without_s[j].relevance, with_s[j].relevance) << "feature " << j;
 }
 
 // The occluder term by its definition (relevance.hpp), with the exact bend and every feature
@@ -556,14 +584,18 @@ TEST(RelevanceModel, DegenerateScenesAndInputsStayFinite) {
   SceneFeature odd = building({0.0, -40.0}, kNaN, kNaN);
   SceneFeature negative = building({5.0, -30.0}, -10.0, -100.0);
   SceneFeature huge = building({0.0, -80.0}, 1e9, 1e30);
+  SceneFeature far = building({1e300, -1e300}, 50.0);
   SceneFeature point = building({0.0, 0.0}, 0.0, 0.0);  // zero area, on the route
   point.feature_class = FeatureClass::street;
   SceneFeature bad_class = building({0.0, 10.0}, 10.0);
   bad_class.feature_class = static_cast<FeatureClass>(200);
-  const Scene scene = scene_of({nan_centroid, odd, negative, huge, point, bad_class,
+  const Scene scene = scene_of({nan_centroid, odd, negative, huge, far, point, bad_class,
                                 building({0.0, -150.0}, 100.0)});  // under the eye
   RelevanceModel model(scene, shipped_style());
-  model.set_route(north_route());
+  RoutePolyline route = north_route();
+  route.pos_enu.insert(route.pos_enu.begin() + 50, {{1e300, 0.0}, {-1e300, 1e300}});
+  route.s_m.insert(route.s_m.begin() + 50, {1e300, -1e300});  // dropped, s_m recomputed
+  model.set_route(route);
   model.set_regions_of_interest({{{0.0, 0.0}, 0.0, 1.0}});
   const double nan = kNaN, inf = std::numeric_limits<double>::infinity();
   const glm::dvec3 eyes[] = {

@@ -149,6 +149,21 @@ TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
   EXPECT_GE(double(id_match) / samples, 0.999);
   EXPECT_GE(double(on_surface) / samples, 0.999);
   EXPECT_GE(double(reprojected) / samples, 0.999);
+  // A sensible start: among the buildings, not the middle of the bounds (out at sea here).
+  const glm::dvec3 start = view->suggested_start_enu();
+  double nearest = INFINITY;
+  for (const SceneFeature& f : view->scene().features)
+    if (f.feature_class == FeatureClass::building)
+      nearest = std::min(nearest, glm::length(glm::dvec2(f.centroid_enu) - glm::dvec2(start)));
+  EXPECT_LT(nearest, 100.0);
+  view->set_target(start, 0.0, 0.0);
+  view->set_view_angle_override(Degrees(30.0));
+  ASSERT_TRUE(view->render_frame(0.0).ok());
+  std::size_t building_px = 0;
+  for (std::uint32_t id : view->read_feature_ids())
+    building_px += id < view->scene().features.size() &&
+                   view->scene().features[id].feature_class == FeatureClass::building;
+  EXPECT_GT(building_px, 640u * 360u / 10u) << "the start shows the city";
   // Outside the viewport: no hit, never a crash.
   EXPECT_FALSE(view->pick(-1, 5).hit);
   EXPECT_FALSE(view->pick(640, 5).hit);
@@ -168,12 +183,16 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
   const std::string pack = bake_pack(in, "view_default");
   auto route = load_route(files->route_path);
   ASSERT_TRUE(route.ok());
-  std::size_t route_px[2] = {0, 0};
+  std::size_t route_px[3] = {0, 0, 0};  // panorama, plain perspective, panorama + relevance
   const std::string png_dir = fresh_temp_dir("view_route");
-  for (const BendMode mode : {BendMode::lut, BendMode::off}) {
+  auto style = load_relevance_style(source_dir() + "/routes/styles/relevance.json");
+  ASSERT_TRUE(style.ok()) << style.error().message;
+  for (const int k : {0, 1, 2}) {
+    const BendMode mode = k == 1 ? BendMode::off : BendMode::lut;
     ViewOptions o;
     o.size = {640, 360};
     o.mode = mode;
+    if (k == 2) o.relevance = *style;
     o.presets = *panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
     auto created = NavigationView::create(*device_, o);
     ASSERT_TRUE(created.ok());
@@ -203,18 +222,18 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
       vehicle += id == kVehicleId;
       travelled += id == kRouteTravelledId;
     }
-    const int k = mode == BendMode::off ? 1 : 0;
     route_px[k] = stats->metrics.route_visible_px;
     EXPECT_GT(vehicle, 30u) << "vehicle marker, mode " << k;
     EXPECT_GT(stats->metrics.route_visible_px, 500u) << "mode " << k;
     EXPECT_GT(stats->metrics.sky_share, -1e-9);
-    const std::string png = png_dir + (k ? "/plain.png" : "/panorama.png");
+    const char* names[] = {"/panorama.png", "/plain.png", "/relevance.png"};
+    const std::string png = png_dir + names[k];
     EXPECT_TRUE(write_png(png, view.read_color()).ok());
     std::printf(
-        "[ route ] mode %s: route ahead %zu px, travelled %zu px, vehicle %zu px, sky "
-        "%.3f -> %s\n",
-        k ? "plain" : "lut", stats->metrics.route_visible_px, travelled, vehicle,
-        stats->metrics.sky_share, png.c_str());
+        "[ route ] %s: route ahead %zu px, travelled %zu px, vehicle %zu px, sky %.3f, "
+        "occluders %zu, relevance %.2f ms -> %s\n",
+        names[k] + 1, stats->metrics.route_visible_px, travelled, vehicle, stats->metrics.sky_share,
+        stats->occluders, stats->relevance_ms, png.c_str());
     // Picking the vehicle names it.
     const auto vehicle_px = stats->camera.project(
         view.deformation().point({pose.pos_enu, view.ground_height_at(pose.pos_enu)}));
@@ -224,6 +243,7 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
     EXPECT_EQ(picked.kind, "vehicle");
   }
   EXPECT_GT(route_px[0], route_px[1]) << "the panorama shows more of the route ahead";
+  EXPECT_GE(route_px[2], route_px[0]) << "relevance never hides more of the route";
 }
 
 TEST_F(ViewGlTest, BadRoutesAreClearErrors) {

@@ -17,6 +17,7 @@ struct Palette {
   glm::vec3 sky_top{0.55f, 0.70f, 0.90f};
   glm::vec3 sky_horizon{0.88f, 0.92f, 0.96f};  // also the clear colour
   float edge_strength = 0.35f;
+  glm::vec3 fade{0.95f, 0.94f, 0.91f};  // what faded features (occluders of the route) tend to
 
   // The day palette: class colours from BERANN_FEATURE_CLASSES.
   static Palette day() {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -19,6 +20,7 @@
 #include <berann/panorama/preset.hpp>
 #include <berann/render/bend_mode.hpp>
 #include <berann/render/camera.hpp>
+#include <berann/render/feature_style.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/render/image.hpp>
 #include <berann/scene/mesh.hpp>
@@ -67,6 +69,10 @@ class Renderer {
   // scene on its surface with a depth offset. Returns the slot.
   std::size_t add_overlay();
   void set_overlay(std::size_t slot, const Mesh& mesh);
+  // Per-feature styles (relevance): the base z of features 0..n-1 once per scene (n = 0: no
+  // styling), then their styles whenever they change; uploaded per id, meshes untouched.
+  void set_feature_bases(std::span<const float> base_z_m);
+  void set_feature_styles(std::span<const FeatureStyle> styles);
   std::size_t mesh_count() const;
   std::size_t vertex_count() const;
   void set_lut_resolution(int texels);

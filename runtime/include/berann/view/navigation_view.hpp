@@ -40,6 +40,7 @@
 #include <berann/scene/feature_class.hpp>
 #include <berann/scene/scene_pack.hpp>
 #include <berann/view/follow_camera.hpp>
+#include <berann/view/relevance.hpp>
 #include <berann/view/route_overlay.hpp>
 #include <berann/view/view_policy.hpp>
 
@@ -55,6 +56,8 @@ struct ViewOptions {
   ViewAnglePolicyConfig policy;   // the view-angle policy (routes/presets/view_policy.json)
   FollowParams camera;
   RouteOverlayStyle route_style;
+  // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
+  std::optional<RelevanceStyle> relevance;
 };
 
 // What the panorama gains, per frame, read from the final G-buffer.
@@ -66,9 +69,11 @@ struct ViewMetrics {
 };
 
 struct ViewFrameStats {
-  FrameStats render;         // the renderer's passes
-  double view_cpu_ms = 0.0;  // camera, policy, overlay, draw list: the view's own CPU work
-  Degrees view_angle{0.0};   // alpha used for this frame
+  FrameStats render;          // the renderer's passes
+  double view_cpu_ms = 0.0;   // camera, policy, relevance, overlay: the view's own CPU work
+  double relevance_ms = 0.0;  // of which relevance
+  std::size_t occluders = 0;  // features with an occluder weight > 0
+  Degrees view_angle{0.0};    // alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
   Camera camera;
   std::string pose_status;  // "no_fix", "tracking", ... "+matched"
@@ -114,6 +119,10 @@ class NavigationView {
   Status set_route(const Route& route);
   void clear_route();
   const RoutePolyline* route() const;
+  // Regions of interest (destination, POIs) that raise the relevance of what lies in them.
+  void set_regions_of_interest(std::vector<RegionOfInterest> regions);
+  // The relevance values of the last frame, by feature id (empty without a style).
+  const std::vector<FeatureAppearance>& relevance() const;
 
   // The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
   void set_pose(const PoseEstimate& pose);

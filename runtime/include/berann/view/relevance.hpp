@@ -26,23 +26,25 @@
 // so r = 1 along the route and inside full-weight regions, at most `weight` elsewhere, falling
 // with distance (less so at steep views).
 //
-// Occluder o_j in [0, 1]: buildings standing between the eye and the route just ahead. Route
-// samples every ahead_m / (samples - 1) metres over [s, s + ahead_m] (those ahead of the eye and
-// within max_range_m) give sight lines from the eye to the bent sample. In the bend frame (the
-// bent sheet's horizontal position and height above R), with T_j the bent roof centre of j
-// (the centroid at height h_j through the bend) and t_j its position along the sight line's
-// ground projection (0 at the eye, 1 at the sample):
+// Occluder o_j in [0, 1]: how much j hides the route just ahead. Route samples every
+// ahead_m / (samples - 1) metres over [s, s + ahead_m] that lie ahead of the eye, within
+// max_range_m and on screen (the bent sample projected by the camera, 10% margin) give sight
+// lines from the eye to the bent sample. In the bend frame (horizontal position on the bent
+// sheet, height u above R), with T_j j's bent roof centre (its centroid at height h_j through
+// the bend) and t_j the position of T_j along the sight line's ground projection (0 at the
+// eye, 1 at the sample):
 //   o_j = max over sight lines with 0 < t_j < 1 of
-//         (1 - ramp'(gap_j / lateral_margin_m)) * clamp((T_j.u - line_u(t_j)) / cover_m, 0, 1)
-// where gap_j = max(0, lateral distance of T_j from the ground projection - rho_j),
-// ramp'(x) = clamp(x, 0, 1), and line_u(t) the sight line's height there: a building whose
-// roof rises cover_m above the line, within lateral_margin_m of it, hides the route. The
-// candidates come from a uniform grid over the occluding features (height > 0), walked along
-// each sight line's ground path; the bend enters through a per-frame table of the CPU
-// deformation's bend_plane() (every 5 m), so each candidate costs a table lookup.
-// The route corridor uses a uniform grid over the route segments, queried once per feature in
-// set_route() to list the stretches of route within reach of the feature; evaluate() checks
-// them against the window [s - behind_m, s + ahead_m] (exact where a stretch is cut by it).
+//         (1 - min(gap_j / lateral_margin_m, 1)) * clamp((T_j.u - line_u(t_j)) / cover_m, 0, 1)
+// with gap_j = max(0, distance of T_j from the ground projection - rho_j) and line_u(t) the
+// sight line's height at t: a roof cover_m above the line, within lateral_margin_m of it,
+// hides the route. Cost: the candidates come from a uniform grid over the features with a
+// height, walked along each sight line's ground path with a conservative lateral tolerance
+// (the line's angle, and how far roofs lean in the bent zone); the bend enters through a
+// per-frame table of the CPU deformation's bend_plane() every 5 m (millimetres off), so a
+// candidate costs a table lookup, not a curve evaluation.
+// The route corridor: a uniform grid over the route segments, queried once per feature in
+// set_route() to list the stretches of route within its reach; evaluate() checks those against
+// the window [s - behind_m, s + ahead_m], exactly where the window cuts a stretch.
 //
 // Appearance: each property starts neutral (height_scale 1, fade 0, emphasis 0); each rule of
 // the feature's class gives mix(low, high, w) with w the rule's trapezoid weight of its input
@@ -51,12 +53,14 @@
 // takes the "landmark" class's rules. Feature 0 ("none") is neutral with r = o = 0.
 //
 // Defined behaviour: no route, an empty route or a route far from the scene: v_route = o = 0
-// everywhere; a one-point route is a point (its corridor a disc, one sight line); route points
-// that are not finite are dropped, and s_m is recomputed from the points unless it is finite,
-// non-decreasing and as long as pos_enu. A non-finite centroid: D = infinity, no corridor,
-// region or occluder term. Non-finite or negative heights and areas count as 0, a non-finite
-// view angle as 0 (clamped to [0, 90]), a non-finite progress as 0, a non-finite eye as
-// infinitely far (v_dist = 0, no sight lines). Every output is finite and in range.
+// everywhere. A one-point route is a point (its corridor a disc, one sight line). Route points
+// that are not finite or lie beyond 10,000 km are dropped; s_m is recomputed from the points
+// unless it is finite, non-decreasing and as long as pos_enu. A centroid that is not finite or
+// lies beyond 10,000 km: no distance, corridor, region or occluder term (v_dist = 0).
+// Non-finite or negative heights and areas count as 0; a non-finite view angle as 0 (and it is
+// clamped to [0, 90]); a non-finite progress as 0; a non-finite eye as infinitely far
+// (v_dist = 0, no sight lines); a bend frame that is not finite or not unit: no sight lines.
+// Every output is finite and in range.
 #pragma once
 
 #include <algorithm>
@@ -92,8 +96,8 @@ struct RegionOfInterest {
 enum class RampShape : std::uint8_t { linear, smooth };
 
 // The paper's trapezoid weight of x for u = (u0, u1, u2, u3), u0 <= u1 <= u2 <= u3: 0 below u0,
-// rising over [u0, u1], 1 over [u1, u2], falling over [u2, u3], 0 above u3. Where two of them
-// coincide the plateau wins (x == u1 == u2 gives 1). A non-finite x gives 0.
+// rising over [u0, u1], 1 over [u1, u2], falling over [u2, u3], 0 above u3. At a corner where
+// two of them coincide the plateau wins (x == u0 == u1 gives 1). A non-finite x gives 0.
 // Inline: evaluate() calls it for every rule of every feature.
 inline double trapezoid_weight(const std::array<double, 4>& u, double x,
                                RampShape shape = RampShape::linear) {
@@ -126,30 +130,30 @@ struct RelevanceRule {
 // The "relevance" section of a style file; the defaults are the shipped values.
 struct RelevanceParams {
   struct View {
-    double weight = 0.6;  // the share of r that view metrics can give away from the route
-    double near_m = 150.0;
-    double far_m = 1500.0;  // > near_m
-    double distance_weight_at_0_deg = 1.0;
-    double distance_weight_at_90_deg = 0.4;
+    double weight = 0.6;    // the most r that view metrics give away from route and regions
+    double near_m = 150.0;  // v_dist = 1 up to here
+    double far_m = 1500.0;  // v_dist = 0 from here (> near_m)
+    double distance_weight_at_0_deg = 1.0;   // k(alpha) at a horizontal view
+    double distance_weight_at_90_deg = 0.4;  // ... looking straight down
   } view;
   struct Corridor {
-    double full_m = 20.0;  // footprint distance to the route with v_route = 1
-    double zero_m = 70.0;  // ... with v_route = 0 (>= full_m)
-    double behind_m = 40.0;
-    double ahead_m = 4000.0;
+    double full_m = 20.0;     // footprint distance to the route with v_route = 1
+    double zero_m = 70.0;     // ... with v_route = 0 (>= full_m)
+    double behind_m = 40.0;   // route behind the progress s that still counts
+    double ahead_m = 4000.0;  // route ahead of s that counts
   } corridor;
   struct Regions {
-    double falloff_m = 60.0;
-    double destination_radius_m = 60.0;
-    double poi_radius_m = 30.0;
+    double falloff_m = 60.0;             // v_roi falls from w to 0 over this beyond the circle
+    double destination_radius_m = 60.0;  // destination_region()
+    double poi_radius_m = 30.0;          // poi_region()
     double poi_weight = 0.7;
   } regions;
   struct Occlusion {
-    double ahead_m = 500.0;
-    int samples = 21;
-    double lateral_margin_m = 6.0;
-    double cover_m = 4.0;
-    double max_range_m = 1500.0;
+    double ahead_m = 500.0;         // route ahead of s whose samples get sight lines
+    int samples = 21;               // samples over [s, s + ahead_m], in [1, 64]
+    double lateral_margin_m = 6.0;  // footprint-to-sight-line distance where o falls to 0
+    double cover_m = 4.0;           // roof height above the sight line for full o
+    double max_range_m = 1500.0;    // samples farther from the eye get no sight line
   } occlusion;
 };
 
@@ -206,7 +210,7 @@ class RelevanceModel {
   // What the last evaluate() did, for benchmarks and tests.
   struct FrameStats {
     int sight_lines = 0;
-    std::size_t occluder_candidates = 0;  // features tested against a sight line
+    std::size_t occluder_candidates = 0;  // feature tests, once per feature and sight line
     std::size_t occluders = 0;            // features with o > 0
   };
   const FrameStats& last_frame() const { return stats_; }

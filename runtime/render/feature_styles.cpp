@@ -1,0 +1,86 @@
+#include "render/feature_styles.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/gl_layout.hpp"
+
+namespace berann {
+namespace {
+
+constexpr int kWidth = gl_layout::kFeatureStyleWidth;
+
+GLuint make_texture() {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+std::uint8_t unorm8(float v) {
+  if (!std::isfinite(v)) return 0;
+  return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+}
+
+}  // namespace
+
+FeatureStyleTextures::~FeatureStyleTextures() {
+  const GLuint textures[] = {style_tex_, base_tex_};
+  glDeleteTextures(2, textures);
+}
+
+void FeatureStyleTextures::create() {
+  style_tex_ = make_texture();
+  base_tex_ = make_texture();
+  allocate(0);
+}
+
+void FeatureStyleTextures::allocate(std::uint32_t count) {
+  count_ = count;
+  rows_ = std::max(1, static_cast<int>((count + kWidth - 1) / kWidth));
+  const std::size_t texels = std::size_t(rows_) * kWidth;
+  style_scratch_.assign(texels * 4, 0);
+  for (std::size_t i = 0; i < texels; ++i) style_scratch_[4 * i] = 255;  // height scale 1
+  glBindTexture(GL_TEXTURE_2D, style_tex_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kWidth, rows_, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               style_scratch_.data());
+  base_scratch_.assign(texels, 0.0f);
+  glBindTexture(GL_TEXTURE_2D, base_tex_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, kWidth, rows_, 0, GL_RED, GL_FLOAT, base_scratch_.data());
+}
+
+void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
+  allocate(static_cast<std::uint32_t>(base_z_m.size()));
+  if (base_z_m.empty()) return;
+  for (std::size_t i = 0; i < base_z_m.size(); ++i)
+    base_scratch_[i] = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
+  glBindTexture(GL_TEXTURE_2D, base_tex_);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows_, GL_RED, GL_FLOAT, base_scratch_.data());
+}
+
+void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
+  const std::size_t n = std::min<std::size_t>(styles.size(), count_);
+  if (n == 0) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    style_scratch_[4 * i] = unorm8(styles[i].height_scale);
+    style_scratch_[4 * i + 1] = unorm8(styles[i].fade);
+  }
+  const int rows = static_cast<int>((n + kWidth - 1) / kWidth);
+  glBindTexture(GL_TEXTURE_2D, style_tex_);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows, GL_RGBA, GL_UNSIGNED_BYTE,
+                  style_scratch_.data());
+}
+
+void FeatureStyleTextures::bind(GLenum style_unit, GLenum base_unit) const {
+  glActiveTexture(style_unit);
+  glBindTexture(GL_TEXTURE_2D, style_tex_);
+  glActiveTexture(base_unit);
+  glBindTexture(GL_TEXTURE_2D, base_tex_);
+  glActiveTexture(GL_TEXTURE0);
+}
+
+}  // namespace berann

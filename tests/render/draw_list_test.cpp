@@ -1,0 +1,100 @@
+// The draw list on the CPU: culled with bent bounds, near to far, empty meshes skipped,
+// storage kept between frames.
+#include <berann/render/draw_list.hpp>
+
+#include <gtest/gtest.h>
+
+#include <berann/panorama/preset.hpp>
+#include <berann/view/follow_camera.hpp>
+
+#include "support/test_data.hpp"
+
+namespace berann {
+namespace {
+
+Aabb box_at(double x, double y, double h = 20.0) {
+  return {{x - 10.0, y - 10.0, 0.0}, {x + 10.0, y + 10.0, h}};
+}
+
+struct Frame {
+  Camera camera;
+  panorama::Deformation bend{panorama::BendFrame{}};
+};
+
+// Looking north from (0, -300) at 10 degrees, with the degressive presets.
+Frame frame(bool bent) {
+  Frame f;
+  f.camera = place_follow_camera({0.0, 0.0, 0.0}, 0.0, Degrees(10.0), {1280, 720});
+  const auto bf = panorama::BendFrame::from_compass(f.camera.position_enu, 0.0, 0.0);
+  if (bent) {
+    auto set = panorama::load_preset_set(test::source_dir() + "/routes/presets/degressive.json");
+    EXPECT_TRUE(set.ok());
+    f.bend.reset(panorama::interpolate(*set, Degrees(10.0)), bf);
+  } else {
+    f.bend.reset_identity(bf);
+  }
+  return f;
+}
+
+TEST(DrawList, NearToFarAndEmptyMeshesSkipped) {
+  const Frame f = frame(true);
+  const std::vector<Aabb> bounds = {box_at(0, 450), box_at(0, 100), Aabb{{1, 1, 1}, {0, 0, 0}},
+                                    box_at(30, 250)};
+  DrawList list;
+  list.build(bounds, f.bend, f.camera, true);
+  ASSERT_EQ(list.items().size(), 3u);
+  EXPECT_EQ(list.items()[0].mesh, 1u);
+  EXPECT_EQ(list.items()[1].mesh, 3u);
+  EXPECT_EQ(list.items()[2].mesh, 0u);
+  EXPECT_EQ(list.culled(), 0u);
+  EXPECT_LT(list.items()[0].distance2_m2, list.items()[1].distance2_m2);
+}
+
+// Culling is conservative against the bent geometry itself: a culled box has no bent point
+// on screen, on a grid of boxes around the camera, bent and plain; and it does cull (the
+// boxes behind, beside and, bent, lifted above the top of the screen).
+TEST(DrawList, CullsOnlyWhatTheBentViewCannotShow) {
+  for (const bool bent : {false, true}) {
+    const Frame f = frame(bent);
+    std::vector<Aabb> bounds;
+    for (double y = -2000.0; y <= 8000.0; y += 250.0)
+      for (double x = -4000.0; x <= 4000.0; x += 250.0) bounds.push_back(box_at(x, y, 40.0));
+    DrawList list;
+    list.build(bounds, f.bend, f.camera, true);
+    std::vector<bool> drawn(bounds.size(), false);
+    for (const DrawItem& item : list.items()) drawn[item.mesh] = true;
+    std::size_t culled = 0, visible_culled = 0;
+    for (std::size_t i = 0; i < bounds.size(); ++i) {
+      if (drawn[i]) continue;
+      ++culled;
+      const Aabb& b = bounds[i];
+      for (int k = 0; k <= 8 * 8 * 4; ++k) {  // samples through the box
+        const glm::dvec3 p(b.min.x + (b.max.x - b.min.x) * ((k % 9) / 8.0),
+                           b.min.y + (b.max.y - b.min.y) * (((k / 9) % 9) / 8.0),
+                           b.min.z + (b.max.z - b.min.z) * ((k / 81) / 3.0));
+        const auto px = f.camera.project(f.bend.point(p));
+        if (px && px->x >= 0 && px->y >= 0 && px->x < 1280 && px->y < 720) {
+          ++visible_culled;
+          break;
+        }
+      }
+    }
+    EXPECT_EQ(list.culled(), culled);
+    EXPECT_EQ(visible_culled, 0u) << (bent ? "bent" : "plain");
+    EXPECT_GT(culled, bounds.size() / 3) << (bent ? "bent" : "plain");
+    EXPECT_GT(list.items().size(), 5u) << (bent ? "bent" : "plain");
+  }
+}
+
+TEST(DrawList, OutsideFrustumNeedsAllCornersBeyondOnePlane) {
+  const Frame f = frame(false);
+  const glm::dmat4 vp = f.camera.view_projection();
+  EXPECT_FALSE(outside_frustum(vp, f.camera.position_enu, box_at(0, 200)));
+  // A box straddling the left edge: corners on both sides, so drawn.
+  const Aabb straddle{{-2000.0, 400.0, 0.0}, {0.0, 420.0, 10.0}};
+  EXPECT_FALSE(outside_frustum(vp, f.camera.position_enu, straddle));
+  EXPECT_TRUE(outside_frustum(vp, f.camera.position_enu, box_at(-3000, 100)));
+}
+
+}  // namespace
+}  // namespace berann
