@@ -20,6 +20,7 @@ pack=$("$root/routes/default/bake_default_scene.sh" "$build/tools/berann-bake" "
 out="$root/out/demo"
 rm -rf "$out"
 "$build/tools/berann-nav" --scene "$pack" --drive "$default/drive" \
-  --preset routes/presets/view_angle_table.json --sweep 10:70 \
+  --preset routes/presets/view_angle_table.json --policy routes/presets/view_policy.json \
+  --style routes/styles/relevance.json \
   --frames 120 --fps 1 --png-every 10 --size 1280x720 --out "$out" "$@"
 echo "demo: frames, frames.csv and the summary are in $out"

@@ -13,3 +13,12 @@ set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_l
 set_tests_properties(tools.bench_lists_and_runs PROPERTIES LABELS "gl;bench" TIMEOUT 600)
 add_test(NAME tools.format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.format_check PROPERTIES LABELS cpu)
+# Live input end to end: a pty carries NMEA and a socketpair CAN frames (the feeder plays the
+# receiver and the bus) into berann-nav --gnss --can-fd, which must track and follow them.
+add_executable(live_drive_feeder tools/live_drive_feeder.cpp)
+target_link_libraries(live_drive_feeder PRIVATE berann_options berann_sim)
+add_test(NAME tools.nav_live_tracks_gnss_and_can
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nav_live.sh $<TARGET_FILE:berann-nav>
+                 $<TARGET_FILE:live_drive_feeder> ${BERANN_TOOL_TEST_OUT}/nav_live
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.nav_live_tracks_gnss_and_can PROPERTIES LABELS gl TIMEOUT 60)

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -19,6 +21,7 @@
 #include <berann/pose/drive_replay.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
+#include "nav_live.hpp"
 #include "nav_paths.hpp"
 
 namespace {
@@ -45,9 +48,20 @@ struct NavOptions {
   std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
   std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
   std::string policy = "routes/presets/view_policy.json";
+  std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
   bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
   bool metrics = true;
+  double duration_s = 0.0;  // > 0: stop after this much wall time
+  bool frames_given = false;
+  nav::LiveOptions live;   // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
+  std::string gpio_lines;  // "day_night=N,reverse=N,view=N"
 };
+
+// SIGINT/SIGTERM end a live run after the frame in progress (the summary is still written).
+volatile std::sig_atomic_t g_stop_requested = 0;
+void request_stop(int) {
+  g_stop_requested = 1;
+}
 
 Result<glm::ivec2> parse_size(const std::string& s) {
   int w = 0, h = 0;
@@ -75,6 +89,20 @@ int run(const NavOptions& o) {
     return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n",
                         o.sweep.c_str()),
            2;
+  const bool live =
+      !o.live.gnss_device.empty() || !o.live.can_interface.empty() || o.live.can_fd >= 0;
+  if (live && !o.drive.empty())
+    return std::fprintf(stderr,
+                        "berann-nav: --drive replays a recording, --gnss/--can/--can-fd read live "
+                        "input: give one\n"),
+           2;
+  nav::LiveOptions live_options = o.live;
+  live_options.route_path = o.route;
+  if (!o.gpio_lines.empty()) {
+    auto lines = nav::parse_gpio_lines(o.gpio_lines);
+    if (!lines) return std::fprintf(stderr, "berann-nav: %s\n", lines.error().message.c_str()), 2;
+    live_options.gpio_lines = std::move(lines).value();
+  }
   auto presets = panorama::load_preset_set(o.preset);
   if (!presets) return std::fprintf(stderr, "berann-nav: %s\n", presets.error().message.c_str()), 2;
   if (auto st = make_directories(o.out); !st.ok())
@@ -97,6 +125,11 @@ int run(const NavOptions& o) {
   vo.metrics = o.metrics;
   vo.presets = std::move(presets).value();
   vo.policy = std::move(policy).value();
+  if (o.style != "none") {
+    auto style = load_relevance_style(o.style);
+    if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
+    vo.relevance = std::move(style).value();
+  }
   auto view = NavigationView::create(**device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
 
@@ -129,6 +162,15 @@ int run(const NavOptions& o) {
     if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
     path = std::move(drive).value();
   }
+  nav::LivePath* live_path = nullptr;  // the live path's pose and counts, for frames.csv
+  if (live) {
+    auto input = nav::live_path(live_options, (*view)->origin());
+    if (!input) return std::fprintf(stderr, "berann-nav: %s\n", input.error().message.c_str()), 2;
+    live_path = input->get();
+    path = std::move(input).value();
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
   std::optional<Route> route = path->route();
   if (!o.route.empty()) {
     auto r = load_route(o.route);
@@ -143,17 +185,24 @@ int run(const NavOptions& o) {
   std::ofstream csv(o.out + "/frames.csv");
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
-         "landmarks_visible\n";
+         "landmarks_visible,pose_e_m,pose_n_m\n";
   std::vector<double> frame_ms;
   int rendered = 0;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
+  // Live input: frames paced by the steady clock the sources stamp with.
   ReplayClock clock(path->start_time_s(), o.realtime);
+  nav::FramePacer pacer(path->start_time_s(), o.fps);
+  nav::FollowLog follow;
+  const int frames = live && !o.frames_given ? INT_MAX : o.frames;
   const auto wall0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < o.frames; ++i) {
+  for (int i = 0; i < frames && !g_stop_requested; ++i) {
+    const double paced_s = live ? pacer.next() : 0.0;  // the steady clock
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const double t =
-        o.realtime > 0.0 ? clock.drive_time_s(wall_s) : path->start_time_s() + i / o.fps;
+    if (o.duration_s > 0.0 && wall_s >= o.duration_s) break;
+    const double t = live               ? paced_s
+                     : o.realtime > 0.0 ? clock.drive_time_s(wall_s)
+                                        : path->start_time_s() + i / o.fps;
     if (!path->step(t, **view)) break;
     if (o.fixed_angle) {
       const double alpha =
@@ -173,7 +222,15 @@ int run(const NavOptions& o) {
         << ',' << stats->route_progress_m << ',' << r.cpu_ms << ',' << stats->view_cpu_ms << ','
         << r.gpu_ms << ',' << total << ',' << r.meshes_drawn << ',' << r.meshes_culled << ','
         << r.triangles_drawn << ',' << stats->metrics.route_visible_px << ','
-        << stats->metrics.sky_share << ',' << stats->metrics.landmarks_visible << '\n';
+        << stats->metrics.sky_share << ',' << stats->metrics.landmarks_visible << ',';
+    if (live_path && live_path->pose().valid()) {
+      const glm::dvec2 p = live_path->pose().display_pos_enu();
+      csv << p.x << ',' << p.y;
+      follow.add(stats->camera, live_path->pose());
+    } else {
+      csv << ',';
+    }
+    csv << '\n';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     if (o.png_every > 0 && i % o.png_every == 0) {
@@ -187,6 +244,8 @@ int run(const NavOptions& o) {
   std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
               rendered, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
               o.out.c_str());
+  if (live_path)
+    std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
   return 0;
 }
 
@@ -204,11 +263,12 @@ int main(int argc, char** argv) {
   app.add_option("--sweep", o.sweep,
                  "view angle sweep FROM:TO over the frames (overrides the policy)");
   app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
+  app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
   app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
   app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
-  app.add_option("--frames", o.frames, "frames to render")
+  app.add_option("--frames", o.frames, "frames to render (live: no limit unless given)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")
@@ -232,10 +292,26 @@ int main(int argc, char** argv) {
                  "follow the wall clock at this rate (1 = real time; 0 = as fast as possible)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--fps", o.fps, "simulated frames per second of the camera path")
+  app.add_option("--fps", o.fps,
+                 "frames per second: of the simulated clock, or live the wall-clock pace")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--duration", o.duration_s, "stop after this many seconds of wall time")
+      ->check(CLI::PositiveNumber);
+  // Live input (any of --gnss, --can, --can-fd selects it): paced by the wall clock at --fps.
+  app.add_option("--gnss", o.live.gnss_device, "live: GNSS receiver tty (NMEA 0183)");
+  app.add_option("--baud", o.live.gnss_baud, "live: GNSS baud rate")->capture_default_str();
+  app.add_option("--can", o.live.can_interface, "live: SocketCAN interface (e.g. can0)");
+  app.add_option("--can-fd", o.live.can_fd,
+                 "live: an open SocketCAN-style descriptor to read CAN frames from (tests)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gpio-chip", o.live.gpio_chip, "live: GPIO chip (name, path or number)");
+  app.add_option("--gpio-lines", o.gpio_lines,
+                 "live: GPIO line offsets, e.g. day_night=17,reverse=27:low,view=22");
+  app.add_option("--vehicle", o.live.vehicle_path, "live: vehicle profile (vehicle.json)");
+  app.add_option("--dbc", o.live.dbc_path, "live: the vehicle's DBC (with --vehicle)");
   CLI11_PARSE(app, argc, argv);
+  o.frames_given = app.count("--frames") > 0;
   o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
   try {
     return run(o);

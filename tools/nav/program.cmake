@@ -1,4 +1,5 @@
 add_executable(berann-nav
+  nav/nav_live.cpp
   nav/nav_main.cpp
   nav/nav_paths.cpp
 )

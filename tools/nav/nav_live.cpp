@@ -1,0 +1,274 @@
+#include "nav_live.hpp"
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string_view>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+#include <berann/core/log.hpp>
+#include <berann/core/text_fields.hpp>
+#include <berann/input/dbc.hpp>
+#include <berann/input/vehicle_profile.hpp>
+#include <berann/pose/input_pump.hpp>
+#include "can/socketcan_source.hpp"
+#include "serial/serial_port.hpp"
+
+namespace berann::nav {
+namespace {
+
+// One live source: running until its first error, then closed and no longer pumped.
+template <typename Source>
+struct LiveSource {
+  std::unique_ptr<Source> source;
+  std::string name;   // "gnss /dev/ttyUSB0"
+  std::string error;  // why it stopped; empty while it runs
+
+  bool running() const { return source != nullptr; }
+  void stop(const Error& e) {
+    error = e.message;
+    source.reset();
+    BERANN_LOG_WARN("%s: %s; no longer read, the other inputs carry on", name.c_str(),
+                    error.c_str());
+  }
+};
+
+class LiveVehiclePath final : public LivePath {
+ public:
+  LiveVehiclePath(PoseSession session, std::optional<Route> route, double start_s)
+      : session_(std::move(session)), route_(std::move(route)), start_s_(start_s) {}
+
+  LiveSource<ByteStream> gnss;
+  LiveSource<CanFrameSource> can;
+  LiveSource<GpioEventSource> gpio;
+
+  double start_time_s() const override { return start_s_; }
+  std::optional<Route> route() const override { return route_; }
+  const PoseEstimate& pose() const override { return session_.pose(); }
+
+  bool step(double t_s, NavigationView& view) override {
+    if (gnss.running()) {
+      const double now_s = steady_now_s();
+      const Result<std::size_t> n = pump_nmea(*gnss.source, session_, now_s);
+      if (n.ok()) {
+        gnss_bytes_ += *n;
+      } else {
+        gnss.stop(n.error());
+        session_.finish_nmea(now_s);  // the stream ended: its last epoch is complete
+      }
+    }
+    if (can.running()) {
+      const Result<std::size_t> n = pump_can(*can.source, session_);
+      can_counts_ = can.source->counts();
+      if (!n.ok()) can.stop(n.error());
+    }
+    if (gpio.running()) {
+      if (const Result<std::size_t> n = pump_gpio(*gpio.source, session_); !n.ok())
+        gpio.stop(n.error());
+    }
+    view.set_pose(session_.advance_to(t_s));
+    return true;
+  }
+
+  LiveCounts counts() const override {
+    const PoseSessionCounts& s = session_.counts();
+    LiveCounts c;
+    c.gnss_bytes = gnss_bytes_;
+    c.fixes = s.fixes;
+    c.bad_sentences = s.nmea.bad_checksum + s.nmea.no_checksum + s.nmea.invalid;
+    c.can_frames = can_counts_.frames;
+    c.can_errors = can_counts_.error_frames + can_counts_.short_reads;
+    c.gpio_events = s.gpio_events;
+    c.sources_failed = !gnss.error.empty() + !can.error.empty() + !gpio.error.empty();
+    return c;
+  }
+
+  std::string summary() const override {
+    const LiveCounts c = counts();
+    std::string out = "live:";
+    auto add = [&out](const auto& src, const std::string& what) {
+      if (src.name.empty()) return;
+      out += " " + src.name + ": " + what;
+      if (!src.error.empty()) out += " (stopped: " + src.error + ")";
+      out += ";";
+    };
+    add(gnss, std::to_string(c.gnss_bytes) + " bytes, " + std::to_string(c.fixes) + " fixes, " +
+                  std::to_string(c.bad_sentences) + " bad sentences");
+    add(can, std::to_string(c.can_frames) + " frames, " + std::to_string(c.can_errors) + " errors");
+    add(gpio, std::to_string(c.gpio_events) + " events");
+    return out + " pose " + to_string(pose().status) + (pose().route.matched ? "+matched" : "");
+  }
+
+ private:
+  PoseSession session_;
+  std::optional<Route> route_;
+  double start_s_;
+  std::uint64_t gnss_bytes_ = 0;
+  CanSourceCounts can_counts_;  // the CAN source's, kept once it is closed
+};
+
+Result<VehicleCodec> open_codec(const LiveOptions& o) {
+  Result<DbcDatabase> dbc = DbcDatabase::load(o.dbc_path);
+  if (!dbc.ok()) return dbc.error();
+  for (const std::string& w : dbc->warnings()) BERANN_LOG_WARN("%s", w.c_str());
+  Result<VehicleProfile> profile = load_vehicle_profile(o.vehicle_path);
+  if (!profile.ok()) return profile.error();
+  Result<VehicleCodec> codec = VehicleCodec::create(*profile, *dbc);
+  if (!codec.ok()) return Error{o.vehicle_path + ": " + codec.error().message};
+  return codec;
+}
+
+// The adopted descriptor must be open; it is made non-blocking and close-on-exec.
+Result<std::unique_ptr<CanFrameSource>> adopt_can_fd(int fd) {
+  const std::string name = "can fd " + std::to_string(fd);
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0) return sys_error("--can-fd: fcntl(" + std::to_string(fd) + ", F_GETFL)");
+  if (::fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0 || ::fcntl(fd, F_SETFD, FD_CLOEXEC) != 0)
+    return sys_error("--can-fd: fcntl(" + std::to_string(fd) + ", F_SETFL)");
+  return std::unique_ptr<CanFrameSource>(SocketCanSource::adopt(fd, name));
+}
+
+}  // namespace
+
+Result<std::vector<GpioLineConfig>> parse_gpio_lines(const std::string& text) {
+  static constexpr std::pair<std::string_view, GpioLine> kRoles[] = {
+      {"day_night", GpioLine::day_night},
+      {"reverse", GpioLine::reverse},
+      {"view", GpioLine::view_button}};
+  std::vector<GpioLineConfig> lines;
+  std::string problem;
+  text::for_each_field(text, ',', [&](std::string_view item) {
+    item = text::trim(item);
+    const std::size_t eq = item.find('=');
+    const std::string_view role = eq == std::string_view::npos ? item : item.substr(0, eq);
+    std::string_view offset =
+        eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
+    GpioLineConfig line;
+    const auto* known = std::find_if(std::begin(kRoles), std::end(kRoles),
+                                     [&](const auto& r) { return r.first == role; });
+    if (offset.ends_with(":low")) {
+      line.active_low = true;
+      offset.remove_suffix(4);
+    }
+    const std::optional<std::uint64_t> n = text::to_uint(offset);
+    if (known == std::end(kRoles) || !n || *n > 1023) {
+      problem = "'" + std::string(item) + "': expected day_night=N, reverse=N or view=N";
+      return false;
+    }
+    line.role = known->second;
+    line.offset = static_cast<unsigned>(*n);
+    if (std::any_of(lines.begin(), lines.end(),
+                    [&](const auto& l) { return l.role == line.role; })) {
+      problem = "'" + std::string(role) + "' given twice";
+      return false;
+    }
+    lines.push_back(line);
+    return true;
+  });
+  if (!problem.empty()) return Error{"--gpio-lines " + text + ": " + problem};
+  if (lines.empty()) return Error{"--gpio-lines " + text + ": no line"};
+  return lines;
+}
+
+Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
+                                            const std::optional<GeoPoint>& scene_origin) {
+  const bool can_wanted = !o.can_interface.empty() || o.can_fd >= 0;
+  if (!o.can_interface.empty() && o.can_fd >= 0)
+    return Error{"--can " + o.can_interface + " and --can-fd " + std::to_string(o.can_fd) +
+                 ": give one CAN source"};
+  if (o.vehicle_path.empty() != o.dbc_path.empty())
+    return Error{"--vehicle and --dbc go together (the profile names the DBC's signals)"};
+  if (can_wanted && o.vehicle_path.empty())
+    return Error{"CAN input needs --vehicle and --dbc to decode its frames"};
+  if (o.gnss_device.empty() && !can_wanted)
+    return Error{"live input needs --gnss or --can/--can-fd"};
+  if (!o.gpio_chip.empty() && o.gpio_lines.empty())
+    return Error{"--gpio-chip " + o.gpio_chip + " needs --gpio-lines"};
+
+  std::optional<VehicleCodec> codec;
+  if (!o.vehicle_path.empty()) {
+    Result<VehicleCodec> c = open_codec(o);
+    if (!c.ok()) return c.error();
+    codec.emplace(std::move(*c));
+  }
+  std::optional<Route> route;
+  if (!o.route_path.empty()) {
+    Result<Route> r = load_route(o.route_path);
+    if (!r.ok()) return r.error();
+    route.emplace(std::move(*r));
+  }
+  PoseSessionConfig config;
+  config.origin = scene_origin;
+  PoseSession session(config, std::move(codec), route);
+  auto path =
+      std::make_unique<LiveVehiclePath>(std::move(session), std::move(route), steady_now_s());
+  if (!o.gnss_device.empty()) {
+    Result<std::unique_ptr<SerialPort>> port = SerialPort::open(o.gnss_device, o.gnss_baud);
+    if (!port.ok()) return port.error();
+    path->gnss = {std::move(*port), "gnss " + o.gnss_device, {}};
+  }
+  if (!o.can_interface.empty()) {
+    Result<std::unique_ptr<SocketCanSource>> can = SocketCanSource::open(o.can_interface);
+    if (!can.ok()) {  // socket() fails before the interface is named
+      const std::string& m = can.error().message;
+      return m.find(o.can_interface) == std::string::npos
+                 ? Error{"can " + o.can_interface + ": " + m}
+                 : can.error();
+    }
+    path->can = {std::move(*can), "can " + o.can_interface, {}};
+  } else if (o.can_fd >= 0) {
+    Result<std::unique_ptr<CanFrameSource>> can = adopt_can_fd(o.can_fd);
+    if (!can.ok()) return can.error();
+    path->can = {std::move(*can), "can fd " + std::to_string(o.can_fd), {}};
+  }
+  if (!o.gpio_chip.empty()) {
+    GpioConfig gc;
+    gc.chip = o.gpio_chip;
+    gc.lines = o.gpio_lines;
+    Result<std::unique_ptr<GpioInputs>> gpio = GpioInputs::open(gc);
+    if (!gpio.ok()) return gpio.error();
+    path->gpio = {std::move(*gpio), "gpio " + o.gpio_chip, {}};
+  }
+  return std::unique_ptr<LivePath>(std::move(path));
+}
+
+void FollowLog::add(const Camera& camera, const PoseEstimate& pose) {
+  if (!first_camera_enu_) first_camera_enu_ = camera.position_enu;
+  last_camera_ = camera;
+  last_vehicle_enu_ = pose.display_pos_enu();
+}
+
+std::string FollowLog::summary() const {
+  if (!first_camera_enu_) return "no fix";
+  const glm::dvec2 to_vehicle = last_vehicle_enu_ - glm::dvec2(last_camera_.position_enu);
+  const double ahead_m = glm::length(to_vehicle);
+  const double cos_off =
+      ahead_m > 0.0 ? std::clamp(glm::dot(to_vehicle / ahead_m, last_camera_.forward()), -1.0, 1.0)
+                    : 1.0;
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "camera moved %.1f m since the first fix, the vehicle %.1f m ahead and %.1f deg "
+                "off its axis",
+                glm::length(glm::dvec2(last_camera_.position_enu - *first_camera_enu_)), ahead_m,
+                std::acos(cos_off) * 180.0 / std::numbers::pi);
+  return line;
+}
+
+double FramePacer::next() {
+  double now = steady_now_s();
+  if (now < due_s_) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(due_s_ - now));
+    now = steady_now_s();
+  }
+  // On time (or a little late): keep the schedule. More than a frame late: start again from now.
+  due_s_ = now - due_s_ > period_s_ ? now + period_s_ : due_s_ + period_s_;
+  return now;
+}
+
+}  // namespace berann::nav
