@@ -32,6 +32,7 @@ struct NavigationView::Impl {
   std::unique_ptr<Renderer> renderer;
   Scene scene;
   HeightField terrain;
+  HeightField streets;  // the street surfaces at 5 m: what the route overlay lies on
   double ground_z_m = 0.0;
   std::optional<LocalFrame> frame;
   std::optional<RoutePolyline> route;
@@ -120,6 +121,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
     drawn.push_back(&tile.mesh);
   }
   m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
+  m.streets = HeightField::from_meshes(drawn, FeatureClass::street, 5.0);
   m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -500.0, 500.0);
   m.frame.emplace(m.scene.origin);
   m.route.reset();
@@ -144,6 +146,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
     m.scene.features[i].feature_class = city.feature_classes[i];
   }
   m.terrain = HeightField{};
+  m.streets = HeightField{};
   m.ground_z_m = 0.0;
   m.frame.reset();
   m.route.reset();
@@ -310,8 +313,10 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
     stats.occluders = m.relevance->last_frame().occluders;
     stats.relevance_ms = ms_since(tr);
   }
+  // On the street surface where there is one (the route follows streets), else the terrain.
   overlay.ground_height = [&m](const glm::dvec2& p) {
-    return m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
+    const double ground = m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
+    return std::max(ground, m.streets.height_at(p.x, p.y).value_or(ground));
   };
   build_route_overlay(overlay, m.options.route_style, camera, m.deformation, m.overlay);
   m.renderer->set_overlay(m.route_slot, m.overlay.route);

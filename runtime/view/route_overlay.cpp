@@ -117,7 +117,10 @@ RouteOverlayStats build_route_overlay(const RouteOverlayInput& in, const RouteOv
   };
   const glm::dvec3 cam = camera.position_enu;
   MeshWriter w(out.route, {cam.x, cam.y, ground_z});
-  auto on_ground = [&](const glm::dvec2& p) { return glm::dvec3(p, height(p)); };
+  auto on_ground = [&](const glm::dvec2& p) {
+    const double lift = style.lift_m + style.lift_per_m * glm::length(p - glm::dvec2(cam.x, cam.y));
+    return glm::dvec3(p, height(p) + std::min(lift, 50.0));
+  };
 
   const RoutePolyline* r = in.route;
   if (r != nullptr && r->pos_enu.size() >= 2 && r->length_m() > 0.0) {

@@ -190,7 +190,7 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
   for (const int k : {0, 1, 2}) {
     const BendMode mode = k == 1 ? BendMode::off : BendMode::lut;
     ViewOptions o;
-    o.size = {640, 360};
+    o.size = {1280, 720};
     o.mode = mode;
     if (k == 2) o.relevance = *style;
     o.presets = *panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
@@ -223,8 +223,8 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
       travelled += id == kRouteTravelledId;
     }
     route_px[k] = stats->metrics.route_visible_px;
-    EXPECT_GT(vehicle, 30u) << "vehicle marker, mode " << k;
-    EXPECT_GT(stats->metrics.route_visible_px, 500u) << "mode " << k;
+    EXPECT_GT(vehicle, 100u) << "vehicle marker, mode " << k;
+    EXPECT_GT(stats->metrics.route_visible_px, 2000u) << "mode " << k;
     EXPECT_GT(stats->metrics.sky_share, -1e-9);
     const char* names[] = {"/panorama.png", "/plain.png", "/relevance.png"};
     const std::string png = png_dir + names[k];
@@ -234,9 +234,25 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
         "occluders %zu, relevance %.2f ms -> %s\n",
         names[k] + 1, stats->metrics.route_visible_px, travelled, vehicle, stats->metrics.sky_share,
         stats->occluders, stats->relevance_ms, png.c_str());
+    // On the street surface, never under it: the ribbon 10..60 m ahead of the vehicle is
+    // what the pixels there show (the street it lies on must not win the depth test).
+    const std::vector<std::uint32_t> ids = view.read_feature_ids();
+    int ahead_checked = 0, ahead_route = 0;
+    for (double ahead = 10.0; ahead <= 60.0; ahead += 5.0) {
+      const glm::dvec2 q = pose.pos_enu + ahead * dir;
+      const auto px =
+          stats->camera.project(view.deformation().point({q, view.ground_height_at(q)}));
+      if (!px || px->x < 0 || px->y < 0 || px->x >= 1280 || px->y >= 720) continue;
+      ++ahead_checked;
+      ahead_route += ids[std::size_t(px->y) * 1280 + std::size_t(px->x)] == kRouteAheadId;
+    }
+    EXPECT_GE(ahead_checked, 8) << "mode " << k;
+    EXPECT_EQ(ahead_route, ahead_checked) << "the route just ahead is hidden, mode " << k;
     // Picking the vehicle names it.
+    // (inside the chevron: a little ahead and to the left of its centre, off its middle edge)
+    const glm::dvec2 inside = pose.pos_enu + 1.0 * dir + 0.8 * glm::dvec2(-dir.y, dir.x);
     const auto vehicle_px = stats->camera.project(
-        view.deformation().point({pose.pos_enu, view.ground_height_at(pose.pos_enu)}));
+        view.deformation().point({inside, view.ground_height_at(inside) + 0.5}));
     ASSERT_TRUE(vehicle_px.has_value());
     const PickResult picked = view.pick(int(vehicle_px->x), int(vehicle_px->y));
     EXPECT_EQ(picked.feature_id, kVehicleId);

@@ -39,6 +39,11 @@ struct RouteOverlayStyle {
   double behind_m = 400.0;       // travelled part still drawn behind the vehicle
   double max_ahead_m = 12000.0;  // nothing drawn beyond this (far beyond the bent horizon)
   double step_m = 8.0;           // resampling step: chord sag on a 370 m bend ~ 2 cm
+  // Above the ground height: a constant plus a share of the distance to the camera, so the
+  // depth test keeps the overlay over a street surface the height samples miss by a little
+  // (about a pixel of screen shift at most: 0.3 m + 1.5 mm per metre).
+  double lift_m = 0.3;
+  double lift_per_m = 0.0015;
   double vehicle_length_m = 7.0;
   double vehicle_min_px = 28.0;
   double manoeuvre_radius_m = 7.0;
