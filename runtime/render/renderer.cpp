@@ -145,7 +145,9 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   m.bend.update(m.deformation, frame.mode);
   m.bend.bind();
 
+  const auto t_list = Clock::now();
   m.draw_list.build(m.mesh_bounds, m.deformation, camera, frame.cull);
+  stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
   const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,
                                               m.feature_styles, camera.view_projection(), cam);

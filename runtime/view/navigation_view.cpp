@@ -285,12 +285,15 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   stats.camera = camera;
 
   // The bend of this frame, once: for the overlay widths and for the renderer.
+  const auto t_bend = Clock::now();
   const panorama::BendFrame bend_frame =
       panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, m.ground_z_m);
   if (m.options.mode == BendMode::off)
     m.deformation.reset_identity(bend_frame);
   else
     m.deformation.reset(panorama::interpolate(m.options.presets, alpha), bend_frame);
+
+  stats.bend_ms = ms_since(t_bend);
 
   RouteOverlayInput overlay;
   overlay.route = m.route ? &*m.route : nullptr;
@@ -318,7 +321,9 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
     const double ground = m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
     return std::max(ground, m.streets.height_at(p.x, p.y).value_or(ground));
   };
+  const auto t_overlay = Clock::now();
   build_route_overlay(overlay, m.options.route_style, camera, m.deformation, m.overlay);
+  stats.overlay_ms = ms_since(t_overlay);
   m.renderer->set_overlay(m.route_slot, m.overlay.route);
   m.renderer->set_overlay(m.vehicle_slot, m.overlay.vehicle);
 

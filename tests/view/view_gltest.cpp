@@ -231,9 +231,11 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
     EXPECT_TRUE(write_png(png, view.read_color()).ok());
     std::printf(
         "[ route ] %s: route ahead %zu px, travelled %zu px, vehicle %zu px, sky %.3f, "
-        "occluders %zu, relevance %.2f ms -> %s\n",
+        "occluders %zu; view CPU %.2f ms (bend %.2f, relevance %.2f, overlay %.2f), draw list "
+        "%.2f ms -> %s\n",
         names[k] + 1, stats->metrics.route_visible_px, travelled, vehicle, stats->metrics.sky_share,
-        stats->occluders, stats->relevance_ms, png.c_str());
+        stats->occluders, stats->view_cpu_ms, stats->bend_ms, stats->relevance_ms,
+        stats->overlay_ms, stats->render.draw_list_ms, png.c_str());
     // On the street surface, never under it: the ribbon 10..60 m ahead of the vehicle is
     // what the pixels there show (the street it lies on must not win the depth test).
     const std::vector<std::uint32_t> ids = view.read_feature_ids();

@@ -183,7 +183,8 @@ int run(const NavOptions& o) {
   }
 
   std::ofstream csv(o.out + "/frames.csv");
-  csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,gpu_ms,"
+  csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
+         "draw_list_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
          "landmarks_visible,pose_e_m,pose_n_m\n";
   std::vector<double> frame_ms;
@@ -220,9 +221,9 @@ int run(const NavOptions& o) {
     csv << i << ',' << (t - path->start_time_s()) << ',' << stats->view_angle.value << ','
         << to_string(stats->view_mode) << ',' << stats->pose_status << ',' << stats->speed_mps
         << ',' << stats->route_progress_m << ',' << r.cpu_ms << ',' << stats->view_cpu_ms << ','
-        << r.gpu_ms << ',' << total << ',' << r.meshes_drawn << ',' << r.meshes_culled << ','
-        << r.triangles_drawn << ',' << stats->metrics.route_visible_px << ','
-        << stats->metrics.sky_share << ',' << stats->metrics.landmarks_visible << ',';
+        << r.draw_list_ms << ',' << r.gpu_ms << ',' << total << ',' << r.meshes_drawn << ','
+        << r.meshes_culled << ',' << r.triangles_drawn << ',' << stats->metrics.route_visible_px
+        << ',' << stats->metrics.sky_share << ',' << stats->metrics.landmarks_visible << ',';
     if (live_path && live_path->pose().valid()) {
       const glm::dvec2 p = live_path->pose().display_pos_enu();
       csv << p.x << ',' << p.y;

@@ -48,8 +48,9 @@ struct FrameParams {
 };
 
 struct FrameStats {
-  double cpu_ms = 0.0;  // culling, uniforms, LUT, command submission
-  double gpu_ms = 0.0;  // submit to finish (glFinish), with RendererOptions::measure_gpu_time
+  double cpu_ms = 0.0;        // culling, uniforms, LUT, command submission
+  double draw_list_ms = 0.0;  // of which the draw list (bent-bounds culling, near-to-far sort)
+  double gpu_ms = 0.0;        // submit to finish (glFinish), with RendererOptions::measure_gpu_time
   std::size_t meshes_drawn = 0;
   std::size_t meshes_culled = 0;
   std::size_t triangles_drawn = 0;

@@ -72,6 +72,8 @@ struct ViewFrameStats {
   FrameStats render;          // the renderer's passes
   double view_cpu_ms = 0.0;   // camera, policy, relevance, overlay: the view's own CPU work
   double relevance_ms = 0.0;  // of which relevance
+  double bend_ms = 0.0;       // ... the preset interpolation and the curve rebuild
+  double overlay_ms = 0.0;    // ... the route overlay
   std::size_t occluders = 0;  // features with an occluder weight > 0
   Degrees view_angle{0.0};    // alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
