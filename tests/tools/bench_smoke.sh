@@ -11,3 +11,12 @@ for f in render_overhead.csv render_lut.csv render_lut.png render_overhead.png p
 done
 [ "$("$bench" nosuch 2>&1 >/dev/null | grep -c 'no suite matches')" -eq 1 ] || { echo "unknown suite not reported"; exit 1; }
 echo "bench smoke: ok"
+# The view suite, where this berann-bench has it (built with berann_bake): quick = the synthetic
+# default city only.
+if "$bench" --list | grep -q "^view"; then
+  "$bench" --quick --out "$out" view
+  for f in view_gain.csv view_gain.png view_speed.csv view_speed.png view_policy.csv view_policy.png; do
+    [ -s "$out/$f" ] || { echo "missing $out/$f"; exit 1; }
+  done
+  echo "bench smoke (view): ok"
+fi

@@ -10,7 +10,16 @@
   X(render, "plain vs bent frame time; LUT resolution vs deformation error vs frame time") \
   X(pose,                                                                                  \
     "pose error vs GNSS noise and outage length: GNSS fix, EKF, EKF + route; CPU per "     \
-    "update")
+    "update")                                                                              \
+  BERANN_BENCH_VIEW_SUITE(X)
+
+// The view suite bakes its scenes in-process: only where berann_bake is built.
+#ifdef BERANN_BENCH_WITH_VIEW
+#define BERANN_BENCH_VIEW_SUITE(X) \
+  X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy")
+#else
+#define BERANN_BENCH_VIEW_SUITE(X)
+#endif
 
 namespace berann::bench {
 #define BERANN_X(name, text) int bench_##name(const BenchContext& context);
