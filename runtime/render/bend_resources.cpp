@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "render/gl_layout.hpp"
+#include "render/gl_program.hpp"
 
 namespace berann {
 
@@ -15,15 +16,13 @@ void BendResources::create(int lut_texels) {
   glGenBuffers(1, &ubo_);
   glBindBuffer(GL_UNIFORM_BUFFER, ubo_);
   glBufferData(GL_UNIFORM_BUFFER, sizeof(gl_layout::BendUniforms), nullptr, GL_DYNAMIC_DRAW);
-  glGenTextures(1, &lut_tex_);
+  lut_tex_ = gen_nearest_texture();
   set_lut_resolution(lut_texels);
 }
 
 void BendResources::set_lut_resolution(int texels) {
   lut_texels_ = std::clamp(texels, 2, 4096);
   glBindTexture(GL_TEXTURE_2D, lut_tex_);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, lut_texels_, 1, 0, GL_RGBA, GL_FLOAT, nullptr);
 }
 

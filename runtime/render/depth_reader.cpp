@@ -19,10 +19,7 @@ Status DepthReader::create() {
   glUseProgram(program_.id());
   glUniform1i(program_.uniform("u_depth"), 0);
   u_pixel_ = program_.uniform("u_pixel");
-  glGenTextures(1, &target_);
-  glBindTexture(GL_TEXTURE_2D, target_);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  target_ = gen_nearest_texture();
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R32UI, 1, 1, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
   glGenFramebuffers(1, &fbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);

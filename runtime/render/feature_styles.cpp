@@ -4,22 +4,12 @@
 #include <cmath>
 
 #include "render/gl_layout.hpp"
+#include "render/gl_program.hpp"
 
 namespace berann {
 namespace {
 
 constexpr int kWidth = gl_layout::kFeatureStyleWidth;
-
-GLuint make_texture() {
-  GLuint t = 0;
-  glGenTextures(1, &t);
-  glBindTexture(GL_TEXTURE_2D, t);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  return t;
-}
 
 std::uint8_t unorm8(float v) {
   if (!std::isfinite(v)) return 0;
@@ -34,8 +24,8 @@ FeatureStyleTextures::~FeatureStyleTextures() {
 }
 
 void FeatureStyleTextures::create() {
-  style_tex_ = make_texture();
-  base_tex_ = make_texture();
+  style_tex_ = gen_nearest_texture();
+  base_tex_ = gen_nearest_texture();
   allocate(0);
 }
 

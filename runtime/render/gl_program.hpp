@@ -32,6 +32,9 @@ class GlProgram {
 Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name);
 // Source of an embedded shader by file name, or an empty view.
 std::string_view embedded_shader(std::string_view name);
+// A new 2D texture bound to GL_TEXTURE_2D, sampled texel for texel: nearest filtering, clamped
+// at the edges, no storage yet (the caller's glTexImage2D gives it its format and size).
+GLuint gen_nearest_texture();
 // "GL_INVALID_OPERATION" etc.
 std::string gl_error_name(GLenum code);
 
