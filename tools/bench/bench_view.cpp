@@ -84,9 +84,10 @@ double route_visible_m(const NavigationView& view, const Camera& camera, const R
 }
 
 Result<std::unique_ptr<NavigationView>> open_view(const ViewSuite& suite, const ViewCity& city,
-                                                  const panorama::PresetSet& presets,
-                                                  BendMode mode) {
+                                                  const panorama::PresetSet& presets, BendMode mode,
+                                                  bool relevance = false) {
   ViewOptions o;
+  if (relevance) o.relevance = suite.relevance;
   o.size = {suite.context->width, suite.context->height};
   o.mode = mode;
   o.metrics = true;
@@ -258,7 +259,7 @@ void gain_chart(const std::string& csv, const std::vector<std::string>& cities,
   };
   for (const auto& set : sets) {
     gp += "set title '" + set.name +
-          ": route ahead, panorama / plain (solid px, dashed m)'\n"
+          ": route, panorama/plain (px solid, m dashed)'\n"
           "set ylabel 'ratio (log)'\nset logscale y\nset key top right\nplot ";
     for (std::size_t c = 0; c < cities.size(); ++c) {
       const std::string style = std::string(" lw ") + (cities[c] == "all" ? "3" : "1.5") +
@@ -271,7 +272,7 @@ void gain_chart(const std::string& csv, const std::vector<std::string>& cities,
   }
   for (const auto& set : sets) {
     gp += "set title '" + set.name +
-          ": sky share (solid panorama, dashed plain)'\nset ylabel 'share of pixels'\n"
+          ": sky (solid panorama, dashed plain)'\nset ylabel 'share of pixels'\n"
           "set yrange [0:*]\nset key top left\nplot ";
     for (std::size_t c = 0; c < cities.size(); ++c) {
       const std::string colour = kCityColours[c % 6];
@@ -325,7 +326,8 @@ int view_gain(const ViewSuite& suite, std::vector<ViewCity>& cities, const GainP
     }
     city_names.push_back(city.name);
     for (std::size_t k = 0; k < suite.preset_sets.size(); ++k) {
-      auto view = open_view(suite, city, suite.preset_sets[k], BendMode::lut);
+      auto view =
+          open_view(suite, city, suite.preset_sets[k], BendMode::lut, k == suite.relevance_set);
       if (!view) {
         std::fprintf(stderr, "view: %s: %s\n", city.name.c_str(), view.error().message.c_str());
         return 1;
@@ -464,6 +466,7 @@ int bench_view(const BenchContext& context) {
   const auto t0 = Clock::now();
   ViewSuite suite;
   suite.context = &context;
+  suite.preset_sets.reserve(4);  // suite.table points into it
   for (const char* name : {"degressive", "progressive", "view_angle_table"}) {
     auto set = panorama::load_preset_set(std::string(BERANN_SOURCE_DIR "/routes/presets/") + name +
                                          ".json");
@@ -473,7 +476,17 @@ int bench_view(const BenchContext& context) {
     }
     suite.preset_sets.push_back(std::move(set).value());
   }
-  suite.table = &suite.preset_sets.back();
+  auto style = load_relevance_style(BERANN_SOURCE_DIR "/routes/styles/relevance.json");
+  if (!style) {
+    std::fprintf(stderr, "view: %s\n", style.error().message.c_str());
+    return 1;
+  }
+  suite.relevance = std::move(style).value();
+  panorama::PresetSet with_relevance = suite.preset_sets.back();
+  with_relevance.name += "+relevance";
+  suite.preset_sets.push_back(std::move(with_relevance));
+  suite.relevance_set = suite.preset_sets.size() - 1;
+  suite.table = &suite.preset_sets[suite.relevance_set - 1];
   auto policy = load_view_policy(BERANN_SOURCE_DIR "/routes/presets/view_policy.json");
   if (!policy) {
     std::fprintf(stderr, "view: %s\n", policy.error().message.c_str());

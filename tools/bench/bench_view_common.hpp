@@ -6,6 +6,7 @@
 // and the view-angle policy over the default drive (bench_view_speed.cpp).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include <berann/pose/pose_session.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/scene/scene.hpp>
+#include <berann/view/relevance.hpp>
 #include <berann/view/view_policy.hpp>
 #include "bench_output.hpp"
 
@@ -73,6 +75,10 @@ struct ViewSuite {
   GpuDevice* device = nullptr;
   std::vector<panorama::PresetSet> preset_sets;  // degressive, progressive, view_angle_table
   const panorama::PresetSet* table = nullptr;    // view_angle_table
+  // The view-angle table once more with the shipped relevance style (routes/styles/):
+  // what lowering and fading the buildings in the way does to the route's visibility.
+  std::size_t relevance_set = static_cast<std::size_t>(-1);
+  std::optional<RelevanceStyle> relevance;
   ViewAnglePolicyConfig policy;
   std::string work_dir;
 };
