@@ -24,6 +24,27 @@ std::optional<double> median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
+bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
+  double t0 = 0.0, t1 = 1.0;
+  const glm::dvec2 d = b - a;
+  const double p[4] = {-d.x, d.x, -d.y, d.y};
+  const double q[4] = {a.x - box.min.x, box.max.x - a.x, a.y - box.min.y, box.max.y - a.y};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0) {
+      if (q[k] < 0.0) return false;  // parallel and outside
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 struct NavigationView::Impl {
@@ -194,12 +215,12 @@ Status NavigationView::set_route(const Route& route) {
   if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
     return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
   const Aabb& b = m.scene.bounds_enu;
-  const bool on_scene = std::any_of(line.pos_enu.begin(), line.pos_enu.end(), [&](const auto& p) {
-    return p.x >= b.min.x && p.x <= b.max.x && p.y >= b.min.y && p.y <= b.max.y;
-  });
+  bool on_scene = false;
+  for (std::size_t i = 0; i + 1 < line.pos_enu.size() && !on_scene; ++i)
+    on_scene = segment_meets_box(line.pos_enu[i], line.pos_enu[i + 1], b);
   if (!on_scene)
     return Error{"set_route: route \"" + route.name + "\" does not pass through the scene (" +
-                 std::to_string(line.pos_enu.size()) + " points, none inside its bounds)"};
+                 std::to_string(line.pos_enu.size()) + " points, no stretch inside its bounds)"};
   m.route = std::move(line);
   if (m.relevance) m.relevance->set_route(*m.route);
   return ok_status();

@@ -264,6 +264,47 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
   EXPECT_GE(route_px[2], route_px[0]) << "relevance never hides more of the route";
 }
 
+// A scene without streets (a city model: buildings on flat ground): the route lies on the
+// ground, the vehicle on it, and both reach the screen.
+TEST_F(ViewGlTest, SceneWithoutStreetsStillShowsTheRoute) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  bake::BakeInputs in;
+  in.city_model_paths = {delft};
+  const std::string pack = bake_pack(in, "view_delft");
+  auto view = make_view("view_angle_table.json", {640, 360});
+  ASSERT_TRUE(view);
+  ASSERT_TRUE(view->load_scene_pack(pack).ok());
+  for (const SceneFeature& f : view->scene().features)
+    ASSERT_NE(f.feature_class, FeatureClass::street) << "the test wants a scene without streets";
+  const LocalFrame local(*view->origin());
+  const glm::dvec3 centre = view->suggested_start_enu();
+  Route route;
+  route.name = "across Delft";
+  route.points = {local.to_geo(centre - glm::dvec3(0.0, 400.0, 0.0)),
+                  local.to_geo(centre + glm::dvec3(0.0, 600.0, 0.0))};
+  ASSERT_TRUE(view->set_route(route).ok());
+  PoseEstimate pose;
+  pose.status = PoseStatus::tracking;
+  pose.pos_enu = glm::dvec2(centre) - glm::dvec2(0.0, 200.0);
+  pose.yaw_enu_rad = yaw_enu_from_compass(0.0);
+  pose.speed_mps = 8.0;
+  pose.route.matched = true;
+  pose.route.s_m = 200.0;
+  pose.route.pos_enu = pose.pos_enu;
+  view->set_pose(pose);
+  view->set_view_angle_override(Degrees(30.0));
+  auto stats = view->render_frame(0.0);
+  ASSERT_TRUE(stats.ok()) << stats.error().message;
+  std::size_t vehicle = 0;
+  for (std::uint32_t id : view->read_feature_ids()) vehicle += id == kVehicleId;
+  EXPECT_GT(stats->metrics.route_visible_px, 500u);
+  EXPECT_GT(vehicle, 20u);
+  const std::string png = fresh_temp_dir("view_delft_frame") + "/delft_route.png";
+  EXPECT_TRUE(write_png(png, view->read_color()).ok());
+  std::printf("[ delft ] route ahead %zu px, vehicle %zu px -> %s\n",
+              stats->metrics.route_visible_px, vehicle, png.c_str());
+}
+
 TEST_F(ViewGlTest, BadRoutesAreClearErrors) {
   auto files = bake::write_synth_city(fresh_temp_dir("view_bad_src"));
   ASSERT_TRUE(files.ok());
@@ -282,8 +323,8 @@ TEST_F(ViewGlTest, BadRoutesAreClearErrors) {
             "set_route: the scene has no geographic origin (load a scene pack first)");
   ASSERT_TRUE(view->load_scene_pack(pack).ok());
   EXPECT_EQ(view->set_route(elsewhere).error().message,
-            "set_route: route \"elsewhere\" does not pass through the scene (2 points, none "
-            "inside its bounds)");
+            "set_route: route \"elsewhere\" does not pass through the scene (2 points, no "
+            "stretch inside its bounds)");
   Route one;
   one.name = "one";
   one.points = {{43.7, 7.4, 0.0}};
