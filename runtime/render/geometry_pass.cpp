@@ -111,4 +111,31 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   return stats;
 }
 
+void GeometryPass::draw_xray(const GBuffer& target, const std::vector<GpuMesh>& overlays,
+                             const glm::dvec3& camera_enu, float alpha) const {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.output_fbo());
+  glViewport(0, 0, target.size().x, target.size().y);
+  glUseProgram(program_.id());  // the view projection and styles of this frame's draw()
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendColor(0.0f, 0.0f, 0.0f, alpha);
+  glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  float units = 0.0f;
+  for (const GpuMesh& g : overlays) {
+    units -= 8.0f;
+    if (g.index_count == 0) continue;
+    glPolygonOffset(-2.0f, units);
+    draw_mesh(g, camera_enu);
+  }
+  glBindVertexArray(0);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_DEPTH_TEST);
+}
+
 }  // namespace berann

@@ -34,6 +34,12 @@ class GeometryPass {
                          const DrawList& list, const std::vector<GpuMesh>& overlays,
                          const FeatureStyleTextures& styles, const glm::dmat4& view_projection,
                          const glm::dvec3& camera_enu) const;
+  // After the composite: the overlays once more into the output colour, only where the scene
+  // hides them (depth test GREATER against the G-buffer's depth, no depth writes), blended at
+  // `alpha` — the route and the vehicle show through the buildings that stand in front.
+  // Feature ids are untouched, so the metrics still count what is truly visible.
+  void draw_xray(const GBuffer& target, const std::vector<GpuMesh>& overlays,
+                 const glm::dvec3& camera_enu, float alpha) const;
 
  private:
   void draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) const;

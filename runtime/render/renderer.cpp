@@ -153,7 +153,11 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
                                               m.feature_styles, camera.view_projection(), cam);
   stats.meshes_drawn = g.meshes_drawn;
   stats.triangles_drawn = g.triangles_drawn;
-  if (m.options.composite) m.composite.draw(m.gbuffer);
+  if (m.options.composite) {
+    m.composite.draw(m.gbuffer);
+    if (m.options.overlay_xray_alpha > 0.0f)
+      m.geometry.draw_xray(m.gbuffer, m.overlays, cam, m.options.overlay_xray_alpha);
+  }
   stats.cpu_ms = ms_since(t0);
   if (m.options.measure_gpu_time) {
     const auto t1 = Clock::now();

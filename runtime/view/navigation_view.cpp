@@ -109,6 +109,7 @@ Result<std::unique_ptr<NavigationView>> NavigationView::create(GpuDevice& device
   ro.size = options.size;
   ro.lut_resolution = options.lut_resolution;
   ro.measure_gpu_time = options.measure_gpu_time;
+  ro.overlay_xray_alpha = options.route_xray_alpha;
   auto renderer = Renderer::create(ro);
   if (!renderer) return renderer.error();
   auto impl = std::make_unique<Impl>(device, options);

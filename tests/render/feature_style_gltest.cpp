@@ -92,5 +92,41 @@ TEST_F(FeatureStyleGlTest, HeightScaleAndFadeByFeatureId) {
   EXPECT_EQ(draw(*r).pixels, plain.pixels);
 }
 
+// An overlay behind the tower shows through it (blended) in the colour, never in the ids.
+TEST_F(FeatureStyleGlTest, HiddenOverlaysShowThroughInColourOnly) {
+  Image images[2];
+  std::vector<std::uint32_t> ids[2];
+  for (int k = 0; k < 2; ++k) {
+    RendererOptions o;
+    o.size = {320, 180};
+    o.overlay_xray_alpha = k == 0 ? 0.0f : 0.5f;
+    auto r = Renderer::create(o);
+    ASSERT_TRUE(r.ok());
+    (*r)->upload(tower_scene());
+    Mesh ribbon;  // 8 m wide, on the ground behind the tower, across the view
+    ribbon.origin_enu = {0.0, 0.0, 5.2};
+    append_quad_grid(ribbon, {-100, 40, 0}, {200, 0, 0}, {0, 8, 0}, 20, 1, 0xFFFFFF02u,
+                     FeatureClass::route);
+    (*r)->set_overlay((*r)->add_overlay(), ribbon);
+    FrameParams fp;
+    fp.camera = place_follow_camera({0.0, 0.0, 5.0}, 0.0, Degrees(20.0), (*r)->size());
+    fp.mode = BendMode::off;
+    ASSERT_TRUE((*r)->draw(fp).ok());
+    images[k] = (*r)->read_color();
+    ids[k] = (*r)->read_feature_ids();
+  }
+  EXPECT_EQ(ids[0], ids[1]) << "the x-ray never changes the ids";
+  std::size_t route_px = 0, tinted = 0;
+  for (std::size_t i = 0; i < ids[0].size(); ++i) {
+    route_px += ids[0][i] == 0xFFFFFF02u;
+    if (ids[0][i] != 1) continue;  // the tower's pixels: tinted where the ribbon is behind
+    const int db = int(images[1].rgba[4 * i + 2]) - int(images[0].rgba[4 * i + 2]);
+    const int dr = int(images[1].rgba[4 * i]) - int(images[0].rgba[4 * i]);
+    tinted += db > 10 && dr < 0;  // toward the route's blue
+  }
+  EXPECT_GT(route_px, 100u) << "the ribbon beside the tower is visible as itself";
+  EXPECT_GT(tinted, 30u) << "the ribbon behind the tower shows through it";
+}
+
 }  // namespace
 }  // namespace berann::test

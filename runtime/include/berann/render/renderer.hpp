@@ -34,6 +34,8 @@ struct RendererOptions {
   // Wait for the GPU at the end of each frame to measure FrameStats::gpu_ms (benchmarks and
   // frame logs). Off: no glFinish on the frame path, gpu_ms stays 0.
   bool measure_gpu_time = false;
+  // Overlays hidden by the scene show through it at this opacity (0: not at all).
+  float overlay_xray_alpha = 0.45f;
 };
 
 struct FrameParams {

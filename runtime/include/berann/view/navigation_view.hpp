@@ -49,11 +49,12 @@ namespace berann {
 struct ViewOptions {
   glm::ivec2 size{1280, 720};
   int lut_resolution = 256;
-  BendMode mode = BendMode::lut;  // off: plain perspective at the same camera
-  bool measure_gpu_time = false;  // glFinish per frame for FrameStats::gpu_ms
-  bool metrics = true;            // read the G-buffer's ids back for ViewMetrics (~1 ms)
-  panorama::PresetSet presets;    // required: load_preset_set(...)
-  ViewAnglePolicyConfig policy;   // the view-angle policy (routes/presets/view_policy.json)
+  BendMode mode = BendMode::lut;   // off: plain perspective at the same camera
+  bool measure_gpu_time = false;   // glFinish per frame for FrameStats::gpu_ms
+  float route_xray_alpha = 0.45f;  // the route and vehicle through what hides them (0: off)
+  bool metrics = true;             // read the G-buffer's ids back for ViewMetrics (~1 ms)
+  panorama::PresetSet presets;     // required: load_preset_set(...)
+  ViewAnglePolicyConfig policy;    // the view-angle policy (routes/presets/view_policy.json)
   FollowParams camera;
   RouteOverlayStyle route_style;
   // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
