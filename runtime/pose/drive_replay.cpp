@@ -161,7 +161,8 @@ Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayO
     // Without a scene or route origin, use the truth's first point so frames agree.
     if (!config.origin && !route) config.origin = truth.front().geo;
   }
-  DriveReplay replay(PoseSession(config, std::move(codec), std::move(route)));
+  DriveReplay replay(PoseSession(config, std::move(codec), route));
+  replay.route_ = std::move(route);
   NmeaLogTiming timing;
   timing.offset_s = options.gnss_time_offset_s;
   timing.max_backward_s = config.filter.out_of_order_tolerance_s;

@@ -57,6 +57,22 @@ void GeometryPass::draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) con
   glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
 }
 
+void GeometryPass::draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
+                                 GeometryPassStats* stats) const {
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  float units = 0.0f;
+  for (const GpuMesh& g : overlays) {
+    units -= 8.0f;  // each overlay on top of the ones before it
+    if (g.index_count == 0) continue;
+    glPolygonOffset(-2.0f, units);
+    draw_mesh(g, camera_enu);
+    if (stats == nullptr) continue;
+    ++stats->meshes_drawn;
+    stats->triangles_drawn += std::size_t(g.index_count / 3);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
 GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<GpuMesh>& meshes,
                                      const DrawList& list, const std::vector<GpuMesh>& overlays,
                                      const FeatureStyleTextures& styles,
@@ -92,17 +108,7 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
     // On the street surface: pulled towards the camera in depth, not lifted in space.
     glDisable(GL_CULL_FACE);
     glDepthFunc(GL_LEQUAL);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    float units = 0.0f;
-    for (const GpuMesh& g : overlays) {
-      units -= 8.0f;  // each overlay on top of the ones before it
-      if (g.index_count == 0) continue;
-      glPolygonOffset(-2.0f, units);
-      draw_mesh(g, camera_enu);
-      ++stats.meshes_drawn;
-      stats.triangles_drawn += std::size_t(g.index_count / 3);
-    }
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    draw_overlays(overlays, camera_enu, &stats);
     glDepthFunc(GL_LESS);
   }
   glBindVertexArray(0);
@@ -122,16 +128,8 @@ void GeometryPass::draw_xray(const GBuffer& target, const std::vector<GpuMesh>& 
   glEnable(GL_BLEND);
   glBlendColor(0.0f, 0.0f, 0.0f, alpha);
   glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  float units = 0.0f;
-  for (const GpuMesh& g : overlays) {
-    units -= 8.0f;
-    if (g.index_count == 0) continue;
-    glPolygonOffset(-2.0f, units);
-    draw_mesh(g, camera_enu);
-  }
+  draw_overlays(overlays, camera_enu, nullptr);
   glBindVertexArray(0);
-  glDisable(GL_POLYGON_OFFSET_FILL);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);

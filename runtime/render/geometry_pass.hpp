@@ -43,6 +43,9 @@ class GeometryPass {
 
  private:
   void draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) const;
+  // The overlays in order with a growing depth offset (each on top of the one before).
+  void draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
+                     GeometryPassStats* stats) const;
   GlProgram program_;
   GLint u_view_projection_ = -1, u_mesh_offset_ = -1, u_light_dir_ = -1, u_class_colors_ = -1;
   GLint u_feature_count_ = -1, u_camera_z_ = -1, u_fade_color_ = -1;

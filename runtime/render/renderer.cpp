@@ -38,11 +38,13 @@ struct Renderer::Impl {
   DepthReader depth_reader;
   FeatureStyleTextures feature_styles;
   Camera last_camera;
+  std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
   std::vector<GpuMesh> meshes;
   std::vector<Aabb> mesh_bounds;  // parallel to meshes, for the draw list
   std::vector<GpuMesh> overlays;
   std::size_t vertices = 0;
   panorama::Deformation deformation{panorama::BendFrame{}};  // rebuilt in place every frame
+  const panorama::Deformation* last_bend = &deformation;     // the bend of the last frame
   DrawList draw_list;
 
   ~Impl() {
@@ -121,7 +123,7 @@ glm::ivec2 Renderer::size() const {
   return impl_->options.size;
 }
 const panorama::Deformation& Renderer::deformation() const {
-  return impl_->deformation;
+  return *impl_->last_bend;
 }
 
 Result<FrameStats> Renderer::draw(const FrameParams& frame) {
@@ -133,7 +135,7 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   m.last_camera = camera;
   const glm::dvec3 cam = camera.position_enu;
   if (frame.deformation != nullptr) {
-    m.deformation = *frame.deformation;
+    m.last_bend = frame.deformation;  // the caller's, used as it is (no copy per frame)
   } else {
     const auto bend_frame =
         panorama::BendFrame::from_compass(cam, camera.compass_rad, frame.ground_z_m);
@@ -141,12 +143,14 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
       m.deformation.reset_identity(bend_frame);
     else
       m.deformation.reset(frame.config, bend_frame);
+    m.last_bend = &m.deformation;
   }
-  m.bend.update(m.deformation, frame.mode);
+  const panorama::Deformation& bend = *m.last_bend;
+  m.bend.update(bend, frame.mode);
   m.bend.bind();
 
   const auto t_list = Clock::now();
-  m.draw_list.build(m.mesh_bounds, m.deformation, camera, frame.cull);
+  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
   const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,
@@ -192,15 +196,22 @@ Image Renderer::read_color() const {
 }
 
 std::vector<std::uint32_t> Renderer::read_feature_ids() const {
+  std::vector<std::uint32_t> ids;
+  read_feature_ids(ids);
+  return ids;
+}
+
+void Renderer::read_feature_ids(std::vector<std::uint32_t>& ids) const {
   const glm::ivec2 s = impl_->options.size;
-  std::vector<std::uint32_t> raw(std::size_t(s.x) * s.y * 4), ids(std::size_t(s.x) * s.y);
+  std::vector<std::uint32_t>& raw = impl_->id_scratch;
+  raw.resize(std::size_t(s.x) * s.y * 4);
+  ids.resize(std::size_t(s.x) * s.y);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->gbuffer.gbuffer_fbo());
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glReadPixels(0, 0, s.x, s.y, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
   for (int y = 0; y < s.y; ++y)
     for (int x = 0; x < s.x; ++x)
       ids[std::size_t(s.y - 1 - y) * s.x + x] = raw[(std::size_t(y) * s.x + x) * 4];
-  return ids;
 }
 
 std::uint32_t Renderer::feature_id_at(int x, int y) const {

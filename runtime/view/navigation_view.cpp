@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <berann/core/log.hpp>
+#include <berann/core/stats.hpp>
 #include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
 #include "view/view_metrics.hpp"
@@ -15,13 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// The median of a list (copied), or nullopt when empty.
-std::optional<double> median_of(std::vector<double> v) {
-  if (v.empty()) return std::nullopt;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
@@ -68,6 +62,7 @@ struct NavigationView::Impl {
   double target_speed_mps = 0.0;
   panorama::Deformation deformation{panorama::BendFrame{}};
   ViewMetricsCounter metrics;
+  std::vector<std::uint32_t> ids;  // the metrics' id read-back, kept between frames
   std::optional<RelevanceModel> relevance;
   std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
 
@@ -199,8 +194,9 @@ glm::dvec3 NavigationView::suggested_start_enu() const {
       ys.push_back(f.centroid_enu.y);
     }
   }
+  const bool buildings = !xs.empty();
   glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
-  if (auto mx = median_of(xs.empty() ? all_x : xs)) at = {*mx, *median_of(xs.empty() ? all_y : ys)};
+  if (!all_x.empty()) at = {median(buildings ? xs : all_x), median(buildings ? ys : all_y)};
   return {at, ground_height_at(at)};
 }
 
@@ -358,7 +354,10 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   auto rendered = m.renderer->draw(frame);
   if (!rendered) return rendered.error();
   stats.render = *rendered;
-  if (m.options.metrics) stats.metrics = m.metrics.count(m.renderer->read_feature_ids());
+  if (m.options.metrics) {
+    m.renderer->read_feature_ids(m.ids);
+    stats.metrics = m.metrics.count(m.ids);
+  }
   return stats;
 }
 
@@ -370,7 +369,7 @@ PickResult NavigationView::pick(int x, int y) const {
   out.feature_id = m.renderer->feature_id_at(x, y);
   if (out.feature_id == 0) return out;
   out.hit = true;
-  out.position_enu = m.renderer->deformation().unbend(*bent);
+  out.position_enu = m.deformation.unbend(*bent);
   if (m.frame) out.position_wgs84 = m.frame->to_geo(out.position_enu);
   if (out.feature_id < m.scene.features.size()) {
     const SceneFeature& f = m.scene.features[out.feature_id];

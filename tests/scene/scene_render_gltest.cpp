@@ -113,11 +113,7 @@ TEST_F(SceneRenderGlTest, DelftCityModelDraws) {
 TEST_F(SceneRenderGlTest, DefaultSyntheticCityDrawsOnItsTerrain) {
   auto files = bake::write_synth_city(fresh_temp_dir("default_src"));
   ASSERT_TRUE(files.ok());
-  bake::BakeInputs in;
-  in.osm_path = files->osm_path;
-  in.dem_path = files->dem_path;
-  in.route_path = files->route_path;
-  in.corridor_m = 2000.0;
+  bake::BakeInputs in = bake::synth_city_bake_inputs(*files);
   const bake::SynthOptions defaults;
   const LocalFrame city(defaults.center);
   // West of the river, looking east along the arterial.

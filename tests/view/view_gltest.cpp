@@ -175,12 +175,7 @@ TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
 TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
   auto files = bake::write_synth_city(fresh_temp_dir("view_default_src"));
   ASSERT_TRUE(files.ok());
-  bake::BakeInputs in;
-  in.osm_path = files->osm_path;
-  in.dem_path = files->dem_path;
-  in.route_path = files->route_path;
-  in.corridor_m = 2000.0;
-  const std::string pack = bake_pack(in, "view_default");
+  const std::string pack = bake_pack(bake::synth_city_bake_inputs(*files), "view_default");
   auto route = load_route(files->route_path);
   ASSERT_TRUE(route.ok());
   std::size_t route_px[3] = {0, 0, 0};  // panorama, plain perspective, panorama + relevance

@@ -148,8 +148,8 @@ bool continue_into_crossing(Street& drive, std::string& last_name, std::vector<S
   return true;
 }
 
-bake::BakeInputs bake_inputs(const std::string& out_dir) {
-  bake::BakeInputs in;
+// `in` with what every bench bake shares: no glyph atlas, the shipped presets, out_dir.
+bake::BakeInputs bake_inputs(const std::string& out_dir, bake::BakeInputs in = {}) {
   in.no_labels = true;  // no glyph atlas; the street labels (polylines) are still written
   in.preset_paths = bake::shipped_preset_paths(BERANN_SOURCE_DIR);
   in.out_dir = out_dir;
@@ -167,11 +167,8 @@ std::string shared_data_file(const std::string& relative) {
 Result<ViewCity> bake_default_city(const std::string& work_dir) {
   auto files = bake::write_synth_city(work_dir + "/default_src");
   if (!files) return files.error();
-  bake::BakeInputs in = bake_inputs(work_dir + "/default_pack");
-  in.osm_path = files->osm_path;
-  in.dem_path = files->dem_path;
-  in.route_path = files->route_path;
-  in.corridor_m = 2000.0;  // as routes/default/bake_default_scene.sh
+  const bake::BakeInputs in =
+      bake_inputs(work_dir + "/default_pack", bake::synth_city_bake_inputs(*files));
   auto baked = bake::bake(in);
   if (!baked) return baked.error();
   auto route = load_route(files->route_path);

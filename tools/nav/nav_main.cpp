@@ -172,7 +172,7 @@ int run(const NavOptions& o) {
     std::signal(SIGTERM, request_stop);
   }
   std::optional<Route> route = path->route();
-  if (!o.route.empty()) {
+  if (!route && !o.route.empty()) {  // a drive or live path has loaded it already
     auto r = load_route(o.route);
     if (!r) return std::fprintf(stderr, "berann-nav: %s\n", r.error().message.c_str()), 2;
     route = std::move(r).value();

@@ -58,9 +58,7 @@ Result<std::unique_ptr<VehiclePath>> drive_path(const std::string& dir,
   options.route_path = route_path;
   auto replay = DriveReplay::open(dir, options);
   if (!replay) return replay.error();
-  const std::string path = route_path.empty() ? dir + "/route.gpx" : route_path;
-  std::optional<Route> route;
-  if (auto r = load_route(path); r.ok()) route = std::move(r).value();
+  std::optional<Route> route = replay->route();  // loaded once, by the replay
   return std::unique_ptr<VehiclePath>(
       std::make_unique<DrivePath>(std::move(replay).value(), std::move(route)));
 }

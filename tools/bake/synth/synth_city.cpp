@@ -404,4 +404,13 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
   return files;
 }
 
+BakeInputs synth_city_bake_inputs(const SynthFiles& files) {
+  BakeInputs in;
+  in.osm_path = files.osm_path;
+  in.dem_path = files.dem_path;
+  in.route_path = files.route_path;
+  in.corridor_m = 2000.0;  // the whole synthetic city lies within 2 km of its route
+  return in;
+}
+
 }  // namespace berann::bake

@@ -12,6 +12,7 @@
 
 #include <berann/core/result.hpp>
 #include <berann/geo/local_frame.hpp>
+#include "bake/bake_pipeline.hpp"
 
 namespace berann::bake {
 
@@ -31,6 +32,11 @@ struct SynthFiles {
 };
 
 Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& options = {});
+
+// The inputs that bake the default scene from the written files: OSM, DEM and route with a
+// 2 km corridor, so the whole city is kept (as routes/default/bake_default_scene.sh does).
+// out_dir, presets and labels are the caller's.
+BakeInputs synth_city_bake_inputs(const SynthFiles& files);
 
 // The synthetic terrain height (m) at an ENU point of the city's frame (what the .hgt holds).
 double synth_terrain_height_m(double x_m, double y_m);

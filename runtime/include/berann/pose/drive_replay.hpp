@@ -55,6 +55,8 @@ class DriveReplay {
   const PoseEstimate& pose() const { return session_.pose(); }
   const PoseSession& session() const { return session_; }
   const DriveReplayInfo& info() const { return info_; }
+  // The route the replay matches against (options.route_path or <dir>/route.gpx), if any.
+  const std::optional<Route>& route() const { return route_; }
   // Interpolated ground truth from truth.csv, when the folder has one.
   std::optional<TruthSample> truth_at(double t_s) const;
   bool has_truth() const { return !truth_.empty(); }
@@ -76,6 +78,7 @@ class DriveReplay {
   double end_s_ = 0.0;
   bool finished_nmea_ = false;
   DriveReplayInfo info_;
+  std::optional<Route> route_;
 };
 
 // Maps a wall clock onto drive time for real-time replay: drive_time_s(wall) anchors at its

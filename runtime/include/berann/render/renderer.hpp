@@ -45,7 +45,8 @@ struct FrameParams {
   double ground_z_m = 0.0;          // reference plane R
   bool cull = true;
   // The frame's bend, already built by the caller from `config` and the camera (the view
-  // builds it once for its overlay and culling); null: the renderer builds it.
+  // builds it once for its overlay and culling), used in place: it must outlive the frame
+  // and any later deformation() call. Null: the renderer builds its own.
   const panorama::Deformation* deformation = nullptr;
 };
 
@@ -81,13 +82,16 @@ class Renderer {
   void set_lut_resolution(int texels);
 
   Result<FrameStats> draw(const FrameParams& frame);
-  // The CPU twin of the last frame's bend (for picking, labels, metrics).
+  // The CPU twin of the last frame's bend (for picking, labels, metrics): the renderer's own,
+  // or the one FrameParams::deformation lent it.
   const panorama::Deformation& deformation() const;
 
   glm::ivec2 size() const;
   Image read_color() const;
   std::vector<std::uint32_t> read_feature_ids() const;  // row 0 at the top
-  std::uint32_t feature_id_at(int x, int y) const;      // pixel coordinates, top-left origin
+  // The same into `ids`, reusing its storage and the renderer's (no allocation per frame).
+  void read_feature_ids(std::vector<std::uint32_t>& ids) const;
+  std::uint32_t feature_id_at(int x, int y) const;  // pixel coordinates, top-left origin
   // The bent world point (ENU) drawn at pixel (x, y) of the last frame, from its depth;
   // nullopt for the sky or outside the viewport. Deformation::unbend maps it back.
   std::optional<glm::dvec3> bent_point_at(int x, int y) const;
