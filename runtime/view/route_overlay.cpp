@@ -190,7 +190,8 @@ RouteOverlayStats build_route_overlay(const RouteOverlayInput& in, const RouteOv
                                c - 0.2 * length * f, c - 0.4 * length * f - 0.35 * length * l};
     std::uint32_t v[4];
     for (int k = 0; k < 4; ++k)
-      v[k] = vw.vertex(on_ground(pts[k]), kVehicleId, FeatureClass::vehicle);
+      v[k] = vw.vertex(on_ground(pts[k]) + glm::dvec3(0.0, 0.0, style.vehicle_lift_m), kVehicleId,
+                       FeatureClass::vehicle);
     vw.triangle(v[0], v[1], v[2]);
     vw.triangle(v[0], v[2], v[3]);
   }

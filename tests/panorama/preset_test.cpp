@@ -55,7 +55,9 @@ TEST(PresetSet, InterpolationExactAtPresetsAndContinuousBetween) {
   EXPECT_LT(fine, 0.15 * coarse) << "coarse " << coarse << " m, fine " << fine << " m";
   EXPECT_LT(coarse, 5.0);
   // Halfway between two presets is the mean.
-  const PanoramaConfig mid = interpolate(*set, Degrees(15.0));
+  const Degrees halfway(0.5 *
+                        (set->presets[0].view_angle.value + set->presets[1].view_angle.value));
+  const PanoramaConfig mid = interpolate(*set, halfway);
   EXPECT_DOUBLE_EQ(mid.start_m, 0.5 * (set->presets[0].start_m + set->presets[1].start_m));
 }
 

@@ -118,11 +118,15 @@ TEST_F(AgreementGlTest, MarkersLandWhereTheCpuDeformationPutsThem) {
           const glm::dvec2 got = it->second.first / double(it->second.second);
           const double err = glm::length(got - *expected);
           worst_px = std::max(worst_px, err);
-          EXPECT_LT(err, 0.5) << file << " alpha=" << alpha << " mode=" << int(mode) << " marker "
-                              << m.id << " at d="
-                              << glm::dot(glm::dvec2(m.centre) - glm::dvec2(cam.position_enu),
-                                          frame.forward)
-                              << " h=" << m.centre.z << " pixels=" << it->second.second;
+          // Half a pixel; a marker of few pixels (a sliver seen edge-on) is quantised coarser:
+          // its pixel-centre centroid strays by up to a pixel from the exact one in either
+          // bend mode alike, the exact curve or not.
+          const double tolerance = it->second.second >= 150 ? 0.5 : 1.0;
+          EXPECT_LT(err, tolerance)
+              << file << " alpha=" << alpha << " mode=" << int(mode) << " marker " << m.id
+              << " at d="
+              << glm::dot(glm::dvec2(m.centre) - glm::dvec2(cam.position_enu), frame.forward)
+              << " h=" << m.centre.z << " pixels=" << it->second.second;
           ++checked;
         }
         EXPECT_GE(checked, 8u) << file << " alpha=" << alpha

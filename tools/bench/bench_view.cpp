@@ -8,7 +8,8 @@
 //     pixels of the next 2 km (ViewMetrics::route_visible_px), the metres of that route on
 //     screen and unoccluded (sampled here through the CPU twin of the bend), the sky share
 //     and the landmarks -> view_gain.csv/.png;
-//   - speed and the view-angle policy: bench_view_speed.cpp.
+//   - speed and the view-angle policy: bench_view_speed.cpp;
+//   - the bound, what a bend alone can give at the same camera: bench_view_bound.cpp.
 // Targets (issue "Navigation view"): route visible >= 2x plain perspective; sky <= 5 % in the
 // degressive panorama. The suite reports; it tunes nothing.
 #include <algorithm>
@@ -555,6 +556,7 @@ int bench_view(const BenchContext& context) {
   int failures = view_gain(suite, cities, plan, cpu);
   failures += view_speed(suite, cities.front(), cpu);
   failures += view_policy(suite, cities.front());
+  failures += view_bound(suite);
   std::filesystem::remove_all(suite.work_dir, ec);
   std::printf("  view suite: %.0f s\n", seconds_since(t0));
   return failures == 0 ? 0 : 1;

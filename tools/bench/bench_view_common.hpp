@@ -97,5 +97,8 @@ int view_speed(const ViewSuite& suite, const ViewCity& default_city,
 // view_policy.csv/.png: the default drive (berann-sim's synthesis) replayed through the view
 // with the policy: alpha, mode and speed over time.
 int view_policy(const ViewSuite& suite, const ViewCity& default_city);
+// view_bound.csv/.png: what a bend alone can give the route at the same camera, on the CPU
+// (bench_view_bound.cpp).
+int view_bound(const ViewSuite& suite);
 
 }  // namespace berann::bench

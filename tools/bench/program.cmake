@@ -12,6 +12,7 @@ target_compile_definitions(berann-bench PRIVATE BERANN_SOURCE_DIR="${PROJECT_SOU
 if(TARGET berann_bake)
   target_sources(berann-bench PRIVATE
     bench/bench_view.cpp
+    bench/bench_view_bound.cpp
     bench/bench_view_scenes.cpp
     bench/bench_view_speed.cpp
   )

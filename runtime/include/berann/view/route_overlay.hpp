@@ -45,6 +45,9 @@ struct RouteOverlayStyle {
   double lift_m = 0.3;
   double lift_per_m = 0.0015;
   double vehicle_length_m = 7.0;
+  // The vehicle over the ribbon it stands on: its corners sample the street heights that
+  // the ribbon only interpolates between its samples, so polygon offset alone can lose.
+  double vehicle_lift_m = 0.5;
   double vehicle_min_px = 28.0;
   double manoeuvre_radius_m = 7.0;
   double manoeuvre_min_px = 12.0;
