@@ -141,7 +141,7 @@ int view_bound(const ViewSuite& suite) {
               if (r.min_facing_deg < min_facing) continue;
               const double px = r.px / plain.px, m = r.metres / plain.metres;
               const std::string name = fmt(config.start_m, 0) + ".." + fmt(config.end_m, 0) +
-                                       " m, " + curve_text(config.control_points);
+                                       " m " + curve_text(config.control_points);
               if (m >= 0.9 && px > best_px) best_px = px, best_px_m = m, best_px_preset = name;
               if (px >= 0.95 && m > best_m) best_m = m, best_m_px = px, best_m_preset = name;
             }
