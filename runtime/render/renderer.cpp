@@ -113,6 +113,16 @@ void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {
   impl_->feature_styles.set_styles(styles);
 }
 
+void Renderer::set_palette(const Palette& palette) {
+  impl_->palette = palette;
+  impl_->geometry.set_palette(palette);
+  impl_->composite.set_palette(palette);
+}
+
+const Palette& Renderer::palette() const {
+  return impl_->palette;
+}
+
 std::size_t Renderer::mesh_count() const {
   return impl_->meshes.size();
 }

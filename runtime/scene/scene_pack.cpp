@@ -16,7 +16,7 @@ namespace berann {
 namespace {
 
 constexpr JsonName<FeatureClass> kFeatureClasses[] = {
-#define BERANN_X(name, id, text, r, g, b) {text, FeatureClass::name},
+#define BERANN_X(name, id, text, day, night) {text, FeatureClass::name},
     BERANN_FEATURE_CLASSES(BERANN_X)
 #undef BERANN_X
 };

@@ -65,6 +65,8 @@ struct NavigationView::Impl {
   std::vector<std::uint32_t> ids;  // the metrics' id read-back, kept between frames
   std::optional<RelevanceModel> relevance;
   std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
+  DayNight day_night;
+  double palette_night = 0.0;  // the blend the renderer's palette was last set to
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
@@ -89,7 +91,7 @@ struct NavigationView::Impl {
   }
 
   Impl(GpuDevice& d, const ViewOptions& o)
-      : device(d), options(o), follow(o.camera), policy(o.policy) {}
+      : device(d), options(o), follow(o.camera), policy(o.policy), day_night(o.day_night) {}
 };
 
 NavigationView::NavigationView(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -176,6 +178,16 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
 const Scene& NavigationView::scene() const {
   return impl_->scene;
 }
+void NavigationView::set_night_override(std::optional<bool> night) {
+  impl_->day_night.set_override(night);
+}
+void NavigationView::set_light_sensor(bool night) {
+  impl_->day_night.set_light_sensor(night);
+}
+void NavigationView::set_utc_time(double utc_s) {
+  impl_->day_night.set_utc(utc_s);
+}
+
 std::optional<GeoPoint> NavigationView::origin() const {
   if (!impl_->frame) return std::nullopt;
   return impl_->frame->origin();
@@ -344,6 +356,14 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   stats.overlay_ms = ms_since(t_overlay);
   m.renderer->set_overlay(m.route_slot, m.overlay.route);
   m.renderer->set_overlay(m.vehicle_slot, m.overlay.vehicle);
+
+  // The palette: set only while it changes (a fade), from the feature-class table's columns.
+  stats.night = m.day_night.update(t_s, origin());
+  stats.night_source = m.day_night.source();
+  if (stats.night != m.palette_night) {
+    m.renderer->set_palette(mix(Palette::day(), Palette::night(), stats.night));
+    m.palette_night = stats.night;
+  }
 
   FrameParams frame;
   frame.camera = camera;

@@ -7,4 +7,5 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/relevance.cpp
   view/relevance_occluders.cpp
   view/relevance_style.cpp
+  view/day_night.cpp
 )

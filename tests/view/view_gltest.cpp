@@ -333,5 +333,47 @@ TEST_F(ViewGlTest, BadRoutesAreClearErrors) {
   EXPECT_FALSE(view->pick(-5, -5).hit);
 }
 
+// Day and night: a view switched on at night draws dark from its first frame; switching to
+// day fades over DayNightConfig::fade_s, frame by frame, never in one frame; ids are untouched.
+TEST_F(ViewGlTest, NightPaletteFadesInAndOut) {
+  auto view = make_view("view_angle_table.json", {320, 180});
+  ASSERT_TRUE(view);
+  view->load_procedural_city(1);
+  view->set_target({-600.0, -52.0, 0.0}, 1.5707963267948966, 0.0);  // standing: one camera
+  auto mean_luma = [&] {
+    const Image img = view->read_color();
+    double sum = 0.0;
+    for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4)
+      sum += 0.2126 * img.rgba[i] + 0.7152 * img.rgba[i + 1] + 0.0722 * img.rgba[i + 2];
+    return sum / double(img.width * img.height);
+  };
+  view->set_night_override(true);
+  auto night = view->render_frame(0.0);
+  ASSERT_TRUE(night.ok());
+  EXPECT_EQ(night->night, 1.0);
+  EXPECT_EQ(night->night_source, DayNightSource::override_);
+  const double night_luma = mean_luma();
+  const std::vector<std::uint32_t> night_ids = view->read_feature_ids();
+  view->set_night_override(false);
+  std::vector<double> luma{night_luma};
+  double t = 0.0;
+  for (int i = 0; i < 4 * 30; ++i) {  // 4 s at 30 fps; the default fade is 3 s
+    t += 1.0 / 30.0;
+    auto stats = view->render_frame(t);
+    ASSERT_TRUE(stats.ok());
+    luma.push_back(mean_luma());
+  }
+  const double day_luma = luma.back();
+  std::printf("[ night ] mean luma night %.1f, day %.1f\n", night_luma, day_luma);
+  EXPECT_LT(night_luma, 0.5 * day_luma);
+  double biggest_step = 0.0;
+  for (std::size_t i = 1; i < luma.size(); ++i) {
+    EXPECT_GE(luma[i], luma[i - 1] - 0.5) << "frame " << i;
+    biggest_step = std::max(biggest_step, luma[i] - luma[i - 1]);
+  }
+  EXPECT_LT(biggest_step, 0.05 * (day_luma - night_luma)) << "a fade, not a cut";
+  EXPECT_EQ(view->read_feature_ids(), night_ids) << "the palette changes colours, not ids";
+}
+
 }  // namespace
 }  // namespace berann::test

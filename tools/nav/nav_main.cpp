@@ -53,8 +53,10 @@ struct NavOptions {
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
   bool frames_given = false;
-  nav::LiveOptions live;   // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
-  std::string gpio_lines;  // "day_night=N,reverse=N,view=N"
+  nav::LiveOptions live;          // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
+  std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
+  std::string daylight = "auto";  // auto, day or night
+  std::string utc;                // the UTC time of the first frame (the sun); empty: none
 };
 
 // SIGINT/SIGTERM end a live run after the frame in progress (the summary is still written).
@@ -70,6 +72,26 @@ Result<glm::ivec2> parse_size(const std::string& s) {
       h <= 0)
     return Error{"--size " + s + ": expected WxH, e.g. 1280x720"};
   return glm::ivec2(w, h);
+}
+
+// "2026-12-16T17:30:00Z" (or without the Z, or with a space) or seconds since 1970, as UTC.
+Result<double> parse_utc(const std::string& s) {
+  char* end = nullptr;
+  const double seconds = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() && *end == '\0' && std::isfinite(seconds)) return seconds;
+  std::tm tm{};
+  int consumed = 0;
+  if (std::sscanf(s.c_str(), "%4d-%2d-%2d%*1[T ]%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon,
+                  &tm.tm_mday, &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &consumed) == 6 &&
+      (s.c_str()[consumed] == '\0' ||
+       (s.c_str()[consumed] == 'Z' && s.c_str()[consumed + 1] == '\0')) &&
+      tm.tm_mon >= 1 && tm.tm_mon <= 12 && tm.tm_mday >= 1 && tm.tm_mday <= 31 &&
+      tm.tm_hour <= 23 && tm.tm_min <= 59 && tm.tm_sec <= 60) {
+    tm.tm_year -= 1900;
+    tm.tm_mon -= 1;
+    return double(timegm(&tm));
+  }
+  return Error{"--utc " + s + ": expected YYYY-MM-DDTHH:MM:SSZ or seconds since 1970"};
 }
 
 Result<BendMode> parse_mode(const std::string& s) {
@@ -130,8 +152,22 @@ int run(const NavOptions& o) {
     if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
     vo.relevance = std::move(style).value();
   }
+  if (o.daylight != "auto" && o.daylight != "day" && o.daylight != "night")
+    return std::fprintf(stderr, "berann-nav: --daylight %s: expected auto, day or night\n",
+                        o.daylight.c_str()),
+           2;
+  std::optional<double> utc0;
+  if (!o.utc.empty()) {
+    auto u = parse_utc(o.utc);
+    if (!u) return std::fprintf(stderr, "berann-nav: %s\n", u.error().message.c_str()), 2;
+    utc0 = *u;
+  }
   auto view = NavigationView::create(**device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
+  if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
+  bool light_sensor = false;  // live, with a day_night GPIO line: the sensor decides
+  for (const GpioLineConfig& l : live_options.gpio_lines)
+    light_sensor = light_sensor || l.role == GpioLine::day_night;
 
   std::string description;
   if (o.scene.empty()) {
@@ -186,7 +222,7 @@ int run(const NavOptions& o) {
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
-         "landmarks_visible,pose_e_m,pose_n_m\n";
+         "landmarks_visible,pose_e_m,pose_n_m,night\n";
   std::vector<double> frame_ms;
   int rendered = 0;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
@@ -205,6 +241,8 @@ int run(const NavOptions& o) {
                      : o.realtime > 0.0 ? clock.drive_time_s(wall_s)
                                         : path->start_time_s() + i / o.fps;
     if (!path->step(t, **view)) break;
+    if (utc0) (*view)->set_utc_time(*utc0 + (t - path->start_time_s()));
+    if (live_path && light_sensor) (*view)->set_light_sensor(live_path->pose().night);
     if (o.fixed_angle) {
       const double alpha =
           o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
@@ -231,7 +269,7 @@ int run(const NavOptions& o) {
     } else {
       csv << ',';
     }
-    csv << '\n';
+    csv << ',' << stats->night << '\n';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     if (o.png_every > 0 && i % o.png_every == 0) {
@@ -275,6 +313,12 @@ int main(int argc, char** argv) {
   app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")
       ->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--daylight", o.daylight,
+                 "palette: auto (light sensor, else the sun at --utc, else day), day or night")
+      ->capture_default_str();
+  app.add_option("--utc", o.utc,
+                 "UTC time of the first frame, YYYY-MM-DDTHH:MM:SSZ or seconds since 1970 (the "
+                 "sun decides day or night where the scene is geographic)");
   app.add_option("--mode", o.mode,
                  "bend evaluation: lut, arcs (analytic) or off (plain perspective)")
       ->capture_default_str();

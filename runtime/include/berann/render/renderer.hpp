@@ -23,6 +23,7 @@
 #include <berann/render/feature_style.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/render/image.hpp>
+#include <berann/render/palette.hpp>
 #include <berann/scene/mesh.hpp>
 
 namespace berann {
@@ -77,6 +78,10 @@ class Renderer {
   // styling), then their styles whenever they change; uploaded per id, meshes untouched.
   void set_feature_bases(std::span<const float> base_z_m);
   void set_feature_styles(std::span<const FeatureStyle> styles);
+  // The colours of the next frames (Palette::day() until set): a few uniforms, cheap enough
+  // to set every frame of a day/night fade.
+  void set_palette(const Palette& palette);
+  const Palette& palette() const;
   std::size_t mesh_count() const;
   std::size_t vertex_count() const;
   void set_lut_resolution(int texels);

@@ -39,6 +39,7 @@
 #include <berann/render/renderer.hpp>
 #include <berann/scene/feature_class.hpp>
 #include <berann/scene/scene_pack.hpp>
+#include <berann/view/day_night.hpp>
 #include <berann/view/follow_camera.hpp>
 #include <berann/view/relevance.hpp>
 #include <berann/view/route_overlay.hpp>
@@ -59,6 +60,7 @@ struct ViewOptions {
   RouteOverlayStyle route_style;
   // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
+  DayNightConfig day_night;  // the palette fade and the sun's thresholds
 };
 
 // What the panorama gains, per frame, read from the final G-buffer.
@@ -83,6 +85,8 @@ struct ViewFrameStats {
   double speed_mps = 0.0;
   double route_progress_m = 0.0;
   ViewMetrics metrics;  // zero unless ViewOptions::metrics
+  double night = 0.0;   // the palette's blend, 0 day .. 1 night
+  DayNightSource night_source = DayNightSource::none;
 };
 
 struct PickResult {
@@ -134,6 +138,13 @@ class NavigationView {
   void set_target(const glm::dvec3& target_enu, double compass_rad, double speed_mps);
   // A fixed view angle (command line --view-angle / --sweep) instead of the policy.
   void set_view_angle_override(std::optional<Degrees> alpha);
+
+  // Day and night (day_night.hpp): the host's setting (none: automatic), the light sensor
+  // (GPIO day_night line; PoseEstimate::night), the UTC time at the next frame (the sun, where
+  // the scene has a geographic origin). The palette fades over DayNightConfig::fade_s.
+  void set_night_override(std::optional<bool> night);
+  void set_light_sensor(bool night);
+  void set_utc_time(double utc_s);
 
   Result<ViewFrameStats> render_frame(double t_s);
   // The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
