@@ -89,6 +89,15 @@ TimedNmeaLog time_nmea_log(std::string_view text, const NmeaLogTiming& timing) {
   double shift_s = 0.0;              // added to the receiver's time since the last jump
   double step_s = 1.0;               // the last regular epoch step
   double t = std::nan("");
+  // An epoch far ahead of the cadence is suspect until the next one: when that one is back on
+  // the clock from before, the suspect was a time from the future: its sentences take the time
+  // of the epoch before it (the session drops its fix) and nothing after it moves.
+  struct Before {
+    bool suspect = false;
+    std::size_t first = 0;  // the suspect epoch's first sentence
+    double raw_s = 0.0, suspect_raw_s = 0.0, shift_s = 0.0, step_s = 1.0, t = 0.0;
+    std::uint64_t clock_jumps = 0;
+  } before;
   for (std::size_t i = 0; i < sentences.size(); ++i) {
     const NmeaRecord& r = parsed[i].record;
     if (parsed[i].verdict == NmeaVerdict::parsed) {
@@ -96,12 +105,26 @@ TimedNmeaLog time_nmea_log(std::string_view text, const NmeaLogTiming& timing) {
       if (!std::isnan(r.time_of_day_s)) {
         double raw_s = day.utc_s(r.time_of_day_s);
         if (std::isnan(raw_s)) raw_s = r.time_of_day_s;  // no date anywhere: day 0
+        if (before.suspect && raw_s != before.suspect_raw_s) {
+          const double back_s = raw_s - before.raw_s;
+          if (back_s > -timing.max_backward_s && back_s <= 3.0 * before.step_s) {
+            ++out.future_epochs;
+            for (std::size_t k = before.first; k < i; ++k) out.sentences[k].first = before.t;
+            last_raw_s = before.raw_s;
+            shift_s = before.shift_s;
+            step_s = before.step_s;
+            out.clock_jumps = before.clock_jumps;
+          }
+          before.suspect = false;
+        }
         const double dt = raw_s - last_raw_s;
+        const bool suspect = dt > std::max(3.0 * step_s, 2.0) && dt <= timing.max_forward_s;
+        if (suspect) before = {true, i, last_raw_s, raw_s, shift_s, step_s, t, out.clock_jumps};
         if (dt < -timing.max_backward_s || dt > timing.max_forward_s) {
           // A clock jump: carry on one regular step after the last good epoch.
           ++out.clock_jumps;
           shift_s = (last_raw_s + shift_s + step_s) - raw_s;
-        } else if (dt > 0.0) {
+        } else if (dt > 0.0 && !suspect) {
           step_s = dt;
         }
         last_raw_s = raw_s;
@@ -168,6 +191,7 @@ Result<DriveReplay> DriveReplay::open(const std::string& dir, const DriveReplayO
   timing.max_backward_s = config.filter.out_of_order_tolerance_s;
   TimedNmeaLog timed = time_nmea_log(*nmea_text, timing);
   info.nmea_clock_jumps = timed.clock_jumps;
+  info.nmea_future_epochs = timed.future_epochs;
   for (auto& [t, s] : timed.sentences) replay.nmea_.push_back({t, std::move(s)});
   replay.can_ = std::move(can);
   replay.truth_ = std::move(truth);

@@ -2,6 +2,7 @@
 
 #include <berann/core/angle.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -67,13 +68,30 @@ PoseFilter::Time PoseFilter::advance(double t_s) {
 }
 
 void PoseFilter::predict(double dt) {
+  const bool no_odometry = !odometry_fresh();
+  double t = t_s_;
   while (dt > 1e-9) {
     const double h = std::fmin(dt, kMaxStep_s);
     dt -= h;
-    const double v = x_[V];
+    t += h;
     // Unobserved (no odometry lately), yaw rate relaxes to zero: a Gauss-Markov process, so a
     // GNSS-only filter does not spiral through an outage on the last turn's yaw rate.
-    if (t_s_ - last_odometry_t_s_ > 0.5) x_[W] *= std::exp(-h / config_.yaw_rate_tau_s);
+    if (no_odometry) x_[W] *= std::exp(-h / config_.yaw_rate_tau_s);
+    // A GNSS-only outage: the speed decays (the car turns somewhere we do not know of), the
+    // speed it may still have stays in its variance, and the position diffuses as a car that
+    // keeps its direction for dr_speed_tau_s at a time (per axis v^2 tau per second).
+    double speed_decay = 1.0;
+    double diffusion_m2ps = 0.0;
+    if (no_odometry && status_ == PoseStatus::tracking &&
+        t - last_accepted_fix_t_s_ > config_.outage_s) {
+      if (dr_speed_mps_ < 0.0) dr_speed_mps_ = std::fabs(x_[V]);
+      speed_decay = std::exp(-h / config_.dr_speed_tau_s);
+      x_[V] *= speed_decay;
+      const double gap = dr_speed_mps_ - std::fabs(x_[V]);
+      P_[V][V] = std::fmax(P_[V][V], gap * gap);
+      diffusion_m2ps = dr_speed_mps_ * dr_speed_mps_ * config_.dr_speed_tau_s;
+    }
+    const double v = x_[V];
     // Process noise on the odometry states in every mode.
     P_[V][V] += config_.accel_sigma_mps2 * config_.accel_sigma_mps2 * h;
     P_[W][W] += config_.yaw_accel_sigma_rps2 * config_.yaw_accel_sigma_rps2 * h;
@@ -101,6 +119,7 @@ void PoseFilter::predict(double dt) {
     F[Y][V] = sn * h;
     F[Y][W] = v * c * h * h * 0.5;
     F[PSI][W] = h;
+    F[V][V] = speed_decay;
     Mat FP{};
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 5; ++j) {
@@ -114,8 +133,8 @@ void PoseFilter::predict(double dt) {
         for (int k = 0; k < 5; ++k) s += FP[i][k] * F[j][k];
         P_[i][j] = s;
       }
-    P_[X][X] += config_.pos_sigma_mps * config_.pos_sigma_mps * h;
-    P_[Y][Y] += config_.pos_sigma_mps * config_.pos_sigma_mps * h;
+    P_[X][X] += (config_.pos_sigma_mps * config_.pos_sigma_mps + diffusion_m2ps) * h;
+    P_[Y][Y] += (config_.pos_sigma_mps * config_.pos_sigma_mps + diffusion_m2ps) * h;
     P_[PSI][PSI] += config_.heading_sigma_rps * config_.heading_sigma_rps * h;
   }
 }
@@ -189,6 +208,21 @@ void PoseFilter::init_position(double t_s, glm::dvec2 pos, double sigma_m) {
   P_[X][X] = P_[Y][Y] = sigma_m * sigma_m;
   last_accepted_fix_t_s_ = t_s;
   first_rejected_t_s_ = -1.0;
+  dr_speed_mps_ = -1.0;
+}
+
+void PoseFilter::learn_sigma_scale(const double* y, double r) {
+  // The normalised innovation squared of a consistent receiver is chi-square with 2 dof (mean
+  // 2); its log-mean is below log 2, so the scale rests at 1. A receiver that claims a sigma
+  // far smaller than its noise pushes it up until the innovations fit. Capped at the gate, so
+  // one multipath jump moves it by a few percent only.
+  const double a = P_[X][X] + r, b = P_[X][Y], d = P_[Y][Y] + r;
+  const double det = a * d - b * b;
+  if (!(det > 0.0)) return;
+  const double nis = (d * y[0] * y[0] - 2.0 * b * y[0] * y[1] + a * y[1] * y[1]) / det;
+  const double capped = std::clamp(nis, 1e-3, config_.gate_chi2);
+  sigma_scale_ = std::clamp(sigma_scale_ * std::pow(0.5 * capped, config_.sigma_scale_rate), 1.0,
+                            config_.max_sigma_scale);
 }
 
 bool PoseFilter::gated_long_enough(double t_s) {
@@ -214,8 +248,16 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   }
   if (advance(t_s) == Time::drop) return false;
   last_fix_t_s_ = t_s;
-  if (!finite(sigma_m) || sigma_m <= 0.0) sigma_m = 10.0;
-  sigma_m = std::fmax(sigma_m, 0.3);
+  if (!finite(sigma_m) || sigma_m <= 0.0) {
+    ++counts_.sigma_fallback;
+    sigma_m = config_.fallback_sigma_m;
+  } else if (sigma_m > config_.max_sigma_m) {
+    ++counts_.sigma_absurd;  // a fix that says it may be anywhere tells nothing
+    return false;
+  }
+  sigma_m = std::fmax(sigma_m, config_.min_sigma_m);
+  if (sigma_scale_ > 4.0) ++counts_.sigma_inflated;
+  sigma_m *= std::sqrt(sigma_scale_);
   if (finite(speed_mps) && (speed_mps < 0.0 || speed_mps > config_.max_speed_mps)) {
     ++counts_.absurd;
     speed_mps = std::nan("");  // the position may still be good; the speed is not
@@ -240,6 +282,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
     const double R[4] = {sigma_m * sigma_m, 0.0, 0.0, sigma_m * sigma_m};
     const double H[2][5] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}};
     const double y[2] = {pos.x - x_[X], pos.y - x_[Y]};
+    learn_sigma_scale(y, sigma_m * sigma_m);
     if (!update(y, H, R, 2, config_.gate_chi2)) {
       // No heading yet, but a jump is still an outlier until the receiver insists on it.
       if (!gated_long_enough(t_s)) return false;
@@ -261,6 +304,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   const double R[4] = {sigma_m * sigma_m, 0.0, 0.0, sigma_m * sigma_m};
   const double H[2][5] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}};
   const double y[2] = {pos.x - x_[X], pos.y - x_[Y]};
+  learn_sigma_scale(y, sigma_m * sigma_m);
   if (!update(y, H, R, 2, config_.gate_chi2)) {
     if (gated_long_enough(t_s)) {
       init_position(t_s, pos, sigma_m);
@@ -270,6 +314,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
   }
   last_accepted_fix_t_s_ = t_s;
   first_rejected_t_s_ = -1.0;
+  dr_speed_mps_ = -1.0;
   ++counts_.fixes_used;
   if (finite(speed_mps) && (!config_.use_can || moving)) {
     const double Hv[1][5] = {{0, 0, 0, 1, 0}};
@@ -313,7 +358,25 @@ void PoseFilter::odometry(double t_s, double speed_mps, double speed_sigma, doub
     (void)update(y, H, R, 1, 0.0);
   }
   last_odometry_t_s_ = t_s;
+  dr_speed_mps_ = -1.0;
   ++counts_.odometry_used;
+}
+
+void PoseFilter::constrain(double t_s, glm::dvec2 pos, const glm::dmat2& cov, double yaw,
+                           double yaw_sigma) {
+  if (status_ != PoseStatus::tracking || !finite(t_s) || !finite(pos.x) || !finite(pos.y) ||
+      !finite(yaw))
+    return;
+  predict_to(t_s);
+  const double R[4] = {cov[0][0], cov[1][0], cov[0][1], cov[1][1]};
+  const double H[2][5] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}};
+  const double y[2] = {pos.x - x_[X], pos.y - x_[Y]};
+  if (!update(y, H, R, 2, 0.0)) return;
+  const double Hc[1][5] = {{0, 0, 1, 0, 0}};
+  const double Rc[1] = {yaw_sigma * yaw_sigma};
+  const double yc[1] = {wrap_pi(yaw - x_[PSI])};
+  (void)update(yc, Hc, Rc, 1, 0.0);
+  ++counts_.constraints;
 }
 
 void PoseFilter::predict_to(double t_s) {
@@ -336,6 +399,7 @@ FilterState PoseFilter::state() const {
   s.pos_cov_m2 = glm::dmat2(P_[X][X], P_[Y][X], P_[X][Y], P_[Y][Y]);
   s.heading_sigma_rad = std::sqrt(P_[PSI][PSI]);
   s.speed_sigma_mps = std::sqrt(P_[V][V]);
+  s.gnss_sigma_scale = std::sqrt(sigma_scale_);
   return s;
 }
 

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
 #include <berann/core/angle.hpp>
 
 namespace berann {
@@ -42,6 +45,34 @@ void PoseSession::finish_nmea(double t_s) {
   assembler_.finish([&](const GnssFix& fix) { on_fix(fix.received_s, fix); });
 }
 
+bool PoseSession::fix_time_plausible(double t_s, const GnssFix& fix) {
+  if (!std::isfinite(fix.utc_s) || !std::isfinite(t_s)) return true;
+  const double offset = fix.utc_s - t_s;
+  if (std::isnan(utc_offset_s_) || offset - utc_offset_s_ <= config_.future_fix_s) {
+    // A step back (the receiver clock re-synchronised) is taken at once; the fix is now.
+    if (!std::isnan(utc_offset_s_) && offset - utc_offset_s_ < -config_.future_fix_s)
+      ++counts_.gnss_clock_steps;
+    utc_offset_s_ = offset;
+    future_run_ = 0;
+    return true;
+  }
+  // Ahead: one glitched epoch is dropped; a run that agrees is a clock step.
+  if (future_run_ > 0 && std::fabs(offset - future_offset_s_) <= config_.future_fix_s) {
+    ++future_run_;
+  } else {
+    future_run_ = 1;
+    future_offset_s_ = offset;
+  }
+  if (future_run_ >= config_.future_fix_steps) {
+    ++counts_.gnss_clock_steps;
+    utc_offset_s_ = offset;
+    future_run_ = 0;
+    return true;
+  }
+  ++counts_.fixes_future;
+  return false;
+}
+
 void PoseSession::on_fix(double t_s, const GnssFix& fix) {
   ++measurements_;
   ++counts_.fixes;
@@ -49,12 +80,43 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
     ++counts_.fixes_invalid;
     return;
   }
+  if (!fix_time_plausible(t_s, fix)) return;
+  if ((std::isfinite(fix.sigma_lat_m) && fix.sigma_lat_m <= 0.0) ||
+      (std::isfinite(fix.sigma_lon_m) && fix.sigma_lon_m <= 0.0))
+    ++counts_.fixes_sigma_zero;
   if (!frame_) set_frame(GeoPoint{fix.position.lat_deg, fix.position.lon_deg, fix.position.alt_m});
   const glm::dvec3 e = frame_->to_enu(fix.position);
   const double course_rad = Degrees(fix.course_deg).radians().value;
   filter_.set_reversing(gear_ == Gear::reverse || reverse_gpio_);
+  if (tunnel_.active) {
+    // Out of the tunnel: the filter learns where the route carried the car before it judges
+    // the first fix (its own straight-line guess may be far off at a corner).
+    PoseEstimate at;
+    tunnel_pose(t_s, at);
+    filter_.constrain(t_s, at.pos_enu, at.pos_cov_m2, at.yaw_enu_rad,
+                      config_.tunnel_heading_sigma_rad);
+    tunnel_.active = false;
+    matcher_->reacquire();  // the tunnel's guess along the road may be far off: search afresh
+  }
   (void)filter_.gnss(t_s, {e.x, e.y}, fix.horizontal_sigma_m(config_.uere_m), fix.speed_mps,
                      course_rad);
+}
+
+void PoseSession::tunnel_pose(double t_s, PoseEstimate& e) {
+  const double dt = std::fmax(0.0, t_s - tunnel_.start_t_s);
+  e.route = matcher_->along(tunnel_.start_s_m + tunnel_.speed_mps * dt);
+  e.tunnel = true;
+  e.pos_enu = e.route.pos_enu;
+  e.yaw_enu_rad = e.route.yaw_enu_rad;
+  e.speed_mps = tunnel_.speed_mps;
+  e.yaw_rate_rps = 0.0;
+  const double along_sigma = config_.tunnel_speed_sigma_rel * std::fabs(tunnel_.speed_mps) * dt;
+  const double along_var = tunnel_.start_var_m2 + along_sigma * along_sigma;
+  const double cross_var = config_.tunnel_cross_sigma_m * config_.tunnel_cross_sigma_m;
+  const glm::dvec2 f(std::cos(e.yaw_enu_rad), std::sin(e.yaw_enu_rad));
+  const glm::dvec2 l(-f.y, f.x);
+  e.pos_cov_m2 = along_var * glm::outerProduct(f, f) + cross_var * glm::outerProduct(l, l);
+  e.heading_sigma_rad = config_.tunnel_heading_sigma_rad;
 }
 
 void PoseSession::on_can_frame(double t_s, const CanFrame& frame) {
@@ -138,6 +200,12 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   display_->predict_to(t_s);
   const FilterState st = display_->state();
   PoseEstimate& e = estimate_;
+  // Where the last call showed the car: where a tunnel begins.
+  const bool was_on_route = e.route.matched && e.route.state == RouteState::on_route;
+  const Tunnel was{
+      true, e.t_s, e.route.s_m, 0.0,
+      glm::dot(e.pos_cov_m2 * glm::dvec2(std::cos(e.yaw_enu_rad), std::sin(e.yaw_enu_rad)),
+               glm::dvec2(std::cos(e.yaw_enu_rad), std::sin(e.yaw_enu_rad)))};
   e.t_s = std::isfinite(t_s) ? std::fmax(t_s, st.t_s) : st.t_s;
   e.status = st.status;
   e.pos_enu = st.pos_enu;
@@ -148,17 +216,32 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   e.heading_sigma_rad = st.heading_sigma_rad;
   e.speed_sigma_mps = st.speed_sigma_mps;
   e.since_fix_s = st.since_fix_s;
+  e.tunnel = false;
   e.can_age_s = last_can_t_s_ < 0.0 ? -1.0 : e.t_s - last_can_t_s_;
   e.can_fresh = codec_ && last_can_t_s_ >= 0.0 && e.can_age_s <= codec_->profile().signal_timeout_s;
   e.gear = gear_;
   e.reversing = gear_ == Gear::reverse || reverse_gpio_;
   e.night = night_;
   e.view_presses = view_presses_;
+  // Tunnel mode: GNSS lost, no CAN to dead-reckon with, and the car was on the route.
+  const bool outage =
+      config_.tunnel_mode && matcher_ && st.status == PoseStatus::dead_reckoning && !e.can_fresh;
+  if (!outage) tunnel_.active = false;
+  if (outage && !tunnel_.active && was_on_route) {
+    tunnel_ = was;
+    tunnel_.speed_mps = filter_.state().speed_mps;  // at the last fix, before any decay
+    ++counts_.tunnels;
+  }
+  if (tunnel_.active) {
+    tunnel_pose(e.t_s, e);
+    return e;
+  }
   e.route = RouteProgress{};
   e.route.pos_enu = e.pos_enu;
   e.route.yaw_enu_rad = e.yaw_enu_rad;
+  if (matcher_) e.route.state = matcher_->state();
   if (matcher_ && (st.status == PoseStatus::tracking || st.status == PoseStatus::dead_reckoning))
-    e.route = matcher_->update(e.pos_enu, e.yaw_enu_rad, e.speed_mps);
+    e.route = matcher_->update(e.t_s, e.pos_enu, e.yaw_enu_rad, e.speed_mps);
   return e;
 }
 

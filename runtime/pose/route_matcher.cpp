@@ -26,6 +26,18 @@ glm::dvec2 point_at(const RoutePolyline& r, double s) {
 
 }  // namespace
 
+const char* to_string(RouteState s) {
+  switch (s) {
+    case RouteState::unknown:
+      return "unknown";
+    case RouteState::on_route:
+      return "on_route";
+    case RouteState::off_route:
+      return "off_route";
+  }
+  return "?";
+}
+
 RouteMatcher::RouteMatcher(RoutePolyline route, const RouteMatcherConfig& config)
     : route_(std::move(route)), config_(config) {
   build_grid();
@@ -68,8 +80,11 @@ void RouteMatcher::consider(Candidate& c, std::size_t i, const Query& q) const {
   // The nearest wins; on a tie the earlier segment, whatever order they are tested in.
   if (c.found && (d > c.dist_m || (d == c.dist_m && i >= c.segment))) return;
   const double hd = std::fabs(wrap_pi(q.heading - direction(i)));
-  if (q.use_heading && hd > q.max_heading) return;
-  c = {true, i, t, d, hd};
+  if (q.use_heading && hd > q.max_heading) {
+    c.refused_opposite = c.refused_opposite || hd > 0.5 * std::numbers::pi;
+    return;
+  }
+  c = {true, i, t, d, hd, c.refused_opposite};
 }
 
 RouteMatcher::Candidate RouteMatcher::best(const Query& q, std::size_t first,
@@ -116,48 +131,22 @@ RouteMatcher::Candidate RouteMatcher::best_near(const Query& q) const {
   return c;
 }
 
-RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_mps) {
-  RouteProgress p;
-  p.pos_enu = pos;
-  p.yaw_enu_rad = heading;
-  const std::size_t n = route_.pos_enu.size();
-  if (n < 2) return p;
-  if (!std::isfinite(pos.x) || !std::isfinite(pos.y) || !std::isfinite(heading)) {
-    // Nothing to match: report the last progress, unmatched, and keep the state.
-    p.s_m = s_m_;
-    p.remaining_m = std::max(0.0, route_.length_m() - s_m_);
-    return p;
-  }
-  const bool use_heading = std::fabs(speed_mps) >= config_.min_match_speed_mps;
-  Candidate c;
-  if (matched_) {
-    // Stay on the stretch we were on: a window around the last match, wider thresholds.
-    const double lo = s_m_ - config_.search_back_m;
-    const double hi = s_m_ + config_.search_ahead_m + std::fabs(speed_mps) * 2.0;
-    const auto first = static_cast<std::size_t>(std::max<std::ptrdiff_t>(
-        0, std::lower_bound(route_.s_m.begin(), route_.s_m.end(), lo) - route_.s_m.begin() - 1));
-    const auto last = std::min<std::size_t>(
-        n - 1, static_cast<std::size_t>(std::upper_bound(route_.s_m.begin(), route_.s_m.end(), hi) -
-                                        route_.s_m.begin()));
-    c = best({pos, heading, use_heading, config_.exit_m, config_.exit_heading_rad}, first, last);
-  } else {
-    c = best_near({pos, heading, use_heading, config_.enter_m, config_.enter_heading_rad});
-  }
-  if (c.found != matched_) ++switches_;
-  matched_ = c.found;
-  if (matched_) {
-    const std::size_t i = c.segment;
-    s_m_ = route_.s_m[i] + c.t * (route_.s_m[i + 1] - route_.s_m[i]);
-    const glm::dvec2 a = route_.pos_enu[i];
-    const glm::dvec2 ab = route_.pos_enu[i + 1] - a;
-    p.pos_enu = a + c.t * ab;
-    // The tangent over a chord of +-tangent_half_m: smooth through vertices, as a car turns.
-    const glm::dvec2 chord = point_at(route_, s_m_ + config_.tangent_half_m) -
-                             point_at(route_, s_m_ - config_.tangent_half_m);
-    p.yaw_enu_rad = glm::length(chord) > 1e-6 ? std::atan2(chord.y, chord.x) : direction(i);
-    const glm::dvec2 rel = pos - p.pos_enu;
-    p.lateral_m = (ab.x * rel.y - ab.y * rel.x) / std::max(glm::length(ab), 1e-9);
-  }
+void RouteMatcher::snap(RouteProgress& p, std::size_t i, double t, glm::dvec2 pos) {
+  s_m_ = route_.s_m[i] + t * (route_.s_m[i + 1] - route_.s_m[i]);
+  last_dir_rad_ = direction(i);
+  const glm::dvec2 a = route_.pos_enu[i];
+  const glm::dvec2 ab = route_.pos_enu[i + 1] - a;
+  p.pos_enu = a + t * ab;
+  // The tangent over a chord of +-tangent_half_m: smooth through vertices, as a car turns.
+  const glm::dvec2 chord = point_at(route_, s_m_ + config_.tangent_half_m) -
+                           point_at(route_, s_m_ - config_.tangent_half_m);
+  p.yaw_enu_rad = glm::length(chord) > 1e-6 ? std::atan2(chord.y, chord.x) : last_dir_rad_;
+  const glm::dvec2 rel = pos - p.pos_enu;
+  p.lateral_m = (ab.x * rel.y - ab.y * rel.x) / std::max(glm::length(ab), 1e-9);
+}
+
+void RouteMatcher::fill_progress(RouteProgress& p) const {
+  p.state = state_;
   p.matched = matched_;
   p.s_m = s_m_;
   p.remaining_m = std::max(0.0, route_.length_m() - s_m_);
@@ -168,6 +157,98 @@ RouteProgress RouteMatcher::update(glm::dvec2 pos, double heading, double speed_
     p.next_turn = *next;
     p.next_turn_m = next->s_m - s_m_;
   }
+}
+
+void RouteMatcher::judge(double t_s, bool agree) {
+  // on_route: since_t_s_ is when the pose began to disagree; off_route: when it began to agree.
+  // A clock that steps back restarts the wait.
+  const bool waiting = state_ == RouteState::on_route ? !agree : agree;
+  if (state_ == RouteState::unknown) {
+    if (agree) state_ = RouteState::on_route;
+    since_t_s_ = -1.0;
+    return;
+  }
+  if (!waiting || !std::isfinite(t_s)) {
+    since_t_s_ = -1.0;
+    return;
+  }
+  if (since_t_s_ < 0.0 || t_s < since_t_s_) since_t_s_ = t_s;
+  const double hold =
+      state_ == RouteState::on_route ? config_.off_route_hold_s : config_.on_route_hold_s;
+  if (t_s - since_t_s_ < hold) return;
+  if (state_ == RouteState::on_route) ++off_route_events_;
+  state_ = state_ == RouteState::on_route ? RouteState::off_route : RouteState::on_route;
+  since_t_s_ = -1.0;
+}
+
+RouteProgress RouteMatcher::update(double t_s, glm::dvec2 pos, double heading, double speed_mps) {
+  RouteProgress p;
+  p.pos_enu = pos;
+  p.yaw_enu_rad = heading;
+  p.state = state_;
+  const std::size_t n = route_.pos_enu.size();
+  if (n < 2) return p;
+  if (!std::isfinite(pos.x) || !std::isfinite(pos.y) || !std::isfinite(heading)) {
+    // Nothing to match: report the last progress, unmatched, and keep the state.
+    p.s_m = s_m_;
+    p.remaining_m = std::max(0.0, route_.length_m() - s_m_);
+    return p;
+  }
+  const bool moving = std::fabs(speed_mps) >= config_.min_match_speed_mps;
+  Candidate c;
+  if (state_ == RouteState::on_route) {
+    // Stay on the stretch we were on: a window around the last match, wider thresholds.
+    // Standing still the heading is noise: the direction of the last match decides, so a
+    // route that doubles back does not flip to its other direction.
+    const double lo = s_m_ - config_.search_back_m;
+    const double hi = s_m_ + config_.search_ahead_m + std::fabs(speed_mps) * 2.0;
+    const auto first = static_cast<std::size_t>(std::max<std::ptrdiff_t>(
+        0, std::lower_bound(route_.s_m.begin(), route_.s_m.end(), lo) - route_.s_m.begin() - 1));
+    const auto last = std::min<std::size_t>(
+        n - 1, static_cast<std::size_t>(std::upper_bound(route_.s_m.begin(), route_.s_m.end(), hi) -
+                                        route_.s_m.begin()));
+    c = best(
+        {pos, moving ? heading : last_dir_rad_, true, config_.exit_m, config_.exit_heading_rad},
+        first, last);
+  } else {
+    c = best_near({pos, heading, moving, config_.enter_m, config_.enter_heading_rad});
+  }
+  if (c.refused_opposite && c.found) ++direction_holds_;
+  judge(t_s, c.found);
+  const bool snapped = c.found && state_ == RouteState::on_route;
+  if (snapped != matched_) ++switches_;
+  matched_ = snapped;
+  if (matched_) snap(p, c.segment, c.t, pos);
+  fill_progress(p);
+  return p;
+}
+
+void RouteMatcher::reacquire() {
+  state_ = RouteState::unknown;
+  matched_ = false;
+  since_t_s_ = -1.0;
+}
+
+RouteProgress RouteMatcher::along(double s_m) {
+  RouteProgress p;
+  if (route_.pos_enu.size() < 2 || !std::isfinite(s_m)) {
+    fill_progress(p);
+    p.matched = false;
+    return p;
+  }
+  const double s = std::clamp(s_m, 0.0, route_.length_m());
+  const auto it = std::upper_bound(route_.s_m.begin(), route_.s_m.end(), s);
+  const std::size_t i = std::min<std::size_t>(
+      route_.s_m.size() - 2,
+      static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - route_.s_m.begin()) - 1));
+  const double len = route_.s_m[i + 1] - route_.s_m[i];
+  const double t = len > 0.0 ? std::clamp((s - route_.s_m[i]) / len, 0.0, 1.0) : 0.0;
+  if (!matched_) ++switches_;
+  matched_ = true;
+  state_ = RouteState::on_route;
+  since_t_s_ = -1.0;
+  snap(p, i, t, route_.pos_enu[i] + t * (route_.pos_enu[i + 1] - route_.pos_enu[i]));
+  fill_progress(p);
   return p;
 }
 

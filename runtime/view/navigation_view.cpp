@@ -273,6 +273,8 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
     follow = follow_input(m.pose, ground_height_at(pos), Degrees(0.0), m.options.size);
     stats.pose_status = to_string(m.pose.status);
     if (m.pose.route.matched) stats.pose_status += "+matched";
+    if (m.pose.tunnel) stats.pose_status += "+tunnel";
+    if (m.pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
   } else if (m.has_pose) {
     follow.target_enu = m.follow.has_camera() ? m.follow.look_at_enu() : suggested_start_enu();
     follow.heading_valid = false;

@@ -225,9 +225,10 @@ TEST(DriveReplay, TheColdbootLogReplaysWithItsClockJumpsCounted) {
   EXPECT_EQ(r->info.nmea_clock_jumps, kColdbootClockJumps);
   EXPECT_EQ(r->counts.nmea.parsed, 51u);  // as parsed directly (gpsd_logs_test)
   // Re-based, the drive is its epochs plus the 4-minute gap at 00:00:02 -> 00:04:10 that the
-  // receiver reports (a gap, not a jump): 519 s, where the raw times spanned 20 years.
-  EXPECT_GT(r->duration_s, 400.0);
-  EXPECT_LT(r->duration_s, 600.0);
+  // receiver reports (a gap, not a jump): 274 s, where the raw times spanned 20 years. (The
+  // gap is not the receiver's epoch step: a jump after it carries on 1-3 s on, not 248 s.)
+  EXPECT_GT(r->duration_s, 250.0);
+  EXPECT_LT(r->duration_s, 300.0);
   EXPECT_LE(r->steps, r->duration_s / 0.5 + 2.0);
 }
 

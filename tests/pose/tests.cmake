@@ -1,6 +1,6 @@
 berann_add_test(berann_pose_test
   SOURCES pose/pose_filter_test.cpp pose/route_matcher_test.cpp pose/drive_replay_test.cpp
-          pose/pose_session_test.cpp pose/layering_test.cpp
+          pose/pose_session_test.cpp pose/layering_test.cpp pose/gnss_only_test.cpp
   LIBS berann_core berann_sim
   LABELS cpu)
 # The pose tests are a pose-only consumer (berann_core + berann_sim): they link without GLES,

@@ -176,16 +176,6 @@ State state_at(const Path& path, const Schedule& sc, double t) {
   return st;
 }
 
-std::string hhmmss(double utc_s) {
-  const double tod = std::fmod(utc_s, 86400.0);
-  const int hh = static_cast<int>(tod / 3600.0);
-  const int mm = static_cast<int>((tod - hh * 3600) / 60.0);
-  const double ss = tod - hh * 3600 - mm * 60;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02d%02d%05.2f", hh, mm, std::floor(ss * 100.0 + 0.5) / 100.0);
-  return buf;
-}
-
 std::string ddmmyy(double utc_s) {
   // Civil date from days since the epoch (Howard Hinnant's algorithm).
   long z = static_cast<long>(std::floor(utc_s / 86400.0)) + 719468;
@@ -217,6 +207,16 @@ bool in_outage(const SimConfig& c, double tau) {
 }
 
 }  // namespace
+
+std::string nmea_time_field(double utc_s) {
+  const double tod = std::fmod(utc_s, 86400.0);
+  const int hh = static_cast<int>(tod / 3600.0);
+  const int mm = static_cast<int>((tod - hh * 3600) / 60.0);
+  const double ss = tod - hh * 3600 - mm * 60;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02d%02d%05.2f", hh, mm, std::floor(ss * 100.0 + 0.5) / 100.0);
+  return buf;
+}
 
 std::string nmea_angle_field(double value_deg, int deg_digits, char positive, char negative) {
   // Round to the written 1e-6 minute first, then split: 48.9999999999 deg is 4900.000000,
@@ -386,7 +386,7 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
   for (int k = 0; k < epochs; ++k) {
     const double tau = k * dt;
     const double utc = t0 + tau;
-    const std::string time = hhmmss(utc);
+    const std::string time = nmea_time_field(utc);
     const std::string date = ddmmyy(utc);
     bias = decay * bias + glm::dvec2(drive_noise * normal(rng), drive_noise * normal(rng));
     const double u = uniform(rng);
@@ -402,6 +402,7 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
       continue;
     }
     const State st = state_at(path, sched, tau);
+    drive.gnss_bias.push_back({bias, st.heading});
     glm::dvec2 meas =
         st.pos + bias + glm::dvec2(c.gnss_sigma_m * normal(rng), c.gnss_sigma_m * normal(rng));
     if (u < p_multipath) {

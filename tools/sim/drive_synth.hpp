@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include <berann/core/result.hpp>
 #include <berann/geo/route_file.hpp>
 #include <berann/input/candump.hpp>
@@ -84,6 +86,13 @@ struct SimDrive {
   VehicleProfile profile;
   int multipath_epochs = 0;
   std::vector<double> multipath_utc_s;  // the UTC time of each multipath epoch
+  // The slow bias of each epoch with a fix, against the true heading then: what no filter can
+  // take out (all of it off the route; its along-track part snapped onto the route).
+  struct BiasSample {
+    glm::dvec2 bias_m{0.0};
+    double yaw_enu_rad = 0.0;
+  };
+  std::vector<BiasSample> gnss_bias;
   int outage_epochs = 0;
   double length_m = 0.0;
   double duration_s = 0.0;
@@ -95,6 +104,9 @@ VehicleProfile sim_vehicle_profile(YawSource yaw_source);
 
 // An NMEA latitude (deg_digits 2: "ddmm.mmmmmm,N") or longitude (3: "dddmm.mmmmmm,E") field.
 std::string nmea_angle_field(double value_deg, int deg_digits, char positive, char negative);
+
+// An NMEA UTC time field, "hhmmss.ss", of seconds since 1970.
+std::string nmea_time_field(double utc_s);
 
 Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& config);
 // Writes drive.nmea, drive.candump, vehicle.dbc, vehicle.json, truth.csv and route.gpx.

@@ -37,8 +37,9 @@ struct DriveReplayInfo {
   std::size_t nmea_sentences = 0;
   std::size_t can_frames = 0;
   std::uint64_t candump_bad_lines = 0;
-  std::uint64_t nmea_clock_jumps = 0;  // re-based jumps of the receiver clock (time_nmea_log)
-  std::vector<std::string> warnings;   // first problems seen while opening, with file:line
+  std::uint64_t nmea_clock_jumps = 0;    // re-based jumps of the receiver clock (time_nmea_log)
+  std::uint64_t nmea_future_epochs = 0;  // epochs stamped ahead of the clock, put back
+  std::vector<std::string> warnings;     // first problems seen while opening, with file:line
 };
 
 class DriveReplay {
@@ -112,13 +113,16 @@ struct NmeaLogTiming {
 struct TimedNmeaLog {
   std::vector<std::pair<double, std::string>> sentences;  // (time, sentence) in file order
   std::uint64_t clock_jumps = 0;                          // epochs re-based after a jump
+  std::uint64_t future_epochs = 0;  // one epoch ahead of the clock and back: put back in time
 };
 
 // Times every sentence of an NMEA log by its receiver epoch (RMC date + UTC time; sentences
 // without a time take their epoch's). Sentences before the first date take the first date.
 // A clock jump (a receiver that boots in 2006, then finds 2019) is re-based: the time
 // carries on one regular epoch step after the last good epoch, and the jump is counted, so
-// the replay's clock stays continuous and its start and end bracket the drive.
+// the replay's clock stays continuous and its start and end bracket the drive. One epoch
+// stamped far ahead, after which the clock carries on from before it (a time from the
+// future), takes the time of the epoch before it and is counted; nothing after it moves.
 TimedNmeaLog time_nmea_log(std::string_view text, const NmeaLogTiming& timing = {});
 
 }  // namespace berann

@@ -2,9 +2,15 @@
 // drive replay. It takes NMEA bytes or sentences, CAN frames and GPIO events with their times,
 // decodes them (NMEA parser + fix assembler, DBC through the vehicle profile), feeds the
 // PoseFilter, and snaps the result onto the route. advance_to(t) gives the pose predicted to
-// a display time without disturbing the filter. It does not read devices or files.
+// a display time without disturbing the filter. Tunnel mode: in a GNSS outage without CAN
+// odometry, a pose that was on the route goes on along it at the speed it had, with an
+// along-track sigma that grows with the time and a cross-track one of a road; the first fix
+// after it is judged against that pose. A fix whose receiver time runs ahead of its arrival
+// (against the receiver's usual offset) is dropped and counted. It does not read devices or
+// files.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -26,6 +32,15 @@ struct PoseSessionConfig {
   PoseFilterConfig filter;
   RouteMatcherConfig matcher;
   double uere_m = 2.5;  // HDOP -> sigma when a receiver sends no GST
+  bool tunnel_mode = true;
+  double tunnel_speed_sigma_rel = 0.25;  // the mean speed through an outage: held speed +-25 %
+  double tunnel_cross_sigma_m = 5.0;     // across the road, in tunnel mode
+  double tunnel_heading_sigma_rad = 0.1;
+  // A fix whose receiver time is this much further ahead of its arrival time than the last
+  // fix's was is from the future: dropped, unless future_fix_steps in a row agree (a step of
+  // the receiver clock, taken and counted).
+  double future_fix_s = 2.0;
+  int future_fix_steps = 3;
 };
 
 struct PoseEstimate {
@@ -39,16 +54,19 @@ struct PoseEstimate {
   double heading_sigma_rad = 0.0;
   double speed_sigma_mps = 0.0;
   double since_fix_s = 0.0;
+  bool tunnel = false;      // carried along the route through a GNSS outage without CAN
   double can_age_s = -1.0;  // since the last decoded vehicle signal; -1 when none yet
   bool can_fresh = false;   // can_age_s within the profile's signal timeout
   Gear gear = Gear::unknown;
   bool reversing = false;
   bool night = false;
   std::uint32_t view_presses = 0;
-  RouteProgress route;  // the route match and progress (route.matched, s_m, next turn, ...)
+  RouteProgress route;  // the route match and progress (route.state, matched, s_m, ...)
 
   bool valid() const { return status != PoseStatus::no_fix; }
-  // What to display: the position snapped onto the route when matched. The heading stays the
+  bool off_route() const { return route.state == RouteState::off_route; }
+  // What to display: the position snapped onto the route when matched (never off route: then
+  // the filtered pose). The heading stays the
   // filter's (smoother and more accurate than a route tangent through a corner; see
   // docs/pose.md for the measurement); route.yaw_enu_rad has the route's own direction.
   glm::dvec2 display_pos_enu() const { return route.matched ? route.pos_enu : pos_enu; }
@@ -62,6 +80,10 @@ struct PoseSessionCounts {
   std::uint64_t can_frames = 0;
   std::uint64_t can_error_frames = 0;
   std::uint64_t gpio_events = 0;
+  std::uint64_t fixes_sigma_zero = 0;  // GST sigma <= 0: HDOP (else 10 m) used instead
+  std::uint64_t fixes_future = 0;      // receiver time ahead of its arrival: dropped
+  std::uint64_t gnss_clock_steps = 0;  // the receiver-vs-arrival offset stepped: taken
+  std::uint64_t tunnels = 0;           // outages carried along the route (tunnel mode)
 };
 
 class PoseSession {
@@ -92,6 +114,18 @@ class PoseSession {
   void on_fix(double t_s, const GnssFix& fix);
   void on_sample(double t_s, const VehicleSample& s);
   void set_frame(const GeoPoint& origin);
+  // False when the fix's receiver time runs ahead of its arrival (dropped and counted).
+  bool fix_time_plausible(double t_s, const GnssFix& fix);
+  // The tunnel pose at t_s: along the route from where the outage began, at its speed.
+  void tunnel_pose(double t_s, PoseEstimate& e);
+
+  struct Tunnel {
+    bool active = false;
+    double start_t_s = 0.0;
+    double start_s_m = 0.0;
+    double speed_mps = 0.0;
+    double start_var_m2 = 0.0;  // the along-track variance it began with
+  };
 
   PoseSessionConfig config_;
   std::optional<VehicleCodec> codec_;
@@ -107,6 +141,10 @@ class PoseSession {
   PoseSessionCounts counts_;
   PoseEstimate estimate_;
   VehicleSample sample_;
+  Tunnel tunnel_;
+  double utc_offset_s_ = std::nan("");  // receiver time - arrival time of the last fix taken
+  double future_offset_s_ = 0.0;        // the offset of the run of future fixes
+  int future_run_ = 0;
   double last_can_t_s_ = -1.0;
   double last_speed_mps_ = 0.0;  // unsigned, for the steering yaw model
   double last_speed_t_s_ = -1e300;

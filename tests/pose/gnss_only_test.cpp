@@ -1,0 +1,291 @@
+// GNSS alone (the smartphone): outages without CAN, with and without the route (tunnel mode),
+// and bad receiver input — sigma of zero or absurd size, a time from the future. Each through a
+// simulated drive folder and DriveReplay, the path berann-nav --drive takes.
+#include <berann/pose/drive_replay.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include <berann/core/text_fields.hpp>
+#include <berann/input/nmea.hpp>
+
+#include "sim/drive_eval.hpp"
+#include "sim/drive_synth.hpp"
+#include "support/temp_dir.hpp"
+
+namespace berann {
+namespace {
+
+using test::TempDir;
+
+sim::SimDrive simulate(const sim::SimConfig& c) {
+  Result<sim::SimDrive> d = sim::synthesize_drive(sim::city_route(), c);
+  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
+  return std::move(*d);
+}
+
+// The sentence with field `index` (0 = the address) replaced by `value`, checksum redone.
+std::string with_field(const std::string& sentence, std::size_t index, const std::string& value) {
+  const std::size_t star = sentence.find('*');
+  const std::string body = sentence.substr(1, star - 1);
+  std::string out;
+  std::size_t i = 0;
+  text::for_each_field(body, ',', [&](std::string_view f) {
+    out += (i ? "," : "") + (i == index ? value : std::string(f));
+    ++i;
+    return true;
+  });
+  return nmea_with_checksum(out);
+}
+
+bool is(const std::string& sentence, const char* type) {
+  return sentence.compare(3, 3, type) == 0;
+}
+
+// Moves every timed sentence's UTC time by shift(utc).
+void retime(sim::SimDrive& d, const std::function<double(double)>& shift) {
+  for (auto& [utc, s] : d.nmea)
+    if (is(s, "RMC") || is(s, "GGA") || is(s, "GST"))
+      s = with_field(s, 1, sim::nmea_time_field(utc + shift(utc)));
+}
+
+Result<DriveReplay> open_gnss_only(const std::string& dir, bool route,
+                                   const PoseFilterConfig& filter = {}) {
+  DriveReplayOptions o;
+  o.use_can = false;
+  o.match_route = route;
+  o.session.filter = filter;
+  o.session.filter.use_can = false;
+  o.session.origin = sim::city_route().points.front();
+  return DriveReplay::open(dir, o);
+}
+
+struct OutageEnd {
+  double held_m = -1.0;  // the pose shown before the outage, held, against the truth at its end
+  double pose_m = -1.0;  // the pose at the end
+  double sigma_m = 0.0;  // sqrt(trace) of its covariance
+  double along_m = 0.0;  // its error along the truth's heading, and that axis's sigma
+  double along_sigma_m = 0.0;
+  int samples = 0;
+  int tunnel_samples = 0;  // in the outage, after the first 2.5 s
+  int off_route_samples = 0;
+  double max_after_m = 0.0;  // the worst error from 5 s after the outage to 30 s after it
+};
+
+OutageEnd replay_outage(DriveReplay& replay) {
+  OutageEnd r;
+  bool was_in = false;
+  double start_t = 0.0, end_t = -1.0;
+  glm::dvec2 shown{0.0};
+  for (double t = replay.start_time_s(); replay.step_until(t); t += 0.1) {
+    const std::optional<TruthSample> truth = replay.truth_at(t);
+    const PoseEstimate& p = replay.pose();
+    if (!truth || !p.valid()) continue;
+    const glm::dvec2 pos = p.display_pos_enu();
+    if (truth->in_outage && !was_in) start_t = t;
+    if (!truth->in_outage && was_in) end_t = t;
+    if (truth->in_outage) {
+      ++r.samples;
+      r.held_m = glm::distance(shown, truth->pos_enu);
+      r.pose_m = glm::distance(pos, truth->pos_enu);
+      r.sigma_m = std::sqrt(p.pos_cov_m2[0][0] + p.pos_cov_m2[1][1]);
+      // Along the road: route distance against the truth's (the drive follows its route).
+      const glm::dvec2 g(std::cos(p.yaw_enu_rad), std::sin(p.yaw_enu_rad));
+      r.along_m = std::fabs(p.route.s_m - truth->s_m);
+      r.along_sigma_m = std::sqrt(glm::dot(p.pos_cov_m2 * g, g));
+      if (t - start_t > 2.5) r.tunnel_samples += p.tunnel;
+      r.off_route_samples += p.off_route();
+    } else {
+      shown = pos;
+    }
+    if (end_t > 0.0 && t - end_t > 5.0 && t - end_t < 30.0)
+      r.max_after_m = std::fmax(r.max_after_m, glm::distance(pos, truth->pos_enu));
+    was_in = truth->in_outage;
+  }
+  return r;
+}
+
+struct OutageCase {
+  const char* name;
+  double outage_s;
+  std::uint32_t seed;
+};
+
+void PrintTo(const OutageCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class GnssOnlyOutage : public ::testing::TestWithParam<OutageCase> {};
+
+// The city loop with one outage 60 s in, no multipath, replayed GNSS only.
+Result<DriveReplay> outage_drive(const OutageCase& oc, const TempDir& dir, bool route) {
+  sim::SimConfig c;
+  c.seed = oc.seed;
+  c.multipath_per_min = 0.0;
+  c.outages = {{60.0, oc.outage_s}};
+  if (Status st = sim::write_drive_folder(simulate(c), dir.root()); !st.ok()) return st.error();
+  return open_gnss_only(dir.root(), route);
+}
+
+// Without CAN and without a route the filter cannot know where the car turned: it must at
+// least not do worse than freezing the last pose (the car brakes and turns where the filter
+// would drive straight on at full speed), and its covariance must cover the error.
+TEST_P(GnssOnlyOutage, NoRouteIsNoWorseThanHoldingTheLastPose) {
+  TempDir dir(GetParam().name);
+  Result<DriveReplay> replay = outage_drive(GetParam(), dir, /*route=*/false);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  const OutageEnd e = replay_outage(*replay);
+  std::printf("%s: no route: end %.1f m (held %.1f m), sigma %.1f m, after %.1f m\n",
+              GetParam().name, e.pose_m, e.held_m, e.sigma_m, e.max_after_m);
+  ASSERT_GT(e.samples, 0);
+  EXPECT_LE(e.pose_m, e.held_m);
+  EXPECT_LE(e.pose_m, 3.0 * e.sigma_m);
+  EXPECT_EQ(e.tunnel_samples, 0);
+  EXPECT_LT(e.max_after_m, 15.0);  // back on the fixes
+  EXPECT_EQ(replay->session().counts().tunnels, 0u);
+}
+
+// With the route matched, tunnel mode carries the pose along the route at the speed it had:
+// the error is what the speed guess gets wrong along the road, and the along-track sigma
+// says so.
+TEST_P(GnssOnlyOutage, TunnelModeCarriesThePoseAlongTheRoute) {
+  TempDir dir(GetParam().name);
+  Result<DriveReplay> replay = outage_drive(GetParam(), dir, /*route=*/true);
+  ASSERT_TRUE(replay.ok()) << replay.error().message;
+  const OutageEnd e = replay_outage(*replay);
+  std::printf("%s: tunnel: end %.1f m (held %.1f m), along %.1f m (sigma %.1f m), after %.1f m\n",
+              GetParam().name, e.pose_m, e.held_m, e.along_m, e.along_sigma_m, e.max_after_m);
+  ASSERT_GT(e.samples, 0);
+  EXPECT_GE(e.tunnel_samples, e.samples - 26);  // every sample after the outage threshold
+  EXPECT_EQ(e.off_route_samples, 0);
+  // The speed it had is a guess: short outages that end in a corner the car slowed for can
+  // come out worse than holding (docs/pose.md has the numbers); long ones may not.
+  if (GetParam().outage_s >= 30.0) {
+    EXPECT_LE(e.pose_m, 0.5 * e.held_m);
+  }
+  EXPECT_LE(e.along_m, 3.0 * e.along_sigma_m);
+  EXPECT_LT(e.max_after_m, 10.0);  // the first fixes after it are taken
+  EXPECT_EQ(replay->session().counts().tunnels, 1u);
+  EXPECT_EQ(replay->session().filter().counts().constraints, 1u);
+  EXPECT_EQ(replay->session().filter().counts().resets, 0u);
+  EXPECT_EQ(replay->session().matcher()->off_route_events(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, GnssOnlyOutage,
+                         ::testing::Values(OutageCase{"outage_10s", 10.0, 201},
+                                           OutageCase{"outage_30s", 30.0, 202},
+                                           OutageCase{"outage_60s", 60.0, 203}),
+                         [](const ::testing::TestParamInfo<OutageCase>& i) {
+                           return std::string(i.param.name);
+                         });
+
+// The RMS of a GNSS-only replay of `drive` (no route), with its counts.
+struct ReplayRun {
+  sim::DriveErrors errors;
+  PoseFilterCounts filter;
+  PoseSessionCounts session;
+  DriveReplayInfo info;
+};
+ReplayRun run(const sim::SimDrive& drive, const char* name, const PoseFilterConfig& filter = {},
+              bool use_can = false) {
+  TempDir dir(name);
+  EXPECT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
+  DriveReplayOptions o;
+  o.use_can = use_can;
+  o.match_route = false;
+  o.session.filter = filter;
+  o.session.filter.use_can = use_can;
+  Result<DriveReplay> replay = DriveReplay::open(dir.root(), o);
+  EXPECT_TRUE(replay.ok()) << replay.error().message;
+  ReplayRun r;
+  r.errors = sim::evaluate(*replay);
+  r.filter = replay->session().filter().counts();
+  r.session = replay->session().counts();
+  r.info = replay->info();
+  return r;
+}
+
+sim::SimConfig bad_input_drive() {
+  sim::SimConfig c;
+  c.seed = 31;
+  c.gnss_sigma_m = 2.0;
+  c.multipath_per_min = 0.0;
+  return c;
+}
+
+TEST(GnssBadInput, AZeroSigmaFallsBackToHdopAndIsCounted) {
+  const sim::SimDrive clean = simulate(bad_input_drive());
+  sim::SimDrive zero = clean;
+  for (auto& [t, s] : zero.nmea)
+    if (is(s, "GST")) s = with_field(with_field(s, 6, "0.00"), 7, "0.00");
+  const ReplayRun a = run(clean, "clean");
+  const ReplayRun b = run(zero, "zero");
+  EXPECT_EQ(a.session.fixes_sigma_zero, 0u);
+  EXPECT_EQ(b.session.fixes_sigma_zero, b.session.fixes - b.session.fixes_invalid);
+  // The simulated receiver's HDOP says what its GST says: the same pose.
+  EXPECT_NEAR(b.errors.pos_rms_m, a.errors.pos_rms_m, 0.02);
+}
+
+TEST(GnssBadInput, AnAbsurdSigmaDropsTheFixAndIsCounted) {
+  sim::SimDrive d = simulate(bad_input_drive());
+  int absurd = 0, epochs = 0;
+  for (auto& [t, s] : d.nmea)
+    if (is(s, "GST") && ++epochs % 10 == 0) {  // every 10th epoch: "somewhere within 5 km"
+      s = with_field(with_field(s, 6, "5000.00"), 7, "5000.00");
+      ++absurd;
+    }
+  const ReplayRun r = run(d, "absurd");
+  EXPECT_EQ(r.filter.sigma_absurd, static_cast<std::uint64_t>(absurd));
+  EXPECT_LT(r.errors.pos_rms_m, 3.0);  // the other nine in ten carry it
+  EXPECT_EQ(r.filter.resets, 0u);
+}
+
+TEST(GnssBadInput, AnOptimisticSigmaIsScaledUpByTheInnovations) {
+  // The receiver claims 5 cm where its noise is 2 m + 1 m bias: taken at its word, the gate
+  // rejects nearly every fix and the filter keeps re-anchoring on a jumpy stream.
+  const sim::SimDrive clean = simulate(bad_input_drive());
+  sim::SimDrive optimistic = clean;
+  for (auto& [t, s] : optimistic.nmea)
+    if (is(s, "GST")) s = with_field(with_field(s, 6, "0.05"), 7, "0.05");
+  PoseFilterConfig believe;
+  believe.sigma_scale_rate = 0.0;
+  const ReplayRun honest = run(clean, "honest");
+  const ReplayRun scaled = run(optimistic, "scaled");
+  const ReplayRun believed = run(optimistic, "believed", believe);
+  std::printf("rms: honest %.2f m, scaled %.2f m , believed %.2f m (%llu resets)\n",
+              honest.errors.pos_rms_m, scaled.errors.pos_rms_m, believed.errors.pos_rms_m,
+              static_cast<unsigned long long>(believed.filter.resets));
+  EXPECT_GT(scaled.filter.sigma_inflated, 0u);
+  EXPECT_EQ(honest.filter.sigma_inflated, 0u);
+  EXPECT_LT(scaled.errors.pos_rms_m, 1.25 * honest.errors.pos_rms_m);
+  EXPECT_LT(scaled.errors.pos_rms_m, believed.errors.pos_rms_m);
+}
+
+TEST(GnssBadInput, AFixFromTheFutureIsDroppedAndNothingElseMoves) {
+  const sim::SimDrive clean = simulate(bad_input_drive());
+  sim::SimDrive future = clean;
+  const double glitch_utc = clean.nmea.front().first + 80.0;  // one epoch 30 s ahead
+  retime(future, [&](double utc) { return std::fabs(utc - glitch_utc) < 1e-3 ? 30.0 : 0.0; });
+  const ReplayRun a = run(clean, "clean");
+  const ReplayRun b = run(future, "future");
+  EXPECT_EQ(b.info.nmea_future_epochs, 1u);
+  EXPECT_EQ(b.info.nmea_clock_jumps, 0u);
+  EXPECT_EQ(b.session.fixes_future, 1u);
+  EXPECT_EQ(b.session.gnss_clock_steps, 0u);
+  EXPECT_EQ(b.filter.clock_jumps, 0u);
+  EXPECT_EQ(b.filter.out_of_order, a.filter.out_of_order);
+  EXPECT_EQ(b.filter.fixes_used + 1, a.filter.fixes_used);
+  EXPECT_NEAR(b.errors.pos_rms_m, a.errors.pos_rms_m, 0.02);
+}
+
+}  // namespace
+}  // namespace berann
