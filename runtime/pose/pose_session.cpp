@@ -1,6 +1,8 @@
 #include <berann/pose/pose_session.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <glm/geometric.hpp>
@@ -9,6 +11,13 @@
 #include <berann/core/angle.hpp>
 
 namespace berann {
+
+namespace {
+
+constexpr double kCapStep_m = 2.0;      // the tunnel's speed-cap table spacing
+constexpr double kTunnelStep_s = 0.05;  // its speed profile's integration step
+
+}  // namespace
 
 PoseSession::PoseSession(const PoseSessionConfig& config, std::optional<VehicleCodec> codec,
                          std::optional<Route> route)
@@ -23,6 +32,34 @@ PoseSession::PoseSession(const PoseSessionConfig& config, std::optional<VehicleC
 void PoseSession::set_frame(const GeoPoint& origin) {
   frame_.emplace(origin);
   if (route_) matcher_.emplace(to_enu_polyline(*route_, *frame_), config_.matcher);
+  build_tunnel_caps();
+}
+
+void PoseSession::build_tunnel_caps() {
+  tunnel_caps_mps_.clear();
+  if (!matcher_) return;
+  const auto n = static_cast<std::size_t>(matcher_->route().length_m() / kCapStep_m) + 2;
+  tunnel_caps_mps_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r =
+        matcher_->turn_radius_m(kCapStep_m * static_cast<double>(i), config_.tunnel_turn_window_m);
+    tunnel_caps_mps_[i] = std::isfinite(r) ? std::sqrt(config_.tunnel_lateral_accel_mps2 * r)
+                                           : config_.filter.max_speed_mps;
+  }
+  // Braked into: no faster before a turn than stopping distance allows.
+  for (std::size_t i = n - 1; i-- > 0;)
+    tunnel_caps_mps_[i] =
+        std::fmin(tunnel_caps_mps_[i], std::sqrt(tunnel_caps_mps_[i + 1] * tunnel_caps_mps_[i + 1] +
+                                                 2.0 * config_.tunnel_brake_mps2 * kCapStep_m));
+}
+
+double PoseSession::tunnel_cap_mps(double s_m) const {
+  if (tunnel_caps_mps_.empty()) return config_.filter.max_speed_mps;
+  const double x =
+      std::clamp(s_m / kCapStep_m, 0.0, static_cast<double>(tunnel_caps_mps_.size() - 1));
+  const auto i = std::min(static_cast<std::size_t>(x), tunnel_caps_mps_.size() - 2);
+  const double u = x - static_cast<double>(i);
+  return tunnel_caps_mps_[i] + u * (tunnel_caps_mps_[i + 1] - tunnel_caps_mps_[i]);
 }
 
 void PoseSession::on_nmea_bytes(double t_s, std::string_view bytes) {
@@ -81,6 +118,7 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
     return;
   }
   if (!fix_time_plausible(t_s, fix)) return;
+  fix_speeds_.push(t_s, fix.speed_mps, std::fmax(config_.tunnel_trend_s, config_.tunnel_cruise_s));
   if ((std::isfinite(fix.sigma_lat_m) && fix.sigma_lat_m <= 0.0) ||
       (std::isfinite(fix.sigma_lon_m) && fix.sigma_lon_m <= 0.0))
     ++counts_.fixes_sigma_zero;
@@ -102,13 +140,68 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
                      course_rad);
 }
 
+void PoseSession::tunnel_begin() {
+  Tunnel& T = tunnel_;
+  T.t_s = T.start_t_s;
+  T.s_m = T.start_s_m;
+  T.v_mps = T.speed_mps;
+  T.braking = false;
+  T.cruise_mps = T.v_mps;
+  if (!config_.tunnel_speed_profile || T.v_mps <= 0.0 || fix_speeds_.size() < 3) return;
+  // The trend of the last fixes: tunnel_trend_s, and at least the last three.
+  const auto& f = fix_speeds_.samples();
+  const double t_last = f.back().t_s;
+  const double a =
+      fix_speeds_.slope(std::fmin(t_last - config_.tunnel_trend_s, f[f.size() - 3].t_s), t_last);
+  if (!std::isfinite(a)) return;
+  if (std::fabs(a) > config_.tunnel_braking_mps2)
+    T.cruise_mps = std::fmax(T.v_mps, fix_speeds_.max(t_last - config_.tunnel_cruise_s, t_last));
+  if (a >= -config_.tunnel_braking_mps2) return;
+  // Braking: for the slowest turn within the stopping distance at this rate, else for
+  // something the route does not show (to a stop).
+  T.braking = true;
+  T.brake_mps2 = -a;
+  T.target_mps = 0.0;
+  T.corner_s_m = std::numeric_limits<double>::infinity();
+  const double reach =
+      T.s_m + T.v_mps * T.v_mps / (2.0 * T.brake_mps2) + config_.tunnel_turn_window_m;
+  double slowest = T.v_mps;
+  for (double s = T.s_m; s <= reach; s += kCapStep_m) {
+    const double cap = tunnel_cap_mps(s);
+    if (cap < slowest) {
+      slowest = cap;
+      T.corner_s_m = s;
+    }
+  }
+  if (std::isfinite(T.corner_s_m)) T.target_mps = slowest;
+}
+
+void PoseSession::tunnel_step(double t_s) {
+  Tunnel& T = tunnel_;
+  while (T.t_s < t_s - 1e-9) {
+    const double h = std::fmin(kTunnelStep_s, t_s - T.t_s);
+    double v = T.v_mps;
+    if (config_.tunnel_speed_profile && v >= 0.0) {
+      if (T.braking && T.s_m > T.corner_s_m) T.braking = false;
+      v = T.braking
+              ? std::fmax(v - T.brake_mps2 * h, std::fmin(v, T.target_mps))
+              : std::fmin(v + config_.tunnel_resume_accel_mps2 * h, std::fmax(v, T.cruise_mps));
+      v = std::fmin(v, tunnel_cap_mps(T.s_m));
+    }
+    T.s_m += v * h;
+    T.v_mps = v;
+    T.t_s += h;
+  }
+}
+
 void PoseSession::tunnel_pose(double t_s, PoseEstimate& e) {
   const double dt = std::fmax(0.0, t_s - tunnel_.start_t_s);
-  e.route = matcher_->along(tunnel_.start_s_m + tunnel_.speed_mps * dt);
+  tunnel_step(t_s);
+  e.route = matcher_->along(tunnel_.s_m);
   e.tunnel = true;
   e.pos_enu = e.route.pos_enu;
   e.yaw_enu_rad = e.route.yaw_enu_rad;
-  e.speed_mps = tunnel_.speed_mps;
+  e.speed_mps = tunnel_.v_mps;
   e.yaw_rate_rps = 0.0;
   const double along_sigma = config_.tunnel_speed_sigma_rel * std::fabs(tunnel_.speed_mps) * dt;
   const double along_var = tunnel_.start_var_m2 + along_sigma * along_sigma;
@@ -230,6 +323,7 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   if (outage && !tunnel_.active && was_on_route) {
     tunnel_ = was;
     tunnel_.speed_mps = filter_.state().speed_mps;  // at the last fix, before any decay
+    tunnel_begin();
     ++counts_.tunnels;
   }
   if (tunnel_.active) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <glm/geometric.hpp>
@@ -221,6 +222,17 @@ RouteProgress RouteMatcher::update(double t_s, glm::dvec2 pos, double heading, d
   if (matched_) snap(p, c.segment, c.t, pos);
   fill_progress(p);
   return p;
+}
+
+double RouteMatcher::turn_radius_m(double s_m, double window_m) const {
+  const double h = 0.5 * window_m;
+  const glm::dvec2 a = point_at(route_, s_m - h), b = point_at(route_, s_m),
+                   c = point_at(route_, s_m + h);
+  if (glm::length(b - a) < 1e-3 || glm::length(c - b) < 1e-3 || !(h > 0.0))
+    return std::numeric_limits<double>::infinity();
+  const double turn =
+      std::fabs(wrap_pi(std::atan2(c.y - b.y, c.x - b.x) - std::atan2(b.y - a.y, b.x - a.x)));
+  return turn > 1e-9 ? h / turn : std::numeric_limits<double>::infinity();
 }
 
 void RouteMatcher::reacquire() {

@@ -27,8 +27,8 @@ namespace {
 
 using test::TempDir;
 
-sim::SimDrive simulate(const sim::SimConfig& c) {
-  Result<sim::SimDrive> d = sim::synthesize_drive(sim::city_route(), c);
+sim::SimDrive simulate(const sim::SimConfig& c, const Route& route = sim::city_route()) {
+  Result<sim::SimDrive> d = sim::synthesize_drive(route, c);
   EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
   return std::move(*d);
 }
@@ -59,11 +59,11 @@ void retime(sim::SimDrive& d, const std::function<double(double)>& shift) {
 }
 
 Result<DriveReplay> open_gnss_only(const std::string& dir, bool route,
-                                   const PoseFilterConfig& filter = {}) {
+                                   const PoseSessionConfig& session = {}) {
   DriveReplayOptions o;
   o.use_can = false;
   o.match_route = route;
-  o.session.filter = filter;
+  o.session = session;
   o.session.filter.use_can = false;
   o.session.origin = sim::city_route().points.front();
   return DriveReplay::open(dir, o);
@@ -154,9 +154,9 @@ TEST_P(GnssOnlyOutage, NoRouteIsNoWorseThanHoldingTheLastPose) {
   EXPECT_EQ(replay->session().counts().tunnels, 0u);
 }
 
-// With the route matched, tunnel mode carries the pose along the route at the speed it had:
-// the error is what the speed guess gets wrong along the road, and the along-track sigma
-// says so.
+// With the route matched, tunnel mode carries the pose along the route at a speed that slows
+// for its turns: the error is what the speed guess gets wrong along the road, and the
+// along-track sigma says so.
 TEST_P(GnssOnlyOutage, TunnelModeCarriesThePoseAlongTheRoute) {
   TempDir dir(GetParam().name);
   Result<DriveReplay> replay = outage_drive(GetParam(), dir, /*route=*/true);
@@ -167,10 +167,11 @@ TEST_P(GnssOnlyOutage, TunnelModeCarriesThePoseAlongTheRoute) {
   ASSERT_GT(e.samples, 0);
   EXPECT_GE(e.tunnel_samples, e.samples - 26);  // every sample after the outage threshold
   EXPECT_EQ(e.off_route_samples, 0);
-  // The speed it had is a guess: short outages that end in a corner the car slowed for can
-  // come out worse than holding (docs/pose.md has the numbers); long ones may not.
+  // The speed follows the route's turns and the braking the last fixes saw: never worse than
+  // holding, and long outages far better.
+  EXPECT_LE(e.pose_m, e.held_m);
   if (GetParam().outage_s >= 30.0) {
-    EXPECT_LE(e.pose_m, 0.5 * e.held_m);
+    EXPECT_LE(e.pose_m, 0.1 * e.held_m);
   }
   EXPECT_LE(e.along_m, 3.0 * e.along_sigma_m);
   EXPECT_LT(e.max_after_m, 10.0);  // the first fixes after it are taken
@@ -187,6 +188,55 @@ INSTANTIATE_TEST_SUITE_P(Cases, GnssOnlyOutage,
                          [](const ::testing::TestParamInfo<OutageCase>& i) {
                            return std::string(i.param.name);
                          });
+
+// 400 m east, a right-angle turn left, 300 m north: a street corner.
+Route corner_route() {
+  Route r;
+  r.name = "corner";
+  const LocalFrame frame(sim::city_route().points.front());
+  for (int k = 0; k <= 20; ++k) r.points.push_back(frame.to_geo({20.0 * k, 0.0, 0.0}));
+  for (int k = 1; k <= 15; ++k) r.points.push_back(frame.to_geo({400.0, 20.0 * k, 0.0}));
+  return r;
+}
+
+// The outage begins as the car brakes for the corner: held at its speed, tunnel mode carries
+// the pose round the corner at 50 km/h, well beyond where the car is; following the route's
+// geometry and the braking it saw, it stays with the car.
+TEST(GnssOnlyTunnel, BrakingIntoACornerTheTunnelSlowsForIt) {
+  sim::SimConfig c;
+  c.seed = 41;
+  c.multipath_per_min = 0.0;
+  const sim::SimDrive plain = simulate(c, corner_route());
+  // 1.5 s after the car starts braking for the corner, 8 s long.
+  double brake_t = -1.0;
+  for (std::size_t i = 1; i < plain.truth.size() && brake_t < 0.0; ++i)
+    if (plain.truth[i].speed_mps < plain.truth[i - 1].speed_mps - 1e-3 &&
+        plain.truth[i].s_m > 200.0)
+      brake_t = plain.truth[i].t_s - c.start_utc_s;
+  ASSERT_GT(brake_t, 0.0);
+  c.outages = {{brake_t + 1.5, 8.0}};
+  TempDir dir("corner");
+  ASSERT_TRUE(sim::write_drive_folder(simulate(c, corner_route()), dir.root()).ok());
+  auto replay_with = [&](bool profile) {
+    PoseSessionConfig session;
+    session.tunnel_speed_profile = profile;
+    Result<DriveReplay> replay = open_gnss_only(dir.root(), true, session);
+    EXPECT_TRUE(replay.ok()) << replay.error().message;
+    const OutageEnd e = replay_outage(*replay);
+    EXPECT_EQ(replay->session().counts().tunnels, 1u);
+    return e;
+  };
+  const OutageEnd held = replay_with(false);
+  const OutageEnd profiled = replay_with(true);
+  std::printf("corner: held speed %.1f m, profile %.1f m, last pose held %.1f m, sigma %.1f m\n",
+              held.pose_m, profiled.pose_m, profiled.held_m, profiled.along_sigma_m);
+  ASSERT_GT(profiled.samples, 0);
+  EXPECT_GT(held.pose_m, profiled.held_m);  // the case the profile is for
+  EXPECT_LE(profiled.pose_m, 0.5 * profiled.held_m);
+  EXPECT_LE(profiled.pose_m, 0.25 * held.pose_m);
+  EXPECT_LE(profiled.along_m, 3.0 * profiled.along_sigma_m);
+  EXPECT_GE(profiled.tunnel_samples, profiled.samples - 26);
+}
 
 // The RMS of a GNSS-only replay of `drive` (no route), with its counts.
 struct ReplayRun {

@@ -3,17 +3,20 @@
 // decodes them (NMEA parser + fix assembler, DBC through the vehicle profile), feeds the
 // PoseFilter, and snaps the result onto the route. advance_to(t) gives the pose predicted to
 // a display time without disturbing the filter. Tunnel mode: in a GNSS outage without CAN
-// odometry, a pose that was on the route goes on along it at the speed it had, with an
-// along-track sigma that grows with the time and a cross-track one of a road; the first fix
-// after it is judged against that pose. A fix whose receiver time runs ahead of its arrival
-// (against the receiver's usual offset) is dropped and counted. It does not read devices or
-// files.
+// odometry, a pose that was on the route goes on along it at a speed that follows the route's
+// geometry (no faster than sqrt(a_lat * R) at each turn of radius R, braking into it) and the
+// trend of the last fixes (a car that was braking keeps braking to the speed of the corner
+// ahead, then picks up the speed it had before), with an along-track sigma that grows with the
+// time and a cross-track one of a road; the first fix after it is judged against that pose. A fix
+// whose receiver time runs ahead of its arrival (against the receiver's usual offset) is dropped
+// and counted. It does not read devices or files.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include <berann/geo/local_frame.hpp>
 #include <berann/geo/route_file.hpp>
@@ -23,6 +26,7 @@
 #include <berann/pose/input_sources.hpp>
 #include <berann/pose/pose_filter.hpp>
 #include <berann/pose/route_matcher.hpp>
+#include <berann/pose/speed_series.hpp>
 
 namespace berann {
 
@@ -36,6 +40,21 @@ struct PoseSessionConfig {
   double tunnel_speed_sigma_rel = 0.25;  // the mean speed through an outage: held speed +-25 %
   double tunnel_cross_sigma_m = 5.0;     // across the road, in tunnel mode
   double tunnel_heading_sigma_rad = 0.1;
+  // The tunnel's speed profile (false: the speed at the last fix, held; a baseline). A turn
+  // of radius R is taken at no more than sqrt(tunnel_lateral_accel * R), R over
+  // tunnel_turn_window_m, braked into at tunnel_brake; a car whose last fixes' speed fell
+  // faster than tunnel_braking over tunnel_trend_s keeps braking at that rate to the speed of
+  // the slowest turn within its stopping distance (none: to a stop: it braked for something
+  // the route does not show), then, past the turn, goes back to the highest speed of the last
+  // tunnel_cruise_s at tunnel_resume_accel.
+  bool tunnel_speed_profile = true;
+  double tunnel_lateral_accel_mps2 = 2.5;
+  double tunnel_turn_window_m = 20.0;
+  double tunnel_brake_mps2 = 2.0;
+  double tunnel_braking_mps2 = 0.5;
+  double tunnel_trend_s = 2.0;
+  double tunnel_cruise_s = 10.0;
+  double tunnel_resume_accel_mps2 = 1.0;
   // A fix whose receiver time is this much further ahead of its arrival time than the last
   // fix's was is from the future: dropped, unless future_fix_steps in a row agree (a step of
   // the receiver clock, taken and counted).
@@ -116,15 +135,33 @@ class PoseSession {
   void set_frame(const GeoPoint& origin);
   // False when the fix's receiver time runs ahead of its arrival (dropped and counted).
   bool fix_time_plausible(double t_s, const GnssFix& fix);
-  // The tunnel pose at t_s: along the route from where the outage began, at its speed.
+  // The tunnel pose at t_s: along the route from where the outage began, the speed profile
+  // moved on to t_s.
   void tunnel_pose(double t_s, PoseEstimate& e);
+  // Sets the tunnel's speed profile off from the last fixes' speeds.
+  void tunnel_begin();
+  // Moves the tunnel's distance and speed on to t_s.
+  void tunnel_step(double t_s);
+  // The speed the route allows at s_m: each turn's sqrt(a_lat R), braked into (a table at
+  // kCapStep_m built with the matcher).
+  double tunnel_cap_mps(double s_m) const;
+  void build_tunnel_caps();
 
   struct Tunnel {
     bool active = false;
     double start_t_s = 0.0;
     double start_s_m = 0.0;
-    double speed_mps = 0.0;
+    double speed_mps = 0.0;     // at the last fix (the covariance's scale)
     double start_var_m2 = 0.0;  // the along-track variance it began with
+    // The speed profile, moved on to t_s.
+    double t_s = 0.0;
+    double s_m = 0.0;
+    double v_mps = 0.0;
+    bool braking = false;
+    double brake_mps2 = 0.0;  // the last fixes' deceleration (> 0), while braking
+    double target_mps = 0.0;  // braking down to this (the corner's speed; 0: a stop)
+    double corner_s_m = 0.0;  // ... until past this
+    double cruise_mps = 0.0;  // then back to this
   };
 
   PoseSessionConfig config_;
@@ -142,8 +179,10 @@ class PoseSession {
   PoseEstimate estimate_;
   VehicleSample sample_;
   Tunnel tunnel_;
-  double utc_offset_s_ = std::nan("");  // receiver time - arrival time of the last fix taken
-  double future_offset_s_ = 0.0;        // the offset of the run of future fixes
+  std::vector<double> tunnel_caps_mps_;  // tunnel_cap_mps at every kCapStep_m of the route
+  SpeedSeries fix_speeds_;               // the GNSS speed of the last fixes
+  double utc_offset_s_ = std::nan("");   // receiver time - arrival time of the last fix taken
+  double future_offset_s_ = 0.0;         // the offset of the run of future fixes
   int future_run_ = 0;
   double last_can_t_s_ = -1.0;
   double last_speed_mps_ = 0.0;  // unsigned, for the steering yaw model

@@ -7,8 +7,9 @@
 // disagreed with it (beyond the exit corridor or heading tolerance) for off_route_hold_s, back
 // on after it has agreed (inside the enter corridor and heading) for on_route_hold_s; while
 // off, nothing is snapped. Reports progress: distance travelled and remaining, the next turn
-// and its distance. along(s) places the car on the route at a distance (tunnel mode). It does
-// not filter.
+// and its distance. along(s) places the car on the route at a distance (tunnel mode), and
+// turn_radius_m(s) says how sharply it turns there (tunnel mode's corner speed). It does not
+// filter.
 #pragma once
 
 #include <cstdint>
@@ -73,6 +74,10 @@ class RouteMatcher {
   // Forgets where on the route the car is (after tunnel mode): the next update searches the
   // whole route near the pose, with the enter thresholds, and comes back on route at once.
   void reacquire();
+  // The route's turn radius at s_m: half the window over the direction change between the
+  // chords [s - window/2, s] and [s, s + window/2] (a sharp 90-degree vertex over a 20 m
+  // window: 6.4 m); infinity on a straight.
+  double turn_radius_m(double s_m, double window_m) const;
   const std::vector<RouteTurn>& turns() const { return turns_; }
   const RoutePolyline& route() const { return route_; }
   RouteState state() const { return state_; }
