@@ -21,7 +21,11 @@ constexpr double kTunnelStep_s = 0.05;  // its speed profile's integration step
 
 PoseSession::PoseSession(const PoseSessionConfig& config, std::optional<VehicleCodec> codec,
                          std::optional<Route> route)
-    : config_(config), codec_(std::move(codec)), route_(std::move(route)), filter_(config.filter) {
+    : config_(config),
+      codec_(std::move(codec)),
+      route_(std::move(route)),
+      filter_(config.filter),
+      gnss_lag_(config.gnss_lag) {
   if (config_.origin) {
     set_frame(*config_.origin);
   } else if (route_ && !route_->points.empty()) {
@@ -136,8 +140,28 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
     tunnel_.active = false;
     matcher_->reacquire();  // the tunnel's guess along the road may be far off: search afresh
   }
-  (void)filter_.gnss(t_s, {e.x, e.y}, fix.horizontal_sigma_m(config_.uere_m), fix.speed_mps,
-                     course_rad);
+  glm::dvec2 pos(e.x, e.y);
+  double speed = fix.speed_mps;
+  double course = course_rad;
+  const bool with_can = can_fresh(t_s);
+  if (with_can) gnss_lag_.gnss_speed(t_s, fix.speed_mps);
+  counts_.gnss_lag = gnss_lag_.counts();
+  const double lag = with_can ? gnss_lag_.lag_s() : 0.0;
+  const FilterState st = filter_.state();
+  if (lag != 0.0 && st.status == PoseStatus::tracking) {
+    // The fix describes the car lag seconds ago: move it on along the filter's motion since.
+    const double yaw_mid = st.yaw_enu_rad - 0.5 * st.yaw_rate_rps * lag;
+    pos += lag * st.speed_mps * glm::dvec2(std::cos(yaw_mid), std::sin(yaw_mid));
+    course -= st.yaw_rate_rps * lag;  // compass course turns clockwise
+    const double accel = gnss_lag_.can_accel_mps2();
+    if (std::isfinite(accel)) speed += accel * lag;
+  }
+  (void)filter_.gnss(t_s, pos, fix.horizontal_sigma_m(config_.uere_m), speed, course);
+}
+
+bool PoseSession::can_fresh(double t_s) const {
+  return codec_ && last_can_t_s_ >= 0.0 &&
+         t_s - last_can_t_s_ <= codec_->profile().signal_timeout_s;
 }
 
 void PoseSession::tunnel_begin() {
@@ -241,6 +265,7 @@ void PoseSession::on_sample(double t_s, const VehicleSample& s) {
   if (!std::isnan(speed)) {
     last_speed_mps_ = std::fabs(speed);
     last_speed_t_s_ = t_s;
+    gnss_lag_.can_speed(t_s, last_speed_mps_);
     speed = sign * std::fabs(speed);
   }
   const bool speed_recent = t_s - last_speed_t_s_ <= prof.signal_timeout_s;
@@ -311,7 +336,8 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   e.since_fix_s = st.since_fix_s;
   e.tunnel = false;
   e.can_age_s = last_can_t_s_ < 0.0 ? -1.0 : e.t_s - last_can_t_s_;
-  e.can_fresh = codec_ && last_can_t_s_ >= 0.0 && e.can_age_s <= codec_->profile().signal_timeout_s;
+  e.can_fresh = can_fresh(e.t_s);
+  e.gnss_lag_s = e.can_fresh ? gnss_lag_.lag_s() : 0.0;
   e.gear = gear_;
   e.reversing = gear_ == Gear::reverse || reverse_gpio_;
   e.night = night_;

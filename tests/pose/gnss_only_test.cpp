@@ -1,10 +1,12 @@
 // GNSS alone (the smartphone): outages without CAN, with and without the route (tunnel mode),
-// and bad receiver input — sigma of zero or absurd size, a time from the future. Each through a
+// and bad receiver input — sigma of zero or absurd size, a time from the future, a GNSS clock
+// that drifts behind CAN's. Each through a
 // simulated drive folder and DriveReplay, the path berann-nav --drive takes.
 #include <berann/pose/drive_replay.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -245,19 +247,20 @@ struct ReplayRun {
   PoseSessionCounts session;
   DriveReplayInfo info;
 };
-ReplayRun run(const sim::SimDrive& drive, const char* name, const PoseFilterConfig& filter = {},
-              bool use_can = false) {
+ReplayRun run(const sim::SimDrive& drive, const char* name, const PoseSessionConfig& session = {},
+              bool use_can = false,
+              const std::function<void(double, const PoseEstimate&)>& each = nullptr) {
   TempDir dir(name);
   EXPECT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
   DriveReplayOptions o;
   o.use_can = use_can;
   o.match_route = false;
-  o.session.filter = filter;
+  o.session = session;
   o.session.filter.use_can = use_can;
   Result<DriveReplay> replay = DriveReplay::open(dir.root(), o);
   EXPECT_TRUE(replay.ok()) << replay.error().message;
   ReplayRun r;
-  r.errors = sim::evaluate(*replay);
+  r.errors = sim::evaluate(*replay, false, each);
   r.filter = replay->session().filter().counts();
   r.session = replay->session().counts();
   r.info = replay->info();
@@ -306,8 +309,8 @@ TEST(GnssBadInput, AnOptimisticSigmaIsScaledUpByTheInnovations) {
   sim::SimDrive optimistic = clean;
   for (auto& [t, s] : optimistic.nmea)
     if (is(s, "GST")) s = with_field(with_field(s, 6, "0.05"), 7, "0.05");
-  PoseFilterConfig believe;
-  believe.sigma_scale_rate = 0.0;
+  PoseSessionConfig believe;
+  believe.filter.sigma_scale_rate = 0.0;
   const ReplayRun honest = run(clean, "honest");
   const ReplayRun scaled = run(optimistic, "scaled");
   const ReplayRun believed = run(optimistic, "believed", believe);
@@ -335,6 +338,64 @@ TEST(GnssBadInput, AFixFromTheFutureIsDroppedAndNothingElseMoves) {
   EXPECT_EQ(b.filter.out_of_order, a.filter.out_of_order);
   EXPECT_EQ(b.filter.fixes_used + 1, a.filter.fixes_used);
   EXPECT_NEAR(b.errors.pos_rms_m, a.errors.pos_rms_m, 0.02);
+}
+
+// GNSS lagging CAN by a drift that grows from 0 to 0.8 s over the drive (the receiver's clock
+// or its latency walking off). Fused as stamped, every fix pulls the pose back by lag x speed;
+// with the lag estimated from the two speeds the fixes are moved on by it first.
+TEST(GnssBadInput, ClocksDriftingApartTheLagIsEstimatedFromSpeed) {
+  const sim::SimDrive clean = simulate(bad_input_drive());
+  const double t0 = clean.nmea.front().first;
+  const double span = clean.nmea.back().first - t0;
+  auto lag_at = [&](double t) { return 0.8 * std::clamp((t - t0) / span, 0.0, 1.0); };
+  sim::SimDrive drift = clean;
+  retime(drift, lag_at);
+  PoseSessionConfig ignore;
+  ignore.gnss_lag.enabled = false;
+  double clean_worst = 0.0, worst = 0.0, worst_all = 0.0, last = 0.0;
+  const ReplayRun a = run(clean, "clean", {}, true, [&](double, const PoseEstimate& p) {
+    clean_worst = std::fmax(clean_worst, std::fabs(p.gnss_lag_s));
+  });
+  const ReplayRun b = run(drift, "ignored", ignore, true);
+  const ReplayRun c = run(drift, "estimated", {}, true, [&](double t, const PoseEstimate& p) {
+    if (!p.can_fresh) return;  // applied only with CAN
+    last = p.gnss_lag_s;
+    worst_all = std::fmax(worst_all, std::fabs(p.gnss_lag_s - lag_at(t)));
+    if (t - t0 > 60.0) worst = std::fmax(worst, std::fabs(p.gnss_lag_s - lag_at(t)));
+  });
+  std::printf(
+      "drift 0 -> 0.8 s: rms no drift %.2f m, ignored %.2f m, estimated %.2f m; lag error "
+      "after 60 s <= %.3f s (all along %.3f s), at the end %.2f s (true %.2f); no drift: |lag| <= "
+      "%.3f s; "
+      "%llu fits, %llu steady, %llu changes\n",
+      a.errors.pos_rms_m, b.errors.pos_rms_m, c.errors.pos_rms_m, worst, worst_all, last,
+      lag_at(t0 + span), clean_worst, static_cast<unsigned long long>(c.session.gnss_lag.fits),
+      static_cast<unsigned long long>(c.session.gnss_lag.steady),
+      static_cast<unsigned long long>(c.session.gnss_lag.changes));
+  // Applying the true lag gives the no-drift RMS (1.34 m against 1.30 m, measured): what is
+  // left is the estimate's error (a window's fit is ~10 s old; the first minute it catches up).
+  EXPECT_LE(c.errors.pos_rms_m, 1.25 * a.errors.pos_rms_m);
+  EXPECT_LE(c.errors.pos_rms_m, 0.4 * b.errors.pos_rms_m);
+  EXPECT_LE(worst, 0.1);
+  EXPECT_LE(clean_worst, 0.12);
+  EXPECT_GE(c.session.gnss_lag.changes, 5u);  // 0 -> 0.8 s in steps of more than 0.1 s
+  EXPECT_EQ(c.session.gnss_lag.out_of_bound, 0u);
+  EXPECT_EQ(a.session.gnss_lag.changes, 0u);
+  EXPECT_EQ(b.session.gnss_lag.fits, 0u);
+}
+
+// A lag beyond the bound (2.5 s, against 2 s) is not applied: counted, the fixes taken as
+// stamped.
+TEST(GnssBadInput, ALagBeyondTheBoundIsCountedAndNotApplied) {
+  sim::SimDrive late = simulate(bad_input_drive());
+  retime(late, [](double) { return 2.5; });
+  double most = 0.0;
+  const ReplayRun r = run(late, "late", {}, true, [&](double, const PoseEstimate& p) {
+    most = std::fmax(most, std::fabs(p.gnss_lag_s));
+  });
+  EXPECT_GT(r.session.gnss_lag.out_of_bound, 10u);
+  EXPECT_EQ(r.session.gnss_lag.fits, 0u);
+  EXPECT_EQ(most, 0.0);
 }
 
 }  // namespace

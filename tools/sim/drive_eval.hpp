@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -50,8 +51,11 @@ struct DriveErrors {
   int samples = 0;
 };
 
-// Steps the replay at 10 Hz and compares the (displayed, if matched) pose with truth.
-inline DriveErrors evaluate(DriveReplay& replay, bool displayed = false) {
+// Steps the replay at 10 Hz and compares the (displayed, if matched) pose with truth; `each`
+// (if set) sees every step's time and pose.
+inline DriveErrors evaluate(
+    DriveReplay& replay, bool displayed = false,
+    const std::function<void(double, const PoseEstimate&)>& each = nullptr) {
   DriveErrors e;
   std::vector<double> errs;
   double sum2 = 0.0, hsum2 = 0.0;
@@ -62,6 +66,7 @@ inline DriveErrors evaluate(DriveReplay& replay, bool displayed = false) {
   for (double t = replay.start_time_s(); replay.step_until(t); t += 0.1) {
     const auto truth = replay.truth_at(t);
     const PoseEstimate& p = replay.pose();
+    if (each) each(t, p);
     if (!truth || !p.valid() || p.status == PoseStatus::position_only) continue;
     const glm::dvec2 pos = displayed ? p.display_pos_enu() : p.pos_enu;
     const double err = glm::length(pos - truth->pos_enu);

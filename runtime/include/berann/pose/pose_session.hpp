@@ -23,6 +23,7 @@
 #include <berann/input/gnss_fix.hpp>
 #include <berann/input/nmea.hpp>
 #include <berann/input/vehicle_profile.hpp>
+#include <berann/pose/gnss_lag.hpp>
 #include <berann/pose/input_sources.hpp>
 #include <berann/pose/pose_filter.hpp>
 #include <berann/pose/route_matcher.hpp>
@@ -60,6 +61,9 @@ struct PoseSessionConfig {
   // the receiver clock, taken and counted).
   double future_fix_s = 2.0;
   int future_fix_steps = 3;
+  // GNSS and CAN clocks that drift apart: the GNSS lag behind CAN, estimated from speed, is
+  // applied to each fix (moved on along the filter's motion) before it is fused.
+  GnssLagConfig gnss_lag;
 };
 
 struct PoseEstimate {
@@ -74,6 +78,7 @@ struct PoseEstimate {
   double speed_sigma_mps = 0.0;
   double since_fix_s = 0.0;
   bool tunnel = false;      // carried along the route through a GNSS outage without CAN
+  double gnss_lag_s = 0.0;  // the GNSS lag behind CAN applied to the fixes (0 without CAN)
   double can_age_s = -1.0;  // since the last decoded vehicle signal; -1 when none yet
   bool can_fresh = false;   // can_age_s within the profile's signal timeout
   Gear gear = Gear::unknown;
@@ -103,6 +108,7 @@ struct PoseSessionCounts {
   std::uint64_t fixes_future = 0;      // receiver time ahead of its arrival: dropped
   std::uint64_t gnss_clock_steps = 0;  // the receiver-vs-arrival offset stepped: taken
   std::uint64_t tunnels = 0;           // outages carried along the route (tunnel mode)
+  GnssLagCounts gnss_lag;              // the GNSS-behind-CAN lag fits (gnss_lag.hpp)
 };
 
 class PoseSession {
@@ -146,6 +152,8 @@ class PoseSession {
   // kCapStep_m built with the matcher).
   double tunnel_cap_mps(double s_m) const;
   void build_tunnel_caps();
+  // A decoded vehicle signal within the profile's timeout of t_s.
+  bool can_fresh(double t_s) const;
 
   struct Tunnel {
     bool active = false;
@@ -181,8 +189,9 @@ class PoseSession {
   Tunnel tunnel_;
   std::vector<double> tunnel_caps_mps_;  // tunnel_cap_mps at every kCapStep_m of the route
   SpeedSeries fix_speeds_;               // the GNSS speed of the last fixes
-  double utc_offset_s_ = std::nan("");   // receiver time - arrival time of the last fix taken
-  double future_offset_s_ = 0.0;         // the offset of the run of future fixes
+  GnssLagEstimator gnss_lag_;
+  double utc_offset_s_ = std::nan("");  // receiver time - arrival time of the last fix taken
+  double future_offset_s_ = 0.0;        // the offset of the run of future fixes
   int future_run_ = 0;
   double last_can_t_s_ = -1.0;
   double last_speed_mps_ = 0.0;  // unsigned, for the steering yaw model
