@@ -323,7 +323,10 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
     (void)update(yv, Hv, Rv, 1, 16.0);
   }
   if (moving) {
-    const double sigma_course = 0.03 + 0.5 / speed_mps;
+    // Course over ground is the direction of the Doppler velocity: its sigma is the velocity's
+    // across the track over the speed (sigma_vel / speed), with a small floor.
+    const double sigma_course =
+        config_.course_floor_sigma_rad + config_.gnss_velocity_sigma_mps / speed_mps;
     const double Hc[1][5] = {{0, 0, 1, 0, 0}};
     const double Rc[1] = {sigma_course * sigma_course};
     const double yc[1] = {wrap_pi(course_yaw - x_[PSI])};

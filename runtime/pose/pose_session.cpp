@@ -164,6 +164,25 @@ bool PoseSession::can_fresh(double t_s) const {
          t_s - last_can_t_s_ <= codec_->profile().signal_timeout_s;
 }
 
+void PoseSession::route_heading(PoseEstimate& e) const {
+  e.display_yaw_offset_rad = 0.0;
+  if (!config_.route_heading || !matcher_ || !e.route.matched ||
+      e.route.state != RouteState::on_route)
+    return;
+  // A phone nav app shows the road's direction on a straight road: the filter's heading carries
+  // its noise and, at 1 Hz, the lag of the last turn. Through a corner the tangent of a
+  // polyline jumps, so it gives way to the filter there.
+  const double r = matcher_->turn_radius_m(e.route.s_m, config_.route_heading_window_m);
+  const double straight = std::clamp(
+      (r - config_.route_heading_r0_m) / (config_.route_heading_r1_m - config_.route_heading_r0_m),
+      0.0, 1.0);
+  const double d = wrap_pi(e.route.yaw_enu_rad - e.yaw_enu_rad);
+  const double by_angle = 1.0 - std::fabs(d) / config_.matcher.enter_heading_rad;
+  const double by_distance = 1.0 - std::fabs(e.route.lateral_m) / config_.matcher.enter_m;
+  const double w = straight * std::clamp(std::fmin(by_angle, by_distance), 0.0, 1.0);
+  e.display_yaw_offset_rad = w * d;
+}
+
 void PoseSession::tunnel_begin() {
   Tunnel& T = tunnel_;
   T.t_s = T.start_t_s;
@@ -362,6 +381,7 @@ const PoseEstimate& PoseSession::advance_to(double t_s) {
   if (matcher_) e.route.state = matcher_->state();
   if (matcher_ && (st.status == PoseStatus::tracking || st.status == PoseStatus::dead_reckoning))
     e.route = matcher_->update(e.t_s, e.pos_enu, e.yaw_enu_rad, e.speed_mps);
+  route_heading(e);
   return e;
 }
 

@@ -398,5 +398,43 @@ TEST(GnssBadInput, ALagBeyondTheBoundIsCountedAndNotApplied) {
   EXPECT_EQ(most, 0.0);
 }
 
+// Heading on GNSS alone at 1 Hz (sigma 3 m, bias 1 m): the course counts as the Doppler
+// velocity's direction (sigma_vel / speed), so the filter's heading does not lag each turn as it
+// did with the old 0.03 + 0.5 / speed rad; on the route, where the road is straight, the
+// displayed heading follows the road's tangent.
+TEST(GnssOnlyHeading, OneHertzCourseCountsAndTheRouteStraightensTheDisplay) {
+  sim::SimConfig c;
+  c.seed = 17;
+  c.gnss_rate_hz = 1.0;
+  c.gnss_sigma_m = 3.0;
+  c.gnss_bias_sigma_m = 1.0;
+  const sim::SimDrive drive = simulate(c);
+  TempDir dir("heading1hz");
+  ASSERT_TRUE(sim::write_drive_folder(drive, dir.root()).ok());
+  auto heading = [&](const PoseSessionConfig& session, bool displayed) {
+    Result<DriveReplay> replay = open_gnss_only(dir.root(), true, session);
+    EXPECT_TRUE(replay.ok());
+    return replay.ok() ? sim::evaluate(*replay, displayed).heading_rms_deg : 1e9;
+  };
+  PoseSessionConfig old_course;
+  old_course.filter.gnss_velocity_sigma_mps = 0.5;
+  old_course.filter.course_floor_sigma_rad = 0.03;
+  PoseSessionConfig no_route_heading;
+  no_route_heading.route_heading = false;
+  const double before = heading(old_course, false);
+  const double filter = heading({}, false);
+  const double displayed = heading({}, true);
+  const double displayed_off = heading(no_route_heading, true);
+  std::printf(
+      "1 Hz heading RMS > 3 m/s: old course sigma %.2f deg, filter %.2f, displayed %.2f "
+      "(route heading off: %.2f)\n",
+      before, filter, displayed, displayed_off);
+  EXPECT_LT(filter, before - 0.1);
+  EXPECT_NEAR(displayed_off, filter, 1e-9);  // off: the filter's heading, as before
+  // Measured: 3.38 deg with the old course sigma, 3.02 filter, 2.69 displayed (a city loop of
+  // corners; the straights are what the route helps on).
+  EXPECT_LT(displayed, filter - 0.2);
+}
+
 }  // namespace
 }  // namespace berann

@@ -33,6 +33,11 @@ const char* to_string(PoseStatus s);
 struct PoseFilterConfig {
   double gate_chi2 = 13.8;            // 2 dof, 99.9 %: position innovations beyond are outliers
   double course_min_speed_mps = 3.0;  // GNSS course is used above this speed
+  // GNSS course sigma = course_floor_sigma_rad + gnss_velocity_sigma_mps / speed: a consumer
+  // receiver's Doppler velocity is good to a few tenths of a m/s (0.5 m/s and a 1.7 deg floor,
+  // before: the course counted for too little, and at 1 Hz the heading lagged each turn).
+  double gnss_velocity_sigma_mps = 0.3;
+  double course_floor_sigma_rad = 0.01;
   double accel_sigma_mps2 = 1.5;      // process noise on speed
   double yaw_accel_sigma_rps2 = 0.4;  // process noise on yaw rate
   double heading_sigma_rps = 0.005;   // process noise on heading (slip, yaw-rate bias)

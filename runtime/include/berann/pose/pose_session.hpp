@@ -41,6 +41,15 @@ struct PoseSessionConfig {
   double tunnel_speed_sigma_rel = 0.25;  // the mean speed through an outage: held speed +-25 %
   double tunnel_cross_sigma_m = 5.0;     // across the road, in tunnel mode
   double tunnel_heading_sigma_rad = 0.1;
+  // Displayed heading on the route: the filter's heading blended onto the route's tangent by
+  // weight straightness x confidence. Straightness: 0 at a turn radius (over
+  // route_heading_window_m) <= route_heading_r0_m, 1 from route_heading_r1_m. Confidence: on
+  // route and snapped, falling linearly to 0 at the matcher's enter corridor (distance) and
+  // enter heading (angle). false: the filter's heading.
+  bool route_heading = true;
+  double route_heading_window_m = 20.0;
+  double route_heading_r0_m = 50.0;
+  double route_heading_r1_m = 200.0;
   // The tunnel's speed profile (false: the speed at the last fix, held; a baseline). A turn
   // of radius R is taken at no more than sqrt(tunnel_lateral_accel * R), R over
   // tunnel_turn_window_m, braked into at tunnel_brake; a car whose last fixes' speed fell
@@ -89,12 +98,16 @@ struct PoseEstimate {
 
   bool valid() const { return status != PoseStatus::no_fix; }
   bool off_route() const { return route.state == RouteState::off_route; }
+  // Added to yaw_enu_rad for display: on the route, where the road is straight, the heading
+  // follows the road's tangent (PoseSessionConfig::route_heading); 0 elsewhere.
+  double display_yaw_offset_rad = 0.0;
+
   // What to display: the position snapped onto the route when matched (never off route: then
-  // the filtered pose). The heading stays the
-  // filter's (smoother and more accurate than a route tangent through a corner; see
-  // docs/pose.md for the measurement); route.yaw_enu_rad has the route's own direction.
+  // the filtered pose). The heading is the filter's, pulled onto the route's tangent where the
+  // road is straight and the match confident (a tangent through a corner is worse than the
+  // filter; see docs/pose.md); route.yaw_enu_rad has the route's own direction.
   glm::dvec2 display_pos_enu() const { return route.matched ? route.pos_enu : pos_enu; }
-  double display_yaw_enu_rad() const { return yaw_enu_rad; }
+  double display_yaw_enu_rad() const { return yaw_enu_rad + display_yaw_offset_rad; }
 };
 
 struct PoseSessionCounts {
@@ -146,6 +159,7 @@ class PoseSession {
   void tunnel_pose(double t_s, PoseEstimate& e);
   // Sets the tunnel's speed profile off from the last fixes' speeds.
   void tunnel_begin();
+  void route_heading(PoseEstimate& e) const;
   // Moves the tunnel's distance and speed on to t_s.
   void tunnel_step(double t_s);
   // The speed the route allows at s_m: each turn's sqrt(a_lat R), braked into (a table at
