@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -312,11 +311,14 @@ std::string route_to_gpx(const Route& route) {
     }
   }
   s += "</name>\n";
-  char buf[160];
   for (const GeoPoint& p : route.points) {
-    std::snprintf(buf, sizeof buf, "    <rtept lat=\"%.8f\" lon=\"%.8f\"><ele>%.2f</ele></rtept>\n",
-                  p.lat_deg, p.lon_deg, p.alt_m);
-    s += buf;
+    s += "    <rtept lat=\"";
+    text::append_fixed(s, p.lat_deg, 8);
+    s += "\" lon=\"";
+    text::append_fixed(s, p.lon_deg, 8);
+    s += "\"><ele>";
+    text::append_fixed(s, p.alt_m, 2);
+    s += "</ele></rtept>\n";
   }
   s += "  </rte>\n</gpx>\n";
   return s;

@@ -96,9 +96,9 @@ Result<CandumpLine> parse_candump_line(std::string_view line) {
 }
 
 std::string format_candump_line(double time_s, std::string_view interface, const CanFrame& f) {
-  char head[64];
-  std::snprintf(head, sizeof head, "(%.6f) ", time_s);
-  std::string s = head;
+  std::string s = "(";
+  text::append_fixed(s, time_s, 6);
+  s += ") ";
   s += interface;
   char id[16];
   if (f.extended || f.error) {

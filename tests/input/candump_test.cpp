@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <ostream>
 #include <random>
 
@@ -113,6 +114,25 @@ TEST(CandumpLog, BadLinesAreCountedWithFileAndLineAndGoodOnesKept) {
   EXPECT_NE(log.first_errors[1].find("x.log:5:"), std::string::npos);
   ASSERT_EQ(log.interfaces.size(), 2u);
   EXPECT_EQ(log.interfaces[1], "vcan1");
+}
+
+// The time used to be written into a 64-byte buffer: from 1e57 s on, the line lost its ')'
+// and the frame, and no longer parsed back.
+TEST(Candump, HugeTimesAreWrittenInFullAndParseBack) {
+  CanFrame f;
+  f.id = 0x123;
+  f.len = 2;
+  f.data[0] = 0xDE;
+  f.data[1] = 0xAD;
+  for (const double t : {1e20, 1e57, 1e300, std::numeric_limits<double>::max()}) {
+    const std::string line = format_candump_line(t, "can0", f);
+    Result<CandumpLine> r = parse_candump_line(line);
+    ASSERT_TRUE(r.ok()) << r.error().message << " for t = " << t;
+    EXPECT_EQ(r->time_s, t);  // a double this large is an integer: fixed notation is exact
+    EXPECT_EQ(r->frame.id, 0x123u);
+    ASSERT_EQ(r->frame.len, 2);
+    EXPECT_EQ(r->frame.data[1], 0xAD);
+  }
 }
 
 TEST(CandumpFuzz, MutatedLinesNeverCrash) {

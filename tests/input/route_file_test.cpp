@@ -63,6 +63,22 @@ TEST(RouteFile, GpxRoundTrip) {
   EXPECT_NEAR(back->points[2].lon_deg, 7.42, 1e-8);
 }
 
+// Points were written through a 160-byte buffer: a huge altitude cut the line, and the file
+// no longer parsed back.
+TEST(RouteFile, GpxRoundTripKeepsHugeAltitudes) {
+  Route r;
+  r.name = "high";
+  r.points = {{43.7, 7.4, 1e300}, {43.71, 7.41, -1e200}, {-89.99999999, 179.99999999, 12.25}};
+  Result<Route> back = parse_gpx(route_to_gpx(r), "high.gpx");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->points.size(), 3u);
+  EXPECT_DOUBLE_EQ(back->points[0].alt_m, 1e300);
+  EXPECT_DOUBLE_EQ(back->points[1].alt_m, -1e200);
+  EXPECT_NEAR(back->points[1].lat_deg, 43.71, 1e-8);
+  EXPECT_NEAR(back->points[2].lon_deg, 179.99999999, 1e-8);
+  EXPECT_DOUBLE_EQ(back->points[2].alt_m, 12.25);
+}
+
 TEST(RouteFile, GeoJsonLineStringFeatureCollection) {
   const char* gj = R"({"type": "FeatureCollection", "features": [
     {"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}},
@@ -145,6 +161,21 @@ TEST(RouteFile, MissingFileAndUnknownKind) {
   Result<Route> r = load_route("/nonexistent/route.gpx");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("/nonexistent/route.gpx"), std::string::npos);
+}
+
+// A point nested 100,000 arrays deep is skipped with a warning that names its path; the
+// warning does not serialise the value (which recursed and overflowed the stack).
+TEST(RouteFile, DeeplyNestedGeoJsonPointIsSkippedWithoutRecursion) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string gj =
+      R"({"type": "LineString", "coordinates": [[7.42, 43.73], [7.43, 43.74], )" + deep + "]}";
+  Result<Route> r = parse_geojson(gj, "deep.geojson");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->points.size(), 2u);
+  EXPECT_EQ(r->skipped_points, 1);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_EQ(r->warnings[0].find("deep.geojson: coordinates[2]"), 0u) << r->warnings[0];
+  EXPECT_LT(r->warnings[0].size(), 200u);
 }
 
 TEST(RouteFile, ManyBadGpxPointsAreCountedWithoutRescanningTheFile) {

@@ -10,6 +10,7 @@
 
 #include <berann/core/angle.hpp>
 #include <berann/core/file_io.hpp>
+#include <berann/core/text_fields.hpp>
 #include <berann/input/nmea.hpp>
 
 namespace berann::sim {
@@ -210,6 +211,13 @@ std::string lon_field(double lon) {
   return nmea_angle_field(lon, 3, 'E', 'W');
 }
 
+// `v` with `decimals` digits after the point, at any magnitude (no fixed-size buffer to cut it).
+std::string fixed(double v, int decimals) {
+  std::string s;
+  text::append_fixed(s, v, decimals);
+  return s;
+}
+
 bool in_outage(const SimConfig& c, double tau) {
   for (const Outage& o : c.outages)
     if (tau >= o.start_s && tau < o.start_s + o.duration_s) return true;
@@ -382,7 +390,6 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
   const double claimed_sigma =
       std::sqrt(c.gnss_sigma_m * c.gnss_sigma_m + c.gnss_bias_sigma_m * c.gnss_bias_sigma_m);
   const int epochs = static_cast<int>(drive.duration_s * c.gnss_rate_hz) + 1;
-  char buf[256];
   for (int k = 0; k < epochs; ++k) {
     const double tau = k * dt;
     const double utc = t0 + tau;
@@ -417,21 +424,18 @@ Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& c) {
     const bool moving = speed > 0.3;
     const double geoid = 47.0;
     const double hdop = std::clamp(claimed_sigma / 2.5, 0.5, 20.0);
-    if (moving) {
-      std::snprintf(buf, sizeof buf, "%.3f,%.2f", speed * kMpsToKnots, course_deg);
-    } else {
-      std::snprintf(buf, sizeof buf, "%.3f,", speed * kMpsToKnots);
-    }
-    emit("GNRMC," + time + ",A," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + "," + buf +
-         "," + date + ",,,A,V");
-    std::snprintf(buf, sizeof buf, ",1,12,%.1f,%.1f,M,%.1f,M,,", hdop, g.alt_m - geoid, geoid);
-    emit("GNGGA," + time + "," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + buf);
-    std::snprintf(buf, sizeof buf, "GNGSA,A,3,01,03,07,08,11,14,17,19,22,28,,,%.1f,%.1f,%.1f,1",
-                  hdop * 1.6, hdop, hdop * 1.3);
-    emit(buf);
-    std::snprintf(buf, sizeof buf, ",%.1f,%.1f,%.1f,0.0,%.2f,%.2f,%.2f", claimed_sigma,
-                  claimed_sigma, claimed_sigma, claimed_sigma, claimed_sigma, 1.5 * claimed_sigma);
-    emit("GNGST," + time + buf);
+    const std::string rmc_speed =
+        fixed(speed * kMpsToKnots, 3) + "," + (moving ? fixed(course_deg, 2) : std::string());
+    emit("GNRMC," + time + ",A," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + "," +
+         rmc_speed + "," + date + ",,,A,V");
+    emit("GNGGA," + time + "," + lat_field(g.lat_deg) + "," + lon_field(g.lon_deg) + ",1,12," +
+         fixed(hdop, 1) + "," + fixed(g.alt_m - geoid, 1) + ",M," + fixed(geoid, 1) + ",M,,");
+    emit("GNGSA,A,3,01,03,07,08,11,14,17,19,22,28,,," + fixed(hdop * 1.6, 1) + "," +
+         fixed(hdop, 1) + "," + fixed(hdop * 1.3, 1) + ",1");
+    const std::string sigma = fixed(claimed_sigma, 1);
+    emit("GNGST," + time + "," + sigma + "," + sigma + "," + sigma + ",0.0," +
+         fixed(claimed_sigma, 2) + "," + fixed(claimed_sigma, 2) + "," +
+         fixed(1.5 * claimed_sigma, 2));
   }
   return drive;
 }
@@ -451,15 +455,18 @@ Status write_drive_folder(const SimDrive& drive, const std::string& dir) {
     can += '\n';
   }
   std::string truth = "t_s,lat_deg,lon_deg,alt_m,yaw_enu_rad,speed_mps,yaw_rate_rps,s_m,outage\n";
-  char buf[256];
   double next_t = -1e300;
   for (const TruthRow& r : drive.truth) {
     if (r.t_s + 1e-9 < next_t) continue;  // 10 Hz is plenty for the truth file
     next_t = r.t_s + 0.1;
-    std::snprintf(buf, sizeof buf, "%.3f,%.9f,%.9f,%.2f,%.6f,%.4f,%.6f,%.3f,%d\n", r.t_s,
-                  r.geo.lat_deg, r.geo.lon_deg, r.geo.alt_m, r.yaw_enu_rad, r.speed_mps,
-                  r.yaw_rate_rps, r.s_m, r.outage ? 1 : 0);
-    truth += buf;
+    const std::pair<double, int> fields[] = {
+        {r.t_s, 3},         {r.geo.lat_deg, 9}, {r.geo.lon_deg, 9},  {r.geo.alt_m, 2},
+        {r.yaw_enu_rad, 6}, {r.speed_mps, 4},   {r.yaw_rate_rps, 6}, {r.s_m, 3}};
+    for (const auto& [value, decimals] : fields) {
+      text::append_fixed(truth, value, decimals);
+      truth += ',';
+    }
+    truth += r.outage ? "1\n" : "0\n";
   }
   for (const auto& [name, text] : {std::pair<std::string, const std::string*>{"drive.nmea", &nmea},
                                    {"drive.candump", &can},

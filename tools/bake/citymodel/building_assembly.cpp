@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/text_fields.hpp>
 #include "bake/geometry/clipper_paths.hpp"
 #include "bake/geometry/polygon_math.hpp"
 
@@ -101,8 +101,8 @@ std::vector<const Face3*> footprint_faces(const SourcePart& part) {
 }
 
 std::string format_metres(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3f", v);
+  std::string text;
+  text::append_fixed(text, v, 3);
   return text;
 }
 

@@ -1,13 +1,16 @@
-// Small, allocation-free helpers the input parsers share: splitting on a separator and
-// strict number parsing (std::from_chars, no locale, the whole field must be consumed; "nan"
-// and "inf" are not numbers here, so no parser downstream ever sees a non-finite value).
+// Small helpers the input parsers and writers share: splitting on a separator and strict
+// number parsing (std::from_chars, no locale, the whole field must be consumed; "nan" and
+// "inf" are not numbers here, so no parser downstream ever sees a non-finite value), all
+// allocation-free; and writing a number in fixed notation at any magnitude (append_fixed).
 // Not a general tokenizer: no quoting, no escapes.
 #pragma once
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace berann::text {
@@ -62,6 +65,19 @@ inline std::optional<std::uint64_t> to_uint(std::string_view s, int base = 10) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v, base);
   if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
   return v;
+}
+
+// Appends `v` with `decimals` (0..17) digits after the point, as printf's "%.*f" without a
+// locale, at any magnitude: 1e300 is written with all of its 301 digits, where a fixed-size
+// snprintf buffer would cut the line short and it would no longer parse back. Non-finite
+// values are written "nan", "inf", "-inf".
+inline void append_fixed(std::string& out, double v, int decimals) {
+  // Sign, the integer digits of the largest double, the point, the decimals.
+  char buf[1 + std::numeric_limits<double>::max_exponent10 + 1 + 1 + 17];
+  const int precision = decimals < 0 ? 0 : (decimals > 17 ? 17 : decimals);
+  const auto [end, ec] =
+      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
+  out.append(buf, ec == std::errc() ? end : buf);
 }
 
 inline int hex_digit(char c) {
