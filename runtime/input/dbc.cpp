@@ -1,6 +1,8 @@
 #include <berann/input/dbc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/text_fields.hpp>
@@ -74,7 +76,8 @@ const char* parse_signal(Cursor& c, DbcSignal& s) {
         s.mux_is_multiplexer = true;
       }
       const auto v = text::to_int(digits);
-      if (!v) return "expected the multiplexer indicator M or mN";
+      if (!v || *v < 0 || *v > std::numeric_limits<int>::max())
+        return "expected the multiplexer indicator M or mN";
       s.mux = DbcMux::multiplexed;
       s.mux_value = static_cast<int>(*v);
     } else {
@@ -90,12 +93,13 @@ const char* parse_signal(Cursor& c, DbcSignal& s) {
   if (order_sign.size() != 2 || (order_sign[0] != '0' && order_sign[0] != '1') ||
       (order_sign[1] != '+' && order_sign[1] != '-'))
     return "expected byte order 0 or 1 and sign + or - after '@'";
+  // Checked before narrowing: a start bit of 2^32 + 5 is out of range, not bit 5.
+  if (*length < 1 || *length > 64 || *start < 0 || *start > 511)
+    return "expected a length of 1..64 bits and a start bit of 0..511";
   s.start_bit = static_cast<int>(*start);
   s.length = static_cast<int>(*length);
   s.little_endian = order_sign[0] == '1';
   s.is_signed = order_sign[1] == '-';
-  if (s.length < 1 || s.length > 64 || s.start_bit < 0 || s.start_bit > 511)
-    return "expected a length of 1..64 bits and a start bit of 0..511";
   if (!c.eat('(')) return "expected '(factor,offset)'";
   const auto factor = text::to_double(c.word(","));
   if (!factor || !c.eat(',')) return "expected '(factor,offset)'";
@@ -117,12 +121,24 @@ const char* parse_signal(Cursor& c, DbcSignal& s) {
   return nullptr;
 }
 
-// Counts '"' to know whether a statement continues on the next line.
-bool quotes_balanced(std::string_view s) {
+// Whether `s` holds an odd number of '"': a line that opens (or closes) a quoted string that
+// spans lines. Counted per line, so a statement over many lines costs linear time.
+bool odd_quotes(std::string_view s) {
   std::size_t n = 0;
   for (const char ch : s) n += ch == '"';
-  return n % 2 == 0;
+  return n % 2 != 0;
 }
+
+// The (id, extended) key of a DBC message id, whose bit 31 flags an extended id; nullopt
+// when the number does not fit the 32 bits (it would wrap onto another message).
+std::optional<std::uint64_t> dbc_id_key(std::uint64_t raw) {
+  if (raw > 0xFFFFFFFFu) return std::nullopt;
+  const bool ext = (raw & kExtendedFlag) != 0;
+  return can_id_key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)),
+                    ext);
+}
+
+constexpr const char* kIdTooLarge = "the message id is above 4294967295 (32 bits)";
 
 }  // namespace
 
@@ -171,8 +187,6 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
   DbcDatabase db;
   int line_no = 0;
   DbcMessage* current = nullptr;
-  std::string statement;  // a statement continued over lines (an open quoted string)
-  int statement_line = 0;
   auto warn = [&](int line, const std::string& what) {
     db.warnings_.push_back(name + ":" + std::to_string(line) + ": " + what);
   };
@@ -182,11 +196,6 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
     for (DbcSignal& s : db.messages_[it->second].signals)
       if (s.name == sig) return &s;
     return nullptr;
-  };
-  auto split_id = [](std::uint64_t raw) {
-    const bool ext = (raw & kExtendedFlag) != 0;
-    return can_id_key(static_cast<std::uint32_t>(raw & ~static_cast<std::uint64_t>(kExtendedFlag)),
-                      ext);
   };
   auto handle = [&](std::string_view line) -> std::string {
     Cursor c(line);
@@ -204,8 +213,13 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
         current = nullptr;
         return "BO_: expected a length of 0..64 bytes after ':'";
       }
+      const std::optional<std::uint64_t> key = dbc_id_key(*raw_id);
+      if (!key) {
+        current = nullptr;
+        return std::string("BO_: ") + kIdTooLarge;
+      }
       DbcMessage m;
-      const std::uint64_t k = split_id(*raw_id);
+      const std::uint64_t k = *key;
       m.extended = (k >> 32) != 0;
       m.id = static_cast<std::uint32_t>(k & 0xFFFFFFFFu);
       m.name = std::string(msg_name);
@@ -238,7 +252,9 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
       const std::string_view sig = c.word();
       if (!raw_id || sig.empty())
         return "VAL_: expected 'VAL_ <id> <signal> <value> \"<name>\" ... ;'";
-      DbcSignal* s = find_signal(split_id(*raw_id), sig);
+      const std::optional<std::uint64_t> key = dbc_id_key(*raw_id);
+      if (!key) return std::string("VAL_: ") + kIdTooLarge;
+      DbcSignal* s = find_signal(*key, sig);
       if (s == nullptr)
         return "VAL_: names " + std::to_string(*raw_id) + " " + std::string(sig) +
                ", a message or signal that no BO_/SG_ defines";
@@ -256,7 +272,9 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
       const auto raw_id = text::to_uint(c.word());
       if (!raw_id)
         return "SG_MUL_VAL_: expected 'SG_MUL_VAL_ <id> <signal> <multiplexer> <ranges>;'";
-      const auto it = db.by_id_.find(split_id(*raw_id));
+      const std::optional<std::uint64_t> key = dbc_id_key(*raw_id);
+      if (!key) return std::string("SG_MUL_VAL_: ") + kIdTooLarge;
+      const auto it = db.by_id_.find(*key);
       if (it != db.by_id_.end()) db.messages_[it->second].extended_multiplexing = true;
       return {};
     }
@@ -264,33 +282,55 @@ Result<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::string&
       const auto raw_id = text::to_uint(c.word());
       const std::string_view sig = c.word(":");
       if (!raw_id) return "SIG_VALTYPE_: expected 'SIG_VALTYPE_ <id> <signal> : <1|2>;'";
-      if (DbcSignal* s = find_signal(split_id(*raw_id), sig)) s->is_float = true;
+      const std::optional<std::uint64_t> key = dbc_id_key(*raw_id);
+      if (!key) return std::string("SIG_VALTYPE_: ") + kIdTooLarge;
+      if (DbcSignal* s = find_signal(*key, sig)) s->is_float = true;
       return {};
     }
     return {};  // every other statement is skipped on purpose
   };
-  text::for_each_field(text, '\n', [&](std::string_view raw_line) {
-    ++line_no;
-    if (!statement.empty()) {
-      statement += '\n';
-      statement += raw_line;
-      if (!quotes_balanced(statement)) return true;
-      const std::string done = std::move(statement);
-      statement.clear();
-      if (const std::string problem = handle(done); !problem.empty()) warn(statement_line, problem);
-      return true;
+  // Reads the statements from byte `pos` (line `line_no` + 1) to the end; a statement whose
+  // quoted string spans lines is gathered first. Returns where the line after an unclosed
+  // statement's first one starts, or nullopt when every quoted string closed.
+  std::size_t statement_next = 0;
+  auto read_from = [&](std::size_t pos) -> std::optional<std::size_t> {
+    std::string statement;
+    int statement_line = 0;
+    while (pos <= text.size()) {
+      const std::size_t eol = std::min(text.find('\n', pos), text.size());
+      const std::string_view raw_line = text.substr(pos, eol - pos);
+      pos = eol + 1;
+      ++line_no;
+      if (!statement.empty()) {
+        statement += '\n';
+        statement += raw_line;
+        if (!odd_quotes(raw_line)) continue;
+        if (const std::string problem = handle(statement); !problem.empty())
+          warn(statement_line, problem);
+        statement.clear();
+        continue;
+      }
+      const std::string_view line = text::trim(raw_line);
+      if (line.empty()) continue;
+      if (odd_quotes(line)) {
+        statement = std::string(line);
+        statement_line = line_no;
+        statement_next = pos;
+        continue;
+      }
+      if (const std::string problem = handle(line); !problem.empty()) warn(line_no, problem);
     }
-    const std::string_view line = text::trim(raw_line);
-    if (line.empty()) return true;
-    if (!quotes_balanced(line)) {
-      statement = std::string(line);
-      statement_line = line_no;
-      return true;
-    }
-    if (const std::string problem = handle(line); !problem.empty()) warn(line_no, problem);
-    return true;
-  });
-  if (!statement.empty()) warn(statement_line, "an unterminated quoted string runs to the end");
+    if (statement.empty()) return std::nullopt;
+    warn(statement_line,
+         "a quoted string opens here and never closes; the statement is skipped and the lines "
+         "after it are read on their own");
+    line_no = statement_line;
+    return statement_next;
+  };
+  // An unclosed string would swallow the rest of the file: the lines after its first one are
+  // read again (their own quotes pair up, so this repeats at most once; each pass is linear).
+  std::optional<std::size_t> resume = read_from(0);
+  while (resume) resume = read_from(*resume);
   if (db.messages_.empty())
     return Error{name + ": no BO_ message found (expected a DBC file with 'BO_ <id> <name>: ...')"};
   return db;

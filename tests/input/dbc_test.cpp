@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <ostream>
@@ -217,7 +218,37 @@ INSTANTIATE_TEST_SUITE_P(
                       BadDbc{"BO_ x OK2: 8 X", "BO_: expected"},
                       BadDbc{"BO_ 1 DUP: 8 X", "already defined"},
                       BadDbc{"VAL_ 1 NOPE 0 \"a\";", "no BO_/SG_ defines"},
-                      BadDbc{"VAL_ 1 S 0 a;", "pairs of an integer and a quoted name"}));
+                      BadDbc{"VAL_ 1 S 0 a;", "pairs of an integer and a quoted name"},
+                      // Numbers that used to wrap at 2^32 onto another id or bit:
+                      BadDbc{"BO_ 4294967297 WRAP: 8 X", "BO_: the message id is above 4294967295"},
+                      BadDbc{"VAL_ 4294967297 S 0 \"a\";", "VAL_: the message id is above"},
+                      BadDbc{"SIG_VALTYPE_ 4294967297 S : 1;", "SIG_VALTYPE_: the message id"},
+                      BadDbc{" SG_ T : 4294967301|8@1+ (1,0) [0|1] \"\" X", "start bit of 0..511"},
+                      BadDbc{" SG_ T : 0|4294967304@1+ (1,0) [0|1] \"\" X", "length of 1..64"},
+                      BadDbc{" SG_ T m4294967297 : 8|8@1+ (1,0) [0|1] \"\" X",
+                             "multiplexer indicator"}));
+
+// A comment whose quote never closes: 600 KB used to take 18 s (the open statement's quotes
+// were recounted on every line) and swallowed every statement after it.
+TEST(Dbc, UnclosedQuoteIsLinearAndTheStatementsAfterItAreRead) {
+  std::string text = "BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\nCM_ \"never closed\n";
+  for (int i = 0; i < 60000; ++i) text += "lorem ipsum\n";
+  text += "BO_ 2 B: 8 X\n SG_ T : 0|8@1+ (1,0) [0|1] \"km/h\" X\nCM_ BO_ 2 \"on one line\";\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<DbcDatabase> db = DbcDatabase::parse(text, "open.dbc");
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  ASSERT_EQ(db->warnings().size(), 1u);
+  EXPECT_EQ(db->warnings()[0],
+            "open.dbc:3: a quoted string opens here and never closes; the statement is skipped "
+            "and the lines after it are read on their own");
+  const DbcMessage* b = db->message(2, false);
+  ASSERT_NE(b, nullptr);
+  ASSERT_NE(b->signal("T"), nullptr);
+  EXPECT_EQ(b->signal("T")->unit, "km/h");
+  EXPECT_LT(elapsed_s, 3.0);  // linear: ~10 ms; quadratic: tens of seconds
+}
 
 TEST(DbcFuzz, MutatedFilesNeverCrashAndKeepWhatTheyCan) {
   std::mt19937 rng(2024);
