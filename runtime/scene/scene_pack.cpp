@@ -25,6 +25,9 @@ static_assert(std::size(kFeatureClasses) == kFeatureClassCount);
 constexpr int kMaxAtlasPx = 65536;
 constexpr std::uint32_t kMaxCodepoint = 0x10FFFF;
 constexpr std::size_t kMaxFeatures = 100000000;
+// A decoded vertex must lie within this distance of its tile's origin on every axis (a tile is
+// 500 m; a corrupt one could decode to 1e30 or NaN and overflow whatever grids it later).
+constexpr float kMaxTileReach_m = 1e6f;
 
 // A float field: a finite number within +-`limit` (a double beyond float's range would not
 // convert).
@@ -189,10 +192,120 @@ void load_tiles(const std::string& dir, const std::vector<std::size_t>& tile_byt
   }
 }
 
+// Reads the first bytes of a Draco file: bytes, little-endian integers, LEB128 varints.
+class DracoBytes {
+ public:
+  DracoBytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  std::optional<std::uint64_t> byte() {
+    if (at_ >= size_) return std::nullopt;
+    return data_[at_++];
+  }
+  std::optional<std::uint64_t> uint32() {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 4; ++i) {
+      const auto b = byte();
+      if (!b) return std::nullopt;
+      v |= *b << (8 * i);
+    }
+    return v;
+  }
+  // Draco's varint of a 32-bit count: 7 bits a byte, low first, at most 5 bytes.
+  std::optional<std::uint64_t> varint() {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 5; ++i) {
+      const auto b = byte();
+      if (!b) return std::nullopt;
+      v |= (*b & 0x7Fu) << (7 * i);
+      if ((*b & 0x80u) == 0) return v;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t at_ = 0;
+};
+
+// Checks what a tile's Draco header claims before the decoder sees it: a triangle mesh in a
+// bitstream Draco 1.x writes (2.0 .. 2.2, sequential or edgebreaker connectivity), without
+// metadata, with no more faces and points than a tile of `size` bytes may hold
+// (scene_pack_format.hpp). The counts are read as Draco's decoder reads them.
+Status check_tile_claim(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  const auto invalid = [&](const std::string& why) {
+    return Error{name + ": not a valid Draco mesh (" + why + ")"};
+  };
+  DracoBytes in(data, size);
+  static constexpr char kMagic[] = "DRACO";
+  for (int i = 0; i < 5; ++i) {
+    if (in.byte() != static_cast<std::uint64_t>(kMagic[i])) return invalid("no DRACO header");
+  }
+  const auto major = in.byte(), minor = in.byte(), type = in.byte(), method = in.byte();
+  const auto flags_lo = in.byte(), flags_hi = in.byte();
+  if (!flags_hi) return invalid("the header is cut short");
+  const std::uint64_t version = *major << 8 | *minor;
+  if (version < 0x0200 || version > 0x0202) {
+    return invalid("bitstream " + std::to_string(*major) + "." + std::to_string(*minor) +
+                   ", this runtime reads 2.0 .. 2.2; re-bake the pack");
+  }
+  if (*type != 1) return invalid("a point cloud, not a triangle mesh");
+  if ((*flags_hi & 0x80u) != 0) return invalid("it carries metadata, which tiles never have");
+  (void)flags_lo;
+  std::optional<std::uint64_t> faces, points;
+  if (*method == 0) {  // sequential: faces, points
+    faces = version < 0x0202 ? in.uint32() : in.varint();
+    points = version < 0x0202 ? in.uint32() : in.varint();
+  } else if (*method == 1) {  // edgebreaker: traversal, [new vertices], vertices, faces
+    const auto traversal = in.byte();
+    if (traversal && version < 0x0202) (void)in.varint();
+    points = traversal ? in.varint() : std::nullopt;
+    faces = points ? in.varint() : std::nullopt;
+  } else {
+    return invalid("unknown connectivity method " + std::to_string(*method));
+  }
+  if (!faces || !points) return invalid("the connectivity header is cut short");
+  const std::uint64_t max_faces = scene_pack::max_tile_faces(size);
+  const std::uint64_t max_points = scene_pack::max_tile_points(size);
+  if (*faces > max_faces || *points > max_points) {
+    return Error{name + ": the tile claims " + std::to_string(*faces) + " faces and " +
+                 std::to_string(*points) + " points in " + std::to_string(size) +
+                 " bytes; a tile this size may hold at most " + std::to_string(max_faces) +
+                 " faces and " + std::to_string(max_points) + " points (not decoded)"};
+  }
+  return ok_status();
+}
+
+// The attribute `unique_id` with the type and component count the format gives it; an error
+// naming it otherwise (a tile that declares its ids as floats is not read as ids).
+Result<const draco::PointAttribute*> tile_attribute(const draco::Mesh& mesh, int unique_id,
+                                                    draco::DataType type, int components,
+                                                    const char* what, const std::string& name) {
+  static constexpr const char* kTypeNames[] = {"invalid", "int8",    "uint8",   "int16",
+                                               "uint16",  "int32",   "uint32",  "int64",
+                                               "uint64",  "float32", "float64", "bool"};
+  const auto type_name = [](draco::DataType t) {
+    const auto i = static_cast<std::size_t>(t);
+    return std::string(i < std::size(kTypeNames) ? kTypeNames[i] : "unknown");
+  };
+  const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(unique_id);
+  if (a == nullptr) {
+    return Error{name + ": Draco mesh lacks the " + what + " attribute (unique id " +
+                 std::to_string(unique_id) + "; docs/scene_pack.md)"};
+  }
+  if (a->data_type() != type || a->num_components() != components) {
+    return Error{name + ": Draco attribute " + std::to_string(unique_id) + " (" + what + ") is " +
+                 type_name(a->data_type()) + " x" + std::to_string(a->num_components()) +
+                 ", the scene pack format has " + type_name(type) + " x" +
+                 std::to_string(components) + " (docs/scene_pack.md)"};
+  }
+  return a;
+}
+
 }  // namespace
 
 Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const std::string& name,
                                std::size_t feature_count, std::vector<float>* class_params) {
+  if (Status claim = check_tile_claim(data, size, name); !claim.ok()) return claim.error();
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;
@@ -201,20 +314,32 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const
     return Error{name + ": not a valid Draco mesh (" + decoded.status().error_msg_string() + ")"};
   }
   const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
-  const draco::PointAttribute* pos = dm->GetAttributeByUniqueId(scene_pack::kPositionAttribute);
-  const draco::PointAttribute* nrm = dm->GetAttributeByUniqueId(scene_pack::kNormalAttribute);
-  const draco::PointAttribute* fid = dm->GetAttributeByUniqueId(scene_pack::kFeatureIdAttribute);
-  const draco::PointAttribute* cls = dm->GetAttributeByUniqueId(scene_pack::kFeatureClassAttribute);
-  if (pos == nullptr || nrm == nullptr || fid == nullptr || cls == nullptr ||
-      pos->num_components() != 3 || nrm->num_components() != 3) {
-    return Error{name +
-                 ": Draco mesh lacks the scene pack attributes (position, normal, "
-                 "feature id, feature class; docs/scene_pack.md)"};
+  using draco::DT_FLOAT32, draco::DT_UINT32, draco::DT_UINT8;
+  const auto pos_attr =
+      tile_attribute(*dm, scene_pack::kPositionAttribute, DT_FLOAT32, 3, "position", name);
+  const auto nrm_attr =
+      tile_attribute(*dm, scene_pack::kNormalAttribute, DT_FLOAT32, 3, "normal", name);
+  const auto fid_attr =
+      tile_attribute(*dm, scene_pack::kFeatureIdAttribute, DT_UINT32, 1, "feature id", name);
+  const auto cls_attr =
+      tile_attribute(*dm, scene_pack::kFeatureClassAttribute, DT_UINT8, 1, "feature class", name);
+  for (const auto* a : {&pos_attr, &nrm_attr, &fid_attr, &cls_attr}) {
+    if (!a->ok()) return a->error();
   }
-  const draco::PointAttribute* param = dm->GetAttributeByUniqueId(scene_pack::kClassParamAttribute);
+  const draco::PointAttribute* pos = *pos_attr;
+  const draco::PointAttribute* nrm = *nrm_attr;
+  const draco::PointAttribute* fid = *fid_attr;
+  const draco::PointAttribute* cls = *cls_attr;
+  const draco::PointAttribute* param = nullptr;  // optional
+  if (dm->GetAttributeByUniqueId(scene_pack::kClassParamAttribute) != nullptr) {
+    const auto param_attr = tile_attribute(*dm, scene_pack::kClassParamAttribute, DT_FLOAT32, 1,
+                                           "class parameter", name);
+    if (!param_attr.ok()) return param_attr.error();
+    param = *param_attr;
+  }
   if (class_params != nullptr) {
     class_params->clear();
-    if (param != nullptr && param->num_components() == 1) class_params->resize(dm->num_points());
+    if (param != nullptr) class_params->resize(dm->num_points());
   }
   Mesh mesh;
   mesh.vertices.resize(dm->num_points());
@@ -225,6 +350,13 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const
     v.position = {xyz[0], xyz[1], xyz[2]};
     nrm->ConvertValue<float, 3>(nrm->mapped_index(p), xyz);
     v.normal = {xyz[0], xyz[1], xyz[2]};
+    for (const glm::vec3& q : {v.position, v.normal}) {
+      if (!(std::fabs(q.x) <= kMaxTileReach_m && std::fabs(q.y) <= kMaxTileReach_m &&
+            std::fabs(q.z) <= kMaxTileReach_m)) {
+        return Error{name + ": vertex " + std::to_string(p.value()) +
+                     " lies beyond 1000 km of the tile origin or is not a number"};
+      }
+    }
     std::uint32_t id = 0;
     fid->ConvertValue<std::uint32_t, 1>(fid->mapped_index(p), &id);
     std::uint8_t c = 0;

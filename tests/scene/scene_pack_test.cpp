@@ -194,6 +194,9 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
       {"class_name", R"("classes":\[")", R"("classes":["volcano",")",
        "features.classes[0]: expected one of none, ground, building, street, water, green, "
        "terrain, landmark, railway, route, marker, route_travelled, vehicle, found \"volcano\""},
+      {"class_name_deep", R"("classes":\[)", R"("classes":[)" + deep + ",",
+       "features.classes[0]: expected one of none, ground, building, street, water, green, "
+       "terrain, landmark, railway, route, marker, route_travelled, vehicle, found an array"},
       {"count", R"("count":(\d+))", R"("count":1$1)", nullptr},
       {"count_fraction", R"("count":\d+)", R"("count":2.5)",
        "features.count: expected an integer, found 2.5"},

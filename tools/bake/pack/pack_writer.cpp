@@ -136,6 +136,15 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodeMeshToBuffer(dm, &buffer);
   if (!status.ok()) return Error{std::string("Draco encoding failed: ") + status.error_msg()};
+  // The loader refuses a tile that claims more than its size allows; never write one.
+  const std::uint64_t faces = mesh.indices.size() / 3, points = mesh.vertices.size();
+  if (faces > scene_pack::max_tile_faces(buffer.size()) ||
+      points > scene_pack::max_tile_points(buffer.size())) {
+    return Error{"a tile of " + std::to_string(faces) + " faces and " + std::to_string(points) +
+                 " points in " + std::to_string(buffer.size()) +
+                 " bytes is more than a scene pack tile may hold (scene_pack_format.hpp); use "
+                 "smaller tiles"};
+  }
   return std::vector<std::uint8_t>(buffer.data(), buffer.data() + buffer.size());
 }
 
