@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 #include <berann/core/log.hpp>
 #include <berann/core/stats.hpp>
 #include <berann/scene/height_field.hpp>
@@ -139,7 +141,9 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   }
   m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
   m.streets = HeightField::from_meshes(drawn, FeatureClass::street, 5.0);
-  m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -500.0, 500.0);
+  // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
+  // model baked at its real height (a Swiss town at 550 m) keeps its ground.
+  m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
   m.frame.emplace(m.scene.origin);
   m.route.reset();
   m.metrics.reset(m.scene);
@@ -197,6 +201,20 @@ glm::dvec3 NavigationView::suggested_start_enu() const {
   const bool buildings = !xs.empty();
   glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
   if (!all_x.empty()) at = {median(buildings ? xs : all_x), median(buildings ? ys : all_y)};
+  // The median of a few buildings spread over kilometres may stand where none is: start at
+  // the building nearest to it.
+  if (buildings) {
+    glm::dvec2 nearest = at;
+    double best = INFINITY;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const double d = glm::length(glm::dvec2(xs[i], ys[i]) - at);
+      if (d < best) {
+        best = d;
+        nearest = {xs[i], ys[i]};
+      }
+    }
+    at = nearest;
+  }
   return {at, ground_height_at(at)};
 }
 

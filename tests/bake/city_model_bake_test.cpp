@@ -1,10 +1,16 @@
 // City models through the whole bake: Delft's CityJSON alone (no OSM) bakes into a pack whose
-// feature table holds its 160 buildings with their surfaces drawn.
+// feature table holds its 160 buildings with their surfaces drawn; raised to a real altitude,
+// its flat ground (no DEM) is put under its buildings, not at 0 m.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
 
 #include <berann/scene/scene_pack.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake_test_support.hpp"
+#include "citymodel/delft_variants.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::bake {
@@ -41,6 +47,50 @@ TEST(CityModelBake, DelftCityJsonAloneBakesItsBuildings) {
     }
   }
   EXPECT_GT(building_vertices, 160u * 12u);
+}
+
+// Delft raised by 500 m (a Swiss or Bavarian town's altitude), baked without a DEM: the flat
+// ground used to stay at 0 m, 500 m under the buildings, and the view showed nothing.
+TEST(CityModelBake, FlatGroundStandsUnderACityModelAtItsRealAltitude) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  test::TempDir dir("raised_delft");
+  BakeInputs in;
+  in.city_model_paths = {
+      dir.write("raised.city.json", test::raised(test::read_delft(delft), 500.0).dump())};
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.out_dir = dir.path("pack");
+  auto baked = bake(in);
+  ASSERT_TRUE(baked.ok()) << baked.error().message;
+  LoadReport report;
+  auto scene = load_scene_pack(in.out_dir, report);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  // Each building's lowest vertex, and the ground's heights.
+  std::map<std::uint32_t, double> base_of;
+  double ground_lo = 1e300, ground_hi = -1e300;
+  for (const SceneTile& t : scene->tiles) {
+    if (t.layer != kBaseLayer && t.layer != "G0") continue;
+    for (const MeshVertex& v : t.mesh.vertices) {
+      const double z = t.mesh.origin_enu.z + static_cast<double>(v.position.z);
+      if (v.feature_class == static_cast<std::uint8_t>(FeatureClass::building)) {
+        auto [it, fresh] = base_of.emplace(v.feature_id, z);
+        if (!fresh) it->second = std::min(it->second, z);
+      } else if (v.feature_class == static_cast<std::uint8_t>(FeatureClass::ground)) {
+        ground_lo = std::min(ground_lo, z);
+        ground_hi = std::max(ground_hi, z);
+      }
+    }
+  }
+  ASSERT_EQ(base_of.size(), 160u);
+  std::vector<double> bases;
+  for (const auto& [id, z] : base_of) bases.push_back(z);
+  std::sort(bases.begin(), bases.end());
+  const double p10 = bases[bases.size() / 10];
+  EXPECT_GT(p10, 495.0) << "Delft's bases are near NAP 0 m; raised by 500 m";
+  ASSERT_LT(ground_lo, 1e300) << "the pack has a flat ground";
+  EXPECT_EQ(ground_lo, ground_hi) << "the ground is flat";
+  // One metre under the 10th percentile of the bases (so it never z-fights a footprint).
+  EXPECT_NEAR(ground_lo, p10 - 1.0, 0.05);
+  EXPECT_GT(scene->bounds_enu.min.z, 490.0);
 }
 
 TEST(CityModelBake, NothingToBakeIsAnError) {

@@ -6,6 +6,6 @@ berann_add_test(berann_view_test
   LABELS cpu)
 # The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.
 berann_add_test(berann_view_gltest
-  SOURCES view/view_gltest.cpp render/gl_fixture.cpp
+  SOURCES view/view_gltest.cpp render/gl_fixture.cpp citymodel/delft_variants.cpp
   LIBS berann_view berann_bake berann_platform
   LABELS gl)

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -16,7 +18,9 @@
 #include "../bake/bake_test_support.hpp"
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
+#include "citymodel/delft_variants.hpp"
 #include "render/gl_fixture.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {
@@ -74,6 +78,15 @@ class FeatureTriangles {
  private:
   std::unordered_map<std::uint32_t, std::vector<glm::dvec3>> by_id_;
 };
+
+// Pixels of the last frame that show a building.
+std::size_t building_pixels(const NavigationView& view) {
+  std::size_t n = 0;
+  for (std::uint32_t id : view.read_feature_ids())
+    n += id < view.scene().features.size() &&
+         view.scene().features[id].feature_class == FeatureClass::building;
+  return n;
+}
 
 class ViewGlTest : public GlTest {
  protected:
@@ -159,11 +172,7 @@ TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
   view->set_target(start, 0.0, 0.0);
   view->set_view_angle_override(Degrees(30.0));
   ASSERT_TRUE(view->render_frame(0.0).ok());
-  std::size_t building_px = 0;
-  for (std::uint32_t id : view->read_feature_ids())
-    building_px += id < view->scene().features.size() &&
-                   view->scene().features[id].feature_class == FeatureClass::building;
-  EXPECT_GT(building_px, 640u * 360u / 10u) << "the start shows the city";
+  EXPECT_GT(building_pixels(*view), 640u * 360u / 10u) << "the start shows the city";
   // Outside the viewport: no hit, never a crash.
   EXPECT_FALSE(view->pick(-1, 5).hit);
   EXPECT_FALSE(view->pick(640, 5).hit);
@@ -298,6 +307,45 @@ TEST_F(ViewGlTest, SceneWithoutStreetsStillShowsTheRoute) {
   EXPECT_TRUE(write_png(png, view->read_color()).ok());
   std::printf("[ delft ] route ahead %zu px, vehicle %zu px -> %s\n",
               stats->metrics.route_visible_px, vehicle, png.c_str());
+}
+
+// berann-nav on a pack without a drive: 300 m south of the suggested start, driving north.
+// Two city models no shipped file is, made from Delft: raised to 550 m and baked without a DEM
+// (the ground used to stay at 0 m, the frame empty), and eight buildings spread over 10 km
+// (the median of their centroids stands 2 km from the nearest one). Both show buildings.
+TEST_F(ViewGlTest, UnseenCityModelsShowBuildingsInTheFirstView) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  const nlohmann::json model = read_delft(delft);
+  TempDir dir("unseen_view");
+  const std::vector<glm::dvec2> offsets = {{0, 0},       {10000, 0},   {0, 10000},   {10000, 10000},
+                                           {5000, 2000}, {2000, 7000}, {7000, 6000}, {3000, 9000}};
+  // Building pixels at least: the raised town fills part of the frame; the start among the
+  // spread buildings shows one small building 300 m ahead (81 px here; from the median of the
+  // centroids, where the view used to start, none at all).
+  struct Case {
+    const char* name;
+    nlohmann::json doc;
+    std::size_t min_px;
+  };
+  const Case cases[] = {{"raised", raised(model, 550.0), 640u * 360u / 200u},
+                        {"spread", spread(model, offsets), 40u}};
+  for (const auto& [name, doc, min_px] : cases) {
+    bake::BakeInputs in;
+    in.city_model_paths = {dir.write(std::string(name) + ".city.json", doc.dump())};
+    const std::string pack = bake_pack(in, std::string("view_unseen_") + name);
+    auto view = make_view("view_angle_table.json", {640, 360});
+    ASSERT_TRUE(view);
+    ASSERT_TRUE(view->load_scene_pack(pack).ok());
+    view->set_target(view->suggested_start_enu() - glm::dvec3(0.0, 300.0, 0.0), 0.0, 10.0);
+    view->set_view_angle_override(Degrees(30.0));
+    ASSERT_TRUE(view->render_frame(0.0).ok());
+    const std::size_t building_px = building_pixels(*view);
+    const std::string png = fresh_temp_dir(std::string("view_unseen_frame_") + name) + "/frame.png";
+    EXPECT_TRUE(write_png(png, view->read_color()).ok());
+    std::printf("[ %s ] building pixels %zu of %d -> %s\n", name, building_px, 640 * 360,
+                png.c_str());
+    EXPECT_GT(building_px, min_px) << name << ": the first view shows buildings";
+  }
 }
 
 TEST_F(ViewGlTest, BadRoutesAreClearErrors) {

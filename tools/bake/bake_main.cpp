@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--citymodel,--cityjson,--citygml", in.city_model_paths,
                  "CityJSON / CityGML files; their buildings replace OSM buildings in their extent");
   app.add_option("--citymodel-crs", in.city_model_crs, "CRS of city models that name none");
+  app.add_option("--citymodel-axis-order", in.city_model_axis_order,
+                 "lat,lon or lon,lat: the axis order of city models in a geographic CRS "
+                 "(default: the CRS's own, unless the coordinates rule it out)");
   app.add_option("--presets", in.preset_paths, "preset files the tessellation must follow")
       ->default_str("routes/presets/{degressive,progressive,view_angle_table}.json");
   app.add_option("--tolerance-m", in.tolerance_m, "chord sag / quantization budget (0 = derived)");

@@ -50,6 +50,7 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
                        ImportReport& report) {
   CityModelOptions options;
   options.crs_if_missing = in.city_model_crs;
+  options.axis_order = in.city_model_axis_order;
   for (const std::string& path : in.city_model_paths) {
     auto buildings = import_city_model(path, frame, report, options);
     if (!buildings.ok()) return buildings.error();
@@ -116,6 +117,7 @@ Result<BakeResult> bake(const BakeInputs& in) {
 #ifdef BERANN_BAKE_HAS_CITYMODEL
     CityModelOptions options;
     options.crs_if_missing = in.city_model_crs;
+    options.axis_order = in.city_model_axis_order;
     auto extent = city_model_extent(in.city_model_paths.front(), options);
     if (!extent.ok()) return extent.error();
     result.origin = extent->center();

@@ -27,6 +27,7 @@ struct BakeInputs {
   double extent_m = 0.0;  // without a route: keep a square of +-extent_m around the origin (0: all)
   std::vector<std::string> city_model_paths;
   std::string city_model_crs;
+  std::string city_model_axis_order;      // "lat,lon" / "lon,lat" for geographic CRSs; "": auto
   std::vector<std::string> preset_paths;  // empty: routes/presets/*.json of the source tree
   double tolerance_m = 0.0;               // 0: derived from the presets (tessellation.hpp)
   bool no_tessellation = false;

@@ -17,18 +17,23 @@ namespace berann::bake {
 Result<std::string> resolve_crs(const std::string& declared, const std::string& path,
                                 const CityModelOptions& options);
 
-// resolve_crs() and the PROJ transform to the frame, errors naming the file.
-Result<Reprojector> make_reprojector(const std::string& declared, const std::string& path,
-                                     const CityModelOptions& options, const LocalFrame& frame);
-
 struct SourceBounds {
   glm::dvec3 min{0.0};
   glm::dvec3 max{0.0};
   std::string crs;  // resolved
 };
 
+// resolve_crs() and the PROJ transform to the frame, errors naming the file. `data` (the
+// box of the file's coordinates) decides a geographic CRS's axis order with
+// CrsTransform::choose_axis_order; when it goes against the CRS's own order, that is counted
+// ("crs:axis_order_from_data") and warned about in `report`.
+Result<Reprojector> make_reprojector(const std::string& declared, const std::string& path,
+                                     const CityModelOptions& options, const LocalFrame& frame,
+                                     const SourceBounds& data, ImportReport& report);
+
 // Transforms the box's corners and edge midpoints to WGS84; errors name the file and CRS.
-Result<GeoExtent> extent_from_bounds(const SourceBounds& bounds, const std::string& path);
+Result<GeoExtent> extent_from_bounds(const SourceBounds& bounds, const std::string& path,
+                                     const CityModelOptions& options);
 
 Result<SourceBounds> cityjson_bounds(const std::string& path, const CityModelOptions& options);
 Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options);

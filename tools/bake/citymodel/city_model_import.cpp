@@ -17,18 +17,42 @@ Result<std::string> resolve_crs(const std::string& declared, const std::string& 
                "CityModelOptions::crs_if_missing)"};
 }
 
+namespace {
+// The CRS's transform, its axis order chosen from the box of the file's coordinates.
+Result<CrsTransform> transform_for(const std::string& crs, const SourceBounds& data,
+                                   const std::string& path, const CityModelOptions& options,
+                                   CrsTransform::AxisChoice& choice) {
+  Result<CrsTransform> transform = CrsTransform::create(crs);
+  if (!transform) return Error{path + ": " + transform.error().message};
+  auto chosen = transform->choose_axis_order(data.min.x, data.max.x, data.min.y, data.max.y,
+                                             options.axis_order);
+  if (!chosen) return Error{path + ": " + chosen.error().message};
+  choice = *chosen;
+  return transform;
+}
+}  // namespace
+
 Result<Reprojector> make_reprojector(const std::string& declared, const std::string& path,
-                                     const CityModelOptions& options, const LocalFrame& frame) {
+                                     const CityModelOptions& options, const LocalFrame& frame,
+                                     const SourceBounds& data, ImportReport& report) {
   Result<std::string> crs = resolve_crs(declared, path, options);
   if (!crs) return crs.error();
-  Result<CrsTransform> transform = CrsTransform::create(*crs);
-  if (!transform) return Error{path + ": " + transform.error().message};
+  CrsTransform::AxisChoice choice;
+  Result<CrsTransform> transform = transform_for(*crs, data, path, options, choice);
+  if (!transform) return transform.error();
+  if (choice.against_authority && options.axis_order.empty()) {
+    report.count("crs:axis_order_from_data");
+    report.warn(path + ": " + transform->crs() + " puts the other axis first, but the first " +
+                "coordinates cannot be latitudes; read as " + choice.order);
+  }
   return Reprojector(std::move(*transform), frame);
 }
 
-Result<GeoExtent> extent_from_bounds(const SourceBounds& bounds, const std::string& path) {
-  Result<CrsTransform> transform = CrsTransform::create(bounds.crs);
-  if (!transform) return Error{path + ": " + transform.error().message};
+Result<GeoExtent> extent_from_bounds(const SourceBounds& bounds, const std::string& path,
+                                     const CityModelOptions& options) {
+  CrsTransform::AxisChoice choice;
+  Result<CrsTransform> transform = transform_for(bounds.crs, bounds, path, options, choice);
+  if (!transform) return transform.error();
   GeoExtent extent;
   extent.crs = transform->crs();
   extent.min_lat_deg = extent.min_lon_deg = 1e9;
@@ -99,7 +123,7 @@ Result<GeoExtent> city_model_extent(const std::string& path, const CityModelOpti
       return unknown_format(path);
   }
   if (!bounds) return bounds.error();
-  return extent_from_bounds(*bounds, path);
+  return extent_from_bounds(*bounds, path, options);
 }
 
 }  // namespace berann::bake

@@ -25,6 +25,10 @@ struct CityModelOptions {
   std::string crs_if_missing;
   // Ignore the file's CRS and use this one.
   std::string crs_override;
+  // A geographic CRS's axis order in the file, "lat,lon" or "lon,lat"; empty: the CRS's own
+  // (latitude first for EPSG:4326, 4979, 6697), unless the coordinates rule it out (a first
+  // coordinate beyond +-90 is a longitude), which is counted and warned about.
+  std::string axis_order = "";
 };
 
 // WGS84 bounds of a city model, to choose a LocalFrame origin before importing.

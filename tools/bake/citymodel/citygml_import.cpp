@@ -91,7 +91,12 @@ class EnvelopeScanner {
     auto* self = static_cast<EnvelopeScanner*>(data);
     const std::string local = local_name(name);
     const int depth = ++self->depth_;
-    if (self->root_.empty()) self->root_ = local;
+    if (self->root_.empty()) {
+      self->root_ = local;
+      const std::string n = name;
+      const std::size_t space = n.find_last_of(' ');
+      self->root_namespace_ = space == std::string::npos ? "" : n.substr(0, space);
+    }
     std::string srs;
     for (const XML_Char** a = attributes; a[0] != nullptr; a += 2)
       if (local_name(a[0]) == "srsName") srs = a[1];
@@ -128,6 +133,7 @@ class EnvelopeScanner {
   }
 
   const std::string& root() const { return root_; }
+  const std::string& root_namespace() const { return root_namespace_; }
   bool stopped() const { return stopped_; }
 
   DeclaredEnvelope envelope() const {
@@ -156,6 +162,7 @@ class EnvelopeScanner {
   int depth_ = 0;
   bool past_header_ = false;
   std::string root_;
+  std::string root_namespace_;
   std::vector<std::string> path_;  // element names from the root, in the header only
   std::string text_;
   std::vector<std::optional<glm::dvec3>> corners_;
@@ -192,6 +199,11 @@ Result<DeclaredEnvelope> scan_citygml(const std::string& path, bool header_only 
   if (scanner.root() != "CityModel")
     return Error{path + ": not a valid CityGML file: the root element is <" + scanner.root() +
                  ">, expected <CityModel>"};
+  // libcitygml reads 1.0 and 2.0; a 3.0 model (its own namespace) would come out empty.
+  if (scanner.root_namespace().find("opengis.net/citygml/3.") != std::string::npos)
+    return Error{path + ": CityGML 3.0 (" + scanner.root_namespace() +
+                 ") is not supported: Berann reads CityGML 1.0 and 2.0 and CityJSON; convert "
+                 "the model to CityGML 2.0 or CityJSON first"};
   return scanner.envelope();
 }
 
@@ -386,24 +398,10 @@ class BuildingReader {
   std::set<const citygml::Polygon*> seen_;
 };
 
-}  // namespace
-
-Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options) {
-  Result<DeclaredEnvelope> env = scan_citygml(path, /*header_only=*/true);
-  if (!env) return env.error();
-  if (env->has_corners) {
-    Result<std::string> crs =
-        resolve_crs(env->model_srs.empty() ? env->first_srs : env->model_srs, path, options);
-    if (!crs) return crs.error();
-    return SourceBounds{glm::min(env->lower, env->upper), glm::max(env->lower, env->upper), *crs};
-  }
-  // No model envelope: the box of every polygon (an object's own boundedBy is not the file's).
-  Result<LoadedModel> loaded = load_citygml(path);
-  if (!loaded) return loaded.error();
-  Result<std::string> crs = resolve_crs(model_srs(*loaded), path, options);
-  if (!crs) return crs.error();
-  SourceBounds b{glm::dvec3(1e300), glm::dvec3(-1e300), *crs};
-  for (const citygml::CityObject* root : loaded->model->getRootCityObjects()) {
+// The box of every polygon's outer ring, of every object (min above max when there is none).
+SourceBounds geometry_bounds(const citygml::CityModel& model) {
+  SourceBounds b{glm::dvec3(1e300), glm::dvec3(-1e300), {}};
+  for (const citygml::CityObject* root : model.getRootCityObjects()) {
     std::vector<const citygml::CityObject*> stack{root};
     while (!stack.empty()) {
       const citygml::CityObject* o = stack.back();
@@ -421,6 +419,27 @@ Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOpti
                          });
     }
   }
+  return b;
+}
+
+}  // namespace
+
+Result<SourceBounds> citygml_bounds(const std::string& path, const CityModelOptions& options) {
+  Result<DeclaredEnvelope> env = scan_citygml(path, /*header_only=*/true);
+  if (!env) return env.error();
+  if (env->has_corners) {
+    Result<std::string> crs =
+        resolve_crs(env->model_srs.empty() ? env->first_srs : env->model_srs, path, options);
+    if (!crs) return crs.error();
+    return SourceBounds{glm::min(env->lower, env->upper), glm::max(env->lower, env->upper), *crs};
+  }
+  // No model envelope: the box of every polygon (an object's own boundedBy is not the file's).
+  Result<LoadedModel> loaded = load_citygml(path);
+  if (!loaded) return loaded.error();
+  Result<std::string> crs = resolve_crs(model_srs(*loaded), path, options);
+  if (!crs) return crs.error();
+  SourceBounds b = geometry_bounds(*loaded->model);
+  b.crs = *crs;
   if (b.min.x > b.max.x) return Error{path + ": no envelope and no geometry, so no extent"};
   return b;
 }
@@ -431,7 +450,8 @@ Result<std::vector<Building>> import_citygml(const std::string& path, const Loca
   Result<LoadedModel> loaded = load_citygml(path);
   if (!loaded) return loaded.error();
   const citygml::CityModel& model = *loaded->model;
-  Result<Reprojector> reprojector = make_reprojector(model_srs(*loaded), path, options, frame);
+  Result<Reprojector> reprojector =
+      make_reprojector(model_srs(*loaded), path, options, frame, geometry_bounds(model), report);
   if (!reprojector) return reprojector.error();
   if (loaded->parser_warnings > 0) {
     report.count("citygml:parser_warning", loaded->parser_warnings);

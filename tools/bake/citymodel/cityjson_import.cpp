@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/common.hpp>
@@ -21,13 +22,33 @@ namespace {
 
 using nlohmann::json;
 
+// CityJSON Lines (CityJSONSeq, .city.jsonl): a "CityJSON" object on the first line, then one
+// "CityJSONFeature" object a line; not one JSON document, so the parser stops at line 2.
+bool is_cityjson_seq(std::string_view text) {
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string_view::npos) return false;
+  JsonReader first("first line");
+  const json header = first.parse(text.substr(0, eol));
+  if (first.failed() || !header.is_object()) return false;
+  const auto type = header.find("type");
+  return type != header.end() && *type == "CityJSON" &&
+         text.find("\"CityJSONFeature\"", eol) != std::string_view::npos;
+}
+
+Error cityjson_seq_error(const std::string& path) {
+  return Error{path +
+               ": CityJSON Lines (CityJSONSeq: a \"CityJSON\" header line, then one "
+               "\"CityJSONFeature\" a line) is not supported; collect it into one CityJSON file "
+               "first (cjseq collect)"};
+}
+
 // The document of the CityJSON file `r.source()`, checked for what both readers of it need:
 // an object with "type": "CityJSON", a supported "version", "CityObjects" and "vertices".
 Result<json> parse_cityjson(JsonReader& r) {
   Result<std::string> text = read_text_file(r.source());
   if (!text) return text.error();
   json doc = r.parse(*text);
-  if (r.failed()) return r.error();
+  if (r.failed()) return is_cityjson_seq(*text) ? cityjson_seq_error(r.source()) : r.error();
   const JsonValue root = r.root(doc);
   const std::string type = root.is_object() ? root["type"].optional_string() : std::string();
   if (r.failed()) return r.error();
@@ -321,6 +342,17 @@ std::map<std::string, std::string> object_types(const JsonValue& objects, JsonRe
   return types;
 }
 
+// The box of the well-formed vertices (min above max when there is none).
+SourceBounds vertex_bounds(const std::vector<glm::dvec3>& vertices) {
+  SourceBounds b{glm::dvec3(1e300), glm::dvec3(-1e300), {}};
+  for (const glm::dvec3& v : vertices) {
+    if (!std::isfinite(v.x)) continue;
+    b.min = glm::min(b.min, v);
+    b.max = glm::max(b.max, v);
+  }
+  return b;
+}
+
 }  // namespace
 
 Result<SourceBounds> cityjson_bounds(const std::string& path, const CityModelOptions& options) {
@@ -345,14 +377,10 @@ Result<SourceBounds> cityjson_bounds(const std::string& path, const CityModelOpt
   std::size_t malformed = 0;
   const std::vector<glm::dvec3> vertices = source_vertices(root, r, malformed);
   if (r.failed()) return r.error();
-  b.min = glm::dvec3(1e300);
-  b.max = glm::dvec3(-1e300);
-  for (const glm::dvec3& v : vertices) {
-    if (!std::isfinite(v.x)) continue;
-    b.min = glm::min(b.min, v);
-    b.max = glm::max(b.max, v);
-  }
-  if (b.min.x > b.max.x) return Error{path + ": no vertices, so no extent"};
+  const SourceBounds box = vertex_bounds(vertices);
+  if (box.min.x > box.max.x) return Error{path + ": no vertices, so no extent"};
+  b.min = box.min;
+  b.max = box.max;
   return b;
 }
 
@@ -365,12 +393,13 @@ Result<std::vector<Building>> import_cityjson(const std::string& path, const Loc
   const JsonValue root = r.root(*parsed);
   const std::string declared = declared_crs(root);
   if (r.failed()) return r.error();
-  Result<Reprojector> reprojector = make_reprojector(declared, path, options, frame);
-  if (!reprojector) return reprojector.error();
-
   std::size_t malformed = 0;
   std::vector<glm::dvec3> enu = source_vertices(root, r, malformed);
   if (r.failed()) return r.error();
+  Result<Reprojector> reprojector =
+      make_reprojector(declared, path, options, frame, vertex_bounds(enu), report);
+  if (!reprojector) return reprojector.error();
+
   if (malformed > 0) {
     report.count("rejected:vertex:malformed", malformed);
     report.warn(path + ": " + std::to_string(malformed) +

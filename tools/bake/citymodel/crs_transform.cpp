@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <regex>
+#include <utility>
 
 #include <proj.h>
 
@@ -26,6 +27,18 @@ struct PjDeleter {
 };
 using ContextPtr = std::unique_ptr<PJ_CONTEXT, ContextDeleter>;
 using PjPtr = std::unique_ptr<PJ, PjDeleter>;
+
+// Whether the CRS's first axis points north (a latitude or northing first).
+bool first_axis_north(PJ_CONTEXT* ctx, const PJ* crs) {
+  PjPtr cs(proj_crs_get_coordinate_system(ctx, crs));
+  const char* direction = nullptr;
+  if (!cs ||
+      proj_cs_get_axis_info(ctx, cs.get(), 0, nullptr, nullptr, &direction, nullptr, nullptr,
+                            nullptr, nullptr) == 0 ||
+      direction == nullptr)
+    return false;
+  return std::string(direction) == "north" || std::string(direction) == "North";
+}
 
 std::string proj_reason(PJ_CONTEXT* ctx) {
   const int err = proj_context_errno(ctx);
@@ -67,10 +80,37 @@ Result<CrsTransform> CrsTransform::create(const std::string& crs) {
   if (!raw) return Error{"CRS '" + crs + "': no transformation to WGS84: " + proj_reason(ctx)};
   impl->transform.reset(proj_normalize_for_visualization(ctx, raw.get()));  // lon, lat order
   if (!impl->transform) return Error{"CRS '" + crs + "': " + proj_reason(ctx)};
-  return CrsTransform(std::move(impl), name);
+  const PJ_TYPE type = proj_get_type(source.get());
+  const bool geographic = type == PJ_TYPE_GEOGRAPHIC_2D_CRS || type == PJ_TYPE_GEOGRAPHIC_3D_CRS;
+  const bool lat_first = geographic && first_axis_north(ctx, source.get());
+  CrsTransform t(std::move(impl), name);
+  t.geographic_ = geographic;
+  t.authority_lat_first_ = t.lat_first_ = lat_first;
+  return t;
+}
+
+Result<CrsTransform::AxisChoice> CrsTransform::choose_axis_order(double min_first, double max_first,
+                                                                 double min_second,
+                                                                 double max_second,
+                                                                 const std::string& order) {
+  if (order != "" && order != "lat,lon" && order != "lon,lat")
+    return Error{"axis order '" + order + "': expected \"lat,lon\" or \"lon,lat\""};
+  if (!geographic_) return AxisChoice{};
+  const auto latitudes = [](double lo, double hi) { return lo >= -90.0 && hi <= 90.0; };
+  if (order.empty()) {
+    lat_first_ = authority_lat_first_;
+    if (lat_first_ && !latitudes(min_first, max_first) && latitudes(min_second, max_second))
+      lat_first_ = false;
+    if (!lat_first_ && !latitudes(min_second, max_second) && latitudes(min_first, max_first))
+      lat_first_ = true;
+  } else {
+    lat_first_ = order == "lat,lon";
+  }
+  return AxisChoice{lat_first_ ? "lat,lon" : "lon,lat", lat_first_ != authority_lat_first_};
 }
 
 GeoPoint CrsTransform::to_wgs84(double x, double y, double z) const {
+  if (lat_first_) std::swap(x, y);  // the transform takes longitude, latitude
   const PJ_COORD out = proj_trans(impl_->transform.get(), PJ_FWD, proj_coord(x, y, 0.0, 0.0));
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(out.lp.lam) || !std::isfinite(out.lp.phi) || out.lp.lam == HUGE_VAL)

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <map>
 #include <tuple>
+#include <vector>
 
 #include <glm/common.hpp>
 
@@ -285,6 +287,24 @@ class Builder {
   std::map<std::tuple<std::string, int, int>, BakedTile> tiles_;
 };
 
+// Without a DEM the ground is flat: at 0 m, or under the city models, which stand at their
+// real heights (tags["base_z_m"], a building's lowest point; 400-600 m in a Swiss city): the
+// 10th percentile of their bases, so a few sunken or floating buildings do not move it.
+double flat_ground_z(const CityModel& model) {
+  std::vector<double> bases;
+  for (const Building& b : model.buildings) {
+    const auto it = b.tags.find("base_z_m");
+    if (it == b.tags.end()) continue;
+    char* end = nullptr;
+    const double z = std::strtod(it->second.c_str(), &end);
+    if (end != it->second.c_str() && std::isfinite(z)) bases.push_back(z);
+  }
+  if (bases.empty()) return 0.0;
+  const auto at = bases.begin() + static_cast<std::ptrdiff_t>(bases.size() / 10);
+  std::nth_element(bases.begin(), at, bases.end());
+  return *at;
+}
+
 }  // namespace
 
 std::size_t BakedScene::vertex_count() const {
@@ -299,9 +319,15 @@ std::size_t BakedScene::triangle_count() const {
   return n;
 }
 
-Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options,
+Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options_in,
                                ImportReport& report) {
-  if (!(options.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  SceneBuildOptions options = options_in;
+  const double flat_z = flat_ground_z(model);
+  if (!options.ground && options.terrain_mesh == nullptr) {
+    // Streets, areas and landmarks stand on the flat ground too.
+    options.ground = [flat_z](const glm::dvec2&) { return flat_z; };
+  }
   Builder builder(options, report);
   auto progress = [&](const char* step, double f) {
     if (options.progress) options.progress(step, f);
@@ -311,7 +337,6 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
     builder.add_terrain(*options.terrain_mesh);
   } else {
     Bounds2 extent;
-    double lowest_base_m = 0.0;  // city models stand at their own heights (tags["base_z_m"])
     for (const Street& s : model.streets) {
       for (const auto& p : s.centerline) extent.add(p);
     }
@@ -319,11 +344,8 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
       for (const auto& part : b.parts) {
         for (const auto& p : part.footprint.outer) extent.add(p);
       }
-      if (const auto it = b.tags.find("base_z_m"); it != b.tags.end()) {
-        lowest_base_m = std::min(lowest_base_m, std::strtod(it->second.c_str(), nullptr));
-      }
     }
-    if (!extent.empty()) builder.add_flat_ground(extent, lowest_base_m + kFlatGroundZ);
+    if (!extent.empty()) builder.add_flat_ground(extent, flat_z + kFlatGroundZ);
   }
   progress("areas", 0.0);
   for (const Area& a : model.areas) builder.add_area(a);

@@ -24,7 +24,7 @@ struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
   double tile_size_m = 500.0;
   bool build_loas = true;  // G1/G2 block cells
-  GroundHeight ground;     // terrain height; null = flat at 0
+  GroundHeight ground;     // terrain height; null = flat: 0 m, or under the city models
   // Optional terrain surface, already meshed by the DEM stage (scene ENU, origin 0).
   const Mesh* terrain_mesh = nullptr;
   std::function<void(const std::string& step, double fraction)> progress;

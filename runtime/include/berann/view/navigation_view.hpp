@@ -112,8 +112,9 @@ class NavigationView {
   const Scene& scene() const;
   std::optional<GeoPoint> origin() const;  // the scene's ENU origin (none: procedural)
   // The camera start where the scene's features are (not the middle of its bounds, which a
-  // real extract may put far into water): the median of the building centroids, else of all
-  // features, else the bounds' centre; looking north.
+  // real extract may put far into water): the building centroid nearest to the median of
+  // them all (so a few buildings spread over kilometres still start at one), else the median
+  // of all features, else the bounds' centre; looking north.
   glm::dvec3 suggested_start_enu() const;
   double ground_height_at(const glm::dvec2& xy_enu) const;
 
