@@ -14,6 +14,8 @@ option(BERANN_WITH_BAKE "Build berann-bake and its library (OSM, CityGML, CityJS
 option(BERANN_WITH_GPIOD "Build the libgpiod GPIO adapter" ON)
 option(BERANN_WITH_TESTS "Build the tests" ON)
 option(BERANN_WITH_WERROR "Treat warnings as errors on Berann targets" ON)
+option(BERANN_SANITIZE
+       "Build with AddressSanitizer + UndefinedBehaviorSanitizer; undefined behaviour aborts" OFF)
 
 # One INTERFACE target carries the warning policy for every target we own.
 add_library(berann_options INTERFACE)
@@ -24,6 +26,20 @@ if(BERANN_WITH_WERROR)
   # GCC 12's -Wmaybe-uninitialized gives false positives at -O3 (Release) on fixed-size
   # matrix code; it stays a warning.
   target_compile_options(berann_options INTERFACE -Werror -Wno-error=maybe-uninitialized)
+endif()
+if(BERANN_SANITIZE)
+  # float-cast-overflow is not part of GCC's -fsanitize=undefined: a parsed double converted to
+  # an integer out of range is one of the defect classes it must catch. No recovery, so a
+  # finding fails its test. Every executable gets the sanitizers' defaults compiled in
+  # (tools/sanitizers/sanitizer_defaults.cpp), so ctest and a tool run by hand behave alike.
+  set(BERANN_SANITIZE_FLAGS -fsanitize=address,undefined,float-cast-overflow
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(berann_options INTERFACE ${BERANN_SANITIZE_FLAGS})
+  target_link_options(berann_options INTERFACE ${BERANN_SANITIZE_FLAGS})
+  target_sources(berann_options INTERFACE
+    "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${PROJECT_SOURCE_DIR}/tools/sanitizers/sanitizer_defaults.cpp>")
+  target_compile_definitions(berann_options INTERFACE
+    "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:BERANN_LSAN_SUPPRESSIONS=\"${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp\">")
 endif()
 
 find_package(Threads REQUIRED)

@@ -16,6 +16,9 @@ function(berann_add_test name)
     BERANN_SHARED_DATA="${BERANN_SHARED_DATA}"
     BERANN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  if("cpu" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY BERANN_CPU_TEST_TARGETS ${name})
+  endif()
 endfunction()
 
 file(GLOB BERANN_TEST_GROUPS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
@@ -30,3 +33,8 @@ foreach(group ${BERANN_TEST_GROUPS})
   endif()
   include(${group})
 endforeach()
+
+# What `ctest -L cpu` needs, and nothing else: `cmake --build B --target berann_cpu_tests`
+# (the sanitizer pass of tools/test.sh builds only these).
+get_property(BERANN_CPU_TEST_TARGETS GLOBAL PROPERTY BERANN_CPU_TEST_TARGETS)
+add_custom_target(berann_cpu_tests DEPENDS ${BERANN_CPU_TEST_TARGETS})
