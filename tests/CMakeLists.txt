@@ -6,6 +6,12 @@ include(GoogleTest)
 # Where the real data lives (tests skip with a message when it is absent).
 set(BERANN_SHARED_DATA ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH "Real test data folder")
 
+# Under -DBERANN_SANITIZE=ON the gl tests run without LeakSanitizer: Mesa llvmpipe's
+# JIT-compiled code leaks 112 bytes in 2 calloc'd objects per process, and LSan attributes
+# their frames to the JIT's anonymous mapping, so no suppression in tools/sanitizers/lsan.supp
+# can name them. ASan's memory errors and UBSan stay on; the cpu tests keep leak checking.
+set(BERANN_GL_SANITIZE_ENV "ASAN_OPTIONS=detect_leaks=0")
+
 # berann_add_test(name SOURCES ... LIBS ... [LABELS ...])
 function(berann_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -15,7 +21,12 @@ function(berann_add_test name)
   target_compile_definitions(${name} PRIVATE
     BERANN_SHARED_DATA="${BERANN_SHARED_DATA}"
     BERANN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  set(env "")
+  if(BERANN_SANITIZE AND "gl" IN_LIST T_LABELS)
+    set(env ${BERANN_GL_SANITIZE_ENV})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}")
   if("cpu" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY BERANN_CPU_TEST_TARGETS ${name})
   endif()

@@ -22,3 +22,8 @@ add_test(NAME tools.nav_live_tracks_gnss_and_can
                  $<TARGET_FILE:live_drive_feeder> ${BERANN_TOOL_TEST_OUT}/nav_live
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.nav_live_tracks_gnss_and_can PROPERTIES LABELS gl TIMEOUT 60)
+if(BERANN_SANITIZE)
+  set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_line
+                       tools.bench_lists_and_runs tools.nav_live_tracks_gnss_and_can
+                       PROPERTIES ENVIRONMENT "${BERANN_GL_SANITIZE_ENV}")
+endif()
