@@ -68,6 +68,7 @@ struct NavigationView::Impl {
   std::optional<RelevanceModel> relevance;
   std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
   DayNight day_night;
+  const Palette day_palette = Palette::day(), night_palette = Palette::night();
   double palette_night = 0.0;  // the blend the renderer's palette was last set to
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
@@ -381,7 +382,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   stats.night = m.day_night.update(t_s, origin());
   stats.night_source = m.day_night.source();
   if (stats.night != m.palette_night) {
-    m.renderer->set_palette(mix(Palette::day(), Palette::night(), stats.night));
+    m.renderer->set_palette(mix(m.day_palette, m.night_palette, stats.night));
     m.palette_night = stats.night;
   }
 

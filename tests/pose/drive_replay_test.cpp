@@ -15,19 +15,15 @@
 
 #include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/sim_drive.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
 namespace berann {
 namespace {
 
+using test::simulate;
 using test::TempDir;
-
-sim::SimDrive simulate(const sim::SimConfig& c, const Route& route = sim::city_route()) {
-  Result<sim::SimDrive> d = sim::synthesize_drive(route, c);
-  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-  return std::move(*d);
-}
 
 TEST(DriveRoundTrip, DecodedCanEqualsWhatWasEncoded) {
   sim::SimConfig c;

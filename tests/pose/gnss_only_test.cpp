@@ -22,18 +22,14 @@
 
 #include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/sim_drive.hpp"
 #include "support/temp_dir.hpp"
 
 namespace berann {
 namespace {
 
+using test::simulate;
 using test::TempDir;
-
-sim::SimDrive simulate(const sim::SimConfig& c, const Route& route = sim::city_route()) {
-  Result<sim::SimDrive> d = sim::synthesize_drive(route, c);
-  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-  return std::move(*d);
-}
 
 // The sentence with field `index` (0 = the address) replaced by `value`, checksum redone.
 std::string with_field(const std::string& sentence, std::size_t index, const std::string& value) {
