@@ -25,7 +25,7 @@ bool outside_frustum(const glm::dmat4& view_projection, const glm::dvec3& camera
 }
 
 void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
-                     const Camera& camera, bool cull) {
+                     const Camera& camera, bool cull, std::span<const std::uint8_t> enabled) {
   items_.clear();
   culled_ = 0;
   const glm::dvec3 cam = camera.position_enu;
@@ -33,7 +33,7 @@ void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformatio
   const bool bend = deformation.enabled();
   for (std::size_t i = 0; i < bounds.size(); ++i) {
     const Aabb& box = bounds[i];
-    if (box.empty()) continue;
+    if (box.empty() || (i < enabled.size() && enabled[i] == 0)) continue;
     if (cull && outside_frustum(vp, cam, bend ? deformation.bent_bounds(box) : box)) {
       ++culled_;
       continue;

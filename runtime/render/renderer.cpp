@@ -22,6 +22,7 @@ namespace berann {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kReleased = -2;  // a mesh_layers value: the slot is free
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -40,7 +41,9 @@ struct Renderer::Impl {
   Camera last_camera;
   std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
   std::vector<GpuMesh> meshes;
-  std::vector<Aabb> mesh_bounds;  // parallel to meshes, for the draw list
+  std::vector<Aabb> mesh_bounds;        // parallel to meshes, for the draw list
+  std::vector<int> mesh_layers;         // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
+  std::vector<std::size_t> free_slots;  // released indices, reused by upload
   std::vector<GpuMesh> overlays;
   std::size_t vertices = 0;
   panorama::Deformation deformation{panorama::BendFrame{}};  // rebuilt in place every frame
@@ -81,17 +84,42 @@ void Renderer::set_lut_resolution(int texels) {
   impl_->bend.set_lut_resolution(texels);
 }
 
-std::size_t Renderer::upload(const Mesh& mesh) {
-  impl_->meshes.push_back(upload_gpu_mesh(mesh));
-  impl_->mesh_bounds.push_back(impl_->meshes.back().bounds);
-  impl_->vertices += mesh.vertices.size();
-  return impl_->meshes.size() - 1;
+std::size_t Renderer::upload(const Mesh& mesh, int layer) {
+  Impl& m = *impl_;
+  std::size_t index = m.meshes.size();
+  if (!m.free_slots.empty()) {
+    index = m.free_slots.back();
+    m.free_slots.pop_back();
+  } else {
+    m.meshes.emplace_back();
+    m.mesh_bounds.emplace_back();
+    m.mesh_layers.emplace_back();
+  }
+  m.meshes[index] = upload_gpu_mesh(mesh);
+  m.mesh_bounds[index] = m.meshes[index].bounds;
+  m.mesh_layers[index] = layer;
+  m.vertices += mesh.vertices.size();
+  return index;
+}
+
+void Renderer::release(std::size_t index) {
+  Impl& m = *impl_;
+  BERANN_CHECK(index < m.meshes.size(), "Renderer::release: no such mesh");
+  if (m.mesh_layers[index] == kReleased) return;
+  m.vertices -= m.meshes[index].vertex_count;
+  release_gpu_mesh(m.meshes[index]);
+  m.meshes[index] = GpuMesh{};
+  m.mesh_bounds[index] = Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
+  m.mesh_layers[index] = kReleased;
+  m.free_slots.push_back(index);
 }
 
 void Renderer::clear_meshes() {
   for (GpuMesh& m : impl_->meshes) release_gpu_mesh(m);
   impl_->meshes.clear();
   impl_->mesh_bounds.clear();
+  impl_->mesh_layers.clear();
+  impl_->free_slots.clear();
   impl_->vertices = 0;
 }
 
@@ -160,7 +188,7 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   m.bend.bind();
 
   const auto t_list = Clock::now();
-  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull);
+  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
   const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,

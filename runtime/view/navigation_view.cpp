@@ -70,6 +70,7 @@ struct NavigationView::Impl {
   DayNight day_night;
   const Palette day_palette = Palette::day(), night_palette = Palette::night();
   double palette_night = 0.0;  // the blend the renderer's palette was last set to
+  glm::dvec3 start_enu{0.0};   // suggested_start_enu() of the loaded scene
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
@@ -91,6 +92,131 @@ struct NavigationView::Impl {
     } else {
       renderer->set_feature_bases({});
     }
+  }
+
+  // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
+  // camera waits at the scene's suggested start.
+  FollowInput vehicle_input(ViewFrameStats& stats) const {
+    FollowInput in;
+    in.viewport = options.size;
+    if (has_pose && pose.valid()) {
+      const glm::dvec2 pos = pose.display_pos_enu();
+      in = ::berann::follow_input(pose, ground_height(pos), Degrees(0.0), options.size);
+      stats.pose_status = to_string(pose.status);
+      if (pose.route.matched) stats.pose_status += "+matched";
+      if (pose.tunnel) stats.pose_status += "+tunnel";
+      if (pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
+    } else if (has_pose) {
+      in.target_enu = follow.has_camera() ? follow.look_at_enu() : start_enu;
+      in.heading_valid = false;
+      stats.pose_status = to_string(pose.status);
+    } else {
+      in.target_enu = target_enu;
+      in.yaw_enu_rad = yaw_enu_from_compass(target_compass_rad);
+      in.speed_mps = target_speed_mps;
+      stats.pose_status = "target";
+    }
+    return in;
+  }
+
+  // The view angle (the policy, unless the host overrides it), then the follow camera at it.
+  Camera update_camera(FollowInput& in, double t_s, ViewFrameStats& stats) {
+    PolicyInput policy_in;
+    if (has_pose)
+      policy_in = policy_input(pose);
+    else
+      policy_in.speed_mps = in.speed_mps;
+    const PolicyOutput policy_out = policy.update(policy_in, t_s);
+    stats.view_mode = policy_out.mode;
+    stats.view_angle = policy_out.view_angle;
+    stats.speed_mps = in.speed_mps;
+    in.view_angle = policy_out.view_angle;
+    stats.camera = follow.update(in, t_s);
+    return stats.camera;
+  }
+
+  // The bend of this frame, once: for the overlay widths, relevance and the renderer.
+  void update_bend(const Camera& camera, ViewFrameStats& stats) {
+    const auto t_bend = Clock::now();
+    const panorama::BendFrame bend_frame =
+        panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, ground_z_m);
+    if (options.mode == BendMode::off)
+      deformation.reset_identity(bend_frame);
+    else
+      deformation.reset(panorama::interpolate(options.presets, stats.view_angle), bend_frame);
+    stats.bend_ms = ms_since(t_bend);
+  }
+
+  RouteOverlayInput overlay_input() const {
+    RouteOverlayInput in;
+    in.route = route ? &*route : nullptr;
+    if (has_pose) {
+      in.progress_s_m = pose.route.s_m;
+      in.has_next_turn = pose.route.has_next_turn;
+      in.next_turn_s_m = pose.route.next_turn.s_m;
+      in.vehicle_valid = pose.valid();
+      in.vehicle_enu = pose.display_pos_enu();
+      in.vehicle_yaw_enu_rad = pose.display_yaw_enu_rad();
+    }
+    return in;
+  }
+
+  void update_relevance(const Camera& camera, double progress_s_m, ViewFrameStats& stats) {
+    if (!relevance) return;
+    const auto tr = Clock::now();
+    const std::vector<FeatureAppearance>& app =
+        relevance->evaluate(camera, deformation, progress_s_m);
+    for (std::size_t i = 0; i < app.size() && i < styles.size(); ++i)
+      styles[i] = FeatureStyle{app[i].height_scale, app[i].fade};
+    renderer->set_feature_styles(styles);
+    stats.occluders = relevance->last_frame().occluders;
+    stats.relevance_ms = ms_since(tr);
+  }
+
+  // The route ribbon and the vehicle, on the street surface where there is one (the route
+  // follows streets), else the terrain.
+  void update_overlay(RouteOverlayInput& in, const Camera& camera, ViewFrameStats& stats) {
+    in.ground_height = [this](const glm::dvec2& p) {
+      const double ground = terrain.height_at(p.x, p.y).value_or(ground_z_m);
+      return std::max(ground, streets.height_at(p.x, p.y).value_or(ground));
+    };
+    const auto t_overlay = Clock::now();
+    build_route_overlay(in, options.route_style, camera, deformation, overlay);
+    stats.overlay_ms = ms_since(t_overlay);
+    renderer->set_overlay(route_slot, overlay.route);
+    renderer->set_overlay(vehicle_slot, overlay.vehicle);
+  }
+
+  // The palette: set only while it changes (a fade), from the feature-class table's columns.
+  void update_palette(double t_s, ViewFrameStats& stats) {
+    std::optional<GeoPoint> geo;
+    if (frame) geo = frame->origin();
+    stats.night = day_night.update(t_s, geo);
+    stats.night_source = day_night.source();
+    if (stats.night == palette_night) return;
+    renderer->set_palette(mix(day_palette, night_palette, stats.night));
+    palette_night = stats.night;
+  }
+
+  // The renderer's passes, then the metrics from the G-buffer.
+  Status draw(const Camera& camera, ViewFrameStats& stats) {
+    FrameParams params;
+    params.camera = camera;
+    params.mode = options.mode;
+    params.ground_z_m = ground_z_m;
+    params.deformation = &deformation;
+    auto rendered = renderer->draw(params);
+    if (!rendered) return rendered.error();
+    stats.render = *rendered;
+    if (options.metrics) {
+      renderer->read_feature_ids(ids);
+      stats.metrics = metrics.count(ids);
+    }
+    return ok_status();
+  }
+
+  double ground_height(const glm::dvec2& xy) const {
+    return terrain.height_at(xy.x, xy.y).value_or(ground_z_m);
   }
 
   Impl(GpuDevice& d, const ViewOptions& o)
@@ -151,6 +277,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.route.reset();
   m.metrics.reset(m.scene);
   m.prepare_scene(drawn);
+  m.start_enu = suggested_start_enu();
   return ok_status();
 }
 
@@ -178,6 +305,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   std::vector<const Mesh*> meshes;
   for (const Mesh& tile : city.tiles) meshes.push_back(&tile);
   m.prepare_scene(meshes);
+  m.start_enu = suggested_start_enu();
 }
 
 const Scene& NavigationView::scene() const {
@@ -232,7 +360,7 @@ glm::dvec3 NavigationView::suggested_start_enu() const {
 }
 
 double NavigationView::ground_height_at(const glm::dvec2& xy) const {
-  return impl_->terrain.height_at(xy.x, xy.y).value_or(impl_->ground_z_m);
+  return impl_->ground_height(xy);
 }
 
 Status NavigationView::set_route(const Route& route) {
@@ -291,114 +419,23 @@ void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
     impl_->policy.clear_override();
 }
 
+// One frame is a sequence of steps, each a member of Impl with its own share of the stats:
+// where the vehicle is, the view angle and camera, the bend, relevance, the route overlay, the
+// palette, then the renderer's passes and the metrics. A new per-frame feature is a new step.
 Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   ViewFrameStats stats;
-
-  // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
-  // camera waits at the scene's suggested start.
-  FollowInput follow;
-  if (m.has_pose && m.pose.valid()) {
-    const glm::dvec2 pos = m.pose.display_pos_enu();
-    follow = follow_input(m.pose, ground_height_at(pos), Degrees(0.0), m.options.size);
-    stats.pose_status = to_string(m.pose.status);
-    if (m.pose.route.matched) stats.pose_status += "+matched";
-    if (m.pose.tunnel) stats.pose_status += "+tunnel";
-    if (m.pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
-  } else if (m.has_pose) {
-    follow.target_enu = m.follow.has_camera() ? m.follow.look_at_enu() : suggested_start_enu();
-    follow.heading_valid = false;
-    follow.viewport = m.options.size;
-    stats.pose_status = to_string(m.pose.status);
-  } else {
-    follow.target_enu = m.target_enu;
-    follow.yaw_enu_rad = yaw_enu_from_compass(m.target_compass_rad);
-    follow.speed_mps = m.target_speed_mps;
-    follow.viewport = m.options.size;
-    stats.pose_status = "target";
-  }
-
-  // The view angle: the policy, unless the host overrides it.
-  PolicyInput policy_in;
-  if (m.has_pose) {
-    policy_in = policy_input(m.pose);
-  } else {
-    policy_in.speed_mps = follow.speed_mps;
-  }
-  const PolicyOutput policy_out = m.policy.update(policy_in, t_s);
-  const Degrees alpha = policy_out.view_angle;
-  stats.view_mode = policy_out.mode;
-  stats.view_angle = alpha;
-  stats.speed_mps = follow.speed_mps;
-  follow.view_angle = alpha;
-  const Camera camera = m.follow.update(follow, t_s);
-  stats.camera = camera;
-
-  // The bend of this frame, once: for the overlay widths and for the renderer.
-  const auto t_bend = Clock::now();
-  const panorama::BendFrame bend_frame =
-      panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, m.ground_z_m);
-  if (m.options.mode == BendMode::off)
-    m.deformation.reset_identity(bend_frame);
-  else
-    m.deformation.reset(panorama::interpolate(m.options.presets, alpha), bend_frame);
-
-  stats.bend_ms = ms_since(t_bend);
-
-  RouteOverlayInput overlay;
-  overlay.route = m.route ? &*m.route : nullptr;
-  if (m.has_pose) {
-    overlay.progress_s_m = m.pose.route.s_m;
-    overlay.has_next_turn = m.pose.route.has_next_turn;
-    overlay.next_turn_s_m = m.pose.route.next_turn.s_m;
-    overlay.vehicle_valid = m.pose.valid();
-    overlay.vehicle_enu = m.pose.display_pos_enu();
-    overlay.vehicle_yaw_enu_rad = m.pose.display_yaw_enu_rad();
-  }
+  FollowInput follow = m.vehicle_input(stats);
+  const Camera camera = m.update_camera(follow, t_s, stats);
+  m.update_bend(camera, stats);
+  RouteOverlayInput overlay = m.overlay_input();
   stats.route_progress_m = overlay.progress_s_m;
-  if (m.relevance) {
-    const auto tr = Clock::now();
-    const std::vector<FeatureAppearance>& app =
-        m.relevance->evaluate(camera, m.deformation, overlay.progress_s_m);
-    for (std::size_t i = 0; i < app.size() && i < m.styles.size(); ++i)
-      m.styles[i] = FeatureStyle{app[i].height_scale, app[i].fade};
-    m.renderer->set_feature_styles(m.styles);
-    stats.occluders = m.relevance->last_frame().occluders;
-    stats.relevance_ms = ms_since(tr);
-  }
-  // On the street surface where there is one (the route follows streets), else the terrain.
-  overlay.ground_height = [&m](const glm::dvec2& p) {
-    const double ground = m.terrain.height_at(p.x, p.y).value_or(m.ground_z_m);
-    return std::max(ground, m.streets.height_at(p.x, p.y).value_or(ground));
-  };
-  const auto t_overlay = Clock::now();
-  build_route_overlay(overlay, m.options.route_style, camera, m.deformation, m.overlay);
-  stats.overlay_ms = ms_since(t_overlay);
-  m.renderer->set_overlay(m.route_slot, m.overlay.route);
-  m.renderer->set_overlay(m.vehicle_slot, m.overlay.vehicle);
-
-  // The palette: set only while it changes (a fade), from the feature-class table's columns.
-  stats.night = m.day_night.update(t_s, origin());
-  stats.night_source = m.day_night.source();
-  if (stats.night != m.palette_night) {
-    m.renderer->set_palette(mix(m.day_palette, m.night_palette, stats.night));
-    m.palette_night = stats.night;
-  }
-
-  FrameParams frame;
-  frame.camera = camera;
-  frame.mode = m.options.mode;
-  frame.ground_z_m = m.ground_z_m;
-  frame.deformation = &m.deformation;
+  m.update_relevance(camera, overlay.progress_s_m, stats);
+  m.update_overlay(overlay, camera, stats);
+  m.update_palette(t_s, stats);
   stats.view_cpu_ms = ms_since(t0);
-  auto rendered = m.renderer->draw(frame);
-  if (!rendered) return rendered.error();
-  stats.render = *rendered;
-  if (m.options.metrics) {
-    m.renderer->read_feature_ids(m.ids);
-    stats.metrics = m.metrics.count(m.ids);
-  }
+  if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
   return stats;
 }
 

@@ -50,6 +50,20 @@ TEST(DrawList, NearToFarAndEmptyMeshesSkipped) {
   EXPECT_LT(list.items()[0].distance2_m2, list.items()[1].distance2_m2);
 }
 
+// A mesh the view leaves out (another LoA, not resident) is neither drawn nor counted as
+// culled; a mask shorter than the bounds leaves the rest enabled.
+TEST(DrawList, DisabledMeshesLeftOut) {
+  const Frame f = frame(true);
+  const std::vector<Aabb> bounds = {box_at(0, 450), box_at(0, 100), box_at(30, 250)};
+  const std::vector<std::uint8_t> enabled = {1, 0};
+  DrawList list;
+  list.build(bounds, f.bend, f.camera, true, enabled);
+  ASSERT_EQ(list.items().size(), 2u);
+  EXPECT_EQ(list.items()[0].mesh, 2u);
+  EXPECT_EQ(list.items()[1].mesh, 0u);
+  EXPECT_EQ(list.culled(), 0u);
+}
+
 // Culling is conservative against the bent geometry itself: a culled box has no bent point
 // on screen, on a grid of boxes around the camera, bent and plain; and it does cull (the
 // boxes behind, beside and, bent, lifted above the top of the screen).

@@ -92,6 +92,23 @@ TEST_F(FeatureStyleGlTest, HeightScaleAndFadeByFeatureId) {
   EXPECT_EQ(draw(*r).pixels, plain.pixels);
 }
 
+// A released mesh is no longer drawn and its vertices no longer counted; the next upload
+// reuses its index (tiles streamed in and out keep the mesh table small).
+TEST_F(FeatureStyleGlTest, ReleasedMeshesAreNotDrawnAndTheirSlotIsReused) {
+  auto r = make_renderer(320, 180);
+  ASSERT_TRUE(r);
+  const std::size_t tower = r->upload(tower_scene());
+  const std::size_t vertices = r->vertex_count();
+  ASSERT_GT(draw(*r).pixels, 500u);
+  r->release(tower);
+  r->release(tower);  // twice: nothing more happens
+  EXPECT_EQ(r->vertex_count(), 0u);
+  EXPECT_EQ(draw(*r).pixels, 0u);
+  EXPECT_EQ(r->upload(tower_scene(), 1), tower);
+  EXPECT_EQ(r->vertex_count(), vertices);
+  EXPECT_GT(draw(*r).pixels, 500u);
+}
+
 // An overlay behind the tower shows through it (blended) in the colour, never in the ids.
 TEST_F(FeatureStyleGlTest, HiddenOverlaysShowThroughInColourOnly) {
   Image images[2];

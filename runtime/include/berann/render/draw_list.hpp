@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -24,9 +26,10 @@ struct DrawItem {
 class DrawList {
  public:
   // bounds[i]: mesh i's undeformed bounds in ENU; empty boxes (nothing to draw) are skipped.
-  // With `bend` false the boxes are tested as they are (plain perspective).
+  // With `bend` false the boxes are tested as they are (plain perspective). `enabled[i]` 0
+  // leaves mesh i out (not counted as culled); indices past its end are enabled.
   void build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
-             const Camera& camera, bool cull);
+             const Camera& camera, bool cull, std::span<const std::uint8_t> enabled = {});
   const std::vector<DrawItem>& items() const { return items_; }
   std::size_t culled() const { return culled_; }
 

@@ -49,6 +49,9 @@ struct FrameParams {
   // builds it once for its overlay and culling), used in place: it must outlive the frame
   // and any later deformation() call. Null: the renderer builds its own.
   const panorama::Deformation* deformation = nullptr;
+  // Which uploaded meshes may be drawn this frame, by index (the view's per-tile choice of
+  // LoA and what is resident); empty: all. Shorter than mesh_count(): the rest are drawn.
+  std::span<const std::uint8_t> enabled;
 };
 
 struct FrameStats {
@@ -67,8 +70,13 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Returns the mesh's index; empty meshes are accepted and never drawn.
-  std::size_t upload(const Mesh& mesh);
+  // Returns the mesh's index (a released slot is reused); empty meshes are accepted and
+  // never drawn. `layer`: kAlwaysDrawn, or the index of the level of abstraction the mesh
+  // belongs to (the stylization zones draw each LoA only where its zone covers it).
+  static constexpr int kAlwaysDrawn = -1;
+  std::size_t upload(const Mesh& mesh, int layer = kAlwaysDrawn);
+  // Frees the mesh's GPU buffers; its index is never drawn again until upload reuses it.
+  void release(std::size_t index);
   void clear_meshes();
   // Overlay meshes (route ribbon, markers): redrawn in place every frame, drawn after the
   // scene on its surface with a depth offset. Returns the slot.
