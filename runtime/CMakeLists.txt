@@ -48,7 +48,8 @@ berann_add_runtime_library(berann_render
 
 berann_add_runtime_library(berann_view
   MODULES view
-  PUBLIC_LIBS berann_core berann_scene berann_render)
+  PUBLIC_LIBS berann_core berann_scene berann_render
+  PRIVATE_LIBS Threads::Threads)
 
 add_library(berann_runtime INTERFACE)
 target_link_libraries(berann_runtime INTERFACE berann_core berann_scene berann_render berann_view)

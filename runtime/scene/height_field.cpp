@@ -9,14 +9,20 @@
 namespace berann {
 
 HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes,
-                                     FeatureClass feature_class, double cell_m) {
+                                     FeatureClass feature_class, double cell_m, const Aabb* clip) {
   HeightField f;
   if (!(cell_m > 0.0)) return f;
-  const auto cls = static_cast<std::uint8_t>(feature_class);
+  const auto wanted = static_cast<std::uint8_t>(feature_class);
+  const auto counts = [&](const Mesh& m, const MeshVertex& v) {
+    if (v.feature_class != wanted) return false;
+    if (clip == nullptr) return true;
+    const glm::dvec2 p = glm::dvec2(m.origin_enu) + glm::dvec2(v.position);
+    return p.x >= clip->min.x && p.x <= clip->max.x && p.y >= clip->min.y && p.y <= clip->max.y;
+  };
   glm::dvec2 lo(1e300), hi(-1e300);
   for (const Mesh* m : meshes)
     for (const MeshVertex& v : m->vertices)
-      if (v.feature_class == cls) {
+      if (counts(*m, v)) {
         const glm::dvec2 p = glm::dvec2(m->origin_enu) + glm::dvec2(v.position);
         lo = glm::min(lo, p), hi = glm::max(hi, p);
       }
@@ -30,7 +36,7 @@ HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes,
   std::vector<int> count(n, 0);
   for (const Mesh* m : meshes)
     for (const MeshVertex& v : m->vertices)
-      if (v.feature_class == cls) {
+      if (counts(*m, v)) {
         const glm::dvec3 p = m->origin_enu + glm::dvec3(v.position);
         const int i =
             std::clamp(static_cast<int>(std::lround((p.x - lo.x) / cell_m)), 0, f.columns_ - 1);
@@ -63,6 +69,11 @@ HeightField HeightField::from_meshes(const std::vector<const Mesh*>& meshes,
     }
   }
   return f;
+}
+
+bool HeightField::covers(double x_m, double y_m) const {
+  const double x = (x_m - origin_.x) / cell_m_, y = (y_m - origin_.y) / cell_m_;
+  return !empty() && x >= -0.5 && y >= -0.5 && x <= columns_ - 0.5 && y <= rows_ - 0.5;
 }
 
 std::optional<double> HeightField::height_at(double x_m, double y_m) const {

@@ -1,5 +1,6 @@
 #include <berann/scene/scene_pack.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iterator>
@@ -137,8 +138,8 @@ void read_atlas(const JsonValue& a, Scene& scene) {
   }
 }
 
-// The tiles' entries; `bytes[i]` is tile i's size as scene.json gives it (0: not given).
-void read_tiles(const JsonValue& tiles, Scene& scene, std::vector<std::size_t>& bytes) {
+// The tiles' entries.
+void read_tiles(const JsonValue& tiles, Scene& scene) {
   const std::size_t count = tiles.array();
   for (std::size_t i = 0; i < count && !tiles.failed(); ++i) {
     const JsonValue t = tiles[i];
@@ -149,7 +150,9 @@ void read_tiles(const JsonValue& tiles, Scene& scene, std::vector<std::size_t>& 
     out.mesh.origin_enu = t["origin_enu"].vec3();
     out.position_bits = t["position_bits"].integer<int>(1, 30);
     out.position_error_m = t["position_error_m"].number();
-    bytes.push_back(t["bytes"].optional_integer<std::size_t>(0));
+    out.bytes = t["bytes"].optional_integer<std::size_t>(0);
+    out.vertices = t["vertices"].optional_integer<std::size_t>(0);
+    out.triangles = t["triangles"].optional_integer<std::size_t>(0);
     if (!t.failed() && out.file.find("..") != std::string::npos) {
       t["file"].fail("must stay inside the pack folder");
     }
@@ -162,34 +165,24 @@ void read_tiles(const JsonValue& tiles, Scene& scene, std::vector<std::size_t>& 
   }
 }
 
-void load_tiles(const std::string& dir, const std::vector<std::size_t>& tile_bytes, Scene& scene,
-                LoadReport& report) {
-  for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
-    SceneTile& tile = scene.tiles[i];
-    const std::string path = dir + "/" + tile.file;
-    auto bytes = read_binary_file(path);
-    Result<Mesh> mesh = bytes.ok() ? Result<Mesh>(Error{}) : Result<Mesh>(bytes.error());
-    if (bytes.ok()) {
-      const std::size_t expected = tile_bytes[i];
-      if (expected != 0 && bytes->size() != expected) {
-        mesh = Error{path + ": truncated or altered tile: " + std::to_string(bytes->size()) +
-                     " bytes, scene.json says " + std::to_string(expected)};
-      } else {
-        mesh = decode_scene_tile(bytes->data(), bytes->size(), path, scene.features.size(),
-                                 &tile.class_params);
-      }
-    }
-    if (!mesh.ok()) {
+void load_tiles(const std::string& dir, Scene& scene, LoadReport& report) {
+  for (SceneTile& tile : scene.tiles) {
+    auto read = read_scene_tile(dir, tile, scene.features.size());
+    if (!read.ok()) {
       ++report.tiles_failed;
-      report.errors.push_back(mesh.error().message);
+      report.errors.push_back(read.error().message);
       continue;
     }
-    const glm::dvec3 origin = tile.mesh.origin_enu;
-    tile.mesh = std::move(mesh).value();
-    tile.mesh.origin_enu = origin;
+    tile.mesh = std::move(read->mesh);
+    tile.class_params = std::move(read->class_params);
     tile.loaded = true;
     ++report.tiles_loaded;
   }
+}
+
+using Clock = std::chrono::steady_clock;
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
 // Reads the first bytes of a Draco file: bytes, little-endian integers, LEB128 varints.
@@ -384,7 +377,37 @@ Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const
   return mesh;
 }
 
+Result<TileRead> read_scene_tile(const std::string& dir, const SceneTile& tile,
+                                 std::size_t feature_count) {
+  const std::string path = dir + "/" + tile.file;
+  const auto t0 = Clock::now();
+  auto bytes = read_binary_file(path);
+  if (!bytes.ok()) return bytes.error();
+  const auto t1 = Clock::now();
+  if (tile.bytes != 0 && bytes->size() != tile.bytes) {
+    return Error{path + ": truncated or altered tile: " + std::to_string(bytes->size()) +
+                 " bytes, scene.json says " + std::to_string(tile.bytes)};
+  }
+  TileRead out;
+  auto mesh =
+      decode_scene_tile(bytes->data(), bytes->size(), path, feature_count, &out.class_params);
+  if (!mesh.ok()) return mesh.error();
+  out.mesh = std::move(mesh).value();
+  out.mesh.origin_enu = tile.mesh.origin_enu;
+  out.file_bytes = bytes->size();
+  out.read_ms = ms_between(t0, t1);
+  out.decode_ms = ms_between(t1, Clock::now());
+  return out;
+}
+
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report) {
+  auto scene = load_scene_index(dir);
+  if (!scene.ok()) return scene.error();
+  load_tiles(dir, *scene, report);
+  return scene;
+}
+
+Result<Scene> load_scene_index(const std::string& dir) {
   const std::string path = dir + "/" + scene_pack::kSceneFile;
   auto text = read_text_file(path);
   if (!text.ok()) return text.error();
@@ -423,10 +446,8 @@ Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report) {
   read_features(root["features"], scene);
   read_labels(root["labels"], scene);
   read_atlas(root["glyph_atlas"], scene);
-  std::vector<std::size_t> tile_bytes;
-  read_tiles(root["tiles"], scene, tile_bytes);
+  read_tiles(root["tiles"], scene);
   if (r.failed()) return r.error();
-  load_tiles(dir, tile_bytes, scene, report);
   return scene;
 }
 

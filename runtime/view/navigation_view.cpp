@@ -8,7 +8,6 @@
 
 #include <berann/core/log.hpp>
 #include <berann/core/stats.hpp>
-#include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
 #include "view/view_metrics.hpp"
 
@@ -41,6 +40,19 @@ bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
   return true;
 }
 
+// The streamer's uploads go to the renderer.
+class RendererSink final : public TileSink {
+ public:
+  explicit RendererSink(Renderer& renderer) : renderer_(renderer) {}
+  std::size_t upload(const Mesh& mesh, int loa) override {
+    return renderer_.upload(mesh, loa < 0 ? Renderer::kAlwaysDrawn : loa);
+  }
+  void release(std::size_t slot) override { renderer_.release(slot); }
+
+ private:
+  Renderer& renderer_;
+};
+
 }  // namespace
 
 struct NavigationView::Impl {
@@ -48,8 +60,9 @@ struct NavigationView::Impl {
   ViewOptions options;
   std::unique_ptr<Renderer> renderer;
   Scene scene;
-  HeightField terrain;
-  HeightField streets;  // the street surfaces at 5 m: what the route overlay lies on
+  std::unique_ptr<RendererSink> sink;
+  std::unique_ptr<TileStreamer> tiles;  // a scene pack's; null for the procedural city
+  std::vector<float> feature_bases;     // the streamer's, with the ground where none yet
   double ground_z_m = 0.0;
   std::optional<LocalFrame> frame;
   std::optional<RoutePolyline> route;
@@ -84,6 +97,7 @@ struct NavigationView::Impl {
               std::min(base[v.feature_id], float(mesh->origin_enu.z + double(v.position.z)));
     for (float& b : base)
       if (!std::isfinite(b)) b = float(ground_z_m);
+    feature_bases = base;
     relevance.reset();
     styles.assign(n, FeatureStyle{});
     if (options.relevance && n > 0) {
@@ -147,6 +161,35 @@ struct NavigationView::Impl {
     stats.bend_ms = ms_since(t_bend);
   }
 
+  // Where the car is before the camera follows it: the ground under it is read first.
+  glm::dvec2 vehicle_xy() const {
+    if (has_pose && pose.valid()) return pose.display_pos_enu();
+    if (has_pose) return glm::dvec2(follow.has_camera() ? follow.look_at_enu() : start_enu);
+    return glm::dvec2(target_enu);
+  }
+
+  // The scene pack's tiles for this frame's bent view and look-ahead (tile_streamer.hpp), and
+  // the feature bases of the tiles that arrived.
+  void update_tiles(const FollowInput& in, const Camera& camera, double progress_s_m,
+                    ViewFrameStats& stats) {
+    if (!tiles) return;
+    TileView view;
+    view.camera = camera;
+    view.deformation = &deformation;
+    view.target_enu = glm::dvec2(in.target_enu);
+    view.heading_enu = camera.forward();
+    view.speed_mps = in.speed_mps;
+    view.route = route ? &*route : nullptr;
+    view.route_s_m = progress_s_m;
+    tiles->update(view);
+    stats.tiles = tiles->stats();
+    if (relevance && tiles->take_feature_bases(feature_bases)) {
+      for (float& b : feature_bases)
+        if (!std::isfinite(b)) b = float(ground_z_m);
+      renderer->set_feature_bases(feature_bases);
+    }
+  }
+
   RouteOverlayInput overlay_input() const {
     RouteOverlayInput in;
     in.route = route ? &*route : nullptr;
@@ -177,8 +220,9 @@ struct NavigationView::Impl {
   // follows streets), else the terrain.
   void update_overlay(RouteOverlayInput& in, const Camera& camera, ViewFrameStats& stats) {
     in.ground_height = [this](const glm::dvec2& p) {
-      const double ground = terrain.height_at(p.x, p.y).value_or(ground_z_m);
-      return std::max(ground, streets.height_at(p.x, p.y).value_or(ground));
+      const double ground = ground_height(p);
+      if (!tiles) return ground;
+      return std::max(ground, tiles->streets_at(p).value_or(ground));
     };
     const auto t_overlay = Clock::now();
     build_route_overlay(in, options.route_style, camera, deformation, overlay);
@@ -205,6 +249,7 @@ struct NavigationView::Impl {
     params.mode = options.mode;
     params.ground_z_m = ground_z_m;
     params.deformation = &deformation;
+    if (tiles) params.enabled = tiles->enabled();
     auto rendered = renderer->draw(params);
     if (!rendered) return rendered.error();
     stats.render = *rendered;
@@ -215,8 +260,10 @@ struct NavigationView::Impl {
     return ok_status();
   }
 
+  // The terrain of the resident base tiles (no reading here: the frame path).
   double ground_height(const glm::dvec2& xy) const {
-    return terrain.height_at(xy.x, xy.y).value_or(ground_z_m);
+    if (!tiles) return ground_z_m;
+    return tiles->terrain_at(xy).value_or(ground_z_m);
   }
 
   Impl(GpuDevice& d, const ViewOptions& o)
@@ -247,36 +294,31 @@ Result<std::unique_ptr<NavigationView>> NavigationView::create(GpuDevice& device
 
 Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
                                        LoadReport* report) {
-  LoadReport local;
-  LoadReport& r = report != nullptr ? *report : local;
-  auto pack = ::berann::load_scene_pack(dir, r);
+  (void)report;  // nothing is decoded here: the tiles stream (ViewFrameStats::tiles)
+  auto pack = load_scene_index(dir);
   if (!pack) return pack.error();
+  std::size_t near_loa = 0;
   bool known_loa = pack->loas.empty();
-  for (const SceneLoa& l : pack->loas) known_loa = known_loa || l.name == loa;
+  for (std::size_t i = 0; i < pack->loas.size(); ++i)
+    if (pack->loas[i].name == loa) known_loa = true, near_loa = i;
   if (!known_loa) {
     std::string names;
     for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
     return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
   }
-  for (const std::string& e : r.errors) BERANN_LOG_WARN("%s", e.c_str());
   Impl& m = *impl_;
+  m.tiles.reset();
   m.renderer->clear_meshes();
   m.scene = std::move(pack).value();
-  std::vector<const Mesh*> drawn;
-  for (SceneTile& tile : m.scene.tiles) {
-    if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
-    m.renderer->upload(tile.mesh);
-    drawn.push_back(&tile.mesh);
-  }
-  m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
-  m.streets = HeightField::from_meshes(drawn, FeatureClass::street, 5.0);
   // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
   // model baked at its real height (a Swiss town at 550 m) keeps its ground.
   m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
+  if (!m.sink) m.sink = std::make_unique<RendererSink>(*m.renderer);
+  m.tiles = std::make_unique<TileStreamer>(dir, m.scene, m.options.tiles, *m.sink, near_loa);
   m.frame.emplace(m.scene.origin);
   m.route.reset();
   m.metrics.reset(m.scene);
-  m.prepare_scene(drawn);
+  m.prepare_scene({});
   m.start_enu = suggested_start_enu();
   return ok_status();
 }
@@ -286,6 +328,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   ProceduralCityOptions options;
   options.seed = seed;
   const ProceduralCity city = build_procedural_city(options);
+  m.tiles.reset();
   m.renderer->clear_meshes();
   for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
   m.scene = Scene{};
@@ -296,8 +339,6 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
     m.scene.features[i].id = static_cast<std::uint32_t>(i);
     m.scene.features[i].feature_class = city.feature_classes[i];
   }
-  m.terrain = HeightField{};
-  m.streets = HeightField{};
   m.ground_z_m = 0.0;
   m.frame.reset();
   m.route.reset();
@@ -356,10 +397,11 @@ glm::dvec3 NavigationView::suggested_start_enu() const {
     }
     at = nearest;
   }
-  return {at, ground_height_at(at)};
+  return {at, impl_->ground_height(at)};  // resident ground only: nothing is read here
 }
 
 double NavigationView::ground_height_at(const glm::dvec2& xy) const {
+  if (impl_->tiles) impl_->tiles->load_ground(xy);
   return impl_->ground_height(xy);
 }
 
@@ -426,11 +468,16 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   ViewFrameStats stats;
+  if (m.tiles) {
+    m.tiles->load_ground(m.vehicle_xy());
+    m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
+  }
   FollowInput follow = m.vehicle_input(stats);
   const Camera camera = m.update_camera(follow, t_s, stats);
   m.update_bend(camera, stats);
   RouteOverlayInput overlay = m.overlay_input();
   stats.route_progress_m = overlay.progress_s_m;
+  m.update_tiles(follow, camera, overlay.progress_s_m, stats);
   m.update_relevance(camera, overlay.progress_s_m, stats);
   m.update_overlay(overlay, camera, stats);
   m.update_palette(t_s, stats);

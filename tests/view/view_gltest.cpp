@@ -49,12 +49,13 @@ glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-// The triangles of every feature of the drawn layers, for distance checks.
+// The triangles of every feature of every layer (the view streams base, G0 near and the
+// coarsest LoA far), for distance checks.
 class FeatureTriangles {
  public:
-  FeatureTriangles(const Scene& scene, const std::string& loa) {
+  explicit FeatureTriangles(const Scene& scene) {
     for (const SceneTile& tile : scene.tiles) {
-      if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
+      if (!tile.loaded) continue;
       const Mesh& m = tile.mesh;
       for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
         const MeshVertex& v0 = m.vertices[m.indices[i]];
@@ -97,6 +98,7 @@ class ViewGlTest : public GlTest {
     EXPECT_TRUE(set.ok());
     if (!set.ok()) return nullptr;
     o.presets = *set;
+    o.tiles.synchronous = true;  // each frame shows every tile it wants
     auto view = NavigationView::create(*device_, o);
     EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
     return view.ok() ? std::move(view).value() : nullptr;
@@ -122,7 +124,10 @@ TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
   auto view = make_view("view_angle_table.json", {640, 360});
   ASSERT_TRUE(view);
   ASSERT_TRUE(view->load_scene_pack(pack).ok());
-  const FeatureTriangles triangles(view->scene(), "G0");
+  LoadReport report;
+  auto decoded = load_scene_pack(pack, report);
+  ASSERT_TRUE(decoded.ok());
+  const FeatureTriangles triangles(*decoded);
   const LocalFrame local(*view->origin());
   const glm::dvec3 at = local.to_enu({43.7340, 7.4210, 0.0});
   std::size_t samples = 0, id_match = 0, on_surface = 0, reprojected = 0, sky = 0;
@@ -197,6 +202,7 @@ TEST_F(ViewGlTest, RouteAndVehicleReachTheScreen) {
     o.size = {1280, 720};
     o.mode = mode;
     if (k == 2) o.relevance = *style;
+    o.tiles.synchronous = true;
     o.presets = *panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json");
     auto created = NavigationView::create(*device_, o);
     ASSERT_TRUE(created.ok());

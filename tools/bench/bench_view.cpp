@@ -92,7 +92,8 @@ Result<std::unique_ptr<NavigationView>> open_view(const ViewSuite& suite, const 
   o.size = {suite.context->width, suite.context->height};
   o.mode = mode;
   o.metrics = true;
-  o.measure_gpu_time = true;  // glFinish: no frame still rasterising on the CPU during the next
+  o.measure_gpu_time = true;   // glFinish: no frame still rasterising on the CPU during the next
+  o.tiles.synchronous = true;  // each frame shows every tile it wants
   o.presets = presets;
   o.policy = suite.policy;
   auto view = NavigationView::create(*suite.device, o);

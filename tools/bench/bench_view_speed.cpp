@@ -43,6 +43,7 @@ Result<std::unique_ptr<NavigationView>> speed_view(const ViewSuite& suite, const
   o.mode = BendMode::lut;
   o.measure_gpu_time = true;
   o.metrics = metrics;
+  o.tiles.synchronous = true;  // the frame's cost with every tile it wants
   o.presets = *suite.table;
   o.policy = suite.policy;
   auto view = NavigationView::create(*suite.device, o);
@@ -247,6 +248,7 @@ int view_policy(const ViewSuite& suite, const ViewCity& city) {
   ViewOptions o;
   o.size = {640, 360};  // alpha does not depend on the frame size
   o.metrics = false;
+  o.tiles.synchronous = true;
   o.presets = *suite.table;
   o.policy = suite.policy;
   auto view = NavigationView::create(*suite.device, o);

@@ -57,7 +57,19 @@ struct NavOptions {
   std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
   std::string daylight = "auto";  // auto, day or night
   std::string utc;                // the UTC time of the first frame (the sun); empty: none
+  double gpu_budget_mb = 0.0;     // tile streaming budgets (0: TileStreamingOptions' default)
+  double cpu_budget_mb = 0.0;
+  double upload_mb = 0.0;  // per frame
+  bool sync_tiles = false;
 };
+
+using Clock = std::chrono::steady_clock;
+// When main() began: start-up is measured from here to the first frame written.
+Clock::time_point g_process_start;
+
+std::size_t mib_to_bytes(double mb) {
+  return std::size_t(mb * 1024.0 * 1024.0);
+}
 
 // SIGINT/SIGTERM end a live run after the frame in progress (the summary is still written).
 volatile std::sig_atomic_t g_stop_requested = 0;
@@ -147,6 +159,10 @@ int run(const NavOptions& o) {
   vo.metrics = o.metrics;
   vo.presets = std::move(presets).value();
   vo.policy = std::move(policy).value();
+  if (o.gpu_budget_mb > 0.0) vo.tiles.gpu_budget_bytes = mib_to_bytes(o.gpu_budget_mb);
+  if (o.cpu_budget_mb > 0.0) vo.tiles.cpu_budget_bytes = mib_to_bytes(o.cpu_budget_mb);
+  if (o.upload_mb > 0.0) vo.tiles.upload_bytes_per_frame = mib_to_bytes(o.upload_mb);
+  vo.tiles.synchronous = o.sync_tiles;
   if (o.style != "none") {
     auto style = load_relevance_style(o.style);
     if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
@@ -174,15 +190,11 @@ int run(const NavOptions& o) {
     (*view)->load_procedural_city(o.seed);
     description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
-    LoadReport report;
-    if (auto st = (*view)->load_scene_pack(o.scene, o.loa, &report); !st.ok())
+    if (auto st = (*view)->load_scene_pack(o.scene, o.loa); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
-    description = "scene pack " + o.scene + " (" + o.loa + ", " +
+    description = "scene pack " + o.scene + " (" + o.loa + " near, " +
                   std::to_string((*view)->scene().features.size()) + " features, " +
-                  std::to_string(report.tiles_loaded) + " tiles" +
-                  (report.tiles_failed ? ", " + std::to_string(report.tiles_failed) + " failed"
-                                       : std::string()) +
-                  ")";
+                  std::to_string((*view)->scene().tiles.size()) + " tiles streamed)";
   }
   BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
                   (*view)->renderer().vertex_count(), (*device)->description().c_str());
@@ -222,9 +234,12 @@ int run(const NavOptions& o) {
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
-         "landmarks_visible,pose_e_m,pose_n_m,night\n";
+         "landmarks_visible,pose_e_m,pose_n_m,night,tiles_wanted,tiles_resident,tiles_queued,"
+         "tiles_uploaded,tiles_decoded,tiles_failed,tiles_evicted,tile_gpu_mb,tile_read_ms,"
+         "tile_update_ms,frame_wall_ms\n";
   std::vector<double> frame_ms;
   int rendered = 0;
+  TileStats last_tiles;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
   // Live input: frames paced by the steady clock the sources stamp with.
   ReplayClock clock(path->start_time_s(), o.realtime);
@@ -248,11 +263,13 @@ int run(const NavOptions& o) {
           o.frames > 1 ? sweep_from + (sweep_to - sweep_from) * i / (o.frames - 1) : sweep_from;
       (*view)->set_view_angle_override(Degrees(alpha));
     }
+    const auto frame_start = Clock::now();
     auto stats = (*view)->render_frame(t);
     if (!stats)
       return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()),
              4;
     const FrameStats& r = stats->render;
+    last_tiles = stats->tiles;
     const double total = r.cpu_ms + r.gpu_ms;
     frame_ms.push_back(total);
     ++rendered;
@@ -269,14 +286,29 @@ int run(const NavOptions& o) {
     } else {
       csv << ',';
     }
-    csv << ',' << stats->night << '\n';
+    const TileStats& tiles = stats->tiles;
+    csv << ',' << stats->night << ',' << tiles.wanted << ',' << tiles.resident << ','
+        << tiles.queued << ',' << tiles.uploaded << ',' << tiles.decoded << ',' << tiles.failed
+        << ',' << tiles.evicted << ',' << tiles.gpu_bytes / (1024.0 * 1024.0) << ','
+        << tiles.read_ms << ',' << tiles.update_ms << ',';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    csv << std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count() << '\n';
     if (o.png_every > 0 && i % o.png_every == 0) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04d.png", i);
       if (auto st = write_png(o.out + name, (*view)->read_color()); !st.ok())
         return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    }
+    if (i == 0) {
+      const double startup_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
+      std::printf(
+          "berann-nav: first frame %.1f ms after start (%zu tiles resident, %zu near "
+          "left out; %zu read in %.1f ms, decoded in %.1f ms)\n",
+          startup_ms, stats->tiles.resident, stats->tiles.near_missing, stats->tiles.decoded,
+          stats->tiles.read_ms, stats->tiles.decode_ms);
+      std::fflush(stdout);
     }
   }
   const double med = median(frame_ms), p99 = percentile(frame_ms, 99.0);
@@ -285,12 +317,21 @@ int run(const NavOptions& o) {
               o.out.c_str());
   if (live_path)
     std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
+  if (!o.scene.empty() && rendered > 0) {
+    const TileStats& t = last_tiles;
+    std::printf(
+        "berann-nav: tiles: %zu resident (%.1f MiB), %zu decoded, %zu failed, %zu "
+        "retried, %zu evicted; read %.1f MiB in %.1f ms\n",
+        t.resident, t.gpu_bytes / (1024.0 * 1024.0), t.decoded, t.failed, t.retried, t.evicted,
+        t.bytes_read / (1024.0 * 1024.0), t.read_ms);
+  }
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_process_start = Clock::now();
   // Keep llvmpipe's per-frame allocations instead of returning them to the OS every frame.
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
@@ -331,6 +372,17 @@ int main(int argc, char** argv) {
                  "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
   app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")
       ->capture_default_str();
+  app.add_option("--gpu-budget-mb", o.gpu_budget_mb,
+                 "tile streaming: MiB of uploaded tiles (default 96)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--cpu-budget-mb", o.cpu_budget_mb,
+                 "tile streaming: MiB of decoded tiles waiting for upload (default 32)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--upload-mb", o.upload_mb,
+                 "tile streaming: MiB uploaded per frame beyond the near tiles (default 3)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--sync-tiles", o.sync_tiles,
+               "every tile a frame wants is read before it draws (stills; no streaming)");
   app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")
       ->capture_default_str();
   app.add_option("--realtime", o.realtime,

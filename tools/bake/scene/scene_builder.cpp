@@ -149,7 +149,14 @@ class Builder {
     const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
     const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
                                          {c.x, c.y, options_.ground(c)}, a.source_id);
-    MeshBuilder out = builder_for(kBaseLayer, c, id, a.feature_class);
+    // An area wider or taller than a tile (the sea, a forest) is split by tile; the rest
+    // goes whole into the tile of its centroid.
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (const glm::dvec2& q : a.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
+    Mesh whole;  // the large area, in scene ENU before the split
+    MeshBuilder out = large ? MeshBuilder(whole) : builder_for(kBaseLayer, c, id, a.feature_class);
+    if (large) out.set_feature(id, a.feature_class);
     auto area =
         add_draped_polygon(a.polygon, options_.ground, water ? kWaterOffsetM : kGreenOffsetM,
                            options_.max_edge_m, out, stats());
@@ -158,6 +165,7 @@ class Builder {
       report_.warn(a.source_id + ": " + area.error().message);
       return;
     }
+    if (large) add_split_by_tile(whole, id, a.feature_class);
     scene_.features[id].area_m2 = *area;
   }
 
@@ -205,14 +213,20 @@ class Builder {
   void add_terrain(const Mesh& terrain) {
     const std::uint32_t id =
         add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem");
-    // Split the DEM mesh by triangle centroid into the base tiles.
+    add_split_by_tile(terrain, id, FeatureClass::terrain);
+  }
+
+  // A mesh larger than a tile (the DEM, the sea, a forest) split by triangle centroid into
+  // the base tiles, so no tile holds a whole city's worth of one feature and the runtime
+  // streams it with the rest.
+  void add_split_by_tile(const Mesh& mesh, std::uint32_t id, FeatureClass cls) {
     std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
-    for (std::size_t t = 0; t + 2 < terrain.indices.size(); t += 3) {
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       const glm::dvec3 c =
-          terrain.origin_enu + glm::dvec3(terrain.vertices[terrain.indices[t]].position +
-                                          terrain.vertices[terrain.indices[t + 1]].position +
-                                          terrain.vertices[terrain.indices[t + 2]].position) /
-                                   3.0;
+          mesh.origin_enu + glm::dvec3(mesh.vertices[mesh.indices[t]].position +
+                                       mesh.vertices[mesh.indices[t + 1]].position +
+                                       mesh.vertices[mesh.indices[t + 2]].position) /
+                                3.0;
       by_tile[{static_cast<int>(std::floor(c.x / options_.tile_size_m)),
                static_cast<int>(std::floor(c.y / options_.tile_size_m))}]
           .push_back(static_cast<std::uint32_t>(t));
@@ -220,16 +234,16 @@ class Builder {
     for (const auto& [key, triangles] : by_tile) {
       const glm::dvec2 at{(key.first + 0.5) * options_.tile_size_m,
                           (key.second + 0.5) * options_.tile_size_m};
-      MeshBuilder out = builder_for(kBaseLayer, at, id, FeatureClass::terrain);
+      MeshBuilder out = builder_for(kBaseLayer, at, id, cls);
       std::map<std::uint32_t, std::uint32_t> remap;
       for (std::uint32_t t : triangles) {
         std::uint32_t v[3];
         for (int k = 0; k < 3; ++k) {
-          const std::uint32_t src = terrain.indices[t + k];
+          const std::uint32_t src = mesh.indices[t + k];
           auto [it, inserted] = remap.try_emplace(src, 0);
           if (inserted) {
-            const MeshVertex& mv = terrain.vertices[src];
-            it->second = out.add_vertex(terrain.origin_enu + glm::dvec3(mv.position), mv.normal);
+            const MeshVertex& mv = mesh.vertices[src];
+            it->second = out.add_vertex(mesh.origin_enu + glm::dvec3(mv.position), mv.normal);
           }
           v[k] = it->second;
         }

@@ -1,5 +1,6 @@
 #include "bake/synth/synth_city.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -281,7 +282,11 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
   OsmWriter osm(frame);
   Rng rng(options.seed);
   SynthFiles files;
-  const double half = options.half_size_m;
+  const double half =
+      options.half_size_m > 0.0
+          ? options.half_size_m
+          : 1300.0 * std::sqrt(std::max(1.0, double(options.target_buildings) / 3000.0));
+  files.half_size_m = half;
   const int lines = static_cast<int>(2 * half / kBlockM);
 
   // Streets: a grid (every fourth line secondary), skipped where it would run along the river.
@@ -409,7 +414,9 @@ BakeInputs synth_city_bake_inputs(const SynthFiles& files) {
   in.osm_path = files.osm_path;
   in.dem_path = files.dem_path;
   in.route_path = files.route_path;
-  in.corridor_m = 2000.0;  // the whole synthetic city lies within 2 km of its route
+  // The whole synthetic city lies within 2 km of its route (a larger city: its half extent
+  // and a margin).
+  in.corridor_m = std::max(2000.0, files.half_size_m + 700.0);
   return in;
 }
 

@@ -20,7 +20,9 @@ struct SynthOptions {
   std::uint32_t seed = 1;
   std::size_t target_buildings = 3000;
   GeoPoint center{43.55, 6.55, 0.0};  // inside SRTM tile N43E006
-  double half_size_m = 1300.0;
+  // 0: sized for target_buildings (1300 m up to 3000 buildings, growing with the square root
+  // beyond, so a larger target gets a larger city instead of the same one).
+  double half_size_m = 0.0;
 };
 
 struct SynthFiles {
@@ -29,6 +31,7 @@ struct SynthFiles {
   std::string dem_path;    // N43E006.hgt
   std::size_t buildings = 0;
   std::size_t streets = 0;
+  double half_size_m = 0.0;  // the city's half extent
 };
 
 Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& options = {});

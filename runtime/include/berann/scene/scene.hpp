@@ -59,9 +59,12 @@ struct SceneTile {
   std::string layer;  // kBaseLayer or a LoA name
   Aabb bounds_enu;
   int position_bits = 0;
-  double position_error_m = 0.0;  // the quantization bound of this tile's positions
-  bool loaded = false;            // false: the file was missing or corrupt (see LoadReport)
-  Mesh mesh;                      // origin_enu = the tile's origin
+  double position_error_m = 0.0;            // the quantization bound of this tile's positions
+  std::size_t bytes = 0;                    // the file's size as scene.json gives it (0: not given)
+  std::size_t vertices = 0, triangles = 0;  // as scene.json gives them (0: not given)
+  bool loaded = false;  // false: not decoded (load_scene_index), or the file was missing or
+                        // corrupt (see LoadReport)
+  Mesh mesh;            // origin_enu = the tile's origin
   // Per-vertex class parameter, parallel to mesh.vertices (scene_pack_format.hpp,
   // kClassParamAttribute); empty when the tile has none.
   std::vector<float> class_params;

@@ -23,6 +23,24 @@ struct LoadReport {
 
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report);
 
+// scene.json alone: the same checks and the same Scene, with every tile's entry (file, layer,
+// bounds, bytes) but no tile read or decoded (loaded = false, meshes empty). What a streamer
+// starts from (tile_streamer.hpp); read_scene_tile() decodes one tile later.
+Result<Scene> load_scene_index(const std::string& dir);
+
+// One tile of a pack read from disk and decoded: the mesh with the tile's origin, its class
+// parameters, and what reading it cost. Errors name the file (missing, truncated against
+// tile.bytes, corrupt).
+struct TileRead {
+  Mesh mesh;
+  std::vector<float> class_params;
+  std::size_t file_bytes = 0;
+  double read_ms = 0.0;    // reading the file
+  double decode_ms = 0.0;  // decoding it
+};
+Result<TileRead> read_scene_tile(const std::string& dir, const SceneTile& tile,
+                                 std::size_t feature_count);
+
 // Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
 // feature_count > 0: every vertex's feature id must be below it. class_params (optional)
 // receives the per-vertex class parameter, or is left empty when the tile has none.

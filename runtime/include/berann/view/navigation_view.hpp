@@ -43,6 +43,7 @@
 #include <berann/view/follow_camera.hpp>
 #include <berann/view/relevance.hpp>
 #include <berann/view/route_overlay.hpp>
+#include <berann/view/tile_streamer.hpp>
 #include <berann/view/view_policy.hpp>
 
 namespace berann {
@@ -61,6 +62,9 @@ struct ViewOptions {
   // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
   DayNightConfig day_night;  // the palette fade and the sun's thresholds
+  // Scene packs stream their tiles (tile_streamer.hpp): memory budgets, the near radius, the
+  // look-ahead, the LoA choice (replaceable: the stylization zones), synchronous for stills.
+  TileStreamingOptions tiles;
 };
 
 // What the panorama gains, per frame, read from the final G-buffer.
@@ -87,6 +91,7 @@ struct ViewFrameStats {
   ViewMetrics metrics;  // zero unless ViewOptions::metrics
   double night = 0.0;   // the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
+  TileStats tiles;  // the scene pack's streaming (zero for the procedural city)
 };
 
 struct PickResult {
@@ -107,8 +112,12 @@ class NavigationView {
   NavigationView(const NavigationView&) = delete;
   NavigationView& operator=(const NavigationView&) = delete;
 
-  // Loads a scene pack (its base layer and the named LoA) and uploads it. Tiles that fail are
-  // reported in `report` and skipped; the rest still draws. Replaces any scene.
+  // Opens a scene pack: reads scene.json (features, labels, the tile index) and from then on
+  // streams its tiles (ViewOptions::tiles): the base layer, `loa` near the car and the
+  // coarsest LoA far away (unless a LoaChoice says otherwise). The ground at the suggested
+  // start is read now; the tiles near the car before the first frame draws. Tiles that fail
+  // are warned about, counted in ViewFrameStats::tiles and drawn without (`report` stays
+  // empty: nothing is decoded at load). Replaces any scene.
   Status load_scene_pack(const std::string& dir, const std::string& loa = "G0",
                          LoadReport* report = nullptr);
   // The procedural test city (seeded); it has no geographic origin.
@@ -118,8 +127,11 @@ class NavigationView {
   // The camera start where the scene's features are (not the middle of its bounds, which a
   // real extract may put far into water): the building centroid nearest to the median of
   // them all (so a few buildings spread over kilometres still start at one), else the median
-  // of all features, else the bounds' centre; looking north.
+  // of all features, else the bounds' centre; looking north. Its height is the ground's where
+  // the base tiles there are resident, else the scene's lowest (nothing is read for it).
   glm::dvec3 suggested_start_enu() const;
+  // The ground (terrain, else the scene's lowest height) at a point; reads the base tiles
+  // within TileChoiceOptions::near_radius_m of it when they are not resident.
   double ground_height_at(const glm::dvec2& xy_enu) const;
 
   // The route to highlight, in WGS84. Errors: fewer than 2 distinct points, no scene origin

@@ -1,0 +1,118 @@
+// TileStreamer: the tiles of a scene pack read, decoded and uploaded as the view needs them
+// (tile_choice.hpp says which), within memory budgets. One worker thread reads and decodes
+// (std::thread and a queue, nearest first); uploads stay on the calling (render) thread,
+// through a TileSink, within a per-frame byte budget. Budgets:
+//   - gpu_budget_bytes: the uploaded tiles (vertex + index bytes); over it, the resident tiles
+//     this frame does not want go first, least recently wanted first (LRU);
+//   - cpu_budget_bytes: decoded tiles waiting for their upload (the look-ahead's prefetch);
+//     over it, the least recently wanted are dropped (read again when wanted);
+//   - upload_bytes_per_frame: at least one tile a frame, more while they fit.
+// Near tiles (TileWant::near) are never left missing: update() decodes and uploads them on the
+// calling thread when the worker has not (the first frame; a jump of the car), and only they
+// may exceed the per-frame budget. A GPU budget too small for them: the nearest are uploaded,
+// the rest are not, one warning names the budget and what the near tiles need.
+// Placeholders: a wanted LoA tile that is not resident yet is stood in for by another LoA tile
+// of its cell that is (the coarse one until G0 arrives); with none, the cell draws its base only.
+// A tile that fails to read or decode is drawn without, counted, retried once, then given up.
+// What the sink uploaded each frame decides `enabled()`, the renderer's per-mesh mask.
+// Besides meshes, each decoded base tile gives its terrain and street heights (ground_at) and
+// each tile the lowest z of its features (feature_bases, for the relevance lowering).
+// Not thread-safe: one owner calls everything; the worker is private.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include <berann/scene/mesh.hpp>
+#include <berann/scene/scene.hpp>
+#include <berann/view/tile_choice.hpp>
+
+namespace berann {
+
+struct TileStreamingOptions {
+  std::size_t gpu_budget_bytes = std::size_t{96} << 20;
+  std::size_t cpu_budget_bytes = std::size_t{32} << 20;
+  std::size_t upload_bytes_per_frame = std::size_t{3} << 20;
+  TileChoiceOptions choice;
+  // The default LoA choice: G0 (the LoA load_scene_pack names) closer than this ahead, the
+  // coarsest LoA beyond (< 0: from the bend start on). Ignored when loa_choice is set.
+  double coarse_from_m = -1.0;
+  LoaChoice loa_choice;  // the stylization zones' choice; empty: the default above
+  // Every wanted tile decoded and uploaded before the frame draws (stills, image tests and
+  // image benchmarks: the frame shows all it wants; no worker latency, no hitch bound).
+  bool synchronous = false;
+};
+
+// Counters since the pack was loaded, and the state at the end of the last update.
+struct TileStats {
+  std::size_t tiles = 0;         // in the pack (every layer)
+  std::size_t wanted = 0;        // this frame
+  std::size_t resident = 0;      // uploaded now
+  std::size_t queued = 0;        // waiting for the worker now
+  std::size_t decoded = 0;       // decoded since load (a tile read again counts again)
+  std::size_t failed = 0;        // given up after its retry
+  std::size_t retried = 0;       // failures that were retried
+  std::size_t evicted = 0;       // dropped from the GPU or the CPU cache for the budgets
+  std::size_t uploaded = 0;      // uploaded this frame
+  std::size_t near_missing = 0;  // near tiles left out this frame (the GPU budget)
+  std::size_t gpu_bytes = 0;     // resident
+  std::size_t cpu_bytes = 0;     // decoded, waiting
+  std::size_t bytes_read = 0;    // from disk since load
+  double read_ms = 0.0;          // reading files since load (a slow disk shows here)
+  double decode_ms = 0.0;        // decoding since load (the worker's and the near tiles')
+  double update_ms = 0.0;        // this frame's update on the render thread (uploads included)
+  bool streaming() const { return queued > 0 || uploaded > 0; }
+};
+
+// Where uploads go: the renderer (NavigationView), or a recorder in tests.
+class TileSink {
+ public:
+  virtual ~TileSink() = default;
+  // `loa`: Renderer::kAlwaysDrawn (-1) for the base layer, else the Scene::loas index.
+  virtual std::size_t upload(const Mesh& mesh, int loa) = 0;
+  virtual void release(std::size_t slot) = 0;
+};
+
+class TileStreamer {
+ public:
+  // `scene`: the pack's index (load_scene_index); it must outlive the streamer.
+  TileStreamer(std::string pack_dir, const Scene& scene, TileStreamingOptions options,
+               TileSink& sink, std::size_t near_loa = 0);
+  ~TileStreamer();  // stops and joins the worker; releases nothing (the sink's owner clears)
+  TileStreamer(const TileStreamer&) = delete;
+  TileStreamer& operator=(const TileStreamer&) = delete;
+
+  // One frame: choose, collect the worker's tiles, upload within the budget, evict, queue.
+  void update(const TileView& view);
+  // Per sink slot: 1 where the slot's tile is drawn this frame (its LoA wanted, or standing
+  // in for one), 0 elsewhere.
+  std::span<const std::uint8_t> enabled() const { return enabled_; }
+  const TileStats& stats() const { return stats_; }
+  // Reads and uploads now the base tiles within near_radius_m of `p` that are not resident
+  // (the ground under the car before its first frame, or where a host asks for it).
+  void load_ground(const glm::dvec2& p);
+  // Terrain and street height at a ground point from the resident base tiles; nullopt where
+  // none covers it.
+  std::optional<double> terrain_at(const glm::dvec2& p) const;
+  std::optional<double> streets_at(const glm::dvec2& p) const;
+  // The lowest z of each feature over the tiles uploaded so far (+inf: none yet), by id; the
+  // bool says whether it changed since the last call.
+  bool take_feature_bases(std::vector<float>& out);
+  // Blocks until the worker has nothing queued or in hand (tests, benchmarks).
+  void wait_idle();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::uint8_t> enabled_;
+  TileStats stats_;
+};
+
+}  // namespace berann

@@ -1,0 +1,479 @@
+#include <berann/view/tile_streamer.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#include <berann/core/log.hpp>
+#include <berann/core/result.hpp>
+#include <berann/scene/height_field.hpp>
+#include <berann/scene/scene_pack.hpp>
+
+namespace berann {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+constexpr double kMiB = 1024.0 * 1024.0;
+// A tile dropped from the CPU cache while still wanted (the budget is short) waits this many
+// frames before it is queued again, so the worker does not decode it over and over.
+constexpr std::uint64_t kStarvedFrames = 30;
+// The height fields of a base tile reach this far past its square (bilinear across seams).
+constexpr double kHeightMarginM = 40.0;
+
+std::size_t mesh_bytes(const Mesh& m) {
+  return m.vertices.size() * sizeof(MeshVertex) + m.indices.size() * sizeof(std::uint32_t);
+}
+
+// A decoded tile and what the view takes from it besides the mesh.
+struct DecodedTile {
+  Mesh mesh;
+  HeightField terrain, streets;                               // base tiles only
+  std::vector<std::pair<std::uint32_t, float>> feature_base;  // (id, lowest z)
+  std::size_t file_bytes = 0;
+  double read_ms = 0.0, decode_ms = 0.0;
+};
+
+// `cell_m`: the pack's tile size; the height fields cover the tile's own square (a street
+// baked into it may run across the whole city).
+Result<DecodedTile> decode_tile(const std::string& dir, const SceneTile& tile,
+                                std::size_t feature_count, double cell_m) {
+  auto read = read_scene_tile(dir, tile, feature_count);
+  if (!read.ok()) return read.error();
+  DecodedTile out;
+  out.mesh = std::move(read->mesh);
+  out.file_bytes = read->file_bytes;
+  out.read_ms = read->read_ms;
+  out.decode_ms = read->decode_ms;
+  const auto t0 = Clock::now();
+  if (tile.layer == kBaseLayer) {
+    const glm::dvec3 o = out.mesh.origin_enu;
+    const Aabb square{o - glm::dvec3(kHeightMarginM), o + glm::dvec3(cell_m + kHeightMarginM)};
+    out.terrain = HeightField::from_meshes({&out.mesh}, FeatureClass::terrain, 20.0, &square);
+    out.streets = HeightField::from_meshes({&out.mesh}, FeatureClass::street, 5.0, &square);
+  }
+  std::vector<std::pair<std::uint32_t, float>>& base = out.feature_base;
+  for (const MeshVertex& v : out.mesh.vertices) {
+    const float z = float(out.mesh.origin_enu.z + double(v.position.z));
+    if (base.empty() || base.back().first != v.feature_id)
+      base.emplace_back(v.feature_id, z);
+    else
+      base.back().second = std::min(base.back().second, z);
+  }
+  out.decode_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return out;
+}
+
+// queued: in the worker's queue or in its hands.
+enum class TileState : std::uint8_t { absent, queued, decoded, resident, failed };
+
+struct TileSlot {
+  TileState state = TileState::absent;
+  int failures = 0;
+  std::uint64_t last_wanted = 0;  // frame number
+  std::uint64_t hold_until = 0;   // starved: not queued before this frame
+  double priority_m = 0.0;        // this frame's, where wanted
+  std::size_t sink_slot = kNone;
+  std::size_t bytes = 0;                 // GPU bytes, once decoded
+  std::unique_ptr<DecodedTile> decoded;  // decoded, waiting for its upload
+  HeightField terrain, streets;          // kept while resident (base tiles)
+};
+
+}  // namespace
+
+struct TileStreamer::Impl {
+  std::string dir;
+  const Scene& scene;
+  TileStreamingOptions options;
+  TileSink& sink;
+  std::size_t near_loa;
+  TileCells cells;
+  TileChoice choice;
+  std::vector<TileSlot> slots;
+  std::vector<std::size_t> resident_base;  // base tiles with heights, for ground queries
+  std::vector<float> feature_base;
+  bool bases_changed = false;
+  std::uint64_t frame = 0;
+  bool warned_short = false;
+  LoaChoice loa_choice;        // the options' or the default
+  std::size_t slot_count = 0;  // the sink's slots handed out so far (the highest + 1)
+
+  // The worker and what it shares with the render thread (under `mu`).
+  std::mutex mu;
+  std::condition_variable wake, idle;
+  std::deque<std::size_t> pending;  // tile indices, nearest first
+  std::size_t in_hand = kNone;
+  std::vector<std::pair<std::size_t, Result<DecodedTile>>> done;
+  bool stop = false;
+  std::thread worker;
+
+  Impl(std::string d, const Scene& s, TileStreamingOptions o, TileSink& k, std::size_t loa)
+      : dir(std::move(d)),
+        scene(s),
+        options(std::move(o)),
+        sink(k),
+        near_loa(loa),
+        cells(s),
+        slots(s.tiles.size()),
+        feature_base(s.features.size(), INFINITY),
+        loa_choice(options.loa_choice) {
+    if (!loa_choice) {
+      loa_choice = [near = near_loa, from = options.coarse_from_m](const TileReach& reach,
+                                                                   std::size_t n) {
+        return default_loa_choice(reach, n, near, from);
+      };
+    }
+    worker = std::thread([this] { work(); });
+  }
+  ~Impl() {
+    {
+      std::lock_guard lock(mu);
+      stop = true;
+    }
+    wake.notify_all();
+    worker.join();
+  }
+
+  void work() {
+    std::unique_lock lock(mu);
+    for (;;) {
+      wake.wait(lock, [this] { return stop || !pending.empty(); });
+      if (stop) return;
+      const std::size_t tile = pending.front();
+      pending.pop_front();
+      in_hand = tile;
+      lock.unlock();
+      Result<DecodedTile> result =
+          decode_tile(dir, scene.tiles[tile], scene.features.size(), cells.cell_size_m());
+      lock.lock();
+      done.emplace_back(tile, std::move(result));
+      in_hand = kNone;
+      idle.notify_all();
+    }
+  }
+
+  // A finished read, from the worker or the render thread: decoded, or a failure retried
+  // once and then given up.
+  void accept(std::size_t tile, Result<DecodedTile> result, TileStats& stats) {
+    TileSlot& s = slots[tile];
+    if (!result.ok()) {
+      if (++s.failures == 1) {
+        ++stats.retried;
+        s.state = TileState::absent;
+        BERANN_LOG_WARN("tile streaming: %s; retrying once", result.error().message.c_str());
+      } else {
+        ++stats.failed;
+        s.state = TileState::failed;
+        BERANN_LOG_WARN("tile streaming: %s; drawn without it", result.error().message.c_str());
+      }
+      return;
+    }
+    ++stats.decoded;
+    stats.bytes_read += result->file_bytes;
+    stats.read_ms += result->read_ms;
+    stats.decode_ms += result->decode_ms;
+    s.decoded = std::make_unique<DecodedTile>(std::move(result).value());
+    s.bytes = mesh_bytes(s.decoded->mesh);
+    s.state = TileState::decoded;
+    stats.cpu_bytes += s.bytes;
+  }
+
+  void collect(TileStats& stats) {
+    std::vector<std::pair<std::size_t, Result<DecodedTile>>> finished;
+    {
+      std::lock_guard lock(mu);
+      finished.swap(done);
+    }
+    for (auto& [tile, result] : finished) accept(tile, std::move(result), stats);
+  }
+
+  // Takes the queue back from the worker and waits for the tile in its hands: the render
+  // thread is about to read tiles itself.
+  void pause_worker(TileStats& stats) {
+    {
+      std::unique_lock lock(mu);
+      for (std::size_t t : pending)
+        if (slots[t].state == TileState::queued) slots[t].state = TileState::absent;
+      pending.clear();
+      idle.wait(lock, [this] { return in_hand == kNone; });
+    }
+    collect(stats);
+  }
+
+  // Reads on this thread every tile of `wants` (near ones only unless `all`) not yet decoded.
+  void read_now(const std::vector<TileWant>& wants, bool all, TileStats& stats) {
+    bool paused = false;
+    for (const TileWant& w : wants) {
+      if (!all && !w.near) continue;
+      TileSlot& s = slots[w.tile];
+      if (s.state == TileState::resident || s.state == TileState::decoded ||
+          s.state == TileState::failed || s.hold_until > frame)
+        continue;
+      if (!paused) pause_worker(stats), paused = true;
+      for (int attempt = 0; attempt < 2 && s.state != TileState::decoded &&
+                            s.state != TileState::failed && s.state != TileState::resident;
+           ++attempt)
+        accept(w.tile,
+               decode_tile(dir, scene.tiles[w.tile], scene.features.size(), cells.cell_size_m()),
+               stats);
+    }
+  }
+
+  void drop(std::size_t tile, TileStats& stats) {
+    TileSlot& s = slots[tile];
+    if (s.state == TileState::resident) {
+      sink.release(s.sink_slot);
+      s.sink_slot = kNone;
+      stats.gpu_bytes -= s.bytes;
+      std::erase(resident_base, tile);
+      s.terrain = HeightField{};
+      s.streets = HeightField{};
+    } else if (s.state == TileState::decoded) {
+      stats.cpu_bytes -= s.bytes;
+      s.decoded.reset();
+    }
+    s.state = TileState::absent;
+    ++stats.evicted;
+  }
+
+  // Frees GPU room for `bytes` by evicting resident tiles this frame does not want (least
+  // recently wanted first), then wanted ones farther than `priority_m` (farthest first).
+  bool make_room(std::size_t bytes, double priority_m, TileStats& stats) {
+    while (stats.gpu_bytes + bytes > options.gpu_budget_bytes) {
+      std::size_t victim = kNone;
+      for (std::size_t t = 0; t < slots.size(); ++t) {
+        const TileSlot& s = slots[t];
+        if (s.state != TileState::resident) continue;
+        const bool unwanted = s.last_wanted != frame;
+        if (!unwanted && s.priority_m <= priority_m) continue;
+        if (victim == kNone) {
+          victim = t;
+          continue;
+        }
+        const TileSlot& v = slots[victim];
+        const bool v_unwanted = v.last_wanted != frame;
+        if (unwanted != v_unwanted
+                ? unwanted
+                : (unwanted ? s.last_wanted < v.last_wanted : s.priority_m > v.priority_m))
+          victim = t;
+      }
+      if (victim == kNone) return false;
+      drop(victim, stats);
+    }
+    return true;
+  }
+
+  void upload(std::size_t tile, TileStats& stats) {
+    TileSlot& s = slots[tile];
+    DecodedTile& d = *s.decoded;
+    const SceneTile& entry = scene.tiles[tile];
+    int loa = -1;
+    for (std::size_t k = 0; k < scene.loas.size(); ++k)
+      if (scene.loas[k].name == entry.layer) loa = int(k);
+    s.sink_slot = sink.upload(d.mesh, loa);
+    slot_count = std::max(slot_count, s.sink_slot + 1);
+    for (const auto& [id, z] : d.feature_base)
+      if (id < feature_base.size() && z < feature_base[id]) {
+        feature_base[id] = z;
+        bases_changed = true;
+      }
+    if (!d.terrain.empty() || !d.streets.empty()) {
+      s.terrain = std::move(d.terrain);
+      s.streets = std::move(d.streets);
+      resident_base.push_back(tile);
+    }
+    s.decoded.reset();
+    s.state = TileState::resident;
+    stats.cpu_bytes -= s.bytes;
+    stats.gpu_bytes += s.bytes;
+    ++stats.uploaded;
+  }
+
+  // Uploads the decoded tiles of `wants` nearest first within the budgets.
+  void upload_wanted(const std::vector<TileWant>& wants, TileStats& stats) {
+    std::size_t frame_bytes = 0;
+    bool short_of_gpu = false;
+    std::size_t near_need = 0;
+    for (const TileWant& w : wants) {
+      TileSlot& s = slots[w.tile];
+      const SceneTile& entry = scene.tiles[w.tile];
+      if (w.near) {
+        near_need += s.bytes != 0 ? s.bytes
+                                  : entry.vertices * sizeof(MeshVertex) +
+                                        entry.triangles * 3 * sizeof(std::uint32_t);
+      }
+      if (s.state != TileState::decoded) continue;
+      const bool free_pass = w.near || options.synchronous;
+      if (short_of_gpu || (!free_pass && stats.uploaded > 0 &&
+                           frame_bytes + s.bytes > options.upload_bytes_per_frame)) {
+        stats.near_missing += w.near && short_of_gpu;
+        continue;
+      }
+      if (!make_room(s.bytes, w.priority_m, stats)) {
+        short_of_gpu = true;
+        stats.near_missing += w.near;
+        continue;
+      }
+      frame_bytes += s.bytes;
+      upload(w.tile, stats);
+    }
+    if (stats.near_missing > 0 && !warned_short) {
+      BERANN_LOG_WARN(
+          "tile streaming: the GPU budget of %.1f MiB is too small for the tiles near the car "
+          "(they need %.1f MiB); drawing the nearest first, %zu left out (raise "
+          "TileStreamingOptions::gpu_budget_bytes, berann-nav --gpu-budget-mb)",
+          options.gpu_budget_bytes / kMiB, near_need / kMiB, stats.near_missing);
+      warned_short = true;
+    }
+  }
+
+  // The CPU cache within its budget: unwanted decoded tiles first (least recently wanted),
+  // then the farthest wanted, which then wait kStarvedFrames before being queued again.
+  void trim_cpu(TileStats& stats) {
+    while (stats.cpu_bytes > options.cpu_budget_bytes) {
+      std::size_t victim = kNone;
+      for (std::size_t t = 0; t < slots.size(); ++t) {
+        const TileSlot& s = slots[t];
+        if (s.state != TileState::decoded) continue;
+        if (victim == kNone) {
+          victim = t;
+          continue;
+        }
+        const TileSlot& v = slots[victim];
+        const bool a = s.last_wanted != frame, b = v.last_wanted != frame;
+        if (a != b ? a : (a ? s.last_wanted < v.last_wanted : s.priority_m > v.priority_m))
+          victim = t;
+      }
+      if (victim == kNone) return;
+      if (slots[victim].last_wanted == frame) slots[victim].hold_until = frame + kStarvedFrames;
+      drop(victim, stats);
+    }
+  }
+
+  // The worker's queue: the wanted tiles not yet read, nearest first.
+  void queue_wanted(TileStats& stats) {
+    std::lock_guard lock(mu);
+    for (std::size_t t : pending)
+      if (slots[t].state == TileState::queued) slots[t].state = TileState::absent;
+    pending.clear();
+    for (const TileWant& w : choice.wants) {
+      TileSlot& s = slots[w.tile];
+      if (s.state != TileState::absent || s.hold_until > frame) continue;
+      s.state = TileState::queued;
+      pending.push_back(w.tile);
+    }
+    stats.queued = pending.size() + (in_hand != kNone);
+    if (!pending.empty()) wake.notify_one();
+  }
+
+  // Every slot the sink has handed out is in the mask (the renderer draws slots past its end).
+  void update_enabled(std::vector<std::uint8_t>& enabled) {
+    enabled.assign(slot_count, 0);
+    auto enable = [&](std::size_t tile) { enabled[slots[tile].sink_slot] = 1; };
+    for (const TileWant& w : choice.wants) {
+      if (slots[w.tile].state == TileState::resident) {
+        enable(w.tile);
+        continue;
+      }
+      if (scene.tiles[w.tile].layer == kBaseLayer) continue;
+      // A placeholder: another LoA of the cell that is resident.
+      for (const int t : cells.cells()[cells.cell_of(w.tile)].loa_tiles)
+        if (t >= 0 && slots[std::size_t(t)].state == TileState::resident) {
+          enable(std::size_t(t));
+          break;
+        }
+    }
+  }
+
+  std::optional<double> height(const glm::dvec2& p, bool streets) const {
+    std::optional<double> best;
+    for (const std::size_t t : resident_base) {
+      const HeightField& f = streets ? slots[t].streets : slots[t].terrain;
+      if (!f.covers(p.x, p.y)) continue;
+      const double h = *f.height_at(p.x, p.y);
+      if (!streets) return h;
+      best = std::max(best.value_or(h), h);
+    }
+    return best;
+  }
+};
+
+TileStreamer::TileStreamer(std::string pack_dir, const Scene& scene, TileStreamingOptions options,
+                           TileSink& sink, std::size_t near_loa)
+    : impl_(
+          std::make_unique<Impl>(std::move(pack_dir), scene, std::move(options), sink, near_loa)) {
+  stats_.tiles = scene.tiles.size();
+}
+
+TileStreamer::~TileStreamer() = default;
+
+void TileStreamer::update(const TileView& view) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  ++m.frame;
+  stats_.uploaded = 0;
+  stats_.near_missing = 0;
+  choose_tiles(m.cells, view, m.options.choice, m.loa_choice, m.choice);
+  for (const TileWant& w : m.choice.wants) {
+    m.slots[w.tile].last_wanted = m.frame;
+    m.slots[w.tile].priority_m = w.priority_m;
+  }
+  m.collect(stats_);
+  m.read_now(m.choice.wants, m.options.synchronous, stats_);
+  m.upload_wanted(m.choice.wants, stats_);
+  m.trim_cpu(stats_);
+  m.queue_wanted(stats_);
+  m.update_enabled(enabled_);
+  stats_.wanted = m.choice.wants.size();
+  stats_.resident = 0;
+  for (const TileSlot& s : m.slots) stats_.resident += s.state == TileState::resident;
+  stats_.update_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void TileStreamer::load_ground(const glm::dvec2& p) {
+  Impl& m = *impl_;
+  std::vector<TileWant> wants;
+  for (const TileCell& cell : m.cells.cells()) {
+    if (cell.base < 0 || cell.bounds_enu.empty()) continue;
+    const double d = ground_distance_m(p, cell.bounds_enu);
+    if (d > m.options.choice.near_radius_m) continue;
+    TileSlot& s = m.slots[std::size_t(cell.base)];
+    if (s.state == TileState::resident || s.state == TileState::failed) continue;
+    s.last_wanted = m.frame;
+    s.priority_m = d;
+    wants.push_back({std::size_t(cell.base), d, true});
+  }
+  if (wants.empty()) return;
+  std::sort(wants.begin(), wants.end(),
+            [](const TileWant& a, const TileWant& b) { return a.priority_m < b.priority_m; });
+  m.read_now(wants, true, stats_);
+  m.upload_wanted(wants, stats_);
+}
+
+std::optional<double> TileStreamer::terrain_at(const glm::dvec2& p) const {
+  return impl_->height(p, false);
+}
+std::optional<double> TileStreamer::streets_at(const glm::dvec2& p) const {
+  return impl_->height(p, true);
+}
+
+bool TileStreamer::take_feature_bases(std::vector<float>& out) {
+  if (!impl_->bases_changed && !out.empty()) return false;
+  out = impl_->feature_base;
+  impl_->bases_changed = false;
+  return true;
+}
+
+void TileStreamer::wait_idle() {
+  Impl& m = *impl_;
+  std::unique_lock lock(m.mu);
+  m.idle.wait(lock, [&m] { return m.pending.empty() && m.in_hand == kNone; });
+}
+
+}  // namespace berann
