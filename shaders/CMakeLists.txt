@@ -4,7 +4,10 @@ set(BERANN_SHADER_SOURCES
   attributes.glsl
   bend.glsl
   geometry.vert
+  zones.glsl
+  geometry_main.glsl
   geometry.frag
+  geometry_zoned.frag
   composite.vert
   composite.frag
   depth_read.frag

@@ -1,6 +1,8 @@
 #version 300 es
 // One pass over the G-buffer: the sky where nothing was drawn, and image-space edge
-// enhancement at feature-id discontinuities (outlines of buildings and streets).
+// enhancement (Nienhaus & Döllner): outlines at feature-id discontinuities, creases where
+// the facet of one feature's normal changes (roof to wall), and shore lines where water
+// meets land (the class in the colour's alpha, geometry_main.glsl).
 precision highp float;
 precision highp usampler2D;
 
@@ -10,6 +12,9 @@ uniform usampler2D u_feature_id;
 uniform mediump vec3 u_sky_top;
 uniform mediump vec3 u_sky_horizon;
 uniform mediump float u_edge_strength;
+uniform mediump float u_crease_strength;  // 0: no creases
+uniform mediump vec3 u_shore_color;
+uniform int u_shore_px;                   // 0: no shore lines
 
 layout(location = 0) out mediump vec4 o_color;
 
@@ -24,6 +29,27 @@ void main() {
   uint right = texelFetch(u_feature_id, min(p + ivec2(1, 0), size), 0).r;
   uint up = texelFetch(u_feature_id, min(p + ivec2(0, 1), size), 0).r;
   float edge = (right != id || up != id) ? u_edge_strength : 0.0;
-  vec3 c = texelFetch(u_color, p, 0).rgb;
-  o_color = vec4(c * (1.0 - edge), 1.0);
+  vec4 c = texelFetch(u_color, p, 0);
+  int code = int(c.a * 255.0 + 0.5);
+  if (u_crease_strength > 0.0 && edge == 0.0) {
+    int facet_right = int(texelFetch(u_color, min(p + ivec2(1, 0), size), 0).a * 255.0 + 0.5);
+    int facet_up = int(texelFetch(u_color, min(p + ivec2(0, 1), size), 0).a * 255.0 + 0.5);
+    if ((facet_right & 15) != (code & 15) || (facet_up & 15) != (code & 15))
+      edge = u_crease_strength;
+  }
+  if (u_shore_px > 0 && (code >> 4) == 4) {  // water: a shore where land is within u_shore_px
+    bool shore = false;
+    for (int k = 0; k < 4; ++k) {
+      ivec2 q = clamp(p + u_shore_px * ivec2(k == 0 ? 1 : k == 1 ? -1 : 0, k == 2 ? 1 : k == 3 ? -1 : 0),
+                      ivec2(0), size);
+      int other = int(texelFetch(u_color, q, 0).a * 255.0 + 0.5) >> 4;
+      uint other_id = texelFetch(u_feature_id, q, 0).r;
+      shore = shore || (other != 4 && other_id != 0u && other < 9);
+    }
+    if (shore) {
+      o_color = vec4(u_shore_color, 1.0);
+      return;
+    }
+  }
+  o_color = vec4(c.rgb * (1.0 - edge), 1.0);
 }

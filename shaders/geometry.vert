@@ -3,6 +3,7 @@
 // the feature id for picking and the metrics.
 #include "attributes.glsl"
 #include "bend.glsl"
+#include "zones.glsl"
 
 layout(location = BERANN_ATTR_POSITION) in highp vec3 a_position;
 layout(location = BERANN_ATTR_NORMAL) in highp vec3 a_normal;
@@ -12,34 +13,72 @@ layout(location = BERANN_ATTR_FEATURE_CLASS) in highp uint a_feature_class;
 uniform highp mat4 u_view_projection;  // camera-relative
 uniform highp vec3 u_mesh_offset;      // mesh origin minus camera, computed in double
 uniform mediump vec4 u_class_colors[BERANN_CLASS_COLORS];
+// The map style's kind colours (index from the feature style's alpha; 0: the class colour).
+uniform mediump vec4 u_style_colors[BERANN_STYLE_COLORS];
+uniform bool u_zone_cull;  // the zoned program: drop features outside their LoA's zones
 // Per feature id (relevance styles, row-major BERANN_FEATURE_STYLE_WIDTH wide): RGBA8
-// (height scale, fade, -, -) and R32F (the feature's base z, ENU). Ids at or above
+// (height scale, fade, zone override, -) and RGBA32F (the feature's base z, footprint centre
+// x, y and radius, ENU). Ids at or above
 // u_feature_count (the view's overlays, or no styles uploaded) are drawn as they are.
 uniform mediump sampler2D u_feature_style;
 uniform highp sampler2D u_feature_base;
 uniform highp uint u_feature_count;
-uniform highp float u_camera_z;  // ENU z of the camera (positions are camera-relative)
+uniform highp float u_camera_z;   // ENU z of the camera (positions are camera-relative)
+uniform highp vec2 u_camera_xy;  // ENU x, y of the camera
 
 out mediump vec3 v_normal;
 out mediump vec3 v_color;
 out mediump float v_fade;
+out highp float v_ahead;
+out highp vec2 v_ground;         // camera-relative ENU x, y, undeformed (map patterns)
+out mediump vec3 v_up_normal;    // the undeformed normal (slope)
+flat out mediump float v_zone_override;
+flat out highp uint v_class;
 flat out highp uint v_feature_id;
 
 void main() {
   highp vec3 normal = a_normal;
   highp vec3 p = a_position + u_mesh_offset;
   v_fade = 0.0;
+  v_zone_override = 0.0;
+  int style_index = 0;
   if (a_feature_id < u_feature_count) {
     ivec2 texel = ivec2(int(a_feature_id % uint(BERANN_FEATURE_STYLE_WIDTH)),
                         int(a_feature_id / uint(BERANN_FEATURE_STYLE_WIDTH)));
     mediump vec4 style = texelFetch(u_feature_style, texel, 0);
-    highp float base = texelFetch(u_feature_base, texel, 0).r - u_camera_z;
+    highp vec4 footprint = texelFetch(u_feature_base, texel, 0);
+    highp float base = footprint.r - u_camera_z;
     p.z = base + (p.z - base) * style.r;  // lowered towards its base
     v_fade = style.g;
+    v_zone_override = style.b;
+    style_index = int(style.a * 255.0 + 0.5);
+    // The zones drop a feature whose footprint lies wholly outside its LoA's zones, and one
+    // they hide, before it is rasterised: every vertex of it to one point outside the clip
+    // volume, so its triangles vanish in primitive assembly.
+    if (u_zone_cull && v_zone_override < 0.75) {
+      highp float d = dot(footprint.yz - u_camera_xy, bend_axes.xy);
+      highp float r = footprint.w + 1.0;
+      if (v_zone_override > 0.25 || !zone_reaches(u_mesh_loa, d - r, d + r)) {
+        gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
+        v_normal = vec3(0.0, 0.0, 1.0);
+        v_color = vec3(0.0);
+        v_ahead = 0.0;
+        v_ground = vec2(0.0);
+        v_up_normal = vec3(0.0, 0.0, 1.0);
+        v_class = 0u;
+        v_feature_id = 0u;
+        return;
+      }
+    }
   }
+  v_ahead = dot(p.xy, bend_axes.xy);
+  v_ground = p.xy;
+  v_up_normal = a_normal;
+  v_class = a_feature_class;
   highp vec3 bent = bend_position(p, normal);
   gl_Position = u_view_projection * vec4(bent, 1.0);
   v_normal = normal;
-  v_color = u_class_colors[min(a_feature_class, uint(BERANN_CLASS_COLORS - 1))].rgb;
+  v_color = style_index > 0 ? u_style_colors[min(style_index, BERANN_STYLE_COLORS - 1)].rgb
+                            : u_class_colors[min(a_feature_class, uint(BERANN_CLASS_COLORS - 1))].rgb;
   v_feature_id = a_feature_id;
 }

@@ -27,6 +27,9 @@ void CompositePass::set_palette(const Palette& palette) {
   glUniform3fv(program_.uniform("u_sky_top"), 1, glm::value_ptr(palette.sky_top));
   glUniform3fv(program_.uniform("u_sky_horizon"), 1, glm::value_ptr(palette.sky_horizon));
   glUniform1f(program_.uniform("u_edge_strength"), palette.edge_strength);
+  glUniform1f(program_.uniform("u_crease_strength"), palette.crease_strength);
+  glUniform3fv(program_.uniform("u_shore_color"), 1, glm::value_ptr(palette.shore));
+  glUniform1i(program_.uniform("u_shore_px"), palette.shore_px);
 }
 
 void CompositePass::draw(const GBuffer& source) const {

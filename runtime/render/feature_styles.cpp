@@ -38,18 +38,36 @@ void FeatureStyleTextures::allocate(std::uint32_t count) {
   glBindTexture(GL_TEXTURE_2D, style_tex_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kWidth, rows_, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                style_scratch_.data());
-  base_scratch_.assign(texels, 0.0f);
+  base_scratch_.assign(texels * 4, 0.0f);
+  for (std::size_t i = 0; i < texels; ++i) base_scratch_[4 * i + 3] = kNoFootprint;
   glBindTexture(GL_TEXTURE_2D, base_tex_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, kWidth, rows_, 0, GL_RED, GL_FLOAT, base_scratch_.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kWidth, rows_, 0, GL_RGBA, GL_FLOAT,
+               base_scratch_.data());
 }
 
 void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
   allocate(static_cast<std::uint32_t>(base_z_m.size()));
   if (base_z_m.empty()) return;
   for (std::size_t i = 0; i < base_z_m.size(); ++i)
-    base_scratch_[i] = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
+    base_scratch_[4 * i] = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
+  upload_bases();
+}
+
+void FeatureStyleTextures::set_footprints(std::span<const glm::vec3> centre_radius) {
+  const std::size_t n = std::min<std::size_t>(centre_radius.size(), count_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 f = centre_radius[i];
+    const bool ok = std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z) && f.z >= 0.0f;
+    base_scratch_[4 * i + 1] = ok ? f.x : 0.0f;
+    base_scratch_[4 * i + 2] = ok ? f.y : 0.0f;
+    base_scratch_[4 * i + 3] = ok ? f.z : kNoFootprint;
+  }
+  if (n > 0) upload_bases();
+}
+
+void FeatureStyleTextures::upload_bases() {
   glBindTexture(GL_TEXTURE_2D, base_tex_);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows_, GL_RED, GL_FLOAT, base_scratch_.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows_, GL_RGBA, GL_FLOAT, base_scratch_.data());
 }
 
 void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
@@ -58,6 +76,11 @@ void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
   for (std::size_t i = 0; i < n; ++i) {
     style_scratch_[4 * i] = unorm8(styles[i].height_scale);
     style_scratch_[4 * i + 1] = unorm8(styles[i].fade);
+    // geometry_main.glsl: 0 the zones decide, 0.5 hidden, 1 always drawn.
+    style_scratch_[4 * i + 2] = styles[i].zone == ZoneOverride::none     ? 0
+                                : styles[i].zone == ZoneOverride::hidden ? 128
+                                                                         : 255;
+    style_scratch_[4 * i + 3] = styles[i].style_index;
   }
   const int rows = static_cast<int>((n + kWidth - 1) / kWidth);
   glBindTexture(GL_TEXTURE_2D, style_tex_);

@@ -1,6 +1,8 @@
 // The per-feature-id textures the geometry shader reads (shaders/geometry.vert): RGBA8 styles
-// (height scale, fade), rewritten when the view restyles, and the R32F base height of each
-// feature, written once per scene. Both are BERANN_FEATURE_STYLE_WIDTH texels wide, one row per
+// (height scale, fade, zone override), rewritten when the view restyles, and RGBA32F (base
+// height, footprint centre x, y, radius — ENU metres) of each feature, written once per scene;
+// the zones drop a feature whose footprint lies wholly outside its LoA's zones before it is
+// rasterised. Both are BERANN_FEATURE_STYLE_WIDTH texels wide, one row per
 // that many ids. Requires a current context.
 #pragma once
 
@@ -9,6 +11,8 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include <berann/render/feature_style.hpp>
 
@@ -26,11 +30,16 @@ class FeatureStyleTextures {
   void set_bases(std::span<const float> base_z_m);
   // Styles of features 0..min(n, count)-1; the rest keep theirs.
   void set_styles(std::span<const FeatureStyle> styles);
+  // Footprint centre (x, y) and radius of features 0..min(n, count)-1 (after set_bases); a
+  // feature without one (radius kNoFootprint, or not finite) is never dropped by the zones.
+  static constexpr float kNoFootprint = 1e9f;
+  void set_footprints(std::span<const glm::vec3> centre_radius);
   std::uint32_t count() const { return count_; }
   void bind(GLenum style_unit, GLenum base_unit) const;
 
  private:
   void allocate(std::uint32_t count);
+  void upload_bases();
   GLuint style_tex_ = 0, base_tex_ = 0;
   std::uint32_t count_ = 0;
   int rows_ = 0;

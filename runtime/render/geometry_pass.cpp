@@ -1,6 +1,8 @@
 #include "render/geometry_pass.hpp"
 
+#include <algorithm>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -11,18 +13,32 @@
 
 namespace berann {
 
-Status GeometryPass::create(const Palette& palette) {
-  auto program = build_program("geometry.vert", "geometry.frag");
+Status GeometryPass::Program::create(const char* fragment_name) {
+  auto program = build_program("geometry.vert", fragment_name);
   if (!program) return program.error();
-  program_ = std::move(program).value();
-  const GLuint g = program_.id();
-  u_view_projection_ = program_.uniform("u_view_projection");
-  u_mesh_offset_ = program_.uniform("u_mesh_offset");
-  u_light_dir_ = program_.uniform("u_light_dir");
-  u_class_colors_ = program_.uniform("u_class_colors");
-  u_feature_count_ = program_.uniform("u_feature_count");
-  u_camera_z_ = program_.uniform("u_camera_z");
-  u_fade_color_ = program_.uniform("u_fade_color");
+  gl = std::move(program).value();
+  const GLuint g = gl.id();
+  const std::pair<GLint*, const char*> locations[] = {{&u_view_projection, "u_view_projection"},
+                                                      {&u_mesh_offset, "u_mesh_offset"},
+                                                      {&u_light_dir, "u_light_dir"},
+                                                      {&u_class_colors, "u_class_colors"},
+                                                      {&u_feature_count, "u_feature_count"},
+                                                      {&u_camera_z, "u_camera_z"},
+                                                      {&u_camera_xy, "u_camera_xy"},
+                                                      {&u_fade_color, "u_fade_color"},
+                                                      {&u_mesh_loa, "u_mesh_loa"},
+                                                      {&u_zone_count, "u_zone_count"},
+                                                      {&u_zone_loa, "u_zone_loa"},
+                                                      {&u_zone_edge, "u_zone_edge"},
+                                                      {&u_zone_blend, "u_zone_blend"},
+                                                      {&u_zone_cull, "u_zone_cull"},
+                                                      {&u_style_colors, "u_style_colors"},
+                                                      {&u_flatten, "u_flatten"},
+                                                      {&u_tree_color, "u_tree_color"},
+                                                      {&u_tree_spacing, "u_tree_spacing"},
+                                                      {&u_hachure_color, "u_hachure_color"},
+                                                      {&u_hachure_spacing, "u_hachure_spacing"}};
+  for (const auto& [location, name] : locations) *location = gl.uniform(name);
   const GLuint block = glGetUniformBlockIndex(g, "BendBlock");
   if (block == GL_INVALID_INDEX) return Error{"geometry program has no BendBlock"};
   GLint block_size = 0;
@@ -32,27 +48,79 @@ Status GeometryPass::create(const Palette& palette) {
                  std::to_string(sizeof(gl_layout::BendUniforms)) + " on the CPU"};
   glUniformBlockBinding(g, block, 0);
   glUseProgram(g);
-  glUniform1i(program_.uniform("u_bend_lut"), 0);
-  glUniform1i(program_.uniform("u_feature_style"), 2);
-  glUniform1i(program_.uniform("u_feature_base"), 3);
+  glUniform1i(gl.uniform("u_bend_lut"), 0);
+  glUniform1i(gl.uniform("u_feature_style"), 2);
+  glUniform1i(gl.uniform("u_feature_base"), 3);
   const glm::vec3 light = glm::normalize(glm::vec3(0.45f, -0.35f, 0.82f));
-  glUniform3fv(u_light_dir_, 1, glm::value_ptr(light));
+  glUniform3fv(u_light_dir, 1, glm::value_ptr(light));
+  return ok_status();
+}
+
+void GeometryPass::Program::use(const glm::mat4& view_projection, std::uint32_t feature_count,
+                                const glm::dvec3& camera_enu) const {
+  glUseProgram(gl.id());
+  glUniformMatrix4fv(u_view_projection, 1, GL_FALSE, glm::value_ptr(view_projection));
+  glUniform1ui(u_feature_count, feature_count);
+  glUniform1f(u_camera_z, static_cast<float>(camera_enu.z));
+  glUniform2f(u_camera_xy, static_cast<float>(camera_enu.x), static_cast<float>(camera_enu.y));
+}
+
+// The class codes geometry_main.glsl and composite.frag test.
+static_assert(static_cast<int>(FeatureClass::water) == 4 &&
+                  static_cast<int>(FeatureClass::green) == 5 &&
+                  static_cast<int>(FeatureClass::terrain) == 6 &&
+                  static_cast<int>(FeatureClass::route) == 9,
+              "shaders/geometry_main.glsl and composite.frag hard-code these class values");
+static_assert(Palette::kStyleColors == 64, "BERANN_STYLE_COLORS");
+
+Status GeometryPass::create(const Palette& palette) {
+  if (Status s = plain_.create("geometry.frag"); !s.ok()) return s;
+  if (Status s = zoned_.create("geometry_zoned.frag"); !s.ok()) return s;
+  glUseProgram(zoned_.gl.id());
+  glUniform1i(zoned_.u_zone_cull, 1);
   set_palette(palette);
   return ok_status();
 }
 
 void GeometryPass::set_palette(const Palette& palette) {
   static_assert(kFeatureClassCount <= gl_layout::kClassColors, "u_class_colors too small");
-  glUseProgram(program_.id());
-  glUniform4fv(u_class_colors_, static_cast<GLsizei>(palette.class_rgba.size()),
-               glm::value_ptr(palette.class_rgba[0]));
-  glUniform3fv(u_fade_color_, 1, glm::value_ptr(palette.fade));
+  for (const Program* p : {&plain_, &zoned_}) {
+    glUseProgram(p->gl.id());
+    glUniform4fv(p->u_class_colors, static_cast<GLsizei>(palette.class_rgba.size()),
+                 glm::value_ptr(palette.class_rgba[0]));
+    glUniform3fv(p->u_fade_color, 1, glm::value_ptr(palette.fade));
+    glUniform4fv(p->u_style_colors, static_cast<GLsizei>(palette.style_rgba.size()),
+                 glm::value_ptr(palette.style_rgba[0]));
+    glUniform1f(p->u_flatten, palette.flatten);
+    glUniform3fv(p->u_tree_color, 1, glm::value_ptr(palette.trees));
+    glUniform1f(p->u_tree_spacing, palette.tree_spacing_m);
+    glUniform3fv(p->u_hachure_color, 1, glm::value_ptr(palette.hachures));
+    glUniform1f(p->u_hachure_spacing, palette.hachure_spacing_m);
+  }
   clear_color_ = palette.sky_horizon;
 }
 
-void GeometryPass::draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) const {
+// The frame's zones into one program (the plain one reads them for the far zones' flattening).
+void GeometryPass::set_zones(const Program& p, const panorama::StylizationZones& zones) const {
+  glUseProgram(p.gl.id());
+  glUniform1i(p.u_zone_count, std::clamp(zones.count, 0, int(panorama::kMaxZones)));
+  GLint loa[panorama::kMaxZones];
+  GLfloat edge[panorama::kMaxZones - 1], blend[panorama::kMaxZones - 1];
+  for (std::size_t k = 0; k < panorama::kMaxZones; ++k) {
+    loa[k] = zones.loa[k];
+    if (k + 1 == panorama::kMaxZones) continue;
+    edge[k] = static_cast<GLfloat>(zones.edge_m[k]);
+    blend[k] = static_cast<GLfloat>(zones.half_blend_m[k]);
+  }
+  glUniform1iv(p.u_zone_loa, GLsizei(panorama::kMaxZones), loa);
+  glUniform1fv(p.u_zone_edge, GLsizei(panorama::kMaxZones - 1), edge);
+  glUniform1fv(p.u_zone_blend, GLsizei(panorama::kMaxZones - 1), blend);
+}
+
+void GeometryPass::draw_mesh(const Program& p, const GpuMesh& g,
+                             const glm::dvec3& camera_enu) const {
   const glm::vec3 offset(g.origin - camera_enu);
-  glUniform3fv(u_mesh_offset_, 1, glm::value_ptr(offset));
+  glUniform3fv(p.u_mesh_offset, 1, glm::value_ptr(offset));
   glBindVertexArray(g.vao);
   glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
 }
@@ -65,7 +133,7 @@ void GeometryPass::draw_overlays(const std::vector<GpuMesh>& overlays, const glm
     units -= 8.0f;  // each overlay on top of the ones before it
     if (g.index_count == 0) continue;
     glPolygonOffset(-2.0f, units);
-    draw_mesh(g, camera_enu);
+    draw_mesh(plain_, g, camera_enu);
     if (stats == nullptr) continue;
     ++stats->meshes_drawn;
     stats->triangles_drawn += std::size_t(g.index_count / 3);
@@ -77,7 +145,8 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
                                      const DrawList& list, const std::vector<GpuMesh>& overlays,
                                      const FeatureStyleTextures& styles,
                                      const glm::dmat4& view_projection,
-                                     const glm::dvec3& camera_enu) const {
+                                     const glm::dvec3& camera_enu, std::span<const int> layers,
+                                     const panorama::StylizationZones& zones) const {
   GeometryPassStats stats;
   const glm::ivec2 size = target.size();
   glBindFramebuffer(GL_FRAMEBUFFER, target.gbuffer_fbo());
@@ -92,17 +161,30 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   glClearBufferfv(GL_COLOR, 0, clear_color);
   glClearBufferuiv(GL_COLOR, 1, clear_id);
   glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
-  glUseProgram(program_.id());
   const glm::mat4 vpf(view_projection);
-  glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vpf));
-  glUniform1ui(u_feature_count_, styles.count());
-  glUniform1f(u_camera_z_, static_cast<float>(camera_enu.z));
   styles.bind(GL_TEXTURE2, GL_TEXTURE3);
+  set_zones(plain_, zones);
+  set_zones(zoned_, zones);
+  plain_.use(vpf, styles.count(), camera_enu);
   for (const DrawItem& item : list.items()) {
+    if (item.zoned) continue;
     const GpuMesh& g = meshes[item.mesh];
-    draw_mesh(g, camera_enu);
+    draw_mesh(plain_, g, camera_enu);
     ++stats.meshes_drawn;
     stats.triangles_drawn += std::size_t(g.index_count / 3);
+  }
+  if (list.zoned() > 0) {
+    zoned_.use(vpf, styles.count(), camera_enu);
+    for (const DrawItem& item : list.items()) {
+      if (!item.zoned) continue;
+      const GpuMesh& g = meshes[item.mesh];
+      glUniform1i(zoned_.u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
+      draw_mesh(zoned_, g, camera_enu);
+      ++stats.meshes_drawn;
+      ++stats.meshes_zoned;
+      stats.triangles_drawn += std::size_t(g.index_count / 3);
+    }
+    plain_.use(vpf, styles.count(), camera_enu);  // the overlays and draw_xray use it
   }
   if (!overlays.empty()) {
     // On the street surface: pulled towards the camera in depth, not lifted in space.
@@ -121,7 +203,7 @@ void GeometryPass::draw_xray(const GBuffer& target, const std::vector<GpuMesh>& 
                              const glm::dvec3& camera_enu, float alpha) const {
   glBindFramebuffer(GL_FRAMEBUFFER, target.output_fbo());
   glViewport(0, 0, target.size().x, target.size().y);
-  glUseProgram(program_.id());  // the view projection and styles of this frame's draw()
+  glUseProgram(plain_.gl.id());  // the view projection and styles of this frame's draw()
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);
   glDepthMask(GL_FALSE);

@@ -1,15 +1,19 @@
 // The geometry pass: every mesh of the draw list, bent in the vertex shader, lit, into the
 // G-buffer (colour, feature id, depth), near to far; then the overlay meshes (the route
 // ribbon, markers) on top of the street surface with a depth offset instead of a lift, so
-// they neither z-fight nor float; each overlay lies on top of the ones before it. Owns the program;
+// they neither z-fight nor float; each overlay lies on top of the ones before it. LoA meshes
+// the draw list marks `zoned` are drawn with the zones' screen door (geometry_zoned.frag),
+// after the whole ones, so the plain program keeps early depth rejection. Owns the programs;
 // requires a current context.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
 
 #include <berann/core/result.hpp>
+#include <berann/panorama/preset.hpp>
 #include <berann/render/draw_list.hpp>
 #include <berann/render/palette.hpp>
 #include "render/gl_program.hpp"
@@ -22,6 +26,7 @@ class FeatureStyleTextures;
 
 struct GeometryPassStats {
   std::size_t meshes_drawn = 0;
+  std::size_t meshes_zoned = 0;  // of which with the zones' screen door
   std::size_t triangles_drawn = 0;
 };
 
@@ -30,10 +35,12 @@ class GeometryPass {
   Status create(const Palette& palette);
   void set_palette(const Palette& palette);
   // Clears the G-buffer to the sky (id 0, depth 1) and draws. The bend resources must be bound.
+  // `layers[i]`: mesh i's LoA index (for zoned items); `zones` those of the frame.
   GeometryPassStats draw(const GBuffer& target, const std::vector<GpuMesh>& meshes,
                          const DrawList& list, const std::vector<GpuMesh>& overlays,
                          const FeatureStyleTextures& styles, const glm::dmat4& view_projection,
-                         const glm::dvec3& camera_enu) const;
+                         const glm::dvec3& camera_enu, std::span<const int> layers = {},
+                         const panorama::StylizationZones& zones = {}) const;
   // After the composite: the overlays once more into the output colour, only where the scene
   // hides them (depth test GREATER against the G-buffer's depth, no depth writes), blended at
   // `alpha` — the route and the vehicle show through the buildings that stand in front.
@@ -42,13 +49,27 @@ class GeometryPass {
                  const glm::dvec3& camera_enu, float alpha) const;
 
  private:
-  void draw_mesh(const GpuMesh& g, const glm::dvec3& camera_enu) const;
+  // One linked program and its uniforms: the plain one and the zoned one share the vertex
+  // shader and every uniform but the zones'.
+  struct Program {
+    GlProgram gl;
+    GLint u_view_projection = -1, u_mesh_offset = -1, u_light_dir = -1, u_class_colors = -1;
+    GLint u_feature_count = -1, u_camera_z = -1, u_camera_xy = -1, u_fade_color = -1;
+    GLint u_mesh_loa = -1, u_zone_count = -1, u_zone_loa = -1, u_zone_edge = -1, u_zone_blend = -1,
+          u_zone_cull = -1;
+    GLint u_style_colors = -1, u_flatten = -1, u_tree_color = -1, u_tree_spacing = -1,
+          u_hachure_color = -1, u_hachure_spacing = -1;
+    Status create(const char* fragment_name);
+    // The frame's uniforms: view projection, styles count, camera height.
+    void use(const glm::mat4& view_projection, std::uint32_t feature_count,
+             const glm::dvec3& camera_enu) const;
+  };
+  void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
+  void draw_mesh(const Program& p, const GpuMesh& g, const glm::dvec3& camera_enu) const;
   // The overlays in order with a growing depth offset (each on top of the one before).
   void draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
                      GeometryPassStats* stats) const;
-  GlProgram program_;
-  GLint u_view_projection_ = -1, u_mesh_offset_ = -1, u_light_dir_ = -1, u_class_colors_ = -1;
-  GLint u_feature_count_ = -1, u_camera_z_ = -1, u_fade_color_ = -1;
+  Program plain_, zoned_;
   glm::vec3 clear_color_{0.0f};
 };
 

@@ -137,6 +137,10 @@ void Renderer::set_feature_bases(std::span<const float> base_z_m) {
   impl_->feature_styles.set_bases(base_z_m);
 }
 
+void Renderer::set_feature_footprints(std::span<const glm::vec3> centre_radius) {
+  impl_->feature_styles.set_footprints(centre_radius);
+}
+
 void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {
   impl_->feature_styles.set_styles(styles);
 }
@@ -188,12 +192,19 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   m.bend.bind();
 
   const auto t_list = Clock::now();
-  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled);
+  DrawZones zones;
+  zones.zones = &frame.zones;
+  zones.layers = m.mesh_layers;
+  zones.forward = bend.frame().forward;
+  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled, zones);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
-  const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,
-                                              m.feature_styles, camera.view_projection(), cam);
+  const GeometryPassStats g =
+      m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays, m.feature_styles,
+                      camera.view_projection(), cam, m.mesh_layers, frame.zones);
   stats.meshes_drawn = g.meshes_drawn;
+  stats.meshes_zoned = g.meshes_zoned;
+  stats.meshes_out_of_zone = m.draw_list.out_of_zone();
   stats.triangles_drawn = g.triangles_drawn;
   if (m.options.composite) {
     m.composite.draw(m.gbuffer);

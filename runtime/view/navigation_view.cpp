@@ -8,8 +8,10 @@
 
 #include <berann/core/log.hpp>
 #include <berann/core/stats.hpp>
+#include <berann/render/draw_list.hpp>
 #include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
+#include <berann/view/zone_cells.hpp>
 #include "view/view_metrics.hpp"
 
 namespace berann {
@@ -41,6 +43,12 @@ bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
   return true;
 }
 
+int loa_index(const std::vector<SceneLoa>& loas, const std::string& name) {
+  for (std::size_t i = 0; i < loas.size(); ++i)
+    if (loas[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace
 
 struct NavigationView::Impl {
@@ -68,27 +76,64 @@ struct NavigationView::Impl {
   std::optional<RelevanceModel> relevance;
   std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
   DayNight day_night;
-  const Palette day_palette = Palette::day(), night_palette = Palette::night();
-  double palette_night = 0.0;  // the blend the renderer's palette was last set to
-  glm::dvec3 start_enu{0.0};   // suggested_start_enu() of the loaded scene
+  const Palette day_palette, night_palette;  // with the map style, if any
+  double palette_night = 0.0;                // the blend the renderer's palette was last set to
+  glm::dvec3 start_enu{0.0};                 // suggested_start_enu() of the loaded scene
+  panorama::PanoramaConfig config;           // the preset interpolated for this frame
+
+  // Stylization zones: each LoA tile is uploaded the first time a zone of its LoA reaches it,
+  // and enabled per frame where one does (or where relevance opens its cells).
+  static constexpr std::size_t kNoSlot = SIZE_MAX;
+  bool zones_on = false;
+  std::vector<int> tile_loa;              // per scene tile: its pack LoA index, -1 base / not drawn
+  std::vector<std::size_t> tile_slot;     // per scene tile: its renderer mesh, or kNoSlot
+  std::vector<int> zone_loa;              // per zone of the presets: the pack's LoA index
+  std::vector<std::uint8_t> tile_forced;  // per scene tile, from ZoneCells::apply
+  std::vector<std::uint8_t> enabled;      // per renderer mesh (FrameParams::enabled)
+  ZoneCells zone_cells;
+  std::size_t tiles_uploaded = 0;
+
+  std::size_t upload_tile(std::size_t t, int layer) {
+    const std::size_t slot = renderer->upload(scene.tiles[t].mesh, layer);
+    tile_slot[t] = slot;
+    if (enabled.size() <= slot) enabled.resize(slot + 1, 1);
+    ++tiles_uploaded;
+    return slot;
+  }
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
   void prepare_scene(const std::vector<const Mesh*>& meshes) {
     const std::size_t n = scene.features.size();
     std::vector<float> base(n, INFINITY);
+    std::vector<glm::vec3> footprint(n, glm::vec3(0.0f, 0.0f, -1.0f));  // centre, radius
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::dvec3 c = scene.features[i].centroid_enu;
+      if (std::isfinite(c.x) && std::isfinite(c.y)) footprint[i] = glm::vec3(c.x, c.y, 0.0f);
+    }
     for (const Mesh* mesh : meshes)
-      for (const MeshVertex& v : mesh->vertices)
-        if (v.feature_id < n)
-          base[v.feature_id] =
-              std::min(base[v.feature_id], float(mesh->origin_enu.z + double(v.position.z)));
+      for (const MeshVertex& v : mesh->vertices) {
+        if (v.feature_id >= n) continue;
+        const glm::dvec3 p = mesh->origin_enu + glm::dvec3(v.position);
+        float& b = base[v.feature_id];
+        b = std::min(b, float(p.z));
+        glm::vec3& f = footprint[v.feature_id];
+        if (f.z >= 0.0f) f.z = std::max(f.z, float(glm::length(glm::dvec2(p) - glm::dvec2(f))));
+      }
     for (float& b : base)
       if (!std::isfinite(b)) b = float(ground_z_m);
     relevance.reset();
     styles.assign(n, FeatureStyle{});
-    if (options.relevance && n > 0) {
-      relevance.emplace(scene, *options.relevance);
+    if (options.relevance && n > 0) relevance.emplace(scene, *options.relevance);
+    if (options.map_style)
+      for (std::size_t i = 0; i < n; ++i)
+        styles[i].style_index = options.map_style->index_of(scene.features[i]);
+    if (styled() && n > 0) {
       renderer->set_feature_bases(base);
+      for (glm::vec3& f : footprint)
+        if (f.z < 0.0f) f.z = 1e9f;  // no centroid: never dropped by the zones
+      renderer->set_feature_footprints(footprint);
+      renderer->set_feature_styles(styles);
     } else {
       renderer->set_feature_bases({});
     }
@@ -140,12 +185,45 @@ struct NavigationView::Impl {
     const auto t_bend = Clock::now();
     const panorama::BendFrame bend_frame =
         panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, ground_z_m);
+    config = panorama::interpolate(options.presets, stats.view_angle);
     if (options.mode == BendMode::off)
       deformation.reset_identity(bend_frame);
     else
-      deformation.reset(panorama::interpolate(options.presets, stats.view_angle), bend_frame);
+      deformation.reset(config, bend_frame);
     stats.bend_ms = ms_since(t_bend);
   }
+
+  // Which LoA tiles this frame draws: those a zone of their LoA reaches (uploaded on first
+  // need), and those relevance opens (ZoneCells); then the styles with their overrides.
+  void update_zones(const Camera& camera, ViewFrameStats& stats) {
+    if (zones_on) {
+      panorama::StylizationZones& z = config.zones;
+      for (int k = 0; k < z.count; ++k) z.loa[std::size_t(k)] = zone_loa[std::size_t(k)];
+      if (relevance)
+        zone_cells.apply(relevance->appearance(), float(options.presets.zone_override_relevance),
+                         styles, tile_forced);
+      const glm::dvec2 cam(camera.position_enu);
+      const glm::dvec2 forward = deformation.frame().forward;
+      for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
+        const int layer = tile_loa[t];
+        if (layer < 0) continue;
+        const auto [d0, d1] = ahead_range(scene.tiles[t].bounds_enu, cam, forward);
+        const bool forced = tile_forced[t] != 0;
+        const bool wanted = forced || z.reaches(layer, d0, d1);
+        std::size_t slot = tile_slot[t];
+        if (slot == kNoSlot) {
+          if (!wanted) continue;
+          slot = upload_tile(t, layer);
+        }
+        enabled[slot] = wanted ? (forced ? 2 : 1) : 0;
+      }
+      stats.zones = z.count;
+    }
+    stats.tiles_uploaded = tiles_uploaded;
+    if (relevance) renderer->set_feature_styles(styles);
+  }
+
+  bool styled() const { return relevance || zones_on || options.map_style; }
 
   RouteOverlayInput overlay_input() const {
     RouteOverlayInput in;
@@ -167,8 +245,8 @@ struct NavigationView::Impl {
     const std::vector<FeatureAppearance>& app =
         relevance->evaluate(camera, deformation, progress_s_m);
     for (std::size_t i = 0; i < app.size() && i < styles.size(); ++i)
-      styles[i] = FeatureStyle{app[i].height_scale, app[i].fade};
-    renderer->set_feature_styles(styles);
+      styles[i] =
+          FeatureStyle{app[i].height_scale, app[i].fade, ZoneOverride::none, styles[i].style_index};
     stats.occluders = relevance->last_frame().occluders;
     stats.relevance_ms = ms_since(tr);
   }
@@ -205,6 +283,10 @@ struct NavigationView::Impl {
     params.mode = options.mode;
     params.ground_z_m = ground_z_m;
     params.deformation = &deformation;
+    if (zones_on) {
+      params.zones = config.zones;
+      params.enabled = enabled;
+    }
     auto rendered = renderer->draw(params);
     if (!rendered) return rendered.error();
     stats.render = *rendered;
@@ -220,7 +302,15 @@ struct NavigationView::Impl {
   }
 
   Impl(GpuDevice& d, const ViewOptions& o)
-      : device(d), options(o), follow(o.camera), policy(o.policy), day_night(o.day_night) {}
+      : device(d),
+        options(o),
+        follow(o.camera),
+        policy(o.policy),
+        day_night(o.day_night),
+        day_palette(o.map_style ? with_map_style(Palette::day(), *o.map_style, false)
+                                : Palette::day()),
+        night_palette(o.map_style ? with_map_style(Palette::night(), *o.map_style, true)
+                                  : Palette::night()) {}
 };
 
 NavigationView::NavigationView(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -240,6 +330,7 @@ Result<std::unique_ptr<NavigationView>> NavigationView::create(GpuDevice& device
   if (!renderer) return renderer.error();
   auto impl = std::make_unique<Impl>(device, options);
   impl->renderer = std::move(renderer).value();
+  impl->renderer->set_palette(impl->day_palette);
   impl->route_slot = impl->renderer->add_overlay();
   impl->vehicle_slot = impl->renderer->add_overlay();
   return std::unique_ptr<NavigationView>(new NavigationView(std::move(impl)));
@@ -251,9 +342,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   LoadReport& r = report != nullptr ? *report : local;
   auto pack = ::berann::load_scene_pack(dir, r);
   if (!pack) return pack.error();
-  bool known_loa = pack->loas.empty();
-  for (const SceneLoa& l : pack->loas) known_loa = known_loa || l.name == loa;
-  if (!known_loa) {
+  if (!loa.empty() && !pack->loas.empty() && loa_index(pack->loas, loa) < 0) {
     std::string names;
     for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
     return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
@@ -262,21 +351,53 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   Impl& m = *impl_;
   m.renderer->clear_meshes();
   m.scene = std::move(pack).value();
-  std::vector<const Mesh*> drawn;
-  for (SceneTile& tile : m.scene.tiles) {
-    if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
-    m.renderer->upload(tile.mesh);
-    drawn.push_back(&tile.mesh);
+  // Zones where the presets have them, the pack has LoAs and the host asked for none.
+  const std::vector<std::string>& zone_names = m.options.presets.zone_loas;
+  m.zones_on = loa.empty() && !zone_names.empty() && !m.scene.loas.empty();
+  m.zone_loa.clear();
+  for (const std::string& name : zone_names) {
+    const int i = loa_index(m.scene.loas, name);
+    if (m.zones_on && i < 0)
+      BERANN_LOG_WARN("%s: the presets' zone LoA %s is not in the pack; that zone draws %s",
+                      dir.c_str(), name.c_str(), m.scene.loas[0].name.c_str());
+    m.zone_loa.push_back(std::max(i, 0));
   }
-  m.terrain = HeightField::from_meshes(drawn, FeatureClass::terrain, 20.0);
-  m.streets = HeightField::from_meshes(drawn, FeatureClass::street, 5.0);
+  const std::string single = loa.empty() && !m.scene.loas.empty() ? m.scene.loas[0].name : loa;
+  const std::size_t n = m.scene.tiles.size();
+  m.tile_loa.assign(n, -1);
+  m.tile_slot.assign(n, Impl::kNoSlot);
+  m.tile_forced.assign(n, 0);
+  m.enabled.clear();
+  m.tiles_uploaded = 0;
+  std::vector<const Mesh*> ground, all;
+  for (std::size_t t = 0; t < n; ++t) {
+    SceneTile& tile = m.scene.tiles[t];
+    if (!tile.loaded) continue;
+    all.push_back(&tile.mesh);
+    if (tile.layer == kBaseLayer) {
+      m.upload_tile(t, Renderer::kAlwaysDrawn);
+      ground.push_back(&tile.mesh);
+    } else if (m.zones_on) {
+      m.tile_loa[t] = loa_index(m.scene.loas, tile.layer);  // uploaded when a zone first reaches it
+    } else if (tile.layer == single) {
+      m.upload_tile(t, Renderer::kAlwaysDrawn);
+    }
+  }
+  m.terrain = HeightField::from_meshes(ground, FeatureClass::terrain, 20.0);
+  m.streets = HeightField::from_meshes(ground, FeatureClass::street, 5.0);
   // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
   // model baked at its real height (a Swiss town at 550 m) keeps its ground.
   m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
   m.frame.emplace(m.scene.origin);
   m.route.reset();
   m.metrics.reset(m.scene);
-  m.prepare_scene(drawn);
+  m.prepare_scene(all);
+  if (m.zones_on) {
+    m.zone_cells.build(m.scene, m.tile_loa, static_cast<int>(m.scene.loas.size()));
+    if (m.zone_cells.uncovered() > 0)
+      BERANN_LOG_INFO("%s: %zu buildings lie in no cell of a coarser LoA: drawn in every zone",
+                      dir.c_str(), m.zone_cells.uncovered());
+  }
   m.start_enu = suggested_start_enu();
   return ok_status();
 }
@@ -288,6 +409,10 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   const ProceduralCity city = build_procedural_city(options);
   m.renderer->clear_meshes();
   for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
+  m.zones_on = false;
+  m.tile_loa.clear();
+  m.tile_slot.clear();
+  m.enabled.clear();
   m.scene = Scene{};
   m.scene.bounds_enu = {glm::dvec3(-0.5 * options.extent_m, -0.5 * options.extent_m, 0.0),
                         glm::dvec3(0.5 * options.extent_m, 0.5 * options.extent_m, 200.0)};
@@ -432,6 +557,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   RouteOverlayInput overlay = m.overlay_input();
   stats.route_progress_m = overlay.progress_s_m;
   m.update_relevance(camera, overlay.progress_s_m, stats);
+  m.update_zones(camera, stats);
   m.update_overlay(overlay, camera, stats);
   m.update_palette(t_s, stats);
   stats.view_cpu_ms = ms_since(t0);

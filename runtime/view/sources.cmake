@@ -8,4 +8,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/relevance_occluders.cpp
   view/relevance_style.cpp
   view/day_night.cpp
+  view/zone_cells.cpp
+  view/map_style.cpp
 )

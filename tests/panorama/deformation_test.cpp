@@ -17,10 +17,10 @@ namespace berann::panorama {
 namespace {
 
 PanoramaConfig degressive() {
-  return {{{0, 0}, {0.3, 0}, {0.6, 0.05}, {0.85, 0.2}, {1.0, 0.45}}, 150.0, 900.0};
+  return {{{0, 0}, {0.3, 0}, {0.6, 0.05}, {0.85, 0.2}, {1.0, 0.45}}, 150.0, 900.0, {}};
 }
 PanoramaConfig progressive() {
-  return {{{0, 0}, {0.35, 0}, {0.7, -0.04}, {0.9, -0.12}, {1.0, -0.2}}, 60.0, 500.0};
+  return {{{0, 0}, {0.35, 0}, {0.7, -0.04}, {0.9, -0.12}, {1.0, -0.2}}, 60.0, 500.0, {}};
 }
 
 BendFrame frame_at(const glm::dvec3& cam, double compass_rad = 0.3) {
@@ -277,7 +277,8 @@ TEST(DeformationInverse, ExactNearTheSheet) {
 // the sheet have several preimages; unbend takes the one with the smallest |h|, the point of
 // the sheet's profile nearest to q. Checked against a brute-force distance to the profile.
 TEST(DeformationInverse, PicksTheNearestPreimageInAStrongBend) {
-  const PanoramaConfig hook{{{0, 0}, {0.5, 0}, {1.0, 0.5}, {0.5, 1.0}, {0.0, 1.0}}, 100.0, 400.0};
+  const PanoramaConfig hook{
+      {{0, 0}, {0.5, 0}, {1.0, 0.5}, {0.5, 1.0}, {0.0, 1.0}}, 100.0, 400.0, {}};
   const Deformation def(hook, frame_at({0, 0, 0}, 0.0));
   ASSERT_TRUE(def.enabled());
   const ArcLengthCurve& c = def.curve();
@@ -335,7 +336,7 @@ TEST(DeformationInverse, DegenerateCasesAreDefined) {
       glm::length(def.unbend_plane(def.start_m(), -40.0) - glm::dvec2(def.start_m(), -40.0)), 0.0,
       1e-9);
   // Coincident control points: the straight ground, so the identity again.
-  const Deformation flat({{{0, 0}, {0, 0}, {0, 0}}, 50.0, 300.0}, f);
+  const Deformation flat({{{0, 0}, {0, 0}, {0, 0}}, 50.0, 300.0, {}}, f);
   for (double d : {60.0, 200.0, 900.0})
     EXPECT_NEAR(glm::length(flat.unbend(ahead(f, d, 5.0, 12.0)) - ahead(f, d, 5.0, 12.0)), 0.0,
                 1e-9);

@@ -75,8 +75,8 @@ TEST(PresetSet, ViewAnglesOutsideTheTableClamp) {
 }
 
 struct BadPreset {
-  const char* json;
-  const char* message;  // exactly
+  std::string json;
+  std::string message;  // exactly
 };
 
 TEST(PresetSet, BadFilesNameFileFieldAndReason) {
@@ -130,6 +130,123 @@ TEST(PresetSet, BadFilesNameFileFieldAndReason) {
   auto missing = load_preset_set("/nonexistent/presets.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("/nonexistent/presets.json"), std::string::npos);
+}
+
+// One preset with zones: s = 100, e = 500 (t 0.25 = 200 m ahead).
+std::string zoned(const std::string& zones) {
+  return R"({"presets": [{"view_angle_deg": 10, "start_m": 100, "end_m": 500,
+                          "curve": [[0,0],[1,0]], "zones": )" +
+         zones + "}]}";
+}
+
+TEST(StylizationZones, ShippedPresetsCarryG0NearAndCoarserFar) {
+  for (const char* name : {"degressive.json", "progressive.json", "view_angle_table.json"}) {
+    auto set = load_preset_set(preset_path(name));
+    ASSERT_TRUE(set.ok()) << set.error().message;
+    EXPECT_EQ(set->zone_loas, (std::vector<std::string>{"G0", "G1", "G2"})) << name;
+    for (const double alpha : {0.0, 10.0, 25.0, 45.0, 80.0}) {
+      const StylizationZones z = interpolate(*set, Degrees(alpha)).zones;
+      ASSERT_EQ(z.count, 3);
+      EXPECT_GT(z.edge_m[0] - z.half_blend_m[0], 30.0) << name << " at " << alpha;  // G0 near
+      EXPECT_LT(z.edge_m[0] + z.half_blend_m[0], z.edge_m[1] - z.half_blend_m[1]);
+      EXPECT_EQ(z.coordinate(0.0), 0.0);
+      EXPECT_EQ(z.coordinate(1e6), 2.0);
+    }
+  }
+}
+
+// The zone coordinate ramps linearly across each blend and is flat inside the zones; the tags
+// interpolate with alpha like the curve (in metres through s and e).
+TEST(StylizationZones, CoordinateRampsAcrossBlendsAndTagsInterpolate) {
+  auto set = parse_preset_set(
+      R"({"presets": [
+        {"view_angle_deg": 0, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]],
+         "zones": [{"to": [0.25, 0.05], "loa": "G0"}, {"from": [0.25, 0.05], "loa": "G1"}]},
+        {"view_angle_deg": 40, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]],
+         "zones": [{"to": [0.75, 0.0], "loa": "G0"}, {"from": [0.75, 0.0], "loa": "G1"}]}]})",
+      "z.json");
+  ASSERT_TRUE(set.ok()) << set.error().message;
+  const StylizationZones z0 = interpolate(*set, Degrees(0.0)).zones;
+  EXPECT_DOUBLE_EQ(z0.edge_m[0], 200.0);
+  EXPECT_DOUBLE_EQ(z0.half_blend_m[0], 20.0);
+  EXPECT_EQ(z0.coordinate(179.0), 0.0);
+  EXPECT_DOUBLE_EQ(z0.coordinate(190.0), 0.25);
+  EXPECT_DOUBLE_EQ(z0.coordinate(200.0), 0.5);
+  EXPECT_EQ(z0.coordinate(221.0), 1.0);
+  EXPECT_TRUE(z0.reaches(0, 0.0, 185.0));
+  EXPECT_FALSE(z0.reaches(1, 0.0, 180.0));
+  EXPECT_TRUE(z0.reaches(1, 0.0, 181.0));  // the blend into G1 starts at 180 m
+  EXPECT_TRUE(z0.inside_core(0, 0.0, 180.0));
+  EXPECT_FALSE(z0.inside_core(0, 0.0, 181.0));
+  EXPECT_TRUE(z0.inside_core(1, 220.0, 900.0));
+  const StylizationZones z20 = interpolate(*set, Degrees(20.0)).zones;
+  EXPECT_DOUBLE_EQ(z20.edge_m[0], 300.0);  // t 0.5
+  EXPECT_DOUBLE_EQ(z20.half_blend_m[0], 10.0);
+  const StylizationZones z40 = interpolate(*set, Degrees(40.0)).zones;  // delta 0: a step
+  EXPECT_EQ(z40.coordinate(399.9), 0.0);
+  EXPECT_EQ(z40.coordinate(400.0), 1.0);
+  // Continuous in alpha while the blend has a width: no popping as the view angle changes
+  // (0.01 degrees moves the edge 0.25 m; the blend is >= 5 m wide up to 30 degrees).
+  double worst = 0.0;
+  for (double a = 0.0; a < 30.0; a += 0.01) {
+    const StylizationZones za = interpolate(*set, Degrees(a)).zones;
+    const StylizationZones zb = interpolate(*set, Degrees(a + 0.01)).zones;
+    for (double d = 150.0; d < 450.0; d += 2.5)
+      worst = std::max(worst, std::fabs(zb.coordinate(d) - za.coordinate(d)));
+  }
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(StylizationZones, BadZonesNameFileFieldAndReason) {
+  const BadPreset cases[] = {
+      {zoned(R"([{"to": [0.2, 0.05], "loa": "G0"}, {"from": [0.3, 0.05], "loa": "G1"}])"),
+       "x.json: presets[0].zones[1].from: leaves a gap: starts at t 0.3 but the zone before ends "
+       "at 0.2"},
+      {zoned(R"([{"to": [0.4, 0.05], "loa": "G0"}, {"from": [0.3, 0.05], "loa": "G1"}])"),
+       "x.json: presets[0].zones[1].from: overlaps the zone before: starts at t 0.3, before its "
+       "end 0.4"},
+      {zoned(R"([{"to": [0.2, 0.05], "loa": "G0"}, {"from": [0.2, 0.1], "loa": "G1"}])"),
+       "x.json: presets[0].zones[1].from: blend delta 0.1 differs from the zone before's 0.05 at "
+       "their shared tag"},
+      {zoned(R"([{"to": [0.25, 0.125], "loa": "G0"},
+                 {"from": [0.25, 0.125], "to": [0.5, 0.25], "loa": "G1"},
+                 {"from": [0.5, 0.25], "loa": "G2"}])"),
+       "x.json: presets[0].zones[1]: its blends (delta 0.125 + 0.25) are larger than the zone "
+       "(0.25 in t)"},
+      {zoned(
+           R"([{"to": [0.2, 0.05], "loa": "G0"}, {"from": [0.2, 0.05], "to": [0.1, 0.0], "loa": "G1"},
+                 {"from": [0.1, 0.0], "loa": "G2"}])"),
+       "x.json: presets[0].zones[1].to: must lie beyond \"from\" (t 0.1 <= 0.2)"},
+      {zoned(
+           R"([{"from": [0, 0], "to": [0.2, 0.05], "loa": "G0"}, {"from": [0.2, 0.05], "loa": "G1"}])"),
+       "x.json: presets[0].zones[0].from: the first zone starts at the camera: no \"from\""},
+      {zoned(
+           R"([{"to": [0.2, 0.05], "loa": "G0"}, {"from": [0.2, 0.05], "to": [0.5, 0], "loa": "G1"}])"),
+       "x.json: presets[0].zones[1].to: the last zone runs to the horizon: no \"to\""},
+      {zoned(R"([{"to": [0.2, -0.05], "loa": "G0"}, {"from": [0.2, -0.05], "loa": "G1"}])"),
+       "x.json: presets[0].zones[0].to[1]: blend half width delta must be >= 0, got -0.05"},
+      {zoned(R"([{"to": [-0.5, 0], "loa": "G0"}, {"from": [-0.5, 0], "loa": "G1"}])"),
+       "x.json: presets[0].zones[0].to[0]: t -0.5 puts the tag -100 m ahead, behind the camera"},
+      {zoned(R"([{"to": [0.2, 0.05]}, {"from": [0.2, 0.05], "loa": "G1"}])"),
+       "x.json: presets[0].zones[0].loa: missing"},
+      {zoned(R"([])"), "x.json: presets[0].zones: expected 1 to 6 values, found 0"},
+      {R"({"presets": [{"view_angle_deg": 10, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]],
+                        "zones": [{"loa": "G0"}]},
+                       {"view_angle_deg": 20, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]],
+                        "zones": [{"loa": "G1"}]}]})",
+       "x.json: presets[1].zones: LoAs differ from presets[0]'s (the zones of a set interpolate "
+       "tag "
+       "by tag)"},
+      {R"({"presets": [{"view_angle_deg": 10, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]],
+                        "zones": [{"loa": "G0"}]},
+                       {"view_angle_deg": 20, "start_m": 100, "end_m": 500, "curve": [[0,0],[1,0]]}]})",
+       "x.json: presets[1]: every preset of a set has zones, or none has (presets[0] has them)"},
+  };
+  for (const BadPreset& tc : cases) {
+    auto r = parse_preset_set(tc.json, "x.json");
+    ASSERT_FALSE(r.ok()) << tc.json;
+    EXPECT_EQ(r.error().message, tc.message) << tc.json;
+  }
 }
 
 }  // namespace

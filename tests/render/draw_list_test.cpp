@@ -64,6 +64,40 @@ TEST(DrawList, DisabledMeshesLeftOut) {
   EXPECT_EQ(list.culled(), 0u);
 }
 
+// With zones (G0 to 200 m ahead, blend +-20 m, G1 beyond): a LoA mesh is listed only where a
+// zone of its LoA reaches its box, drawn whole inside one zone's core and with the screen door
+// where its box reaches a blend; a mesh holding overridden features (enabled 2) is listed
+// anywhere, zoned; meshes without a LoA are drawn whole, as without zones.
+TEST(DrawList, ZonesListEachLoaWhereItsZoneReaches) {
+  const Frame f = frame(true);
+  panorama::StylizationZones z;
+  z.count = 2;
+  z.loa = {0, 1};
+  z.edge_m[0] = 200.0;
+  z.half_blend_m[0] = 20.0;
+  const double cam_y = f.camera.position_enu.y;  // looking north: distance ahead = y - cam_y
+  auto ahead = [&](double d) { return box_at(0, cam_y + d); };  // spans d -10 .. d +10
+  const std::vector<Aabb> bounds = {ahead(100), ahead(100), ahead(200), ahead(200),
+                                    ahead(400), ahead(400), ahead(400), ahead(100)};
+  const std::vector<int> layers = {0, 1, 0, 1, 0, 1, 0, DrawZones::kAlwaysDrawn};
+  const std::vector<std::uint8_t> enabled = {1, 1, 1, 1, 1, 1, 2, 1};
+  DrawZones zones;
+  zones.zones = &z;
+  zones.layers = layers;
+  zones.forward = f.bend.frame().forward;
+  DrawList list;
+  list.build(bounds, f.bend, f.camera, false, enabled, zones);
+  std::vector<int> zoned_of(bounds.size(), -1);  // -1 not listed, 0 whole, 1 zoned
+  for (const DrawItem& item : list.items()) zoned_of[item.mesh] = item.zoned;
+  EXPECT_EQ(zoned_of, (std::vector<int>{0, -1, 1, 1, -1, 0, 1, 0}));
+  EXPECT_EQ(list.out_of_zone(), 2u);
+  EXPECT_EQ(list.zoned(), 3u);
+  // No zones: every mesh listed whole.
+  list.build(bounds, f.bend, f.camera, false, enabled, DrawZones{});
+  EXPECT_EQ(list.items().size(), bounds.size());
+  EXPECT_EQ(list.zoned(), 0u);
+}
+
 // Culling is conservative against the bent geometry itself: a culled box has no bent point
 // on screen, on a grid of boxes around the camera, bent and plain; and it does cull (the
 // boxes behind, beside and, bent, lifted above the top of the screen).

@@ -18,6 +18,7 @@ class ShaderGlTest : public GlTest {};
 
 TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
   const std::pair<const char*, const char*> programs[] = {{"geometry.vert", "geometry.frag"},
+                                                          {"geometry.vert", "geometry_zoned.frag"},
                                                           {"composite.vert", "composite.frag"},
                                                           {"composite.vert", "depth_read.frag"}};
   for (const auto& [vs, fs] : programs) {
@@ -28,7 +29,7 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
   int stages = 0;
   for (const auto& s : shaders::kAll)
     stages += s.name.ends_with(".vert") || s.name.ends_with(".frag");
-  EXPECT_EQ(stages, 5);
+  EXPECT_EQ(stages, 6);
   // Every geometry vertex shader bends.
   EXPECT_NE(embedded_shader("geometry.vert").find("bend_position("), std::string::npos);
 }

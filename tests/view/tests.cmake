@@ -1,7 +1,8 @@
 # The navigation view: CPU parts (camera, policy, relevance, route overlay geometry).
 berann_add_test(berann_view_test
   SOURCES view/route_overlay_test.cpp view/follow_camera_test.cpp view/view_policy_test.cpp
-          view/relevance_test.cpp view/day_night_test.cpp
+          view/relevance_test.cpp view/day_night_test.cpp view/zone_cells_test.cpp
+          view/map_style_test.cpp
   LIBS berann_view
   LABELS cpu)
 # The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.

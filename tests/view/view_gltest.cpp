@@ -49,12 +49,13 @@ glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-// The triangles of every feature of the drawn layers, for distance checks.
+// The triangles of every feature of the drawn layers (`loa` empty: every LoA, as the zones
+// draw them), for distance checks.
 class FeatureTriangles {
  public:
   FeatureTriangles(const Scene& scene, const std::string& loa) {
     for (const SceneTile& tile : scene.tiles) {
-      if (!tile.loaded || (tile.layer != kBaseLayer && tile.layer != loa)) continue;
+      if (!tile.loaded || (tile.layer != kBaseLayer && !loa.empty() && tile.layer != loa)) continue;
       const Mesh& m = tile.mesh;
       for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
         const MeshVertex& v0 = m.vertices[m.indices[i]];
@@ -122,7 +123,7 @@ TEST_F(ViewGlTest, PickFindsTheDrawnFeatureAndItsUndeformedSurface) {
   auto view = make_view("view_angle_table.json", {640, 360});
   ASSERT_TRUE(view);
   ASSERT_TRUE(view->load_scene_pack(pack).ok());
-  const FeatureTriangles triangles(view->scene(), "G0");
+  const FeatureTriangles triangles(view->scene(), "");  // the zones draw every LoA
   const LocalFrame local(*view->origin());
   const glm::dvec3 at = local.to_enu({43.7340, 7.4210, 0.0});
   std::size_t samples = 0, id_match = 0, on_surface = 0, reprojected = 0, sky = 0;
@@ -383,6 +384,101 @@ TEST_F(ViewGlTest, BadRoutesAreClearErrors) {
 
 // Day and night: a view switched on at night draws dark from its first frame; switching to
 // day fades over DayNightConfig::fade_s, frame by frame, never in one frame; ids are untouched.
+// Stylization zones on the default synthetic city: each pixel of a building shows the LoA
+// whose zone covers the undeformed surface it is the bend of (G0 near, G1 block cells, G2
+// coarse cells; only within a blend both), the blend mixes both LoAs, and driving on changes
+// the LoA of few pixels per frame (no popping).
+TEST_F(ViewGlTest, ZonesDrawEachLoaWhereItsZoneIs) {
+  auto files = bake::write_synth_city(fresh_temp_dir("view_zones_src"));
+  ASSERT_TRUE(files.ok());
+  const std::string pack = bake_pack(bake::synth_city_bake_inputs(*files), "view_zones");
+  auto view = make_view("view_angle_table.json", {640, 360});
+  ASSERT_TRUE(view);
+  ASSERT_TRUE(view->load_scene_pack(pack).ok());
+  const Scene& scene = view->scene();
+  std::vector<int> layer_of(scene.features.size(), -1);  // -2: in several LoAs (landmarks)
+  for (const SceneTile& tile : scene.tiles) {
+    if (!tile.loaded || tile.layer == kBaseLayer) continue;
+    const int loa = tile.layer == "G0" ? 0 : tile.layer == "G1" ? 1 : 2;
+    for (const MeshVertex& v : tile.mesh.vertices) {
+      int& l = layer_of[v.feature_id];
+      l = (l == -1 || l == loa) ? loa : -2;
+    }
+  }
+  const double alpha = 20.0;
+  view->set_view_angle_override(Degrees(alpha));
+  const glm::dvec3 start = view->suggested_start_enu();
+  auto classes = [&]() {
+    std::vector<int> c;
+    for (std::uint32_t id : view->read_feature_ids())
+      c.push_back(id < layer_of.size() ? layer_of[id] : -1);
+    return c;
+  };
+  view->set_target(start, 0.0, 0.0);
+  auto stats = view->render_frame(0.0);
+  ASSERT_TRUE(stats.ok()) << stats.error().message;
+  EXPECT_EQ(stats->zones, 3);
+  const panorama::StylizationZones z =
+      panorama::interpolate(
+          *panorama::load_preset_set(source_dir() + "/routes/presets/view_angle_table.json"),
+          Degrees(alpha))
+          .zones;
+  const std::vector<int> c0 = classes();
+  std::size_t per_loa[3] = {0, 0, 0}, checked = 0, in_blend[2][2] = {{0, 0}, {0, 0}};
+  const Camera& cam = view->renderer().last_camera();
+  const glm::dvec2 forward = view->deformation().frame().forward;
+  for (std::size_t i = 0; i < c0.size(); i += 7) {
+    if (c0[i] < 0) continue;
+    ++per_loa[c0[i]];
+    const int x = int(i % 640), y = int(i / 640);
+    const auto bent = view->renderer().bent_point_at(x, y);
+    if (!bent) continue;
+    const glm::dvec3 p = view->deformation().unbend(*bent);
+    const double d = glm::dot(glm::dvec2(p - cam.position_enu), forward);
+    const double slack = 2.0;  // depth read-back precision, far away
+    ++checked;
+    // The nearest and farthest distance at which each LoA may show.
+    const double lo[3] = {-INFINITY, z.edge_m[0] - z.half_blend_m[0],
+                          z.edge_m[1] - z.half_blend_m[1]};
+    const double hi[3] = {z.edge_m[0] + z.half_blend_m[0], z.edge_m[1] + z.half_blend_m[1],
+                          INFINITY};
+    EXPECT_GT(d, lo[c0[i]] - slack) << "LoA " << c0[i] << " at " << x << "," << y;
+    EXPECT_LT(d, hi[c0[i]] + slack) << "LoA " << c0[i] << " at " << x << "," << y;
+    for (int k = 0; k < 2; ++k)
+      if (std::fabs(d - z.edge_m[k]) < z.half_blend_m[k] && (c0[i] == k || c0[i] == k + 1))
+        ++in_blend[k][c0[i] - k];
+  }
+  std::printf(
+      "[ zones ] G0 %zu, G1 %zu, G2 %zu sampled px (%zu checked); blend 0: %zu/%zu, "
+      "blend 1: %zu/%zu; %zu tiles uploaded of %zu\n",
+      per_loa[0], per_loa[1], per_loa[2], checked, in_blend[0][0], in_blend[0][1], in_blend[1][0],
+      in_blend[1][1], stats->tiles_uploaded, scene.tiles.size());
+  for (int k = 0; k < 3; ++k) EXPECT_GT(per_loa[k], 50u) << "LoA " << k;
+  EXPECT_GT(in_blend[0][0], 5u);  // both LoAs inside the first blend
+  EXPECT_GT(in_blend[0][1], 5u);
+  EXPECT_LT(stats->tiles_uploaded, scene.tiles.size());  // far tiles never uploaded G0
+
+  // Driving on 1 m a frame: few pixels change LoA (the zones move with the camera).
+  std::vector<int> prev = c0;
+  double worst = 0.0;
+  for (int f = 1; f <= 10; ++f) {
+    view->set_target(start + glm::dvec3(0.0, f * 1.0, 0.0), 0.0, 0.0);
+    ASSERT_TRUE(view->render_frame(f / 30.0).ok());
+    const std::vector<int> c = classes();
+    std::size_t building = 0, changed = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c[i] < 0 || prev[i] < 0) continue;
+      ++building;
+      changed += c[i] != prev[i];
+    }
+    worst = std::max(worst, double(changed) / double(std::max<std::size_t>(building, 1)));
+    prev = c;
+  }
+  std::printf("[ zones ] driving 1 m a frame: at most %.2f %% of building pixels change LoA\n",
+              100.0 * worst);
+  EXPECT_LT(worst, 0.05);
+}
+
 TEST_F(ViewGlTest, NightPaletteFadesInAndOut) {
   auto view = make_view("view_angle_table.json", {320, 180});
   ASSERT_TRUE(view);

@@ -44,11 +44,12 @@ struct NavOptions {
   double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
   std::uint64_t seed = 1;
   std::string scene;  // scene pack folder; empty = the procedural city
-  std::string loa = "G0";
+  std::string loa;    // empty: the presets' stylization zones
   std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
   std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
   std::string policy = "routes/presets/view_policy.json";
   std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
+  std::string map_style = "routes/styles/map.json";    // map colours and patterns; "none": off
   bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
@@ -152,6 +153,11 @@ int run(const NavOptions& o) {
     if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
     vo.relevance = std::move(style).value();
   }
+  if (o.map_style != "none") {
+    auto map = load_map_style(o.map_style);
+    if (!map) return std::fprintf(stderr, "berann-nav: %s\n", map.error().message.c_str()), 2;
+    vo.map_style = std::move(map).value();
+  }
   if (o.daylight != "auto" && o.daylight != "day" && o.daylight != "night")
     return std::fprintf(stderr, "berann-nav: --daylight %s: expected auto, day or night\n",
                         o.daylight.c_str()),
@@ -177,7 +183,7 @@ int run(const NavOptions& o) {
     LoadReport report;
     if (auto st = (*view)->load_scene_pack(o.scene, o.loa, &report); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
-    description = "scene pack " + o.scene + " (" + o.loa + ", " +
+    description = "scene pack " + o.scene + " (" + (o.loa.empty() ? "zones" : o.loa) + ", " +
                   std::to_string((*view)->scene().features.size()) + " features, " +
                   std::to_string(report.tiles_loaded) + " tiles" +
                   (report.tiles_failed ? ", " + std::to_string(report.tiles_failed) + " failed"
@@ -303,6 +309,9 @@ int main(int argc, char** argv) {
                  "view angle sweep FROM:TO over the frames (overrides the policy)");
   app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
   app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
+  app.add_option("--map-style", o.map_style,
+                 "map style (JSON): kind colours, edges, tree signatures, hachures; or none")
+      ->capture_default_str();
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
   app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
@@ -329,8 +338,9 @@ int main(int argc, char** argv) {
                  "scene pack folder (berann-bake); default: the procedural city");
   app.add_option("--drive", o.drive,
                  "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
-  app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")
-      ->capture_default_str();
+  app.add_option("--loa", o.loa,
+                 "one level of abstraction for a pack's buildings everywhere (G0, G1, G2); "
+                 "default: the presets' stylization zones (G0 near, coarser far)");
   app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")
       ->capture_default_str();
   app.add_option("--realtime", o.realtime,

@@ -70,9 +70,11 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       weighted_height[i] += height;
       weight[i] += area;
       ++count[i];
-      ClipperLib::ClipperOffset grow(2.0, 0.25 * clip::kScale);
+      // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it
+      // more vertices than the buildings it stands for.
+      ClipperLib::ClipperOffset grow(2.0);
       for (const auto& part : b.parts) {
-        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtRound,
+        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
                      ClipperLib::etClosedPolygon);
       }
       ClipperLib::Paths grown;
@@ -87,10 +89,15 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     ClipperLib::Clipper limit;
     limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
     limit.AddPaths(reach[i], ClipperLib::ptClip, true);
-    ClipperLib::PolyTree limited;
+    ClipperLib::Paths limited;
     limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
                   ClipperLib::pftNonZero);
-    for (Polygon& p : clip::to_polygons(limited)) {
+    ClipperLib::CleanPolygons(limited, kCellCleanM * clip::kScale);  // near-collinear points
+    ClipperLib::Clipper tidy;
+    tidy.AddPaths(limited, ClipperLib::ptSubject, true);
+    ClipperLib::PolyTree tree_limited;
+    tidy.Execute(ClipperLib::ctUnion, tree_limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    for (Polygon& p : clip::to_polygons(tree_limited)) {
       cells.push_back({std::move(p), weighted_height[i] / weight[i], count[i]});
     }
   }

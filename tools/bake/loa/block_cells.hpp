@@ -23,6 +23,7 @@ struct BlockCell {
 // building are dropped, and each cell is limited to its buildings' surroundings (footprints
 // grown by kCellReachM), so a block that is open to fields or hills does not fill them.
 inline constexpr double kCellReachM = 12.0;
+inline constexpr double kCellCleanM = 0.75;  // outline points closer than this to a line merge
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
                                          const std::vector<Area>& areas, bool major_only);

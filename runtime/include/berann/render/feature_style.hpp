@@ -3,11 +3,20 @@
 // restyling never re-uploads a mesh. No GL here.
 #pragma once
 
+#include <cstdint>
+
 namespace berann {
+
+// How the stylization zones treat a feature: as its zone decides, or overridden by relevance
+// (the route corridor stays at G0: its original buildings always drawn, the block cells that
+// stand for them hidden).
+enum class ZoneOverride : unsigned char { none, hidden, shown };
 
 struct FeatureStyle {
   float height_scale = 1.0f;  // 1: as baked; 0: flat on its base (lowered buildings)
   float fade = 0.0f;          // 0: as lit; 1: the palette's fade colour (faded occluders)
+  ZoneOverride zone = ZoneOverride::none;
+  std::uint8_t style_index = 0;  // the map style's kind colour (Palette::style_rgba); 0: class
 };
 
 }  // namespace berann

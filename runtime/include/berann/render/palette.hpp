@@ -17,7 +17,20 @@
 namespace berann {
 
 struct Palette {
+  static constexpr std::size_t kStyleColors = 64;  // shaders/attributes.glsl BERANN_STYLE_COLORS
   std::array<glm::vec4, kFeatureClassCount> class_rgba{};
+  // The map style (berann/view/map_style.hpp) at this palette's time of day: kind colours by
+  // style index (0 unused: the class colour), crease and shore lines, tree signatures,
+  // hachures, the far zones' flattening. All off (0) by default: the plain class look.
+  std::array<glm::vec4, kStyleColors> style_rgba{};
+  float crease_strength = 0.0f;
+  glm::vec3 shore{0.0f};
+  int shore_px = 0;
+  glm::vec3 trees{0.0f};
+  float tree_spacing_m = 0.0f;
+  glm::vec3 hachures{0.0f};
+  float hachure_spacing_m = 0.0f;
+  float flatten = 0.0f;
   glm::vec3 sky_top{0.55f, 0.70f, 0.90f};
   glm::vec3 sky_horizon{0.88f, 0.92f, 0.96f};  // also the clear colour
   float edge_strength = 0.35f;
@@ -56,6 +69,16 @@ inline Palette mix(const Palette& a, const Palette& b, double t) {
   p.sky_horizon = glm::mix(a.sky_horizon, b.sky_horizon, w);
   p.edge_strength = a.edge_strength + (b.edge_strength - a.edge_strength) * w;
   p.fade = glm::mix(a.fade, b.fade, w);
+  for (std::size_t i = 0; i < p.style_rgba.size(); ++i)
+    p.style_rgba[i] = glm::mix(a.style_rgba[i], b.style_rgba[i], w);
+  p.crease_strength = a.crease_strength + (b.crease_strength - a.crease_strength) * w;
+  p.shore = glm::mix(a.shore, b.shore, w);
+  p.shore_px = a.shore_px;
+  p.trees = glm::mix(a.trees, b.trees, w);
+  p.tree_spacing_m = a.tree_spacing_m;
+  p.hachures = glm::mix(a.hachures, b.hachures, w);
+  p.hachure_spacing_m = a.hachure_spacing_m;
+  p.flatten = a.flatten;
   return p;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include <berann/core/result.hpp>
 #include <berann/panorama/deformation.hpp>
@@ -52,6 +53,11 @@ struct FrameParams {
   // Which uploaded meshes may be drawn this frame, by index (the view's per-tile choice of
   // LoA and what is resident); empty: all. Shorter than mesh_count(): the rest are drawn.
   std::span<const std::uint8_t> enabled;
+  // The stylization zones (PanoramaConfig::zones, LoA indices as the meshes' layers): each
+  // LoA mesh is drawn only where a zone of its LoA covers it, blended by a screen door across
+  // zone borders; count 0: every enabled mesh drawn whole. enabled[i] == 2: mesh i holds
+  // features whose FeatureStyle::zone overrides the zones (drawn wherever it is, zoned).
+  panorama::StylizationZones zones;
 };
 
 struct FrameStats {
@@ -60,6 +66,8 @@ struct FrameStats {
   double gpu_ms = 0.0;        // submit to finish (glFinish), with RendererOptions::measure_gpu_time
   std::size_t meshes_drawn = 0;
   std::size_t meshes_culled = 0;
+  std::size_t meshes_zoned = 0;        // drawn with the zones' screen door
+  std::size_t meshes_out_of_zone = 0;  // LoA meshes no zone of their LoA reaches
   std::size_t triangles_drawn = 0;
 };
 
@@ -85,6 +93,9 @@ class Renderer {
   // Per-feature styles (relevance): the base z of features 0..n-1 once per scene (n = 0: no
   // styling), then their styles whenever they change; uploaded per id, meshes untouched.
   void set_feature_bases(std::span<const float> base_z_m);
+  // After the bases: each feature's footprint centre (ENU x, y) and radius (m), so the zones
+  // drop features wholly outside their LoA's zones before rasterising them.
+  void set_feature_footprints(std::span<const glm::vec3> centre_radius);
   void set_feature_styles(std::span<const FeatureStyle> styles);
   // The colours of the next frames (Palette::day() until set): a few uniforms, cheap enough
   // to set every frame of a day/night fade.

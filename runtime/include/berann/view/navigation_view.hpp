@@ -41,6 +41,7 @@
 #include <berann/scene/scene_pack.hpp>
 #include <berann/view/day_night.hpp>
 #include <berann/view/follow_camera.hpp>
+#include <berann/view/map_style.hpp>
 #include <berann/view/relevance.hpp>
 #include <berann/view/route_overlay.hpp>
 #include <berann/view/view_policy.hpp>
@@ -61,6 +62,9 @@ struct ViewOptions {
   // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
   DayNightConfig day_night;  // the palette fade and the sun's thresholds
+  // The map style (routes/styles/map.json): kind colours, edges, patterns, the far zones'
+  // flattening. Absent: the feature-class colours and outlines only.
+  std::optional<MapStyle> map_style;
 };
 
 // What the panorama gains, per frame, read from the final G-buffer.
@@ -84,8 +88,10 @@ struct ViewFrameStats {
   std::string pose_status;  // "no_fix", "tracking", ... "+matched"
   double speed_mps = 0.0;
   double route_progress_m = 0.0;
-  ViewMetrics metrics;  // zero unless ViewOptions::metrics
-  double night = 0.0;   // the palette's blend, 0 day .. 1 night
+  ViewMetrics metrics;             // zero unless ViewOptions::metrics
+  int zones = 0;                   // stylization zones this frame (0: one LoA everywhere)
+  std::size_t tiles_uploaded = 0;  // scene tiles on the GPU (LoA tiles arrive with their zone)
+  double night = 0.0;              // the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
 };
 
@@ -107,9 +113,12 @@ class NavigationView {
   NavigationView(const NavigationView&) = delete;
   NavigationView& operator=(const NavigationView&) = delete;
 
-  // Loads a scene pack (its base layer and the named LoA) and uploads it. Tiles that fail are
-  // reported in `report` and skipped; the rest still draws. Replaces any scene.
-  Status load_scene_pack(const std::string& dir, const std::string& loa = "G0",
+  // Loads a scene pack and uploads its base layer. `loa` empty: the presets' stylization
+  // zones choose the LoA by distance (each LoA tile uploaded when its zone first reaches it);
+  // presets without zones, the pack's first LoA everywhere. A LoA name: that LoA everywhere.
+  // Tiles that fail are reported in `report` and skipped; the rest still draws. Replaces any
+  // scene.
+  Status load_scene_pack(const std::string& dir, const std::string& loa = "",
                          LoadReport* report = nullptr);
   // The procedural test city (seeded); it has no geographic origin.
   void load_procedural_city(std::uint64_t seed);
