@@ -90,22 +90,23 @@ double PresetSet::max_curvature_per_m() const {
 
 PanoramaConfig interpolate(const PresetSet& set, Degrees alpha) {
   PanoramaConfig config;
-  if (set.presets.empty()) return config;  // no bend
+  interpolate(set, alpha, config);
+  return config;
+}
+
+void interpolate(const PresetSet& set, Degrees alpha, PanoramaConfig& config) {
+  config.control_points.clear();
+  config.start_m = config.end_m = 0.0;
+  if (set.presets.empty()) return;  // no bend
   const auto& ps = set.presets;
   const double a = std::isfinite(alpha.value) ? alpha.value : ps.front().view_angle.value;
   auto from = [&config](const Preset& p) {
-    config.control_points = p.control_points;
+    config.control_points.assign(p.control_points.begin(), p.control_points.end());
     config.start_m = p.start_m;
     config.end_m = p.end_m;
   };
-  if (a <= ps.front().view_angle.value) {
-    from(ps.front());
-    return config;
-  }
-  if (a >= ps.back().view_angle.value) {
-    from(ps.back());
-    return config;
-  }
+  if (a <= ps.front().view_angle.value) return from(ps.front());
+  if (a >= ps.back().view_angle.value) return from(ps.back());
   std::size_t i = 0;
   while (i + 1 < ps.size() && ps[i + 1].view_angle.value <= a) ++i;
   const Preset& p0 = ps[i];
@@ -116,7 +117,6 @@ PanoramaConfig interpolate(const PresetSet& set, Degrees alpha) {
     config.control_points[k] = glm::mix(p0.control_points[k], p1.control_points[k], w);
   config.start_m = p0.start_m + w * (p1.start_m - p0.start_m);
   config.end_m = p0.end_m + w * (p1.end_m - p0.end_m);
-  return config;
 }
 
 }  // namespace berann::panorama

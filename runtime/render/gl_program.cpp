@@ -1,5 +1,6 @@
 #include "render/gl_program.hpp"
 
+#include <utility>
 #include <vector>
 
 #include "berann_shaders.hpp"
@@ -45,8 +46,26 @@ std::string gl_error_name(GLenum code) {
 }
 
 namespace {
+thread_local const ShaderSourceOverride* t_override = nullptr;
+}  // namespace
+
+ShaderSourceOverride::ShaderSourceOverride(std::string n, std::string t)
+    : name(std::move(n)), text(std::move(t)), previous(t_override) {
+  t_override = this;
+}
+ShaderSourceOverride::~ShaderSourceOverride() {
+  t_override = previous;
+}
+
+namespace {
+std::string_view shader_source(std::string_view name) {
+  for (const ShaderSourceOverride* o = t_override; o != nullptr; o = o->previous)
+    if (o->name == name) return o->text;
+  return embedded_shader(name);
+}
+
 Result<GLuint> compile(GLenum stage, std::string_view name) {
-  const std::string_view text = embedded_shader(name);
+  const std::string_view text = shader_source(name);
   if (text.empty()) return Error{"shader " + std::string(name) + " is not embedded"};
   GLuint shader = glCreateShader(stage);
   const char* src = text.data();

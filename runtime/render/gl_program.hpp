@@ -32,6 +32,17 @@ class GlProgram {
 Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name);
 // Source of an embedded shader by file name, or an empty view.
 std::string_view embedded_shader(std::string_view name);
+// Test seam: while one is alive, compiling the named shader on this thread uses `text`
+// instead of the embedded source (a shader that fails to compile, on a working driver).
+class ShaderSourceOverride {
+ public:
+  ShaderSourceOverride(std::string name, std::string text);
+  ~ShaderSourceOverride();
+  ShaderSourceOverride(const ShaderSourceOverride&) = delete;
+  ShaderSourceOverride& operator=(const ShaderSourceOverride&) = delete;
+  const std::string name, text;
+  const ShaderSourceOverride* const previous;  // the one it hides, if any
+};
 // A new 2D texture bound to GL_TEXTURE_2D, sampled texel for texel: nearest filtering, clamped
 // at the edges, no storage yet (the caller's glTexImage2D gives it its format and size).
 GLuint gen_nearest_texture();

@@ -79,7 +79,11 @@ double DayNight::update(double t_s, const std::optional<GeoPoint>& place) {
     blend_ = goal;
     return blend_;
   }
-  if (!std::isfinite(t_s) || t_s < *last_t_s_) return blend_;
+  if (!std::isfinite(t_s)) return blend_;
+  if (t_s < *last_t_s_) {  // the clock stepped back: hold this frame, fade on from here
+    last_t_s_ = t_s;
+    return blend_;
+  }
   const double dt = t_s - *last_t_s_;
   last_t_s_ = t_s;
   const double step = config_.fade_s > 0.0 ? dt / config_.fade_s : 1.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 
 #include <glm/geometric.hpp>
 
@@ -70,6 +71,30 @@ struct NavigationView::Impl {
   DayNight day_night;
   const Palette day_palette = Palette::day(), night_palette = Palette::night();
   double palette_night = 0.0;  // the blend the renderer's palette was last set to
+  ViewFaultCounts faults;
+  std::optional<double> last_frame_s;
+  panorama::PanoramaConfig bend_config;  // this frame's preset, its storage kept
+  std::string pose_status;               // ViewFrameStats::pose_status points into it
+
+  // A frame time that is finite; counts steps back and jumps ahead of the last frame.
+  double frame_time(double t_s) {
+    if (!std::isfinite(t_s)) {
+      ++faults.non_finite;
+      return last_frame_s.value_or(0.0);
+    }
+    if (last_frame_s && t_s < *last_frame_s) ++faults.clock_back;
+    if (last_frame_s && t_s - *last_frame_s > ViewFaultCounts::kClockJumpS) ++faults.clock_jumps;
+    last_frame_s = t_s;
+    return t_s;
+  }
+  bool finite_or_count(std::initializer_list<double> values) {
+    for (const double v : values)
+      if (!std::isfinite(v)) {
+        ++faults.non_finite;
+        return false;
+      }
+    return true;
+  }
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
@@ -190,7 +215,7 @@ void NavigationView::set_light_sensor(bool night) {
   impl_->day_night.set_light_sensor(night);
 }
 void NavigationView::set_utc_time(double utc_s) {
-  impl_->day_night.set_utc(utc_s);
+  if (impl_->finite_or_count({utc_s})) impl_->day_night.set_utc(utc_s);
 }
 
 std::optional<GeoPoint> NavigationView::origin() const {
@@ -239,7 +264,12 @@ Status NavigationView::set_route(const Route& route) {
   Impl& m = *impl_;
   if (!m.frame)
     return Error{"set_route: the scene has no geographic origin (load a scene pack first)"};
-  RoutePolyline line = to_enu_polyline(route, *m.frame);
+  Route usable = route;
+  std::erase_if(usable.points, [](const GeoPoint& p) {
+    return !(std::abs(p.lat_deg) <= 90.0 && std::abs(p.lon_deg) <= 180.0 && std::isfinite(p.alt_m));
+  });
+  m.faults.route_points_dropped += route.points.size() - usable.points.size();
+  RoutePolyline line = to_enu_polyline(usable, *m.frame);
   if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
     return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
   const Aabb& b = m.scene.bounds_enu;
@@ -272,12 +302,19 @@ const RoutePolyline* NavigationView::route() const {
 }
 
 void NavigationView::set_pose(const PoseEstimate& pose) {
+  const RouteProgress& r = pose.route;
+  if (!impl_->finite_or_count({pose.pos_enu.x, pose.pos_enu.y, pose.yaw_enu_rad, pose.speed_mps,
+                               pose.display_yaw_offset_rad, r.pos_enu.x, r.pos_enu.y, r.s_m,
+                               r.next_turn.s_m}))
+    return;
   impl_->pose = pose;
   impl_->has_pose = true;
 }
 
 void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad,
                                 double speed_mps) {
+  if (!impl_->finite_or_count({target_enu.x, target_enu.y, target_enu.z, compass_rad, speed_mps}))
+    return;
   impl_->has_pose = false;
   impl_->target_enu = target_enu;
   impl_->target_compass_rad = compass_rad;
@@ -285,6 +322,7 @@ void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad
 }
 
 void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
+  if (alpha && !impl_->finite_or_count({alpha->value})) return;
   if (alpha)
     impl_->policy.set_fixed(*alpha);
   else
@@ -293,6 +331,7 @@ void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
 
 Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
+  t_s = m.frame_time(t_s);
   const auto t0 = Clock::now();
   ViewFrameStats stats;
 
@@ -302,21 +341,21 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   if (m.has_pose && m.pose.valid()) {
     const glm::dvec2 pos = m.pose.display_pos_enu();
     follow = follow_input(m.pose, ground_height_at(pos), Degrees(0.0), m.options.size);
-    stats.pose_status = to_string(m.pose.status);
-    if (m.pose.route.matched) stats.pose_status += "+matched";
-    if (m.pose.tunnel) stats.pose_status += "+tunnel";
-    if (m.pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
+    m.pose_status = to_string(m.pose.status);
+    if (m.pose.route.matched) m.pose_status += "+matched";
+    if (m.pose.tunnel) m.pose_status += "+tunnel";
+    if (m.pose.off_route()) m.pose_status += "+off_route";  // unsnapped: display_pos_enu
   } else if (m.has_pose) {
     follow.target_enu = m.follow.has_camera() ? m.follow.look_at_enu() : suggested_start_enu();
     follow.heading_valid = false;
     follow.viewport = m.options.size;
-    stats.pose_status = to_string(m.pose.status);
+    m.pose_status = to_string(m.pose.status);
   } else {
     follow.target_enu = m.target_enu;
     follow.yaw_enu_rad = yaw_enu_from_compass(m.target_compass_rad);
     follow.speed_mps = m.target_speed_mps;
     follow.viewport = m.options.size;
-    stats.pose_status = "target";
+    m.pose_status = "target";
   }
 
   // The view angle: the policy, unless the host overrides it.
@@ -326,6 +365,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   } else {
     policy_in.speed_mps = follow.speed_mps;
   }
+  stats.pose_status = m.pose_status;
   const PolicyOutput policy_out = m.policy.update(policy_in, t_s);
   const Degrees alpha = policy_out.view_angle;
   stats.view_mode = policy_out.mode;
@@ -339,10 +379,12 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   const auto t_bend = Clock::now();
   const panorama::BendFrame bend_frame =
       panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, m.ground_z_m);
-  if (m.options.mode == BendMode::off)
+  if (m.options.mode == BendMode::off) {
     m.deformation.reset_identity(bend_frame);
-  else
-    m.deformation.reset(panorama::interpolate(m.options.presets, alpha), bend_frame);
+  } else {
+    panorama::interpolate(m.options.presets, alpha, m.bend_config);
+    m.deformation.reset(m.bend_config, bend_frame);
+  }
 
   stats.bend_ms = ms_since(t_bend);
 
@@ -395,6 +437,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   auto rendered = m.renderer->draw(frame);
   if (!rendered) return rendered.error();
   stats.render = *rendered;
+  stats.faults = m.faults;
   if (m.options.metrics) {
     m.renderer->read_feature_ids(m.ids);
     stats.metrics = m.metrics.count(m.ids);
@@ -431,7 +474,9 @@ PickResult NavigationView::pick(int x, int y) const {
 }
 
 Status NavigationView::present() {
-  return impl_->renderer->present(impl_->device);
+  Status s = impl_->renderer->present(impl_->device);
+  if (!s.ok()) ++impl_->faults.present_failed;
+  return s;
 }
 Image NavigationView::read_color() const {
   return impl_->renderer->read_color();

@@ -1,7 +1,6 @@
 // The serial read path for real: a pty pair stands in for the GNSS receiver's tty.
 #include "serial/serial_port.hpp"
 
-#include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -12,23 +11,12 @@
 #include <string>
 
 #include <berann/input/nmea.hpp>
+#include "support/pty.hpp"
 
 namespace berann {
 namespace {
 
-struct Pty {
-  int master = -1, slave = -1;
-  std::string name;
-  Pty() {
-    char buf[128];
-    EXPECT_EQ(::openpty(&master, &slave, buf, nullptr, nullptr), 0);
-    name = buf;
-  }
-  ~Pty() {
-    if (master >= 0) ::close(master);
-    if (slave >= 0) ::close(slave);
-  }
-};
+using test::Pty;
 
 TEST(SerialPort, SetsBaudAndRawModeAndReadsSentencesInPieces) {
   Pty pty;

@@ -39,11 +39,7 @@ TEST(EglDevice, FailuresNameTheCallAndDecodeTheError) {
 }
 
 TEST(EglDevice, PbufferRendersAndPresents) {
-  EglOptions o;
-  o.kind = EglSurfaceKind::pbuffer;
-  o.width = 64;
-  o.height = 48;
-  auto device = create_egl_device(o);
+  auto device = create_pbuffer_device(64, 48);
   if (!device) GTEST_SKIP() << "pbuffer not offered here: " << device.error().message;
   EXPECT_EQ((*device)->surface_size(), glm::ivec2(64, 48));
   RendererOptions ro;

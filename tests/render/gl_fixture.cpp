@@ -29,6 +29,14 @@ std::unique_ptr<Renderer> GlTest::make_renderer(int width, int height, int lut_t
   return r.ok() ? std::move(r).value() : nullptr;
 }
 
+Result<std::unique_ptr<GpuDevice>> create_pbuffer_device(int width, int height) {
+  EglOptions o;
+  o.kind = EglSurfaceKind::pbuffer;
+  o.width = width;
+  o.height = height;
+  return create_egl_device(o);
+}
+
 void append_marker(Mesh& mesh, const glm::dvec3& centre, double size, std::uint32_t feature_id) {
   const glm::vec3 corner(centre - mesh.origin_enu - glm::dvec3(0.5 * size, 0.5 * size, 0.0));
   const float s = static_cast<float>(size);

@@ -18,6 +18,10 @@ class GlTest : public ::testing::Test {
   std::unique_ptr<GpuDevice> device_;
 };
 
+// An EGL device with a pbuffer surface of width x height (a window stand-in that presents),
+// or the reason there is none.
+Result<std::unique_ptr<GpuDevice>> create_pbuffer_device(int width, int height);
+
 // A flat square marker (two triangles, +Z up) of side `size` centred at `centre`.
 void append_marker(Mesh& mesh, const glm::dvec3& centre, double size, std::uint32_t feature_id);
 

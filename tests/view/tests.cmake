@@ -9,3 +9,14 @@ berann_add_test(berann_view_gltest
   SOURCES view/view_gltest.cpp render/gl_fixture.cpp citymodel/delft_variants.cpp
   LIBS berann_view berann_bake berann_platform
   LABELS gl)
+# The fault catalogue (docs/stability.md): each fault injected while frames are drawn.
+berann_add_test(berann_fault_gltest
+  SOURCES view/fault_gltest.cpp render/gl_fixture.cpp
+  LIBS berann_view berann_bake berann_platform berann_sim berann_runtime_internals
+       ${GLESV2_LIBRARY}
+  LABELS gl)
+# A steady-state frame allocates nothing: a counting global operator new in its own binary.
+berann_add_test(berann_frame_alloc_gltest
+  SOURCES view/frame_alloc_gltest.cpp render/gl_fixture.cpp
+  LIBS berann_view berann_bake berann_platform berann_sim
+  LABELS gl)

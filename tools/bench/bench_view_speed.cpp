@@ -287,7 +287,7 @@ int view_policy(const ViewSuite& suite, const ViewCity& city) {
     const auto truth = replay->truth_at(t);
     const bool turn = pose.route.matched && pose.route.has_next_turn;
     table.add_row({fmt(rel, 2), fmt(stats->view_angle.value, 2), to_string(stats->view_mode),
-                   stats->pose_status, fmt(stats->speed_mps, 2),
+                   std::string(stats->pose_status), fmt(stats->speed_mps, 2),
                    truth ? fmt(truth->speed_mps, 2) : "", fmt(pose.route.s_m, 1),
                    turn ? fmt(pose.route.next_turn_m, 1) : "",
                    truth && truth->in_outage ? "1" : "0"});

@@ -17,27 +17,46 @@
 #include <berann/input/dbc.hpp>
 #include <berann/input/vehicle_profile.hpp>
 #include <berann/pose/input_pump.hpp>
+#include <berann/pose/reconnecting_source.hpp>
 #include "can/socketcan_source.hpp"
 #include "serial/serial_port.hpp"
 
 namespace berann::nav {
 namespace {
 
-// One live source: running until its first error, then closed and no longer pumped.
+// One live source: on an error it is closed and opened again once a second until it comes
+// back (a device that cannot be reopened, an adopted descriptor, stays closed).
 template <typename Source>
 struct LiveSource {
-  std::unique_ptr<Source> source;
+  std::optional<ReconnectingSource<Source>> source;
   std::string name;   // "gnss /dev/ttyUSB0"
-  std::string error;  // why it stopped; empty while it runs
+  std::string error;  // the last failure; empty while it never failed
 
-  bool running() const { return source != nullptr; }
-  void stop(const Error& e) {
-    error = e.message;
-    source.reset();
-    BERANN_LOG_WARN("%s: %s; no longer read, the other inputs carry on", name.c_str(),
-                    error.c_str());
+  template <typename Opener>
+  void open(std::unique_ptr<Source> first, Opener&& reopen, std::string source_name) {
+    source.emplace(std::move(first), std::forward<Opener>(reopen), kRetryS);
+    name = std::move(source_name);
   }
+  Source* get(double now_s) { return source ? source->get(now_s) : nullptr; }
+  void failed(const Error& e, double now_s) {
+    error = e.message;
+    source->failed(e, now_s);
+    BERANN_LOG_WARN("%s: %s; opened again when it comes back, the other inputs carry on",
+                    name.c_str(), error.c_str());
+  }
+  bool lost() const { return source && !source->connected(); }
+  static constexpr double kRetryS = 1.0;
 };
+
+// An opener for ReconnectingSource<Base> from a platform open() returning Result<unique_ptr<T>>.
+template <typename Base, typename Open>
+auto reopener(Open open) {
+  return [open]() -> Result<std::unique_ptr<Base>> {
+    auto r = open();
+    if (!r.ok()) return r.error();
+    return std::unique_ptr<Base>(std::move(*r));
+  };
+}
 
 class LiveVehiclePath final : public LivePath {
  public:
@@ -53,24 +72,30 @@ class LiveVehiclePath final : public LivePath {
   const PoseEstimate& pose() const override { return session_.pose(); }
 
   bool step(double t_s, NavigationView& view) override {
-    if (gnss.running()) {
-      const double now_s = steady_now_s();
-      const Result<std::size_t> n = pump_nmea(*gnss.source, session_, now_s);
+    const double now_s = steady_now_s();
+    if (ByteStream* s = gnss.get(now_s)) {
+      const Result<std::size_t> n = pump_nmea(*s, session_, now_s);
       if (n.ok()) {
         gnss_bytes_ += *n;
       } else {
-        gnss.stop(n.error());
+        gnss.failed(n.error(), now_s);
         session_.finish_nmea(now_s);  // the stream ended: its last epoch is complete
       }
     }
-    if (can.running()) {
-      const Result<std::size_t> n = pump_can(*can.source, session_);
-      can_counts_ = can.source->counts();
-      if (!n.ok()) can.stop(n.error());
+    if (CanFrameSource* s = can.get(now_s)) {
+      const Result<std::size_t> n = pump_can(*s, session_);
+      const CanSourceCounts& c = s->counts();  // this connection's, added to the earlier ones'
+      can_counts_.frames = can_before_.frames + c.frames;
+      can_counts_.error_frames = can_before_.error_frames + c.error_frames;
+      can_counts_.short_reads = can_before_.short_reads + c.short_reads;
+      if (!n.ok()) {
+        can_before_ = can_counts_;
+        can.failed(n.error(), now_s);
+      }
     }
-    if (gpio.running()) {
-      if (const Result<std::size_t> n = pump_gpio(*gpio.source, session_); !n.ok())
-        gpio.stop(n.error());
+    if (GpioEventSource* s = gpio.get(now_s)) {
+      if (const Result<std::size_t> n = pump_gpio(*s, session_); !n.ok())
+        gpio.failed(n.error(), now_s);
     }
     view.set_pose(session_.advance_to(t_s));
     return true;
@@ -85,7 +110,8 @@ class LiveVehiclePath final : public LivePath {
     c.can_frames = can_counts_.frames;
     c.can_errors = can_counts_.error_frames + can_counts_.short_reads;
     c.gpio_events = s.gpio_events;
-    c.sources_failed = !gnss.error.empty() + !can.error.empty() + !gpio.error.empty();
+    for (const ReconnectCounts* r : {reconnects(gnss), reconnects(can), reconnects(gpio)})
+      if (r) c.sources_failed += r->failures, c.sources_reopened += r->reopens;
     return c;
   }
 
@@ -95,7 +121,10 @@ class LiveVehiclePath final : public LivePath {
     auto add = [&out](const auto& src, const std::string& what) {
       if (src.name.empty()) return;
       out += " " + src.name + ": " + what;
-      if (!src.error.empty()) out += " (stopped: " + src.error + ")";
+      if (src.lost())
+        out += " (stopped: " + src.error + ")";
+      else if (!src.error.empty())
+        out += " (reopened after: " + src.error + ")";
       out += ";";
     };
     add(gnss, std::to_string(c.gnss_bytes) + " bytes, " + std::to_string(c.fixes) + " fixes, " +
@@ -110,7 +139,13 @@ class LiveVehiclePath final : public LivePath {
   std::optional<Route> route_;
   double start_s_;
   std::uint64_t gnss_bytes_ = 0;
-  CanSourceCounts can_counts_;  // the CAN source's, kept once it is closed
+  CanSourceCounts can_counts_;  // the CAN source's, over all its connections
+  CanSourceCounts can_before_;  // ... of the connections before this one
+
+  template <typename Source>
+  static const ReconnectCounts* reconnects(const LiveSource<Source>& s) {
+    return s.source ? &s.source->counts() : nullptr;
+  }
 };
 
 Result<VehicleCodec> open_codec(const LiveOptions& o) {
@@ -211,7 +246,10 @@ Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
   if (!o.gnss_device.empty()) {
     Result<std::unique_ptr<SerialPort>> port = SerialPort::open(o.gnss_device, o.gnss_baud);
     if (!port.ok()) return port.error();
-    path->gnss = {std::move(*port), "gnss " + o.gnss_device, {}};
+    path->gnss.open(std::move(*port), reopener<ByteStream>([o] {
+                      return SerialPort::open(o.gnss_device, o.gnss_baud);
+                    }),
+                    "gnss " + o.gnss_device);
   }
   if (!o.can_interface.empty()) {
     Result<std::unique_ptr<SocketCanSource>> can = SocketCanSource::open(o.can_interface);
@@ -221,11 +259,14 @@ Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
                  ? Error{"can " + o.can_interface + ": " + m}
                  : can.error();
     }
-    path->can = {std::move(*can), "can " + o.can_interface, {}};
+    path->can.open(std::move(*can),
+                   reopener<CanFrameSource>([o] { return SocketCanSource::open(o.can_interface); }),
+                   "can " + o.can_interface);
   } else if (o.can_fd >= 0) {
     Result<std::unique_ptr<CanFrameSource>> can = adopt_can_fd(o.can_fd);
     if (!can.ok()) return can.error();
-    path->can = {std::move(*can), "can fd " + std::to_string(o.can_fd), {}};
+    // An adopted descriptor cannot be opened again: once it fails it stays closed.
+    path->can.open(std::move(*can), nullptr, "can fd " + std::to_string(o.can_fd));
   }
   if (!o.gpio_chip.empty()) {
     GpioConfig gc;
@@ -233,7 +274,9 @@ Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
     gc.lines = o.gpio_lines;
     Result<std::unique_ptr<GpioInputs>> gpio = GpioInputs::open(gc);
     if (!gpio.ok()) return gpio.error();
-    path->gpio = {std::move(*gpio), "gpio " + o.gpio_chip, {}};
+    path->gpio.open(std::move(*gpio),
+                    reopener<GpioEventSource>([gc] { return GpioInputs::open(gc); }),
+                    "gpio " + o.gpio_chip);
   }
   return std::unique_ptr<LivePath>(std::move(path));
 }

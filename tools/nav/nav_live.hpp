@@ -3,9 +3,10 @@
 // button), each optional, pumped without blocking into one PoseSession — the same code path
 // as a replayed drive — and the pose predicted to each step's time on the steady clock (the
 // clock the sources stamp with). A source that fails while running (a device unplugged, a
-// bus gone) is reported once, counted and no longer pumped; the others carry on and the view
-// dead-reckons. Opening is where a missing device is an error. It does not sleep or render;
-// FramePacer paces the host's loop.
+// bus gone) is reported, counted and closed, then opened again once a second until it comes
+// back (an adopted CAN descriptor stays closed); the others carry on and the view
+// dead-reckons meanwhile. Opening at start is where a missing device is an error. It does not sleep
+// or render; FramePacer paces the host's loop.
 #pragma once
 
 #include <cstdint>
@@ -46,7 +47,8 @@ struct LiveCounts {
   std::uint64_t can_frames = 0;
   std::uint64_t can_errors = 0;  // error frames and partial records (the bus still runs)
   std::uint64_t gpio_events = 0;
-  std::uint64_t sources_failed = 0;  // sources stopped by an error (a vanished device)
+  std::uint64_t sources_failed = 0;    // errors that closed a source (a vanished device)
+  std::uint64_t sources_reopened = 0;  // ... and the times it came back
 };
 
 class LivePath : public VehiclePath {

@@ -44,5 +44,7 @@ Result<PresetSet> load_preset_set(const std::string& path);
 // Linear interpolation of control points, s and e between the presets around alpha;
 // alpha outside [phi_0, phi_n] (or NaN) clamps to the nearest end preset.
 PanoramaConfig interpolate(const PresetSet& set, Degrees alpha);
+// The same into `out`, reusing its storage (the frame loop: no allocation once warm).
+void interpolate(const PresetSet& set, Degrees alpha, PanoramaConfig& out);
 
 }  // namespace berann::panorama

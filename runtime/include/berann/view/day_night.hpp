@@ -8,8 +8,9 @@
 //   4. else day.
 // The blend (0 day .. 1 night) moves towards the target at 1 / fade_s per second of display
 // time, so a switch takes fade_s and is never a single frame; the first update starts at the
-// target (a display switched on at night starts dark). Time running backwards or a non-finite
-// time holds the blend. Host time only: nothing sleeps, nothing reads a clock.
+// target (a display switched on at night starts dark). A non-finite time holds the blend; time
+// running backwards holds it for that update and fades on from the new time. Host time only:
+// nothing sleeps, nothing reads a clock.
 #pragma once
 
 #include <cstdint>

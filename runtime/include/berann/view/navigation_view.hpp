@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -71,6 +72,18 @@ struct ViewMetrics {
   std::size_t features_visible = 0;
 };
 
+// What the view refused or rebased since it was created (docs/stability.md has the table).
+struct ViewFaultCounts {
+  std::uint64_t non_finite = 0;            // a NaN/inf given to a setter or render_frame: refused,
+                                           // the last good value kept
+  std::uint64_t route_points_dropped = 0;  // set_route points with non-finite or out-of-range
+                                           // coordinates: dropped, the rest kept
+  std::uint64_t clock_back = 0;      // render_frame earlier than the frame before: the camera snaps
+  std::uint64_t clock_jumps = 0;     // later by more than kClockJumpS: the camera snaps
+  std::uint64_t present_failed = 0;  // present() errors (a lost surface): the next frame draws
+  static constexpr double kClockJumpS = 5.0;
+};
+
 struct ViewFrameStats {
   FrameStats render;          // the renderer's passes
   double view_cpu_ms = 0.0;   // camera, policy, relevance, overlay: the view's own CPU work
@@ -81,12 +94,14 @@ struct ViewFrameStats {
   Degrees view_angle{0.0};    // alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
   Camera camera;
-  std::string pose_status;  // "no_fix", "tracking", ... "+matched"
+  std::string_view pose_status;  // "no_fix", "tracking", ... "+matched"; valid until the next
+                                 // render_frame (no allocation per frame)
   double speed_mps = 0.0;
   double route_progress_m = 0.0;
   ViewMetrics metrics;  // zero unless ViewOptions::metrics
   double night = 0.0;   // the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
+  ViewFaultCounts faults;  // cumulative
 };
 
 struct PickResult {
@@ -132,6 +147,8 @@ class NavigationView {
   // The relevance values of the last frame, by feature id (empty without a style).
   const std::vector<FeatureAppearance>& relevance() const;
 
+  // Every setter refuses a non-finite value (counted in ViewFaultCounts, the last good value
+  // kept); set_route drops such points and keeps the rest.
   // The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
   void set_pose(const PoseEstimate& pose);
   // A pose without a fix: the camera target on the ground at `target_enu`, heading
