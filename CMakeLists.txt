@@ -34,12 +34,26 @@ if(BERANN_SANITIZE)
   # (tools/sanitizers/sanitizer_defaults.cpp), so ctest and a tool run by hand behave alike.
   set(BERANN_SANITIZE_FLAGS -fsanitize=address,undefined,float-cast-overflow
       -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_compile_options(berann_options INTERFACE ${BERANN_SANITIZE_FLAGS})
+  # -O1 -g1 (line tables: reports still name file and line): a sanitized compile at -O2 -g
+  # costs ~1.8x the CPU time (docs/stability.md, CI time), which the CI pass cannot afford.
+  target_compile_options(berann_options INTERFACE ${BERANN_SANITIZE_FLAGS} -O1 -g1)
   target_link_options(berann_options INTERFACE ${BERANN_SANITIZE_FLAGS})
   target_sources(berann_options INTERFACE
     "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${PROJECT_SOURCE_DIR}/tools/sanitizers/sanitizer_defaults.cpp>")
   target_compile_definitions(berann_options INTERFACE
     "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:BERANN_LSAN_SUPPRESSIONS=\"${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp\">")
+endif()
+
+option(BERANN_FUZZ "Build the libFuzzer harnesses (clang only; tools/fuzz.sh)" OFF)
+if(BERANN_FUZZ)
+  # Coverage for libFuzzer and ASan + UBSan on every Berann target; the harnesses link
+  # -fsanitize=fuzzer themselves (tests/fuzz/tests.cmake).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BERANN_FUZZ needs clang (CXX=clang++-14); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  target_compile_options(berann_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(berann_options INTERFACE -fsanitize=address,undefined)
 endif()
 
 find_package(Threads REQUIRED)

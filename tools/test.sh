@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set-up, build and run every test through ctest. Usage: tools/test.sh [ctest args...]
 # tools/test.sh --sanitize [ctest args...]: the cpu-labelled tests built with
-# -DBERANN_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer, undefined behaviour
+# -DBERANN_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer at -O1 -g1, undefined behaviour
 # aborts) in build-sanitize/ (BERANN_SANITIZE_BUILD_DIR); CI runs both.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,7 +13,8 @@ if [ "${1:-}" = "--sanitize" ]; then
     >/dev/null
   cmake --build "$build" -j "$(nproc)" --target berann_cpu_tests
   cd "$build"
-  ctest --output-on-failure -j "$(nproc)" -L cpu "$@"
+  # tools.format_check runs clang-format, no Berann code: nothing for the sanitizers to see.
+  ctest --output-on-failure -j "$(nproc)" -L cpu -E '^tools\.format_check$' "$@"
   exit
 fi
 build="${BERANN_BUILD_DIR:-$root/build}"
