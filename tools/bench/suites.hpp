@@ -13,10 +13,11 @@
     "update")                                                                              \
   BERANN_BENCH_VIEW_SUITE(X)
 
-// The view suite bakes its scenes in-process: only where berann_bake is built.
+// The view and soak suites bake their scenes in-process: only where berann_bake is built.
 #ifdef BERANN_BENCH_WITH_VIEW
-#define BERANN_BENCH_VIEW_SUITE(X) \
-  X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy")
+#define BERANN_BENCH_VIEW_SUITE(X)                                                               \
+  X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy") \
+  X(soak, "one hour of simulated driving at 20x through the frame loop: RSS, p99 per minute")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)
 #endif

@@ -1,0 +1,250 @@
+// The soak suite: one hour of simulated driving (quick: 3 minutes) through the real frame
+// loop at 20x: the synthetic default city, its route driven there and back until the hour is
+// full (berann-sim's synthesis: 5 Hz GNSS with noise, bias and one 50 m multipath epoch a
+// minute, CAN at 50 Hz), fed to a PoseSession as NMEA bytes and CAN frames, the pose into a
+// NavigationView with the shipped presets, policy and relevance style, render_frame + present
+// at 30 frames per second of display time (20 s of driving per second: 0.67 s a frame), as
+// fast as the device draws, at 640x360. Per simulated minute: the frame times (median, p99, max;
+// wall, with glFinish) and the resident set size; out/bench/soak.csv and soak.png. The checks: RSS
+// growth after the warm-up (5 minutes; quick: 1) below 1 %, the p99 of the last minute within 10 %
+// of the first, and every counter accounted for (sentences, fixes and CAN frames fed = counted, no
+// frame failed, no input refused, the multipath epochs gated).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+
+#include <berann/core/file_io.hpp>
+#include <berann/core/stats.hpp>
+#include <berann/input/dbc.hpp>
+#include <berann/view/navigation_view.hpp>
+#include "bench_view_common.hpp"
+#include "egl/egl_device.hpp"
+#include "sim/drive_synth.hpp"
+#include "suites.hpp"
+
+namespace berann::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kSpeedup = 20.0;
+constexpr double kDisplayHz = 30.0;
+constexpr double kFrameS = kSpeedup / kDisplayHz;  // driving per frame
+constexpr double kMaxRssGrowth = 0.01;
+constexpr double kMaxP99Ratio = 1.10;
+constexpr int kWarmupFrames = 30;  // shader and driver warm-up, out of the first minute
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+double rss_mb() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0.0, resident = 0.0;
+  statm >> pages >> resident;
+  return resident * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+// The route there and back, `legs` times: a drive as long as the soak needs.
+Route there_and_back(const Route& route, int legs) {
+  Route out{route.name + " (there and back)", {}, 0, {}};
+  for (int leg = 0; leg < legs; ++leg) {
+    std::vector<GeoPoint> pts = route.points;
+    if (leg % 2 == 1) std::reverse(pts.begin(), pts.end());
+    out.points.insert(out.points.end(), pts.begin() + (leg == 0 ? 0 : 1), pts.end());
+  }
+  return out;
+}
+
+struct Minute {
+  std::vector<double> frame_ms;
+  double rss_mb = 0.0;
+};
+
+}  // namespace
+
+int bench_soak(const BenchContext& context) {
+  const double drive_s = context.quick ? 180.0 : 3600.0;
+  const int warmup_min = context.quick ? 1 : 5;
+  const std::string work = context.out_dir + "/soak_work";
+  std::error_code ec;
+  std::filesystem::remove_all(work, ec);
+  auto fail = [](const std::string& what) {
+    std::fprintf(stderr, "soak: %s\n", what.c_str());
+    return 1;
+  };
+  if (Status s = make_directories(work); !s.ok()) return fail(s.error().message);
+  auto device = create_egl_device(EglOptions{});
+  if (!device) return fail(device.error().message);
+  auto city = bake_default_city(work);
+  if (!city) return fail("default city: " + city.error().message);
+  auto presets =
+      panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
+  auto policy = load_view_policy(BERANN_SOURCE_DIR "/routes/presets/view_policy.json");
+  auto style = load_relevance_style(BERANN_SOURCE_DIR "/routes/styles/relevance.json");
+  if (!presets || !policy || !style)
+    return fail((!presets ? presets.error() : !policy ? policy.error() : style.error()).message);
+
+  // The drive: enough legs for the hour at the route's mean speed (about 9 m/s with its
+  // curves and the turns at each end), cut at drive_s.
+  const ViewDrive& leg = city->drives.front();
+  const int legs = int(std::ceil(drive_s * 12.0 / leg.length_m)) + 1;
+  sim::SimConfig config;
+  config.multipath_per_min = 1.0;
+  auto drive = sim::synthesize_drive(there_and_back(leg.route, legs), config);
+  if (!drive) return fail(drive.error().message);
+  if (drive->duration_s < drive_s)
+    return fail("the drive is " + fmt(drive->duration_s, 0) + " s, shorter than the soak");
+
+  ViewOptions o;
+  // At most 640x360: what the soak watches is the loop (memory, counters, the frame time's
+  // drift), not the fill rate, and an hour of frames must fit in minutes on llvmpipe.
+  o.size = {std::min(context.width, 640), std::min(context.height, 360)};
+  o.measure_gpu_time = true;  // glFinish: the frame's wall time includes the GPU
+  o.presets = *presets;
+  o.policy = *policy;
+  o.relevance = *style;
+  auto view = NavigationView::create(**device, o);
+  if (!view) return fail(view.error().message);
+  if (Status s = (*view)->load_scene_pack(city->pack_dir); !s.ok()) return fail(s.error().message);
+  if (Status s = (*view)->set_route(drive->route); !s.ok()) return fail(s.error().message);
+  auto dbc = DbcDatabase::parse(drive->dbc_text, "sim.dbc");
+  if (!dbc) return fail(dbc.error().message);
+  auto codec = VehicleCodec::create(drive->profile, *dbc);
+  if (!codec) return fail(codec.error().message);
+  PoseSessionConfig pc;
+  pc.origin = (*view)->origin();
+  PoseSession session(pc, std::move(*codec), drive->route);
+
+  const double t0 = drive->truth.front().t_s;
+  std::size_t next_nmea = 0, next_can = 0;
+  std::uint64_t sentences_fed = 0, can_fed = 0, frames_failed = 0, multipath_fed = 0;
+  std::set<double> epochs_fed;
+  std::vector<Minute> minutes(std::size_t(std::ceil(drive_s / 60.0)));
+  ViewFaultCounts faults;
+  const auto wall0 = Clock::now();
+  int frame = 0;
+  std::printf("  %.0f min of driving (%d legs of %.0f m) at %.0fx, %dx%d, frames of %.2f s\n",
+              drive_s / 60.0, legs, leg.length_m, kSpeedup, o.size.x, o.size.y, kFrameS);
+  for (double t = 0.0; t < drive_s; t += kFrameS, ++frame) {
+    const double now = t0 + t;
+    // What arrived since the last frame, in the order it arrived (as the live pumps hand it on).
+    for (;;) {
+      const double t_nmea = next_nmea < drive->nmea.size() ? drive->nmea[next_nmea].first : kNever;
+      const double t_can = next_can < drive->can.size() ? drive->can[next_can].time_s : kNever;
+      if (std::min(t_nmea, t_can) > now) break;
+      if (t_nmea <= t_can) {
+        session.on_nmea_bytes(t_nmea, drive->nmea[next_nmea++].second + "\r\n");
+        ++sentences_fed;
+        epochs_fed.insert(t_nmea);
+      } else {
+        session.on_can_frame(t_can, drive->can[next_can++].frame);
+        ++can_fed;
+      }
+    }
+    while (multipath_fed < drive->multipath_utc_s.size() &&
+           drive->multipath_utc_s[multipath_fed] <= now)
+      ++multipath_fed;
+    const auto f0 = Clock::now();
+    (*view)->set_pose(session.advance_to(now));
+    (*view)->set_utc_time(now);
+    Result<ViewFrameStats> stats = (*view)->render_frame(now);
+    if (stats.ok()) {
+      faults = stats->faults;
+      if (!(*view)->present().ok()) ++frames_failed;
+    } else {
+      ++frames_failed;
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - f0).count();
+    Minute& m = minutes[std::size_t(t / 60.0)];
+    if (frame >= kWarmupFrames) m.frame_ms.push_back(ms);
+    m.rss_mb = rss_mb();
+  }
+  session.finish_nmea(t0 + drive_s);
+  const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+
+  CsvTable table({"minute", "frames", "median_ms", "p99_ms", "max_ms", "rss_mb"});
+  for (std::size_t i = 0; i < minutes.size(); ++i) {
+    const Minute& m = minutes[i];
+    if (m.frame_ms.empty()) continue;
+    table.add_row({std::to_string(i + 1), std::to_string(m.frame_ms.size()),
+                   fmt(median(m.frame_ms)), fmt(percentile(m.frame_ms, 99.0)),
+                   fmt(percentile(m.frame_ms, 100.0)), fmt(m.rss_mb, 2)});
+  }
+  const std::string csv = context.out_dir + "/soak.csv";
+  if (!table.write(csv)) return 1;
+  run_gnuplot(
+      "set datafile separator ','\n"
+      "set multiplot layout 2,1 title 'Soak: " +
+          fmt(drive_s / 60.0, 0) +
+          " min of simulated driving at 20x through NavigationView (default city, " +
+          std::to_string(o.size.x) + "x" + std::to_string(o.size.y) +
+          ")'\n"
+          "set grid\nset key top left\nset xlabel 'simulated minute'\n"
+          "set ylabel 'resident set (MB)'\n"
+          "plot '" +
+          csv +
+          "' using 1:6 skip 1 with linespoints lw 2 title 'RSS at the end of the minute'\n"
+          "set ylabel 'frame time (ms)'\nset yrange [0:*]\n"
+          "plot '' using 1:4 skip 1 with linespoints lw 2 title 'p99', '' using 1:3 skip 1 with "
+          "linespoints lw 2 title 'median', '' using 1:5 skip 1 with points title 'max'\n"
+          "unset multiplot\n",
+      context.out_dir + "/soak.png");
+
+  // The checks.
+  const Minute& first = minutes.front();
+  const Minute& last = minutes.back();
+  double rss_warm = minutes[std::size_t(warmup_min - 1)].rss_mb, rss_max = rss_warm;
+  for (std::size_t i = std::size_t(warmup_min); i < minutes.size(); ++i)
+    rss_max = std::max(rss_max, minutes[i].rss_mb);
+  const double growth = rss_max / rss_warm - 1.0;
+  const double p99_first = percentile(first.frame_ms, 99.0);
+  const double p99_last = percentile(last.frame_ms, 99.0);
+  const PoseSessionCounts& c = session.counts();
+  const PoseFilterCounts& fc = session.filter().counts();
+  const bool sentences_ok = c.nmea.parsed == sentences_fed && c.nmea.sentences() == sentences_fed;
+  const bool fixes_ok = c.fixes == epochs_fed.size() && c.fixes_invalid == 0;
+  const bool can_ok = c.can_frames == can_fed && session.codec()->counts().frames_used == can_fed;
+  const bool faults_ok = frames_failed == 0 && faults.non_finite == 0 && faults.clock_back == 0 &&
+                         faults.clock_jumps == 0 && faults.present_failed == 0;
+  const bool gated_ok =
+      fc.absurd == 0 && fc.out_of_order == 0 && fc.fixes_gated >= multipath_fed / 2;
+  auto verdict = [](bool ok) { return ok ? "[met]" : "[missed]"; };
+  std::printf("  %d frames in %.0f s wall (%.1f fps; %.1fx real time)\n", frame, wall_s,
+              frame / wall_s, drive_s / wall_s);
+  std::printf("  RSS %.1f MB after minute %d, at most %.1f MB later: growth %+.2f %% (< 1 %%) %s\n",
+              rss_warm, warmup_min, rss_max, 100.0 * growth, verdict(growth < kMaxRssGrowth));
+  std::printf("  p99 frame time: first minute %.2f ms, last %.2f ms: x%.3f (<= 1.10) %s\n",
+              p99_first, p99_last, p99_last / p99_first,
+              verdict(p99_last <= kMaxP99Ratio * p99_first));
+  std::printf("  sentences fed %llu = parsed %llu (bad %llu) %s\n",
+              (unsigned long long)sentences_fed, (unsigned long long)c.nmea.parsed,
+              (unsigned long long)(c.nmea.sentences() - c.nmea.parsed), verdict(sentences_ok));
+  std::printf("  GNSS epochs fed %zu = fixes %llu (invalid %llu) %s\n", epochs_fed.size(),
+              (unsigned long long)c.fixes, (unsigned long long)c.fixes_invalid, verdict(fixes_ok));
+  std::printf(
+      "  fixes used %llu, gated %llu (multipath epochs fed %llu), duplicate %llu, out of "
+      "order %llu, absurd %llu %s\n",
+      (unsigned long long)fc.fixes_used, (unsigned long long)fc.fixes_gated,
+      (unsigned long long)multipath_fed, (unsigned long long)fc.fixes_duplicate,
+      (unsigned long long)fc.out_of_order, (unsigned long long)fc.absurd, verdict(gated_ok));
+  std::printf("  CAN frames fed %llu = counted %llu = decoded %llu (error frames %llu) %s\n",
+              (unsigned long long)can_fed, (unsigned long long)c.can_frames,
+              (unsigned long long)session.codec()->counts().frames_used,
+              (unsigned long long)c.can_error_frames, verdict(can_ok));
+  std::printf(
+      "  frames failed %llu, view inputs refused %llu, clock back/jumps %llu/%llu, "
+      "present failed %llu %s\n",
+      (unsigned long long)frames_failed, (unsigned long long)faults.non_finite,
+      (unsigned long long)faults.clock_back, (unsigned long long)faults.clock_jumps,
+      (unsigned long long)faults.present_failed, verdict(faults_ok));
+  std::filesystem::remove_all(work, ec);
+  const bool ok = growth < kMaxRssGrowth && p99_last <= kMaxP99Ratio * p99_first && sentences_ok &&
+                  fixes_ok && can_ok && faults_ok && gated_ok;
+  return ok ? 0 : 1;
+}
+
+}  // namespace berann::bench
