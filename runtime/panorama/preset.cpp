@@ -204,7 +204,15 @@ double PresetSet::max_curvature_per_m() const {
 
 PanoramaConfig interpolate(const PresetSet& set, Degrees alpha) {
   PanoramaConfig config;
-  if (set.presets.empty()) return config;  // no bend
+  interpolate(set, alpha, config);
+  return config;
+}
+
+void interpolate(const PresetSet& set, Degrees alpha, PanoramaConfig& config) {
+  config.control_points.clear();
+  config.start_m = config.end_m = 0.0;
+  config.zones = StylizationZones{};
+  if (set.presets.empty()) return;  // no bend
   const auto& ps = set.presets;
   const double a = std::isfinite(alpha.value) ? alpha.value : ps.front().view_angle.value;
   // The zones in metres, from the tags mixed with weight w between p0 and p1.
@@ -222,19 +230,13 @@ PanoramaConfig interpolate(const PresetSet& set, Degrees alpha) {
     }
   };
   auto from = [&config, &zones](const Preset& p) {
-    config.control_points = p.control_points;
+    config.control_points.assign(p.control_points.begin(), p.control_points.end());
     config.start_m = p.start_m;
     config.end_m = p.end_m;
     zones(p, p, 0.0);
   };
-  if (a <= ps.front().view_angle.value) {
-    from(ps.front());
-    return config;
-  }
-  if (a >= ps.back().view_angle.value) {
-    from(ps.back());
-    return config;
-  }
+  if (a <= ps.front().view_angle.value) return from(ps.front());
+  if (a >= ps.back().view_angle.value) return from(ps.back());
   std::size_t i = 0;
   while (i + 1 < ps.size() && ps[i + 1].view_angle.value <= a) ++i;
   const Preset& p0 = ps[i];
@@ -246,7 +248,6 @@ PanoramaConfig interpolate(const PresetSet& set, Degrees alpha) {
   config.start_m = p0.start_m + w * (p1.start_m - p0.start_m);
   config.end_m = p0.end_m + w * (p1.end_m - p0.end_m);
   zones(p0, p1, w);
-  return config;
 }
 
 }  // namespace berann::panorama

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 
 #include <glm/geometric.hpp>
 
@@ -101,6 +102,30 @@ struct NavigationView::Impl {
     return slot;
   }
 
+  ViewFaultCounts faults;
+  std::optional<double> last_frame_s;
+  std::string pose_status;  // ViewFrameStats::pose_status points into it
+
+  // A frame time that is finite; counts steps back and jumps ahead of the last frame.
+  double frame_time(double t_s) {
+    if (!std::isfinite(t_s)) {
+      ++faults.non_finite;
+      return last_frame_s.value_or(0.0);
+    }
+    if (last_frame_s && t_s < *last_frame_s) ++faults.clock_back;
+    if (last_frame_s && t_s - *last_frame_s > ViewFaultCounts::kClockJumpS) ++faults.clock_jumps;
+    last_frame_s = t_s;
+    return t_s;
+  }
+  bool finite_or_count(std::initializer_list<double> values) {
+    for (const double v : values)
+      if (!std::isfinite(v)) {
+        ++faults.non_finite;
+        return false;
+      }
+    return true;
+  }
+
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
   void prepare_scene(const std::vector<const Mesh*>& meshes) {
@@ -141,26 +166,27 @@ struct NavigationView::Impl {
 
   // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
   // camera waits at the scene's suggested start.
-  FollowInput vehicle_input(ViewFrameStats& stats) const {
+  FollowInput vehicle_input(ViewFrameStats& stats) {
     FollowInput in;
     in.viewport = options.size;
     if (has_pose && pose.valid()) {
       const glm::dvec2 pos = pose.display_pos_enu();
       in = ::berann::follow_input(pose, ground_height(pos), Degrees(0.0), options.size);
-      stats.pose_status = to_string(pose.status);
-      if (pose.route.matched) stats.pose_status += "+matched";
-      if (pose.tunnel) stats.pose_status += "+tunnel";
-      if (pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
+      pose_status = to_string(pose.status);
+      if (pose.route.matched) pose_status += "+matched";
+      if (pose.tunnel) pose_status += "+tunnel";
+      if (pose.off_route()) pose_status += "+off_route";  // unsnapped: display_pos_enu
     } else if (has_pose) {
       in.target_enu = follow.has_camera() ? follow.look_at_enu() : start_enu;
       in.heading_valid = false;
-      stats.pose_status = to_string(pose.status);
+      pose_status = to_string(pose.status);
     } else {
       in.target_enu = target_enu;
       in.yaw_enu_rad = yaw_enu_from_compass(target_compass_rad);
       in.speed_mps = target_speed_mps;
-      stats.pose_status = "target";
+      pose_status = "target";
     }
+    stats.pose_status = pose_status;
     return in;
   }
 
@@ -185,7 +211,7 @@ struct NavigationView::Impl {
     const auto t_bend = Clock::now();
     const panorama::BendFrame bend_frame =
         panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, ground_z_m);
-    config = panorama::interpolate(options.presets, stats.view_angle);
+    panorama::interpolate(options.presets, stats.view_angle, config);  // storage kept
     if (options.mode == BendMode::off)
       deformation.reset_identity(bend_frame);
     else
@@ -443,7 +469,7 @@ void NavigationView::set_light_sensor(bool night) {
   impl_->day_night.set_light_sensor(night);
 }
 void NavigationView::set_utc_time(double utc_s) {
-  impl_->day_night.set_utc(utc_s);
+  if (impl_->finite_or_count({utc_s})) impl_->day_night.set_utc(utc_s);
 }
 
 std::optional<GeoPoint> NavigationView::origin() const {
@@ -492,7 +518,12 @@ Status NavigationView::set_route(const Route& route) {
   Impl& m = *impl_;
   if (!m.frame)
     return Error{"set_route: the scene has no geographic origin (load a scene pack first)"};
-  RoutePolyline line = to_enu_polyline(route, *m.frame);
+  Route usable = route;
+  std::erase_if(usable.points, [](const GeoPoint& p) {
+    return !(std::abs(p.lat_deg) <= 90.0 && std::abs(p.lon_deg) <= 180.0 && std::isfinite(p.alt_m));
+  });
+  m.faults.route_points_dropped += route.points.size() - usable.points.size();
+  RoutePolyline line = to_enu_polyline(usable, *m.frame);
   if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
     return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
   const Aabb& b = m.scene.bounds_enu;
@@ -525,12 +556,19 @@ const RoutePolyline* NavigationView::route() const {
 }
 
 void NavigationView::set_pose(const PoseEstimate& pose) {
+  const RouteProgress& r = pose.route;
+  if (!impl_->finite_or_count({pose.pos_enu.x, pose.pos_enu.y, pose.yaw_enu_rad, pose.speed_mps,
+                               pose.display_yaw_offset_rad, r.pos_enu.x, r.pos_enu.y, r.s_m,
+                               r.next_turn.s_m}))
+    return;
   impl_->pose = pose;
   impl_->has_pose = true;
 }
 
 void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad,
                                 double speed_mps) {
+  if (!impl_->finite_or_count({target_enu.x, target_enu.y, target_enu.z, compass_rad, speed_mps}))
+    return;
   impl_->has_pose = false;
   impl_->target_enu = target_enu;
   impl_->target_compass_rad = compass_rad;
@@ -538,6 +576,7 @@ void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad
 }
 
 void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
+  if (alpha && !impl_->finite_or_count({alpha->value})) return;
   if (alpha)
     impl_->policy.set_fixed(*alpha);
   else
@@ -549,6 +588,7 @@ void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
 // palette, then the renderer's passes and the metrics. A new per-frame feature is a new step.
 Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
+  t_s = m.frame_time(t_s);
   const auto t0 = Clock::now();
   ViewFrameStats stats;
   FollowInput follow = m.vehicle_input(stats);
@@ -562,6 +602,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   m.update_palette(t_s, stats);
   stats.view_cpu_ms = ms_since(t0);
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
+  stats.faults = m.faults;
   return stats;
 }
 
@@ -594,7 +635,9 @@ PickResult NavigationView::pick(int x, int y) const {
 }
 
 Status NavigationView::present() {
-  return impl_->renderer->present(impl_->device);
+  Status s = impl_->renderer->present(impl_->device);
+  if (!s.ok()) ++impl_->faults.present_failed;
+  return s;
 }
 Image NavigationView::read_color() const {
   return impl_->renderer->read_color();

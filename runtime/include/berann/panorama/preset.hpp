@@ -84,5 +84,7 @@ Result<PresetSet> load_preset_set(const std::string& path);
 // alpha (zones in metres: edge s + t (e - s), half blend delta (e - s));
 // alpha outside [phi_0, phi_n] (or NaN) clamps to the nearest end preset.
 PanoramaConfig interpolate(const PresetSet& set, Degrees alpha);
+// The same into `out`, reusing its storage (the frame loop: no allocation once warm).
+void interpolate(const PresetSet& set, Degrees alpha, PanoramaConfig& out);
 
 }  // namespace berann::panorama
