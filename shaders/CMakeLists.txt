@@ -3,11 +3,14 @@
 set(BERANN_SHADER_SOURCES
   attributes.glsl
   bend.glsl
+  landmark_scale.glsl
   geometry.vert
   geometry.frag
   composite.vert
   composite.frag
   depth_read.frag
+  label.vert
+  label.frag
 )
 list(TRANSFORM BERANN_SHADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated/berann_shaders.hpp)

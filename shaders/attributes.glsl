@@ -8,3 +8,7 @@
 #define BERANN_OUT_FEATURE_ID 1
 #define BERANN_CLASS_COLORS 16
 #define BERANN_FEATURE_STYLE_WIDTH 2048
+// The label pass's glyph quads (label.vert; render/label_pass.cpp).
+#define BERANN_TEXT_ATTR_POSITION 0
+#define BERANN_TEXT_ATTR_UV 1
+#define BERANN_TEXT_ATTR_DEPTH_ALPHA 2

@@ -3,6 +3,7 @@
 // the feature id for picking and the metrics.
 #include "attributes.glsl"
 #include "bend.glsl"
+#include "landmark_scale.glsl"
 
 layout(location = BERANN_ATTR_POSITION) in highp vec3 a_position;
 layout(location = BERANN_ATTR_NORMAL) in highp vec3 a_normal;
@@ -37,6 +38,7 @@ void main() {
     p.z = base + (p.z - base) * style.r;  // lowered towards its base
     v_fade = style.g;
   }
+  p = landmark_scaled(p, a_feature_id);
   highp vec3 bent = bend_position(p, normal);
   gl_Position = u_view_projection * vec4(bent, 1.0);
   v_normal = normal;

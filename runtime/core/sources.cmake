@@ -3,4 +3,5 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   core/file_io.cpp
   core/json_reader.cpp
   core/stats.cpp
+  core/utf8.cpp
 )

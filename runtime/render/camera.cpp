@@ -41,10 +41,23 @@ glm::dmat4 Camera::projection() const {
 }
 
 std::optional<glm::dvec2> Camera::project(const glm::dvec3& world_enu) const {
-  const glm::dvec4 clip = view_projection() * glm::dvec4(world_enu - position_enu, 1.0);
+  const std::optional<glm::dvec3> p = Projector(*this).project(world_enu);
+  if (!p) return std::nullopt;
+  return glm::dvec2(*p);
+}
+
+Projector::Projector(const Camera& camera)
+    : view_projection(camera.view_projection()),
+      eye_enu(camera.position_enu),
+      viewport(camera.viewport),
+      near_m(camera.near_m) {}
+
+std::optional<glm::dvec3> Projector::project(const glm::dvec3& world_enu) const {
+  const glm::dvec4 clip = view_projection * glm::dvec4(world_enu - eye_enu, 1.0);
   if (!(clip.w > near_m * 0.5)) return std::nullopt;
   const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
-  return glm::dvec2((ndc.x * 0.5 + 0.5) * viewport.x, (0.5 - ndc.y * 0.5) * viewport.y);
+  return glm::dvec3((ndc.x * 0.5 + 0.5) * viewport.x, (0.5 - ndc.y * 0.5) * viewport.y,
+                    ndc.z * 0.5 + 0.5);
 }
 
 }  // namespace berann

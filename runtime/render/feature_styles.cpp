@@ -19,13 +19,14 @@ std::uint8_t unorm8(float v) {
 }  // namespace
 
 FeatureStyleTextures::~FeatureStyleTextures() {
-  const GLuint textures[] = {style_tex_, base_tex_};
-  glDeleteTextures(2, textures);
+  const GLuint textures[] = {style_tex_, base_tex_, landmark_tex_};
+  glDeleteTextures(3, textures);
 }
 
 void FeatureStyleTextures::create() {
   style_tex_ = gen_nearest_texture();
   base_tex_ = gen_nearest_texture();
+  landmark_tex_ = gen_nearest_texture();
   allocate(0);
 }
 
@@ -41,6 +42,15 @@ void FeatureStyleTextures::allocate(std::uint32_t count) {
   base_scratch_.assign(texels, 0.0f);
   glBindTexture(GL_TEXTURE_2D, base_tex_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, kWidth, rows_, 0, GL_RED, GL_FLOAT, base_scratch_.data());
+  allocate_landmarks(1);
+}
+
+void FeatureStyleTextures::allocate_landmarks(int rows) {
+  landmark_rows_ = rows;
+  const std::vector<float> unscaled(std::size_t(rows) * kWidth * 4, 0.0f);
+  glBindTexture(GL_TEXTURE_2D, landmark_tex_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kWidth, rows, 0, GL_RGBA, GL_FLOAT, unscaled.data());
+  landmark_ids_.clear();
 }
 
 void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
@@ -65,11 +75,41 @@ void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
                   style_scratch_.data());
 }
 
+void FeatureStyleTextures::write_landmark(std::uint32_t id, const float texel[4]) {
+  glTexSubImage2D(GL_TEXTURE_2D, 0, int(id % kWidth), int(id / kWidth), 1, 1, GL_RGBA, GL_FLOAT,
+                  texel);
+}
+
+void FeatureStyleTextures::set_landmark_scales(std::span<const LandmarkScaleTexel> scales,
+                                               const glm::dvec3& camera_enu) {
+  if (landmark_ids_.empty() && scales.empty()) return;
+  // On its own unit: this runs inside a frame, after the bend LUT is bound to unit 0.
+  glActiveTexture(GL_TEXTURE0 + gl_layout::kLandmarkScaleUnit);
+  // Sized for the highest id (not the styled count: landmarks scale without relevance too).
+  std::uint32_t highest = 0;
+  for (const LandmarkScaleTexel& l : scales) highest = std::max(highest, l.feature_id);
+  if (int(highest / kWidth) >= landmark_rows_) allocate_landmarks(int(highest / kWidth) + 1);
+  glBindTexture(GL_TEXTURE_2D, landmark_tex_);
+  const float unscaled[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (const std::uint32_t id : landmark_ids_) write_landmark(id, unscaled);
+  landmark_ids_.clear();
+  for (const LandmarkScaleTexel& l : scales) {
+    if (!std::isfinite(l.scale) || l.scale == 1.0f) continue;
+    const glm::vec3 pivot(l.pivot_enu - camera_enu);
+    const float texel[4] = {l.scale, pivot.x, pivot.y, pivot.z};
+    write_landmark(l.feature_id, texel);
+    landmark_ids_.push_back(l.feature_id);
+  }
+  glActiveTexture(GL_TEXTURE0);
+}
+
 void FeatureStyleTextures::bind(GLenum style_unit, GLenum base_unit) const {
   glActiveTexture(style_unit);
   glBindTexture(GL_TEXTURE_2D, style_tex_);
   glActiveTexture(base_unit);
   glBindTexture(GL_TEXTURE_2D, base_tex_);
+  glActiveTexture(GL_TEXTURE0 + gl_layout::kLandmarkScaleUnit);
+  glBindTexture(GL_TEXTURE_2D, landmark_tex_);
   glActiveTexture(GL_TEXTURE0);
 }
 

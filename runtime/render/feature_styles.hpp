@@ -1,7 +1,9 @@
 // The per-feature-id textures the geometry shader reads (shaders/geometry.vert): RGBA8 styles
-// (height scale, fade), rewritten when the view restyles, and the R32F base height of each
-// feature, written once per scene. Both are BERANN_FEATURE_STYLE_WIDTH texels wide, one row per
-// that many ids. Requires a current context.
+// (height scale, fade), rewritten when the view restyles, the R32F base height of each
+// feature, written once per scene, and the RGBA32F landmark scale (scale, camera-relative
+// pivot; shaders/landmark_scale.glsl), written per landmark per frame (scale 0: not scaled).
+// All are BERANN_FEATURE_STYLE_WIDTH texels wide, one row per that many ids. Requires a
+// current context.
 #pragma once
 
 #include <GLES3/gl3.h>
@@ -9,6 +11,8 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include <berann/render/feature_style.hpp>
 
@@ -26,12 +30,22 @@ class FeatureStyleTextures {
   void set_bases(std::span<const float> base_z_m);
   // Styles of features 0..min(n, count)-1; the rest keep theirs.
   void set_styles(std::span<const FeatureStyle> styles);
+  // Landmark scales of this frame: every id in `scales` gets (scale, pivot - camera); the
+  // ids of the last call go back to unscaled first.
+  void set_landmark_scales(std::span<const LandmarkScaleTexel> scales,
+                           const glm::dvec3& camera_enu);
   std::uint32_t count() const { return count_; }
+  // Binds the style and base textures, and the landmark scales at
+  // gl_layout::kLandmarkScaleUnit.
   void bind(GLenum style_unit, GLenum base_unit) const;
 
  private:
   void allocate(std::uint32_t count);
-  GLuint style_tex_ = 0, base_tex_ = 0;
+  void allocate_landmarks(int rows);
+  void write_landmark(std::uint32_t id, const float texel[4]);
+  GLuint style_tex_ = 0, base_tex_ = 0, landmark_tex_ = 0;
+  std::vector<std::uint32_t> landmark_ids_;  // written by the last set_landmark_scales
+  int landmark_rows_ = 0;
   std::uint32_t count_ = 0;
   int rows_ = 0;
   std::vector<std::uint8_t> style_scratch_;

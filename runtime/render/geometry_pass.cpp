@@ -35,6 +35,7 @@ Status GeometryPass::create(const Palette& palette) {
   glUniform1i(program_.uniform("u_bend_lut"), 0);
   glUniform1i(program_.uniform("u_feature_style"), 2);
   glUniform1i(program_.uniform("u_feature_base"), 3);
+  glUniform1i(program_.uniform("u_landmark_scale"), gl_layout::kLandmarkScaleUnit);
   const glm::vec3 light = glm::normalize(glm::vec3(0.45f, -0.35f, 0.82f));
   glUniform3fv(u_light_dir_, 1, glm::value_ptr(light));
   set_palette(palette);

@@ -20,6 +20,10 @@ inline constexpr int kOutColor = 0;
 inline constexpr int kOutFeatureId = 1;
 inline constexpr int kClassColors = 16;
 inline constexpr int kFeatureStyleWidth = 2048;  // texels per row of the feature-id textures
+inline constexpr int kLandmarkScaleUnit = 4;     // texture unit of u_landmark_scale
+inline constexpr int kTextAttrPosition = 0;      // label.vert
+inline constexpr int kTextAttrUv = 1;
+inline constexpr int kTextAttrDepthAlpha = 2;
 
 struct alignas(16) BendUniforms {
   glm::vec4 zone{0.0f};    // s, e, curve length, mode

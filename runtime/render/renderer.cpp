@@ -17,6 +17,7 @@
 #include "render/geometry_pass.hpp"
 #include "render/gl_program.hpp"
 #include "render/gpu_mesh.hpp"
+#include "render/label_pass.hpp"
 
 namespace berann {
 namespace {
@@ -37,6 +38,7 @@ struct Renderer::Impl {
   GeometryPass geometry;
   CompositePass composite;
   DepthReader depth_reader;
+  LabelPass labels;
   FeatureStyleTextures feature_styles;
   Camera last_camera;
   std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
@@ -45,6 +47,7 @@ struct Renderer::Impl {
   std::vector<int> mesh_layers;         // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
   std::vector<std::size_t> free_slots;  // released indices, reused by upload
   std::vector<GpuMesh> overlays;
+  std::vector<LandmarkScaleTexel> landmark_scales;  // written with each frame's camera
   std::size_t vertices = 0;
   panorama::Deformation deformation{panorama::BendFrame{}};  // rebuilt in place every frame
   const panorama::Deformation* last_bend = &deformation;     // the bend of the last frame
@@ -73,6 +76,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   if (Status s = impl->composite.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
   if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();
+  if (Status s = impl->labels.create(); !s.ok()) return s.error();
   impl->bend.create(options.lut_resolution);
   impl->feature_styles.create();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -141,6 +145,10 @@ void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {
   impl_->feature_styles.set_styles(styles);
 }
 
+void Renderer::set_landmark_scales(std::span<const LandmarkScaleTexel> scales) {
+  impl_->landmark_scales.assign(scales.begin(), scales.end());
+}
+
 void Renderer::set_palette(const Palette& palette) {
   impl_->palette = palette;
   impl_->geometry.set_palette(palette);
@@ -149,6 +157,14 @@ void Renderer::set_palette(const Palette& palette) {
 
 const Palette& Renderer::palette() const {
   return impl_->palette;
+}
+
+void Renderer::set_text_atlas(const SdfAtlasImage& atlas) {
+  impl_->labels.set_atlas(atlas);
+}
+
+void Renderer::set_text(std::span<const TextQuad> quads, const TextStyle& style) {
+  impl_->labels.set_quads(quads, style);
 }
 
 std::size_t Renderer::mesh_count() const {
@@ -184,6 +200,7 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
     m.last_bend = &m.deformation;
   }
   const panorama::Deformation& bend = *m.last_bend;
+  m.feature_styles.set_landmark_scales(m.landmark_scales, cam);
   m.bend.update(bend, frame.mode);
   m.bend.bind();
 
@@ -199,6 +216,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
     m.composite.draw(m.gbuffer);
     if (m.options.overlay_xray_alpha > 0.0f)
       m.geometry.draw_xray(m.gbuffer, m.overlays, cam, m.options.overlay_xray_alpha);
+    m.labels.draw(m.gbuffer);
+    stats.text_quads = m.labels.quad_count();
   }
   stats.cpu_ms = ms_since(t0);
   if (m.options.measure_gpu_time) {

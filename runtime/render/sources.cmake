@@ -10,5 +10,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   render/composite_pass.cpp
   render/depth_reader.cpp
   render/feature_styles.cpp
+  render/label_pass.cpp
   render/renderer.cpp
 )

@@ -3,14 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
+#include "view/json_sections.hpp"
 
 namespace berann {
 namespace {
 
+using view_json::check_members;
+using view_json::section;
 using Property = RelevanceRule::Property;
 using Input = RelevanceRule::Input;
 
@@ -31,26 +33,6 @@ constexpr std::size_t kMaxRulesPerClass = 16;
 
 std::string num(double v) {
   return JsonReader::number_text(v);
-}
-
-// Fails at the first member of `v` (an object) whose name is not in `known`.
-void check_members(const JsonValue& v, std::initializer_list<std::string_view> known) {
-  if (!v.is_object()) return;  // the reads report the kind
-  for (const JsonMember& m : v.members()) {
-    if (std::find(known.begin(), known.end(), m.key) != known.end()) continue;
-    std::string text;
-    for (const std::string_view k : known) text.append(text.empty() ? "" : ", ").append(k);
-    m.value.fail("unknown member (expected one of " + text + ")");
-    return;
-  }
-}
-
-// An optional section: absent is fine, present must be an object with known members.
-bool section(const JsonValue& v, std::initializer_list<std::string_view> known) {
-  if (!v.present()) return false;
-  if (!v.object()) return false;
-  check_members(v, known);
-  return true;
 }
 
 void read_params(const JsonValue& rel, RelevanceParams& p) {

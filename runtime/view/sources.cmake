@@ -8,4 +8,8 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/relevance_occluders.cpp
   view/relevance_style.cpp
   view/day_night.cpp
+  view/json_sections.cpp
+  view/label_style.cpp
+  view/street_labels.cpp
+  view/landmark_scaling.cpp
 )

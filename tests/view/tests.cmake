@@ -1,11 +1,12 @@
 # The navigation view: CPU parts (camera, policy, relevance, route overlay geometry).
 berann_add_test(berann_view_test
   SOURCES view/route_overlay_test.cpp view/follow_camera_test.cpp view/view_policy_test.cpp
-          view/relevance_test.cpp view/day_night_test.cpp
+          view/relevance_test.cpp view/day_night_test.cpp view/street_labels_test.cpp
+          view/landmark_scaling_test.cpp
   LIBS berann_view
   LABELS cpu)
 # The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.
 berann_add_test(berann_view_gltest
-  SOURCES view/view_gltest.cpp render/gl_fixture.cpp citymodel/delft_variants.cpp
+  SOURCES view/view_gltest.cpp view/labels_gltest.cpp render/gl_fixture.cpp citymodel/delft_variants.cpp
   LIBS berann_view berann_bake berann_platform
   LABELS gl)

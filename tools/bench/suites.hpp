@@ -15,8 +15,9 @@
 
 // The view suite bakes its scenes in-process: only where berann_bake is built.
 #ifdef BERANN_BENCH_WITH_VIEW
-#define BERANN_BENCH_VIEW_SUITE(X) \
-  X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy")
+#define BERANN_BENCH_VIEW_SUITE(X)                                                               \
+  X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy") \
+  X(labels, "street label placement error (px) vs CPU time (Monaco 2016); labels' frame share")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)
 #endif

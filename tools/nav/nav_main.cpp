@@ -49,6 +49,7 @@ struct NavOptions {
   std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
   std::string policy = "routes/presets/view_policy.json";
   std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
+  std::string labels = "routes/styles/labels.json";    // street labels, landmarks; "none": off
   bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
@@ -151,6 +152,11 @@ int run(const NavOptions& o) {
     auto style = load_relevance_style(o.style);
     if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
     vo.relevance = std::move(style).value();
+  }
+  if (o.labels != "none") {
+    auto labels = load_label_style(o.labels);
+    if (!labels) return std::fprintf(stderr, "berann-nav: %s\n", labels.error().message.c_str()), 2;
+    vo.labels = std::move(labels).value();
   }
   if (o.daylight != "auto" && o.daylight != "day" && o.daylight != "night")
     return std::fprintf(stderr, "berann-nav: --daylight %s: expected auto, day or night\n",
@@ -303,6 +309,8 @@ int main(int argc, char** argv) {
                  "view angle sweep FROM:TO over the frames (overrides the policy)");
   app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
   app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
+  app.add_option("--labels", o.labels, "street label and landmark style (JSON), or none")
+      ->capture_default_str();
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
   app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");

@@ -9,14 +9,12 @@
 #include <vector>
 
 #include <berann/core/result.hpp>
+#include <berann/core/utf8.hpp>  // decode_utf8
 #include <berann/scene/scene.hpp>
 
 namespace berann::bake {
 
 inline constexpr const char* kDefaultFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
-// UTF-8 -> codepoints; invalid bytes become U+FFFD.
-std::vector<std::uint32_t> decode_utf8(const std::string& text);
 
 // Writes dir/image_name and returns its description (image_file = image_name).
 Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels, const std::string& dir,

@@ -32,4 +32,16 @@ struct Camera {
   std::optional<glm::dvec2> project(const glm::dvec3& world_enu) const;
 };
 
+// A camera's projection computed once, for many points a frame (label placement): pixel x, y
+// and the window depth in [0, 1] that the GPU's depth test compares; nullopt behind the near
+// plane.
+struct Projector {
+  explicit Projector(const Camera& camera);
+  std::optional<glm::dvec3> project(const glm::dvec3& world_enu) const;
+  glm::dmat4 view_projection;
+  glm::dvec3 eye_enu;
+  glm::dvec2 viewport;
+  double near_m;
+};
+
 }  // namespace berann

@@ -3,11 +3,23 @@
 // restyling never re-uploads a mesh. No GL here.
 #pragma once
 
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
 namespace berann {
 
 struct FeatureStyle {
   float height_scale = 1.0f;  // 1: as baked; 0: flat on its base (lowered buildings)
   float fade = 0.0f;          // 0: as lit; 1: the palette's fade colour (faded occluders)
+};
+
+// Adaptive landmark scaling (view/landmark_scaling.hpp): the feature is scaled by `scale`
+// about `pivot_enu` (its base) before the bend.
+struct LandmarkScaleTexel {
+  std::uint32_t feature_id = 0;
+  float scale = 1.0f;
+  glm::dvec3 pivot_enu{0.0};
 };
 
 }  // namespace berann

@@ -24,6 +24,7 @@
 #include <berann/render/gpu_device.hpp>
 #include <berann/render/image.hpp>
 #include <berann/render/palette.hpp>
+#include <berann/render/text_quad.hpp>
 #include <berann/scene/mesh.hpp>
 
 namespace berann {
@@ -61,6 +62,7 @@ struct FrameStats {
   std::size_t meshes_drawn = 0;
   std::size_t meshes_culled = 0;
   std::size_t triangles_drawn = 0;
+  std::size_t text_quads = 0;  // glyphs of labels drawn
 };
 
 class Renderer {
@@ -86,10 +88,17 @@ class Renderer {
   // styling), then their styles whenever they change; uploaded per id, meshes untouched.
   void set_feature_bases(std::span<const float> base_z_m);
   void set_feature_styles(std::span<const FeatureStyle> styles);
+  // Landmarks scaled about their base (adaptive landmark scaling) from the next frame on;
+  // features not listed are drawn as they are.
+  void set_landmark_scales(std::span<const LandmarkScaleTexel> scales);
   // The colours of the next frames (Palette::day() until set): a few uniforms, cheap enough
   // to set every frame of a day/night fade.
   void set_palette(const Palette& palette);
   const Palette& palette() const;
+  // Text (street labels, landmark names): the SDF glyph atlas once per scene, then the glyph
+  // quads of the next frames, drawn after the composite and tested against the scene's depth.
+  void set_text_atlas(const SdfAtlasImage& atlas);
+  void set_text(std::span<const TextQuad> quads, const TextStyle& style);
   std::size_t mesh_count() const;
   std::size_t vertex_count() const;
   void set_lut_resolution(int texels);

@@ -41,8 +41,11 @@
 #include <berann/scene/scene_pack.hpp>
 #include <berann/view/day_night.hpp>
 #include <berann/view/follow_camera.hpp>
+#include <berann/view/label_style.hpp>
+#include <berann/view/landmark_scaling.hpp>
 #include <berann/view/relevance.hpp>
 #include <berann/view/route_overlay.hpp>
+#include <berann/view/street_labels.hpp>
 #include <berann/view/view_policy.hpp>
 
 namespace berann {
@@ -61,6 +64,8 @@ struct ViewOptions {
   // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
   DayNightConfig day_night;  // the palette fade and the sun's thresholds
+  // Street labels and adaptive landmarks (routes/styles/labels.json): absent, neither.
+  std::optional<LabelStyle> labels;
 };
 
 // What the panorama gains, per frame, read from the final G-buffer.
@@ -77,8 +82,11 @@ struct ViewFrameStats {
   double relevance_ms = 0.0;  // of which relevance
   double bend_ms = 0.0;       // ... the preset interpolation and the curve rebuild
   double overlay_ms = 0.0;    // ... the route overlay
-  std::size_t occluders = 0;  // features with an occluder weight > 0
-  Degrees view_angle{0.0};    // alpha used for this frame
+  double labels_ms = 0.0;     // ... street label placement and landmark scaling
+  std::size_t labels_placed = 0;
+  std::size_t label_glyphs = 0;  // glyph quads of labels and landmark names
+  std::size_t occluders = 0;     // features with an occluder weight > 0
+  Degrees view_angle{0.0};       // alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
   Camera camera;
   std::string pose_status;  // "no_fix", "tracking", ... "+matched"
@@ -156,6 +164,9 @@ class NavigationView {
   std::vector<std::uint32_t> read_feature_ids() const;
   Renderer& renderer();
   const panorama::Deformation& deformation() const;
+  // The street labels and landmark scales of the last frame (empty without ViewOptions::labels).
+  const StreetLabelFrame& street_labels() const;
+  const std::vector<LandmarkScale>& landmarks() const;
 
  private:
   struct Impl;
