@@ -12,7 +12,8 @@ rm -rf "$out"
 mkdir -p "$out"
 common=(--preset "$src/routes/presets/view_angle_table.json"
         --policy "$src/routes/presets/view_policy.json"
-        --style "$src/routes/styles/relevance.json" --size 160x90 --png-every 0)
+        --style "$src/routes/styles/relevance.json" --labels "$src/routes/styles/labels.json"
+        --size 160x90 --png-every 0)
 speed=10 radius=200 can_stop=5 gnss_stop=5.5 duration=8.5 fps=20
 fail=0
 bad() { echo "FAIL: $*"; fail=1; }

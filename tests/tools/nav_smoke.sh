@@ -5,7 +5,8 @@ nav=$1 out=$2 src=$3
 rm -rf "$out"
 pol="$src/routes/presets/view_policy.json"
 sty="$src/routes/styles/relevance.json"
-summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --policy "$pol" --style "$sty" --sweep 10:80 \
+lab="$src/routes/styles/labels.json"
+summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --policy "$pol" --style "$sty" --labels "$lab" --sweep 10:80 \
   --frames 3 --size 160x90 --out "$out" 2>/dev/null)
 echo "$summary"
 [[ "$summary" == *"3 frames 160x90 mode=lut: median"*"fps"* ]] || { echo "unexpected summary"; exit 1; }
@@ -17,6 +18,6 @@ head -1 "$out/frames.csv" | grep -q "view_angle_deg,view_mode,pose,.*route_visib
   { echo "frames.csv view angles: $(cut -d, -f3 "$out/frames.csv" | tr '\n' ' ')"; exit 1; }
 for i in 0000 0001 0002; do [ -s "$out/frame_$i.png" ] || { echo "missing frame_$i.png"; exit 1; }; done
 # Plain perspective and analytic arcs run too.
-"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
-"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
+"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --labels "$lab" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
+"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --labels "$lab" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
 echo "nav smoke: ok"

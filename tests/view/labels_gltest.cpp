@@ -75,6 +75,8 @@ class LabelsGlTest : public GlTest {
     }
     return out;
   }
+  void glyphs_land_on_their_streets();
+  void landmarks_keep_their_minimum_screen_height();
   static inline std::string pack_, route_;
 };
 
@@ -96,7 +98,7 @@ bool is_text(const std::uint8_t* px) {
 // projection of its bent street centreline (sampled every metre), within 2 px of a G-buffer
 // pixel of its street unless a building hides it there (then it is not drawn); text pixels appear
 // only inside the placed glyph boxes, and not where a building stands in front of the street.
-TEST_F(LabelsGlTest, GlyphsLandOnTheirStreets) {
+void LabelsGlTest::glyphs_land_on_their_streets() {
   auto view = make_view(magenta_text());
   ASSERT_TRUE(view);
   const Scene& scene = view->scene();
@@ -181,7 +183,7 @@ TEST_F(LabelsGlTest, GlyphsLandOnTheirStreets) {
 // Along the route, each landmark whose pixels are in the frame (not cut by its border) is at
 // least min_height_px tall in the G-buffer's ids (max y - min y + 1), or at its max_scale;
 // without scaling some are smaller, so the test can fail.
-TEST_F(LabelsGlTest, LandmarksKeepTheirMinimumScreenHeight) {
+void LabelsGlTest::landmarks_keep_their_minimum_screen_height() {
   LabelStyle style = magenta_text();
   style.landmarks.min_height_px = 30.0;
   style.landmarks.max_scale = 6.0;
@@ -242,6 +244,12 @@ TEST_F(LabelsGlTest, LandmarksKeepTheirMinimumScreenHeight) {
       checked[1], lowest[1], below[1], checked[0], lowest[0], below[0]);
   EXPECT_GE(checked[1], 3u);
   EXPECT_GT(below[0], 0u) << "the drive never shows a landmark smaller than the minimum";
+}
+
+// One test, so the city is baked once per process (ctest runs each test in its own).
+TEST_F(LabelsGlTest, LabelsAndLandmarksOnTheDefaultCity) {
+  glyphs_land_on_their_streets();
+  landmarks_keep_their_minimum_screen_height();
 }
 
 }  // namespace

@@ -2,10 +2,10 @@
 // panorama.
 //   (a) placement accuracy against cost: Monaco 2016's 1,243 street labels (the synthetic
 //       default city with --quick or without ../shared/data) placed along drives on its named
-//       streets, the bent polyline densified every 2..32 m: the CPU time of a frame's placement
-//       (culling, projection, anchors, collisions, quads) against the placement error, the
-//       distance (px at 1280x720) of each placed glyph's centre from the exactly bent street
-//       centreline (bent every 0.25 m) -> label_placement.csv/.png;
+//       streets, the bent polyline densified every 2..32 m: the thread CPU time of a frame's
+//       placement (culling, projection, anchors, collisions, quads) against the placement
+//       error, the distance (px at 1280x720) of each placed glyph's centre from the exactly bent
+//       street centreline (bent every 0.5 m) -> label_placement.csv/.png;
 //   (b) the frame: the view with labels and landmarks against the same view without them on
 //       the default city, interleaved frame by frame (wall time per call, glFinish)
 //       -> label_overhead.csv.
@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+
+#include <time.h>
 
 #include <glm/geometric.hpp>
 
@@ -38,7 +40,14 @@ double ms_since(Clock::time_point t0) {
 constexpr double kAlphaDeg = 25.0;
 constexpr double kSpeedMps = 12.0;
 constexpr double kTargetPlacementMs = 1.0;
-constexpr double kExactStepM = 0.25;
+constexpr double kExactStepM = 0.5;
+
+// The calling thread's CPU time (ms): the placement's own cost, not the machine's load.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+}
 
 Result<std::unique_ptr<NavigationView>> make_view(GpuDevice& device, const std::string& pack,
                                                   glm::ivec2 size,
@@ -83,11 +92,11 @@ int placement(const BenchContext& context, GpuDevice& device, const std::string&
     variants.back().labeler.set_scene(scene, height);
   }
   const std::vector<ViewDrive> drives =
-      street_drives(scene, GeoBox{}, context.quick ? 1 : 6, context.quick ? 400.0 : 800.0);
+      street_drives(scene, GeoBox{}, context.quick ? 1 : 4, context.quick ? 400.0 : 800.0);
   if (drives.empty()) return std::fprintf(stderr, "labels: %s has no drive\n", city.c_str()), 1;
   const LocalFrame frame(*v.origin());
   StreetLabelFrame out;
-  const double step_m = context.quick ? 40.0 : 10.0;
+  const double step_m = context.quick ? 40.0 : 20.0;
   for (const ViewDrive& drive : drives) {
     const RoutePolyline line = to_enu_polyline(drive.route, frame);
     for (Variant& var : variants) var.labeler.reset_history();
@@ -98,9 +107,9 @@ int placement(const BenchContext& context, GpuDevice& device, const std::string&
       Camera cam = stats->camera;
       cam.viewport = {context.width, context.height};
       for (Variant& var : variants) {
-        const auto t0 = Clock::now();
+        const double t0 = thread_cpu_ms();
         var.labeler.place(cam, v.deformation(), {}, out);
-        var.ms.push_back(ms_since(t0));
+        var.ms.push_back(thread_cpu_ms() - t0);
         ++var.frames;
         var.candidates += out.candidates;
         for (const PlacedLabel& l : out.labels) {
@@ -237,7 +246,7 @@ int bench_labels(const BenchContext& context) {
       "set output '" +
       context.out_dir +
       "/label_placement.png'\nset datafile separator ','\n"
-      "set title 'street label placement: error against CPU time per frame (" +
+      "set title 'street label placement: error against thread CPU time per frame (" +
       table.rows().front()[0] + ", " + table.rows().front()[1] +
       " labels; point labels: densify step, m)'\nset xlabel 'placement per frame, median (ms)'\n"
       "set ylabel 'glyph centre to the exactly bent street (px at " +
