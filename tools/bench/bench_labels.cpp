@@ -5,7 +5,7 @@
 //       streets, the bent polyline densified every 2..32 m: the thread CPU time of a frame's
 //       placement (culling, projection, anchors, collisions, quads) against the placement
 //       error, the distance (px at 1280x720) of each placed glyph's centre from the exactly bent
-//       street centreline (bent every 0.5 m) -> label_placement.csv/.png;
+//       street centreline (bent every metre) -> label_placement.csv/.png;
 //   (b) the frame: the view with labels and landmarks against the same view without them on
 //       the default city, interleaved frame by frame (wall time per call, glFinish)
 //       -> label_overhead.csv.
@@ -40,7 +40,7 @@ double ms_since(Clock::time_point t0) {
 constexpr double kAlphaDeg = 25.0;
 constexpr double kSpeedMps = 12.0;
 constexpr double kTargetPlacementMs = 1.0;
-constexpr double kExactStepM = 0.5;
+constexpr double kExactStepM = 1.0;
 
 // The calling thread's CPU time (ms): the placement's own cost, not the machine's load.
 double thread_cpu_ms() {
@@ -92,11 +92,11 @@ int placement(const BenchContext& context, GpuDevice& device, const std::string&
     variants.back().labeler.set_scene(scene, height);
   }
   const std::vector<ViewDrive> drives =
-      street_drives(scene, GeoBox{}, context.quick ? 1 : 4, context.quick ? 400.0 : 800.0);
+      street_drives(scene, GeoBox{}, context.quick ? 1 : 3, context.quick ? 400.0 : 800.0);
   if (drives.empty()) return std::fprintf(stderr, "labels: %s has no drive\n", city.c_str()), 1;
   const LocalFrame frame(*v.origin());
   StreetLabelFrame out;
-  const double step_m = context.quick ? 40.0 : 20.0;
+  const double step_m = 40.0;
   for (const ViewDrive& drive : drives) {
     const RoutePolyline line = to_enu_polyline(drive.route, frame);
     for (Variant& var : variants) var.labeler.reset_history();
@@ -166,7 +166,7 @@ int overhead(const BenchContext& context, GpuDevice& device, const ViewCity& cit
   }
   const LocalFrame frame(*(*bare)->origin());
   const RoutePolyline line = to_enu_polyline(city.drives.front().route, frame);
-  const int frames = context.quick ? 12 : 120;
+  const int frames = context.quick ? 12 : 60;
   std::vector<double> wall[2], labels_ms, glyphs;
   for (int pass = 0; pass < 2; ++pass) {  // pass 0 warms up
     for (int i = 0; i < frames; ++i) {
@@ -223,7 +223,7 @@ int bench_labels(const BenchContext& context) {
     return std::fprintf(stderr, "labels: %s\n", s.error().message.c_str()), 1;
   auto device = create_egl_device(EglOptions{});
   if (!device) return std::fprintf(stderr, "labels: %s\n", device.error().message.c_str()), 1;
-  auto default_city = bake_default_city(work);
+  auto default_city = bake_default_city(work, true);
   if (!default_city)
     return std::fprintf(stderr, "labels: %s\n", default_city.error().message.c_str()), 1;
   CsvTable table({"scene", "labels", "densify_m", "frames", "placement_median_ms",
@@ -235,7 +235,8 @@ int bench_labels(const BenchContext& context) {
     if (!context.quick) std::printf("  real data absent: the synthetic city only\n");
     failures += placement(context, **device, "default", default_city->pack_dir, table);
   } else {
-    auto pack = bake_osm_pack(osm, shared_data_file("dem/N43E007.hgt.zip"), work + "/monaco_2016");
+    auto pack =
+        bake_osm_pack(osm, shared_data_file("dem/N43E007.hgt.zip"), work + "/monaco_2016", true);
     if (!pack) return std::fprintf(stderr, "labels: %s\n", pack.error().message.c_str()), 1;
     failures += placement(context, **device, "monaco_2016", *pack, table);
   }

@@ -48,11 +48,12 @@ struct ViewCity {
 
 // The synthetic default city (routes/default: 3000 buildings, its DEM, its route, a 2 km
 // corridor) baked under work_dir; its one drive is the city's route.
-Result<ViewCity> bake_default_city(const std::string& work_dir);
+// `glyphs`: with the SDF glyph atlas (the labels suite draws street names).
+Result<ViewCity> bake_default_city(const std::string& work_dir, bool glyphs = false);
 
 // An OSM extract (with the DEM when given) baked whole into out_dir.
 Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string& dem_path,
-                                  const std::string& out_dir);
+                                  const std::string& out_dir, bool glyphs = false);
 
 // Up to `count` drives along the drivable named streets of `scene` inside `box`: the street
 // label polylines of one name chained end to end (no turn sharper than 75 degrees), the

@@ -148,9 +148,10 @@ bool continue_into_crossing(Street& drive, std::string& last_name, std::vector<S
   return true;
 }
 
-// `in` with what every bench bake shares: no glyph atlas, the shipped presets, out_dir.
-bake::BakeInputs bake_inputs(const std::string& out_dir, bake::BakeInputs in = {}) {
-  in.no_labels = true;  // no glyph atlas; the street labels (polylines) are still written
+// `in` with what every bench bake shares: the shipped presets, out_dir; no glyph atlas unless
+// `glyphs` (the street labels' polylines are written either way).
+bake::BakeInputs bake_inputs(const std::string& out_dir, bake::BakeInputs in, bool glyphs) {
+  in.no_labels = !glyphs;
   in.preset_paths = bake::shipped_preset_paths(BERANN_SOURCE_DIR);
   in.out_dir = out_dir;
   return in;
@@ -164,11 +165,11 @@ std::string shared_data_file(const std::string& relative) {
   return std::filesystem::exists(path) ? path : std::string();
 }
 
-Result<ViewCity> bake_default_city(const std::string& work_dir) {
+Result<ViewCity> bake_default_city(const std::string& work_dir, bool glyphs) {
   auto files = bake::write_synth_city(work_dir + "/default_src");
   if (!files) return files.error();
   const bake::BakeInputs in =
-      bake_inputs(work_dir + "/default_pack", bake::synth_city_bake_inputs(*files));
+      bake_inputs(work_dir + "/default_pack", bake::synth_city_bake_inputs(*files), glyphs);
   auto baked = bake::bake(in);
   if (!baked) return baked.error();
   auto route = load_route(files->route_path);
@@ -182,8 +183,8 @@ Result<ViewCity> bake_default_city(const std::string& work_dir) {
 }
 
 Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string& dem_path,
-                                  const std::string& out_dir) {
-  bake::BakeInputs in = bake_inputs(out_dir);
+                                  const std::string& out_dir, bool glyphs) {
+  bake::BakeInputs in = bake_inputs(out_dir, {}, glyphs);
   in.osm_path = osm_path;
   in.dem_path = dem_path;
   auto baked = bake::bake(in);
