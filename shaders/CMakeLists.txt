@@ -3,6 +3,7 @@
 set(BERANN_SHADER_SOURCES
   attributes.glsl
   bend.glsl
+  landmark_scale.glsl
   geometry.vert
   zones.glsl
   geometry_main.glsl
@@ -11,6 +12,8 @@ set(BERANN_SHADER_SOURCES
   composite.vert
   composite.frag
   depth_read.frag
+  label.vert
+  label.frag
 )
 list(TRANSFORM BERANN_SHADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated/berann_shaders.hpp)

@@ -4,6 +4,7 @@
 #include "attributes.glsl"
 #include "bend.glsl"
 #include "zones.glsl"
+#include "landmark_scale.glsl"
 
 layout(location = BERANN_ATTR_POSITION) in highp vec3 a_position;
 layout(location = BERANN_ATTR_NORMAL) in highp vec3 a_normal;
@@ -71,10 +72,11 @@ void main() {
       }
     }
   }
-  v_ahead = dot(p.xy, bend_axes.xy);
+  v_ahead = dot(p.xy, bend_axes.xy);  // where the zones are measured: the unscaled ground
   v_ground = p.xy;
   v_up_normal = a_normal;
   v_class = a_feature_class;
+  p = landmark_scaled(p, a_feature_id);
   highp vec3 bent = bend_position(p, normal);
   gl_Position = u_view_projection * vec4(bent, 1.0);
   v_normal = normal;

@@ -51,6 +51,7 @@ Status GeometryPass::Program::create(const char* fragment_name) {
   glUniform1i(gl.uniform("u_bend_lut"), 0);
   glUniform1i(gl.uniform("u_feature_style"), 2);
   glUniform1i(gl.uniform("u_feature_base"), 3);
+  glUniform1i(gl.uniform("u_landmark_scale"), gl_layout::kLandmarkScaleUnit);
   const glm::vec3 light = glm::normalize(glm::vec3(0.45f, -0.35f, 0.82f));
   glUniform3fv(u_light_dir, 1, glm::value_ptr(light));
   return ok_status();

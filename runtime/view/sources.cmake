@@ -10,4 +10,8 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/day_night.cpp
   view/zone_cells.cpp
   view/map_style.cpp
+  view/json_sections.cpp
+  view/label_style.cpp
+  view/street_labels.cpp
+  view/landmark_scaling.cpp
 )

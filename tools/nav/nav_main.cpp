@@ -50,6 +50,7 @@ struct NavOptions {
   std::string policy = "routes/presets/view_policy.json";
   std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
   std::string map_style = "routes/styles/map.json";    // map colours and patterns; "none": off
+  std::string labels = "routes/styles/labels.json";    // street labels, landmarks; "none": off
   bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
@@ -157,6 +158,11 @@ int run(const NavOptions& o) {
     auto map = load_map_style(o.map_style);
     if (!map) return std::fprintf(stderr, "berann-nav: %s\n", map.error().message.c_str()), 2;
     vo.map_style = std::move(map).value();
+  }
+  if (o.labels != "none") {
+    auto labels = load_label_style(o.labels);
+    if (!labels) return std::fprintf(stderr, "berann-nav: %s\n", labels.error().message.c_str()), 2;
+    vo.labels = std::move(labels).value();
   }
   if (o.daylight != "auto" && o.daylight != "day" && o.daylight != "night")
     return std::fprintf(stderr, "berann-nav: --daylight %s: expected auto, day or night\n",
@@ -311,6 +317,8 @@ int main(int argc, char** argv) {
   app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
   app.add_option("--map-style", o.map_style,
                  "map style (JSON): kind colours, edges, tree signatures, hachures; or none")
+      ->capture_default_str();
+  app.add_option("--labels", o.labels, "street label and landmark style (JSON), or none")
       ->capture_default_str();
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");

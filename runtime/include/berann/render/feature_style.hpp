@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include <glm/vec3.hpp>
+
 namespace berann {
 
 // How the stylization zones treat a feature: as its zone decides, or overridden by relevance
@@ -17,6 +19,14 @@ struct FeatureStyle {
   float fade = 0.0f;          // 0: as lit; 1: the palette's fade colour (faded occluders)
   ZoneOverride zone = ZoneOverride::none;
   std::uint8_t style_index = 0;  // the map style's kind colour (Palette::style_rgba); 0: class
+};
+
+// Adaptive landmark scaling (view/landmark_scaling.hpp): the feature is scaled by `scale`
+// about `pivot_enu` (its base) before the bend.
+struct LandmarkScaleTexel {
+  std::uint32_t feature_id = 0;
+  float scale = 1.0f;
+  glm::dvec3 pivot_enu{0.0};
 };
 
 }  // namespace berann
