@@ -14,16 +14,20 @@ find_package(nlohmann_json REQUIRED)
 find_package(draco REQUIRED)
 find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
 find_library(GLESV2_LIBRARY GLESv2 REQUIRED)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+find_package(PNG REQUIRED)
 
 # berann_add_runtime_library(name modules... PUBLIC_LIBS ... PRIVATE_LIBS ...)
 function(berann_add_runtime_library name)
   cmake_parse_arguments(L "" "" "MODULES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(${name} STATIC)
   target_include_directories(${name}
-    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${L_PUBLIC_LIBS} PRIVATE berann_options ${L_PRIVATE_LIBS})
+  # berann_options and berann_shaders are build-time only: an installed static library carries
+  # its private link dependencies, and neither of those is one.
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC_LIBS}
+    PRIVATE $<BUILD_INTERFACE:berann_options> ${L_PRIVATE_LIBS})
   foreach(module ${L_MODULES})
     set(BERANN_MODULE_TARGET ${name})
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
@@ -44,7 +48,7 @@ berann_add_runtime_library(berann_scene
 berann_add_runtime_library(berann_render
   MODULES render
   PUBLIC_LIBS berann_core berann_scene
-  PRIVATE_LIBS berann_shaders ${GLESV2_LIBRARY} PkgConfig::PNG)
+  PRIVATE_LIBS $<BUILD_INTERFACE:berann_shaders> ${GLESV2_LIBRARY} PNG::PNG)
 
 berann_add_runtime_library(berann_view
   MODULES view

@@ -1,5 +1,6 @@
-// An axis-aligned box in ENU metres (double): what meshes, tiles and bent bounds share.
-// Empty when min lies above max on any axis. No transforms, no intersection tests.
+/// @file
+/// An axis-aligned box in ENU metres (double): what meshes, tiles and bent bounds share.
+/// Empty when min lies above max on any axis. No transforms, no intersection tests.
 #pragma once
 
 #include <glm/vec3.hpp>

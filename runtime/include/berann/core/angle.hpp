@@ -1,10 +1,11 @@
-// Angles: Degrees and Radians are distinct types that convert only explicitly (.radians(),
-// .degrees()), with the arithmetic a reader expects (sum, difference, scaling, ratio,
-// comparison) and literals (30.0_deg, 0.5_rad in berann::literals). Also the one wrap_pi and
-// the one conversion between the two heading conventions:
-//   - yaw_enu_rad: counter-clockwise from east (+x), forward = (cos, sin) — the pose filter's;
-//   - compass_rad / bearing_deg: clockwise from north (+y) — the camera's, NMEA course, GPX.
-// Nothing else converts between them.
+/// @file
+/// Angles: Degrees and Radians are distinct types that convert only explicitly (.radians(),
+/// .degrees()), with the arithmetic a reader expects (sum, difference, scaling, ratio,
+/// comparison) and literals (30.0_deg, 0.5_rad in berann::literals). Also the one wrap_pi and
+/// the one conversion between the two heading conventions:
+///   - yaw_enu_rad: counter-clockwise from east (+x), forward = (cos, sin) — the pose filter's;
+///   - compass_rad / bearing_deg: clockwise from north (+y) — the camera's, NMEA course, GPX.
+/// Nothing else converts between them.
 #pragma once
 
 #include <cmath>
@@ -14,7 +15,7 @@
 namespace berann {
 
 namespace detail {
-// Shared arithmetic of an angle unit; Unit is the derived type (CRTP).
+/// Shared arithmetic of an angle unit; Unit is the derived type (CRTP).
 template <typename Unit>
 struct AngleOps {
   friend constexpr Unit operator+(Unit a, Unit b) { return Unit(a.value + b.value); }
@@ -61,13 +62,13 @@ constexpr Radians operator""_rad(long double v) {
 }
 }  // namespace literals
 
-// An angle in radians brought into [-pi, pi], for heading differences.
+/// An angle in radians brought into [-pi, pi], for heading differences.
 inline double wrap_pi(double a_rad) {
   return std::remainder(a_rad, 2.0 * std::numbers::pi);
 }
 
-// The two heading conventions (see the top of this file). The formula is its own inverse;
-// the two names say which way a call site converts.
+/// The two heading conventions (see the top of this file). The formula is its own inverse;
+/// the two names say which way a call site converts.
 constexpr double compass_from_yaw_enu(double yaw_enu_rad) {
   return std::numbers::pi / 2.0 - yaw_enu_rad;
 }

@@ -1,5 +1,6 @@
-// Broken contracts (programmer errors) end the program with a message naming the place.
-// Expected failures (bad files, no display, a garbled sentence) are values: see result.hpp.
+/// @file
+/// Broken contracts (programmer errors) end the program with a message naming the place.
+/// Expected failures (bad files, no display, a garbled sentence) are values: see result.hpp.
 #pragma once
 
 #include <cstdio>

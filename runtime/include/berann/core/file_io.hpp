@@ -1,4 +1,5 @@
-// Whole-file reads and writes with errors that name the file.
+/// @file
+/// Whole-file reads and writes with errors that name the file.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,5 @@
-// Minimal leveled logging to stderr. The runtime logs; it never prints to stdout.
+/// @file
+/// Minimal leveled logging to stderr. The runtime logs; it never prints to stdout.
 #pragma once
 
 #include <cstdarg>

@@ -1,5 +1,6 @@
-// Result<T>: a value or an Error with a message a user can act on (file, line, field, what
-// was expected). Used for every expected failure; never for programmer errors (check.hpp).
+/// @file
+/// Result<T>: a value or an Error with a message a user can act on (file, line, field, what
+/// was expected). Used for every expected failure; never for programmer errors (check.hpp).
 #pragma once
 
 #include <string>
@@ -49,7 +50,7 @@ class [[nodiscard]] Result {
   std::variant<T, Error> v_;
 };
 
-// Result<void>: success or an error.
+/// Result<void>: success or an error.
 struct Ok {};
 using Status = Result<Ok>;
 inline Status ok_status() {

@@ -1,8 +1,9 @@
-// Small helpers the input parsers and writers share: splitting on a separator and strict
-// number parsing (std::from_chars, no locale, the whole field must be consumed; "nan" and
-// "inf" are not numbers here, so no parser downstream ever sees a non-finite value), all
-// allocation-free; and writing a number in fixed notation at any magnitude (append_fixed).
-// Not a general tokenizer: no quoting, no escapes.
+/// @file
+/// Small helpers the input parsers and writers share: splitting on a separator and strict
+/// number parsing (std::from_chars, no locale, the whole field must be consumed; "nan" and
+/// "inf" are not numbers here, so no parser downstream ever sees a non-finite value), all
+/// allocation-free; and writing a number in fixed notation at any magnitude (append_fixed).
+/// Not a general tokenizer: no quoting, no escapes.
 #pragma once
 
 #include <charconv>
@@ -15,8 +16,8 @@
 
 namespace berann::text {
 
-// Calls fn(field) for each field of `s` split on `sep`, in order; stops early when fn
-// returns false. Returns the number of fields visited.
+/// Calls fn(field) for each field of `s` split on `sep`, in order; stops early when fn
+/// returns false. Returns the number of fields visited.
 template <typename Fn>
 int for_each_field(std::string_view s, char sep, Fn&& fn) {
   int n = 0;
@@ -67,12 +68,12 @@ inline std::optional<std::uint64_t> to_uint(std::string_view s, int base = 10) {
   return v;
 }
 
-// Appends `v` with `decimals` (0..17) digits after the point, as printf's "%.*f" without a
-// locale, at any magnitude: 1e300 is written with all of its 301 digits, where a fixed-size
-// snprintf buffer would cut the line short and it would no longer parse back. Non-finite
-// values are written "nan", "inf", "-inf".
+/// Appends `v` with `decimals` (0..17) digits after the point, as printf's "%.*f" without a
+/// locale, at any magnitude: 1e300 is written with all of its 301 digits, where a fixed-size
+/// snprintf buffer would cut the line short and it would no longer parse back. Non-finite
+/// values are written "nan", "inf", "-inf".
 inline void append_fixed(std::string& out, double v, int decimals) {
-  // Sign, the integer digits of the largest double, the point, the decimals.
+  /// Sign, the integer digits of the largest double, the point, the decimals.
   char buf[1 + std::numeric_limits<double>::max_exponent10 + 1 + 1 + 17];
   const int precision = decimals < 0 ? 0 : (decimals > 17 ? 17 : decimals);
   const auto [end, ec] =

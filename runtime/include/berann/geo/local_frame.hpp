@@ -1,6 +1,7 @@
-// LocalFrame: WGS84 latitude/longitude/altitude <-> local ENU metres around a fixed origin
-// (GeographicLib LocalCartesian). The scene origin, the pose filter and the bake share it.
-// Not a projection library: CRS reprojection of city models is PROJ's job in the bake.
+/// @file
+/// LocalFrame: WGS84 latitude/longitude/altitude <-> local ENU metres around a fixed origin
+/// (GeographicLib LocalCartesian). The scene origin, the pose filter and the bake share it.
+/// Not a projection library: CRS reprojection of city models is PROJ's job in the bake.
 #pragma once
 
 #include <memory>
@@ -17,12 +18,12 @@ struct GeoPoint {
   double alt_m = 0.0;
 };
 
-// Rejects NaN, latitude outside [-90, 90] and longitude outside [-180, 180].
+/// Rejects NaN, latitude outside [-90, 90] and longitude outside [-180, 180].
 Status validate(const GeoPoint& p);
 
 class LocalFrame {
  public:
-  explicit LocalFrame(const GeoPoint& origin);  // origin must validate (checked)
+  explicit LocalFrame(const GeoPoint& origin);  ///< origin must validate (checked)
   ~LocalFrame();
   LocalFrame(const LocalFrame& other);
   LocalFrame& operator=(const LocalFrame& other);

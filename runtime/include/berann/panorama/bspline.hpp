@@ -1,6 +1,7 @@
-// A clamped uniform cubic B-spline in the (forward, up) plane: the shape of a panorama bend.
-// Evaluates points and first/second derivatives at a parameter u in [0, 1]. Does not know
-// about arc length (arc_length_curve.hpp) or about cameras (deformation.hpp).
+/// @file
+/// A clamped uniform cubic B-spline in the (forward, up) plane: the shape of a panorama bend.
+/// Evaluates points and first/second derivatives at a parameter u in [0, 1]. Does not know
+/// about arc length (arc_length_curve.hpp) or about cameras (deformation.hpp).
 #pragma once
 
 #include <vector>
@@ -11,11 +12,11 @@ namespace berann::panorama {
 
 class BSpline {
  public:
-  // At least 2 control points (fewer are padded by repeating the last; an empty list gives
-  // the point (0, 0)). Degree min(3, n - 1); clamped, so it starts at the first point
-  // tangent to (p1 - p0) and ends at the last point.
+  /// At least 2 control points (fewer are padded by repeating the last; an empty list gives
+  /// the point (0, 0)). Degree min(3, n - 1); clamped, so it starts at the first point
+  /// tangent to (p1 - p0) and ends at the last point.
   explicit BSpline(std::vector<glm::dvec2> control_points);
-  // Rebuilds from new control points, reusing the storage (no allocation once grown).
+  /// Rebuilds from new control points, reusing the storage (no allocation once grown).
   void reset(const std::vector<glm::dvec2>& control_points);
 
   glm::dvec2 point(double u) const;
@@ -27,7 +28,7 @@ class BSpline {
   int span(double u) const;
   std::vector<glm::dvec2> control_;
   std::vector<double> knots_;
-  std::vector<glm::dvec2> derivative_control_;  // degree - 1 spline of the derivative
+  std::vector<glm::dvec2> derivative_control_;  ///< degree - 1 spline of the derivative
   std::vector<double> derivative_knots_;
   int degree_ = 3;
 };

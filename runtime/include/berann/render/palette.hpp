@@ -1,7 +1,8 @@
-// The colours a frame is drawn with: one per feature class (from the feature-class table's
-// day and night colour columns, the one source), the sky gradient and the edge strength. A
-// value type the renderer uploads when it changes (Renderer::set_palette); mix() blends two,
-// so a day/night switch fades instead of landing in one frame. No GL here.
+/// @file
+/// The colours a frame is drawn with: one per feature class (from the feature-class table's
+/// day and night colour columns, the one source), the sky gradient and the edge strength. A
+/// value type the renderer uploads when it changes (Renderer::set_palette); mix() blends two,
+/// so a day/night switch fades instead of landing in one frame. No GL here.
 #pragma once
 
 #include <algorithm>
@@ -19,11 +20,11 @@ namespace berann {
 struct Palette {
   std::array<glm::vec4, kFeatureClassCount> class_rgba{};
   glm::vec3 sky_top{0.55f, 0.70f, 0.90f};
-  glm::vec3 sky_horizon{0.88f, 0.92f, 0.96f};  // also the clear colour
+  glm::vec3 sky_horizon{0.88f, 0.92f, 0.96f};  ///< also the clear colour
   float edge_strength = 0.35f;
-  glm::vec3 fade{0.95f, 0.94f, 0.91f};  // what faded features (occluders of the route) tend to
+  glm::vec3 fade{0.95f, 0.94f, 0.91f};  ///< what faded features (occluders of the route) tend to
 
-  // The day palette: class colours from BERANN_FEATURE_CLASSES' day column.
+  /// The day palette: class colours from BERANN_FEATURE_CLASSES' day column.
   static Palette day() {
     Palette p;
 #define BERANN_X(name, id, text, day, night) p.class_rgba[id] = glm::vec4(glm::vec3 day, 1.0f);
@@ -31,8 +32,8 @@ struct Palette {
 #undef BERANN_X
     return p;
   }
-  // The night palette: the night column, a dark sky, faded features tending to the dark
-  // ground, stronger edges (dark surfaces need them to read).
+  /// The night palette: the night column, a dark sky, faded features tending to the dark
+  /// ground, stronger edges (dark surfaces need them to read).
   static Palette night() {
     Palette p;
 #define BERANN_X(name, id, text, day, night) p.class_rgba[id] = glm::vec4(glm::vec3 night, 1.0f);
@@ -46,7 +47,7 @@ struct Palette {
   }
 };
 
-// a at t = 0, b at t = 1, linear between (t clamped; NaN gives a).
+/// a at t = 0, b at t = 1, linear between (t clamped; NaN gives a).
 inline Palette mix(const Palette& a, const Palette& b, double t) {
   const float w = std::isfinite(t) ? static_cast<float>(std::clamp(t, 0.0, 1.0)) : 0.0f;
   Palette p;

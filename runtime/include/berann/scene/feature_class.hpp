@@ -1,6 +1,7 @@
-// The feature classes of a scene: one declaration list, expanded where a list is needed
-// (names, colours, counts; the renderer's day and night palettes read the colour columns). Values
-// are stable: they are stored in scene packs.
+/// @file
+/// The feature classes of a scene: one declaration list, expanded where a list is needed
+/// (names, colours, counts; the renderer's day and night palettes read the colour columns). Values
+/// are stable: they are stored in scene packs.
 #pragma once
 
 #include <array>

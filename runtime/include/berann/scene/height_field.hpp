@@ -1,7 +1,8 @@
-// HeightField: ground heights sampled from a scene's terrain meshes on a regular grid, for
-// what the runtime must place on the ground without the GPU (the chase camera's target,
-// labels). Built once at load; queries are bilinear and never fail inside the grid (cells
-// without terrain take their nearest neighbour's height). Not a mesh intersector.
+/// @file
+/// HeightField: ground heights sampled from a scene's terrain meshes on a regular grid, for
+/// what the runtime must place on the ground without the GPU (the chase camera's target,
+/// labels). Built once at load; queries are bilinear and never fail inside the grid (cells
+/// without terrain take their nearest neighbour's height). Not a mesh intersector.
 #pragma once
 
 #include <optional>
@@ -17,13 +18,13 @@ namespace berann {
 class HeightField {
  public:
   HeightField() = default;
-  // Averages the z of every vertex of `feature_class` into cells of cell_m; empty when no
-  // mesh has such vertices.
+  /// Averages the z of every vertex of `feature_class` into cells of cell_m; empty when no
+  /// mesh has such vertices.
   static HeightField from_meshes(const std::vector<const Mesh*>& meshes, FeatureClass feature_class,
                                  double cell_m);
 
   bool empty() const { return columns_ == 0; }
-  // Height at (x, y) ENU, clamped to the grid's edge; nullopt when the field is empty.
+  /// Height at (x, y) ENU, clamped to the grid's edge; nullopt when the field is empty.
   std::optional<double> height_at(double x_m, double y_m) const;
 
  private:

@@ -1,9 +1,10 @@
-// A baked scene as the runtime holds it: the origin, the feature table (id, class, kind,
-// name, height, landmark flag, centroid), labels (street names with polylines), the glyph
-// atlas description, and tiles of meshes per layer ("base" ground features drawn always, and
-// one of the building LoAs "G0" original, "G1" block cells, "G2" coarse cells). Produced by
-// load_scene_pack (scene_pack.hpp) from a pack that berann-bake wrote.
-// Not a renderer: uploading and drawing are the renderer's; this only holds CPU data.
+/// @file
+/// A baked scene as the runtime holds it: the origin, the feature table (id, class, kind,
+/// name, height, landmark flag, centroid), labels (street names with polylines), the glyph
+/// atlas description, and tiles of meshes per layer ("base" ground features drawn always, and
+/// one of the building LoAs "G0" original, "G1" block cells, "G2" coarse cells). Produced by
+/// load_scene_pack (scene_pack.hpp) from a pack that berann-bake wrote.
+/// Not a renderer: uploading and drawing are the renderer's; this only holds CPU data.
 #pragma once
 
 #include <cstdint>
@@ -20,55 +21,55 @@
 namespace berann {
 
 struct SceneFeature {
-  std::uint32_t id = 0;  // == index in Scene::features; 0 is the "none" entry
+  std::uint32_t id = 0;  ///< == index in Scene::features; 0 is the "none" entry
   FeatureClass feature_class = FeatureClass::none;
-  std::string kind;  // "residential", "park", "river", "place_of_worship", "block", ...
+  std::string kind;  ///< "residential", "park", "river", "place_of_worship", "block", ...
   std::string name;
   double height_m = 0.0;
   bool landmark = false;
   glm::dvec3 centroid_enu{0.0};
-  double area_m2 = 0.0;   // baked footprint area (buildings, areas); 0 for lines
-  std::string source_id;  // "osm:way/123", "cityjson:...", "synth:..."
+  double area_m2 = 0.0;   ///< baked footprint area (buildings, areas); 0 for lines
+  std::string source_id;  ///< "osm:way/123", "cityjson:...", "synth:..."
 };
 
 struct SceneLabel {
   std::string text;
   std::uint32_t feature_id = 0;
-  std::vector<glm::dvec2> polyline_enu;  // where the text runs (street centreline)
+  std::vector<glm::dvec2> polyline_enu;  ///< where the text runs (street centreline)
 };
 
 struct GlyphInfo {
   std::uint32_t codepoint = 0;
-  int x = 0, y = 0, width = 0, height = 0;                   // pixels in the atlas image
-  float bearing_x = 0.0f, bearing_y = 0.0f, advance = 0.0f;  // pixels at pixel_size
+  int x = 0, y = 0, width = 0, height = 0;                   ///< pixels in the atlas image
+  float bearing_x = 0.0f, bearing_y = 0.0f, advance = 0.0f;  ///< pixels at pixel_size
 };
 
 struct GlyphAtlas {
-  std::string image_file;  // PNG, single channel SDF (128 = edge); "" when the pack has none
+  std::string image_file;  ///< PNG, single channel SDF (128 = edge); "" when the pack has none
   int width = 0, height = 0;
   int pixel_size = 0;
   float spread_px = 0.0f;
   std::vector<GlyphInfo> glyphs;
 };
 
-// The scene pack's layer names.
+/// The scene pack's layer names.
 inline constexpr const char* kBaseLayer = "base";
 
 struct SceneTile {
-  std::string file;   // relative to the pack folder ("tiles/G0_1_-2.drc")
-  std::string layer;  // kBaseLayer or a LoA name
+  std::string file;   ///< relative to the pack folder ("tiles/G0_1_-2.drc")
+  std::string layer;  ///< kBaseLayer or a LoA name
   Aabb bounds_enu;
   int position_bits = 0;
-  double position_error_m = 0.0;  // the quantization bound of this tile's positions
-  bool loaded = false;            // false: the file was missing or corrupt (see LoadReport)
-  Mesh mesh;                      // origin_enu = the tile's origin
-  // Per-vertex class parameter, parallel to mesh.vertices (scene_pack_format.hpp,
-  // kClassParamAttribute); empty when the tile has none.
+  double position_error_m = 0.0;  ///< the quantization bound of this tile's positions
+  bool loaded = false;            ///< false: the file was missing or corrupt (see LoadReport)
+  Mesh mesh;                      ///< origin_enu = the tile's origin
+  /// Per-vertex class parameter, parallel to mesh.vertices (scene_pack_format.hpp,
+  /// kClassParamAttribute); empty when the tile has none.
   std::vector<float> class_params;
 };
 
 struct SceneLoa {
-  std::string name;  // "G0", "G1", "G2"
+  std::string name;  ///< "G0", "G1", "G2"
   std::string description;
 };
 
@@ -76,7 +77,7 @@ struct Scene {
   int format_version = 0;
   GeoPoint origin;
   Aabb bounds_enu;
-  double tolerance_m = 0.0;  // chord sag / quantization budget the pack was baked for
+  double tolerance_m = 0.0;  ///< chord sag / quantization budget the pack was baked for
   std::vector<SceneLoa> loas;
   std::vector<SceneFeature> features;
   std::vector<SceneLabel> labels;

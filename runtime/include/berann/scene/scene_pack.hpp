@@ -1,9 +1,10 @@
-// Loading a scene pack folder (scene.json + Draco tiles) into a Scene. Validates the format
-// version, bounds and the feature table (ids contiguous, classes known, tile feature ids in
-// range). A missing, truncated or corrupt tile is an error in the LoadReport naming the file;
-// the tile is kept with loaded = false and the rest of the scene still loads. An unreadable
-// or invalid scene.json is the Result's error. Decodes with the Draco decoder only.
-// Does not upload to the GPU (the renderer does) or deform anything.
+/// @file
+/// Loading a scene pack folder (scene.json + Draco tiles) into a Scene. Validates the format
+/// version, bounds and the feature table (ids contiguous, classes known, tile feature ids in
+/// range). A missing, truncated or corrupt tile is an error in the LoadReport naming the file;
+/// the tile is kept with loaded = false and the rest of the scene still loads. An unreadable
+/// or invalid scene.json is the Result's error. Decodes with the Draco decoder only.
+/// Does not upload to the GPU (the renderer does) or deform anything.
 #pragma once
 
 #include <cstdint>
@@ -18,14 +19,14 @@ namespace berann {
 struct LoadReport {
   std::size_t tiles_loaded = 0;
   std::size_t tiles_failed = 0;
-  std::vector<std::string> errors;  // one per failed tile, naming the file
+  std::vector<std::string> errors;  ///< one per failed tile, naming the file
 };
 
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report);
 
-// Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
-// feature_count > 0: every vertex's feature id must be below it. class_params (optional)
-// receives the per-vertex class parameter, or is left empty when the tile has none.
+/// Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
+/// feature_count > 0: every vertex's feature id must be below it. class_params (optional)
+/// receives the per-vertex class parameter, or is left empty when the tile has none.
 Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const std::string& name,
                                std::size_t feature_count,
                                std::vector<float>* class_params = nullptr);

@@ -1,20 +1,21 @@
-// NavigationView: the one facade a host (a car HMI, a phone app, berann-nav, the benchmarks,
-// the GL tests) embeds. The host owns the loop, the clock and the surface:
-//
-//   auto view = NavigationView::create(device, options);      // on a current GpuDevice
-//   view->load_scene_pack("pack");                             // or load_procedural_city(seed)
-//   view->set_route(route);                                    // optional
-//   each frame:  view->set_pose(session.advance_to(t));        // replay or live PoseSession
-//                auto stats = view->render_frame(t);           // pose -> camera -> policy ->
-//                view->present();                              //  presets -> draw list -> passes
-//   on a tap:    view->pick(x, y);
-//
-// Inside render_frame: follow camera (look-ahead, damping) from the displayed pose, the
-// view-angle policy (speed, next manoeuvre, view button; or the host's override), the preset
-// interpolated at that angle, the route overlay (ribbon, manoeuvre, vehicle) built with the
-// CPU twin of the bend, then the renderer's passes; optionally the frame metrics read from
-// the G-buffer (route pixels visible, sky share, landmarks visible). Nothing sleeps, nothing
-// reads devices or files after loading. No GL, EGL or platform type in this header.
+/// @file
+/// NavigationView: the one facade a host (a car HMI, a phone app, berann-nav, the benchmarks,
+/// the GL tests) embeds. The host owns the loop, the clock and the surface:
+///
+///   auto view = NavigationView::create(device, options);      // on a current GpuDevice
+///   view->load_scene_pack("pack");                             // or load_procedural_city(seed)
+///   view->set_route(route);                                    // optional
+///   each frame:  view->set_pose(session.advance_to(t));        // replay or live PoseSession
+///                auto stats = view->render_frame(t);           // pose -> camera -> policy ->
+///                view->present();                              //  presets -> draw list -> passes
+///   on a tap:    view->pick(x, y);
+///
+/// Inside render_frame: follow camera (look-ahead, damping) from the displayed pose, the
+/// view-angle policy (speed, next manoeuvre, view button; or the host's override), the preset
+/// interpolated at that angle, the route overlay (ribbon, manoeuvre, vehicle) built with the
+/// CPU twin of the bend, then the renderer's passes; optionally the frame metrics read from
+/// the G-buffer (route pixels visible, sky share, landmarks visible). Nothing sleeps, nothing
+/// reads devices or files after loading. No GL, EGL or platform type in this header.
 #pragma once
 
 #include <cstdint>
@@ -50,53 +51,53 @@ namespace berann {
 struct ViewOptions {
   glm::ivec2 size{1280, 720};
   int lut_resolution = 256;
-  BendMode mode = BendMode::lut;   // off: plain perspective at the same camera
-  bool measure_gpu_time = false;   // glFinish per frame for FrameStats::gpu_ms
-  float route_xray_alpha = 0.45f;  // the route and vehicle through what hides them (0: off)
-  bool metrics = true;             // read the G-buffer's ids back for ViewMetrics (~1 ms)
-  panorama::PresetSet presets;     // required: load_preset_set(...)
-  ViewAnglePolicyConfig policy;    // the view-angle policy (routes/presets/view_policy.json)
+  BendMode mode = BendMode::lut;   ///< off: plain perspective at the same camera
+  bool measure_gpu_time = false;   ///< glFinish per frame for FrameStats::gpu_ms
+  float route_xray_alpha = 0.45f;  ///< the route and vehicle through what hides them (0: off)
+  bool metrics = true;             ///< read the G-buffer's ids back for ViewMetrics (~1 ms)
+  panorama::PresetSet presets;     ///< required: load_preset_set(...)
+  ViewAnglePolicyConfig policy;    ///< the view-angle policy (routes/presets/view_policy.json)
   FollowParams camera;
   RouteOverlayStyle route_style;
-  // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
+  /// Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
-  DayNightConfig day_night;  // the palette fade and the sun's thresholds
+  DayNightConfig day_night;  ///< the palette fade and the sun's thresholds
 };
 
-// What the panorama gains, per frame, read from the final G-buffer.
+/// What the panorama gains, per frame, read from the final G-buffer.
 struct ViewMetrics {
-  std::size_t route_visible_px = 0;  // pixels of the route ribbon of the next 2 km, unoccluded
-  double sky_share = 0.0;            // share of pixels where nothing was drawn
+  std::size_t route_visible_px = 0;  ///< pixels of the route ribbon of the next 2 km, unoccluded
+  double sky_share = 0.0;            ///< share of pixels where nothing was drawn
   std::size_t landmarks_visible = 0;
   std::size_t features_visible = 0;
 };
 
 struct ViewFrameStats {
-  FrameStats render;          // the renderer's passes
-  double view_cpu_ms = 0.0;   // camera, policy, relevance, overlay: the view's own CPU work
-  double relevance_ms = 0.0;  // of which relevance
-  double bend_ms = 0.0;       // ... the preset interpolation and the curve rebuild
-  double overlay_ms = 0.0;    // ... the route overlay
-  std::size_t occluders = 0;  // features with an occluder weight > 0
-  Degrees view_angle{0.0};    // alpha used for this frame
+  FrameStats render;          ///< the renderer's passes
+  double view_cpu_ms = 0.0;   ///< camera, policy, relevance, overlay: the view's own CPU work
+  double relevance_ms = 0.0;  ///< of which relevance
+  double bend_ms = 0.0;       ///< ... the preset interpolation and the curve rebuild
+  double overlay_ms = 0.0;    ///< ... the route overlay
+  std::size_t occluders = 0;  ///< features with an occluder weight > 0
+  Degrees view_angle{0.0};    ///< alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
   Camera camera;
-  std::string pose_status;  // "no_fix", "tracking", ... "+matched"
+  std::string pose_status;  ///< "no_fix", "tracking", ... "+matched"
   double speed_mps = 0.0;
   double route_progress_m = 0.0;
-  ViewMetrics metrics;  // zero unless ViewOptions::metrics
-  double night = 0.0;   // the palette's blend, 0 day .. 1 night
+  ViewMetrics metrics;  ///< zero unless ViewOptions::metrics
+  double night = 0.0;   ///< the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
 };
 
 struct PickResult {
-  bool hit = false;              // false: sky or outside the viewport
-  std::uint32_t feature_id = 0;  // a scene feature id, or an overlay id (route_overlay.hpp)
+  bool hit = false;              ///< false: sky or outside the viewport
+  std::uint32_t feature_id = 0;  ///< a scene feature id, or an overlay id (route_overlay.hpp)
   FeatureClass feature_class = FeatureClass::none;
   std::string kind;
   std::string name;
-  glm::dvec3 position_enu{0.0};            // the undeformed surface point drawn at the pixel
-  std::optional<GeoPoint> position_wgs84;  // where the scene has a geographic origin
+  glm::dvec3 position_enu{0.0};            ///< the undeformed surface point drawn at the pixel
+  std::optional<GeoPoint> position_wgs84;  ///< where the scene has a geographic origin
 };
 
 class NavigationView {
@@ -107,49 +108,49 @@ class NavigationView {
   NavigationView(const NavigationView&) = delete;
   NavigationView& operator=(const NavigationView&) = delete;
 
-  // Loads a scene pack (its base layer and the named LoA) and uploads it. Tiles that fail are
-  // reported in `report` and skipped; the rest still draws. Replaces any scene.
+  /// Loads a scene pack (its base layer and the named LoA) and uploads it. Tiles that fail are
+  /// reported in `report` and skipped; the rest still draws. Replaces any scene.
   Status load_scene_pack(const std::string& dir, const std::string& loa = "G0",
                          LoadReport* report = nullptr);
-  // The procedural test city (seeded); it has no geographic origin.
+  /// The procedural test city (seeded); it has no geographic origin.
   void load_procedural_city(std::uint64_t seed);
   const Scene& scene() const;
-  std::optional<GeoPoint> origin() const;  // the scene's ENU origin (none: procedural)
-  // The camera start where the scene's features are (not the middle of its bounds, which a
-  // real extract may put far into water): the building centroid nearest to the median of
-  // them all (so a few buildings spread over kilometres still start at one), else the median
-  // of all features, else the bounds' centre; looking north.
+  std::optional<GeoPoint> origin() const;  ///< the scene's ENU origin (none: procedural)
+  /// The camera start where the scene's features are (not the middle of its bounds, which a
+  /// real extract may put far into water): the building centroid nearest to the median of
+  /// them all (so a few buildings spread over kilometres still start at one), else the median
+  /// of all features, else the bounds' centre; looking north.
   glm::dvec3 suggested_start_enu() const;
   double ground_height_at(const glm::dvec2& xy_enu) const;
 
-  // The route to highlight, in WGS84. Errors: fewer than 2 distinct points, no scene origin
-  // to place it, or no point of it within the scene's bounds (a route for another city).
+  /// The route to highlight, in WGS84. Errors: fewer than 2 distinct points, no scene origin
+  /// to place it, or no point of it within the scene's bounds (a route for another city).
   Status set_route(const Route& route);
   void clear_route();
   const RoutePolyline* route() const;
-  // Regions of interest (destination, POIs) that raise the relevance of what lies in them.
+  /// Regions of interest (destination, POIs) that raise the relevance of what lies in them.
   void set_regions_of_interest(std::vector<RegionOfInterest> regions);
-  // The relevance values of the last frame, by feature id (empty without a style).
+  /// The relevance values of the last frame, by feature id (empty without a style).
   const std::vector<FeatureAppearance>& relevance() const;
 
-  // The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
+  /// The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
   void set_pose(const PoseEstimate& pose);
-  // A pose without a fix: the camera target on the ground at `target_enu`, heading
-  // `compass_rad` (the straight demo paths).
+  /// A pose without a fix: the camera target on the ground at `target_enu`, heading
+  /// `compass_rad` (the straight demo paths).
   void set_target(const glm::dvec3& target_enu, double compass_rad, double speed_mps);
-  // A fixed view angle (command line --view-angle / --sweep) instead of the policy.
+  /// A fixed view angle (command line --view-angle / --sweep) instead of the policy.
   void set_view_angle_override(std::optional<Degrees> alpha);
 
-  // Day and night (day_night.hpp): the host's setting (none: automatic), the light sensor
-  // (GPIO day_night line; PoseEstimate::night), the UTC time at the next frame (the sun, where
-  // the scene has a geographic origin). The palette fades over DayNightConfig::fade_s.
+  /// Day and night (day_night.hpp): the host's setting (none: automatic), the light sensor
+  /// (GPIO day_night line; PoseEstimate::night), the UTC time at the next frame (the sun, where
+  /// the scene has a geographic origin). The palette fades over DayNightConfig::fade_s.
   void set_night_override(std::optional<bool> night);
   void set_light_sensor(bool night);
   void set_utc_time(double utc_s);
 
   Result<ViewFrameStats> render_frame(double t_s);
-  // The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
-  // frame. Outside the viewport or on the sky: hit = false.
+  /// The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
+  /// frame. Outside the viewport or on the sky: hit = false.
   PickResult pick(int x, int y) const;
   Status present();
   Image read_color() const;
