@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# berann-nav --video: the frames land in an H.264 MP4 at the replay's frame times (ffprobe:
+# frame count, duration = frames / fps whatever the render rate, size); bad input is one line
+# and exit code 2 before anything renders.
+set -euo pipefail
+nav=$1 out=$2 src=$3
+rm -rf "$out"
+mkdir -p "$out"
+command -v ffprobe >/dev/null || { echo "SKIP: ffprobe not installed (Debian ffmpeg)"; exit 77; }
+args=(--preset "$src/routes/presets/view_angle_table.json" --policy "$src/routes/presets/view_policy.json"
+      --style "$src/routes/styles/relevance.json" --no-metrics --png-every 0)
+probe() {
+  ffprobe -v error -count_frames -select_streams v:0 \
+    -show_entries stream=codec_name,width,height,nb_read_frames:format=duration -of default=nw=1 "$1"
+}
+check() {  # fps frames expected_duration
+  local file=$out/fps$1.mp4
+  summary=$("$nav" "${args[@]}" --size 320x180 --fps "$1" --frames "$2" --out "$out/fps$1" --video "$file" 2>/dev/null)
+  echo "$summary" | tail -1
+  [[ "$summary" == *"video $file: $2 frames (0 dropped"*"bytes"* ]] || { echo "FAIL: summary: $summary"; exit 1; }
+  p=$(probe "$file")
+  for want in codec_name=h264 width=320 height=180 "nb_read_frames=$2"; do
+    grep -qx "$want" <<<"$p" || { echo "FAIL: ffprobe $file: want $want, got: $(tr '\n' ' ' <<<"$p")"; exit 1; }
+  done
+  d=$(sed -n 's/^duration=//p' <<<"$p")
+  awk -v d="$d" -v e="$3" 'BEGIN { exit !(d > e - 0.02 && d < e + 0.02) }' ||
+    { echo "FAIL: $file lasts $d s, want $3 s"; exit 1; }
+}
+check 10 12 1.2  # 12 frames 0.1 s apart
+check 4 6 1.5    # fewer, slower frames: the drive's time, not a fixed video rate
+
+expect_error() {  # exit size pattern args...
+  local code=$1 size=$2 pattern=$3
+  shift 3
+  set +e
+  err=$("$nav" "${args[@]}" --size "$size" --frames 1 --out "$out/err" "$@" 2>&1 >/dev/null)
+  rc=$?
+  set -e
+  [ "$rc" -eq "$code" ] || { echo "FAIL: $* exited $rc, want $code: $err"; exit 1; }
+  [ "$(wc -l <<<"$err")" -eq 1 ] || { echo "FAIL: $*: more than one line: $err"; exit 1; }
+  [[ "$err" == $pattern ]] || { echo "FAIL: $*: message: $err"; exit 1; }
+  echo "ok: $err"
+}
+expect_error 2 320x180 "berann-nav: --video /nonexistent/dir/x.mp4: cannot write: No such file or directory" \
+  --video /nonexistent/dir/x.mp4
+expect_error 2 320x180 "berann-nav: --video-encoder no_such_codec: no such video encoder in this FFmpeg (Lavc"*")" \
+  --video "$out/e.mp4" --video-encoder no_such_codec
+expect_error 2 321x180 "berann-nav: --video $out/e.mp4: the frame size 321x180 must be even (4:2:0 video)" \
+  --video "$out/e.mp4"
+expect_error 2 320x180 "berann-nav: --video $out/e.xyz: no container for this file name (try .mp4 or .mkv)" \
+  --video "$out/e.xyz"
+echo "nav video: ok"
