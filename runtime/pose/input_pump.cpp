@@ -4,18 +4,37 @@
 
 namespace berann {
 
-Result<std::size_t> pump_nmea(ByteStream& stream, PoseSession& session, double now_s,
-                              int max_reads) {
+namespace {
+
+// Reads what `stream` has waiting (at most max_reads reads) and hands each chunk to `take`.
+template <typename Take>
+Result<std::size_t> pump_bytes(ByteStream& stream, int max_reads, Take&& take) {
   std::array<char, 512> buf;
   std::size_t total = 0;
   for (int i = 0; i < max_reads; ++i) {
     Result<std::size_t> n = stream.read_some(buf);
     if (!n.ok()) return n.error();
     if (*n == 0) break;
-    session.on_nmea_bytes(now_s, std::string_view(buf.data(), *n));
+    take(std::string_view(buf.data(), *n));
     total += *n;
   }
   return total;
+}
+
+}  // namespace
+
+Result<std::size_t> pump_nmea(ByteStream& stream, PoseSession& session, double now_s,
+                              int max_reads) {
+  return pump_bytes(stream, max_reads,
+                    [&](std::string_view bytes) { session.on_nmea_bytes(now_s, bytes); });
+}
+
+Result<std::size_t> pump_gpsd(ByteStream& stream, GpsdReader& reader, PoseSession& session,
+                              double now_s, int max_reads) {
+  return pump_bytes(stream, max_reads, [&](std::string_view bytes) {
+    reader.add_bytes(now_s, bytes,
+                     [&](const GnssFix& fix) { session.on_gnss_fix(fix.received_s, fix); });
+  });
 }
 
 Result<std::size_t> pump_can(CanFrameSource& source, PoseSession& session, int max_reads) {
