@@ -11,6 +11,8 @@ PACKAGES=(
   libdraco-dev libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev liblz4-dev
   libproj-dev libcitygml-dev libglu1-mesa-dev libpolyclipping-dev libboost-dev libminizip-dev libcgal-dev
   libgpiod-dev gpiod libwayland-dev libgbm-dev libdrm-dev
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg gpsd gpsd-clients
+  wayland-protocols weston
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox can-utils clang-format
 )
 

@@ -1,4 +1,5 @@
 #include "egl/egl_device.hpp"
+#include "egl/egl_config.hpp"
 #include "egl/egl_fault_seam.hpp"
 
 #include <EGL/egl.h>
@@ -151,24 +152,11 @@ Result<std::unique_ptr<GpuDevice>> create_egl_device_with_faults(const EglOption
   if (!eglBindAPI(EGL_OPENGL_ES_API) || egl.forced("eglBindAPI")) return egl.fail_now("eglBindAPI");
 
   const bool pbuffer = options.kind == EglSurfaceKind::pbuffer;
-  const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
-                                   pbuffer ? EGL_PBUFFER_BIT : 0,
-                                   EGL_RENDERABLE_TYPE,
-                                   EGL_OPENGL_ES3_BIT,
-                                   EGL_RED_SIZE,
-                                   8,
-                                   EGL_GREEN_SIZE,
-                                   8,
-                                   EGL_BLUE_SIZE,
-                                   8,
-                                   EGL_ALPHA_SIZE,
-                                   8,
-                                   EGL_DEPTH_SIZE,
-                                   pbuffer ? 24 : 0,
-                                   EGL_NONE};
+  const auto config_attribs =
+      gles3_config_attribs(pbuffer ? EGL_PBUFFER_BIT : 0, 8, pbuffer ? 24 : 0);
   EGLConfig config = nullptr;
   EGLint count = 0;
-  if (!eglChooseConfig(display, config_attribs, &config, 1, &count) ||
+  if (!eglChooseConfig(display, config_attribs.data(), &config, 1, &count) ||
       egl.forced("eglChooseConfig"))
     return egl.fail_now("eglChooseConfig");
   if (count == 0) return Error{"eglChooseConfig: no GLES 3 RGBA8 config on this display"};

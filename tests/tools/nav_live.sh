@@ -99,7 +99,7 @@ expect() {  # expect MESSAGE_SUBSTRING ARGS...
   fi
 }
 veh=(--vehicle "$out/vehicle.json" --dbc "$out/vehicle.dbc")
-expect "--drive replays a recording, --gnss/--can/--can-fd read live input: give one" \
+expect "--drive replays a recording, --gnss/--gpsd/--can/--can-fd read live input: give one" \
   --drive "$out" --gnss /dev/null
 expect "open(/nonexistent/ttyGNSS): No such file or directory" --gnss /nonexistent/ttyGNSS
 expect "--vehicle and --dbc go together" --gnss /nonexistent/ttyGNSS --vehicle "$out/vehicle.json"
@@ -110,5 +110,8 @@ expect "--gpio-lines day_night=x: 'day_night=x': expected day_night=N, reverse=N
 expect "/nonexistent/gpiochip9" --can-fd 7 "${veh[@]}" --gpio-chip /nonexistent/gpiochip9 \
   --gpio-lines view=1 7</dev/null
 expect "nosuchcan0" --can nosuchcan0 "${veh[@]}"
+expect "connect(127.0.0.1:1): Connection refused (is gpsd running?)" --gpsd 127.0.0.1:1
+expect "--gpsd localhost:gps: expected HOST:PORT, HOST or :PORT" --gpsd localhost:gps
+expect "--gnss /dev/null and --gpsd :2947: give one GNSS source" --gnss /dev/null --gpsd :2947
 [ "$fail" -eq 0 ] && echo "nav live: ok"
 exit $fail

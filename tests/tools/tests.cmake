@@ -11,6 +11,17 @@ add_test(NAME tools.bench_lists_and_runs
                  ${BERANN_TOOL_TEST_OUT}/bench)
 set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_line PROPERTIES LABELS gl)
 set_tests_properties(tools.bench_lists_and_runs PROPERTIES LABELS "gl;bench" TIMEOUT 600)
+add_test(NAME tools.nav_video_has_the_drive_time
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nav_video.sh $<TARGET_FILE:berann-nav>
+                 ${BERANN_TOOL_TEST_OUT}/nav_video ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.nav_video_has_the_drive_time PROPERTIES LABELS gl TIMEOUT 60 SKIP_RETURN_CODE 77)
+# A real compositor: weston's headless backend, started and stopped by the script (exit 77,
+# skipped, where weston is absent).
+add_test(NAME tools.nav_wayland_window_is_paced_and_shows_the_frame
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/nav_wayland.sh $<TARGET_FILE:berann-nav>
+                 ${BERANN_TOOL_TEST_OUT}/nav_wayland ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.nav_wayland_window_is_paced_and_shows_the_frame PROPERTIES
+                     LABELS gl TIMEOUT 60 SKIP_RETURN_CODE 77)
 add_test(NAME tools.format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.format_check PROPERTIES LABELS cpu)
 # Live input end to end: a pty carries NMEA and a socketpair CAN frames (the feeder plays the
@@ -25,5 +36,7 @@ set_tests_properties(tools.nav_live_tracks_gnss_and_can PROPERTIES LABELS gl TIM
 if(BERANN_SANITIZE)
   set_tests_properties(tools.nav_renders_frames tools.nav_bad_input_is_one_clear_line
                        tools.bench_lists_and_runs tools.nav_live_tracks_gnss_and_can
+                       tools.nav_video_has_the_drive_time
+                       tools.nav_wayland_window_is_paced_and_shows_the_frame
                        PROPERTIES ENVIRONMENT "${BERANN_GL_SANITIZE_ENV}")
 endif()

@@ -18,6 +18,7 @@
 #include <berann/input/vehicle_profile.hpp>
 #include <berann/pose/input_pump.hpp>
 #include "can/socketcan_source.hpp"
+#include "gpsd/gpsd_client.hpp"
 #include "serial/serial_port.hpp"
 
 namespace berann::nav {
@@ -45,6 +46,7 @@ class LiveVehiclePath final : public LivePath {
       : session_(std::move(session)), route_(std::move(route)), start_s_(start_s) {}
 
   LiveSource<ByteStream> gnss;
+  LiveSource<GpsdClient> gpsd;  // never stops: gpsd going away is counted and reconnected
   LiveSource<CanFrameSource> can;
   LiveSource<GpioEventSource> gpio;
 
@@ -63,6 +65,7 @@ class LiveVehiclePath final : public LivePath {
         session_.finish_nmea(now_s);  // the stream ended: its last epoch is complete
       }
     }
+    if (gpsd.running()) pump_gpsd_source();
     if (can.running()) {
       const Result<std::size_t> n = pump_can(*can.source, session_);
       can_counts_ = can.source->counts();
@@ -79,13 +82,18 @@ class LiveVehiclePath final : public LivePath {
   LiveCounts counts() const override {
     const PoseSessionCounts& s = session_.counts();
     LiveCounts c;
-    c.gnss_bytes = gnss_bytes_;
+    c.gnss_bytes = gnss_bytes_ + (gpsd.running() ? gpsd.source->counts().bytes : 0);
     c.fixes = s.fixes;
     c.bad_sentences = s.nmea.bad_checksum + s.nmea.no_checksum + s.nmea.invalid;
     c.can_frames = can_counts_.frames;
     c.can_errors = can_counts_.error_frames + can_counts_.short_reads;
     c.gpio_events = s.gpio_events;
     c.sources_failed = !gnss.error.empty() + !can.error.empty() + !gpio.error.empty();
+    if (gpsd.running()) {
+      c.gpsd_disconnects = gpsd.source->counts().disconnects;
+      c.gpsd_reconnects = gpsd.source->counts().connects - 1;
+      c.bad_sentences += gpsd_reader_.counts().bad;
+    }
     return c;
   }
 
@@ -100,13 +108,29 @@ class LiveVehiclePath final : public LivePath {
     };
     add(gnss, std::to_string(c.gnss_bytes) + " bytes, " + std::to_string(c.fixes) + " fixes, " +
                   std::to_string(c.bad_sentences) + " bad sentences");
+    add(gpsd, std::to_string(c.gnss_bytes) + " bytes, " + std::to_string(c.fixes) + " fixes, " +
+                  std::to_string(c.bad_sentences) + " bad reports, " +
+                  std::to_string(c.gpsd_disconnects) + " disconnects, " +
+                  std::to_string(c.gpsd_reconnects) + " reconnects" +
+                  (c.gpsd_disconnects > 0 ? " (" + gpsd.source->last_error() + ")" : ""));
     add(can, std::to_string(c.can_frames) + " frames, " + std::to_string(c.can_errors) + " errors");
     add(gpio, std::to_string(c.gpio_events) + " events");
     return out + " pose " + to_string(pose().status) + (pose().route.matched ? "+matched" : "");
   }
 
  private:
+  void pump_gpsd_source() {
+    GpsdClient& client = *gpsd.source;
+    (void)pump_gpsd(client, gpsd_reader_, session_, steady_now_s());  // never an error
+    if (client.counts().disconnects != gpsd_disconnects_seen_) {      // a line may be cut off
+      gpsd_disconnects_seen_ = client.counts().disconnects;
+      gpsd_reader_.reset();
+    }
+  }
+
   PoseSession session_;
+  GpsdReader gpsd_reader_;
+  std::uint64_t gpsd_disconnects_seen_ = 0;
   std::optional<Route> route_;
   double start_s_;
   std::uint64_t gnss_bytes_ = 0;
@@ -186,8 +210,10 @@ Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
     return Error{"--vehicle and --dbc go together (the profile names the DBC's signals)"};
   if (can_wanted && o.vehicle_path.empty())
     return Error{"CAN input needs --vehicle and --dbc to decode its frames"};
-  if (o.gnss_device.empty() && !can_wanted)
-    return Error{"live input needs --gnss or --can/--can-fd"};
+  if (!o.gnss_device.empty() && !o.gpsd.empty())
+    return Error{"--gnss " + o.gnss_device + " and --gpsd " + o.gpsd + ": give one GNSS source"};
+  if (o.gnss_device.empty() && o.gpsd.empty() && !can_wanted)
+    return Error{"live input needs --gnss, --gpsd or --can/--can-fd"};
   if (!o.gpio_chip.empty() && o.gpio_lines.empty())
     return Error{"--gpio-chip " + o.gpio_chip + " needs --gpio-lines"};
 
@@ -212,6 +238,11 @@ Result<std::unique_ptr<LivePath>> live_path(const LiveOptions& o,
     Result<std::unique_ptr<SerialPort>> port = SerialPort::open(o.gnss_device, o.gnss_baud);
     if (!port.ok()) return port.error();
     path->gnss = {std::move(*port), "gnss " + o.gnss_device, {}};
+  }
+  if (!o.gpsd.empty()) {
+    Result<std::unique_ptr<GpsdClient>> client = GpsdClient::open(o.gpsd);
+    if (!client.ok()) return client.error();
+    path->gpsd = {std::move(*client), "gpsd " + o.gpsd, {}};
   }
   if (!o.can_interface.empty()) {
     Result<std::unique_ptr<SocketCanSource>> can = SocketCanSource::open(o.can_interface);

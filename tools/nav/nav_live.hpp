@@ -1,4 +1,4 @@
-// The live vehicle path of berann-nav: a GNSS receiver on a serial port, a SocketCAN
+// The live vehicle path of berann-nav: a GNSS receiver on a serial port (or gpsd), a SocketCAN
 // interface (or an already open CAN descriptor) and GPIO lines (day/night, reverse, view
 // button), each optional, pumped without blocking into one PoseSession — the same code path
 // as a replayed drive — and the pose predicted to each step's time on the steady clock (the
@@ -27,6 +27,7 @@ namespace berann::nav {
 struct LiveOptions {
   std::string gnss_device;  // a tty (NMEA 0183); empty: no GNSS
   int gnss_baud = 115200;
+  std::string gpsd;           // or gpsd's socket, "host:port" (gpsd's JSON reports); empty: none
   std::string can_interface;  // a SocketCAN interface ("can0"); empty: none
   int can_fd = -1;            // or an open SocketCAN-style descriptor to adopt (tests)
   std::string gpio_chip;      // a gpiochip name or path; empty: no GPIO
@@ -46,7 +47,9 @@ struct LiveCounts {
   std::uint64_t can_frames = 0;
   std::uint64_t can_errors = 0;  // error frames and partial records (the bus still runs)
   std::uint64_t gpio_events = 0;
-  std::uint64_t sources_failed = 0;  // sources stopped by an error (a vanished device)
+  std::uint64_t sources_failed = 0;    // sources stopped by an error (a vanished device)
+  std::uint64_t gpsd_disconnects = 0;  // gpsd went away (it is reconnected every second)
+  std::uint64_t gpsd_reconnects = 0;
 };
 
 class LivePath : public VehiclePath {

@@ -23,6 +23,8 @@
 #include "egl/egl_device.hpp"
 #include "nav_live.hpp"
 #include "nav_paths.hpp"
+#include "nav_video.hpp"
+#include "nav_window.hpp"
 
 namespace {
 
@@ -39,6 +41,8 @@ struct NavOptions {
   std::string mode = "lut";
   int lut = 256;
   std::string egl = "surfaceless";
+  std::string window = "none";  // none (offscreen) or wayland
+  bool fullscreen = false;      // --window wayland: the whole output
   double speed_mps = 14.0;
   double fps = 30.0;      // simulated clock: frame i is at t = start + i / fps
   double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
@@ -57,6 +61,7 @@ struct NavOptions {
   std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
   std::string daylight = "auto";  // auto, day or night
   std::string utc;                // the UTC time of the first frame (the sun); empty: none
+  nav::VideoOptions video;        // --video: the frames as a video at the drive's time
 };
 
 // SIGINT/SIGTERM end a live run after the frame in progress (the summary is still written).
@@ -101,6 +106,27 @@ Result<BendMode> parse_mode(const std::string& s) {
   return Error{"--mode " + s + ": expected lut, arcs or off"};
 }
 
+// Closes the --video file and says what it holds; exit code 4 where the encoder or file fails.
+int finish_video(nav::VideoWriter& video, const std::string& path) {
+  if (auto st = video.finish(); !st.ok())
+    return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+  const nav::VideoCounts& c = video.counts();
+  std::printf("berann-nav: video %s: %llu frames (%llu dropped: same millisecond), %llu bytes\n",
+              path.c_str(), static_cast<unsigned long long>(c.frames),
+              static_cast<unsigned long long>(c.frames_dropped),
+              static_cast<unsigned long long>(c.bytes));
+  return 0;
+}
+
+void add_video_options(CLI::App& app, nav::VideoOptions& v) {
+  app.add_option("--video", v.path,
+                 "also encode the frames to a video (.mp4, .mkv) at the drive's time (FFmpeg)");
+  app.add_option("--video-encoder", v.encoder, "FFmpeg video encoder")->capture_default_str();
+  app.add_option("--video-crf", v.crf, "encoder quality (libx264: 0 best .. 51 worst)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 51));
+}
+
 int run(const NavOptions& o) {
   auto size = parse_size(o.size);
   if (!size) return std::fprintf(stderr, "berann-nav: %s\n", size.error().message.c_str()), 2;
@@ -111,12 +137,13 @@ int run(const NavOptions& o) {
     return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n",
                         o.sweep.c_str()),
            2;
-  const bool live =
-      !o.live.gnss_device.empty() || !o.live.can_interface.empty() || o.live.can_fd >= 0;
+  const bool live = !o.live.gnss_device.empty() || !o.live.gpsd.empty() ||
+                    !o.live.can_interface.empty() || o.live.can_fd >= 0;
   if (live && !o.drive.empty())
-    return std::fprintf(stderr,
-                        "berann-nav: --drive replays a recording, --gnss/--can/--can-fd read live "
-                        "input: give one\n"),
+    return std::fprintf(
+               stderr,
+               "berann-nav: --drive replays a recording, --gnss/--gpsd/--can/--can-fd read live "
+               "input: give one\n"),
            2;
   nav::LiveOptions live_options = o.live;
   live_options.route_path = o.route;
@@ -130,6 +157,13 @@ int run(const NavOptions& o) {
   if (auto st = make_directories(o.out); !st.ok())
     return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
 
+  std::unique_ptr<nav::VideoWriter> video;
+  if (!o.video.path.empty()) {
+    auto v = nav::VideoWriter::open(o.video, *size, o.fps);
+    if (!v) return std::fprintf(stderr, "berann-nav: %s\n", v.error().message.c_str()), 2;
+    video = std::move(v).value();
+  }
+
   auto policy = load_view_policy(o.policy);
   if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
 
@@ -137,8 +171,11 @@ int run(const NavOptions& o) {
   egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
   egl.width = size->x;
   egl.height = size->y;
-  auto device = create_egl_device(egl);
-  if (!device) return std::fprintf(stderr, "berann-nav: %s\n", device.error().message.c_str()), 3;
+  int output_exit = 0;
+  auto output = nav::NavOutput::open(o.window, egl, *size, o.fullscreen, output_exit);
+  if (!output)
+    return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
+  GpuDevice& device = (*output)->device();
   ViewOptions vo;
   vo.size = *size;
   vo.lut_resolution = o.lut;
@@ -162,7 +199,7 @@ int run(const NavOptions& o) {
     if (!u) return std::fprintf(stderr, "berann-nav: %s\n", u.error().message.c_str()), 2;
     utc0 = *u;
   }
-  auto view = NavigationView::create(**device, vo);
+  auto view = NavigationView::create(device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
   if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
   bool light_sensor = false;  // live, with a day_night GPIO line: the sensor decides
@@ -185,7 +222,7 @@ int run(const NavOptions& o) {
                   ")";
   }
   BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
-                  (*view)->renderer().vertex_count(), (*device)->description().c_str());
+                  (*view)->renderer().vertex_count(), device.description().c_str());
   // The procedural city's path runs east along the street at y = -52 m; a pack's runs north
   // through where its features are.
   std::unique_ptr<nav::VehiclePath> path =
@@ -230,9 +267,18 @@ int run(const NavOptions& o) {
   ReplayClock clock(path->start_time_s(), o.realtime);
   nav::FramePacer pacer(path->start_time_s(), o.fps);
   nav::FollowLog follow;
-  const int frames = live && !o.frames_given ? INT_MAX : o.frames;
+  // A live run or a window runs until stopped (or closed) unless --frames is given.
+  const bool open_ended = (live || (*output)->windowed()) && !o.frames_given;
+  const int frames = open_ended ? INT_MAX : o.frames;
+  if ((*output)->windowed()) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames && !g_stop_requested; ++i) {
+    const Result<bool> due = (*output)->next_frame(g_stop_requested);  // a window's pace
+    if (!due) return std::fprintf(stderr, "berann-nav: %s\n", due.error().message.c_str()), 4;
+    if (!*due) break;
     const double paced_s = live ? pacer.next() : 0.0;  // the steady clock
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -272,6 +318,10 @@ int run(const NavOptions& o) {
     csv << ',' << stats->night << '\n';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    if (video) {
+      if (auto st = video->add_frame((*view)->read_color(), t); !st.ok())
+        return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    }
     if (o.png_every > 0 && i % o.png_every == 0) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04d.png", i);
@@ -285,6 +335,9 @@ int run(const NavOptions& o) {
               o.out.c_str());
   if (live_path)
     std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
+  if (const std::string w = (*output)->summary(); !w.empty())
+    std::printf("berann-nav: %s\n", w.c_str());
+  if (video) return finish_video(*video, o.video.path);
   return 0;
 }
 
@@ -324,6 +377,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
+  app.add_option("--window", o.window,
+                 "where frames go: none (offscreen, --egl) or wayland (a window on the running "
+                 "compositor, paced by its frame callbacks)")
+      ->capture_default_str();
+  app.add_flag("--fullscreen", o.fullscreen, "--window wayland: ask for the whole output");
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
   app.add_option("--scene", o.scene,
                  "scene pack folder (berann-bake); default: the procedural city");
@@ -345,6 +403,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   // Live input (any of --gnss, --can, --can-fd selects it): paced by the wall clock at --fps.
   app.add_option("--gnss", o.live.gnss_device, "live: GNSS receiver tty (NMEA 0183)");
+  app.add_option("--gpsd", o.live.gpsd,
+                 "live: GNSS from gpsd's socket, HOST:PORT (localhost:2947), instead of --gnss");
   app.add_option("--baud", o.live.gnss_baud, "live: GNSS baud rate")->capture_default_str();
   app.add_option("--can", o.live.can_interface, "live: SocketCAN interface (e.g. can0)");
   app.add_option("--can-fd", o.live.can_fd,
@@ -355,6 +415,7 @@ int main(int argc, char** argv) {
                  "live: GPIO line offsets, e.g. day_night=17,reverse=27:low,view=22");
   app.add_option("--vehicle", o.live.vehicle_path, "live: vehicle profile (vehicle.json)");
   app.add_option("--dbc", o.live.dbc_path, "live: the vehicle's DBC (with --vehicle)");
+  add_video_options(app, o.video);
   CLI11_PARSE(app, argc, argv);
   o.frames_given = app.count("--frames") > 0;
   o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
