@@ -115,6 +115,7 @@ bool read_zones(const JsonValue& zones, const Preset& preset, std::vector<ZoneTa
 }  // namespace
 
 double StylizationZones::coordinate(double d) const {
+  if (std::isnan(d)) return 0.0;  // no distance: the first zone
   double z = 0.0;
   for (int k = 0; k + 1 < count; ++k) {
     const double w = half_blend_m[std::size_t(k)];

@@ -27,8 +27,14 @@ bool inside(const RoofTriangle& t, glm::dvec2 p) {
 class RoofGrid {
  public:
   RoofGrid(const Aabb& bounds, double cell_m) : min_(bounds.min), cell_(cell_m) {
-    nx_ = std::clamp(int(std::ceil((bounds.max.x - bounds.min.x) / cell_m)), 1, 4096);
-    ny_ = std::clamp(int(std::ceil((bounds.max.y - bounds.min.y) / cell_m)), 1, 4096);
+    // Cells per axis, clamped before the conversion (empty or unbounded scenes: one cell).
+    auto cells = [cell_m](double extent) {
+      const double n = std::ceil(extent / cell_m);
+      return std::isfinite(n) ? int(std::clamp(n, 1.0, 4096.0)) : 1;
+    };
+    if (!std::isfinite(min_.x) || !std::isfinite(min_.y)) min_ = glm::dvec3(0.0);
+    nx_ = cells(bounds.max.x - bounds.min.x);
+    ny_ = cells(bounds.max.y - bounds.min.y);
     buckets_.resize(std::size_t(nx_) * ny_);
   }
   void add(const RoofTriangle& t) {
@@ -48,8 +54,11 @@ class RoofGrid {
 
  private:
   glm::ivec2 cell(glm::dvec2 p) const {
-    return {std::clamp(int(std::floor((p.x - min_.x) / cell_)), 0, nx_ - 1),
-            std::clamp(int(std::floor((p.y - min_.y) / cell_)), 0, ny_ - 1)};
+    auto index = [this](double v, double lo, int n) {
+      const double i = std::floor((v - lo) / cell_);
+      return std::isfinite(i) ? int(std::clamp(i, 0.0, double(n - 1))) : 0;
+    };
+    return {index(p.x, min_.x, nx_), index(p.y, min_.y, ny_)};
   }
   glm::dvec3 min_;
   double cell_;

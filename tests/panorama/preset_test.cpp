@@ -179,6 +179,10 @@ TEST(StylizationZones, CoordinateRampsAcrossBlendsAndTagsInterpolate) {
   EXPECT_TRUE(z0.inside_core(0, 0.0, 180.0));
   EXPECT_FALSE(z0.inside_core(0, 0.0, 181.0));
   EXPECT_TRUE(z0.inside_core(1, 220.0, 900.0));
+  EXPECT_EQ(z0.coordinate(NAN), 0.0);  // defined: the first zone
+  EXPECT_EQ(z0.coordinate(-INFINITY), 0.0);
+  EXPECT_EQ(z0.coordinate(INFINITY), 1.0);
+  EXPECT_TRUE(z0.reaches(1, 0.0, INFINITY));
   const StylizationZones z20 = interpolate(*set, Degrees(20.0)).zones;
   EXPECT_DOUBLE_EQ(z20.edge_m[0], 300.0);  // t 0.5
   EXPECT_DOUBLE_EQ(z20.half_blend_m[0], 10.0);
