@@ -3,27 +3,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
+#include "view/json_sections.hpp"
 
 namespace berann {
 namespace {
 
+using view_json::check_members;
+
 std::string num(double v) {
   return JsonReader::number_text(v);
-}
-
-void check_members(const JsonValue& v, std::initializer_list<std::string_view> known) {
-  if (!v.is_object()) return;
-  for (const JsonMember& m : v.members()) {
-    if (std::find(known.begin(), known.end(), m.key) != known.end()) continue;
-    std::string text;
-    for (const std::string_view k : known) text.append(text.empty() ? "" : ", ").append(k);
-    m.value.fail("unknown member (expected one of " + text + ")");
-    return;
-  }
 }
 
 int hex_digit(char c) {
