@@ -9,10 +9,9 @@
 
 #include <berann/core/log.hpp>
 #include <berann/core/stats.hpp>
-#include <berann/render/draw_list.hpp>
 #include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
-#include <berann/view/zone_cells.hpp>
+#include "view/scene_tiles.hpp"
 #include "view/view_metrics.hpp"
 
 namespace berann {
@@ -42,12 +41,6 @@ bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
     if (t0 > t1) return false;
   }
   return true;
-}
-
-int loa_index(const std::vector<SceneLoa>& loas, const std::string& name) {
-  for (std::size_t i = 0; i < loas.size(); ++i)
-    if (loas[i].name == name) return static_cast<int>(i);
-  return -1;
 }
 
 }  // namespace
@@ -82,25 +75,7 @@ struct NavigationView::Impl {
   glm::dvec3 start_enu{0.0};                 // suggested_start_enu() of the loaded scene
   panorama::PanoramaConfig config;           // the preset interpolated for this frame
 
-  // Stylization zones: each LoA tile is uploaded the first time a zone of its LoA reaches it,
-  // and enabled per frame where one does (or where relevance opens its cells).
-  static constexpr std::size_t kNoSlot = SIZE_MAX;
-  bool zones_on = false;
-  std::vector<int> tile_loa;              // per scene tile: its pack LoA index, -1 base / not drawn
-  std::vector<std::size_t> tile_slot;     // per scene tile: its renderer mesh, or kNoSlot
-  std::vector<int> zone_loa;              // per zone of the presets: the pack's LoA index
-  std::vector<std::uint8_t> tile_forced;  // per scene tile, from ZoneCells::apply
-  std::vector<std::uint8_t> enabled;      // per renderer mesh (FrameParams::enabled)
-  ZoneCells zone_cells;
-  std::size_t tiles_uploaded = 0;
-
-  std::size_t upload_tile(std::size_t t, int layer) {
-    const std::size_t slot = renderer->upload(scene.tiles[t].mesh, layer);
-    tile_slot[t] = slot;
-    if (enabled.size() <= slot) enabled.resize(slot + 1, 1);
-    ++tiles_uploaded;
-    return slot;
-  }
+  SceneTiles tiles;  // the pack's tiles on the GPU: base, and the LoAs the zones want
 
   ViewFaultCounts faults;
   std::optional<double> last_frame_s;
@@ -320,34 +295,16 @@ struct NavigationView::Impl {
   // Which LoA tiles this frame draws: those a zone of their LoA reaches (uploaded on first
   // need), and those relevance opens (ZoneCells); then the styles with their overrides.
   void update_zones(const Camera& camera, ViewFrameStats& stats) {
-    if (zones_on) {
-      panorama::StylizationZones& z = config.zones;
-      for (int k = 0; k < z.count; ++k) z.loa[std::size_t(k)] = zone_loa[std::size_t(k)];
-      if (relevance)
-        zone_cells.apply(relevance->appearance(), float(options.presets.zone_override_relevance),
-                         styles, tile_forced);
-      const glm::dvec2 cam(camera.position_enu);
-      const glm::dvec2 forward = deformation.frame().forward;
-      for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
-        const int layer = tile_loa[t];
-        if (layer < 0) continue;
-        const auto [d0, d1] = ahead_range(scene.tiles[t].bounds_enu, cam, forward);
-        const bool forced = tile_forced[t] != 0;
-        const bool wanted = forced || z.reaches(layer, d0, d1);
-        std::size_t slot = tile_slot[t];
-        if (slot == kNoSlot) {
-          if (!wanted) continue;
-          slot = upload_tile(t, layer);
-        }
-        enabled[slot] = wanted ? (forced ? 2 : 1) : 0;
-      }
-      stats.zones = z.count;
-    }
-    stats.tiles_uploaded = tiles_uploaded;
+    std::span<const FeatureAppearance> app;
+    if (relevance) app = relevance->appearance();
+    tiles.update(scene, *renderer, config.zones, camera, deformation.frame().forward, app,
+                 float(options.presets.zone_override_relevance), styles);
+    if (tiles.zones_on()) stats.zones = config.zones.count;
+    stats.tiles_uploaded = tiles.uploaded();
     if (relevance) renderer->set_feature_styles(styles);
   }
 
-  bool styled() const { return relevance || zones_on || options.map_style; }
+  bool styled() const { return relevance || tiles.zones_on() || options.map_style; }
 
   RouteOverlayInput overlay_input() const {
     RouteOverlayInput in;
@@ -404,9 +361,9 @@ struct NavigationView::Impl {
     params.mode = options.mode;
     params.ground_z_m = ground_z_m;
     params.deformation = &deformation;
-    if (zones_on) {
+    if (tiles.zones_on()) {
       params.zones = config.zones;
-      params.enabled = enabled;
+      params.enabled = tiles.enabled();
     }
     auto rendered = renderer->draw(params);
     if (!rendered) return rendered.error();
@@ -471,7 +428,9 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   LoadReport& r = report != nullptr ? *report : local;
   auto pack = ::berann::load_scene_pack(dir, r);
   if (!pack) return pack.error();
-  if (!loa.empty() && !pack->loas.empty() && loa_index(pack->loas, loa) < 0) {
+  if (!loa.empty() && !pack->loas.empty() &&
+      std::none_of(pack->loas.begin(), pack->loas.end(),
+                   [&loa](const SceneLoa& l) { return l.name == loa; })) {
     std::string names;
     for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
     return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
@@ -481,36 +440,12 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.renderer->clear_meshes();
   m.scene = std::move(pack).value();
   // Zones where the presets have them, the pack has LoAs and the host asked for none.
-  const std::vector<std::string>& zone_names = m.options.presets.zone_loas;
-  m.zones_on = loa.empty() && !zone_names.empty() && !m.scene.loas.empty();
-  m.zone_loa.clear();
-  for (const std::string& name : zone_names) {
-    const int i = loa_index(m.scene.loas, name);
-    if (m.zones_on && i < 0)
-      BERANN_LOG_WARN("%s: the presets' zone LoA %s is not in the pack; that zone draws %s",
-                      dir.c_str(), name.c_str(), m.scene.loas[0].name.c_str());
-    m.zone_loa.push_back(std::max(i, 0));
-  }
-  const std::string single = loa.empty() && !m.scene.loas.empty() ? m.scene.loas[0].name : loa;
-  const std::size_t n = m.scene.tiles.size();
-  m.tile_loa.assign(n, -1);
-  m.tile_slot.assign(n, Impl::kNoSlot);
-  m.tile_forced.assign(n, 0);
-  m.enabled.clear();
-  m.tiles_uploaded = 0;
+  m.tiles.load(m.scene, *m.renderer, m.options.presets.zone_loas, loa, dir);
   std::vector<const Mesh*> ground, all;
-  for (std::size_t t = 0; t < n; ++t) {
-    SceneTile& tile = m.scene.tiles[t];
+  for (const SceneTile& tile : m.scene.tiles) {
     if (!tile.loaded) continue;
     all.push_back(&tile.mesh);
-    if (tile.layer == kBaseLayer) {
-      m.upload_tile(t, Renderer::kAlwaysDrawn);
-      ground.push_back(&tile.mesh);
-    } else if (m.zones_on) {
-      m.tile_loa[t] = loa_index(m.scene.loas, tile.layer);  // uploaded when a zone first reaches it
-    } else if (tile.layer == single) {
-      m.upload_tile(t, Renderer::kAlwaysDrawn);
-    }
+    if (tile.layer == kBaseLayer) ground.push_back(&tile.mesh);
   }
   m.terrain = HeightField::from_meshes(ground, FeatureClass::terrain, 20.0);
   m.streets = HeightField::from_meshes(ground, FeatureClass::street, 5.0);
@@ -521,12 +456,6 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.route.reset();
   m.metrics.reset(m.scene);
   m.prepare_scene(all);
-  if (m.zones_on) {
-    m.zone_cells.build(m.scene, m.tile_loa, static_cast<int>(m.scene.loas.size()));
-    if (m.zone_cells.uncovered() > 0)
-      BERANN_LOG_INFO("%s: %zu buildings lie in no cell of a coarser LoA: drawn in every zone",
-                      dir.c_str(), m.zone_cells.uncovered());
-  }
   m.prepare_labels(dir);
   m.prepare_landmarks(all);
   m.start_enu = suggested_start_enu();
@@ -540,10 +469,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   const ProceduralCity city = build_procedural_city(options);
   m.renderer->clear_meshes();
   for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
-  m.zones_on = false;
-  m.tile_loa.clear();
-  m.tile_slot.clear();
-  m.enabled.clear();
+  m.tiles.clear();
   m.scene = Scene{};
   m.scene.bounds_enu = {glm::dvec3(-0.5 * options.extent_m, -0.5 * options.extent_m, 0.0),
                         glm::dvec3(0.5 * options.extent_m, 0.5 * options.extent_m, 200.0)};

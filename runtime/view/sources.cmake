@@ -9,6 +9,7 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/relevance_style.cpp
   view/day_night.cpp
   view/zone_cells.cpp
+  view/scene_tiles.cpp
   view/map_style.cpp
   view/json_sections.cpp
   view/label_style.cpp
