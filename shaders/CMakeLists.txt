@@ -14,6 +14,9 @@ set(BERANN_SHADER_SOURCES
   depth_read.frag
   label.vert
   label.frag
+  imposter.frag
+  imposter_atlas.vert
+  imposter_atlas.frag
 )
 list(TRANSFORM BERANN_SHADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated/berann_shaders.hpp)

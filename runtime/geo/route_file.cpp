@@ -343,4 +343,13 @@ RoutePolyline to_enu_polyline(const Route& route, const LocalFrame& frame, doubl
   return out;
 }
 
+glm::dvec2 RoutePolyline::point_at(double s) const {
+  if (pos_enu.size() < 2) return pos_enu.empty() ? glm::dvec2(0.0) : pos_enu.front();
+  const auto it = std::upper_bound(s_m.begin(), s_m.end(), s);
+  const std::size_t i = std::clamp<std::size_t>(std::size_t(it - s_m.begin()), 1, s_m.size() - 1);
+  const double seg = s_m[i] - s_m[i - 1];
+  const double f = seg > 0.0 ? std::clamp((s - s_m[i - 1]) / seg, 0.0, 1.0) : 0.0;
+  return glm::mix(pos_enu[i - 1], pos_enu[i], f);
+}
+
 }  // namespace berann

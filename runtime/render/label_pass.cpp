@@ -13,22 +13,12 @@ constexpr int kVerticesPerQuad = 6;  // two triangles
 
 }  // namespace
 
-LabelPass::~LabelPass() {
+QuadBuffer::~QuadBuffer() {
   glDeleteVertexArrays(1, &vao_);
   glDeleteBuffers(1, &vbo_);
-  glDeleteTextures(1, &atlas_);
 }
 
-Status LabelPass::create() {
-  auto program = build_program("label.vert", "label.frag");
-  if (!program) return program.error();
-  program_ = std::move(program).value();
-  u_viewport_ = program_.uniform("u_viewport");
-  u_text_rgb_ = program_.uniform("u_text_rgb");
-  u_halo_rgb_ = program_.uniform("u_halo_rgb");
-  u_halo_ = program_.uniform("u_halo");
-  glUseProgram(program_.id());
-  glUniform1i(program_.uniform("u_atlas"), 0);
+void QuadBuffer::create() {
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
   glBindVertexArray(vao_);
@@ -43,6 +33,60 @@ Status LabelPass::create() {
   attribute(gl_layout::kTextAttrUv, 2, 2);
   attribute(gl_layout::kTextAttrDepthAlpha, 2, 4);
   glBindVertexArray(0);
+}
+
+std::size_t QuadBuffer::upload(std::span<const TextQuad> quads) {
+  if (quads.empty()) return 0;
+  scratch_.resize(quads.size() * kVerticesPerQuad * kFloatsPerVertex);
+  float* v = scratch_.data();
+  for (const TextQuad& q : quads) {
+    const glm::vec2 uv[4] = {{q.uv_min.x, q.uv_max.y},
+                             {q.uv_max.x, q.uv_max.y},
+                             {q.uv_max.x, q.uv_min.y},
+                             {q.uv_min.x, q.uv_min.y}};
+    for (const int corner : {0, 1, 2, 0, 2, 3}) {
+      *v++ = q.corner_px[corner].x;
+      *v++ = q.corner_px[corner].y;
+      *v++ = uv[corner].x;
+      *v++ = uv[corner].y;
+      *v++ = q.depth;
+      *v++ = q.alpha;
+    }
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  const auto bytes = static_cast<GLsizeiptr>(scratch_.size() * sizeof(float));
+  if (quads.size() > capacity_) {
+    capacity_ = quads.size();
+    glBufferData(GL_ARRAY_BUFFER, bytes, scratch_.data(), GL_DYNAMIC_DRAW);
+  } else {
+    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, scratch_.data());
+  }
+  return quads.size();
+}
+
+void QuadBuffer::draw(std::size_t first, std::size_t count) const {
+  if (count == 0) return;
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first * kVerticesPerQuad),
+               static_cast<GLsizei>(count * kVerticesPerQuad));
+  glBindVertexArray(0);
+}
+
+LabelPass::~LabelPass() {
+  glDeleteTextures(1, &atlas_);
+}
+
+Status LabelPass::create() {
+  auto program = build_program("label.vert", "label.frag");
+  if (!program) return program.error();
+  program_ = std::move(program).value();
+  u_viewport_ = program_.uniform("u_viewport");
+  u_text_rgb_ = program_.uniform("u_text_rgb");
+  u_halo_rgb_ = program_.uniform("u_halo_rgb");
+  u_halo_ = program_.uniform("u_halo");
+  glUseProgram(program_.id());
+  glUniform1i(program_.uniform("u_atlas"), 0);
+  buffer_.create();
   glGenTextures(1, &atlas_);
   return ok_status();
 }
@@ -65,32 +109,7 @@ void LabelPass::set_atlas(const SdfAtlasImage& atlas) {
 
 void LabelPass::set_quads(std::span<const TextQuad> quads, const TextStyle& style) {
   style_ = style;
-  quads_ = has_atlas() ? quads.size() : 0;
-  if (quads_ == 0) return;
-  scratch_.resize(quads_ * kVerticesPerQuad * kFloatsPerVertex);
-  float* v = scratch_.data();
-  for (const TextQuad& q : quads) {
-    const glm::vec2 uv[4] = {{q.uv_min.x, q.uv_max.y},
-                             {q.uv_max.x, q.uv_max.y},
-                             {q.uv_max.x, q.uv_min.y},
-                             {q.uv_min.x, q.uv_min.y}};
-    for (const int corner : {0, 1, 2, 0, 2, 3}) {
-      *v++ = q.corner_px[corner].x;
-      *v++ = q.corner_px[corner].y;
-      *v++ = uv[corner].x;
-      *v++ = uv[corner].y;
-      *v++ = q.depth;
-      *v++ = q.alpha;
-    }
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  const auto bytes = static_cast<GLsizeiptr>(scratch_.size() * sizeof(float));
-  if (quads_ > capacity_) {
-    capacity_ = quads_;
-    glBufferData(GL_ARRAY_BUFFER, bytes, scratch_.data(), GL_DYNAMIC_DRAW);
-  } else {
-    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, scratch_.data());
-  }
+  quads_ = has_atlas() ? buffer_.upload(quads) : 0;
 }
 
 void LabelPass::draw(const GBuffer& target) const {
@@ -109,9 +128,7 @@ void LabelPass::draw(const GBuffer& target) const {
   glDepthMask(GL_FALSE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glBindVertexArray(vao_);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads_ * kVerticesPerQuad));
-  glBindVertexArray(0);
+  buffer_.draw(0, quads_);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);

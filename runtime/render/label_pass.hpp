@@ -16,6 +16,26 @@ namespace berann {
 
 class GBuffer;
 
+// Screen quads (TextQuad: pixel corners, uv, depth, alpha) in a dynamic vertex buffer with the
+// label shaders' attribute layout: the glyphs of the label pass, the imposters and probes.
+class QuadBuffer {
+ public:
+  QuadBuffer() = default;
+  ~QuadBuffer();
+  QuadBuffer(const QuadBuffer&) = delete;
+  QuadBuffer& operator=(const QuadBuffer&) = delete;
+  void create();
+  // Copies the quads into the buffer (grown when needed); returns their count.
+  std::size_t upload(std::span<const TextQuad> quads);
+  // Draws quads [first, first + count) of the last upload with the bound program.
+  void draw(std::size_t first, std::size_t count) const;
+
+ private:
+  GLuint vao_ = 0, vbo_ = 0;
+  std::size_t capacity_ = 0;
+  std::vector<float> scratch_;
+};
+
 class LabelPass {
  public:
   LabelPass() = default;
@@ -34,12 +54,12 @@ class LabelPass {
 
  private:
   GlProgram program_;
-  GLuint vao_ = 0, vbo_ = 0, atlas_ = 0;
+  QuadBuffer buffer_;
+  GLuint atlas_ = 0;
   GLint u_viewport_ = -1, u_text_rgb_ = -1, u_halo_rgb_ = -1, u_halo_ = -1;
   glm::ivec2 atlas_size_{0, 0};
-  std::size_t quads_ = 0, capacity_ = 0;
+  std::size_t quads_ = 0;
   TextStyle style_;
-  std::vector<float> scratch_;
 };
 
 }  // namespace berann

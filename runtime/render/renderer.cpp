@@ -7,6 +7,7 @@
 
 #include <glm/matrix.hpp>
 
+#include <berann/core/elapsed.hpp>
 #include <berann/render/draw_list.hpp>
 #include <berann/render/palette.hpp>
 #include "render/bend_resources.hpp"
@@ -17,16 +18,14 @@
 #include "render/geometry_pass.hpp"
 #include "render/gl_program.hpp"
 #include "render/gpu_mesh.hpp"
+#include "render/imposter_pass.hpp"
 #include "render/label_pass.hpp"
 
 namespace berann {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 constexpr int kReleased = -2;  // a mesh_layers value: the slot is free
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -39,6 +38,7 @@ struct Renderer::Impl {
   CompositePass composite;
   DepthReader depth_reader;
   LabelPass labels;
+  ImposterPass imposters;
   FeatureStyleTextures feature_styles;
   Camera last_camera;
   std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
@@ -77,6 +77,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
   if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();
   if (Status s = impl->labels.create(); !s.ok()) return s.error();
+  if (Status s = impl->imposters.create(); !s.ok()) return s.error();
   impl->bend.create(options.lut_resolution);
   impl->feature_styles.create();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -171,6 +172,19 @@ void Renderer::set_text(std::span<const TextQuad> quads, const TextStyle& style)
   impl_->labels.set_quads(quads, style);
 }
 
+std::vector<ImposterCell> Renderer::set_imposter_sources(std::span<const ImposterSource> sources) {
+  return impl_->imposters.set_sources(sources);
+}
+
+void Renderer::set_imposters(std::span<const TextQuad> imposters,
+                             std::span<const TextQuad> probes) {
+  impl_->imposters.set_quads(imposters, probes);
+}
+
+ProbeResult Renderer::imposter_probe(std::size_t slot) const {
+  return impl_->imposters.probe(slot);
+}
+
 std::size_t Renderer::mesh_count() const {
   return impl_->meshes.size();
 }
@@ -229,6 +243,8 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
       m.geometry.draw_xray(m.gbuffer, m.overlays, cam, m.options.overlay_xray_alpha);
     m.labels.draw(m.gbuffer);
     stats.text_quads = m.labels.quad_count();
+    m.imposters.draw(m.gbuffer);
+    stats.imposters = m.imposters.imposter_count();
   }
   stats.cpu_ms = ms_since(t0);
   if (m.options.measure_gpu_time) {

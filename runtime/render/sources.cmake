@@ -11,5 +11,6 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   render/depth_reader.cpp
   render/feature_styles.cpp
   render/label_pass.cpp
+  render/imposter_pass.cpp
   render/renderer.cpp
 )

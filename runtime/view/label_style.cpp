@@ -24,7 +24,7 @@ glm::vec3 optional_rgb(const JsonValue& v, glm::vec3 fallback) {
 void read_streets(const JsonValue& v, StreetLabelStyle& s) {
   if (!section(v, {"enabled", "text_height_m", "min_px", "max_px", "max_turn_deg", "keep_turn_deg",
                    "padding_px", "repeat_px", "max_distance_m", "densify_m", "lift_m",
-                   "fade_frames", "max_labels", "text_rgb", "halo_rgb", "halo_px"}))
+                   "fade_frames", "max_labels", "text_rgb", "halo_rgb", "halo_px", "avoid_route"}))
     return;
   s.enabled = v["enabled"].optional_boolean(s.enabled);
   s.text_height_m = v["text_height_m"].optional_number(s.text_height_m, 0.1, 1000.0);
@@ -42,6 +42,7 @@ void read_streets(const JsonValue& v, StreetLabelStyle& s) {
   s.text_rgb = optional_rgb(v["text_rgb"], s.text_rgb);
   s.halo_rgb = optional_rgb(v["halo_rgb"], s.halo_rgb);
   s.halo_px = v["halo_px"].optional_number(s.halo_px, 0.0, 8.0);
+  s.avoid_route = v["avoid_route"].optional_boolean(s.avoid_route);
   if (v.failed()) return;
   if (s.max_px < s.min_px)
     v["max_px"].fail("must be at least min_px (" + num(s.max_px) + " < " + num(s.min_px) + ")");
@@ -51,12 +52,18 @@ void read_streets(const JsonValue& v, StreetLabelStyle& s) {
 }
 
 void read_landmarks(const JsonValue& v, LandmarkStyle& l) {
-  if (!section(v, {"enabled", "min_height_px", "max_scale", "names", "name_px"})) return;
+  if (!section(v, {"enabled", "min_height_px", "max_scale", "names", "name_px", "imposters",
+                   "imposter_px", "imposter_fade_frames"}))
+    return;
   l.enabled = v["enabled"].optional_boolean(l.enabled);
   l.min_height_px = v["min_height_px"].optional_number(l.min_height_px, 0.0, 4096.0);
   l.max_scale = v["max_scale"].optional_number(l.max_scale, 1.0, 100.0);
   l.names = v["names"].optional_boolean(l.names);
   l.name_px = v["name_px"].optional_number(l.name_px, 4.0, 200.0);
+  l.imposters = v["imposters"].optional_boolean(l.imposters);
+  l.imposter_px = v["imposter_px"].optional_number(l.imposter_px, 8.0, 512.0);
+  l.imposter_fade_frames =
+      v["imposter_fade_frames"].optional_integer<int>(l.imposter_fade_frames, 1, 600);
 }
 
 }  // namespace

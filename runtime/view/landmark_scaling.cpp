@@ -7,15 +7,70 @@
 namespace berann {
 namespace {
 
-constexpr double kMinHeightM = 0.1;  // flatter than this: nothing to keep legible
-constexpr int kSolveSteps = 8;       // the screen height grows monotonically with the scale
-constexpr double kMargin = 1.01;     // solved for 1 % above the minimum
+constexpr double kMinHeightM = 0.1;      // flatter than this: nothing to keep legible
+constexpr int kSolveSteps = 8;           // the screen height grows monotonically with the scale
+constexpr double kMargin = 1.01;         // solved for 1 % above the minimum
+constexpr double kTooSmallEnter = 0.9;   // hysteresis: an imposter below 90 % of the minimum,
+                                         // the landmark again from 100 %
+constexpr double kProbeToCameraM = 2.0;  // the probe stands this far in front of the top
+constexpr double kProbeToCameraShare = 0.02;  // ... plus this share of the landmark's height
+constexpr int kViews = 8;
+constexpr double kViewDownDeg = 25.0;
 
 bool is_landmark(const SceneFeature& f) {
   return f.landmark || f.feature_class == FeatureClass::landmark;
 }
 
 }  // namespace
+
+glm::vec3 best_view_direction(std::span<const glm::vec3> triangles) {
+  const double down = kViewDownDeg * M_PI / 180.0;
+  glm::vec3 best(0.0f, float(std::cos(down)), float(-std::sin(down)));
+  double best_area = 0.0;
+  for (int k = 0; k < kViews; ++k) {
+    const double az = 2.0 * M_PI * k / kViews;  // compass: 0 looking north
+    const glm::dvec3 d(std::sin(az) * std::cos(down), std::cos(az) * std::cos(down),
+                       -std::sin(down));
+    double area = 0.0;
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+      const glm::dvec3 a(triangles[t]), b(triangles[t + 1]), c(triangles[t + 2]);
+      const glm::dvec3 n = glm::cross(b - a, c - a);  // twice the area, outward for CCW faces
+      area += std::max(0.0, -glm::dot(n, d));
+    }
+    if (area > best_area * (1.0 + 1e-9)) {
+      best_area = area;
+      best = glm::vec3(d);
+    }
+  }
+  return best;
+}
+
+std::vector<ImposterSource> LandmarkScaler::imposter_sources(std::span<const Mesh* const> meshes,
+                                                             glm::vec3 rgb) const {
+  std::unordered_map<std::uint32_t, std::size_t> index;
+  for (std::size_t i = 0; i < landmarks_.size(); ++i) index.emplace(landmarks_[i].feature_id, i);
+  std::vector<ImposterSource> out(landmarks_.size());
+  std::vector<char> done(landmarks_.size(), 0);
+  for (const Mesh* mesh : meshes) {
+    std::vector<char> seen(landmarks_.size(), 0);
+    for (std::size_t t = 0; t + 2 < mesh->indices.size(); t += 3) {
+      const MeshVertex& v0 = mesh->vertices[mesh->indices[t]];
+      const auto it = index.find(v0.feature_id);
+      if (it == index.end() || done[it->second]) continue;
+      seen[it->second] = 1;
+      const glm::dvec3 pivot = landmarks_[it->second].pivot_enu;
+      for (int k = 0; k < 3; ++k)
+        out[it->second].triangles.push_back(glm::vec3(
+            mesh->origin_enu + glm::dvec3(mesh->vertices[mesh->indices[t + k]].position) - pivot));
+    }
+    for (std::size_t i = 0; i < seen.size(); ++i) done[i] = done[i] || seen[i];  // one copy
+  }
+  for (ImposterSource& src : out) {
+    src.view_dir = best_view_direction(src.triangles);
+    src.rgb = rgb;
+  }
+  return out;
+}
 
 LandmarkScaler::LandmarkScaler(LandmarkStyle style) : style_(style) {}
 
@@ -53,6 +108,7 @@ LandmarkReport LandmarkScaler::set_scene(const Scene& scene, std::span<const Mes
     l.feature_id = f.id;
     l.pivot_enu = {0.5 * (e.min.x + e.max.x), 0.5 * (e.min.y + e.max.y), e.min.z};
     l.height_m = height;
+    l.radius_m = 0.5 * std::max(e.max.x - e.min.x, e.max.y - e.min.y);
     landmarks_.push_back(l);
   }
   report_.landmarks = landmarks_.size();
@@ -60,25 +116,37 @@ LandmarkReport LandmarkScaler::set_scene(const Scene& scene, std::span<const Mes
 }
 
 const std::vector<LandmarkScale>& LandmarkScaler::update(const Camera& camera,
-                                                         const panorama::Deformation& bend) {
+                                                         const panorama::Deformation& bend,
+                                                         std::span<const ProbeResult> probes) {
   const Projector proj(camera);
   const glm::dvec2 viewport(camera.viewport);
-  for (LandmarkScale& l : landmarks_) {
+  const float fade = 1.0f / float(std::max(1, style_.imposter_fade_frames));
+  for (std::size_t i = 0; i < landmarks_.size(); ++i) {
+    LandmarkScale& l = landmarks_[i];
+    const bool was_too_small = l.too_small;
+    if (l.probe && i < probes.size() && probes[i] != ProbeResult::unknown)
+      l.hidden = probes[i] == ProbeResult::hidden;
     l.scale = 1.0f;
     l.in_view = false;
+    l.too_small = false;
     l.screen_height_px = 0.0;
+    l.screen_width_px = 0.0;
     const std::optional<glm::dvec3> base = proj.project(bend.point(l.pivot_enu));
     // The bent axis at scale s: the pivot's normal carries the height linearly.
     const auto top_at = [&](double s) {
       return proj.project(bend.point(l.pivot_enu + glm::dvec3(0.0, 0.0, s * l.height_m)));
     };
     std::optional<glm::dvec3> top = top_at(1.0);
-    if (!base || !top) continue;
     const auto inside = [&](const glm::dvec3& p) {
       return p.x >= 0.0 && p.y >= 0.0 && p.x < viewport.x && p.y < viewport.y;
     };
-    l.in_view = inside(*base) || inside(*top);
-    if (!l.in_view) continue;
+    l.in_view = base && top && (inside(*base) || inside(*top));
+    if (!l.in_view) {
+      l.imposter = 0.0f;  // gone at once off screen, like a label
+      l.hidden = false;
+      l.probe = false;
+      continue;
+    }
     double s = 1.0;
     double h = std::fabs(top->y - base->y);
     const double target = style_.min_height_px * kMargin;
@@ -96,6 +164,29 @@ const std::vector<LandmarkScale>& LandmarkScaler::update(const Camera& camera,
     l.screen_height_px = h;
     l.top_px = glm::dvec2(*top);
     l.top_depth = static_cast<float>(top->z);
+    l.base_px = glm::dvec2(*base);
+    // Its width across the view at the base (the footprint grows by the scale's square root).
+    const glm::dvec2 ahead = camera.forward();
+    const glm::dvec2 across(ahead.y, -ahead.x);  // the camera's right
+    const glm::dvec3 side(across * (std::sqrt(s) * l.radius_m), 0.0);
+    const auto left = proj.project(bend.point(l.pivot_enu - side));
+    const auto right = proj.project(bend.point(l.pivot_enu + side));
+    l.screen_width_px = left && right ? glm::length(glm::dvec2(*right) - glm::dvec2(*left)) : 0.0;
+    l.too_small =
+        style_.enabled && std::max(h, l.screen_width_px) <
+                              style_.min_height_px * (was_too_small ? 1.0 : kTooSmallEnter);
+    // The probe: the bent top, moved towards the camera so the landmark's own roof passes.
+    const glm::dvec3 bent_top = bend.point(l.pivot_enu + glm::dvec3(0.0, 0.0, s * l.height_m));
+    const glm::dvec3 to_camera = camera.position_enu - bent_top;
+    const double d = glm::length(to_camera);
+    const double margin = std::min(0.5 * d, kProbeToCameraM + kProbeToCameraShare * l.height_m);
+    const std::optional<glm::dvec3> probe =
+        d > 0.0 ? proj.project(bent_top + to_camera * (margin / d)) : std::nullopt;
+    l.probe_depth = probe ? static_cast<float>(probe->z) : l.top_depth;
+    l.probe = inside(*top);
+    if (!l.probe) l.hidden = false;
+    const bool want = style_.imposters && (l.too_small || l.hidden);
+    l.imposter = std::clamp(l.imposter + (want ? fade : -fade), 0.0f, 1.0f);
   }
   return landmarks_;
 }

@@ -1,3 +1,4 @@
+#include <berann/core/elapsed.hpp>
 #include <berann/view/navigation_view.hpp>
 
 #include <algorithm>
@@ -12,15 +13,13 @@
 #include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
 #include "view/scene_tiles.hpp"
+#include "view/view_labels.hpp"
 #include "view/view_metrics.hpp"
 
 namespace berann {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 // Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
 bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
@@ -100,11 +99,7 @@ struct NavigationView::Impl {
       }
     return true;
   }
-  StreetLabeler labeler;
-  StreetLabelFrame label_frame;
-  std::vector<float> label_relevance;  // by feature id, for the label priority
-  LandmarkScaler landmarks;
-  std::vector<LandmarkScaleTexel> landmark_texels;
+  ViewLabels labels;  // street labels, landmark scaling, names and imposters
 
   // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
   // the GPU lowers buildings towards, and the relevance model over its feature table.
@@ -142,99 +137,6 @@ struct NavigationView::Impl {
     } else {
       renderer->set_feature_bases({});
     }
-  }
-
-  // After a scene pack is loaded: the labels over the street surface, the atlas to the GPU.
-  void prepare_labels(const std::string& dir) {
-    label_frame = {};
-    if (!options.labels || scene.atlas.image_file.empty() || scene.labels.empty()) {
-      labeler.set_scene(Scene{}, {});
-      renderer->set_text_atlas({});
-      return;
-    }
-    const StreetLabelReport report =
-        labeler.set_scene(scene, [this](const glm::dvec2& p) { return street_height(p); });
-    if (!report.first_problem.empty())
-      BERANN_LOG_WARN("%s: %zu labels, %zu skipped, %zu missing glyphs; first: %s", dir.c_str(),
-                      report.labels, report.skipped_labels, report.missing_glyphs,
-                      report.first_problem.c_str());
-    auto png = read_png(dir + "/" + scene.atlas.image_file);
-    if (!png) {
-      BERANN_LOG_WARN("%s: no street labels: %s", dir.c_str(), png.error().message.c_str());
-      labeler.set_scene(Scene{}, {});
-      renderer->set_text_atlas({});
-      return;
-    }
-    SdfAtlasImage atlas;
-    atlas.width = png->width;
-    atlas.height = png->height;
-    atlas.spread_px = scene.atlas.spread_px;
-    atlas.pixels.resize(std::size_t(png->width) * png->height);
-    for (std::size_t i = 0; i < atlas.pixels.size(); ++i) atlas.pixels[i] = png->rgba[4 * i];
-    renderer->set_text_atlas(atlas);
-  }
-
-  // Each landmark's pivot and height, from the meshes that are drawn.
-  void prepare_landmarks(const std::vector<const Mesh*>& meshes) {
-    landmark_texels.clear();
-    renderer->set_landmark_scales({});
-    if (!options.labels) return;
-    const LandmarkReport report = landmarks.set_scene(scene, meshes);
-    if (!report.first_problem.empty())
-      BERANN_LOG_WARN("%zu landmarks, %zu without a footprint; first: %s", report.landmarks,
-                      report.without_footprint, report.first_problem.c_str());
-  }
-
-  // Adaptive landmark scaling: each landmark in view grows until its bent axis is at least
-  // min_height_px tall on screen; the GPU scales it about its base before the bend.
-  void update_landmarks(const Camera& camera, ViewFrameStats& stats) {
-    if (!options.labels) return;
-    const auto t0 = Clock::now();
-    Camera c = camera;
-    c.viewport = options.size;
-    landmark_texels.clear();
-    for (const LandmarkScale& l : landmarks.update(c, deformation))
-      if (l.scale != 1.0f) landmark_texels.push_back({l.feature_id, l.scale, l.pivot_enu});
-    renderer->set_landmark_scales(landmark_texels);
-    stats.labels_ms += ms_since(t0);
-  }
-
-  // The names of landmarks in view, centred above their tops.
-  void add_landmark_names() {
-    const LandmarkStyle& st = options.labels->landmarks;
-    if (!st.names) return;
-    for (const LandmarkScale& l : landmarks.landmarks()) {
-      if (!l.in_view || l.feature_id >= scene.features.size()) continue;
-      const std::string& name = scene.features[l.feature_id].name;
-      if (name.empty()) continue;
-      const glm::vec2 at(l.top_px - glm::dvec2(0.0, 0.8 * st.name_px));
-      labeler.lay_straight(name, at, 0.0f, float(st.name_px), l.top_depth, 1.0f, label_frame.quads);
-    }
-  }
-
-  // Street labels along the bent streets, placed on the CPU, drawn by the label pass.
-  void update_labels(const Camera& camera, ViewFrameStats& stats) {
-    if (!options.labels) return;
-    const auto t0 = Clock::now();
-    label_relevance.resize(relevance ? relevance->appearance().size() : 0);
-    for (std::size_t i = 0; i < label_relevance.size(); ++i)
-      label_relevance[i] = relevance->appearance()[i].relevance;
-    Camera placed = camera;
-    placed.viewport = options.size;
-    labeler.place(placed, deformation, label_relevance, label_frame);
-    add_landmark_names();
-    const StreetLabelStyle& st = options.labels->streets;
-    TextStyle text;
-    text.text_rgb = st.text_rgb;
-    text.halo_rgb = st.halo_rgb;
-    // The halo in the atlas's distance units (0.5 = spread_px atlas pixels) at min_px text.
-    const double atlas_px = st.halo_px * labeler.atlas_pixel_size() / st.min_px;
-    text.halo =
-        float(std::clamp(0.5 * atlas_px / std::max(1.0, double(scene.atlas.spread_px)), 0.0, 0.45));
-    renderer->set_text(label_frame.quads, text);
-    for (const PlacedLabel& l : label_frame.labels) stats.labels_placed += l.placed;
-    stats.label_glyphs = label_frame.quads.size();
-    stats.labels_ms += ms_since(t0);
   }
 
   // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
@@ -395,8 +297,7 @@ struct NavigationView::Impl {
                                 : Palette::day()),
         night_palette(o.map_style ? with_map_style(Palette::night(), *o.map_style, true)
                                   : Palette::night()),
-        labeler(o.labels ? o.labels->streets : StreetLabelStyle{}),
-        landmarks(o.labels ? o.labels->landmarks : LandmarkStyle{}) {}
+        labels(o.labels, o.size) {}
 };
 
 NavigationView::NavigationView(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -456,8 +357,8 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.route.reset();
   m.metrics.reset(m.scene);
   m.prepare_scene(all);
-  m.prepare_labels(dir);
-  m.prepare_landmarks(all);
+  m.labels.prepare(
+      m.scene, dir, [&m](const glm::dvec2& p) { return m.street_height(p); }, all, *m.renderer);
   m.start_enu = suggested_start_enu();
   return ok_status();
 }
@@ -487,8 +388,8 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   std::vector<const Mesh*> meshes;
   for (const Mesh& tile : city.tiles) meshes.push_back(&tile);
   m.prepare_scene(meshes);
-  m.prepare_labels("");
-  m.prepare_landmarks(meshes);
+  m.labels.prepare(
+      m.scene, "", [&m](const glm::dvec2& p) { return m.street_height(p); }, meshes, *m.renderer);
   m.start_enu = suggested_start_enu();
 }
 
@@ -633,8 +534,11 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   m.update_zones(camera, stats);
   m.update_overlay(overlay, camera, stats);
   m.update_palette(t_s, stats);
-  m.update_landmarks(camera, stats);
-  m.update_labels(camera, stats);
+  m.labels.update_landmarks(camera, m.deformation, *m.renderer, stats);
+  std::span<const FeatureAppearance> appearance;
+  if (m.relevance) appearance = m.relevance->appearance();
+  m.labels.update_labels(camera, m.deformation, appearance, overlay, m.options.route_style, m.scene,
+                         *m.renderer, stats);
   stats.view_cpu_ms = ms_since(t0);
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
   stats.faults = m.faults;
@@ -687,10 +591,10 @@ const panorama::Deformation& NavigationView::deformation() const {
   return impl_->deformation;
 }
 const StreetLabelFrame& NavigationView::street_labels() const {
-  return impl_->label_frame;
+  return impl_->labels.frame();
 }
 const std::vector<LandmarkScale>& NavigationView::landmarks() const {
-  return impl_->landmarks.landmarks();
+  return impl_->labels.landmarks();
 }
 
 }  // namespace berann

@@ -15,4 +15,5 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/label_style.cpp
   view/street_labels.cpp
   view/landmark_scaling.cpp
+  view/view_labels.cpp
 )

@@ -83,6 +83,11 @@ struct StreetLabeler::Impl {
   int atlas_w = 1, atlas_h = 1, pixel_size = 32;
   float blank_advance = 8.0f;
   std::unordered_map<std::uint32_t, int> glyph_of;
+  int replacement = -1;  // U+FFFD, else '?', else none (a blank)
+  int slot_of(std::uint32_t cp) const {
+    const auto it = glyph_of.find(cp);
+    return it != glyph_of.end() ? it->second : replacement;
+  }
 
   // Per frame scratch.
   std::vector<std::uint32_t> order;
@@ -356,11 +361,11 @@ StreetLabelReport StreetLabeler::set_scene(const Scene& scene, const HeightFn& s
   m.pixel_size = std::max(1, atlas.pixel_size);
   for (std::size_t i = 0; i < m.glyphs.size(); ++i)
     m.glyph_of.emplace(m.glyphs[i].codepoint, int(i));
-  int replacement = -1;
   for (const std::uint32_t cp : {kReplacementCodepoint, std::uint32_t('?')}) {
-    if (const auto it = m.glyph_of.find(cp); replacement < 0 && it != m.glyph_of.end())
-      replacement = it->second;
+    if (const auto it = m.glyph_of.find(cp); m.replacement < 0 && it != m.glyph_of.end())
+      m.replacement = it->second;
   }
+  const int replacement = m.replacement;
   if (const auto it = m.glyph_of.find(' '); it != m.glyph_of.end())
     m.blank_advance = m.glyphs[std::size_t(it->second)].advance;
   if (m.glyphs.empty()) return report_;
@@ -427,12 +432,24 @@ StreetLabelReport StreetLabeler::set_scene(const Scene& scene, const HeightFn& s
     l.glyph_count = m.glyph_slots.size() - l.first_glyph;
     m.labels.push_back(l);
   }
+  // The landmarks' names (lay_straight draws them above the landmarks): counted the same way.
+  for (const SceneFeature& f : scene.features) {
+    if (!f.landmark || f.name.empty()) continue;
+    for (const std::uint32_t cp : decode_utf8(f.name)) {
+      if (m.glyph_of.count(cp) != 0) continue;
+      ++report_.missing_glyphs;
+      problem("landmark " + std::to_string(f.id) + " (\"" + f.name.substr(0, 40) + "\"): U+" +
+              std::to_string(cp) + " is not in the glyph atlas; drawn as " +
+              (replacement >= 0 ? "the replacement glyph" : "a blank"));
+    }
+  }
   report_.labels = m.labels.size();
   return report_;
 }
 
 void StreetLabeler::place(const Camera& camera, const panorama::Deformation& bend,
-                          std::span<const float> relevance, StreetLabelFrame& out) {
+                          std::span<const float> relevance, StreetLabelFrame& out,
+                          std::span<const LabelKeepOut> keep_out) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;
   const StreetLabelStyle& st = style_;
@@ -447,6 +464,9 @@ void StreetLabeler::place(const Camera& camera, const panorama::Deformation& ben
   for (auto& cell : m.grid) cell.clear();
   m.boxes.clear();
   m.placed_texts.clear();
+  m.candidate_boxes.clear();
+  for (const LabelKeepOut& k : keep_out) m.candidate_boxes.push_back({k.min_px, k.max_px});
+  m.claim();  // claimed before any label: nothing is placed over them
   // Culling: within max_distance_m on the ground, and not wholly behind the camera.
   const glm::dvec2 eye(camera.position_enu);
   const glm::dvec2 fwd = camera.forward();
@@ -592,12 +612,7 @@ std::size_t StreetLabeler::lay_straight(std::string_view text, glm::vec2 centre_
   const Impl& m = *impl_;
   if (m.glyphs.empty()) return 0;
   const std::vector<std::uint32_t> cps = decode_utf8(text);
-  const auto slot_of = [&](std::uint32_t cp) {
-    const auto it = m.glyph_of.find(cp);
-    if (it != m.glyph_of.end()) return it->second;
-    const auto r = m.glyph_of.find(kReplacementCodepoint);
-    return r != m.glyph_of.end() ? r->second : -1;
-  };
+  const auto slot_of = [&m](std::uint32_t cp) { return m.slot_of(cp); };
   double width = 0.0;
   for (const std::uint32_t cp : cps) width += double(m.advance_of(slot_of(cp)));
   const double k = double(size_px) / m.pixel_size;

@@ -38,25 +38,7 @@ TEST_F(GoldenGlTest, ProceduralCityMatchesGolden) {
   auto renderer = make_renderer(320, 180);
   ASSERT_TRUE(renderer);
   const Image actual = render_city(*renderer, 20.0);
-  const std::string golden_path = std::string(BERANN_GOLDEN_DIR) + "/procedural_city_20deg.png";
-  const char* update = std::getenv("BERANN_UPDATE_GOLDEN");
-  if (update && std::string(update) == "1") {
-    ASSERT_TRUE(write_png(golden_path, actual).ok());
-    GTEST_SKIP() << "accepted new golden " << golden_path;
-  }
-  auto golden = read_png(golden_path);
-  ASSERT_TRUE(golden.ok()) << golden.error().message
-                           << " (BERANN_UPDATE_GOLDEN=1 accepts the current frame)";
-  const ImageDiff diff = compare_images(*golden, actual, 12);
-  if (diff.differing_fraction > 0.005) {
-    const std::string out = BERANN_TEST_OUT_DIR;
-    (void)make_directories(out);
-    (void)write_png(out + "/procedural_city_20deg.actual.png", actual);
-    (void)write_png(out + "/procedural_city_20deg.diff.png", diff.diff);
-    ADD_FAILURE() << diff.differing_pixels << " pixels (" << 100.0 * diff.differing_fraction
-                  << "%) differ by more than 12; see " << out
-                  << "/procedural_city_20deg.{actual,diff}.png; BERANN_UPDATE_GOLDEN=1 accepts";
-  }
+  expect_golden(actual, BERANN_GOLDEN_DIR, BERANN_TEST_OUT_DIR, "procedural_city_20deg");
   // The frame is not trivially empty: sky on top, city below.
   const std::uint8_t* top = actual.pixel(160, 2);
   const std::uint8_t* bottom = actual.pixel(160, 170);

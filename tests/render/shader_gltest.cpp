@@ -17,11 +17,14 @@ namespace {
 class ShaderGlTest : public GlTest {};
 
 TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
-  const std::pair<const char*, const char*> programs[] = {{"geometry.vert", "geometry.frag"},
-                                                          {"geometry.vert", "geometry_zoned.frag"},
-                                                          {"composite.vert", "composite.frag"},
-                                                          {"composite.vert", "depth_read.frag"},
-                                                          {"label.vert", "label.frag"}};
+  const std::pair<const char*, const char*> programs[] = {
+      {"geometry.vert", "geometry.frag"},
+      {"geometry.vert", "geometry_zoned.frag"},
+      {"composite.vert", "composite.frag"},
+      {"composite.vert", "depth_read.frag"},
+      {"label.vert", "label.frag"},
+      {"label.vert", "imposter.frag"},
+      {"imposter_atlas.vert", "imposter_atlas.frag"}};
   for (const auto& [vs, fs] : programs) {
     auto p = build_program(vs, fs);
     EXPECT_TRUE(p.ok()) << vs << " + " << fs << ": " << (p.ok() ? "" : p.error().message);
@@ -30,7 +33,7 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
   int stages = 0;
   for (const auto& s : shaders::kAll)
     stages += s.name.ends_with(".vert") || s.name.ends_with(".frag");
-  EXPECT_EQ(stages, 8);
+  EXPECT_EQ(stages, 11);
   // Every geometry vertex shader bends.
   EXPECT_NE(embedded_shader("geometry.vert").find("bend_position("), std::string::npos);
 }

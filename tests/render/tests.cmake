@@ -5,6 +5,7 @@ berann_add_test(berann_render_test
 berann_add_test(berann_render_gltest
   SOURCES render/gl_fixture.cpp render/shader_gltest.cpp render/agreement_gltest.cpp
           render/golden_gltest.cpp render/egl_gltest.cpp render/feature_style_gltest.cpp
+          render/imposter_gltest.cpp
   LIBS berann_runtime berann_runtime_internals berann_platform berann_shaders ${GLESV2_LIBRARY}
   LABELS gl)
 target_compile_definitions(berann_render_gltest PRIVATE

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -26,14 +28,6 @@ namespace berann::test {
 namespace {
 
 constexpr glm::ivec2 kSize{640, 360};
-
-glm::dvec2 point_at(const RoutePolyline& r, double s) {
-  std::size_t i = 1;
-  while (i + 1 < r.s_m.size() && r.s_m[i] < s) ++i;
-  const double seg = r.s_m[i] - r.s_m[i - 1];
-  const double t = seg > 0.0 ? std::clamp((s - r.s_m[i - 1]) / seg, 0.0, 1.0) : 0.0;
-  return glm::mix(r.pos_enu[i - 1], r.pos_enu[i], t);
-}
 
 class LabelsGlTest : public GlTest {
  protected:
@@ -70,13 +64,14 @@ class LabelsGlTest : public GlTest {
     const RoutePolyline line = to_enu_polyline(*route, LocalFrame(*view.origin()));
     std::vector<std::pair<glm::dvec2, double>> out;
     for (double s = 50.0; s + 60.0 < line.length_m(); s += step_m) {
-      const glm::dvec2 a = point_at(line, s), b = point_at(line, s + 20.0);
+      const glm::dvec2 a = line.point_at(s), b = line.point_at(s + 20.0);
       out.emplace_back(a, std::atan2(b.x - a.x, b.y - a.y));  // compass
     }
     return out;
   }
   void glyphs_land_on_their_streets();
   void landmarks_keep_their_minimum_screen_height();
+  void small_landmarks_turn_into_imposters();
   static inline std::string pack_, route_;
 };
 
@@ -246,10 +241,79 @@ void LabelsGlTest::landmarks_keep_their_minimum_screen_height() {
   EXPECT_GT(below[0], 0u) << "the drive never shows a landmark smaller than the minimum";
 }
 
+// A landmark that max_scale cannot bring to the minimum turns into its imposter: the opacity
+// rises by 1/imposter_fade_frames a frame (a transition, never a switch in one frame), the
+// frame stats count it, and its picture is drawn where it stands (the frame differs there from
+// the same frame without imposters).
+void LabelsGlTest::small_landmarks_turn_into_imposters() {
+  LabelStyle style = magenta_text();
+  style.streets.enabled = false;
+  style.landmarks.min_height_px = 400.0;  // beyond any landmark here at max_scale 1.5
+  style.landmarks.max_scale = 1.5;
+  style.landmarks.imposter_fade_frames = 4;
+  auto with = make_view(style);
+  style.landmarks.imposters = false;
+  auto without = make_view(style);
+  ASSERT_TRUE(with && without);
+  std::size_t checked = 0;
+  for (const auto& [at, compass] : drive(*with, 300.0)) {
+    std::vector<float> opacity;
+    std::size_t slot = SIZE_MAX;
+    ViewFrameStats last;
+    for (int f = 0; f < 6; ++f) {
+      for (NavigationView* v : {with.get(), without.get()}) {
+        v->set_target({at, v->ground_height_at(at)}, compass, 0.0);
+        v->set_view_angle_override(Degrees(25.0));
+        auto stats = v->render_frame(0.1 * f);
+        ASSERT_TRUE(stats.ok());
+        if (v == with.get()) last = *stats;
+      }
+      const std::vector<LandmarkScale>& lm = with->landmarks();
+      if (slot == SIZE_MAX)
+        for (std::size_t i = 0; i < lm.size(); ++i)
+          if (lm[i].in_view && lm[i].too_small && lm[i].base_px.x > 40 &&
+              lm[i].base_px.x < kSize.x - 40 && lm[i].base_px.y > 60 && lm[i].base_px.y < kSize.y)
+            slot = i;
+      if (slot == SIZE_MAX) break;
+      opacity.push_back(lm[slot].imposter);
+    }
+    if (slot == SIZE_MAX) continue;
+    ++checked;
+    ASSERT_EQ(opacity.size(), 6u);
+    // From where it was (a landmark still in view after the jump keeps its imposter).
+    if (checked == 1) {
+      EXPECT_NEAR(opacity[0], 0.25, 1e-5);
+    }
+    for (std::size_t f = 1; f < opacity.size(); ++f)
+      EXPECT_NEAR(opacity[f], std::min(1.0f, opacity[f - 1] + 0.25f), 1e-5) << "frame " << f;
+    EXPECT_FLOAT_EQ(opacity.back(), 1.0f);
+    EXPECT_GE(last.render.imposters, 1u);
+    // Its picture: the frame differs from the frame without imposters above its base.
+    const LandmarkScale& l = with->landmarks()[slot];
+    const Image a = with->read_color(), b = without->read_color();
+    std::size_t box = 0, differ = 0;
+    const int h = int(style.landmarks.imposter_px);
+    for (int y = int(l.base_px.y) - h + 4; y < int(l.base_px.y) - 2; ++y)
+      for (int x = int(l.base_px.x) - 6; x <= int(l.base_px.x) + 6; ++x) {
+        if (x < 0 || y < 0 || x >= kSize.x || y >= kSize.y) continue;
+        ++box;
+        const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
+        differ += std::abs(int(p[0]) - int(q[0])) + std::abs(int(p[1]) - int(q[1])) +
+                      std::abs(int(p[2]) - int(q[2])) >
+                  30;
+      }
+    EXPECT_GT(differ, box / 2) << "no imposter drawn at " << l.base_px.x << "," << l.base_px.y;
+    if (checked >= 2) break;
+  }
+  std::printf("[ imposters ] %zu places with a landmark turned into its imposter\n", checked);
+  EXPECT_GE(checked, 1u);
+}
+
 // One test, so the city is baked once per process (ctest runs each test in its own).
 TEST_F(LabelsGlTest, LabelsAndLandmarksOnTheDefaultCity) {
   glyphs_land_on_their_streets();
   landmarks_keep_their_minimum_screen_height();
+  small_landmarks_turn_into_imposters();
 }
 
 }  // namespace

@@ -138,5 +138,108 @@ TEST(LandmarkScaling, ClampsAtMaxScaleAndSurvivesNoMeshes) {
   EXPECT_TRUE(empty.update(cam, bend_for(cam)).empty());
 }
 
+// The 12 triangles (outward, counter-clockwise) of a box of half sizes h about its base centre.
+std::vector<glm::vec3> box_triangles(glm::vec3 h) {
+  const auto c = [h](int x, int y, int z) {
+    return glm::vec3(x ? h.x : -h.x, y ? h.y : -h.y, z ? 2.0f * h.z : 0.0f);
+  };
+  const int faces[6][4][3] = {{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}},   // bottom
+                              {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},   // top
+                              {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}},   // south
+                              {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}},   // north
+                              {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}},   // west
+                              {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}};  // east
+  std::vector<glm::vec3> t;
+  for (const auto& f : faces) {
+    const glm::vec3 q[4] = {c(f[0][0], f[0][1], f[0][2]), c(f[1][0], f[1][1], f[1][2]),
+                            c(f[2][0], f[2][1], f[2][2]), c(f[3][0], f[3][1], f[3][2])};
+    t.insert(t.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+  }
+  return t;
+}
+
+// The best view of a long, thin slab looks at its long side (along y); of a slab long in y, at
+// its side along x; always 25 degrees down; an empty list looks north.
+TEST(LandmarkImposters, BestViewSeesTheLargestSide) {
+  const glm::vec3 along_x = best_view_direction(box_triangles({20.0f, 1.0f, 5.0f}));
+  EXPECT_GT(std::fabs(along_x.y), 0.85f);
+  EXPECT_NEAR(along_x.z, -std::sin(25.0 * M_PI / 180.0), 1e-5);
+  const glm::vec3 along_y = best_view_direction(box_triangles({1.0f, 20.0f, 5.0f}));
+  EXPECT_GT(std::fabs(along_y.x), 0.85f);
+  const glm::vec3 none = best_view_direction({});
+  EXPECT_NEAR(none.y, std::cos(25.0 * M_PI / 180.0), 1e-6);
+  // The sources: each landmark's triangles about its pivot, from one mesh only.
+  Fixture fx;
+  Mesh tris;
+  const std::vector<glm::vec3> t = box_triangles({6.0f, 6.0f, 15.0f});
+  for (const glm::vec3& p : t) {
+    MeshVertex v;
+    v.position = p + glm::vec3(0.0f, 700.0f, 0.0f);
+    v.feature_id = 1;
+    tris.indices.push_back(std::uint32_t(tris.vertices.size()));
+    tris.vertices.push_back(v);
+  }
+  LandmarkScaler scaler(style_with(48.0, 8.0));
+  const Mesh* meshes[] = {&tris, &tris};  // the same landmark in two LoAs
+  scaler.set_scene(fx.scene, meshes);
+  const std::vector<ImposterSource> sources = scaler.imposter_sources(meshes, {1.0f, 0.5f, 0.2f});
+  ASSERT_EQ(sources.size(), scaler.landmarks().size());
+  ASSERT_EQ(sources[0].triangles.size(), t.size());      // one copy
+  EXPECT_NEAR(sources[0].triangles[0].y, t[0].y, 1e-4);  // about the pivot
+}
+
+// A landmark whose top the probe finds hidden fades into its imposter over
+// imposter_fade_frames; visible again, it fades back; unknown answers keep the last one. One
+// too small even at max_scale turns into it too; one whose top is off screen is never hidden.
+TEST(LandmarkImposters, HiddenOrTooSmallFadesIntoTheImposter) {
+  Fixture fx;
+  LandmarkStyle style = style_with(30.0, 8.0);
+  style.imposter_fade_frames = 4;
+  LandmarkScaler scaler(style);
+  const Mesh* meshes[] = {&fx.mesh};
+  scaler.set_scene(fx.scene, meshes);
+  const Camera cam = camera();
+  const panorama::Deformation bend = bend_for(cam);
+  std::vector<ProbeResult> probes(scaler.landmarks().size(), ProbeResult::unknown);
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < scaler.landmarks().size(); ++i)
+    if (scaler.landmarks()[i].feature_id == 2) near = i;
+  scaler.update(cam, bend, probes);
+  ASSERT_TRUE(scaler.landmarks()[near].in_view);
+  ASSERT_TRUE(scaler.landmarks()[near].probe);
+  EXPECT_FALSE(scaler.landmarks()[near].too_small);
+  EXPECT_EQ(scaler.landmarks()[near].imposter, 0.0f);
+  probes[near] = ProbeResult::hidden;
+  for (int f = 1; f <= 5; ++f) {
+    scaler.update(cam, bend, probes);
+    EXPECT_TRUE(scaler.landmarks()[near].hidden);
+    EXPECT_FLOAT_EQ(scaler.landmarks()[near].imposter, std::min(1.0f, 0.25f * float(f)));
+    probes[near] = ProbeResult::unknown;  // no new answer: the last one holds
+  }
+  probes[near] = ProbeResult::visible;
+  scaler.update(cam, bend, probes);
+  EXPECT_FALSE(scaler.landmarks()[near].hidden);
+  EXPECT_FLOAT_EQ(scaler.landmarks()[near].imposter, 0.75f);
+  // Too small: a minimum no landmark reaches at max_scale 1.
+  LandmarkScaler small(style_with(5000.0, 1.0));
+  small.set_scene(fx.scene, meshes);
+  small.update(cam, bend);
+  for (const LandmarkScale& l : small.landmarks())
+    if (l.in_view) {
+      EXPECT_TRUE(l.too_small) << l.feature_id;
+      EXPECT_GT(l.imposter, 0.0f);
+    }
+  // Off screen (looking away): no probe, never hidden, no imposter.
+  Camera away = cam;
+  away.compass_rad = M_PI;
+  std::vector<ProbeResult> all_hidden(scaler.landmarks().size(), ProbeResult::hidden);
+  scaler.update(away, bend_for(away), all_hidden);
+  for (const LandmarkScale& l : scaler.landmarks()) {
+    if (l.in_view) continue;
+    EXPECT_FALSE(l.hidden);
+    EXPECT_EQ(l.imposter, 0.0f);
+  }
+}
+
 }  // namespace
 }  // namespace berann

@@ -217,6 +217,30 @@ TEST(StreetLabels, TextReadsLeftToRight) {
   }
 }
 
+// Keep-out boxes (the route ribbon ahead, the vehicle) take their place before any label: a
+// label whose every fitting place meets one is not placed, and is placed once they are gone.
+TEST(StreetLabels, NoLabelOverAKeepOutBox) {
+  const Scene scene = street_scene({{"Boulevard", "primary", {{-200.0, 150.0}, {200.0, 150.0}}}});
+  StreetLabeler labeler;
+  labeler.set_scene(scene, flat);
+  StreetLabelFrame frame;
+  const Camera cam = test_camera();
+  const panorama::Deformation bend = degressive_bend(cam);
+  labeler.place(cam, bend, {}, frame);
+  ASSERT_EQ(placed_set(frame).size(), 1u);
+  const PlacedLabel& where = frame.labels.front();
+  // A band over the whole street on screen, as the route ribbon along it would be.
+  const LabelKeepOut band{{0.0f, where.box_min.y - 4.0f},
+                          {float(cam.viewport.x), where.box_max.y + 4.0f}};
+  labeler.reset_history();
+  labeler.place(cam, bend, {}, frame, {&band, 1});
+  EXPECT_TRUE(placed_set(frame).empty());
+  // A box elsewhere: the label is placed as before.
+  const LabelKeepOut corner{{0.0f, 0.0f}, {10.0f, 10.0f}};
+  labeler.place(cam, bend, {}, frame, {&corner, 1});
+  EXPECT_EQ(placed_set(frame).size(), 1u);
+}
+
 // Fades: a new label reaches full opacity after fade_frames; one that leaves the screen is
 // gone at once, one that loses its place fades out where it was.
 TEST(StreetLabels, FadesInOverFadeFrames) {
@@ -263,6 +287,23 @@ TEST(StreetLabels, MissingGlyphsAndBadLabelsAreCounted) {
   EXPECT_EQ(frame.quads.size(), 5u);  // C a f ? ?, the space has no quad
   const GlyphInfo& question = scene.atlas.glyphs['?' - 32];
   EXPECT_FLOAT_EQ(frame.quads[3].uv_min.x, float(question.x) / scene.atlas.width);
+  // A landmark's name is drawn with lay_straight: its missing characters are counted at
+  // set_scene and drawn with the same replacement glyph.
+  SceneFeature museum;
+  museum.id = std::uint32_t(scene.features.size());
+  museum.feature_class = FeatureClass::building;
+  museum.landmark = true;
+  museum.name = "Mus\xC3\xA9\x65";
+  scene.features.push_back(museum);
+  StreetLabeler with_landmark;
+  const StreetLabelReport landmark_report = with_landmark.set_scene(scene, flat);
+  EXPECT_EQ(landmark_report.missing_glyphs, 3u);  // é, € and the landmark's é
+  std::vector<TextQuad> name_quads;
+  EXPECT_EQ(with_landmark.lay_straight(museum.name, {100.0f, 100.0f}, 0.0f, 16.0f, 0.5f, 1.0f,
+                                       name_quads),
+            5u);
+  ASSERT_EQ(name_quads.size(), 5u);
+  EXPECT_FLOAT_EQ(name_quads[3].uv_min.x, float(question.x) / scene.atlas.width);
   // No glyphs at all: nothing is placed, nothing breaks.
   scene.atlas.glyphs.clear();
   StreetLabeler empty;

@@ -2,16 +2,19 @@
 berann_add_test(berann_view_test
   SOURCES view/route_overlay_test.cpp view/follow_camera_test.cpp view/view_policy_test.cpp
           view/relevance_test.cpp view/day_night_test.cpp view/zone_cells_test.cpp
-          view/map_style_test.cpp
-          view/relevance_test.cpp view/day_night_test.cpp view/street_labels_test.cpp
+          view/map_style_test.cpp view/street_labels_test.cpp
           view/landmark_scaling_test.cpp
   LIBS berann_view
   LABELS cpu)
 # The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.
 berann_add_test(berann_view_gltest
-  SOURCES view/view_gltest.cpp view/labels_gltest.cpp render/gl_fixture.cpp citymodel/delft_variants.cpp
+  SOURCES view/view_gltest.cpp view/labels_gltest.cpp view/carto_golden_gltest.cpp
+          render/gl_fixture.cpp citymodel/delft_variants.cpp
   LIBS berann_view berann_bake berann_platform
   LABELS gl)
+target_compile_definitions(berann_view_gltest PRIVATE
+  BERANN_VIEW_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/view/golden"
+  BERANN_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")
 # The fault catalogue (docs/stability.md): each fault injected while frames are drawn.
 berann_add_test(berann_fault_gltest
   SOURCES view/fault_gltest.cpp render/gl_fixture.cpp

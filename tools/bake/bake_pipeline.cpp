@@ -181,7 +181,9 @@ Result<BakeResult> bake(const BakeInputs& in) {
   result.budget = *budget;
   if (in.tolerance_m > 0.0 && result.budget.tolerance_m > 0.0) {
     // edge ~ sqrt(tolerance): scale the derived budget to the requested sag.
-    result.budget.max_edge_m *= std::sqrt(in.tolerance_m / result.budget.tolerance_m);
+    const double edge_scale = std::sqrt(in.tolerance_m / result.budget.tolerance_m);
+    result.budget.max_edge_m *= edge_scale;
+    for (auto& e : result.budget.loa_edges) e.max_edge_m *= edge_scale;
     result.budget.quantization_m *= in.tolerance_m / result.budget.tolerance_m;
     result.budget.tolerance_m = in.tolerance_m;
   }
@@ -212,6 +214,8 @@ Result<BakeResult> bake(const BakeInputs& in) {
   }
 
   options.max_edge_m = in.no_tessellation ? 0.0 : result.budget.max_edge_m;
+  if (!in.no_tessellation)
+    for (const auto& e : result.budget.loa_edges) options.loa_max_edge_m[e.loa] = e.max_edge_m;
   options.tile_size_m = in.tile_size_m;
   options.build_loas = !in.no_loa;
   options.progress = in.progress;
@@ -232,7 +236,10 @@ Result<BakeResult> bake(const BakeInputs& in) {
   if (Status s = make_directories(in.out_dir); !s.ok()) return s.error();
   if (!in.no_labels && !scene->labels.empty()) {
     progress("glyphs", 0.0);
-    auto a = write_glyph_atlas(scene->labels, in.out_dir, "glyphs.png");
+    std::vector<std::string> names;  // the landmarks' names, drawn above them
+    for (const SceneFeature& f : scene->features)
+      if (f.landmark && !f.name.empty()) names.push_back(f.name);
+    auto a = write_glyph_atlas(scene->labels, names, in.out_dir, "glyphs.png");
     if (a.ok()) {
       atlas = std::move(a).value();
     } else {
@@ -270,6 +277,12 @@ std::string bake_summary(const BakeResult& r, double seconds) {
       r.budget.max_edge_m, r.budget.tolerance_m, r.budget.binding_distance_m,
       r.budget.curvature_per_m, r.budget.quantization_m);
   out += line;
+  for (const auto& e : r.budget.loa_edges) {
+    std::snprintf(line, sizeof line,
+                  "  tessellation of %s (drawn from %.0f m ahead): max edge %.2f m\n",
+                  e.loa.c_str(), e.nearest_m, e.max_edge_m);
+    out += line;
+  }
   std::snprintf(line, sizeof line,
                 "  vertices: unsplit %zu, adaptive %zu (+%zu), uniform per shape %zu (+%zu), "
                 "uniform over the scene (x%zu per edge) %zu\n",

@@ -20,6 +20,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/elapsed.hpp>
 #include <berann/core/file_io.hpp>
 #include <berann/core/polyline.hpp>
 #include <berann/core/stats.hpp>
@@ -32,10 +33,7 @@
 namespace berann::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 constexpr double kAlphaDeg = 25.0;
 constexpr double kSpeedMps = 12.0;

@@ -68,7 +68,7 @@ double route_visible_m(const NavigationView& view, const Camera& camera, const R
   const double to_s_m = std::min(line.length_m(), from_s_m + 2000.0);
   double metres = 0.0;
   for (double s = from_s_m + 0.5 * kRouteSampleM; s < to_s_m; s += kRouteSampleM) {
-    const glm::dvec2 p = point_on_route(line, s);
+    const glm::dvec2 p = line.point_at(s);
     const auto px = camera.project(view.deformation().point({p, view.ground_height_at(p)}));
     if (!px) continue;
     const int x = int(std::floor(px->x)), y = int(std::floor(px->y));

@@ -63,9 +63,6 @@ Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string
 std::vector<ViewDrive> street_drives(const Scene& scene, const GeoBox& box, std::size_t count,
                                      double min_length_m);
 
-// The point at `s_m` along `line` (clamped to it).
-glm::dvec2 point_on_route(const RoutePolyline& line, double s_m);
-
 // The vehicle at `s_m` along `line` (clamped): tracking, route-matched, heading along the
 // route (its direction over +-10 m), at `speed_mps`.
 PoseEstimate pose_on_route(const RoutePolyline& line, double s_m, double speed_mps, double t_s);

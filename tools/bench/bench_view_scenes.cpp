@@ -242,20 +242,11 @@ std::vector<ViewDrive> street_drives(const Scene& scene, const GeoBox& box, std:
   return drives;
 }
 
-glm::dvec2 point_on_route(const RoutePolyline& line, double s) {
-  const auto it = std::upper_bound(line.s_m.begin(), line.s_m.end(), s);
-  const std::size_t i =
-      std::clamp<std::size_t>(std::size_t(it - line.s_m.begin()), 1, line.s_m.size() - 1);
-  const double seg = line.s_m[i] - line.s_m[i - 1];
-  const double f = seg > 0.0 ? std::clamp((s - line.s_m[i - 1]) / seg, 0.0, 1.0) : 0.0;
-  return glm::mix(line.pos_enu[i - 1], line.pos_enu[i], f);
-}
-
 PoseEstimate pose_on_route(const RoutePolyline& line, double s_m, double speed_mps, double t_s) {
   PoseEstimate pose;
   const double s = std::clamp(s_m, 0.0, line.length_m());
-  const glm::dvec2 p = point_on_route(line, s);
-  const glm::dvec2 d = point_on_route(line, s + 10.0) - point_on_route(line, s - 10.0);
+  const glm::dvec2 p = line.point_at(s);
+  const glm::dvec2 d = line.point_at(s + 10.0) - line.point_at(s - 10.0);
   pose.t_s = t_s;
   pose.status = PoseStatus::tracking;
   pose.pos_enu = p;

@@ -15,6 +15,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/elapsed.hpp>
 #include <berann/core/stats.hpp>
 #include <berann/pose/drive_replay.hpp>
 #include <berann/render/renderer.hpp>
@@ -26,10 +27,7 @@
 namespace berann::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 constexpr double kSpeedMps = 12.0;
 constexpr double kSpeedAlphaDeg = 25.0;  // as the render suite

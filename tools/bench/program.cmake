@@ -11,6 +11,7 @@ target_compile_definitions(berann-bench PRIVATE BERANN_SOURCE_DIR="${PROJECT_SOU
 # The view suite bakes its scenes in-process (berann_bake) from ../shared/data.
 if(TARGET berann_bake)
   target_sources(berann-bench PRIVATE
+    bench/bench_carto.cpp
     bench/bench_labels.cpp
     bench/bench_view.cpp
     bench/bench_view_bound.cpp

@@ -7,6 +7,9 @@
 // default camera's 50 deg vfov); tolerance_m is the sag allowed where that minimum is reached.
 // Edges are split only where they are longer than max_edge_m (ring densification, Steiner
 // points, ribbon steps). Derivation and numbers: docs/scene_pack.md, "Tessellation tolerance".
+// A level of abstraction the stylization zones draw only from some distance on (G1, G2) needs
+// the budget only there: the same minimum over the bend beyond the nearest distance any
+// shipped preset's zone (with its blend) starts it at, where the allowed sag is larger.
 #pragma once
 
 #include <string>
@@ -29,6 +32,16 @@ struct TessellationBudget {
   double binding_distance_m = 0.0;  // distance ahead where that is
   double max_edge_m = 0.0;          // longest edge the bend allows (0: no splitting needed)
   double quantization_m = 0.0;      // position quantization step budget: the sag allowed at s
+  // The zoned LoAs past the first: drawn nowhere nearer than nearest_m ahead, so their edges
+  // may grow to max_edge_m (>= the global one; 0: no bend beyond nearest_m, no splitting).
+  struct LoaEdge {
+    std::string loa;
+    double nearest_m = 0.0;
+    double max_edge_m = 0.0;
+  };
+  std::vector<LoaEdge> loa_edges;
+  // The budget of one LoA: its entry above, else the global max_edge_m.
+  double max_edge_for(const std::string& loa) const;
 };
 
 double sag_m(double chord_m, double curvature_per_m);

@@ -49,13 +49,18 @@ Status write_gray_png(const std::string& path, int width, int height,
 
 }  // namespace
 
-Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels, const std::string& dir,
+Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels,
+                                     const std::vector<std::string>& names, const std::string& dir,
                                      const std::string& image_name, const std::string& font_path,
                                      int pixel_size) {
   std::set<std::uint32_t> codepoints;
   for (std::uint32_t c = 32; c < 127; ++c) codepoints.insert(c);
+  codepoints.insert(0xFFFDu);
   for (const SceneLabel& l : labels) {
     for (std::uint32_t c : decode_utf8(l.text)) codepoints.insert(c);
+  }
+  for (const std::string& name : names) {
+    for (std::uint32_t c : decode_utf8(name)) codepoints.insert(c);
   }
   FtLibrary ft;
   if (FT_Init_FreeType(&ft.lib) != 0) return Error{"FT_Init_FreeType failed"};

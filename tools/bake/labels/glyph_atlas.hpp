@@ -16,8 +16,11 @@ namespace berann::bake {
 
 inline constexpr const char* kDefaultFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-// Writes dir/image_name and returns its description (image_file = image_name).
-Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels, const std::string& dir,
+// Writes dir/image_name and returns its description (image_file = image_name): printable ASCII,
+// U+FFFD (the replacement glyph), and every character of the labels and of `names` (the
+// landmark names the runtime draws above them) that the font has.
+Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels,
+                                     const std::vector<std::string>& names, const std::string& dir,
                                      const std::string& image_name,
                                      const std::string& font_path = kDefaultFontPath,
                                      int pixel_size = 32);

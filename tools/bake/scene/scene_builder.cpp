@@ -87,8 +87,11 @@ class Builder {
     return z == 1e300 ? 0.0 : z;
   }
 
-  // One building into `layer`; reuses `id` when given (landmarks in every LoA).
-  std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id) {
+  // One building into `layer`; reuses `id` when given (landmarks in every LoA). `max_edge_m`
+  // below 0: the global budget.
+  std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id,
+                             double max_edge_m = -1.0) {
+    const double edge = max_edge_m < 0.0 ? options_.max_edge_m : max_edge_m;
     if (b.parts.empty()) return 0;
     double base_z = 1e300;
     double top = 0.0;
@@ -110,11 +113,11 @@ class Builder {
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
     double baked_area = 0.0;
     if (!b.surfaces.empty()) {
-      add_surfaces(b.surfaces, 0.0, options_.max_edge_m, out, stats());
+      add_surfaces(b.surfaces, 0.0, edge, out, stats());
       baked_area = area;
     } else {
       for (const auto& part : b.parts) {
-        auto a = add_extruded_part(part, base_z, options_.max_edge_m, out, stats());
+        auto a = add_extruded_part(part, base_z, edge, out, stats());
         if (!a.ok()) {
           report_.count("rejected:building_part:triangulation");
           report_.warn(b.source_id + ": " + a.error().message);
@@ -192,12 +195,15 @@ class Builder {
 
   void add_cells(const std::vector<BlockCell>& cells, const std::string& layer,
                  const std::string& kind) {
+    const auto budget = options_.loa_max_edge_m.find(layer);
+    const double edge =
+        budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
       Building b;
       b.source_id = "loa:" + layer;
       b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
       b.tags["building"] = kind;
-      const std::uint32_t id = add_building(b, layer, 0);
+      const std::uint32_t id = add_building(b, layer, 0, edge);
       if (id != 0) report_.count("loa:" + layer + ":cells");
     }
   }

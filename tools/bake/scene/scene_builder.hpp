@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ namespace berann::bake {
 
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
+  // The block cells of a LoA drawn only from some distance on (TessellationBudget::loa_edges):
+  // their longer edge budget; a LoA not listed uses max_edge_m.
+  std::map<std::string, double> loa_max_edge_m;
   double tile_size_m = 500.0;
   bool build_loas = true;  // G1/G2 block cells
   GroundHeight ground;     // terrain height; null = flat: 0 m, or under the city models

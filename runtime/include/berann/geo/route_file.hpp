@@ -38,6 +38,8 @@ struct RoutePolyline {
   std::vector<glm::dvec2> pos_enu;
   std::vector<double> s_m;
   double length_m() const { return s_m.empty() ? 0.0 : s_m.back(); }
+  /// The point `s` metres along the route, clamped to its ends (needs two points or more).
+  glm::dvec2 point_at(double s) const;
 };
 RoutePolyline to_enu_polyline(const Route& route, const LocalFrame& frame,
                               double min_spacing_m = 0.5);

@@ -24,6 +24,7 @@
 #include <berann/render/feature_style.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/render/image.hpp>
+#include <berann/render/imposter.hpp>
 #include <berann/render/palette.hpp>
 #include <berann/render/text_quad.hpp>
 #include <berann/scene/mesh.hpp>
@@ -71,6 +72,7 @@ struct FrameStats {
   std::size_t meshes_out_of_zone = 0;  // LoA meshes no zone of their LoA reaches
   std::size_t triangles_drawn = 0;
   std::size_t text_quads = 0;  // glyphs of labels drawn
+  std::size_t imposters = 0;   // landmark imposters drawn
 };
 
 class Renderer {
@@ -110,6 +112,14 @@ class Renderer {
   // quads of the next frames, drawn after the composite and tested against the scene's depth.
   void set_text_atlas(const SdfAtlasImage& atlas);
   void set_text(std::span<const TextQuad> quads, const TextStyle& style);
+  // Landmark imposters (imposter.hpp): each source drawn once into the imposter atlas (per
+  // scene; returns where each landed), then per frame the imposter quads, drawn last over
+  // everything, and one occlusion probe per slot (alpha 0: none), depth-tested against the
+  // scene; a probe's answer arrives a frame or more later and is never waited for.
+  std::vector<ImposterCell> set_imposter_sources(std::span<const ImposterSource> sources);
+  void set_imposters(std::span<const TextQuad> imposters, std::span<const TextQuad> probes);
+  ProbeResult imposter_probe(std::size_t slot) const;
+
   std::size_t mesh_count() const;
   std::size_t vertex_count() const;
   void set_lut_resolution(int texels);

@@ -30,7 +30,8 @@ struct StreetLabelStyle {
   std::size_t max_labels = 48;     // placed per frame at most
   glm::vec3 text_rgb{0.12f, 0.12f, 0.16f};
   glm::vec3 halo_rgb{1.0f, 1.0f, 0.97f};
-  double halo_px = 1.6;  // the halo's width around the letters, at min_px text
+  double halo_px = 1.6;     // the halo's width around the letters, at min_px text
+  bool avoid_route = true;  // no text over the route ribbon ahead or the vehicle
 };
 
 struct LandmarkStyle {
@@ -39,6 +40,12 @@ struct LandmarkStyle {
   double max_scale = 8.0;       // it grows at most this much
   bool names = true;            // named landmarks carry their name above them
   double name_px = 15.0;        // the name's text size
+  // A 2D imposter (its picture from its best-view direction, drawn at load) where a landmark
+  // would stay below min_height_px even at max_scale, or where its top is hidden; it fades in
+  // and out over imposter_fade_frames.
+  bool imposters = true;
+  double imposter_px = 44.0;  // the imposter's height on screen
+  int imposter_fade_frames = 10;
 };
 
 struct LabelStyle {

@@ -8,8 +8,17 @@
 // texture (shaders/landmark_scale.glsl, render/feature_styles). Not drawing, not deciding what is a
 // landmark (the bake does).
 //
+// Where even max_scale leaves a landmark below min_height_px in height and in width (a wide,
+// low building is legible by its width), or where its top is hidden (the
+// renderer's occlusion probe at its top, answered a frame or more later), it turns into an
+// imposter: its picture from the best-view direction (the one of 8 azimuths, 25 degrees down,
+// that sees the most of its faces), drawn at load, shown standing on its base (or, hidden, on
+// its top) at LandmarkStyle::imposter_px, fading in and out over imposter_fade_frames.
+//
 // Defined behaviour: a landmark with no vertices in the drawn meshes (no footprint) or no
-// height is never scaled, and counted; one behind the camera or off screen keeps scale 1.
+// height is never scaled, and counted; one behind the camera or off screen keeps scale 1 and
+// has no imposter; one whose top is off screen is never hidden; a probe not answered yet
+// keeps the last answer (none: not hidden).
 #pragma once
 
 #include <cstddef>
@@ -23,6 +32,7 @@
 
 #include <berann/panorama/deformation.hpp>
 #include <berann/render/camera.hpp>
+#include <berann/render/imposter.hpp>
 #include <berann/scene/mesh.hpp>
 #include <berann/scene/scene.hpp>
 #include <berann/view/label_style.hpp>
@@ -33,11 +43,19 @@ struct LandmarkScale {
   std::uint32_t feature_id = 0;
   glm::dvec3 pivot_enu{0.0};  // footprint centre at its base
   double height_m = 0.0;      // lowest to highest vertex
+  double radius_m = 0.0;      // half the footprint's larger side
   float scale = 1.0f;
   bool in_view = false;           // its base or top projects into the viewport
   double screen_height_px = 0.0;  // of its bent axis at this scale (0 when not in view)
   glm::dvec2 top_px{0.0};         // the top of its axis on screen (where its name goes)
   float top_depth = 1.0f;         // window depth there
+  glm::dvec2 base_px{0.0};        // its base pivot on screen
+  float probe_depth = 1.0f;       // the occlusion probe's depth: the top, moved to the camera
+  bool probe = false;             // its top is on screen: probed (else never hidden)
+  double screen_width_px = 0.0;   // of its footprint across the view, at this scale
+  bool too_small = false;         // height and width below min_height_px even at max_scale
+  bool hidden = false;            // its top is hidden (the last probe answer)
+  float imposter = 0.0f;          // the imposter's opacity, 0..1 (the transition)
 };
 
 struct LandmarkReport {
@@ -46,16 +64,27 @@ struct LandmarkReport {
   std::string first_problem;
 };
 
+// The direction (from the viewer towards the object, unit) of the 8 azimuths at 25 degrees
+// down that sees the largest projected area of front faces of `triangles` (3 per triangle);
+// ties and an empty list: the first, looking north.
+glm::vec3 best_view_direction(std::span<const glm::vec3> triangles);
+
 class LandmarkScaler {
  public:
   explicit LandmarkScaler(LandmarkStyle style = {});
   // Each landmark's pivot and height from the meshes that are drawn.
   LandmarkReport set_scene(const Scene& scene, std::span<const Mesh* const> meshes);
   const LandmarkReport& report() const { return report_; }
-  // The scales of this frame (no allocation).
-  const std::vector<LandmarkScale>& update(const Camera& camera, const panorama::Deformation& bend);
+  // The scales and imposter opacities of this frame (no allocation); `probes[i]`: the latest
+  // answer of landmark i's occlusion probe (may be empty).
+  const std::vector<LandmarkScale>& update(const Camera& camera, const panorama::Deformation& bend,
+                                           std::span<const ProbeResult> probes = {});
   const std::vector<LandmarkScale>& landmarks() const { return landmarks_; }
   const LandmarkStyle& style() const { return style_; }
+  // One imposter source per landmark (same order): its triangles about its pivot from the
+  // first mesh that holds it, seen from best_view_direction, in `rgb`.
+  std::vector<ImposterSource> imposter_sources(std::span<const Mesh* const> meshes,
+                                               glm::vec3 rgb) const;
 
  private:
   LandmarkStyle style_;

@@ -62,6 +62,11 @@ struct StreetLabelFrame {
   double placement_ms = 0.0;
 };
 
+// A screen box no label may cover (the vehicle marker, the route ribbon ahead), px.
+struct LabelKeepOut {
+  glm::vec2 min_px{0.0f}, max_px{0.0f};
+};
+
 struct StreetLabelReport {
   std::size_t labels = 0;          // usable labels of the scene
   std::size_t skipped_labels = 0;  // no text, no length, non-finite points
@@ -82,9 +87,10 @@ class StreetLabeler {
   StreetLabelReport set_scene(const Scene& scene, const HeightFn& street_height);
   const StreetLabelReport& report() const { return report_; }
   // One frame: culls, places in priority order and fades. `relevance` by feature id (may be
-  // empty). The frame's vectors are reused.
+  // empty); no glyph box meets a `keep_out` box. The frame's vectors are reused.
   void place(const Camera& camera, const panorama::Deformation& bend,
-             std::span<const float> relevance, StreetLabelFrame& out);
+             std::span<const float> relevance, StreetLabelFrame& out,
+             std::span<const LabelKeepOut> keep_out = {});
   // Forget what was placed (a new scene, a jump of the camera).
   void reset_history();
   const StreetLabelStyle& style() const { return style_; }
