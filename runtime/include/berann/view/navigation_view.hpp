@@ -1,20 +1,21 @@
-// NavigationView: the one facade a host (a car HMI, a phone app, berann-nav, the benchmarks,
-// the GL tests) embeds. The host owns the loop, the clock and the surface:
-//
-//   auto view = NavigationView::create(device, options);      // on a current GpuDevice
-//   view->load_scene_pack("pack");                             // or load_procedural_city(seed)
-//   view->set_route(route);                                    // optional
-//   each frame:  view->set_pose(session.advance_to(t));        // replay or live PoseSession
-//                auto stats = view->render_frame(t);           // pose -> camera -> policy ->
-//                view->present();                              //  presets -> draw list -> passes
-//   on a tap:    view->pick(x, y);
-//
-// Inside render_frame: follow camera (look-ahead, damping) from the displayed pose, the
-// view-angle policy (speed, next manoeuvre, view button; or the host's override), the preset
-// interpolated at that angle, the route overlay (ribbon, manoeuvre, vehicle) built with the
-// CPU twin of the bend, then the renderer's passes; optionally the frame metrics read from
-// the G-buffer (route pixels visible, sky share, landmarks visible). Nothing sleeps, nothing
-// reads devices or files after loading. No GL, EGL or platform type in this header.
+/// @file
+/// NavigationView: the one facade a host (a car HMI, a phone app, berann-nav, the benchmarks,
+/// the GL tests) embeds. The host owns the loop, the clock and the surface:
+/// @code
+///   auto view = NavigationView::create(device, options);      // on a current GpuDevice
+///   view->load_scene_pack("pack");                             // or load_procedural_city(seed)
+///   view->set_route(route);                                    // optional
+///   each frame:  view->set_pose(session.advance_to(t));        // replay or live PoseSession
+///                auto stats = view->render_frame(t);           // pose -> camera -> policy ->
+///                view->present();                              //  presets -> draw list -> passes
+///   on a tap:    view->pick(x, y);
+/// @endcode
+/// Inside render_frame: follow camera (look-ahead, damping) from the displayed pose, the
+/// view-angle policy (speed, next manoeuvre, view button; or the host's override), the preset
+/// interpolated at that angle, the route overlay (ribbon, manoeuvre, vehicle) built with the
+/// CPU twin of the bend, then the renderer's passes; optionally the frame metrics read from
+/// the G-buffer (route pixels visible, sky share, landmarks visible). Nothing sleeps, nothing
+/// reads devices or files after loading. No GL, EGL or platform type in this header.
 #pragma once
 
 #include <cstdint>
@@ -55,77 +56,77 @@ namespace berann {
 struct ViewOptions {
   glm::ivec2 size{1280, 720};
   int lut_resolution = 256;
-  BendMode mode = BendMode::lut;   // off: plain perspective at the same camera
-  bool measure_gpu_time = false;   // glFinish per frame for FrameStats::gpu_ms
-  float route_xray_alpha = 0.45f;  // the route and vehicle through what hides them (0: off)
-  bool metrics = true;             // read the G-buffer's ids back for ViewMetrics (~1 ms)
-  panorama::PresetSet presets;     // required: load_preset_set(...)
-  ViewAnglePolicyConfig policy;    // the view-angle policy (routes/presets/view_policy.json)
+  BendMode mode = BendMode::lut;   ///< off: plain perspective at the same camera
+  bool measure_gpu_time = false;   ///< glFinish per frame for FrameStats::gpu_ms
+  float route_xray_alpha = 0.45f;  ///< the route and vehicle through what hides them (0: off)
+  bool metrics = true;             ///< read the G-buffer's ids back for ViewMetrics (~1 ms)
+  panorama::PresetSet presets;     ///< required: load_preset_set(...)
+  ViewAnglePolicyConfig policy;    ///< the view-angle policy (routes/presets/view_policy.json)
   FollowParams camera;
   RouteOverlayStyle route_style;
-  // Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
+  /// Relevance styles (routes/styles/relevance.json): absent, every feature is drawn as baked.
   std::optional<RelevanceStyle> relevance;
-  DayNightConfig day_night;  // the palette fade and the sun's thresholds
-  // The map style (routes/styles/map.json): kind colours, edges, patterns, the far zones'
-  // flattening. Absent: the feature-class colours and outlines only.
+  DayNightConfig day_night;  ///< the palette fade and the sun's thresholds
+  /// The map style (routes/styles/map.json): kind colours, edges, patterns, the far zones'
+  /// flattening. Absent: the feature-class colours and outlines only.
   std::optional<MapStyle> map_style;
-  // Street labels and adaptive landmarks (routes/styles/labels.json): absent, neither.
+  /// Street labels and adaptive landmarks (routes/styles/labels.json): absent, neither.
   std::optional<LabelStyle> labels;
 };
 
-// What the panorama gains, per frame, read from the final G-buffer.
+/// What the panorama gains, per frame, read from the final G-buffer.
 struct ViewMetrics {
-  std::size_t route_visible_px = 0;  // pixels of the route ribbon of the next 2 km, unoccluded
-  double sky_share = 0.0;            // share of pixels where nothing was drawn
+  std::size_t route_visible_px = 0;  ///< pixels of the route ribbon of the next 2 km, unoccluded
+  double sky_share = 0.0;            ///< share of pixels where nothing was drawn
   std::size_t landmarks_visible = 0;
   std::size_t features_visible = 0;
 };
 
-// What the view refused or rebased since it was created (docs/stability.md has the table).
+/// What the view refused or rebased since it was created (docs/stability.md has the table).
 struct ViewFaultCounts {
-  std::uint64_t non_finite = 0;            // a NaN/inf given to a setter or render_frame: refused,
-                                           // the last good value kept
-  std::uint64_t route_points_dropped = 0;  // set_route points with non-finite or out-of-range
-                                           // coordinates: dropped, the rest kept
-  std::uint64_t clock_back = 0;      // render_frame earlier than the frame before: the camera snaps
-  std::uint64_t clock_jumps = 0;     // later by more than kClockJumpS: the camera snaps
-  std::uint64_t present_failed = 0;  // present() errors (a lost surface): the next frame draws
+  std::uint64_t non_finite = 0;  ///< a NaN/inf given to a setter or render_frame: refused,
+                                 ///< the last good value kept
+  std::uint64_t route_points_dropped = 0;  ///< set_route points with non-finite or out-of-range
+                                           ///< coordinates: dropped, the rest kept
+  std::uint64_t clock_back = 0;   ///< render_frame earlier than the frame before: the camera snaps
+  std::uint64_t clock_jumps = 0;  ///< later by more than kClockJumpS: the camera snaps
+  std::uint64_t present_failed = 0;  ///< present() errors (a lost surface): the next frame draws
   static constexpr double kClockJumpS = 5.0;
 };
 
 struct ViewFrameStats {
-  FrameStats render;          // the renderer's passes
-  double view_cpu_ms = 0.0;   // camera, policy, relevance, overlay: the view's own CPU work
-  double relevance_ms = 0.0;  // of which relevance
-  double bend_ms = 0.0;       // ... the preset interpolation and the curve rebuild
-  double overlay_ms = 0.0;    // ... the route overlay
-  double labels_ms = 0.0;     // ... street label placement and landmark scaling
+  FrameStats render;          ///< the renderer's passes
+  double view_cpu_ms = 0.0;   ///< camera, policy, relevance, overlay: the view's own CPU work
+  double relevance_ms = 0.0;  ///< of which relevance
+  double bend_ms = 0.0;       ///< ... the preset interpolation and the curve rebuild
+  double overlay_ms = 0.0;    ///< ... the route overlay
+  double labels_ms = 0.0;     ///< ... street label placement and landmark scaling
   std::size_t labels_placed = 0;
-  std::size_t label_glyphs = 0;  // glyph quads of labels and landmark names
-  std::size_t occluders = 0;     // features with an occluder weight > 0
-  Degrees view_angle{0.0};       // alpha used for this frame
+  std::size_t label_glyphs = 0;  ///< glyph quads of labels and landmark names
+  std::size_t occluders = 0;     ///< features with an occluder weight > 0
+  Degrees view_angle{0.0};       ///< alpha used for this frame
   ViewMode view_mode = ViewMode::automatic;
   Camera camera;
-  std::string_view pose_status;  // "no_fix", "tracking", ... "+matched"; valid until the next
-                                 // render_frame (no allocation per frame)
+  std::string_view pose_status;  ///< "no_fix", "tracking", ... "+matched"; valid until the next
+                                 ///< render_frame (no allocation per frame)
   double speed_mps = 0.0;
   double route_progress_m = 0.0;
-  ViewMetrics metrics;             // zero unless ViewOptions::metrics
-  int zones = 0;                   // stylization zones this frame (0: one LoA everywhere)
-  std::size_t tiles_uploaded = 0;  // scene tiles on the GPU (LoA tiles arrive with their zone)
-  double night = 0.0;              // the palette's blend, 0 day .. 1 night
+  ViewMetrics metrics;             ///< zero unless ViewOptions::metrics
+  int zones = 0;                   ///< stylization zones this frame (0: one LoA everywhere)
+  std::size_t tiles_uploaded = 0;  ///< scene tiles on the GPU (LoA tiles arrive with their zone)
+  double night = 0.0;              ///< the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
-  ViewFaultCounts faults;  // cumulative
+  ViewFaultCounts faults;  ///< cumulative
 };
 
 struct PickResult {
-  bool hit = false;              // false: sky or outside the viewport
-  std::uint32_t feature_id = 0;  // a scene feature id, or an overlay id (route_overlay.hpp)
+  bool hit = false;              ///< false: sky or outside the viewport
+  std::uint32_t feature_id = 0;  ///< a scene feature id, or an overlay id (route_overlay.hpp)
   FeatureClass feature_class = FeatureClass::none;
   std::string kind;
   std::string name;
-  glm::dvec3 position_enu{0.0};            // the undeformed surface point drawn at the pixel
-  std::optional<GeoPoint> position_wgs84;  // where the scene has a geographic origin
+  glm::dvec3 position_enu{0.0};            ///< the undeformed surface point drawn at the pixel
+  std::optional<GeoPoint> position_wgs84;  ///< where the scene has a geographic origin
 };
 
 class NavigationView {
@@ -136,61 +137,61 @@ class NavigationView {
   NavigationView(const NavigationView&) = delete;
   NavigationView& operator=(const NavigationView&) = delete;
 
-  // Loads a scene pack and uploads its base layer. `loa` empty: the presets' stylization
-  // zones choose the LoA by distance (each LoA tile uploaded when its zone first reaches it);
-  // presets without zones, the pack's first LoA everywhere. A LoA name: that LoA everywhere.
-  // Tiles that fail are reported in `report` and skipped; the rest still draws. Replaces any
-  // scene.
+  /// Loads a scene pack and uploads its base layer. `loa` empty: the presets' stylization
+  /// zones choose the LoA by distance (each LoA tile uploaded when its zone first reaches it);
+  /// presets without zones, the pack's first LoA everywhere. A LoA name: that LoA everywhere.
+  /// Tiles that fail are reported in `report` and skipped; the rest still draws. Replaces any
+  /// scene.
   Status load_scene_pack(const std::string& dir, const std::string& loa = "",
                          LoadReport* report = nullptr);
-  // The procedural test city (seeded); it has no geographic origin.
+  /// The procedural test city (seeded); it has no geographic origin.
   void load_procedural_city(std::uint64_t seed);
   const Scene& scene() const;
-  std::optional<GeoPoint> origin() const;  // the scene's ENU origin (none: procedural)
-  // The camera start where the scene's features are (not the middle of its bounds, which a
-  // real extract may put far into water): the building centroid nearest to the median of
-  // them all (so a few buildings spread over kilometres still start at one), else the median
-  // of all features, else the bounds' centre; looking north.
+  std::optional<GeoPoint> origin() const;  ///< the scene's ENU origin (none: procedural)
+  /// The camera start where the scene's features are (not the middle of its bounds, which a
+  /// real extract may put far into water): the building centroid nearest to the median of
+  /// them all (so a few buildings spread over kilometres still start at one), else the median
+  /// of all features, else the bounds' centre; looking north.
   glm::dvec3 suggested_start_enu() const;
   double ground_height_at(const glm::dvec2& xy_enu) const;
 
-  // The route to highlight, in WGS84. Errors: fewer than 2 distinct points, no scene origin
-  // to place it, or no point of it within the scene's bounds (a route for another city).
+  /// The route to highlight, in WGS84. Errors: fewer than 2 distinct points, no scene origin
+  /// to place it, or no point of it within the scene's bounds (a route for another city).
   Status set_route(const Route& route);
   void clear_route();
   const RoutePolyline* route() const;
-  // Regions of interest (destination, POIs) that raise the relevance of what lies in them.
+  /// Regions of interest (destination, POIs) that raise the relevance of what lies in them.
   void set_regions_of_interest(std::vector<RegionOfInterest> regions);
-  // The relevance values of the last frame, by feature id (empty without a style).
+  /// The relevance values of the last frame, by feature id (empty without a style).
   const std::vector<FeatureAppearance>& relevance() const;
 
-  // Every setter refuses a non-finite value (counted in ViewFaultCounts, the last good value
-  // kept); set_route drops such points and keeps the rest.
-  // The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
+  /// The displayed pose of this frame (DriveReplay::pose() or PoseSession::advance_to).
+  /// Every setter refuses a non-finite value (counted in ViewFaultCounts, the last good value
+  /// kept); set_route drops such points and keeps the rest.
   void set_pose(const PoseEstimate& pose);
-  // A pose without a fix: the camera target on the ground at `target_enu`, heading
-  // `compass_rad` (the straight demo paths).
+  /// A pose without a fix: the camera target on the ground at `target_enu`, heading
+  /// `compass_rad` (the straight demo paths).
   void set_target(const glm::dvec3& target_enu, double compass_rad, double speed_mps);
-  // A fixed view angle (command line --view-angle / --sweep) instead of the policy.
+  /// A fixed view angle (command line --view-angle / --sweep) instead of the policy.
   void set_view_angle_override(std::optional<Degrees> alpha);
 
-  // Day and night (day_night.hpp): the host's setting (none: automatic), the light sensor
-  // (GPIO day_night line; PoseEstimate::night), the UTC time at the next frame (the sun, where
-  // the scene has a geographic origin). The palette fades over DayNightConfig::fade_s.
+  /// Day and night (day_night.hpp): the host's setting (none: automatic), the light sensor
+  /// (GPIO day_night line; PoseEstimate::night), the UTC time at the next frame (the sun, where
+  /// the scene has a geographic origin). The palette fades over DayNightConfig::fade_s.
   void set_night_override(std::optional<bool> night);
   void set_light_sensor(bool night);
   void set_utc_time(double utc_s);
 
   Result<ViewFrameStats> render_frame(double t_s);
-  // The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
-  // frame. Outside the viewport or on the sky: hit = false.
+  /// The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
+  /// frame. Outside the viewport or on the sky: hit = false.
   PickResult pick(int x, int y) const;
   Status present();
   Image read_color() const;
   std::vector<std::uint32_t> read_feature_ids() const;
   Renderer& renderer();
   const panorama::Deformation& deformation() const;
-  // The street labels and landmark scales of the last frame (empty without ViewOptions::labels).
+  /// The street labels and landmark scales of the last frame (empty without ViewOptions::labels).
   const StreetLabelFrame& street_labels() const;
   const std::vector<LandmarkScale>& landmarks() const;
 
