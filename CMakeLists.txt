@@ -13,6 +13,7 @@ option(BERANN_WITH_EGL "Build the EGL display/context adapters (surfaceless, pbu
 option(BERANN_WITH_BAKE "Build berann-bake and its library (OSM, CityGML, CityJSON, DEM)" ON)
 option(BERANN_WITH_GPIOD "Build the libgpiod GPIO adapter" ON)
 option(BERANN_WITH_WAYLAND "Build the Wayland window (xdg-shell, wayland-egl)" ON)
+option(BERANN_WITH_KMS "Build the KMS/GBM display (libdrm, libgbm, EGL on GBM)" ON)
 option(BERANN_WITH_FFMPEG "berann-nav --video through FFmpeg's libraries" ON)
 option(BERANN_WITH_TESTS "Build the tests" ON)
 option(BERANN_WITH_WERROR "Treat warnings as errors on Berann targets" ON)

@@ -22,10 +22,6 @@
 namespace berann {
 namespace {
 
-std::string egl_fail(const char* call) {
-  return std::string(call) + ": " + egl_error_name(eglGetError());
-}
-
 class WaylandEglWindow final : public WaylandWindow {
  public:
   static Result<std::unique_ptr<WaylandWindow>> open(const WaylandWindowOptions& o);
@@ -172,13 +168,9 @@ Status WaylandEglWindow::connect(const WaylandWindowOptions& o) {
 }
 
 Status WaylandEglWindow::create_egl() {
-  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!get_platform_display) return Error{"eglGetProcAddress(eglGetPlatformDisplayEXT): null"};
-  egl_display_ = get_platform_display(EGL_PLATFORM_WAYLAND_KHR, display_, nullptr);
-  if (egl_display_ == EGL_NO_DISPLAY) return Error{egl_fail("eglGetPlatformDisplayEXT(wayland)")};
-  if (!eglInitialize(egl_display_, nullptr, nullptr)) return Error{egl_fail("eglInitialize")};
-  if (!eglBindAPI(EGL_OPENGL_ES_API)) return Error{egl_fail("eglBindAPI")};
+  auto egl_display = egl_platform_display(EGL_PLATFORM_WAYLAND_KHR, display_, "wayland");
+  if (!egl_display) return egl_display.error();
+  egl_display_ = *egl_display;
   // RGBA, although the frames are opaque (alpha 1 everywhere): Mesa 22.3's llvmpipe shows an
   // alpha-less (XRGB) window buffer as white on weston 10 (tests/tools/nav_wayland.sh).
   const auto config_attribs = gles3_config_attribs(EGL_WINDOW_BIT, 8, 0);
@@ -187,10 +179,9 @@ Status WaylandEglWindow::create_egl() {
   if (!eglChooseConfig(egl_display_, config_attribs.data(), &config, 1, &count))
     return Error{egl_fail("eglChooseConfig")};
   if (count == 0) return Error{"eglChooseConfig: no GLES 3 window config on this display"};
-  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
-                                    EGL_NONE};
-  context_ = eglCreateContext(egl_display_, config, EGL_NO_CONTEXT, context_attribs);
-  if (context_ == EGL_NO_CONTEXT) return Error{egl_fail("eglCreateContext")};
+  auto context = egl_gles30_context(egl_display_, config);
+  if (!context) return context.error();
+  context_ = *context;
   egl_window_ = wl_egl_window_create(surface_, size_.x, size_.y);
   if (!egl_window_) return Error{"wl_egl_window_create: failed"};
   egl_surface_ = eglCreateWindowSurface(

@@ -30,4 +30,9 @@ expect 2 "--size 12: expected WxH" --size 12 --policy "$pol" --style "$sty" --la
 expect 2 "--mode fancy: expected lut, arcs or off" --mode fancy --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" --out "$out/o"
 expect 2 "scene.json" --scene /nonexistent/pack --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" --out "$out/o"
 expect 2 "drive.nmea" --drive /nonexistent/drive --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --size 64x36 --preset "$src/routes/presets/degressive.json" --out "$out/o"
+# --window kms where no DRM device can be driven: one line naming the device, exit 3.
+kms=(--policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" --out "$out/o")
+expect 3 "berann-nav: kms: open(/nonexistent/card0): No such file or directory" "${kms[@]}" --window kms --drm-device /nonexistent/card0
+expect 3 "berann-nav: kms: drmModeGetResources(/dev/null): Inappropriate ioctl for device (not a KMS device)" "${kms[@]}" --window kms --drm-device /dev/null
+expect 2 "berann-nav: --window vnc: expected none, wayland or kms" "${kms[@]}" --window vnc
 exit $fail

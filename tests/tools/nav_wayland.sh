@@ -116,6 +116,6 @@ set +e
 err=$("$nav" "${args[@]}" --window x11 --frames 1 --out "$out/none" 2>&1 >/dev/null)
 rc=$?
 set -e
-[ "$rc" -eq 2 ] && [ "$err" = "berann-nav: --window x11: expected none or wayland" ] || fail "--window x11: exit $rc: $err"
+[ "$rc" -eq 2 ] && [ "$err" = "berann-nav: --window x11: expected none, wayland or kms" ] || fail "--window x11: exit $rc: $err"
 echo "ok: $err"
 echo "nav wayland: ok"

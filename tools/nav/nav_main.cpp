@@ -41,8 +41,9 @@ struct NavOptions {
   std::string mode = "lut";
   int lut = 256;
   std::string egl = "surfaceless";
-  std::string window = "none";  // none (offscreen) or wayland
+  std::string window = "none";  // none (offscreen), wayland or kms
   bool fullscreen = false;      // --window wayland: the whole output
+  std::string drm_device;       // --window kms: the card; empty: the first that opens
   double speed_mps = 14.0;
   double fps = 30.0;      // simulated clock: frame i is at t = start + i / fps
   double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
@@ -59,6 +60,7 @@ struct NavOptions {
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
   bool frames_given = false;
+  bool size_given = false;
   nav::LiveOptions live;          // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
   std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
   std::string daylight = "auto";  // auto, day or night
@@ -159,6 +161,24 @@ int run(const NavOptions& o) {
   if (auto st = make_directories(o.out); !st.ok())
     return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
 
+  auto policy = load_view_policy(o.policy);
+  if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
+
+  nav::NavOutput::Options out_options;
+  out_options.kind = o.window;
+  out_options.egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
+  out_options.egl.width = size->x;
+  out_options.egl.height = size->y;
+  out_options.size = *size;
+  out_options.fullscreen = o.fullscreen;
+  out_options.drm_device = o.drm_device;
+  int output_exit = 0;
+  auto output = nav::NavOutput::open(out_options, output_exit);
+  if (!output)
+    return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
+  GpuDevice& device = (*output)->device();
+  // A KMS display draws at its mode's size unless --size says otherwise.
+  if (o.window == "kms" && !o.size_given) size = device.surface_size();
   std::unique_ptr<nav::VideoWriter> video;
   if (!o.video.path.empty()) {
     auto v = nav::VideoWriter::open(o.video, *size, o.fps);
@@ -166,18 +186,6 @@ int run(const NavOptions& o) {
     video = std::move(v).value();
   }
 
-  auto policy = load_view_policy(o.policy);
-  if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
-
-  EglOptions egl;
-  egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
-  egl.width = size->x;
-  egl.height = size->y;
-  int output_exit = 0;
-  auto output = nav::NavOutput::open(o.window, egl, *size, o.fullscreen, output_exit);
-  if (!output)
-    return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
-  GpuDevice& device = (*output)->device();
   ViewOptions vo;
   vo.size = *size;
   vo.lut_resolution = o.lut;
@@ -395,10 +403,13 @@ int main(int argc, char** argv) {
   app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
   app.add_option("--window", o.window,
-                 "where frames go: none (offscreen, --egl) or wayland (a window on the running "
-                 "compositor, paced by its frame callbacks)")
+                 "where frames go: none (offscreen, --egl), wayland (a window on the running "
+                 "compositor, paced by its frame callbacks) or kms (a bare display, page flips on "
+                 "vblank)")
       ->capture_default_str();
   app.add_flag("--fullscreen", o.fullscreen, "--window wayland: ask for the whole output");
+  app.add_option("--drm-device", o.drm_device,
+                 "--window kms: the DRM card (default: the first of /dev/dri/card* that opens)");
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
   app.add_option("--scene", o.scene,
                  "scene pack folder (berann-bake); default: the procedural city");
@@ -436,6 +447,7 @@ int main(int argc, char** argv) {
   add_video_options(app, o.video);
   CLI11_PARSE(app, argc, argv);
   o.frames_given = app.count("--frames") > 0;
+  o.size_given = app.count("--size") > 0;
   o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
   try {
     return run(o);

@@ -1,8 +1,10 @@
 // Where berann-nav's frames go (--window): `none` renders offscreen (EGL surfaceless or
 // pbuffer, --egl) as fast as the clock allows; `wayland` opens a toplevel on the running
 // compositor and draws a frame only when the compositor asks for one (frame callbacks), until
-// the window is closed or the run ends. Errors are one line: an unknown --window (exit 2), no
-// compositor or GPU (exit 3), a compositor that goes away (exit 4, from next_frame).
+// the window is closed or the run ends; `kms` drives a bare display (--drm-device, else the
+// first card) and draws a frame once the last page flip has landed (vblank). Errors are one
+// line: an unknown --window (exit 2), no compositor, DRM device or GPU (exit 3), a compositor
+// or device that goes away (exit 4, from next_frame).
 #pragma once
 
 #include <csignal>
@@ -17,30 +19,36 @@
 
 namespace berann {
 class WaylandWindow;
-}
+class KmsDisplay;
+}  // namespace berann
 
 namespace berann::nav {
 
 class NavOutput {
  public:
-  // kind: none or wayland. `egl` is used for none; `size` is the window asked for, or the
-  // whole output with `fullscreen`.
-  static Result<std::unique_ptr<NavOutput>> open(const std::string& kind, const EglOptions& egl,
-                                                 glm::ivec2 size, bool fullscreen, int& exit_code);
+  struct Options {
+    std::string kind = "none";   // none, wayland or kms
+    EglOptions egl;              // none: the offscreen surface
+    glm::ivec2 size{1280, 720};  // wayland: the window asked for
+    bool fullscreen = false;     // wayland: the whole output instead
+    std::string drm_device;      // kms: the card; empty: the first that opens
+  };
+  static Result<std::unique_ptr<NavOutput>> open(const Options& options, int& exit_code);
   ~NavOutput();
   GpuDevice& device() { return *device_; }
-  bool windowed() const { return window_ != nullptr; }
+  bool windowed() const { return window_ != nullptr || kms_ != nullptr; }
   // Waits until the next frame should be drawn: true to draw, false when the window was
-  // closed or `stop` was raised. An error when the compositor went away.
+  // closed or `stop` was raised. An error when the compositor or the device went away.
   Result<bool> next_frame(const volatile std::sig_atomic_t& stop);
-  // "window wayland-1: 240 frame callbacks, 239 presents, 1 configures, 0 resizes"; empty
-  // without a window.
+  // "window: 240 frame callbacks, 239 presents, 1 configures, 0 resizes" or "kms /dev/dri/card0
+  // HDMI-A-1 1920x1080@60: 240 presents, 239 page flips"; empty offscreen.
   std::string summary() const;
 
  private:
   NavOutput() = default;
   std::unique_ptr<GpuDevice> device_;
   WaylandWindow* window_ = nullptr;  // device_, when it is a window
+  KmsDisplay* kms_ = nullptr;        // device_, when it is a KMS display
 };
 
 }  // namespace berann::nav
