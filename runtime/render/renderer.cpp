@@ -2,9 +2,11 @@
 
 #include <GLES3/gl3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/matrix.hpp>
 
 #include <berann/render/draw_list.hpp>
@@ -70,6 +72,18 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
     return Error{"renderer size " + std::to_string(options.size.x) + "x" +
                  std::to_string(options.size.y) + " outside 1..8192"};
   if (!glGetString(GL_VERSION)) return Error{"Renderer::create: no current GL context"};
+  // GLES 3.0 promises 2048 texels and viewport pixels a side: a phone's 2340 rows need a GPU
+  // that offers more (nearly all do); one that does not is told so, not drawn into black.
+  GLint max_texture = 0, max_viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport);
+  const int side = std::max(options.size.x, options.size.y);
+  if (side > max_texture || options.size.x > max_viewport[0] || options.size.y > max_viewport[1])
+    return Error{"renderer size " + std::to_string(options.size.x) + "x" +
+                 std::to_string(options.size.y) + " exceeds this GPU's GL_MAX_TEXTURE_SIZE " +
+                 std::to_string(max_texture) + " / GL_MAX_VIEWPORT_DIMS " +
+                 std::to_string(max_viewport[0]) + "x" + std::to_string(max_viewport[1]) +
+                 " (GLES 3.0 promises 2048)"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   if (Status s = impl->geometry.create(impl->palette); !s.ok()) return s.error();
@@ -271,15 +285,26 @@ std::vector<std::uint32_t> Renderer::read_feature_ids() const {
 
 void Renderer::read_feature_ids(std::vector<std::uint32_t>& ids) const {
   const glm::ivec2 s = impl_->options.size;
+  read_feature_ids({0, 0}, s, ids);
+}
+
+void Renderer::read_feature_ids(glm::ivec2 min, glm::ivec2 size,
+                                std::vector<std::uint32_t>& ids) const {
+  const glm::ivec2 s = impl_->options.size;
+  const glm::ivec2 lo = glm::clamp(min, glm::ivec2(0), s);
+  const glm::ivec2 hi = glm::clamp(min + glm::max(size, glm::ivec2(0)), lo, s);
+  const int w = hi.x - lo.x, h = hi.y - lo.y;
+  ids.resize(std::size_t(w) * h);
+  if (w == 0 || h == 0) return;
   std::vector<std::uint32_t>& raw = impl_->id_scratch;
-  raw.resize(std::size_t(s.x) * s.y * 4);
-  ids.resize(std::size_t(s.x) * s.y);
+  raw.resize(std::size_t(w) * h * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->gbuffer.gbuffer_fbo());
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, s.x, s.y, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
-  for (int y = 0; y < s.y; ++y)
-    for (int x = 0; x < s.x; ++x)
-      ids[std::size_t(s.y - 1 - y) * s.x + x] = raw[(std::size_t(y) * s.x + x) * 4];
+  // GLES 3.0 guarantees RGBA_INTEGER / UNSIGNED_INT for an R32UI attachment (not RED_INTEGER).
+  glReadPixels(lo.x, s.y - hi.y, w, h, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
+  for (int y = 0; y < h; ++y)  // GL rows run bottom-up
+    for (int x = 0; x < w; ++x)
+      ids[std::size_t(h - 1 - y) * w + x] = raw[(std::size_t(y) * w + x) * 4];
 }
 
 std::uint32_t Renderer::feature_id_at(int x, int y) const {

@@ -69,6 +69,7 @@ Camera place_follow_camera(const glm::dvec3& look_at_enu, double compass_rad, De
   cam.compass_rad = compass_rad;
   cam.view_angle = Degrees(alpha_deg);
   cam.viewport = viewport;
+  cam.vertical_fov = placement.vertical_fov;
   const glm::dvec2 f = cam.forward();
   // The view axis points at the look-at point; a minimum height keeps alpha = 0 off the ground.
   const double height = std::max(dist * std::sin(a), placement.min_height_m);

@@ -5,13 +5,16 @@
 #include <cmath>
 #include <initializer_list>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <berann/core/log.hpp>
 #include <berann/core/stats.hpp>
 #include <berann/scene/height_field.hpp>
 #include <berann/scene/procedural_city.hpp>
+#include "view/frame_change.hpp"
 #include "view/scene_tiles.hpp"
+#include "view/touch_pick.hpp"
 #include "view/view_metrics.hpp"
 
 namespace berann {
@@ -78,6 +81,12 @@ struct NavigationView::Impl {
   SceneTiles tiles;  // the pack's tiles on the GPU: base, and the LoAs the zones want
 
   ViewFaultCounts faults;
+  ViewFrameCounts frame_counts;
+  std::optional<FrameInputs> last_drawn;  // what the last frame drawn showed
+  FrameInputs next_inputs;                // ... and this frame's, once it is drawn
+  std::uint64_t generation = 0;           // host changes that redraw (FrameInputs)
+  bool last_skipped = false;
+  mutable std::vector<std::uint32_t> pick_ids;  // pick()'s window, kept between taps
   std::optional<double> last_frame_s;
   std::string pose_status;  // ViewFrameStats::pose_status points into it
 
@@ -354,6 +363,58 @@ struct NavigationView::Impl {
     palette_night = stats.night;
   }
 
+  // Battery (ViewOptions::skip_unchanged_frames): whether this frame would show what the last
+  // one drawn shows; then it is counted and not drawn.
+  bool skip_unchanged(const Camera& camera, const RouteOverlayInput& in, ViewFrameStats& stats) {
+    FrameInputs& n = next_inputs;
+    n.camera = camera;
+    n.vehicle_valid = in.vehicle_valid;
+    n.vehicle_enu = in.vehicle_enu;
+    n.vehicle_yaw_enu_rad = in.vehicle_yaw_enu_rad;
+    n.route_progress_m = in.progress_s_m;
+    n.has_next_turn = in.has_next_turn;
+    n.next_turn_s_m = in.next_turn_s_m;
+    n.pose_status = has_pose ? int(pose.status) : -1;
+    n.night = stats.night;
+    n.generation = generation;
+    last_skipped = options.skip_unchanged_frames && last_drawn && !frame_differs(*last_drawn, n);
+    if (last_skipped) {
+      ++frame_counts.skipped;
+      stats.drawn = false;
+    }
+    return last_skipped;
+  }
+  void drawn() {
+    next_inputs.labels_fading = labels_fading(label_frame);
+    last_drawn = next_inputs;
+    ++frame_counts.drawn;
+  }
+
+  // The class of a picked id: a scene feature's, or the overlay's (route_overlay.hpp).
+  FeatureClass class_of(std::uint32_t id) const {
+    if (id < scene.features.size()) return scene.features[id].feature_class;
+    if (!is_overlay_id(id)) return FeatureClass::none;
+    return id == kVehicleId          ? FeatureClass::vehicle
+           : id == kManoeuvreId      ? FeatureClass::marker
+           : id == kRouteTravelledId ? FeatureClass::route_travelled
+                                     : FeatureClass::route;
+  }
+
+  // The pixel a tap at (x, y) picks: the nearest pick target within pick_radius_px.
+  glm::ivec2 touch_target(int x, int y) const {
+    const double radius = options.pick_radius_px;
+    const glm::ivec2 tap(x, y);
+    if (!(radius > 0.0)) return tap;
+    const int r = int(std::ceil(radius));
+    const glm::ivec2 lo = glm::clamp(tap - r, glm::ivec2(0), options.size);
+    const glm::ivec2 hi = glm::clamp(tap + r + 1, lo, options.size);
+    renderer->read_feature_ids(lo, hi - lo, pick_ids);
+    const auto target =
+        nearest_pick_target(pick_ids, lo, hi - lo, tap, radius,
+                            [this](std::uint32_t id) { return is_pick_target(class_of(id)); });
+    return target.value_or(tap);
+  }
+
   // The renderer's passes, then the metrics from the G-buffer.
   Status draw(const Camera& camera, ViewFrameStats& stats) {
     FrameParams params;
@@ -459,6 +520,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.prepare_labels(dir);
   m.prepare_landmarks(all);
   m.start_enu = suggested_start_enu();
+  ++m.generation;
   return ok_status();
 }
 
@@ -490,6 +552,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   m.prepare_labels("");
   m.prepare_landmarks(meshes);
   m.start_enu = suggested_start_enu();
+  ++m.generation;
 }
 
 const Scene& NavigationView::scene() const {
@@ -568,16 +631,19 @@ Status NavigationView::set_route(const Route& route) {
                  std::to_string(line.pos_enu.size()) + " points, no stretch inside its bounds)"};
   m.route = std::move(line);
   if (m.relevance) m.relevance->set_route(*m.route);
+  ++m.generation;
   return ok_status();
 }
 
 void NavigationView::clear_route() {
   impl_->route.reset();
+  ++impl_->generation;
   if (impl_->relevance) impl_->relevance->clear_route();
 }
 
 void NavigationView::set_regions_of_interest(std::vector<RegionOfInterest> regions) {
   if (impl_->relevance) impl_->relevance->set_regions_of_interest(std::move(regions));
+  ++impl_->generation;
 }
 
 const std::vector<FeatureAppearance>& NavigationView::relevance() const {
@@ -614,11 +680,13 @@ void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
     impl_->policy.set_fixed(*alpha);
   else
     impl_->policy.clear_override();
+  ++impl_->generation;
 }
 
 // One frame is a sequence of steps, each a member of Impl with its own share of the stats:
-// where the vehicle is, the view angle and camera, the bend, relevance, the route overlay, the
-// palette, then the renderer's passes and the metrics. A new per-frame feature is a new step.
+// where the vehicle is, the view angle and camera, the palette, whether anything changed (a
+// frame that shows nothing new may be skipped), the bend, relevance, the route overlay, then
+// the renderer's passes and the metrics. A new per-frame feature is a new step.
 Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
   t_s = m.frame_time(t_s);
@@ -626,24 +694,34 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   ViewFrameStats stats;
   FollowInput follow = m.vehicle_input(stats);
   const Camera camera = m.update_camera(follow, t_s, stats);
-  m.update_bend(camera, stats);
   RouteOverlayInput overlay = m.overlay_input();
   stats.route_progress_m = overlay.progress_s_m;
+  m.update_palette(t_s, stats);
+  stats.faults = m.faults;
+  if (m.skip_unchanged(camera, overlay, stats)) {
+    stats.frames = m.frame_counts;
+    stats.view_cpu_ms = ms_since(t0);
+    return stats;
+  }
+  m.update_bend(camera, stats);
   m.update_relevance(camera, overlay.progress_s_m, stats);
   m.update_zones(camera, stats);
   m.update_overlay(overlay, camera, stats);
-  m.update_palette(t_s, stats);
   m.update_landmarks(camera, stats);
   m.update_labels(camera, stats);
   stats.view_cpu_ms = ms_since(t0);
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
-  stats.faults = m.faults;
+  m.drawn();
+  stats.frames = m.frame_counts;
   return stats;
 }
 
 PickResult NavigationView::pick(int x, int y) const {
   const Impl& m = *impl_;
   PickResult out;
+  const glm::ivec2 at = m.touch_target(x, y);
+  x = at.x;
+  y = at.y;
   const std::optional<glm::dvec3> bent = m.renderer->bent_point_at(x, y);
   if (!bent) return out;
   out.feature_id = m.renderer->feature_id_at(x, y);
@@ -651,16 +729,12 @@ PickResult NavigationView::pick(int x, int y) const {
   out.hit = true;
   out.position_enu = m.deformation.unbend(*bent);
   if (m.frame) out.position_wgs84 = m.frame->to_geo(out.position_enu);
+  out.feature_class = m.class_of(out.feature_id);
   if (out.feature_id < m.scene.features.size()) {
     const SceneFeature& f = m.scene.features[out.feature_id];
-    out.feature_class = f.feature_class;
     out.kind = f.kind;
     out.name = f.name;
   } else if (is_overlay_id(out.feature_id)) {
-    out.feature_class = out.feature_id == kVehicleId          ? FeatureClass::vehicle
-                        : out.feature_id == kManoeuvreId      ? FeatureClass::marker
-                        : out.feature_id == kRouteTravelledId ? FeatureClass::route_travelled
-                                                              : FeatureClass::route;
     out.kind = out.feature_id == kVehicleId     ? "vehicle"
                : out.feature_id == kManoeuvreId ? "manoeuvre"
                                                 : "route";
@@ -670,8 +744,12 @@ PickResult NavigationView::pick(int x, int y) const {
 }
 
 Status NavigationView::present() {
+  if (impl_->last_skipped) return ok_status();  // the surface shows this frame already
   Status s = impl_->renderer->present(impl_->device);
-  if (!s.ok()) ++impl_->faults.present_failed;
+  if (!s.ok()) {
+    ++impl_->faults.present_failed;
+    impl_->last_drawn.reset();  // the next frame draws
+  }
   return s;
 }
 Image NavigationView::read_color() const {

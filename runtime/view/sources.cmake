@@ -15,4 +15,7 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/label_style.cpp
   view/street_labels.cpp
   view/landmark_scaling.cpp
+  view/touch_pick.cpp
+  view/frame_change.cpp
+  view/display_profile.cpp
 )

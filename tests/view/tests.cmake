@@ -4,8 +4,8 @@ berann_add_test(berann_view_test
           view/relevance_test.cpp view/day_night_test.cpp view/zone_cells_test.cpp
           view/map_style_test.cpp
           view/relevance_test.cpp view/day_night_test.cpp view/street_labels_test.cpp
-          view/landmark_scaling_test.cpp
-  LIBS berann_view
+          view/landmark_scaling_test.cpp view/phone_test.cpp
+  LIBS berann_view berann_runtime_internals
   LABELS cpu)
 # The view on real scenes (EGL surfaceless): picking, route, vehicle, metrics.
 berann_add_test(berann_view_gltest
@@ -22,4 +22,11 @@ berann_add_test(berann_fault_gltest
 berann_add_test(berann_frame_alloc_gltest
   SOURCES view/frame_alloc_gltest.cpp render/gl_fixture.cpp
   LIBS berann_view berann_bake berann_platform berann_sim
+  LABELS gl)
+# The phone profile on a context created as GLES 3.0: shaders and calls 3.0 only, portrait
+# frames, touch-sized picking, frames skipped while nothing changes.
+berann_add_test(berann_phone_gltest
+  SOURCES view/phone_gltest.cpp
+  LIBS berann_view berann_bake berann_platform berann_shaders berann_runtime_internals
+       ${EGL_LIBRARY} ${GLESV2_LIBRARY}
   LABELS gl)

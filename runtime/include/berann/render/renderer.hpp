@@ -125,6 +125,10 @@ class Renderer {
   std::vector<std::uint32_t> read_feature_ids() const;  ///< row 0 at the top
   /// The same into `ids`, reusing its storage and the renderer's (no allocation per frame).
   void read_feature_ids(std::vector<std::uint32_t>& ids) const;
+  /// The ids of the rectangle at `min` (top-left origin) of `size` pixels, clipped to the
+  /// frame, row by row from the top, into `ids` (its size: the clipped width times height).
+  /// A tap's neighbourhood costs this much, not the whole frame.
+  void read_feature_ids(glm::ivec2 min, glm::ivec2 size, std::vector<std::uint32_t>& ids) const;
   std::uint32_t feature_id_at(int x, int y) const;  ///< pixel coordinates, top-left origin
   /// The bent world point (ENU) drawn at pixel (x, y) of the last frame, from its depth;
   /// nullopt for the sky or outside the viewport. Deformation::unbend maps it back.

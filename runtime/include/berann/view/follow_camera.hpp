@@ -40,6 +40,7 @@ struct FollowPlacement {
   double distance_m = 160.0;        ///< eye to look-at point at alpha = 0
   double steep_distance_m = 420.0;  ///< eye to look-at point at alpha = 90
   double min_height_m = 12.0;       ///< eye height above the look-at point, at least
+  Degrees vertical_fov{50.0};       ///< the camera's (a portrait screen wants more)
 };
 
 /// The camera looking at `look_at_enu` with heading `compass_rad` (clockwise from north) and

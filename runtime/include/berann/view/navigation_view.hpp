@@ -72,6 +72,13 @@ struct ViewOptions {
   std::optional<MapStyle> map_style;
   /// Street labels and adaptive landmarks (routes/styles/labels.json): absent, neither.
   std::optional<LabelStyle> labels;
+  /// A tap picks the nearest building, landmark or marker within this many pixels
+  /// (touch_pick.hpp; the phone profile: 7 mm at its density); 0: the tapped pixel only.
+  double pick_radius_px = 0.0;
+  /// Battery: render_frame draws nothing when nothing it would show changed since the last
+  /// frame drawn (frame_change.hpp: camera, vehicle, route progress, palette blend, a label
+  /// fading, a scene/route/region/override change); the frame is counted as skipped.
+  bool skip_unchanged_frames = false;
 };
 
 /// What the panorama gains, per frame, read from the final G-buffer.
@@ -92,6 +99,12 @@ struct ViewFaultCounts {
   std::uint64_t clock_jumps = 0;  ///< later by more than kClockJumpS: the camera snaps
   std::uint64_t present_failed = 0;  ///< present() errors (a lost surface): the next frame draws
   static constexpr double kClockJumpS = 5.0;
+};
+
+/// Frames drawn and skipped (ViewOptions::skip_unchanged_frames) since the view was created.
+struct ViewFrameCounts {
+  std::uint64_t drawn = 0;
+  std::uint64_t skipped = 0;
 };
 
 struct ViewFrameStats {
@@ -117,6 +130,10 @@ struct ViewFrameStats {
   double night = 0.0;              ///< the palette's blend, 0 day .. 1 night
   DayNightSource night_source = DayNightSource::none;
   ViewFaultCounts faults;  ///< cumulative
+  /// False: nothing visible changed, the frame was not drawn (the renderer's stats are zero,
+  /// present() shows nothing new, pick() answers for the last frame drawn).
+  bool drawn = true;
+  ViewFrameCounts frames;  ///< cumulative
 };
 
 struct PickResult {
@@ -184,8 +201,11 @@ class NavigationView {
 
   Result<ViewFrameStats> render_frame(double t_s);
   /// The feature and the undeformed position under pixel (x, y) (top-left origin) of the last
-  /// frame. Outside the viewport or on the sky: hit = false.
+  /// frame drawn; with ViewOptions::pick_radius_px, of the nearest pick target within reach
+  /// of it (a building, landmark, railway, the vehicle, a marker), else of the pixel itself.
+  /// Outside the viewport or on the sky: hit = false.
   PickResult pick(int x, int y) const;
+  /// Shows the last frame drawn on the device's surface; after a skipped frame, nothing.
   Status present();
   Image read_color() const;
   std::vector<std::uint32_t> read_feature_ids() const;
