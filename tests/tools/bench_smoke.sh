@@ -18,5 +18,6 @@ if "$bench" --list | grep -q "^view"; then
   for f in view_gain.csv view_gain.png view_speed.csv view_speed.png view_policy.csv view_policy.png; do
     [ -s "$out/$f" ] || { echo "missing $out/$f"; exit 1; }
   done
+  "$bench" --list | grep -q "^pacing" || { echo "pacing suite not listed"; exit 1; }
   echo "bench smoke (view): ok"
 fi

@@ -35,4 +35,6 @@ kms=(--policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/sty
 expect 3 "berann-nav: kms: open(/nonexistent/card0): No such file or directory" "${kms[@]}" --window kms --drm-device /nonexistent/card0
 expect 3 "berann-nav: kms: drmModeGetResources(/dev/null): Inappropriate ioctl for device (not a KMS device)" "${kms[@]}" --window kms --drm-device /dev/null
 expect 2 "berann-nav: --window vnc: expected none, wayland or kms" "${kms[@]}" --window vnc
+expect 2 "berann-nav: --profile tablet: expected car or phone" "${kms[@]}" --profile tablet
+expect 2 "berann-nav: --profile phone: 2340x1080 is not portrait" "${kms[@]}" --profile phone --size 2340x1080
 exit $fail

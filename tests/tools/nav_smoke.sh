@@ -20,4 +20,12 @@ for i in 0000 0001 0002; do [ -s "$out/frame_$i.png" ] || { echo "missing frame_
 # Plain perspective and analytic arcs run too.
 "$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
 "$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
+# The phone profile: a vehicle standing still (--speed 0) draws its first frames, then skips.
+phone=$("$nav" --profile phone --size 180x390 --speed 0 --frames 40 --png-every 0 --out "$out/phone" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/view_angle_table.json" 2>/dev/null)
+echo "$phone"
+[[ "$phone" =~ "profile phone (67 dpi, pick radius 19 px): "([0-9]+)" frames drawn, "([0-9]+)" skipped" ]] ||
+  { echo "unexpected phone summary"; exit 1; }
+[ "${BASH_REMATCH[1]}" -ge 1 ] && [ "${BASH_REMATCH[2]}" -ge 20 ] || { echo "parked frames were not skipped"; exit 1; }
+[ "$(awk -F, 'NR > 1 && $NF == 0' "$out/phone/frames.csv" | wc -l)" -eq "${BASH_REMATCH[2]}" ] ||
+  { echo "frames.csv's drawn column disagrees with the summary"; exit 1; }
 echo "nav smoke: ok"

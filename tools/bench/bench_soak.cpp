@@ -17,15 +17,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
-#include <set>
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/stats.hpp>
 #include <berann/input/dbc.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "bench_view_common.hpp"
-#include "egl/egl_device.hpp"
+#include "drive_feed.hpp"
 #include "sim/drive_synth.hpp"
 #include "suites.hpp"
 
@@ -39,7 +37,6 @@ constexpr double kFrameS = kSpeedup / kDisplayHz;  // driving per frame
 constexpr double kMaxRssGrowth = 0.01;
 constexpr double kMaxP99Ratio = 1.10;
 constexpr int kWarmupFrames = 30;  // shader and driver warm-up, out of the first minute
-constexpr double kNever = std::numeric_limits<double>::infinity();
 
 double rss_mb() {
   std::ifstream statm("/proc/self/statm");
@@ -70,23 +67,13 @@ int bench_soak(const BenchContext& context) {
   const double drive_s = context.quick ? 180.0 : 3600.0;
   const int warmup_min = context.quick ? 1 : 5;
   const std::string work = context.out_dir + "/soak_work";
-  std::error_code ec;
-  std::filesystem::remove_all(work, ec);
   auto fail = [](const std::string& what) {
     std::fprintf(stderr, "soak: %s\n", what.c_str());
     return 1;
   };
-  if (Status s = make_directories(work); !s.ok()) return fail(s.error().message);
-  auto device = create_egl_device(EglOptions{});
-  if (!device) return fail(device.error().message);
-  auto city = bake_default_city(work);
-  if (!city) return fail("default city: " + city.error().message);
-  auto presets =
-      panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
-  auto policy = load_view_policy(BERANN_SOURCE_DIR "/routes/presets/view_policy.json");
-  auto style = load_relevance_style(BERANN_SOURCE_DIR "/routes/styles/relevance.json");
-  if (!presets || !policy || !style)
-    return fail((!presets ? presets.error() : !policy ? policy.error() : style.error()).message);
+  auto setup = frame_loop_setup(work, false);
+  if (!setup) return fail(setup.error().message);
+  const ViewCity* city = &setup->city;
 
   // The drive: enough legs for the hour at the route's mean speed (about 9 m/s with its
   // curves and the turns at each end), cut at drive_s.
@@ -99,30 +86,19 @@ int bench_soak(const BenchContext& context) {
   if (drive->duration_s < drive_s)
     return fail("the drive is " + fmt(drive->duration_s, 0) + " s, shorter than the soak");
 
-  ViewOptions o;
+  ViewOptions o = setup->options;
   // At most 640x360: what the soak watches is the loop (memory, counters, the frame time's
   // drift), not the fill rate, and an hour of frames must fit in minutes on llvmpipe.
   o.size = {std::min(context.width, 640), std::min(context.height, 360)};
   o.measure_gpu_time = true;  // glFinish: the frame's wall time includes the GPU
-  o.presets = *presets;
-  o.policy = *policy;
-  o.relevance = *style;
-  auto view = NavigationView::create(**device, o);
-  if (!view) return fail(view.error().message);
-  if (Status s = (*view)->load_scene_pack(city->pack_dir); !s.ok()) return fail(s.error().message);
-  if (Status s = (*view)->set_route(drive->route); !s.ok()) return fail(s.error().message);
-  auto dbc = DbcDatabase::parse(drive->dbc_text, "sim.dbc");
-  if (!dbc) return fail(dbc.error().message);
-  auto codec = VehicleCodec::create(drive->profile, *dbc);
-  if (!codec) return fail(codec.error().message);
-  PoseSessionConfig pc;
-  pc.origin = (*view)->origin();
-  PoseSession session(pc, std::move(*codec), drive->route);
+  auto loop = start_frame_loop(*setup, o, *drive);
+  if (!loop) return fail(loop.error().message);
+  NavigationView* view = loop->view.get();
+  PoseSession& session = *loop->session;
 
   const double t0 = drive->truth.front().t_s;
-  std::size_t next_nmea = 0, next_can = 0;
-  std::uint64_t sentences_fed = 0, can_fed = 0, frames_failed = 0, multipath_fed = 0;
-  std::set<double> epochs_fed;
+  DriveFeed feed(*drive, session);
+  std::uint64_t frames_failed = 0, multipath_fed = 0;
   std::vector<Minute> minutes(std::size_t(std::ceil(drive_s / 60.0)));
   ViewFaultCounts faults;
   const auto wall0 = Clock::now();
@@ -131,30 +107,17 @@ int bench_soak(const BenchContext& context) {
               drive_s / 60.0, legs, leg.length_m, kSpeedup, o.size.x, o.size.y, kFrameS);
   for (double t = 0.0; t < drive_s; t += kFrameS, ++frame) {
     const double now = t0 + t;
-    // What arrived since the last frame, in the order it arrived (as the live pumps hand it on).
-    for (;;) {
-      const double t_nmea = next_nmea < drive->nmea.size() ? drive->nmea[next_nmea].first : kNever;
-      const double t_can = next_can < drive->can.size() ? drive->can[next_can].time_s : kNever;
-      if (std::min(t_nmea, t_can) > now) break;
-      if (t_nmea <= t_can) {
-        session.on_nmea_bytes(t_nmea, drive->nmea[next_nmea++].second + "\r\n");
-        ++sentences_fed;
-        epochs_fed.insert(t_nmea);
-      } else {
-        session.on_can_frame(t_can, drive->can[next_can++].frame);
-        ++can_fed;
-      }
-    }
+    feed.feed_until(now);  // what arrived since the last frame
     while (multipath_fed < drive->multipath_utc_s.size() &&
            drive->multipath_utc_s[multipath_fed] <= now)
       ++multipath_fed;
     const auto f0 = Clock::now();
-    (*view)->set_pose(session.advance_to(now));
-    (*view)->set_utc_time(now);
-    Result<ViewFrameStats> stats = (*view)->render_frame(now);
+    view->set_pose(session.advance_to(now));
+    view->set_utc_time(now);
+    Result<ViewFrameStats> stats = view->render_frame(now);
     if (stats.ok()) {
       faults = stats->faults;
-      if (!(*view)->present().ok()) ++frames_failed;
+      if (!view->present().ok()) ++frames_failed;
     } else {
       ++frames_failed;
     }
@@ -205,9 +168,11 @@ int bench_soak(const BenchContext& context) {
   const double p99_last = percentile(last.frame_ms, 99.0);
   const PoseSessionCounts& c = session.counts();
   const PoseFilterCounts& fc = session.filter().counts();
-  const bool sentences_ok = c.nmea.parsed == sentences_fed && c.nmea.sentences() == sentences_fed;
-  const bool fixes_ok = c.fixes == epochs_fed.size() && c.fixes_invalid == 0;
-  const bool can_ok = c.can_frames == can_fed && session.codec()->counts().frames_used == can_fed;
+  const bool sentences_ok =
+      c.nmea.parsed == feed.sentences_fed && c.nmea.sentences() == feed.sentences_fed;
+  const bool fixes_ok = c.fixes == feed.epochs_fed.size() && c.fixes_invalid == 0;
+  const bool can_ok =
+      c.can_frames == feed.can_fed && session.codec()->counts().frames_used == feed.can_fed;
   const bool faults_ok = frames_failed == 0 && faults.non_finite == 0 && faults.clock_back == 0 &&
                          faults.clock_jumps == 0 && faults.present_failed == 0;
   const bool gated_ok =
@@ -221,9 +186,9 @@ int bench_soak(const BenchContext& context) {
               p99_first, p99_last, p99_last / p99_first,
               verdict(p99_last <= kMaxP99Ratio * p99_first));
   std::printf("  sentences fed %llu = parsed %llu (bad %llu) %s\n",
-              (unsigned long long)sentences_fed, (unsigned long long)c.nmea.parsed,
+              (unsigned long long)feed.sentences_fed, (unsigned long long)c.nmea.parsed,
               (unsigned long long)(c.nmea.sentences() - c.nmea.parsed), verdict(sentences_ok));
-  std::printf("  GNSS epochs fed %zu = fixes %llu (invalid %llu) %s\n", epochs_fed.size(),
+  std::printf("  GNSS epochs fed %zu = fixes %llu (invalid %llu) %s\n", feed.epochs_fed.size(),
               (unsigned long long)c.fixes, (unsigned long long)c.fixes_invalid, verdict(fixes_ok));
   std::printf(
       "  fixes used %llu, gated %llu (multipath epochs fed %llu), duplicate %llu, out of "
@@ -232,7 +197,7 @@ int bench_soak(const BenchContext& context) {
       (unsigned long long)multipath_fed, (unsigned long long)fc.fixes_duplicate,
       (unsigned long long)fc.out_of_order, (unsigned long long)fc.absurd, verdict(gated_ok));
   std::printf("  CAN frames fed %llu = counted %llu = decoded %llu (error frames %llu) %s\n",
-              (unsigned long long)can_fed, (unsigned long long)c.can_frames,
+              (unsigned long long)feed.can_fed, (unsigned long long)c.can_frames,
               (unsigned long long)session.codec()->counts().frames_used,
               (unsigned long long)c.can_error_frames, verdict(can_ok));
   std::printf(
@@ -241,6 +206,7 @@ int bench_soak(const BenchContext& context) {
       (unsigned long long)frames_failed, (unsigned long long)faults.non_finite,
       (unsigned long long)faults.clock_back, (unsigned long long)faults.clock_jumps,
       (unsigned long long)faults.present_failed, verdict(faults_ok));
+  std::error_code ec;
   std::filesystem::remove_all(work, ec);
   const bool ok = growth < kMaxRssGrowth && p99_last <= kMaxP99Ratio * p99_first && sentences_ok &&
                   fixes_ok && can_ok && faults_ok && gated_ok;

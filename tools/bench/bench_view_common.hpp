@@ -6,6 +6,7 @@
 // and the view-angle policy over the default drive (bench_view_speed.cpp).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include <berann/pose/pose_session.hpp>
 #include <berann/render/gpu_device.hpp>
 #include <berann/scene/scene.hpp>
+#include <berann/view/navigation_view.hpp>
 #include <berann/view/relevance.hpp>
 #include <berann/view/view_policy.hpp>
 #include "bench_output.hpp"
@@ -50,6 +52,16 @@ struct ViewCity {
 // corridor) baked under work_dir; its one drive is the city's route.
 // `glyphs`: with the SDF glyph atlas (the labels suite draws street names).
 Result<ViewCity> bake_default_city(const std::string& work_dir, bool glyphs = false);
+
+// What the frame-loop suites (soak, pacing) start from: an EGL surfaceless device, the default
+// city baked under work_dir (emptied first) (with its glyphs when `labels`), and view options with
+// the shipped presets, view-angle policy and relevance style (and label style when `labels`).
+struct FrameLoopSetup {
+  std::unique_ptr<GpuDevice> device;
+  ViewCity city;
+  ViewOptions options;
+};
+Result<FrameLoopSetup> frame_loop_setup(const std::string& work_dir, bool labels);
 
 // An OSM extract (with the DEM when given) baked whole into out_dir.
 Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string& dem_path,

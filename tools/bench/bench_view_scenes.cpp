@@ -7,10 +7,12 @@
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/file_io.hpp>
 #include <berann/geo/local_frame.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bench_view_common.hpp"
+#include "egl/egl_device.hpp"
 
 namespace berann::bench {
 namespace {
@@ -180,6 +182,35 @@ Result<ViewCity> bake_default_city(const std::string& work_dir, bool glyphs) {
   const double length = to_enu_polyline(*route, LocalFrame(baked->origin)).length_m();
   city.drives.push_back({"the default route", std::move(route).value(), length});
   return city;
+}
+
+Result<FrameLoopSetup> frame_loop_setup(const std::string& work_dir, bool labels) {
+  std::error_code ec;
+  std::filesystem::remove_all(work_dir, ec);
+  if (Status s = make_directories(work_dir); !s.ok()) return s.error();
+  FrameLoopSetup out;
+  auto device = create_egl_device(EglOptions{});
+  if (!device) return device.error();
+  out.device = std::move(device).value();
+  auto city = bake_default_city(work_dir, labels);
+  if (!city) return Error{"default city: " + city.error().message};
+  out.city = std::move(city).value();
+  auto presets =
+      panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
+  if (!presets) return presets.error();
+  auto policy = load_view_policy(BERANN_SOURCE_DIR "/routes/presets/view_policy.json");
+  if (!policy) return policy.error();
+  auto style = load_relevance_style(BERANN_SOURCE_DIR "/routes/styles/relevance.json");
+  if (!style) return style.error();
+  out.options.presets = std::move(presets).value();
+  out.options.policy = std::move(policy).value();
+  out.options.relevance = std::move(style).value();
+  if (labels) {
+    auto label_style = load_label_style(BERANN_SOURCE_DIR "/routes/styles/labels.json");
+    if (!label_style) return label_style.error();
+    out.options.labels = std::move(label_style).value();
+  }
+  return out;
 }
 
 Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string& dem_path,

@@ -17,6 +17,7 @@ if(TARGET berann_bake)
     bench/bench_view_scenes.cpp
     bench/bench_view_speed.cpp
     bench/bench_soak.cpp
+    bench/bench_pacing.cpp
   )
   target_link_libraries(berann-bench PRIVATE berann_bake)
   target_compile_definitions(berann-bench PRIVATE BERANN_BENCH_WITH_VIEW=1

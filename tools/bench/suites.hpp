@@ -18,7 +18,8 @@
 #define BERANN_BENCH_VIEW_SUITE(X)                                                               \
   X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy") \
   X(soak, "one hour of simulated driving at 20x through the frame loop: RSS, p99 per minute")    \
-  X(labels, "street label placement error (px) vs CPU time (Monaco 2016); labels' frame share")
+  X(labels, "street label placement error (px) vs CPU time (Monaco 2016); labels' frame share")  \
+  X(pacing, "phone profile: frames drawn per minute parked vs driving (frames skipped)")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)
 #endif

@@ -19,6 +19,8 @@
 #include <berann/core/stats.hpp>
 #include <berann/panorama/preset.hpp>
 #include <berann/pose/drive_replay.hpp>
+#include <berann/pose/input_sources.hpp>
+#include <berann/view/display_profile.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
 #include "nav_live.hpp"
@@ -35,6 +37,7 @@ struct NavOptions {
   double view_angle_deg = 25.0;
   std::string sweep;  // "A:B": view angle from A to B over the frames
   std::string size = "1280x720";
+  std::string profile = "car";  // car or phone (display_profile.hpp)
   int frames = 60;
   int png_every = 1;  // write every k-th frame as PNG (0 = none)
   std::string out = "out/nav";
@@ -134,6 +137,11 @@ void add_video_options(CLI::App& app, nav::VideoOptions& v) {
 int run(const NavOptions& o) {
   auto size = parse_size(o.size);
   if (!size) return std::fprintf(stderr, "berann-nav: %s\n", size.error().message.c_str()), 2;
+  if (!o.size_given) {  // the profile's own size
+    auto p = display_profile(o.profile);
+    if (!p) return std::fprintf(stderr, "berann-nav: --%s\n", p.error().message.c_str()), 2;
+    size = p->size;
+  }
   auto mode = parse_mode(o.mode);
   if (!mode) return std::fprintf(stderr, "berann-nav: %s\n", mode.error().message.c_str()), 2;
   double sweep_from = o.view_angle_deg, sweep_to = o.view_angle_deg;
@@ -187,7 +195,6 @@ int run(const NavOptions& o) {
   }
 
   ViewOptions vo;
-  vo.size = *size;
   vo.lut_resolution = o.lut;
   vo.mode = *mode;
   vo.measure_gpu_time = true;  // frames.csv reports GPU time
@@ -219,6 +226,10 @@ int run(const NavOptions& o) {
     if (!u) return std::fprintf(stderr, "berann-nav: %s\n", u.error().message.c_str()), 2;
     utc0 = *u;
   }
+  auto profile = display_profile(o.profile, *size);
+  if (!profile)
+    return std::fprintf(stderr, "berann-nav: --%s\n", profile.error().message.c_str()), 2;
+  apply_display_profile(*profile, vo);
   auto view = NavigationView::create(device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
   if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
@@ -279,9 +290,13 @@ int run(const NavOptions& o) {
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
-         "landmarks_visible,pose_e_m,pose_n_m,night\n";
+         "landmarks_visible,pose_e_m,pose_n_m,night,drawn\n";
   std::vector<double> frame_ms;
   int rendered = 0;
+  std::uint64_t skipped = 0;  // --profile phone: frames that showed nothing new
+  // A skipped frame in a paced run (a window, live, real time) waits for the next tick
+  // instead of spinning: that is the battery saved.
+  nav::FramePacer idle(steady_now_s(), o.fps);
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
   // Live input: frames paced by the steady clock the sources stamp with.
   ReplayClock clock(path->start_time_s(), o.realtime);
@@ -320,7 +335,8 @@ int run(const NavOptions& o) {
              4;
     const FrameStats& r = stats->render;
     const double total = r.cpu_ms + r.gpu_ms;
-    frame_ms.push_back(total);
+    if (stats->drawn) frame_ms.push_back(total);
+    skipped = stats->frames.skipped;
     ++rendered;
     csv << i << ',' << (t - path->start_time_s()) << ',' << stats->view_angle.value << ','
         << to_string(stats->view_mode) << ',' << stats->pose_status << ',' << stats->speed_mps
@@ -335,9 +351,10 @@ int run(const NavOptions& o) {
     } else {
       csv << ',';
     }
-    csv << ',' << stats->night << '\n';
+    csv << ',' << stats->night << ',' << stats->drawn << '\n';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    if (!stats->drawn && !live && ((*output)->windowed() || o.realtime > 0.0)) idle.next();
     if (video) {
       if (auto st = video->add_frame((*view)->read_color(), t); !st.ok())
         return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
@@ -353,6 +370,13 @@ int run(const NavOptions& o) {
   std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
               rendered, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
               o.out.c_str());
+  if (vo.skip_unchanged_frames)
+    std::printf(
+        "berann-nav: profile %s (%.0f dpi, pick radius %.0f px): %llu frames drawn, %llu "
+        "skipped (nothing visible changed)\n",
+        profile->name.c_str(), profile->dpi, profile->pick_radius_px(),
+        static_cast<unsigned long long>(rendered - skipped),
+        static_cast<unsigned long long>(skipped));
   if (live_path)
     std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
   if (const std::string w = (*output)->summary(); !w.empty())
@@ -384,7 +408,12 @@ int main(int argc, char** argv) {
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
   app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
-  app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
+  app.add_option("--size", o.size, "frame size WxH (default: the profile's)")
+      ->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "display profile: car (1280x720 landscape) or phone (portrait 1080x2340, or "
+                 "--size 720x1600; touch-sized picking, frames drawn only when something changes)")
+      ->capture_default_str();
   app.add_option("--frames", o.frames, "frames to render (live: no limit unless given)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
