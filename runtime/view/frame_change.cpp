@@ -1,5 +1,6 @@
 #include "view/frame_change.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -8,17 +9,12 @@
 namespace berann {
 namespace {
 
-constexpr double kPositionM = 0.01;
-constexpr double kAngleRad = 1e-4;
+constexpr double kPixels = 0.5;  // motion on screen that counts
 constexpr double kNight = 1e-3;
 
-bool angle_moved(double a_rad, double b_rad) {
-  const double d = std::remainder(a_rad - b_rad, 2.0 * std::numbers::pi);
-  return !(std::abs(d) <= kAngleRad);  // NaN: moved
-}
-
-bool moved(const glm::dvec3& a, const glm::dvec3& b) {
-  return !(glm::length(a - b) <= kPositionM);
+// The angle between a and b, wrapped; NaN when either is.
+double turn(double a_rad, double b_rad) {
+  return std::abs(std::remainder(a_rad - b_rad, 2.0 * std::numbers::pi));
 }
 
 }  // namespace
@@ -26,20 +22,31 @@ bool moved(const glm::dvec3& a, const glm::dvec3& b) {
 bool frame_differs(const FrameInputs& d, const FrameInputs& n) {
   const Camera &a = d.camera, &b = n.camera;
   if (d.generation != n.generation || n.labels_fading || d.labels_fading) return true;
-  if (moved(a.position_enu, b.position_enu) || angle_moved(a.compass_rad, b.compass_rad) ||
-      angle_moved(a.view_angle.radians().value, b.view_angle.radians().value) ||
-      angle_moved(a.vertical_fov.radians().value, b.vertical_fov.radians().value) ||
-      a.viewport != b.viewport || a.near_m != b.near_m || a.far_m != b.far_m)
-    return true;
-  if (d.vehicle_valid != n.vehicle_valid || d.pose_status != n.pose_status ||
+  if (a.viewport != b.viewport || a.near_m != b.near_m || a.far_m != b.far_m ||
+      d.vehicle_valid != n.vehicle_valid || d.pose_status != n.pose_status ||
       d.has_next_turn != n.has_next_turn)
     return true;
-  if (n.vehicle_valid && (moved(glm::dvec3(d.vehicle_enu, 0.0), glm::dvec3(n.vehicle_enu, 0.0)) ||
-                          angle_moved(d.vehicle_yaw_enu_rad, n.vehicle_yaw_enu_rad)))
+  // Half a pixel's angle: what any turn of the view may reach before it shows.
+  const double fov = b.vertical_fov.radians().value;
+  const double pixel_rad = kPixels * fov / std::max(1, b.viewport.y);
+  const auto beyond = [](double change, double tolerance) { return !(change <= tolerance); };
+  if (beyond(turn(a.compass_rad, b.compass_rad), pixel_rad) ||
+      beyond(turn(a.view_angle.radians().value, b.view_angle.radians().value), pixel_rad) ||
+      beyond(std::abs(fov - a.vertical_fov.radians().value), pixel_rad))
     return true;
-  if (!(std::abs(d.route_progress_m - n.route_progress_m) <= kPositionM)) return true;
-  if (n.has_next_turn && !(std::abs(d.next_turn_s_m - n.next_turn_s_m) <= kPositionM)) return true;
-  return !(std::abs(d.night - n.night) <= kNight);
+  const double eye_height_m = std::max(1.0, b.position_enu.z - n.ground_z_m);
+  if (beyond(glm::length(a.position_enu - b.position_enu), pixel_rad * eye_height_m)) return true;
+  if (!n.vehicle_valid) return beyond(std::abs(d.night - n.night), kNight);
+  // At the vehicle: its marker, the route's split into travelled and ahead, the manoeuvre.
+  const double at_vehicle_m =
+      pixel_rad * std::max(1.0, glm::length(n.vehicle_enu - b.position_enu));
+  if (beyond(glm::length(d.vehicle_enu - n.vehicle_enu), at_vehicle_m) ||
+      beyond(turn(d.vehicle_yaw_enu_rad, n.vehicle_yaw_enu_rad),
+             kPixels / std::max(1.0, n.marker_half_px)) ||
+      beyond(std::abs(d.route_progress_m - n.route_progress_m), at_vehicle_m) ||
+      (n.has_next_turn && beyond(std::abs(d.next_turn_s_m - n.next_turn_s_m), at_vehicle_m)))
+    return true;
+  return beyond(std::abs(d.night - n.night), kNight);
 }
 
 bool labels_fading(const StreetLabelFrame& frame) {

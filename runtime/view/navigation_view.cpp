@@ -368,8 +368,10 @@ struct NavigationView::Impl {
   bool skip_unchanged(const Camera& camera, const RouteOverlayInput& in, ViewFrameStats& stats) {
     FrameInputs& n = next_inputs;
     n.camera = camera;
+    n.ground_z_m = ground_z_m;
     n.vehicle_valid = in.vehicle_valid;
-    n.vehicle_enu = in.vehicle_enu;
+    n.vehicle_enu = glm::dvec3(in.vehicle_enu, ground_height(in.vehicle_enu));
+    n.marker_half_px = 0.5 * options.route_style.vehicle_min_px;
     n.vehicle_yaw_enu_rad = in.vehicle_yaw_enu_rad;
     n.route_progress_m = in.progress_s_m;
     n.has_next_turn = in.has_next_turn;

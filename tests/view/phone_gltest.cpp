@@ -370,7 +370,8 @@ TEST_F(PhoneGlTest, ATapAFewPixelsOffATargetPicksItAndAnAmbiguousOneTheNearest) 
 }
 
 TEST_F(PhoneGlTest, ParkedFramesAreSkippedDrivingFramesDrawn) {
-  auto view = make_view({180, 390}, true);  // what is counted does not depend on the size
+  // 360x780: 10 m/s moves the vehicle more than half a pixel a frame (at 180x390 it may not).
+  auto view = make_view({360, 780}, true);
   ASSERT_TRUE(view);
   const RoutePolyline& line = *view->route();
   double t = 0.0, s = 0.3 * line.length_m();

@@ -118,10 +118,12 @@ TEST(TouchPick, SurfacesSkyAndBadWindowsPickNothing) {
 }
 
 TEST(FrameChange, OnlyWhatAPixelCanShowCounts) {
+  // 1280x720 at 50 degrees: half a pixel is 6.1e-4 rad; the eye 100 m up (6 cm of motion),
+  // the vehicle 145 m from it (8.8 cm), its marker 14 px long each side (0.036 rad).
   FrameInputs a;
-  a.camera.position_enu = {10.0, 20.0, 30.0};
+  a.camera.position_enu = {10.0, 20.0, 100.0};
   a.vehicle_valid = true;
-  a.vehicle_enu = {12.0, 25.0};
+  a.vehicle_enu = {12.0, 125.0, 0.0};
   struct Case {
     const char* what;
     void (*change)(FrameInputs&);
@@ -129,16 +131,19 @@ TEST(FrameChange, OnlyWhatAPixelCanShowCounts) {
   };
   const Case cases[] = {
       {"nothing", [](FrameInputs&) {}, false},
-      {"camera 5 mm", [](FrameInputs& f) { f.camera.position_enu.x += 0.005; }, false},
-      {"camera 5 cm", [](FrameInputs& f) { f.camera.position_enu.x += 0.05; }, true},
-      {"heading 5e-5 rad", [](FrameInputs& f) { f.camera.compass_rad += 5e-5; }, false},
-      {"heading 1e-3 rad", [](FrameInputs& f) { f.camera.compass_rad += 1e-3; }, true},
+      {"camera 2 cm", [](FrameInputs& f) { f.camera.position_enu.x += 0.02; }, false},
+      {"camera 20 cm", [](FrameInputs& f) { f.camera.position_enu.x += 0.2; }, true},
+      {"heading 3e-4 rad", [](FrameInputs& f) { f.camera.compass_rad += 3e-4; }, false},
+      {"heading 2e-3 rad", [](FrameInputs& f) { f.camera.compass_rad += 2e-3; }, true},
       {"heading a full turn", [](FrameInputs& f) { f.camera.compass_rad += 2.0 * M_PI; }, false},
       {"view angle 0.1 deg", [](FrameInputs& f) { f.camera.view_angle = Degrees(30.1); }, true},
-      {"vehicle 5 cm", [](FrameInputs& f) { f.vehicle_enu.y += 0.05; }, true},
-      {"vehicle yaw", [](FrameInputs& f) { f.vehicle_yaw_enu_rad += 0.01; }, true},
+      {"vehicle 3 cm", [](FrameInputs& f) { f.vehicle_enu.y += 0.03; }, false},
+      {"vehicle 30 cm", [](FrameInputs& f) { f.vehicle_enu.y += 0.3; }, true},
+      {"vehicle yaw 0.01 rad", [](FrameInputs& f) { f.vehicle_yaw_enu_rad += 0.01; }, false},
+      {"vehicle yaw 0.1 rad", [](FrameInputs& f) { f.vehicle_yaw_enu_rad += 0.1; }, true},
       {"vehicle lost", [](FrameInputs& f) { f.vehicle_valid = false; }, true},
-      {"route progress", [](FrameInputs& f) { f.route_progress_m += 0.5; }, true},
+      {"route progress 3 cm", [](FrameInputs& f) { f.route_progress_m += 0.03; }, false},
+      {"route progress 0.5 m", [](FrameInputs& f) { f.route_progress_m += 0.5; }, true},
       {"next turn appears", [](FrameInputs& f) { f.has_next_turn = true; }, true},
       {"pose status", [](FrameInputs& f) { f.pose_status = 2; }, true},
       {"night fade", [](FrameInputs& f) { f.night = 0.01; }, true},
@@ -146,6 +151,7 @@ TEST(FrameChange, OnlyWhatAPixelCanShowCounts) {
       {"a route change", [](FrameInputs& f) { ++f.generation; }, true},
       {"a label fading", [](FrameInputs& f) { f.labels_fading = true; }, true},
       {"NaN camera", [](FrameInputs& f) { f.camera.compass_rad = NAN; }, true},
+      {"NaN vehicle", [](FrameInputs& f) { f.vehicle_enu.x = NAN; }, true},
       {"a resize",
        [](FrameInputs& f) {
          f.camera.viewport = {720, 1600};
