@@ -5,12 +5,13 @@
 // its end, and drives 600 m of the city's route (quick: 200 m) between, is fed through a
 // PoseSession into a NavigationView with the phone profile at 30 frames per second of display
 // time: every frame is offered, the view draws those that show something new. At 360x780
-// (portrait; what is counted does not depend on the size). The truth says per frame whether the
-// vehicle stands (speed 0). out/bench/pacing.csv: per stretch of the drive, parked or driving,
-// its length, frames offered, drawn and skipped, drawn per minute and the view's CPU per frame;
-// pacing_seconds.csv and pacing.png: frames drawn per second over the drive, with the speed.
-// The checks: parked draws at most a tenth of what driving draws per minute, and driving
-// draws at least 95 % of its frames.
+// (portrait). The truth says per frame whether the vehicle stands (speed 0), goes slow (below
+// 5 m/s, starting and stopping: at 360x780 half a pixel at the vehicle's distance is ~15 cm, so
+// a 30 Hz frame may move it less, and such frames are skipped too) or drives. out/bench/pacing.csv:
+// per stretch of the drive, its state, its length, frames offered, drawn and skipped, drawn per
+// minute and the view's CPU per frame; pacing_seconds.csv and pacing.png: frames drawn per second
+// over the drive, with the speed. The checks: parked draws at most a tenth of what driving draws
+// per minute, and driving draws at least 95 % of its frames.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,6 +36,12 @@ namespace {
 constexpr double kDisplayHz = 30.0;
 constexpr double kMaxParkedShare = 0.10;  // parked frames drawn per minute / driving's
 constexpr double kMinDrivingDrawn = 0.95;
+constexpr double kDrivingMps = 5.0;  // below: slow (starting, stopping)
+
+enum State { kParked, kCreeping, kDriving };
+const char* state_name(int s) {
+  return s == kParked ? "parked" : s == kCreeping ? "slow" : "driving";
+}
 
 // The first `length_m` of a route (its points up to there, the last one cut to length).
 Route route_prefix(const Route& route, double length_m) {
@@ -58,7 +65,7 @@ Route route_prefix(const Route& route, double length_m) {
 
 // A stretch of the drive, parked or driving.
 struct Stretch {
-  bool parked = false;
+  int state = kParked;
   double start_s = 0.0, end_s = 0.0;
   std::uint64_t frames = 0, drawn = 0;
   double view_ms = 0.0;  // the view's CPU over its frames (render_frame's own work)
@@ -113,15 +120,15 @@ int bench_pacing(const BenchContext& context) {
     feed.feed_until(now);
     while (truth_i + 1 < drive->truth.size() && drive->truth[truth_i + 1].t_s <= now) ++truth_i;
     const double speed = drive->truth[truth_i].speed_mps;
-    const bool parked = speed <= 0.0;
+    const int state = speed <= 0.0 ? kParked : speed < kDrivingMps ? kCreeping : kDriving;
     view->set_pose(session.advance_to(now));
     Result<ViewFrameStats> stats = view->render_frame(now);
     if (!stats.ok() || !view->present().ok()) {
       ++frames_failed;
       continue;
     }
-    if (stretches.empty() || stretches.back().parked != parked)
-      stretches.push_back({parked, t, t, 0, 0, 0.0});
+    if (stretches.empty() || stretches.back().state != state)
+      stretches.push_back({state, t, t, 0, 0, 0.0});
     Stretch& st = stretches.back();
     st.end_s = t + 1.0 / kDisplayHz;
     ++st.frames;
@@ -135,24 +142,24 @@ int bench_pacing(const BenchContext& context) {
 
   CsvTable table({"stretch", "state", "start_s", "duration_s", "frames", "drawn", "skipped",
                   "drawn_per_min", "cpu_ms_per_frame"});
-  Stretch totals[2];  // driving, parked
+  Stretch totals[3];  // by state
   for (std::size_t i = 0; i < stretches.size(); ++i) {
     const Stretch& s = stretches[i];
-    table.add_row({std::to_string(i + 1), s.parked ? "parked" : "driving", fmt(s.start_s, 2),
+    table.add_row({std::to_string(i + 1), state_name(s.state), fmt(s.start_s, 2),
                    fmt(s.end_s - s.start_s, 2), std::to_string(s.frames), std::to_string(s.drawn),
                    std::to_string(s.frames - s.drawn), fmt(s.drawn_per_min(), 1),
                    fmt(s.view_ms / double(std::max<std::uint64_t>(1, s.frames)), 3)});
-    Stretch& t = totals[s.parked];
-    t.parked = s.parked;
+    Stretch& t = totals[s.state];
+    t.state = s.state;
     t.end_s += s.end_s - s.start_s;
     t.frames += s.frames;
     t.drawn += s.drawn;
     t.view_ms += s.view_ms;
   }
   for (const Stretch& t : totals)
-    table.add_row({"all", t.parked ? "parked" : "driving", "", fmt(t.end_s, 2),
-                   std::to_string(t.frames), std::to_string(t.drawn),
-                   std::to_string(t.frames - t.drawn), fmt(t.drawn_per_min(), 1),
+    table.add_row({"all", state_name(t.state), "", fmt(t.end_s, 2), std::to_string(t.frames),
+                   std::to_string(t.drawn), std::to_string(t.frames - t.drawn),
+                   fmt(t.drawn_per_min(), 1),
                    fmt(t.view_ms / double(std::max<std::uint64_t>(1, t.frames)), 3)});
   const std::string csv = context.out_dir + "/pacing.csv";
   if (!table.write(csv)) return 1;
@@ -162,8 +169,9 @@ int bench_pacing(const BenchContext& context) {
         {std::to_string(i), std::to_string(per_second[i].first), fmt(per_second[i].second, 2)});
   const std::string seconds_csv = context.out_dir + "/pacing_seconds.csv";
   if (!seconds.write(seconds_csv)) return 1;
-  const Stretch& parked = totals[1];
-  const Stretch& driving = totals[0];
+  const Stretch& parked = totals[kParked];
+  const Stretch& creeping = totals[kCreeping];
+  const Stretch& driving = totals[kDriving];
   run_gnuplot(
       "set datafile separator ','\n"
       "set title 'Frame pacing, phone profile: frames drawn per second of a drive with "
@@ -187,6 +195,9 @@ int bench_pacing(const BenchContext& context) {
   std::printf("  parked: %.1f min, %llu frames offered, %llu drawn: %.1f drawn/min\n",
               parked.minutes(), (unsigned long long)parked.frames, (unsigned long long)parked.drawn,
               parked.drawn_per_min());
+  std::printf("  slow (< 5 m/s): %.1f min, %llu frames offered, %llu drawn: %.1f drawn/min\n",
+              creeping.minutes(), (unsigned long long)creeping.frames,
+              (unsigned long long)creeping.drawn, creeping.drawn_per_min());
   std::printf("  driving: %.1f min, %llu frames offered, %llu drawn: %.1f drawn/min\n",
               driving.minutes(), (unsigned long long)driving.frames,
               (unsigned long long)driving.drawn, driving.drawn_per_min());
