@@ -16,4 +16,7 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/street_labels.cpp
   view/landmark_scaling.cpp
   view/view_labels.cpp
+  view/touch_pick.cpp
+  view/frame_change.cpp
+  view/display_profile.cpp
 )

@@ -103,6 +103,15 @@ void ViewLabels::prepare(const Scene& scene, const std::string& dir, const Heigh
   probes_.assign(landmarks_.landmarks().size(), ProbeResult::unknown);
 }
 
+bool ViewLabels::imposters_changing() const {
+  if (!style_ || !style_->landmarks.imposters) return false;
+  for (const LandmarkScale& l : landmarks_.landmarks()) {
+    const bool want = l.in_view && (l.too_small || l.hidden);
+    if (want ? l.imposter < 1.0f : l.imposter > 0.0f) return true;
+  }
+  return false;
+}
+
 void ViewLabels::update_landmarks(const Camera& camera, const panorama::Deformation& bend,
                                   Renderer& renderer, ViewFrameStats& stats) {
   if (!style_) return;

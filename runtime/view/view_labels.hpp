@@ -47,6 +47,8 @@ class ViewLabels {
 
   const StreetLabelFrame& frame() const { return frame_; }
   const std::vector<LandmarkScale>& landmarks() const { return landmarks_.landmarks(); }
+  // Whether an imposter is fading, or would start to on the next frame (frame skipping).
+  bool imposters_changing() const;
   // The keep-out boxes of the last frame (tests).
   const std::vector<LabelKeepOut>& keep_out() const { return keep_out_; }
 

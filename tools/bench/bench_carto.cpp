@@ -116,8 +116,8 @@ int overhead(const BenchContext& context, GpuDevice& device, const ViewCity& cit
   };
   Variant variants[] = {
       {"bare", "-", {}, nullptr, {}, {}, {}},
-      {"zones", "stylization zones (G0/G1/G2, screen door)", {true}, nullptr, {}, {}, {}},
-      {"zones+style", "map style (colours, edges, patterns)", {true, true}, nullptr, {}, {}, {}},
+      {"zones", "stylization zones (G0/G1/G2; screen door)", {true}, nullptr, {}, {}, {}},
+      {"zones+style", "map style (colours; edges; patterns)", {true, true}, nullptr, {}, {}, {}},
       {"zones+style+labels", "street labels", {true, true, true}, nullptr, {}, {}, {}},
       {"full", "adaptive landmarks + names", {true, true, true, true}, nullptr, {}, {}, {}},
   };

@@ -1,5 +1,6 @@
-// Small 2D polyline geometry for tests and benchmarks that check where things landed on
-// screen (label glyphs against a projected street): the distance from a point to a polyline.
+/// @file
+/// Small 2D polyline geometry for tests and benchmarks that check where things landed on
+/// screen (label glyphs against a projected street): the distance from a point to a polyline.
 #pragma once
 
 #include <algorithm>
@@ -11,7 +12,7 @@
 
 namespace berann {
 
-// The distance from p to the nearest point of the polyline; infinity for fewer than 2 points.
+/// The distance from p to the nearest point of the polyline; infinity for fewer than 2 points.
 inline double distance_to_polyline(std::span<const glm::dvec2> line, glm::dvec2 p) {
   double best = INFINITY;
   for (std::size_t i = 0; i + 1 < line.size(); ++i) {

@@ -1,5 +1,6 @@
-// UTF-8 text to Unicode codepoints: for the glyph atlas (bake) and label layout (view).
-// Invalid or truncated sequences become U+FFFD, one per bad byte; never fails.
+/// @file
+/// UTF-8 text to Unicode codepoints: for the glyph atlas (bake) and label layout (view).
+/// Invalid or truncated sequences become U+FFFD, one per bad byte; never fails.
 #pragma once
 
 #include <cstdint>

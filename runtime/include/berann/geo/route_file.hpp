@@ -1,5 +1,5 @@
 /// @file
-/// Routes from files: GPX 1.0/1.1 (<rte>/<rtept> preferred, else every <trk>/<trkseg>/<trkpt>)
+/// Routes from files: GPX 1.0/1.1 (`<rte>/<rtept>` preferred, else every `<trk>/<trkseg>/<trkpt>`)
 /// and GeoJSON (LineString, MultiLineString, a Feature or the first line of a
 /// FeatureCollection) into WGS84 points with a name, and from there into an ENU polyline with
 /// cumulative distances. The GPX reader is a small hand-written XML scanner (elements,
@@ -19,9 +19,9 @@
 namespace berann {
 
 struct Route {
-  std::string name;                   ///< <rte>/<trk>/<metadata> name or GeoJSON properties.name
-  std::vector<GeoPoint> points;       ///< WGS84, in travel order; alt_m 0 where the file has none
-  int skipped_points = 0;             ///< points with missing or out-of-range coordinates
+  std::string name;              ///< `<rte>`/`<trk>`/`<metadata>` name or GeoJSON properties.name
+  std::vector<GeoPoint> points;  ///< WGS84, in travel order; alt_m 0 where the file has none
+  int skipped_points = 0;        ///< points with missing or out-of-range coordinates
   std::vector<std::string> warnings;  ///< the first few reasons, with file:line
 };
 
@@ -29,7 +29,7 @@ struct Route {
 Result<Route> load_route(const std::string& path);
 Result<Route> parse_gpx(std::string_view text, const std::string& name_for_errors);
 Result<Route> parse_geojson(std::string_view text, const std::string& name_for_errors);
-/// A GPX 1.1 document with the route as one <rte>.
+/// A GPX 1.1 document with the route as one `<rte>`.
 std::string route_to_gpx(const Route& route);
 
 /// The route in a local ENU frame: points closer than min_spacing_m to the previous one are

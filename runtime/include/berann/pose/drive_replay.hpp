@@ -18,7 +18,7 @@ namespace berann {
 
 struct DriveReplayOptions {
   PoseSessionConfig session;        ///< session.origin: the scene origin (default: route, else fix)
-  std::string route_path;           ///< empty: <dir>/route.gpx when present
+  std::string route_path;           ///< empty: `DIR/route.gpx` when present
   bool match_route = true;          ///< false: no route matching even when a route is there
   double gnss_time_offset_s = 0.0;  ///< added to NMEA UTC times (logger clock vs GNSS time)
   bool use_can = true;              ///< false: ignore drive.candump (GNSS only)
@@ -57,7 +57,7 @@ class DriveReplay {
   const PoseEstimate& pose() const { return session_.pose(); }
   const PoseSession& session() const { return session_; }
   const DriveReplayInfo& info() const { return info_; }
-  /// The route the replay matches against (options.route_path or <dir>/route.gpx), if any.
+  /// The route the replay matches against (options.route_path or `DIR/route.gpx`), if any.
   const std::optional<Route>& route() const { return route_; }
   /// Interpolated ground truth from truth.csv, when the folder has one.
   std::optional<TruthSample> truth_at(double t_s) const;
