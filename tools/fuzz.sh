@@ -47,6 +47,8 @@ case $target in
   view_style)
     seed "$root/routes/presets/view_policy.json" 0
     seed "$root/routes/styles/relevance.json" 1
+    seed "$root/routes/styles/map.json" 2
+    seed "$root/routes/styles/labels.json" 3
     ;;
   route) for f in "$shared"/gpx/*.gpx; do seed "$f"; done ;;
   cityjson) seed "$shared/citymodel/delft.city.json" ;;
