@@ -246,6 +246,16 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
     ++counts_.fixes_duplicate;
     return false;
   }
+  // The first fix can be a little behind the odometry: a stream's first epoch is closed by the
+  // next one (GnssFixAssembler learns then which sentence ends an epoch), after that epoch's
+  // CAN frames. With no position yet there is nothing for it to be out of order with: it is
+  // taken at the filter's time, its sigma grown by the distance driven since.
+  double late_m = 0.0;
+  if (status_ == PoseStatus::no_fix && have_time_ && t_s < t_s_ &&
+      t_s_ - t_s <= config_.out_of_order_tolerance_s) {
+    late_m = std::fabs(x_[V]) * (t_s_ - t_s);
+    t_s = t_s_;
+  }
   if (advance(t_s) == Time::drop) return false;
   last_fix_t_s_ = t_s;
   if (!finite(sigma_m) || sigma_m <= 0.0) {
@@ -255,7 +265,7 @@ bool PoseFilter::gnss(double t_s, glm::dvec2 pos, double sigma_m, double speed_m
     ++counts_.sigma_absurd;  // a fix that says it may be anywhere tells nothing
     return false;
   }
-  sigma_m = std::fmax(sigma_m, config_.min_sigma_m);
+  sigma_m = std::fmax(std::hypot(sigma_m, late_m), config_.min_sigma_m);
   if (sigma_scale_ > 4.0) ++counts_.sigma_inflated;
   sigma_m *= std::sqrt(sigma_scale_);
   if (finite(speed_mps) && (speed_mps < 0.0 || speed_mps > config_.max_speed_mps)) {

@@ -153,8 +153,10 @@ void PoseSession::on_fix(double t_s, const GnssFix& fix) {
     const double yaw_mid = st.yaw_enu_rad - 0.5 * st.yaw_rate_rps * lag;
     pos += lag * st.speed_mps * glm::dvec2(std::cos(yaw_mid), std::sin(yaw_mid));
     course -= st.yaw_rate_rps * lag;  // compass course turns clockwise
+    // The speed over ground then, moved on by the CAN acceleration: never below 0 (braking to
+    // a stop, it would be, and the filter would call the fix's speed absurd).
     const double accel = gnss_lag_.can_accel_mps2();
-    if (std::isfinite(accel)) speed += accel * lag;
+    if (std::isfinite(accel)) speed = std::fmax(0.0, speed + accel * lag);
   }
   (void)filter_.gnss(t_s, pos, fix.horizontal_sigma_m(config_.uere_m), speed, course);
 }

@@ -115,6 +115,23 @@ TEST(PoseFilter, OutOfOrderAndDuplicateMeasurementsAreDroppedAndCounted) {
   EXPECT_DOUBLE_EQ(s.f.state().speed_mps, before.speed_mps);
 }
 
+// A stream's first epoch is closed by the next one, after that epoch's CAN frames: with no
+// position yet, the fix is taken (at the filter's time, its sigma grown by the 0.18 s driven).
+TEST(PoseFilter, AFirstFixBehindTheOdometryIsTakenNotOutOfOrder) {
+  PoseFilter f;
+  for (int tick = 0; tick <= 9; ++tick) f.odometry(tick * 0.02, 10.0, 0.1, 0.0, 0.01);
+  ASSERT_TRUE(f.gnss(0.0, {5.0, 5.0}, 2.0, kNaN, kNaN));
+  EXPECT_EQ(f.counts().out_of_order, 0u);
+  EXPECT_EQ(f.counts().fixes_used, 1u);
+  EXPECT_EQ(f.state().status, PoseStatus::position_only);
+  EXPECT_NEAR(f.state().pos_enu.x, 5.0, 1e-9);
+  EXPECT_NEAR(std::sqrt(f.state().pos_cov_m2[0][0]), std::hypot(2.0, 10.0 * 0.18), 1e-6);
+  // Once there is a position, a fix older than the filter is out of order as before.
+  f.odometry(0.5, 10.0, 0.1, 0.0, 0.01);
+  EXPECT_FALSE(f.gnss(0.2, {7.0, 5.0}, 2.0, 10.0, kPi / 2.0));
+  EXPECT_EQ(f.counts().out_of_order, 1u);
+}
+
 TEST(PoseFilter, ClockJumpsReAnchorWithoutLosingThePosition) {
   for (const double jump : {-3600.0, 3600.0}) {
     Straight s;

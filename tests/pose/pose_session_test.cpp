@@ -14,7 +14,9 @@
 
 #include <berann/pose/drive_replay.hpp>
 #include <berann/pose/input_pump.hpp>
+#include "sim/drive_eval.hpp"
 #include "sim/drive_synth.hpp"
+#include "support/sim_drive.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
@@ -126,6 +128,55 @@ TEST(PoseSession, CanErrorFramesAreCountedNotDecoded) {
   EXPECT_TRUE(s.advance_to(1.1).can_fresh);
   EXPECT_FALSE(s.advance_to(5.0).can_fresh);  // the signal stopped
   EXPECT_NEAR(s.pose().can_age_s, 4.0, 1e-9);
+}
+
+// The soak's drive (bench_soak.cpp) in small: the route there and back, its frames and
+// sentences in the order they arrive, the pose taken every 0.67 s. A car that turns at the
+// route's ends as a car can must give a filter that calls nothing absurd, finds nothing out of
+// order and gates little beyond the multipath epochs.
+TEST(PoseSession, ADriveThereAndBackIsCleanThroughItsTurningLoops) {
+  sim::SimConfig c;
+  c.multipath_per_min = 1.0;
+  const Route route = sim::there_and_back(sim::city_route(), 4);
+  const sim::SimDrive drive = test::simulate(c, route);
+  double max_yaw_rate = 0.0;
+  for (const sim::TruthRow& r : drive.truth)
+    max_yaw_rate = std::max(max_yaw_rate, std::fabs(r.yaw_rate_rps));
+  EXPECT_LT(max_yaw_rate, 1.0) << "a turn no car makes";
+  Result<DbcDatabase> dbc = DbcDatabase::parse(drive.dbc_text, "sim.dbc");
+  ASSERT_TRUE(dbc.ok());
+  Result<VehicleCodec> codec = VehicleCodec::create(drive.profile, *dbc);
+  ASSERT_TRUE(codec.ok());
+  PoseSessionConfig config;
+  config.origin = route.points.front();
+  PoseSession session(config, std::move(*codec), drive.route);
+  std::size_t next_nmea = 0, next_can = 0;
+  const double t0 = drive.truth.front().t_s;
+  for (double t = t0; t < drive.truth.back().t_s; t += 20.0 / 30.0) {
+    for (;;) {
+      const double t_nmea = next_nmea < drive.nmea.size() ? drive.nmea[next_nmea].first : 1e300;
+      const double t_can = next_can < drive.can.size() ? drive.can[next_can].time_s : 1e300;
+      if (std::min(t_nmea, t_can) > t) break;
+      if (t_nmea <= t_can)
+        session.on_nmea_bytes(t_nmea, drive.nmea[next_nmea++].second + "\r\n");
+      else
+        session.on_can_frame(t_can, drive.can[next_can++].frame);
+    }
+    (void)session.advance_to(t);
+  }
+  const PoseFilterCounts& fc = session.filter().counts();
+  std::printf(
+      "%d multipath epochs, %llu fixes: used %llu, gated %llu, absurd %llu, out of "
+      "order %llu, resets %llu\n",
+      drive.multipath_epochs, (unsigned long long)session.counts().fixes,
+      (unsigned long long)fc.fixes_used, (unsigned long long)fc.fixes_gated,
+      (unsigned long long)fc.absurd, (unsigned long long)fc.out_of_order,
+      (unsigned long long)fc.resets);
+  EXPECT_EQ(fc.absurd, 0u);
+  EXPECT_EQ(fc.out_of_order, 0u);
+  EXPECT_EQ(fc.resets, 0u);
+  EXPECT_GE(fc.fixes_gated, std::uint64_t(drive.multipath_epochs) / 2);
+  EXPECT_LE(fc.fixes_gated, std::uint64_t(drive.multipath_epochs) * 2);
 }
 
 // In-memory sources: what a test or a file-backed twin hands the pump.

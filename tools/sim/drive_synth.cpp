@@ -214,7 +214,61 @@ bool in_outage(const SimConfig& c, double tau) {
   return false;
 }
 
+// A turning loop for a car at `end` heading `heading_rad` (ENU): three arcs of radius r, right
+// 60 deg, left 300 deg, right 60 deg (at 60 deg the middle arc's centre lies on the road's
+// axis, so the loop closes at `end`, heading the other way). Points every 2 m or less, `end`
+// itself left out.
+std::vector<glm::dvec2> turning_loop(glm::dvec2 end, double heading_rad, double r) {
+  std::vector<glm::dvec2> out;
+  glm::dvec2 pos = end;
+  double heading = heading_rad;
+  auto arc = [&](double turn_rad) {  // positive: to the left
+    const double side = turn_rad > 0.0 ? 1.0 : -1.0;
+    const glm::dvec2 centre = pos + side * r * glm::dvec2(-std::sin(heading), std::cos(heading));
+    const double from = heading - side * 0.5 * kPi;  // the direction of pos seen from the centre
+    const int n = std::max(2, static_cast<int>(std::ceil(std::fabs(turn_rad) * r / 2.0)));
+    for (int i = 1; i <= n; ++i) {
+      const double a = from + turn_rad * i / n;
+      out.push_back(centre + r * glm::dvec2(std::cos(a), std::sin(a)));
+    }
+    pos = out.back();
+    heading += turn_rad;
+  };
+  arc(-kPi / 3.0);
+  arc(5.0 * kPi / 3.0);
+  arc(-kPi / 3.0);
+  out.pop_back();  // `end` again
+  return out;
+}
+
 }  // namespace
+
+Route there_and_back(const Route& route, int legs, double turn_radius_m) {
+  Route out{route.name + " (there and back)", {}, 0, {}};
+  for (int leg = 0; leg < legs; ++leg) {
+    std::vector<GeoPoint> pts = route.points;
+    if (leg % 2 == 1) std::reverse(pts.begin(), pts.end());
+    if (leg > 0 && !out.points.empty()) {
+      // The arrival direction: from the last point at least 5 m before the end.
+      const GeoPoint end = out.points.back();
+      const LocalFrame frame(end);
+      glm::dvec2 back(0.0);
+      for (std::size_t i = out.points.size(); i-- > 0;) {
+        const glm::dvec3 e = frame.to_enu(out.points[i]);
+        if (std::hypot(e.x, e.y) >= 5.0) {
+          back = {e.x, e.y};
+          break;
+        }
+      }
+      if (back != glm::dvec2(0.0))
+        for (const glm::dvec2& p :
+             turning_loop({0.0, 0.0}, std::atan2(-back.y, -back.x), turn_radius_m))
+          out.points.push_back(frame.to_geo({p.x, p.y, 0.0}));
+    }
+    out.points.insert(out.points.end(), pts.begin() + (leg == 0 ? 0 : 1), pts.end());
+  }
+  return out;
+}
 
 std::string nmea_time_field(double utc_s) {
   const double tod = std::fmod(utc_s, 86400.0);

@@ -109,6 +109,12 @@ std::string nmea_angle_field(double value_deg, int deg_digits, char positive, ch
 std::string nmea_time_field(double utc_s);
 
 Result<SimDrive> synthesize_drive(const Route& route, const SimConfig& config);
+
+// The route `legs` times, there and back, as a car drives it: at each end it goes round a
+// turning loop of `turn_radius_m` beyond the end (right 60 deg, left 300 deg, right 60 deg,
+// as at the end of a cul-de-sac) and comes back along the route, never turning on the spot
+// (a route that simply reversed would make the car turn 180 deg between two metres).
+Route there_and_back(const Route& route, int legs, double turn_radius_m = 8.0);
 // Writes drive.nmea, drive.candump, vehicle.dbc, vehicle.json, truth.csv and route.gpx.
 Status write_drive_folder(const SimDrive& drive, const std::string& dir);
 
