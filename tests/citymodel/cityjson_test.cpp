@@ -300,7 +300,16 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"gibberish_crs",
                   box_cityjson(header("2.0", R"("metadata": {"referenceSystem": "my own grid"})")),
                   {},
-                  "unknown CRS 'my own grid'"},
+                  "unknown CRS 'my own grid': expected an EPSG code (EPSG:7415)"},
+        // Found by the cityjson fuzzer: PROJ searched its database for this name for 9 s.
+        ErrorCase{
+            "a_broken_url_is_no_name_to_search",
+            box_cityjson(header(
+                "2.0",
+                R"("metadata": {"referenceSystem": "https://www.opengi{.net/def/crs/EPSG/0/step:7415"})")),
+            {},
+            "unknown CRS 'https://www.opengi{.net/def/crs/EPSG/0/step:7415': expected an "
+            "EPSG code"},
         ErrorCase{"no_crs",
                   box_cityjson(header("2.0", R"("metadata": {})")),
                   {},

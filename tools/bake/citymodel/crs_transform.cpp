@@ -40,6 +40,21 @@ bool first_axis_north(PJ_CONTEXT* ctx, const PJ* crs) {
   return std::string(direction) == "north" || std::string(direction) == "North";
 }
 
+// Whether PROJ reads `name` as a code or a definition: "AUTH:CODE", an OGC URN or URL, WKT,
+// PROJJSON or a "+proj=" string. Anything else proj_create looks up by name through its whole
+// database (about a second per unknown name, nine under the sanitizers): not done.
+bool proj_definition(const std::string& name) {
+  static const std::regex code(R"(^[A-Za-z][A-Za-z0-9_]*:[A-Za-z0-9_.]+$)");
+  static const std::regex ogc(R"(^(urn:ogc:def:|https?://www\.opengis\.net/def/))",
+                              std::regex::icase);
+  static const std::regex wkt(R"(^\s*[A-Z_0-9]+\s*\[)");
+  static const std::regex proj_string(R"(^\s*\+?proj=)");
+  const std::size_t first = name.find_first_not_of(" \t\r\n");
+  return std::regex_search(name, code) || std::regex_search(name, ogc) ||
+         std::regex_search(name, wkt) || std::regex_search(name, proj_string) ||
+         (first != std::string::npos && name[first] == '{');
+}
+
 std::string proj_reason(PJ_CONTEXT* ctx) {
   const int err = proj_context_errno(ctx);
   const char* text = err != 0 ? proj_context_errno_string(ctx, err) : nullptr;
@@ -60,6 +75,10 @@ CrsTransform::~CrsTransform() = default;
 
 Result<CrsTransform> CrsTransform::create(const std::string& crs) {
   const std::string name = normalize_crs_name(crs);
+  if (!proj_definition(name))
+    return Error{"unknown CRS '" + crs +
+                 "': expected an EPSG code (EPSG:7415), an OGC URN or URL, WKT, PROJJSON or a "
+                 "+proj= string"};
   auto impl = std::make_unique<Impl>();
   impl->ctx.reset(proj_context_create());
   if (!impl->ctx) return Error{"PROJ: cannot create a context"};

@@ -18,12 +18,13 @@ namespace berann::bake {
 
 // The spellings city models use for a CRS ("https://www.opengis.net/def/crs/EPSG/0/7415",
 // "urn:ogc:def:crs:EPSG::28992", "EPSG:2056", "epsg:6697") -> "EPSG:<code>"; anything else is
-// returned unchanged (PROJ may still know it: WKT, PROJJSON, "+proj=...").
+// returned unchanged (PROJ may still know it: another AUTH:CODE, WKT, PROJJSON, "+proj=...").
 std::string normalize_crs_name(const std::string& crs);
 
 class CrsTransform {
  public:
-  // Fails with "unknown CRS '<crs>': <PROJ's reason>" when PROJ cannot build it.
+  // Fails with "unknown CRS '<crs>': <PROJ's reason>" when PROJ cannot build it, and at once
+  // for a name that is no code or definition (PROJ would search its database for it).
   static Result<CrsTransform> create(const std::string& crs);
 
   CrsTransform(CrsTransform&&) noexcept;
