@@ -1,14 +1,17 @@
 // The soak suite: one hour of simulated driving (quick: 3 minutes) through the real frame
 // loop at 20x: the synthetic default city, its route driven there and back until the hour is
-// full (berann-sim's synthesis: 5 Hz GNSS with noise, bias and one 50 m multipath epoch a
-// minute, CAN at 50 Hz), fed to a PoseSession as NMEA bytes and CAN frames, the pose into a
-// NavigationView with the shipped presets, policy and relevance style, render_frame + present
-// at 30 frames per second of display time (20 s of driving per second: 0.67 s a frame), as
-// fast as the device draws, at 640x360. Per simulated minute: the frame times (median, p99, max;
-// wall, with glFinish) and the resident set size; out/bench/soak.csv and soak.png. The checks: RSS
-// growth after the warm-up (5 minutes; quick: 1) below 1 %, the p99 of the last minute within 10 %
-// of the first, and every counter accounted for (sentences, fixes and CAN frames fed = counted, no
-// frame failed, no input refused, the multipath epochs gated).
+// full, round a turning loop at each end (sim::there_and_back; berann-sim's synthesis: 5 Hz
+// GNSS with noise, bias and one 50 m multipath epoch a minute, CAN at 50 Hz), fed to a
+// PoseSession as NMEA bytes and CAN frames, the pose into a NavigationView with the shipped
+// presets, policy and relevance style, render_frame + present at 30 frames per second of
+// display time (20 s of driving per second: 0.67 s a frame), as fast as the device draws, at
+// 640x360. Per simulated minute: the frame times (median, p99, max; wall, with glFinish), the
+// resident set size and the malloc heap (its size and the part in use); out/bench/soak.csv and
+// soak.png. The checks: RSS growth after the warm-up (5 minutes; quick: 1) below 1 %, the p99
+// of the last minute within 10 % of the first, and every counter accounted for (sentences,
+// fixes and CAN frames fed = counted, no frame failed, no input refused, nothing absurd or out
+// of order, the multipath epochs gated).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -48,20 +51,22 @@ double rss_mb() {
   return resident * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-// The route there and back, `legs` times: a drive as long as the soak needs.
-Route there_and_back(const Route& route, int legs) {
-  Route out{route.name + " (there and back)", {}, 0, {}};
-  for (int leg = 0; leg < legs; ++leg) {
-    std::vector<GeoPoint> pts = route.points;
-    if (leg % 2 == 1) std::reverse(pts.begin(), pts.end());
-    out.points.insert(out.points.end(), pts.begin() + (leg == 0 ? 0 : 1), pts.end());
-  }
-  return out;
+// The malloc heap (glibc: berann-bench keeps freed memory in it, M_TRIM_THRESHOLD): its size
+// and the part in use. A heap that grows while its use does not is fragmentation.
+struct Heap {
+  double size_mb = 0.0;
+  double used_mb = 0.0;
+};
+Heap heap_now() {
+  const struct mallinfo2 m = mallinfo2();
+  constexpr double kMb = 1024.0 * 1024.0;
+  return {double(m.arena + m.hblkhd) / kMb, double(m.uordblks + m.hblkhd) / kMb};
 }
 
 struct Minute {
   std::vector<double> frame_ms;
   double rss_mb = 0.0;
+  Heap heap;
 };
 
 }  // namespace
@@ -94,7 +99,7 @@ int bench_soak(const BenchContext& context) {
   const int legs = int(std::ceil(drive_s * 12.0 / leg.length_m)) + 1;
   sim::SimConfig config;
   config.multipath_per_min = 1.0;
-  auto drive = sim::synthesize_drive(there_and_back(leg.route, legs), config);
+  auto drive = sim::synthesize_drive(sim::there_and_back(leg.route, legs), config);
   if (!drive) return fail(drive.error().message);
   if (drive->duration_s < drive_s)
     return fail("the drive is " + fmt(drive->duration_s, 0) + " s, shorter than the soak");
@@ -125,6 +130,8 @@ int bench_soak(const BenchContext& context) {
   std::set<double> epochs_fed;
   std::vector<Minute> minutes(std::size_t(std::ceil(drive_s / 60.0)));
   ViewFaultCounts faults;
+  double rss_last = 0.0;
+  Heap heap_last;
   const auto wall0 = Clock::now();
   int frame = 0;
   std::printf("  %.0f min of driving (%d legs of %.0f m) at %.0fx, %dx%d, frames of %.2f s\n",
@@ -161,18 +168,30 @@ int bench_soak(const BenchContext& context) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - f0).count();
     Minute& m = minutes[std::size_t(t / 60.0)];
     if (frame >= kWarmupFrames) m.frame_ms.push_back(ms);
+    // Where the resident set steps up (by 1 MB in a frame): the heap's growth and its use then
+    // tell fragmentation from what is kept.
     m.rss_mb = rss_mb();
+    m.heap = heap_now();
+    if (frame > 0 && m.rss_mb - rss_last >= 1.0)
+      std::printf(
+          "  minute %.0f (frame %d, %.0f ms): RSS %+.1f MB, heap %+.1f MB, in use %+.1f MB\n",
+          std::floor(t / 60.0) + 1.0, frame, ms, m.rss_mb - rss_last,
+          m.heap.size_mb - heap_last.size_mb, m.heap.used_mb - heap_last.used_mb);
+    rss_last = m.rss_mb;
+    heap_last = m.heap;
   }
   session.finish_nmea(t0 + drive_s);
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
 
-  CsvTable table({"minute", "frames", "median_ms", "p99_ms", "max_ms", "rss_mb"});
+  CsvTable table(
+      {"minute", "frames", "median_ms", "p99_ms", "max_ms", "rss_mb", "heap_mb", "heap_used_mb"});
   for (std::size_t i = 0; i < minutes.size(); ++i) {
     const Minute& m = minutes[i];
     if (m.frame_ms.empty()) continue;
     table.add_row({std::to_string(i + 1), std::to_string(m.frame_ms.size()),
                    fmt(median(m.frame_ms)), fmt(percentile(m.frame_ms, 99.0)),
-                   fmt(percentile(m.frame_ms, 100.0)), fmt(m.rss_mb, 2)});
+                   fmt(percentile(m.frame_ms, 100.0)), fmt(m.rss_mb, 2), fmt(m.heap.size_mb, 2),
+                   fmt(m.heap.used_mb, 2)});
   }
   const std::string csv = context.out_dir + "/soak.csv";
   if (!table.write(csv)) return 1;
@@ -184,10 +203,12 @@ int bench_soak(const BenchContext& context) {
           std::to_string(o.size.x) + "x" + std::to_string(o.size.y) +
           ")'\n"
           "set grid\nset key top left\nset xlabel 'simulated minute'\n"
-          "set ylabel 'resident set (MB)'\n"
+          "set ylabel 'memory (MB)'\n"
           "plot '" +
           csv +
-          "' using 1:6 skip 1 with linespoints lw 2 title 'RSS at the end of the minute'\n"
+          "' using 1:6 skip 1 with linespoints lw 2 title 'RSS at the end of the minute', '' "
+          "using 1:7 skip 1 with lines title 'malloc heap', '' using 1:8 skip 1 with lines title "
+          "'heap in use'\n"
           "set ylabel 'frame time (ms)'\nset yrange [0:*]\n"
           "plot '' using 1:4 skip 1 with linespoints lw 2 title 'p99', '' using 1:3 skip 1 with "
           "linespoints lw 2 title 'median', '' using 1:5 skip 1 with points title 'max'\n"
