@@ -166,6 +166,15 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadGml{"truncated", box_citygml("2.0").substr(0, 700),
                              "not a valid CityGML file"},
                       BadGml{"not_xml", "this is not xml at all", "not a valid CityGML file"},
+                      // Found by the citygml fuzzer (Xerces leaked on it).
+                      BadGml{"xml_version_0",
+                             [] {
+                               std::string text = box_citygml("2.0");
+                               return text.replace(text.find("version=\"1.0\""), 13,
+                                                   "version=\"0.0\"");
+                             }(),
+                             "not a valid CityGML file: line 1: XML version \"0.0\", expected "
+                             "1.0 or 1.1"},
                       BadGml{"unknown_srs",
                              [] {
                                std::string text = box_citygml("2.0");

@@ -87,6 +87,17 @@ class EnvelopeScanner {
   // an srsName are known (the extent needs no more of the file).
   explicit EnvelopeScanner(XML_Parser stop_early = nullptr) : stop_early_(stop_early) {}
 
+  static void declaration(void* data, const XML_Char* version, const XML_Char*, int) {
+    if (version != nullptr) static_cast<EnvelopeScanner*>(data)->xml_version_ = version;
+  }
+  // The XML declaration's version ("" without one); XML 1.x is "1." and digits.
+  bool xml_version_ok() const {
+    const std::string& v = xml_version_;
+    return v.empty() || (v.size() > 2 && v.compare(0, 2, "1.") == 0 &&
+                         v.find_first_not_of("0123456789", 2) == std::string::npos);
+  }
+  const std::string& xml_version() const { return xml_version_; }
+
   static void start(void* data, const XML_Char* name, const XML_Char** attributes) {
     auto* self = static_cast<EnvelopeScanner*>(data);
     const std::string local = local_name(name);
@@ -158,6 +169,7 @@ class EnvelopeScanner {
   }
 
   XML_Parser stop_early_;
+  std::string xml_version_;
   bool stopped_ = false;
   int depth_ = 0;
   bool past_header_ = false;
@@ -182,6 +194,7 @@ Result<DeclaredEnvelope> scan_citygml(const std::string& path, bool header_only 
   XML_SetUserData(parser.get(), &scanner);
   XML_SetElementHandler(parser.get(), &EnvelopeScanner::start, &EnvelopeScanner::end);
   XML_SetCharacterDataHandler(parser.get(), &EnvelopeScanner::text);
+  XML_SetXmlDeclHandler(parser.get(), &EnvelopeScanner::declaration);
   std::vector<char> chunk(1 << 20);
   bool last = false;
   while (!last) {
@@ -196,6 +209,10 @@ Result<DeclaredEnvelope> scan_citygml(const std::string& path, bool header_only 
                    std::to_string(XML_GetCurrentColumnNumber(parser.get())) + ": " +
                    XML_ErrorString(XML_GetErrorCode(parser.get()))};
   }
+  // Xerces, under libcitygml, rejects any other version too, but leaks what it had read.
+  if (!scanner.xml_version_ok())
+    return Error{path + ": not a valid CityGML file: line 1: XML version \"" +
+                 scanner.xml_version() + "\", expected 1.0 or 1.1"};
   if (scanner.root() != "CityModel")
     return Error{path + ": not a valid CityGML file: the root element is <" + scanner.root() +
                  ">, expected <CityModel>"};
