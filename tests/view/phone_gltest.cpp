@@ -137,7 +137,7 @@ TEST(Gles30Only, EveryShaderIsGlslEs300WithNothingNewer) {
           << s.name << ": layout(location) on " << storage;
     }
   }
-  EXPECT_EQ(stages, 8);
+  EXPECT_EQ(stages, 11);
 }
 
 TEST(Gles30Only, EveryGlCallAndEnumIsInGl3h) {
