@@ -39,13 +39,19 @@ bool tree_at(highp vec2 world) {
   return distance(world, centre) < 0.22 * u_tree_spacing;
 }
 
-// Slope hachures: strokes along the fall line, wider where the slope is steeper.
-bool hachure_at(highp vec2 world, mediump vec3 up) {
+// Slope hachures: strokes along the fall line, wider where the slope is steeper; the coverage
+// of this pixel, antialiased over the pattern's screen rate and faded out where the strokes
+// come closer than ~4-10 px (far and grazing slopes), so they never alias into moire.
+mediump float hachure_cover(highp vec2 world, mediump vec3 up) {
   mediump float slope = clamp(1.0 - up.z, 0.0, 1.0);
-  if (slope < 0.01) return false;
-  mediump vec2 down = normalize(up.xy);
+  mediump vec2 down = length(up.xy) > 1e-4 ? normalize(up.xy) : vec2(0.0, 1.0);
   highp float u = dot(world, vec2(-down.y, down.x)) / u_hachure_spacing;
-  return fract(u) < clamp(slope * 3.0, 0.08, 0.6);
+  highp float w = max(fwidth(u), 1e-4);  // strokes per pixel
+  if (slope < 0.01) return 0.0;
+  highp float d = fract(u);
+  mediump float duty = clamp(slope * 3.0, 0.08, 0.6);
+  mediump float stroke = clamp((duty - d) / w + 0.5, 0.0, 1.0) * clamp(d / w + 0.5, 0.0, 1.0);
+  return stroke * (1.0 - smoothstep(0.1, 0.25, w));
 }
 
 #ifdef BERANN_ZONES
@@ -87,8 +93,9 @@ void main() {
   mediump vec3 base = v_color;
   highp vec2 world = v_ground + u_camera_xy;
   if (v_class == 5u && u_tree_spacing > 0.0 && tree_at(world)) base = u_tree_color;
-  if (v_class == 6u && u_hachure_spacing > 0.0 && hachure_at(world, v_up_normal))
-    base = mix(base, u_hachure_color, 0.7);
+  // Derivatives outside the branch (fwidth needs every pixel of the quad).
+  mediump float hachure = u_hachure_spacing > 0.0 ? hachure_cover(world, v_up_normal) : 0.0;
+  if (v_class == 6u) base = mix(base, u_hachure_color, 0.5 * hachure);
   mediump vec3 lit = base * light;
   // Facet: 0 facing up, 1..8 the compass octant of a steep face.
   mediump float facet = n.z > 0.7 ? 0.0 : 1.0 + mod(floor(atan(n.y, n.x) * 1.2732395 + 4.5), 8.0);
