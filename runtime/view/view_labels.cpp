@@ -131,6 +131,11 @@ void ViewLabels::route_keep_out(const Camera& camera, const panorama::Deformatio
   keep_out_.clear();
   if (!style_ || !style_->streets.avoid_route) return;
   const Projector proj(camera);
+  // Only boxes on or near the screen enter the collision grid (and its cell arithmetic).
+  const glm::dvec2 view(camera.viewport);
+  const auto near_screen = [&view](const glm::dvec3& p) {
+    return p.x > -view.x && p.y > -view.y && p.x < 2.0 * view.x && p.y < 2.0 * view.y;
+  };
   const auto ground = [&](const glm::dvec2& p) { return street_height_ ? street_height_(p) : 0.0; };
   if (route.route && route.route->pos_enu.size() >= 2) {
     const RoutePolyline& line = *route.route;
@@ -151,7 +156,7 @@ void ViewLabels::route_keep_out(const Camera& camera, const panorama::Deformatio
       const auto next = proj.project(bend.point({line.point_at(s + kKeepOutStepM), ground(p)}));
       if (next)
         half = std::max(half, 0.5f * float(glm::length(glm::dvec2(*next) - glm::dvec2(*c))));
-      keep_out_.push_back(box_around(glm::vec2(*c), half + kKeepOutMarginPx));
+      if (near_screen(*c)) keep_out_.push_back(box_around(glm::vec2(*c), half + kKeepOutMarginPx));
     }
   }
   if (route.vehicle_valid) {
@@ -159,7 +164,7 @@ void ViewLabels::route_keep_out(const Camera& camera, const panorama::Deformatio
     const auto c = proj.project(bend.point({v, ground(v)}));
     const auto e =
         proj.project(bend.point({v + glm::dvec2(0.5 * style.vehicle_length_m, 0.0), ground(v)}));
-    if (c) {
+    if (c && near_screen(*c)) {
       float half = float(0.5 * style.vehicle_min_px);
       if (e) half = std::max(half, float(glm::length(glm::dvec2(*e) - glm::dvec2(*c))));
       keep_out_.push_back(box_around(glm::vec2(*c), half + kKeepOutMarginPx));
