@@ -1,6 +1,7 @@
 target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/route_overlay.cpp
   view/navigation_view.cpp
+  view/navigation_view_scene.cpp
   view/view_metrics.cpp
   view/follow_camera.cpp
   view/view_policy.cpp

@@ -1,0 +1,196 @@
+// NavigationView: loading a scene pack or the procedural city, the route and where the camera
+// starts (the frame and its steps: navigation_view.cpp).
+#include <berann/view/navigation_view.hpp>
+
+#include "view/navigation_view_impl.hpp"
+
+namespace berann {
+namespace {
+
+// Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
+bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
+  double t0 = 0.0, t1 = 1.0;
+  const glm::dvec2 d = b - a;
+  const double p[4] = {-d.x, d.x, -d.y, d.y};
+  const double q[4] = {a.x - box.min.x, box.max.x - a.x, a.y - box.min.y, box.max.y - a.y};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0) {
+      if (q[k] < 0.0) return false;  // parallel and outside
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
+                                       LoadReport* report) {
+  LoadReport local;
+  LoadReport& r = report != nullptr ? *report : local;
+  auto pack = ::berann::load_scene_pack(dir, r);
+  if (!pack) return pack.error();
+  if (!loa.empty() && !pack->loas.empty() &&
+      std::none_of(pack->loas.begin(), pack->loas.end(),
+                   [&loa](const SceneLoa& l) { return l.name == loa; })) {
+    std::string names;
+    for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
+    return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
+  }
+  for (const std::string& e : r.errors) BERANN_LOG_WARN("%s", e.c_str());
+  Impl& m = *impl_;
+  m.renderer->clear_meshes();
+  m.scene = std::move(pack).value();
+  // Zones where the presets have them, the pack has LoAs and the host asked for none.
+  m.tiles.load(m.scene, *m.renderer, m.options.presets.zone_loas, loa, dir);
+  std::vector<const Mesh*> ground, all;
+  for (const SceneTile& tile : m.scene.tiles) {
+    if (!tile.loaded) continue;
+    all.push_back(&tile.mesh);
+    if (tile.layer == kBaseLayer) ground.push_back(&tile.mesh);
+  }
+  m.terrain = HeightField::from_meshes(ground, FeatureClass::terrain, 20.0);
+  m.streets = HeightField::from_meshes(ground, FeatureClass::street, 5.0);
+  // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
+  // model baked at its real height (a Swiss town at 550 m) keeps its ground.
+  m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
+  m.frame.emplace(m.scene.origin);
+  m.route.reset();
+  m.metrics.reset(m.scene);
+  m.prepare_scene(all);
+  m.labels.prepare(
+      m.scene, dir, [&m](const glm::dvec2& p) { return m.street_height(p); }, all, *m.renderer);
+  m.start_enu = suggested_start_enu();
+  ++m.generation;
+  return ok_status();
+}
+
+void NavigationView::load_procedural_city(std::uint64_t seed) {
+  Impl& m = *impl_;
+  ProceduralCityOptions options;
+  options.seed = seed;
+  const ProceduralCity city = build_procedural_city(options);
+  m.renderer->clear_meshes();
+  for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
+  m.tiles.clear();
+  m.scene = Scene{};
+  m.scene.bounds_enu = {glm::dvec3(-0.5 * options.extent_m, -0.5 * options.extent_m, 0.0),
+                        glm::dvec3(0.5 * options.extent_m, 0.5 * options.extent_m, 200.0)};
+  m.scene.features.resize(city.feature_classes.size());
+  for (std::size_t i = 0; i < city.feature_classes.size(); ++i) {
+    m.scene.features[i].id = static_cast<std::uint32_t>(i);
+    m.scene.features[i].feature_class = city.feature_classes[i];
+  }
+  m.terrain = HeightField{};
+  m.streets = HeightField{};
+  m.ground_z_m = 0.0;
+  m.frame.reset();
+  m.route.reset();
+  m.metrics.reset(m.scene);
+  std::vector<const Mesh*> meshes;
+  for (const Mesh& tile : city.tiles) meshes.push_back(&tile);
+  m.prepare_scene(meshes);
+  m.labels.prepare(
+      m.scene, "", [&m](const glm::dvec2& p) { return m.street_height(p); }, meshes, *m.renderer);
+  m.start_enu = suggested_start_enu();
+  ++m.generation;
+}
+
+const Scene& NavigationView::scene() const {
+  return impl_->scene;
+}
+
+std::optional<GeoPoint> NavigationView::origin() const {
+  if (!impl_->frame) return std::nullopt;
+  return impl_->frame->origin();
+}
+
+glm::dvec3 NavigationView::suggested_start_enu() const {
+  const Scene& s = impl_->scene;
+  std::vector<double> xs, ys, all_x, all_y;
+  for (const SceneFeature& f : s.features) {
+    if (f.id == 0 || !std::isfinite(f.centroid_enu.x) || !std::isfinite(f.centroid_enu.y)) continue;
+    if (f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0) continue;  // no centroid
+    all_x.push_back(f.centroid_enu.x);
+    all_y.push_back(f.centroid_enu.y);
+    if (f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark) {
+      xs.push_back(f.centroid_enu.x);
+      ys.push_back(f.centroid_enu.y);
+    }
+  }
+  const bool buildings = !xs.empty();
+  glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
+  if (!all_x.empty()) at = {median(buildings ? xs : all_x), median(buildings ? ys : all_y)};
+  // The median of a few buildings spread over kilometres may stand where none is: start at
+  // the building nearest to it.
+  if (buildings) {
+    glm::dvec2 nearest = at;
+    double best = INFINITY;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const double d = glm::length(glm::dvec2(xs[i], ys[i]) - at);
+      if (d < best) {
+        best = d;
+        nearest = {xs[i], ys[i]};
+      }
+    }
+    at = nearest;
+  }
+  return {at, ground_height_at(at)};
+}
+
+double NavigationView::ground_height_at(const glm::dvec2& xy) const {
+  return impl_->ground_height(xy);
+}
+
+Status NavigationView::set_route(const Route& route) {
+  Impl& m = *impl_;
+  if (!m.frame)
+    return Error{"set_route: the scene has no geographic origin (load a scene pack first)"};
+  Route usable = route;
+  std::erase_if(usable.points, [](const GeoPoint& p) {
+    return !(std::abs(p.lat_deg) <= 90.0 && std::abs(p.lon_deg) <= 180.0 && std::isfinite(p.alt_m));
+  });
+  m.faults.route_points_dropped += route.points.size() - usable.points.size();
+  RoutePolyline line = to_enu_polyline(usable, *m.frame);
+  if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
+    return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
+  const Aabb& b = m.scene.bounds_enu;
+  bool on_scene = false;
+  for (std::size_t i = 0; i + 1 < line.pos_enu.size() && !on_scene; ++i)
+    on_scene = segment_meets_box(line.pos_enu[i], line.pos_enu[i + 1], b);
+  if (!on_scene)
+    return Error{"set_route: route \"" + route.name + "\" does not pass through the scene (" +
+                 std::to_string(line.pos_enu.size()) + " points, no stretch inside its bounds)"};
+  m.route = std::move(line);
+  if (m.relevance) m.relevance->set_route(*m.route);
+  ++m.generation;
+  return ok_status();
+}
+
+void NavigationView::clear_route() {
+  impl_->route.reset();
+  ++impl_->generation;
+  if (impl_->relevance) impl_->relevance->clear_route();
+}
+
+void NavigationView::set_regions_of_interest(std::vector<RegionOfInterest> regions) {
+  if (impl_->relevance) impl_->relevance->set_regions_of_interest(std::move(regions));
+  ++impl_->generation;
+}
+
+const std::vector<FeatureAppearance>& NavigationView::relevance() const {
+  static const std::vector<FeatureAppearance> kNone;
+  return impl_->relevance ? impl_->relevance->appearance() : kNone;
+}
+
+const RoutePolyline* NavigationView::route() const {
+  return impl_->route ? &*impl_->route : nullptr;
+}
+
+}  // namespace berann
