@@ -15,6 +15,7 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/json_sections.cpp
   view/label_style.cpp
   view/street_labels.cpp
+  view/street_label_placement.cpp
   view/landmark_scaling.cpp
   view/view_labels.cpp
   view/touch_pick.cpp
