@@ -1,7 +1,11 @@
 // The per-feature-id textures the geometry shader reads (shaders/geometry.vert): RGBA8 styles
-// (height scale, fade), rewritten when the view restyles, and the R32F base height of each
-// feature, written once per scene. Both are BERANN_FEATURE_STYLE_WIDTH texels wide, one row per
-// that many ids. Requires a current context.
+// (height scale, fade, zone override, map style index), rewritten when the view restyles;
+// RGBA32F (base height, footprint centre x, y, radius — ENU metres) of each feature, written
+// once per scene (the zones drop a feature whose footprint lies wholly outside its LoA's zones
+// before it is rasterised); and the RGBA32F landmark scale (scale, camera-relative pivot;
+// shaders/landmark_scale.glsl), written per landmark per frame (scale 0: not scaled). All are
+// BERANN_FEATURE_STYLE_WIDTH texels wide, one row per that many ids. Requires a current
+// context.
 #pragma once
 
 #include <GLES3/gl3.h>
@@ -9,6 +13,8 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include <berann/render/feature_style.hpp>
 
@@ -26,12 +32,27 @@ class FeatureStyleTextures {
   void set_bases(std::span<const float> base_z_m);
   // Styles of features 0..min(n, count)-1; the rest keep theirs.
   void set_styles(std::span<const FeatureStyle> styles);
+  // Footprint centre (x, y) and radius of features 0..min(n, count)-1 (after set_bases); a
+  // feature without one (radius kNoFootprint, or not finite) is never dropped by the zones.
+  static constexpr float kNoFootprint = 1e9f;
+  void set_footprints(std::span<const glm::vec3> centre_radius);
+  // Landmark scales of this frame: every id in `scales` gets (scale, pivot - camera); the
+  // ids of the last call go back to unscaled first.
+  void set_landmark_scales(std::span<const LandmarkScaleTexel> scales,
+                           const glm::dvec3& camera_enu);
   std::uint32_t count() const { return count_; }
+  // Binds the style and base textures, and the landmark scales at
+  // gl_layout::kLandmarkScaleUnit.
   void bind(GLenum style_unit, GLenum base_unit) const;
 
  private:
   void allocate(std::uint32_t count);
-  GLuint style_tex_ = 0, base_tex_ = 0;
+  void upload_bases();
+  void allocate_landmarks(int rows);
+  void write_landmark(std::uint32_t id, const float texel[4]);
+  GLuint style_tex_ = 0, base_tex_ = 0, landmark_tex_ = 0;
+  std::vector<std::uint32_t> landmark_ids_;  // written by the last set_landmark_scales
+  int landmark_rows_ = 0;
   std::uint32_t count_ = 0;
   int rows_ = 0;
   std::vector<std::uint8_t> style_scratch_;

@@ -2,11 +2,14 @@
 
 #include <GLES3/gl3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/matrix.hpp>
 
+#include <berann/core/elapsed.hpp>
 #include <berann/render/draw_list.hpp>
 #include <berann/render/palette.hpp>
 #include "render/bend_resources.hpp"
@@ -17,15 +20,14 @@
 #include "render/geometry_pass.hpp"
 #include "render/gl_program.hpp"
 #include "render/gpu_mesh.hpp"
+#include "render/imposter_pass.hpp"
+#include "render/label_pass.hpp"
 
 namespace berann {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 constexpr int kReleased = -2;  // a mesh_layers value: the slot is free
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -37,6 +39,8 @@ struct Renderer::Impl {
   GeometryPass geometry;
   CompositePass composite;
   DepthReader depth_reader;
+  LabelPass labels;
+  ImposterPass imposters;
   FeatureStyleTextures feature_styles;
   Camera last_camera;
   std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
@@ -45,6 +49,7 @@ struct Renderer::Impl {
   std::vector<int> mesh_layers;         // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
   std::vector<std::size_t> free_slots;  // released indices, reused by upload
   std::vector<GpuMesh> overlays;
+  std::vector<LandmarkScaleTexel> landmark_scales;  // written with each frame's camera
   std::size_t vertices = 0;
   panorama::Deformation deformation{panorama::BendFrame{}};  // rebuilt in place every frame
   const panorama::Deformation* last_bend = &deformation;     // the bend of the last frame
@@ -67,12 +72,26 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
     return Error{"renderer size " + std::to_string(options.size.x) + "x" +
                  std::to_string(options.size.y) + " outside 1..8192"};
   if (!glGetString(GL_VERSION)) return Error{"Renderer::create: no current GL context"};
+  // GLES 3.0 promises 2048 texels and viewport pixels a side: a phone's 2340 rows need a GPU
+  // that offers more (nearly all do); one that does not is told so, not drawn into black.
+  GLint max_texture = 0, max_viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport);
+  const int side = std::max(options.size.x, options.size.y);
+  if (side > max_texture || options.size.x > max_viewport[0] || options.size.y > max_viewport[1])
+    return Error{"renderer size " + std::to_string(options.size.x) + "x" +
+                 std::to_string(options.size.y) + " exceeds this GPU's GL_MAX_TEXTURE_SIZE " +
+                 std::to_string(max_texture) + " / GL_MAX_VIEWPORT_DIMS " +
+                 std::to_string(max_viewport[0]) + "x" + std::to_string(max_viewport[1]) +
+                 " (GLES 3.0 promises 2048)"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   if (Status s = impl->geometry.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->composite.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
   if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();
+  if (Status s = impl->labels.create(); !s.ok()) return s.error();
+  if (Status s = impl->imposters.create(); !s.ok()) return s.error();
   impl->bend.create(options.lut_resolution);
   impl->feature_styles.create();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -137,8 +156,16 @@ void Renderer::set_feature_bases(std::span<const float> base_z_m) {
   impl_->feature_styles.set_bases(base_z_m);
 }
 
+void Renderer::set_feature_footprints(std::span<const glm::vec3> centre_radius) {
+  impl_->feature_styles.set_footprints(centre_radius);
+}
+
 void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {
   impl_->feature_styles.set_styles(styles);
+}
+
+void Renderer::set_landmark_scales(std::span<const LandmarkScaleTexel> scales) {
+  impl_->landmark_scales.assign(scales.begin(), scales.end());
 }
 
 void Renderer::set_palette(const Palette& palette) {
@@ -149,6 +176,27 @@ void Renderer::set_palette(const Palette& palette) {
 
 const Palette& Renderer::palette() const {
   return impl_->palette;
+}
+
+void Renderer::set_text_atlas(const SdfAtlasImage& atlas) {
+  impl_->labels.set_atlas(atlas);
+}
+
+void Renderer::set_text(std::span<const TextQuad> quads, const TextStyle& style) {
+  impl_->labels.set_quads(quads, style);
+}
+
+std::vector<ImposterCell> Renderer::set_imposter_sources(std::span<const ImposterSource> sources) {
+  return impl_->imposters.set_sources(sources);
+}
+
+void Renderer::set_imposters(std::span<const TextQuad> imposters,
+                             std::span<const TextQuad> probes) {
+  impl_->imposters.set_quads(imposters, probes);
+}
+
+ProbeResult Renderer::imposter_probe(std::size_t slot) const {
+  return impl_->imposters.probe(slot);
 }
 
 std::size_t Renderer::mesh_count() const {
@@ -184,21 +232,33 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
     m.last_bend = &m.deformation;
   }
   const panorama::Deformation& bend = *m.last_bend;
+  m.feature_styles.set_landmark_scales(m.landmark_scales, cam);
   m.bend.update(bend, frame.mode);
   m.bend.bind();
 
   const auto t_list = Clock::now();
-  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled);
+  DrawZones zones;
+  zones.zones = &frame.zones;
+  zones.layers = m.mesh_layers;
+  zones.forward = bend.frame().forward;
+  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled, zones);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
-  const GeometryPassStats g = m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays,
-                                              m.feature_styles, camera.view_projection(), cam);
+  const GeometryPassStats g =
+      m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays, m.feature_styles,
+                      camera.view_projection(), cam, m.mesh_layers, frame.zones);
   stats.meshes_drawn = g.meshes_drawn;
+  stats.meshes_zoned = g.meshes_zoned;
+  stats.meshes_out_of_zone = m.draw_list.out_of_zone();
   stats.triangles_drawn = g.triangles_drawn;
   if (m.options.composite) {
     m.composite.draw(m.gbuffer);
     if (m.options.overlay_xray_alpha > 0.0f)
       m.geometry.draw_xray(m.gbuffer, m.overlays, cam, m.options.overlay_xray_alpha);
+    m.labels.draw(m.gbuffer);
+    stats.text_quads = m.labels.quad_count();
+    m.imposters.draw(m.gbuffer);
+    stats.imposters = m.imposters.imposter_count();
   }
   stats.cpu_ms = ms_since(t0);
   if (m.options.measure_gpu_time) {
@@ -241,15 +301,26 @@ std::vector<std::uint32_t> Renderer::read_feature_ids() const {
 
 void Renderer::read_feature_ids(std::vector<std::uint32_t>& ids) const {
   const glm::ivec2 s = impl_->options.size;
+  read_feature_ids({0, 0}, s, ids);
+}
+
+void Renderer::read_feature_ids(glm::ivec2 min, glm::ivec2 size,
+                                std::vector<std::uint32_t>& ids) const {
+  const glm::ivec2 s = impl_->options.size;
+  const glm::ivec2 lo = glm::clamp(min, glm::ivec2(0), s);
+  const glm::ivec2 hi = glm::clamp(min + glm::max(size, glm::ivec2(0)), lo, s);
+  const int w = hi.x - lo.x, h = hi.y - lo.y;
+  ids.resize(std::size_t(w) * h);
+  if (w == 0 || h == 0) return;
   std::vector<std::uint32_t>& raw = impl_->id_scratch;
-  raw.resize(std::size_t(s.x) * s.y * 4);
-  ids.resize(std::size_t(s.x) * s.y);
+  raw.resize(std::size_t(w) * h * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->gbuffer.gbuffer_fbo());
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, s.x, s.y, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
-  for (int y = 0; y < s.y; ++y)
-    for (int x = 0; x < s.x; ++x)
-      ids[std::size_t(s.y - 1 - y) * s.x + x] = raw[(std::size_t(y) * s.x + x) * 4];
+  // GLES 3.0 guarantees RGBA_INTEGER / UNSIGNED_INT for an R32UI attachment (not RED_INTEGER).
+  glReadPixels(lo.x, s.y - hi.y, w, h, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
+  for (int y = 0; y < h; ++y)  // GL rows run bottom-up
+    for (int x = 0; x < w; ++x)
+      ids[std::size_t(h - 1 - y) * w + x] = raw[(std::size_t(y) * w + x) * 4];
 }
 
 std::uint32_t Renderer::feature_id_at(int x, int y) const {

@@ -1,274 +1,8 @@
 #include <berann/view/navigation_view.hpp>
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-
-#include <glm/geometric.hpp>
-
-#include <berann/core/log.hpp>
-#include <berann/core/stats.hpp>
-#include <berann/scene/procedural_city.hpp>
-#include "view/view_metrics.hpp"
+#include "view/navigation_view_impl.hpp"
 
 namespace berann {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
-bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
-  double t0 = 0.0, t1 = 1.0;
-  const glm::dvec2 d = b - a;
-  const double p[4] = {-d.x, d.x, -d.y, d.y};
-  const double q[4] = {a.x - box.min.x, box.max.x - a.x, a.y - box.min.y, box.max.y - a.y};
-  for (int k = 0; k < 4; ++k) {
-    if (p[k] == 0.0) {
-      if (q[k] < 0.0) return false;  // parallel and outside
-      continue;
-    }
-    const double t = q[k] / p[k];
-    if (p[k] < 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
-// The streamer's uploads go to the renderer.
-class RendererSink final : public TileSink {
- public:
-  explicit RendererSink(Renderer& renderer) : renderer_(renderer) {}
-  std::size_t upload(const Mesh& mesh, int loa) override {
-    return renderer_.upload(mesh, loa < 0 ? Renderer::kAlwaysDrawn : loa);
-  }
-  void release(std::size_t slot) override { renderer_.release(slot); }
-
- private:
-  Renderer& renderer_;
-};
-
-}  // namespace
-
-struct NavigationView::Impl {
-  GpuDevice& device;
-  ViewOptions options;
-  std::unique_ptr<Renderer> renderer;
-  Scene scene;
-  std::unique_ptr<RendererSink> sink;
-  std::unique_ptr<TileStreamer> tiles;  // a scene pack's; null for the procedural city
-  std::vector<float> feature_bases;     // the streamer's, with the ground where none yet
-  double ground_z_m = 0.0;
-  std::optional<LocalFrame> frame;
-  std::optional<RoutePolyline> route;
-  std::size_t route_slot = 0, vehicle_slot = 0;
-  RouteOverlayMeshes overlay;
-  FollowCamera follow;
-  ViewAnglePolicy policy;
-  PoseEstimate pose;
-  bool has_pose = false;
-  glm::dvec3 target_enu{0.0};
-  double target_compass_rad = 0.0;
-  double target_speed_mps = 0.0;
-  panorama::Deformation deformation{panorama::BendFrame{}};
-  ViewMetricsCounter metrics;
-  std::vector<std::uint32_t> ids;  // the metrics' id read-back, kept between frames
-  std::optional<RelevanceModel> relevance;
-  std::vector<FeatureStyle> styles;  // per feature id, from the relevance values
-  DayNight day_night;
-  const Palette day_palette = Palette::day(), night_palette = Palette::night();
-  double palette_night = 0.0;  // the blend the renderer's palette was last set to
-  glm::dvec3 start_enu{0.0};   // suggested_start_enu() of the loaded scene
-
-  // After a scene is loaded: the base z of every feature (the lowest vertex it has), which
-  // the GPU lowers buildings towards, and the relevance model over its feature table.
-  void prepare_scene(const std::vector<const Mesh*>& meshes) {
-    const std::size_t n = scene.features.size();
-    std::vector<float> base(n, INFINITY);
-    for (const Mesh* mesh : meshes)
-      for (const MeshVertex& v : mesh->vertices)
-        if (v.feature_id < n)
-          base[v.feature_id] =
-              std::min(base[v.feature_id], float(mesh->origin_enu.z + double(v.position.z)));
-    for (float& b : base)
-      if (!std::isfinite(b)) b = float(ground_z_m);
-    feature_bases = base;
-    relevance.reset();
-    styles.assign(n, FeatureStyle{});
-    if (options.relevance && n > 0) {
-      relevance.emplace(scene, *options.relevance);
-      renderer->set_feature_bases(base);
-    } else {
-      renderer->set_feature_bases({});
-    }
-  }
-
-  // Where the vehicle is: the displayed pose, or the host's target. Before the first fix the
-  // camera waits at the scene's suggested start.
-  FollowInput vehicle_input(ViewFrameStats& stats) const {
-    FollowInput in;
-    in.viewport = options.size;
-    if (has_pose && pose.valid()) {
-      const glm::dvec2 pos = pose.display_pos_enu();
-      in = ::berann::follow_input(pose, ground_height(pos), Degrees(0.0), options.size);
-      stats.pose_status = to_string(pose.status);
-      if (pose.route.matched) stats.pose_status += "+matched";
-      if (pose.tunnel) stats.pose_status += "+tunnel";
-      if (pose.off_route()) stats.pose_status += "+off_route";  // unsnapped: display_pos_enu
-    } else if (has_pose) {
-      in.target_enu = follow.has_camera() ? follow.look_at_enu() : start_enu;
-      in.heading_valid = false;
-      stats.pose_status = to_string(pose.status);
-    } else {
-      in.target_enu = target_enu;
-      in.yaw_enu_rad = yaw_enu_from_compass(target_compass_rad);
-      in.speed_mps = target_speed_mps;
-      stats.pose_status = "target";
-    }
-    return in;
-  }
-
-  // The view angle (the policy, unless the host overrides it), then the follow camera at it.
-  Camera update_camera(FollowInput& in, double t_s, ViewFrameStats& stats) {
-    PolicyInput policy_in;
-    if (has_pose)
-      policy_in = policy_input(pose);
-    else
-      policy_in.speed_mps = in.speed_mps;
-    const PolicyOutput policy_out = policy.update(policy_in, t_s);
-    stats.view_mode = policy_out.mode;
-    stats.view_angle = policy_out.view_angle;
-    stats.speed_mps = in.speed_mps;
-    in.view_angle = policy_out.view_angle;
-    stats.camera = follow.update(in, t_s);
-    return stats.camera;
-  }
-
-  // The bend of this frame, once: for the overlay widths, relevance and the renderer.
-  void update_bend(const Camera& camera, ViewFrameStats& stats) {
-    const auto t_bend = Clock::now();
-    const panorama::BendFrame bend_frame =
-        panorama::BendFrame::from_compass(camera.position_enu, camera.compass_rad, ground_z_m);
-    if (options.mode == BendMode::off)
-      deformation.reset_identity(bend_frame);
-    else
-      deformation.reset(panorama::interpolate(options.presets, stats.view_angle), bend_frame);
-    stats.bend_ms = ms_since(t_bend);
-  }
-
-  // Where the car is before the camera follows it: the ground under it is read first.
-  glm::dvec2 vehicle_xy() const {
-    if (has_pose && pose.valid()) return pose.display_pos_enu();
-    if (has_pose) return glm::dvec2(follow.has_camera() ? follow.look_at_enu() : start_enu);
-    return glm::dvec2(target_enu);
-  }
-
-  // The scene pack's tiles for this frame's bent view and look-ahead (tile_streamer.hpp), and
-  // the feature bases of the tiles that arrived.
-  void update_tiles(const FollowInput& in, const Camera& camera, double progress_s_m,
-                    ViewFrameStats& stats) {
-    if (!tiles) return;
-    TileView view;
-    view.camera = camera;
-    view.deformation = &deformation;
-    view.target_enu = glm::dvec2(in.target_enu);
-    view.heading_enu = camera.forward();
-    view.speed_mps = in.speed_mps;
-    view.route = route ? &*route : nullptr;
-    view.route_s_m = progress_s_m;
-    tiles->update(view);
-    stats.tiles = tiles->stats();
-    if (relevance && tiles->take_feature_bases(feature_bases)) {
-      for (float& b : feature_bases)
-        if (!std::isfinite(b)) b = float(ground_z_m);
-      renderer->set_feature_bases(feature_bases);
-    }
-  }
-
-  RouteOverlayInput overlay_input() const {
-    RouteOverlayInput in;
-    in.route = route ? &*route : nullptr;
-    if (has_pose) {
-      in.progress_s_m = pose.route.s_m;
-      in.has_next_turn = pose.route.has_next_turn;
-      in.next_turn_s_m = pose.route.next_turn.s_m;
-      in.vehicle_valid = pose.valid();
-      in.vehicle_enu = pose.display_pos_enu();
-      in.vehicle_yaw_enu_rad = pose.display_yaw_enu_rad();
-    }
-    return in;
-  }
-
-  void update_relevance(const Camera& camera, double progress_s_m, ViewFrameStats& stats) {
-    if (!relevance) return;
-    const auto tr = Clock::now();
-    const std::vector<FeatureAppearance>& app =
-        relevance->evaluate(camera, deformation, progress_s_m);
-    for (std::size_t i = 0; i < app.size() && i < styles.size(); ++i)
-      styles[i] = FeatureStyle{app[i].height_scale, app[i].fade};
-    renderer->set_feature_styles(styles);
-    stats.occluders = relevance->last_frame().occluders;
-    stats.relevance_ms = ms_since(tr);
-  }
-
-  // The route ribbon and the vehicle, on the street surface where there is one (the route
-  // follows streets), else the terrain.
-  void update_overlay(RouteOverlayInput& in, const Camera& camera, ViewFrameStats& stats) {
-    in.ground_height = [this](const glm::dvec2& p) {
-      const double ground = ground_height(p);
-      if (!tiles) return ground;
-      return std::max(ground, tiles->streets_at(p).value_or(ground));
-    };
-    const auto t_overlay = Clock::now();
-    build_route_overlay(in, options.route_style, camera, deformation, overlay);
-    stats.overlay_ms = ms_since(t_overlay);
-    renderer->set_overlay(route_slot, overlay.route);
-    renderer->set_overlay(vehicle_slot, overlay.vehicle);
-  }
-
-  // The palette: set only while it changes (a fade), from the feature-class table's columns.
-  void update_palette(double t_s, ViewFrameStats& stats) {
-    std::optional<GeoPoint> geo;
-    if (frame) geo = frame->origin();
-    stats.night = day_night.update(t_s, geo);
-    stats.night_source = day_night.source();
-    if (stats.night == palette_night) return;
-    renderer->set_palette(mix(day_palette, night_palette, stats.night));
-    palette_night = stats.night;
-  }
-
-  // The renderer's passes, then the metrics from the G-buffer.
-  Status draw(const Camera& camera, ViewFrameStats& stats) {
-    FrameParams params;
-    params.camera = camera;
-    params.mode = options.mode;
-    params.ground_z_m = ground_z_m;
-    params.deformation = &deformation;
-    if (tiles) params.enabled = tiles->enabled();
-    auto rendered = renderer->draw(params);
-    if (!rendered) return rendered.error();
-    stats.render = *rendered;
-    if (options.metrics) {
-      renderer->read_feature_ids(ids);
-      stats.metrics = metrics.count(ids);
-    }
-    return ok_status();
-  }
-
-  // The terrain of the resident base tiles (no reading here: the frame path).
-  double ground_height(const glm::dvec2& xy) const {
-    if (!tiles) return ground_z_m;
-    return tiles->terrain_at(xy).value_or(ground_z_m);
-  }
-
-  Impl(GpuDevice& d, const ViewOptions& o)
-      : device(d), options(o), follow(o.camera), policy(o.policy), day_night(o.day_night) {}
-};
 
 NavigationView::NavigationView(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 NavigationView::~NavigationView() = default;
@@ -287,167 +21,38 @@ Result<std::unique_ptr<NavigationView>> NavigationView::create(GpuDevice& device
   if (!renderer) return renderer.error();
   auto impl = std::make_unique<Impl>(device, options);
   impl->renderer = std::move(renderer).value();
+  impl->renderer->set_palette(impl->day_palette);
   impl->route_slot = impl->renderer->add_overlay();
   impl->vehicle_slot = impl->renderer->add_overlay();
   return std::unique_ptr<NavigationView>(new NavigationView(std::move(impl)));
 }
 
-Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
-                                       LoadReport* report) {
-  (void)report;  // nothing is decoded here: the tiles stream (ViewFrameStats::tiles)
-  auto pack = load_scene_index(dir);
-  if (!pack) return pack.error();
-  std::size_t near_loa = 0;
-  bool known_loa = pack->loas.empty();
-  for (std::size_t i = 0; i < pack->loas.size(); ++i)
-    if (pack->loas[i].name == loa) known_loa = true, near_loa = i;
-  if (!known_loa) {
-    std::string names;
-    for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
-    return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
-  }
-  Impl& m = *impl_;
-  m.tiles.reset();
-  m.renderer->clear_meshes();
-  m.scene = std::move(pack).value();
-  // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
-  // model baked at its real height (a Swiss town at 550 m) keeps its ground.
-  m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
-  if (!m.sink) m.sink = std::make_unique<RendererSink>(*m.renderer);
-  m.tiles = std::make_unique<TileStreamer>(dir, m.scene, m.options.tiles, *m.sink, near_loa);
-  m.frame.emplace(m.scene.origin);
-  m.route.reset();
-  m.metrics.reset(m.scene);
-  m.prepare_scene({});
-  m.start_enu = suggested_start_enu();
-  return ok_status();
-}
-
-void NavigationView::load_procedural_city(std::uint64_t seed) {
-  Impl& m = *impl_;
-  ProceduralCityOptions options;
-  options.seed = seed;
-  const ProceduralCity city = build_procedural_city(options);
-  m.tiles.reset();
-  m.renderer->clear_meshes();
-  for (const Mesh& tile : city.tiles) m.renderer->upload(tile);
-  m.scene = Scene{};
-  m.scene.bounds_enu = {glm::dvec3(-0.5 * options.extent_m, -0.5 * options.extent_m, 0.0),
-                        glm::dvec3(0.5 * options.extent_m, 0.5 * options.extent_m, 200.0)};
-  m.scene.features.resize(city.feature_classes.size());
-  for (std::size_t i = 0; i < city.feature_classes.size(); ++i) {
-    m.scene.features[i].id = static_cast<std::uint32_t>(i);
-    m.scene.features[i].feature_class = city.feature_classes[i];
-  }
-  m.ground_z_m = 0.0;
-  m.frame.reset();
-  m.route.reset();
-  m.metrics.reset(m.scene);
-  std::vector<const Mesh*> meshes;
-  for (const Mesh& tile : city.tiles) meshes.push_back(&tile);
-  m.prepare_scene(meshes);
-  m.start_enu = suggested_start_enu();
-}
-
-const Scene& NavigationView::scene() const {
-  return impl_->scene;
-}
 void NavigationView::set_night_override(std::optional<bool> night) {
   impl_->day_night.set_override(night);
 }
+
 void NavigationView::set_light_sensor(bool night) {
   impl_->day_night.set_light_sensor(night);
 }
+
 void NavigationView::set_utc_time(double utc_s) {
-  impl_->day_night.set_utc(utc_s);
-}
-
-std::optional<GeoPoint> NavigationView::origin() const {
-  if (!impl_->frame) return std::nullopt;
-  return impl_->frame->origin();
-}
-
-glm::dvec3 NavigationView::suggested_start_enu() const {
-  const Scene& s = impl_->scene;
-  std::vector<double> xs, ys, all_x, all_y;
-  for (const SceneFeature& f : s.features) {
-    if (f.id == 0 || !std::isfinite(f.centroid_enu.x) || !std::isfinite(f.centroid_enu.y)) continue;
-    if (f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0) continue;  // no centroid
-    all_x.push_back(f.centroid_enu.x);
-    all_y.push_back(f.centroid_enu.y);
-    if (f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark) {
-      xs.push_back(f.centroid_enu.x);
-      ys.push_back(f.centroid_enu.y);
-    }
-  }
-  const bool buildings = !xs.empty();
-  glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
-  if (!all_x.empty()) at = {median(buildings ? xs : all_x), median(buildings ? ys : all_y)};
-  // The median of a few buildings spread over kilometres may stand where none is: start at
-  // the building nearest to it.
-  if (buildings) {
-    glm::dvec2 nearest = at;
-    double best = INFINITY;
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      const double d = glm::length(glm::dvec2(xs[i], ys[i]) - at);
-      if (d < best) {
-        best = d;
-        nearest = {xs[i], ys[i]};
-      }
-    }
-    at = nearest;
-  }
-  return {at, impl_->ground_height(at)};  // resident ground only: nothing is read here
-}
-
-double NavigationView::ground_height_at(const glm::dvec2& xy) const {
-  if (impl_->tiles) impl_->tiles->load_ground(xy);
-  return impl_->ground_height(xy);
-}
-
-Status NavigationView::set_route(const Route& route) {
-  Impl& m = *impl_;
-  if (!m.frame)
-    return Error{"set_route: the scene has no geographic origin (load a scene pack first)"};
-  RoutePolyline line = to_enu_polyline(route, *m.frame);
-  if (line.pos_enu.size() < 2 || line.length_m() <= 0.0)
-    return Error{"set_route: route \"" + route.name + "\" has fewer than 2 distinct points"};
-  const Aabb& b = m.scene.bounds_enu;
-  bool on_scene = false;
-  for (std::size_t i = 0; i + 1 < line.pos_enu.size() && !on_scene; ++i)
-    on_scene = segment_meets_box(line.pos_enu[i], line.pos_enu[i + 1], b);
-  if (!on_scene)
-    return Error{"set_route: route \"" + route.name + "\" does not pass through the scene (" +
-                 std::to_string(line.pos_enu.size()) + " points, no stretch inside its bounds)"};
-  m.route = std::move(line);
-  if (m.relevance) m.relevance->set_route(*m.route);
-  return ok_status();
-}
-
-void NavigationView::clear_route() {
-  impl_->route.reset();
-  if (impl_->relevance) impl_->relevance->clear_route();
-}
-
-void NavigationView::set_regions_of_interest(std::vector<RegionOfInterest> regions) {
-  if (impl_->relevance) impl_->relevance->set_regions_of_interest(std::move(regions));
-}
-
-const std::vector<FeatureAppearance>& NavigationView::relevance() const {
-  static const std::vector<FeatureAppearance> kNone;
-  return impl_->relevance ? impl_->relevance->appearance() : kNone;
-}
-const RoutePolyline* NavigationView::route() const {
-  return impl_->route ? &*impl_->route : nullptr;
+  if (impl_->finite_or_count({utc_s})) impl_->day_night.set_utc(utc_s);
 }
 
 void NavigationView::set_pose(const PoseEstimate& pose) {
+  const RouteProgress& r = pose.route;
+  if (!impl_->finite_or_count({pose.pos_enu.x, pose.pos_enu.y, pose.yaw_enu_rad, pose.speed_mps,
+                               pose.display_yaw_offset_rad, r.pos_enu.x, r.pos_enu.y, r.s_m,
+                               r.next_turn.s_m}))
+    return;
   impl_->pose = pose;
   impl_->has_pose = true;
 }
 
 void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad,
                                 double speed_mps) {
+  if (!impl_->finite_or_count({target_enu.x, target_enu.y, target_enu.z, compass_rad, speed_mps}))
+    return;
   impl_->has_pose = false;
   impl_->target_enu = target_enu;
   impl_->target_compass_rad = compass_rad;
@@ -455,40 +60,61 @@ void NavigationView::set_target(const glm::dvec3& target_enu, double compass_rad
 }
 
 void NavigationView::set_view_angle_override(std::optional<Degrees> alpha) {
+  if (alpha && !impl_->finite_or_count({alpha->value})) return;
   if (alpha)
     impl_->policy.set_fixed(*alpha);
   else
     impl_->policy.clear_override();
+  ++impl_->generation;
 }
 
 // One frame is a sequence of steps, each a member of Impl with its own share of the stats:
-// where the vehicle is, the view angle and camera, the bend, relevance, the route overlay, the
-// palette, then the renderer's passes and the metrics. A new per-frame feature is a new step.
+// where the vehicle is, the view angle and camera, the palette, whether anything changed (a
+// frame that shows nothing new may be skipped), the bend, relevance, the route overlay, then
+// the renderer's passes and the metrics. A new per-frame feature is a new step.
 Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   Impl& m = *impl_;
+  t_s = m.frame_time(t_s);
   const auto t0 = Clock::now();
   ViewFrameStats stats;
-  if (m.tiles) {
-    m.tiles->load_ground(m.vehicle_xy());
+  if (m.tiles.open()) {  // the ground under the car before anything stands on it
+    m.tiles.load_ground(m.vehicle_xy());
     m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
   }
   FollowInput follow = m.vehicle_input(stats);
   const Camera camera = m.update_camera(follow, t_s, stats);
-  m.update_bend(camera, stats);
   RouteOverlayInput overlay = m.overlay_input();
   stats.route_progress_m = overlay.progress_s_m;
-  m.update_tiles(follow, camera, overlay.progress_s_m, stats);
+  m.update_palette(t_s, stats);
+  stats.faults = m.faults;
+  if (m.skip_unchanged(camera, overlay, stats)) {
+    stats.frames = m.frame_counts;
+    stats.view_cpu_ms = ms_since(t0);
+    return stats;
+  }
+  m.update_bend(camera, stats);
   m.update_relevance(camera, overlay.progress_s_m, stats);
+  m.update_tiles(follow, camera, overlay.progress_s_m, stats);
   m.update_overlay(overlay, camera, stats);
   m.update_palette(t_s, stats);
+  m.labels.update_landmarks(camera, m.deformation, *m.renderer, stats);
+  std::span<const FeatureAppearance> appearance;
+  if (m.relevance) appearance = m.relevance->appearance();
+  m.labels.update_labels(camera, m.deformation, appearance, overlay, m.options.route_style, m.scene,
+                         *m.renderer, stats);
   stats.view_cpu_ms = ms_since(t0);
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
+  m.drawn();
+  stats.frames = m.frame_counts;
   return stats;
 }
 
 PickResult NavigationView::pick(int x, int y) const {
   const Impl& m = *impl_;
   PickResult out;
+  const glm::ivec2 at = m.touch_target(x, y);
+  x = at.x;
+  y = at.y;
   const std::optional<glm::dvec3> bent = m.renderer->bent_point_at(x, y);
   if (!bent) return out;
   out.feature_id = m.renderer->feature_id_at(x, y);
@@ -496,16 +122,12 @@ PickResult NavigationView::pick(int x, int y) const {
   out.hit = true;
   out.position_enu = m.deformation.unbend(*bent);
   if (m.frame) out.position_wgs84 = m.frame->to_geo(out.position_enu);
+  out.feature_class = m.class_of(out.feature_id);
   if (out.feature_id < m.scene.features.size()) {
     const SceneFeature& f = m.scene.features[out.feature_id];
-    out.feature_class = f.feature_class;
     out.kind = f.kind;
     out.name = f.name;
   } else if (is_overlay_id(out.feature_id)) {
-    out.feature_class = out.feature_id == kVehicleId          ? FeatureClass::vehicle
-                        : out.feature_id == kManoeuvreId      ? FeatureClass::marker
-                        : out.feature_id == kRouteTravelledId ? FeatureClass::route_travelled
-                                                              : FeatureClass::route;
     out.kind = out.feature_id == kVehicleId     ? "vehicle"
                : out.feature_id == kManoeuvreId ? "manoeuvre"
                                                 : "route";
@@ -515,19 +137,37 @@ PickResult NavigationView::pick(int x, int y) const {
 }
 
 Status NavigationView::present() {
-  return impl_->renderer->present(impl_->device);
+  if (impl_->last_skipped) return ok_status();  // the surface shows this frame already
+  Status s = impl_->renderer->present(impl_->device);
+  if (!s.ok()) {
+    ++impl_->faults.present_failed;
+    impl_->last_drawn.reset();  // the next frame draws
+  }
+  return s;
 }
+
 Image NavigationView::read_color() const {
   return impl_->renderer->read_color();
 }
+
 std::vector<std::uint32_t> NavigationView::read_feature_ids() const {
   return impl_->renderer->read_feature_ids();
 }
+
 Renderer& NavigationView::renderer() {
   return *impl_->renderer;
 }
+
 const panorama::Deformation& NavigationView::deformation() const {
   return impl_->deformation;
+}
+
+const StreetLabelFrame& NavigationView::street_labels() const {
+  return impl_->labels.frame();
+}
+
+const std::vector<LandmarkScale>& NavigationView::landmarks() const {
+  return impl_->labels.landmarks();
 }
 
 }  // namespace berann

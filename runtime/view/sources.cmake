@@ -1,6 +1,7 @@
 target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/route_overlay.cpp
   view/navigation_view.cpp
+  view/navigation_view_scene.cpp
   view/view_metrics.cpp
   view/follow_camera.cpp
   view/view_policy.cpp
@@ -8,6 +9,18 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
   view/relevance_occluders.cpp
   view/relevance_style.cpp
   view/day_night.cpp
+  view/zone_cells.cpp
+  view/scene_tiles.cpp
+  view/map_style.cpp
+  view/json_sections.cpp
+  view/label_style.cpp
+  view/street_labels.cpp
+  view/street_label_placement.cpp
+  view/landmark_scaling.cpp
+  view/view_labels.cpp
+  view/touch_pick.cpp
+  view/frame_change.cpp
+  view/display_profile.cpp
   view/tile_choice.cpp
   view/tile_streamer.cpp
 )

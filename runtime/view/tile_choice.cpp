@@ -143,7 +143,8 @@ void choose_tiles(const TileCells& cells, const TileView& view, const TileChoice
     }
     if (!wanted) continue;
     const double priority = target_distance;
-    const TileReach reach = reach_of(box, view);
+    TileReach reach = reach_of(box, view);
+    reach.cell = std::size_t(&cell - cells.cells().data());
     const std::size_t n = cell.loa_tiles.size();
     const LoaSet loas = loa_choice ? loa_choice(reach, n) : default_loa_choice(reach, n, 0, -1.0);
     if (cell.base >= 0) out.push_back({std::size_t(cell.base), priority, near});
@@ -151,8 +152,10 @@ void choose_tiles(const TileCells& cells, const TileView& view, const TileChoice
       if ((loas >> k & 1u) != 0 && cell.loa_tiles[k] >= 0)
         out.push_back({std::size_t(cell.loa_tiles[k]), priority, near});
   }
-  std::stable_sort(out.begin(), out.end(), [](const TileWant& a, const TileWant& b) {
-    return a.priority_m < b.priority_m;
+  // std::sort with the tile as tie-break: the same order each time, and no temporary buffer
+  // (stable_sort allocates one: a frame allocates nothing).
+  std::sort(out.begin(), out.end(), [](const TileWant& a, const TileWant& b) {
+    return a.priority_m != b.priority_m ? a.priority_m < b.priority_m : a.tile < b.tile;
   });
 }
 

@@ -276,20 +276,22 @@ struct TileStreamer::Impl {
     int loa = -1;
     for (std::size_t k = 0; k < scene.loas.size(); ++k)
       if (scene.loas[k].name == entry.layer) loa = int(k);
-    s.sink_slot = sink.upload(d.mesh, loa);
+    // Resident, with its heights, before the sink sees it: the sink may ask for them (the
+    // labels over its streets).
+    if (!d.terrain.empty() || !d.streets.empty()) {
+      s.terrain = std::move(d.terrain);
+      s.streets = std::move(d.streets);
+      resident_base.push_back(tile);
+    }
+    s.state = TileState::resident;
+    s.sink_slot = sink.upload(tile, d.mesh, loa);
     slot_count = std::max(slot_count, s.sink_slot + 1);
     for (const auto& [id, z] : d.feature_base)
       if (id < feature_base.size() && z < feature_base[id]) {
         feature_base[id] = z;
         bases_changed = true;
       }
-    if (!d.terrain.empty() || !d.streets.empty()) {
-      s.terrain = std::move(d.terrain);
-      s.streets = std::move(d.streets);
-      resident_base.push_back(tile);
-    }
     s.decoded.reset();
-    s.state = TileState::resident;
     stats.cpu_bytes -= s.bytes;
     stats.gpu_bytes += s.bytes;
     ++stats.uploaded;
@@ -391,7 +393,18 @@ struct TileStreamer::Impl {
     }
   }
 
+  // The field of the resident base tile whose own square holds p (the bake splits the DEM
+  // and the streets by tile: that field measured them there); else, p outside every resident
+  // square, the covering fields: terrain the first, streets the highest.
   std::optional<double> height(const glm::dvec2& p, bool streets) const {
+    const double size = cells.cell_size_m();
+    for (const std::size_t t : resident_base) {
+      const glm::dvec3& o = scene.tiles[t].mesh.origin_enu;
+      if (p.x < o.x || p.y < o.y || p.x >= o.x + size || p.y >= o.y + size) continue;
+      const HeightField& f = streets ? slots[t].streets : slots[t].terrain;
+      if (f.covers(p.x, p.y)) return f.height_at(p.x, p.y);
+      break;
+    }
     std::optional<double> best;
     for (const std::size_t t : resident_base) {
       const HeightField& f = streets ? slots[t].streets : slots[t].terrain;
@@ -434,6 +447,10 @@ void TileStreamer::update(const TileView& view) {
   stats_.resident = 0;
   for (const TileSlot& s : m.slots) stats_.resident += s.state == TileState::resident;
   stats_.update_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+const TileCells& TileStreamer::cells() const {
+  return impl_->cells;
 }
 
 void TileStreamer::load_ground(const glm::dvec2& p) {

@@ -12,7 +12,8 @@ rm -rf "$out"
 mkdir -p "$out"
 common=(--preset "$src/routes/presets/view_angle_table.json"
         --policy "$src/routes/presets/view_policy.json"
-        --style "$src/routes/styles/relevance.json" --size 160x90 --png-every 0)
+        --style "$src/routes/styles/relevance.json" --labels "$src/routes/styles/labels.json" --map-style "$src/routes/styles/map.json"
+        --size 160x90 --png-every 0)
 speed=10 radius=200 can_stop=5 gnss_stop=5.5 duration=8.5 fps=20
 fail=0
 bad() { echo "FAIL: $*"; fail=1; }
@@ -99,7 +100,7 @@ expect() {  # expect MESSAGE_SUBSTRING ARGS...
   fi
 }
 veh=(--vehicle "$out/vehicle.json" --dbc "$out/vehicle.dbc")
-expect "--drive replays a recording, --gnss/--can/--can-fd read live input: give one" \
+expect "--drive replays a recording, --gnss/--gpsd/--can/--can-fd read live input: give one" \
   --drive "$out" --gnss /dev/null
 expect "open(/nonexistent/ttyGNSS): No such file or directory" --gnss /nonexistent/ttyGNSS
 expect "--vehicle and --dbc go together" --gnss /nonexistent/ttyGNSS --vehicle "$out/vehicle.json"
@@ -110,5 +111,8 @@ expect "--gpio-lines day_night=x: 'day_night=x': expected day_night=N, reverse=N
 expect "/nonexistent/gpiochip9" --can-fd 7 "${veh[@]}" --gpio-chip /nonexistent/gpiochip9 \
   --gpio-lines view=1 7</dev/null
 expect "nosuchcan0" --can nosuchcan0 "${veh[@]}"
+expect "connect(127.0.0.1:1): Connection refused (is gpsd running?)" --gpsd 127.0.0.1:1
+expect "--gpsd localhost:gps: expected HOST:PORT, HOST or :PORT" --gpsd localhost:gps
+expect "--gnss /dev/null and --gpsd :2947: give one GNSS source" --gnss /dev/null --gpsd :2947
 [ "$fail" -eq 0 ] && echo "nav live: ok"
 exit $fail

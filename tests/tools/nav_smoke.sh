@@ -5,7 +5,8 @@ nav=$1 out=$2 src=$3
 rm -rf "$out"
 pol="$src/routes/presets/view_policy.json"
 sty="$src/routes/styles/relevance.json"
-summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --policy "$pol" --style "$sty" --sweep 10:80 \
+lab="$src/routes/styles/labels.json"
+summary=$("$nav" --preset "$src/routes/presets/view_angle_table.json" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --sweep 10:80 \
   --frames 3 --size 160x90 --out "$out" 2>/dev/null)
 echo "$summary"
 [[ "$summary" == *"3 frames 160x90 mode=lut: median"*"fps"* ]] || { echo "unexpected summary"; exit 1; }
@@ -17,6 +18,16 @@ head -1 "$out/frames.csv" | grep -q "view_angle_deg,view_mode,pose,.*route_visib
   { echo "frames.csv view angles: $(cut -d, -f3 "$out/frames.csv" | tr '\n' ' ')"; exit 1; }
 for i in 0000 0001 0002; do [ -s "$out/frame_$i.png" ] || { echo "missing frame_$i.png"; exit 1; }; done
 # Plain perspective and analytic arcs run too.
-"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
-"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
+"$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
+"$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1
+# The phone profile: a vehicle standing still (--speed 0) draws its first frames, then skips.
+phone=$("$nav" --profile phone --size 180x390 --speed 0 --frames 40 --png-every 0 --out "$out/phone" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/view_angle_table.json" 2>/dev/null)
+echo "$phone"
+[[ "$phone" =~ "profile phone (67 dpi, pick radius 19 px): "([0-9]+)" frames drawn, "([0-9]+)" skipped" ]] ||
+  { echo "unexpected phone summary"; exit 1; }
+[ "${BASH_REMATCH[1]}" -ge 1 ] && [ "${BASH_REMATCH[2]}" -ge 20 ] || { echo "parked frames were not skipped"; exit 1; }
+# The drawn column by its name (more columns follow it).
+[ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "drawn") c = i } NR > 1 && $c == 0' \
+      "$out/phone/frames.csv" | wc -l)" -eq "${BASH_REMATCH[2]}" ] ||
+  { echo "frames.csv's drawn column disagrees with the summary"; exit 1; }
 echo "nav smoke: ok"

@@ -23,7 +23,7 @@ using test::write_grid_pack;
 
 class RecordingSink final : public TileSink {
  public:
-  std::size_t upload(const Mesh& mesh, int loa) override {
+  std::size_t upload(std::size_t, const Mesh& mesh, int loa) override {
     std::size_t slot = slots.size();
     if (!free.empty()) {
       slot = free.back();

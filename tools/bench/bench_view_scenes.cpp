@@ -7,10 +7,12 @@
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/file_io.hpp>
 #include <berann/geo/local_frame.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bench_view_common.hpp"
+#include "egl/egl_device.hpp"
 
 namespace berann::bench {
 namespace {
@@ -148,9 +150,10 @@ bool continue_into_crossing(Street& drive, std::string& last_name, std::vector<S
   return true;
 }
 
-// `in` with what every bench bake shares: no glyph atlas, the shipped presets, out_dir.
-bake::BakeInputs bake_inputs(const std::string& out_dir, bake::BakeInputs in = {}) {
-  in.no_labels = true;  // no glyph atlas; the street labels (polylines) are still written
+// `in` with what every bench bake shares: the shipped presets, out_dir; no glyph atlas unless
+// `glyphs` (the street labels' polylines are written either way).
+bake::BakeInputs bake_inputs(const std::string& out_dir, bake::BakeInputs in, bool glyphs) {
+  in.no_labels = !glyphs;
   in.preset_paths = bake::shipped_preset_paths(BERANN_SOURCE_DIR);
   in.out_dir = out_dir;
   return in;
@@ -164,11 +167,11 @@ std::string shared_data_file(const std::string& relative) {
   return std::filesystem::exists(path) ? path : std::string();
 }
 
-Result<ViewCity> bake_default_city(const std::string& work_dir) {
+Result<ViewCity> bake_default_city(const std::string& work_dir, bool glyphs) {
   auto files = bake::write_synth_city(work_dir + "/default_src");
   if (!files) return files.error();
   const bake::BakeInputs in =
-      bake_inputs(work_dir + "/default_pack", bake::synth_city_bake_inputs(*files));
+      bake_inputs(work_dir + "/default_pack", bake::synth_city_bake_inputs(*files), glyphs);
   auto baked = bake::bake(in);
   if (!baked) return baked.error();
   auto route = load_route(files->route_path);
@@ -181,9 +184,38 @@ Result<ViewCity> bake_default_city(const std::string& work_dir) {
   return city;
 }
 
+Result<FrameLoopSetup> frame_loop_setup(const std::string& work_dir, bool labels) {
+  std::error_code ec;
+  std::filesystem::remove_all(work_dir, ec);
+  if (Status s = make_directories(work_dir); !s.ok()) return s.error();
+  FrameLoopSetup out;
+  auto device = create_egl_device(EglOptions{});
+  if (!device) return device.error();
+  out.device = std::move(device).value();
+  auto city = bake_default_city(work_dir, labels);
+  if (!city) return Error{"default city: " + city.error().message};
+  out.city = std::move(city).value();
+  auto presets =
+      panorama::load_preset_set(BERANN_SOURCE_DIR "/routes/presets/view_angle_table.json");
+  if (!presets) return presets.error();
+  auto policy = load_view_policy(BERANN_SOURCE_DIR "/routes/presets/view_policy.json");
+  if (!policy) return policy.error();
+  auto style = load_relevance_style(BERANN_SOURCE_DIR "/routes/styles/relevance.json");
+  if (!style) return style.error();
+  out.options.presets = std::move(presets).value();
+  out.options.policy = std::move(policy).value();
+  out.options.relevance = std::move(style).value();
+  if (labels) {
+    auto label_style = load_label_style(BERANN_SOURCE_DIR "/routes/styles/labels.json");
+    if (!label_style) return label_style.error();
+    out.options.labels = std::move(label_style).value();
+  }
+  return out;
+}
+
 Result<std::string> bake_osm_pack(const std::string& osm_path, const std::string& dem_path,
-                                  const std::string& out_dir) {
-  bake::BakeInputs in = bake_inputs(out_dir);
+                                  const std::string& out_dir, bool glyphs) {
+  bake::BakeInputs in = bake_inputs(out_dir, {}, glyphs);
   in.osm_path = osm_path;
   in.dem_path = dem_path;
   auto baked = bake::bake(in);
@@ -241,20 +273,11 @@ std::vector<ViewDrive> street_drives(const Scene& scene, const GeoBox& box, std:
   return drives;
 }
 
-glm::dvec2 point_on_route(const RoutePolyline& line, double s) {
-  const auto it = std::upper_bound(line.s_m.begin(), line.s_m.end(), s);
-  const std::size_t i =
-      std::clamp<std::size_t>(std::size_t(it - line.s_m.begin()), 1, line.s_m.size() - 1);
-  const double seg = line.s_m[i] - line.s_m[i - 1];
-  const double f = seg > 0.0 ? std::clamp((s - line.s_m[i - 1]) / seg, 0.0, 1.0) : 0.0;
-  return glm::mix(line.pos_enu[i - 1], line.pos_enu[i], f);
-}
-
 PoseEstimate pose_on_route(const RoutePolyline& line, double s_m, double speed_mps, double t_s) {
   PoseEstimate pose;
   const double s = std::clamp(s_m, 0.0, line.length_m());
-  const glm::dvec2 p = point_on_route(line, s);
-  const glm::dvec2 d = point_on_route(line, s + 10.0) - point_on_route(line, s - 10.0);
+  const glm::dvec2 p = line.point_at(s);
+  const glm::dvec2 d = line.point_at(s + 10.0) - line.point_at(s - 10.0);
   pose.t_s = t_s;
   pose.status = PoseStatus::tracking;
   pose.pos_enu = p;

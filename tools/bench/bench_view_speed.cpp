@@ -15,6 +15,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <berann/core/elapsed.hpp>
 #include <berann/core/stats.hpp>
 #include <berann/pose/drive_replay.hpp>
 #include <berann/render/renderer.hpp>
@@ -26,10 +27,7 @@
 namespace berann::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 constexpr double kSpeedMps = 12.0;
 constexpr double kSpeedAlphaDeg = 25.0;  // as the render suite
@@ -289,7 +287,7 @@ int view_policy(const ViewSuite& suite, const ViewCity& city) {
     const auto truth = replay->truth_at(t);
     const bool turn = pose.route.matched && pose.route.has_next_turn;
     table.add_row({fmt(rel, 2), fmt(stats->view_angle.value, 2), to_string(stats->view_mode),
-                   stats->pose_status, fmt(stats->speed_mps, 2),
+                   std::string(stats->pose_status), fmt(stats->speed_mps, 2),
                    truth ? fmt(truth->speed_mps, 2) : "", fmt(pose.route.s_m, 1),
                    turn ? fmt(pose.route.next_turn_m, 1) : "",
                    truth && truth->in_outage ? "1" : "0"});

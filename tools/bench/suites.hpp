@@ -13,10 +13,15 @@
     "update")                                                                              \
   BERANN_BENCH_VIEW_SUITE(X)
 
-// The view and scale suites bake their scenes in-process: only where berann_bake is built.
+// The view, soak, labels, carto, pacing and scale suites bake their scenes in-process: only
+// where berann_bake is built.
 #ifdef BERANN_BENCH_WITH_VIEW
 #define BERANN_BENCH_VIEW_SUITE(X)                                                               \
   X(view, "panorama vs plain perspective on real drives: route visible, sky; view cost; policy") \
+  X(soak, "one hour of simulated driving at 20x through the frame loop: RSS, p99 per minute")    \
+  X(labels, "street label placement error (px) vs CPU time (Monaco 2016); labels' frame share")  \
+  X(carto, "the cartographic frame feature by feature vs bare; LoA blend width vs popping")      \
+  X(pacing, "phone profile: frames drawn per minute parked vs driving (frames skipped)")         \
   X(scale, "start-up, peak RSS and frame time against pack size; the tile-streaming hitch")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)

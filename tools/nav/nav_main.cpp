@@ -19,10 +19,14 @@
 #include <berann/core/stats.hpp>
 #include <berann/panorama/preset.hpp>
 #include <berann/pose/drive_replay.hpp>
+#include <berann/pose/input_sources.hpp>
+#include <berann/view/display_profile.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
 #include "nav_live.hpp"
 #include "nav_paths.hpp"
+#include "nav_video.hpp"
+#include "nav_window.hpp"
 
 namespace {
 
@@ -33,26 +37,33 @@ struct NavOptions {
   double view_angle_deg = 25.0;
   std::string sweep;  // "A:B": view angle from A to B over the frames
   std::string size = "1280x720";
+  std::string profile = "car";  // car or phone (display_profile.hpp)
   int frames = 60;
   int png_every = 1;  // write every k-th frame as PNG (0 = none)
   std::string out = "out/nav";
   std::string mode = "lut";
   int lut = 256;
   std::string egl = "surfaceless";
+  std::string window = "none";  // none (offscreen), wayland or kms
+  bool fullscreen = false;      // --window wayland: the whole output
+  std::string drm_device;       // --window kms: the card; empty: the first that opens
   double speed_mps = 14.0;
   double fps = 30.0;      // simulated clock: frame i is at t = start + i / fps
   double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
   std::uint64_t seed = 1;
   std::string scene;  // scene pack folder; empty = the procedural city
-  std::string loa = "G0";
+  std::string loa;    // empty: the presets' stylization zones
   std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
   std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
   std::string policy = "routes/presets/view_policy.json";
   std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
+  std::string map_style = "routes/styles/map.json";    // map colours and patterns; "none": off
+  std::string labels = "routes/styles/labels.json";    // street labels, landmarks; "none": off
   bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
   bool metrics = true;
   double duration_s = 0.0;  // > 0: stop after this much wall time
   bool frames_given = false;
+  bool size_given = false;
   nav::LiveOptions live;          // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
   std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
   std::string daylight = "auto";  // auto, day or night
@@ -61,6 +72,7 @@ struct NavOptions {
   double cpu_budget_mb = 0.0;
   double upload_mb = 0.0;  // per frame
   bool sync_tiles = false;
+  nav::VideoOptions video;  // --video: the frames as a video at the drive's time
 };
 
 using Clock = std::chrono::steady_clock;
@@ -113,9 +125,35 @@ Result<BendMode> parse_mode(const std::string& s) {
   return Error{"--mode " + s + ": expected lut, arcs or off"};
 }
 
+// Closes the --video file and says what it holds; exit code 4 where the encoder or file fails.
+int finish_video(nav::VideoWriter& video, const std::string& path) {
+  if (auto st = video.finish(); !st.ok())
+    return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+  const nav::VideoCounts& c = video.counts();
+  std::printf("berann-nav: video %s: %llu frames (%llu dropped: same millisecond), %llu bytes\n",
+              path.c_str(), static_cast<unsigned long long>(c.frames),
+              static_cast<unsigned long long>(c.frames_dropped),
+              static_cast<unsigned long long>(c.bytes));
+  return 0;
+}
+
+void add_video_options(CLI::App& app, nav::VideoOptions& v) {
+  app.add_option("--video", v.path,
+                 "also encode the frames to a video (.mp4, .mkv) at the drive's time (FFmpeg)");
+  app.add_option("--video-encoder", v.encoder, "FFmpeg video encoder")->capture_default_str();
+  app.add_option("--video-crf", v.crf, "encoder quality (libx264: 0 best .. 51 worst)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 51));
+}
+
 int run(const NavOptions& o) {
   auto size = parse_size(o.size);
   if (!size) return std::fprintf(stderr, "berann-nav: %s\n", size.error().message.c_str()), 2;
+  if (!o.size_given) {  // the profile's own size
+    auto p = display_profile(o.profile);
+    if (!p) return std::fprintf(stderr, "berann-nav: --%s\n", p.error().message.c_str()), 2;
+    size = p->size;
+  }
   auto mode = parse_mode(o.mode);
   if (!mode) return std::fprintf(stderr, "berann-nav: %s\n", mode.error().message.c_str()), 2;
   double sweep_from = o.view_angle_deg, sweep_to = o.view_angle_deg;
@@ -123,12 +161,13 @@ int run(const NavOptions& o) {
     return std::fprintf(stderr, "berann-nav: --sweep %s: expected FROM:TO degrees\n",
                         o.sweep.c_str()),
            2;
-  const bool live =
-      !o.live.gnss_device.empty() || !o.live.can_interface.empty() || o.live.can_fd >= 0;
+  const bool live = !o.live.gnss_device.empty() || !o.live.gpsd.empty() ||
+                    !o.live.can_interface.empty() || o.live.can_fd >= 0;
   if (live && !o.drive.empty())
-    return std::fprintf(stderr,
-                        "berann-nav: --drive replays a recording, --gnss/--can/--can-fd read live "
-                        "input: give one\n"),
+    return std::fprintf(
+               stderr,
+               "berann-nav: --drive replays a recording, --gnss/--gpsd/--can/--can-fd read live "
+               "input: give one\n"),
            2;
   nav::LiveOptions live_options = o.live;
   live_options.route_path = o.route;
@@ -145,14 +184,29 @@ int run(const NavOptions& o) {
   auto policy = load_view_policy(o.policy);
   if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
 
-  EglOptions egl;
-  egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
-  egl.width = size->x;
-  egl.height = size->y;
-  auto device = create_egl_device(egl);
-  if (!device) return std::fprintf(stderr, "berann-nav: %s\n", device.error().message.c_str()), 3;
+  nav::NavOutput::Options out_options;
+  out_options.kind = o.window;
+  out_options.egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
+  out_options.egl.width = size->x;
+  out_options.egl.height = size->y;
+  out_options.size = *size;
+  out_options.fullscreen = o.fullscreen;
+  out_options.drm_device = o.drm_device;
+  int output_exit = 0;
+  auto output = nav::NavOutput::open(out_options, output_exit);
+  if (!output)
+    return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
+  GpuDevice& device = (*output)->device();
+  // A KMS display draws at its mode's size unless --size says otherwise.
+  if (o.window == "kms" && !o.size_given) size = device.surface_size();
+  std::unique_ptr<nav::VideoWriter> video;
+  if (!o.video.path.empty()) {
+    auto v = nav::VideoWriter::open(o.video, *size, o.fps);
+    if (!v) return std::fprintf(stderr, "berann-nav: %s\n", v.error().message.c_str()), 2;
+    video = std::move(v).value();
+  }
+
   ViewOptions vo;
-  vo.size = *size;
   vo.lut_resolution = o.lut;
   vo.mode = *mode;
   vo.measure_gpu_time = true;  // frames.csv reports GPU time
@@ -168,6 +222,16 @@ int run(const NavOptions& o) {
     if (!style) return std::fprintf(stderr, "berann-nav: %s\n", style.error().message.c_str()), 2;
     vo.relevance = std::move(style).value();
   }
+  if (o.map_style != "none") {
+    auto map = load_map_style(o.map_style);
+    if (!map) return std::fprintf(stderr, "berann-nav: %s\n", map.error().message.c_str()), 2;
+    vo.map_style = std::move(map).value();
+  }
+  if (o.labels != "none") {
+    auto labels = load_label_style(o.labels);
+    if (!labels) return std::fprintf(stderr, "berann-nav: %s\n", labels.error().message.c_str()), 2;
+    vo.labels = std::move(labels).value();
+  }
   if (o.daylight != "auto" && o.daylight != "day" && o.daylight != "night")
     return std::fprintf(stderr, "berann-nav: --daylight %s: expected auto, day or night\n",
                         o.daylight.c_str()),
@@ -178,7 +242,11 @@ int run(const NavOptions& o) {
     if (!u) return std::fprintf(stderr, "berann-nav: %s\n", u.error().message.c_str()), 2;
     utc0 = *u;
   }
-  auto view = NavigationView::create(**device, vo);
+  auto profile = display_profile(o.profile, *size);
+  if (!profile)
+    return std::fprintf(stderr, "berann-nav: --%s\n", profile.error().message.c_str()), 2;
+  apply_display_profile(*profile, vo);
+  auto view = NavigationView::create(device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
   if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
   bool light_sensor = false;  // live, with a day_night GPIO line: the sensor decides
@@ -192,12 +260,12 @@ int run(const NavOptions& o) {
   } else {
     if (auto st = (*view)->load_scene_pack(o.scene, o.loa); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
-    description = "scene pack " + o.scene + " (" + o.loa + " near, " +
+    description = "scene pack " + o.scene + " (" + (o.loa.empty() ? "zones" : o.loa) + ", " +
                   std::to_string((*view)->scene().features.size()) + " features, " +
                   std::to_string((*view)->scene().tiles.size()) + " tiles streamed)";
   }
   BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
-                  (*view)->renderer().vertex_count(), (*device)->description().c_str());
+                  (*view)->renderer().vertex_count(), device.description().c_str());
   // The procedural city's path runs east along the street at y = -52 m; a pack's runs north
   // through where its features are.
   std::unique_ptr<nav::VehiclePath> path =
@@ -234,20 +302,33 @@ int run(const NavOptions& o) {
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
          "frame_ms,meshes_drawn,meshes_culled,triangles,route_visible_px,sky_share,"
-         "landmarks_visible,pose_e_m,pose_n_m,night,tiles_wanted,tiles_resident,tiles_queued,"
+         "landmarks_visible,pose_e_m,pose_n_m,night,drawn,tiles_wanted,tiles_resident,tiles_queued,"
          "tiles_uploaded,tiles_decoded,tiles_failed,tiles_evicted,tile_gpu_mb,tile_read_ms,"
          "tile_update_ms,frame_wall_ms\n";
   std::vector<double> frame_ms;
   int rendered = 0;
+  std::uint64_t skipped = 0;  // --profile phone: frames that showed nothing new
+  // A skipped frame in a paced run (a window, live, real time) waits for the next tick
+  // instead of spinning: that is the battery saved.
+  nav::FramePacer idle(steady_now_s(), o.fps);
   TileStats last_tiles;
   // As fast as possible (frame i at i / fps), or in real time from the wall clock.
   // Live input: frames paced by the steady clock the sources stamp with.
   ReplayClock clock(path->start_time_s(), o.realtime);
   nav::FramePacer pacer(path->start_time_s(), o.fps);
   nav::FollowLog follow;
-  const int frames = live && !o.frames_given ? INT_MAX : o.frames;
+  // A live run or a window runs until stopped (or closed) unless --frames is given.
+  const bool open_ended = (live || (*output)->windowed()) && !o.frames_given;
+  const int frames = open_ended ? INT_MAX : o.frames;
+  if ((*output)->windowed()) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames && !g_stop_requested; ++i) {
+    const Result<bool> due = (*output)->next_frame(g_stop_requested);  // a window's pace
+    if (!due) return std::fprintf(stderr, "berann-nav: %s\n", due.error().message.c_str()), 4;
+    if (!*due) break;
     const double paced_s = live ? pacer.next() : 0.0;  // the steady clock
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -271,7 +352,8 @@ int run(const NavOptions& o) {
     const FrameStats& r = stats->render;
     last_tiles = stats->tiles;
     const double total = r.cpu_ms + r.gpu_ms;
-    frame_ms.push_back(total);
+    if (stats->drawn) frame_ms.push_back(total);
+    skipped = stats->frames.skipped;
     ++rendered;
     csv << i << ',' << (t - path->start_time_s()) << ',' << stats->view_angle.value << ','
         << to_string(stats->view_mode) << ',' << stats->pose_status << ',' << stats->speed_mps
@@ -287,13 +369,18 @@ int run(const NavOptions& o) {
       csv << ',';
     }
     const TileStats& tiles = stats->tiles;
-    csv << ',' << stats->night << ',' << tiles.wanted << ',' << tiles.resident << ','
-        << tiles.queued << ',' << tiles.uploaded << ',' << tiles.decoded << ',' << tiles.failed
-        << ',' << tiles.evicted << ',' << tiles.gpu_bytes / (1024.0 * 1024.0) << ','
-        << tiles.read_ms << ',' << tiles.update_ms << ',';
+    csv << ',' << stats->night << ',' << stats->drawn << ',' << tiles.wanted << ','
+        << tiles.resident << ',' << tiles.queued << ',' << tiles.uploaded << ',' << tiles.decoded
+        << ',' << tiles.failed << ',' << tiles.evicted << ',' << tiles.gpu_bytes / (1024.0 * 1024.0)
+        << ',' << tiles.read_ms << ',' << tiles.update_ms << ',';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     csv << std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count() << '\n';
+    if (!stats->drawn && !live && ((*output)->windowed() || o.realtime > 0.0)) idle.next();
+    if (video) {
+      if (auto st = video->add_frame((*view)->read_color(), t); !st.ok())
+        return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    }
     if (o.png_every > 0 && i % o.png_every == 0) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04d.png", i);
@@ -315,6 +402,13 @@ int run(const NavOptions& o) {
   std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
               rendered, size->x, size->y, o.mode.c_str(), med, p99, med > 0.0 ? 1000.0 / med : 0.0,
               o.out.c_str());
+  if (vo.skip_unchanged_frames)
+    std::printf(
+        "berann-nav: profile %s (%.0f dpi, pick radius %.0f px): %llu frames drawn, %llu "
+        "skipped (nothing visible changed)\n",
+        profile->name.c_str(), profile->dpi, profile->pick_radius_px(),
+        static_cast<unsigned long long>(rendered - skipped),
+        static_cast<unsigned long long>(skipped));
   if (live_path)
     std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
   if (!o.scene.empty() && rendered > 0) {
@@ -325,6 +419,9 @@ int run(const NavOptions& o) {
         t.resident, t.gpu_bytes / (1024.0 * 1024.0), t.decoded, t.failed, t.retried, t.evicted,
         t.bytes_read / (1024.0 * 1024.0), t.read_ms);
   }
+  if (const std::string w = (*output)->summary(); !w.empty())
+    std::printf("berann-nav: %s\n", w.c_str());
+  if (video) return finish_video(*video, o.video.path);
   return 0;
 }
 
@@ -344,10 +441,20 @@ int main(int argc, char** argv) {
                  "view angle sweep FROM:TO over the frames (overrides the policy)");
   app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
   app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
+  app.add_option("--map-style", o.map_style,
+                 "map style (JSON): kind colours, edges, tree signatures, hachures; or none")
+      ->capture_default_str();
+  app.add_option("--labels", o.labels, "street label and landmark style (JSON), or none")
+      ->capture_default_str();
   app.add_option("--route", o.route,
                  "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
   app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
-  app.add_option("--size", o.size, "frame size WxH")->capture_default_str();
+  app.add_option("--size", o.size, "frame size WxH (default: the profile's)")
+      ->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "display profile: car (1280x720 landscape) or phone (portrait 1080x2340, or "
+                 "--size 720x1600; touch-sized picking, frames drawn only when something changes)")
+      ->capture_default_str();
   app.add_option("--frames", o.frames, "frames to render (live: no limit unless given)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -365,13 +472,22 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
   app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
+  app.add_option("--window", o.window,
+                 "where frames go: none (offscreen, --egl), wayland (a window on the running "
+                 "compositor, paced by its frame callbacks) or kms (a bare display, page flips on "
+                 "vblank)")
+      ->capture_default_str();
+  app.add_flag("--fullscreen", o.fullscreen, "--window wayland: ask for the whole output");
+  app.add_option("--drm-device", o.drm_device,
+                 "--window kms: the DRM card (default: the first of /dev/dri/card* that opens)");
   app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
   app.add_option("--scene", o.scene,
                  "scene pack folder (berann-bake); default: the procedural city");
   app.add_option("--drive", o.drive,
                  "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
-  app.add_option("--loa", o.loa, "level of abstraction of a pack's buildings: G0, G1 or G2")
-      ->capture_default_str();
+  app.add_option("--loa", o.loa,
+                 "one level of abstraction for a pack's buildings everywhere (G0, G1, G2); "
+                 "default: the presets' stylization zones (G0 near, coarser far)");
   app.add_option("--gpu-budget-mb", o.gpu_budget_mb,
                  "tile streaming: MiB of uploaded tiles (default 96)")
       ->check(CLI::PositiveNumber);
@@ -397,6 +513,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   // Live input (any of --gnss, --can, --can-fd selects it): paced by the wall clock at --fps.
   app.add_option("--gnss", o.live.gnss_device, "live: GNSS receiver tty (NMEA 0183)");
+  app.add_option("--gpsd", o.live.gpsd,
+                 "live: GNSS from gpsd's socket, HOST:PORT (localhost:2947), instead of --gnss");
   app.add_option("--baud", o.live.gnss_baud, "live: GNSS baud rate")->capture_default_str();
   app.add_option("--can", o.live.can_interface, "live: SocketCAN interface (e.g. can0)");
   app.add_option("--can-fd", o.live.can_fd,
@@ -407,8 +525,10 @@ int main(int argc, char** argv) {
                  "live: GPIO line offsets, e.g. day_night=17,reverse=27:low,view=22");
   app.add_option("--vehicle", o.live.vehicle_path, "live: vehicle profile (vehicle.json)");
   app.add_option("--dbc", o.live.dbc_path, "live: the vehicle's DBC (with --vehicle)");
+  add_video_options(app, o.video);
   CLI11_PARSE(app, argc, argv);
   o.frames_given = app.count("--frames") > 0;
+  o.size_given = app.count("--size") > 0;
   o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
   try {
     return run(o);

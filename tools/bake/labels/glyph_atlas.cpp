@@ -11,41 +11,6 @@
 
 namespace berann::bake {
 
-std::vector<std::uint32_t> decode_utf8(const std::string& text) {
-  std::vector<std::uint32_t> out;
-  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-  const std::size_t n = text.size();
-  for (std::size_t i = 0; i < n;) {
-    const unsigned char c = s[i];
-    int extra = 0;
-    std::uint32_t cp = 0;
-    if (c < 0x80) {
-      cp = c;
-    } else if ((c & 0xE0) == 0xC0) {
-      extra = 1;
-      cp = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      extra = 2;
-      cp = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      extra = 3;
-      cp = c & 0x07;
-    } else {
-      out.push_back(0xFFFD);
-      ++i;
-      continue;
-    }
-    bool valid = i + extra < n || extra == 0;
-    for (int k = 1; valid && k <= extra; ++k) {
-      valid = (s[i + k] & 0xC0) == 0x80;
-      cp = (cp << 6) | (s[i + k] & 0x3F);
-    }
-    out.push_back(valid ? cp : 0xFFFD);
-    i += valid ? static_cast<std::size_t>(extra) + 1 : 1;
-  }
-  return out;
-}
-
 namespace {
 
 struct FtLibrary {
@@ -84,13 +49,18 @@ Status write_gray_png(const std::string& path, int width, int height,
 
 }  // namespace
 
-Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels, const std::string& dir,
+Result<GlyphAtlas> write_glyph_atlas(const std::vector<SceneLabel>& labels,
+                                     const std::vector<std::string>& names, const std::string& dir,
                                      const std::string& image_name, const std::string& font_path,
                                      int pixel_size) {
   std::set<std::uint32_t> codepoints;
   for (std::uint32_t c = 32; c < 127; ++c) codepoints.insert(c);
+  codepoints.insert(0xFFFDu);
   for (const SceneLabel& l : labels) {
     for (std::uint32_t c : decode_utf8(l.text)) codepoints.insert(c);
+  }
+  for (const std::string& name : names) {
+    for (std::uint32_t c : decode_utf8(name)) codepoints.insert(c);
   }
   FtLibrary ft;
   if (FT_Init_FreeType(&ft.lib) != 0) return Error{"FT_Init_FreeType failed"};

@@ -87,8 +87,11 @@ class Builder {
     return z == 1e300 ? 0.0 : z;
   }
 
-  // One building into `layer`; reuses `id` when given (landmarks in every LoA).
-  std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id) {
+  // One building into `layer`; reuses `id` when given (landmarks in every LoA). `max_edge_m`
+  // below 0: the global budget.
+  std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id,
+                             double max_edge_m = -1.0) {
+    const double edge = max_edge_m < 0.0 ? options_.max_edge_m : max_edge_m;
     if (b.parts.empty()) return 0;
     double base_z = 1e300;
     double top = 0.0;
@@ -110,11 +113,11 @@ class Builder {
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
     double baked_area = 0.0;
     if (!b.surfaces.empty()) {
-      add_surfaces(b.surfaces, 0.0, options_.max_edge_m, out, stats());
+      add_surfaces(b.surfaces, 0.0, edge, out, stats());
       baked_area = area;
     } else {
       for (const auto& part : b.parts) {
-        auto a = add_extruded_part(part, base_z, options_.max_edge_m, out, stats());
+        auto a = add_extruded_part(part, base_z, edge, out, stats());
         if (!a.ok()) {
           report_.count("rejected:building_part:triangulation");
           report_.warn(b.source_id + ": " + a.error().message);
@@ -185,8 +188,14 @@ class Builder {
     }
     const double offset = (rail ? kRailOffsetM : kStreetOffsetM) +
                           (s.layer > 0 ? kBridgeDeckPerLayerM * s.layer : 0.0);
-    MeshBuilder out = builder_for(kBaseLayer, mid, id, cls);
+    // Split by tile like the terrain: a tile's square then holds exactly the street surface
+    // inside it, which the runtime's street heights read per streamed tile.
+    Mesh whole;
+    std::vector<float> across;  // the ribbon's class parameter, -1 / +1
+    MeshBuilder out(whole, &across);
+    out.set_feature(id, cls);
     add_ribbon(s.centerline, s.width_m, options_.ground, offset, options_.max_edge_m, out, stats());
+    add_split_by_tile(whole, id, cls, &across);
   }
 
   void add_waterway(const Waterway& w) {
@@ -200,12 +209,15 @@ class Builder {
 
   void add_cells(const std::vector<BlockCell>& cells, const std::string& layer,
                  const std::string& kind) {
+    const auto budget = options_.loa_max_edge_m.find(layer);
+    const double edge =
+        budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
       Building b;
       b.source_id = "loa:" + layer;
       b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
       b.tags["building"] = kind;
-      const std::uint32_t id = add_building(b, layer, 0);
+      const std::uint32_t id = add_building(b, layer, 0, edge);
       if (id != 0) report_.count("loa:" + layer + ":cells");
     }
   }
@@ -219,7 +231,9 @@ class Builder {
   // A mesh larger than a tile (the DEM, the sea, a forest) split by triangle centroid into
   // the base tiles, so no tile holds a whole city's worth of one feature and the runtime
   // streams it with the rest.
-  void add_split_by_tile(const Mesh& mesh, std::uint32_t id, FeatureClass cls) {
+  // `class_params`: per vertex of `mesh` (the streets' -1 / +1 across), or null (0 each).
+  void add_split_by_tile(const Mesh& mesh, std::uint32_t id, FeatureClass cls,
+                         const std::vector<float>* class_params = nullptr) {
     std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       const glm::dvec3 c =
@@ -243,7 +257,8 @@ class Builder {
           auto [it, inserted] = remap.try_emplace(src, 0);
           if (inserted) {
             const MeshVertex& mv = mesh.vertices[src];
-            it->second = out.add_vertex(mesh.origin_enu + glm::dvec3(mv.position), mv.normal);
+            it->second = out.add_vertex(mesh.origin_enu + glm::dvec3(mv.position), mv.normal,
+                                        class_params != nullptr ? (*class_params)[src] : 0.0f);
           }
           v[k] = it->second;
         }

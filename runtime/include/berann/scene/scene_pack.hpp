@@ -1,9 +1,10 @@
-// Loading a scene pack folder (scene.json + Draco tiles) into a Scene. Validates the format
-// version, bounds and the feature table (ids contiguous, classes known, tile feature ids in
-// range). A missing, truncated or corrupt tile is an error in the LoadReport naming the file;
-// the tile is kept with loaded = false and the rest of the scene still loads. An unreadable
-// or invalid scene.json is the Result's error. Decodes with the Draco decoder only.
-// Does not upload to the GPU (the renderer does) or deform anything.
+/// @file
+/// Loading a scene pack folder (scene.json + Draco tiles) into a Scene. Validates the format
+/// version, bounds and the feature table (ids contiguous, classes known, tile feature ids in
+/// range). A missing, truncated or corrupt tile is an error in the LoadReport naming the file;
+/// the tile is kept with loaded = false and the rest of the scene still loads. An unreadable
+/// or invalid scene.json is the Result's error. Decodes with the Draco decoder only.
+/// Does not upload to the GPU (the renderer does) or deform anything.
 #pragma once
 
 #include <cstdint>
@@ -18,19 +19,19 @@ namespace berann {
 struct LoadReport {
   std::size_t tiles_loaded = 0;
   std::size_t tiles_failed = 0;
-  std::vector<std::string> errors;  // one per failed tile, naming the file
+  std::vector<std::string> errors;  ///< one per failed tile, naming the file
 };
 
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report);
 
-// scene.json alone: the same checks and the same Scene, with every tile's entry (file, layer,
-// bounds, bytes) but no tile read or decoded (loaded = false, meshes empty). What a streamer
-// starts from (tile_streamer.hpp); read_scene_tile() decodes one tile later.
+/// scene.json alone: the same checks and the same Scene, with every tile's entry (file, layer,
+/// bounds, bytes) but no tile read or decoded (loaded = false, meshes empty). What a streamer
+/// starts from (tile_streamer.hpp); read_scene_tile() decodes one tile later.
 Result<Scene> load_scene_index(const std::string& dir);
 
-// One tile of a pack read from disk and decoded: the mesh with the tile's origin, its class
-// parameters, and what reading it cost. Errors name the file (missing, truncated against
-// tile.bytes, corrupt).
+/// One tile of a pack read from disk and decoded: the mesh with the tile's origin, its class
+/// parameters, and what reading it cost. Errors name the file (missing, truncated against
+/// tile.bytes, corrupt).
 struct TileRead {
   Mesh mesh;
   std::vector<float> class_params;
@@ -41,9 +42,9 @@ struct TileRead {
 Result<TileRead> read_scene_tile(const std::string& dir, const SceneTile& tile,
                                  std::size_t feature_count);
 
-// Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
-// feature_count > 0: every vertex's feature id must be below it. class_params (optional)
-// receives the per-vertex class parameter, or is left empty when the tile has none.
+/// Decodes one Draco tile into a Mesh (origin left at zero). `name` is used in messages.
+/// feature_count > 0: every vertex's feature id must be below it. class_params (optional)
+/// receives the per-vertex class parameter, or is left empty when the tile has none.
 Result<Mesh> decode_scene_tile(const std::uint8_t* data, std::size_t size, const std::string& name,
                                std::size_t feature_count,
                                std::vector<float>* class_params = nullptr);

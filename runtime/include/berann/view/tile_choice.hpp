@@ -44,6 +44,7 @@ struct TileReach {
   double distance_m = 0.0;    // nearest ground distance from the camera
   double bend_start_m = 0.0;  // the frame's bend: the transition zone [start, end] ahead
   double bend_end_m = 0.0;
+  std::size_t cell = 0;  // TileCells::cells() index
 };
 
 // The LoAs a tile at `reach` needs; `loa_count` LoAs in the pack (Scene::loas order, finest

@@ -69,14 +69,17 @@ struct TileStats {
   double decode_ms = 0.0;        // decoding since load (the worker's and the near tiles')
   double update_ms = 0.0;        // this frame's update on the render thread (uploads included)
   bool streaming() const { return queued > 0 || uploaded > 0; }
+  // Tiles are on their way (queued, decoding, or decoded and waiting for their upload).
+  bool busy() const { return queued > 0 || cpu_bytes > 0; }
 };
 
 // Where uploads go: the renderer (NavigationView), or a recorder in tests.
 class TileSink {
  public:
   virtual ~TileSink() = default;
-  // `loa`: Renderer::kAlwaysDrawn (-1) for the base layer, else the Scene::loas index.
-  virtual std::size_t upload(const Mesh& mesh, int loa) = 0;
+  // Scene tile `tile` decoded: `loa` is Renderer::kAlwaysDrawn (-1) for the base layer, else
+  // the Scene::loas index. The mesh lives for the call only. Returns the slot release() takes.
+  virtual std::size_t upload(std::size_t tile, const Mesh& mesh, int loa) = 0;
   virtual void release(std::size_t slot) = 0;
 };
 
@@ -95,6 +98,8 @@ class TileStreamer {
   // in for one), 0 elsewhere.
   std::span<const std::uint8_t> enabled() const { return enabled_; }
   const TileStats& stats() const { return stats_; }
+  // The pack's grid cells (which tiles share a cell, per LoA).
+  const TileCells& cells() const;
   // Reads and uploads now the base tiles within near_radius_m of `p` that are not resident
   // (the ground under the car before its first frame, or where a host asks for it).
   void load_ground(const glm::dvec2& p);
