@@ -4,7 +4,9 @@
 # Builds fuzz_TARGET with clang-14 (-fsanitize=fuzzer,address,undefined, BERANN_FUZZ=ON) in
 # build-fuzz/ (BERANN_FUZZ_BUILD_DIR), seeds a temporary corpus from tests/fuzz/regressions/
 # TARGET/, the shipped data files and ../shared/data (copied at run time, never committed),
-# and runs it at nice 19 for SECONDS with a 1 s per-input limit and a 2 GB memory limit.
+# and runs it at nice 19 (BERANN_FUZZ_NICE; 0: normal priority, so that the 1 s wall-clock
+# limit does not time out a process starved by builds beside it) for SECONDS with a 1 s
+# per-input limit and a 2 GB memory limit.
 # A crash, hang or out-of-memory input is written to build-fuzz/artifacts/TARGET/; put it in
 # tests/fuzz/regressions/TARGET/ with the fix (the fuzz_replay.TARGET ctest runs it).
 # The last line says: executions, coverage (cov), features (ft), and the artifacts found.
@@ -55,7 +57,7 @@ case $target in
 esac
 echo "fuzz: $target for $seconds s from $(ls "$corpus" | wc -l) seeds"
 log="$build/artifacts/$target/last_run.log"
-TMPDIR="$work/tmp" nice -n 19 "$build/tests/fuzz_$target" "$corpus" -max_total_time="$seconds" \
+TMPDIR="$work/tmp" nice -n "${BERANN_FUZZ_NICE:-19}" "$build/tests/fuzz_$target" "$corpus" -max_total_time="$seconds" \
   -timeout=1 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
   -artifact_prefix="$build/artifacts/$target/" "$@" >"$log" 2>&1 || true
 execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
