@@ -1,6 +1,4 @@
 // berann-bench: runs the benchmark suites (all, or those named) and writes CSV + charts.
-#include <malloc.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -8,12 +6,11 @@
 #include <vector>
 
 #include <berann/core/file_io.hpp>
+#include "memory/heap_trim.hpp"
 #include "suites.hpp"
 
 int main(int argc, char** argv) {
-  // llvmpipe's per-frame memory would otherwise be returned and faulted back every frame.
-  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+  berann::keep_freed_heap_for_frames();  // the soak's frame loop trims it where it grows
 
   CLI::App app{"berann-bench: measurements of speed against accuracy, as CSV and charts"};
   berann::bench::BenchContext context;

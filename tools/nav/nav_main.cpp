@@ -1,7 +1,5 @@
 // berann-nav: the runtime executable. Renders a camera path over a scene headless (EGL
 // surfaceless by default) and writes PNG frames, frames.csv and a one-line summary.
-#include <malloc.h>
-
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <climits>
@@ -23,6 +21,7 @@
 #include <berann/view/display_profile.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
+#include "memory/heap_trim.hpp"
 #include "nav_live.hpp"
 #include "nav_paths.hpp"
 #include "nav_video.hpp"
@@ -309,6 +308,8 @@ int run(const NavOptions& o) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
   }
+  // The heap trimmed where it has grown (heap_trim.hpp): hours of frames must not ratchet it up.
+  HeapTrimmer heap;
   const auto wall0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames && !g_stop_requested; ++i) {
     const Result<bool> due = (*output)->next_frame(g_stop_requested);  // a window's pace
@@ -354,6 +355,7 @@ int run(const NavOptions& o) {
     csv << ',' << stats->night << ',' << stats->drawn << '\n';
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
+    heap.after_frame(steady_now_s());
     if (!stats->drawn && !live && ((*output)->windowed() || o.realtime > 0.0)) idle.next();
     if (video) {
       if (auto st = video->add_frame((*view)->read_color(), t); !st.ok())
@@ -377,6 +379,9 @@ int run(const NavOptions& o) {
         profile->name.c_str(), profile->dpi, profile->pick_radius_px(),
         static_cast<unsigned long long>(rendered - skipped),
         static_cast<unsigned long long>(skipped));
+  if (const HeapTrimCounts& h = heap.counts(); h.trims > 0)
+    std::printf("berann-nav: heap trimmed %llu times, %.2f ms each (at most %.2f ms)\n",
+                static_cast<unsigned long long>(h.trims), h.total_ms / double(h.trims), h.max_ms);
   if (live_path)
     std::printf("berann-nav: %s; %s\n", live_path->summary().c_str(), follow.summary().c_str());
   if (const std::string w = (*output)->summary(); !w.empty())
@@ -388,9 +393,7 @@ int run(const NavOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Keep llvmpipe's per-frame allocations instead of returning them to the OS every frame.
-  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+  keep_freed_heap_for_frames();  // the frame loop trims it
   CLI::App app{"berann-nav: multi-perspective 3D panorama navigation display (headless)"};
   NavOptions o;
   app.add_option("--preset", o.preset, "panorama preset set (JSON)")->capture_default_str();
