@@ -27,6 +27,7 @@
 #include <berann/view/navigation_view.hpp>
 #include "bench_view_common.hpp"
 #include "drive_feed.hpp"
+#include "memory/heap_trim.hpp"
 #include "sim/drive_synth.hpp"
 #include "suites.hpp"
 
@@ -105,9 +106,12 @@ int bench_soak(const BenchContext& context) {
   DriveFeed feed(*drive, session);
   std::uint64_t frames_failed = 0, multipath_fed = 0;
   std::vector<Minute> minutes(std::size_t(std::ceil(drive_s / 60.0)));
+  for (Minute& m : minutes) m.frame_ms.reserve(std::size_t(60.0 / kFrameS) + 2);  // not in the loop
   ViewFaultCounts faults;
   double rss_last = 0.0;
   Heap heap_last;
+  // As berann-nav: the heap trimmed where it has grown (heap_trim.hpp), timed with the frame.
+  HeapTrimmer heap_trimmer;
   const auto wall0 = Clock::now();
   int frame = 0;
   std::printf("  %.0f min of driving (%d legs of %.0f m) at %.0fx, %dx%d, frames of %.2f s\n",
@@ -128,6 +132,7 @@ int bench_soak(const BenchContext& context) {
     } else {
       ++frames_failed;
     }
+    heap_trimmer.after_frame(std::chrono::duration<double>(Clock::now() - wall0).count());
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - f0).count();
     Minute& m = minutes[std::size_t(t / 60.0)];
     if (frame >= kWarmupFrames) m.frame_ms.push_back(ms);
@@ -191,7 +196,7 @@ int bench_soak(const BenchContext& context) {
   const PoseFilterCounts& fc = session.filter().counts();
   const bool sentences_ok =
       c.nmea.parsed == feed.sentences_fed && c.nmea.sentences() == feed.sentences_fed;
-  const bool fixes_ok = c.fixes == feed.epochs_fed.size() && c.fixes_invalid == 0;
+  const bool fixes_ok = c.fixes == feed.epochs_fed && c.fixes_invalid == 0;
   const bool can_ok =
       c.can_frames == feed.can_fed && session.codec()->counts().frames_used == feed.can_fed;
   const bool faults_ok = frames_failed == 0 && faults.non_finite == 0 && faults.clock_back == 0 &&
@@ -201,6 +206,15 @@ int bench_soak(const BenchContext& context) {
   auto verdict = [](bool ok) { return ok ? "[met]" : "[missed]"; };
   std::printf("  %d frames in %.0f s wall (%.1f fps; %.1fx real time)\n", frame, wall_s,
               frame / wall_s, drive_s / wall_s);
+  const HeapTrimCounts& trims = heap_trimmer.counts();
+  std::printf(
+      "  heap trimmed %llu times (looked at every %.0f s wall), %.2f ms each, at most %.2f ms\n",
+      (unsigned long long)trims.trims, HeapTrimmer::kDefaultIntervalS,
+      trims.trims ? trims.total_ms / double(trims.trims) : 0.0, trims.max_ms);
+  std::vector<double> all_ms;
+  for (const Minute& m : minutes) all_ms.insert(all_ms.end(), m.frame_ms.begin(), m.frame_ms.end());
+  std::printf("  frame time over the drive: median %.2f ms, p99 %.2f ms\n", median(all_ms),
+              percentile(all_ms, 99.0));
   std::printf("  RSS %.1f MB after minute %d, at most %.1f MB later: growth %+.2f %% (< 1 %%) %s\n",
               rss_warm, warmup_min, rss_max, 100.0 * growth, verdict(growth < kMaxRssGrowth));
   std::printf("  p99 frame time: first minute %.2f ms, last %.2f ms: x%.3f (<= 1.10) %s\n",
@@ -209,8 +223,9 @@ int bench_soak(const BenchContext& context) {
   std::printf("  sentences fed %llu = parsed %llu (bad %llu) %s\n",
               (unsigned long long)feed.sentences_fed, (unsigned long long)c.nmea.parsed,
               (unsigned long long)(c.nmea.sentences() - c.nmea.parsed), verdict(sentences_ok));
-  std::printf("  GNSS epochs fed %zu = fixes %llu (invalid %llu) %s\n", feed.epochs_fed.size(),
-              (unsigned long long)c.fixes, (unsigned long long)c.fixes_invalid, verdict(fixes_ok));
+  std::printf("  GNSS epochs fed %llu = fixes %llu (invalid %llu) %s\n",
+              (unsigned long long)feed.epochs_fed, (unsigned long long)c.fixes,
+              (unsigned long long)c.fixes_invalid, verdict(fixes_ok));
   std::printf(
       "  fixes used %llu, gated %llu (multipath epochs fed %llu), duplicate %llu, out of "
       "order %llu, absurd %llu %s\n",

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
-#include <set>
 
 #include <memory>
 
@@ -33,7 +32,8 @@ class DriveFeed {
       if (t_nmea <= t_can) {
         session_.on_nmea_bytes(t_nmea, drive_.nmea[next_nmea_++].second + "\r\n");
         ++sentences_fed;
-        epochs_fed.insert(t_nmea);
+        if (t_nmea != last_epoch_s_) ++epochs_fed;  // an epoch's sentences share its time
+        last_epoch_s_ = t_nmea;
       } else {
         session_.on_can_frame(t_can, drive_.can[next_can_++].frame);
         ++can_fed;
@@ -41,13 +41,15 @@ class DriveFeed {
     }
   }
 
-  std::uint64_t sentences_fed = 0, can_fed = 0;
-  std::set<double> epochs_fed;
+  // Counts, not lists: the soak watches the heap, and a list growing beside the frame loop
+  // would scatter its nodes through it.
+  std::uint64_t sentences_fed = 0, can_fed = 0, epochs_fed = 0;
 
  private:
   const sim::SimDrive& drive_;
   PoseSession& session_;
   std::size_t next_nmea_ = 0, next_can_ = 0;
+  double last_epoch_s_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // A NavigationView with `options` on the city of `setup` with the drive's route, and a
