@@ -12,7 +12,7 @@
 // mark; that mark can rise where blocks that live long sit between the driver's holes. So
 // the trimmer looks at the heap's size (arena plus mmapped) once per `interval_s` and trims
 // only where it has grown by more than `growth` since the last trim (or the first look): a
-// steady loop never pays for it, a creeping one pays one slow frame (the trim, ~25-80 ms, and
+// steady loop never pays for it, a creeping one pays one slow frame (the trim, 15-80 ms, and
 // the faults after it) per interval at most, and its resident set is brought back to what
 // the frames use.
 // Does not: free, move or compact anything in use. Without glibc (heap_trim_none.cpp): nothing.

@@ -13,6 +13,19 @@
 namespace berann {
 namespace {
 
+// Under AddressSanitizer malloc is the sanitizer's, and the C library's heap holds nothing.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizerHeap = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitizerHeap = true;
+#else
+constexpr bool kSanitizerHeap = false;
+#endif
+#else
+constexpr bool kSanitizerHeap = false;
+#endif
+
 std::size_t g_heap_bytes = 0;  // the heap's size as the trimmer under test sees it
 std::size_t fake_heap_bytes() {
   return g_heap_bytes;
@@ -27,13 +40,14 @@ TEST(HeapTrimmer, LooksOncePerIntervalAndTrimsOnlyAfterGrowth) {
     bool trimmed;
   };
   const Step steps[] = {
-      {10.0, 400, false},                          // the first look: the size to grow from
-      {300.0, 500, false},                         // grown, but within the interval: not looked at
-      {609.0, 500, false},                         // still within it
-      {610.0, 407, false},                         // looked at: +1.75 %, below 2 %
-      {900.0, 500, false},                         // within the interval from that look
-      {1210.0, 409, true},                         // +2.25 % since the first look: trimmed
-      {1500.0, 600, false}, {1810.0, 409, false},  // the size after the trim is the new base
+      {10.0, 400, false},    // the first look: the size to grow from
+      {300.0, 500, false},   // grown, but within the interval: not looked at
+      {609.0, 500, false},   // still within it
+      {610.0, 407, false},   // looked at: +1.75 %, below 2 %
+      {900.0, 500, false},   // within the interval from that look
+      {1210.0, 409, true},   // +2.25 % since the first look: trimmed
+      {1500.0, 600, false},  // within the interval
+      {1810.0, 409, false},  // the size after the trim is the new base
       {2410.0, 418, true},
   };
   for (const Step& s : steps) {
@@ -45,6 +59,7 @@ TEST(HeapTrimmer, LooksOncePerIntervalAndTrimsOnlyAfterGrowth) {
 }
 
 TEST(HeapTrimmer, TheHeapsSizeIsWhatTheCLibraryHolds) {
+  if (kSanitizerHeap) GTEST_SKIP() << "the sanitizer's allocator is not the C library's heap";
   if (!trim_heap()) GTEST_SKIP() << "no malloc_trim in this C library";
   EXPECT_GT(heap_size_bytes(), 0u);
 }
@@ -55,18 +70,6 @@ double resident_mb() {
   statm >> pages >> resident;
   return resident * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitizerHeap = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitizerHeap = true;
-#else
-constexpr bool kSanitizerHeap = false;
-#endif
-#else
-constexpr bool kSanitizerHeap = false;
-#endif
 
 // What the frame loop relies on: 32 MB freed in the middle of the heap (the block after them
 // still in use, so free() cannot shrink the top) stays resident until the trim.
