@@ -28,9 +28,9 @@ uniform highp float u_camera_z;   // ENU z of the camera (positions are camera-r
 uniform highp vec2 u_camera_xy;  // ENU x, y of the camera
 
 out mediump vec3 v_normal;
-out mediump vec3 v_color;
-out mediump float v_fade;
-out highp float v_ahead;
+// Constant over a feature, so over each of its triangles: flat, neither interpolated nor set up.
+flat out mediump vec3 v_color;
+flat out mediump float v_fade;
 out highp vec2 v_ground;         // camera-relative ENU x, y, undeformed (map patterns)
 out mediump vec3 v_up_normal;    // the undeformed normal (slope)
 flat out mediump float v_zone_override;
@@ -63,7 +63,6 @@ void main() {
         gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
         v_normal = vec3(0.0, 0.0, 1.0);
         v_color = vec3(0.0);
-        v_ahead = 0.0;
         v_ground = vec2(0.0);
         v_up_normal = vec3(0.0, 0.0, 1.0);
         v_class = 0u;
@@ -72,8 +71,7 @@ void main() {
       }
     }
   }
-  v_ahead = dot(p.xy, bend_axes.xy);  // where the zones are measured: the unscaled ground
-  v_ground = p.xy;
+  v_ground = p.xy;  // also where the zones are measured: the unscaled ground
   v_up_normal = a_normal;
   v_class = a_feature_class;
   p = landmark_scaled(p, a_feature_id);

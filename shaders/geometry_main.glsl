@@ -10,10 +10,9 @@
 precision highp float;
 
 in mediump vec3 v_normal;
-in mediump vec3 v_color;
-in mediump float v_fade;
-in highp float v_ahead;               // ground distance ahead of the camera, undeformed
-in highp vec2 v_ground;
+flat in mediump vec3 v_color;
+flat in mediump float v_fade;
+in highp vec2 v_ground;  // camera-relative, undeformed
 in mediump vec3 v_up_normal;
 flat in mediump float v_zone_override;  // 0: the zones decide; 0.5: hidden; 1: always drawn
 flat in highp uint v_class;
@@ -28,7 +27,13 @@ uniform highp float u_tree_spacing;     // metres; 0: no tree signatures
 uniform mediump vec3 u_hachure_color;
 uniform highp float u_hachure_spacing;  // metres; 0: no hachures
 
+#include "bend.glsl"  // the bend frame's forward axis (bend_axes.xy)
 #include "zones.glsl"
+
+// Ground distance ahead of the camera, undeformed: what the zones are measured in.
+highp float ahead() {
+  return dot(v_ground, bend_axes.xy);
+}
 
 // A tree signature: a disc on a jittered grid anchored in the world, so it stays put.
 bool tree_at(highp vec2 world) {
@@ -54,6 +59,19 @@ mediump float hachure_cover(highp vec2 world, mediump vec3 up) {
   return stroke * (1.0 - smoothstep(0.1, 0.25, w));
 }
 
+// Facet: 0 facing up, 1..8 the compass octant of a steep face (octant k + 1 centred on
+// k * 45 degrees from west, counter-clockwise), found by comparisons instead of atan.
+mediump float facet_code(mediump vec3 n) {
+  if (n.z > 0.7) return 0.0;
+  const mediump float tan_22_5 = 0.41421356;
+  mediump vec2 a = abs(n.xy);
+  // The nearest multiple of 45 degrees from east, in -4..4.
+  mediump float octant = a.y <= tan_22_5 * a.x   ? (n.x >= 0.0 ? 0.0 : 4.0)
+                         : a.x <= tan_22_5 * a.y ? (n.y >= 0.0 ? 2.0 : -2.0)
+                                                 : (n.x >= 0.0 ? 1.0 : 3.0) * sign(n.y);
+  return 1.0 + mod(octant + 4.0, 8.0);
+}
+
 #ifdef BERANN_ZONES
 
 // Ordered-dither threshold of this pixel in (0, 1): a fixed 4x4 Bayer matrix.
@@ -66,7 +84,7 @@ mediump float screen_door() {
 bool zone_keeps() {
   if (v_zone_override > 0.75) return true;
   if (v_zone_override > 0.25) return false;
-  highp float z = zone_coordinate(v_ahead);
+  highp float z = zone_coordinate(ahead());
   int i = min(int(z), u_zone_count - 1);
   mediump float f = z - float(i);
   mediump float h = screen_door();
@@ -87,7 +105,7 @@ void main() {
   mediump float sky = 0.5 + 0.5 * n.z;  // hemisphere ambient
   mediump float light = 0.30 + 0.25 * sky + 0.55 * diffuse;
   if (u_flatten > 0.0 && u_zone_count > 1) {
-    mediump float symbolic = zone_coordinate(v_ahead) / float(u_zone_count - 1);
+    mediump float symbolic = zone_coordinate(ahead()) / float(u_zone_count - 1);
     light = mix(light, 0.86, u_flatten * symbolic);
   }
   mediump vec3 base = v_color;
@@ -97,8 +115,7 @@ void main() {
   mediump float hachure = u_hachure_spacing > 0.0 ? hachure_cover(world, v_up_normal) : 0.0;
   if (v_class == 6u) base = mix(base, u_hachure_color, 0.5 * hachure);
   mediump vec3 lit = base * light;
-  // Facet: 0 facing up, 1..8 the compass octant of a steep face.
-  mediump float facet = n.z > 0.7 ? 0.0 : 1.0 + mod(floor(atan(n.y, n.x) * 1.2732395 + 4.5), 8.0);
+  mediump float facet = facet_code(n);
   o_color = vec4(mix(lit, u_fade_color, v_fade), (float(min(v_class, 15u)) * 16.0 + facet) / 255.0);
   o_feature_id = v_feature_id;
 }
