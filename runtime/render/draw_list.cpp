@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
 
@@ -38,13 +40,20 @@ std::pair<double, double> ahead_range(const Aabb& box, glm::dvec2 camera_xy, glm
 
 void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
                      const Camera& camera, bool cull, std::span<const std::uint8_t> enabled,
-                     const DrawZones& zones) {
+                     const DrawZones& zones, std::span<const std::vector<Aabb>> chunk_bounds) {
   items_.clear();
-  culled_ = zoned_ = out_of_zone_ = 0;
+  culled_ = zoned_ = out_of_zone_ = chunks_culled_ = 0;
   const bool zoning = zones.zones != nullptr && zones.zones->count > 0;
   const glm::dvec3 cam = camera.position_enu;
   const glm::dmat4 vp = camera.view_projection();
   const bool bend = deformation.enabled();
+  auto outside = [&](const Aabb& box) {
+    return cull && outside_frustum(vp, cam, bend ? deformation.bent_bounds(box) : box);
+  };
+  auto distance2 = [&](const Aabb& box) {
+    const glm::dvec3 centre = 0.5 * (box.min + box.max) - cam;
+    return glm::dot(centre, centre);
+  };
   for (std::size_t i = 0; i < bounds.size(); ++i) {
     const Aabb& box = bounds[i];
     if (box.empty() || (i < enabled.size() && enabled[i] == 0)) continue;
@@ -59,17 +68,106 @@ void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformatio
       }
       zoned = forced || !zones.zones->inside_core(layer, d0, d1);
     }
-    if (cull && outside_frustum(vp, cam, bend ? deformation.bent_bounds(box) : box)) {
+    if (outside(box)) {
       ++culled_;
       continue;
     }
-    const glm::dvec3 centre = 0.5 * (box.min + box.max) - cam;
-    items_.push_back({i, glm::dot(centre, centre), zoned});
     zoned_ += zoned;
+    const bool chunked = i < chunk_bounds.size() && chunk_bounds[i].size() > 1;
+    if (!chunked) {
+      items_.push_back({i, DrawItem::kWhole, distance2(box), zoned});
+      continue;
+    }
+    for (std::uint32_t k = 0; k < chunk_bounds[i].size(); ++k) {
+      const Aabb& chunk = chunk_bounds[i][k];
+      if (outside(chunk)) {
+        ++chunks_culled_;
+        continue;
+      }
+      items_.push_back({i, k, distance2(chunk), zoned});
+    }
   }
   std::sort(items_.begin(), items_.end(), [](const DrawItem& a, const DrawItem& b) {
-    return a.distance2_m2 < b.distance2_m2 || (a.distance2_m2 == b.distance2_m2 && a.mesh < b.mesh);
+    if (a.distance2_m2 != b.distance2_m2) return a.distance2_m2 < b.distance2_m2;
+    return a.mesh < b.mesh || (a.mesh == b.mesh && a.chunk < b.chunk);
   });
+}
+
+namespace {
+
+struct ChunkSplit {
+  const Mesh& mesh;
+  std::size_t max_triangles;
+  std::vector<glm::vec2> centroid;   // per triangle, xy
+  std::vector<std::uint32_t> order;  // triangle ids, grouped chunk by chunk
+  MeshChunks out;
+
+  Aabb triangle_bounds(std::size_t begin, std::size_t end, bool* landmark) const {
+    Aabb box{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+    for (std::size_t t = begin; t < end; ++t)
+      for (int c = 0; c < 3; ++c) {
+        const MeshVertex& v = mesh.vertices[mesh.indices[3 * std::size_t(order[t]) + c]];
+        box.min = glm::min(box.min, glm::dvec3(v.position));
+        box.max = glm::max(box.max, glm::dvec3(v.position));
+        *landmark =
+            *landmark || v.feature_class == static_cast<std::uint8_t>(FeatureClass::landmark);
+      }
+    return {box.min + mesh.origin_enu, box.max + mesh.origin_enu};
+  }
+
+  void emit(std::size_t begin, std::size_t end) {
+    std::sort(order.begin() + std::ptrdiff_t(begin), order.begin() + std::ptrdiff_t(end));
+    bool landmark = false;
+    const Aabb box = triangle_bounds(begin, end, &landmark);
+    out.bounds.push_back(landmark ? mesh.bounds_enu() : box);
+    out.first.push_back(static_cast<std::uint32_t>(out.indices.size()));
+    for (std::size_t t = begin; t < end; ++t)
+      for (int c = 0; c < 3; ++c)
+        out.indices.push_back(mesh.indices[3 * std::size_t(order[t]) + c]);
+  }
+
+  void split(std::size_t begin, std::size_t end) {
+    if (end - begin <= max_triangles) return emit(begin, end);
+    glm::vec2 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t t = begin; t < end; ++t) {
+      lo = glm::min(lo, centroid[order[t]]);
+      hi = glm::max(hi, centroid[order[t]]);
+    }
+    const int axis = hi.x - lo.x >= hi.y - lo.y ? 0 : 1;
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + std::ptrdiff_t(begin), order.begin() + std::ptrdiff_t(mid),
+                     order.begin() + std::ptrdiff_t(end), [&](std::uint32_t a, std::uint32_t b) {
+                       return centroid[a][axis] < centroid[b][axis];
+                     });
+    split(begin, mid);
+    split(mid, end);
+  }
+};
+
+}  // namespace
+
+MeshChunks chunk_mesh(const Mesh& mesh, std::size_t max_triangles) {
+  ChunkSplit s{mesh, std::max<std::size_t>(max_triangles, 1), {}, {}, {}};
+  const std::size_t triangles = mesh.indices.size() / 3;
+  const bool valid = std::all_of(mesh.indices.begin(), mesh.indices.end(),
+                                 [&](std::uint32_t i) { return i < mesh.vertices.size(); });
+  if (!valid || triangles <= s.max_triangles) {  // one chunk: the mesh as it is
+    s.out.indices = mesh.indices;
+    s.out.first = {0, static_cast<std::uint32_t>(mesh.indices.size())};
+    s.out.bounds = {mesh.bounds_enu()};
+    return std::move(s.out);
+  }
+  s.centroid.resize(triangles);
+  s.order.resize(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    glm::vec2 sum(0.0f);
+    for (int c = 0; c < 3; ++c) sum += glm::vec2(mesh.vertices[mesh.indices[3 * t + c]].position);
+    s.centroid[t] = sum / 3.0f;
+    s.order[t] = static_cast<std::uint32_t>(t);
+  }
+  s.split(0, triangles);
+  s.out.first.push_back(static_cast<std::uint32_t>(s.out.indices.size()));
+  return std::move(s.out);
 }
 
 }  // namespace berann

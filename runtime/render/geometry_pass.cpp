@@ -118,12 +118,19 @@ void GeometryPass::set_zones(const Program& p, const panorama::StylizationZones&
   glUniform1fv(p.u_zone_blend, GLsizei(panorama::kMaxZones - 1), blend);
 }
 
-void GeometryPass::draw_mesh(const Program& p, const GpuMesh& g,
-                             const glm::dvec3& camera_enu) const {
+std::size_t GeometryPass::draw_mesh(const Program& p, const GpuMesh& g,
+                                    const glm::dvec3& camera_enu, std::uint32_t chunk) const {
   const glm::vec3 offset(g.origin - camera_enu);
   glUniform3fv(p.u_mesh_offset, 1, glm::value_ptr(offset));
   glBindVertexArray(g.vao);
-  glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  GLsizei first = 0, count = g.index_count;
+  if (chunk != DrawItem::kWhole && chunk + 1 < g.chunk_first.size()) {
+    first = static_cast<GLsizei>(g.chunk_first[chunk]);
+    count = static_cast<GLsizei>(g.chunk_first[chunk + 1]) - first;
+  }
+  glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(std::size_t(first) * sizeof(std::uint32_t)));
+  return std::size_t(count / 3);
 }
 
 void GeometryPass::draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
@@ -134,10 +141,10 @@ void GeometryPass::draw_overlays(const std::vector<GpuMesh>& overlays, const glm
     units -= 8.0f;  // each overlay on top of the ones before it
     if (g.index_count == 0) continue;
     glPolygonOffset(-2.0f, units);
-    draw_mesh(plain_, g, camera_enu);
+    const std::size_t triangles = draw_mesh(plain_, g, camera_enu, DrawItem::kWhole);
     if (stats == nullptr) continue;
     ++stats->meshes_drawn;
-    stats->triangles_drawn += std::size_t(g.index_count / 3);
+    stats->triangles_drawn += triangles;
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
@@ -169,21 +176,17 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   plain_.use(vpf, styles.count(), camera_enu);
   for (const DrawItem& item : list.items()) {
     if (item.zoned) continue;
-    const GpuMesh& g = meshes[item.mesh];
-    draw_mesh(plain_, g, camera_enu);
+    stats.triangles_drawn += draw_mesh(plain_, meshes[item.mesh], camera_enu, item.chunk);
     ++stats.meshes_drawn;
-    stats.triangles_drawn += std::size_t(g.index_count / 3);
   }
   if (list.zoned() > 0) {
     zoned_.use(vpf, styles.count(), camera_enu);
     for (const DrawItem& item : list.items()) {
       if (!item.zoned) continue;
-      const GpuMesh& g = meshes[item.mesh];
       glUniform1i(zoned_.u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
-      draw_mesh(zoned_, g, camera_enu);
+      stats.triangles_drawn += draw_mesh(zoned_, meshes[item.mesh], camera_enu, item.chunk);
       ++stats.meshes_drawn;
       ++stats.meshes_zoned;
-      stats.triangles_drawn += std::size_t(g.index_count / 3);
     }
     plain_.use(vpf, styles.count(), camera_enu);  // the overlays and draw_xray use it
   }

@@ -65,7 +65,9 @@ class GeometryPass {
              const glm::dvec3& camera_enu) const;
   };
   void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
-  void draw_mesh(const Program& p, const GpuMesh& g, const glm::dvec3& camera_enu) const;
+  // One chunk of `g` (DrawItem::kWhole: all of it); returns the triangles drawn.
+  std::size_t draw_mesh(const Program& p, const GpuMesh& g, const glm::dvec3& camera_enu,
+                        std::uint32_t chunk) const;
   // The overlays in order with a growing depth offset (each on top of the one before).
   void draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
                      GeometryPassStats* stats) const;

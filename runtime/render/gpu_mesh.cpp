@@ -1,5 +1,6 @@
 #include "render/gpu_mesh.hpp"
 
+#include <berann/render/draw_list.hpp>
 #include "render/gl_layout.hpp"
 
 namespace berann {
@@ -22,12 +23,24 @@ void set_attributes() {
                          reinterpret_cast<const void*>(offsetof(MeshVertex, feature_class)));
 }
 
-void write(GpuMesh& g, const Mesh& mesh, GLenum usage) {
+void write(GpuMesh& g, const Mesh& mesh, GLenum usage, std::size_t chunk_triangles) {
   g.origin = mesh.origin_enu;
   g.index_count = static_cast<GLsizei>(mesh.indices.size());
   g.vertex_count = mesh.vertices.size();
   g.bounds = g.index_count > 0 ? mesh.bounds_enu() : Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
+  g.chunk_first.clear();
+  g.chunk_bounds.clear();
   if (g.index_count == 0) return;
+  MeshChunks chunks;
+  if (chunk_triangles > 0) chunks = chunk_mesh(mesh, chunk_triangles);
+  const std::vector<std::uint32_t>& indices = chunk_triangles > 0 ? chunks.indices : mesh.indices;
+  if (chunk_triangles > 0) {
+    g.chunk_first = std::move(chunks.first);
+    g.chunk_bounds = std::move(chunks.bounds);
+  } else {
+    g.chunk_first = {0, static_cast<std::uint32_t>(g.index_count)};
+    g.chunk_bounds = {g.bounds};
+  }
   if (g.vao == 0) {
     glGenVertexArrays(1, &g.vao);
     glGenBuffers(1, &g.vbo);
@@ -42,8 +55,8 @@ void write(GpuMesh& g, const Mesh& mesh, GLenum usage) {
   }
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * sizeof(MeshVertex)),
                mesh.vertices.data(), usage);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)),
-               mesh.indices.data(), usage);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
+               indices.data(), usage);
   glBindVertexArray(0);
 }
 
@@ -51,12 +64,12 @@ void write(GpuMesh& g, const Mesh& mesh, GLenum usage) {
 
 GpuMesh upload_gpu_mesh(const Mesh& mesh, GLenum usage) {
   GpuMesh g;
-  write(g, mesh, usage);
+  write(g, mesh, usage, usage == GL_STATIC_DRAW ? kChunkTriangles : 0);
   return g;
 }
 
 void update_gpu_mesh(GpuMesh& gpu, const Mesh& mesh) {
-  write(gpu, mesh, GL_DYNAMIC_DRAW);
+  write(gpu, mesh, GL_DYNAMIC_DRAW, 0);
 }
 
 void release_gpu_mesh(GpuMesh& g) {

@@ -45,7 +45,8 @@ struct Renderer::Impl {
   Camera last_camera;
   std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
   std::vector<GpuMesh> meshes;
-  std::vector<Aabb> mesh_bounds;        // parallel to meshes, for the draw list
+  std::vector<Aabb> mesh_bounds;                     // parallel to meshes, for the draw list
+  std::vector<std::vector<Aabb>> mesh_chunk_bounds;  // parallel to meshes: their chunks'
   std::vector<int> mesh_layers;         // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
   std::vector<std::size_t> free_slots;  // released indices, reused by upload
   std::vector<GpuMesh> overlays;
@@ -112,10 +113,12 @@ std::size_t Renderer::upload(const Mesh& mesh, int layer) {
   } else {
     m.meshes.emplace_back();
     m.mesh_bounds.emplace_back();
+    m.mesh_chunk_bounds.emplace_back();
     m.mesh_layers.emplace_back();
   }
   m.meshes[index] = upload_gpu_mesh(mesh);
   m.mesh_bounds[index] = m.meshes[index].bounds;
+  m.mesh_chunk_bounds[index] = m.meshes[index].chunk_bounds;
   m.mesh_layers[index] = layer;
   m.vertices += mesh.vertices.size();
   return index;
@@ -129,6 +132,7 @@ void Renderer::release(std::size_t index) {
   release_gpu_mesh(m.meshes[index]);
   m.meshes[index] = GpuMesh{};
   m.mesh_bounds[index] = Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
+  m.mesh_chunk_bounds[index].clear();
   m.mesh_layers[index] = kReleased;
   m.free_slots.push_back(index);
 }
@@ -137,6 +141,7 @@ void Renderer::clear_meshes() {
   for (GpuMesh& m : impl_->meshes) release_gpu_mesh(m);
   impl_->meshes.clear();
   impl_->mesh_bounds.clear();
+  impl_->mesh_chunk_bounds.clear();
   impl_->mesh_layers.clear();
   impl_->free_slots.clear();
   impl_->vertices = 0;
@@ -241,9 +246,11 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   zones.zones = &frame.zones;
   zones.layers = m.mesh_layers;
   zones.forward = bend.frame().forward;
-  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled, zones);
+  m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled, zones,
+                    m.mesh_chunk_bounds);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
+  stats.chunks_culled = m.draw_list.chunks_culled();
   const GeometryPassStats g =
       m.geometry.draw(m.gbuffer, m.meshes, m.draw_list, m.overlays, m.feature_styles,
                       camera.view_projection(), cam, m.mesh_layers, frame.zones);

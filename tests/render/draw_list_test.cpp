@@ -144,5 +144,87 @@ TEST(DrawList, OutsideFrustumNeedsAllCornersBeyondOnePlane) {
   EXPECT_TRUE(outside_frustum(vp, f.camera.position_enu, box_at(-3000, 100)));
 }
 
+// A row of 1 m squares along y, from y0 to y0 + n metres, at ground level (one feature).
+Mesh square_row(double y0, int n, std::uint8_t feature_class = 2) {
+  Mesh m;
+  m.origin_enu = {0.0, y0, 0.0};
+  for (int k = 0; k < n; ++k) {
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    for (int c = 0; c < 4; ++c) {
+      MeshVertex v;
+      v.position = {float(c & 1), float(k + (c >> 1)), 0.0f};
+      v.feature_class = feature_class;
+      m.vertices.push_back(v);
+    }
+    for (std::uint32_t i : {0u, 1u, 2u, 2u, 1u, 3u}) m.indices.push_back(base + i);
+  }
+  return m;
+}
+
+// Chunks hold every triangle once, in their original order within a chunk, at most the
+// limit each, inside their bounds; compact along the row.
+TEST(DrawList, ChunksRegroupEveryTriangleOnce) {
+  const Mesh m = square_row(0.0, 100);
+  const MeshChunks c = chunk_mesh(m, 16);
+  ASSERT_EQ(c.first.size(), c.bounds.size() + 1);
+  EXPECT_EQ(c.first.front(), 0u);
+  EXPECT_EQ(c.first.back(), m.indices.size());
+  EXPECT_GE(c.bounds.size(), 200u / 16);
+  std::vector<int> seen(m.indices.size() / 3, 0);
+  for (std::size_t k = 0; k + 1 < c.first.size(); ++k) {
+    const std::uint32_t n = (c.first[k + 1] - c.first[k]) / 3;
+    EXPECT_LE(n, 16u);
+    EXPECT_LE(c.bounds[k].max.y - c.bounds[k].min.y, 9.0);  // about 16 triangles = 8 m
+    std::uint32_t last = 0;
+    for (std::uint32_t i = c.first[k]; i < c.first[k + 1]; i += 3) {
+      // Triangle t of the row is indices 3t..3t+2 of the source.
+      const std::uint32_t t = (c.indices[i] / 4) * 2 + (c.indices[i] % 4 == 2);
+      ASSERT_LT(t, seen.size());
+      ++seen[t];
+      EXPECT_GE(t, last);
+      last = t;
+      for (int v = 0; v < 3; ++v) {
+        const glm::dvec3 p = glm::dvec3(m.vertices[c.indices[i + v]].position) + m.origin_enu;
+        EXPECT_TRUE(p.y >= c.bounds[k].min.y && p.y <= c.bounds[k].max.y);
+      }
+    }
+  }
+  for (int n : seen) EXPECT_EQ(n, 1);
+  // Small meshes stay whole; a chunk with a landmark keeps the mesh's bounds.
+  EXPECT_EQ(chunk_mesh(m, 1000).bounds.size(), 1u);
+  const Mesh landmark = square_row(0.0, 100, static_cast<std::uint8_t>(FeatureClass::landmark));
+  for (const Aabb& b : chunk_mesh(landmark, 16).bounds) EXPECT_EQ(b.max.y, 100.0);
+}
+
+// A mesh partly in view is listed chunk by chunk: the chunks behind the camera are culled,
+// the rest sorted near to far among the other meshes.
+TEST(DrawList, ChunksCulledAndSortedOnTheirOwn) {
+  const Frame f = frame(true);
+  const Mesh row = square_row(-1000.0, 2000);  // y -1000..1000 at x 0..1, under the camera
+  const MeshChunks c = chunk_mesh(row, 200);
+  const std::vector<Aabb> bounds = {row.bounds_enu(), box_at(30, 250)};
+  const std::vector<std::vector<Aabb>> chunks = {c.bounds, {}};
+  DrawList list;
+  list.build(bounds, f.bend, f.camera, true, {}, {}, chunks);
+  EXPECT_EQ(list.culled(), 0u);
+  EXPECT_GT(list.chunks_culled(), 0u);
+  EXPECT_LT(list.items().size(), c.bounds.size() + 1);
+  bool whole_box_seen = false;
+  for (std::size_t k = 0; k < list.items().size(); ++k) {
+    const DrawItem& item = list.items()[k];
+    if (k > 0) {
+      EXPECT_LE(list.items()[k - 1].distance2_m2, item.distance2_m2);
+    }
+    if (item.mesh == 1) {
+      EXPECT_EQ(item.chunk, DrawItem::kWhole);
+      whole_box_seen = true;
+    } else {
+      EXPECT_LT(item.chunk, c.bounds.size());
+      EXPECT_GT(c.bounds[item.chunk].max.y, -300.0);  // nothing far behind the camera
+    }
+  }
+  EXPECT_TRUE(whole_box_seen);
+}
+
 }  // namespace
 }  // namespace berann

@@ -1,9 +1,11 @@
 /// @file
-/// The draw list of one frame, on the CPU: which meshes the geometry pass draws and in which
-/// order. A mesh is culled when its *bent* bounds (the panorama's CPU twin) lie outside the
-/// camera frustum; the rest are sorted near to far (by the distance of their undeformed box
-/// centre to the camera) so early depth rejection works. No GL here: tests build draw lists
-/// without a context. Does not choose LoAs or read relevance (the view does, before this).
+/// The draw list of one frame, on the CPU: which meshes — and which chunks of them — the
+/// geometry pass draws and in which order. A mesh is culled when its *bent* bounds (the
+/// panorama's CPU twin) lie outside the camera frustum; so is each chunk of a mesh that stays
+/// (its triangles regrouped into compact pieces at upload, chunk_mesh); what remains is sorted
+/// near to far (by the distance of its undeformed box centre to the camera) so early depth
+/// rejection works. No GL here: tests build draw lists without a context. Does not choose LoAs
+/// or read relevance (the view does, before this).
 #pragma once
 
 #include <cstddef>
@@ -18,13 +20,16 @@
 #include <berann/panorama/deformation.hpp>
 #include <berann/panorama/preset.hpp>
 #include <berann/render/camera.hpp>
+#include <berann/scene/mesh.hpp>
 
 namespace berann {
 
 struct DrawItem {
-  std::size_t mesh = 0;       ///< index into the bounds the list was built from
-  double distance2_m2 = 0.0;  ///< squared distance of the box centre to the camera
-  bool zoned = false;         ///< drawn with the zones' screen door (geometry_zoned.frag)
+  static constexpr std::uint32_t kWhole = 0xffffffffu;
+  std::size_t mesh = 0;          ///< index into the bounds the list was built from
+  std::uint32_t chunk = kWhole;  ///< the mesh's chunk, or kWhole: all of it
+  double distance2_m2 = 0.0;     ///< squared distance of the box centre to the camera
+  bool zoned = false;            ///< drawn with the zones' screen door (geometry_zoned.frag)
 };
 
 /// The stylization zones of a frame as the draw list sees them: per mesh its LoA (or
@@ -45,11 +50,15 @@ class DrawList {
   /// bounds[i]: mesh i's undeformed bounds in ENU; empty boxes (nothing to draw) are skipped.
   /// With `bend` false the boxes are tested as they are (plain perspective). `enabled[i]` 0
   /// leaves mesh i out (not counted as culled); indices past its end are enabled.
+  /// chunk_bounds[i]: mesh i's chunks (chunk_mesh); a listed mesh with more than one is listed
+  /// chunk by chunk, each culled and sorted on its own (zoned as its mesh); past its end, or
+  /// with at most one, the mesh is listed whole.
   void build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
              const Camera& camera, bool cull, std::span<const std::uint8_t> enabled = {},
-             const DrawZones& zones = {});
+             const DrawZones& zones = {}, std::span<const std::vector<Aabb>> chunk_bounds = {});
   const std::vector<DrawItem>& items() const { return items_; }
-  std::size_t culled() const { return culled_; }
+  std::size_t culled() const { return culled_; }                ///< meshes
+  std::size_t chunks_culled() const { return chunks_culled_; }  ///< of meshes listed
   std::size_t zoned() const { return zoned_; }  ///< items drawn with the screen door
   std::size_t out_of_zone() const {
     return out_of_zone_;
@@ -57,8 +66,20 @@ class DrawList {
 
  private:
   std::vector<DrawItem> items_;  ///< kept between frames: no allocation once grown
-  std::size_t culled_ = 0, zoned_ = 0, out_of_zone_ = 0;
+  std::size_t culled_ = 0, zoned_ = 0, out_of_zone_ = 0, chunks_culled_ = 0;
 };
+
+/// A mesh's triangles regrouped into spatially compact chunks of at most `max_triangles`
+/// (median splits of the triangle centroids along the longer horizontal axis), each chunk
+/// keeping its triangles' original order: what lets the draw list cull a tile partly in view
+/// piece by piece and draw it near to far. A chunk holding a landmark takes the whole mesh's
+/// bounds (the view scales landmarks beyond their undeformed box).
+struct MeshChunks {
+  std::vector<std::uint32_t> indices;  ///< the mesh's triangles, chunk after chunk
+  std::vector<std::uint32_t> first;    ///< chunk k is indices [first[k], first[k + 1])
+  std::vector<Aabb> bounds;            ///< chunk k's undeformed bounds in ENU
+};
+MeshChunks chunk_mesh(const Mesh& mesh, std::size_t max_triangles);
 
 /// The range of ground distances ahead (along `forward`, from the camera) that `box` covers:
 /// what the stylization zones are measured in.

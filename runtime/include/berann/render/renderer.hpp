@@ -67,9 +67,10 @@ struct FrameStats {
   double cpu_ms = 0.0;        ///< culling, uniforms, LUT, command submission
   double draw_list_ms = 0.0;  ///< of which the draw list (bent-bounds culling, near-to-far sort)
   double gpu_ms = 0.0;  ///< submit to finish (glFinish), with RendererOptions::measure_gpu_time
-  std::size_t meshes_drawn = 0;
-  std::size_t meshes_culled = 0;
-  std::size_t meshes_zoned = 0;        ///< drawn with the zones' screen door
+  std::size_t meshes_drawn = 0;        ///< draws: a mesh's chunks each (DrawList), overlays
+  std::size_t meshes_culled = 0;       ///< meshes whose bent bounds lie outside the frustum
+  std::size_t chunks_culled = 0;       ///< chunks of the other meshes whose bent bounds do
+  std::size_t meshes_zoned = 0;        ///< draws with the zones' screen door
   std::size_t meshes_out_of_zone = 0;  ///< LoA meshes no zone of their LoA reaches
   std::size_t triangles_drawn = 0;
   std::size_t text_quads = 0;  ///< glyphs of labels drawn
