@@ -2,8 +2,9 @@
 //   - view_speed: (a) the full view (route, marker; metrics off, and on) against the bare
 //     renderer drawing the same meshes from the same camera without overlays, on the default
 //     city at the suite's frame size, interleaved frame by frame in rotating order (wall time
-//     per call, with glFinish); (b) the view's own CPU time per frame (camera, policy,
-//     overlay: ViewFrameStats::view_cpu_ms) per city, from the gain part's policy drives;
+//     per call, with glFinish; the triangles and draw calls each drew); (b) the view's own CPU time
+//     per frame (camera, policy, overlay: ViewFrameStats::view_cpu_ms) per city, from the gain
+//     part's policy drives;
 //   - view_policy: the default drive, synthesised as berann-sim does for tools/demo.sh (5 Hz
 //     GNSS, a 20 s outage at 60 s, CAN at 50 Hz), replayed through DriveReplay and the view
 //     with the shipped policy: alpha, mode, speed and the next turn over time.
@@ -53,7 +54,7 @@ Result<std::unique_ptr<NavigationView>> speed_view(const ViewSuite& suite, const
 
 struct Timing {
   const char* name;
-  std::vector<double> wall_ms, cpu_ms, gpu_ms, view_cpu_ms;
+  std::vector<double> wall_ms, cpu_ms, gpu_ms, view_cpu_ms, triangles, draws;
 };
 
 }  // namespace
@@ -106,8 +107,9 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
     }
     cameras.push_back(a->camera);
   }
-  Timing bare_t{"bare renderer", {}, {}, {}, {}}, view_t{"view (metrics off)", {}, {}, {}, {}},
-      metrics_t{"view (metrics on)", {}, {}, {}, {}};
+  Timing bare_t{"bare renderer", {}, {}, {}, {}, {}, {}},
+      view_t{"view (metrics off)", {}, {}, {}, {}, {}, {}},
+      metrics_t{"view (metrics on)", {}, {}, {}, {}, {}, {}};
   std::size_t camera_mismatches = 0;
   auto run_view = [&](NavigationView& v, Timing& out, int i) -> bool {
     v.set_pose(pose_at(i));
@@ -120,6 +122,8 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
     out.cpu_ms.push_back(s->view_cpu_ms + s->render.cpu_ms);
     out.gpu_ms.push_back(s->render.gpu_ms);
     out.view_cpu_ms.push_back(s->view_cpu_ms);
+    out.triangles.push_back(double(s->render.triangles_drawn));
+    out.draws.push_back(double(s->render.meshes_drawn));
     return true;
   };
   auto run_bare = [&](int i) -> bool {
@@ -135,6 +139,8 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
     bare_t.wall_ms.push_back(wall);
     bare_t.cpu_ms.push_back(s->cpu_ms);
     bare_t.gpu_ms.push_back(s->gpu_ms);
+    bare_t.triangles.push_back(double(s->triangles_drawn));
+    bare_t.draws.push_back(double(s->meshes_drawn));
     return true;
   };
   for (int i = 0; i < frames; ++i) {
@@ -152,7 +158,7 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
 
   CsvTable table({"part", "measure", "scene", "features", "size", "frames", "median_ms", "p99_ms",
                   "max_ms", "cpu_median_ms", "gpu_median_ms", "view_cpu_median_ms", "ratio_median",
-                  "ratio_p99", "frames_over_target", "target"});
+                  "ratio_p99", "frames_over_target", "target", "triangles_median", "draws_median"});
   const std::string size_text = std::to_string(size.x) + "x" + std::to_string(size.y);
   const double bare_median = median(bare_t.wall_ms), bare_p99 = percentile(bare_t.wall_ms, 99.0);
   std::printf("  (a) frame time on %s, %s, alpha %.0f deg (%s), %d frames interleaved:\n",
@@ -166,11 +172,13 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
                    fmt(percentile(t->wall_ms, 100.0)), fmt(median(t->cpu_ms)),
                    fmt(median(t->gpu_ms)), is_bare ? "" : fmt(median(t->view_cpu_ms), 4),
                    fmt(med / bare_median), fmt(p99 / bare_p99), "",
-                   t == &view_t ? "<= 1.10x median" : ""});
+                   t == &view_t ? "<= 1.10x median" : "", fmt(median(t->triangles), 0),
+                   fmt(median(t->draws), 0)});
     std::printf(
-        "    %-20s median %7.2f ms  p99 %7.2f ms  (cpu %6.2f, gpu %6.2f)  x%.3f median, "
-        "x%.3f p99 of bare%s\n",
-        t->name, med, p99, median(t->cpu_ms), median(t->gpu_ms), med / bare_median, p99 / bare_p99,
+        "    %-20s median %7.2f ms  p99 %7.2f ms  (cpu %6.2f, gpu %6.2f; %.0f triangles in %.0f "
+        "draws)  x%.3f median, x%.3f p99 of bare%s\n",
+        t->name, med, p99, median(t->cpu_ms), median(t->gpu_ms), median(t->triangles),
+        median(t->draws), med / bare_median, p99 / bare_p99,
         t == &view_t
             ? (med / bare_median <= kTargetFrameRatio ? "  [target met]" : "  [target missed]")
             : "");
@@ -185,7 +193,7 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
                                     [](double ms) { return ms > kTargetViewCpuMs; });
     table.add_row({"b", "view_cpu_ms", c.city, std::to_string(c.features), size_text,
                    std::to_string(c.view_cpu_ms.size()), fmt(med, 4), fmt(p99, 4), fmt(max, 4), "",
-                   "", fmt(med, 4), "", "", std::to_string(over), "<= 1 ms"});
+                   "", fmt(med, 4), "", "", std::to_string(over), "<= 1 ms", "", ""});
     std::printf(
         "    %-16s %6zu features: median %.3f ms, p99 %.3f ms, max %.3f ms; %ld of %zu "
         "frames over 1 ms%s\n",
