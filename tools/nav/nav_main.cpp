@@ -489,8 +489,9 @@ int main(int argc, char** argv) {
   app.add_option("--drive", o.drive,
                  "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
   app.add_option("--loa", o.loa,
-                 "one level of abstraction for a pack's buildings everywhere (G0, G1, G2); "
-                 "default: the presets' stylization zones (G0 near, coarser far)");
+                 "one level of abstraction for a pack's buildings near the car (G0, G1, G2), "
+                 "the pack's coarsest past the bend start; default: the presets' stylization "
+                 "zones (G0 near, coarser far)");
   app.add_option("--gpu-budget-mb", o.gpu_budget_mb,
                  "tile streaming: MiB of uploaded tiles (default 96)")
       ->check(CLI::PositiveNumber);
