@@ -110,7 +110,9 @@ int bench_soak(const BenchContext& context) {
   ViewFaultCounts faults;
   double rss_last = 0.0;
   Heap heap_last;
-  // As berann-nav: the heap trimmed where it has grown (heap_trim.hpp), timed with the frame.
+  // As berann-nav: the heap trimmed where it has grown (heap_trim.hpp), timed with the frame,
+  // on the drive's clock (in the car berann-nav's steady clock is the drive's: an hour of
+  // driving looks at the heap six times however fast the soak runs it).
   HeapTrimmer heap_trimmer;
   const auto wall0 = Clock::now();
   int frame = 0;
@@ -132,7 +134,7 @@ int bench_soak(const BenchContext& context) {
     } else {
       ++frames_failed;
     }
-    heap_trimmer.after_frame(std::chrono::duration<double>(Clock::now() - wall0).count());
+    heap_trimmer.after_frame(t);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - f0).count();
     Minute& m = minutes[std::size_t(t / 60.0)];
     if (frame >= kWarmupFrames) m.frame_ms.push_back(ms);
@@ -208,7 +210,8 @@ int bench_soak(const BenchContext& context) {
               frame / wall_s, drive_s / wall_s);
   const HeapTrimCounts& trims = heap_trimmer.counts();
   std::printf(
-      "  heap trimmed %llu times (looked at every %.0f s wall), %.2f ms each, at most %.2f ms\n",
+      "  heap trimmed %llu times (looked at every %.0f s of driving), %.2f ms each, at most %.2f "
+      "ms\n",
       (unsigned long long)trims.trims, HeapTrimmer::kDefaultIntervalS,
       trims.trims ? trims.total_ms / double(trims.trims) : 0.0, trims.max_ms);
   std::vector<double> all_ms;
