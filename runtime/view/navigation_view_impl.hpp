@@ -91,20 +91,14 @@ struct NavigationView::Impl {
   void prepare_scene(const std::vector<const Mesh*>& meshes) {
     const std::size_t n = scene.features.size();
     std::vector<float> base(n, INFINITY);
-    std::vector<glm::vec3> footprint(n, glm::vec3(0.0f, 0.0f, -1.0f));  // centre, radius
-    for (std::size_t i = 0; i < n; ++i) {
-      const glm::dvec3 c = scene.features[i].centroid_enu;
-      if (std::isfinite(c.x) && std::isfinite(c.y)) footprint[i] = glm::vec3(c.x, c.y, 0.0f);
+    std::vector<glm::vec3> footprint = feature_footprints(scene);  // centre, radius
+    for (const Mesh* mesh : meshes) {
+      grow_footprints(footprint, *mesh);
+      for (const MeshVertex& v : mesh->vertices)
+        if (v.feature_id < n)
+          base[v.feature_id] =
+              std::min(base[v.feature_id], float(mesh->origin_enu.z + double(v.position.z)));
     }
-    for (const Mesh* mesh : meshes)
-      for (const MeshVertex& v : mesh->vertices) {
-        if (v.feature_id >= n) continue;
-        const glm::dvec3 p = mesh->origin_enu + glm::dvec3(v.position);
-        float& b = base[v.feature_id];
-        b = std::min(b, float(p.z));
-        glm::vec3& f = footprint[v.feature_id];
-        if (f.z >= 0.0f) f.z = std::max(f.z, float(glm::length(glm::dvec2(p) - glm::dvec2(f))));
-      }
     for (float& b : base)
       if (!std::isfinite(b)) b = float(ground_z_m);
     relevance.reset();

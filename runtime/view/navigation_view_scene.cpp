@@ -7,10 +7,6 @@
 namespace berann {
 namespace {
 
-// How far past a base tile's box its height fields reach (TileStreamer's margin, 40 m, and
-// a 20 m terrain cell).
-constexpr double kHeightReachM = 60.0;
-
 // Whether the segment ab crosses the box's ground rectangle (Liang-Barsky clipping).
 bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
   double t0 = 0.0, t1 = 1.0;
@@ -61,9 +57,10 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.tiles.load(m.scene, *m.renderer, m.options.presets.zone_loas, loa, dir, m.options.tiles,
                m.ground_z_m, [&m](std::size_t tile, const Mesh& mesh) {
                  const SceneTile& t = m.scene.tiles[tile];
-                 // A base tile's heights reach past its box (kHeightReachM): the labels
-                 // there are read again too.
-                 const glm::dvec3 reach(kHeightReachM, kHeightReachM, 0.0);
+                 // A base tile's heights reach past its box: the labels there are read
+                 // again too.
+                 const double r = TileStreamer::kHeightReachM;
+                 const glm::dvec3 reach(r, r, 0.0);
                  const Aabb ground{t.bounds_enu.min - reach, t.bounds_enu.max + reach};
                  m.labels.add_mesh(mesh, t.layer == kBaseLayer ? &ground : nullptr);
                });

@@ -21,6 +21,28 @@ constexpr std::uint8_t kForcedOnly = 2;
 
 }  // namespace
 
+std::vector<glm::vec3> feature_footprints(const Scene& scene) {
+  std::vector<glm::vec3> out(scene.features.size(), glm::vec3(0.0f, 0.0f, -1.0f));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const glm::dvec3 c = scene.features[i].centroid_enu;
+    if (std::isfinite(c.x) && std::isfinite(c.y)) out[i] = glm::vec3(c.x, c.y, 0.0f);
+  }
+  return out;
+}
+
+bool grow_footprints(std::span<glm::vec3> footprints, const Mesh& mesh) {
+  bool grew = false;
+  for (const MeshVertex& v : mesh.vertices) {
+    if (v.feature_id >= footprints.size()) continue;
+    glm::vec3& f = footprints[v.feature_id];
+    if (f.z < 0.0f) continue;
+    const glm::dvec2 p = glm::dvec2(mesh.origin_enu) + glm::dvec2(v.position);
+    const float r = float(glm::length(p - glm::dvec2(f)));
+    if (r > f.z) f.z = r, grew = true;
+  }
+  return grew;
+}
+
 SceneTiles::SceneTiles() = default;
 SceneTiles::~SceneTiles() = default;
 
@@ -58,13 +80,8 @@ void SceneTiles::load(const Scene& scene, Renderer& renderer,
                       dir.c_str(), name.c_str(), scene.loas[0].name.c_str());
     zone_loa_.push_back(std::max(i, 0));
   }
-  const std::size_t n = scene.features.size();
   tile_forced_.assign(scene.tiles.size(), 0);
-  footprints_.assign(n, glm::vec3(0.0f, 0.0f, -1.0f));
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::dvec3 c = scene.features[i].centroid_enu;
-    if (std::isfinite(c.x) && std::isfinite(c.y)) footprints_[i] = glm::vec3(c.x, c.y, 0.0f);
-  }
+  footprints_ = feature_footprints(scene);
   cells_.reset(scene, static_cast<int>(scene.loas.size()));
   TileStreamingOptions o = options;
   if (zones_on_ && !o.loa_choice)
@@ -93,15 +110,7 @@ std::size_t SceneTiles::upload(std::size_t tile, const Mesh& mesh, int loa) {
   slot_tile_[slot] = tile;
   ++uploaded_;
   if (zones_on_) cells_.add_tile(scene, tile, loa, mesh);
-  const std::size_t n = footprints_.size();
-  for (const MeshVertex& v : mesh.vertices) {
-    if (v.feature_id >= n) continue;
-    glm::vec3& f = footprints_[v.feature_id];
-    if (f.z < 0.0f) continue;
-    const glm::dvec2 p = glm::dvec2(mesh.origin_enu) + glm::dvec2(v.position);
-    const float r = float(glm::length(p - glm::dvec2(f)));
-    if (r > f.z) f.z = r, footprints_changed_ = true;
-  }
+  if (grow_footprints(footprints_, mesh)) footprints_changed_ = true;
   if (on_arrival_) on_arrival_(tile, mesh);
   return slot;
 }
@@ -137,10 +146,10 @@ void SceneTiles::update(const TileView& view, panorama::StylizationZones& z,
     renderer_->set_feature_bases(bases_);
   }
   if (footprints_changed_) {
-    std::vector<glm::vec3> f = footprints_;
-    for (glm::vec3& c : f)
+    footprints_out_ = footprints_;  // storage kept between arrivals
+    for (glm::vec3& c : footprints_out_)
       if (c.z <= 0.0f) c.z = 1e9f;  // no vertex or no centroid yet: never dropped by the zones
-    renderer_->set_feature_footprints(f);
+    renderer_->set_feature_footprints(footprints_out_);
     footprints_changed_ = false;
   }
 }

@@ -26,6 +26,12 @@
 
 namespace berann {
 
+// Per feature: its ground centroid and radius 0 (z -1: no centroid), for
+// Renderer::set_feature_footprints.
+std::vector<glm::vec3> feature_footprints(const Scene& scene);
+// Grows the radii by the mesh's vertices (the farthest from each centroid); true where one grew.
+bool grow_footprints(std::span<glm::vec3> footprints, const Mesh& mesh);
+
 class SceneTiles final : public TileSink {
  public:
   // A tile uploaded: its Scene::tiles index and mesh (valid for the call only).
@@ -84,8 +90,9 @@ class SceneTiles final : public TileSink {
   std::vector<std::size_t> slot_tile_;                 // per renderer mesh: its scene tile
   std::vector<std::uint8_t> enabled_;                  // per renderer mesh (FrameParams::enabled)
   ZoneCells cells_;
-  std::vector<float> bases_;           // per feature: the lowest z so far (the streamer's)
-  std::vector<glm::vec3> footprints_;  // per feature: centre, radius so far (z < 0: none)
+  std::vector<float> bases_;               // per feature: the lowest z so far (the streamer's)
+  std::vector<glm::vec3> footprints_;      // per feature: centre, radius so far (z < 0: none)
+  std::vector<glm::vec3> footprints_out_;  // what the renderer gets (no radius yet: never dropped)
   bool footprints_changed_ = false;
   double ground_z_m_ = 0.0;  // the base where a feature has no vertex yet
   std::size_t uploaded_ = 0;

@@ -24,8 +24,7 @@ constexpr double kMiB = 1024.0 * 1024.0;
 // A tile dropped from the CPU cache while still wanted (the budget is short) waits this many
 // frames before it is queued again, so the worker does not decode it over and over.
 constexpr std::uint64_t kStarvedFrames = 30;
-// The height fields of a base tile reach this far past its square (bilinear across seams).
-constexpr double kHeightMarginM = 40.0;
+constexpr double kHeightMarginM = TileStreamer::kHeightMarginM;
 
 std::size_t mesh_bytes(const Mesh& m) {
   return m.vertices.size() * sizeof(MeshVertex) + m.indices.size() * sizeof(std::uint32_t);

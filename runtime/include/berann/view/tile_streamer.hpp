@@ -85,6 +85,11 @@ class TileSink {
 
 class TileStreamer {
  public:
+  // How far a base tile's height fields reach past its square (bilinear across seams), and
+  // past its box with the terrain's 20 m cell: where its arrival changes heights.
+  static constexpr double kHeightMarginM = 40.0;
+  static constexpr double kHeightReachM = kHeightMarginM + 20.0;
+
   // `scene`: the pack's index (load_scene_index); it must outlive the streamer.
   TileStreamer(std::string pack_dir, const Scene& scene, TileStreamingOptions options,
                TileSink& sink, std::size_t near_loa = 0);
