@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer campaign. Usage: tools/fuzz.sh TARGET SECONDS [libFuzzer options...]
-#   TARGET: nmea candump dbc vehicle_profile preset view_style route scene cityjson citygml osm
+#   TARGET: nmea candump dbc vehicle_profile preset view_style route scene pack_index cityjson
+#           citygml osm
 # Builds fuzz_TARGET with clang-14 (-fsanitize=fuzzer,address,undefined, BERANN_FUZZ=ON) in
 # build-fuzz/ (BERANN_FUZZ_BUILD_DIR), seeds a temporary corpus from tests/fuzz/regressions/
 # TARGET/, the shipped data files and ../shared/data (copied at run time, never committed),
@@ -13,7 +14,7 @@
 # Needs clang-14 and libclang-rt-14-dev (not installed by tools/setup.sh: CI runs no campaign).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-targets="nmea candump dbc vehicle_profile preset view_style route scene cityjson citygml osm"
+targets="nmea candump dbc vehicle_profile preset view_style route scene pack_index cityjson citygml osm"
 if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]]; then
   echo "usage: tools/fuzz.sh TARGET SECONDS [libFuzzer options...]; TARGET one of: $targets" >&2
   exit 2
@@ -54,6 +55,7 @@ case $target in
     ;;
   route) for f in "$shared"/gpx/*.gpx; do seed "$f"; done ;;
   cityjson) seed "$shared/citymodel/delft.city.json" ;;
+  pack_index) seed "$root/out/default/pack/index.bin" ;;  # the default scene's, once baked
 esac
 echo "fuzz: $target for $seconds s from $(ls "$corpus" | wc -l) seeds"
 log="$build/artifacts/$target/last_run.log"

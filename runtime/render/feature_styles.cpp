@@ -56,7 +56,10 @@ void FeatureStyleTextures::allocate_landmarks(int rows) {
 }
 
 void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
-  allocate(static_cast<std::uint32_t>(base_z_m.size()));
+  // A new table (a scene loaded) sizes the textures afresh; the same table's bases again (a
+  // streamed tile arrived) only rewrite their column, keeping the footprints and styles.
+  if (base_z_m.size() != count_ || base_z_m.empty())
+    allocate(static_cast<std::uint32_t>(base_z_m.size()));
   if (base_z_m.empty()) return;
   for (std::size_t i = 0; i < base_z_m.size(); ++i)
     base_scratch_[4 * i] = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;

@@ -29,6 +29,8 @@ class FeatureStyleTextures {
 
   void create();
   // The base z (ENU metres) of features 0..n-1; sets the count of styled ids to n (0: none).
+  // Another n sizes the textures afresh (every style and footprint back to its default); the
+  // same n again rewrites the bases alone.
   void set_bases(std::span<const float> base_z_m);
   // Styles of features 0..min(n, count)-1; the rest keep theirs.
   void set_styles(std::span<const FeatureStyle> styles);

@@ -11,6 +11,7 @@
 #include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
 #include <berann/scene/scene_pack_format.hpp>
+#include "scene/pack_index.hpp"
 
 namespace berann {
 
@@ -422,10 +423,12 @@ Result<Scene> load_scene_index(const std::string& dir) {
                 JsonReader::quoted(format.string()));
   }
   scene.format_version = root["version"].integer<int>();
-  if (!r.failed() && scene.format_version != scene_pack::kVersion) {
-    root["version"].fail("this runtime reads version " + std::to_string(scene_pack::kVersion) +
-                         ", the pack is version " + std::to_string(scene.format_version) +
-                         " (re-bake it)");
+  const bool binary_index = scene.format_version == scene_pack::kVersion;
+  if (!r.failed() && !binary_index && scene.format_version != scene_pack::kJsonIndexVersion) {
+    root["version"].fail("this runtime reads versions " +
+                         std::to_string(scene_pack::kJsonIndexVersion) + " and " +
+                         std::to_string(scene_pack::kVersion) + ", the pack is version " +
+                         std::to_string(scene.format_version) + " (re-bake it)");
   }
   if (const JsonValue origin = root["origin"]; origin.object()) {
     scene.origin = {origin["lat_deg"].number(), origin["lon_deg"].number(),
@@ -443,11 +446,21 @@ Result<Scene> load_scene_index(const std::string& dir) {
     scene.loas.push_back(
         {loas[i]["name"].string(), description.is_string() ? description.string() : std::string()});
   }
-  read_features(root["features"], scene);
-  read_labels(root["labels"], scene);
   read_atlas(root["glyph_atlas"], scene);
-  read_tiles(root["tiles"], scene);
+  if (!binary_index) {  // version 1: the tables in scene.json
+    read_features(root["features"], scene);
+    read_labels(root["labels"], scene);
+    read_tiles(root["tiles"], scene);
+    if (r.failed()) return r.error();
+    return scene;
+  }
+  const JsonValue index = root["index"];
+  const std::string file = index["file"].string();
+  const auto bytes = index["bytes"].integer<std::uint64_t>();
+  if (!r.failed() && file.find("..") != std::string::npos)
+    index["file"].fail("must stay inside the pack folder");
   if (r.failed()) return r.error();
+  if (Status s = read_pack_index(dir + "/" + file, bytes, scene); !s.ok()) return s.error();
   return scene;
 }
 

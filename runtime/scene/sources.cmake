@@ -7,4 +7,5 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
 )
 target_sources(${BERANN_MODULE_TARGET} PRIVATE
   scene/scene_pack.cpp
+  scene/pack_index.cpp
 )

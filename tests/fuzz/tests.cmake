@@ -2,7 +2,7 @@
 # binary with every harness under its own name, and a cpu ctest per harness, fuzz_replay.<t>,
 # that runs it on its committed inputs (fuzz/regressions/<t>/: small seeds and every finding's
 # reproducer). With -DBERANN_FUZZ=ON (clang; tools/fuzz.sh) also fuzz_<t>, the libFuzzer binary.
-set(BERANN_FUZZ_TARGETS nmea candump dbc vehicle_profile preset route view_style scene)
+set(BERANN_FUZZ_TARGETS nmea candump dbc vehicle_profile preset route view_style scene pack_index)
 set(BERANN_FUZZ_LIBS berann_core berann_scene berann_view)
 set(BERANN_FUZZ_BAKE_TARGETS cityjson citygml osm)
 if(TARGET berann_bake)
@@ -21,7 +21,7 @@ foreach(t ${BERANN_FUZZ_TARGETS})
       set(libs berann_bake)
     elseif(t STREQUAL "view_style")
       set(libs berann_view)
-    elseif(t STREQUAL "scene")
+    elseif(t STREQUAL "scene" OR t STREQUAL "pack_index")
       set(libs berann_scene)
     else()
       set(libs berann_core)

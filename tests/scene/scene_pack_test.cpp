@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -41,11 +43,13 @@ BakedScene small_scene() {
   return std::move(scene).value();
 }
 
-std::string write_pack(const BakedScene& scene, const std::string& name,
-                       double tolerance_m = 0.02) {
+// binary_index false: a version 1 pack (the tables in scene.json).
+std::string write_pack(const BakedScene& scene, const std::string& name, double tolerance_m = 0.02,
+                       bool binary_index = true) {
   const std::string dir = test::fresh_temp_dir(name);
   bake::PackOptions options;
   options.tolerance_m = tolerance_m;
+  options.binary_index = binary_index;
   auto summary = bake::write_scene_pack(scene, {43.7, 7.4, 0.0}, GlyphAtlas{}, dir, options);
   BERANN_CHECK(summary.ok(), "pack writes");
   return dir;
@@ -184,7 +188,7 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
       {"format", R"("format":"[^"]*")", R"("format":"other")",
        R"(format: expected "berann-scene-pack", found "other")"},
       {"version", R"("version":1)", R"("version":7)",
-       "version: this runtime reads version 1, the pack is version 7 (re-bake it)"},
+       "version: this runtime reads versions 1 and 2, the pack is version 7 (re-bake it)"},
       {"version_fraction", R"("version":1)", R"("version":2.5)",
        "version: expected an integer, found 2.5"},
       {"bounds", R"("bounds_enu":\{"max":\[[^,]+)", R"("bounds_enu":{"max":[-1e9)",
@@ -232,7 +236,7 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
        "tiles[0].file: must stay inside the pack folder"},
   };
   const BakedScene baked = small_scene();
-  const std::string dir = write_pack(baked, "bad_json");
+  const std::string dir = write_pack(baked, "bad_json", 0.02, false);
   const std::string json = *read_text_file(dir + "/scene.json");
   for (const Case& c : cases) {
     const std::regex pattern(c.pattern);
@@ -256,6 +260,169 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
   auto missing = load_scene_pack(dir + "/nothing_here", report);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("nothing_here/scene.json"), std::string::npos);
+}
+
+// The binary index (version 2) and scene.json's tables (version 1) give the same Scene.
+TEST(ScenePack, TheBinaryIndexReadsAsTheJsonTablesDo) {
+  const BakedScene baked = small_scene();
+  const std::string v2 = write_pack(baked, "index_v2");
+  const std::string v1 = write_pack(baked, "index_v1", 0.02, false);
+  EXPECT_TRUE(std::filesystem::exists(v2 + "/index.bin"));
+  EXPECT_FALSE(std::filesystem::exists(v1 + "/index.bin"));
+  auto a = load_scene_index(v2);
+  auto b = load_scene_index(v1);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_EQ(a->format_version, 2);
+  EXPECT_EQ(b->format_version, 1);
+  ASSERT_EQ(a->features.size(), b->features.size());
+  ASSERT_GT(a->features.size(), 4u);
+  for (std::size_t i = 0; i < a->features.size(); ++i) {
+    const SceneFeature &x = a->features[i], &y = b->features[i];
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(x.feature_class, y.feature_class) << i;
+    EXPECT_EQ(x.kind, y.kind) << i;
+    EXPECT_EQ(x.name, y.name) << i;
+    EXPECT_EQ(x.source_id, y.source_id) << i;
+    EXPECT_EQ(x.landmark, y.landmark) << i;
+    EXPECT_EQ(x.height_m, y.height_m) << i;  // both centimetres, exactly
+    EXPECT_EQ(x.area_m2, y.area_m2) << i;
+    EXPECT_EQ(x.centroid_enu, y.centroid_enu) << i;
+  }
+  ASSERT_EQ(a->labels.size(), b->labels.size());
+  ASSERT_FALSE(a->labels.empty());
+  for (std::size_t i = 0; i < a->labels.size(); ++i) {
+    EXPECT_EQ(a->labels[i].text, b->labels[i].text);
+    EXPECT_EQ(a->labels[i].feature_id, b->labels[i].feature_id);
+    EXPECT_EQ(a->labels[i].polyline_enu, b->labels[i].polyline_enu);
+  }
+  ASSERT_EQ(a->tiles.size(), b->tiles.size());
+  for (std::size_t i = 0; i < a->tiles.size(); ++i) {
+    const SceneTile &x = a->tiles[i], &y = b->tiles[i];
+    EXPECT_EQ(x.file, y.file);
+    EXPECT_EQ(x.layer, y.layer);
+    EXPECT_EQ(x.bounds_enu.min, y.bounds_enu.min);
+    EXPECT_EQ(x.bounds_enu.max, y.bounds_enu.max);
+    EXPECT_EQ(x.mesh.origin_enu, y.mesh.origin_enu);
+    EXPECT_EQ(x.position_bits, y.position_bits);
+    EXPECT_EQ(x.position_error_m, y.position_error_m);
+    EXPECT_EQ(x.bytes, y.bytes);
+    EXPECT_EQ(x.vertices, y.vertices);
+    EXPECT_EQ(x.triangles, y.triangles);
+  }
+  EXPECT_EQ(a->loas.size(), b->loas.size());
+}
+
+// A damaged binary index is the Result's error, naming the file, the byte offset and the
+// field; the header's checks, each table's counts and references, and what scene.json says
+// of the file.
+TEST(ScenePack, ADamagedBinaryIndexIsAnErrorNamingTheByteAndTheField) {
+  const BakedScene baked = small_scene();
+  const std::string dir = write_pack(baked, "bad_index");
+  const std::string index_path = dir + "/index.bin";
+  const std::string json_path = dir + "/scene.json";
+  const std::string good = *read_text_file(index_path);
+  const std::string good_json = *read_text_file(json_path);
+  auto scene = load_scene_index(dir);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const std::size_t loas = scene->loas.size();
+  const auto u32_at = [](std::string& bytes, std::size_t at, std::uint32_t v) {
+    std::memcpy(bytes.data() + at, &v, 4);
+  };
+  const auto u32_of = [&good](std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, good.data() + at, 4);
+    return v;
+  };
+  // Past the header (12 bytes) and the two dictionaries: where the feature count is.
+  std::size_t at = 12;
+  std::size_t building = std::string::npos, building_class = 0;  // the class name "building"
+  for (int dictionary = 0; dictionary < 2; ++dictionary) {
+    const std::uint32_t n = u32_of(at);
+    at += 4;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (dictionary == 0 && good.compare(at + 4, u32_of(at), "building") == 0) {
+        building = at + 4;
+        building_class = k;
+      }
+      at += 4 + u32_of(at);
+    }
+  }
+  const std::size_t features_at = at;
+  const std::size_t tile_file = good.find("tiles/");
+  const std::size_t label = good.rfind("Rue A");  // the label's text, after the street's name
+  ASSERT_NE(building, std::string::npos);
+  ASSERT_NE(tile_file, std::string::npos);
+  ASSERT_NE(label, std::string::npos);
+  struct Case {
+    const char* name;
+    std::function<void(std::string&)> edit;
+    std::string message;  // after "<dir>/index.bin: "
+  };
+  const Case cases[] = {
+      {"magic", [](std::string& b) { b[0] = 'X'; },
+       "byte 0, the header: not a Berann pack index (no BERANNIX magic)"},
+      {"version", [&](std::string& b) { u32_at(b, 8, 9); },
+       "byte 8, version: this runtime reads index version 1, the index is version 9 (re-bake "
+       "it)"},
+      {"classes_count", [&](std::string& b) { u32_at(b, 12, 0xFFFFFFFFu); },
+       "byte 12, classes: 4294967295 entries, at most 65536 are read"},
+      {"class_name", [&](std::string& b) { b[building + 7] = 'X'; },
+       "byte " + std::to_string(building - 4) + ", classes[" + std::to_string(building_class) +
+           "]: \"buildinX\" is not a feature class"},
+      {"feature_count", [&](std::string& b) { u32_at(b, features_at, 1000000); },
+       "byte " + std::to_string(features_at) + ", features: 1000000 entries cannot fit in the " +
+           std::to_string(good.size() - features_at - 4) + " bytes left"},
+      {"feature_class", [&](std::string& b) { b[features_at + 4] = char(200); },
+       "byte " + std::to_string(features_at + 4) + ", features[0].class: 200 is not in classes (" +
+           std::to_string(u32_of(12)) + " entries)"},
+      {"feature_flags", [&](std::string& b) { u32_at(b, features_at + 8, 6); },
+       "byte " + std::to_string(features_at + 8) + ", features[0].flags: unknown flags 6"},
+      {"tile_layer", [&](std::string& b) { u32_at(b, tile_file - 8, 9); },
+       "byte " + std::to_string(tile_file - 8) +
+           ", tiles[0].layer: 9 is neither 0 (the base layer) nor one of scene.json's " +
+           std::to_string(loas) + " loas"},
+      {"tile_escape", [&](std::string& b) { b.replace(tile_file, 6, "../../"); },
+       "byte " + std::to_string(tile_file - 4) +
+           ", tiles[0].file: must stay inside the pack "
+           "folder"},
+      {"label_feature", [&](std::string& b) { u32_at(b, label + 5, 9999); },
+       "byte " + std::to_string(label + 5) + ", labels[0].feature: no such feature id 9999"},
+      {"trailing", [](std::string& b) { b += "abc"; },
+       "byte " + std::to_string(good.size()) + ", the end: 3 bytes after the last section"},
+      {"cut", [](std::string& b) { b.resize(b.size() - 2); },
+       "byte " + std::to_string(good.size() - 4) + ", labels.end: the file ends here (cut short)"},
+  };
+  for (const Case& c : cases) {
+    std::string bytes = good;
+    c.edit(bytes);
+    ASSERT_TRUE(write_binary_file(index_path, bytes.data(), bytes.size()).ok());
+    // scene.json gives the edited file's size: the index's own checks speak.
+    const std::string json = std::regex_replace(good_json, std::regex(R"("bytes":\d+)"),
+                                                "\"bytes\":" + std::to_string(bytes.size()));
+    ASSERT_TRUE(write_text_file(json_path, json).ok());
+    auto damaged = load_scene_index(dir);
+    ASSERT_FALSE(damaged.ok()) << c.name;
+    EXPECT_EQ(damaged.error().message, index_path + ": " + c.message) << c.name;
+  }
+  // scene.json's size check, the file's absence, and a name outside the pack.
+  ASSERT_TRUE(write_binary_file(index_path, good.data(), good.size() - 1).ok());
+  ASSERT_TRUE(write_text_file(json_path, good_json).ok());
+  auto truncated = load_scene_index(dir);
+  ASSERT_FALSE(truncated.ok());
+  EXPECT_EQ(truncated.error().message,
+            index_path + ": truncated or altered index: " + std::to_string(good.size() - 1) +
+                " bytes, scene.json says " + std::to_string(good.size()));
+  std::filesystem::remove(index_path);
+  auto missing = load_scene_index(dir);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message, index_path + ": cannot open (No such file or directory)");
+  ASSERT_TRUE(write_text_file(json_path, std::regex_replace(good_json, std::regex("index\\.bin"),
+                                                            "../index.bin"))
+                  .ok());
+  auto escape = load_scene_index(dir);
+  ASSERT_FALSE(escape.ok());
+  EXPECT_EQ(escape.error().message, json_path + ": index.file: must stay inside the pack folder");
 }
 
 }  // namespace

@@ -296,9 +296,9 @@ std::string bake_summary(const BakeResult& r, double seconds) {
   std::snprintf(
       line, sizeof line,
       "  pack: %zu tiles, %zu vertices, %zu triangles, %zu bytes (tiles %zu, json %zu, "
-      "atlas %zu); raw vertex+index bytes %zu (%.1fx)\n",
+      "index %zu, atlas %zu); raw vertex+index bytes %zu (%.1fx)\n",
       r.pack.tiles, r.pack.vertices, r.pack.triangles, r.pack.total_bytes(), r.pack.tile_bytes,
-      r.pack.json_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
+      r.pack.json_bytes, r.pack.index_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
       r.pack.tile_bytes > 0 ? static_cast<double>(r.pack.raw_bytes) / r.pack.tile_bytes : 0.0);
   out += line;
   std::snprintf(line, sizeof line, "  time: %.2f s\n", seconds);

@@ -23,6 +23,7 @@
 
 #include <berann/core/stats.hpp>
 #include <berann/scene/scene_pack.hpp>
+#include <berann/scene/scene_pack_format.hpp>
 #include "bake/bake_pipeline.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bench_view_common.hpp"
@@ -46,11 +47,13 @@ struct RunResult {
   double gpu_mb = 0.0;
 };
 
-std::size_t dir_bytes(const std::string& dir, bool json_only) {
+// Every file of the pack, or its index alone (scene.json and index.bin).
+std::size_t dir_bytes(const std::string& dir, bool index_only) {
   std::size_t total = 0;
   std::error_code ec;
   for (const auto& e : fs::recursive_directory_iterator(dir, ec))
-    if (e.is_regular_file() && (!json_only || e.path().filename() == "scene.json"))
+    if (e.is_regular_file() && (!index_only || e.path().filename() == scene_pack::kSceneFile ||
+                                e.path().filename() == scene_pack::kIndexFile))
       total += e.file_size();
   return total;
 }
@@ -144,8 +147,9 @@ Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const s
   return r;
 }
 
+// A pack of the current format (one of an older version is baked again).
 bool baked(const std::string& dir) {
-  return fs::exists(dir + "/scene.json");
+  return fs::exists(dir + "/" + scene_pack::kIndexFile);
 }
 
 // A synthetic city of about `buildings` buildings (berann-bake synth), baked whole.
@@ -226,7 +230,7 @@ int bench_scale(const BenchContext& context) {
     std::fprintf(stderr, "  scale: fewer than two packs to compare\n");
     return 1;
   }
-  CsvTable table({"scene", "features", "tiles", "pack_mb", "json_mb", "index_ms", "startup_ms",
+  CsvTable table({"scene", "features", "tiles", "pack_mb", "index_mb", "index_ms", "startup_ms",
                   "peak_rss_mb", "frame_median_ms", "frame_p99_ms", "streaming_frames",
                   "streaming_p99_ms", "steady_p99_ms", "hitch_ratio", "max_resident_tiles",
                   "max_tile_gpu_mb"});
@@ -285,8 +289,8 @@ int bench_scale(const BenchContext& context) {
       "set yrange [0:*]\n" +
       plot +
       "7 with linespoints lw 2 pt 7 title 'start-up', '' every ::1 using 4:7:1 with labels "
-      "offset 0,1 notitle, '' every ::1 using 4:6 with linespoints dt 2 title 'scene.json "
-      "index (in the bench)', 300 with lines dt 3 title '300 ms'\n"
+      "offset 0,1 notitle, '' every ::1 using 4:6 with linespoints dt 2 title 'reading "
+      "the index (in the bench)', 300 with lines dt 3 title '300 ms'\n"
       "set title 'peak RSS (ru_maxrss)'\nset ylabel 'MB'\n" +
       plot +
       "8 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"

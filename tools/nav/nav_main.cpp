@@ -77,6 +77,13 @@ struct NavOptions {
 using Clock = std::chrono::steady_clock;
 // When main() began: start-up is measured from here to the first frame written.
 Clock::time_point g_process_start;
+// What the start-up spent its time on: milliseconds since main() at each step.
+struct StartupSteps {
+  double output_ms = 0.0, view_ms = 0.0, scene_ms = 0.0, route_ms = 0.0;
+};
+double ms_since_start() {
+  return std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
+}
 
 std::size_t mib_to_bytes(double mb) {
   return std::size_t(mb * 1024.0 * 1024.0);
@@ -196,6 +203,8 @@ int run(const NavOptions& o) {
   if (!output)
     return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
   GpuDevice& device = (*output)->device();
+  StartupSteps startup;
+  startup.output_ms = ms_since_start();
   // A KMS display draws at its mode's size unless --size says otherwise.
   if (o.window == "kms" && !o.size_given) size = device.surface_size();
   std::unique_ptr<nav::VideoWriter> video;
@@ -248,6 +257,7 @@ int run(const NavOptions& o) {
   auto view = NavigationView::create(device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
   if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
+  startup.view_ms = ms_since_start();
   bool light_sensor = false;  // live, with a day_night GPIO line: the sensor decides
   for (const GpioLineConfig& l : live_options.gpio_lines)
     light_sensor = light_sensor || l.role == GpioLine::day_night;
@@ -263,6 +273,7 @@ int run(const NavOptions& o) {
                   std::to_string((*view)->scene().features.size()) + " features, " +
                   std::to_string((*view)->scene().tiles.size()) + " tiles streamed)";
   }
+  startup.scene_ms = ms_since_start();
   BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
                   (*view)->renderer().vertex_count(), device.description().c_str());
   // The procedural city's path runs east along the street at y = -52 m; a pack's runs north
@@ -297,6 +308,7 @@ int run(const NavOptions& o) {
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
   }
 
+  startup.route_ms = ms_since_start();
   std::ofstream csv(o.out + "/frames.csv");
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
@@ -346,6 +358,7 @@ int run(const NavOptions& o) {
       (*view)->set_view_angle_override(Degrees(alpha));
     }
     const auto frame_start = Clock::now();
+    const double frame_start_ms = i == 0 ? ms_since_start() : 0.0;
     auto stats = (*view)->render_frame(t);
     if (!stats)
       return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()),
@@ -374,6 +387,7 @@ int run(const NavOptions& o) {
         << tiles.resident << ',' << tiles.queued << ',' << tiles.uploaded << ',' << tiles.decoded
         << ',' << tiles.failed << ',' << tiles.evicted << ',' << tiles.gpu_bytes / (1024.0 * 1024.0)
         << ',' << tiles.read_ms << ',' << tiles.update_ms << ',';
+    const auto frame_end = Clock::now();
     if (auto st = (*view)->present(); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     heap.after_frame(steady_now_s());  // a trim, when one is due, counts in the frame
@@ -390,13 +404,19 @@ int run(const NavOptions& o) {
         return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     }
     if (i == 0) {
-      const double startup_ms =
-          std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
+      const double startup_ms = ms_since_start();
       std::printf(
           "berann-nav: first frame %.1f ms after start (%zu tiles resident, %zu near "
           "left out; %zu read in %.1f ms, decoded in %.1f ms)\n",
           startup_ms, stats->tiles.resident, stats->tiles.near_missing, stats->tiles.decoded,
           stats->tiles.read_ms, stats->tiles.decode_ms);
+      std::printf(
+          "berann-nav: start-up steps (ms after start): display %.1f, view %.1f, scene index "
+          "%.1f, route and inputs %.1f, frame drawn from %.1f to %.1f, written %.1f\n",
+          startup.output_ms, startup.view_ms, startup.scene_ms, startup.route_ms, frame_start_ms,
+          frame_start_ms +
+              std::chrono::duration<double, std::milli>(frame_end - frame_start).count(),
+          startup_ms);
       std::fflush(stdout);
     }
   }

@@ -1,9 +1,11 @@
 #include "bake/pack/pack_writer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <type_traits>
 
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
@@ -70,6 +72,122 @@ json feature_table(const std::vector<SceneFeature>& features) {
           {"landmark", landmark},
           {"centroid_enu", centroid}};
 }
+
+// The binary index (scene_pack_format.hpp, docs/scene_pack.md; read by
+// runtime/scene/pack_index.cpp): appends little-endian values.
+class IndexWriter {
+ public:
+  template <typename T>
+  void value(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&v);
+    bytes_.append(p, sizeof v);
+  }
+  void string(const std::string& s) {
+    value(static_cast<std::uint32_t>(s.size()));
+    bytes_.append(s);
+  }
+  // scene.json's centimetre rounding, as an integer; out of its range is the bake's error.
+  Status centimetres(double v, const char* what) {
+    const double cm = std::round(v * 100.0);
+    if (!(std::fabs(cm) <= 2147483647.0))
+      return Error{std::string(what) + " " + std::to_string(v) +
+                   " m is beyond the index's +-21,474 km"};
+    value(static_cast<std::int32_t>(cm));
+    return ok_status();
+  }
+  Status count(std::size_t n, std::size_t limit, const char* what) {
+    if (n > limit)
+      return Error{std::string("the index holds at most ") + std::to_string(limit) + " " + what +
+                   ", the scene has " + std::to_string(n)};
+    value(static_cast<std::uint32_t>(n));
+    return ok_status();
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+#define BERANN_TRY(expr)                \
+  do {                                  \
+    if (Status s_ = (expr); !s_.ok()) { \
+      return s_.error();                \
+    }                                   \
+  } while (false)
+
+Result<std::string> encode_pack_index(const BakedScene& scene,
+                                      const std::vector<SceneTile>& tiles) {
+  static_assert(std::endian::native == std::endian::little);
+  IndexWriter out;
+  for (char c : scene_pack::kIndexMagic) out.value(c);
+  out.value(scene_pack::kIndexVersion);
+  std::map<std::string, std::uint16_t> class_index, kind_index;
+  std::vector<std::string> classes, kinds;
+  const auto intern = [](std::map<std::string, std::uint16_t>& index,
+                         std::vector<std::string>& table, const std::string& v) {
+    auto [it, inserted] = index.try_emplace(v, static_cast<std::uint16_t>(index.size()));
+    if (inserted) table.push_back(v);
+    return it->second;
+  };
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    (void)intern(class_index, classes,
+                 std::string(feature_class_name(scene.features[i].feature_class)));
+    if (kind_index.size() == 65536 && !kind_index.contains(scene.features[i].kind))
+      return Error{"the index holds at most 65,536 feature kinds"};
+    (void)intern(kind_index, kinds, scene.features[i].kind);
+  }
+  for (const auto* table : {&classes, &kinds}) {
+    out.value(static_cast<std::uint32_t>(table->size()));
+    for (const std::string& v : *table) out.string(v);
+  }
+  BERANN_TRY(out.count(scene.features.size() - 1, 0xFFFFFFFEu, "features"));
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    const SceneFeature& f = scene.features[i];
+    out.value(class_index.at(std::string(feature_class_name(f.feature_class))));
+    out.value(kind_index.at(f.kind));
+    out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
+    out.value(static_cast<std::int64_t>(std::llround(f.area_m2 * 100.0)));
+    BERANN_TRY(out.centimetres(f.height_m, "a height"));
+    out.string(f.name);
+    out.string(f.source_id);
+  }
+  out.value(scene_pack::kIndexFeaturesEnd);
+  BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
+  for (const SceneTile& t : tiles) {
+    std::uint32_t layer = scene_pack::kIndexBaseLayer;
+    for (std::size_t k = 0; k < scene.loas.size(); ++k)
+      if (scene.loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
+    BERANN_CHECK(layer != scene_pack::kIndexBaseLayer || t.layer == kBaseLayer,
+                 "a tile's layer is the base or a LoA");
+    out.value(layer);
+    out.string(t.file);
+    for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.min[a], "a tile bound"));
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.max[a], "a tile bound"));
+    out.value(static_cast<std::uint8_t>(t.position_bits));
+    out.value(t.position_error_m);
+    out.value(static_cast<std::uint64_t>(t.bytes));
+    out.value(static_cast<std::uint64_t>(t.vertices));
+    out.value(static_cast<std::uint64_t>(t.triangles));
+  }
+  out.value(scene_pack::kIndexTilesEnd);
+  BERANN_TRY(out.count(scene.labels.size(), 0xFFFFFFFFu, "labels"));
+  for (const SceneLabel& l : scene.labels) {
+    out.string(l.text);
+    out.value(l.feature_id);
+    BERANN_TRY(out.count(l.polyline_enu.size(), 0xFFFFFFFFu, "label points"));
+    for (const glm::dvec2& p : l.polyline_enu) {
+      BERANN_TRY(out.centimetres(p.x, "a label point"));
+      BERANN_TRY(out.centimetres(p.y, "a label point"));
+    }
+  }
+  out.value(scene_pack::kIndexLabelsEnd);
+  return out.bytes();
+}
+
+#undef BERANN_TRY
 
 int add_attribute(draco::Mesh& mesh, draco::GeometryAttribute::Type type, int components,
                   draco::DataType data_type, std::size_t bytes_per_component) {
@@ -155,6 +273,7 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   PackSummary summary;
   Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
   json tiles = json::array();
+  std::vector<SceneTile> entries;  // the binary index's
   for (const BakedTile& tile : scene.tiles) {
     const Aabb b = tile.mesh.bounds_enu();
     all.min = glm::min(all.min, b.min);
@@ -182,6 +301,16 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
                      {"triangles", tile.mesh.indices.size() / 3},
                      {"position_bits", bits},
                      {"position_error_m", position_error_m(extent, bits)}});
+    SceneTile& e = entries.emplace_back();
+    e.file = file;
+    e.layer = tile.layer;
+    e.mesh.origin_enu = tile.mesh.origin_enu;
+    e.bounds_enu = b;
+    e.position_bits = bits;
+    e.position_error_m = position_error_m(extent, bits);
+    e.bytes = bytes->size();
+    e.vertices = tile.mesh.vertices.size();
+    e.triangles = tile.mesh.indices.size() / 3;
     ++summary.tiles;
     summary.vertices += tile.mesh.vertices.size();
     summary.triangles += tile.mesh.indices.size() / 3;
@@ -191,27 +320,35 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   }
   if (scene.tiles.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
 
-  const json features = feature_table(scene.features);
-  json labels = json::array();
-  for (const SceneLabel& l : scene.labels) {
-    json line = json::array();
-    for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
-    labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
-  }
   json loas = json::array();
   for (const SceneLoa& l : scene.loas)
     loas.push_back({{"name", l.name}, {"description", l.description}});
-
-  json root{{"format", scene_pack::kFormatName},
-            {"version", scene_pack::kVersion},
-            {"origin",
-             {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
-            {"bounds_enu", bounds_json(all)},
-            {"tolerance_m", options.tolerance_m},
-            {"loas", loas},
-            {"tiles", tiles},
-            {"features", features},
-            {"labels", labels}};
+  json root{
+      {"format", scene_pack::kFormatName},
+      {"version", options.binary_index ? scene_pack::kVersion : scene_pack::kJsonIndexVersion},
+      {"origin",
+       {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
+      {"bounds_enu", bounds_json(all)},
+      {"tolerance_m", options.tolerance_m},
+      {"loas", loas}};
+  if (options.binary_index) {
+    auto index = encode_pack_index(scene, entries);
+    if (!index.ok()) return Error{dir + ": " + index.error().message};
+    const std::string path = dir + "/" + scene_pack::kIndexFile;
+    if (Status s = write_binary_file(path, index->data(), index->size()); !s.ok()) return s.error();
+    summary.index_bytes = index->size();
+    root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", index->size()}};
+  } else {
+    json labels = json::array();
+    for (const SceneLabel& l : scene.labels) {
+      json line = json::array();
+      for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
+      labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
+    }
+    root["tiles"] = std::move(tiles);
+    root["features"] = feature_table(scene.features);
+    root["labels"] = std::move(labels);
+  }
   if (!atlas.image_file.empty()) {
     json glyphs = json::array();
     for (const GlyphInfo& g : atlas.glyphs) {

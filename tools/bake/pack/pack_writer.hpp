@@ -1,5 +1,6 @@
-// Writing a scene pack folder: scene.json (format version, origin, bounds, LoA list, tiles
-// with bounds and quantization, feature table, labels, glyph atlas) and one Draco file per
+// Writing a scene pack folder: scene.json (format version, origin, bounds, LoA list, glyph
+// atlas), index.bin (tiles with bounds and quantization, feature table, labels; version 1:
+// these in scene.json) and one Draco file per
 // tile (position, normal, feature id, feature class). Position quantization bits are chosen
 // per tile from the tolerance: the smallest count whose step (tile extent / (2^bits - 1))
 // is at most the tolerance, so every decoded position is within tolerance / 2.
@@ -21,6 +22,9 @@ namespace berann::bake {
 struct PackOptions {
   double tolerance_m = 0.02;
   int encoder_speed = 5;  // Draco 0 (smallest) .. 10 (fastest)
+  // true: format version 2, the feature table, labels and tile entries in index.bin; false:
+  // version 1, all in scene.json (what older packs are; the loader's tests write both).
+  bool binary_index = true;
 };
 
 struct PackSummary {
@@ -29,10 +33,11 @@ struct PackSummary {
   std::size_t triangles = 0;
   std::size_t tile_bytes = 0;
   std::size_t json_bytes = 0;
+  std::size_t index_bytes = 0;  // index.bin (0: a version 1 pack)
   std::size_t atlas_bytes = 0;
   // What the same meshes take as the runtime's MeshVertex + uint32 indices, uncompressed.
   std::size_t raw_bytes = 0;
-  std::size_t total_bytes() const { return tile_bytes + json_bytes + atlas_bytes; }
+  std::size_t total_bytes() const { return tile_bytes + json_bytes + index_bytes + atlas_bytes; }
 };
 
 // Smallest bits in [8, 30] with extent_m / (2^bits - 1) <= tolerance_m.

@@ -10,9 +10,26 @@
 
 namespace berann::scene_pack {
 
-inline constexpr int kVersion = 1;
+/// Version 2: the feature table, the labels and the tiles' entries are in the binary index
+/// (kIndexFile) that scene.json names; version 1 (still read): all of them in scene.json.
+inline constexpr int kVersion = 2;
+inline constexpr int kJsonIndexVersion = 1;
 inline constexpr const char* kFormatName = "berann-scene-pack";
 inline constexpr const char* kSceneFile = "scene.json";
+inline constexpr const char* kIndexFile = "index.bin";
+
+/// The binary index (docs/scene_pack.md): little-endian, read front to back. Strings are a
+/// u32 byte count and UTF-8 bytes; lengths, heights, areas and positions that scene.json
+/// rounds to centimetres are integer centimetres (i32; areas i64), tile origins float64.
+inline constexpr char kIndexMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'I', 'X'};
+inline constexpr std::uint32_t kIndexVersion = 1;
+/// A section's end marker ("FEAT", "TILE", "LABL" as little-endian u32), so that a count
+/// that does not match its records is caught where the section ends.
+inline constexpr std::uint32_t kIndexFeaturesEnd = 0x54414546u;
+inline constexpr std::uint32_t kIndexTilesEnd = 0x454c4954u;
+inline constexpr std::uint32_t kIndexLabelsEnd = 0x4c42414cu;
+/// The tile layer code: 0 the base layer, k the k-th LoA of scene.json's loas (1-based).
+inline constexpr std::uint32_t kIndexBaseLayer = 0;
 inline constexpr const char* kTileFolder = "tiles";
 
 /// Draco attribute unique ids in each tile (the encoder writes them in this order).
