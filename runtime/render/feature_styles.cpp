@@ -55,50 +55,79 @@ void FeatureStyleTextures::allocate_landmarks(int rows) {
   landmark_ids_.clear();
 }
 
+// The rows of the texture that feature ids [first, last] fall in (none when first > last).
+struct FeatureStyleTextures::ChangedRows {
+  std::size_t first = SIZE_MAX, last = 0;
+  void add(std::size_t i) {
+    first = std::min(first, i);
+    last = std::max(last, i);
+  }
+  bool any() const { return first <= last; }
+  int row0() const { return static_cast<int>(first / kWidth); }
+  int rows() const { return static_cast<int>(last / kWidth) - row0() + 1; }
+};
+
 void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
   // A new table (a scene loaded) sizes the textures afresh; the same table's bases again (a
-  // streamed tile arrived) only rewrite their column, keeping the footprints and styles.
+  // streamed tile arrived) rewrite only the rows where a base changed, keeping the footprints
+  // and styles.
   if (base_z_m.size() != count_ || base_z_m.empty())
     allocate(static_cast<std::uint32_t>(base_z_m.size()));
   if (base_z_m.empty()) return;
-  for (std::size_t i = 0; i < base_z_m.size(); ++i)
-    base_scratch_[4 * i] = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
-  upload_bases();
+  ChangedRows changed;
+  for (std::size_t i = 0; i < base_z_m.size(); ++i) {
+    const float b = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
+    if (base_scratch_[4 * i] == b) continue;
+    base_scratch_[4 * i] = b;
+    changed.add(i);
+  }
+  upload_bases(changed);
 }
 
 void FeatureStyleTextures::set_footprints(std::span<const glm::vec3> centre_radius) {
   const std::size_t n = std::min<std::size_t>(centre_radius.size(), count_);
+  ChangedRows changed;
   for (std::size_t i = 0; i < n; ++i) {
     const glm::vec3 f = centre_radius[i];
     const bool ok = std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z) && f.z >= 0.0f;
-    base_scratch_[4 * i + 1] = ok ? f.x : 0.0f;
-    base_scratch_[4 * i + 2] = ok ? f.y : 0.0f;
-    base_scratch_[4 * i + 3] = ok ? f.z : kNoFootprint;
+    const glm::vec3 texel = ok ? f : glm::vec3(0.0f, 0.0f, kNoFootprint);
+    float* at = &base_scratch_[4 * i + 1];
+    if (at[0] == texel.x && at[1] == texel.y && at[2] == texel.z) continue;
+    at[0] = texel.x;
+    at[1] = texel.y;
+    at[2] = texel.z;
+    changed.add(i);
   }
-  if (n > 0) upload_bases();
+  upload_bases(changed);
 }
 
-void FeatureStyleTextures::upload_bases() {
+void FeatureStyleTextures::upload_bases(const ChangedRows& changed) {
+  if (!changed.any()) return;
   glBindTexture(GL_TEXTURE_2D, base_tex_);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows_, GL_RGBA, GL_FLOAT, base_scratch_.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, changed.row0(), kWidth, changed.rows(), GL_RGBA, GL_FLOAT,
+                  base_scratch_.data() + std::size_t(changed.row0()) * kWidth * 4);
 }
 
 void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
   const std::size_t n = std::min<std::size_t>(styles.size(), count_);
   if (n == 0) return;
+  ChangedRows changed;
   for (std::size_t i = 0; i < n; ++i) {
-    style_scratch_[4 * i] = unorm8(styles[i].height_scale);
-    style_scratch_[4 * i + 1] = unorm8(styles[i].fade);
-    // geometry_main.glsl: 0 the zones decide, 0.5 hidden, 1 always drawn.
-    style_scratch_[4 * i + 2] = styles[i].zone == ZoneOverride::none     ? 0
-                                : styles[i].zone == ZoneOverride::hidden ? 128
-                                                                         : 255;
-    style_scratch_[4 * i + 3] = styles[i].style_index;
+    // geometry_main.glsl: zone 0 the zones decide, 0.5 hidden, 1 always drawn.
+    const std::uint8_t texel[4] = {unorm8(styles[i].height_scale), unorm8(styles[i].fade),
+                                   std::uint8_t(styles[i].zone == ZoneOverride::none     ? 0
+                                                : styles[i].zone == ZoneOverride::hidden ? 128
+                                                                                         : 255),
+                                   std::uint8_t(styles[i].style_index)};
+    std::uint8_t* at = &style_scratch_[4 * i];
+    if (std::equal(texel, texel + 4, at)) continue;
+    std::copy(texel, texel + 4, at);
+    changed.add(i);
   }
-  const int rows = static_cast<int>((n + kWidth - 1) / kWidth);
+  if (!changed.any()) return;
   glBindTexture(GL_TEXTURE_2D, style_tex_);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kWidth, rows, GL_RGBA, GL_UNSIGNED_BYTE,
-                  style_scratch_.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, changed.row0(), kWidth, changed.rows(), GL_RGBA,
+                  GL_UNSIGNED_BYTE, style_scratch_.data() + std::size_t(changed.row0()) * kWidth * 4);
 }
 
 void FeatureStyleTextures::write_landmark(std::uint32_t id, const float texel[4]) {

@@ -49,7 +49,8 @@ class FeatureStyleTextures {
 
  private:
   void allocate(std::uint32_t count);
-  void upload_bases();
+  struct ChangedRows;  // the texture rows a change touches
+  void upload_bases(const ChangedRows& changed);
   void allocate_landmarks(int rows);
   void write_landmark(std::uint32_t id, const float texel[4]);
   GLuint style_tex_ = 0, base_tex_ = 0, landmark_tex_ = 0;
