@@ -7,11 +7,15 @@ namespace berann {
 
 double percentile(std::vector<double> samples, double q) {
   if (samples.empty()) return 0.0;
-  std::sort(samples.begin(), samples.end());
   const double pos = std::clamp(q, 0.0, 100.0) / 100.0 * double(samples.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, samples.size() - 1);
-  return samples[lo] + (pos - double(lo)) * (samples[hi] - samples[lo]);
+  // The lo-th and (lo+1)-th smallest in linear time (a 290k-feature scene's median centroid
+  // at load): selection, then the smallest of what lies above.
+  const auto at = samples.begin() + static_cast<std::ptrdiff_t>(lo);
+  std::nth_element(samples.begin(), at, samples.end());
+  const double low = *at;
+  const double high = lo + 1 < samples.size() ? *std::min_element(at + 1, samples.end()) : low;
+  return low + (pos - double(lo)) * (high - low);
 }
 
 }  // namespace berann

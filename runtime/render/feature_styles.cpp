@@ -127,7 +127,8 @@ void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {
   if (!changed.any()) return;
   glBindTexture(GL_TEXTURE_2D, style_tex_);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, changed.row0(), kWidth, changed.rows(), GL_RGBA,
-                  GL_UNSIGNED_BYTE, style_scratch_.data() + std::size_t(changed.row0()) * kWidth * 4);
+                  GL_UNSIGNED_BYTE,
+                  style_scratch_.data() + std::size_t(changed.row0()) * kWidth * 4);
 }
 
 void FeatureStyleTextures::write_landmark(std::uint32_t id, const float texel[4]) {

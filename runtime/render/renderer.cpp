@@ -43,7 +43,8 @@ struct Renderer::Impl {
   ImposterPass imposters;
   FeatureStyleTextures feature_styles;
   Camera last_camera;
-  std::vector<std::uint32_t> id_scratch;  // RGBA_INTEGER read-back, kept between frames
+  std::vector<std::uint32_t> id_scratch;  // the id read-back, kept between frames
+  int id_read_single = -1;  // 1: ids read as RED_INTEGER, 0: as RGBA_INTEGER, -1: not asked yet
   std::vector<GpuMesh> meshes;
   std::vector<Aabb> mesh_bounds;                     // parallel to meshes, for the draw list
   std::vector<std::vector<Aabb>> mesh_chunk_bounds;  // parallel to meshes: their chunks'
@@ -319,15 +320,24 @@ void Renderer::read_feature_ids(glm::ivec2 min, glm::ivec2 size,
   const int w = hi.x - lo.x, h = hi.y - lo.y;
   ids.resize(std::size_t(w) * h);
   if (w == 0 || h == 0) return;
-  std::vector<std::uint32_t>& raw = impl_->id_scratch;
-  raw.resize(std::size_t(w) * h * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->gbuffer.gbuffer_fbo());
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  // GLES 3.0 guarantees RGBA_INTEGER / UNSIGNED_INT for an R32UI attachment (not RED_INTEGER).
-  glReadPixels(lo.x, s.y - hi.y, w, h, GL_RGBA_INTEGER, GL_UNSIGNED_INT, raw.data());
+  // GLES 3.0 guarantees RGBA_INTEGER / UNSIGNED_INT for an R32UI attachment; the
+  // implementation's own format, when it is RED_INTEGER (Mesa's), reads a quarter of that.
+  if (impl_->id_read_single < 0) {
+    GLint format = 0, type = 0;
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+    impl_->id_read_single = format == GL_RED_INTEGER && type == GL_UNSIGNED_INT ? 1 : 0;
+  }
+  const int channels = impl_->id_read_single == 1 ? 1 : 4;
+  std::vector<std::uint32_t>& raw = impl_->id_scratch;
+  raw.resize(std::size_t(w) * h * channels);
+  glReadPixels(lo.x, s.y - hi.y, w, h, channels == 1 ? GL_RED_INTEGER : GL_RGBA_INTEGER,
+               GL_UNSIGNED_INT, raw.data());
   for (int y = 0; y < h; ++y)  // GL rows run bottom-up
     for (int x = 0; x < w; ++x)
-      ids[std::size_t(h - 1 - y) * w + x] = raw[(std::size_t(y) * w + x) * 4];
+      ids[std::size_t(h - 1 - y) * w + x] = raw[(std::size_t(y) * w + x) * channels];
 }
 
 std::uint32_t Renderer::feature_id_at(int x, int y) const {

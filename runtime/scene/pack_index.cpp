@@ -190,9 +190,11 @@ void read_features(IndexReader& in, Scene& scene) {
   const std::vector<std::string> kinds = read_dictionary(in, "kinds", [](const std::string&) {});
   in.at("features");
   const std::uint64_t n = in.count(kMinFeatureBytes, std::numeric_limits<std::uint32_t>::max() - 1);
-  scene.features.assign(n + 1, SceneFeature{});  // [0]: none
+  scene.features.clear();
+  scene.features.reserve(n + 1);
+  scene.features.emplace_back();  // [0]: none
   for (std::uint64_t i = 0; i < n && !in.failed(); ++i) {
-    SceneFeature& f = scene.features[i + 1];
+    SceneFeature& f = scene.features.emplace_back();
     f.id = static_cast<std::uint32_t>(i + 1);
     in.at("features", i, "class");
     f.feature_class = lookup(in, in.value<std::uint16_t>(), classes, "classes");
