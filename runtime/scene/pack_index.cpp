@@ -187,7 +187,9 @@ void read_features(IndexReader& in, Scene& scene) {
     }
     in.fail(JsonReader::quoted(text) + " is not a feature class");
   });
-  const std::vector<std::string> kinds = read_dictionary(in, "kinds", [](const std::string&) {});
+  std::vector<std::string_view> kinds;  // each kind's text once, in the scene's
+  (void)read_dictionary(in, "kinds",
+                        [&](const std::string& text) { kinds.push_back(scene.text->add(text)); });
   in.at("features");
   const std::uint64_t n = in.count(kMinFeatureBytes, std::numeric_limits<std::uint32_t>::max() - 1);
   scene.features.clear();
@@ -213,9 +215,9 @@ void read_features(IndexReader& in, Scene& scene) {
     in.at("features", i, "height_m");
     f.height_m = in.centimetres();
     in.at("features", i, "name");
-    f.name = in.string();
+    f.name = scene.text->add(in.string());
     in.at("features", i, "source");
-    f.source_id = in.string();
+    f.source_id = scene.text->add(in.string());
   }
   in.end_marker(scene_pack::kIndexFeaturesEnd, "features");
 }

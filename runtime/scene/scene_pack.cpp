@@ -75,6 +75,9 @@ void read_features(const JsonValue& table, Scene& scene) {
   std::vector<FeatureClass> class_of;
   for (std::size_t k = 0; k < classes.size(); ++k)
     class_of.push_back(classes[k].enumeration(kFeatureClasses).value_or(FeatureClass::none));
+  std::vector<std::string_view> kind_text;  // each kind's text once, in the scene's
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    kind_text.push_back(scene.text->add(kinds[k].string()));
   scene.features.resize(count + 1);  // [0]: none
   for (std::size_t i = 0; i < count && !table.failed(); ++i) {
     SceneFeature& f = scene.features[i + 1];
@@ -83,9 +86,9 @@ void read_features(const JsonValue& table, Scene& scene) {
     const std::size_t k = read_index(kind[i], kinds.size(), "features.kinds");
     if (table.failed()) return;
     f.feature_class = class_of[c];
-    f.kind = kinds[k].string();
-    f.name = name[i].string();
-    f.source_id = source[i].string();
+    f.kind = kind_text[k];
+    f.name = scene.text->add(name[i].string());
+    f.source_id = scene.text->add(source[i].string());
     f.height_m = height[i].number();
     f.area_m2 = area[i].number();
     f.landmark = landmark[i].integer<int>(0, 1) != 0;

@@ -8,4 +8,5 @@ target_sources(${BERANN_MODULE_TARGET} PRIVATE
 target_sources(${BERANN_MODULE_TARGET} PRIVATE
   scene/scene_pack.cpp
   scene/pack_index.cpp
+  scene/scene_text.cpp
 )

@@ -142,8 +142,8 @@ StreetLabelReport StreetLabeler::set_scene(const Scene& scene, const HeightFn& s
     for (const std::uint32_t cp : decode_utf8(f.name)) {
       if (m.glyph_of.count(cp) != 0) continue;
       ++report_.missing_glyphs;
-      problem("landmark " + std::to_string(f.id) + " (\"" + f.name.substr(0, 40) + "\"): U+" +
-              std::to_string(cp) + " is not in the glyph atlas; drawn as " +
+      problem("landmark " + std::to_string(f.id) + " (\"" + std::string(f.name.substr(0, 40)) +
+              "\"): U+" + std::to_string(cp) + " is not in the glyph atlas; drawn as " +
               (replacement >= 0 ? "the replacement glyph" : "a blank"));
     }
   }

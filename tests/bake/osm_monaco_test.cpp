@@ -177,9 +177,9 @@ TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
   std::size_t checked = 0;
   for (const SceneFeature& f : scene->features) {
     if (f.feature_class != FeatureClass::building) continue;
-    const auto raw_area = counts.way_area_m2.find(f.source_id);
+    const auto raw_area = counts.way_area_m2.find(std::string(f.source_id));
     if (raw_area == counts.way_area_m2.end()) continue;  // multipolygon buildings
-    const Building* b = by_id[f.source_id];
+    const Building* b = by_id[std::string(f.source_id)];
     if (b->tags.count("outline_replaced_by_parts")) continue;  // the parts' area, not the outline's
     EXPECT_NEAR(f.area_m2, raw_area->second, 0.01 * raw_area->second) << f.source_id;
     ++checked;

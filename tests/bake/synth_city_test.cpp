@@ -60,7 +60,7 @@ TEST(SynthCity, BakesIntoAPackWithEveryKindOfFeature) {
   std::set<std::string> kinds;
   for (const auto& f : scene->features) {
     ++per_class[f.feature_class];
-    kinds.insert(f.kind);
+    kinds.insert(std::string(f.kind));
   }
   EXPECT_EQ(
       per_class[FeatureClass::building],

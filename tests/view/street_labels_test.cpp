@@ -57,7 +57,7 @@ Scene street_scene(const std::vector<StreetSpec>& streets) {
     SceneFeature& f = s.features[i + 1];
     f.id = std::uint32_t(i + 1);
     f.feature_class = FeatureClass::street;
-    f.kind = streets[i].kind;
+    f.kind = s.text->add(streets[i].kind);  // the scene keeps its text
     s.labels.push_back({streets[i].text, f.id, streets[i].line});
   }
   return s;

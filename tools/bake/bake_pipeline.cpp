@@ -238,7 +238,7 @@ Result<BakeResult> bake(const BakeInputs& in) {
     progress("glyphs", 0.0);
     std::vector<std::string> names;  // the landmarks' names, drawn above them
     for (const SceneFeature& f : scene->features)
-      if (f.landmark && !f.name.empty()) names.push_back(f.name);
+      if (f.landmark && !f.name.empty()) names.emplace_back(f.name);
     auto a = write_glyph_atlas(scene->labels, names, in.out_dir, "glyphs.png");
     if (a.ok()) {
       atlas = std::move(a).value();

@@ -59,7 +59,7 @@ double turn_rad(const glm::dvec2& a, const glm::dvec2& b) {
 bool drivable(const SceneFeature& f) {
   if (f.feature_class != FeatureClass::street || f.kind.find(":tunnel") != std::string::npos)
     return false;
-  const std::string base = f.kind.substr(0, f.kind.find(':'));
+  const std::string_view base = f.kind.substr(0, f.kind.find(':'));
   for (const char* k : {"motorway", "trunk", "primary", "secondary", "tertiary", "residential"})
     if (base == k) return true;
   return false;

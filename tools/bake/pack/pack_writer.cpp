@@ -39,13 +39,14 @@ json bounds_json(const Aabb& b) {
 
 // The columnar feature table (see the loader, scene_pack.cpp, and docs/scene_pack.md).
 json feature_table(const std::vector<SceneFeature>& features) {
-  std::map<std::string, std::size_t> class_index, kind_index;
+  std::map<std::string, std::size_t, std::less<>> class_index, kind_index;
   json classes = json::array(), kinds = json::array();
   json cls = json::array(), kind = json::array(), name = json::array(), source = json::array();
   json height = json::array(), area = json::array(), landmark = json::array();
   json centroid = json::array();
-  auto intern = [](std::map<std::string, std::size_t>& index, json& table, const std::string& v) {
-    auto [it, inserted] = index.try_emplace(v, index.size());
+  auto intern = [](std::map<std::string, std::size_t, std::less<>>& index, json& table,
+                   std::string_view v) {
+    auto [it, inserted] = index.try_emplace(std::string(v), index.size());
     if (inserted) table.push_back(v);
     return it->second;
   };
@@ -83,7 +84,7 @@ class IndexWriter {
     const auto* p = reinterpret_cast<const char*>(&v);
     bytes_.append(p, sizeof v);
   }
-  void string(const std::string& s) {
+  void string(std::string_view s) {
     value(static_cast<std::uint32_t>(s.size()));
     bytes_.append(s);
   }
@@ -122,12 +123,13 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
   IndexWriter out;
   for (char c : scene_pack::kIndexMagic) out.value(c);
   out.value(scene_pack::kIndexVersion);
-  std::map<std::string, std::uint16_t> class_index, kind_index;
+  std::map<std::string, std::uint16_t, std::less<>> class_index, kind_index;
   std::vector<std::string> classes, kinds;
-  const auto intern = [](std::map<std::string, std::uint16_t>& index,
-                         std::vector<std::string>& table, const std::string& v) {
-    auto [it, inserted] = index.try_emplace(v, static_cast<std::uint16_t>(index.size()));
-    if (inserted) table.push_back(v);
+  const auto intern = [](std::map<std::string, std::uint16_t, std::less<>>& index,
+                         std::vector<std::string>& table, std::string_view v) {
+    auto [it, inserted] =
+        index.try_emplace(std::string(v), static_cast<std::uint16_t>(index.size()));
+    if (inserted) table.emplace_back(v);
     return it->second;
   };
   for (std::size_t i = 1; i < scene.features.size(); ++i) {
@@ -144,8 +146,8 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
   BERANN_TRY(out.count(scene.features.size() - 1, 0xFFFFFFFEu, "features"));
   for (std::size_t i = 1; i < scene.features.size(); ++i) {
     const SceneFeature& f = scene.features[i];
-    out.value(class_index.at(std::string(feature_class_name(f.feature_class))));
-    out.value(kind_index.at(f.kind));
+    out.value(class_index.find(feature_class_name(f.feature_class))->second);
+    out.value(kind_index.find(f.kind)->second);
     out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
     for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
     out.value(static_cast<std::int64_t>(std::llround(f.area_m2 * 100.0)));

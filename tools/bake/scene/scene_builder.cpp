@@ -55,12 +55,12 @@ class Builder {
     SceneFeature f;
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
-    f.kind = std::move(kind);
-    f.name = std::move(name);
+    f.kind = scene_.text->add(kind);
+    f.name = scene_.text->add(name);
     f.height_m = height_m;
     f.landmark = landmark;
     f.centroid_enu = centroid;
-    f.source_id = std::move(source);
+    f.source_id = scene_.text->add(source);
     scene_.features.push_back(std::move(f));
     return scene_.features.back().id;
   }

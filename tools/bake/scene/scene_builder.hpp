@@ -42,7 +42,8 @@ struct BakedTile {
 };
 
 struct BakedScene {
-  std::vector<SceneFeature> features;  // index == id, [0] = none
+  std::vector<SceneFeature> features;                               // index == id, [0] = none
+  std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  // the features' strings
   std::vector<SceneLabel> labels;
   std::vector<SceneLoa> loas;
   std::vector<BakedTile> tiles;

@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -20,16 +22,34 @@
 
 namespace berann {
 
+/// The text that a scene's features point into (kinds, names, sources): each string added
+/// once, kept in blocks that never move, so views into it stay valid for the life of every
+/// scene that shares it (copies of a Scene share their text).
+class SceneText {
+ public:
+  SceneText() = default;
+  SceneText(const SceneText&) = delete;
+  SceneText& operator=(const SceneText&) = delete;
+  std::string_view add(std::string_view s);  ///< "" needs no storage
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  std::vector<std::unique_ptr<char[]>> blocks_;
+  std::size_t used_ = 0, capacity_ = 0, bytes_ = 0;
+};
+
+/// One feature, 96 bytes: its strings are views into the scene's SceneText (a city of 290k
+/// features holds no string objects of its own).
 struct SceneFeature {
   std::uint32_t id = 0;  ///< == index in Scene::features; 0 is the "none" entry
   FeatureClass feature_class = FeatureClass::none;
-  std::string kind;  ///< "residential", "park", "river", "place_of_worship", "block", ...
-  std::string name;
-  double height_m = 0.0;
   bool landmark = false;
+  std::string_view kind;  ///< "residential", "park", "river", "place_of_worship", "block", ...
+  std::string_view name;
+  std::string_view source_id;  ///< "osm:way/123", "cityjson:...", "synth:..."
+  double height_m = 0.0;
   glm::dvec3 centroid_enu{0.0};
-  double area_m2 = 0.0;   ///< baked footprint area (buildings, areas); 0 for lines
-  std::string source_id;  ///< "osm:way/123", "cityjson:...", "synth:..."
+  double area_m2 = 0.0;  ///< baked footprint area (buildings, areas); 0 for lines
 };
 
 struct SceneLabel {
@@ -83,6 +103,7 @@ struct Scene {
   double tolerance_m = 0.0;  ///< chord sag / quantization budget the pack was baked for
   std::vector<SceneLoa> loas;
   std::vector<SceneFeature> features;
+  std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  ///< the features' strings
   std::vector<SceneLabel> labels;
   std::vector<SceneTile> tiles;
   GlyphAtlas atlas;
