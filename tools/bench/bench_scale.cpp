@@ -2,7 +2,8 @@
 // out/bench/scale/packs/, reused while its scene.json stands), berann-nav runs as its own
 // process, as a user starts it, driving north from the suggested start over the city:
 //   start-up    its own "first frame N ms after start" (main() to the first frame written)
-//   peak RSS    the child's ru_maxrss (wait4), the same figure /usr/bin/time -v reports
+//   peak RSS    berann-nav's own VmHWM ("peak RSS N MB"): the child's ru_maxrss would count the
+//               bench's pages it was forked with (a pack baked in this process: ~1 GB)
 //   frames      the wall time of render_frame + present per frame (frames.csv frame_wall_ms),
 //               median and p99 after the first
 //   the hitch   p99 of the frames during which tiles streamed (queued or uploaded) against the
@@ -130,7 +131,9 @@ Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const s
     return Error{"scale: berann-nav on " + pack.dir + " failed (status " + std::to_string(status) +
                  "): " + stdout_text};
   RunResult r;
-  r.peak_rss_mb = double(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+  const std::size_t rss_at = stdout_text.find("peak RSS ");
+  if (rss_at == std::string::npos) return Error{"scale: no peak RSS line from berann-nav"};
+  r.peak_rss_mb = std::strtod(stdout_text.c_str() + rss_at + 9, nullptr);
   const std::size_t at = stdout_text.find("first frame ");
   if (at == std::string::npos) return Error{"scale: no start-up line from berann-nav"};
   r.startup_ms = std::strtod(stdout_text.c_str() + at + 12, nullptr);
@@ -291,7 +294,7 @@ int bench_scale(const BenchContext& context) {
       "7 with linespoints lw 2 pt 7 title 'start-up', '' every ::1 using 4:7:1 with labels "
       "offset 0,1 notitle, '' every ::1 using 4:6 with linespoints dt 2 title 'reading "
       "the index (in the bench)', 300 with lines dt 3 title '300 ms'\n"
-      "set title 'peak RSS (ru_maxrss)'\nset ylabel 'MB'\n" +
+      "set title 'peak RSS (berann-nav VmHWM)'\nset ylabel 'MB'\n" +
       plot +
       "8 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"
       "set title 'frame time over the drive (render_frame + present)'\nset ylabel 'ms'\n" +

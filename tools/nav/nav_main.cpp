@@ -81,6 +81,14 @@ Clock::time_point g_process_start;
 struct StartupSteps {
   double output_ms = 0.0, view_ms = 0.0, scene_ms = 0.0, route_ms = 0.0;
 };
+// This process's peak resident set (VmHWM, MB): the high-water mark of its own address space,
+// not of the one it was forked from (ru_maxrss counts a parent's pages a child inherited).
+double peak_rss_mb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  return 0.0;
+}
 double ms_since_start() {
   return std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
 }
@@ -446,6 +454,7 @@ int run(const NavOptions& o) {
   }
   if (const std::string w = (*output)->summary(); !w.empty())
     std::printf("berann-nav: %s\n", w.c_str());
+  std::printf("berann-nav: peak RSS %.1f MB\n", peak_rss_mb());
   if (video) return finish_video(*video, o.video.path);
   return 0;
 }
