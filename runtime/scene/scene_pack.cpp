@@ -156,10 +156,11 @@ void read_tiles(const JsonValue& tiles, Scene& scene) {
     if (!t.failed() && out.file.find("..") != std::string::npos) {
       t["file"].fail("must stay inside the pack folder");
     }
-    bool known_layer = out.layer == kBaseLayer;
+    bool known_layer = is_base_layer(out.layer);
     for (const SceneLoa& loa : scene.loas) known_layer = known_layer || loa.name == out.layer;
     if (!t.failed() && !known_layer) {
-      t["layer"].fail(JsonReader::quoted(out.layer) + " is neither \"base\" nor a LoA in loas");
+      t["layer"].fail(JsonReader::quoted(out.layer) +
+                      " is neither \"base\", \"base_far\" nor a LoA in loas");
     }
     scene.tiles.push_back(std::move(out));
   }
@@ -443,6 +444,10 @@ Result<Scene> load_scene_index(const std::string& dir) {
     scene.loas.push_back(
         {loas[i]["name"].string(), description.is_string() ? description.string() : std::string()});
   }
+  // Optional (packs before the far ground have none); the layer, spacing and skirt are
+  // informative.
+  if (const JsonValue far = root["far_base"]; far.present())
+    scene.far_base_from_m = far["drawn_from_m"].number(0.0, 1e6);
   read_features(root["features"], scene);
   read_labels(root["labels"], scene);
   read_atlas(root["glyph_atlas"], scene);

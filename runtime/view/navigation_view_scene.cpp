@@ -62,7 +62,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
                  const double r = TileStreamer::kHeightReachM;
                  const glm::dvec3 reach(r, r, 0.0);
                  const Aabb ground{t.bounds_enu.min - reach, t.bounds_enu.max + reach};
-                 m.labels.add_mesh(mesh, t.layer == kBaseLayer ? &ground : nullptr);
+                 m.labels.add_mesh(mesh, is_base_layer(t.layer) ? &ground : nullptr);
                });
   m.prepare_scene({});
   m.labels.prepare(

@@ -39,7 +39,9 @@ void lookahead_points(const TileView& view, double length_m, double step_m,
     out.push_back(view.target_enu + d * view.heading_enu);
 }
 
-TileReach reach_of(const Aabb& box, const TileView& view) {
+}  // namespace
+
+TileReach tile_reach(const Aabb& box, const TileView& view) {
   TileReach r;
   const glm::dvec2 cam(view.camera.position_enu);
   const glm::dvec2 f = view.camera.forward();
@@ -61,7 +63,9 @@ TileReach reach_of(const Aabb& box, const TileView& view) {
   return r;
 }
 
-}  // namespace
+bool far_ground_wanted(const TileReach& reach, bool near, double far_from_m) {
+  return far_from_m > 0.0 && !near && reach.ahead_min_m >= far_from_m;
+}
 
 double ground_distance_m(const glm::dvec2& p, const Aabb& box) {
   const double dx = std::max({box.min.x - p.x, 0.0, p.x - box.max.x});
@@ -100,6 +104,7 @@ TileCells::TileCells(const Scene& scene) {
       cell.bounds_enu.max = glm::max(cell.bounds_enu.max, t.bounds_enu.max);
     }
     if (t.layer == kBaseLayer) cell.base = int(i);
+    if (t.layer == kFarBaseLayer) cell.far_base = int(i);
     for (std::size_t k = 0; k < scene.loas.size(); ++k)
       if (scene.loas[k].name == t.layer) cell.loa_tiles[k] = int(i);
   }
@@ -116,6 +121,14 @@ TileCells::TileCells(const Scene& scene) {
       if ((*axis)[k] - (*axis)[k - 1] > 1e-6) step = std::min(step, (*axis)[k] - (*axis)[k - 1]);
   }
   if (step < 1e300) cell_size_m_ = step;
+  far_base_from_m_ = scene.far_base_from_m;
+}
+
+int TileCells::other_base(std::size_t tile) const {
+  const TileCell& cell = cells_[cell_of_[tile]];
+  if (int(tile) == cell.base) return cell.far_base;
+  if (int(tile) == cell.far_base) return cell.base;
+  return -1;
 }
 
 void choose_tiles(const TileCells& cells, const TileView& view, const TileChoiceOptions& options,
@@ -129,6 +142,7 @@ void choose_tiles(const TileCells& cells, const TileView& view, const TileChoice
   const glm::dmat4 vp = view.camera.view_projection();
   const glm::dvec3 cam = view.camera.position_enu;
   const bool bend = view.deformation != nullptr && view.deformation->enabled();
+  const double far_from = cells.far_base_from_m();
   for (const TileCell& cell : cells.cells()) {
     const Aabb& box = cell.bounds_enu;
     if (box.empty()) continue;
@@ -143,11 +157,14 @@ void choose_tiles(const TileCells& cells, const TileView& view, const TileChoice
     }
     if (!wanted) continue;
     const double priority = target_distance;
-    TileReach reach = reach_of(box, view);
+    TileReach reach = tile_reach(box, view);
     reach.cell = std::size_t(&cell - cells.cells().data());
     const std::size_t n = cell.loa_tiles.size();
     const LoaSet loas = loa_choice ? loa_choice(reach, n) : default_loa_choice(reach, n, 0, -1.0);
-    if (cell.base >= 0) out.push_back({std::size_t(cell.base), priority, near});
+    const bool far =
+        cell.far_base >= 0 && (cell.base < 0 || far_ground_wanted(reach, near, far_from));
+    const int base = far ? cell.far_base : cell.base;
+    if (base >= 0) out.push_back({std::size_t(base), priority, near});
     for (std::size_t k = 0; k < n; ++k)
       if ((loas >> k & 1u) != 0 && cell.loa_tiles[k] >= 0)
         out.push_back({std::size_t(cell.loa_tiles[k]), priority, near});

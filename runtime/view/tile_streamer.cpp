@@ -51,7 +51,7 @@ Result<DecodedTile> decode_tile(const std::string& dir, const SceneTile& tile,
   out.read_ms = read->read_ms;
   out.decode_ms = read->decode_ms;
   const auto t0 = Clock::now();
-  if (tile.layer == kBaseLayer) {
+  if (is_base_layer(tile.layer)) {
     const glm::dvec3 o = out.mesh.origin_enu;
     const Aabb square{o - glm::dvec3(kHeightMarginM), o + glm::dvec3(cell_m + kHeightMarginM)};
     out.terrain = HeightField::from_meshes({&out.mesh}, FeatureClass::terrain, 20.0, &square);
@@ -382,8 +382,13 @@ struct TileStreamer::Impl {
         enable(w.tile);
         continue;
       }
-      if (scene.tiles[w.tile].layer == kBaseLayer) continue;
-      // A placeholder: another LoA of the cell that is resident.
+      // A placeholder: the cell's other base variant (fine or far), or another LoA of the
+      // cell, that is resident.
+      if (const int other = cells.other_base(w.tile); other >= 0) {
+        if (slots[std::size_t(other)].state == TileState::resident) enable(std::size_t(other));
+        continue;
+      }
+      if (is_base_layer(scene.tiles[w.tile].layer)) continue;
       for (const int t : cells.cells()[cells.cell_of(w.tile)].loa_tiles)
         if (t >= 0 && slots[std::size_t(t)].state == TileState::resident) {
           enable(std::size_t(t));
@@ -394,18 +399,30 @@ struct TileStreamer::Impl {
 
   // The field of the resident base tile whose own square holds p (the bake splits the DEM
   // and the streets by tile: that field measured them there); else, p outside every resident
-  // square, the covering fields: terrain the first, streets the highest.
+  // square, the covering fields: terrain the first, streets the highest. The fine tiles
+  // first, the far ground's where no fine one answers.
   std::optional<double> height(const glm::dvec2& p, bool streets) const {
+    for (const bool far : {false, true}) {
+      const std::optional<double> h = height_of(p, streets, far);
+      if (h) return h;
+    }
+    return std::nullopt;
+  }
+  std::optional<double> height_of(const glm::dvec2& p, bool streets, bool far) const {
     const double size = cells.cell_size_m();
+    const auto variant = [&](std::size_t t) {
+      return (scene.tiles[t].layer == kFarBaseLayer) == far;
+    };
     for (const std::size_t t : resident_base) {
       const glm::dvec3& o = scene.tiles[t].mesh.origin_enu;
-      if (p.x < o.x || p.y < o.y || p.x >= o.x + size || p.y >= o.y + size) continue;
+      if (!variant(t) || p.x < o.x || p.y < o.y || p.x >= o.x + size || p.y >= o.y + size) continue;
       const HeightField& f = streets ? slots[t].streets : slots[t].terrain;
       if (f.covers(p.x, p.y)) return f.height_at(p.x, p.y);
       break;
     }
     std::optional<double> best;
     for (const std::size_t t : resident_base) {
+      if (!variant(t)) continue;
       const HeightField& f = streets ? slots[t].streets : slots[t].terrain;
       if (!f.covers(p.x, p.y)) continue;
       const double h = *f.height_at(p.x, p.y);
@@ -435,6 +452,13 @@ void TileStreamer::update(const TileView& view) {
   for (const TileWant& w : m.choice.wants) {
     m.slots[w.tile].last_wanted = m.frame;
     m.slots[w.tile].priority_m = w.priority_m;
+    // A resident base variant standing in for the wanted one is kept as if wanted.
+    const int other = m.cells.other_base(w.tile);
+    if (other >= 0 && m.slots[w.tile].state != TileState::resident &&
+        m.slots[std::size_t(other)].state == TileState::resident) {
+      m.slots[std::size_t(other)].last_wanted = m.frame;
+      m.slots[std::size_t(other)].priority_m = w.priority_m;
+    }
   }
   m.collect(stats_);
   m.read_now(m.choice.wants, m.options.synchronous, stats_);

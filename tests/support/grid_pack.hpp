@@ -2,6 +2,8 @@
 // grid of 500 m cells, each with a base tile (a flat terrain quad at z = ix metres), a G0 tile
 // (four 40 m buildings, 20 m high) and a G2 tile (one 400 m coarse cell). Feature ids per cell
 // c = iy * kCells + ix: terrain 1 + 6c, the G0 buildings 2 + 6c .. 5 + 6c, the G2 cell 6 + 6c.
+// With `far_from_m` > 0 each cell also has a far ground tile (kFarBaseLayer, the same terrain
+// feature at z = ix + kFarGroundLiftM), drawn from far_from_m ahead.
 #pragma once
 
 #include <string>
@@ -15,6 +17,7 @@ namespace berann::test {
 
 inline constexpr int kCells = 8;
 inline constexpr double kTileM = 500.0;
+inline constexpr double kFarGroundLiftM = 0.5;
 
 // A box of `size` m at (x, y) in the tile, `h` high, as feature `id` of `cls`.
 inline void add_box(Mesh& m, glm::dvec2 at, double size, double h, std::uint32_t id,
@@ -37,8 +40,9 @@ inline void add_box(Mesh& m, glm::dvec2 at, double size, double h, std::uint32_t
 }
 
 // Cell (ix, iy) spans [ix, ix + 1) x [iy, iy + 1) * 500 m; its ground is at z = ix metres.
-inline bake::BakedScene grid_scene() {
+inline bake::BakedScene grid_scene(double far_from_m = 0.0) {
   bake::BakedScene s;
+  s.far_base.drawn_from_m = far_from_m;
   s.loas = {{"G0", "buildings"}, {"G2", "coarse cells"}};
   s.features.resize(1);
   auto feature = [&](FeatureClass cls, glm::dvec2 c) {
@@ -58,8 +62,8 @@ inline bake::BakedScene grid_scene() {
         s.tiles.back().mesh.origin_enu = glm::dvec3(corner, double(ix));
         return s.tiles.back().mesh;
       };
-      add_box(layer(kBaseLayer), {0, 0}, kTileM, 0.0,
-              feature(FeatureClass::terrain, corner + 250.0), FeatureClass::terrain);
+      const std::uint32_t terrain = feature(FeatureClass::terrain, corner + 250.0);
+      add_box(layer(kBaseLayer), {0, 0}, kTileM, 0.0, terrain, FeatureClass::terrain);
       Mesh& g0 = layer("G0");
       for (int k = 0; k < 4; ++k)
         add_box(g0, {50.0 + 100 * k, 200.0}, 40.0, 20.0,
@@ -67,13 +71,19 @@ inline bake::BakedScene grid_scene() {
                 FeatureClass::building);
       add_box(layer("G2"), {50.0, 200.0}, 400.0, 20.0,
               feature(FeatureClass::building, corner + 250.0), FeatureClass::building);
+      if (far_from_m > 0.0) {
+        Mesh& far = layer(kFarBaseLayer);  // the same origin: the same cell
+        add_box(far, {0, 0}, kTileM, 0.0, terrain, FeatureClass::terrain);
+        for (MeshVertex& v : far.vertices) v.position.z += float(kFarGroundLiftM);
+      }
     }
   return s;
 }
 
-inline std::string write_grid_pack(const std::string& name) {
+inline std::string write_grid_pack(const std::string& name, double far_from_m = 0.0) {
   const std::string dir = fresh_temp_dir(name);
-  auto written = bake::write_scene_pack(grid_scene(), {43.7, 7.4, 0.0}, GlyphAtlas{}, dir, {});
+  auto written =
+      bake::write_scene_pack(grid_scene(far_from_m), {43.7, 7.4, 0.0}, GlyphAtlas{}, dir, {});
   BERANN_CHECK(written.ok(), "the grid pack writes");
   return dir;
 }

@@ -23,7 +23,7 @@ using test::write_grid_pack;
 
 class RecordingSink final : public TileSink {
  public:
-  std::size_t upload(std::size_t, const Mesh& mesh, int loa) override {
+  std::size_t upload(std::size_t tile, const Mesh& mesh, int loa) override {
     std::size_t slot = slots.size();
     if (!free.empty()) {
       slot = free.back();
@@ -31,7 +31,7 @@ class RecordingSink final : public TileSink {
     } else {
       slots.emplace_back();
     }
-    slots[slot] = {true, loa, mesh.origin_enu};
+    slots[slot] = {true, loa, mesh.origin_enu, tile};
     ++uploads;
     return slot;
   }
@@ -43,6 +43,7 @@ class RecordingSink final : public TileSink {
     bool live = false;
     int loa = -1;
     glm::dvec3 origin{0.0};
+    std::size_t tile = 0;
   };
   std::vector<Slot> slots;
   std::vector<std::size_t> free;
@@ -149,12 +150,49 @@ TEST(TileChoice, BentViewAndLookAheadChooseCellsNearestFirstAtTheirLoa) {
   for (const TileWant& w : choice.wants) EXPECT_NE(scene->tiles[w.tile].layer, "G0");
 }
 
+TEST(TileChoice, FarCellsGetTheFarGroundNearOnesTheFineBase) {
+  // Cell (2, 2) holds the car (near); (2, 3) begins 330 m ahead of the camera, (2, 4) 830 m.
+  const Frame f({1250.0, 1250.0});
+  struct Case {
+    double far_from_m;
+    std::set<std::tuple<int, int, std::string>> bases;
+  };
+  const Case cases[] = {
+      {600.0, {{2, 2, "base"}, {2, 3, "base"}, {2, 4, "base_far"}}},
+      {200.0, {{2, 2, "base"}, {2, 3, "base_far"}, {2, 4, "base_far"}}},
+      {0.0, {{2, 2, "base"}, {2, 3, "base"}, {2, 4, "base"}}},  // a pack without far ground
+  };
+  for (const Case& c : cases) {
+    const std::string dir = write_grid_pack("tile_choice_far", c.far_from_m);
+    auto scene = load_scene_index(dir);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->far_base_from_m, c.far_from_m);
+    const TileCells cells(*scene);
+    TileChoice choice;
+    TileChoiceOptions options;
+    options.near_radius_m = 400.0;  // (2, 3) is near too: the fine base whatever its reach
+    choose_tiles(cells, f.view, options, {}, choice);
+    const auto near = wanted_cells(*scene, choice);
+    EXPECT_TRUE(near.count({2, 3, "base"}) && !near.count({2, 3, "base_far"})) << c.far_from_m;
+    choose_tiles(cells, f.view, TileChoiceOptions{}, {}, choice);
+    const auto wanted = wanted_cells(*scene, choice);
+    for (const auto& cell : c.bases) EXPECT_TRUE(wanted.count(cell)) << c.far_from_m;
+    // One base variant per cell.
+    std::set<std::pair<int, int>> seen;
+    for (const auto& [ix, iy, layer] : wanted)
+      if (is_base_layer(layer)) {
+        EXPECT_TRUE(seen.insert({ix, iy}).second) << ix << ", " << iy;
+      }
+  }
+}
+
 struct Streaming {
   std::string dir;
   Scene scene;
   RecordingSink sink;
   std::unique_ptr<TileStreamer> streamer;
-  Streaming(const std::string& name, TileStreamingOptions options) : dir(write_grid_pack(name)) {
+  Streaming(const std::string& name, TileStreamingOptions options, double far_from_m = 0.0)
+      : dir(write_grid_pack(name, far_from_m)) {
     auto index = load_scene_index(dir);
     BERANN_CHECK(index.ok(), "the grid pack reads");
     scene = std::move(index).value();
@@ -260,6 +298,44 @@ TEST(TileStreamer, CoarseTileStandsInUntilG0Arrives) {
   EXPECT_EQ(first.count("G0") + first.count("G2"), 1u) << "one LoA of the cell, never both";
   s.settle(near.view);
   EXPECT_EQ(drawn_layers(2, 3), (std::set<std::string>{"base", "G0"}));
+}
+
+TEST(TileStreamer, OneBaseVariantStandsInForTheOtherNeverNeither) {
+  TileStreamingOptions options;
+  options.choice.near_radius_m = 100.0;
+  Streaming s("tile_far_placeholder", options, 600.0);
+  const Scene& scene = s.scene;
+  // Which base variants of cell (ix, iy) are drawn.
+  auto drawn_bases = [&](int ix, int iy) {
+    std::set<std::string> layers;
+    const auto enabled = s.streamer->enabled();
+    for (std::size_t slot = 0; slot < enabled.size(); ++slot) {
+      const SceneTile& t = scene.tiles[s.sink.slots[slot].tile];
+      if (enabled[slot] && is_base_layer(t.layer) &&
+          std::lround(t.mesh.origin_enu.x / kTileM) == ix &&
+          std::lround(t.mesh.origin_enu.y / kTileM) == iy)
+        layers.insert(t.layer);
+    }
+    return layers;
+  };
+  const Frame far({1250.0, 750.0});  // cell (2, 3) begins 830 m ahead: the far ground
+  s.settle(far.view);
+  EXPECT_EQ(drawn_bases(2, 3), std::set<std::string>{"base_far"});
+  EXPECT_EQ(drawn_bases(2, 1), std::set<std::string>{"base"}) << "under the car";
+  EXPECT_EQ(*s.streamer->terrain_at({1250.0, 1750.0}), 2.0 + test::kFarGroundLiftM)
+      << "only the far ground is resident there";
+  // Closer: (2, 3) wants its fine base, which the worker has not read yet; the far ground is
+  // drawn meanwhile, then the fine one alone, and the heights prefer it.
+  const Frame near({1250.0, 1250.0});
+  s.streamer->update(near.view);
+  EXPECT_EQ(drawn_bases(2, 3), std::set<std::string>{"base_far"});
+  for (int i = 0; i < 200 && s.streamer->stats().streaming(); ++i) {
+    s.streamer->wait_idle();
+    s.streamer->update(near.view);
+    EXPECT_EQ(drawn_bases(2, 3).size(), 1u) << "one of the two, never neither nor both";
+  }
+  EXPECT_EQ(drawn_bases(2, 3), std::set<std::string>{"base"});
+  EXPECT_EQ(*s.streamer->terrain_at({1250.0, 1750.0}), 2.0);
 }
 
 TEST(TileStreamer, BrokenTileIsDrawnWithoutCountedAndRetriedOnce) {

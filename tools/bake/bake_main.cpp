@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-tessellation", in.no_tessellation, "do not split edges for the bend");
   app.add_option("--tile-m", in.tile_size_m, "tile size in metres");
   app.add_flag("--no-loa", in.no_loa, "bake G0 only (no block cells)");
+  app.add_flag("--no-far-base", in.no_far_base,
+               "no far ground (base_far: the base layer on a coarser terrain, drawn far ahead)");
   app.add_flag("--no-labels", in.no_labels, "no street labels or glyph atlas");
   app.add_option("--out", in.out_dir, "output scene pack folder")->required();
 

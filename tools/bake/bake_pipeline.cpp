@@ -80,6 +80,45 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
 }
 #endif
 
+#ifdef BERANN_BAKE_HAS_DEM
+// The far ground's terrain: every k-th grid point, k the most whole steps of the fine
+// spacing within the edge budget from the nearest coarse zone's start on (the G1 cells'),
+// where the stylization zones and the streamer draw it. The skirt reaches below the largest
+// gap between the fine grid and the far mesh, plus the sag the far budget allows there.
+// Returns drawn_from_m 0 where the budget allows no k >= 2 (no coarse zones, a fine budget).
+BakedScene::FarBase far_ground(const TerrainGrid& fine, const TessellationBudget& budget,
+                               double tile_m, TerrainGrid& grid, Mesh& mesh,
+                               SceneBuildOptions& options) {
+  BakedScene::FarBase far;
+  const TessellationBudget::LoaEdge* nearest = nullptr;
+  for (const auto& e : budget.loa_edges)
+    if (e.max_edge_m > 0.0 && (nearest == nullptr || e.nearest_m < nearest->nearest_m))
+      nearest = &e;
+  const double spacing = std::max(fine.spacing_x_m, fine.spacing_y_m);
+  if (nearest == nullptr || !(spacing > 0.0)) return far;
+  const int k = static_cast<int>(std::floor(nearest->max_edge_m / spacing + 1e-9));
+  if (k < 2 || fine.columns <= k || fine.rows <= k) return far;
+  grid = subsample_grid(fine, k);
+  mesh = build_far_terrain_mesh(fine, k, tile_m, 0);
+  double gap = 0.0;
+  for (int j = 0; j < fine.rows; ++j)
+    for (int i = 0; i < fine.columns; ++i) {
+      const glm::dvec2 p = fine.origin + glm::dvec2(i * fine.spacing_x_m, j * fine.spacing_y_m);
+      gap = std::max(gap, std::abs(double(fine.heights_m[std::size_t(j) * fine.columns + i]) -
+                                   terrain_mesh_height_at(grid, p.x, p.y)));
+    }
+  const double sag = sag_m(nearest->max_edge_m, budget.curvature_per_m);
+  far = {nearest->nearest_m, k * spacing, std::ceil((gap + sag + 0.5) * 10.0) / 10.0};
+  const TerrainGrid* g = &grid;
+  options.far_base.terrain_mesh = &mesh;
+  options.far_base.ground = [g](const glm::dvec2& p) {
+    return terrain_mesh_height_at(*g, p.x, p.y);
+  };
+  options.far_base.skirt_m = far.skirt_m;
+  return far;
+}
+#endif
+
 std::string class_name(FeatureClass c) {
   return std::string(feature_class_name(c));
 }
@@ -188,7 +227,9 @@ Result<BakeResult> bake(const BakeInputs& in) {
     result.budget.tolerance_m = in.tolerance_m;
   }
   SceneBuildOptions options;
-  Mesh terrain_mesh;
+  Mesh terrain_mesh, far_terrain_mesh;
+  TerrainGrid far_grid;
+  BakedScene::FarBase far;
   if (!in.dem_path.empty()) {
 #ifdef BERANN_BAKE_HAS_DEM
     progress("dem", 0.0);
@@ -207,6 +248,9 @@ Result<BakeResult> bake(const BakeInputs& in) {
     options.terrain_mesh = &terrain_mesh;
     const TerrainGrid* g = &model.terrain;
     options.ground = [g](const glm::dvec2& p) { return terrain_height_at(*g, p.x, p.y); };
+    if (!in.no_tessellation && !in.no_far_base)
+      far = far_ground(model.terrain, result.budget, in.tile_size_m, far_grid, far_terrain_mesh,
+                       options);
     progress("dem", 1.0);
 #else
     return Error{"this berann-bake was built without the DEM importer"};
@@ -222,6 +266,8 @@ Result<BakeResult> bake(const BakeInputs& in) {
 
   auto scene = build_scene(model, options, report);
   if (!scene.ok()) return scene.error();
+  scene->far_base = far;
+  result.far_base = far;
   result.tessellation = scene->tessellation;
   result.uniform_pieces = result.tessellation.uniform_pieces(result.budget.max_edge_m);
   result.features = scene->features.size() - 1;
@@ -281,6 +327,13 @@ std::string bake_summary(const BakeResult& r, double seconds) {
     std::snprintf(line, sizeof line,
                   "  tessellation of %s (drawn from %.0f m ahead): max edge %.2f m\n",
                   e.loa.c_str(), e.nearest_m, e.max_edge_m);
+    out += line;
+  }
+  if (r.far_base.drawn_from_m > 0.0) {
+    std::snprintf(
+        line, sizeof line,
+        "  far ground (%s, drawn from %.0f m ahead): terrain every %.2f m, skirt %.1f m\n",
+        kFarBaseLayer, r.far_base.drawn_from_m, r.far_base.terrain_spacing_m, r.far_base.skirt_m);
     out += line;
   }
   std::snprintf(line, sizeof line,

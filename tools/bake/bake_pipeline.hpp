@@ -16,6 +16,7 @@
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
 #include "bake/pack/pack_writer.hpp"
+#include "bake/scene/scene_builder.hpp"
 
 namespace berann::bake {
 
@@ -33,6 +34,7 @@ struct BakeInputs {
   bool no_tessellation = false;
   double tile_size_m = 500.0;
   bool no_loa = false;
+  bool no_far_base = false;  // no far ground (kFarBaseLayer) even with a DEM
   bool no_labels = false;
   std::string out_dir;
   std::function<void(const std::string& step, double fraction)> progress;
@@ -45,6 +47,7 @@ struct BakeResult {
   TessellationStats tessellation;
   std::size_t uniform_pieces = 1;  // per edge, for the comparison
   PackSummary pack;
+  BakedScene::FarBase far_base;  // drawn_from_m 0: none baked
   std::size_t features = 0;
   std::size_t labels = 0;
   std::vector<std::pair<std::string, std::size_t>> features_per_class;

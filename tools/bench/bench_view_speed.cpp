@@ -22,6 +22,7 @@
 #include <berann/render/renderer.hpp>
 #include <berann/scene/scene_pack.hpp>
 #include <berann/view/navigation_view.hpp>
+#include <berann/view/tile_choice.hpp>
 #include "bench_view_common.hpp"
 #include "sim/drive_synth.hpp"
 
@@ -80,10 +81,31 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
     std::fprintf(stderr, "view: speed: %s\n", e.message.c_str());
     return 1;
   }
-  // The bare frame: the same meshes (base layer and G0, as the view loads them), the same
-  // reference plane, the renderer building its own bend.
-  for (const SceneTile& tile : scene->tiles)
-    if (tile.loaded && (tile.layer == kBaseLayer || tile.layer == "G0")) (*bare)->upload(tile.mesh);
+  // The bare frame: the same meshes (the base layer — per cell its fine tile or, far ahead,
+  // its far ground, as the view chooses them — and G0), the same reference plane, the
+  // renderer building its own bend.
+  const TileCells cells(*scene);
+  std::vector<std::size_t> slot_of(scene->tiles.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < scene->tiles.size(); ++i) {
+    const SceneTile& tile = scene->tiles[i];
+    if (tile.loaded && (is_base_layer(tile.layer) || tile.layer == "G0"))
+      slot_of[i] = (*bare)->upload(tile.mesh);
+  }
+  std::vector<std::uint8_t> bare_enabled;
+  auto choose_bases = [&](const Camera& camera, glm::dvec2 car) {
+    bare_enabled.assign((*bare)->mesh_count(), 1);
+    TileView tv;
+    tv.camera = camera;
+    for (const TileCell& cell : cells.cells()) {
+      if (cell.base < 0 || cell.far_base < 0) continue;
+      const bool near =
+          ground_distance_m(car, cell.bounds_enu) <= TileChoiceOptions{}.near_radius_m;
+      const bool far =
+          far_ground_wanted(tile_reach(cell.bounds_enu, tv), near, cells.far_base_from_m());
+      const std::size_t off = slot_of[std::size_t(far ? cell.base : cell.far_base)];
+      if (off != SIZE_MAX) bare_enabled[off] = 0;
+    }
+  };
   const double ground_z_m = std::clamp(scene->bounds_enu.min.z, -500.0, 500.0);
   const panorama::PanoramaConfig config =
       panorama::interpolate(*suite.table, Degrees(kSpeedAlphaDeg));
@@ -133,6 +155,8 @@ int view_speed(const ViewSuite& suite, const ViewCity& city,
     fp.config = config;
     fp.mode = BendMode::lut;
     fp.ground_z_m = ground_z_m;
+    choose_bases(cameras[i], pose_at(i).pos_enu);
+    fp.enabled = bare_enabled;
     const auto t0 = Clock::now();
     auto s = (*bare)->draw(fp);
     const double wall = ms_since(t0);

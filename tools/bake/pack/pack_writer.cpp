@@ -212,6 +212,11 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
             {"tiles", tiles},
             {"features", features},
             {"labels", labels}};
+  if (scene.far_base.drawn_from_m > 0.0)
+    root["far_base"] = {{"layer", kFarBaseLayer},
+                        {"drawn_from_m", scene.far_base.drawn_from_m},
+                        {"terrain_spacing_m", scene.far_base.terrain_spacing_m},
+                        {"skirt_m", scene.far_base.skirt_m}};
   if (!atlas.image_file.empty()) {
     json glyphs = json::array();
     for (const GlyphInfo& g : atlas.glyphs) {

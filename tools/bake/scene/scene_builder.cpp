@@ -67,15 +67,8 @@ class Builder {
 
   MeshBuilder builder_for(const std::string& layer, const glm::dvec2& at, std::uint32_t id,
                           FeatureClass cls) {
-    const int ix = static_cast<int>(std::floor(at.x / options_.tile_size_m));
-    const int iy = static_cast<int>(std::floor(at.y / options_.tile_size_m));
-    BakedTile& tile = tiles_[{layer, ix, iy}];
-    if (tile.layer.empty()) {
-      tile.layer = layer;
-      tile.ix = ix;
-      tile.iy = iy;
-      tile.mesh.origin_enu = {ix * options_.tile_size_m, iy * options_.tile_size_m, 0.0};
-    }
+    BakedTile& tile = tile_at(layer, static_cast<int>(std::floor(at.x / options_.tile_size_m)),
+                              static_cast<int>(std::floor(at.y / options_.tile_size_m)));
     MeshBuilder b(tile.mesh, &tile.class_params);
     b.set_feature(id, cls);
     return b;
@@ -222,10 +215,102 @@ class Builder {
     }
   }
 
-  void add_terrain(const Mesh& terrain) {
+  std::uint32_t add_terrain(const Mesh& terrain) {
     const std::uint32_t id =
         add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem");
     add_split_by_tile(terrain, id, FeatureClass::terrain);
+    return id;
+  }
+
+  // The far ground: every base tile again as kFarBaseLayer, its terrain from the far mesh
+  // (split by triangle centroid as the fine one: build_far_terrain_mesh makes that cover
+  // each tile's ground exactly as the fine mesh does), everything else copied and
+  // moved from the fine ground onto the far mesh's height, then a skirt hanging skirt_m
+  // down from each border edge of the far terrain, facing out: where a fine neighbour's
+  // vertices between two far ones lie off the far edge, the skirt fills the gap.
+  void add_far_base(std::uint32_t terrain_id) {
+    const SceneBuildOptions::FarBase& far = options_.far_base;
+    std::vector<std::pair<int, int>> cells;
+    for (const auto& [key, tile] : tiles_)
+      if (std::get<0>(key) == kBaseLayer) cells.emplace_back(std::get<1>(key), std::get<2>(key));
+    for (const auto& [ix, iy] : cells) {
+      const BakedTile& fine = tiles_[{kBaseLayer, ix, iy}];
+      BakedTile& out = tile_at(kFarBaseLayer, ix, iy);
+      MeshBuilder b(out.mesh, &out.class_params);
+      std::map<std::uint32_t, std::uint32_t> remap;
+      const auto is_terrain = [&fine](std::uint32_t v) {
+        return fine.mesh.vertices[v].feature_class == std::uint8_t(FeatureClass::terrain);
+      };
+      for (std::size_t t = 0; t + 2 < fine.mesh.indices.size(); t += 3) {
+        const std::uint32_t* tri = &fine.mesh.indices[t];
+        if (is_terrain(tri[0]) && is_terrain(tri[1]) && is_terrain(tri[2])) continue;
+        std::uint32_t v[3];
+        for (int k = 0; k < 3; ++k) {
+          auto [it, inserted] = remap.try_emplace(tri[k], 0);
+          if (inserted) {
+            const MeshVertex& mv = fine.mesh.vertices[tri[k]];
+            glm::dvec3 p = fine.mesh.origin_enu + glm::dvec3(mv.position);
+            p.z += far.ground(glm::dvec2(p)) - options_.ground(glm::dvec2(p));
+            b.set_feature(mv.feature_id, FeatureClass(mv.feature_class));
+            it->second = b.add_vertex(p, mv.normal,
+                                      fine.class_params.empty() ? 0.0f : fine.class_params[tri[k]]);
+          }
+          v[k] = it->second;
+        }
+        b.add_triangle(v[0], v[1], v[2]);
+      }
+    }
+    add_split_by_tile(*far.terrain_mesh, terrain_id, FeatureClass::terrain, nullptr, kFarBaseLayer);
+    for (auto& [key, tile] : tiles_)
+      if (std::get<0>(key) == kFarBaseLayer) add_skirt(tile, far.skirt_m);
+  }
+
+  BakedTile& tile_at(const std::string& layer, int ix, int iy) {
+    BakedTile& tile = tiles_[{layer, ix, iy}];
+    if (tile.layer.empty()) {
+      tile.layer = layer;
+      tile.ix = ix;
+      tile.iy = iy;
+      tile.mesh.origin_enu = {ix * options_.tile_size_m, iy * options_.tile_size_m, 0.0};
+    }
+    return tile;
+  }
+
+  // Along each edge of the tile's terrain that one triangle uses, a quad down to depth_m
+  // below it, wound to face away from that triangle, with the edge's normals.
+  static void add_skirt(BakedTile& tile, double depth_m) {
+    Mesh& mesh = tile.mesh;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;  // undirected edge: count
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> directed;
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const std::uint32_t* tri = &mesh.indices[t];
+      if (mesh.vertices[tri[0]].feature_class != std::uint8_t(FeatureClass::terrain)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = tri[k], c = tri[(k + 1) % 3];
+        ++uses[{std::min(a, c), std::max(a, c)}];
+        directed.emplace_back(a, c);
+      }
+    }
+    MeshBuilder b(mesh, &tile.class_params);
+    std::map<std::uint32_t, std::uint32_t> below;  // top vertex: its copy depth_m down
+    const auto down = [&](std::uint32_t v) {
+      auto [it, inserted] = below.try_emplace(v, 0);
+      if (inserted) {
+        const MeshVertex top = mesh.vertices[v];
+        b.set_feature(top.feature_id, FeatureClass(top.feature_class));
+        it->second = b.add_vertex(
+            mesh.origin_enu + glm::dvec3(top.position) - glm::dvec3(0.0, 0.0, depth_m), top.normal);
+      }
+      return it->second;
+    };
+    for (const auto& [a, c] : directed) {
+      if (uses[{std::min(a, c), std::max(a, c)}] != 1) continue;
+      // The triangle lies left of a -> c (counter-clockwise seen from above): (a, a', c) and
+      // (c, a', c') face right, away from it.
+      const std::uint32_t ad = down(a), cd = down(c);
+      b.add_triangle(a, ad, c);
+      b.add_triangle(c, ad, cd);
+    }
   }
 
   // A mesh larger than a tile (the DEM, the sea, a forest) split by triangle centroid into
@@ -233,7 +318,8 @@ class Builder {
   // streams it with the rest.
   // `class_params`: per vertex of `mesh` (the streets' -1 / +1 across), or null (0 each).
   void add_split_by_tile(const Mesh& mesh, std::uint32_t id, FeatureClass cls,
-                         const std::vector<float>* class_params = nullptr) {
+                         const std::vector<float>* class_params = nullptr,
+                         const char* layer = kBaseLayer) {
     std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       const glm::dvec3 c =
@@ -248,7 +334,7 @@ class Builder {
     for (const auto& [key, triangles] : by_tile) {
       const glm::dvec2 at{(key.first + 0.5) * options_.tile_size_m,
                           (key.second + 0.5) * options_.tile_size_m};
-      MeshBuilder out = builder_for(kBaseLayer, at, id, cls);
+      MeshBuilder out = builder_for(layer, at, id, cls);
       std::map<std::uint32_t, std::uint32_t> remap;
       for (std::uint32_t t : triangles) {
         std::uint32_t v[3];
@@ -362,8 +448,9 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
     if (options.progress) options.progress(step, f);
   };
   progress("terrain", 0.0);
+  std::uint32_t terrain_id = 0;
   if (options.terrain_mesh != nullptr) {
-    builder.add_terrain(*options.terrain_mesh);
+    terrain_id = builder.add_terrain(*options.terrain_mesh);
   } else {
     Bounds2 extent;
     for (const Street& s : model.streets) {
@@ -393,6 +480,10 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
   std::vector<std::uint32_t> point_ids(model.landmarks.size(), 0);
   for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
     builder.add_landmark_point(model.landmarks[i], "G0", point_ids[i]);
+  }
+  if (options.terrain_mesh != nullptr && options.far_base.terrain_mesh != nullptr) {
+    progress("far ground", 0.0);
+    builder.add_far_base(terrain_id);
   }
   builder.scene().loas.push_back({"G0", "original buildings"});
   if (options.build_loas) {

@@ -3,6 +3,9 @@
 // original buildings and landmarks; "G1" building-block cells; "G2" coarse cells of the
 // major streets; landmarks kept in every LoA). Buildings and streets sit on the terrain when
 // the model has one; every edge is split to max_edge_m for the bend (0: no splitting).
+// Given a coarser terrain (SceneBuildOptions::far_base), also the far ground, "base_far": per
+// base tile the same ground with that terrain, the rest draped on it, and a skirt along its
+// border that hides the cracks against a fine neighbour.
 // Does not import (osm/, citymodel/, dem/), clip (corridor.hpp) or write files (pack/).
 #pragma once
 
@@ -31,6 +34,13 @@ struct SceneBuildOptions {
   GroundHeight ground;     // terrain height; null = flat: 0 m, or under the city models
   // Optional terrain surface, already meshed by the DEM stage (scene ENU, origin 0).
   const Mesh* terrain_mesh = nullptr;
+  // The far ground (kFarBaseLayer), drawn only from some distance ahead on: the base layer
+  // again with this coarser terrain mesh, whose grid points are terrain_mesh's; null: none.
+  struct FarBase {
+    const Mesh* terrain_mesh = nullptr;
+    GroundHeight ground;   // on terrain_mesh's triangles: what the rest is draped on there
+    double skirt_m = 0.0;  // the skirt's depth below the far tile's border
+  } far_base;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 
@@ -46,6 +56,12 @@ struct BakedScene {
   std::vector<SceneLabel> labels;
   std::vector<SceneLoa> loas;
   std::vector<BakedTile> tiles;
+  // The far ground's terms (scene.json "far_base"; drawn_from_m 0: none).
+  struct FarBase {
+    double drawn_from_m = 0.0;
+    double terrain_spacing_m = 0.0;
+    double skirt_m = 0.0;
+  } far_base;
   TessellationStats tessellation;
   std::size_t vertex_count() const;
   std::size_t triangle_count() const;

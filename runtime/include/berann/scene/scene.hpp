@@ -54,6 +54,12 @@ struct GlyphAtlas {
 
 /// The scene pack's layer names.
 inline constexpr const char* kBaseLayer = "base";
+/// The far ground: the base layer again on a coarser terrain grid, drawn instead of it where a
+/// cell lies wholly Scene::far_base_from_m ahead or more (docs/scene_pack.md, "Layers").
+inline constexpr const char* kFarBaseLayer = "base_far";
+inline bool is_base_layer(const std::string& layer) {
+  return layer == kBaseLayer || layer == kFarBaseLayer;
+}
 
 struct SceneTile {
   std::string file;   ///< relative to the pack folder ("tiles/G0_1_-2.drc")
@@ -82,6 +88,9 @@ struct Scene {
   Aabb bounds_enu;
   double tolerance_m = 0.0;  ///< chord sag / quantization budget the pack was baked for
   std::vector<SceneLoa> loas;
+  /// The far ground's tiles (kFarBaseLayer) may be drawn from this distance ahead on; 0: the
+  /// pack has none (packs baked before it, or without a DEM).
+  double far_base_from_m = 0.0;
   std::vector<SceneFeature> features;
   std::vector<SceneLabel> labels;
   std::vector<SceneTile> tiles;

@@ -14,9 +14,11 @@
 // Priority is the ground distance from the target (nearest first), near cells before the rest.
 // For each wanted cell the LoaChoice says which building LoAs it needs from its reach (the
 // distance range ahead of the camera along the bent sheet, which keeps ground distances); the
-// base layer is always wanted. The LoaChoice is a replaceable function: the stylization zones
-// give their own; the default wants the near LoA (G0) up to a distance and only the pack's
-// coarsest LoA beyond it, so far tiles never cost G0 memory.
+// base layer is always wanted: the far ground (kFarBaseLayer, where the pack has one) instead
+// of the fine base where the cell begins Scene::far_base_from_m ahead or farther and is not
+// near, the fine base elsewhere (far_ground_wanted). The LoaChoice is a replaceable function: the
+// stylization zones give their own; the default wants the near LoA (G0) up to a distance and only
+// the pack's coarsest LoA beyond it, so far tiles never cost G0 memory.
 #pragma once
 
 #include <cstddef>
@@ -56,6 +58,10 @@ using LoaChoice = std::function<LoaSet(const TileReach& reach, std::size_t loa_c
 LoaSet default_loa_choice(const TileReach& reach, std::size_t loa_count, std::size_t near_loa,
                           double coarse_from_m);
 
+// Whether a cell at `reach` (near: within near_radius_m of the target) draws the far ground
+// rather than the fine base: it begins `far_from_m` ahead or farther (0: no far ground).
+bool far_ground_wanted(const TileReach& reach, bool near, double far_from_m);
+
 // Ground distance from p to the box's rectangle (0 inside).
 double ground_distance_m(const glm::dvec2& p, const Aabb& box);
 
@@ -83,6 +89,7 @@ struct TileCell {
   Aabb bounds_enu;
   std::vector<std::size_t> tiles;  // the cell's tiles, any layer
   int base = -1;                   // the base layer's tile, -1 none
+  int far_base = -1;               // the far ground's tile (kFarBaseLayer), -1 none
   std::vector<int> loa_tiles;      // per Scene::loas index: the tile, -1 none
 };
 
@@ -94,10 +101,15 @@ class TileCells {
   // The grid's spacing: the smallest distance between two cell origins along an axis (500 m
   // where the pack has a single cell).
   double cell_size_m() const { return cell_size_m_; }
+  // Scene::far_base_from_m (0: the pack has no far ground).
+  double far_base_from_m() const { return far_base_from_m_; }
+  // The tile of the cell's other base variant (fine <-> far), -1 none.
+  int other_base(std::size_t tile) const;
 
  private:
   std::vector<TileCell> cells_;
   double cell_size_m_ = 500.0;
+  double far_base_from_m_ = 0.0;
   std::vector<std::size_t> cell_of_;  // per Scene::tiles index
 };
 
@@ -112,6 +124,9 @@ struct TileChoice {
   std::vector<TileWant> wants;        // nearest first
   std::vector<glm::dvec2> lookahead;  // the look-ahead points used
 };
+
+// Where a cell lies from the camera of `view`.
+TileReach tile_reach(const Aabb& box, const TileView& view);
 
 // This frame's wanted tiles, nearest first, into `out`. `loa_choice` empty:
 // default_loa_choice(reach, n, 0, -1).

@@ -13,9 +13,12 @@
 // the rest are not, one warning names the budget and what the near tiles need.
 // Placeholders: a wanted LoA tile that is not resident yet is stood in for by another LoA tile
 // of its cell that is (the coarse one until G0 arrives); with none, the cell draws its base only.
+// A cell's base is its fine tile or its far ground (tile_choice.hpp): while the wanted one is
+// not resident, the other is drawn where it is (and kept as if wanted meanwhile).
 // A tile that fails to read or decode is drawn without, counted, retried once, then given up.
 // What the sink uploaded each frame decides `enabled()`, the renderer's per-mesh mask.
-// Besides meshes, each decoded base tile gives its terrain and street heights (ground_at) and
+// Besides meshes, each decoded base tile (fine or far; heights prefer the fine) gives its
+// terrain and street heights (terrain_at, streets_at) and
 // each tile the lowest z of its features (feature_bases, for the relevance lowering).
 // Not thread-safe: one owner calls everything; the worker is private.
 #pragma once
