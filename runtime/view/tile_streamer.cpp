@@ -57,8 +57,11 @@ Result<DecodedTile> decode_tile(const std::string& dir, const SceneTile& tile,
     out.terrain = HeightField::from_meshes({&out.mesh}, FeatureClass::terrain, 20.0, &square);
     out.streets = HeightField::from_meshes({&out.mesh}, FeatureClass::street, 5.0, &square);
   }
+  // The far ground's copies of the base features (their drape on the coarser terrain) leave
+  // the features' bases to the fine tiles.
   std::vector<std::pair<std::uint32_t, float>>& base = out.feature_base;
   for (const MeshVertex& v : out.mesh.vertices) {
+    if (tile.layer == kFarBaseLayer) break;
     const float z = float(out.mesh.origin_enu.z + double(v.position.z));
     if (base.empty() || base.back().first != v.feature_id)
       base.emplace_back(v.feature_id, z);

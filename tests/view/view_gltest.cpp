@@ -406,7 +406,7 @@ TEST_F(ViewGlTest, ZonesDrawEachLoaWhereItsZoneIs) {
   const Scene& scene = *decoded;
   std::vector<int> layer_of(scene.features.size(), -1);  // -2: in several LoAs (landmarks)
   for (const SceneTile& tile : scene.tiles) {
-    if (!tile.loaded || tile.layer == kBaseLayer) continue;
+    if (!tile.loaded || is_base_layer(tile.layer)) continue;
     const int loa = tile.layer == "G0" ? 0 : tile.layer == "G1" ? 1 : 2;
     for (const MeshVertex& v : tile.mesh.vertices) {
       int& l = layer_of[v.feature_id];

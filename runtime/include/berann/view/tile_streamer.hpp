@@ -18,8 +18,8 @@
 // A tile that fails to read or decode is drawn without, counted, retried once, then given up.
 // What the sink uploaded each frame decides `enabled()`, the renderer's per-mesh mask.
 // Besides meshes, each decoded base tile (fine or far; heights prefer the fine) gives its
-// terrain and street heights (terrain_at, streets_at) and
-// each tile the lowest z of its features (feature_bases, for the relevance lowering).
+// terrain and street heights (terrain_at, streets_at), and each tile but the far ground's the
+// lowest z of its features (feature_bases, for the relevance lowering).
 // Not thread-safe: one owner calls everything; the worker is private.
 #pragma once
 
