@@ -232,11 +232,13 @@ void read_tiles(IndexReader& in, Scene& scene) {
     const auto layer = in.value<std::uint32_t>();
     if (layer == scene_pack::kIndexBaseLayer) {
       t.layer = kBaseLayer;
+    } else if (layer == scene_pack::kIndexFarBaseLayer) {
+      t.layer = kFarBaseLayer;
     } else if (layer <= scene.loas.size()) {
       t.layer = scene.loas[layer - 1].name;
     } else if (!in.failed()) {
-      in.fail(std::to_string(layer) + " is neither 0 (the base layer) nor one of scene.json's " +
-              std::to_string(scene.loas.size()) + " loas");
+      in.fail(std::to_string(layer) + " is neither 0 (the base layer), 4294967295 (the far " +
+              "ground) nor one of scene.json's " + std::to_string(scene.loas.size()) + " loas");
     }
     in.at("tiles", i, "file");
     t.file = in.string();

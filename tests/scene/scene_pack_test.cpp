@@ -380,7 +380,8 @@ TEST(ScenePack, ADamagedBinaryIndexIsAnErrorNamingTheByteAndTheField) {
        "byte " + std::to_string(features_at + 8) + ", features[0].flags: unknown flags 6"},
       {"tile_layer", [&](std::string& b) { u32_at(b, tile_file - 8, 9); },
        "byte " + std::to_string(tile_file - 8) +
-           ", tiles[0].layer: 9 is neither 0 (the base layer) nor one of scene.json's " +
+           ", tiles[0].layer: 9 is neither 0 (the base layer), 4294967295 (the far ground) nor "
+           "one of scene.json's " +
            std::to_string(loas) + " loas"},
       {"tile_escape", [&](std::string& b) { b.replace(tile_file, 6, "../../"); },
        "byte " + std::to_string(tile_file - 4) +

@@ -158,11 +158,12 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
   out.value(scene_pack::kIndexFeaturesEnd);
   BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
   for (const SceneTile& t : tiles) {
-    std::uint32_t layer = scene_pack::kIndexBaseLayer;
+    std::uint32_t layer =
+        t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
     for (std::size_t k = 0; k < scene.loas.size(); ++k)
       if (scene.loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
     BERANN_CHECK(layer != scene_pack::kIndexBaseLayer || t.layer == kBaseLayer,
-                 "a tile's layer is the base or a LoA");
+                 "a tile's layer is the base, the far base or a LoA");
     out.value(layer);
     out.string(t.file);
     for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
@@ -351,6 +352,11 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
     root["features"] = feature_table(scene.features);
     root["labels"] = std::move(labels);
   }
+  if (scene.far_base.drawn_from_m > 0.0)
+    root["far_base"] = {{"layer", kFarBaseLayer},
+                        {"drawn_from_m", scene.far_base.drawn_from_m},
+                        {"terrain_spacing_m", scene.far_base.terrain_spacing_m},
+                        {"skirt_m", scene.far_base.skirt_m}};
   if (!atlas.image_file.empty()) {
     json glyphs = json::array();
     for (const GlyphInfo& g : atlas.glyphs) {

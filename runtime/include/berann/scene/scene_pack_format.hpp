@@ -28,8 +28,10 @@ inline constexpr std::uint32_t kIndexVersion = 1;
 inline constexpr std::uint32_t kIndexFeaturesEnd = 0x54414546u;
 inline constexpr std::uint32_t kIndexTilesEnd = 0x454c4954u;
 inline constexpr std::uint32_t kIndexLabelsEnd = 0x4c42414cu;
-/// The tile layer code: 0 the base layer, k the k-th LoA of scene.json's loas (1-based).
+/// The tile layer code: 0 the base layer, k the k-th LoA of scene.json's loas (1-based),
+/// 0xFFFFFFFF the far ground (kFarBaseLayer).
 inline constexpr std::uint32_t kIndexBaseLayer = 0;
+inline constexpr std::uint32_t kIndexFarBaseLayer = 0xFFFFFFFFu;
 inline constexpr const char* kTileFolder = "tiles";
 
 /// Draco attribute unique ids in each tile (the encoder writes them in this order).
