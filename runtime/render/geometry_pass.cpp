@@ -12,6 +12,39 @@
 #include "render/gl_layout.hpp"
 
 namespace berann {
+namespace {
+
+// The pass's batches (GeometryPass::set_batch_triangles): a fence after each `every`
+// triangles; the wait is on the fence before it, so the batch just closed is rasterized while
+// the next is binned.
+class Batches {
+ public:
+  explicit Batches(std::size_t every) : every_(every) {}
+  ~Batches() {
+    if (last_ != nullptr) glDeleteSync(last_);
+  }
+  Batches(const Batches&) = delete;
+  Batches& operator=(const Batches&) = delete;
+
+  void drawn(std::size_t triangles) {
+    if (every_ == 0 || (open_ += triangles) < every_) return;
+    open_ = 0;
+    const GLsync closed = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    if (last_ != nullptr) {
+      glClientWaitSync(last_, GL_SYNC_FLUSH_COMMANDS_BIT, kWaitNs);
+      glDeleteSync(last_);
+    }
+    last_ = closed;
+  }
+
+ private:
+  static constexpr GLuint64 kWaitNs = 1'000'000'000;  // a second: a stuck driver, not a batch
+  std::size_t every_;
+  std::size_t open_ = 0;  // triangles since the last fence
+  GLsync last_ = nullptr;
+};
+
+}  // namespace
 
 Status GeometryPass::Program::create(const char* fragment_name) {
   auto program = build_program("geometry.vert", fragment_name);
@@ -173,10 +206,13 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   styles.bind(GL_TEXTURE2, GL_TEXTURE3);
   set_zones(plain_, zones);
   set_zones(zoned_, zones);
+  Batches batches(batch_triangles_);
   plain_.use(vpf, styles.count(), camera_enu);
   for (const DrawItem& item : list.items()) {
     if (item.zoned) continue;
-    stats.triangles_drawn += draw_mesh(plain_, meshes[item.mesh], camera_enu, item.chunk);
+    const std::size_t triangles = draw_mesh(plain_, meshes[item.mesh], camera_enu, item.chunk);
+    batches.drawn(triangles);
+    stats.triangles_drawn += triangles;
     ++stats.meshes_drawn;
   }
   if (list.zoned() > 0) {
@@ -184,7 +220,9 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
     for (const DrawItem& item : list.items()) {
       if (!item.zoned) continue;
       glUniform1i(zoned_.u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
-      stats.triangles_drawn += draw_mesh(zoned_, meshes[item.mesh], camera_enu, item.chunk);
+      const std::size_t triangles = draw_mesh(zoned_, meshes[item.mesh], camera_enu, item.chunk);
+      batches.drawn(triangles);
+      stats.triangles_drawn += triangles;
       ++stats.meshes_drawn;
       ++stats.meshes_zoned;
     }

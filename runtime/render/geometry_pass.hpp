@@ -3,8 +3,11 @@
 // ribbon, markers) on top of the street surface with a depth offset instead of a lift, so
 // they neither z-fight nor float; each overlay lies on top of the ones before it. LoA meshes
 // the draw list marks `zoned` are drawn with the zones' screen door (geometry_zoned.frag),
-// after the whole ones, so the plain program keeps early depth rejection. Owns the programs;
-// requires a current context.
+// after the whole ones, so the plain program keeps early depth rejection. With a batch size
+// (set_batch_triangles: software rasterizers), the draws are handed over in batches of about
+// that many triangles with a fence after each, and the pass waits for the batch before last:
+// at most two batches are binned or rasterized at once. Owns the programs; requires a current
+// context.
 #pragma once
 
 #include <span>
@@ -34,6 +37,10 @@ class GeometryPass {
  public:
   Status create(const Palette& palette);
   void set_palette(const Palette& palette);
+  // 0: no batches (the GPU's driver paces itself). Mesa's llvmpipe bins a frame's triangles
+  // (~0.5 KB each) until the frame is rasterized and keeps them until it reuses the scene:
+  // unbatched, its heap's high-water mark is the heaviest frame drawn so far.
+  void set_batch_triangles(std::size_t triangles) { batch_triangles_ = triangles; }
   // Clears the G-buffer to the sky (id 0, depth 1) and draws. The bend resources must be bound.
   // `layers[i]`: mesh i's LoA index (for zoned items); `zones` those of the frame.
   GeometryPassStats draw(const GBuffer& target, const std::vector<GpuMesh>& meshes,
@@ -65,6 +72,7 @@ class GeometryPass {
              const glm::dvec3& camera_enu) const;
   };
   void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
+  std::size_t batch_triangles_ = 0;
   // One chunk of `g` (DrawItem::kWhole: all of it); returns the triangles drawn.
   std::size_t draw_mesh(const Program& p, const GpuMesh& g, const glm::dvec3& camera_enu,
                         std::uint32_t chunk) const;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string_view>
 
 #include <glm/common.hpp>
 #include <glm/matrix.hpp>
@@ -28,6 +29,15 @@ namespace {
 
 using Clock = SteadyClock;
 constexpr int kReleased = -2;  // a mesh_layers value: the slot is free
+
+// A rasterizer on the CPU that bins the whole frame before drawing it (Mesa's).
+bool software_rasterizer() {
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  if (renderer == nullptr) return false;
+  const std::string_view name(renderer);
+  return name.find("llvmpipe") != std::string_view::npos ||
+         name.find("softpipe") != std::string_view::npos;
+}
 
 }  // namespace
 
@@ -88,6 +98,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   if (Status s = impl->geometry.create(impl->palette); !s.ok()) return s.error();
+  if (software_rasterizer()) impl->geometry.set_batch_triangles(options.software_batch_triangles);
   if (Status s = impl->composite.create(impl->palette); !s.ok()) return s.error();
   if (Status s = impl->gbuffer.create(options.size); !s.ok()) return s.error();
   if (Status s = impl->depth_reader.create(); !s.ok()) return s.error();

@@ -45,6 +45,24 @@ TEST_F(GoldenGlTest, ProceduralCityMatchesGolden) {
   EXPECT_NE(top[2], bottom[2]);
 }
 
+// The geometry pass in batches with a fence between (RendererOptions::software_batch_triangles,
+// on llvmpipe here) draws the same frame as in one go.
+TEST_F(GoldenGlTest, BatchedDrawsMatchTheFrameDrawnInOneGo) {
+  auto draw = [](std::size_t batch_triangles) {
+    RendererOptions o;
+    o.size = {320, 180};
+    o.software_batch_triangles = batch_triangles;
+    auto renderer = Renderer::create(o);
+    EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
+    return renderer.ok() ? render_city(**renderer, 20.0) : Image{};
+  };
+  const Image whole = draw(0);
+  const Image batched = draw(500);
+  ASSERT_GT(whole.width, 0);
+  const ImageDiff d = compare_images(whole, batched, 0);
+  EXPECT_EQ(d.differing_pixels, 0u);
+}
+
 TEST_F(GoldenGlTest, CompareDetectsAChange) {
   Image a;
   a.width = a.height = 4;

@@ -41,6 +41,13 @@ struct RendererOptions {
   bool measure_gpu_time = false;
   /// Overlays hidden by the scene show through it at this opacity (0: not at all).
   float overlay_xray_alpha = 0.45f;
+  /// On a software rasterizer that bins whole frames (GL_RENDERER names llvmpipe or
+  /// softpipe): the scene's draws go in batches of about this many triangles, the pass waiting
+  /// for the batch before last, so that its binned memory (~0.5 KB a triangle, kept until the
+  /// scene is reused) is bounded instead of growing with the heaviest frame drawn so far
+  /// (docs/stability.md, the soak). 0: never. Ignored on other GPUs, whose drivers pace
+  /// themselves.
+  std::size_t software_batch_triangles = 50'000;
 };
 
 struct FrameParams {
