@@ -288,7 +288,7 @@ int bench_scale(const BenchContext& context) {
       "'\nset datafile separator ','\nset grid\nset key top left\nset logscale x\n"
       "set xlabel 'scene pack size (MB, log)'\nset multiplot layout 2,2 title 'berann-nav against "
       "the scene pack size (tiles streamed; Mesa llvmpipe, 2 cores)'\n"
-      "set title 'start-up: process start to the first frame written'\nset ylabel 'ms'\n"
+      "set title 'start-up: main() to the first frame written'\nset ylabel 'ms'\n"
       "set yrange [0:*]\n" +
       plot +
       "7 with linespoints lw 2 pt 7 title 'start-up', '' every ::1 using 4:7:1 with labels "
