@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <berann/core/json_reader.hpp>
@@ -160,36 +161,30 @@ T lookup(IndexReader& in, std::uint32_t i, const std::vector<T>& dictionary, con
   return dictionary[i];
 }
 
-// A dictionary of strings; `check` (optional) judges each entry as it is read.
-template <typename Check>
-std::vector<std::string> read_dictionary(IndexReader& in, const char* name, Check check) {
+// A dictionary of strings: `take` gets each entry as it is read (and may fail it there, so
+// the error names the entry's byte).
+template <typename Take>
+void read_dictionary(IndexReader& in, const char* name, Take take) {
   in.at(name);
   const std::uint64_t n =
       in.count(kMinStringBytes, std::numeric_limits<std::uint16_t>::max() + std::uint64_t{1});
-  std::vector<std::string> out;
-  out.reserve(n);
   for (std::uint64_t i = 0; i < n && !in.failed(); ++i) {
     in.at(name, i);
-    out.push_back(in.string());
-    if (!in.failed()) check(out.back());
+    const std::string text = in.string();
+    if (!in.failed()) take(text);
   }
-  return out;
 }
 
 void read_features(IndexReader& in, Scene& scene) {
   std::vector<FeatureClass> classes;
-  (void)read_dictionary(in, "classes", [&](const std::string& text) {
-    for (std::size_t j = 0; j < kFeatureClassCount; ++j) {
-      if (feature_class_name(static_cast<FeatureClass>(j)) == text) {
-        classes.push_back(static_cast<FeatureClass>(j));
-        return;
-      }
-    }
-    in.fail(JsonReader::quoted(text) + " is not a feature class");
+  read_dictionary(in, "classes", [&](const std::string& text) {
+    const std::optional<FeatureClass> c = feature_class_from_name(text);
+    if (!c) in.fail(JsonReader::quoted(text) + " is not a feature class");
+    classes.push_back(c.value_or(FeatureClass::none));
   });
   std::vector<std::string_view> kinds;  // each kind's text once, in the scene's
-  (void)read_dictionary(in, "kinds",
-                        [&](const std::string& text) { kinds.push_back(scene.text->add(text)); });
+  read_dictionary(in, "kinds",
+                  [&](const std::string& text) { kinds.push_back(scene.text->add(text)); });
   in.at("features");
   const std::uint64_t n = in.count(kMinFeatureBytes, std::numeric_limits<std::uint32_t>::max() - 1);
   scene.features.clear();
@@ -242,7 +237,7 @@ void read_tiles(IndexReader& in, Scene& scene) {
     }
     in.at("tiles", i, "file");
     t.file = in.string();
-    if (!in.failed() && t.file.find("..") != std::string::npos)
+    if (!in.failed() && !scene_pack::stays_inside_pack(t.file))
       in.fail("must stay inside the pack folder");
     in.at("tiles", i, "origin_enu");
     for (int a = 0; a < 3; ++a) t.mesh.origin_enu[a] = in.number(kMaxReach_m);

@@ -157,7 +157,7 @@ void read_tiles(const JsonValue& tiles, Scene& scene) {
     out.bytes = t["bytes"].optional_integer<std::size_t>(0);
     out.vertices = t["vertices"].optional_integer<std::size_t>(0);
     out.triangles = t["triangles"].optional_integer<std::size_t>(0);
-    if (!t.failed() && out.file.find("..") != std::string::npos) {
+    if (!t.failed() && !scene_pack::stays_inside_pack(out.file)) {
       t["file"].fail("must stay inside the pack folder");
     }
     bool known_layer = is_base_layer(out.layer);
@@ -465,7 +465,7 @@ Result<Scene> load_scene_index(const std::string& dir) {
   const JsonValue index = root["index"];
   const std::string file = index["file"].string();
   const auto bytes = index["bytes"].integer<std::uint64_t>();
-  if (!r.failed() && file.find("..") != std::string::npos)
+  if (!r.failed() && !scene_pack::stays_inside_pack(file))
     index["file"].fail("must stay inside the pack folder");
   if (r.failed()) return r.error();
   if (Status s = read_pack_index(dir + "/" + file, bytes, scene); !s.ok()) return s.error();

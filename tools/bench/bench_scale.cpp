@@ -9,7 +9,6 @@
 //   the hitch   p99 of the frames during which tiles streamed (queued or uploaded) against the
 //               p99 of the steady frames of the same run
 // Writes scale.csv and scale.png (gnuplot).
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,9 +58,8 @@ std::size_t dir_bytes(const std::string& dir, bool index_only) {
   return total;
 }
 
-// Runs `args` (argv[0] the program) as a child; its stdout into `out`, its rusage returned.
-bool run_child(const std::vector<std::string>& args, std::string& out, struct rusage& usage,
-               int& status) {
+// Runs `args` (argv[0] the program) as a child; its stdout into `out`.
+bool run_child(const std::vector<std::string>& args, std::string& out, int& status) {
   int pipe_fd[2];
   if (pipe(pipe_fd) != 0) return false;
   const pid_t pid = fork();
@@ -81,7 +79,7 @@ bool run_child(const std::vector<std::string>& args, std::string& out, struct ru
   ssize_t n = 0;
   while ((n = read(pipe_fd[0], buffer, sizeof buffer)) > 0) out.append(buffer, std::size_t(n));
   close(pipe_fd[0]);
-  return wait4(pid, &status, 0, &usage) == pid;
+  return waitpid(pid, &status, 0) == pid;
 }
 
 // frames.csv's columns by name.
@@ -124,9 +122,8 @@ Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const s
       "--size",
       std::to_string(context.width) + "x" + std::to_string(context.height)};
   std::string stdout_text;
-  struct rusage usage {};
   int status = 0;
-  if (!run_child(args, stdout_text, usage, status)) return Error{"scale: could not run " + nav};
+  if (!run_child(args, stdout_text, status)) return Error{"scale: could not run " + nav};
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return Error{"scale: berann-nav on " + pack.dir + " failed (status " + std::to_string(status) +
                  "): " + stdout_text};

@@ -275,8 +275,7 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   if (Status s = make_directories(dir + "/" + scene_pack::kTileFolder); !s.ok()) return s.error();
   PackSummary summary;
   Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
-  json tiles = json::array();
-  std::vector<SceneTile> entries;  // the binary index's
+  std::vector<SceneTile> entries;  // the index's (binary, or scene.json's for version 1)
   for (const BakedTile& tile : scene.tiles) {
     const Aabb b = tile.mesh.bounds_enu();
     all.min = glm::min(all.min, b.min);
@@ -295,15 +294,6 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
     if (Status s = write_binary_file(dir + "/" + file, bytes->data(), bytes->size()); !s.ok()) {
       return s.error();
     }
-    tiles.push_back({{"file", file},
-                     {"layer", tile.layer},
-                     {"origin_enu", to_json(tile.mesh.origin_enu)},
-                     {"bounds_enu", bounds_json(b)},
-                     {"bytes", bytes->size()},
-                     {"vertices", tile.mesh.vertices.size()},
-                     {"triangles", tile.mesh.indices.size() / 3},
-                     {"position_bits", bits},
-                     {"position_error_m", position_error_m(extent, bits)}});
     SceneTile& e = entries.emplace_back();
     e.file = file;
     e.layer = tile.layer;
@@ -348,6 +338,17 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
       for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
       labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
     }
+    json tiles = json::array();
+    for (const SceneTile& e : entries)
+      tiles.push_back({{"file", e.file},
+                       {"layer", e.layer},
+                       {"origin_enu", to_json(e.mesh.origin_enu)},
+                       {"bounds_enu", bounds_json(e.bounds_enu)},
+                       {"bytes", e.bytes},
+                       {"vertices", e.vertices},
+                       {"triangles", e.triangles},
+                       {"position_bits", e.position_bits},
+                       {"position_error_m", e.position_error_m}});
     root["tiles"] = std::move(tiles);
     root["features"] = feature_table(scene.features);
     root["labels"] = std::move(labels);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 namespace berann::scene_pack {
 
@@ -33,6 +34,11 @@ inline constexpr std::uint32_t kIndexLabelsEnd = 0x4c42414cu;
 inline constexpr std::uint32_t kIndexBaseLayer = 0;
 inline constexpr std::uint32_t kIndexFarBaseLayer = 0xFFFFFFFFu;
 inline constexpr const char* kTileFolder = "tiles";
+
+/// A file the pack names (a tile, the index) must stay inside the pack folder: no "..".
+inline constexpr bool stays_inside_pack(std::string_view file) {
+  return file.find("..") == std::string_view::npos;
+}
 
 /// Draco attribute unique ids in each tile (the encoder writes them in this order).
 inline constexpr int kPositionAttribute = 0;      ///< float32 x3, metres from the tile origin
