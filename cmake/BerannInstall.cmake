@@ -41,5 +41,8 @@ foreach(tool berann-nav berann-bench berann-bake berann-sim)
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
+if(TARGET berann-nav-video)  # berann-nav --video's FFmpeg module (tools/nav/program.cmake)
+  install(TARGETS berann-nav-video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/berann)
+endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/routes/presets ${PROJECT_SOURCE_DIR}/routes/styles
         DESTINATION ${BERANN_INSTALL_DATADIR})

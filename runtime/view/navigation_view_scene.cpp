@@ -28,6 +28,48 @@ bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
   return true;
 }
 
+// Where suggested_start_enu() puts the camera (its comment says why): the building centroid
+// nearest to the median of them all, else the median of every feature with a centroid, else
+// the bounds' centre. One pass to count, one to gather the centroids it needs (a country's
+// pack: millions of features, so no copy beyond these two columns).
+glm::dvec2 start_of(const Scene& s) {
+  const auto usable = [](const SceneFeature& f) {
+    return f.id != 0 && std::isfinite(f.centroid_enu.x) && std::isfinite(f.centroid_enu.y) &&
+           !(f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0);  // else: no centroid
+  };
+  const auto is_building = [](const SceneFeature& f) {
+    return f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark;
+  };
+  std::size_t buildings = 0, all = 0;
+  for (const SceneFeature& f : s.features)
+    if (usable(f)) ++all, buildings += is_building(f);
+  if (all == 0) return 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
+  std::vector<glm::dvec2> points;
+  points.reserve(buildings > 0 ? buildings : all);
+  for (const SceneFeature& f : s.features)
+    if (usable(f) && (buildings == 0 || is_building(f))) points.emplace_back(f.centroid_enu);
+  std::vector<double> column(points.size());
+  const auto median_of = [&](int axis) {  // as core/stats.hpp's median, in one column
+    for (std::size_t i = 0; i < points.size(); ++i) column[i] = points[i][axis];
+    const std::size_t n = column.size(), mid = n / 2;
+    std::nth_element(column.begin(), column.begin() + std::ptrdiff_t(mid), column.end());
+    const double upper = column[mid];
+    if (n % 2 == 1) return upper;
+    return 0.5 * (*std::max_element(column.begin(), column.begin() + std::ptrdiff_t(mid)) + upper);
+  };
+  const glm::dvec2 at(median_of(0), median_of(1));
+  if (buildings == 0) return at;
+  // The median of a few buildings spread over kilometres may stand where none is: start at
+  // the building nearest to it.
+  glm::dvec2 nearest = at;
+  double best = INFINITY;
+  for (const glm::dvec2& p : points) {
+    const double d = glm::length(p - at);
+    if (d < best) best = d, nearest = p;
+  }
+  return nearest;
+}
+
 }  // namespace
 
 Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
@@ -35,17 +77,22 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   (void)report;  // nothing is decoded here: the tiles stream (ViewFrameStats::tiles)
   auto pack = load_scene_index(dir);
   if (!pack) return pack.error();
-  if (!loa.empty() && !pack->loas.empty() &&
-      std::none_of(pack->loas.begin(), pack->loas.end(),
+  return load_scene_pack(dir, std::move(pack).value(), loa);
+}
+
+Status NavigationView::load_scene_pack(const std::string& dir, Scene index,
+                                       const std::string& loa) {
+  if (!loa.empty() && !index.loas.empty() &&
+      std::none_of(index.loas.begin(), index.loas.end(),
                    [&loa](const SceneLoa& l) { return l.name == loa; })) {
     std::string names;
-    for (const SceneLoa& l : pack->loas) names += (names.empty() ? "" : ", ") + l.name;
+    for (const SceneLoa& l : index.loas) names += (names.empty() ? "" : ", ") + l.name;
     return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};
   }
   Impl& m = *impl_;
   m.tiles.clear();  // the streamer's worker reads the scene: stopped before it is replaced
   m.renderer->clear_meshes();
-  m.scene = std::move(pack).value();
+  m.scene = std::move(index);
   // The lowest ground on Earth (-430 m) to the highest city (~4,100 m), with margin: a city
   // model baked at its real height (a Swiss town at 550 m) keeps its ground.
   m.ground_z_m = std::clamp(m.scene.bounds_enu.min.z, -1000.0, 6000.0);
@@ -67,7 +114,8 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
   m.prepare_scene({});
   m.labels.prepare(
       m.scene, dir, [&m](const glm::dvec2& p) { return m.street_height(p); }, {}, *m.renderer);
-  m.start_enu = suggested_start_enu();
+  m.start_enu = glm::dvec3(start_of(m.scene), 0.0);
+  m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
   ++m.generation;
   return ok_status();
 }
@@ -97,7 +145,8 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   m.prepare_scene(meshes);
   m.labels.prepare(
       m.scene, "", [&m](const glm::dvec2& p) { return m.street_height(p); }, meshes, *m.renderer);
-  m.start_enu = suggested_start_enu();
+  m.start_enu = glm::dvec3(start_of(m.scene), 0.0);
+  m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
   ++m.generation;
 }
 
@@ -111,35 +160,7 @@ std::optional<GeoPoint> NavigationView::origin() const {
 }
 
 glm::dvec3 NavigationView::suggested_start_enu() const {
-  const Scene& s = impl_->scene;
-  std::vector<double> xs, ys, all_x, all_y;
-  for (const SceneFeature& f : s.features) {
-    if (f.id == 0 || !std::isfinite(f.centroid_enu.x) || !std::isfinite(f.centroid_enu.y)) continue;
-    if (f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0) continue;  // no centroid
-    all_x.push_back(f.centroid_enu.x);
-    all_y.push_back(f.centroid_enu.y);
-    if (f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark) {
-      xs.push_back(f.centroid_enu.x);
-      ys.push_back(f.centroid_enu.y);
-    }
-  }
-  const bool buildings = !xs.empty();
-  glm::dvec2 at = 0.5 * glm::dvec2(s.bounds_enu.min + s.bounds_enu.max);
-  if (!all_x.empty()) at = {median(buildings ? xs : all_x), median(buildings ? ys : all_y)};
-  // The median of a few buildings spread over kilometres may stand where none is: start at
-  // the building nearest to it.
-  if (buildings) {
-    glm::dvec2 nearest = at;
-    double best = INFINITY;
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      const double d = glm::length(glm::dvec2(xs[i], ys[i]) - at);
-      if (d < best) {
-        best = d;
-        nearest = {xs[i], ys[i]};
-      }
-    }
-    at = nearest;
-  }
+  const glm::dvec2 at(impl_->start_enu);  // found once, at load (start_of)
   return {at, impl_->ground_height(at)};  // resident ground only: nothing is read here
 }
 

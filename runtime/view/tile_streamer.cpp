@@ -195,36 +195,49 @@ struct TileStreamer::Impl {
     for (auto& [tile, result] : finished) accept(tile, std::move(result), stats);
   }
 
-  // Takes the queue back from the worker and waits for the tile in its hands: the render
-  // thread is about to read tiles itself.
-  void pause_worker(TileStats& stats) {
+  // Does `s` still need a read before the frame (near ones only unless `all`)?
+  bool needs_read(const TileWant& w, bool all) const {
+    const TileSlot& s = slots[w.tile];
+    return (all || w.near) && s.state != TileState::resident && s.state != TileState::decoded &&
+           s.state != TileState::failed && s.hold_until <= frame;
+  }
+
+  // Reads every tile of `wants` (near ones only unless `all`) not yet decoded before it
+  // returns. The worker's queue becomes those tiles, nearest first, and the render thread
+  // takes from it too: the near tiles of a start or a jump decode on two cores. The worker's
+  // tile in hand is waited for; a tile that fails is read once more, here.
+  void read_now(const std::vector<TileWant>& wants, bool all, TileStats& stats) {
+    if (std::none_of(wants.begin(), wants.end(),
+                     [&](const TileWant& w) { return needs_read(w, all); }))
+      return;
     {
       std::unique_lock lock(mu);
       for (std::size_t t : pending)
         if (slots[t].state == TileState::queued) slots[t].state = TileState::absent;
       pending.clear();
+      for (const TileWant& w : wants) {
+        if (!needs_read(w, all) || slots[w.tile].state != TileState::absent) continue;
+        slots[w.tile].state = TileState::queued;  // a queued one is the worker's, in hand
+        pending.push_back(w.tile);
+      }
+      if (pending.size() > 1) wake.notify_one();
+      while (!pending.empty()) {
+        const std::size_t tile = pending.front();
+        pending.pop_front();
+        lock.unlock();
+        Result<DecodedTile> result =
+            decode_tile(dir, scene.tiles[tile], scene.features.size(), cells.cell_size_m());
+        lock.lock();
+        done.emplace_back(tile, std::move(result));
+      }
       idle.wait(lock, [this] { return in_hand == kNone; });
     }
     collect(stats);
-  }
-
-  // Reads on this thread every tile of `wants` (near ones only unless `all`) not yet decoded.
-  void read_now(const std::vector<TileWant>& wants, bool all, TileStats& stats) {
-    bool paused = false;
-    for (const TileWant& w : wants) {
-      if (!all && !w.near) continue;
-      TileSlot& s = slots[w.tile];
-      if (s.state == TileState::resident || s.state == TileState::decoded ||
-          s.state == TileState::failed || s.hold_until > frame)
-        continue;
-      if (!paused) pause_worker(stats), paused = true;
-      for (int attempt = 0; attempt < 2 && s.state != TileState::decoded &&
-                            s.state != TileState::failed && s.state != TileState::resident;
-           ++attempt)
+    for (const TileWant& w : wants)  // failed once: the second and last try
+      if (needs_read(w, all) && slots[w.tile].state == TileState::absent)
         accept(w.tile,
                decode_tile(dir, scene.tiles[w.tile], scene.features.size(), cells.cell_size_m()),
                stats);
-    }
   }
 
   void drop(std::size_t tile, TileStats& stats) {
@@ -467,7 +480,8 @@ void TileStreamer::update(const TileView& view) {
   m.read_now(m.choice.wants, m.options.synchronous, stats_);
   m.upload_wanted(m.choice.wants, stats_);
   m.trim_cpu(stats_);
-  m.queue_wanted(stats_);
+  // The first frame draws on every core: the tiles it does not need wait for the second.
+  if (m.frame > 1) m.queue_wanted(stats_);
   m.update_enabled(enabled_);
   stats_.wanted = m.choice.wants.size();
   stats_.resident = 0;

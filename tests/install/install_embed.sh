@@ -23,6 +23,15 @@ for f in lib/libberann_core.a lib/libberann_view.a bin/berann-nav lib/cmake/Bera
   [ -e "$prefix/$f" ] || fail "not installed: $f"
 done
 
+# berann-nav --video's FFmpeg module lies where the installed berann-nav looks for it.
+if [ -e "$build/tools/berann-nav-video.so" ]; then
+  [ -e "$prefix/lib/berann/berann-nav-video.so" ] || fail "not installed: lib/berann/berann-nav-video.so"
+  (cd "$src" && "$prefix/bin/berann-nav" --size 160x90 --frames 2 --png-every 0 --no-metrics \
+     --out "$out/nav" --video "$out/nav/v.mp4" >"$out/nav.log" 2>&1) ||
+    { cat "$out/nav.log"; fail "the installed berann-nav --video"; }
+  grep -q "video $out/nav/v.mp4: 2 frames" "$out/nav.log" || { cat "$out/nav.log"; fail "installed --video wrote no video"; }
+fi
+
 # The page's two files, each the fenced block after its "`name`:" line.
 mkdir -p "$app"
 extract() {

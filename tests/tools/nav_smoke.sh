@@ -17,6 +17,20 @@ head -1 "$out/frames.csv" | grep -q "view_angle_deg,view_mode,pose,.*route_visib
 [ "$(cut -d, -f3 "$out/frames.csv" | tail -n 3 | tr '\n' ' ')" = "10 45 80 " ] ||
   { echo "frames.csv view angles: $(cut -d, -f3 "$out/frames.csv" | tr '\n' ' ')"; exit 1; }
 for i in 0000 0001 0002; do [ -s "$out/frame_$i.png" ] || { echo "missing frame_$i.png"; exit 1; }; done
+# The heap on huge pages (huge_pages.hpp): berann-nav executes itself once with glibc's
+# tunable where the kernel offers THP; the user's own choice of the tunable, or
+# BERANN_HEAP_HUGE_PAGES=0, keeps 4 KiB pages.
+heap_pages() {  # env assignments...
+  env "$@" "$nav" --frames 1 --size 160x90 --png-every 0 --out "$out/heap" --policy "$pol" --style "$sty" \
+    --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/view_angle_table.json" 2>/dev/null |
+    sed -n 's/.*; heap on \(.*\) pages$/\1/p'
+}
+thp=$(cat /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null || echo "[never]")
+want=huge
+[[ "$thp" == *"[never]"* ]] && want="4 KiB"
+[ "$(heap_pages -u GLIBC_TUNABLES)" = "$want" ] || { echo "heap pages: want $want (THP: $thp)"; exit 1; }
+[ "$(heap_pages GLIBC_TUNABLES=glibc.malloc.hugetlb=0)" = "4 KiB" ] || { echo "the user's hugetlb=0 was overridden"; exit 1; }
+[ "$(heap_pages -u GLIBC_TUNABLES BERANN_HEAP_HUGE_PAGES=0)" = "4 KiB" ] || { echo "BERANN_HEAP_HUGE_PAGES=0 was ignored"; exit 1; }
 # Plain perspective and analytic arcs run too.
 "$nav" --mode off --frames 1 --size 160x90 --out "$out/off" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/degressive.json" >/dev/null 2>&1
 "$nav" --mode arcs --frames 1 --size 160x90 --out "$out/arcs" --policy "$pol" --style "$sty" --labels "$lab" --map-style "$src/routes/styles/map.json" --preset "$src/routes/presets/progressive.json" >/dev/null 2>&1

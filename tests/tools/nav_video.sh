@@ -50,4 +50,29 @@ expect_error 2 321x180 "berann-nav: --video $out/e.mp4: the frame size 321x180 m
   --video "$out/e.mp4"
 expect_error 2 320x180 "berann-nav: --video $out/e.xyz: no container for this file name (try .mp4 or .mkv)" \
   --video "$out/e.xyz"
+# FFmpeg is a module berann-nav loads for --video only (nav_video.hpp): a run without --video
+# does not map it, and a berann-nav that cannot find it says where it looked.
+lsof_maps() { grep -c "libavcodec\|berann-nav-video" "/proc/$1/maps" || true; }
+"$nav" "${args[@]}" --size 320x180 --frames 400 --out "$out/nomod" >/dev/null 2>&1 &
+pid=$!
+sleep 1
+mapped=$(lsof_maps "$pid")
+kill "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+[ "$mapped" -eq 0 ] || { echo "FAIL: berann-nav without --video mapped FFmpeg ($mapped mappings)"; exit 1; }
+echo "ok: no FFmpeg mapped without --video"
+mkdir -p "$out/lonely"
+cp "$nav" "$out/lonely/berann-nav"
+set +e
+err=$("$out/lonely/berann-nav" "${args[@]}" --size 320x180 --frames 1 --out "$out/err" --video "$out/m.mp4" 2>&1 >/dev/null)
+rc=$?
+set -e
+if [ "$rc" -eq 0 ]; then
+  echo "skip: the FFmpeg module is installed system-wide, so a lone berann-nav finds it"
+else
+  [ "$rc" -eq 2 ] || { echo "FAIL: without its module: exit $rc, want 2: $err"; exit 1; }
+  [[ "$err" == "berann-nav: --video $out/m.mp4: the FFmpeg module berann-nav-video.so is not installed (looked in $out/lonely/berann-nav-video.so, "* ]] ||
+    { echo "FAIL: without its module: $err"; exit 1; }
+  echo "ok: $err"
+fi
 echo "nav video: ok"

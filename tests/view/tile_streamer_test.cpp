@@ -223,11 +223,13 @@ TEST(TileStreamer, NearTilesArriveInTheFirstFrameTheRestWithinTheUploadBudget) {
   const TileStats first = s.streamer->stats();
   EXPECT_GE(first.resident, 2u) << "base and G0 under the car";
   EXPECT_EQ(first.resident, first.uploaded);
-  EXPECT_GT(first.queued, 0u);
+  EXPECT_EQ(first.queued, 0u) << "the first frame draws on every core";
   EXPECT_GT(first.bytes_read, 0u);
   EXPECT_GE(first.read_ms, 0.0);
   EXPECT_EQ(s.streamer->terrain_at({1250.0, 1250.0}), 2.0) << "cell (2, 2)'s ground";
   EXPECT_FALSE(s.streamer->terrain_at({3900.0, 3900.0}).has_value());
+  s.streamer->update(f.view);
+  EXPECT_GT(s.streamer->stats().queued, 0u) << "the rest, from the second frame on";
   s.streamer->wait_idle();
   s.streamer->update(f.view);
   EXPECT_EQ(s.streamer->stats().uploaded, 1u) << "the per-frame budget";

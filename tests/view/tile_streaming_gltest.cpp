@@ -60,13 +60,16 @@ TEST_F(TileStreamingGlTest, NearCellsInTheFirstFrameTheRestStreamInFarCellsCoars
   auto first = view->render_frame(0.0);
   ASSERT_TRUE(first.ok()) << first.error().message;
   EXPECT_GE(first->tiles.resident, 2u);
-  EXPECT_GT(first->tiles.queued, 0u);
+  EXPECT_EQ(first->tiles.queued, 0u) << "the first frame draws on every core";
   EXPECT_TRUE(shows(drawn(*view), 2, 2, true)) << "the buildings under the car, first frame";
   std::size_t frames = 1;
   TileStats last = first->tiles;
   for (; frames < 400 && (last.streaming() || last.resident < last.wanted); ++frames) {
     auto stats = view->render_frame(frames / 30.0);
     ASSERT_TRUE(stats.ok());
+    if (frames == 1) {
+      EXPECT_GT(stats->tiles.queued, 0u) << "the rest, from the second frame";
+    }
     EXPECT_LE(stats->tiles.uploaded, 1u) << "the per-frame budget, frame " << frames;
     last = stats->tiles;
   }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -18,10 +19,12 @@
 #include <berann/panorama/preset.hpp>
 #include <berann/pose/drive_replay.hpp>
 #include <berann/pose/input_sources.hpp>
+#include <berann/scene/scene_pack.hpp>
 #include <berann/view/display_profile.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
 #include "memory/heap_trim.hpp"
+#include "memory/huge_pages.hpp"
 #include "nav_live.hpp"
 #include "nav_paths.hpp"
 #include "nav_video.hpp"
@@ -198,6 +201,10 @@ int run(const NavOptions& o) {
   auto policy = load_view_policy(o.policy);
   if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
 
+  // The pack's index is read on another thread while the display and the view come up.
+  std::future<Result<Scene>> index;
+  if (!o.scene.empty()) index = std::async(std::launch::async, load_scene_index, o.scene);
+
   nav::NavOutput::Options out_options;
   out_options.kind = o.window;
   out_options.egl.kind = o.egl == "pbuffer" ? EglSurfaceKind::pbuffer : EglSurfaceKind::surfaceless;
@@ -275,7 +282,9 @@ int run(const NavOptions& o) {
     (*view)->load_procedural_city(o.seed);
     description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
-    if (auto st = (*view)->load_scene_pack(o.scene, o.loa); !st.ok())
+    Result<Scene> read = index.get();
+    if (!read) return std::fprintf(stderr, "berann-nav: %s\n", read.error().message.c_str()), 2;
+    if (auto st = (*view)->load_scene_pack(o.scene, std::move(read).value(), o.loa); !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
     description = "scene pack " + o.scene + " (" + (o.loa.empty() ? "zones" : o.loa) + ", " +
                   std::to_string((*view)->scene().features.size()) + " features, " +
@@ -420,11 +429,12 @@ int run(const NavOptions& o) {
           stats->tiles.read_ms, stats->tiles.decode_ms);
       std::printf(
           "berann-nav: start-up steps (ms after start): display %.1f, view %.1f, scene index "
-          "%.1f, route and inputs %.1f, frame drawn from %.1f to %.1f, written %.1f\n",
+          "%.1f, route and inputs %.1f, frame drawn from %.1f to %.1f, written %.1f; heap on %s "
+          "pages\n",
           startup.output_ms, startup.view_ms, startup.scene_ms, startup.route_ms, frame_start_ms,
           frame_start_ms +
               std::chrono::duration<double, std::milli>(frame_end - frame_start).count(),
-          startup_ms);
+          startup_ms, heap_on_huge_pages() ? "huge" : "4 KiB");
       std::fflush(stdout);
     }
   }
@@ -462,7 +472,8 @@ int run(const NavOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  g_process_start = Clock::now();
+  use_huge_pages_for_the_heap(argv);  // may execute berann-nav again, once (huge_pages.hpp)
+  g_process_start = program_start_time();
   keep_freed_heap_for_frames();  // the frame loop trims it
   CLI::App app{"berann-nav: multi-perspective 3D panorama navigation display (headless)"};
   NavOptions o;

@@ -1,5 +1,6 @@
-// The FFmpeg VideoWriter (nav_video.hpp): libavformat muxer, libavcodec encoder, libswscale
-// RGBA -> encoder format. Time base 1/1000 s: a frame's pts is its drive time in ms.
+// The FFmpeg VideoWriter (nav_video.hpp), built as the module berann-nav-video.so: libavformat
+// muxer, libavcodec encoder, libswscale RGBA -> encoder format. Time base 1/1000 s: a frame's pts
+// is its drive time in ms.
 #include "nav_video.hpp"
 
 #include <cmath>
@@ -200,10 +201,9 @@ Status FfmpegVideoWriter::finish() {
 }
 
 }  // namespace
-
-Result<std::unique_ptr<VideoWriter>> VideoWriter::open(const VideoOptions& options, glm::ivec2 size,
-                                                       double fps) {
-  return FfmpegVideoWriter::open(options, size, fps);
-}
-
 }  // namespace berann::nav
+
+// The module's one export (nav_video.hpp): berann-nav's VideoWriter::open calls it.
+extern "C" __attribute__((visibility("default")))
+const berann::nav::VideoModule berann_nav_video_module{berann::nav::kVideoModuleAbi,
+                                                       &berann::nav::FfmpegVideoWriter::open};

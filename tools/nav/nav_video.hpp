@@ -6,6 +6,12 @@
 // encoder exists, the size suits it, the file can be written. Errors name the file and the
 // FFmpeg call with its decoded error. Built without FFmpeg (BERANN_WITH_FFMPEG=OFF), open()
 // fails with one line saying so (nav_video_none.cpp).
+//
+// FFmpeg and the ~130 libraries it pulls in cost berann-nav some 60 ms of dynamic loading
+// before main() on every start, and only --video needs them: the writer is a module of its
+// own, berann-nav-video.so, loaded by open() on first use (nav_video_module.cpp) from beside
+// the executable (the build tree) or from the install's lib/berann/. A missing or mismatched
+// module is an error naming the file and what dlopen said.
 #pragma once
 
 #include <cstdint>
@@ -45,5 +51,16 @@ class VideoWriter {
   virtual Status finish() = 0;
   virtual const VideoCounts& counts() const = 0;
 };
+
+// What berann-nav-video.so exports, as the C symbol kVideoModuleSymbol: the writer's
+// factory. `abi` is kVideoModuleAbi of the build that made it; a module from another build
+// is refused rather than called.
+struct VideoModule {
+  int abi = 0;
+  Result<std::unique_ptr<VideoWriter>> (*open)(const VideoOptions&, glm::ivec2, double) = nullptr;
+};
+inline constexpr int kVideoModuleAbi = 1;
+inline constexpr const char* kVideoModuleFile = "berann-nav-video.so";
+inline constexpr const char* kVideoModuleSymbol = "berann_nav_video_module";
 
 }  // namespace berann::nav

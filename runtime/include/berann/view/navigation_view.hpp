@@ -169,6 +169,10 @@ class NavigationView {
   /// and drawn without (`report` stays empty: nothing is decoded at load). Replaces any scene.
   Status load_scene_pack(const std::string& dir, const std::string& loa = "",
                          LoadReport* report = nullptr);
+  /// The same with the pack's index already read by load_scene_index(dir) — CPU work and
+  /// file reads only, so a host can read it on another thread while the display and the view
+  /// come up (berann-nav does).
+  Status load_scene_pack(const std::string& dir, Scene index, const std::string& loa = "");
   /// The procedural test city (seeded); it has no geographic origin.
   void load_procedural_city(std::uint64_t seed);
   const Scene& scene() const;

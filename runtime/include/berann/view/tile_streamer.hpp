@@ -7,13 +7,15 @@
 //   - cpu_budget_bytes: decoded tiles waiting for their upload (the look-ahead's prefetch);
 //     over it, the least recently wanted are dropped (read again when wanted);
 //   - upload_bytes_per_frame: at least one tile a frame, more while they fit.
-// Near tiles (TileWant::near) are never left missing: update() decodes and uploads them on the
-// calling thread when the worker has not (the first frame; a jump of the car), and only they
-// may exceed the per-frame budget. A GPU budget too small for them: the nearest are uploaded,
-// the rest are not, one warning names the budget and what the near tiles need.
-// Placeholders: a wanted LoA tile that is not resident yet is stood in for by another LoA tile
-// of its cell that is (the coarse one until G0 arrives); with none, the cell draws its base only.
-// A cell's base is its fine tile or its far ground (tile_choice.hpp): while the wanted one is
+// Near tiles (TileWant::near) are never left missing: update() decodes and uploads them
+// before it returns when the worker has not (the first frame; a jump of the car) — the calling
+// thread and the worker together, from one queue nearest first — and only they may exceed the
+// per-frame budget. The first update queues nothing else: the first frame draws on every core,
+// and the rest of what it wants is queued by the second. A GPU budget too small for them: the
+// nearest are uploaded, the rest are not, one warning names the budget and what the near tiles
+// need. Placeholders: a wanted LoA tile that is not resident yet is stood in for by another LoA
+// tile of its cell that is (the coarse one until G0 arrives); with none, the cell draws its base
+// only. A cell's base is its fine tile or its far ground (tile_choice.hpp): while the wanted one is
 // not resident, the other is drawn where it is (and kept as if wanted meanwhile).
 // A tile that fails to read or decode is drawn without, counted, retried once, then given up.
 // What the sink uploaded each frame decides `enabled()`, the renderer's per-mesh mask.
@@ -100,7 +102,8 @@ class TileStreamer {
   TileStreamer(const TileStreamer&) = delete;
   TileStreamer& operator=(const TileStreamer&) = delete;
 
-  // One frame: choose, collect the worker's tiles, upload within the budget, evict, queue.
+  // One frame: choose, collect the worker's tiles, read the near ones missing, upload within
+  // the budget, evict, queue (from the second update on).
   void update(const TileView& view);
   // Per sink slot: 1 where the slot's tile is drawn this frame (its LoA wanted, or standing
   // in for one), 0 elsewhere.

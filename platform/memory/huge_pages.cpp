@@ -1,0 +1,81 @@
+#include "memory/huge_pages.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+namespace berann {
+namespace {
+
+constexpr const char* kTunable = "glibc.malloc.hugetlb";
+constexpr const char* kStartVar = "BERANN_START_NS";
+
+using SteadyClock = std::chrono::steady_clock;
+
+SteadyClock::time_point first_call() {
+  static const SteadyClock::time_point t = [] {
+    if (const char* s = std::getenv(kStartVar)) {
+      char* end = nullptr;
+      const long long ns = std::strtoll(s, &end, 10);
+      if (end && *end == '\0' && ns > 0)
+        return SteadyClock::time_point(std::chrono::nanoseconds(ns));
+    }
+    return SteadyClock::now();
+  }();
+  return t;
+}
+
+bool kernel_offers_thp() {
+  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  return std::getline(f, line) && line.find("[never]") == std::string::npos;
+}
+
+}  // namespace
+
+std::optional<std::string> tunables_with_huge_pages(const char* current) {
+  if (!current || *current == '\0') return std::string(kTunable) + "=1";
+  if (std::strstr(current, kTunable)) return std::nullopt;
+  return std::string(current) + ":" + kTunable + "=1";
+}
+
+bool heap_on_huge_pages() {
+  const char* t = std::getenv("GLIBC_TUNABLES");
+  return t && std::strstr(t, "glibc.malloc.hugetlb=1") != nullptr;
+}
+
+void use_huge_pages_for_the_heap(char** argv) {
+  const SteadyClock::time_point start = first_call();
+#ifdef __GLIBC__
+  if (const char* off = std::getenv("BERANN_HEAP_HUGE_PAGES"); off && std::strcmp(off, "0") == 0)
+    return;
+  const char* current = std::getenv("GLIBC_TUNABLES");
+  const std::optional<std::string> tunables = tunables_with_huge_pages(current);
+  if (!tunables || !kernel_offers_thp()) return;
+  const std::optional<std::string> before =
+      current ? std::optional<std::string>(current) : std::nullopt;
+  const long long ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(start.time_since_epoch()).count();
+  if (::setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0 ||
+      ::setenv(kStartVar, std::to_string(ns).c_str(), 1) != 0)
+    return;
+  ::execv("/proc/self/exe", argv);
+  // The exec failed: go on as we are, the environment as it was.
+  if (before)
+    ::setenv("GLIBC_TUNABLES", before->c_str(), 1);
+  else
+    ::unsetenv("GLIBC_TUNABLES");
+  ::unsetenv(kStartVar);
+#else
+  (void)argv;
+  (void)start;
+#endif
+}
+
+SteadyClock::time_point program_start_time() {
+  return first_call();
+}
+
+}  // namespace berann
