@@ -1,7 +1,9 @@
 // berann-bench scale: what a scene pack's size costs. For each pack (baked once under
 // out/bench/scale/packs/, reused while its scene.json stands), berann-nav runs as its own
 // process, as a user starts it, driving north from the suggested start over the city:
-//   start-up    its own "first frame N ms after start" (main() to the first frame written)
+//   start-up    from the bench's fork to the child's "first frame" line on its stdout (the
+//               process start, its dynamic loading and its one re-exec included, to the first
+//               frame written), and berann-nav's own figure beside it (from its first main())
 //   peak RSS    berann-nav's own VmHWM ("peak RSS N MB"): the child's ru_maxrss would count the
 //               bench's pages it was forked with (a pack baked in this process: ~1 GB)
 //   frames      the wall time of render_frame + present per frame (frames.csv frame_wall_ms),
@@ -40,7 +42,8 @@ struct ScalePack {
 };
 
 struct RunResult {
-  double startup_ms = 0.0;
+  double startup_ms = 0.0;      // the bench's clock: fork to the first frame's line
+  double nav_startup_ms = 0.0;  // berann-nav's: its first main() to the first frame written
   double peak_rss_mb = 0.0;
   std::vector<double> frame_ms, streaming_ms, steady_ms;
   std::size_t max_resident = 0;
@@ -59,9 +62,13 @@ std::size_t dir_bytes(const std::string& dir, bool index_only) {
 }
 
 // Runs `args` (argv[0] the program) as a child; its stdout into `out`.
-bool run_child(const std::vector<std::string>& args, std::string& out, int& status) {
+// `first_frame_ms`: from the fork to the child's "first frame " line (-1: none).
+bool run_child(const std::vector<std::string>& args, std::string& out, int& status,
+               double& first_frame_ms) {
   int pipe_fd[2];
   if (pipe(pipe_fd) != 0) return false;
+  first_frame_ms = -1.0;
+  const auto forked = std::chrono::steady_clock::now();
   const pid_t pid = fork();
   if (pid < 0) return false;
   if (pid == 0) {
@@ -77,7 +84,13 @@ bool run_child(const std::vector<std::string>& args, std::string& out, int& stat
   close(pipe_fd[1]);
   char buffer[4096];
   ssize_t n = 0;
-  while ((n = read(pipe_fd[0], buffer, sizeof buffer)) > 0) out.append(buffer, std::size_t(n));
+  while ((n = read(pipe_fd[0], buffer, sizeof buffer)) > 0) {
+    out.append(buffer, std::size_t(n));
+    if (first_frame_ms < 0.0 && out.find("first frame ") != std::string::npos)
+      first_frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                 forked)
+                           .count();
+  }
   close(pipe_fd[0]);
   return waitpid(pid, &status, 0) == pid;
 }
@@ -123,7 +136,9 @@ Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const s
       std::to_string(context.width) + "x" + std::to_string(context.height)};
   std::string stdout_text;
   int status = 0;
-  if (!run_child(args, stdout_text, status)) return Error{"scale: could not run " + nav};
+  double forked_to_first_ms = -1.0;
+  if (!run_child(args, stdout_text, status, forked_to_first_ms))
+    return Error{"scale: could not run " + nav};
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return Error{"scale: berann-nav on " + pack.dir + " failed (status " + std::to_string(status) +
                  "): " + stdout_text};
@@ -133,7 +148,8 @@ Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const s
   r.peak_rss_mb = std::strtod(stdout_text.c_str() + rss_at + 9, nullptr);
   const std::size_t at = stdout_text.find("first frame ");
   if (at == std::string::npos) return Error{"scale: no start-up line from berann-nav"};
-  r.startup_ms = std::strtod(stdout_text.c_str() + at + 12, nullptr);
+  r.nav_startup_ms = std::strtod(stdout_text.c_str() + at + 12, nullptr);
+  r.startup_ms = forked_to_first_ms;
   const auto rows = read_frames(out + "/frames.csv");
   for (std::size_t i = 1; i < rows.size(); ++i) {  // frame 0 is the start-up
     const auto& row = rows[i];
@@ -231,6 +247,7 @@ int bench_scale(const BenchContext& context) {
     return 1;
   }
   CsvTable table({"scene", "features", "tiles", "pack_mb", "index_mb", "index_ms", "startup_ms",
+                  "nav_startup_ms",
                   "peak_rss_mb", "frame_median_ms", "frame_p99_ms", "streaming_frames",
                   "streaming_p99_ms", "steady_p99_ms", "hitch_ratio", "max_resident_tiles",
                   "max_tile_gpu_mb"});
@@ -259,16 +276,19 @@ int bench_scale(const BenchContext& context) {
     table.add_row({pack.name, std::to_string(index->features.size() - 1),
                    std::to_string(index->tiles.size()), fmt(dir_bytes(pack.dir, false) / mb, 1),
                    fmt(dir_bytes(pack.dir, true) / mb, 1), fmt(index_ms, 1),
-                   fmt(run->startup_ms, 1), fmt(run->peak_rss_mb, 1), fmt(median(run->frame_ms), 2),
+                   fmt(run->startup_ms, 1), fmt(run->nav_startup_ms, 1),
+                   fmt(run->peak_rss_mb, 1), fmt(median(run->frame_ms), 2),
                    fmt(percentile(run->frame_ms, 99.0), 2),
                    std::to_string(run->streaming_ms.size()), fmt(stream_p99, 2), fmt(steady_p99, 2),
                    fmt(ratio, 3), std::to_string(run->max_resident), fmt(run->gpu_mb, 1)});
     std::printf(
-        "    %-12s %7zu features %5zu tiles %6.1f MB (index %.1f ms): start-up %6.1f ms, peak RSS "
+        "    %-12s %7zu features %5zu tiles %6.1f MB (index %.1f ms): start-up %6.1f ms (%.1f from "
+        "main()), peak RSS "
         "%6.1f MB, frame median %.2f p99 %.2f ms; streaming p99 %.2f (%zu frames) vs steady "
         "%.2f: %.2fx\n",
         pack.name.c_str(), index->features.size() - 1, index->tiles.size(),
-        dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, run->peak_rss_mb,
+        dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, run->nav_startup_ms,
+        run->peak_rss_mb,
         median(run->frame_ms), percentile(run->frame_ms, 99.0), stream_p99,
         run->streaming_ms.size(), steady_p99, ratio);
     std::fflush(stdout);
@@ -276,7 +296,8 @@ int bench_scale(const BenchContext& context) {
   const std::string csv = context.out_dir + "/scale.csv";
   table.write(csv);
   const std::string png = context.out_dir + "/scale.png";
-  // Columns: 4 pack_mb, 6 index_ms, 7 startup_ms, 8 peak_rss_mb, 9 median, 10 p99, 14 hitch.
+  // Columns: 4 pack_mb, 6 index_ms, 7 startup_ms, 8 nav_startup_ms, 9 peak_rss_mb, 10 median,
+  // 11 p99, 15 hitch.
   const std::string plot = "plot '" + csv + "' every ::1 using 4:";
   const std::string gp =
       "set terminal pngcairo size 1100,780 font 'DejaVu Sans,10'\nset termoption noenhanced\n"
@@ -285,23 +306,24 @@ int bench_scale(const BenchContext& context) {
       "'\nset datafile separator ','\nset grid\nset key top left\nset logscale x\n"
       "set xlabel 'scene pack size (MB, log)'\nset multiplot layout 2,2 title 'berann-nav against "
       "the scene pack size (tiles streamed; Mesa llvmpipe, 2 cores)'\n"
-      "set title 'start-up: main() to the first frame written'\nset ylabel 'ms'\n"
+      "set title 'start-up: process start to the first frame written'\nset ylabel 'ms'\n"
       "set yrange [0:*]\n" +
       plot +
       "7 with linespoints lw 2 pt 7 title 'start-up', '' every ::1 using 4:7:1 with labels "
-      "offset 0,1 notitle, '' every ::1 using 4:6 with linespoints dt 2 title 'reading "
-      "the index (in the bench)', 300 with lines dt 3 title '300 ms'\n"
+      "offset 0,1 notitle, '' every ::1 using 4:8 with linespoints dt 4 title 'berann-nav: "
+      "from its main()', '' every ::1 using 4:6 with linespoints dt 2 title 'reading the index "
+      "(in the bench)', 300 with lines dt 3 title '300 ms'\n"
       "set title 'peak RSS (berann-nav VmHWM)'\nset ylabel 'MB'\n" +
       plot +
-      "8 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"
+      "9 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"
       "set title 'frame time over the drive (render_frame + present)'\nset ylabel 'ms'\n" +
       plot +
-      "9 with linespoints lw 2 pt 7 title 'median', '' every ::1 using 4:10 with linespoints "
+      "10 with linespoints lw 2 pt 7 title 'median', '' every ::1 using 4:11 with linespoints "
       "lw 2 pt 5 title 'p99'\n"
       "set title 'the streaming hitch: p99 while tiles stream / steady p99'\nset ylabel "
       "'ratio'\nset yrange [0:2]\n" +
       plot +
-      "14 with linespoints lw 2 pt 7 title 'hitch ratio', 1.2 with lines dt 3 title '1.2x'\n"
+      "15 with linespoints lw 2 pt 7 title 'hitch ratio', 1.2 with lines dt 3 title '1.2x'\n"
       "unset multiplot\n";
   run_gnuplot(gp, png);
   return failures == 0 ? 0 : 1;
