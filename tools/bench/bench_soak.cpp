@@ -6,11 +6,26 @@
 // presets, policy and relevance style, render_frame + present at 30 frames per second of
 // display time (20 s of driving per second: 0.67 s a frame), as fast as the device draws, at
 // 640x360. Per simulated minute: the frame times (median, p99, max; wall, with glFinish), the
-// resident set size and the malloc heap (its size and the part in use); out/bench/soak.csv and
-// soak.png. The checks: RSS growth after the warm-up (5 minutes; quick: 1) below 1 %, the p99
-// of the last minute within 10 % of the first, and every counter accounted for (sentences,
-// fixes and CAN frames fed = counted, no frame failed, no input refused, nothing absurd or out
-// of order, the multipath epochs gated).
+// resident set size, the malloc heap (its size and the part in use) and the tile streamer's
+// resident and decoded counts; at the end of each lap (there and back once) the RSS and the
+// heap; out/bench/soak.csv, soak_laps.csv and soak.png. The checks: RSS growth after the
+// warm-up below 1 %, the p99 of the last minute within 10 % of the first, and every counter
+// accounted for (sentences, fixes and CAN frames fed = counted, no frame failed, no input
+// refused, nothing absurd or out of order, the multipath epochs gated).
+//
+// The warm-up: the later of 5 simulated minutes (quick: 1) and the end of the drive's first
+// lap, derived from the drive synthesised here (its length along the driven path), before a
+// frame is drawn. A streaming runtime's memory is not in its steady state until the view has
+// been everywhere the drive takes it: the first lap is the first pass over every street of the
+// drive in both directions, the tile cache's first fill, and every later lap drives the same
+// streets again. So "growth after the warm-up" is growth that a second pass over the same
+// ground brings, which a steady loop must not have. The rule is fixed by the drive, not by the
+// run: a measured rule (the first minute after which no tile is read for the first time) would
+// move the warm-up with what it is meant to judge, and a tile that came late (a stall) would
+// hide the memory it brought. The tile counts are printed beside it as the cross-check (the
+// last minute a tile was read; none evicted), and so is the RSS growth after the old fixed
+// 5 minutes. Where the first lap does not end inside the drive (the quick soak, 3 minutes of
+// a lap of about 7) there is no steady state to judge: the fixed minute is used and said so.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -23,6 +38,8 @@
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/stats.hpp>
+#include <berann/geo/local_frame.hpp>
+#include <berann/geo/route_file.hpp>
 #include <berann/input/dbc.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "bench_view_common.hpp"
@@ -65,13 +82,42 @@ struct Minute {
   std::vector<double> frame_ms;
   double rss_mb = 0.0;
   Heap heap;
+  TileStats tiles;  // at the end of the minute's last frame
+};
+
+// Where each lap (there and back once: two legs) ends, in seconds from the start of the drive. The
+// lap's length along `route` (there_and_back's first 2k legs are the first part of the whole)
+// scaled to the driven path, which the smoothing of the corners makes a little shorter, and looked
+// up in the drive's truth.
+std::vector<double> lap_ends_s(const Route& route, int legs, const sim::SimDrive& drive) {
+  std::vector<double> ends;
+  const LocalFrame frame(route.points.front());
+  const double route_m = to_enu_polyline(sim::there_and_back(route, legs), frame).length_m();
+  if (route_m <= 0.0 || drive.truth.empty()) return ends;
+  const double t0 = drive.truth.front().t_s;
+  for (int lap = 1; 2 * lap <= legs; ++lap) {
+    const double s = to_enu_polyline(sim::there_and_back(route, 2 * lap), frame).length_m() *
+                     drive.length_m / route_m;
+    const auto row = std::lower_bound(drive.truth.begin(), drive.truth.end(), s,
+                                      [](const sim::TruthRow& r, double at) { return r.s_m < at; });
+    if (row == drive.truth.end()) break;
+    ends.push_back(row->t_s - t0);
+  }
+  return ends;
+}
+
+struct LapEnd {
+  double t_s = 0.0;
+  double rss_mb = 0.0;
+  Heap heap;
+  TileStats tiles;
 };
 
 }  // namespace
 
 int bench_soak(const BenchContext& context) {
   const double drive_s = context.quick ? 180.0 : 3600.0;
-  const int warmup_min = context.quick ? 1 : 5;
+  const int fixed_warmup_min = context.quick ? 1 : 5;  // the warm-up before the first lap's rule
   const std::string work = context.out_dir + "/soak_work";
   auto fail = [](const std::string& what) {
     std::fprintf(stderr, "soak: %s\n", what.c_str());
@@ -91,6 +137,17 @@ int bench_soak(const BenchContext& context) {
   if (!drive) return fail(drive.error().message);
   if (drive->duration_s < drive_s)
     return fail("the drive is " + fmt(drive->duration_s, 0) + " s, shorter than the soak");
+  const std::size_t minute_count = std::size_t(std::ceil(drive_s / 60.0));
+
+  // The warm-up (the header): the later of the fixed minutes and the end of the first lap.
+  std::vector<LapEnd> laps;
+  for (double t : lap_ends_s(leg.route, legs, *drive)) laps.push_back({t, 0.0, {}, {}});
+  const double first_lap_s = laps.empty() ? 0.0 : laps.front().t_s;
+  const int lap_warmup_min = int(std::ceil(first_lap_s / 60.0));
+  // A warm-up that leaves no whole minute after it judges nothing.
+  const bool lap_in_drive = !laps.empty() && std::size_t(lap_warmup_min) < minute_count;
+  const int warmup_min =
+      lap_in_drive ? std::max(fixed_warmup_min, lap_warmup_min) : fixed_warmup_min;
 
   ViewOptions o = setup->options;
   // At most 640x360: what the soak watches is the loop (memory, counters, the frame time's
@@ -105,9 +162,10 @@ int bench_soak(const BenchContext& context) {
   const double t0 = drive->truth.front().t_s;
   DriveFeed feed(*drive, session);
   std::uint64_t frames_failed = 0, multipath_fed = 0;
-  std::vector<Minute> minutes(std::size_t(std::ceil(drive_s / 60.0)));
+  std::vector<Minute> minutes(minute_count);
   for (Minute& m : minutes) m.frame_ms.reserve(std::size_t(60.0 / kFrameS) + 2);  // not in the loop
   ViewFaultCounts faults;
+  TileStats tiles;
   double rss_last = 0.0;
   Heap heap_last;
   // As berann-nav: the heap trimmed where it has grown (heap_trim.hpp), timed with the frame,
@@ -116,8 +174,19 @@ int bench_soak(const BenchContext& context) {
   HeapTrimmer heap_trimmer;
   const auto wall0 = Clock::now();
   int frame = 0;
+  std::size_t next_lap = 0;
   std::printf("  %.0f min of driving (%d legs of %.0f m) at %.0fx, %dx%d, frames of %.2f s\n",
               drive_s / 60.0, legs, leg.length_m, kSpeedup, o.size.x, o.size.y, kFrameS);
+  if (lap_in_drive)
+    std::printf(
+        "  warm-up: %d min, the later of %d min and the end of the first lap (there and back "
+        "once: %.1f min of driving; the tile cache's first fill)\n",
+        warmup_min, fixed_warmup_min, first_lap_s / 60.0);
+  else
+    std::printf(
+        "  warm-up: the fixed %d min (the first lap, the tile cache's first fill, ends at %.1f "
+        "min of driving, not within the drive: no steady state to judge)\n",
+        warmup_min, first_lap_s / 60.0);
   for (double t = 0.0; t < drive_s; t += kFrameS, ++frame) {
     const double now = t0 + t;
     feed.feed_until(now);  // what arrived since the last frame
@@ -130,6 +199,7 @@ int bench_soak(const BenchContext& context) {
     Result<ViewFrameStats> stats = view->render_frame(now);
     if (stats.ok()) {
       faults = stats->faults;
+      tiles = stats->tiles;
       if (!view->present().ok()) ++frames_failed;
     } else {
       ++frames_failed;
@@ -142,6 +212,13 @@ int bench_soak(const BenchContext& context) {
     // tell fragmentation from what is kept.
     m.rss_mb = rss_mb();
     m.heap = heap_now();
+    m.tiles = tiles;
+    if (next_lap < laps.size() && t >= laps[next_lap].t_s) {
+      LapEnd& lap = laps[next_lap++];
+      lap.rss_mb = m.rss_mb;
+      lap.heap = m.heap;
+      lap.tiles = tiles;
+    }
     if (frame > 0 && m.rss_mb - rss_last >= 1.0)
       std::printf(
           "  minute %.0f (frame %d, %.0f ms): RSS %+.1f MB, heap %+.1f MB, in use %+.1f MB\n",
@@ -153,18 +230,27 @@ int bench_soak(const BenchContext& context) {
   session.finish_nmea(t0 + drive_s);
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
 
-  CsvTable table(
-      {"minute", "frames", "median_ms", "p99_ms", "max_ms", "rss_mb", "heap_mb", "heap_used_mb"});
+  CsvTable table({"minute", "frames", "median_ms", "p99_ms", "max_ms", "rss_mb", "heap_mb",
+                  "heap_used_mb", "tiles_resident", "tiles_decoded"});
   for (std::size_t i = 0; i < minutes.size(); ++i) {
     const Minute& m = minutes[i];
     if (m.frame_ms.empty()) continue;
     table.add_row({std::to_string(i + 1), std::to_string(m.frame_ms.size()),
                    fmt(median(m.frame_ms)), fmt(percentile(m.frame_ms, 99.0)),
                    fmt(percentile(m.frame_ms, 100.0)), fmt(m.rss_mb, 2), fmt(m.heap.size_mb, 2),
-                   fmt(m.heap.used_mb, 2)});
+                   fmt(m.heap.used_mb, 2), std::to_string(m.tiles.resident),
+                   std::to_string(m.tiles.decoded)});
   }
   const std::string csv = context.out_dir + "/soak.csv";
   if (!table.write(csv)) return 1;
+  CsvTable lap_table(
+      {"lap", "end_min", "rss_mb", "heap_mb", "heap_used_mb", "tiles_resident", "tiles_decoded"});
+  for (std::size_t i = 0; i < next_lap; ++i)
+    lap_table.add_row({std::to_string(i + 1), fmt(laps[i].t_s / 60.0, 2), fmt(laps[i].rss_mb, 2),
+                       fmt(laps[i].heap.size_mb, 2), fmt(laps[i].heap.used_mb, 2),
+                       std::to_string(laps[i].tiles.resident),
+                       std::to_string(laps[i].tiles.decoded)});
+  if (!lap_table.write(context.out_dir + "/soak_laps.csv")) return 1;
   run_gnuplot(
       "set datafile separator ','\n"
       "set multiplot layout 2,1 title 'Soak: " +
@@ -173,6 +259,10 @@ int bench_soak(const BenchContext& context) {
           std::to_string(o.size.x) + "x" + std::to_string(o.size.y) +
           ")'\n"
           "set grid\nset key top left\nset xlabel 'simulated minute'\n"
+          "set arrow from " +
+          std::to_string(warmup_min) + ", graph 0 to " + std::to_string(warmup_min) +
+          ", graph 1 nohead dt 2\nset label 'warm-up end' at " + std::to_string(warmup_min) +
+          ", graph 0.06 offset 0.5,0\n"
           "set ylabel 'memory (MB)'\n"
           "plot '" +
           csv +
@@ -188,10 +278,20 @@ int bench_soak(const BenchContext& context) {
   // The checks.
   const Minute& first = minutes.front();
   const Minute& last = minutes.back();
-  double rss_warm = minutes[std::size_t(warmup_min - 1)].rss_mb, rss_max = rss_warm;
-  for (std::size_t i = std::size_t(warmup_min); i < minutes.size(); ++i)
-    rss_max = std::max(rss_max, minutes[i].rss_mb);
-  const double growth = rss_max / rss_warm - 1.0;
+  // The RSS at the end of minute `after` and its most in the minutes after it.
+  struct Growth {
+    double warm_mb = 0.0, max_mb = 0.0, growth = 0.0;
+  };
+  auto growth_after = [&](int after) {
+    Growth g;
+    g.warm_mb = g.max_mb = minutes[std::size_t(after - 1)].rss_mb;
+    for (std::size_t i = std::size_t(after); i < minutes.size(); ++i)
+      g.max_mb = std::max(g.max_mb, minutes[i].rss_mb);
+    g.growth = g.max_mb / g.warm_mb - 1.0;
+    return g;
+  };
+  const Growth rss = growth_after(warmup_min);
+  const double growth = rss.growth;
   const double p99_first = percentile(first.frame_ms, 99.0);
   const double p99_last = percentile(last.frame_ms, 99.0);
   const PoseSessionCounts& c = session.counts();
@@ -218,8 +318,34 @@ int bench_soak(const BenchContext& context) {
   for (const Minute& m : minutes) all_ms.insert(all_ms.end(), m.frame_ms.begin(), m.frame_ms.end());
   std::printf("  frame time over the drive: median %.2f ms, p99 %.2f ms\n", median(all_ms),
               percentile(all_ms, 99.0));
-  std::printf("  RSS %.1f MB after minute %d, at most %.1f MB later: growth %+.2f %% (< 1 %%) %s\n",
-              rss_warm, warmup_min, rss_max, 100.0 * growth, verdict(growth < kMaxRssGrowth));
+  // The tile cache's fill, the cross-check of the warm-up: the last minute in which a tile was
+  // decoded (with none evicted or failed, every decode is a tile's first).
+  int last_read_min = 0;
+  for (std::size_t i = 0; i < minutes.size(); ++i)
+    if (minutes[i].tiles.decoded > (i > 0 ? minutes[i - 1].tiles.decoded : 0))
+      last_read_min = int(i) + 1;
+  std::printf(
+      "  tiles: %zu of %zu resident at the end, %zu decoded (evicted %zu, failed %zu); the last "
+      "read in minute %d\n",
+      tiles.resident, tiles.tiles, tiles.decoded, tiles.evicted, tiles.failed, last_read_min);
+  for (std::size_t i = 0; i < next_lap; ++i)
+    std::printf(
+        "  lap %zu ends in minute %.1f: RSS %.1f MB (%+.1f MB on the lap before), heap %.1f MB, "
+        "in use %.1f MB, tiles resident %zu\n",
+        i + 1, laps[i].t_s / 60.0, laps[i].rss_mb,
+        i > 0 ? laps[i].rss_mb - laps[i - 1].rss_mb : 0.0, laps[i].heap.size_mb,
+        laps[i].heap.used_mb, laps[i].tiles.resident);
+  if (warmup_min != fixed_warmup_min) {
+    const Growth fixed = growth_after(fixed_warmup_min);
+    std::printf(
+        "  (after the fixed %d min: RSS %.1f MB, at most %.1f MB later: growth %+.2f %%, not the "
+        "check: the first lap is not over)\n",
+        fixed_warmup_min, fixed.warm_mb, fixed.max_mb, 100.0 * fixed.growth);
+  }
+  std::printf(
+      "  RSS %.1f MB after minute %d (the warm-up), at most %.1f MB later: growth %+.2f %% (< 1 "
+      "%%) %s\n",
+      rss.warm_mb, warmup_min, rss.max_mb, 100.0 * growth, verdict(growth < kMaxRssGrowth));
   std::printf("  p99 frame time: first minute %.2f ms, last %.2f ms: x%.3f (<= 1.10) %s\n",
               p99_first, p99_last, p99_last / p99_first,
               verdict(p99_last <= kMaxP99Ratio * p99_first));
