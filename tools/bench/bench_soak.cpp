@@ -177,6 +177,14 @@ int bench_soak(const BenchContext& context) {
   std::size_t next_lap = 0;
   std::printf("  %.0f min of driving (%d legs of %.0f m) at %.0fx, %dx%d, frames of %.2f s\n",
               drive_s / 60.0, legs, leg.length_m, kSpeedup, o.size.x, o.size.y, kFrameS);
+  // What the frames start from: the city is baked and the drive synthesised in this process,
+  // and the heap keeps what they freed (keep_freed_heap_for_frames): the frames fill that
+  // before the RSS has to grow, so the heap in use shows what the RSS cannot.
+  const Heap heap_start = heap_now();
+  std::printf(
+      "  before the first frame (the city baked and loaded): RSS %.1f MB, heap %.1f MB, in use "
+      "%.1f MB\n",
+      rss_mb(), heap_start.size_mb, heap_start.used_mb);
   if (lap_in_drive)
     std::printf(
         "  warm-up: %d min, the later of %d min and the end of the first lap (there and back "
