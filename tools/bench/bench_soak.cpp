@@ -181,10 +181,11 @@ int bench_soak(const BenchContext& context) {
   // and the heap keeps what they freed (keep_freed_heap_for_frames): the frames fill that
   // before the RSS has to grow, so the heap in use shows what the RSS cannot.
   const Heap heap_start = heap_now();
+  const double rss_start = rss_mb();
   std::printf(
       "  before the first frame (the city baked and loaded): RSS %.1f MB, heap %.1f MB, in use "
       "%.1f MB\n",
-      rss_mb(), heap_start.size_mb, heap_start.used_mb);
+      rss_start, heap_start.size_mb, heap_start.used_mb);
   if (lap_in_drive)
     std::printf(
         "  warm-up: %d min, the later of %d min and the end of the first lap (there and back "
@@ -338,11 +339,13 @@ int bench_soak(const BenchContext& context) {
       tiles.resident, tiles.tiles, tiles.decoded, tiles.evicted, tiles.failed, last_read_min);
   for (std::size_t i = 0; i < next_lap; ++i)
     std::printf(
-        "  lap %zu ends in minute %.1f: RSS %.1f MB (%+.1f MB on the lap before), heap %.1f MB, "
-        "in use %.1f MB, tiles resident %zu\n",
+        "  lap %zu ends in minute %.1f: RSS %.1f MB (%+.1f MB on %s), heap %.1f MB, in use %.1f "
+        "MB (%+.1f MB), tiles resident %zu\n",
         i + 1, laps[i].t_s / 60.0, laps[i].rss_mb,
-        i > 0 ? laps[i].rss_mb - laps[i - 1].rss_mb : 0.0, laps[i].heap.size_mb,
-        laps[i].heap.used_mb, laps[i].tiles.resident);
+        laps[i].rss_mb - (i > 0 ? laps[i - 1].rss_mb : rss_start),
+        i > 0 ? "the lap before" : "the first frame", laps[i].heap.size_mb, laps[i].heap.used_mb,
+        laps[i].heap.used_mb - (i > 0 ? laps[i - 1].heap.used_mb : heap_start.used_mb),
+        laps[i].tiles.resident);
   if (warmup_min != fixed_warmup_min) {
     const Growth fixed = growth_after(fixed_warmup_min);
     std::printf(
