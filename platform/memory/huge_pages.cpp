@@ -56,13 +56,17 @@ void use_huge_pages_for_the_heap(char** argv) {
   if (!tunables || !kernel_offers_thp()) return;
   const std::optional<std::string> before =
       current ? std::optional<std::string>(current) : std::nullopt;
+  // The executable's own path, not /proc/self/exe: the process keeps its name (ps, top).
+  char self[4096];
+  const ssize_t len = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (len <= 0) return;
+  self[len] = '\0';
   const long long ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(start.time_since_epoch()).count();
-  if (::setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0 ||
-      ::setenv(kStartVar, std::to_string(ns).c_str(), 1) != 0)
-    return;
-  ::execv("/proc/self/exe", argv);
-  // The exec failed: go on as we are, the environment as it was.
+  if (::setenv("GLIBC_TUNABLES", tunables->c_str(), 1) == 0 &&
+      ::setenv(kStartVar, std::to_string(ns).c_str(), 1) == 0)
+    ::execv(self, argv);
+  // Not executed: go on as we are, the environment as it was.
   if (before)
     ::setenv("GLIBC_TUNABLES", before->c_str(), 1);
   else

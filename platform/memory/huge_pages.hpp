@@ -4,7 +4,7 @@
 // targets and binned triangles, the near tiles, the view's tables). At 4 KiB a page that was
 // ~20,400 page faults in berann-nav's start-up on Monaco 2016, and a fault is expensive here
 // (a virtual machine): with the heap on 2 MiB pages the same start-up takes ~6,800 and its
-// first frame comes 100-200 ms sooner (docs/bench/scale.md). glibc puts its heap on
+// first frame comes 100-200 ms sooner (README, "Scale"). glibc puts its heap on
 // transparent huge pages with the tunable glibc.malloc.hugetlb=1 (glibc 2.35 on), and reads
 // tunables only when a process starts; so the program executes itself again, once, with the
 // tunable added to GLIBC_TUNABLES, before it does anything else.

@@ -28,11 +28,21 @@ bool segment_meets_box(glm::dvec2 a, glm::dvec2 b, const Aabb& box) {
   return true;
 }
 
+}  // namespace
+
+Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
+                                       LoadReport* report) {
+  (void)report;  // nothing is decoded here: the tiles stream (ViewFrameStats::tiles)
+  auto pack = load_scene_index(dir);
+  if (!pack) return pack.error();
+  return load_scene_pack(dir, std::move(pack).value(), loa);
+}
+
 // Where suggested_start_enu() puts the camera (its comment says why): the building centroid
 // nearest to the median of them all, else the median of every feature with a centroid, else
 // the bounds' centre. One pass to count, one to gather the centroids it needs (a country's
 // pack: millions of features, so no copy beyond these two columns).
-glm::dvec2 start_of(const Scene& s) {
+glm::dvec2 suggested_start_of(const Scene& s) {
   const auto usable = [](const SceneFeature& f) {
     return f.id != 0 && std::isfinite(f.centroid_enu.x) && std::isfinite(f.centroid_enu.y) &&
            !(f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0);  // else: no centroid
@@ -70,18 +80,8 @@ glm::dvec2 start_of(const Scene& s) {
   return nearest;
 }
 
-}  // namespace
-
-Status NavigationView::load_scene_pack(const std::string& dir, const std::string& loa,
-                                       LoadReport* report) {
-  (void)report;  // nothing is decoded here: the tiles stream (ViewFrameStats::tiles)
-  auto pack = load_scene_index(dir);
-  if (!pack) return pack.error();
-  return load_scene_pack(dir, std::move(pack).value(), loa);
-}
-
-Status NavigationView::load_scene_pack(const std::string& dir, Scene index,
-                                       const std::string& loa) {
+Status NavigationView::load_scene_pack(const std::string& dir, Scene index, const std::string& loa,
+                                       PrefetchedTiles prefetched) {
   if (!loa.empty() && !index.loas.empty() &&
       std::none_of(index.loas.begin(), index.loas.end(),
                    [&loa](const SceneLoa& l) { return l.name == loa; })) {
@@ -101,20 +101,22 @@ Status NavigationView::load_scene_pack(const std::string& dir, Scene index,
   m.metrics.reset(m.scene);
   // Zones where the presets have them, the pack has LoAs and the host asked for none. Each
   // tile's landmarks and streets go to the labels as it arrives.
-  m.tiles.load(m.scene, *m.renderer, m.options.presets.zone_loas, loa, dir, m.options.tiles,
-               m.ground_z_m, [&m](std::size_t tile, const Mesh& mesh) {
-                 const SceneTile& t = m.scene.tiles[tile];
-                 // A base tile's heights reach past its box: the labels there are read
-                 // again too.
-                 const double r = TileStreamer::kHeightReachM;
-                 const glm::dvec3 reach(r, r, 0.0);
-                 const Aabb ground{t.bounds_enu.min - reach, t.bounds_enu.max + reach};
-                 m.labels.add_mesh(mesh, is_base_layer(t.layer) ? &ground : nullptr);
-               });
+  m.tiles.load(
+      m.scene, *m.renderer, m.options.presets.zone_loas, loa, dir, m.options.tiles, m.ground_z_m,
+      [&m](std::size_t tile, const Mesh& mesh) {
+        const SceneTile& t = m.scene.tiles[tile];
+        // A base tile's heights reach past its box: the labels there are read
+        // again too.
+        const double r = TileStreamer::kHeightReachM;
+        const glm::dvec3 reach(r, r, 0.0);
+        const Aabb ground{t.bounds_enu.min - reach, t.bounds_enu.max + reach};
+        m.labels.add_mesh(mesh, is_base_layer(t.layer) ? &ground : nullptr);
+      },
+      std::move(prefetched));
   m.prepare_scene({});
   m.labels.prepare(
       m.scene, dir, [&m](const glm::dvec2& p) { return m.street_height(p); }, {}, *m.renderer);
-  m.start_enu = glm::dvec3(start_of(m.scene), 0.0);
+  m.start_enu = glm::dvec3(suggested_start_of(m.scene), 0.0);
   m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
   ++m.generation;
   return ok_status();
@@ -145,7 +147,7 @@ void NavigationView::load_procedural_city(std::uint64_t seed) {
   m.prepare_scene(meshes);
   m.labels.prepare(
       m.scene, "", [&m](const glm::dvec2& p) { return m.street_height(p); }, meshes, *m.renderer);
-  m.start_enu = glm::dvec3(start_of(m.scene), 0.0);
+  m.start_enu = glm::dvec3(suggested_start_of(m.scene), 0.0);
   m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
   ++m.generation;
 }
@@ -160,7 +162,7 @@ std::optional<GeoPoint> NavigationView::origin() const {
 }
 
 glm::dvec3 NavigationView::suggested_start_enu() const {
-  const glm::dvec2 at(impl_->start_enu);  // found once, at load (start_of)
+  const glm::dvec2 at(impl_->start_enu);  // found once, at load (suggested_start_of)
   return {at, impl_->ground_height(at)};  // resident ground only: nothing is read here
 }
 

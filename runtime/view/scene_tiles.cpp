@@ -66,7 +66,7 @@ void SceneTiles::clear() {
 void SceneTiles::load(const Scene& scene, Renderer& renderer,
                       const std::vector<std::string>& zone_names, const std::string& loa,
                       const std::string& dir, const TileStreamingOptions& options,
-                      double ground_z_m, Arrival on_arrival) {
+                      double ground_z_m, Arrival on_arrival, PrefetchedTiles prefetched) {
   clear();
   scene_ = &scene;
   renderer_ = &renderer;
@@ -100,7 +100,8 @@ void SceneTiles::load(const Scene& scene, Renderer& renderer,
       return set;
     };
   const int first = loa.empty() ? 0 : std::max(loa_index(scene.loas, loa), 0);
-  streamer_ = std::make_unique<TileStreamer>(dir, scene, std::move(o), *this, std::size_t(first));
+  streamer_ = std::make_unique<TileStreamer>(dir, scene, std::move(o), *this, std::size_t(first),
+                                             std::move(prefetched));
 }
 
 std::size_t SceneTiles::upload(std::size_t tile, const Mesh& mesh, int loa) {

@@ -47,7 +47,7 @@ class SceneTiles final : public TileSink {
   // overrides both.
   void load(const Scene& scene, Renderer& renderer, const std::vector<std::string>& zone_names,
             const std::string& loa, const std::string& dir, const TileStreamingOptions& options,
-            double ground_z_m, Arrival on_arrival);
+            double ground_z_m, Arrival on_arrival, PrefetchedTiles prefetched = {});
   void clear();
   bool open() const { return streamer_ != nullptr; }
   bool zones_on() const { return zones_on_; }

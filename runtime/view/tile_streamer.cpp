@@ -72,6 +72,30 @@ Result<DecodedTile> decode_tile(const std::string& dir, const SceneTile& tile,
   return out;
 }
 
+// The fine base tile and the LoA tiles of each cell within `radius_m` of `at`, nearest cell
+// first, `loa` first within a cell: the stylization zones may want a near cell at more than
+// one LoA (G0 and G1 where their zones meet).
+std::vector<std::size_t> near_tiles(const TileCells& cells, glm::dvec2 at, double radius_m,
+                                    std::size_t loa) {
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (const TileCell& cell : cells.cells()) {
+    if (cell.bounds_enu.empty()) continue;
+    const double d = ground_distance_m(at, cell.bounds_enu);
+    if (!(d <= radius_m)) continue;
+    if (cell.base >= 0) by_distance.emplace_back(d, std::size_t(cell.base));
+    if (loa < cell.loa_tiles.size() && cell.loa_tiles[loa] >= 0)
+      by_distance.emplace_back(d, std::size_t(cell.loa_tiles[loa]));
+    for (std::size_t k = 0; k < cell.loa_tiles.size(); ++k)
+      if (k != loa && cell.loa_tiles[k] >= 0)
+        by_distance.emplace_back(d + 1e-3 * double(k + 1), std::size_t(cell.loa_tiles[k]));
+  }
+  std::stable_sort(by_distance.begin(), by_distance.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> out;
+  for (const auto& [d, t] : by_distance) out.push_back(t);
+  return out;
+}
+
 // queued: in the worker's queue or in its hands.
 enum class TileState : std::uint8_t { absent, queued, decoded, resident, failed };
 
@@ -88,6 +112,35 @@ struct TileSlot {
 };
 
 }  // namespace
+
+struct PrefetchedTiles::Impl {
+  std::vector<std::pair<std::size_t, DecodedTile>> tiles;
+};
+
+PrefetchedTiles::PrefetchedTiles() = default;
+PrefetchedTiles::~PrefetchedTiles() = default;
+PrefetchedTiles::PrefetchedTiles(PrefetchedTiles&&) noexcept = default;
+PrefetchedTiles& PrefetchedTiles::operator=(PrefetchedTiles&&) noexcept = default;
+std::size_t PrefetchedTiles::size() const {
+  return impl_ ? impl_->tiles.size() : 0;
+}
+
+PrefetchedTiles prefetch_near_tiles(const std::string& dir, const Scene& scene, glm::dvec2 at_enu,
+                                    double radius_m, const std::string& loa) {
+  PrefetchedTiles out;
+  out.impl_ = std::make_unique<PrefetchedTiles::Impl>();
+  out.pack_tiles_ = scene.tiles.size();
+  std::size_t loa_at = 0;
+  for (std::size_t i = 0; i < scene.loas.size(); ++i)
+    if (scene.loas[i].name == loa) loa_at = i;
+  const TileCells cells(scene);
+  for (const std::size_t t : near_tiles(cells, at_enu, radius_m, loa_at)) {
+    Result<DecodedTile> r =
+        decode_tile(dir, scene.tiles[t], scene.features.size(), cells.cell_size_m());
+    if (r.ok()) out.impl_->tiles.emplace_back(t, std::move(r).value());
+  }
+  return out;
+}
 
 struct TileStreamer::Impl {
   std::string dir;
@@ -450,10 +503,21 @@ struct TileStreamer::Impl {
 };
 
 TileStreamer::TileStreamer(std::string pack_dir, const Scene& scene, TileStreamingOptions options,
-                           TileSink& sink, std::size_t near_loa)
+                           TileSink& sink, std::size_t near_loa, PrefetchedTiles prefetched)
     : impl_(
           std::make_unique<Impl>(std::move(pack_dir), scene, std::move(options), sink, near_loa)) {
   stats_.tiles = scene.tiles.size();
+  if (prefetched.size() == 0) return;
+  if (prefetched.tiles_of() != scene.tiles.size()) {
+    BERANN_LOG_WARN(
+        "tile streaming: %zu prefetched tiles of a pack of %zu tiles, this one has "
+        "%zu: not used",
+        prefetched.size(), prefetched.tiles_of(), scene.tiles.size());
+    return;
+  }
+  for (auto& [tile, decoded] : prefetched.impl_->tiles)
+    impl_->accept(tile, std::move(decoded), stats_);
+  stats_.prefetched = prefetched.size();
 }
 
 TileStreamer::~TileStreamer() = default;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -244,6 +245,43 @@ TEST(TileStreamer, NearTilesArriveInTheFirstFrameTheRestWithinTheUploadBudget) {
   EXPECT_TRUE(s.streamer->take_feature_bases(bases));
   EXPECT_EQ(bases.size(), s.scene.features.size());
   EXPECT_FALSE(s.streamer->take_feature_bases(bases));
+}
+
+TEST(TileStreamer, PrefetchedNearTilesAreAdoptedAndTheFirstFrameReadsNothing) {
+  const std::string dir = write_grid_pack("tile_prefetch");
+  auto index = load_scene_index(dir);
+  ASSERT_TRUE(index.ok()) << index.error().message;
+  Scene scene = std::move(index).value();
+  const Frame f({1250.0, 1250.0});
+  const double radius = TileChoiceOptions{}.near_radius_m;
+  PrefetchedTiles near = prefetch_near_tiles(dir, scene, {1250.0, 1250.0}, radius);
+  ASSERT_GE(near.size(), 2u) << "base and G0 under the car at least";
+  // The first frame's near tiles come from the prefetch: with every tile file gone, it still
+  // has them, and nothing failed.
+  std::filesystem::remove_all(dir + "/tiles");
+  RecordingSink sink;
+  const std::size_t adopted = near.size();
+  TileStreamer streamer(dir, scene, TileStreamingOptions{}, sink, 0, std::move(near));
+  EXPECT_EQ(streamer.stats().prefetched, adopted);
+  EXPECT_EQ(streamer.stats().decoded, adopted);
+  streamer.update(f.view);
+  EXPECT_GE(streamer.stats().resident, 2u);
+  EXPECT_EQ(streamer.stats().near_missing, 0u);
+  EXPECT_EQ(streamer.stats().failed + streamer.stats().retried, 0u) << "nothing read";
+  EXPECT_EQ(streamer.terrain_at({1250.0, 1250.0}), 2.0) << "cell (2, 2)'s ground";
+  // Prefetched tiles of another index are not used (a warning): the streamer reads its own.
+  const std::string other = write_grid_pack("tile_prefetch_other");
+  auto full = load_scene_index(other);
+  ASSERT_TRUE(full.ok());
+  Scene shorter = *full;
+  shorter.tiles.pop_back();
+  PrefetchedTiles wrong = prefetch_near_tiles(other, shorter, {1250.0, 1250.0}, radius);
+  ASSERT_GT(wrong.size(), 0u);
+  RecordingSink sink2;
+  TileStreamer mismatched(other, *full, TileStreamingOptions{}, sink2, 0, std::move(wrong));
+  EXPECT_EQ(mismatched.stats().prefetched, 0u);
+  mismatched.update(f.view);
+  EXPECT_GE(mismatched.stats().resident, 2u) << "read by the streamer itself";
 }
 
 TEST(TileStreamer, GpuBudgetEvictsTheLeastRecentlyWantedAndStaysWithinIt) {

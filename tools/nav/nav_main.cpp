@@ -96,6 +96,12 @@ double ms_since_start() {
   return std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
 }
 
+// Without a drive, a pack's path starts 300 m south of the suggested start and runs north
+// through it.
+glm::dvec2 start_of_pack_path(const Scene& index) {
+  return suggested_start_of(index) - glm::dvec2(0.0, 300.0);
+}
+
 std::size_t mib_to_bytes(double mb) {
   return std::size_t(mb * 1024.0 * 1024.0);
 }
@@ -201,9 +207,25 @@ int run(const NavOptions& o) {
   auto policy = load_view_policy(o.policy);
   if (!policy) return std::fprintf(stderr, "berann-nav: %s\n", policy.error().message.c_str()), 2;
 
-  // The pack's index is read on another thread while the display and the view come up.
-  std::future<Result<Scene>> index;
-  if (!o.scene.empty()) index = std::async(std::launch::async, load_scene_index, o.scene);
+  // The pack's index is read on another thread while the display and the view come up, and
+  // where the car's start is known from it (no drive, no live input: the suggested start),
+  // the tiles near it are decoded there too.
+  struct ReadPack {
+    Result<Scene> index;
+    PrefetchedTiles near;
+  };
+  std::future<ReadPack> pack;
+  if (!o.scene.empty()) {
+    const bool start_known = o.drive.empty() && !live;
+    const double radius_m = TileStreamingOptions{}.choice.near_radius_m;
+    pack = std::async(std::launch::async, [&o, start_known, radius_m] {
+      ReadPack r{load_scene_index(o.scene), {}};
+      if (r.index && start_known)
+        r.near =
+            prefetch_near_tiles(o.scene, *r.index, start_of_pack_path(*r.index), radius_m, o.loa);
+      return r;
+    });
+  }
 
   nav::NavOutput::Options out_options;
   out_options.kind = o.window;
@@ -282,9 +304,12 @@ int run(const NavOptions& o) {
     (*view)->load_procedural_city(o.seed);
     description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
-    Result<Scene> read = index.get();
-    if (!read) return std::fprintf(stderr, "berann-nav: %s\n", read.error().message.c_str()), 2;
-    if (auto st = (*view)->load_scene_pack(o.scene, std::move(read).value(), o.loa); !st.ok())
+    ReadPack read = pack.get();
+    if (!read.index)
+      return std::fprintf(stderr, "berann-nav: %s\n", read.index.error().message.c_str()), 2;
+    if (auto st = (*view)->load_scene_pack(o.scene, std::move(read.index).value(), o.loa,
+                                           std::move(read.near));
+        !st.ok())
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
     description = "scene pack " + o.scene + " (" + (o.loa.empty() ? "zones" : o.loa) + ", " +
                   std::to_string((*view)->scene().features.size()) + " features, " +
@@ -298,8 +323,9 @@ int run(const NavOptions& o) {
   std::unique_ptr<nav::VehiclePath> path =
       o.scene.empty()
           ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
-          : nav::straight_path((*view)->suggested_start_enu() - glm::dvec3(0, 300, 0), 0.0,
-                               o.speed_mps);
+          : nav::straight_path(
+                glm::dvec3(start_of_pack_path((*view)->scene()), (*view)->suggested_start_enu().z),
+                0.0, o.speed_mps);
   if (!o.drive.empty()) {
     auto drive = nav::drive_path(o.drive, (*view)->origin(), o.route);
     if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
@@ -424,9 +450,9 @@ int run(const NavOptions& o) {
       const double startup_ms = ms_since_start();
       std::printf(
           "berann-nav: first frame %.1f ms after start (%zu tiles resident, %zu near "
-          "left out; %zu read in %.1f ms, decoded in %.1f ms)\n",
+          "left out; %zu read in %.1f ms, decoded in %.1f ms, %zu of them before the view)\n",
           startup_ms, stats->tiles.resident, stats->tiles.near_missing, stats->tiles.decoded,
-          stats->tiles.read_ms, stats->tiles.decode_ms);
+          stats->tiles.read_ms, stats->tiles.decode_ms, stats->tiles.prefetched);
       std::printf(
           "berann-nav: start-up steps (ms after start): display %.1f, view %.1f, scene index "
           "%.1f, route and inputs %.1f, frame drawn from %.1f to %.1f, written %.1f; heap on %s "

@@ -172,7 +172,10 @@ class NavigationView {
   /// The same with the pack's index already read by load_scene_index(dir) — CPU work and
   /// file reads only, so a host can read it on another thread while the display and the view
   /// come up (berann-nav does).
-  Status load_scene_pack(const std::string& dir, Scene index, const std::string& loa = "");
+  /// `prefetched`: its near tiles decoded already (prefetch_near_tiles with this index, at
+  /// where the car will start; tile_streamer.hpp), so that the first frame reads nothing.
+  Status load_scene_pack(const std::string& dir, Scene index, const std::string& loa = "",
+                         PrefetchedTiles prefetched = {});
   /// The procedural test city (seeded); it has no geographic origin.
   void load_procedural_city(std::uint64_t seed);
   const Scene& scene() const;
@@ -235,5 +238,9 @@ class NavigationView {
   explicit NavigationView(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// Where suggested_start_enu() will put the camera in a scene (its ground point), from the
+/// index alone: a host can prefetch the tiles there before the view exists.
+glm::dvec2 suggested_start_of(const Scene& scene);
 
 }  // namespace berann

@@ -62,6 +62,7 @@ struct TileStats {
   std::size_t resident = 0;      // uploaded now
   std::size_t queued = 0;        // waiting for the worker now
   std::size_t decoded = 0;       // decoded since load (a tile read again counts again)
+  std::size_t prefetched = 0;    // of those, decoded before the streamer (PrefetchedTiles)
   std::size_t failed = 0;        // given up after its retry
   std::size_t retried = 0;       // failures that were retried
   std::size_t evicted = 0;       // dropped from the GPU or the CPU cache for the budgets
@@ -88,6 +89,38 @@ class TileSink {
   virtual void release(std::size_t slot) = 0;
 };
 
+// Tiles decoded before the streamer that draws them exists. A host that knows where the car
+// will start (where it was parked, the route's start) decodes the near cells' tiles on a
+// thread of its own while the display and the view come up (prefetch_near_tiles); the
+// streamer adopts them as decoded, so its first frame reads nothing. Tiles it does not want
+// are dropped with the CPU budget like any decoded tile.
+class PrefetchedTiles {
+ public:
+  PrefetchedTiles();
+  ~PrefetchedTiles();
+  PrefetchedTiles(PrefetchedTiles&&) noexcept;
+  PrefetchedTiles& operator=(PrefetchedTiles&&) noexcept;
+  std::size_t size() const;                             // tiles decoded
+  std::size_t tiles_of() const { return pack_tiles_; }  // the pack's tile count they index
+
+ private:
+  friend class TileStreamer;
+  friend PrefetchedTiles prefetch_near_tiles(const std::string&, const Scene&, glm::dvec2, double,
+                                             const std::string&);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::size_t pack_tiles_ = 0;
+};
+
+// Decodes, on the calling thread, the fine base tile and the LoA tiles (`loa` first; empty:
+// the pack's first LoA, which the stylization zones draw near) of each cell of `scene` whose
+// ground lies within `radius_m` of `at_enu`, nearest first: what a first frame there wants
+// near the car
+// (TileChoiceOptions::near_radius_m). A tile that fails is left out (the streamer reads it
+// again, and counts it). `scene` is the pack's index the streamer will get.
+PrefetchedTiles prefetch_near_tiles(const std::string& dir, const Scene& scene, glm::dvec2 at_enu,
+                                    double radius_m, const std::string& loa = "");
+
 class TileStreamer {
  public:
   // How far a base tile's height fields reach past its square (bilinear across seams), and
@@ -95,9 +128,10 @@ class TileStreamer {
   static constexpr double kHeightMarginM = 40.0;
   static constexpr double kHeightReachM = kHeightMarginM + 20.0;
 
-  // `scene`: the pack's index (load_scene_index); it must outlive the streamer.
+  // `scene`: the pack's index (load_scene_index); it must outlive the streamer. `prefetched`:
+  // tiles of the same index decoded already (others are ignored, with a warning).
   TileStreamer(std::string pack_dir, const Scene& scene, TileStreamingOptions options,
-               TileSink& sink, std::size_t near_loa = 0);
+               TileSink& sink, std::size_t near_loa = 0, PrefetchedTiles prefetched = {});
   ~TileStreamer();  // stops and joins the worker; releases nothing (the sink's owner clears)
   TileStreamer(const TileStreamer&) = delete;
   TileStreamer& operator=(const TileStreamer&) = delete;
