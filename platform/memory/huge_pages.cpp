@@ -1,5 +1,6 @@
 #include "memory/huge_pages.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -51,6 +52,14 @@ void use_huge_pages_for_the_heap(char** argv) {
 #ifdef __GLIBC__
   if (const char* off = std::getenv("BERANN_HEAP_HUGE_PAGES"); off && std::strcmp(off, "0") == 0)
     return;
+  if (heap_on_huge_pages()) {
+    // glibc puts only the main arena's heap (sbrk) on huge pages, not the heaps it maps for
+    // other threads' arenas: every thread allocates from the main arena, so the pack's
+    // index read and the tile worker's decoding touch huge pages too (Monaco 2016: the
+    // first frame ~100 ms sooner, peak RSS 185 -> 170 MB).
+    mallopt(M_ARENA_MAX, 1);
+    return;
+  }
   const char* current = std::getenv("GLIBC_TUNABLES");
   const std::optional<std::string> tunables = tunables_with_huge_pages(current);
   if (!tunables || !kernel_offers_thp()) return;

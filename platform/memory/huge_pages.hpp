@@ -7,7 +7,10 @@
 // first frame comes 100-200 ms sooner (README, "Scale"). glibc puts its heap on
 // transparent huge pages with the tunable glibc.malloc.hugetlb=1 (glibc 2.35 on), and reads
 // tunables only when a process starts; so the program executes itself again, once, with the
-// tunable added to GLIBC_TUNABLES, before it does anything else.
+// tunable added to GLIBC_TUNABLES, before it does anything else. glibc does that for the main
+// arena only, so on huge pages every thread allocates from it (M_ARENA_MAX 1): the thread that
+// reads the pack's index touched 28 MB of feature table on 4 KiB pages (the 10x city: 16,000
+// faults to the first frame; 4,100 with one arena).
 //
 // Defined behaviour: no re-exec (the program goes on as it is) where the kernel offers no
 // THP (/sys/kernel/mm/transparent_hugepage/enabled missing or "never"), GLIBC_TUNABLES names

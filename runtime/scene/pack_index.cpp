@@ -94,6 +94,27 @@ class IndexReader {
     bytes(s.data(), n);
     return s;
   }
+  // A string kept in `text`: straight from the read buffer where it lies whole in it (no
+  // string object of its own: a pack has two strings a feature).
+  std::string_view string_into(SceneText& text) {
+    const auto n = value<std::uint32_t>();
+    if (failed()) return {};
+    if (n > remaining()) {
+      fail("a string of " + std::to_string(n) + " bytes with " + std::to_string(remaining()) +
+           " left");
+      return {};
+    }
+    if (n <= end_ - at_) {
+      const std::string_view kept =
+          text.add({reinterpret_cast<const char*>(buffer_.data() + at_), n});
+      at_ += n;
+      offset_ += n;
+      return kept;
+    }
+    std::string s(n, '\0');
+    bytes(s.data(), n);
+    return text.add(s);
+  }
   double centimetres() { return value<std::int32_t>() / kCmPerM; }
   // A float64 that is finite and within +-limit.
   double number(double limit) {
@@ -210,9 +231,9 @@ void read_features(IndexReader& in, Scene& scene) {
     in.at("features", i, "height_m");
     f.height_m = in.centimetres();
     in.at("features", i, "name");
-    f.name = scene.text->add(in.string());
+    f.name = in.string_into(*scene.text);
     in.at("features", i, "source");
-    f.source_id = scene.text->add(in.string());
+    f.source_id = in.string_into(*scene.text);
   }
   in.end_marker(scene_pack::kIndexFeaturesEnd, "features");
 }

@@ -83,6 +83,7 @@ Clock::time_point g_process_start;
 // What the start-up spent its time on: milliseconds since main() at each step.
 struct StartupSteps {
   double output_ms = 0.0, view_ms = 0.0, scene_ms = 0.0, route_ms = 0.0;
+  double index_read_ms = 0.0, prefetch_ms = 0.0;  // on the pack's thread, beside the display
 };
 // This process's peak resident set (VmHWM, MB): the high-water mark of its own address space,
 // not of the one it was forked from (ru_maxrss counts a parent's pages a child inherited).
@@ -213,6 +214,7 @@ int run(const NavOptions& o) {
   struct ReadPack {
     Result<Scene> index;
     PrefetchedTiles near;
+    double index_ms = 0.0, near_ms = 0.0;  // when each was ready (ms after start)
   };
   std::future<ReadPack> pack;
   if (!o.scene.empty()) {
@@ -220,9 +222,12 @@ int run(const NavOptions& o) {
     const double radius_m = TileStreamingOptions{}.choice.near_radius_m;
     pack = std::async(std::launch::async, [&o, start_known, radius_m] {
       ReadPack r{load_scene_index(o.scene), {}};
-      if (r.index && start_known)
+      r.index_ms = r.near_ms = ms_since_start();
+      if (r.index && start_known) {
         r.near =
             prefetch_near_tiles(o.scene, *r.index, start_of_pack_path(*r.index), radius_m, o.loa);
+        r.near_ms = ms_since_start();
+      }
       return r;
     });
   }
@@ -305,6 +310,8 @@ int run(const NavOptions& o) {
     description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
     ReadPack read = pack.get();
+    startup.index_read_ms = read.index_ms;
+    startup.prefetch_ms = read.near_ms;
     if (!read.index)
       return std::fprintf(stderr, "berann-nav: %s\n", read.index.error().message.c_str()), 2;
     if (auto st = (*view)->load_scene_pack(o.scene, std::move(read.index).value(), o.loa,
@@ -455,9 +462,10 @@ int run(const NavOptions& o) {
           stats->tiles.read_ms, stats->tiles.decode_ms, stats->tiles.prefetched);
       std::printf(
           "berann-nav: start-up steps (ms after start): display %.1f, view %.1f, scene index "
-          "%.1f, route and inputs %.1f, frame drawn from %.1f to %.1f, written %.1f; heap on %s "
-          "pages\n",
-          startup.output_ms, startup.view_ms, startup.scene_ms, startup.route_ms, frame_start_ms,
+          "%.1f (read by %.1f, near tiles by %.1f on its own thread), route and inputs %.1f, "
+          "frame drawn from %.1f to %.1f, written %.1f; heap on %s pages\n",
+          startup.output_ms, startup.view_ms, startup.scene_ms, startup.index_read_ms,
+          startup.prefetch_ms, startup.route_ms, frame_start_ms,
           frame_start_ms +
               std::chrono::duration<double, std::milli>(frame_end - frame_start).count(),
           startup_ms, heap_on_huge_pages() ? "huge" : "4 KiB");
