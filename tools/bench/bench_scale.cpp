@@ -3,7 +3,8 @@
 // process, as a user starts it, driving north from the suggested start over the city:
 //   start-up    from the bench's fork to the child's "first frame" line on its stdout (the
 //               process start, its dynamic loading and its one re-exec included, to the first
-//               frame written), and berann-nav's own figure beside it (from its first main())
+//               frame written), and berann-nav's own figure beside it (from its first main());
+//               the median of 5 starts (the drive's and 4 of one frame; quick: 1), its spread
 //   peak RSS    berann-nav's own VmHWM ("peak RSS N MB"): the child's ru_maxrss would count the
 //               bench's pages it was forked with (a pack baked in this process: ~1 GB)
 //   frames      the wall time of render_frame + present per frame (frames.csv frame_wall_ms),
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -115,9 +117,10 @@ std::vector<std::map<std::string, double>> read_frames(const std::string& path) 
   return rows;
 }
 
+// `frames`: 0 for the drive (450 frames; quick: 60), else that many (a start alone).
 Result<RunResult> run_nav(const std::string& nav, const ScalePack& pack, const std::string& out,
-                          const BenchContext& context) {
-  const int frames = context.quick ? 60 : 450;
+                          const BenchContext& context, int frames = 0) {
+  if (frames <= 0) frames = context.quick ? 60 : 450;
   const std::vector<std::string> args = {
       nav,
       "--scene",
@@ -231,6 +234,9 @@ std::vector<ScalePack> scale_packs(const std::string& work, const BenchContext& 
   return packs;
 }
 
+// Starts of berann-nav per pack for the start-up's median (the drive's own start among them).
+constexpr int kStarts = 5;
+
 }  // namespace
 
 int bench_scale(const BenchContext& context) {
@@ -247,7 +253,7 @@ int bench_scale(const BenchContext& context) {
     return 1;
   }
   CsvTable table({"scene", "features", "tiles", "pack_mb", "index_mb", "index_ms", "startup_ms",
-                  "nav_startup_ms", "peak_rss_mb", "frame_median_ms", "frame_p99_ms",
+                  "startup_min_ms", "startup_max_ms", "starts", "nav_startup_ms", "peak_rss_mb", "frame_median_ms", "frame_p99_ms",
                   "streaming_frames", "streaming_p99_ms", "steady_p99_ms", "hitch_ratio",
                   "max_resident_tiles", "max_tile_gpu_mb"});
   int failures = 0;
@@ -268,6 +274,22 @@ int bench_scale(const BenchContext& context) {
       ++failures;
       continue;
     }
+    // The start-up again, alone (one frame each): one start is at the mercy of the machine,
+    // the median of several is the figure; the spread goes beside it.
+    std::vector<double> starts{run->startup_ms}, nav_starts{run->nav_startup_ms};
+    for (int k = 1; k < (context.quick ? 1 : kStarts); ++k) {
+      auto start = run_nav(nav, pack, work + "/start_" + pack.name, context, 1);
+      if (!start) {
+        std::fprintf(stderr, "  %s\n", start.error().message.c_str());
+        ++failures;
+        break;
+      }
+      starts.push_back(start->startup_ms);
+      nav_starts.push_back(start->nav_startup_ms);
+    }
+    run->startup_ms = median(starts);
+    run->nav_startup_ms = median(nav_starts);
+    const auto [lo, hi] = std::minmax_element(starts.begin(), starts.end());
     const double mb = 1024.0 * 1024.0;
     const double stream_p99 = percentile(run->streaming_ms, 99.0);
     const double steady_p99 = percentile(run->steady_ms, 99.0);
@@ -275,17 +297,19 @@ int bench_scale(const BenchContext& context) {
     table.add_row({pack.name, std::to_string(index->features.size() - 1),
                    std::to_string(index->tiles.size()), fmt(dir_bytes(pack.dir, false) / mb, 1),
                    fmt(dir_bytes(pack.dir, true) / mb, 1), fmt(index_ms, 1),
-                   fmt(run->startup_ms, 1), fmt(run->nav_startup_ms, 1), fmt(run->peak_rss_mb, 1),
+                   fmt(run->startup_ms, 1), fmt(*lo, 1), fmt(*hi, 1), std::to_string(starts.size()),
+                   fmt(run->nav_startup_ms, 1), fmt(run->peak_rss_mb, 1),
                    fmt(median(run->frame_ms), 2), fmt(percentile(run->frame_ms, 99.0), 2),
                    std::to_string(run->streaming_ms.size()), fmt(stream_p99, 2), fmt(steady_p99, 2),
                    fmt(ratio, 3), std::to_string(run->max_resident), fmt(run->gpu_mb, 1)});
     std::printf(
-        "    %-12s %7zu features %5zu tiles %6.1f MB (index %.1f ms): start-up %6.1f ms (%.1f from "
-        "main()), peak RSS "
+        "    %-12s %7zu features %5zu tiles %6.1f MB (index %.1f ms): start-up %6.1f ms (median of "
+        "%zu, %.1f-%.1f; %.1f from main()), peak RSS "
         "%6.1f MB, frame median %.2f p99 %.2f ms; streaming p99 %.2f (%zu frames) vs steady "
         "%.2f: %.2fx\n",
         pack.name.c_str(), index->features.size() - 1, index->tiles.size(),
-        dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, run->nav_startup_ms,
+        dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, starts.size(), *lo, *hi,
+        run->nav_startup_ms,
         run->peak_rss_mb, median(run->frame_ms), percentile(run->frame_ms, 99.0), stream_p99,
         run->streaming_ms.size(), steady_p99, ratio);
     std::fflush(stdout);
@@ -293,8 +317,8 @@ int bench_scale(const BenchContext& context) {
   const std::string csv = context.out_dir + "/scale.csv";
   table.write(csv);
   const std::string png = context.out_dir + "/scale.png";
-  // Columns: 4 pack_mb, 6 index_ms, 7 startup_ms, 8 nav_startup_ms, 9 peak_rss_mb, 10 median,
-  // 11 p99, 15 hitch.
+  // Columns: 4 pack_mb, 6 index_ms, 7 startup_ms, 8-9 its min and max, 11 nav_startup_ms,
+  // 12 peak_rss_mb, 13 median, 14 p99, 18 hitch.
   const std::string plot = "plot '" + csv + "' every ::1 using 4:";
   const std::string gp =
       "set terminal pngcairo size 1100,780 font 'DejaVu Sans,10'\nset termoption noenhanced\n"
@@ -306,21 +330,22 @@ int bench_scale(const BenchContext& context) {
       "set title 'start-up: process start to the first frame written'\nset ylabel 'ms'\n"
       "set yrange [0:*]\n" +
       plot +
-      "7 with linespoints lw 2 pt 7 title 'start-up', '' every ::1 using 4:7:1 with labels "
-      "offset 0,1 notitle, '' every ::1 using 4:8 with linespoints dt 4 title 'berann-nav: "
+      "7:8:9 with yerrorlines lw 2 pt 7 title 'start-up (median, min-max)', '' every ::1 using "
+      "4:7:1 with labels "
+      "offset 0,1 notitle, '' every ::1 using 4:11 with linespoints dt 4 title 'berann-nav: "
       "from its main()', '' every ::1 using 4:6 with linespoints dt 2 title 'reading the index "
       "(in the bench)', 300 with lines dt 3 title '300 ms'\n"
       "set title 'peak RSS (berann-nav VmHWM)'\nset ylabel 'MB'\n" +
       plot +
-      "9 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"
+      "12 with linespoints lw 2 pt 7 title 'peak RSS', 200 with lines dt 3 title '200 MB'\n"
       "set title 'frame time over the drive (render_frame + present)'\nset ylabel 'ms'\n" +
       plot +
-      "10 with linespoints lw 2 pt 7 title 'median', '' every ::1 using 4:11 with linespoints "
+      "13 with linespoints lw 2 pt 7 title 'median', '' every ::1 using 4:14 with linespoints "
       "lw 2 pt 5 title 'p99'\n"
       "set title 'the streaming hitch: p99 while tiles stream / steady p99'\nset ylabel "
       "'ratio'\nset yrange [0:2]\n" +
       plot +
-      "15 with linespoints lw 2 pt 7 title 'hitch ratio', 1.2 with lines dt 3 title '1.2x'\n"
+      "18 with linespoints lw 2 pt 7 title 'hitch ratio', 1.2 with lines dt 3 title '1.2x'\n"
       "unset multiplot\n";
   run_gnuplot(gp, png);
   return failures == 0 ? 0 : 1;
