@@ -39,11 +39,8 @@ void FeatureStyleTextures::allocate(std::uint32_t count) {
   glBindTexture(GL_TEXTURE_2D, style_tex_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kWidth, rows_, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                style_scratch_.data());
-  base_scratch_.assign(texels * 4, 0.0f);
-  for (std::size_t i = 0; i < texels; ++i) base_scratch_[4 * i + 3] = kNoFootprint;
   glBindTexture(GL_TEXTURE_2D, base_tex_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kWidth, rows_, 0, GL_RGBA, GL_FLOAT,
-               base_scratch_.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kWidth, rows_, 0, GL_RGBA, GL_FLOAT, nullptr);
   allocate_landmarks(1);
 }
 
@@ -67,45 +64,40 @@ struct FeatureStyleTextures::ChangedRows {
   int rows() const { return static_cast<int>(last / kWidth) - row0() + 1; }
 };
 
-void FeatureStyleTextures::set_bases(std::span<const float> base_z_m) {
-  // A new table (a scene loaded) sizes the textures afresh; the same table's bases again (a
-  // streamed tile arrived) rewrite only the rows where a base changed, keeping the footprints
-  // and styles.
-  if (base_z_m.size() != count_ || base_z_m.empty())
-    allocate(static_cast<std::uint32_t>(base_z_m.size()));
-  if (base_z_m.empty()) return;
-  ChangedRows changed;
-  for (std::size_t i = 0; i < base_z_m.size(); ++i) {
-    const float b = std::isfinite(base_z_m[i]) ? base_z_m[i] : 0.0f;
-    if (base_scratch_[4 * i] == b) continue;
-    base_scratch_[4 * i] = b;
-    changed.add(i);
+void FeatureStyleTextures::set_bases(std::uint32_t count, std::uint32_t first, std::uint32_t last,
+                                     const BaseWriter& write) {
+  if (count != count_ || count == 0) {
+    allocate(count);
+    write_base_rows(0, rows_ - 1, write);
+    return;
   }
-  upload_bases(changed);
+  last = std::min(last, count - 1);
+  if (first > last) return;
+  write_base_rows(static_cast<int>(first / kWidth), static_cast<int>(last / kWidth), write);
 }
 
-void FeatureStyleTextures::set_footprints(std::span<const glm::vec3> centre_radius) {
-  const std::size_t n = std::min<std::size_t>(centre_radius.size(), count_);
-  ChangedRows changed;
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::vec3 f = centre_radius[i];
-    const bool ok = std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z) && f.z >= 0.0f;
-    const glm::vec3 texel = ok ? f : glm::vec3(0.0f, 0.0f, kNoFootprint);
-    float* at = &base_scratch_[4 * i + 1];
-    if (at[0] == texel.x && at[1] == texel.y && at[2] == texel.z) continue;
-    at[0] = texel.x;
-    at[1] = texel.y;
-    at[2] = texel.z;
-    changed.add(i);
-  }
-  upload_bases(changed);
-}
-
-void FeatureStyleTextures::upload_bases(const ChangedRows& changed) {
-  if (!changed.any()) return;
+// A few rows at a time: the caller's tables are the only copy of the bases, so a row is
+// written whole from them (ids past the count get the defaults: base 0, no footprint).
+void FeatureStyleTextures::write_base_rows(int row0, int row1, const BaseWriter& write) {
+  constexpr int kRowsAtOnce = 8;
+  base_rows_.resize(std::size_t(kRowsAtOnce) * kWidth);
   glBindTexture(GL_TEXTURE_2D, base_tex_);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, changed.row0(), kWidth, changed.rows(), GL_RGBA, GL_FLOAT,
-                  base_scratch_.data() + std::size_t(changed.row0()) * kWidth * 4);
+  for (int row = row0; row <= row1; row += kRowsAtOnce) {
+    const int rows = std::min(kRowsAtOnce, row1 - row + 1);
+    const std::uint32_t id0 = static_cast<std::uint32_t>(row) * kWidth;
+    const std::size_t texels = std::size_t(rows) * kWidth;
+    const std::size_t ids = id0 < count_ ? std::min<std::size_t>(texels, count_ - id0) : 0;
+    const std::span<glm::vec4> out(base_rows_.data(), texels);
+    if (ids > 0) write(id0, out.first(ids));
+    for (std::size_t i = 0; i < texels; ++i) {
+      glm::vec4& t = out[i];
+      if (i >= ids) t = glm::vec4(0.0f, 0.0f, 0.0f, kNoFootprint);
+      if (!std::isfinite(t.x)) t.x = 0.0f;
+      if (!std::isfinite(t.y) || !std::isfinite(t.z)) t = glm::vec4(t.x, 0.0f, 0.0f, -1.0f);
+      if (!(t.w >= 0.0f) || !std::isfinite(t.w)) t.w = kNoFootprint;
+    }
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, row, kWidth, rows, GL_RGBA, GL_FLOAT, base_rows_.data());
+  }
 }
 
 void FeatureStyleTextures::set_styles(std::span<const FeatureStyle> styles) {

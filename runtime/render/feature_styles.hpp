@@ -1,8 +1,9 @@
 // The per-feature-id textures the geometry shader reads (shaders/geometry.vert): RGBA8 styles
 // (height scale, fade, zone override, map style index), rewritten when the view restyles;
 // RGBA32F (base height, footprint centre x, y, radius — ENU metres) of each feature, written
-// once per scene (the zones drop a feature whose footprint lies wholly outside its LoA's zones
-// before it is rasterised); and the RGBA32F landmark scale (scale, camera-relative pivot;
+// once per scene and where streamed tiles change it (the zones drop a feature whose footprint
+// lies wholly outside its LoA's zones before it is rasterised), from the caller's tables with
+// no copy of its own; and the RGBA32F landmark scale (scale, camera-relative pivot;
 // shaders/landmark_scale.glsl), written per landmark per frame (scale 0: not scaled). All are
 // BERANN_FEATURE_STYLE_WIDTH texels wide, one row per that many ids. Requires a current
 // context.
@@ -11,10 +12,12 @@
 #include <GLES3/gl3.h>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <berann/render/feature_style.hpp>
 
@@ -28,16 +31,17 @@ class FeatureStyleTextures {
   FeatureStyleTextures& operator=(const FeatureStyleTextures&) = delete;
 
   void create();
-  // The base z (ENU metres) of features 0..n-1; sets the count of styled ids to n (0: none).
-  // Another n sizes the textures afresh (every style and footprint back to its default); the
-  // same n again rewrites the bases alone.
-  void set_bases(std::span<const float> base_z_m);
+  // Sets the count of styled ids to `count` (0: none) and writes the base texels of ids
+  // [first, last] (up to count - 1) and those sharing their texture rows, as `write` gives
+  // them (Renderer::FeatureBaseWriter). Another count sizes the textures afresh: every style
+  // back to its default, every base written.
+  using BaseWriter = std::function<void(std::uint32_t first, std::span<glm::vec4> texels)>;
+  void set_bases(std::uint32_t count, std::uint32_t first, std::uint32_t last,
+                 const BaseWriter& write);
   // Styles of features 0..min(n, count)-1; the rest keep theirs.
   void set_styles(std::span<const FeatureStyle> styles);
-  // Footprint centre (x, y) and radius of features 0..min(n, count)-1 (after set_bases); a
-  // feature without one (radius kNoFootprint, or not finite) is never dropped by the zones.
+  // The radius of a feature without a footprint: never dropped by the zones.
   static constexpr float kNoFootprint = 1e9f;
-  void set_footprints(std::span<const glm::vec3> centre_radius);
   // Landmark scales of this frame: every id in `scales` gets (scale, pivot - camera); the
   // ids of the last call go back to unscaled first.
   void set_landmark_scales(std::span<const LandmarkScaleTexel> scales,
@@ -50,7 +54,7 @@ class FeatureStyleTextures {
  private:
   void allocate(std::uint32_t count);
   struct ChangedRows;  // the texture rows a change touches
-  void upload_bases(const ChangedRows& changed);
+  void write_base_rows(int row0, int row1, const BaseWriter& write);
   void allocate_landmarks(int rows);
   void write_landmark(std::uint32_t id, const float texel[4]);
   GLuint style_tex_ = 0, base_tex_ = 0, landmark_tex_ = 0;
@@ -58,8 +62,9 @@ class FeatureStyleTextures {
   int landmark_rows_ = 0;
   std::uint32_t count_ = 0;
   int rows_ = 0;
-  std::vector<std::uint8_t> style_scratch_;
-  std::vector<float> base_scratch_;
+  std::vector<std::uint8_t> style_scratch_;  // what the style texture holds, to upload changes
+  // A few rows of base texels on their way to the texture (the caller holds the bases).
+  std::vector<glm::vec4> base_rows_;
 };
 
 }  // namespace berann

@@ -169,12 +169,18 @@ void Renderer::set_overlay(std::size_t slot, const Mesh& mesh) {
   update_gpu_mesh(impl_->overlays[slot], mesh);
 }
 
-void Renderer::set_feature_bases(std::span<const float> base_z_m) {
-  impl_->feature_styles.set_bases(base_z_m);
+void Renderer::set_feature_bases(std::uint32_t count, std::uint32_t first, std::uint32_t last,
+                                 const FeatureBaseWriter& write) {
+  impl_->feature_styles.set_bases(count, first, last, write);
 }
 
-void Renderer::set_feature_footprints(std::span<const glm::vec3> centre_radius) {
-  impl_->feature_styles.set_footprints(centre_radius);
+void Renderer::set_feature_bases(std::span<const float> base_z_m) {
+  const auto count = static_cast<std::uint32_t>(base_z_m.size());
+  set_feature_bases(count, 0, count == 0 ? 0 : count - 1,
+                    [base_z_m](std::uint32_t first, std::span<glm::vec4> bases) {
+                      for (std::size_t i = 0; i < bases.size(); ++i)
+                        bases[i] = glm::vec4(base_z_m[first + i], 0.0f, 0.0f, -1.0f);
+                    });
 }
 
 void Renderer::set_feature_styles(std::span<const FeatureStyle> styles) {

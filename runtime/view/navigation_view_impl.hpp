@@ -91,9 +91,9 @@ struct NavigationView::Impl {
   void prepare_scene(const std::vector<const Mesh*>& meshes) {
     const std::size_t n = scene.features.size();
     std::vector<float> base(n, INFINITY);
-    std::vector<glm::vec3> footprint = feature_footprints(scene);  // centre, radius
+    std::vector<float> radius = footprint_radii(scene);
     for (const Mesh* mesh : meshes) {
-      grow_footprints(footprint, *mesh);
+      grow_footprints(radius, scene, *mesh);
       for (const MeshVertex& v : mesh->vertices)
         if (v.feature_id < n)
           base[v.feature_id] =
@@ -108,10 +108,14 @@ struct NavigationView::Impl {
       for (std::size_t i = 0; i < n; ++i)
         styles[i].style_index = options.map_style->index_of(scene.features[i]);
     if (styled() && n > 0) {
-      renderer->set_feature_bases(base);
-      for (glm::vec3& f : footprint)
-        if (f.z < 0.0f) f.z = 1e9f;  // no centroid: never dropped by the zones
-      renderer->set_feature_footprints(footprint);
+      // Radius -1 (no centroid): never dropped by the zones.
+      renderer->set_feature_bases(
+          static_cast<std::uint32_t>(n), 0, std::uint32_t(n - 1),
+          [&](std::uint32_t first, std::span<glm::vec4> out) {
+            for (std::size_t i = 0; i < out.size(); ++i)
+              out[i] = glm::vec4(base[first + i], footprint_centre(scene.features[first + i]),
+                                 radius[first + i]);
+          });
       renderer->set_feature_styles(styles);
     } else {
       renderer->set_feature_bases({});

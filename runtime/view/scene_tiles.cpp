@@ -21,26 +21,33 @@ constexpr std::uint8_t kForcedOnly = 2;
 
 }  // namespace
 
-std::vector<glm::vec3> feature_footprints(const Scene& scene) {
-  std::vector<glm::vec3> out(scene.features.size(), glm::vec3(0.0f, 0.0f, -1.0f));
+std::vector<float> footprint_radii(const Scene& scene) {
+  std::vector<float> out(scene.features.size(), -1.0f);
   for (std::size_t i = 0; i < out.size(); ++i) {
     const glm::dvec3 c = scene.features[i].centroid_enu;
-    if (std::isfinite(c.x) && std::isfinite(c.y)) out[i] = glm::vec3(c.x, c.y, 0.0f);
+    if (std::isfinite(c.x) && std::isfinite(c.y)) out[i] = 0.0f;
   }
   return out;
 }
 
-bool grow_footprints(std::span<glm::vec3> footprints, const Mesh& mesh) {
-  bool grew = false;
+glm::vec2 footprint_centre(const SceneFeature& f) {
+  const glm::dvec3 c = f.centroid_enu;
+  return std::isfinite(c.x) && std::isfinite(c.y) ? glm::vec2(c) : glm::vec2(0.0f);
+}
+
+FeatureIdRange grow_footprints(std::span<float> radii, const Scene& scene, const Mesh& mesh) {
+  FeatureIdRange ids;
   for (const MeshVertex& v : mesh.vertices) {
-    if (v.feature_id >= footprints.size()) continue;
-    glm::vec3& f = footprints[v.feature_id];
-    if (f.z < 0.0f) continue;
+    if (v.feature_id >= radii.size()) continue;
+    ids.first = std::min(ids.first, v.feature_id);
+    ids.last = std::max(ids.last, v.feature_id);
+    float& r = radii[v.feature_id];
+    if (r < 0.0f) continue;
     const glm::dvec2 p = glm::dvec2(mesh.origin_enu) + glm::dvec2(v.position);
-    const float r = float(glm::length(p - glm::dvec2(f)));
-    if (r > f.z) f.z = r, grew = true;
+    r = std::max(
+        r, float(glm::length(p - glm::dvec2(footprint_centre(scene.features[v.feature_id])))));
   }
-  return grew;
+  return ids;
 }
 
 SceneTiles::SceneTiles() = default;
@@ -57,9 +64,8 @@ void SceneTiles::clear() {
   tile_forced_.clear();
   slot_tile_.clear();
   enabled_.clear();
-  bases_.clear();
-  footprints_.clear();
-  footprints_changed_ = false;
+  radii_.clear();
+  changed_ = {};
   uploaded_ = 0;
 }
 
@@ -81,7 +87,7 @@ void SceneTiles::load(const Scene& scene, Renderer& renderer,
     zone_loa_.push_back(std::max(i, 0));
   }
   tile_forced_.assign(scene.tiles.size(), 0);
-  footprints_ = feature_footprints(scene);
+  radii_ = footprint_radii(scene);
   cells_.reset(scene, static_cast<int>(scene.loas.size()));
   TileStreamingOptions o = options;
   if (zones_on_ && !o.loa_choice)
@@ -110,7 +116,7 @@ std::size_t SceneTiles::upload(std::size_t tile, const Mesh& mesh, int loa) {
   slot_tile_[slot] = tile;
   ++uploaded_;
   if (zones_on_) cells_.add_tile(scene, tile, loa, mesh);
-  if (grow_footprints(footprints_, mesh)) footprints_changed_ = true;
+  changed_.add(grow_footprints(radii_, scene, mesh));
   if (on_arrival_) on_arrival_(tile, mesh);
   return slot;
 }
@@ -140,18 +146,23 @@ void SceneTiles::update(const TileView& view, panorama::StylizationZones& z,
           tile_forced_[slot_tile_[slot]] == kForcedOnly)
         enabled_[slot] = 2;
   if (!styled) return;
-  if (streamer_->take_feature_bases(bases_)) {
-    for (float& b : bases_)
-      if (!std::isfinite(b)) b = float(ground_z_m_);
-    renderer_->set_feature_bases(bases_);
-  }
-  if (footprints_changed_) {
-    footprints_out_ = footprints_;  // storage kept between arrivals
-    for (glm::vec3& c : footprints_out_)
-      if (c.z <= 0.0f) c.z = 1e9f;  // no vertex or no centroid yet: never dropped by the zones
-    renderer_->set_feature_footprints(footprints_out_);
-    footprints_changed_ = false;
-  }
+  if (changed_.empty()) return;
+  // The streamer's bases and the radii here are the only copies: the renderer reads the rows
+  // it rewrites from them.
+  const std::span<const float> bases = streamer_->feature_bases();
+  const Scene& scene = *scene_;
+  const auto base = float(ground_z_m_);  // where a feature has no vertex yet
+  renderer_->set_feature_bases(static_cast<std::uint32_t>(radii_.size()), changed_.first,
+                               changed_.last, [&](std::uint32_t first, std::span<glm::vec4> out) {
+                                 for (std::size_t i = 0; i < out.size(); ++i) {
+                                   const std::size_t id = first + i;
+                                   const float b = std::isfinite(bases[id]) ? bases[id] : base;
+                                   // No vertex or no centroid yet: never dropped by the zones.
+                                   const float r = radii_[id] > 0.0f ? radii_[id] : -1.0f;
+                                   out[i] = glm::vec4(b, footprint_centre(scene.features[id]), r);
+                                 }
+                               });
+  changed_ = {};
 }
 
 const TileStats& SceneTiles::stats() const {

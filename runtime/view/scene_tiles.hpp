@@ -7,6 +7,8 @@
 // heights). Private to berann_view (NavigationView's).
 #pragma once
 
+#include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,11 +28,23 @@
 
 namespace berann {
 
-// Per feature: its ground centroid and radius 0 (z -1: no centroid), for
-// Renderer::set_feature_footprints.
-std::vector<glm::vec3> feature_footprints(const Scene& scene);
-// Grows the radii by the mesh's vertices (the farthest from each centroid); true where one grew.
-bool grow_footprints(std::span<glm::vec3> footprints, const Mesh& mesh);
+// A feature's footprint for Renderer::set_feature_bases: its ground centroid, and a radius
+// that grows with its vertices from 0 (-1: no centroid, no footprint). Only the radii are
+// kept, one float per feature: the centres are the scene's centroids.
+std::vector<float> footprint_radii(const Scene& scene);
+glm::vec2 footprint_centre(const SceneFeature& f);  // (0, 0) without a centroid
+// The feature ids a mesh's vertices hold, [first, last] (first > last: none).
+struct FeatureIdRange {
+  std::uint32_t first = UINT32_MAX, last = 0;
+  void add(const FeatureIdRange& r) {
+    first = std::min(first, r.first);
+    last = std::max(last, r.last);
+  }
+  bool empty() const { return first > last; }
+};
+// Grows the radii by the mesh's vertices (the farthest from each centre); returns the ids the
+// mesh holds (below radii.size()).
+FeatureIdRange grow_footprints(std::span<float> radii, const Scene& scene, const Mesh& mesh);
 
 class SceneTiles final : public TileSink {
  public:
@@ -90,10 +104,9 @@ class SceneTiles final : public TileSink {
   std::vector<std::size_t> slot_tile_;                 // per renderer mesh: its scene tile
   std::vector<std::uint8_t> enabled_;                  // per renderer mesh (FrameParams::enabled)
   ZoneCells cells_;
-  std::vector<float> bases_;               // per feature: the lowest z so far (the streamer's)
-  std::vector<glm::vec3> footprints_;      // per feature: centre, radius so far (z < 0: none)
-  std::vector<glm::vec3> footprints_out_;  // what the renderer gets (no radius yet: never dropped)
-  bool footprints_changed_ = false;
+  std::vector<float> radii_;  // per feature: the footprint radius so far (footprint_radii)
+  // The features of the tiles uploaded since the renderer last got their bases and radii.
+  FeatureIdRange changed_;
   double ground_z_m_ = 0.0;  // the base where a feature has no vertex yet
   std::size_t uploaded_ = 0;
 };

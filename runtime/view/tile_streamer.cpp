@@ -100,7 +100,6 @@ struct TileStreamer::Impl {
   std::vector<TileSlot> slots;
   std::vector<std::size_t> resident_base;  // base tiles with heights, for ground queries
   std::vector<float> feature_base;
-  bool bases_changed = false;
   std::uint64_t frame = 0;
   bool warned_short = false;
   LoaChoice loa_choice;        // the options' or the default
@@ -302,10 +301,7 @@ struct TileStreamer::Impl {
     s.sink_slot = sink.upload(tile, d.mesh, loa);
     slot_count = std::max(slot_count, s.sink_slot + 1);
     for (const auto& [id, z] : d.feature_base)
-      if (id < feature_base.size() && z < feature_base[id]) {
-        feature_base[id] = z;
-        bases_changed = true;
-      }
+      if (id < feature_base.size() && z < feature_base[id]) feature_base[id] = z;
     s.decoded.reset();
     stats.cpu_bytes -= s.bytes;
     stats.gpu_bytes += s.bytes;
@@ -520,11 +516,8 @@ std::optional<double> TileStreamer::streets_at(const glm::dvec2& p) const {
   return impl_->height(p, true);
 }
 
-bool TileStreamer::take_feature_bases(std::vector<float>& out) {
-  if (!impl_->bases_changed && !out.empty()) return false;
-  out = impl_->feature_base;
-  impl_->bases_changed = false;
-  return true;
+std::span<const float> TileStreamer::feature_bases() const {
+  return impl_->feature_base;
 }
 
 void TileStreamer::wait_idle() {

@@ -240,10 +240,7 @@ TEST(TileStreamer, NearTilesArriveInTheFirstFrameTheRestWithinTheUploadBudget) {
   EXPECT_EQ(s.enabled_count(), done.wanted);
   EXPECT_EQ(done.failed, 0u);
   EXPECT_EQ(done.evicted, 0u);
-  std::vector<float> bases;
-  EXPECT_TRUE(s.streamer->take_feature_bases(bases));
-  EXPECT_EQ(bases.size(), s.scene.features.size());
-  EXPECT_FALSE(s.streamer->take_feature_bases(bases));
+  EXPECT_EQ(s.streamer->feature_bases().size(), s.scene.features.size());
 }
 
 TEST(TileStreamer, GpuBudgetEvictsTheLeastRecentlyWantedAndStaysWithinIt) {

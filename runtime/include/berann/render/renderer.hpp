@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -16,6 +17,7 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <berann/core/result.hpp>
 #include <berann/panorama/deformation.hpp>
@@ -103,12 +105,20 @@ class Renderer {
   /// scene on its surface with a depth offset. Returns the slot.
   std::size_t add_overlay();
   void set_overlay(std::size_t slot, const Mesh& mesh);
-  /// Per-feature styles (relevance): the base z of features 0..n-1 once per scene (n = 0: no
-  /// styling), then their styles whenever they change; uploaded per id, meshes untouched.
+  /// Per-feature styles (relevance): the bases of features 0..count-1 once per scene (count
+  /// 0: no styling) and again where they change, then their styles whenever they change;
+  /// uploaded per id, meshes untouched. A feature's base is (base z, footprint centre x, y,
+  /// radius), ENU metres: the z it is lowered towards, and where it stands, so the zones drop
+  /// features wholly outside their LoA's zones before rasterising them (base z not finite: 0;
+  /// a radius below 0 or not finite: never dropped). `write` fills the bases of ids
+  /// [first, first + size) from the caller's tables, which the renderer does not copy: it
+  /// asks for the ids [first, last] changed, and those sharing their texture rows (another
+  /// count than the last: every id).
+  using FeatureBaseWriter = std::function<void(std::uint32_t first, std::span<glm::vec4> bases)>;
+  void set_feature_bases(std::uint32_t count, std::uint32_t first, std::uint32_t last,
+                         const FeatureBaseWriter& write);
+  /// The base z alone (no footprints: never dropped), every id.
   void set_feature_bases(std::span<const float> base_z_m);
-  /// After the bases: each feature's footprint centre (ENU x, y) and radius (m), so the zones
-  /// drop features wholly outside their LoA's zones before rasterising them.
-  void set_feature_footprints(std::span<const glm::vec3> centre_radius);
   void set_feature_styles(std::span<const FeatureStyle> styles);
   /// Landmarks scaled about their base (adaptive landmark scaling) from the next frame on;
   /// features not listed are drawn as they are.

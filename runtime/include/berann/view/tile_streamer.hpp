@@ -118,9 +118,9 @@ class TileStreamer {
   // none covers it.
   std::optional<double> terrain_at(const glm::dvec2& p) const;
   std::optional<double> streets_at(const glm::dvec2& p) const;
-  // The lowest z of each feature over the tiles uploaded so far (+inf: none yet), by id; the
-  // bool says whether it changed since the last call.
-  bool take_feature_bases(std::vector<float>& out);
+  // The lowest z of each feature over the tiles uploaded so far (+inf: none yet), by id: it
+  // changes only for the features of a tile the sink gets (TileSink::upload).
+  std::span<const float> feature_bases() const;
   // Blocks until the worker has nothing queued or in hand (tests, benchmarks).
   void wait_idle();
 
