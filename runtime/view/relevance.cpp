@@ -24,7 +24,10 @@ constexpr double kMaxFootprintM = 2000.0;  // footprint radii are capped here
 constexpr double kMaxHeightM = 1000.0;     // heights too (a bad tag must not widen searches)
 constexpr double kMinRouteCellM = 25.0;
 
-constexpr double kMaxCoordM = 1e7;  // ENU points beyond 10,000 km count as not placed
+constexpr double kMaxCoordM = 1e7;
+constexpr std::uint32_t kNoFeature =
+    std::numeric_limits<std::uint32_t>::max();  // end entries  // ENU points beyond 10,000 km count
+                                                // as not placed
 
 bool in_world(glm::dvec2 v) {
   return std::abs(v.x) <= kMaxCoordM && std::abs(v.y) <= kMaxCoordM;  // false for NaN
@@ -73,7 +76,13 @@ struct Strongest {
 struct RelevanceModel::State {
   relevance::FeatureTable features;
   std::vector<std::uint8_t> style_class;  // the class whose rules apply
-  std::vector<float> roi;                 // v_roi
+  // v_roi by feature id where it is above 0 (most features have none: only these are
+  // kept), then an end entry.
+  struct Roi {
+    std::uint32_t feature = kNoFeature;
+    float v = 0.0f;
+  };
+  std::vector<Roi> roi;
   // The style's rules by class, split by input: most features are no occluder (o = 0), and
   // for them the occluder rules give a constant per class.
   struct ClassRules {
@@ -90,19 +99,24 @@ struct RelevanceModel::State {
     double min_distance = 0.0;          // centroid to the stretch
   };
   std::vector<Stretch> stretches;
-  std::vector<std::uint32_t> stretch_begin;  // features + 1
-  relevance::OccluderSearch occluders;
-  std::vector<float> occ;  // per frame
+  // The features with stretches (those within reach of the route: few), by id, where theirs
+  // begin in `stretches`; they end where the next one's begin, the last at an end entry.
+  struct Near {
+    std::uint32_t feature = kNoFeature, first = 0;
+  };
+  std::vector<Near> near;
+  relevance::OccluderSearch occluders;  // each frame's o into the appearance's occluder
 
-  double route_distance(std::size_t j, double lo, double hi) const;
+  double route_distance(std::size_t j, std::size_t n, double lo, double hi) const;
 };
 
-// Distance from feature j's centroid to the route between s = lo and s = hi; infinity when
-// no stretch of it lies within reach.
-double RelevanceModel::State::route_distance(std::size_t j, double lo, double hi) const {
+// Distance from feature j's centroid (near[n]) to the route between s = lo and s = hi;
+// infinity when no stretch of it lies within reach.
+double RelevanceModel::State::route_distance(std::size_t j, std::size_t n, double lo,
+                                             double hi) const {
   const std::vector<double>& s = route.s;
   double best = kInf;
-  for (std::uint32_t k = stretch_begin[j]; k < stretch_begin[j + 1]; ++k) {
+  for (std::uint32_t k = near[n].first; k < near[n + 1].first; ++k) {
     const Stretch& st = stretches[k];
     const double s0 = s[st.first], s1 = s[st.last + 1];
     if (s1 < lo || s0 > hi) continue;
@@ -133,10 +147,9 @@ RelevanceModel::RelevanceModel(const Scene& scene, RelevanceStyle style)
   t.placed.assign(n, 0);
   t.rho.assign(n, 0.0);
   t.height.assign(n, 0.0);
+  st.roi.assign(1, State::Roi{});
+  st.near.assign(1, State::Near{});
   st.style_class.assign(n, static_cast<std::uint8_t>(FeatureClass::none));
-  st.roi.assign(n, 0.0f);
-  st.occ.assign(n, 0.0f);
-  st.stretch_begin.assign(n + 1, 0u);
   for (std::size_t j = 1; j < n; ++j) {
     const SceneFeature& f = scene.features[j];
     const bool known = static_cast<std::size_t>(f.feature_class) < kFeatureClassCount;
@@ -176,7 +189,7 @@ void RelevanceModel::clear_route() {
   st.route = {};
   st.route_grid.build({}, 1.0);
   st.stretches.clear();
-  std::fill(st.stretch_begin.begin(), st.stretch_begin.end(), 0u);
+  st.near.assign(1, State::Near{});
 }
 
 void RelevanceModel::set_route(const RoutePolyline& route) {
@@ -216,7 +229,9 @@ void RelevanceModel::set_route(const RoutePolyline& route) {
   std::vector<std::uint32_t> seen(segments, 0u);
   std::vector<std::pair<std::uint32_t, double>> near;
   const relevance::FeatureTable& t = st.features;
+  st.near.clear();
   for (std::size_t j = 0; j < t.size(); ++j) {
+    const auto first = static_cast<std::uint32_t>(st.stretches.size());
     if (j > 0 && t.placed[j]) {
       const double reach = corridor.zero_m + t.rho[j];
       near.clear();
@@ -237,8 +252,9 @@ void RelevanceModel::set_route(const RoutePolyline& route) {
         }
       }
     }
-    st.stretch_begin[j + 1] = static_cast<std::uint32_t>(st.stretches.size());
+    if (st.stretches.size() > first) st.near.push_back({static_cast<std::uint32_t>(j), first});
   }
+  st.near.push_back({kNoFeature, static_cast<std::uint32_t>(st.stretches.size())});
 }
 
 void RelevanceModel::set_regions_of_interest(std::vector<RegionOfInterest> regions) {
@@ -250,6 +266,7 @@ void RelevanceModel::set_regions_of_interest(std::vector<RegionOfInterest> regio
   }
   const double falloff = style_.params.regions.falloff_m;
   const relevance::FeatureTable& t = st.features;
+  st.roi.clear();
   for (std::size_t j = 0; j < t.size(); ++j) {
     double v = 0.0;
     if (j > 0 && t.placed[j]) {
@@ -259,8 +276,10 @@ void RelevanceModel::set_regions_of_interest(std::vector<RegionOfInterest> regio
         v = std::max(v, r.weight * ramp(gap, 0.0, falloff));
       }
     }
-    st.roi[j] = static_cast<float>(v);
+    if (static_cast<float>(v) != 0.0f)
+      st.roi.push_back({static_cast<std::uint32_t>(j), static_cast<float>(v)});
   }
+  st.roi.push_back({});
 }
 
 const std::vector<FeatureAppearance>& RelevanceModel::evaluate(const Camera& camera,
@@ -284,27 +303,31 @@ const std::vector<FeatureAppearance>& RelevanceModel::evaluate(const Camera& cam
       alpha / 90.0 * (p.view.distance_weight_at_90_deg - p.view.distance_weight_at_0_deg);
 
   if (frame_ok && !st.route.empty()) {
-    st.occluders.find(st.features, st.route, camera, bend, progress, st.occ, stats_);
+    st.occluders.find(st.features, st.route, camera, bend, progress, out_, stats_);
   } else {
-    std::fill(st.occ.begin(), st.occ.end(), 0.0f);
+    for (FeatureAppearance& a : out_) a.occluder = 0.0f;
   }
 
   const double lo = progress - p.corridor.behind_m, hi = progress + p.corridor.ahead_m;
   const glm::dvec2 eye_g(eye);
   const relevance::FeatureTable& t = st.features;
+  std::size_t near = 0, roi = 0;  // the next entries at or past j, both by id
   for (std::size_t j = 1; j < out_.size(); ++j) {
+    while (st.near[near].feature < j) ++near;  // the end entry stops both
+    while (st.roi[roi].feature < j) ++roi;
     double v_dist = 0.0, v_route = 0.0;
     if (t.placed[j]) {
       if (eye_ok) v_dist = ramp(glm::length(t.pos[j] - eye_g), p.view.near_m, p.view.far_m);
-      if (st.stretch_begin[j] != st.stretch_begin[j + 1]) {
-        const double gap = std::max(st.route_distance(j, lo, hi) - t.rho[j], 0.0);
+      if (st.near[near].feature == j) {
+        const double gap = std::max(st.route_distance(j, near, lo, hi) - t.rho[j], 0.0);
         v_route = ramp(gap, p.corridor.full_m, p.corridor.zero_m);
       }
     }
     const double v_view = 1.0 - k * (1.0 - v_dist);
-    const double e = std::max(v_route, static_cast<double>(st.roi[j]));
+    const float v_roi = st.roi[roi].feature == j ? st.roi[roi].v : 0.0f;
+    const double e = std::max(v_route, static_cast<double>(v_roi));
     const double r = e + (1.0 - e) * p.view.weight * v_view;
-    const float o = st.occ[j];
+    const float o = out_[j].occluder;
     const State::ClassRules& cr = st.classes[st.style_class[j]];
     Strongest a = cr.at_no_occluder;
     if (o > 0.0f) {

@@ -65,7 +65,7 @@ void OccluderSearch::build(const FeatureTable& features, const RelevanceParams::
     max_height_ = std::max(max_height_, features.height[j]);
   }
   grid_.build(boxes, kCellM);
-  stamp_.assign(features.size(), 0u);
+  stamp_.assign(features.size(), 0);
   stamp_now_ = 0;
   profile_.reserve(
       static_cast<std::size_t>((params.max_range_m + 2.0 * kLeanCapM) / BendProfile::kStepM) + 4);
@@ -76,10 +76,10 @@ void OccluderSearch::build(const FeatureTable& features, const RelevanceParams::
 // point, heights above R.
 void OccluderSearch::find(const FeatureTable& features, const RouteLine& route,
                           const Camera& camera, const panorama::Deformation& bend,
-                          double progress_m, std::vector<float>& occ,
+                          double progress_m, std::span<FeatureAppearance> out,
                           RelevanceModel::FrameStats& stats) {
   const RelevanceParams::Occlusion& p = params_;
-  std::fill(occ.begin(), occ.end(), 0.0f);
+  for (FeatureAppearance& a : out) a.occluder = 0.0f;
   const glm::dvec3& eye = camera.position_enu;
   const panorama::BendFrame& frame = bend.frame();
   const glm::dvec2 origin(frame.camera_enu);
@@ -122,7 +122,7 @@ void OccluderSearch::find(const FeatureTable& features, const RouteLine& route,
     const double len2 = glm::dot(dir, dir), inv_len = 1.0 / std::sqrt(len2);
     const double slope = dir.y / dir.x;  // lateral per metre forward along the line
     if (++stamp_now_ == 0) {
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      std::fill(stamp_.begin(), stamp_.end(), std::uint8_t{0});
       stamp_now_ = 1;
     }
     const auto test = [&](std::uint32_t j) {
@@ -140,7 +140,7 @@ void OccluderSearch::find(const FeatureTable& features, const RouteLine& route,
       const double excess = roof.y - (e_u + t * (s_fu.y - e_u));
       if (!(excess > 0.0)) return;
       const double o = (1.0 - gap / p.lateral_margin_m) * std::min(excess / p.cover_m, 1.0);
-      occ[j] = std::max(occ[j], static_cast<float>(o));
+      out[j].occluder = std::max(out[j].occluder, static_cast<float>(o));
     };
     // Walk the line's ground path in unbent coordinates, in pieces of about a cell: the point
     // at ground distance d is on it at lateral e.y + (F(d) - e.x) * slope. A footprint within
@@ -169,7 +169,7 @@ void OccluderSearch::find(const FeatureTable& features, const RouteLine& route,
       grid_.for_each(box, test);
     }
   }
-  for (const float o : occ) stats.occluders += o > 0.0f ? 1 : 0;
+  for (const FeatureAppearance& a : out) stats.occluders += a.occluder > 0.0f ? 1 : 0;
 }
 
 }  // namespace berann::relevance

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -77,11 +78,12 @@ class OccluderSearch {
  public:
   // The grid over the features with a height; scratch sized for `features`.
   void build(const FeatureTable& features, const RelevanceParams::Occlusion& params);
-  // Sets occ[j] = o_j for this frame (occ has features.size() entries) and the stats' sight
-  // lines, candidates and occluders. `camera` is the eye and decides which samples are on
-  // screen; `bend` is the sheet (its frame: forward axis, ground plane).
+  // Sets out[j].occluder = o_j for this frame (out has features.size() entries; the rest of
+  // it untouched) and the stats' sight lines, candidates and occluders. `camera` is the eye
+  // and decides which samples are on screen; `bend` is the sheet (its frame: forward axis,
+  // ground plane).
   void find(const FeatureTable& features, const RouteLine& route, const Camera& camera,
-            const panorama::Deformation& bend, double progress_m, std::vector<float>& occ,
+            const panorama::Deformation& bend, double progress_m, std::span<FeatureAppearance> out,
             RelevanceModel::FrameStats& stats);
 
  private:
@@ -91,8 +93,10 @@ class OccluderSearch {
   RelevanceParams::Occlusion params_;
   UniformGrid grid_;
   double max_height_ = 0.0;
-  std::vector<std::uint32_t> stamp_;  // per feature: the sight line that last tested it
-  std::uint32_t stamp_now_ = 0;
+  // Per feature: the sight line that last tested it, modulo 256 (a byte per feature: all are
+  // cleared as the count wraps).
+  std::vector<std::uint8_t> stamp_;
+  std::uint8_t stamp_now_ = 0;
   BendProfile profile_;
   std::vector<SightLine> lines_;
 };
