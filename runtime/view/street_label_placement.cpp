@@ -7,7 +7,7 @@
 namespace berann {
 
 void StreetLabeler::place(const Camera& camera, const panorama::Deformation& bend,
-                          std::span<const float> relevance, StreetLabelFrame& out,
+                          std::span<const FeatureAppearance> relevance, StreetLabelFrame& out,
                           std::span<const LabelKeepOut> keep_out) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;
@@ -46,7 +46,7 @@ void StreetLabeler::place(const Camera& camera, const panorama::Deformation& ben
   }
   out.candidates = m.order.size();
   const auto rel = [&](const Impl::Label& l) {
-    return l.feature_id < relevance.size() ? relevance[l.feature_id] : 0.0f;
+    return l.feature_id < relevance.size() ? relevance[l.feature_id].relevance : 0.0f;
   };
   std::sort(m.order.begin(), m.order.end(), [&](std::uint32_t a, std::uint32_t b) {
     const Impl::Label& la = m.labels[a];

@@ -235,12 +235,10 @@ void ViewLabels::update_labels(const Camera& camera, const panorama::Deformation
                                const Scene& scene, Renderer& renderer, ViewFrameStats& stats) {
   if (!style_) return;
   const auto t0 = Clock::now();
-  relevance_.resize(relevance.size());
-  for (std::size_t i = 0; i < relevance.size(); ++i) relevance_[i] = relevance[i].relevance;
   Camera placed = camera;
   placed.viewport = size_;
   route_keep_out(placed, bend, route, route_style);
-  labeler_.place(placed, bend, relevance_, frame_, keep_out_);
+  labeler_.place(placed, bend, relevance, frame_, keep_out_);
   add_landmark_names(scene);
   const StreetLabelStyle& st = style_->streets;
   TextStyle text;

@@ -69,7 +69,6 @@ class ViewLabels {
   HeightFn street_height_;
   StreetLabeler labeler_;
   StreetLabelFrame frame_;
-  std::vector<float> relevance_;  // by feature id, for the label priority
   LandmarkScaler landmarks_;
   std::vector<LandmarkScaleTexel> texels_;
   std::vector<ImposterCell> cells_;  // by landmark

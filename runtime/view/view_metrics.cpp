@@ -1,5 +1,7 @@
 #include "view/view_metrics.hpp"
 
+#include <algorithm>
+
 #include <berann/view/route_overlay.hpp>
 
 namespace berann {
@@ -16,7 +18,10 @@ void ViewMetricsCounter::reset(const Scene& scene) {
 ViewMetrics ViewMetricsCounter::count(const std::vector<std::uint32_t>& ids) {
   ViewMetrics m;
   if (ids.empty()) return m;
-  ++frame_;
+  if (++frame_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+    frame_ = 1;
+  }
   std::size_t sky = 0;
   for (const std::uint32_t id : ids) {
     if (id == 0) {

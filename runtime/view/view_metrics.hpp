@@ -19,8 +19,10 @@ class ViewMetricsCounter {
 
  private:
   std::vector<std::uint8_t> landmark_;  // per feature id
-  std::vector<std::uint32_t> seen_;     // per feature id: the frame it was last seen in
-  std::uint32_t frame_ = 0;
+  // Per feature id: the frame it was last seen in, modulo 256 (a byte per feature: all are
+  // cleared as the count wraps).
+  std::vector<std::uint8_t> seen_;
+  std::uint8_t frame_ = 0;
 };
 
 }  // namespace berann

@@ -34,6 +34,7 @@
 #include <berann/render/text_quad.hpp>
 #include <berann/scene/scene.hpp>
 #include <berann/view/label_style.hpp>
+#include <berann/view/relevance.hpp>
 
 namespace berann {
 
@@ -94,9 +95,10 @@ class StreetLabeler {
   void update_heights(const Aabb& box, const HeightFn& street_height);
   const StreetLabelReport& report() const { return report_; }
   /// One frame: culls, places in priority order and fades. `relevance` by feature id (may be
-  /// empty); no glyph box meets a `keep_out` box. The frame's vectors are reused.
+  /// empty; its FeatureAppearance::relevance counts); no glyph box meets a `keep_out` box.
+  /// The frame's vectors are reused.
   void place(const Camera& camera, const panorama::Deformation& bend,
-             std::span<const float> relevance, StreetLabelFrame& out,
+             std::span<const FeatureAppearance> relevance, StreetLabelFrame& out,
              std::span<const LabelKeepOut> keep_out = {});
   /// Forget what was placed (a new scene, a jump of the camera).
   void reset_history();
