@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include <glm/vec2.hpp>
 
@@ -41,10 +42,9 @@ class ZoneRoofGrid {
     if (!std::isfinite(min_.x) || !std::isfinite(min_.y)) min_ = glm::dvec3(0.0);
     nx_ = cells(bounds.max.x - bounds.min.x);
     ny_ = cells(bounds.max.y - bounds.min.y);
-    buckets_.resize(std::size_t(nx_) * ny_);
   }
   void add(const RoofTriangle& t) {
-    const std::size_t index = triangles_.size();
+    const auto index = static_cast<std::uint32_t>(triangles_.size());
     triangles_.push_back(t);
     const glm::dvec2 lo = glm::min(glm::min(t.a, t.b), t.c), hi = glm::max(glm::max(t.a, t.b), t.c);
     const glm::ivec2 c0 = cell(lo), c1 = cell(hi);
@@ -53,7 +53,9 @@ class ZoneRoofGrid {
   }
   std::uint32_t find(glm::dvec2 p) const {
     const glm::ivec2 c = cell(p);
-    for (std::size_t i : buckets_[std::size_t(c.y) * nx_ + c.x])
+    const auto bucket = buckets_.find(std::size_t(c.y) * nx_ + c.x);
+    if (bucket == buckets_.end()) return 0;
+    for (const std::uint32_t i : bucket->second)
       if (inside(triangles_[i], p)) return triangles_[i].cell;
     return 0;
   }
@@ -70,7 +72,8 @@ class ZoneRoofGrid {
   double cell_;
   int nx_ = 1, ny_ = 1;
   std::vector<RoofTriangle> triangles_;
-  std::vector<std::vector<std::size_t>> buckets_;
+  // Only the cells under roofs that arrived: the grid spans the scene, the tiles the view.
+  std::unordered_map<std::size_t, std::vector<std::uint32_t>> buckets_;
 };
 
 ZoneCells::ZoneCells() = default;
@@ -82,28 +85,29 @@ void ZoneCells::reset(const Scene& scene, int loa_count) {
   const std::size_t n = scene.features.size();
   buildings_.clear();
   cells_.clear();
-  cell_of_.assign(std::size_t(std::max(loa_count - 1, 0)), std::vector<std::uint32_t>(n, 0));
+  coarser_ = std::size_t(std::max(loa_count - 1, 0));
+  slot_of_.clear();
+  cells_of_.clear();
   tile_ids_.assign(scene.tiles.size(), {});
   tile_added_.assign(scene.tiles.size(), 0);
-  always_shown_.assign(n, 0);
-  open_.assign(n, 0);
-  in_first_.assign(n, 0);
-  is_cell_.assign(n, 0);
+  flags_.assign(n, 0);
   grids_.clear();
   for (int l = 1; l < loa_count; ++l) grids_.emplace_back(scene.bounds_enu, 64.0);
   uncovered_ = 0;
 }
 
-void ZoneCells::cover(const Scene& scene, std::uint32_t id) {
+void ZoneCells::cover(const Scene& scene, const Building& b) {
+  const std::uint32_t id = b.id;
   const glm::dvec2 p(scene.features[id].centroid_enu);
   bool covered = true;
   for (std::size_t l = 0; l < grids_.size(); ++l) {
-    if (cell_of_[l][id] == 0) cell_of_[l][id] = grids_[l].find(p);
-    covered = covered && cell_of_[l][id] != 0;
+    std::uint32_t& cell = cells_of_[b.slot * coarser_ + l];
+    if (cell == 0) cell = grids_[l].find(p);
+    covered = covered && cell != 0;
   }
-  const std::uint8_t shown = covered ? 0 : 1;
-  if (always_shown_[id] != shown) uncovered_ += shown ? 1 : std::size_t(-1);
-  always_shown_[id] = shown;
+  const bool shown = !covered;
+  if (has(id, kAlwaysShown) != shown) uncovered_ += shown ? 1 : std::size_t(-1);
+  set(id, kAlwaysShown, shown);
 }
 
 void ZoneCells::add_tile(const Scene& scene, std::size_t tile, int loa, const Mesh& mesh) {
@@ -116,17 +120,20 @@ void ZoneCells::add_tile(const Scene& scene, std::size_t tile, int loa, const Me
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   for (std::uint32_t id : ids) {
-    std::uint8_t& flag = (loa == 0 ? in_first_ : is_cell_)[id];
-    if (flag != 0) continue;
-    flag = 1;
-    if (in_first_[id] != 0 && is_cell_[id] != 0) {  // in both: neither a building nor a cell
-      std::erase(buildings_, id);
+    const std::uint8_t seen = loa == 0 ? kInFirst : kIsCell;
+    if (has(id, seen)) continue;
+    set(id, seen, true);
+    if (has(id, kInFirst) && has(id, kIsCell)) {  // in both: neither a building nor a cell
+      std::erase_if(buildings_, [id](const Building& b) { return b.id == id; });
       std::erase(cells_, id);
-      if (always_shown_[id] != 0) --uncovered_;
-      always_shown_[id] = 0;
+      if (has(id, kAlwaysShown)) --uncovered_;
+      set(id, kAlwaysShown, false);
     } else if (loa == 0) {
-      buildings_.push_back(id);
-      cover(scene, id);
+      const auto [at, added] =
+          slot_of_.try_emplace(id, static_cast<std::uint32_t>(slot_of_.size()));
+      if (added) cells_of_.resize(cells_of_.size() + coarser_, 0);
+      buildings_.push_back({id, at->second});
+      cover(scene, buildings_.back());
     } else {
       cells_.push_back(id);
     }
@@ -147,9 +154,9 @@ void ZoneCells::add_tile(const Scene& scene, std::size_t tile, int loa, const Me
     hi = glm::max(hi, glm::max(glm::max(t.a, t.b), t.c));
   }
   // The buildings under the new roofs (those known so far; later ones look up on arrival).
-  for (std::uint32_t id : buildings_) {
-    const glm::dvec2 p(scene.features[id].centroid_enu);
-    if (p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y) cover(scene, id);
+  for (const Building& b : buildings_) {
+    const glm::dvec2 p(scene.features[b.id].centroid_enu);
+    if (p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y) cover(scene, b);
   }
 }
 
@@ -161,8 +168,9 @@ void ZoneCells::build(const Scene& scene, std::span<const int> tile_loa, int loa
 }
 
 std::uint32_t ZoneCells::cell_of(int loa, std::uint32_t id) const {
-  if (loa < 1 || std::size_t(loa) > cell_of_.size() || id >= cell_of_[loa - 1].size()) return 0;
-  return cell_of_[std::size_t(loa - 1)][id];
+  const auto slot = slot_of_.find(id);
+  if (loa < 1 || std::size_t(loa) > coarser_ || slot == slot_of_.end()) return 0;
+  return cells_of_[slot->second * coarser_ + std::size_t(loa - 1)];
 }
 
 void ZoneCells::apply(std::span<const FeatureAppearance> app, float threshold,
@@ -170,18 +178,18 @@ void ZoneCells::apply(std::span<const FeatureAppearance> app, float threshold,
   auto relevant = [&](std::uint32_t id) {
     return id < app.size() && app[id].relevance >= threshold;
   };
-  for (std::uint32_t c : cells_) open_[c] = relevant(c);
-  for (std::uint32_t b : buildings_)
-    if (relevant(b))
-      for (const std::vector<std::uint32_t>& of : cell_of_)
-        if (of[b] != 0) open_[of[b]] = 1;
+  for (std::uint32_t c : cells_) set(c, kOpen, relevant(c));
+  for (const Building& b : buildings_)
+    if (relevant(b.id))
+      for (const std::uint32_t cell : cells_of(b))
+        if (cell != 0) set(cell, kOpen, true);
   for (std::uint32_t c : cells_)
-    if (c < styles.size()) styles[c].zone = open_[c] ? ZoneOverride::hidden : ZoneOverride::none;
-  for (std::uint32_t b : buildings_) {
-    bool shown = always_shown_[b] != 0;
-    for (const std::vector<std::uint32_t>& of : cell_of_)
-      shown = shown || (of[b] != 0 && open_[of[b]]);
-    if (b < styles.size()) styles[b].zone = shown ? ZoneOverride::shown : ZoneOverride::none;
+    if (c < styles.size())
+      styles[c].zone = has(c, kOpen) ? ZoneOverride::hidden : ZoneOverride::none;
+  for (const Building& b : buildings_) {
+    bool shown = has(b.id, kAlwaysShown);
+    for (const std::uint32_t cell : cells_of(b)) shown = shown || (cell != 0 && has(cell, kOpen));
+    if (b.id < styles.size()) styles[b.id].zone = shown ? ZoneOverride::shown : ZoneOverride::none;
   }
   for (std::size_t t = 0; t < tile_ids_.size() && t < forced.size(); ++t) {
     forced[t] = 0;

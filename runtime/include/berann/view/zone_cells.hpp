@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include <berann/render/feature_style.hpp>
@@ -55,17 +56,33 @@ class ZoneCells {
   std::uint32_t cell_of(int loa, std::uint32_t id) const;
 
  private:
-  std::vector<std::uint32_t> buildings_;              ///< first-LoA buildings that can open
-  std::vector<std::uint32_t> cells_;                  ///< features of the coarser LoAs
-  std::vector<std::vector<std::uint32_t>> cell_of_;   ///< [loa - 1][building] -> cell or 0
+  /// A first-LoA building that can open, and where its cells are in cells_of_.
+  struct Building {
+    std::uint32_t id = 0, slot = 0;
+  };
+  std::vector<Building> buildings_;
+  std::vector<std::uint32_t> cells_;  ///< features of the coarser LoAs
+  /// The cells of the buildings added so far, not of every feature (a pack's buildings far
+  /// from the view have none): per building slot, one per coarser LoA (0: none).
+  std::size_t coarser_ = 0;
+  std::unordered_map<std::uint32_t, std::uint32_t> slot_of_;  ///< building id -> its slot
+  std::vector<std::uint32_t> cells_of_;  ///< [slot * coarser_ + loa - 1] -> cell or 0
+  std::span<const std::uint32_t> cells_of(const Building& b) const {
+    return {cells_of_.data() + b.slot * coarser_, coarser_};
+  }
   std::vector<std::vector<std::uint32_t>> tile_ids_;  ///< per scene tile: features it holds
-  std::vector<std::uint8_t> always_shown_;            ///< per feature: uncovered somewhere
-  mutable std::vector<std::uint8_t> open_;            ///< per feature, per frame scratch
-  std::vector<std::uint8_t> in_first_, is_cell_;      ///< per feature: seen in LoA 0 / coarser
-  std::vector<std::uint8_t> tile_added_;              ///< per scene tile
-  std::vector<ZoneRoofGrid> grids_;                   ///< per coarser LoA: its cells' roofs
+  /// Per feature, one byte of these bits: uncovered somewhere (always shown), opened (per
+  /// frame scratch, hence mutable), seen in LoA 0, seen in a coarser LoA.
+  static constexpr std::uint8_t kAlwaysShown = 1, kOpen = 2, kInFirst = 4, kIsCell = 8;
+  mutable std::vector<std::uint8_t> flags_;
+  bool has(std::uint32_t id, std::uint8_t bit) const { return (flags_[id] & bit) != 0; }
+  void set(std::uint32_t id, std::uint8_t bit, bool on) const {
+    flags_[id] = static_cast<std::uint8_t>(on ? flags_[id] | bit : flags_[id] & ~bit);
+  }
+  std::vector<std::uint8_t> tile_added_;  ///< per scene tile
+  std::vector<ZoneRoofGrid> grids_;       ///< per coarser LoA: its cells' roofs
   std::size_t uncovered_ = 0;
-  void cover(const Scene& scene, std::uint32_t id);  ///< the cells of building `id` so far
+  void cover(const Scene& scene, const Building& b);  ///< the cells of building `b` so far
 };
 
 }  // namespace berann
