@@ -87,9 +87,9 @@ bool run_child(const std::vector<std::string>& args, std::string& out, int& stat
   while ((n = read(pipe_fd[0], buffer, sizeof buffer)) > 0) {
     out.append(buffer, std::size_t(n));
     if (first_frame_ms < 0.0 && out.find("first frame ") != std::string::npos)
-      first_frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                 forked)
-                           .count();
+      first_frame_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - forked)
+              .count();
   }
   close(pipe_fd[0]);
   return waitpid(pid, &status, 0) == pid;
@@ -247,10 +247,9 @@ int bench_scale(const BenchContext& context) {
     return 1;
   }
   CsvTable table({"scene", "features", "tiles", "pack_mb", "index_mb", "index_ms", "startup_ms",
-                  "nav_startup_ms",
-                  "peak_rss_mb", "frame_median_ms", "frame_p99_ms", "streaming_frames",
-                  "streaming_p99_ms", "steady_p99_ms", "hitch_ratio", "max_resident_tiles",
-                  "max_tile_gpu_mb"});
+                  "nav_startup_ms", "peak_rss_mb", "frame_median_ms", "frame_p99_ms",
+                  "streaming_frames", "streaming_p99_ms", "steady_p99_ms", "hitch_ratio",
+                  "max_resident_tiles", "max_tile_gpu_mb"});
   int failures = 0;
   for (const ScalePack& pack : packs) {
     const auto t_index = std::chrono::steady_clock::now();
@@ -276,9 +275,8 @@ int bench_scale(const BenchContext& context) {
     table.add_row({pack.name, std::to_string(index->features.size() - 1),
                    std::to_string(index->tiles.size()), fmt(dir_bytes(pack.dir, false) / mb, 1),
                    fmt(dir_bytes(pack.dir, true) / mb, 1), fmt(index_ms, 1),
-                   fmt(run->startup_ms, 1), fmt(run->nav_startup_ms, 1),
-                   fmt(run->peak_rss_mb, 1), fmt(median(run->frame_ms), 2),
-                   fmt(percentile(run->frame_ms, 99.0), 2),
+                   fmt(run->startup_ms, 1), fmt(run->nav_startup_ms, 1), fmt(run->peak_rss_mb, 1),
+                   fmt(median(run->frame_ms), 2), fmt(percentile(run->frame_ms, 99.0), 2),
                    std::to_string(run->streaming_ms.size()), fmt(stream_p99, 2), fmt(steady_p99, 2),
                    fmt(ratio, 3), std::to_string(run->max_resident), fmt(run->gpu_mb, 1)});
     std::printf(
@@ -288,8 +286,7 @@ int bench_scale(const BenchContext& context) {
         "%.2f: %.2fx\n",
         pack.name.c_str(), index->features.size() - 1, index->tiles.size(),
         dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, run->nav_startup_ms,
-        run->peak_rss_mb,
-        median(run->frame_ms), percentile(run->frame_ms, 99.0), stream_p99,
+        run->peak_rss_mb, median(run->frame_ms), percentile(run->frame_ms, 99.0), stream_p99,
         run->streaming_ms.size(), steady_p99, ratio);
     std::fflush(stdout);
   }
