@@ -252,10 +252,26 @@ int bench_scale(const BenchContext& context) {
     std::fprintf(stderr, "  scale: fewer than two packs to compare\n");
     return 1;
   }
-  CsvTable table({"scene", "features", "tiles", "pack_mb", "index_mb", "index_ms", "startup_ms",
-                  "startup_min_ms", "startup_max_ms", "starts", "nav_startup_ms", "peak_rss_mb", "frame_median_ms", "frame_p99_ms",
-                  "streaming_frames", "streaming_p99_ms", "steady_p99_ms", "hitch_ratio",
-                  "max_resident_tiles", "max_tile_gpu_mb"});
+  CsvTable table({"scene",
+                  "features",
+                  "tiles",
+                  "pack_mb",
+                  "index_mb",
+                  "index_ms",
+                  "startup_ms",
+                  "startup_min_ms",
+                  "startup_max_ms",
+                  "starts",
+                  "nav_startup_ms",
+                  "peak_rss_mb",
+                  "frame_median_ms",
+                  "frame_p99_ms",
+                  "streaming_frames",
+                  "streaming_p99_ms",
+                  "steady_p99_ms",
+                  "hitch_ratio",
+                  "max_resident_tiles",
+                  "max_tile_gpu_mb"});
   int failures = 0;
   for (const ScalePack& pack : packs) {
     const auto t_index = std::chrono::steady_clock::now();
@@ -294,14 +310,26 @@ int bench_scale(const BenchContext& context) {
     const double stream_p99 = percentile(run->streaming_ms, 99.0);
     const double steady_p99 = percentile(run->steady_ms, 99.0);
     const double ratio = steady_p99 > 0.0 ? stream_p99 / steady_p99 : 0.0;
-    table.add_row({pack.name, std::to_string(index->features.size() - 1),
-                   std::to_string(index->tiles.size()), fmt(dir_bytes(pack.dir, false) / mb, 1),
-                   fmt(dir_bytes(pack.dir, true) / mb, 1), fmt(index_ms, 1),
-                   fmt(run->startup_ms, 1), fmt(*lo, 1), fmt(*hi, 1), std::to_string(starts.size()),
-                   fmt(run->nav_startup_ms, 1), fmt(run->peak_rss_mb, 1),
-                   fmt(median(run->frame_ms), 2), fmt(percentile(run->frame_ms, 99.0), 2),
-                   std::to_string(run->streaming_ms.size()), fmt(stream_p99, 2), fmt(steady_p99, 2),
-                   fmt(ratio, 3), std::to_string(run->max_resident), fmt(run->gpu_mb, 1)});
+    table.add_row({pack.name,
+                   std::to_string(index->features.size() - 1),
+                   std::to_string(index->tiles.size()),
+                   fmt(dir_bytes(pack.dir, false) / mb, 1),
+                   fmt(dir_bytes(pack.dir, true) / mb, 1),
+                   fmt(index_ms, 1),
+                   fmt(run->startup_ms, 1),
+                   fmt(*lo, 1),
+                   fmt(*hi, 1),
+                   std::to_string(starts.size()),
+                   fmt(run->nav_startup_ms, 1),
+                   fmt(run->peak_rss_mb, 1),
+                   fmt(median(run->frame_ms), 2),
+                   fmt(percentile(run->frame_ms, 99.0), 2),
+                   std::to_string(run->streaming_ms.size()),
+                   fmt(stream_p99, 2),
+                   fmt(steady_p99, 2),
+                   fmt(ratio, 3),
+                   std::to_string(run->max_resident),
+                   fmt(run->gpu_mb, 1)});
     std::printf(
         "    %-12s %7zu features %5zu tiles %6.1f MB (index %.1f ms): start-up %6.1f ms (median of "
         "%zu, %.1f-%.1f; %.1f from main()), peak RSS "
@@ -309,9 +337,8 @@ int bench_scale(const BenchContext& context) {
         "%.2f: %.2fx\n",
         pack.name.c_str(), index->features.size() - 1, index->tiles.size(),
         dir_bytes(pack.dir, false) / mb, index_ms, run->startup_ms, starts.size(), *lo, *hi,
-        run->nav_startup_ms,
-        run->peak_rss_mb, median(run->frame_ms), percentile(run->frame_ms, 99.0), stream_p99,
-        run->streaming_ms.size(), steady_p99, ratio);
+        run->nav_startup_ms, run->peak_rss_mb, median(run->frame_ms),
+        percentile(run->frame_ms, 99.0), stream_p99, run->streaming_ms.size(), steady_p99, ratio);
     std::fflush(stdout);
   }
   const std::string csv = context.out_dir + "/scale.csv";
