@@ -52,13 +52,14 @@ expect_error 2 320x180 "berann-nav: --video $out/e.xyz: no container for this fi
   --video "$out/e.xyz"
 # FFmpeg is a module berann-nav loads for --video only (nav_video.hpp): a run without --video
 # does not map it, and a berann-nav that cannot find it says where it looked.
-lsof_maps() { grep -c "libavcodec\|berann-nav-video" "/proc/$1/maps" || true; }
-"$nav" "${args[@]}" --size 320x180 --frames 400 --out "$out/nomod" >/dev/null 2>&1 &
+"$nav" "${args[@]}" --size 320x180 --frames 100000 --out "$out/nomod" >/dev/null 2>&1 &
 pid=$!
 sleep 1
-mapped=$(lsof_maps "$pid")
+maps=$(cat "/proc/$pid/maps" 2>/dev/null || true)
 kill "$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
+[[ "$maps" == *libEGL* ]] || { echo "FAIL: could not read a running berann-nav's mappings"; exit 1; }
+mapped=$(grep -c "libavcodec\|berann-nav-video" <<<"$maps" || true)
 [ "$mapped" -eq 0 ] || { echo "FAIL: berann-nav without --video mapped FFmpeg ($mapped mappings)"; exit 1; }
 echo "ok: no FFmpeg mapped without --video"
 mkdir -p "$out/lonely"
