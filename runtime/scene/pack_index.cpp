@@ -83,37 +83,21 @@ class IndexReader {
     return failed() ? 0 : n;
   }
   std::string string() {
-    const auto n = value<std::uint32_t>();
-    if (failed()) return {};
-    if (n > remaining()) {
-      fail("a string of " + std::to_string(n) + " bytes with " + std::to_string(remaining()) +
-           " left");
-      return {};
-    }
-    std::string s(n, '\0');
-    bytes(s.data(), n);
-    return s;
+    const std::optional<std::uint32_t> n = string_length();
+    if (!n) return {};
+    return string_of(*n);
   }
   // A string kept in `text`: straight from the read buffer where it lies whole in it (no
   // string object of its own: a pack has two strings a feature).
   std::string_view string_into(SceneText& text) {
-    const auto n = value<std::uint32_t>();
-    if (failed()) return {};
-    if (n > remaining()) {
-      fail("a string of " + std::to_string(n) + " bytes with " + std::to_string(remaining()) +
-           " left");
-      return {};
-    }
-    if (n <= end_ - at_) {
-      const std::string_view kept =
-          text.add({reinterpret_cast<const char*>(buffer_.data() + at_), n});
-      at_ += n;
-      offset_ += n;
-      return kept;
-    }
-    std::string s(n, '\0');
-    bytes(s.data(), n);
-    return text.add(s);
+    const std::optional<std::uint32_t> n = string_length();
+    if (!n) return {};
+    if (*n > end_ - at_) return text.add(string_of(*n));
+    const std::string_view kept =
+        text.add({reinterpret_cast<const char*>(buffer_.data() + at_), *n});
+    at_ += *n;
+    offset_ += *n;
+    return kept;
   }
   double centimetres() { return value<std::int32_t>() / kCmPerM; }
   // A float64 that is finite and within +-limit.
@@ -131,6 +115,22 @@ class IndexReader {
   }
 
  private:
+  // A string's length, which the bytes left must hold; none (and the error) where they do not.
+  std::optional<std::uint32_t> string_length() {
+    const auto n = value<std::uint32_t>();
+    if (failed()) return std::nullopt;
+    if (n > remaining()) {
+      fail("a string of " + std::to_string(n) + " bytes with " + std::to_string(remaining()) +
+           " left");
+      return std::nullopt;
+    }
+    return n;
+  }
+  std::string string_of(std::uint32_t n) {
+    std::string s(n, '\0');
+    bytes(s.data(), n);
+    return s;
+  }
   void bytes(void* out, std::size_t n) {
     if (failed()) {
       std::memset(out, 0, n);

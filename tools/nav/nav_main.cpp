@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
-#include <future>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -19,14 +18,15 @@
 #include <berann/panorama/preset.hpp>
 #include <berann/pose/drive_replay.hpp>
 #include <berann/pose/input_sources.hpp>
-#include <berann/scene/scene_pack.hpp>
 #include <berann/view/display_profile.hpp>
 #include <berann/view/navigation_view.hpp>
 #include "egl/egl_device.hpp"
 #include "memory/heap_trim.hpp"
 #include "memory/huge_pages.hpp"
 #include "nav_live.hpp"
+#include "nav_options.hpp"
 #include "nav_paths.hpp"
+#include "nav_startup.hpp"
 #include "nav_video.hpp"
 #include "nav_window.hpp"
 
@@ -34,119 +34,11 @@ namespace {
 
 using namespace berann;
 
-struct NavOptions {
-  std::string preset = "routes/presets/view_angle_table.json";
-  double view_angle_deg = 25.0;
-  std::string sweep;  // "A:B": view angle from A to B over the frames
-  std::string size = "1280x720";
-  std::string profile = "car";  // car or phone (display_profile.hpp)
-  int frames = 60;
-  int png_every = 1;  // write every k-th frame as PNG (0 = none)
-  std::string out = "out/nav";
-  std::string mode = "lut";
-  int lut = 256;
-  std::string egl = "surfaceless";
-  std::string window = "none";  // none (offscreen), wayland or kms
-  bool fullscreen = false;      // --window wayland: the whole output
-  std::string drm_device;       // --window kms: the card; empty: the first that opens
-  double speed_mps = 14.0;
-  double fps = 30.0;      // simulated clock: frame i is at t = start + i / fps
-  double realtime = 0.0;  // > 0: the path's clock follows the wall clock at this rate
-  std::uint64_t seed = 1;
-  std::string scene;  // scene pack folder; empty = the procedural city
-  std::string loa;    // empty: the presets' stylization zones
-  std::string drive;  // drive folder (berann-sim or recorded); empty = a straight path
-  std::string route;  // route file (GPX/GeoJSON); default: the drive folder's route.gpx
-  std::string policy = "routes/presets/view_policy.json";
-  std::string style = "routes/styles/relevance.json";  // relevance styles; "none": off
-  std::string map_style = "routes/styles/map.json";    // map colours and patterns; "none": off
-  std::string labels = "routes/styles/labels.json";    // street labels, landmarks; "none": off
-  bool fixed_angle = false;  // --view-angle or --sweep given: override the policy
-  bool metrics = true;
-  double duration_s = 0.0;  // > 0: stop after this much wall time
-  bool frames_given = false;
-  bool size_given = false;
-  nav::LiveOptions live;          // --gnss, --can/--can-fd, --gpio-*, --vehicle, --dbc
-  std::string gpio_lines;         // "day_night=N,reverse=N,view=N"
-  std::string daylight = "auto";  // auto, day or night
-  std::string utc;                // the UTC time of the first frame (the sun); empty: none
-  double gpu_budget_mb = 0.0;     // tile streaming budgets (0: TileStreamingOptions' default)
-  double cpu_budget_mb = 0.0;
-  double upload_mb = 0.0;  // per frame
-  bool sync_tiles = false;
-  nav::VideoOptions video;  // --video: the frames as a video at the drive's time
-};
-
 using Clock = std::chrono::steady_clock;
-// When main() began: start-up is measured from here to the first frame written.
-Clock::time_point g_process_start;
-// What the start-up spent its time on: milliseconds since main() at each step.
-struct StartupSteps {
-  double output_ms = 0.0, view_ms = 0.0, scene_ms = 0.0, route_ms = 0.0;
-  double index_read_ms = 0.0, prefetch_ms = 0.0;  // on the pack's thread, beside the display
-};
-// This process's peak resident set (VmHWM, MB): the high-water mark of its own address space,
-// not of the one it was forked from (ru_maxrss counts a parent's pages a child inherited).
-double peak_rss_mb() {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
-  return 0.0;
-}
-double ms_since_start() {
-  return std::chrono::duration<double, std::milli>(Clock::now() - g_process_start).count();
-}
-
-// Without a drive, a pack's path starts 300 m south of the suggested start and runs north
-// through it.
-glm::dvec2 start_of_pack_path(const Scene& index) {
-  return suggested_start_of(index) - glm::dvec2(0.0, 300.0);
-}
-
-std::size_t mib_to_bytes(double mb) {
-  return std::size_t(mb * 1024.0 * 1024.0);
-}
-
 // SIGINT/SIGTERM end a live run after the frame in progress (the summary is still written).
 volatile std::sig_atomic_t g_stop_requested = 0;
 void request_stop(int) {
   g_stop_requested = 1;
-}
-
-Result<glm::ivec2> parse_size(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
-      h <= 0)
-    return Error{"--size " + s + ": expected WxH, e.g. 1280x720"};
-  return glm::ivec2(w, h);
-}
-
-// "2026-12-16T17:30:00Z" (or without the Z, or with a space) or seconds since 1970, as UTC.
-Result<double> parse_utc(const std::string& s) {
-  char* end = nullptr;
-  const double seconds = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() && *end == '\0' && std::isfinite(seconds)) return seconds;
-  std::tm tm{};
-  int consumed = 0;
-  if (std::sscanf(s.c_str(), "%4d-%2d-%2d%*1[T ]%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon,
-                  &tm.tm_mday, &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &consumed) == 6 &&
-      (s.c_str()[consumed] == '\0' ||
-       (s.c_str()[consumed] == 'Z' && s.c_str()[consumed + 1] == '\0')) &&
-      tm.tm_mon >= 1 && tm.tm_mon <= 12 && tm.tm_mday >= 1 && tm.tm_mday <= 31 &&
-      tm.tm_hour <= 23 && tm.tm_min <= 59 && tm.tm_sec <= 60) {
-    tm.tm_year -= 1900;
-    tm.tm_mon -= 1;
-    return double(timegm(&tm));
-  }
-  return Error{"--utc " + s + ": expected YYYY-MM-DDTHH:MM:SSZ or seconds since 1970"};
-}
-
-Result<BendMode> parse_mode(const std::string& s) {
-  if (s == "lut") return BendMode::lut;
-  if (s == "arcs") return BendMode::arcs;
-  if (s == "off" || s == "plain") return BendMode::off;
-  return Error{"--mode " + s + ": expected lut, arcs or off"};
 }
 
 // Closes the --video file and says what it holds; exit code 4 where the encoder or file fails.
@@ -161,24 +53,15 @@ int finish_video(nav::VideoWriter& video, const std::string& path) {
   return 0;
 }
 
-void add_video_options(CLI::App& app, nav::VideoOptions& v) {
-  app.add_option("--video", v.path,
-                 "also encode the frames to a video (.mp4, .mkv) at the drive's time (FFmpeg)");
-  app.add_option("--video-encoder", v.encoder, "FFmpeg video encoder")->capture_default_str();
-  app.add_option("--video-crf", v.crf, "encoder quality (libx264: 0 best .. 51 worst)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 51));
-}
-
-int run(const NavOptions& o) {
-  auto size = parse_size(o.size);
+int run(const nav::NavOptions& o) {
+  auto size = nav::parse_size(o.size);
   if (!size) return std::fprintf(stderr, "berann-nav: %s\n", size.error().message.c_str()), 2;
   if (!o.size_given) {  // the profile's own size
     auto p = display_profile(o.profile);
     if (!p) return std::fprintf(stderr, "berann-nav: --%s\n", p.error().message.c_str()), 2;
     size = p->size;
   }
-  auto mode = parse_mode(o.mode);
+  auto mode = nav::parse_mode(o.mode);
   if (!mode) return std::fprintf(stderr, "berann-nav: %s\n", mode.error().message.c_str()), 2;
   double sweep_from = o.view_angle_deg, sweep_to = o.view_angle_deg;
   if (!o.sweep.empty() && std::sscanf(o.sweep.c_str(), "%lf:%lf", &sweep_from, &sweep_to) != 2)
@@ -211,26 +94,10 @@ int run(const NavOptions& o) {
   // The pack's index is read on another thread while the display and the view come up, and
   // where the car's start is known from it (no drive, no live input: the suggested start),
   // the tiles near it are decoded there too.
-  struct ReadPack {
-    Result<Scene> index;
-    PrefetchedTiles near;
-    double index_ms = 0.0, near_ms = 0.0;  // when each was ready (ms after start)
-  };
-  std::future<ReadPack> pack;
-  if (!o.scene.empty()) {
-    const bool start_known = o.drive.empty() && !live;
-    const double radius_m = TileStreamingOptions{}.choice.near_radius_m;
-    pack = std::async(std::launch::async, [&o, start_known, radius_m] {
-      ReadPack r{load_scene_index(o.scene), {}};
-      r.index_ms = r.near_ms = ms_since_start();
-      if (r.index && start_known) {
-        r.near =
-            prefetch_near_tiles(o.scene, *r.index, start_of_pack_path(*r.index), radius_m, o.loa);
-        r.near_ms = ms_since_start();
-      }
-      return r;
-    });
-  }
+  std::future<nav::ReadPack> pack;
+  if (!o.scene.empty())
+    pack = nav::read_pack_async(o.scene, o.loa, o.drive.empty() && !live,
+                                TileStreamingOptions{}.choice.near_radius_m);
 
   nav::NavOutput::Options out_options;
   out_options.kind = o.window;
@@ -245,8 +112,8 @@ int run(const NavOptions& o) {
   if (!output)
     return std::fprintf(stderr, "berann-nav: %s\n", output.error().message.c_str()), output_exit;
   GpuDevice& device = (*output)->device();
-  StartupSteps startup;
-  startup.output_ms = ms_since_start();
+  nav::StartupSteps startup;
+  startup.output_ms = nav::ms_since_start();
   // A KMS display draws at its mode's size unless --size says otherwise.
   if (o.window == "kms" && !o.size_given) size = device.surface_size();
   std::unique_ptr<nav::VideoWriter> video;
@@ -263,9 +130,9 @@ int run(const NavOptions& o) {
   vo.metrics = o.metrics;
   vo.presets = std::move(presets).value();
   vo.policy = std::move(policy).value();
-  if (o.gpu_budget_mb > 0.0) vo.tiles.gpu_budget_bytes = mib_to_bytes(o.gpu_budget_mb);
-  if (o.cpu_budget_mb > 0.0) vo.tiles.cpu_budget_bytes = mib_to_bytes(o.cpu_budget_mb);
-  if (o.upload_mb > 0.0) vo.tiles.upload_bytes_per_frame = mib_to_bytes(o.upload_mb);
+  if (o.gpu_budget_mb > 0.0) vo.tiles.gpu_budget_bytes = nav::mib_to_bytes(o.gpu_budget_mb);
+  if (o.cpu_budget_mb > 0.0) vo.tiles.cpu_budget_bytes = nav::mib_to_bytes(o.cpu_budget_mb);
+  if (o.upload_mb > 0.0) vo.tiles.upload_bytes_per_frame = nav::mib_to_bytes(o.upload_mb);
   vo.tiles.synchronous = o.sync_tiles;
   if (o.style != "none") {
     auto style = load_relevance_style(o.style);
@@ -288,7 +155,7 @@ int run(const NavOptions& o) {
            2;
   std::optional<double> utc0;
   if (!o.utc.empty()) {
-    auto u = parse_utc(o.utc);
+    auto u = nav::parse_utc(o.utc);
     if (!u) return std::fprintf(stderr, "berann-nav: %s\n", u.error().message.c_str()), 2;
     utc0 = *u;
   }
@@ -299,7 +166,7 @@ int run(const NavOptions& o) {
   auto view = NavigationView::create(device, vo);
   if (!view) return std::fprintf(stderr, "berann-nav: %s\n", view.error().message.c_str()), 3;
   if (o.daylight != "auto") (*view)->set_night_override(o.daylight == "night");
-  startup.view_ms = ms_since_start();
+  startup.view_ms = nav::ms_since_start();
   bool light_sensor = false;  // live, with a day_night GPIO line: the sensor decides
   for (const GpioLineConfig& l : live_options.gpio_lines)
     light_sensor = light_sensor || l.role == GpioLine::day_night;
@@ -309,7 +176,7 @@ int run(const NavOptions& o) {
     (*view)->load_procedural_city(o.seed);
     description = "procedural city (seed " + std::to_string(o.seed) + ")";
   } else {
-    ReadPack read = pack.get();
+    nav::ReadPack read = pack.get();
     startup.index_read_ms = read.index_ms;
     startup.prefetch_ms = read.near_ms;
     if (!read.index)
@@ -322,7 +189,7 @@ int run(const NavOptions& o) {
                   std::to_string((*view)->scene().features.size()) + " features, " +
                   std::to_string((*view)->scene().tiles.size()) + " tiles streamed)";
   }
-  startup.scene_ms = ms_since_start();
+  startup.scene_ms = nav::ms_since_start();
   BERANN_LOG_INFO("scene: %s, %zu vertices; %s", description.c_str(),
                   (*view)->renderer().vertex_count(), device.description().c_str());
   // The procedural city's path runs east along the street at y = -52 m; a pack's runs north
@@ -330,9 +197,9 @@ int run(const NavOptions& o) {
   std::unique_ptr<nav::VehiclePath> path =
       o.scene.empty()
           ? nav::straight_path({-900.0, -52.0, 0.0}, std::numbers::pi / 2.0, o.speed_mps)
-          : nav::straight_path(
-                glm::dvec3(start_of_pack_path((*view)->scene()), (*view)->suggested_start_enu().z),
-                0.0, o.speed_mps);
+          : nav::straight_path(glm::dvec3(nav::start_of_pack_path((*view)->scene()),
+                                          (*view)->suggested_start_enu().z),
+                               0.0, o.speed_mps);
   if (!o.drive.empty()) {
     auto drive = nav::drive_path(o.drive, (*view)->origin(), o.route);
     if (!drive) return std::fprintf(stderr, "berann-nav: %s\n", drive.error().message.c_str()), 2;
@@ -358,7 +225,7 @@ int run(const NavOptions& o) {
       return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 2;
   }
 
-  startup.route_ms = ms_since_start();
+  startup.route_ms = nav::ms_since_start();
   std::ofstream csv(o.out + "/frames.csv");
   csv << "frame,t_s,view_angle_deg,view_mode,pose,speed_mps,route_s_m,cpu_ms,view_cpu_ms,"
          "draw_list_ms,gpu_ms,"
@@ -408,7 +275,7 @@ int run(const NavOptions& o) {
       (*view)->set_view_angle_override(Degrees(alpha));
     }
     const auto frame_start = Clock::now();
-    const double frame_start_ms = i == 0 ? ms_since_start() : 0.0;
+    const double frame_start_ms = i == 0 ? nav::ms_since_start() : 0.0;
     auto stats = (*view)->render_frame(t);
     if (!stats)
       return std::fprintf(stderr, "berann-nav: frame %d: %s\n", i, stats.error().message.c_str()),
@@ -453,24 +320,11 @@ int run(const NavOptions& o) {
       if (auto st = write_png(o.out + name, (*view)->read_color()); !st.ok())
         return std::fprintf(stderr, "berann-nav: %s\n", st.error().message.c_str()), 4;
     }
-    if (i == 0) {
-      const double startup_ms = ms_since_start();
-      std::printf(
-          "berann-nav: first frame %.1f ms after start (%zu tiles resident, %zu near "
-          "left out; %zu read in %.1f ms, decoded in %.1f ms, %zu of them before the view)\n",
-          startup_ms, stats->tiles.resident, stats->tiles.near_missing, stats->tiles.decoded,
-          stats->tiles.read_ms, stats->tiles.decode_ms, stats->tiles.prefetched);
-      std::printf(
-          "berann-nav: start-up steps (ms after start): display %.1f, view %.1f, scene index "
-          "%.1f (read by %.1f, near tiles by %.1f on its own thread), route and inputs %.1f, "
-          "frame drawn from %.1f to %.1f, written %.1f; heap on %s pages\n",
-          startup.output_ms, startup.view_ms, startup.scene_ms, startup.index_read_ms,
-          startup.prefetch_ms, startup.route_ms, frame_start_ms,
+    if (i == 0)
+      nav::print_startup(
+          startup, stats->tiles, frame_start_ms,
           frame_start_ms +
-              std::chrono::duration<double, std::milli>(frame_end - frame_start).count(),
-          startup_ms, heap_on_huge_pages() ? "huge" : "4 KiB");
-      std::fflush(stdout);
-    }
+              std::chrono::duration<double, std::milli>(frame_end - frame_start).count());
   }
   const double med = median(frame_ms), p99 = percentile(frame_ms, 99.0);
   std::printf("berann-nav: %d frames %dx%d mode=%s: median %.2f ms, p99 %.2f ms, %.1f fps -> %s\n",
@@ -498,7 +352,7 @@ int run(const NavOptions& o) {
   }
   if (const std::string w = (*output)->summary(); !w.empty())
     std::printf("berann-nav: %s\n", w.c_str());
-  std::printf("berann-nav: peak RSS %.1f MB\n", peak_rss_mb());
+  std::printf("berann-nav: peak RSS %.1f MB\n", nav::peak_rss_mb());
   if (video) return finish_video(*video, o.video.path);
   return 0;
 }
@@ -507,107 +361,12 @@ int run(const NavOptions& o) {
 
 int main(int argc, char** argv) {
   use_huge_pages_for_the_heap(argv);  // may execute berann-nav again, once (huge_pages.hpp)
-  g_process_start = program_start_time();
-  keep_freed_heap_for_frames();  // the frame loop trims it
+  keep_freed_heap_for_frames();       // the frame loop trims it
   CLI::App app{"berann-nav: multi-perspective 3D panorama navigation display (headless)"};
-  NavOptions o;
-  app.add_option("--preset", o.preset, "panorama preset set (JSON)")->capture_default_str();
-  app.add_option("--view-angle", o.view_angle_deg,
-                 "fixed camera view angle, degrees below the horizon (overrides the policy)");
-  app.add_option("--sweep", o.sweep,
-                 "view angle sweep FROM:TO over the frames (overrides the policy)");
-  app.add_option("--policy", o.policy, "view-angle policy (JSON)")->capture_default_str();
-  app.add_option("--style", o.style, "relevance style (JSON), or none")->capture_default_str();
-  app.add_option("--map-style", o.map_style,
-                 "map style (JSON): kind colours, edges, tree signatures, hachures; or none")
-      ->capture_default_str();
-  app.add_option("--labels", o.labels, "street label and landmark style (JSON), or none")
-      ->capture_default_str();
-  app.add_option("--route", o.route,
-                 "route to highlight (GPX/GeoJSON); default: the drive folder's route.gpx");
-  app.add_flag("!--no-metrics", o.metrics, "skip the per-frame metrics read-back");
-  app.add_option("--size", o.size, "frame size WxH (default: the profile's)")
-      ->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "display profile: car (1280x720 landscape) or phone (portrait 1080x2340, or "
-                 "--size 720x1600; touch-sized picking, frames drawn only when something changes)")
-      ->capture_default_str();
-  app.add_option("--frames", o.frames, "frames to render (live: no limit unless given)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--png-every", o.png_every, "write every k-th frame as PNG (0: none)")
-      ->capture_default_str();
-  app.add_option("--out", o.out, "output folder")->capture_default_str();
-  app.add_option("--daylight", o.daylight,
-                 "palette: auto (light sensor, else the sun at --utc, else day), day or night")
-      ->capture_default_str();
-  app.add_option("--utc", o.utc,
-                 "UTC time of the first frame, YYYY-MM-DDTHH:MM:SSZ or seconds since 1970 (the "
-                 "sun decides day or night where the scene is geographic)");
-  app.add_option("--mode", o.mode,
-                 "bend evaluation: lut, arcs (analytic) or off (plain perspective)")
-      ->capture_default_str();
-  app.add_option("--lut", o.lut, "curve LUT texels")->capture_default_str();
-  app.add_option("--egl", o.egl, "EGL surface: surfaceless or pbuffer")->capture_default_str();
-  app.add_option("--window", o.window,
-                 "where frames go: none (offscreen, --egl), wayland (a window on the running "
-                 "compositor, paced by its frame callbacks) or kms (a bare display, page flips on "
-                 "vblank)")
-      ->capture_default_str();
-  app.add_flag("--fullscreen", o.fullscreen, "--window wayland: ask for the whole output");
-  app.add_option("--drm-device", o.drm_device,
-                 "--window kms: the DRM card (default: the first of /dev/dri/card* that opens)");
-  app.add_option("--seed", o.seed, "procedural scene seed")->capture_default_str();
-  app.add_option("--scene", o.scene,
-                 "scene pack folder (berann-bake); default: the procedural city");
-  app.add_option("--drive", o.drive,
-                 "drive folder to replay (drive.nmea, drive.candump, vehicle.dbc, vehicle.json)");
-  app.add_option("--loa", o.loa,
-                 "one level of abstraction for a pack's buildings near the car (G0, G1, G2), "
-                 "the pack's coarsest past the bend start; default: the presets' stylization "
-                 "zones (G0 near, coarser far)");
-  app.add_option("--gpu-budget-mb", o.gpu_budget_mb,
-                 "tile streaming: MiB of uploaded tiles (default 96)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--cpu-budget-mb", o.cpu_budget_mb,
-                 "tile streaming: MiB of decoded tiles waiting for upload (default 32)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--upload-mb", o.upload_mb,
-                 "tile streaming: MiB uploaded per frame beyond the near tiles (default 3)")
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--sync-tiles", o.sync_tiles,
-               "every tile a frame wants is read before it draws (stills; no streaming)");
-  app.add_option("--speed", o.speed_mps, "speed along the straight path (m/s)")
-      ->capture_default_str();
-  app.add_option("--realtime", o.realtime,
-                 "follow the wall clock at this rate (1 = real time; 0 = as fast as possible)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--fps", o.fps,
-                 "frames per second: of the simulated clock, or live the wall-clock pace")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--duration", o.duration_s, "stop after this many seconds of wall time")
-      ->check(CLI::PositiveNumber);
-  // Live input (any of --gnss, --can, --can-fd selects it): paced by the wall clock at --fps.
-  app.add_option("--gnss", o.live.gnss_device, "live: GNSS receiver tty (NMEA 0183)");
-  app.add_option("--gpsd", o.live.gpsd,
-                 "live: GNSS from gpsd's socket, HOST:PORT (localhost:2947), instead of --gnss");
-  app.add_option("--baud", o.live.gnss_baud, "live: GNSS baud rate")->capture_default_str();
-  app.add_option("--can", o.live.can_interface, "live: SocketCAN interface (e.g. can0)");
-  app.add_option("--can-fd", o.live.can_fd,
-                 "live: an open SocketCAN-style descriptor to read CAN frames from (tests)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--gpio-chip", o.live.gpio_chip, "live: GPIO chip (name, path or number)");
-  app.add_option("--gpio-lines", o.gpio_lines,
-                 "live: GPIO line offsets, e.g. day_night=17,reverse=27:low,view=22");
-  app.add_option("--vehicle", o.live.vehicle_path, "live: vehicle profile (vehicle.json)");
-  app.add_option("--dbc", o.live.dbc_path, "live: the vehicle's DBC (with --vehicle)");
-  add_video_options(app, o.video);
+  nav::NavOptions o;
+  nav::add_nav_options(app, o);
   CLI11_PARSE(app, argc, argv);
-  o.frames_given = app.count("--frames") > 0;
-  o.size_given = app.count("--size") > 0;
-  o.fixed_angle = app.count("--view-angle") > 0 || app.count("--sweep") > 0;
+  nav::note_given_options(app, o);
   try {
     return run(o);
   } catch (const std::exception& e) {  // a library that throws on bad input: report, do not abort

@@ -1,7 +1,9 @@
 add_executable(berann-nav
   nav/nav_live.cpp
   nav/nav_main.cpp
+  nav/nav_options.cpp
   nav/nav_paths.cpp
+  nav/nav_startup.cpp
   nav/nav_window.cpp
 )
 target_link_libraries(berann-nav PRIVATE berann_options berann_runtime berann_platform CLI11::CLI11)
