@@ -15,7 +15,10 @@ constexpr const char* kStartVar = "BERANN_START_NS";
 
 using SteadyClock = std::chrono::steady_clock;
 
-SteadyClock::time_point first_call() {
+}  // namespace
+
+// The first call's time, or the one the program's first start left in BERANN_START_NS.
+SteadyClock::time_point program_start_time() {
   static const SteadyClock::time_point t = [] {
     if (const char* s = std::getenv(kStartVar)) {
       char* end = nullptr;
@@ -27,6 +30,8 @@ SteadyClock::time_point first_call() {
   }();
   return t;
 }
+
+namespace {
 
 bool kernel_offers_thp() {
   std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
@@ -48,7 +53,7 @@ bool heap_on_huge_pages() {
 }
 
 void use_huge_pages_for_the_heap(char** argv) {
-  const SteadyClock::time_point start = first_call();
+  const SteadyClock::time_point start = program_start_time();
 #ifdef __GLIBC__
   if (const char* off = std::getenv("BERANN_HEAP_HUGE_PAGES"); off && std::strcmp(off, "0") == 0)
     return;
@@ -85,10 +90,6 @@ void use_huge_pages_for_the_heap(char** argv) {
   (void)argv;
   (void)start;
 #endif
-}
-
-SteadyClock::time_point program_start_time() {
-  return first_call();
 }
 
 }  // namespace berann

@@ -41,7 +41,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
 // Where suggested_start_enu() puts the camera (its comment says why): the building centroid
 // nearest to the median of them all, else the median of every feature with a centroid, else
 // the bounds' centre. One pass to count, one to gather the centroids it needs (a country's
-// pack: millions of features, so no copy beyond these two columns).
+// pack: millions of features, so nothing beyond those points and one column at a time).
 glm::dvec2 suggested_start_of(const Scene& s) {
   const auto usable = [](const SceneFeature& f) {
     return f.id != 0 && std::isfinite(f.centroid_enu.x) && std::isfinite(f.centroid_enu.y) &&
@@ -58,14 +58,10 @@ glm::dvec2 suggested_start_of(const Scene& s) {
   points.reserve(buildings > 0 ? buildings : all);
   for (const SceneFeature& f : s.features)
     if (usable(f) && (buildings == 0 || is_building(f))) points.emplace_back(f.centroid_enu);
-  std::vector<double> column(points.size());
-  const auto median_of = [&](int axis) {  // as core/stats.hpp's median, in one column
+  const auto median_of = [&points](int axis) {
+    std::vector<double> column(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) column[i] = points[i][axis];
-    const std::size_t n = column.size(), mid = n / 2;
-    std::nth_element(column.begin(), column.begin() + std::ptrdiff_t(mid), column.end());
-    const double upper = column[mid];
-    if (n % 2 == 1) return upper;
-    return 0.5 * (*std::max_element(column.begin(), column.begin() + std::ptrdiff_t(mid)) + upper);
+    return percentile(std::move(column), 50.0);
   };
   const glm::dvec2 at(median_of(0), median_of(1));
   if (buildings == 0) return at;
@@ -82,9 +78,7 @@ glm::dvec2 suggested_start_of(const Scene& s) {
 
 Status NavigationView::load_scene_pack(const std::string& dir, Scene index, const std::string& loa,
                                        PrefetchedTiles prefetched) {
-  if (!loa.empty() && !index.loas.empty() &&
-      std::none_of(index.loas.begin(), index.loas.end(),
-                   [&loa](const SceneLoa& l) { return l.name == loa; })) {
+  if (!loa.empty() && !index.loas.empty() && loa_index(index.loas, loa) < 0) {
     std::string names;
     for (const SceneLoa& l : index.loas) names += (names.empty() ? "" : ", ") + l.name;
     return Error{dir + ": no level of abstraction " + loa + " (the pack has " + names + ")"};

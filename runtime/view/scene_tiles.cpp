@@ -10,12 +10,6 @@
 namespace berann {
 namespace {
 
-int loa_index(const std::vector<SceneLoa>& loas, const std::string& name) {
-  for (std::size_t i = 0; i < loas.size(); ++i)
-    if (loas[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
 // A tile wanted only because relevance opened a feature it holds (outside its LoA's zones).
 constexpr std::uint8_t kForcedOnly = 2;
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include <berann/core/log.hpp>
@@ -73,26 +74,23 @@ Result<DecodedTile> decode_tile(const std::string& dir, const SceneTile& tile,
 }
 
 // The fine base tile and the LoA tiles of each cell within `radius_m` of `at`, nearest cell
-// first, `loa` first within a cell: the stylization zones may want a near cell at more than
-// one LoA (G0 and G1 where their zones meet).
+// first; within a cell the base, then `loa`, then the others (the stylization zones may want a
+// near cell at more than one LoA: G0 and G1 where their zones meet).
 std::vector<std::size_t> near_tiles(const TileCells& cells, glm::dvec2 at, double radius_m,
                                     std::size_t loa) {
-  std::vector<std::pair<double, std::size_t>> by_distance;
+  std::vector<std::tuple<double, std::size_t, std::size_t>> ranked;  // distance, rank, tile
   for (const TileCell& cell : cells.cells()) {
     if (cell.bounds_enu.empty()) continue;
     const double d = ground_distance_m(at, cell.bounds_enu);
     if (!(d <= radius_m)) continue;
-    if (cell.base >= 0) by_distance.emplace_back(d, std::size_t(cell.base));
-    if (loa < cell.loa_tiles.size() && cell.loa_tiles[loa] >= 0)
-      by_distance.emplace_back(d, std::size_t(cell.loa_tiles[loa]));
+    if (cell.base >= 0) ranked.emplace_back(d, 0, std::size_t(cell.base));
     for (std::size_t k = 0; k < cell.loa_tiles.size(); ++k)
-      if (k != loa && cell.loa_tiles[k] >= 0)
-        by_distance.emplace_back(d + 1e-3 * double(k + 1), std::size_t(cell.loa_tiles[k]));
+      if (cell.loa_tiles[k] >= 0)
+        ranked.emplace_back(d, k == loa ? 1 : k + 2, std::size_t(cell.loa_tiles[k]));
   }
-  std::stable_sort(by_distance.begin(), by_distance.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(ranked.begin(), ranked.end());
   std::vector<std::size_t> out;
-  for (const auto& [d, t] : by_distance) out.push_back(t);
+  for (const auto& [d, rank, t] : ranked) out.push_back(t);
   return out;
 }
 
@@ -130,9 +128,7 @@ PrefetchedTiles prefetch_near_tiles(const std::string& dir, const Scene& scene, 
   PrefetchedTiles out;
   out.impl_ = std::make_unique<PrefetchedTiles::Impl>();
   out.pack_tiles_ = scene.tiles.size();
-  std::size_t loa_at = 0;
-  for (std::size_t i = 0; i < scene.loas.size(); ++i)
-    if (scene.loas[i].name == loa) loa_at = i;
+  const std::size_t loa_at = std::size_t(std::max(loa_index(scene.loas, loa), 0));
   const TileCells cells(scene);
   for (const std::size_t t : near_tiles(cells, at_enu, radius_m, loa_at)) {
     Result<DecodedTile> r =

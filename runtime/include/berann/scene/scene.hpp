@@ -101,6 +101,12 @@ struct SceneLoa {
   std::string name;  ///< "G0", "G1", "G2"
   std::string description;
 };
+/// The index of the LoA called `name` in `loas`; -1 where there is none.
+inline int loa_index(const std::vector<SceneLoa>& loas, std::string_view name) {
+  for (std::size_t i = 0; i < loas.size(); ++i)
+    if (loas[i].name == name) return static_cast<int>(i);
+  return -1;
+}
 
 struct Scene {
   int format_version = 0;
