@@ -24,10 +24,9 @@ constexpr double kMaxFootprintM = 2000.0;  // footprint radii are capped here
 constexpr double kMaxHeightM = 1000.0;     // heights too (a bad tag must not widen searches)
 constexpr double kMinRouteCellM = 25.0;
 
-constexpr double kMaxCoordM = 1e7;
-constexpr std::uint32_t kNoFeature =
-    std::numeric_limits<std::uint32_t>::max();  // end entries  // ENU points beyond 10,000 km count
-                                                // as not placed
+constexpr double kMaxCoordM = 1e7;  // ENU points beyond 10,000 km count as not placed
+// The end entries of the by-id lists (State::roi, State::near): past every feature id.
+constexpr std::uint32_t kNoFeature = std::numeric_limits<std::uint32_t>::max();
 
 bool in_world(glm::dvec2 v) {
   return std::abs(v.x) <= kMaxCoordM && std::abs(v.y) <= kMaxCoordM;  // false for NaN
