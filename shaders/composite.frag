@@ -2,7 +2,9 @@
 // One pass over the G-buffer: the sky where nothing was drawn, and image-space edge
 // enhancement (Nienhaus & Döllner): outlines at feature-id discontinuities, creases where
 // the facet of one feature's normal changes (roof to wall), and shore lines where water
-// meets land (the class in the colour's alpha, geometry_main.glsl).
+// meets land (the class in the colour's alpha, geometry_main.glsl). Creases and shore lines
+// are compiled in only where the palette draws them (BERANN_CREASES, BERANN_SHORES;
+// render/composite_pass.cpp).
 precision highp float;
 precision highp usampler2D;
 
@@ -12,9 +14,9 @@ uniform usampler2D u_feature_id;
 uniform mediump vec3 u_sky_top;
 uniform mediump vec3 u_sky_horizon;
 uniform mediump float u_edge_strength;
-uniform mediump float u_crease_strength;  // 0: no creases
+uniform mediump float u_crease_strength;
 uniform mediump vec3 u_shore_color;
-uniform int u_shore_px;                   // 0: no shore lines
+uniform int u_shore_px;
 
 layout(location = 0) out mediump vec4 o_color;
 
@@ -31,13 +33,16 @@ void main() {
   float edge = (right != id || up != id) ? u_edge_strength : 0.0;
   vec4 c = texelFetch(u_color, p, 0);
   int code = int(c.a * 255.0 + 0.5);
-  if (u_crease_strength > 0.0 && edge == 0.0) {
+#ifdef BERANN_CREASES
+  if (edge == 0.0) {
     int facet_right = int(texelFetch(u_color, min(p + ivec2(1, 0), size), 0).a * 255.0 + 0.5);
     int facet_up = int(texelFetch(u_color, min(p + ivec2(0, 1), size), 0).a * 255.0 + 0.5);
     if ((facet_right & 15) != (code & 15) || (facet_up & 15) != (code & 15))
       edge = u_crease_strength;
   }
-  if (u_shore_px > 0 && (code >> 4) == 4) {  // water: a shore where land is within u_shore_px
+#endif
+#ifdef BERANN_SHORES
+  if ((code >> 4) == 4) {  // water: a shore where land is within u_shore_px
     bool shore = false;
     for (int k = 0; k < 4; ++k) {
       ivec2 q = clamp(p + u_shore_px * ivec2(k == 0 ? 1 : k == 1 ? -1 : 0, k == 2 ? 1 : k == 3 ? -1 : 0),
@@ -51,5 +56,6 @@ void main() {
       return;
     }
   }
+#endif
   o_color = vec4(c.rgb * (1.0 - edge), 1.0);
 }

@@ -6,6 +6,10 @@
 // §3.3) a mesh of one level of abstraction keeps a fragment only where its zone covers it:
 // across the blend between two zones a stable 4x4 screen-door pattern gives each LoA its share
 // of the pixels, complementary, so depth and feature ids stay those of one real surface.
+// The map style's features are compiled in only where the palette turns them on
+// (render/geometry_pass.cpp: BERANN_TREES, BERANN_HACHURES, BERANN_FLATTEN, BERANN_FACETS):
+// llvmpipe runs both sides of a branch, so a feature a uniform switched off still cost every
+// fragment its work.
 #include "attributes.glsl"
 precision highp float;
 
@@ -104,18 +108,30 @@ void main() {
   mediump float diffuse = max(dot(n, u_light_dir), 0.0);
   mediump float sky = 0.5 + 0.5 * n.z;  // hemisphere ambient
   mediump float light = 0.30 + 0.25 * sky + 0.55 * diffuse;
-  if (u_flatten > 0.0 && u_zone_count > 1) {
+#ifdef BERANN_FLATTEN
+  if (u_zone_count > 1) {
     mediump float symbolic = zone_coordinate(ahead()) / float(u_zone_count - 1);
     light = mix(light, 0.86, u_flatten * symbolic);
   }
+#endif
   mediump vec3 base = v_color;
+#if defined(BERANN_TREES) || defined(BERANN_HACHURES)
   highp vec2 world = v_ground + u_camera_xy;
-  if (v_class == 5u && u_tree_spacing > 0.0 && tree_at(world)) base = u_tree_color;
+#endif
+#ifdef BERANN_TREES
+  if (v_class == 5u && tree_at(world)) base = u_tree_color;
+#endif
+#ifdef BERANN_HACHURES
   // Derivatives outside the branch (fwidth needs every pixel of the quad).
-  mediump float hachure = u_hachure_spacing > 0.0 ? hachure_cover(world, v_up_normal) : 0.0;
+  mediump float hachure = hachure_cover(world, v_up_normal);
   if (v_class == 6u) base = mix(base, u_hachure_color, 0.5 * hachure);
+#endif
   mediump vec3 lit = base * light;
+#ifdef BERANN_FACETS
   mediump float facet = facet_code(n);
+#else
+  const mediump float facet = 0.0;
+#endif
   o_color = vec4(mix(lit, u_fade_color, v_fade), (float(min(v_class, 15u)) * 16.0 + facet) / 255.0);
   o_feature_id = v_feature_id;
 }

@@ -1,5 +1,7 @@
 #include "render/composite_pass.hpp"
 
+#include <cstdio>
+
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gbuffer.hpp"
@@ -10,32 +12,52 @@ CompositePass::~CompositePass() {
   glDeleteVertexArrays(1, &empty_vao_);
 }
 
-Status CompositePass::create(const Palette& palette) {
-  auto program = build_program("composite.vert", "composite.frag");
+unsigned CompositePass::features_of(const Palette& palette) {
+  return (palette.crease_strength > 0.0f ? kCreases : 0u) | (palette.shore_px > 0 ? kShores : 0u);
+}
+
+Status CompositePass::build_variant(unsigned features) {
+  static constexpr const char* kDefines[] = {"BERANN_CREASES", "BERANN_SHORES"};
+  auto program =
+      build_program("composite.vert", "composite.frag", shader_defines(features, kDefines));
   if (!program) return program.error();
-  program_ = std::move(program).value();
-  glUseProgram(program_.id());
-  glUniform1i(program_.uniform("u_color"), 0);
-  glUniform1i(program_.uniform("u_feature_id"), 1);
+  GlProgram& p = variants_[features] = std::move(program).value();
+  glUseProgram(p.id());
+  glUniform1i(p.uniform("u_color"), 0);
+  glUniform1i(p.uniform("u_feature_id"), 1);
+  return ok_status();
+}
+
+Status CompositePass::create(const Palette& palette) {
+  current_ = features_of(palette);
+  if (Status s = build_variant(current_); !s.ok()) return s;
   set_palette(palette);
   glGenVertexArrays(1, &empty_vao_);
   return ok_status();
 }
 
 void CompositePass::set_palette(const Palette& palette) {
-  glUseProgram(program_.id());
-  glUniform3fv(program_.uniform("u_sky_top"), 1, glm::value_ptr(palette.sky_top));
-  glUniform3fv(program_.uniform("u_sky_horizon"), 1, glm::value_ptr(palette.sky_horizon));
-  glUniform1f(program_.uniform("u_edge_strength"), palette.edge_strength);
-  glUniform1f(program_.uniform("u_crease_strength"), palette.crease_strength);
-  glUniform3fv(program_.uniform("u_shore_color"), 1, glm::value_ptr(palette.shore));
-  glUniform1i(program_.uniform("u_shore_px"), palette.shore_px);
+  const unsigned features = features_of(palette);
+  if (variants_[features].id() == 0) {
+    if (Status s = build_variant(features); !s.ok())
+      std::fprintf(stderr, "berann: composite pass: %s; its edge styles stay as they were\n",
+                   s.error().message.c_str());
+  }
+  if (variants_[features].id() != 0) current_ = features;
+  const GlProgram& p = program();
+  glUseProgram(p.id());
+  glUniform3fv(p.uniform("u_sky_top"), 1, glm::value_ptr(palette.sky_top));
+  glUniform3fv(p.uniform("u_sky_horizon"), 1, glm::value_ptr(palette.sky_horizon));
+  glUniform1f(p.uniform("u_edge_strength"), palette.edge_strength);
+  glUniform1f(p.uniform("u_crease_strength"), palette.crease_strength);
+  glUniform3fv(p.uniform("u_shore_color"), 1, glm::value_ptr(palette.shore));
+  glUniform1i(p.uniform("u_shore_px"), palette.shore_px);
 }
 
 void CompositePass::draw(const GBuffer& source) const {
   glBindFramebuffer(GL_FRAMEBUFFER, source.output_fbo());
   glViewport(0, 0, source.size().x, source.size().y);
-  glUseProgram(program_.id());
+  glUseProgram(program().id());
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, source.color_texture());
   glActiveTexture(GL_TEXTURE1);

@@ -4,6 +4,8 @@
 // another. Owns the program; requires a current context.
 #pragma once
 
+#include <array>
+
 #include <berann/core/result.hpp>
 #include <berann/render/palette.hpp>
 #include "render/gl_program.hpp"
@@ -20,11 +22,18 @@ class CompositePass {
   CompositePass& operator=(const CompositePass&) = delete;
 
   Status create(const Palette& palette);
+  // A palette that turns creases or shore lines on or off switches to (building once) the
+  // program compiled with exactly those; where that fails, the pass warns and keeps its own.
   void set_palette(const Palette& palette);
   void draw(const GBuffer& source) const;
 
  private:
-  GlProgram program_;
+  static constexpr unsigned kCreases = 1, kShores = 2, kVariants = 4;
+  static unsigned features_of(const Palette& palette);
+  Status build_variant(unsigned features);
+  const GlProgram& program() const { return variants_[current_]; }
+  std::array<GlProgram, kVariants> variants_;  // id 0: not built yet
+  unsigned current_ = 0;
   GLuint empty_vao_ = 0;
 };
 

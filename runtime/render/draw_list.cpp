@@ -40,7 +40,8 @@ std::pair<double, double> ahead_range(const Aabb& box, glm::dvec2 camera_xy, glm
 
 void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
                      const Camera& camera, bool cull, std::span<const std::uint8_t> enabled,
-                     const DrawZones& zones, std::span<const std::vector<Aabb>> chunk_bounds) {
+                     const DrawZones& zones, std::span<const std::vector<Aabb>> chunk_bounds,
+                     std::span<const std::uint8_t> ground) {
   items_.clear();
   culled_ = zoned_ = out_of_zone_ = chunks_culled_ = 0;
   const bool zoning = zones.zones != nullptr && zones.zones->count > 0;
@@ -73,9 +74,10 @@ void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformatio
       continue;
     }
     zoned_ += zoned;
+    const bool flat = i < ground.size() && ground[i] != 0;
     const bool chunked = i < chunk_bounds.size() && chunk_bounds[i].size() > 1;
     if (!chunked) {
-      items_.push_back({i, DrawItem::kWhole, distance2(box), zoned});
+      items_.push_back({i, DrawItem::kWhole, distance2(box), zoned, flat});
       continue;
     }
     for (std::uint32_t k = 0; k < chunk_bounds[i].size(); ++k) {
@@ -84,10 +86,11 @@ void DrawList::build(const std::vector<Aabb>& bounds, const panorama::Deformatio
         ++chunks_culled_;
         continue;
       }
-      items_.push_back({i, k, distance2(chunk), zoned});
+      items_.push_back({i, k, distance2(chunk), zoned, flat});
     }
   }
   std::sort(items_.begin(), items_.end(), [](const DrawItem& a, const DrawItem& b) {
+    if (a.ground != b.ground) return b.ground;
     if (a.distance2_m2 != b.distance2_m2) return a.distance2_m2 < b.distance2_m2;
     return a.mesh < b.mesh || (a.mesh == b.mesh && a.chunk < b.chunk);
   });

@@ -1,6 +1,7 @@
 #include "render/geometry_pass.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -46,8 +47,8 @@ class Batches {
 
 }  // namespace
 
-Status GeometryPass::Program::create(const char* fragment_name) {
-  auto program = build_program("geometry.vert", fragment_name);
+Status GeometryPass::Program::create(const char* fragment_name, const std::string& defines) {
+  auto program = build_program("geometry.vert", fragment_name, defines);
   if (!program) return program.error();
   gl = std::move(program).value();
   const GLuint g = gl.id();
@@ -107,18 +108,43 @@ static_assert(static_cast<int>(FeatureClass::water) == 4 &&
               "shaders/geometry_main.glsl and composite.frag hard-code these class values");
 static_assert(Palette::kStyleColors == 64, "BERANN_STYLE_COLORS");
 
+unsigned GeometryPass::features_of(const Palette& palette) {
+  return (palette.tree_spacing_m > 0.0f ? kTrees : 0u) |
+         (palette.hachure_spacing_m > 0.0f ? kHachures : 0u) |
+         (palette.flatten > 0.0f ? kFlatten : 0u) |
+         (palette.crease_strength > 0.0f ? kFacets : 0u);  // the composite's creases read them
+}
+
+Status GeometryPass::build_variant(unsigned features) {
+  static constexpr const char* kDefines[] = {"BERANN_TREES", "BERANN_HACHURES", "BERANN_FLATTEN",
+                                             "BERANN_FACETS"};
+  const std::string defines = shader_defines(features, kDefines);
+  auto v = std::make_unique<Variant>();
+  if (Status s = v->plain.create("geometry.frag", defines); !s.ok()) return s;
+  if (Status s = v->zoned.create("geometry_zoned.frag", defines); !s.ok()) return s;
+  glUseProgram(v->zoned.gl.id());
+  glUniform1i(v->zoned.u_zone_cull, 1);
+  variants_[features] = std::move(v);
+  return ok_status();
+}
+
 Status GeometryPass::create(const Palette& palette) {
-  if (Status s = plain_.create("geometry.frag"); !s.ok()) return s;
-  if (Status s = zoned_.create("geometry_zoned.frag"); !s.ok()) return s;
-  glUseProgram(zoned_.gl.id());
-  glUniform1i(zoned_.u_zone_cull, 1);
+  current_ = features_of(palette);
+  if (Status s = build_variant(current_); !s.ok()) return s;
   set_palette(palette);
   return ok_status();
 }
 
 void GeometryPass::set_palette(const Palette& palette) {
   static_assert(kFeatureClassCount <= gl_layout::kClassColors, "u_class_colors too small");
-  for (const Program* p : {&plain_, &zoned_}) {
+  const unsigned features = features_of(palette);
+  if (variants_[features] == nullptr) {
+    if (Status s = build_variant(features); !s.ok())
+      std::fprintf(stderr, "berann: geometry pass: %s; the map style keeps the features it had\n",
+                   s.error().message.c_str());
+  }
+  if (variants_[features] != nullptr) current_ = features;
+  for (const Program* p : {&plain(), &zoned()}) {
     glUseProgram(p->gl.id());
     glUniform4fv(p->u_class_colors, static_cast<GLsizei>(palette.class_rgba.size()),
                  glm::value_ptr(palette.class_rgba[0]));
@@ -174,7 +200,7 @@ void GeometryPass::draw_overlays(const std::vector<GpuMesh>& overlays, const glm
     units -= 8.0f;  // each overlay on top of the ones before it
     if (g.index_count == 0) continue;
     glPolygonOffset(-2.0f, units);
-    const std::size_t triangles = draw_mesh(plain_, g, camera_enu, DrawItem::kWhole);
+    const std::size_t triangles = draw_mesh(plain(), g, camera_enu, DrawItem::kWhole);
     if (stats == nullptr) continue;
     ++stats->meshes_drawn;
     stats->triangles_drawn += triangles;
@@ -204,29 +230,29 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
   const glm::mat4 vpf(view_projection);
   styles.bind(GL_TEXTURE2, GL_TEXTURE3);
-  set_zones(plain_, zones);
-  set_zones(zoned_, zones);
+  set_zones(plain(), zones);
+  set_zones(zoned(), zones);
   Batches batches(batch_triangles_);
-  plain_.use(vpf, styles.count(), camera_enu);
+  plain().use(vpf, styles.count(), camera_enu);
   for (const DrawItem& item : list.items()) {
     if (item.zoned) continue;
-    const std::size_t triangles = draw_mesh(plain_, meshes[item.mesh], camera_enu, item.chunk);
+    const std::size_t triangles = draw_mesh(plain(), meshes[item.mesh], camera_enu, item.chunk);
     batches.drawn(triangles);
     stats.triangles_drawn += triangles;
     ++stats.meshes_drawn;
   }
   if (list.zoned() > 0) {
-    zoned_.use(vpf, styles.count(), camera_enu);
+    zoned().use(vpf, styles.count(), camera_enu);
     for (const DrawItem& item : list.items()) {
       if (!item.zoned) continue;
-      glUniform1i(zoned_.u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
-      const std::size_t triangles = draw_mesh(zoned_, meshes[item.mesh], camera_enu, item.chunk);
+      glUniform1i(zoned().u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
+      const std::size_t triangles = draw_mesh(zoned(), meshes[item.mesh], camera_enu, item.chunk);
       batches.drawn(triangles);
       stats.triangles_drawn += triangles;
       ++stats.meshes_drawn;
       ++stats.meshes_zoned;
     }
-    plain_.use(vpf, styles.count(), camera_enu);  // the overlays and draw_xray use it
+    plain().use(vpf, styles.count(), camera_enu);  // the overlays and draw_xray use it
   }
   if (!overlays.empty()) {
     // On the street surface: pulled towards the camera in depth, not lifted in space.
@@ -245,7 +271,7 @@ void GeometryPass::draw_xray(const GBuffer& target, const std::vector<GpuMesh>& 
                              const glm::dvec3& camera_enu, float alpha) const {
   glBindFramebuffer(GL_FRAMEBUFFER, target.output_fbo());
   glViewport(0, 0, target.size().x, target.size().y);
-  glUseProgram(plain_.gl.id());  // the view projection and styles of this frame's draw()
+  glUseProgram(plain().gl.id());  // the view projection and styles of this frame's draw()
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);
   glDepthMask(GL_FALSE);

@@ -10,7 +10,10 @@
 // context.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -36,6 +39,8 @@ struct GeometryPassStats {
 class GeometryPass {
  public:
   Status create(const Palette& palette);
+  // A palette whose map-style features differ from the last one's builds (once) the programs
+  // compiled with exactly those; where that fails, the pass warns and keeps the ones it has.
   void set_palette(const Palette& palette);
   // 0: no batches (the GPU's driver paces itself). Mesa's llvmpipe bins a frame's triangles
   // (~0.5 KB each) until the frame is rasterized and keeps them until it reuses the scene:
@@ -66,11 +71,22 @@ class GeometryPass {
           u_zone_cull = -1;
     GLint u_style_colors = -1, u_flatten = -1, u_tree_color = -1, u_tree_spacing = -1,
           u_hachure_color = -1, u_hachure_spacing = -1;
-    Status create(const char* fragment_name);
+    Status create(const char* fragment_name, const std::string& defines);
     // The frame's uniforms: view projection, styles count, camera height.
     void use(const glm::mat4& view_projection, std::uint32_t feature_count,
              const glm::dvec3& camera_enu) const;
   };
+  // The programs of one set of shading features (kTrees...: which parts of the map style the
+  // fragment shader is compiled with), built the first time a palette asks for them.
+  struct Variant {
+    Program plain, zoned;
+  };
+  static constexpr unsigned kTrees = 1, kHachures = 2, kFlatten = 4, kFacets = 8;
+  static constexpr unsigned kVariants = 16;
+  static unsigned features_of(const Palette& palette);
+  Status build_variant(unsigned features);
+  const Program& plain() const { return variants_[current_]->plain; }
+  const Program& zoned() const { return variants_[current_]->zoned; }
   void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
   std::size_t batch_triangles_ = 0;
   // One chunk of `g` (DrawItem::kWhole: all of it); returns the triangles drawn.
@@ -79,7 +95,8 @@ class GeometryPass {
   // The overlays in order with a growing depth offset (each on top of the one before).
   void draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
                      GeometryPassStats* stats) const;
-  Program plain_, zoned_;
+  std::array<std::unique_ptr<Variant>, kVariants> variants_;
+  unsigned current_ = 0;
   glm::vec3 clear_color_{0.0f};
 };
 

@@ -64,13 +64,19 @@ std::string_view shader_source(std::string_view name) {
   return embedded_shader(name);
 }
 
-Result<GLuint> compile(GLenum stage, std::string_view name) {
+Result<GLuint> compile(GLenum stage, std::string_view name, std::string_view defines) {
   const std::string_view text = shader_source(name);
   if (text.empty()) return Error{"shader " + std::string(name) + " is not embedded"};
+  // The defines after the #version line (which must come first), then the source's line
+  // numbers again for the driver's log.
+  const std::size_t eol = text.find('\n');
+  const std::size_t head = eol == std::string_view::npos ? text.size() : eol + 1;
+  const std::string middle = defines.empty() ? std::string() : std::string(defines) + "#line 2\n";
+  const char* parts[] = {text.data(), middle.data(), text.data() + head};
+  const GLint lengths[] = {static_cast<GLint>(head), static_cast<GLint>(middle.size()),
+                           static_cast<GLint>(text.size() - head)};
   GLuint shader = glCreateShader(stage);
-  const char* src = text.data();
-  const GLint len = static_cast<GLint>(text.size());
-  glShaderSource(shader, 1, &src, &len);
+  glShaderSource(shader, 3, parts, lengths);
   glCompileShader(shader);
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -86,10 +92,18 @@ Result<GLuint> compile(GLenum stage, std::string_view name) {
 }
 }  // namespace
 
-Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name) {
-  auto vs = compile(GL_VERTEX_SHADER, vertex_name);
+std::string shader_defines(unsigned mask, std::span<const char* const> names) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if ((mask >> k) & 1u) out += std::string("#define ") + names[k] + " 1\n";
+  return out;
+}
+
+Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name,
+                                std::string_view defines) {
+  auto vs = compile(GL_VERTEX_SHADER, vertex_name, defines);
   if (!vs) return vs.error();
-  auto fs = compile(GL_FRAGMENT_SHADER, fragment_name);
+  auto fs = compile(GL_FRAGMENT_SHADER, fragment_name, defines);
   if (!fs) {
     glDeleteShader(*vs);
     return fs.error();

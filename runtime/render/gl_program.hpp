@@ -2,6 +2,7 @@
 // the shader and carry the driver's log. Requires a current context.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -29,7 +30,12 @@ class GlProgram {
 };
 
 // vertex_name/fragment_name are the shader file names (for messages and the embedded table).
-Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name);
+// `defines` ("#define NAME 1\n" lines) go after each stage's #version line: the variants of one
+// source (shader_defines).
+Result<GlProgram> build_program(std::string_view vertex_name, std::string_view fragment_name,
+                                std::string_view defines = {});
+// "#define NAME 1\n" for each name whose bit is set in `mask` (bit k: names[k]).
+std::string shader_defines(unsigned mask, std::span<const char* const> names);
 // Source of an embedded shader by file name, or an empty view.
 std::string_view embedded_shader(std::string_view name);
 // Test seam: while one is alive, compiling the named shader on this thread uses `text`

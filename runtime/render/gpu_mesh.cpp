@@ -1,6 +1,7 @@
 #include "render/gpu_mesh.hpp"
 
 #include <berann/render/draw_list.hpp>
+#include <berann/scene/feature_class.hpp>
 #include "render/gl_layout.hpp"
 
 namespace berann {
@@ -23,6 +24,26 @@ void set_attributes() {
                          reinterpret_cast<const void*>(offsetof(MeshVertex, feature_class)));
 }
 
+// The classes drawn flat on the ground: nothing of them stands up to hide what lies behind.
+bool on_the_ground(const Mesh& mesh) {
+  auto flat = [](std::uint8_t c) {
+    switch (static_cast<FeatureClass>(c)) {
+      case FeatureClass::ground:
+      case FeatureClass::street:
+      case FeatureClass::water:
+      case FeatureClass::green:
+      case FeatureClass::terrain:
+      case FeatureClass::railway:
+        return true;
+      default:
+        return false;
+    }
+  };
+  for (const MeshVertex& v : mesh.vertices)
+    if (!flat(v.feature_class)) return false;
+  return !mesh.vertices.empty();
+}
+
 void write(GpuMesh& g, const Mesh& mesh, GLenum usage, std::size_t chunk_triangles) {
   g.origin = mesh.origin_enu;
   g.index_count = static_cast<GLsizei>(mesh.indices.size());
@@ -30,6 +51,7 @@ void write(GpuMesh& g, const Mesh& mesh, GLenum usage, std::size_t chunk_triangl
   g.bounds = g.index_count > 0 ? mesh.bounds_enu() : Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
   g.chunk_first.clear();
   g.chunk_bounds.clear();
+  g.ground = on_the_ground(mesh);
   if (g.index_count == 0) return;
   MeshChunks chunks;
   if (chunk_triangles > 0) chunks = chunk_mesh(mesh, chunk_triangles);

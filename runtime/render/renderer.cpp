@@ -58,8 +58,9 @@ struct Renderer::Impl {
   std::vector<GpuMesh> meshes;
   std::vector<Aabb> mesh_bounds;                     // parallel to meshes, for the draw list
   std::vector<std::vector<Aabb>> mesh_chunk_bounds;  // parallel to meshes: their chunks'
-  std::vector<int> mesh_layers;         // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
-  std::vector<std::size_t> free_slots;  // released indices, reused by upload
+  std::vector<int> mesh_layers;  // parallel to meshes: Renderer::kAlwaysDrawn or a LoA index
+  std::vector<std::uint8_t> mesh_ground;  // parallel to meshes: GpuMesh::ground, for the draw list
+  std::vector<std::size_t> free_slots;    // released indices, reused by upload
   std::vector<GpuMesh> overlays;
   std::vector<LandmarkScaleTexel> landmark_scales;  // written with each frame's camera
   std::size_t vertices = 0;
@@ -127,11 +128,13 @@ std::size_t Renderer::upload(const Mesh& mesh, int layer) {
     m.mesh_bounds.emplace_back();
     m.mesh_chunk_bounds.emplace_back();
     m.mesh_layers.emplace_back();
+    m.mesh_ground.emplace_back();
   }
   m.meshes[index] = upload_gpu_mesh(mesh);
   m.mesh_bounds[index] = m.meshes[index].bounds;
   m.mesh_chunk_bounds[index] = m.meshes[index].chunk_bounds;
   m.mesh_layers[index] = layer;
+  m.mesh_ground[index] = m.meshes[index].ground;
   m.vertices += mesh.vertices.size();
   return index;
 }
@@ -155,6 +158,7 @@ void Renderer::clear_meshes() {
   impl_->mesh_bounds.clear();
   impl_->mesh_chunk_bounds.clear();
   impl_->mesh_layers.clear();
+  impl_->mesh_ground.clear();
   impl_->free_slots.clear();
   impl_->vertices = 0;
 }
@@ -265,7 +269,7 @@ Result<FrameStats> Renderer::draw(const FrameParams& frame) {
   zones.layers = m.mesh_layers;
   zones.forward = bend.frame().forward;
   m.draw_list.build(m.mesh_bounds, bend, camera, frame.cull, frame.enabled, zones,
-                    m.mesh_chunk_bounds);
+                    m.mesh_chunk_bounds, m.mesh_ground);
   stats.draw_list_ms = ms_since(t_list);
   stats.meshes_culled = m.draw_list.culled();
   stats.chunks_culled = m.draw_list.chunks_culled();

@@ -50,6 +50,24 @@ TEST(DrawList, NearToFarAndEmptyMeshesSkipped) {
   EXPECT_LT(list.items()[0].distance2_m2, list.items()[1].distance2_m2);
 }
 
+// Ground meshes (flat: streets, water, terrain) come after every mesh that stands up, each
+// group near to far, so early depth rejects the ground the buildings hide; a mask shorter than
+// the bounds leaves the rest standing.
+TEST(DrawList, GroundAfterWhatStandsOnItEachNearToFar) {
+  const Frame f = frame(true);
+  const std::vector<Aabb> bounds = {box_at(0, 450), box_at(0, 100, 0.0), box_at(30, 250),
+                                    box_at(0, 300, 0.0), box_at(0, 50)};
+  const std::vector<std::uint8_t> ground = {0, 1, 0, 1};
+  DrawList list;
+  list.build(bounds, f.bend, f.camera, true, {}, {}, {}, ground);
+  ASSERT_EQ(list.items().size(), 5u);
+  const std::size_t order[] = {4, 2, 0, 1, 3};
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(list.items()[k].mesh, order[k]) << k;
+    EXPECT_EQ(list.items()[k].ground, k >= 3) << k;
+  }
+}
+
 // A mesh the view leaves out (another LoA, not resident) is neither drawn nor counted as
 // culled; a mask shorter than the bounds leaves the rest enabled.
 TEST(DrawList, DisabledMeshesLeftOut) {

@@ -63,6 +63,41 @@ TEST_F(GoldenGlTest, BatchedDrawsMatchTheFrameDrawnInOneGo) {
   EXPECT_EQ(d.differing_pixels, 0u);
 }
 
+// The map style's shading features are compiled in only where a palette turns them on (one
+// program per set, built when a palette first asks for it): a renderer that switches palettes
+// draws what one given only that palette draws, and the styled frame is not the plain one.
+TEST_F(GoldenGlTest, PaletteSwitchesDrawWhatAFreshRendererDraws) {
+  Palette styled = Palette::day();
+  styled.tree_spacing_m = 6.0f;
+  styled.trees = {0.2f, 0.5f, 0.2f};
+  styled.hachure_spacing_m = 4.0f;
+  styled.hachures = {0.3f, 0.3f, 0.3f};
+  styled.flatten = 0.5f;
+  styled.crease_strength = 0.3f;
+  styled.shore_px = 2;
+  styled.shore = {0.1f, 0.2f, 0.6f};
+  auto frame_with = [](const Palette& palette, const Palette* then) {
+    RendererOptions o;
+    o.size = {320, 180};
+    auto renderer = Renderer::create(o);
+    EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
+    if (!renderer.ok()) return Image{};
+    (*renderer)->set_palette(palette);
+    if (then != nullptr) {
+      render_city(**renderer, 20.0);
+      (*renderer)->set_palette(*then);
+    }
+    return render_city(**renderer, 20.0);
+  };
+  const Palette plain = Palette::day();
+  const Image styled_fresh = frame_with(styled, nullptr);
+  const Image plain_fresh = frame_with(plain, nullptr);
+  ASSERT_GT(styled_fresh.width, 0);
+  EXPECT_EQ(compare_images(styled_fresh, frame_with(plain, &styled), 0).differing_pixels, 0u);
+  EXPECT_EQ(compare_images(plain_fresh, frame_with(styled, &plain), 0).differing_pixels, 0u);
+  EXPECT_GT(compare_images(plain_fresh, styled_fresh, 0).differing_pixels, 0u);
+}
+
 TEST_F(GoldenGlTest, CompareDetectsAChange) {
   Image a;
   a.width = a.height = 4;

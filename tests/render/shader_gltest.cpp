@@ -3,6 +3,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <regex>
 #include <string>
 
@@ -36,6 +38,41 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
   EXPECT_EQ(stages, 11);
   // Every geometry vertex shader bends.
   EXPECT_NE(embedded_shader("geometry.vert").find("bend_position("), std::string::npos);
+}
+
+// The map style's variants (render/geometry_pass.cpp, composite_pass.cpp): every combination
+// of the features compiles and links, and each feature's name is one its shaders test.
+TEST_F(ShaderGlTest, EveryVariantCompilesAndLinks) {
+  static constexpr const char* kGeometry[] = {"BERANN_TREES", "BERANN_HACHURES", "BERANN_FLATTEN",
+                                              "BERANN_FACETS"};
+  static constexpr const char* kComposite[] = {"BERANN_CREASES", "BERANN_SHORES"};
+  for (const char* name : kGeometry)
+    EXPECT_NE(embedded_shader("geometry.frag").find(std::string("#ifdef ") + name),
+              std::string::npos)
+        << name;
+  for (const char* name : kComposite)
+    EXPECT_NE(embedded_shader("composite.frag").find(std::string("#ifdef ") + name),
+              std::string::npos)
+        << name;
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    const std::string defines = shader_defines(mask, kGeometry);
+    EXPECT_EQ(std::count(defines.begin(), defines.end(), '\n'), std::popcount(mask));
+    for (const char* fs : {"geometry.frag", "geometry_zoned.frag"}) {
+      auto p = build_program("geometry.vert", fs, defines);
+      EXPECT_TRUE(p.ok()) << fs << " " << defines << (p.ok() ? "" : p.error().message);
+    }
+  }
+  for (unsigned mask = 0; mask < 4; ++mask) {
+    auto p = build_program("composite.vert", "composite.frag", shader_defines(mask, kComposite));
+    EXPECT_TRUE(p.ok()) << mask << (p.ok() ? "" : p.error().message);
+  }
+  // A driver's log still names the source's own lines under the defines.
+  const ShaderSourceOverride broken("composite.frag",
+                                    "#version 300 es\nprecision mediump float;\nvoid main() {\n"
+                                    "  undefined_thing;\n}\n");
+  auto p = build_program("composite.vert", "composite.frag", shader_defines(3, kComposite));
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error().message.find("0:4"), std::string::npos) << p.error().message;
 }
 
 TEST_F(ShaderGlTest, BrokenShaderReportsNameAndLog) {

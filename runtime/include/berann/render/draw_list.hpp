@@ -30,6 +30,7 @@ struct DrawItem {
   std::uint32_t chunk = kWhole;  ///< the mesh's chunk, or kWhole: all of it
   double distance2_m2 = 0.0;     ///< squared distance of the box centre to the camera
   bool zoned = false;            ///< drawn with the zones' screen door (geometry_zoned.frag)
+  bool ground = false;           ///< a ground mesh: listed after those standing on it
 };
 
 /// The stylization zones of a frame as the draw list sees them: per mesh its LoA (or
@@ -53,9 +54,15 @@ class DrawList {
   /// chunk_bounds[i]: mesh i's chunks (chunk_mesh); a listed mesh with more than one is listed
   /// chunk by chunk, each culled and sorted on its own (zoned as its mesh); past its end, or
   /// with at most one, the mesh is listed whole.
+  /// ground[i] != 0: mesh i lies flat on the ground (streets, water, terrain: nothing that
+  /// stands up), and is listed after every mesh that is not, each group near to far: the
+  /// buildings are drawn first and early depth rejects the ground they hide, so a software
+  /// rasterizer does not shade it (on llvmpipe the ground under the city is most of the
+  /// overdraw). Past its end a mesh stands up.
   void build(const std::vector<Aabb>& bounds, const panorama::Deformation& deformation,
              const Camera& camera, bool cull, std::span<const std::uint8_t> enabled = {},
-             const DrawZones& zones = {}, std::span<const std::vector<Aabb>> chunk_bounds = {});
+             const DrawZones& zones = {}, std::span<const std::vector<Aabb>> chunk_bounds = {},
+             std::span<const std::uint8_t> ground = {});
   const std::vector<DrawItem>& items() const { return items_; }
   std::size_t culled() const { return culled_; }                ///< meshes
   std::size_t chunks_culled() const { return chunks_culled_; }  ///< of meshes listed
