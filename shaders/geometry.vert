@@ -1,6 +1,8 @@
 #version 300 es
-// Every scene geometry: camera-relative position, bent, lit by its rotated normal; writes
-// the feature id for picking and the metrics.
+// Every scene geometry: camera-relative position, bent, lit by its rotated normal (per
+// vertex: a flat face's vertices share it, so the face is lit as evenly as per fragment, and a
+// software rasterizer interpolates one value instead of normalising a normal per pixel);
+// writes the feature id for picking and the metrics.
 #include "attributes.glsl"
 #include "bend.glsl"
 #include "zones.glsl"
@@ -26,8 +28,9 @@ uniform highp sampler2D u_feature_base;
 uniform highp uint u_feature_count;
 uniform highp float u_camera_z;   // ENU z of the camera (positions are camera-relative)
 uniform highp vec2 u_camera_xy;  // ENU x, y of the camera
+uniform mediump vec3 u_light_dir;  // unit, towards the light
 
-out mediump vec3 v_normal;
+out mediump float v_light;
 // Constant over a feature, so over each of its triangles: flat, neither interpolated nor set up.
 flat out mediump vec3 v_color;
 flat out mediump float v_fade;
@@ -36,6 +39,22 @@ out mediump vec3 v_up_normal;    // the undeformed normal (slope)
 flat out mediump float v_zone_override;
 flat out highp uint v_class;
 flat out highp uint v_feature_id;
+#ifdef BERANN_FACETS
+flat out mediump float v_facet;  // of the triangle's last vertex: one per flat face
+
+// Facet: 0 facing up, 1..8 the compass octant of a steep face (octant k + 1 centred on
+// k * 45 degrees from west, counter-clockwise), found by comparisons instead of atan.
+mediump float facet_code(mediump vec3 n) {
+  if (n.z > 0.7) return 0.0;
+  const mediump float tan_22_5 = 0.41421356;
+  mediump vec2 a = abs(n.xy);
+  // The nearest multiple of 45 degrees from east, in -4..4.
+  mediump float octant = a.y <= tan_22_5 * a.x   ? (n.x >= 0.0 ? 0.0 : 4.0)
+                         : a.x <= tan_22_5 * a.y ? (n.y >= 0.0 ? 2.0 : -2.0)
+                                                 : (n.x >= 0.0 ? 1.0 : 3.0) * sign(n.y);
+  return 1.0 + mod(octant + 4.0, 8.0);
+}
+#endif
 
 void main() {
   highp vec3 normal = a_normal;
@@ -43,6 +62,7 @@ void main() {
   v_fade = 0.0;
   v_zone_override = 0.0;
   int style_index = 0;
+#ifdef BERANN_STYLES  // relevance styles uploaded (render/geometry_pass.cpp)
   if (a_feature_id < u_feature_count) {
     ivec2 texel = ivec2(int(a_feature_id % uint(BERANN_FEATURE_STYLE_WIDTH)),
                         int(a_feature_id / uint(BERANN_FEATURE_STYLE_WIDTH)));
@@ -61,7 +81,10 @@ void main() {
       highp float r = footprint.w + 1.0;
       if (v_zone_override > 0.25 || !zone_reaches(u_mesh_loa, d - r, d + r)) {
         gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-        v_normal = vec3(0.0, 0.0, 1.0);
+        v_light = 0.0;
+#ifdef BERANN_FACETS
+        v_facet = 0.0;
+#endif
         v_color = vec3(0.0);
         v_ground = vec2(0.0);
         v_up_normal = vec3(0.0, 0.0, 1.0);
@@ -71,13 +94,22 @@ void main() {
       }
     }
   }
+#endif
   v_ground = p.xy;  // also where the zones are measured: the unscaled ground
   v_up_normal = a_normal;
   v_class = a_feature_class;
+#ifdef BERANN_LANDMARKS  // some landmark has been scaled
   p = landmark_scaled(p, a_feature_id);
+#endif
   highp vec3 bent = bend_position(p, normal);
   gl_Position = u_view_projection * vec4(bent, 1.0);
-  v_normal = normal;
+  mediump vec3 n = normalize(normal);
+  mediump float diffuse = max(dot(n, u_light_dir), 0.0);
+  mediump float sky = 0.5 + 0.5 * n.z;  // hemisphere ambient
+  v_light = 0.30 + 0.25 * sky + 0.55 * diffuse;
+#ifdef BERANN_FACETS
+  v_facet = facet_code(n);
+#endif
   v_color = style_index > 0 ? u_style_colors[min(style_index, BERANN_STYLE_COLORS - 1)].rgb
                             : u_class_colors[min(a_feature_class, uint(BERANN_CLASS_COLORS - 1))].rgb;
   v_feature_id = a_feature_id;

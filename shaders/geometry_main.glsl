@@ -13,7 +13,7 @@
 #include "attributes.glsl"
 precision highp float;
 
-in mediump vec3 v_normal;
+in mediump float v_light;  // lit per vertex (geometry.vert)
 flat in mediump vec3 v_color;
 flat in mediump float v_fade;
 in highp vec2 v_ground;  // camera-relative, undeformed
@@ -21,8 +21,10 @@ in mediump vec3 v_up_normal;
 flat in mediump float v_zone_override;  // 0: the zones decide; 0.5: hidden; 1: always drawn
 flat in highp uint v_class;
 flat in highp uint v_feature_id;
+#ifdef BERANN_FACETS
+flat in mediump float v_facet;
+#endif
 
-uniform mediump vec3 u_light_dir;  // unit, towards the light
 uniform mediump vec3 u_fade_color;  // what a faded feature tends to (the palette's)
 uniform highp vec2 u_camera_xy;     // ENU x, y of the camera
 uniform mediump float u_flatten;    // lighting contrast the farthest zone loses (0: none)
@@ -63,19 +65,6 @@ mediump float hachure_cover(highp vec2 world, mediump vec3 up) {
   return stroke * (1.0 - smoothstep(0.1, 0.25, w));
 }
 
-// Facet: 0 facing up, 1..8 the compass octant of a steep face (octant k + 1 centred on
-// k * 45 degrees from west, counter-clockwise), found by comparisons instead of atan.
-mediump float facet_code(mediump vec3 n) {
-  if (n.z > 0.7) return 0.0;
-  const mediump float tan_22_5 = 0.41421356;
-  mediump vec2 a = abs(n.xy);
-  // The nearest multiple of 45 degrees from east, in -4..4.
-  mediump float octant = a.y <= tan_22_5 * a.x   ? (n.x >= 0.0 ? 0.0 : 4.0)
-                         : a.x <= tan_22_5 * a.y ? (n.y >= 0.0 ? 2.0 : -2.0)
-                                                 : (n.x >= 0.0 ? 1.0 : 3.0) * sign(n.y);
-  return 1.0 + mod(octant + 4.0, 8.0);
-}
-
 #ifdef BERANN_ZONES
 
 // Ordered-dither threshold of this pixel in (0, 1): a fixed 4x4 Bayer matrix.
@@ -104,10 +93,7 @@ void main() {
 #ifdef BERANN_ZONES
   if (!zone_keeps()) discard;
 #endif
-  mediump vec3 n = normalize(v_normal);
-  mediump float diffuse = max(dot(n, u_light_dir), 0.0);
-  mediump float sky = 0.5 + 0.5 * n.z;  // hemisphere ambient
-  mediump float light = 0.30 + 0.25 * sky + 0.55 * diffuse;
+  mediump float light = v_light;
 #ifdef BERANN_FLATTEN
   if (u_zone_count > 1) {
     mediump float symbolic = zone_coordinate(ahead()) / float(u_zone_count - 1);
@@ -128,7 +114,7 @@ void main() {
 #endif
   mediump vec3 lit = base * light;
 #ifdef BERANN_FACETS
-  mediump float facet = facet_code(n);
+  mediump float facet = v_facet;
 #else
   const mediump float facet = 0.0;
 #endif

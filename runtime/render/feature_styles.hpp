@@ -47,6 +47,9 @@ class FeatureStyleTextures {
   void set_landmark_scales(std::span<const LandmarkScaleTexel> scales,
                            const glm::dvec3& camera_enu);
   std::uint32_t count() const { return count_; }
+  // Whether any landmark was ever scaled (the texture holds rows): then the vertex shader
+  // reads it (and keeps reading it, so a landmark coming into view does not switch programs).
+  bool has_landmarks() const { return landmark_rows_ > 0; }
   // Binds the style and base textures, and the landmark scales at
   // gl_layout::kLandmarkScaleUnit.
   void bind(GLenum style_unit, GLenum base_unit) const;

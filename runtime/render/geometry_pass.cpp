@@ -116,35 +116,47 @@ unsigned GeometryPass::features_of(const Palette& palette) {
 }
 
 Status GeometryPass::build_variant(unsigned features) {
-  static constexpr const char* kDefines[] = {"BERANN_TREES", "BERANN_HACHURES", "BERANN_FLATTEN",
-                                             "BERANN_FACETS"};
+  static constexpr const char* kDefines[] = {"BERANN_TREES",   "BERANN_HACHURES",
+                                             "BERANN_FLATTEN", "BERANN_FACETS",
+                                             "BERANN_STYLES",  "BERANN_LANDMARKS"};
   const std::string defines = shader_defines(features, kDefines);
   auto v = std::make_unique<Variant>();
   if (Status s = v->plain.create("geometry.frag", defines); !s.ok()) return s;
   if (Status s = v->zoned.create("geometry_zoned.frag", defines); !s.ok()) return s;
   glUseProgram(v->zoned.gl.id());
   glUniform1i(v->zoned.u_zone_cull, 1);
+  apply_palette(*v);
   variants_[features] = std::move(v);
   return ok_status();
 }
 
 Status GeometryPass::create(const Palette& palette) {
-  current_ = features_of(palette);
+  // The view's programs (styles and landmark scales read): what its first frame draws with.
+  palette_ = palette;
+  current_ = features_of(palette) | kStyles | kLandmarks;
   if (Status s = build_variant(current_); !s.ok()) return s;
   set_palette(palette);
   return ok_status();
 }
 
-void GeometryPass::set_palette(const Palette& palette) {
-  static_assert(kFeatureClassCount <= gl_layout::kClassColors, "u_class_colors too small");
-  const unsigned features = features_of(palette);
-  if (variants_[features] == nullptr) {
-    if (Status s = build_variant(features); !s.ok())
-      std::fprintf(stderr, "berann: geometry pass: %s; the map style keeps the features it had\n",
+void GeometryPass::select(const FeatureStyleTextures& styles) {
+  const unsigned want = features_of(palette_) | (styles.count() > 0 ? kStyles : 0u) |
+                        (styles.has_landmarks() ? kLandmarks : 0u);
+  if (want == current_) return;
+  if (variants_[want] == nullptr) {
+    if (Status s = build_variant(want); !s.ok()) {
+      std::fprintf(stderr, "berann: geometry pass: %s; drawing with the programs it has\n",
                    s.error().message.c_str());
+      return;
+    }
   }
-  if (variants_[features] != nullptr) current_ = features;
-  for (const Program* p : {&plain(), &zoned()}) {
+  current_ = want;
+}
+
+void GeometryPass::apply_palette(const Variant& v) const {
+  static_assert(kFeatureClassCount <= gl_layout::kClassColors, "u_class_colors too small");
+  const Palette& palette = palette_;
+  for (const Program* p : {&v.plain, &v.zoned}) {
     glUseProgram(p->gl.id());
     glUniform4fv(p->u_class_colors, static_cast<GLsizei>(palette.class_rgba.size()),
                  glm::value_ptr(palette.class_rgba[0]));
@@ -157,7 +169,22 @@ void GeometryPass::set_palette(const Palette& palette) {
     glUniform3fv(p->u_hachure_color, 1, glm::value_ptr(palette.hachures));
     glUniform1f(p->u_hachure_spacing, palette.hachure_spacing_m);
   }
+}
+
+void GeometryPass::set_palette(const Palette& palette) {
+  palette_ = palette;
   clear_color_ = palette.sky_horizon;
+  // Every program built has this palette (draw may pick any of them); the one of these
+  // features is built now, not in the middle of a frame.
+  for (const auto& v : variants_)
+    if (v != nullptr) apply_palette(*v);
+  const unsigned features = features_of(palette) | (current_ & (kStyles | kLandmarks));
+  if (variants_[features] == nullptr) {
+    if (Status s = build_variant(features); !s.ok())
+      std::fprintf(stderr, "berann: geometry pass: %s; the map style keeps the features it had\n",
+                   s.error().message.c_str());
+  }
+  if (variants_[features] != nullptr) current_ = features;
 }
 
 // The frame's zones into one program (the plain one reads them for the far zones' flattening).
@@ -213,7 +240,8 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
                                      const FeatureStyleTextures& styles,
                                      const glm::dmat4& view_projection,
                                      const glm::dvec3& camera_enu, std::span<const int> layers,
-                                     const panorama::StylizationZones& zones) const {
+                                     const panorama::StylizationZones& zones) {
+  select(styles);
   GeometryPassStats stats;
   const glm::ivec2 size = target.size();
   glBindFramebuffer(GL_FRAMEBUFFER, target.gbuffer_fbo());
@@ -230,30 +258,44 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
   const glm::mat4 vpf(view_projection);
   styles.bind(GL_TEXTURE2, GL_TEXTURE3);
-  set_zones(plain(), zones);
-  set_zones(zoned(), zones);
+  // A mesh with neither green nor terrain (a building tile) is drawn without the patterns
+  // (tree signatures, hachures) every fragment of the frame's program pays for. One program
+  // less, not one per class set: each is compiled again by llvmpipe the first time it draws.
+  constexpr std::uint32_t kPatterned =
+      1u << int(FeatureClass::green) | 1u << int(FeatureClass::terrain);
+  unsigned bound = kVariants;
+  bool bound_zoned = false;
+  auto program_for = [&](const GpuMesh& g, bool zoned_item) -> const Program& {
+    unsigned key = current_;
+    if ((g.classes & kPatterned) == 0) key &= ~(kTrees | kHachures);
+    if (key != current_ && variants_[key] == nullptr && !build_variant(key).ok()) key = current_;
+    const Program& p = zoned_item ? variants_[key]->zoned : variants_[key]->plain;
+    if (key != bound || zoned_item != bound_zoned) {
+      p.use(vpf, styles.count(), camera_enu);
+      set_zones(p, zones);
+      bound = key;
+      bound_zoned = zoned_item;
+    }
+    return p;
+  };
   Batches batches(batch_triangles_);
-  plain().use(vpf, styles.count(), camera_enu);
-  for (const DrawItem& item : list.items()) {
-    if (item.zoned) continue;
-    const std::size_t triangles = draw_mesh(plain(), meshes[item.mesh], camera_enu, item.chunk);
-    batches.drawn(triangles);
-    stats.triangles_drawn += triangles;
-    ++stats.meshes_drawn;
-  }
-  if (list.zoned() > 0) {
-    zoned().use(vpf, styles.count(), camera_enu);
+  for (const bool zoned_pass : {false, true}) {
+    if (zoned_pass && list.zoned() == 0) break;
     for (const DrawItem& item : list.items()) {
-      if (!item.zoned) continue;
-      glUniform1i(zoned().u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
-      const std::size_t triangles = draw_mesh(zoned(), meshes[item.mesh], camera_enu, item.chunk);
+      if (item.zoned != zoned_pass) continue;
+      const GpuMesh& g = meshes[item.mesh];
+      const Program& p = program_for(g, item.zoned);
+      if (item.zoned) glUniform1i(p.u_mesh_loa, item.mesh < layers.size() ? layers[item.mesh] : -1);
+      const std::size_t triangles = draw_mesh(p, g, camera_enu, item.chunk);
       batches.drawn(triangles);
       stats.triangles_drawn += triangles;
       ++stats.meshes_drawn;
-      ++stats.meshes_zoned;
+      stats.meshes_zoned += item.zoned;
     }
-    plain().use(vpf, styles.count(), camera_enu);  // the overlays and draw_xray use it
   }
+  // The overlays and draw_xray: the frame's plain program.
+  plain().use(vpf, styles.count(), camera_enu);
+  set_zones(plain(), zones);
   if (!overlays.empty()) {
     // On the street surface: pulled towards the camera in depth, not lifted in space.
     glDisable(GL_CULL_FACE);

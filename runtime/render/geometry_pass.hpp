@@ -6,8 +6,13 @@
 // after the whole ones, so the plain program keeps early depth rejection. With a batch size
 // (set_batch_triangles: software rasterizers), the draws are handed over in batches of about
 // that many triangles with a fence after each, and the pass waits for the batch before last:
-// at most two batches are binned or rasterized at once. Owns the programs; requires a current
-// context.
+// at most two batches are binned or rasterized at once. The programs come in variants compiled
+// with only what a frame uses (llvmpipe runs both sides of a branch, so what a uniform turns off
+// still costs every fragment): the palette's map-style features, relevance styles and landmark
+// scales once there are any, and per mesh no tree signatures or hachures where it has neither
+// green nor terrain. Each is built the first time it is asked for, and llvmpipe compiles it once
+// more at its first draw (a slower frame, once per variant). Owns the programs; requires a
+// current context.
 #pragma once
 
 #include <array>
@@ -40,7 +45,8 @@ class GeometryPass {
  public:
   Status create(const Palette& palette);
   // A palette whose map-style features differ from the last one's builds (once) the programs
-  // compiled with exactly those; where that fails, the pass warns and keeps the ones it has.
+  // compiled with exactly those, as does a frame whose styles or landmark scales first appear
+  // (draw); where that fails, the pass warns and keeps the programs it has.
   void set_palette(const Palette& palette);
   // 0: no batches (the GPU's driver paces itself). Mesa's llvmpipe bins a frame's triangles
   // (~0.5 KB each) until the frame is rasterized and keeps them until it reuses the scene:
@@ -52,7 +58,7 @@ class GeometryPass {
                          const DrawList& list, const std::vector<GpuMesh>& overlays,
                          const FeatureStyleTextures& styles, const glm::dmat4& view_projection,
                          const glm::dvec3& camera_enu, std::span<const int> layers = {},
-                         const panorama::StylizationZones& zones = {}) const;
+                         const panorama::StylizationZones& zones = {});
   // After the composite: the overlays once more into the output colour, only where the scene
   // hides them (depth test GREATER against the G-buffer's depth, no depth writes), blended at
   // `alpha` — the route and the vehicle show through the buildings that stand in front.
@@ -77,14 +83,19 @@ class GeometryPass {
              const glm::dvec3& camera_enu) const;
   };
   // The programs of one set of shading features (kTrees...: which parts of the map style the
-  // fragment shader is compiled with), built the first time a palette asks for them.
+  // fragment shader is compiled with, and whether the vertex shader reads relevance styles and
+  // landmark scales), built the first time a palette or a frame asks for them.
   struct Variant {
     Program plain, zoned;
   };
   static constexpr unsigned kTrees = 1, kHachures = 2, kFlatten = 4, kFacets = 8;
-  static constexpr unsigned kVariants = 16;
+  static constexpr unsigned kStyles = 16, kLandmarks = 32;
+  static constexpr unsigned kVariants = 64;
   static unsigned features_of(const Palette& palette);
   Status build_variant(unsigned features);
+  void apply_palette(const Variant& v) const;
+  // The variant for this palette and `styles` (built if need be), current from then on.
+  void select(const FeatureStyleTextures& styles);
   const Program& plain() const { return variants_[current_]->plain; }
   const Program& zoned() const { return variants_[current_]->zoned; }
   void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
@@ -97,6 +108,7 @@ class GeometryPass {
                      GeometryPassStats* stats) const;
   std::array<std::unique_ptr<Variant>, kVariants> variants_;
   unsigned current_ = 0;
+  Palette palette_;
   glm::vec3 clear_color_{0.0f};
 };
 

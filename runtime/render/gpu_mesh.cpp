@@ -24,25 +24,18 @@ void set_attributes() {
                          reinterpret_cast<const void*>(offsetof(MeshVertex, feature_class)));
 }
 
-// The classes drawn flat on the ground: nothing of them stands up to hide what lies behind.
-bool on_the_ground(const Mesh& mesh) {
-  auto flat = [](std::uint8_t c) {
-    switch (static_cast<FeatureClass>(c)) {
-      case FeatureClass::ground:
-      case FeatureClass::street:
-      case FeatureClass::water:
-      case FeatureClass::green:
-      case FeatureClass::terrain:
-      case FeatureClass::railway:
-        return true;
-      default:
-        return false;
-    }
-  };
-  for (const MeshVertex& v : mesh.vertices)
-    if (!flat(v.feature_class)) return false;
-  return !mesh.vertices.empty();
+// Bit c: some vertex of FeatureClass c.
+std::uint32_t classes_of(const Mesh& mesh) {
+  std::uint32_t classes = 0;
+  for (const MeshVertex& v : mesh.vertices) classes |= 1u << (v.feature_class & 31u);
+  return classes;
 }
+
+// The classes drawn flat on the ground: nothing of them stands up to hide what lies behind.
+constexpr std::uint32_t kGroundClasses =
+    1u << int(FeatureClass::ground) | 1u << int(FeatureClass::street) |
+    1u << int(FeatureClass::water) | 1u << int(FeatureClass::green) |
+    1u << int(FeatureClass::terrain) | 1u << int(FeatureClass::railway);
 
 void write(GpuMesh& g, const Mesh& mesh, GLenum usage, std::size_t chunk_triangles) {
   g.origin = mesh.origin_enu;
@@ -51,7 +44,8 @@ void write(GpuMesh& g, const Mesh& mesh, GLenum usage, std::size_t chunk_triangl
   g.bounds = g.index_count > 0 ? mesh.bounds_enu() : Aabb{glm::dvec3(1.0), glm::dvec3(0.0)};
   g.chunk_first.clear();
   g.chunk_bounds.clear();
-  g.ground = on_the_ground(mesh);
+  g.classes = classes_of(mesh);
+  g.ground = g.classes != 0 && (g.classes & ~kGroundClasses) == 0;
   if (g.index_count == 0) return;
   MeshChunks chunks;
   if (chunk_triangles > 0) chunks = chunk_mesh(mesh, chunk_triangles);

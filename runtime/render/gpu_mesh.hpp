@@ -26,6 +26,7 @@ struct GpuMesh {
   Aabb bounds{glm::dvec3(1.0), glm::dvec3(0.0)};  // empty until it has triangles
   std::vector<std::uint32_t> chunk_first;  // chunk k: indices [chunk_first[k], chunk_first[k + 1])
   std::vector<Aabb> chunk_bounds;          // per chunk, undeformed ENU
+  std::uint32_t classes = 0;               // bit c: some vertex of FeatureClass c
   bool ground = false;  // every vertex of a class that lies on the ground (DrawList::build)
 };
 

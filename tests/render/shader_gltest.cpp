@@ -43,18 +43,19 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
 // The map style's variants (render/geometry_pass.cpp, composite_pass.cpp): every combination
 // of the features compiles and links, and each feature's name is one its shaders test.
 TEST_F(ShaderGlTest, EveryVariantCompilesAndLinks) {
-  static constexpr const char* kGeometry[] = {"BERANN_TREES", "BERANN_HACHURES", "BERANN_FLATTEN",
-                                              "BERANN_FACETS"};
+  static constexpr const char* kGeometry[] = {"BERANN_TREES",   "BERANN_HACHURES",
+                                              "BERANN_FLATTEN", "BERANN_FACETS",
+                                              "BERANN_STYLES",  "BERANN_LANDMARKS"};
   static constexpr const char* kComposite[] = {"BERANN_CREASES", "BERANN_SHORES"};
+  const std::string geometry =
+      std::string(embedded_shader("geometry.vert")) + std::string(embedded_shader("geometry.frag"));
   for (const char* name : kGeometry)
-    EXPECT_NE(embedded_shader("geometry.frag").find(std::string("#ifdef ") + name),
-              std::string::npos)
-        << name;
+    EXPECT_NE(geometry.find(std::string("#ifdef ") + name), std::string::npos) << name;
   for (const char* name : kComposite)
     EXPECT_NE(embedded_shader("composite.frag").find(std::string("#ifdef ") + name),
               std::string::npos)
         << name;
-  for (unsigned mask = 0; mask < 16; ++mask) {
+  for (unsigned mask = 0; mask < 64; ++mask) {
     const std::string defines = shader_defines(mask, kGeometry);
     EXPECT_EQ(std::count(defines.begin(), defines.end(), '\n'), std::popcount(mask));
     for (const char* fs : {"geometry.frag", "geometry_zoned.frag"}) {
