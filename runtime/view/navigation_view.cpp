@@ -102,7 +102,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   if (m.relevance) appearance = m.relevance->appearance();
   m.labels.update_labels(camera, m.deformation, appearance, overlay, m.options.route_style, m.scene,
                          *m.renderer, stats);
-  stats.view_cpu_ms = ms_since(t0);
+  stats.view_cpu_ms = ms_since(t0) - stats.tiles.update_ms;
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
   m.drawn();
   stats.frames = m.frame_counts;
