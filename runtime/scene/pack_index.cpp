@@ -88,13 +88,16 @@ class IndexReader {
     return string_of(*n);
   }
   // A string kept in `text`: straight from the read buffer where it lies whole in it (no
-  // string object of its own: a pack has two strings a feature).
-  std::string_view string_into(SceneText& text) {
+  // string object of its own: a pack has two strings a feature). No text: read past it.
+  SceneString string_into(SceneText* text) {
     const std::optional<std::uint32_t> n = string_length();
     if (!n) return {};
-    if (*n > end_ - at_) return text.add(string_of(*n));
-    const std::string_view kept =
-        text.add({reinterpret_cast<const char*>(buffer_.data() + at_), *n});
+    if (*n > end_ - at_) {
+      const std::string s = string_of(*n);
+      return text ? text->add(s) : SceneString{};
+    }
+    const SceneString kept =
+        text ? text->add({reinterpret_cast<const char*>(buffer_.data() + at_), *n}) : SceneString{};
     at_ += *n;
     offset_ += *n;
     return kept;
@@ -196,44 +199,52 @@ void read_dictionary(IndexReader& in, const char* name, Take take) {
   }
 }
 
-void read_features(IndexReader& in, Scene& scene) {
+void read_features(IndexReader& in, SceneLoadOptions options, Scene& scene) {
   std::vector<FeatureClass> classes;
   read_dictionary(in, "classes", [&](const std::string& text) {
     const std::optional<FeatureClass> c = feature_class_from_name(text);
     if (!c) in.fail(JsonReader::quoted(text) + " is not a feature class");
     classes.push_back(c.value_or(FeatureClass::none));
   });
-  std::vector<std::string_view> kinds;  // each kind's text once, in the scene's
-  read_dictionary(in, "kinds",
-                  [&](const std::string& text) { kinds.push_back(scene.text->add(text)); });
+  std::vector<std::uint16_t> kinds;  // the scene's index of each
+  read_dictionary(in, "kinds", [&](const std::string& text) {
+    const std::optional<std::uint16_t> k = scene.text->add_kind(text);
+    if (!k)
+      in.fail("more kinds than the scene holds (" + std::to_string(SceneText::kMaxKinds) +
+              ", \"\" included)");
+    kinds.push_back(k.value_or(0));
+  });
   in.at("features");
   const std::uint64_t n = in.count(kMinFeatureBytes, std::numeric_limits<std::uint32_t>::max() - 1);
   scene.features.clear();
   scene.features.reserve(n + 1);
   scene.features.emplace_back();  // [0]: none
+  if (options.source_ids) {
+    scene.source_ids.reserve(n + 1);
+    scene.source_ids.emplace_back();  // [0]: none
+  }
   for (std::uint64_t i = 0; i < n && !in.failed(); ++i) {
     SceneFeature& f = scene.features.emplace_back();
     f.id = static_cast<std::uint32_t>(i + 1);
     in.at("features", i, "class");
     f.feature_class = lookup(in, in.value<std::uint16_t>(), classes, "classes");
     in.at("features", i, "kind");
-    f.kind = lookup(in, in.value<std::uint16_t>(), kinds, "kinds");
+    f.kind_index = lookup(in, in.value<std::uint16_t>(), kinds, "kinds");
     in.at("features", i, "flags");
     const auto flags = in.value<std::uint32_t>();
     if (flags > 1 && !in.failed()) in.fail("unknown flags " + std::to_string(flags));
     f.landmark = (flags & 1u) != 0;
     in.at("features", i, "centroid_enu");
-    f.centroid_enu.x = in.centimetres();
-    f.centroid_enu.y = in.centimetres();
-    f.centroid_enu.z = in.centimetres();
+    for (int a = 0; a < 3; ++a) f.centroid_enu[a] = static_cast<float>(in.centimetres());
     in.at("features", i, "area_m2");
-    f.area_m2 = static_cast<double>(in.value<std::int64_t>()) / kCmPerM;
+    f.area_m2 = static_cast<float>(static_cast<double>(in.value<std::int64_t>()) / kCmPerM);
     in.at("features", i, "height_m");
-    f.height_m = in.centimetres();
+    f.height_m = static_cast<float>(in.centimetres());
     in.at("features", i, "name");
-    f.name = in.string_into(*scene.text);
+    f.name_text = in.string_into(scene.text.get());
     in.at("features", i, "source");
-    f.source_id = in.string_into(*scene.text);
+    const SceneString source_id = in.string_into(options.source_ids ? scene.text.get() : nullptr);
+    if (options.source_ids) scene.source_ids.push_back(source_id);
   }
   in.end_marker(scene_pack::kIndexFeaturesEnd, "features");
 }
@@ -309,7 +320,8 @@ void read_labels(IndexReader& in, Scene& scene) {
 
 }  // namespace
 
-Status read_pack_index(const std::string& path, std::uint64_t expected_bytes, Scene& scene) {
+Status read_pack_index(const std::string& path, std::uint64_t expected_bytes,
+                       SceneLoadOptions options, Scene& scene) {
   const std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) return Error{path + ": cannot open (" + std::strerror(errno) + ")"};
   if (std::fseek(file.get(), 0, SEEK_END) != 0)
@@ -332,7 +344,7 @@ Status read_pack_index(const std::string& path, std::uint64_t expected_bytes, Sc
     in.fail("this runtime reads index version " + std::to_string(scene_pack::kIndexVersion) +
             ", the index is version " + std::to_string(version) + " (re-bake it)");
   }
-  read_features(in, scene);
+  read_features(in, options, scene);
   read_tiles(in, scene);
   read_labels(in, scene);
   if (!in.failed() && in.remaining() != 0) {

@@ -13,12 +13,14 @@
 
 #include <berann/core/result.hpp>
 #include <berann/scene/scene.hpp>
+#include <berann/scene/scene_pack.hpp>
 
 namespace berann {
 
-// Reads `path` into scene.features, scene.labels and scene.tiles (scene.loas must be read:
-// tile layers index it). expected_bytes: the file's size as scene.json gives it (a shorter or
-// longer file is an error before anything is read).
-Status read_pack_index(const std::string& path, std::uint64_t expected_bytes, Scene& scene);
+// Reads `path` into scene.features (and scene.source_ids where asked), scene.labels and
+// scene.tiles (scene.loas must be read: tile layers index it). expected_bytes: the file's size
+// as scene.json gives it (a shorter or longer file is an error before anything is read).
+Status read_pack_index(const std::string& path, std::uint64_t expected_bytes,
+                       SceneLoadOptions options, Scene& scene);
 
 }  // namespace berann

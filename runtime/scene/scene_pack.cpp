@@ -53,7 +53,7 @@ std::size_t read_index(const JsonValue& v, std::size_t size, const char* what) {
 
 // The feature table is columnar: features.count rows, one array per field (ids are implicit,
 // 1..count), classes and kinds as indices into the "classes" and "kinds" dictionaries.
-void read_features(const JsonValue& table, Scene& scene) {
+void read_features(const JsonValue& table, SceneLoadOptions options, Scene& scene) {
   if (!table.object()) return;
   const auto count = table["count"].integer<std::size_t>(0, kMaxFeatures);
   const JsonValue classes = table["classes"];
@@ -75,10 +75,17 @@ void read_features(const JsonValue& table, Scene& scene) {
   std::vector<FeatureClass> class_of;
   for (std::size_t k = 0; k < classes.size(); ++k)
     class_of.push_back(classes[k].enumeration(kFeatureClasses).value_or(FeatureClass::none));
-  std::vector<std::string_view> kind_text;  // each kind's text once, in the scene's
-  for (std::size_t k = 0; k < kinds.size(); ++k)
-    kind_text.push_back(scene.text->add(kinds[k].string()));
+  std::vector<std::uint16_t> kind_of;  // the scene's index of each
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    const std::optional<std::uint16_t> index = scene.text->add_kind(kinds[k].string());
+    if (!index) {
+      kinds[k].fail("more kinds than the scene holds (" + std::to_string(SceneText::kMaxKinds) +
+                    ", \"\" included)");
+    }
+    kind_of.push_back(index.value_or(0));
+  }
   scene.features.resize(count + 1);  // [0]: none
+  if (options.source_ids) scene.source_ids.resize(count + 1);
   for (std::size_t i = 0; i < count && !table.failed(); ++i) {
     SceneFeature& f = scene.features[i + 1];
     f.id = static_cast<std::uint32_t>(i + 1);
@@ -86,14 +93,15 @@ void read_features(const JsonValue& table, Scene& scene) {
     const std::size_t k = read_index(kind[i], kinds.size(), "features.kinds");
     if (table.failed()) return;
     f.feature_class = class_of[c];
-    f.kind = kind_text[k];
-    f.name = scene.text->add(name[i].string());
-    f.source_id = scene.text->add(source[i].string());
-    f.height_m = height[i].number();
-    f.area_m2 = area[i].number();
+    f.kind_index = kind_of[k];
+    f.name_text = scene.text->add(name[i].string());
+    const std::string source_id = source[i].string();
+    if (options.source_ids) scene.source_ids[i + 1] = scene.text->add(source_id);
+    f.height_m = static_cast<float>(height[i].number());
+    f.area_m2 = static_cast<float>(area[i].number());
     f.landmark = landmark[i].integer<int>(0, 1) != 0;
-    f.centroid_enu = {centroid[3 * i].number(), centroid[3 * i + 1].number(),
-                      centroid[3 * i + 2].number()};
+    for (int a = 0; a < 3; ++a)
+      f.centroid_enu[a] = static_cast<float>(centroid[3 * i + a].number());
   }
 }
 
@@ -405,14 +413,15 @@ Result<TileRead> read_scene_tile(const std::string& dir, const SceneTile& tile,
   return out;
 }
 
-Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report) {
-  auto scene = load_scene_index(dir);
+Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report,
+                              SceneLoadOptions options) {
+  auto scene = load_scene_index(dir, options);
   if (!scene.ok()) return scene.error();
   load_tiles(dir, *scene, report);
   return scene;
 }
 
-Result<Scene> load_scene_index(const std::string& dir) {
+Result<Scene> load_scene_index(const std::string& dir, SceneLoadOptions options) {
   const std::string path = dir + "/" + scene_pack::kSceneFile;
   auto text = read_text_file(path);
   if (!text.ok()) return text.error();
@@ -456,7 +465,7 @@ Result<Scene> load_scene_index(const std::string& dir) {
     scene.far_base_from_m = far["drawn_from_m"].number(0.0, 1e6);
   read_atlas(root["glyph_atlas"], scene);
   if (!binary_index) {  // version 1: the tables in scene.json
-    read_features(root["features"], scene);
+    read_features(root["features"], options, scene);
     read_labels(root["labels"], scene);
     read_tiles(root["tiles"], scene);
     if (r.failed()) return r.error();
@@ -468,7 +477,8 @@ Result<Scene> load_scene_index(const std::string& dir) {
   if (!r.failed() && !scene_pack::stays_inside_pack(file))
     index["file"].fail("must stay inside the pack folder");
   if (r.failed()) return r.error();
-  if (Status s = read_pack_index(dir + "/" + file, bytes, scene); !s.ok()) return s.error();
+  if (Status s = read_pack_index(dir + "/" + file, bytes, options, scene); !s.ok())
+    return s.error();
   return scene;
 }
 

@@ -1,27 +1,27 @@
-#include <algorithm>
-#include <cstring>
+#include <limits>
 
+#include <berann/core/check.hpp>
 #include <berann/scene/scene.hpp>
 
 namespace berann {
 
-namespace {
-constexpr std::size_t kBlockBytes = 64 * 1024;
-}  // namespace
-
-std::string_view SceneText::add(std::string_view s) {
+SceneString SceneText::add(std::string_view s) {
   if (s.empty()) return {};
-  if (capacity_ - used_ < s.size()) {
-    // A string longer than a block gets a block of its own.
-    capacity_ = std::max(kBlockBytes, s.size());
-    blocks_.push_back(std::make_unique<char[]>(capacity_));
-    used_ = 0;
-  }
-  char* at = blocks_.back().get() + used_;
-  std::memcpy(at, s.data(), s.size());
-  used_ += s.size();
-  bytes_ += s.size();
-  return {at, s.size()};
+  BERANN_CHECK(s.size() <= std::numeric_limits<std::uint32_t>::max() - bytes_.size(),
+               "a scene's text fits 32-bit offsets");
+  const SceneString at{static_cast<std::uint32_t>(bytes_.size()),
+                       static_cast<std::uint32_t>(s.size())};
+  bytes_.insert(bytes_.end(), s.begin(), s.end());
+  return at;
+}
+
+std::optional<std::uint16_t> SceneText::add_kind(std::string_view kind) {
+  if (const auto it = kind_index_.find(kind); it != kind_index_.end()) return it->second;
+  if (kinds_.size() == kMaxKinds) return std::nullopt;
+  const auto index = static_cast<std::uint16_t>(kinds_.size());
+  kinds_.emplace_back(kind);
+  kind_index_.emplace(kinds_.back(), index);
+  return index;
 }
 
 }  // namespace berann

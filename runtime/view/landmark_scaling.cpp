@@ -72,7 +72,7 @@ void LandmarkScaler::begin_scene(const Scene& scene) {
   for (const SceneFeature& f : scene.features)
     if (f.id != 0 && is_landmark(f)) {
       seen_.emplace(f.id, Seen{});
-      names_.push_back({f.id, std::string(f.name.substr(0, 40))});
+      names_.push_back({f.id, std::string(scene.name(f).substr(0, 40))});
     }
 }
 

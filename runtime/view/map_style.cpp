@@ -66,15 +66,14 @@ glm::vec3 MapStyleColor::at(double t) const {
   return day + (night - day) * w;
 }
 
-std::uint8_t MapStyle::index_of(const SceneFeature& f) const {
-  const std::string_view kind = f.kind;
+std::uint8_t MapStyle::index_of(FeatureClass feature_class, std::string_view kind) const {
   const std::size_t colon = kind.find(':');
   const std::string_view base = kind.substr(0, colon);
   const bool bridge = colon != std::string_view::npos && kind.substr(colon + 1) == "bridge";
   std::uint8_t by_kind = 0;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const MapStyleEntry& e = entries[i];
-    if (e.feature_class != f.feature_class) continue;
+    if (e.feature_class != feature_class) continue;
     if (bridge && e.bridge) return static_cast<std::uint8_t>(i + 1);
     if (!e.bridge && e.kind == base && by_kind == 0) by_kind = static_cast<std::uint8_t>(i + 1);
   }

@@ -125,8 +125,8 @@ PickResult NavigationView::pick(int x, int y) const {
   out.feature_class = m.class_of(out.feature_id);
   if (out.feature_id < m.scene.features.size()) {
     const SceneFeature& f = m.scene.features[out.feature_id];
-    out.kind = f.kind;
-    out.name = f.name;
+    out.kind = m.scene.kind(f);
+    out.name = m.scene.name(f);
   } else if (is_overlay_id(out.feature_id)) {
     out.kind = out.feature_id == kVehicleId     ? "vehicle"
                : out.feature_id == kManoeuvreId ? "manoeuvre"

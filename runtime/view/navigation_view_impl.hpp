@@ -106,7 +106,8 @@ struct NavigationView::Impl {
     if (options.relevance && n > 0) relevance.emplace(scene, *options.relevance);
     if (options.map_style)
       for (std::size_t i = 0; i < n; ++i)
-        styles[i].style_index = options.map_style->index_of(scene.features[i]);
+        styles[i].style_index = options.map_style->index_of(scene.features[i].feature_class,
+                                                            scene.kind(scene.features[i]));
     if (styled() && n > 0) {
       // Radius -1 (no centroid): never dropped by the zones.
       renderer->set_feature_bases(

@@ -45,7 +45,7 @@ Status NavigationView::load_scene_pack(const std::string& dir, const std::string
 glm::dvec2 suggested_start_of(const Scene& s) {
   const auto usable = [](const SceneFeature& f) {
     return f.id != 0 && std::isfinite(f.centroid_enu.x) && std::isfinite(f.centroid_enu.y) &&
-           !(f.centroid_enu == glm::dvec3(0.0) && f.area_m2 == 0.0);  // else: no centroid
+           !(f.centroid_enu == glm::vec3(0.0f) && f.area_m2 == 0.0f);  // else: no centroid
   };
   const auto is_building = [](const SceneFeature& f) {
     return f.feature_class == FeatureClass::building || f.feature_class == FeatureClass::landmark;

@@ -130,7 +130,7 @@ double RelevanceModel::State::route_distance(std::size_t j, std::size_t n, doubl
       const double t0 = len > 0.0 ? std::max((lo - a) / len, 0.0) : 0.0;
       const double t1 = len > 0.0 ? std::min((hi - a) / len, 1.0) : 0.0;
       best = std::min(
-          best, segment_distance(features.pos[j], route.pos[seg], route.pos[seg + 1], t0, t1));
+          best, segment_distance(features.pos(j), route.pos[seg], route.pos[seg + 1], t0, t1));
     }
   }
   return best;
@@ -142,10 +142,10 @@ RelevanceModel::RelevanceModel(const Scene& scene, RelevanceStyle style)
   relevance::FeatureTable& t = st.features;
   const std::size_t n = scene.features.size();
   out_.assign(n, FeatureAppearance{});
-  t.pos.assign(n, glm::dvec2(0.0));
+  t.pos_f.assign(n, glm::vec2(0.0f));
   t.placed.assign(n, 0);
-  t.rho.assign(n, 0.0);
-  t.height.assign(n, 0.0);
+  t.rho_f.assign(n, 0.0f);
+  t.height_f.assign(n, 0.0f);
   st.roi.assign(1, State::Roi{});
   st.near.assign(1, State::Near{});
   st.style_class.assign(n, static_cast<std::uint8_t>(FeatureClass::none));
@@ -155,13 +155,14 @@ RelevanceModel::RelevanceModel(const Scene& scene, RelevanceStyle style)
     st.style_class[j] = static_cast<std::uint8_t>(f.landmark ? FeatureClass::landmark
                                                   : known    ? f.feature_class
                                                              : FeatureClass::none);
-    if (std::isfinite(f.area_m2) && f.area_m2 > 0.0)
-      t.rho[j] = std::min(std::sqrt(f.area_m2 / std::numbers::pi), kMaxFootprintM);
-    if (std::isfinite(f.height_m) && f.height_m > 0.0)
-      t.height[j] = std::min(f.height_m, kMaxHeightM);
-    const glm::dvec2 c(f.centroid_enu);
-    if (in_world(c)) {
-      t.pos[j] = c;
+    const double area = f.area_m2, height = f.height_m;
+    if (std::isfinite(area) && area > 0.0)
+      t.rho_f[j] = static_cast<float>(std::min(std::sqrt(area / std::numbers::pi), kMaxFootprintM));
+    if (std::isfinite(height) && height > 0.0)
+      t.height_f[j] = static_cast<float>(std::min(height, kMaxHeightM));
+    const glm::vec2 c(f.centroid_enu);
+    if (in_world(glm::dvec2(c))) {
+      t.pos_f[j] = c;
       t.placed[j] = 1;
     }
   }
@@ -232,12 +233,12 @@ void RelevanceModel::set_route(const RoutePolyline& route) {
   for (std::size_t j = 0; j < t.size(); ++j) {
     const auto first = static_cast<std::uint32_t>(st.stretches.size());
     if (j > 0 && t.placed[j]) {
-      const double reach = corridor.zero_m + t.rho[j];
+      const double reach = corridor.zero_m + t.rho(j);
       near.clear();
-      st.route_grid.for_each(Box::around(t.pos[j], reach), [&](std::uint32_t seg) {
+      st.route_grid.for_each(Box::around(t.pos(j), reach), [&](std::uint32_t seg) {
         if (seen[seg] == j) return;
         seen[seg] = static_cast<std::uint32_t>(j);
-        const double d = segment_distance(t.pos[j], st.route.pos[seg], st.route.pos[seg + 1]);
+        const double d = segment_distance(t.pos(j), st.route.pos[seg], st.route.pos[seg + 1]);
         if (d <= reach) near.emplace_back(seg, d);
       });
       std::sort(near.begin(), near.end());
@@ -271,7 +272,7 @@ void RelevanceModel::set_regions_of_interest(std::vector<RegionOfInterest> regio
     if (j > 0 && t.placed[j]) {
       for (const RegionOfInterest& r : regions) {
         const double gap =
-            std::max(glm::length(t.pos[j] - r.center_enu) - r.radius_m - t.rho[j], 0.0);
+            std::max(glm::length(t.pos(j) - r.center_enu) - r.radius_m - t.rho(j), 0.0);
         v = std::max(v, r.weight * ramp(gap, 0.0, falloff));
       }
     }
@@ -316,9 +317,9 @@ const std::vector<FeatureAppearance>& RelevanceModel::evaluate(const Camera& cam
     while (st.roi[roi].feature < j) ++roi;
     double v_dist = 0.0, v_route = 0.0;
     if (t.placed[j]) {
-      if (eye_ok) v_dist = ramp(glm::length(t.pos[j] - eye_g), p.view.near_m, p.view.far_m);
+      if (eye_ok) v_dist = ramp(glm::length(t.pos(j) - eye_g), p.view.near_m, p.view.far_m);
       if (st.near[near].feature == j) {
-        const double gap = std::max(st.route_distance(j, near, lo, hi) - t.rho[j], 0.0);
+        const double gap = std::max(st.route_distance(j, near, lo, hi) - t.rho(j), 0.0);
         v_route = ramp(gap, p.corridor.full_m, p.corridor.zero_m);
       }
     }

@@ -60,9 +60,9 @@ void OccluderSearch::build(const FeatureTable& features, const RelevanceParams::
   std::vector<Box> boxes(features.size(), Box{glm::dvec2(NAN), glm::dvec2(NAN)});
   max_height_ = 0.0;
   for (std::size_t j = 1; j < features.size(); ++j) {
-    if (!features.placed[j] || !(features.height[j] > 0.0)) continue;
-    boxes[j] = Box::around(features.pos[j], features.rho[j]);
-    max_height_ = std::max(max_height_, features.height[j]);
+    if (!features.placed[j] || !(features.height(j) > 0.0)) continue;
+    boxes[j] = Box::around(features.pos(j), features.rho(j));
+    max_height_ = std::max(max_height_, features.height(j));
   }
   grid_.build(boxes, kCellM);
   stamp_.assign(features.size(), 0);
@@ -129,13 +129,13 @@ void OccluderSearch::find(const FeatureTable& features, const RouteLine& route,
       if (stamp_[j] == stamp_now_) return;
       stamp_[j] = stamp_now_;
       ++stats.occluder_candidates;
-      const glm::dvec2 g = to_frame(features.pos[j]);
-      const glm::dvec2 roof = profile_.at(g.x, features.height[j]);  // bent, leaning
+      const glm::dvec2 g = to_frame(features.pos(j));
+      const glm::dvec2 roof = profile_.at(g.x, features.height(j));  // bent, leaning
       const glm::dvec2 v(roof.x - e.x, g.y - e.y);
       const double t = glm::dot(v, dir) / len2;
       if (!(t > 0.0 && t < 1.0)) return;
       const double lateral = std::abs(v.x * dir.y - v.y * dir.x) * inv_len;
-      const double gap = std::max(lateral - features.rho[j], 0.0);
+      const double gap = std::max(lateral - features.rho(j), 0.0);
       if (!(gap < p.lateral_margin_m)) return;
       const double excess = roof.y - (e_u + t * (s_fu.y - e_u));
       if (!(excess > 0.0)) return;

@@ -20,13 +20,17 @@
 
 namespace berann::relevance {
 
-// Per feature, index = id (0 is "none").
+// Per feature, index = id (0 is "none"): floats, as the scene's feature table holds them (a
+// city's hundreds of thousands of features), read as doubles.
 struct FeatureTable {
-  std::vector<glm::dvec2> pos;       // ground centroid; (0, 0) where not placed
+  std::vector<glm::vec2> pos_f;      // ground centroid; (0, 0) where not placed
   std::vector<std::uint8_t> placed;  // 1: a finite centroid
-  std::vector<double> rho;           // footprint radius sqrt(area / pi), capped
-  std::vector<double> height;        // >= 0, capped
-  std::size_t size() const { return pos.size(); }
+  std::vector<float> rho_f;          // footprint radius sqrt(area / pi), capped
+  std::vector<float> height_f;       // >= 0, capped
+  std::size_t size() const { return pos_f.size(); }
+  glm::dvec2 pos(std::size_t j) const { return glm::dvec2(pos_f[j]); }
+  double rho(std::size_t j) const { return static_cast<double>(rho_f[j]); }
+  double height(std::size_t j) const { return static_cast<double>(height_f[j]); }
 };
 
 // The route as the model keeps it: finite points, s non-decreasing; a one-point route is that

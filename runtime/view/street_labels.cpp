@@ -117,7 +117,7 @@ StreetLabelReport StreetLabeler::set_scene(const Scene& scene, const HeightFn& s
     l.length_m = arc;
     l.text_id = text_ids.emplace(src.text, text_ids.size()).first->second;
     if (src.feature_id < scene.features.size())
-      l.rank = road_class_rank(scene.features[src.feature_id].kind);
+      l.rank = road_class_rank(scene.kind(scene.features[src.feature_id]));
     l.first_glyph = m.glyph_slots.size();
     for (const std::uint32_t cp : decode_utf8(src.text)) {
       int slot = -1;
@@ -138,11 +138,12 @@ StreetLabelReport StreetLabeler::set_scene(const Scene& scene, const HeightFn& s
   }
   // The landmarks' names (lay_straight draws them above the landmarks): counted the same way.
   for (const SceneFeature& f : scene.features) {
-    if (!f.landmark || f.name.empty()) continue;
-    for (const std::uint32_t cp : decode_utf8(f.name)) {
+    const std::string_view name = scene.name(f);
+    if (!f.landmark || name.empty()) continue;
+    for (const std::uint32_t cp : decode_utf8(name)) {
       if (m.glyph_of.count(cp) != 0) continue;
       ++report_.missing_glyphs;
-      problem("landmark " + std::to_string(f.id) + " (\"" + std::string(f.name.substr(0, 40)) +
+      problem("landmark " + std::to_string(f.id) + " (\"" + std::string(name.substr(0, 40)) +
               "\"): U+" + std::to_string(cp) + " is not in the glyph atlas; drawn as " +
               (replacement >= 0 ? "the replacement glyph" : "a blank"));
     }

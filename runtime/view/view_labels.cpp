@@ -193,7 +193,7 @@ void ViewLabels::add_landmark_names(const Scene& scene) {
   if (!st.names) return;
   for (const LandmarkScale& l : landmarks_.landmarks()) {
     if (!l.in_view || l.feature_id >= scene.features.size()) continue;
-    const std::string_view name = scene.features[l.feature_id].name;
+    const std::string_view name = scene.name(scene.features[l.feature_id]);
     if (name.empty()) continue;
     // Above the landmark's top, or above its imposter once that shows.
     double top_y = l.top_px.y;

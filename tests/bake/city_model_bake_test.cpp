@@ -27,15 +27,15 @@ TEST(CityModelBake, DelftCityJsonAloneBakesItsBuildings) {
   EXPECT_NEAR(baked->origin.lat_deg, 52.01, 0.02);
   EXPECT_NEAR(baked->origin.lon_deg, 4.36, 0.02);
   LoadReport report;
-  auto scene = load_scene_pack(in.out_dir, report);
+  auto scene = load_scene_pack(in.out_dir, report, {.source_ids = true});
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   EXPECT_EQ(report.tiles_failed, 0u);
   std::size_t from_cityjson = 0;
   for (const auto& f : scene->features) {
-    if (f.source_id.rfind("cityjson:", 0) == 0) {
+    if (scene->source_id(f).starts_with("cityjson:")) {
       ++from_cityjson;
       EXPECT_EQ(f.feature_class, FeatureClass::building);
-      EXPECT_GT(f.height_m, 0.0) << f.source_id;
+      EXPECT_GT(f.height_m, 0.0) << scene->source_id(f);
     }
   }
   EXPECT_EQ(from_cityjson, 160u);

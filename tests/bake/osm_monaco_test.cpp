@@ -177,11 +177,12 @@ TEST_F(Monaco, BakedFootprintAreaMatchesTheOsmPolygonWithinOnePercent) {
   std::size_t checked = 0;
   for (const SceneFeature& f : scene->features) {
     if (f.feature_class != FeatureClass::building) continue;
-    const auto raw_area = counts.way_area_m2.find(std::string(f.source_id));
+    const std::string source_id(scene->source_id(f));
+    const auto raw_area = counts.way_area_m2.find(source_id);
     if (raw_area == counts.way_area_m2.end()) continue;  // multipolygon buildings
-    const Building* b = by_id[std::string(f.source_id)];
+    const Building* b = by_id[source_id];
     if (b->tags.count("outline_replaced_by_parts")) continue;  // the parts' area, not the outline's
-    EXPECT_NEAR(f.area_m2, raw_area->second, 0.01 * raw_area->second) << f.source_id;
+    EXPECT_NEAR(f.area_m2, raw_area->second, 0.01 * raw_area->second) << source_id;
     ++checked;
   }
   EXPECT_GT(checked, 1000u);

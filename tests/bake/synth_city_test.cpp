@@ -62,7 +62,7 @@ TEST(SynthCity, BakesIntoAPackWithEveryKindOfFeature) {
   std::set<std::string> kinds;
   for (const auto& f : scene->features) {
     ++per_class[f.feature_class];
-    kinds.insert(std::string(f.kind));
+    kinds.insert(std::string(scene->kind(f)));
   }
   EXPECT_EQ(
       per_class[FeatureClass::building],
@@ -97,14 +97,14 @@ TEST(SynthCity, ExtentKeepsASquareAroundTheOrigin) {
   ASSERT_TRUE(baked.ok()) << baked.error().message;
   EXPECT_GT(baked->report.get("corridor:dropped:building"), 1000u);
   LoadReport report;
-  auto scene = load_scene_pack(in.out_dir, report);
+  auto scene = load_scene_pack(in.out_dir, report, {.source_ids = true});  // for messages
   ASSERT_TRUE(scene.ok());
   std::size_t buildings = 0;
   for (const auto& f : scene->features) {
     if (f.feature_class != FeatureClass::building) continue;
     ++buildings;
-    EXPECT_LE(std::abs(f.centroid_enu.x), 400.0) << f.source_id;
-    EXPECT_LE(std::abs(f.centroid_enu.y), 400.0) << f.source_id;
+    EXPECT_LE(std::abs(f.centroid_enu.x), 400.0) << scene->source_id(f);
+    EXPECT_LE(std::abs(f.centroid_enu.y), 400.0) << scene->source_id(f);
   }
   EXPECT_GT(buildings, 100u);
   EXPECT_LT(buildings, files->buildings / 2);

@@ -59,15 +59,17 @@ TEST(ScenePack, RoundTripKeepsPositionsWithinTheQuantizationBoundAndIds) {
   const BakedScene baked = small_scene();
   const std::string dir = write_pack(baked, "roundtrip");
   LoadReport report;
-  auto scene = load_scene_pack(dir, report);
+  auto scene = load_scene_pack(dir, report, {.source_ids = true});
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   EXPECT_EQ(report.tiles_failed, 0u);
   ASSERT_EQ(scene->tiles.size(), baked.tiles.size());
+  ASSERT_EQ(scene->source_ids.size(), baked.features.size());
+  EXPECT_TRUE(load_scene_index(dir)->source_ids.empty());  // only where asked
   ASSERT_EQ(scene->features.size(), baked.features.size());
   for (std::size_t i = 1; i < baked.features.size(); ++i) {
     EXPECT_EQ(scene->features[i].id, i);
     EXPECT_EQ(scene->features[i].feature_class, baked.features[i].feature_class);
-    EXPECT_EQ(scene->features[i].source_id, baked.features[i].source_id);
+    EXPECT_EQ(scene->source_id(scene->features[i]), baked.source_id(baked.features[i]));
     EXPECT_EQ(scene->features[i].landmark, baked.features[i].landmark);
   }
   // Draco may reorder vertices: match each decoded vertex to the nearest original vertex of
@@ -269,8 +271,8 @@ TEST(ScenePack, TheBinaryIndexReadsAsTheJsonTablesDo) {
   const std::string v1 = write_pack(baked, "index_v1", 0.02, false);
   EXPECT_TRUE(std::filesystem::exists(v2 + "/index.bin"));
   EXPECT_FALSE(std::filesystem::exists(v1 + "/index.bin"));
-  auto a = load_scene_index(v2);
-  auto b = load_scene_index(v1);
+  auto a = load_scene_index(v2, {.source_ids = true});
+  auto b = load_scene_index(v1, {.source_ids = true});
   ASSERT_TRUE(a.ok()) << a.error().message;
   ASSERT_TRUE(b.ok()) << b.error().message;
   EXPECT_EQ(a->format_version, 2);
@@ -281,9 +283,9 @@ TEST(ScenePack, TheBinaryIndexReadsAsTheJsonTablesDo) {
     const SceneFeature &x = a->features[i], &y = b->features[i];
     EXPECT_EQ(x.id, y.id);
     EXPECT_EQ(x.feature_class, y.feature_class) << i;
-    EXPECT_EQ(x.kind, y.kind) << i;
-    EXPECT_EQ(x.name, y.name) << i;
-    EXPECT_EQ(x.source_id, y.source_id) << i;
+    EXPECT_EQ(a->kind(x), b->kind(y)) << i;
+    EXPECT_EQ(a->name(x), b->name(y)) << i;
+    EXPECT_EQ(a->source_id(x), b->source_id(y)) << i;
     EXPECT_EQ(x.landmark, y.landmark) << i;
     EXPECT_EQ(x.height_m, y.height_m) << i;  // both centimetres, exactly
     EXPECT_EQ(x.area_m2, y.area_m2) << i;

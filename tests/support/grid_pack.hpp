@@ -49,8 +49,8 @@ inline bake::BakedScene grid_scene(double far_from_m = 0.0) {
     SceneFeature f;
     f.id = std::uint32_t(s.features.size());
     f.feature_class = cls;
-    f.centroid_enu = glm::dvec3(c, 0.0);
-    f.area_m2 = 100.0;
+    f.centroid_enu = glm::vec3(c, 0.0);
+    f.area_m2 = 100.0f;
     s.features.push_back(f);
     return f.id;
   };

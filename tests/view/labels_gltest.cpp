@@ -228,8 +228,9 @@ void LabelsGlTest::landmarks_keep_their_minimum_screen_height() {
         lowest[scaled] = std::min(lowest[scaled], h);
         if (h < style.landmarks.min_height_px - 1.0) {
           ++below[scaled];
-          EXPECT_FALSE(scaled) << scene.features[l.feature_id].name << " " << h << " px at scale "
-                               << l.scale << ", axis " << l.screen_height_px << " px";
+          EXPECT_FALSE(scaled) << scene.name(scene.features[l.feature_id]) << " " << h
+                               << " px at scale " << l.scale << ", axis " << l.screen_height_px
+                               << " px";
         }
       }
     }

@@ -33,7 +33,7 @@ struct Fixture {
     for (std::uint32_t i = 0; i < 6; ++i) {
       SceneFeature f;
       f.id = i;
-      f.name = names[i];
+      f.name_text = scene.text->add(names[i]);
       f.feature_class = i == 5 ? FeatureClass::building : FeatureClass::landmark;
       f.landmark = i >= 1 && i <= 4;
       scene.features.push_back(f);

@@ -8,31 +8,24 @@
 namespace berann {
 namespace {
 
-SceneFeature feature(FeatureClass c, const char* kind) {
-  SceneFeature f;
-  f.feature_class = c;
-  f.kind = kind;
-  return f;
-}
-
 TEST(MapStyle, ShippedStyleColoursRoadClassesBridgesAndCells) {
   auto style = load_map_style(test::source_dir() + "/routes/styles/map.json");
   ASSERT_TRUE(style.ok()) << style.error().message;
-  const std::uint8_t motorway = style->index_of(feature(FeatureClass::street, "motorway"));
-  const std::uint8_t primary = style->index_of(feature(FeatureClass::street, "primary"));
-  const std::uint8_t path = style->index_of(feature(FeatureClass::street, "path"));
-  const std::uint8_t bridge = style->index_of(feature(FeatureClass::street, "primary:bridge"));
+  const std::uint8_t motorway = style->index_of(FeatureClass::street, "motorway");
+  const std::uint8_t primary = style->index_of(FeatureClass::street, "primary");
+  const std::uint8_t path = style->index_of(FeatureClass::street, "path");
+  const std::uint8_t bridge = style->index_of(FeatureClass::street, "primary:bridge");
   ASSERT_GT(motorway, 0);
   ASSERT_GT(primary, 0);
   ASSERT_GT(path, 0);
   ASSERT_GT(bridge, 0);
   EXPECT_NE(bridge, primary);
   // A tunnel keeps its kind's colour; an unknown kind or class keeps the class colour.
-  EXPECT_EQ(style->index_of(feature(FeatureClass::street, "primary:tunnel")), primary);
-  EXPECT_EQ(style->index_of(feature(FeatureClass::street, "racetrack")), 0);
-  EXPECT_EQ(style->index_of(feature(FeatureClass::railway, "rail")), 0);
-  EXPECT_GT(style->index_of(feature(FeatureClass::building, "block")), 0);
-  EXPECT_EQ(style->index_of(feature(FeatureClass::building, "apartments")), 0);
+  EXPECT_EQ(style->index_of(FeatureClass::street, "primary:tunnel"), primary);
+  EXPECT_EQ(style->index_of(FeatureClass::street, "racetrack"), 0);
+  EXPECT_EQ(style->index_of(FeatureClass::railway, "rail"), 0);
+  EXPECT_GT(style->index_of(FeatureClass::building, "block"), 0);
+  EXPECT_EQ(style->index_of(FeatureClass::building, "apartments"), 0);
   // Sequential: the motorway darker (stronger) than a primary, a primary than a path.
   std::vector<glm::vec4> day;
   style->colors_at(0.0, day);

@@ -28,9 +28,9 @@ RelevanceStyle shipped_style() {
 SceneFeature building(glm::dvec2 c, double height_m, double area_m2 = 400.0) {
   SceneFeature f;
   f.feature_class = FeatureClass::building;
-  f.centroid_enu = glm::dvec3(c, 0.0);
-  f.height_m = height_m;
-  f.area_m2 = area_m2;
+  f.centroid_enu = glm::vec3(c, 0.0);
+  f.height_m = static_cast<float>(height_m);
+  f.area_m2 = static_cast<float>(area_m2);
   return f;
 }
 
@@ -456,7 +456,7 @@ TEST(RelevanceModel, CorridorFollowsProgressAndMatchesABruteForceScan) {
         best = std::min(best, glm::length(c - (points[k] + t * ab)));
       }
       const double gap =
-          std::max(best - std::sqrt(scene.features[j].area_m2 / std::acos(-1.0)), 0.0);
+          std::max(best - std::sqrt(double(scene.features[j].area_m2) / std::acos(-1.0)), 0.0);
       const double want = std::clamp((60.0 - gap) / 50.0, 0.0, 1.0);
       EXPECT_NEAR(out[j].relevance, want, 1e-5) << "feature " << j << " at s " << s;
     }
@@ -509,7 +509,7 @@ std::vector<double> occluders_by_scan(const Scene& scene, const RoutePolyline& r
       const glm::dvec2 v(roof.x - e.x, c.y - e.y);
       const double t = glm::dot(v, dir) / glm::dot(dir, dir);
       if (!(t > 0.0 && t < 1.0)) continue;
-      const double rho = std::sqrt(f.area_m2 / std::acos(-1.0));
+      const double rho = std::sqrt(double(f.area_m2) / std::acos(-1.0));
       const double gap =
           std::max(std::abs(v.x * dir.y - v.y * dir.x) / glm::length(dir) - rho, 0.0);
       const double excess = roof.y - (eye.z + t * (sample_fu.y - eye.z));

@@ -57,7 +57,7 @@ Scene street_scene(const std::vector<StreetSpec>& streets) {
     SceneFeature& f = s.features[i + 1];
     f.id = std::uint32_t(i + 1);
     f.feature_class = FeatureClass::street;
-    f.kind = s.text->add(streets[i].kind);  // the scene keeps its text
+    f.kind_index = s.text->add_kind(streets[i].kind).value();
     s.labels.push_back({streets[i].text, f.id, streets[i].line});
   }
   return s;
@@ -293,14 +293,14 @@ TEST(StreetLabels, MissingGlyphsAndBadLabelsAreCounted) {
   museum.id = std::uint32_t(scene.features.size());
   museum.feature_class = FeatureClass::building;
   museum.landmark = true;
-  museum.name = "Mus\xC3\xA9\x65";
+  museum.name_text = scene.text->add("Mus\xC3\xA9\x65");
   scene.features.push_back(museum);
   StreetLabeler with_landmark;
   const StreetLabelReport landmark_report = with_landmark.set_scene(scene, flat);
   EXPECT_EQ(landmark_report.missing_glyphs, 3u);  // é, € and the landmark's é
   std::vector<TextQuad> name_quads;
-  EXPECT_EQ(with_landmark.lay_straight(museum.name, {100.0f, 100.0f}, 0.0f, 16.0f, 0.5f, 1.0f,
-                                       name_quads),
+  EXPECT_EQ(with_landmark.lay_straight(scene.name(museum), {100.0f, 100.0f}, 0.0f, 16.0f, 0.5f,
+                                       1.0f, name_quads),
             5u);
   ASSERT_EQ(name_quads.size(), 5u);
   EXPECT_FLOAT_EQ(name_quads[3].uv_min.x, float(question.x) / scene.atlas.width);

@@ -37,7 +37,7 @@ struct Fixture {
     }
     scene.features[5].landmark = true;
     const glm::dvec2 centre[6] = {{0, 0}, {15, 15}, {65, 65}, {50, 50}, {205, 205}, {35, 80}};
-    for (int i = 1; i < 6; ++i) scene.features[i].centroid_enu = {centre[i], 0.0};
+    for (int i = 1; i < 6; ++i) scene.features[i].centroid_enu = glm::vec3(centre[i], 0.0);
     SceneTile g0, g1;
     g0.layer = "G0";
     g1.layer = "G1";

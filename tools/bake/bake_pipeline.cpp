@@ -283,8 +283,10 @@ Result<BakeResult> bake(const BakeInputs& in) {
   if (!in.no_labels && !scene->labels.empty()) {
     progress("glyphs", 0.0);
     std::vector<std::string> names;  // the landmarks' names, drawn above them
-    for (const SceneFeature& f : scene->features)
-      if (f.landmark && !f.name.empty()) names.emplace_back(f.name);
+    for (const SceneFeature& f : scene->features) {
+      const std::string_view name = scene->text->view(f.name_text);
+      if (f.landmark && !name.empty()) names.emplace_back(name);
+    }
     auto a = write_glyph_atlas(scene->labels, names, in.out_dir, "glyphs.png");
     if (a.ok()) {
       atlas = std::move(a).value();

@@ -56,10 +56,11 @@ double turn_rad(const glm::dvec2& a, const glm::dvec2& b) {
   return std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
 }
 
-bool drivable(const SceneFeature& f) {
-  if (f.feature_class != FeatureClass::street || f.kind.find(":tunnel") != std::string::npos)
+bool drivable(const Scene& scene, const SceneFeature& f) {
+  const std::string_view kind = scene.kind(f);
+  if (f.feature_class != FeatureClass::street || kind.find(":tunnel") != std::string::npos)
     return false;
-  const std::string_view base = f.kind.substr(0, f.kind.find(':'));
+  const std::string_view base = kind.substr(0, kind.find(':'));
   for (const char* k : {"motorway", "trunk", "primary", "secondary", "tertiary", "residential"})
     if (base == k) return true;
   return false;
@@ -234,7 +235,7 @@ std::vector<ViewDrive> street_drives(const Scene& scene, const GeoBox& box, std:
   std::map<std::string, std::vector<Line>> by_name;
   for (const SceneLabel& l : scene.labels) {
     if (l.polyline_enu.size() < 2 || l.text.empty() || l.feature_id >= scene.features.size() ||
-        !drivable(scene.features[l.feature_id]))
+        !drivable(scene, scene.features[l.feature_id]))
       continue;
     if (std::all_of(l.polyline_enu.begin(), l.polyline_enu.end(), inside))
       by_name[l.text].push_back(l.polyline_enu);

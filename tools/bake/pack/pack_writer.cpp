@@ -38,7 +38,9 @@ json bounds_json(const Aabb& b) {
 }
 
 // The columnar feature table (see the loader, scene_pack.cpp, and docs/scene_pack.md).
-json feature_table(const std::vector<SceneFeature>& features) {
+json feature_table(const BakedScene& scene) {
+  const std::vector<SceneFeature>& features = scene.features;
+  const SceneText& text = *scene.text;
   std::map<std::string, std::size_t, std::less<>> class_index, kind_index;
   json classes = json::array(), kinds = json::array();
   json cls = json::array(), kind = json::array(), name = json::array(), source = json::array();
@@ -53,9 +55,9 @@ json feature_table(const std::vector<SceneFeature>& features) {
   for (std::size_t i = 1; i < features.size(); ++i) {
     const SceneFeature& f = features[i];
     cls.push_back(intern(class_index, classes, std::string(feature_class_name(f.feature_class))));
-    kind.push_back(intern(kind_index, kinds, f.kind));
-    name.push_back(f.name);
-    source.push_back(f.source_id);
+    kind.push_back(intern(kind_index, kinds, text.kind(f.kind_index)));
+    name.push_back(text.view(f.name_text));
+    source.push_back(scene.source_id(f));
     height.push_back(round_cm(f.height_m));
     area.push_back(round_cm(f.area_m2));
     landmark.push_back(f.landmark ? 1 : 0);
@@ -135,9 +137,10 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
   for (std::size_t i = 1; i < scene.features.size(); ++i) {
     (void)intern(class_index, classes,
                  std::string(feature_class_name(scene.features[i].feature_class)));
-    if (kind_index.size() == 65536 && !kind_index.contains(scene.features[i].kind))
+    const std::string_view kind = scene.text->kind(scene.features[i].kind_index);
+    if (kind_index.size() == 65536 && !kind_index.contains(kind))
       return Error{"the index holds at most 65,536 feature kinds"};
-    (void)intern(kind_index, kinds, scene.features[i].kind);
+    (void)intern(kind_index, kinds, kind);
   }
   for (const auto* table : {&classes, &kinds}) {
     out.value(static_cast<std::uint32_t>(table->size()));
@@ -147,13 +150,13 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
   for (std::size_t i = 1; i < scene.features.size(); ++i) {
     const SceneFeature& f = scene.features[i];
     out.value(class_index.find(feature_class_name(f.feature_class))->second);
-    out.value(kind_index.find(f.kind)->second);
+    out.value(kind_index.find(scene.text->kind(f.kind_index))->second);
     out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
     for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
-    out.value(static_cast<std::int64_t>(std::llround(f.area_m2 * 100.0)));
+    out.value(static_cast<std::int64_t>(std::llround(static_cast<double>(f.area_m2) * 100.0)));
     BERANN_TRY(out.centimetres(f.height_m, "a height"));
-    out.string(f.name);
-    out.string(f.source_id);
+    out.string(scene.text->view(f.name_text));
+    out.string(scene.source_id(f));
   }
   out.value(scene_pack::kIndexFeaturesEnd);
   BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
@@ -350,7 +353,7 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
                        {"position_bits", e.position_bits},
                        {"position_error_m", e.position_error_m}});
     root["tiles"] = std::move(tiles);
-    root["features"] = feature_table(scene.features);
+    root["features"] = feature_table(scene);
     root["labels"] = std::move(labels);
   }
   if (scene.far_base.drawn_from_m > 0.0)

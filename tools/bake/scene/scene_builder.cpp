@@ -39,6 +39,7 @@ class Builder {
   Builder(const SceneBuildOptions& options, ImportReport& report)
       : options_(options), report_(report) {
     scene_.features.push_back(SceneFeature{});  // id 0: none
+    scene_.source_ids.emplace_back();
     scene_.tessellation.max_edge_m = options_.max_edge_m;
     if (!options_.ground) options_.ground = [](const glm::dvec2&) { return 0.0; };
   }
@@ -55,12 +56,18 @@ class Builder {
     SceneFeature f;
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
-    f.kind = scene_.text->add(kind);
-    f.name = scene_.text->add(name);
-    f.height_m = height_m;
+    const std::optional<std::uint16_t> kind_index = scene_.text->add_kind(kind);
+    if (!kind_index) {
+      report_.count("warning:kind");
+      report_.warn(source + ": kind \"" + kind + "\" dropped (a scene holds " +
+                   std::to_string(SceneText::kMaxKinds) + " kinds)");
+    }
+    f.kind_index = kind_index.value_or(0);
+    f.name_text = scene_.text->add(name);
+    f.height_m = static_cast<float>(height_m);
     f.landmark = landmark;
-    f.centroid_enu = centroid;
-    f.source_id = scene_.text->add(source);
+    f.centroid_enu = glm::vec3(centroid);
+    scene_.source_ids.push_back(scene_.text->add(source));
     scene_.features.push_back(std::move(f));
     return scene_.features.back().id;
   }
@@ -119,7 +126,7 @@ class Builder {
         baked_area += *a;
       }
     }
-    if (fresh) scene_.features[id].area_m2 = baked_area;
+    if (fresh) scene_.features[id].area_m2 = static_cast<float>(baked_area);
     return id;
   }
 
@@ -162,7 +169,7 @@ class Builder {
       return;
     }
     if (large) add_split_by_tile(whole, id, a.feature_class);
-    scene_.features[id].area_m2 = *area;
+    scene_.features[id].area_m2 = static_cast<float>(*area);
   }
 
   void add_street(const Street& s) {

@@ -53,7 +53,11 @@ struct BakedTile {
 
 struct BakedScene {
   std::vector<SceneFeature> features;                               // index == id, [0] = none
+  std::vector<SceneString> source_ids;                              // by id, as features
   std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  // the features' strings
+  std::string_view source_id(const SceneFeature& f) const {
+    return f.id < source_ids.size() ? text->view(source_ids[f.id]) : std::string_view();
+  }
   std::vector<SceneLabel> labels;
   std::vector<SceneLoa> loas;
   std::vector<BakedTile> tiles;

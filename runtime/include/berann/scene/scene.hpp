@@ -1,14 +1,17 @@
 /// @file
 /// A baked scene as the runtime holds it: the origin, the feature table (id, class, kind,
-/// name, height, landmark flag, centroid), labels (street names with polylines), the glyph
-/// atlas description, and tiles of meshes per layer ("base" ground features drawn always, and
-/// one of the building LoAs "G0" original, "G1" block cells, "G2" coarse cells). Produced by
-/// load_scene_pack (scene_pack.hpp) from a pack that berann-bake wrote.
+/// name, height, landmark flag, centroid; the source ids where asked), labels (street names
+/// with polylines), the glyph atlas description, and tiles of meshes per layer ("base" ground
+/// features drawn always, and one of the building LoAs "G0" original, "G1" block cells, "G2"
+/// coarse cells). Produced by load_scene_pack (scene_pack.hpp) from a pack that berann-bake
+/// wrote.
 /// Not a renderer: uploading and drawing are the renderer's; this only holds CPU data.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,35 +25,55 @@
 
 namespace berann {
 
-/// The text that a scene's features point into (kinds, names, sources): each string added
-/// once, kept in blocks that never move, so views into it stay valid for the life of every
-/// scene that shares it (copies of a Scene share their text).
+/// Where a string lies in a SceneText: 8 bytes, where a std::string_view would take 16 (a
+/// city has a name for each of its hundreds of thousands of features).
+struct SceneString {
+  std::uint32_t offset = 0, size = 0;
+  bool empty() const { return size == 0; }
+};
+
+/// The text that a scene's features point into: their kinds, each once and found by a
+/// 16-bit index (a city has a few dozen), and their names and sources, each added to one
+/// buffer (at most 4 GiB) and found by its SceneString (copies of a Scene share their text).
+/// A view from view() is valid until the next add().
 class SceneText {
  public:
+  static constexpr std::size_t kMaxKinds = std::size_t{1} << 16;  ///< "" included
+
   SceneText() = default;
   SceneText(const SceneText&) = delete;
   SceneText& operator=(const SceneText&) = delete;
-  std::string_view add(std::string_view s);  ///< "" needs no storage
-  std::size_t bytes() const { return bytes_; }
+  SceneString add(std::string_view s);  ///< "" needs no storage
+  std::string_view view(SceneString s) const { return {bytes_.data() + s.offset, s.size}; }
+  std::size_t bytes() const { return bytes_.size(); }
+
+  /// The index of `kind`, added where it is new; none where kMaxKinds are there already.
+  /// "" is 0.
+  std::optional<std::uint16_t> add_kind(std::string_view kind);
+  std::string_view kind(std::uint16_t index) const { return kinds_[index]; }
 
  private:
-  std::vector<std::unique_ptr<char[]>> blocks_;
-  std::size_t used_ = 0, capacity_ = 0, bytes_ = 0;
+  std::vector<char> bytes_;
+  std::vector<std::string> kinds_{std::string()};
+  std::map<std::string, std::uint16_t, std::less<>> kind_index_{{std::string(), 0}};
 };
 
-/// One feature, 96 bytes: its strings are views into the scene's SceneText (a city of 290k
-/// features holds no string objects of its own).
+/// One feature, 36 bytes: its kind and name where they lie in the scene's SceneText
+/// (Scene::kind() and name() give the text), its numbers floats (the centroid in ENU metres:
+/// within 4 mm of the pack's centimetres out to 131 km from the origin).
 struct SceneFeature {
   std::uint32_t id = 0;  ///< == index in Scene::features; 0 is the "none" entry
   FeatureClass feature_class = FeatureClass::none;
   bool landmark = false;
-  std::string_view kind;  ///< "residential", "park", "river", "place_of_worship", "block", ...
-  std::string_view name;
-  std::string_view source_id;  ///< "osm:way/123", "cityjson:...", "synth:..."
-  double height_m = 0.0;
-  glm::dvec3 centroid_enu{0.0};
-  double area_m2 = 0.0;  ///< baked footprint area (buildings, areas); 0 for lines
+  /// SceneText::kind(): "residential", "park", "river", "place_of_worship", "block", ...;
+  /// 0 is "".
+  std::uint16_t kind_index = 0;
+  SceneString name_text;
+  float height_m = 0.0f;
+  glm::vec3 centroid_enu{0.0f};
+  float area_m2 = 0.0f;  ///< baked footprint area (buildings, areas); 0 for lines
 };
+static_assert(sizeof(SceneFeature) == 36, "the feature table's row, as its comment says");
 
 struct SceneLabel {
   std::string text;
@@ -118,10 +141,20 @@ struct Scene {
   /// pack has none (packs baked before it, or without a DEM).
   double far_base_from_m = 0.0;
   std::vector<SceneFeature> features;
+  /// Each feature's source ("osm:way/123", "cityjson:...", "synth:..."), by id; empty unless
+  /// the load was asked for them (SceneLoadOptions): the view reads none.
+  std::vector<SceneString> source_ids;
   std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  ///< the features' strings
   std::vector<SceneLabel> labels;
   std::vector<SceneTile> tiles;
   GlyphAtlas atlas;
+
+  /// A feature's text.
+  std::string_view kind(const SceneFeature& f) const { return text->kind(f.kind_index); }
+  std::string_view name(const SceneFeature& f) const { return text->view(f.name_text); }
+  std::string_view source_id(const SceneFeature& f) const {
+    return f.id < source_ids.size() ? text->view(source_ids[f.id]) : std::string_view();
+  }
 };
 
 }  // namespace berann

@@ -22,12 +22,20 @@ struct LoadReport {
   std::vector<std::string> errors;  ///< one per failed tile, naming the file
 };
 
-Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report);
+/// What a load keeps beyond what the view needs.
+struct SceneLoadOptions {
+  /// Each feature's source id (Scene::source_ids), for the bake's checks: the view reads none,
+  /// and they are most of a city's text (the 10x city: 3.5 MB of 3.7).
+  bool source_ids = false;
+};
+
+Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report,
+                              SceneLoadOptions options = {});
 
 /// scene.json alone: the same checks and the same Scene, with every tile's entry (file, layer,
 /// bounds, bytes) but no tile read or decoded (loaded = false, meshes empty). What a streamer
 /// starts from (tile_streamer.hpp); read_scene_tile() decodes one tile later.
-Result<Scene> load_scene_index(const std::string& dir);
+Result<Scene> load_scene_index(const std::string& dir, SceneLoadOptions options = {});
 
 /// One tile of a pack read from disk and decoded: the mesh with the tile's origin, its class
 /// parameters, and what reading it cost. Errors name the file (missing, truncated against

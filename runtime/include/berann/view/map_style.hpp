@@ -52,9 +52,9 @@ struct MapStyle {
   float hachure_spacing_m = 8.0f;  ///< 0: no hachures
   float symbolic_flatten = 0.6f;   ///< share of the lighting contrast the farthest zone loses
 
-  /// The entry of a feature: its class and kind ("primary:bridge" takes the class's bridge
-  /// entry, else its kind's), 0 when the style names neither (the class colour).
-  std::uint8_t index_of(const SceneFeature& f) const;
+  /// The entry of a feature of this class and kind ("primary:bridge" takes the class's
+  /// bridge entry, else its kind's), 0 when the style names neither (the class colour).
+  std::uint8_t index_of(FeatureClass feature_class, std::string_view kind) const;
   /// The colours of entries 0..n at a day/night blend (entry 0 unused: the class colour).
   void colors_at(double night_blend, std::vector<glm::vec4>& out) const;
 };
