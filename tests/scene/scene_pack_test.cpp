@@ -6,8 +6,10 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -426,6 +428,31 @@ TEST(ScenePack, ADamagedBinaryIndexIsAnErrorNamingTheByteAndTheField) {
   auto escape = load_scene_index(dir);
   ASSERT_FALSE(escape.ok());
   EXPECT_EQ(escape.error().message, json_path + ": index.file: must stay inside the pack folder");
+}
+
+// The scene's text: kinds by a 16-bit index ("" is 0, each kind once), at most
+// SceneText::kMaxKinds of them with "" (a pack with more is refused by its loader); names
+// where add() put them.
+TEST(SceneText, KindsOnceEachWithinSixteenBitsAndNamesWhereTheyWereAdded) {
+  SceneText text;
+  EXPECT_EQ(text.add_kind(""), std::optional<std::uint16_t>(0));
+  const auto park = text.add_kind("park");
+  ASSERT_TRUE(park);
+  EXPECT_EQ(*park, 1);
+  EXPECT_EQ(text.add_kind("park"), park);
+  EXPECT_EQ(text.kind(*park), "park");
+  for (std::size_t k = 2; k < SceneText::kMaxKinds; ++k)
+    ASSERT_TRUE(text.add_kind("kind" + std::to_string(k))) << k;
+  EXPECT_FALSE(text.add_kind("one too many"));
+  EXPECT_EQ(text.add_kind("park"), park);  // a known kind still is found
+  EXPECT_EQ(text.kind(std::uint16_t(SceneText::kMaxKinds - 1)),
+            "kind" + std::to_string(SceneText::kMaxKinds - 1));
+  const SceneString empty = text.add("");
+  EXPECT_TRUE(empty.empty());
+  const SceneString a = text.add("Rue Grimaldi"), b = text.add("Quai Antoine 1er");
+  EXPECT_EQ(text.view(a), "Rue Grimaldi");
+  EXPECT_EQ(text.view(b), "Quai Antoine 1er");
+  EXPECT_EQ(text.bytes(), 12u + 16u);
 }
 
 }  // namespace
