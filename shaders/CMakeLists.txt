@@ -6,6 +6,7 @@ set(BERANN_SHADER_SOURCES
   landmark_scale.glsl
   geometry.vert
   zones.glsl
+  facet.glsl
   geometry_main.glsl
   geometry.frag
   geometry_zoned.frag

@@ -40,20 +40,11 @@ flat out mediump float v_zone_override;
 flat out highp uint v_class;
 flat out highp uint v_feature_id;
 #ifdef BERANN_FACETS
-flat out mediump float v_facet;  // of the triangle's last vertex: one per flat face
-
-// Facet: 0 facing up, 1..8 the compass octant of a steep face (octant k + 1 centred on
-// k * 45 degrees from west, counter-clockwise), found by comparisons instead of atan.
-mediump float facet_code(mediump vec3 n) {
-  if (n.z > 0.7) return 0.0;
-  const mediump float tan_22_5 = 0.41421356;
-  mediump vec2 a = abs(n.xy);
-  // The nearest multiple of 45 degrees from east, in -4..4.
-  mediump float octant = a.y <= tan_22_5 * a.x   ? (n.x >= 0.0 ? 0.0 : 4.0)
-                         : a.x <= tan_22_5 * a.y ? (n.y >= 0.0 ? 2.0 : -2.0)
-                                                 : (n.x >= 0.0 ? 1.0 : 3.0) * sign(n.y);
-  return 1.0 + mod(octant + 4.0, 8.0);
-}
+// Of the triangle's last vertex: one per flat face. Terrain (smooth normals, whose facet would
+// change at triangle edges, not along the slope) has none: its creases would be zig-zags, and
+// the hachures draw its slopes.
+flat out mediump float v_facet;
+#include "facet.glsl"
 #endif
 
 void main() {
@@ -108,7 +99,7 @@ void main() {
   mediump float sky = 0.5 + 0.5 * n.z;  // hemisphere ambient
   v_light = 0.30 + 0.25 * sky + 0.55 * diffuse;
 #ifdef BERANN_FACETS
-  v_facet = facet_code(n);
+  v_facet = a_feature_class == 6u ? 0.0 : facet_code(n);  // 6: terrain (geometry_pass.cpp)
 #endif
   v_color = style_index > 0 ? u_style_colors[min(style_index, BERANN_STYLE_COLORS - 1)].rgb
                             : u_class_colors[min(a_feature_class, uint(BERANN_CLASS_COLORS - 1))].rgb;

@@ -17,9 +17,9 @@ unsigned CompositePass::features_of(const Palette& palette) {
 }
 
 Status CompositePass::build_variant(unsigned features) {
-  static constexpr const char* kDefines[] = {"BERANN_CREASES", "BERANN_SHORES"};
+  static_assert(std::size_t{1} << std::size(kDefineNames) == kVariants, "a key per feature set");
   auto program =
-      build_program("composite.vert", "composite.frag", shader_defines(features, kDefines));
+      build_program("composite.vert", "composite.frag", shader_defines(features, kDefineNames));
   if (!program) return program.error();
   GlProgram& p = variants_[features] = std::move(program).value();
   glUseProgram(p.id());
@@ -38,10 +38,12 @@ Status CompositePass::create(const Palette& palette) {
 
 void CompositePass::set_palette(const Palette& palette) {
   const unsigned features = features_of(palette);
-  if (variants_[features].id() == 0) {
-    if (Status s = build_variant(features); !s.ok())
+  if (variants_[features].id() == 0 && !failed_[features]) {
+    if (Status s = build_variant(features); !s.ok()) {
+      failed_.set(features);  // reported once, not tried again
       std::fprintf(stderr, "berann: composite pass: %s; its edge styles stay as they were\n",
                    s.error().message.c_str());
+    }
   }
   if (variants_[features].id() != 0) current_ = features;
   const GlProgram& p = program();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <bitset>
 
 #include <berann/core/result.hpp>
 #include <berann/render/palette.hpp>
@@ -16,6 +17,8 @@ class GBuffer;
 
 class CompositePass {
  public:
+  // The defines of the variants' features, bit k of a variant's key: names[k].
+  static constexpr const char* kDefineNames[] = {"BERANN_CREASES", "BERANN_SHORES"};
   CompositePass() = default;
   ~CompositePass();
   CompositePass(const CompositePass&) = delete;
@@ -33,6 +36,7 @@ class CompositePass {
   Status build_variant(unsigned features);
   const GlProgram& program() const { return variants_[current_]; }
   std::array<GlProgram, kVariants> variants_;  // id 0: not built yet
+  std::bitset<kVariants> failed_;
   unsigned current_ = 0;
   GLuint empty_vao_ = 0;
 };

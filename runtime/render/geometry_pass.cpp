@@ -115,11 +115,11 @@ unsigned GeometryPass::features_of(const Palette& palette) {
          (palette.crease_strength > 0.0f ? kFacets : 0u);  // the composite's creases read them
 }
 
+static_assert(std::size(GeometryPass::kDefineNames) == 6, "one define per feature bit");
+
 Status GeometryPass::build_variant(unsigned features) {
-  static constexpr const char* kDefines[] = {"BERANN_TREES",   "BERANN_HACHURES",
-                                             "BERANN_FLATTEN", "BERANN_FACETS",
-                                             "BERANN_STYLES",  "BERANN_LANDMARKS"};
-  const std::string defines = shader_defines(features, kDefines);
+  static_assert(std::size_t{1} << std::size(kDefineNames) == kVariants, "a key per feature set");
+  const std::string defines = shader_defines(features, kDefineNames);
   auto v = std::make_unique<Variant>();
   if (Status s = v->plain.create("geometry.frag", defines); !s.ok()) return s;
   if (Status s = v->zoned.create("geometry_zoned.frag", defines); !s.ok()) return s;
@@ -128,6 +128,18 @@ Status GeometryPass::build_variant(unsigned features) {
   apply_palette(*v);
   variants_[features] = std::move(v);
   return ok_status();
+}
+
+bool GeometryPass::ensure(unsigned key) {
+  if (variants_[key] != nullptr) return true;
+  if (failed_[key]) return false;
+  if (Status s = build_variant(key); !s.ok()) {
+    failed_.set(key);
+    std::fprintf(stderr, "berann: geometry pass: %s; drawing on with the programs it has\n",
+                 s.error().message.c_str());
+    return false;
+  }
+  return true;
 }
 
 Status GeometryPass::create(const Palette& palette) {
@@ -142,15 +154,7 @@ Status GeometryPass::create(const Palette& palette) {
 void GeometryPass::select(const FeatureStyleTextures& styles) {
   const unsigned want = features_of(palette_) | (styles.count() > 0 ? kStyles : 0u) |
                         (styles.has_landmarks() ? kLandmarks : 0u);
-  if (want == current_) return;
-  if (variants_[want] == nullptr) {
-    if (Status s = build_variant(want); !s.ok()) {
-      std::fprintf(stderr, "berann: geometry pass: %s; drawing with the programs it has\n",
-                   s.error().message.c_str());
-      return;
-    }
-  }
-  current_ = want;
+  if (want != current_ && ensure(want)) current_ = want;
 }
 
 void GeometryPass::apply_palette(const Variant& v) const {
@@ -179,12 +183,7 @@ void GeometryPass::set_palette(const Palette& palette) {
   for (const auto& v : variants_)
     if (v != nullptr) apply_palette(*v);
   const unsigned features = features_of(palette) | (current_ & (kStyles | kLandmarks));
-  if (variants_[features] == nullptr) {
-    if (Status s = build_variant(features); !s.ok())
-      std::fprintf(stderr, "berann: geometry pass: %s; the map style keeps the features it had\n",
-                   s.error().message.c_str());
-  }
-  if (variants_[features] != nullptr) current_ = features;
+  if (ensure(features)) current_ = features;
 }
 
 // The frame's zones into one program (the plain one reads them for the far zones' flattening).
@@ -259,24 +258,34 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   const glm::mat4 vpf(view_projection);
   styles.bind(GL_TEXTURE2, GL_TEXTURE3);
   // A mesh with neither green nor terrain (a building tile) is drawn without the patterns
-  // (tree signatures, hachures) every fragment of the frame's program pays for. One program
-  // less, not one per class set: each is compiled again by llvmpipe the first time it draws.
+  // (tree signatures, hachures) every fragment of the frame's program pays for. A program's
+  // view projection and zones are set once a frame, the first time it draws.
   constexpr std::uint32_t kPatterned =
       1u << int(FeatureClass::green) | 1u << int(FeatureClass::terrain);
+  ++frame_;
+  auto bind = [&](unsigned key, bool zoned_item) -> const Program& {
+    const Program& p = zoned_item ? variants_[key]->zoned : variants_[key]->plain;
+    std::uint64_t& set = frame_uniforms_[2 * key + (zoned_item ? 1 : 0)];
+    if (set == frame_) {
+      glUseProgram(p.gl.id());
+    } else {
+      p.use(vpf, styles.count(), camera_enu);
+      set_zones(p, zones);
+      set = frame_;
+    }
+    return p;
+  };
   unsigned bound = kVariants;
   bool bound_zoned = false;
   auto program_for = [&](const GpuMesh& g, bool zoned_item) -> const Program& {
     unsigned key = current_;
     if ((g.classes & kPatterned) == 0) key &= ~(kTrees | kHachures);
-    if (key != current_ && variants_[key] == nullptr && !build_variant(key).ok()) key = current_;
-    const Program& p = zoned_item ? variants_[key]->zoned : variants_[key]->plain;
-    if (key != bound || zoned_item != bound_zoned) {
-      p.use(vpf, styles.count(), camera_enu);
-      set_zones(p, zones);
-      bound = key;
-      bound_zoned = zoned_item;
-    }
-    return p;
+    if (key != current_ && !ensure(key)) key = current_;
+    if (key == bound && zoned_item == bound_zoned)
+      return zoned_item ? variants_[key]->zoned : variants_[key]->plain;
+    bound = key;
+    bound_zoned = zoned_item;
+    return bind(key, zoned_item);
   };
   Batches batches(batch_triangles_);
   for (const bool zoned_pass : {false, true}) {
@@ -293,9 +302,7 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
       stats.meshes_zoned += item.zoned;
     }
   }
-  // The overlays and draw_xray: the frame's plain program.
-  plain().use(vpf, styles.count(), camera_enu);
-  set_zones(plain(), zones);
+  bind(current_, false);  // the overlays and draw_xray: the frame's plain program
   if (!overlays.empty()) {
     // On the street surface: pulled towards the camera in depth, not lifted in space.
     glDisable(GL_CULL_FACE);

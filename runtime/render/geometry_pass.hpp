@@ -11,11 +11,14 @@
 // still costs every fragment): the palette's map-style features, relevance styles and landmark
 // scales once there are any, and per mesh no tree signatures or hachures where it has neither
 // green nor terrain. Each is built the first time it is asked for, and llvmpipe compiles it once
-// more at its first draw (a slower frame, once per variant). Owns the programs; requires a
+// more at its first draw (a slower frame, once per variant). A variant that fails to build is
+// reported once; the pass draws on with the programs it has. Owns the programs; requires a
 // current context.
 #pragma once
 
 #include <array>
+#include <bitset>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -43,6 +46,11 @@ struct GeometryPassStats {
 
 class GeometryPass {
  public:
+  // The defines of the variants' features, bit k of a variant's key: names[k] (the shaders
+  // test each with #ifdef).
+  static constexpr const char* kDefineNames[] = {"BERANN_TREES",   "BERANN_HACHURES",
+                                                 "BERANN_FLATTEN", "BERANN_FACETS",
+                                                 "BERANN_STYLES",  "BERANN_LANDMARKS"};
   Status create(const Palette& palette);
   // A palette whose map-style features differ from the last one's builds (once) the programs
   // compiled with exactly those, as does a frame whose styles or landmark scales first appear
@@ -93,6 +101,9 @@ class GeometryPass {
   static constexpr unsigned kVariants = 64;
   static unsigned features_of(const Palette& palette);
   Status build_variant(unsigned features);
+  // Whether variant `key` is there, building it if it never failed; a failure is reported
+  // once and not tried again.
+  bool ensure(unsigned key);
   void apply_palette(const Variant& v) const;
   // The variant for this palette and `styles` (built if need be), current from then on.
   void select(const FeatureStyleTextures& styles);
@@ -107,6 +118,10 @@ class GeometryPass {
   void draw_overlays(const std::vector<GpuMesh>& overlays, const glm::dvec3& camera_enu,
                      GeometryPassStats* stats) const;
   std::array<std::unique_ptr<Variant>, kVariants> variants_;
+  std::bitset<kVariants> failed_;
+  // Per program (2 * key + zoned) the frame whose view projection and zones it holds.
+  std::array<std::uint64_t, 2 * kVariants> frame_uniforms_{};
+  std::uint64_t frame_ = 0;
   unsigned current_ = 0;
   Palette palette_;
   glm::vec3 clear_color_{0.0f};

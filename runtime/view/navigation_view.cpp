@@ -77,9 +77,11 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   t_s = m.frame_time(t_s);
   const auto t0 = Clock::now();
   ViewFrameStats stats;
-  if (m.tiles.open()) {  // the ground under the car before anything stands on it
+  double ground_ms = 0.0;  // tile streaming, not the view's own work (view_cpu_ms)
+  if (m.tiles.open()) {    // the ground under the car before anything stands on it
     m.tiles.load_ground(m.vehicle_xy());
     m.start_enu.z = m.ground_height(glm::dvec2(m.start_enu));
+    ground_ms = ms_since(t0);
   }
   FollowInput follow = m.vehicle_input(stats);
   const Camera camera = m.update_camera(follow, t_s, stats);
@@ -89,7 +91,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   stats.faults = m.faults;
   if (m.skip_unchanged(camera, overlay, stats)) {
     stats.frames = m.frame_counts;
-    stats.view_cpu_ms = ms_since(t0);
+    stats.view_cpu_ms = ms_since(t0) - ground_ms;
     return stats;
   }
   m.update_bend(camera, stats);
@@ -102,6 +104,7 @@ Result<ViewFrameStats> NavigationView::render_frame(double t_s) {
   if (m.relevance) appearance = m.relevance->appearance();
   m.labels.update_labels(camera, m.deformation, appearance, overlay, m.options.route_style, m.scene,
                          *m.renderer, stats);
+  stats.tiles.update_ms += ground_ms;
   stats.view_cpu_ms = ms_since(t0) - stats.tiles.update_ms;
   if (Status s = m.draw(camera, stats); !s.ok()) return s.error();
   m.drawn();

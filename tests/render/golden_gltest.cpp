@@ -13,6 +13,7 @@
 #include <berann/scene/procedural_city.hpp>
 #include <berann/view/follow_camera.hpp>
 #include "render/gl_fixture.hpp"
+#include "render/gl_program.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::test {
@@ -96,6 +97,33 @@ TEST_F(GoldenGlTest, PaletteSwitchesDrawWhatAFreshRendererDraws) {
   EXPECT_EQ(compare_images(styled_fresh, frame_with(plain, &styled), 0).differing_pixels, 0u);
   EXPECT_EQ(compare_images(plain_fresh, frame_with(styled, &plain), 0).differing_pixels, 0u);
   EXPECT_GT(compare_images(plain_fresh, styled_fresh, 0).differing_pixels, 0u);
+}
+
+// A variant that does not build (here: the tree signatures' on this "driver") is reported
+// once, not tried again frame after frame, and the pass draws on with the programs it has.
+TEST_F(GoldenGlTest, AVariantThatFailsIsReportedOnceAndTheFrameDrawsWithoutIt) {
+  const std::string_view real = embedded_shader("geometry.frag");
+  const std::string broken =
+      "#version 300 es\n#ifdef BERANN_TREES\n#error no trees here\n#endif\n" +
+      std::string(real.substr(real.find('\n') + 1));
+  const ShaderSourceOverride override("geometry.frag", broken);
+  auto renderer = make_renderer(320, 180);
+  ASSERT_TRUE(renderer);
+  const Image plain = render_city(*renderer, 20.0);
+  Palette trees = Palette::day();
+  trees.tree_spacing_m = 6.0f;
+  trees.trees = {0.2f, 0.5f, 0.2f};
+  testing::internal::CaptureStderr();
+  renderer->set_palette(trees);
+  const Image first = render_city(*renderer, 20.0);
+  renderer->set_palette(trees);
+  const Image second = render_city(*renderer, 20.0);
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("no trees here"), std::string::npos) << log;
+  EXPECT_EQ(log.find("no trees here"), log.rfind("no trees here"))
+      << "reported more than once: " << log;
+  EXPECT_EQ(compare_images(plain, first, 0).differing_pixels, 0u);
+  EXPECT_EQ(compare_images(plain, second, 0).differing_pixels, 0u);
 }
 
 TEST_F(GoldenGlTest, CompareDetectsAChange) {

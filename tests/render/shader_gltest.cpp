@@ -9,6 +9,8 @@
 #include <string>
 
 #include "berann_shaders.hpp"
+#include "render/composite_pass.hpp"
+#include "render/geometry_pass.hpp"
 #include "render/gl_fixture.hpp"
 #include "render/gl_layout.hpp"
 #include "render/gl_program.hpp"
@@ -43,19 +45,19 @@ TEST_F(ShaderGlTest, EveryProgramCompilesAndLinks) {
 // The map style's variants (render/geometry_pass.cpp, composite_pass.cpp): every combination
 // of the features compiles and links, and each feature's name is one its shaders test.
 TEST_F(ShaderGlTest, EveryVariantCompilesAndLinks) {
-  static constexpr const char* kGeometry[] = {"BERANN_TREES",   "BERANN_HACHURES",
-                                              "BERANN_FLATTEN", "BERANN_FACETS",
-                                              "BERANN_STYLES",  "BERANN_LANDMARKS"};
-  static constexpr const char* kComposite[] = {"BERANN_CREASES", "BERANN_SHORES"};
+  const auto& kGeometry = GeometryPass::kDefineNames;
+  const auto& kComposite = CompositePass::kDefineNames;
   const std::string geometry =
       std::string(embedded_shader("geometry.vert")) + std::string(embedded_shader("geometry.frag"));
   for (const char* name : kGeometry)
-    EXPECT_NE(geometry.find(std::string("#ifdef ") + name), std::string::npos) << name;
+    EXPECT_TRUE(geometry.find(std::string("#ifdef ") + name) != std::string::npos ||
+                geometry.find(std::string("defined(") + name + ")") != std::string::npos)
+        << name;
   for (const char* name : kComposite)
     EXPECT_NE(embedded_shader("composite.frag").find(std::string("#ifdef ") + name),
               std::string::npos)
         << name;
-  for (unsigned mask = 0; mask < 64; ++mask) {
+  for (unsigned mask = 0; mask < (1u << std::size(kGeometry)); ++mask) {
     const std::string defines = shader_defines(mask, kGeometry);
     EXPECT_EQ(std::count(defines.begin(), defines.end(), '\n'), std::popcount(mask));
     for (const char* fs : {"geometry.frag", "geometry_zoned.frag"}) {
@@ -63,7 +65,7 @@ TEST_F(ShaderGlTest, EveryVariantCompilesAndLinks) {
       EXPECT_TRUE(p.ok()) << fs << " " << defines << (p.ok() ? "" : p.error().message);
     }
   }
-  for (unsigned mask = 0; mask < 4; ++mask) {
+  for (unsigned mask = 0; mask < (1u << std::size(kComposite)); ++mask) {
     auto p = build_program("composite.vert", "composite.frag", shader_defines(mask, kComposite));
     EXPECT_TRUE(p.ok()) << mask << (p.ok() ? "" : p.error().message);
   }

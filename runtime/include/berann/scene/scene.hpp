@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,7 +36,8 @@ struct SceneString {
 /// The text that a scene's features point into: their kinds, each once and found by a
 /// 16-bit index (a city has a few dozen), and their names and sources, each added to one
 /// buffer (at most 4 GiB) and found by its SceneString (copies of a Scene share their text).
-/// A view from view() is valid until the next add().
+/// A view from view() is valid until the next add() (to any copy of the scene); one from
+/// kind() as long as the text.
 class SceneText {
  public:
   static constexpr std::size_t kMaxKinds = std::size_t{1} << 16;  ///< "" included
@@ -54,7 +56,7 @@ class SceneText {
 
  private:
   std::vector<char> bytes_;
-  std::vector<std::string> kinds_{std::string()};
+  std::deque<std::string> kinds_{std::string()};  // a deque: kind() views never move
   std::map<std::string, std::uint16_t, std::less<>> kind_index_{{std::string(), 0}};
 };
 

@@ -115,7 +115,8 @@ struct ViewFrameCounts {
 struct ViewFrameStats {
   FrameStats render;  ///< the renderer's passes
   /// camera, policy, relevance, overlay, labels: the view's own CPU work; the tile
-  /// streamer's (its reads and uploads) is tiles.update_ms, not counted here
+  /// streamer's (its reads and uploads, the ground under the car's included) is
+  /// tiles.update_ms, not counted here
   double view_cpu_ms = 0.0;
   double relevance_ms = 0.0;  ///< of which relevance
   double bend_ms = 0.0;       ///< ... the preset interpolation and the curve rebuild
