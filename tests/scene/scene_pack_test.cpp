@@ -185,7 +185,13 @@ TEST(ScenePack, InvalidSceneJsonIsAnErrorNamingTheField) {
     return std::string(R"({"glyph_atlas":{"image":"a.png","width":)") + width +
            R"(,"height":64,"pixel_size":16,"spread_px":8,"glyphs":)" + glyphs + "},";
   };
+  // 65,536 kinds that are not "", before the pack's own: one more than a scene holds.
+  std::string many_kinds = R"("kinds":[)";
+  for (std::size_t k = 0; k < SceneText::kMaxKinds; ++k)
+    many_kinds += "\"k" + std::to_string(k) + "\",";
   const Case cases[] = {
+      {"kinds_too_many", R"("kinds":\[)", many_kinds,
+       "features.kinds[65535]: more kinds than the scene holds (65536, \"\" included)"},
       {"json", R"(^\{)", "{{",
        "not valid JSON (parse error at line 1, column 2: syntax error while parsing object key - "
        "unexpected '{'; expected string literal)"},
