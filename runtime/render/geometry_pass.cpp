@@ -263,29 +263,25 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
   constexpr std::uint32_t kPatterned =
       1u << int(FeatureClass::green) | 1u << int(FeatureClass::terrain);
   ++frame_;
-  auto bind = [&](unsigned key, bool zoned_item) -> const Program& {
-    const Program& p = zoned_item ? variants_[key]->zoned : variants_[key]->plain;
-    std::uint64_t& set = frame_uniforms_[2 * key + (zoned_item ? 1 : 0)];
-    if (set == frame_) {
+  std::size_t bound = frame_uniforms_.size();  // the program in use: 2 * key + zoned
+  auto use = [&](unsigned key, bool zoned) -> const Program& {
+    const Program& p = program(key, zoned);
+    const std::size_t slot = 2 * key + (zoned ? 1 : 0);
+    if (slot == bound) return p;
+    bound = slot;
+    if (frame_uniforms_[slot] == frame_) {
       glUseProgram(p.gl.id());
     } else {
       p.use(vpf, styles.count(), camera_enu);
       set_zones(p, zones);
-      set = frame_;
+      frame_uniforms_[slot] = frame_;
     }
     return p;
   };
-  unsigned bound = kVariants;
-  bool bound_zoned = false;
-  auto program_for = [&](const GpuMesh& g, bool zoned_item) -> const Program& {
+  auto program_for = [&](const GpuMesh& g, bool zoned) -> const Program& {
     unsigned key = current_;
     if ((g.classes & kPatterned) == 0) key &= ~(kTrees | kHachures);
-    if (key != current_ && !ensure(key)) key = current_;
-    if (key == bound && zoned_item == bound_zoned)
-      return zoned_item ? variants_[key]->zoned : variants_[key]->plain;
-    bound = key;
-    bound_zoned = zoned_item;
-    return bind(key, zoned_item);
+    return use(ensure(key) ? key : current_, zoned);
   };
   Batches batches(batch_triangles_);
   for (const bool zoned_pass : {false, true}) {
@@ -302,7 +298,7 @@ GeometryPassStats GeometryPass::draw(const GBuffer& target, const std::vector<Gp
       stats.meshes_zoned += item.zoned;
     }
   }
-  bind(current_, false);  // the overlays and draw_xray: the frame's plain program
+  use(current_, false);  // the overlays and draw_xray: the frame's plain program
   if (!overlays.empty()) {
     // On the street surface: pulled towards the camera in depth, not lifted in space.
     glDisable(GL_CULL_FACE);

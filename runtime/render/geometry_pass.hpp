@@ -107,8 +107,10 @@ class GeometryPass {
   void apply_palette(const Variant& v) const;
   // The variant for this palette and `styles` (built if need be), current from then on.
   void select(const FeatureStyleTextures& styles);
-  const Program& plain() const { return variants_[current_]->plain; }
-  const Program& zoned() const { return variants_[current_]->zoned; }
+  const Program& program(unsigned key, bool zoned) const {
+    return zoned ? variants_[key]->zoned : variants_[key]->plain;
+  }
+  const Program& plain() const { return program(current_, false); }  // the frame's
   void set_zones(const Program& p, const panorama::StylizationZones& zones) const;
   std::size_t batch_triangles_ = 0;
   // One chunk of `g` (DrawItem::kWhole: all of it); returns the triangles drawn.
