@@ -14,6 +14,7 @@ PACKAGES=(
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg gpsd gpsd-clients
   wayland-protocols weston
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox can-utils clang-format
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

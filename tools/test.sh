@@ -13,8 +13,10 @@ if [ "${1:-}" = "--sanitize" ]; then
     >/dev/null
   cmake --build "$build" -j "$(nproc)" --target berann_cpu_tests
   cd "$build"
-  # tools.format_check runs clang-format, no Berann code: nothing for the sanitizers to see.
-  ctest --output-on-failure -j "$(nproc)" -L cpu -E '^tools\.format_check$' "$@"
+  # tools.format_check runs clang-format, no Berann code: nothing for the sanitizers to see;
+  # the Slurm array runs the bake's tile jobs, which berann_bake_test's BakeJobs tests cover.
+  ctest --output-on-failure -j "$(nproc)" -L cpu \
+    -E '^tools\.(format_check|bake_slurm_array_equals_single_bake)$' "$@"
   exit
 fi
 build="${BERANN_BUILD_DIR:-$root/build}"

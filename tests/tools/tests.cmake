@@ -40,3 +40,15 @@ if(BERANN_SANITIZE)
                        tools.nav_wayland_window_is_paced_and_shows_the_frame
                        PROPERTIES ENVIRONMENT "${BERANN_GL_SANITIZE_ENV}")
 endif()
+# A bake split into 4 tile jobs on a real Slurm job array merges into the single-process bake's
+# pack: the script starts a private single-node cluster (tools/slurm/single_node.sh: munged,
+# slurmctld, slurmd as root) and stops it (exit 77, skipped, where Slurm/munge are absent or
+# this is not root). Not in the sanitizer pass (tools/test.sh), which covers the jobs through
+# berann_bake_test's BakeJobs tests.
+if(TARGET berann-bake)
+  add_test(NAME tools.bake_slurm_array_equals_single_bake
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bake_slurm.sh $<TARGET_FILE:berann-bake>
+                   ${BERANN_TOOL_TEST_OUT}/bake_slurm ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools.bake_slurm_array_equals_single_bake PROPERTIES
+                       LABELS cpu TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

@@ -3,6 +3,8 @@
 //   berann-bake synth --out DIR
 //   berann-bake --osm X [--dem Y] [--route Z --corridor-m N] [--citymodel F ...] --out PACK
 //   berann-bake --citymodel F [...] --out PACK      (city models alone)
+//   berann-bake plan --jobs N --plan DIR <bake inputs>; job --plan DIR --job I;
+//   merge --plan DIR --out PACK [--allow-missing]   (tile jobs: bake_jobs.hpp)
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <filesystem>
 
 #include "bake/bake_pipeline.hpp"
+#include "bake/jobs/bake_jobs.hpp"
 #include "bake/synth/synth_city.hpp"
 
 namespace {
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
                "no far ground (base_far: the base layer on a coarser terrain, drawn far ahead)");
   app.add_flag("--no-labels", in.no_labels, "no street labels or glyph atlas");
   app.add_option("--out", in.out_dir, "output scene pack folder")->required();
+  app.add_option("--threads", in.threads, "tiles encoded on this many threads (0: every core)");
 
   auto* synth = app.add_subcommand("synth", "write the synthetic city's OSM, GPX and DEM");
   berann::bake::SynthOptions synth_options;
@@ -53,9 +57,30 @@ int main(int argc, char** argv) {
   synth->add_option("--out", synth_out, "output folder")->required();
   synth->add_option("--seed", synth_options.seed, "generator seed");
   synth->add_option("--buildings", synth_options.target_buildings, "about this many buildings");
+
+  std::string plan_dir;
+  std::size_t jobs = 0, job = 0;
+  bool allow_missing = false;
+  auto* plan = app.add_subcommand(
+      "plan",
+      "split a bake into tile jobs: the bake's inputs (as above, no --out) into DIR/plan.json");
+  plan->add_option("--jobs", jobs, "how many jobs")->required();
+  plan->add_option("--plan", plan_dir, "plan folder")->required();
+  plan->fallthrough();  // the bake's own inputs
+  auto* job_cmd = app.add_subcommand("job", "bake one job of a plan into DIR/job_I");
+  job_cmd->add_option("--plan", plan_dir, "plan folder")->required();
+  job_cmd->add_option("--job", job, "the job's index, 0..N-1")->required();
+  job_cmd->fallthrough();  // --threads
+  auto* merge = app.add_subcommand("merge", "join a plan's finished jobs into one scene pack");
+  merge->add_option("--plan", plan_dir, "plan folder")->required();
+  merge->add_flag("--allow-missing", allow_missing,
+                  "merge what finished, listing the jobs that did not (a partial pack)");
+  merge->fallthrough();  // --out
   app.require_subcommand(0, 1);
-  // `synth --out` must not require the bake's --out.
-  if (argc > 1 && std::string(argv[1]) == "synth") app.get_option("--out")->required(false);
+  // `synth --out`, `plan` and `job` must not require the bake's --out.
+  if (argc > 1 && (std::string(argv[1]) == "synth" || std::string(argv[1]) == "plan" ||
+                   std::string(argv[1]) == "job"))
+    app.get_option("--out")->required(false);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -71,6 +96,32 @@ int main(int argc, char** argv) {
                 seconds_since(t0));
     return 0;
   }
+  if (job_cmd->parsed()) {
+    auto r = berann::bake::run_bake_job(plan_dir, job, in.threads);
+    if (!r.ok()) {
+      std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
+      return 1;
+    }
+    std::printf("job %zu: %zu tiles, %zu triangles, %zu bytes in %.2f s -> %s\n", job, r->tiles,
+                r->triangles, r->bytes, seconds_since(t0),
+                berann::bake::job_dir(plan_dir, job).c_str());
+    return 0;
+  }
+  if (merge->parsed()) {
+    auto r = berann::bake::merge_bake_jobs(plan_dir, in.out_dir, allow_missing);
+    if (!r.ok()) {
+      std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
+      return 1;
+    }
+    std::string missing;
+    for (std::size_t k : r->missing_jobs)
+      missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+    std::printf(
+        "merged %zu tiles (%zu bytes) into %s in %.2f s%s\n", r->tiles, r->pack.total_bytes(),
+        in.out_dir.c_str(), seconds_since(t0),
+        missing.empty() ? "" : ("; MISSING jobs (their tiles are absent): " + missing).c_str());
+    return 0;
+  }
   if (in.osm_path.empty() && in.city_model_paths.empty()) {
     std::fprintf(
         stderr,
@@ -84,6 +135,20 @@ int main(int argc, char** argv) {
   };
   // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
   // caught here as the last resort and reported in one line.
+  if (plan->parsed()) {
+    auto p = berann::bake::plan_bake(in, jobs);
+    if (p.ok()) {
+      if (berann::Status s = berann::bake::write_plan(*p, plan_dir); !s.ok()) p = s.error();
+    }
+    if (!p.ok()) {
+      std::fprintf(stderr, "\nberann-bake plan: %s\n", p.error().message.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "\n");
+    std::printf("plan: %zu jobs over %d x %d cells of %.0f m, %zu features -> %s/plan.json\n",
+                p->jobs(), p->columns, p->rows, p->tile_m, p->features, plan_dir.c_str());
+    return 0;
+  }
   berann::Result<berann::bake::BakeResult> result = berann::Error{"not run"};
   try {
     result = berann::bake::bake(in);

@@ -133,8 +133,9 @@ std::vector<std::string> shipped_preset_paths(const std::string& root) {
   return out;
 }
 
-Result<BakeResult> bake(const BakeInputs& in) {
-  BakeResult result;
+Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
+  BuiltScene built;
+  BakeResult& result = built.result;
   ImportReport& report = result.report;
   auto progress = [&](const std::string& step, double f) {
     if (in.progress) in.progress(step, f);
@@ -263,6 +264,7 @@ Result<BakeResult> bake(const BakeInputs& in) {
   options.tile_size_m = in.tile_size_m;
   options.build_loas = !in.no_loa;
   options.progress = in.progress;
+  options.owns = in.owns;
 
   auto scene = build_scene(model, options, report);
   if (!scene.ok()) return scene.error();
@@ -277,17 +279,28 @@ Result<BakeResult> bake(const BakeInputs& in) {
     ++per_class[class_name(scene->features[i].feature_class)];
   }
   result.features_per_class.assign(per_class.begin(), per_class.end());
+  built.scene = std::move(scene).value();
+  built.pack_options.tolerance_m =
+      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
+  built.pack_options.threads = in.threads;
+  return built;
+}
 
+Result<GlyphAtlas> bake_glyphs(const BakeInputs& in, const BakedScene& scene,
+                               ImportReport& report) {
+  auto progress = [&](const std::string& step, double f) {
+    if (in.progress) in.progress(step, f);
+  };
   GlyphAtlas atlas;
   if (Status s = make_directories(in.out_dir); !s.ok()) return s.error();
-  if (!in.no_labels && !scene->labels.empty()) {
+  if (!in.no_labels && !scene.labels.empty()) {
     progress("glyphs", 0.0);
     std::vector<std::string> names;  // the landmarks' names, drawn above them
-    for (const SceneFeature& f : scene->features) {
-      const std::string_view name = scene->text->view(f.name_text);
+    for (const SceneFeature& f : scene.features) {
+      const std::string_view name = scene.text->view(f.name_text);
       if (f.landmark && !name.empty()) names.emplace_back(name);
     }
-    auto a = write_glyph_atlas(scene->labels, names, in.out_dir, "glyphs.png");
+    auto a = write_glyph_atlas(scene.labels, names, in.out_dir, "glyphs.png");
     if (a.ok()) {
       atlas = std::move(a).value();
     } else {
@@ -296,15 +309,22 @@ Result<BakeResult> bake(const BakeInputs& in) {
     }
     progress("glyphs", 1.0);
   }
-  progress("pack", 0.0);
-  PackOptions pack_options;
-  pack_options.tolerance_m =
-      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
-  auto pack = write_scene_pack(*scene, result.origin, atlas, in.out_dir, pack_options);
+  return atlas;
+}
+
+Result<BakeResult> bake(const BakeInputs& in) {
+  auto built = build_baked_scene(in);
+  if (!built.ok()) return built.error();
+  BakeResult& result = built->result;
+  auto atlas = bake_glyphs(in, built->scene, result.report);
+  if (!atlas.ok()) return atlas.error();
+  if (in.progress) in.progress("pack", 0.0);
+  auto pack =
+      write_scene_pack(built->scene, result.origin, *atlas, in.out_dir, built->pack_options);
   if (!pack.ok()) return pack.error();
   result.pack = *pack;
-  progress("pack", 1.0);
-  return result;
+  if (in.progress) in.progress("pack", 1.0);
+  return std::move(built->result);
 }
 
 std::string bake_summary(const BakeResult& r, double seconds) {

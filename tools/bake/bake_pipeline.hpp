@@ -37,6 +37,11 @@ struct BakeInputs {
   bool no_far_base = false;  // no far ground (kFarBaseLayer) even with a DEM
   bool no_labels = false;
   std::string out_dir;
+  int threads = 0;  // tiles encoded on this many threads (0: every core)
+  // The cells (tile_size_m squares, ix = floor(x / tile_size_m)) whose tiles this bake
+  // builds, a tile job's (bake_jobs.hpp); null: every cell. The feature table is the whole
+  // scene's either way.
+  std::function<bool(int ix, int iy)> owns;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 
@@ -54,6 +59,17 @@ struct BakeResult {
 };
 
 Result<BakeResult> bake(const BakeInputs& inputs);
+
+// The steps of bake(), for the tile jobs (bake_jobs.hpp): the imported, clipped and built
+// scene with what the pack is written with; the glyph atlas written into inputs.out_dir.
+struct BuiltScene {
+  BakeResult result;  // all but `pack`
+  BakedScene scene;
+  PackOptions pack_options;
+};
+Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);
+Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const BakedScene& scene,
+                               ImportReport& report);
 std::string bake_summary(const BakeResult& result, double seconds);
 // The shipped preset files (degressive, progressive, view_angle_table) under `root`.
 std::vector<std::string> shipped_preset_paths(const std::string& root);

@@ -14,6 +14,7 @@
 
 #include <berann/core/file_io.hpp>
 #include <berann/scene/scene_pack_format.hpp>
+#include "bake/parallel.hpp"
 
 namespace berann::bake {
 
@@ -272,49 +273,80 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
   return std::vector<std::uint8_t>(buffer.data(), buffer.data() + buffer.size());
 }
 
-Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
-                                     const GlyphAtlas& atlas, const std::string& dir,
-                                     const PackOptions& options) {
+Result<PackTiles> write_scene_tiles(const BakedScene& scene, const std::string& dir,
+                                    const PackOptions& options) {
   if (Status s = make_directories(dir + "/" + scene_pack::kTileFolder); !s.ok()) return s.error();
-  PackSummary summary;
-  Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
-  std::vector<SceneTile> entries;  // the index's (binary, or scene.json's for version 1)
-  for (const BakedTile& tile : scene.tiles) {
+  struct Encoded {
+    int bits = 0;
+    double extent = 0.0;
+    Result<std::vector<std::uint8_t>> bytes = Error{"not encoded"};
+  };
+  std::vector<Encoded> encoded(scene.tiles.size());
+  parallel_for(scene.tiles.size(), options.threads, [&](std::size_t i) {
+    const BakedTile& tile = scene.tiles[i];
     const Aabb b = tile.mesh.bounds_enu();
-    all.min = glm::min(all.min, b.min);
-    all.max = glm::max(all.max, b.max);
     const glm::dvec3 size = b.max - b.min;
     // Draco quantizes over the largest extent of the tile's positions.
-    const double extent = std::max({size.x, size.y, size.z, 1e-3});
-    const int bits = position_bits_for(extent, options.tolerance_m);
-    auto bytes = encode_scene_tile(tile.mesh, tile.class_params, bits, options.encoder_speed);
-    if (!bytes.ok()) {
+    Encoded& e = encoded[i];
+    e.extent = std::max({size.x, size.y, size.z, 1e-3});
+    e.bits = position_bits_for(e.extent, options.tolerance_m);
+    e.bytes = encode_scene_tile(tile.mesh, tile.class_params, e.bits, options.encoder_speed);
+  });
+  PackTiles out;
+  PackSummary& summary = out.summary;
+  for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
+    const BakedTile& tile = scene.tiles[i];
+    const Encoded& enc = encoded[i];
+    if (!enc.bytes.ok()) {
       return Error{dir + ": tile " + tile.layer + " " + std::to_string(tile.ix) + "," +
-                   std::to_string(tile.iy) + ": " + bytes.error().message};
+                   std::to_string(tile.iy) + ": " + enc.bytes.error().message};
     }
+    const std::vector<std::uint8_t>& bytes = *enc.bytes;
     const std::string file = std::string(scene_pack::kTileFolder) + "/" + tile.layer + "_" +
                              std::to_string(tile.ix) + "_" + std::to_string(tile.iy) + ".drc";
-    if (Status s = write_binary_file(dir + "/" + file, bytes->data(), bytes->size()); !s.ok()) {
+    if (Status s = write_binary_file(dir + "/" + file, bytes.data(), bytes.size()); !s.ok()) {
       return s.error();
     }
-    SceneTile& e = entries.emplace_back();
+    SceneTile& e = out.entries.emplace_back();
     e.file = file;
     e.layer = tile.layer;
     e.mesh.origin_enu = tile.mesh.origin_enu;
-    e.bounds_enu = b;
-    e.position_bits = bits;
-    e.position_error_m = position_error_m(extent, bits);
-    e.bytes = bytes->size();
+    e.bounds_enu = tile.mesh.bounds_enu();
+    e.position_bits = enc.bits;
+    e.position_error_m = position_error_m(enc.extent, enc.bits);
+    e.bytes = bytes.size();
     e.vertices = tile.mesh.vertices.size();
     e.triangles = tile.mesh.indices.size() / 3;
     ++summary.tiles;
     summary.vertices += tile.mesh.vertices.size();
     summary.triangles += tile.mesh.indices.size() / 3;
-    summary.tile_bytes += bytes->size();
+    summary.tile_bytes += bytes.size();
     summary.raw_bytes += tile.mesh.vertices.size() * sizeof(MeshVertex) +
                          tile.mesh.indices.size() * sizeof(std::uint32_t);
   }
-  if (scene.tiles.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
+  return out;
+}
+
+Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
+                                     const GlyphAtlas& atlas, const std::string& dir,
+                                     const PackOptions& options) {
+  auto tiles = write_scene_tiles(scene, dir, options);
+  if (!tiles.ok()) return tiles.error();
+  return write_pack_index(scene, *tiles, origin, atlas, dir, options);
+}
+
+Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& tiles,
+                                     const GeoPoint& origin, const GlyphAtlas& atlas,
+                                     const std::string& dir, const PackOptions& options) {
+  if (Status s = make_directories(dir); !s.ok()) return s.error();
+  PackSummary summary = tiles.summary;
+  const std::vector<SceneTile>& entries = tiles.entries;
+  Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
+  for (const SceneTile& e : entries) {
+    all.min = glm::min(all.min, e.bounds_enu.min);
+    all.max = glm::max(all.max, e.bounds_enu.max);
+  }
+  if (entries.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
 
   json loas = json::array();
   for (const SceneLoa& l : scene.loas)
@@ -341,18 +373,18 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
       for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
       labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
     }
-    json tiles = json::array();
+    json tile_list = json::array();
     for (const SceneTile& e : entries)
-      tiles.push_back({{"file", e.file},
-                       {"layer", e.layer},
-                       {"origin_enu", to_json(e.mesh.origin_enu)},
-                       {"bounds_enu", bounds_json(e.bounds_enu)},
-                       {"bytes", e.bytes},
-                       {"vertices", e.vertices},
-                       {"triangles", e.triangles},
-                       {"position_bits", e.position_bits},
-                       {"position_error_m", e.position_error_m}});
-    root["tiles"] = std::move(tiles);
+      tile_list.push_back({{"file", e.file},
+                           {"layer", e.layer},
+                           {"origin_enu", to_json(e.mesh.origin_enu)},
+                           {"bounds_enu", bounds_json(e.bounds_enu)},
+                           {"bytes", e.bytes},
+                           {"vertices", e.vertices},
+                           {"triangles", e.triangles},
+                           {"position_bits", e.position_bits},
+                           {"position_error_m", e.position_error_m}});
+    root["tiles"] = std::move(tile_list);
     root["features"] = feature_table(scene);
     root["labels"] = std::move(labels);
   }

@@ -25,6 +25,7 @@ struct PackOptions {
   // true: format version 2, the feature table, labels and tile entries in index.bin; false:
   // version 1, all in scene.json (what older packs are; the loader's tests write both).
   bool binary_index = true;
+  int threads = 0;  // tiles encoded in parallel on this many threads (0: every core)
 };
 
 struct PackSummary {
@@ -50,7 +51,22 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
                                                     const std::vector<float>& class_params,
                                                     int position_bits, int encoder_speed);
 
+// The tile files of a pack and their index entries, in the scene's tile order.
+struct PackTiles {
+  std::vector<SceneTile> entries;
+  PackSummary summary;  // tiles, vertices, triangles, tile and raw bytes
+};
+// Encodes every tile of `scene` (on options.threads) and writes it into dir/tiles. The bytes
+// are the same on any thread count.
+Result<PackTiles> write_scene_tiles(const BakedScene& scene, const std::string& dir,
+                                    const PackOptions& options);
+// scene.json and index.bin for tiles already written (write_scene_tiles, or a merge of jobs'
+// tiles): the scene's features, labels, LoAs and far ground, `tiles.entries` as its tiles.
 // `atlas` may be empty (no labels baked); its image is already written into `dir`.
+Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& tiles,
+                                     const GeoPoint& origin, const GlyphAtlas& atlas,
+                                     const std::string& dir, const PackOptions& options);
+// Both of the above.
 Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
                                      const GlyphAtlas& atlas, const std::string& dir,
                                      const PackOptions& options);

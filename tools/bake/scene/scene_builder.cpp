@@ -72,6 +72,25 @@ class Builder {
     return scene_.features.back().id;
   }
 
+  glm::ivec2 cell_of(const glm::dvec2& at) const {
+    return {static_cast<int>(std::floor(at.x / options_.tile_size_m)),
+            static_cast<int>(std::floor(at.y / options_.tile_size_m))};
+  }
+  bool owns(const glm::dvec2& at) const {
+    if (!options_.owns) return true;
+    const glm::ivec2 c = cell_of(at);
+    return options_.owns(c.x, c.y);
+  }
+  // Whether any cell the rectangle [lo, hi] touches is owned.
+  bool owns_any(const glm::dvec2& lo, const glm::dvec2& hi) const {
+    if (!options_.owns) return true;
+    const glm::ivec2 a = cell_of(lo), b = cell_of(hi);
+    for (int iy = a.y; iy <= b.y; ++iy)
+      for (int ix = a.x; ix <= b.x; ++ix)
+        if (options_.owns(ix, iy)) return true;
+    return false;
+  }
+
   MeshBuilder builder_for(const std::string& layer, const glm::dvec2& at, std::uint32_t id,
                           FeatureClass cls) {
     BakedTile& tile = tile_at(layer, static_cast<int>(std::floor(at.x / options_.tile_size_m)),
@@ -110,6 +129,7 @@ class Builder {
       id = add_feature(FeatureClass::building, kind_of(b), b.name, top, b.landmark,
                        {centroid.x, centroid.y, base_z}, b.source_id);
     }
+    if (!owns(centroid)) return id;
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
     double baked_area = 0.0;
     if (!b.surfaces.empty()) {
@@ -136,6 +156,7 @@ class Builder {
       id = add_feature(FeatureClass::landmark, l.kind, l.name, l.height_m, true,
                        {l.position.x, l.position.y, z}, l.source_id);
     }
+    if (!owns(l.position)) return;
     BuildingPart part;
     const double h = 0.5 * kLandmarkPointSideM;
     part.footprint.outer = {l.position + glm::dvec2(-h, -h), l.position + glm::dvec2(h, -h),
@@ -157,6 +178,7 @@ class Builder {
     glm::dvec2 lo(1e300), hi(-1e300);
     for (const glm::dvec2& q : a.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
     const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
+    if (large ? !owns_any(lo, hi) : !owns(c)) return;
     Mesh whole;  // the large area, in scene ENU before the split
     MeshBuilder out = large ? MeshBuilder(whole) : builder_for(kBaseLayer, c, id, a.feature_class);
     if (large) out.set_feature(id, a.feature_class);
@@ -186,6 +208,10 @@ class Builder {
       report_.count("street:tunnel_not_drawn");
       return;  // underground: kept in the feature table and labels, not drawn
     }
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (const glm::dvec2& q : s.centerline) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
+    if (!owns_any(lo - margin, hi + margin)) return;
     const double offset = (rail ? kRailOffsetM : kStreetOffsetM) +
                           (s.layer > 0 ? kBridgeDeckPerLayerM * s.layer : 0.0);
     // Split by tile like the terrain: a tile's square then holds exactly the street surface
@@ -202,6 +228,7 @@ class Builder {
     const glm::dvec2 mid = w.centerline[w.centerline.size() / 2];
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
                                          {mid.x, mid.y, options_.ground(mid)}, w.source_id);
+    if (!owns(mid)) return;
     MeshBuilder out = builder_for(kBaseLayer, mid, id, FeatureClass::water);
     add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m, out,
                stats());
@@ -334,9 +361,9 @@ class Builder {
                                        mesh.vertices[mesh.indices[t + 1]].position +
                                        mesh.vertices[mesh.indices[t + 2]].position) /
                                 3.0;
-      by_tile[{static_cast<int>(std::floor(c.x / options_.tile_size_m)),
-               static_cast<int>(std::floor(c.y / options_.tile_size_m))}]
-          .push_back(static_cast<std::uint32_t>(t));
+      const glm::ivec2 cell = cell_of(glm::dvec2(c));
+      if (options_.owns && !options_.owns(cell.x, cell.y)) continue;
+      by_tile[{cell.x, cell.y}].push_back(static_cast<std::uint32_t>(t));
     }
     for (const auto& [key, triangles] : by_tile) {
       const glm::dvec2 at{(key.first + 0.5) * options_.tile_size_m,
@@ -375,6 +402,7 @@ class Builder {
         const glm::dvec2 lo = glm::max(extent.min, glm::dvec2(ix * size, iy * size));
         const glm::dvec2 hi = glm::min(extent.max, glm::dvec2((ix + 1) * size, (iy + 1) * size));
         if (hi.x <= lo.x || hi.y <= lo.y) continue;
+        if (options_.owns && !options_.owns(ix, iy)) continue;
         const int nx = std::max(1, static_cast<int>(std::ceil((hi.x - lo.x) / cell)));
         const int ny = std::max(1, static_cast<int>(std::ceil((hi.y - lo.y) / cell)));
         MeshBuilder out = builder_for(kBaseLayer, 0.5 * (lo + hi), id, FeatureClass::ground);

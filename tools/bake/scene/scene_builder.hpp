@@ -41,6 +41,13 @@ struct SceneBuildOptions {
     GroundHeight ground;   // on terrain_mesh's triangles: what the rest is draped on there
     double skirt_m = 0.0;  // the skirt's depth below the far tile's border
   } far_base;
+  // A tile job's cells (bake_jobs.hpp: cells of tile_size_m, ix = floor(x / tile_size_m));
+  // null: every cell. Every feature enters the feature table (the same ids in every job);
+  // only what lands in an owned cell is meshed, by the rule of the split: a building,
+  // landmark, small area or waterway in the cell of its centroid (mid point), a street, a
+  // large area and the terrain triangle by triangle in the cell of each triangle's centroid.
+  // A feature meshed nowhere keeps area_m2 0.
+  std::function<bool(int ix, int iy)> owns;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 

@@ -1,0 +1,245 @@
+// Tile jobs (bake/jobs/bake_jobs.hpp): the border rule on a building and a street that cross
+// cells, a planned and merged bake equal to the single-process one byte for byte (and with
+// every thread count), and the merge's and job's refusals: a job that did not finish, a tile
+// two jobs wrote, an input changed since the plan, a plan that is not one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <berann/core/file_io.hpp>
+#include "bake/jobs/bake_jobs.hpp"
+#include "bake/synth/synth_city.hpp"
+#include "bake_test_support.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::bake {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Triangles per feature id over the tiles of `scene`, with the cells they lie in.
+std::map<std::uint32_t, std::size_t> triangles_by_feature(const BakedScene& scene,
+                                                          std::set<std::pair<int, int>>* cells) {
+  std::map<std::uint32_t, std::size_t> out;
+  for (const BakedTile& t : scene.tiles) {
+    for (std::size_t i = 0; i + 2 < t.mesh.indices.size(); i += 3) {
+      ++out[t.mesh.vertices[t.mesh.indices[i]].feature_id];
+      if (cells != nullptr) cells->insert({t.ix, t.iy});
+    }
+  }
+  return out;
+}
+
+// A building across the border x = 0 (cells -1 and 0, its centroid in 0) and a street from
+// cell -2 to cell 1: the west job (ix < 0) and the east job (ix >= 0) mesh each building in
+// the cell of its centroid only, and split the street triangle by triangle; together they
+// are the whole bake, and each builds the same feature table.
+TEST(BakeJobs, BorderRuleNoDuplicatesNoGaps) {
+  CityModel model;
+  model.buildings.push_back(test::box_building("straddling", -30, 100, 50, 140, 12));
+  model.streets.push_back(test::street("long", {-900, 20}, {700, 20}));
+  SceneBuildOptions options;
+  options.tile_size_m = 500.0;
+  options.max_edge_m = 7.0;
+  options.build_loas = false;
+  ImportReport report;
+  auto all = build_scene(model, options, report);
+  options.owns = [](int ix, int) { return ix < 0; };
+  auto west = build_scene(model, options, report);
+  options.owns = [](int ix, int) { return ix >= 0; };
+  auto east = build_scene(model, options, report);
+  ASSERT_TRUE(all.ok() && west.ok() && east.ok());
+  ASSERT_EQ(all->features.size(), west->features.size());
+  ASSERT_EQ(all->features.size(), east->features.size());
+  for (std::size_t i = 1; i < all->features.size(); ++i) {
+    EXPECT_EQ(all->features[i].centroid_enu, west->features[i].centroid_enu);
+    EXPECT_EQ(all->features[i].centroid_enu, east->features[i].centroid_enu);
+  }
+  std::set<std::pair<int, int>> west_cells, east_cells;
+  const auto a = triangles_by_feature(*all, nullptr);
+  const auto w = triangles_by_feature(*west, &west_cells);
+  const auto e = triangles_by_feature(*east, &east_cells);
+  for (const auto& c : west_cells) EXPECT_LT(c.first, 0);
+  for (const auto& c : east_cells) EXPECT_GE(c.first, 0);
+  std::uint32_t building = 0, street = 0;
+  for (std::size_t i = 1; i < all->features.size(); ++i) {
+    if (all->features[i].feature_class == FeatureClass::building) building = std::uint32_t(i);
+    if (all->features[i].feature_class == FeatureClass::street) street = std::uint32_t(i);
+  }
+  ASSERT_NE(building, 0u);
+  ASSERT_NE(street, 0u);
+  // The building whole in the east job (its centroid's cell), not in the west one.
+  EXPECT_EQ(w.count(building), 0u);
+  EXPECT_EQ(e.at(building), a.at(building));
+  EXPECT_GT(all->features[building].area_m2, 0.0f);
+  EXPECT_EQ(east->features[building].area_m2, all->features[building].area_m2);
+  EXPECT_EQ(west->features[building].area_m2, 0.0f);
+  // The street in both, its triangles once each.
+  EXPECT_GT(w.at(street), 0u);
+  EXPECT_GT(e.at(street), 0u);
+  EXPECT_EQ(w.at(street) + e.at(street), a.at(street));
+  // Every tile of the whole bake is one job's, equal to it.
+  std::size_t matched = 0;
+  for (const BakedTile& t : all->tiles) {
+    const BakedScene& part = t.ix < 0 ? *west : *east;
+    for (const BakedTile& p : part.tiles) {
+      if (p.layer != t.layer || p.ix != t.ix || p.iy != t.iy) continue;
+      ++matched;
+      EXPECT_EQ(p.mesh.indices, t.mesh.indices);
+      EXPECT_EQ(p.mesh.vertices.size(), t.mesh.vertices.size());
+    }
+  }
+  EXPECT_EQ(matched, all->tiles.size());
+  EXPECT_EQ(west->tiles.size() + east->tiles.size(), all->tiles.size());
+}
+
+std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& dir) {
+  std::map<std::string, std::vector<std::uint8_t>> out;
+  for (const auto& f : fs::recursive_directory_iterator(dir))
+    if (f.is_regular_file())
+      out[fs::relative(f.path(), dir).string()] = *read_binary_file(f.path().string());
+  return out;
+}
+
+class BakeJobsPack : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    src_ = new std::string(test::fresh_temp_dir("jobs_src"));
+    SynthOptions synth;
+    synth.target_buildings = 600;
+    auto files = write_synth_city(*src_, synth);
+    ASSERT_TRUE(files.ok()) << files.error().message;
+    inputs_ = new BakeInputs(synth_city_bake_inputs(*files));
+    inputs_->preset_paths = shipped_preset_paths(test::source_dir());
+    inputs_->out_dir = test::fresh_temp_dir("jobs_single");
+    inputs_->threads = 1;
+    auto single = bake(*inputs_);
+    ASSERT_TRUE(single.ok()) << single.error().message;
+  }
+  static void TearDownTestSuite() {
+    delete inputs_;
+    delete src_;
+  }
+  // A fresh plan of `jobs` jobs, each job run.
+  static std::string planned(const std::string& name, std::size_t jobs, int threads = 0) {
+    const std::string dir = test::fresh_temp_dir(name);
+    auto plan = plan_bake(*inputs_, jobs);
+    EXPECT_TRUE(plan.ok()) << (plan.ok() ? "" : plan.error().message);
+    if (!plan.ok()) return dir;
+    EXPECT_TRUE(write_plan(*plan, dir).ok());
+    for (std::size_t k = 0; k < jobs; ++k) {
+      auto r = run_bake_job(dir, k, threads);
+      EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    }
+    return dir;
+  }
+  static std::string* src_;
+  static BakeInputs* inputs_;
+};
+std::string* BakeJobsPack::src_ = nullptr;
+BakeInputs* BakeJobsPack::inputs_ = nullptr;
+
+TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
+  const auto single = files_under(inputs_->out_dir);
+  ASSERT_GT(single.size(), 20u);
+  for (const std::size_t jobs : {std::size_t{3}, std::size_t{7}}) {
+    const std::string plan = planned("jobs_plan_" + std::to_string(jobs), jobs, 2);
+    auto p = read_plan(plan);
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    EXPECT_EQ(p->jobs(), jobs);
+    const std::string out = test::fresh_temp_dir("jobs_merged_" + std::to_string(jobs));
+    auto merged = merge_bake_jobs(plan, out, false);
+    ASSERT_TRUE(merged.ok()) << merged.error().message;
+    EXPECT_TRUE(merged->missing_jobs.empty());
+    const auto got = files_under(out);
+    ASSERT_EQ(got.size(), single.size()) << jobs << " jobs";
+    for (const auto& [name, bytes] : single) {
+      const auto it = got.find(name);
+      ASSERT_NE(it, got.end()) << name;
+      EXPECT_TRUE(it->second == bytes) << name << " differs, " << jobs << " jobs";
+    }
+    // Every job baked some of it (the cells are shared out by weight).
+    if (jobs == 3) {
+      for (std::size_t k = 0; k < jobs; ++k) {
+        EXPECT_GT(std::distance(fs::directory_iterator(job_dir(plan, k) + "/tiles"),
+                                fs::directory_iterator{}),
+                  0)
+            << "job " << k;
+      }
+    }
+  }
+}
+
+TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
+  const std::string plan = planned("jobs_plan_bad", 3);
+  const std::string out = test::fresh_temp_dir("jobs_merged_bad");
+  // A job that did not finish: named, and refused unless a partial pack is asked for.
+  fs::rename(job_dir(plan, 1) + "/job.json", job_dir(plan, 1) + "/job.json.away");
+  auto refused = merge_bake_jobs(plan, out, false);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("job 1 of 3 did not finish"), std::string::npos)
+      << refused.error().message;
+  auto partial = merge_bake_jobs(plan, out, true);
+  ASSERT_TRUE(partial.ok()) << partial.error().message;
+  EXPECT_EQ(partial->missing_jobs, std::vector<std::size_t>{1});
+  fs::rename(job_dir(plan, 1) + "/job.json.away", job_dir(plan, 1) + "/job.json");
+  auto whole = merge_bake_jobs(plan, out, false);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_LT(partial->tiles, whole->tiles);
+
+  // Two jobs writing the same tile.
+  auto job0 = read_text_file(job_dir(plan, 0) + "/job.json");
+  auto job2 = read_text_file(job_dir(plan, 2) + "/job.json");
+  ASSERT_TRUE(job0.ok() && job2.ok());
+  nlohmann::json doubled = nlohmann::json::parse(*job2);
+  doubled["tiles"].push_back(nlohmann::json::parse(*job0)["tiles"][0]);
+  ASSERT_TRUE(write_text_file(job_dir(plan, 2) + "/job.json", doubled.dump()).ok());
+  auto twice = merge_bake_jobs(plan, out, false);
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.error().message.find("was written by jobs 0 and 2"), std::string::npos)
+      << twice.error().message;
+  ASSERT_TRUE(write_text_file(job_dir(plan, 2) + "/job.json", *job2).ok());
+
+  // A job index the plan does not have; a plan that is not one.
+  auto beyond = run_bake_job(plan, 3);
+  ASSERT_FALSE(beyond.ok());
+  EXPECT_NE(beyond.error().message.find("the plan has 3 jobs"), std::string::npos);
+  const std::string broken = test::fresh_temp_dir("jobs_plan_broken");
+  ASSERT_TRUE(write_text_file(broken + "/plan.json", "{\"format\": \"berann-bake-plan\"}").ok());
+  auto bad_plan = run_bake_job(broken, 0);
+  ASSERT_FALSE(bad_plan.ok());
+  EXPECT_NE(bad_plan.error().message.find("plan.json"), std::string::npos)
+      << bad_plan.error().message;
+}
+
+// An input that changes between the plan and a job (or the merge) is caught by its checksum.
+TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
+  const std::string copy = test::fresh_temp_dir("jobs_changed_src");
+  BakeInputs in = *inputs_;
+  fs::copy_file(in.route_path, copy + "/route.gpx");
+  in.route_path = copy + "/route.gpx";
+  const std::string dir = test::fresh_temp_dir("jobs_changed");
+  auto plan = plan_bake(in, 2);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  ASSERT_TRUE(write_plan(*plan, dir).ok());
+  ASSERT_TRUE(run_bake_job(dir, 0).ok());
+  auto text = read_text_file(in.route_path);
+  ASSERT_TRUE(text.ok());
+  ASSERT_TRUE(write_text_file(in.route_path, *text + "\n").ok());
+  auto job = run_bake_job(dir, 1);
+  ASSERT_FALSE(job.ok());
+  EXPECT_NE(job.error().message.find("route.gpx changed since the plan"), std::string::npos)
+      << job.error().message;
+  auto merged = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
+  ASSERT_FALSE(merged.ok());
+  EXPECT_NE(merged.error().message.find("changed since the plan"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace berann::bake

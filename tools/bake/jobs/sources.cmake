@@ -1,0 +1,4 @@
+# Tile jobs: plan, job and merge (bake_jobs.hpp), what the batch engines' runners call.
+target_sources(berann_bake PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/bake_jobs.cpp
+)
