@@ -218,6 +218,43 @@ TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
       << bad_plan.error().message;
 }
 
+// A bake meshed in batches of cells (on two threads) writes the pack the bake meshing the
+// whole scene at once writes; a memory budget the import alone exceeds is a clear error.
+TEST_F(BakeJobsPack, BatchesOfCellsWriteTheWholeScenesPack) {
+  BakeInputs whole = *inputs_;
+  whole.memory_budget_mb = 0.0;
+  whole.out_dir = test::fresh_temp_dir("jobs_unbatched");
+  auto w = bake(whole);
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  EXPECT_EQ(w->batches, 0u);
+  BakeInputs batched = *inputs_;
+  batched.batch_weight = 40.0;
+  batched.threads = 2;
+  batched.out_dir = test::fresh_temp_dir("jobs_batched");
+  auto b = bake(batched);
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_GT(b->batches, 4u);
+  EXPECT_EQ(b->pack.triangles, w->pack.triangles);
+  EXPECT_EQ(b->report.get("loa:G1:cells"), w->report.get("loa:G1:cells"));
+  EXPECT_EQ(b->report.summary(), w->report.summary());
+  const auto a = files_under(whole.out_dir), c = files_under(batched.out_dir);
+  ASSERT_EQ(a.size(), c.size());
+  for (const auto& [name, bytes] : a) EXPECT_TRUE(c.at(name) == bytes) << name;
+  // The default budget on this small city: batches, the same pack again.
+  EXPECT_GT(files_under(inputs_->out_dir).size(), 0u);
+  for (const auto& [name, bytes] : files_under(inputs_->out_dir))
+    EXPECT_TRUE(a.at(name) == bytes) << name;
+
+  BakeInputs tight = *inputs_;
+  tight.memory_budget_mb = 1.0;
+  tight.out_dir = test::fresh_temp_dir("jobs_tight");
+  auto t = bake(tight);
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.error().message.find("memory budget 1 MiB: the import and the feature table alone"),
+            std::string::npos)
+      << t.error().message;
+}
+
 // An input that changes between the plan and a job (or the merge) is caught by its checksum.
 TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   const std::string copy = test::fresh_temp_dir("jobs_changed_src");

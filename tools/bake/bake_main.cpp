@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
                "no far ground (base_far: the base layer on a coarser terrain, drawn far ahead)");
   app.add_flag("--no-labels", in.no_labels, "no street labels or glyph atlas");
   app.add_option("--out", in.out_dir, "output scene pack folder")->required();
-  app.add_option("--threads", in.threads, "tiles encoded on this many threads (0: every core)");
+  app.add_option("--threads", in.threads,
+                 "cell batches meshed and tiles encoded on this many threads (0: every core)");
+  app.add_option("--memory-mb", in.memory_budget_mb,
+                 "resident memory budget (MiB): cells meshed in batches that fit (0: all at once)")
+      ->default_str("2048");
 
   auto* synth = app.add_subcommand("synth", "write the synthetic city's OSM, GPX and DEM");
   berann::bake::SynthOptions synth_options;
@@ -128,9 +132,12 @@ int main(int argc, char** argv) {
         "berann-bake: --osm (or --citymodel) is required to bake, or use `berann-bake synth`\n");
     return 2;
   }
-  in.progress = [](const std::string& step, double fraction) {
-    std::fprintf(stderr, "\rberann-bake: %-12s %3.0f%%", step.c_str(), fraction * 100.0);
-    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+  // Each step on its own line once the next begins, with the seconds since the start.
+  in.progress = [t0, last = std::string()](const std::string& step, double fraction) mutable {
+    if (!last.empty() && step != last) std::fprintf(stderr, "\n");
+    last = step;
+    std::fprintf(stderr, "\rberann-bake: %-12s %3.0f%%  %6.2f s", step.c_str(), fraction * 100.0,
+                 seconds_since(t0));
     std::fflush(stderr);
   };
   // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is

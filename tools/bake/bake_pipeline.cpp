@@ -1,10 +1,13 @@
 #include "bake/bake_pipeline.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <tuple>
 
 #include <berann/core/file_io.hpp>
 #include <berann/geo/route_file.hpp>
@@ -13,6 +16,7 @@
 #include "bake/labels/glyph_atlas.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
+#include "bake/parallel.hpp"
 #include "bake/scene/scene_builder.hpp"
 
 #if __has_include("bake/citymodel/city_model_import.hpp")
@@ -131,6 +135,193 @@ std::vector<std::string> shipped_preset_paths(const std::string& root) {
     out.push_back(root + "/routes/presets/" + name + ".json");
   }
   return out;
+}
+
+namespace {
+
+// Resident memory of this process (MiB), from /proc/self/statm; 0 where it cannot be read.
+double resident_mb() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0.0, resident = 0.0;
+  if (!(statm >> pages >> resident)) return 0.0;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+struct BatchOut {
+  std::vector<std::tuple<std::string, int, int>> keys;  // per entry: layer, ix, iy
+  PackTiles tiles;
+  std::vector<std::pair<std::uint32_t, float>> areas;  // what its meshing measured
+  ImportReport report;
+  TessellationStats tessellation;
+  double held_mb = 0.0;  // resident memory above the base while its meshes were held
+};
+
+// The cells [first, end) of `grid` meshed and their tiles written into in.out_dir.
+Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
+                            const SceneBuildOptions& options, const CellGrid& grid,
+                            std::size_t first, std::size_t end, PackOptions pack, double base_mb) {
+  SceneBuildOptions o = options;
+  o.owns = [&grid, first, end](int ix, int iy) {
+    const std::size_t i = grid.index_of(ix, iy);
+    return i >= first && i < end;
+  };
+  o.count_features = false;
+  o.progress = nullptr;
+  BatchOut out;
+  auto scene = build_scene(model, o, out.report);
+  if (!scene.ok()) return scene.error();
+  out.held_mb = std::max(0.0, resident_mb() - base_mb);
+  auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
+  if (!tiles.ok()) return tiles.error();
+  out.tiles = std::move(tiles).value();
+  for (const BakedTile& t : scene->tiles) out.keys.emplace_back(t.layer, t.ix, t.iy);
+  for (std::size_t i = 1; i < scene->features.size(); ++i)
+    if (scene->features[i].area_m2 != 0.0f)
+      out.areas.emplace_back(static_cast<std::uint32_t>(i), scene->features[i].area_m2);
+  out.tessellation = scene->tessellation;
+  return out;
+}
+
+// The scene's cells meshed in batches within the memory budget (bake_pipeline.hpp), on
+// in.threads threads; `table` (built without meshing) gets the areas the batches measured.
+Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
+                                  const SceneBuildOptions& options, BakedScene& table,
+                                  ImportReport& report, BuiltScene& built) {
+  const CellGrid grid = weigh_cells(table, in.tile_size_m);
+  const double total = grid.prefix.back();
+  const int threads = bake_threads(in.threads);
+  built.result.base_mb = resident_mb();
+  const double budget = in.memory_budget_mb;
+  if (in.batch_weight <= 0.0 && built.result.base_mb > 0.0 &&
+      built.result.base_mb >= 0.9 * budget) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "memory budget %.0f MiB: the import and the feature table alone take %.0f MiB "
+                  "(the bake holds its whole input; give --memory-mb more, or split the input "
+                  "into tile jobs with berann-bake plan)",
+                  budget, built.result.base_mb);
+    return Error{text};
+  }
+  // Batches [starts[k], starts[k + 1]) of about `weight` each; the first, small, measures
+  // what a unit of weight holds.
+  auto cut = [&](std::size_t from, double weight) {
+    std::vector<std::size_t> starts;
+    for (std::size_t c = from; c < grid.cells();) {
+      starts.push_back(c);
+      std::size_t e = c + 1;
+      while (e < grid.cells() && grid.weight(c, e + 1) <= weight) ++e;
+      c = e;
+    }
+    starts.push_back(grid.cells());
+    return starts;
+  };
+  std::vector<std::size_t> starts;
+  std::vector<Result<BatchOut>> outs;
+  if (in.batch_weight > 0.0) {
+    starts = cut(0, in.batch_weight);
+  } else {
+    std::vector<std::size_t> first = cut(0, total / 32.0);
+    auto probe =
+        mesh_batch(in, model, options, grid, 0, first[1], built.pack_options, built.result.base_mb);
+    if (!probe.ok()) return probe.error();
+    const double per_weight = std::max(probe->held_mb, 1.0) / grid.weight(0, first[1]);
+    const double room = 0.85 * budget - built.result.base_mb;
+    // The heaviest cell alone must fit.
+    std::size_t heaviest = 0;
+    for (std::size_t c = 0; c < grid.cells(); ++c)
+      if (grid.weight(c, c + 1) > grid.weight(heaviest, heaviest + 1)) heaviest = c;
+    if (per_weight * grid.weight(heaviest, heaviest + 1) > room) {
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "memory budget %.0f MiB: cell %d,%d (%.0f features) needs about %.0f MiB, "
+                    "the import leaves %.0f MiB; give --memory-mb more, or smaller tiles "
+                    "(--tile-m)",
+                    budget, grid.ix0 + int(heaviest % std::size_t(grid.columns)),
+                    grid.iy0 + int(heaviest / std::size_t(grid.columns)),
+                    grid.weight(heaviest, heaviest + 1) - 1.0,
+                    per_weight * grid.weight(heaviest, heaviest + 1), std::max(room, 0.0));
+      return Error{text};
+    }
+    // Batches that fit the budget, threads of them at once; on several threads at least four
+    // a thread, so that no thread waits long for the last one.
+    double weight = room / per_weight / threads;
+    if (threads > 1)
+      weight = std::min(weight, grid.weight(first[1], grid.cells()) / (4.0 * threads));
+    starts = cut(first[1], std::max(1.0, weight));
+    outs.push_back(std::move(probe));
+  }
+  const std::size_t probed = outs.size();
+  const std::size_t batches = starts.size() - 1;
+  outs.resize(probed + batches, Error{"not meshed"});
+  if (in.progress) in.progress("tiles", 0.0);
+  parallel_for(batches, threads, [&](std::size_t k) {
+    PackOptions one = built.pack_options;
+    one.threads = 1;  // the batches themselves are the threads
+    outs[probed + k] =
+        mesh_batch(in, model, options, grid, starts[k], starts[k + 1], one, built.result.base_mb);
+  });
+  if (in.progress) in.progress("tiles", 1.0);
+  built.result.batches = outs.size();
+  // The tiles in the single bake's order (layer, ix, iy), the areas into the table.
+  std::map<std::tuple<std::string, int, int>, std::pair<const BatchOut*, std::size_t>> order;
+  for (const Result<BatchOut>& o : outs) {
+    if (!o.ok()) return o.error();
+    for (std::size_t i = 0; i < o->keys.size(); ++i) order.try_emplace(o->keys[i], &*o, i);
+    for (const auto& [id, area] : o->areas) table.features[id].area_m2 = area;
+    report.merge(o->report);
+    table.tessellation.merge(o->tessellation);
+  }
+  PackTiles all;
+  for (const auto& [key, at] : order) {
+    const PackTiles& t = at.first->tiles;
+    all.entries.push_back(t.entries[at.second]);
+  }
+  for (const Result<BatchOut>& o : outs) {
+    const PackSummary& s = o->tiles.summary;
+    all.summary.tiles += s.tiles;
+    all.summary.vertices += s.vertices;
+    all.summary.triangles += s.triangles;
+    all.summary.tile_bytes += s.tile_bytes;
+    all.summary.raw_bytes += s.raw_bytes;
+  }
+  return all;
+}
+
+}  // namespace
+
+std::size_t CellGrid::index_of(int ix, int iy) const {
+  const int cx = std::clamp(ix, ix0, ix0 + columns - 1);
+  const int cy = std::clamp(iy, iy0, iy0 + rows - 1);
+  return std::size_t(cy - iy0) * std::size_t(columns) + std::size_t(cx - ix0);
+}
+
+CellGrid weigh_cells(const BakedScene& table, double tile_m) {
+  CellGrid grid;
+  grid.tile_m = tile_m;
+  std::map<std::pair<int, int>, std::size_t> weight;  // (iy, ix): row-major
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool any = false;
+  for (std::size_t i = 1; i < table.features.size(); ++i) {
+    const SceneFeature& f = table.features[i];
+    // The ground and the terrain, one feature over every cell, weigh in the cells' one.
+    if (f.feature_class == FeatureClass::terrain || f.feature_class == FeatureClass::ground)
+      continue;
+    const int ix = static_cast<int>(std::floor(double(f.centroid_enu.x) / tile_m));
+    const int iy = static_cast<int>(std::floor(double(f.centroid_enu.y) / tile_m));
+    if (!any) x0 = x1 = ix, y0 = y1 = iy;
+    any = true;
+    x0 = std::min(x0, ix), x1 = std::max(x1, ix), y0 = std::min(y0, iy), y1 = std::max(y1, iy);
+    ++weight[{iy, ix}];
+  }
+  grid.ix0 = x0, grid.iy0 = y0, grid.columns = x1 - x0 + 1, grid.rows = y1 - y0 + 1;
+  grid.prefix.assign(grid.cells() + 1, 0.0);
+  for (std::size_t c = 0; c < grid.cells(); ++c) {
+    const int ix = x0 + int(c % std::size_t(grid.columns));
+    const int iy = y0 + int(c / std::size_t(grid.columns));
+    const auto it = weight.find({iy, ix});
+    grid.prefix[c + 1] = grid.prefix[c] + 1.0 + (it == weight.end() ? 0.0 : double(it->second));
+  }
+  return grid;
 }
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
@@ -266,11 +457,28 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   options.progress = in.progress;
   options.owns = in.owns;
 
-  auto scene = build_scene(model, options, report);
+  built.pack_options.tolerance_m =
+      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
+  built.pack_options.threads = in.threads;
+  const bool batched = !in.owns && (in.memory_budget_mb > 0.0 || in.batch_weight > 0.0);
+  BlockCellSets block_cells;
+  if (batched && options.build_loas) {
+    progress("block cells", 0.0);
+    block_cells = compute_block_cells(model);
+    options.block_cells = &block_cells;
+  }
+  SceneBuildOptions table_options = options;
+  if (batched) table_options.owns = [](int, int) { return false; };
+  auto scene = build_scene(model, table_options, report);
   if (!scene.ok()) return scene.error();
+  if (batched) {
+    auto written = mesh_in_batches(in, model, options, *scene, report, built);
+    if (!written.ok()) return written.error();
+    built.written = std::move(written).value();
+  }
   scene->far_base = far;
   result.far_base = far;
-  result.tessellation = scene->tessellation;
+  result.tessellation.merge(scene->tessellation);
   result.uniform_pieces = result.tessellation.uniform_pieces(result.budget.max_edge_m);
   result.features = scene->features.size() - 1;
   result.labels = scene->labels.size();
@@ -280,9 +488,6 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   }
   result.features_per_class.assign(per_class.begin(), per_class.end());
   built.scene = std::move(scene).value();
-  built.pack_options.tolerance_m =
-      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
-  built.pack_options.threads = in.threads;
   return built;
 }
 
@@ -319,8 +524,10 @@ Result<BakeResult> bake(const BakeInputs& in) {
   auto atlas = bake_glyphs(in, built->scene, result.report);
   if (!atlas.ok()) return atlas.error();
   if (in.progress) in.progress("pack", 0.0);
-  auto pack =
-      write_scene_pack(built->scene, result.origin, *atlas, in.out_dir, built->pack_options);
+  auto pack = built->written ? write_pack_index(built->scene, *built->written, result.origin,
+                                                *atlas, in.out_dir, built->pack_options)
+                             : write_scene_pack(built->scene, result.origin, *atlas, in.out_dir,
+                                                built->pack_options);
   if (!pack.ok()) return pack.error();
   result.pack = *pack;
   if (in.progress) in.progress("pack", 1.0);
@@ -376,6 +583,13 @@ std::string bake_summary(const BakeResult& r, double seconds) {
       r.pack.json_bytes, r.pack.index_bytes, r.pack.atlas_bytes, r.pack.raw_bytes,
       r.pack.tile_bytes > 0 ? static_cast<double>(r.pack.raw_bytes) / r.pack.tile_bytes : 0.0);
   out += line;
+  if (r.batches > 0) {
+    std::snprintf(line, sizeof line,
+                  "  memory: %.0f MiB resident with the import and the feature table; cells "
+                  "meshed in %zu batches\n",
+                  r.base_mb, r.batches);
+    out += line;
+  }
   std::snprintf(line, sizeof line, "  time: %.2f s\n", seconds);
   out += line;
   out += "  import report:\n" + r.report.summary(8);

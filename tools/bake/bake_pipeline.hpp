@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,12 @@ struct BakeInputs {
   bool no_far_base = false;  // no far ground (kFarBaseLayer) even with a DEM
   bool no_labels = false;
   std::string out_dir;
-  int threads = 0;  // tiles encoded on this many threads (0: every core)
+  int threads = 0;  // cell batches meshed and tiles encoded on this many threads (0: every core)
+  // The bake's memory: the cells are meshed and written in batches, each sized from what the
+  // first one took, so that the import, the feature table and the batches in flight stay
+  // within this (MiB of resident memory). 0: the whole scene meshed at once.
+  double memory_budget_mb = 2048.0;
+  double batch_weight = 0.0;  // > 0: batches of this cell weight (tests), whatever the budget
   // The cells (tile_size_m squares, ix = floor(x / tile_size_m)) whose tiles this bake
   // builds, a tile job's (bake_jobs.hpp); null: every cell. The feature table is the whole
   // scene's either way.
@@ -56,17 +62,36 @@ struct BakeResult {
   std::size_t features = 0;
   std::size_t labels = 0;
   std::vector<std::pair<std::string, std::size_t>> features_per_class;
+  std::size_t batches = 0;  // cell batches meshed (0: the scene at once)
+  double base_mb = 0.0;     // resident memory with the import and the feature table
 };
 
 Result<BakeResult> bake(const BakeInputs& inputs);
 
 // The steps of bake(), for the tile jobs (bake_jobs.hpp): the imported, clipped and built
 // scene with what the pack is written with; the glyph atlas written into inputs.out_dir.
+// A batched bake (memory_budget_mb > 0, no `owns`) has written its tiles already: `scene`
+// has none, `written` lists them.
 struct BuiltScene {
   BakeResult result;  // all but `pack`
   BakedScene scene;
   PackOptions pack_options;
+  std::optional<PackTiles> written;
 };
+
+// The cells of a scene weighed for dealing out (tile jobs, batches): the rectangle spanned by
+// the features' centroids, row by row (south to north, west to east); each cell weighs one
+// plus the features whose centroid lies in it. A cell outside the rectangle is dealt with
+// the nearest one inside.
+struct CellGrid {
+  double tile_m = 500.0;
+  int ix0 = 0, iy0 = 0, columns = 1, rows = 1;
+  std::vector<double> prefix;  // the weight of cells [0, i); size cells() + 1
+  std::size_t cells() const { return std::size_t(columns) * std::size_t(rows); }
+  std::size_t index_of(int ix, int iy) const;
+  double weight(std::size_t first, std::size_t end) const { return prefix[end] - prefix[first]; }
+};
+CellGrid weigh_cells(const BakedScene& table, double tile_m);
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const BakedScene& scene,
                                ImportReport& report);

@@ -20,6 +20,7 @@ if(TARGET berann_bake)
     bench/bench_soak.cpp
     bench/bench_pacing.cpp
     bench/bench_scale.cpp
+    bench/bench_bake.cpp
   )
   target_link_libraries(berann-bench PRIVATE berann_bake)
   target_compile_definitions(berann-bench PRIVATE BERANN_BENCH_WITH_VIEW=1

@@ -13,7 +13,7 @@
     "update")                                                                              \
   BERANN_BENCH_VIEW_SUITE(X)
 
-// The view, soak, labels, carto, pacing and scale suites bake their scenes in-process: only
+// The view, soak, labels, carto, pacing, scale and bake suites bake their scenes in-process: only
 // where berann_bake is built.
 #ifdef BERANN_BENCH_WITH_VIEW
 #define BERANN_BENCH_VIEW_SUITE(X)                                                               \
@@ -22,7 +22,8 @@
   X(labels, "street label placement error (px) vs CPU time (Monaco 2016); labels' frame share")  \
   X(carto, "the cartographic frame feature by feature vs bare; LoA blend width vs popping")      \
   X(pacing, "phone profile: frames drawn per minute parked vs driving (frames skipped)")         \
-  X(scale, "start-up, peak RSS and frame time against pack size; the tile-streaming hitch")
+  X(scale, "start-up, peak RSS and frame time against pack size; the tile-streaming hitch")      \
+  X(bake, "berann-bake time and peak RSS against input size: one core, all cores, 4 tile jobs")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)
 #endif

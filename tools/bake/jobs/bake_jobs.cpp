@@ -233,9 +233,9 @@ std::string job_dir(const std::string& plan_dir, std::size_t job) {
 }
 
 std::size_t BakePlan::job_of(int ix, int iy) const {
-  const int cx = std::clamp(ix, ix0, ix0 + columns - 1);
-  const int cy = std::clamp(iy, iy0, iy0 + rows - 1);
-  const std::size_t cell = std::size_t(cy - iy0) * std::size_t(columns) + std::size_t(cx - ix0);
+  CellGrid grid;
+  grid.ix0 = ix0, grid.iy0 = iy0, grid.columns = columns, grid.rows = rows;
+  const std::size_t cell = grid.index_of(ix, iy);
   const auto it = std::upper_bound(starts.begin(), starts.end(), cell);
   return std::size_t(it - starts.begin()) - 1;
 }
@@ -278,31 +278,9 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs) {
   plan.tile_m = in.tile_size_m;
   plan.features = scene.features.size() - 1;
   plan.feature_checksum = feature_checksum(scene);
-  // The cells' weights: the features whose centroid lies in each (the ground and terrain,
-  // one feature spread over every cell, weigh one in each cell of the rectangle).
-  std::map<std::pair<int, int>, std::size_t> weight;  // (iy, ix): row-major
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool any = false;
-  for (std::size_t i = 1; i < scene.features.size(); ++i) {
-    const SceneFeature& f = scene.features[i];
-    if (f.feature_class == FeatureClass::terrain || f.feature_class == FeatureClass::ground)
-      continue;
-    const int ix = static_cast<int>(std::floor(double(f.centroid_enu.x) / plan.tile_m));
-    const int iy = static_cast<int>(std::floor(double(f.centroid_enu.y) / plan.tile_m));
-    if (!any) x0 = x1 = ix, y0 = y1 = iy;
-    any = true;
-    x0 = std::min(x0, ix), x1 = std::max(x1, ix), y0 = std::min(y0, iy), y1 = std::max(y1, iy);
-    ++weight[{iy, ix}];
-  }
-  plan.ix0 = x0, plan.iy0 = y0, plan.columns = x1 - x0 + 1, plan.rows = y1 - y0 + 1;
-  const std::size_t cells = std::size_t(plan.columns) * std::size_t(plan.rows);
-  std::vector<double> prefix(cells + 1, 0.0);
-  for (std::size_t c = 0; c < cells; ++c) {
-    const int ix = x0 + int(c % std::size_t(plan.columns)),
-              iy = y0 + int(c / std::size_t(plan.columns));
-    const auto it = weight.find({iy, ix});
-    prefix[c + 1] = prefix[c] + 1.0 + (it == weight.end() ? 0.0 : double(it->second));
-  }
+  const CellGrid grid = weigh_cells(scene, plan.tile_m);
+  plan.ix0 = grid.ix0, plan.iy0 = grid.iy0, plan.columns = grid.columns, plan.rows = grid.rows;
+  const std::vector<double>& prefix = grid.prefix;
   // Job k starts at the first cell whose weight before it reaches k / jobs of the total;
   // never before the previous job's start (a job may be empty where cells are few).
   plan.starts.assign(jobs, 0);

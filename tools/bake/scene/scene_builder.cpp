@@ -10,6 +10,7 @@
 
 #include <glm/common.hpp>
 
+#include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
 #include "bake/osm/osm_tags.hpp"
@@ -57,7 +58,7 @@ class Builder {
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
     const std::optional<std::uint16_t> kind_index = scene_.text->add_kind(kind);
-    if (!kind_index) {
+    if (!kind_index && options_.count_features) {
       report_.count("warning:kind");
       report_.warn(source + ": kind \"" + kind + "\" dropped (a scene holds " +
                    std::to_string(SceneText::kMaxKinds) + " kinds)");
@@ -173,24 +174,46 @@ class Builder {
     const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
     const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
                                          {c.x, c.y, options_.ground(c)}, a.source_id);
-    // An area wider or taller than a tile (the sea, a forest) is split by tile; the rest
-    // goes whole into the tile of its centroid.
+    // An area wider or taller than a tile (the sea, a forest) is clipped to each cell's
+    // square and draped there, piece by piece, so that a batch of cells or a tile job meshes
+    // (and holds) only its cells' share of it; its area is the polygon's, the same in every
+    // build. The rest goes whole into the tile of its centroid.
     glm::dvec2 lo(1e300), hi(-1e300);
     for (const glm::dvec2& q : a.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
     const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
-    if (large ? !owns_any(lo, hi) : !owns(c)) return;
-    Mesh whole;  // the large area, in scene ENU before the split
-    MeshBuilder out = large ? MeshBuilder(whole) : builder_for(kBaseLayer, c, id, a.feature_class);
-    if (large) out.set_feature(id, a.feature_class);
+    const double offset = water ? kWaterOffsetM : kGreenOffsetM;
+    if (large) {
+      scene_.features[id].area_m2 = static_cast<float>(polygon_area(a.polygon));
+      const double t = options_.tile_size_m;
+      const glm::ivec2 c0 = cell_of(lo), c1 = cell_of(hi);
+      for (int iy = c0.y; iy <= c1.y; ++iy) {
+        for (int ix = c0.x; ix <= c1.x; ++ix) {
+          if (options_.owns && !options_.owns(ix, iy)) continue;
+          const Corridor square(Bounds2{{ix * t, iy * t}, {(ix + 1) * t, (iy + 1) * t}});
+          for (const Polygon& piece : square.clip(a.polygon)) {
+            MeshBuilder out =
+                builder_for(kBaseLayer, {(ix + 0.5) * t, (iy + 0.5) * t}, id, a.feature_class);
+            auto area = add_draped_polygon(piece, options_.ground, offset, options_.max_edge_m, out,
+                                           stats());
+            if (!area.ok()) {
+              report_.count("rejected:area:triangulation");
+              report_.warn(a.source_id + " (cell " + std::to_string(ix) + "," + std::to_string(iy) +
+                           "): " + area.error().message);
+            }
+          }
+        }
+      }
+      return;
+    }
+    if (!owns(c)) return;
+    MeshBuilder out = builder_for(kBaseLayer, c, id, a.feature_class);
     auto area =
-        add_draped_polygon(a.polygon, options_.ground, water ? kWaterOffsetM : kGreenOffsetM,
-                           options_.max_edge_m, out, stats());
+        add_draped_polygon(a.polygon, options_.ground, offset, options_.max_edge_m, out, stats());
     if (!area.ok()) {
       report_.count("rejected:area:triangulation");
       report_.warn(a.source_id + ": " + area.error().message);
       return;
     }
-    if (large) add_split_by_tile(whole, id, a.feature_class);
     scene_.features[id].area_m2 = static_cast<float>(*area);
   }
 
@@ -205,7 +228,7 @@ class Builder {
                                          {mid.x, mid.y, options_.ground(mid)}, s.source_id);
     if (!s.name.empty() && !rail) scene_.labels.push_back({s.name, id, s.centerline});
     if (s.tunnel) {
-      report_.count("street:tunnel_not_drawn");
+      if (options_.count_features) report_.count("street:tunnel_not_drawn");
       return;  // underground: kept in the feature table and labels, not drawn
     }
     glm::dvec2 lo(1e300), hi(-1e300);
@@ -245,7 +268,7 @@ class Builder {
       b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
       b.tags["building"] = kind;
       const std::uint32_t id = add_building(b, layer, 0, edge);
-      if (id != 0) report_.count("loa:" + layer + ":cells");
+      if (id != 0 && options_.count_features) report_.count("loa:" + layer + ":cells");
     }
   }
 
@@ -457,6 +480,11 @@ double flat_ground_z(const CityModel& model) {
 
 }  // namespace
 
+BlockCellSets compute_block_cells(const CityModel& model) {
+  return {build_block_cells(model.streets, model.buildings, model.areas, false),
+          build_block_cells(model.streets, model.buildings, model.areas, true)};
+}
+
 std::size_t BakedScene::vertex_count() const {
   std::size_t n = 0;
   for (const auto& t : tiles) n += t.mesh.vertices.size();
@@ -531,9 +559,14 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
                                Level{"G2", "coarse cells of the major streets", true}}) {
       progress(level.name, 0.0);
       builder.scene().loas.push_back({level.name, level.description});
-      builder.add_cells(
-          build_block_cells(model.streets, model.buildings, model.areas, level.major_only),
-          level.name, level.major_only ? "coarse_cell" : "block");
+      const std::vector<BlockCell> computed =
+          options.block_cells != nullptr
+              ? std::vector<BlockCell>{}
+              : build_block_cells(model.streets, model.buildings, model.areas, level.major_only);
+      const std::vector<BlockCell>& cells = options.block_cells == nullptr ? computed
+                                            : level.major_only             ? options.block_cells->g2
+                                                               : options.block_cells->g1;
+      builder.add_cells(cells, level.name, level.major_only ? "coarse_cell" : "block");
       // Landmarks survive every LoA: the same feature id, drawn again in this layer.
       for (const auto& [index, id] : landmark_ids) {
         builder.add_building(model.buildings[index], level.name, id);

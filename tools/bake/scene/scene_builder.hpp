@@ -20,9 +20,17 @@
 #include "bake/geometry/mesh_builder.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
+#include "bake/loa/block_cells.hpp"
 #include "bake/model.hpp"
 
 namespace berann::bake {
+
+// The LoAs' block cells of a model (G1: every street, G2: the major ones), computed once for
+// the builds of one scene's cell batches.
+struct BlockCellSets {
+  std::vector<BlockCell> g1, g2;
+};
+BlockCellSets compute_block_cells(const CityModel& model);
 
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
@@ -48,6 +56,11 @@ struct SceneBuildOptions {
   // large area and the terrain triangle by triangle in the cell of each triangle's centroid.
   // A feature meshed nowhere keeps area_m2 0.
   std::function<bool(int ix, int iy)> owns;
+  // The block cells, when already computed (null: build_scene computes them).
+  const BlockCellSets* block_cells = nullptr;
+  // false: what every build of one scene counts alike (kinds dropped, tunnels, LoA cells) is
+  // left out of the report; a batch of cells counts only what its meshing rejects.
+  bool count_features = true;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 
