@@ -217,3 +217,23 @@ TEST(SynthCity, FarGroundIsTheTerrainOnEveryThirdGridPointOverTheSameCells) {
 
 }  // namespace
 }  // namespace berann::bake
+
+namespace berann::bake {
+namespace {
+
+// A target beyond what the generator holds in memory is refused with the limit named, before
+// anything is written.
+TEST(SynthCity, MoreBuildingsThanItHoldsIsAClearError) {
+  SynthOptions options;
+  options.target_buildings = kMaxSynthBuildings + 1;
+  const std::string dir = test::fresh_temp_dir("synth_too_many") + "/out";
+  auto files = write_synth_city(dir, options);
+  ASSERT_FALSE(files.ok());
+  EXPECT_NE(files.error().message.find("is more than a synthetic city holds (2000000"),
+            std::string::npos)
+      << files.error().message;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+}  // namespace
+}  // namespace berann::bake

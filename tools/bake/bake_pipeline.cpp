@@ -1,5 +1,6 @@
 #include "bake/bake_pipeline.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -139,6 +140,14 @@ std::vector<std::string> shipped_preset_paths(const std::string& root) {
 
 namespace {
 
+// The heap in use (MiB): what malloc handed out and has not had back (glibc's main arena and
+// its mmapped blocks). Unlike the resident size it grows with a batch's meshes even where
+// they reuse pages an earlier step freed.
+double heap_in_use_mb() {
+  const struct mallinfo2 m = mallinfo2();
+  return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+}
+
 // Resident memory of this process (MiB), from /proc/self/statm; 0 where it cannot be read.
 double resident_mb() {
   std::ifstream statm("/proc/self/statm");
@@ -160,6 +169,7 @@ struct BatchOut {
 Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
                             const SceneBuildOptions& options, const CellGrid& grid,
                             std::size_t first, std::size_t end, PackOptions pack, double base_mb) {
+  const double heap_before = heap_in_use_mb();
   SceneBuildOptions o = options;
   o.owns = [&grid, first, end](int ix, int iy) {
     const std::size_t i = grid.index_of(ix, iy);
@@ -170,7 +180,9 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
   BatchOut out;
   auto scene = build_scene(model, o, out.report);
   if (!scene.ok()) return scene.error();
-  out.held_mb = std::max(0.0, resident_mb() - base_mb);
+  // What its meshes hold: the larger of the resident growth and the heap's (on the main
+  // thread, where the probe runs, the heap figure is the whole of it).
+  out.held_mb = std::max({0.0, resident_mb() - base_mb, heap_in_use_mb() - heap_before});
   auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
   if (!tiles.ok()) return tiles.error();
   out.tiles = std::move(tiles).value();

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -178,6 +179,8 @@ int bench_bake(const BenchContext& context) {
     double features, wall_s, peak_mb;
   };
   std::vector<Point> single_points;
+  // Rows by way (the chart's lines), each in input order; the table gets them grouped.
+  std::map<std::string, std::vector<std::vector<std::string>>> by_way;
   for (const Input& input : inputs) {
     std::printf("  bake: %s (%.1f MB of OSM) ...\n", input.name.c_str(), input.input_mb);
     std::fflush(stdout);
@@ -265,9 +268,10 @@ int bench_bake(const BenchContext& context) {
     const bool identical = ways[2].ok && ways[0].ok && same_files(dir + "/one", dir + "/jobs") &&
                            (!ways[1].ok || same_files(dir + "/one", dir + "/all"));
     for (const Way& w : ways) {
-      table.add_row({input.name, fmt(input.input_mb, 2), std::to_string(features), w.name,
-                     fmt(w.wall_s, 2), fmt(w.peak_mb, 1), w.ok ? "1" : "0",
-                     std::string(w.name) == "one_core" ? "" : (identical ? "1" : "0"), w.note});
+      by_way[w.name].push_back({input.name, fmt(input.input_mb, 2), std::to_string(features),
+                                w.name, fmt(w.wall_s, 2), fmt(w.peak_mb, 1), w.ok ? "1" : "0",
+                                std::string(w.name) == "one_core" ? "" : (identical ? "1" : "0"),
+                                w.note});
       std::printf("    %-10s %8.2f s  peak RSS %8.1f MB%s%s\n", w.name, w.wall_s, w.peak_mb,
                   w.ok ? "" : "  FAILED", w.note.empty() ? "" : ("  (" + w.note + ")").c_str());
     }
@@ -280,6 +284,8 @@ int bench_bake(const BenchContext& context) {
   // Extrapolation to a 4 GB .osm.pbf, counted in Monaco 2016's features per MB of .osm.pbf:
   // at Monaco 2016's own cost per feature (real data: the DEM, the bend's tessellation), and
   // along the slope between the two largest inputs (the synthetic cities: flat, untessellated).
+  for (const char* way : {"one_core", "all_cores", "4_jobs"})
+    for (auto& row : by_way[way]) table.add_row(std::move(row));
   std::sort(single_points.begin(), single_points.end(),
             [](const Point& a, const Point& b) { return a.features < b.features; });
   double per_mb = 0.0;
@@ -323,12 +329,16 @@ int bench_bake(const BenchContext& context) {
       "set title 'berann-bake wall time (this machine)'\nset ylabel 's'\n"
       "plot for [w in 'one_core all_cores 4_jobs'] '" +
       csv +
-      "' using 3:(stringcolumn(4) eq w && $7 == 1 ? $5 : 1/0) with linespoints lw 2 title w\n"
+      "' using 3:(stringcolumn(4) eq w && $7 == 1 ? $5 : 1/0) with linespoints lw 2 title w, '' "
+      "using 3:(stringcolumn(1) eq 'extract_4gb' ? $5 : 1/0) with points pt 7 ps 1.5 title "
+      "'4 GB extract, extrapolated'\n"
       "set title 'peak resident memory (largest process)'\nset ylabel 'MB'\n"
       "plot for [w in 'one_core all_cores 4_jobs'] '" +
       csv +
       "' using 3:(stringcolumn(4) eq w && $7 == 1 ? $6 : 1/0) with linespoints lw 2 title w, "
-      "2048 with lines dt 2 lc rgb '#c03030' title 'default budget 2 GiB'\n"
+      "2048 with lines dt 2 lc rgb '#c03030' title 'default budget 2 GiB', '' using "
+      "3:(stringcolumn(1) eq 'extract_4gb' ? $6 : 1/0) with points pt 7 ps 1.5 title "
+      "'4 GB extract, extrapolated'\n"
       "unset multiplot\n";
   run_gnuplot(gp, work + ".png");
   return 0;

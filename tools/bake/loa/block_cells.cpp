@@ -1,5 +1,10 @@
 #include "bake/loa/block_cells.hpp"
 
+#include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
+
 #include <clipper.hpp>
 
 #include "bake/geometry/clipper_paths.hpp"
@@ -49,6 +54,20 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   std::vector<Bounds2> block_bounds;
   block_bounds.reserve(blocks.size());
   for (const Polygon& b : blocks) block_bounds.push_back(ring_bounds(b.outer));
+  // The blocks by the grid squares their bounds touch, in block order, so that a building
+  // tries only the blocks around its centroid (the first that holds it, as over all of them).
+  constexpr double kBucketM = 200.0;
+  const auto bucket_of = [&extent](glm::dvec2 p) {
+    return std::pair<long, long>{static_cast<long>(std::floor((p.x - extent.min.x) / kBucketM)),
+                                 static_cast<long>(std::floor((p.y - extent.min.y) / kBucketM))};
+  };
+  std::map<std::pair<long, long>, std::vector<std::size_t>> buckets;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const auto lo = bucket_of(block_bounds[i].min), hi = bucket_of(block_bounds[i].max);
+    for (long y = lo.second; y <= hi.second; ++y)
+      for (long x = lo.first; x <= hi.first; ++x) buckets[{x, y}].push_back(i);
+  }
+  static const std::vector<std::size_t> kNone;
   std::vector<double> weighted_height(blocks.size(), 0.0);
   std::vector<double> weight(blocks.size(), 0.0);
   std::vector<std::size_t> count(blocks.size(), 0);
@@ -63,7 +82,8 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       area += a;
       height += a * part.height_m;
     }
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const auto found = buckets.find(bucket_of(c2));
+    for (const std::size_t i : found == buckets.end() ? kNone : found->second) {
       const Bounds2& bb = block_bounds[i];
       if (c2.x < bb.min.x || c2.x > bb.max.x || c2.y < bb.min.y || c2.y > bb.max.y) continue;
       if (!point_in_polygon(blocks[i], c2)) continue;

@@ -277,6 +277,10 @@ double synth_terrain_height_m(double x, double y) {
 
 Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& options) {
   if (Status s = validate(options.center); !s.ok()) return s.error();
+  if (options.target_buildings > kMaxSynthBuildings)
+    return Error{"synth: --buildings " + std::to_string(options.target_buildings) +
+                 " is more than a synthetic city holds (" + std::to_string(kMaxSynthBuildings) +
+                 ": it is written from memory, ~1.6 GB resident a million buildings)"};
   if (Status s = make_directories(dir); !s.ok()) return s.error();
   const LocalFrame frame(options.center);
   OsmWriter osm(frame);

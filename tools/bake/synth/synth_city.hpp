@@ -16,6 +16,10 @@
 
 namespace berann::bake {
 
+// The most buildings a synthetic city holds: it is written from memory (~1.6 GB resident at a
+// million buildings), so more is refused with a message rather than left to the OOM killer.
+inline constexpr std::size_t kMaxSynthBuildings = 2'000'000;
+
 struct SynthOptions {
   std::uint32_t seed = 1;
   std::size_t target_buildings = 3000;
