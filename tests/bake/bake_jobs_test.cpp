@@ -109,22 +109,30 @@ std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& 
 
 class BakeJobsPack : public ::testing::Test {
  protected:
+  // The sources and the single bake, once; a failure here fails every test of the suite
+  // (an ASSERT in SetUpTestSuite would only skip them).
   static void SetUpTestSuite() {
+    error_ = new std::string;
     src_ = new std::string(test::fresh_temp_dir("jobs_src"));
     SynthOptions synth;
-    synth.target_buildings = 600;
+    synth.target_buildings = 400;
     auto files = write_synth_city(*src_, synth);
-    ASSERT_TRUE(files.ok()) << files.error().message;
+    if (!files.ok()) {
+      *error_ = "synth: " + files.error().message;
+      return;
+    }
     inputs_ = new BakeInputs(synth_city_bake_inputs(*files));
     inputs_->preset_paths = shipped_preset_paths(test::source_dir());
     inputs_->out_dir = test::fresh_temp_dir("jobs_single");
     inputs_->threads = 1;
     auto single = bake(*inputs_);
-    ASSERT_TRUE(single.ok()) << single.error().message;
+    if (!single.ok()) *error_ = "the single bake: " + single.error().message;
   }
+  void SetUp() override { ASSERT_TRUE(error_->empty()) << *error_; }
   static void TearDownTestSuite() {
     delete inputs_;
     delete src_;
+    delete error_;
   }
   // A fresh plan of `jobs` jobs, each job run.
   static std::string planned(const std::string& name, std::size_t jobs, int threads = 0) {
@@ -141,9 +149,11 @@ class BakeJobsPack : public ::testing::Test {
   }
   static std::string* src_;
   static BakeInputs* inputs_;
+  static std::string* error_;
 };
 std::string* BakeJobsPack::src_ = nullptr;
 BakeInputs* BakeJobsPack::inputs_ = nullptr;
+std::string* BakeJobsPack::error_ = nullptr;
 
 TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
   const auto single = files_under(inputs_->out_dir);

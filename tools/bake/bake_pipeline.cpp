@@ -180,9 +180,18 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
   BatchOut out;
   auto scene = build_scene(model, o, out.report);
   if (!scene.ok()) return scene.error();
-  // What its meshes hold: the larger of the resident growth and the heap's (on the main
-  // thread, where the probe runs, the heap figure is the whole of it).
-  out.held_mb = std::max({0.0, resident_mb() - base_mb, heap_in_use_mb() - heap_before});
+    // What its meshes hold: the heap's growth (on the main thread, where the probe runs, it is
+    // the whole of it, even where the meshes reuse pages an earlier step freed), else the
+    // resident size's. Under AddressSanitizer neither is the bake's own (its allocator keeps
+    // freed blocks in quarantine): nothing is measured, and the batches are four a thread.
+#if defined(__SANITIZE_ADDRESS__)
+  (void)heap_before;
+  (void)base_mb;
+  out.held_mb = 0.0;
+#else
+  const double heap = heap_in_use_mb() - heap_before;
+  out.held_mb = std::max(0.0, heap > 0.0 ? heap : resident_mb() - base_mb);
+#endif
   auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
   if (!tiles.ok()) return tiles.error();
   out.tiles = std::move(tiles).value();
@@ -266,6 +275,7 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
   const std::size_t batches = starts.size() - 1;
   outs.resize(probed + batches, Error{"not meshed"});
   if (in.progress) in.progress("tiles", 0.0);
+  if (Status s = make_directories(in.out_dir + "/tiles"); !s.ok()) return s.error();
   parallel_for(batches, threads, [&](std::size_t k) {
     PackOptions one = built.pack_options;
     one.threads = 1;  // the batches themselves are the threads
