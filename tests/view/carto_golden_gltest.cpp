@@ -38,6 +38,13 @@ class CartoGoldenGlTest : public GlTest {
     pack_ = in.out_dir;
     route_ = files->route_path;
   }
+  // A failed bake in SetUpTestSuite only makes gtest skip the tests (and ctest count them
+  // skipped): fail each instead.
+  void SetUp() override {
+    GlTest::SetUp();
+    if (IsSkipped()) return;
+    ASSERT_FALSE(pack_.empty()) << "the suite's pack did not bake (the set-up's failure above)";
+  }
 
   // The frame at `alpha` with the preset set `presets_file`, the vehicle `s_m` along the
   // route, after a few frames for the label fades and the camera to settle.

@@ -129,7 +129,8 @@ class FaultGlTest : public GlTest {
 
   void SetUp() override {
     GlTest::SetUp();
-    ASSERT_NE(pack_, nullptr) << "the pack did not bake";
+    // A failed set-up only makes gtest skip the tests (and ctest count them skipped).
+    ASSERT_NE(route_, nullptr) << "the pack did not bake, or its route did not load";
   }
 
   std::unique_ptr<NavigationView> make_view(GpuDevice& device) {

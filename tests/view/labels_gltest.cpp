@@ -44,6 +44,13 @@ class LabelsGlTest : public GlTest {
     pack_ = in.out_dir;
     route_ = files->route_path;
   }
+  // A failed bake in SetUpTestSuite only makes gtest skip the tests (and ctest count them
+  // skipped): fail each instead.
+  void SetUp() override {
+    GlTest::SetUp();
+    if (IsSkipped()) return;
+    ASSERT_FALSE(pack_.empty()) << "the suite's pack did not bake (the set-up's failure above)";
+  }
   std::unique_ptr<NavigationView> make_view(const LabelStyle& style) {
     ViewOptions o;
     o.tiles.synchronous = true;  // a still per place: every tile it wants is drawn

@@ -202,7 +202,10 @@ class PhoneGlTest : public ::testing::Test {
     pack_ = in.out_dir;
     route_ = files->route_path;
   }
+  // A failed bake in SetUpTestSuite only makes gtest skip the tests (and ctest count them
+  // skipped): fail each instead.
   void SetUp() override {
+    ASSERT_FALSE(pack_.empty()) << "the suite's pack did not bake (the set-up's failure above)";
     auto device = Gles30Device::create();
     if (!device) {
       const char* skip = std::getenv("BERANN_SKIP_GL");
