@@ -1,7 +1,5 @@
 #include "bake/bake_pipeline.hpp"
 
-#include <malloc.h>
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,12 +10,12 @@
 
 #include <berann/core/file_io.hpp>
 #include <berann/geo/route_file.hpp>
+#include "bake/cells/cell_batches.hpp"
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/labels/glyph_atlas.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
-#include "bake/parallel.hpp"
 #include "bake/scene/scene_builder.hpp"
 
 #if __has_include("bake/citymodel/city_model_import.hpp")
@@ -130,220 +128,19 @@ std::string class_name(FeatureClass c) {
 
 }  // namespace
 
+std::vector<std::string> preset_paths_of(const BakeInputs& in) {
+  if (!in.preset_paths.empty()) return in.preset_paths;
+  std::vector<std::string> presets = shipped_preset_paths(".");
+  if (!std::filesystem::exists(presets.front())) presets = shipped_preset_paths(BERANN_SOURCE_DIR);
+  return presets;
+}
+
 std::vector<std::string> shipped_preset_paths(const std::string& root) {
   std::vector<std::string> out;
   for (const char* name : {"degressive", "progressive", "view_angle_table"}) {
     out.push_back(root + "/routes/presets/" + name + ".json");
   }
   return out;
-}
-
-namespace {
-
-// The heap in use (MiB): what malloc handed out and has not had back (glibc's main arena and
-// its mmapped blocks). Unlike the resident size it grows with a batch's meshes even where
-// they reuse pages an earlier step freed.
-double heap_in_use_mb() {
-  const struct mallinfo2 m = mallinfo2();
-  return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
-}
-
-// Resident memory of this process (MiB), from /proc/self/statm; 0 where it cannot be read.
-double resident_mb() {
-  std::ifstream statm("/proc/self/statm");
-  double pages = 0.0, resident = 0.0;
-  if (!(statm >> pages >> resident)) return 0.0;
-  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
-
-struct BatchOut {
-  std::vector<std::tuple<std::string, int, int>> keys;  // per entry: layer, ix, iy
-  PackTiles tiles;
-  std::vector<std::pair<std::uint32_t, float>> areas;  // what its meshing measured
-  ImportReport report;
-  TessellationStats tessellation;
-  double held_mb = 0.0;  // resident memory above the base while its meshes were held
-};
-
-// The cells [first, end) of `grid` meshed and their tiles written into in.out_dir.
-Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
-                            const SceneBuildOptions& options, const CellGrid& grid,
-                            std::size_t first, std::size_t end, PackOptions pack, double base_mb) {
-  const double heap_before = heap_in_use_mb();
-  SceneBuildOptions o = options;
-  o.owns = [&grid, first, end](int ix, int iy) {
-    const std::size_t i = grid.index_of(ix, iy);
-    return i >= first && i < end;
-  };
-  o.count_features = false;
-  o.progress = nullptr;
-  BatchOut out;
-  auto scene = build_scene(model, o, out.report);
-  if (!scene.ok()) return scene.error();
-    // What its meshes hold: the heap's growth (on the main thread, where the probe runs, it is
-    // the whole of it, even where the meshes reuse pages an earlier step freed), else the
-    // resident size's. Under AddressSanitizer neither is the bake's own (its allocator keeps
-    // freed blocks in quarantine): nothing is measured, and the batches are four a thread.
-#if defined(__SANITIZE_ADDRESS__)
-  (void)heap_before;
-  (void)base_mb;
-  out.held_mb = 0.0;
-#else
-  const double heap = heap_in_use_mb() - heap_before;
-  out.held_mb = std::max(0.0, heap > 0.0 ? heap : resident_mb() - base_mb);
-#endif
-  auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
-  if (!tiles.ok()) return tiles.error();
-  out.tiles = std::move(tiles).value();
-  for (const BakedTile& t : scene->tiles) out.keys.emplace_back(t.layer, t.ix, t.iy);
-  for (std::size_t i = 1; i < scene->features.size(); ++i)
-    if (scene->features[i].area_m2 != 0.0f)
-      out.areas.emplace_back(static_cast<std::uint32_t>(i), scene->features[i].area_m2);
-  out.tessellation = scene->tessellation;
-  return out;
-}
-
-// The scene's cells meshed in batches within the memory budget (bake_pipeline.hpp), on
-// in.threads threads; `table` (built without meshing) gets the areas the batches measured.
-Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
-                                  const SceneBuildOptions& options, BakedScene& table,
-                                  ImportReport& report, BuiltScene& built) {
-  const CellGrid grid = weigh_cells(table, in.tile_size_m);
-  const double total = grid.prefix.back();
-  const int threads = bake_threads(in.threads);
-  built.result.base_mb = resident_mb();
-  const double budget = in.memory_budget_mb;
-  if (in.batch_weight <= 0.0 && built.result.base_mb > 0.0 &&
-      built.result.base_mb >= 0.9 * budget) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "memory budget %.0f MiB: the import and the feature table alone take %.0f MiB "
-                  "(the bake holds its whole input; give --memory-mb more, or split the input "
-                  "into tile jobs with berann-bake plan)",
-                  budget, built.result.base_mb);
-    return Error{text};
-  }
-  // Batches [starts[k], starts[k + 1]) of about `weight` each; the first, small, measures
-  // what a unit of weight holds.
-  auto cut = [&](std::size_t from, double weight) {
-    std::vector<std::size_t> starts;
-    for (std::size_t c = from; c < grid.cells();) {
-      starts.push_back(c);
-      std::size_t e = c + 1;
-      while (e < grid.cells() && grid.weight(c, e + 1) <= weight) ++e;
-      c = e;
-    }
-    starts.push_back(grid.cells());
-    return starts;
-  };
-  std::vector<std::size_t> starts;
-  std::vector<Result<BatchOut>> outs;
-  if (in.batch_weight > 0.0) {
-    starts = cut(0, in.batch_weight);
-  } else {
-    std::vector<std::size_t> first = cut(0, total / 32.0);
-    auto probe =
-        mesh_batch(in, model, options, grid, 0, first[1], built.pack_options, built.result.base_mb);
-    if (!probe.ok()) return probe.error();
-    const double per_weight = std::max(probe->held_mb, 1.0) / grid.weight(0, first[1]);
-    const double room = 0.85 * budget - built.result.base_mb;
-    // The heaviest cell alone must fit.
-    std::size_t heaviest = 0;
-    for (std::size_t c = 0; c < grid.cells(); ++c)
-      if (grid.weight(c, c + 1) > grid.weight(heaviest, heaviest + 1)) heaviest = c;
-    if (per_weight * grid.weight(heaviest, heaviest + 1) > room) {
-      char text[320];
-      std::snprintf(text, sizeof text,
-                    "memory budget %.0f MiB: cell %d,%d (%.0f features) needs about %.0f MiB, "
-                    "the import leaves %.0f MiB; give --memory-mb more, or smaller tiles "
-                    "(--tile-m)",
-                    budget, grid.ix0 + int(heaviest % std::size_t(grid.columns)),
-                    grid.iy0 + int(heaviest / std::size_t(grid.columns)),
-                    grid.weight(heaviest, heaviest + 1) - 1.0,
-                    per_weight * grid.weight(heaviest, heaviest + 1), std::max(room, 0.0));
-      return Error{text};
-    }
-    // Batches that fit the budget, threads of them at once; on several threads at least four
-    // a thread, so that no thread waits long for the last one.
-    double weight = room / per_weight / threads;
-    if (threads > 1)
-      weight = std::min(weight, grid.weight(first[1], grid.cells()) / (4.0 * threads));
-    starts = cut(first[1], std::max(1.0, weight));
-    outs.push_back(std::move(probe));
-  }
-  const std::size_t probed = outs.size();
-  const std::size_t batches = starts.size() - 1;
-  outs.resize(probed + batches, Error{"not meshed"});
-  if (in.progress) in.progress("tiles", 0.0);
-  if (Status s = make_directories(in.out_dir + "/tiles"); !s.ok()) return s.error();
-  parallel_for(batches, threads, [&](std::size_t k) {
-    PackOptions one = built.pack_options;
-    one.threads = 1;  // the batches themselves are the threads
-    outs[probed + k] =
-        mesh_batch(in, model, options, grid, starts[k], starts[k + 1], one, built.result.base_mb);
-  });
-  if (in.progress) in.progress("tiles", 1.0);
-  built.result.batches = outs.size();
-  // The tiles in the single bake's order (layer, ix, iy), the areas into the table.
-  std::map<std::tuple<std::string, int, int>, std::pair<const BatchOut*, std::size_t>> order;
-  for (const Result<BatchOut>& o : outs) {
-    if (!o.ok()) return o.error();
-    for (std::size_t i = 0; i < o->keys.size(); ++i) order.try_emplace(o->keys[i], &*o, i);
-    for (const auto& [id, area] : o->areas) table.features[id].area_m2 = area;
-    report.merge(o->report);
-    table.tessellation.merge(o->tessellation);
-  }
-  PackTiles all;
-  for (const auto& [key, at] : order) {
-    const PackTiles& t = at.first->tiles;
-    all.entries.push_back(t.entries[at.second]);
-  }
-  for (const Result<BatchOut>& o : outs) {
-    const PackSummary& s = o->tiles.summary;
-    all.summary.tiles += s.tiles;
-    all.summary.vertices += s.vertices;
-    all.summary.triangles += s.triangles;
-    all.summary.tile_bytes += s.tile_bytes;
-    all.summary.raw_bytes += s.raw_bytes;
-  }
-  return all;
-}
-
-}  // namespace
-
-std::size_t CellGrid::index_of(int ix, int iy) const {
-  const int cx = std::clamp(ix, ix0, ix0 + columns - 1);
-  const int cy = std::clamp(iy, iy0, iy0 + rows - 1);
-  return std::size_t(cy - iy0) * std::size_t(columns) + std::size_t(cx - ix0);
-}
-
-CellGrid weigh_cells(const BakedScene& table, double tile_m) {
-  CellGrid grid;
-  grid.tile_m = tile_m;
-  std::map<std::pair<int, int>, std::size_t> weight;  // (iy, ix): row-major
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool any = false;
-  for (std::size_t i = 1; i < table.features.size(); ++i) {
-    const SceneFeature& f = table.features[i];
-    // The ground and the terrain, one feature over every cell, weigh in the cells' one.
-    if (f.feature_class == FeatureClass::terrain || f.feature_class == FeatureClass::ground)
-      continue;
-    const int ix = static_cast<int>(std::floor(double(f.centroid_enu.x) / tile_m));
-    const int iy = static_cast<int>(std::floor(double(f.centroid_enu.y) / tile_m));
-    if (!any) x0 = x1 = ix, y0 = y1 = iy;
-    any = true;
-    x0 = std::min(x0, ix), x1 = std::max(x1, ix), y0 = std::min(y0, iy), y1 = std::max(y1, iy);
-    ++weight[{iy, ix}];
-  }
-  grid.ix0 = x0, grid.iy0 = y0, grid.columns = x1 - x0 + 1, grid.rows = y1 - y0 + 1;
-  grid.prefix.assign(grid.cells() + 1, 0.0);
-  for (std::size_t c = 0; c < grid.cells(); ++c) {
-    const int ix = x0 + int(c % std::size_t(grid.columns));
-    const int iy = y0 + int(c / std::size_t(grid.columns));
-    const auto it = weight.find({iy, ix});
-    grid.prefix[c + 1] = grid.prefix[c] + 1.0 + (it == weight.end() ? 0.0 : double(it->second));
-  }
-  return grid;
 }
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
@@ -423,13 +220,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   if (corridor) clip_model(model, *corridor, report);
 
   // Tessellation budget from the shipped presets.
-  std::vector<std::string> presets = in.preset_paths;
-  if (presets.empty()) {
-    presets = shipped_preset_paths(".");
-    if (!std::filesystem::exists(presets.front()))
-      presets = shipped_preset_paths(BERANN_SOURCE_DIR);
-  }
-  auto budget = tessellation_budget_from_presets(presets);
+  auto budget = tessellation_budget_from_presets(preset_paths_of(in));
   if (!budget.ok()) return budget.error();
   result.budget = *budget;
   if (in.tolerance_m > 0.0 && result.budget.tolerance_m > 0.0) {
@@ -494,7 +285,8 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   auto scene = build_scene(model, table_options, report);
   if (!scene.ok()) return scene.error();
   if (batched) {
-    auto written = mesh_in_batches(in, model, options, *scene, report, built);
+    auto written =
+        mesh_in_batches(in, model, options, *scene, report, built.result, built.pack_options);
     if (!written.ok()) return written.error();
     built.written = std::move(written).value();
   }

@@ -79,23 +79,13 @@ struct BuiltScene {
   std::optional<PackTiles> written;
 };
 
-// The cells of a scene weighed for dealing out (tile jobs, batches): the rectangle spanned by
-// the features' centroids, row by row (south to north, west to east); each cell weighs one
-// plus the features whose centroid lies in it. A cell outside the rectangle is dealt with
-// the nearest one inside.
-struct CellGrid {
-  double tile_m = 500.0;
-  int ix0 = 0, iy0 = 0, columns = 1, rows = 1;
-  std::vector<double> prefix;  // the weight of cells [0, i); size cells() + 1
-  std::size_t cells() const { return std::size_t(columns) * std::size_t(rows); }
-  std::size_t index_of(int ix, int iy) const;
-  double weight(std::size_t first, std::size_t end) const { return prefix[end] - prefix[first]; }
-};
-CellGrid weigh_cells(const BakedScene& table, double tile_m);
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const BakedScene& scene,
                                ImportReport& report);
 std::string bake_summary(const BakeResult& result, double seconds);
+// The preset files a bake reads: inputs.preset_paths, else the shipped ones under the working
+// directory, else under the source tree.
+std::vector<std::string> preset_paths_of(const BakeInputs& inputs);
 // The shipped preset files (degressive, progressive, view_angle_table) under `root`.
 std::vector<std::string> shipped_preset_paths(const std::string& root);
 

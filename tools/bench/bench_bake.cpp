@@ -155,15 +155,18 @@ int bench_bake(const BenchContext& context) {
       std::printf("  bake: writing %s ...\n", name.c_str());
       std::fflush(stdout);
     }
-    auto files = fs::exists(src + "/city.osm") ? Result<bake::SynthFiles>(Error{"reuse"})
-                                               : bake::write_synth_city(src, options);
+    // Sources written by an earlier run are used again (the same options give the same bytes).
     bake::SynthFiles f;
-    if (files.ok()) {
+    f.osm_path = src + "/city.osm";
+    f.route_path = src + "/route.gpx";
+    f.half_size_m = bake::synth_half_size_m(buildings);
+    if (!fs::exists(f.osm_path)) {
+      auto files = bake::write_synth_city(src, options);
+      if (!files.ok()) {
+        std::fprintf(stderr, "  bake: %s: %s\n", name.c_str(), files.error().message.c_str());
+        continue;
+      }
       f = *files;
-    } else {
-      f.osm_path = src + "/city.osm";
-      f.route_path = src + "/route.gpx";
-      f.half_size_m = 1300.0 * std::sqrt(std::max(1.0, double(buildings) / 3000.0));
     }
     const bake::BakeInputs in = bake::synth_city_bake_inputs(f);
     inputs.push_back({name,

@@ -15,6 +15,7 @@
 
 #include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
+#include "bake/cells/cell_batches.hpp"
 
 namespace berann::bake {
 namespace {
@@ -68,13 +69,9 @@ std::string absolute(const std::string& path) {
   return path.empty() ? path : fs::absolute(path).lexically_normal().string();
 }
 
-// The preset files a bake reads (bake_pipeline.cpp resolves an empty list the same way).
+// The preset files a bake reads, as absolute paths.
 std::vector<std::string> resolved_presets(const BakeInputs& in) {
-  std::vector<std::string> presets = in.preset_paths;
-  if (presets.empty()) {
-    presets = shipped_preset_paths(".");
-    if (!fs::exists(presets.front())) presets = shipped_preset_paths(BERANN_SOURCE_DIR);
-  }
+  std::vector<std::string> presets = preset_paths_of(in);
   for (std::string& p : presets) p = absolute(p);
   return presets;
 }

@@ -275,6 +275,10 @@ double synth_terrain_height_m(double x, double y) {
   return std::max(h, 2.0);
 }
 
+double synth_half_size_m(std::size_t buildings) {
+  return 1300.0 * std::sqrt(std::max(1.0, double(buildings) / 3000.0));
+}
+
 Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& options) {
   if (Status s = validate(options.center); !s.ok()) return s.error();
   if (options.target_buildings > kMaxSynthBuildings)
@@ -287,9 +291,7 @@ Result<SynthFiles> write_synth_city(const std::string& dir, const SynthOptions& 
   Rng rng(options.seed);
   SynthFiles files;
   const double half =
-      options.half_size_m > 0.0
-          ? options.half_size_m
-          : 1300.0 * std::sqrt(std::max(1.0, double(options.target_buildings) / 3000.0));
+      options.half_size_m > 0.0 ? options.half_size_m : synth_half_size_m(options.target_buildings);
   files.half_size_m = half;
   const int lines = static_cast<int>(2 * half / kBlockM);
 

@@ -20,6 +20,10 @@ namespace berann::bake {
 // million buildings), so more is refused with a message rather than left to the OOM killer.
 inline constexpr std::size_t kMaxSynthBuildings = 2'000'000;
 
+// The half extent of a city sized for `buildings` (1300 m up to 3000, growing with the square
+// root beyond).
+double synth_half_size_m(std::size_t buildings);
+
 struct SynthOptions {
   std::uint32_t seed = 1;
   std::size_t target_buildings = 3000;
