@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <utility>
+
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
+#include "bake/osm/osm_import.hpp"
 #include "bake_test_support.hpp"
+#include "support/test_data.hpp"
 
 namespace berann::bake {
 namespace {
@@ -30,10 +36,8 @@ TEST(Corridor, KeepsOnlyWhatLiesAlongTheRoute) {
   EXPECT_NEAR(polygon_area(model.areas[0].polygon), 200.0 * 200.0, 1.0);
 }
 
-// A 3 x 3 grid of blocks; buildings in four of them. G1 keeps a cell per occupied block with
-// the footprint-weighted mean height; G2 (major streets only: the outer ring is secondary)
-// merges the inner blocks into one.
-TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
+// Streets every 100 m, 4 each way: 3 x 3 blocks; the outer ring secondary, the rest residential.
+std::vector<Street> grid_streets() {
   std::vector<Street> streets;
   for (int i = 0; i <= 3; ++i) {
     const double v = i * 100.0;
@@ -41,6 +45,14 @@ TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
     streets.push_back(test::street("h" + std::to_string(i), {-20, v}, {320, v}, cls));
     streets.push_back(test::street("v" + std::to_string(i), {v, -20}, {v, 320}, cls));
   }
+  return streets;
+}
+
+// A 3 x 3 grid of blocks; buildings in four of them. G1 keeps a cell per occupied block with
+// the footprint-weighted mean height; G2 (major streets only: the outer ring is secondary)
+// merges the inner blocks into one.
+TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
+  const std::vector<Street> streets = grid_streets();
   std::vector<Building> buildings{
       test::box_building("a", 20, 20, 40, 40, 10), test::box_building("b", 50, 50, 90, 70, 20),
       test::box_building("c", 120, 20, 180, 80, 30), test::box_building("d", 220, 220, 260, 260, 6),
@@ -67,6 +79,86 @@ TEST(BlockCells, OneCellPerOccupiedBlockWithWeightedHeight) {
   for (const auto& cell : g2) {
     EXPECT_EQ(cell.building_count, buildings.size());
     EXPECT_NEAR(cell.height_m, mean, 1e-9);
+  }
+}
+
+// The cells by block (their buildings and height, what the block decides): how many
+// polygons, their area and their outline points.
+struct CellsOfBlock {
+  std::size_t polygons = 0;
+  double area_m2 = 0.0;
+  std::size_t points = 0;
+};
+std::map<std::pair<std::size_t, double>, CellsOfBlock> cells_by_block(
+    const std::vector<BlockCell>& cells) {
+  std::map<std::pair<std::size_t, double>, CellsOfBlock> out;
+  for (const BlockCell& c : cells) {
+    CellsOfBlock& b = out[{c.building_count, c.height_m}];
+    ++b.polygons;
+    b.area_m2 += polygon_area(c.polygon);
+    b.points += c.polygon.outer.size();
+  }
+  return out;
+}
+
+// The same blocks (the same buildings at the same height, as many polygons), outlines within
+// Clipper's millimetre rounding of the seams and the cleaning's choices near them (a point
+// within kCellCleanM of a seam may go or stay): 1 % of a block's cells' area.
+void expect_same_cells(const std::vector<BlockCell>& united,
+                       const std::vector<BlockCell>& squared) {
+  EXPECT_EQ(united.size(), squared.size());
+  const auto a = cells_by_block(united), b = cells_by_block(squared);
+  ASSERT_EQ(a.size(), b.size());
+  double area_a = 0.0, area_b = 0.0;
+  for (auto ia = a.begin(), ib = b.begin(); ia != a.end(); ++ia, ++ib) {
+    ASSERT_EQ(ia->first.first, ib->first.first);
+    ASSERT_NEAR(ia->first.second, ib->first.second, 1e-9);
+    EXPECT_EQ(ia->second.polygons, ib->second.polygons) << ia->first.first << " buildings";
+    EXPECT_NEAR(ia->second.area_m2, ib->second.area_m2, 1.0 + 1e-2 * ia->second.area_m2)
+        << ia->first.first << " buildings";
+    EXPECT_NEAR(double(ia->second.points), double(ib->second.points),
+                2.0 + 0.05 * double(ia->second.points))
+        << ia->first.first << " buildings";
+    area_a += ia->second.area_m2;
+    area_b += ib->second.area_m2;
+  }
+  EXPECT_NEAR(area_a, area_b, 1e-3 * area_a);
+}
+
+// The network united square by square: blocks cut at the squares' borders come out whole
+// again, the same cells as with one square over everything. Squares of 37 m cut the 3 x 3
+// grid's blocks (and G2's one big block) many times over, at odd places.
+TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetwork) {
+  const std::vector<Street> streets = grid_streets();
+  std::vector<Building> buildings;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      if ((i * 7 + j * 3) % 5 != 0)
+        buildings.push_back(test::box_building("b" + std::to_string(i * 12 + j), 8 + i * 25.3,
+                                               9 + j * 24.7, 20 + i * 25.3, 19 + j * 24.7,
+                                               5 + (i + j) % 9));
+  for (const bool major : {false, true}) {
+    SCOPED_TRACE(major ? "G2" : "G1");
+    const auto united = build_block_cells(streets, buildings, {}, major, 1, 1e6);
+    ASSERT_FALSE(united.empty());
+    expect_same_cells(united, build_block_cells(streets, buildings, {}, major, 2, 37.0));
+    expect_same_cells(united, build_block_cells(streets, buildings, {}, major, 1, 150.0));
+  }
+}
+
+// The same on a real city, with its sea: Monaco's cells in 1 km squares against one square.
+TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetworkInMonaco) {
+  BERANN_REQUIRE_DATA(path, "osm/monaco_2023-11-21.osm.pbf");
+  ImportReport report;
+  auto imported = import_osm(path, LocalFrame({43.73, 7.42, 0.0}), report);
+  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const CityModel& m = imported->model;
+  for (const bool major : {false, true}) {
+    SCOPED_TRACE(major ? "G2" : "G1");
+    const auto united = build_block_cells(m.streets, m.buildings, m.areas, major, 2, 1e6);
+    ASSERT_GT(united.size(), major ? 20u : 200u);
+    expect_same_cells(united, build_block_cells(m.streets, m.buildings, m.areas, major, 2));
+    expect_same_cells(united, build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0));
   }
 }
 

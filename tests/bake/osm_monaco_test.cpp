@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -230,6 +231,59 @@ TEST(OsmImport, TruncatedPbfIsAnErrorNamingTheFile) {
   EXPECT_NE(imported.error().message.find("cut.osm.pbf"), std::string::npos)
       << imported.error().message;
   EXPECT_NE(imported.error().message.find("not a readable OSM file"), std::string::npos);
+}
+
+// The node locations kept in a mapped index file give the very model the in-memory index
+// does: the same features with the same coordinates, in the same order.
+TEST(OsmImport, NodeIndexOnFileGivesTheSameModel) {
+  BERANN_REQUIRE_DATA(path, kMonaco);
+  const LocalFrame frame({43.73, 7.42, 0.0});
+  ImportReport memory_report, file_report;
+  OsmImportOptions memory, file;
+  memory.node_index = NodeIndex::memory;
+  file.node_index = NodeIndex::file;
+  file.node_index_dir = test::fresh_temp_dir("node_index");
+  auto a = import_osm(path, frame, memory_report, memory);
+  auto b = import_osm(path, frame, file_report, file);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_EQ(file_report.counts["osm_node_index:file"], 1u);
+  EXPECT_EQ(memory_report.counts.count("osm_node_index:file"), 0u);
+  const CityModel& ma = a->model;
+  const CityModel& mb = b->model;
+  ASSERT_GT(ma.buildings.size(), 1000u);
+  ASSERT_EQ(ma.buildings.size(), mb.buildings.size());
+  ASSERT_EQ(ma.streets.size(), mb.streets.size());
+  ASSERT_EQ(ma.areas.size(), mb.areas.size());
+  ASSERT_EQ(ma.waterways.size(), mb.waterways.size());
+  ASSERT_EQ(ma.landmarks.size(), mb.landmarks.size());
+  ASSERT_EQ(a->coastlines.size(), b->coastlines.size());
+  for (std::size_t i = 0; i < ma.buildings.size(); ++i) {
+    ASSERT_EQ(ma.buildings[i].source_id, mb.buildings[i].source_id);
+    ASSERT_EQ(ma.buildings[i].parts.size(), mb.buildings[i].parts.size());
+    for (std::size_t k = 0; k < ma.buildings[i].parts.size(); ++k)
+      ASSERT_EQ(ma.buildings[i].parts[k].footprint.outer, mb.buildings[i].parts[k].footprint.outer)
+          << ma.buildings[i].source_id;
+  }
+  for (std::size_t i = 0; i < ma.streets.size(); ++i)
+    ASSERT_EQ(ma.streets[i].centerline, mb.streets[i].centerline) << ma.streets[i].source_id;
+  // Nothing is left in the folder: the index file is unlinked once open.
+  EXPECT_TRUE(std::filesystem::is_empty(file.node_index_dir));
+}
+
+TEST(OsmImport, NodeIndexInAMissingFolderIsAnErrorNamingIt) {
+  BERANN_REQUIRE_DATA(path, kMonaco);
+  OsmImportOptions options;
+  options.node_index = NodeIndex::file;
+  options.node_index_dir = "/nonexistent/berann-index";
+  ImportReport report;
+  auto imported = import_osm(path, LocalFrame({43.73, 7.42, 0.0}), report, options);
+  ASSERT_FALSE(imported.ok());
+  EXPECT_NE(imported.error().message.find("/nonexistent/berann-index"), std::string::npos)
+      << imported.error().message;
+  EXPECT_FALSE(parse_node_index("disk").ok());
+  EXPECT_NE(parse_node_index("disk").error().message.find("\"disk\""), std::string::npos);
+  EXPECT_EQ(*parse_node_index("file"), NodeIndex::file);
 }
 
 TEST(OsmImport, MissingFileIsAnErrorNamingIt) {

@@ -54,6 +54,13 @@ int main(int argc, char** argv) {
   app.add_option("--memory-mb", in.memory_budget_mb,
                  "resident memory budget (MiB): cells meshed in batches that fit (0: all at once)")
       ->default_str("2048");
+  std::string node_index = "auto";
+  app.add_option("--node-index", node_index,
+                 "where the OSM import keeps node locations: memory, file (a mapped sparse index "
+                 "in --node-index-dir), auto (file from 256 MiB of input)")
+      ->default_str("auto");
+  app.add_option("--node-index-dir", in.osm.node_index_dir,
+                 "folder for the node index file (default: the system's temporary folder)");
 
   auto* synth = app.add_subcommand("synth", "write the synthetic city's OSM, GPX and DEM");
   berann::bake::SynthOptions synth_options;
@@ -89,6 +96,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = std::chrono::steady_clock::now();
+  if (auto index = berann::bake::parse_node_index(node_index); index.ok()) {
+    in.osm.node_index = *index;
+  } else {
+    std::fprintf(stderr, "berann-bake: --node-index: %s\n", index.error().message.c_str());
+    return 2;
+  }
   if (synth->parsed()) {
     auto files = berann::bake::write_synth_city(synth_out, synth_options);
     if (!files.ok()) {
@@ -101,7 +114,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (job_cmd->parsed()) {
-    auto r = berann::bake::run_bake_job(plan_dir, job, in.threads);
+    auto r = berann::bake::run_bake_job(plan_dir, job, in.threads, in.osm);
     if (!r.ok()) {
       std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
       return 1;

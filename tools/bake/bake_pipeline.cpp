@@ -183,7 +183,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   CityModel model;
   if (!in.osm_path.empty()) {
     progress("osm", 0.0);
-    auto imported = import_osm(in.osm_path, frame, report);
+    auto imported = import_osm(in.osm_path, frame, report, in.osm);
     if (!imported.ok()) return imported.error();
     model = std::move(imported->model);
     // The sea, where coastlines cross the data's extent.
@@ -275,9 +275,9 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   built.pack_options.threads = in.threads;
   const bool batched = !in.owns && (in.memory_budget_mb > 0.0 || in.batch_weight > 0.0);
   BlockCellSets block_cells;
-  if (batched && options.build_loas) {
+  if (options.build_loas) {
     progress("block cells", 0.0);
-    block_cells = compute_block_cells(model);
+    block_cells = compute_block_cells(model, in.threads);
     options.block_cells = &block_cells;
   }
   SceneBuildOptions table_options = options;

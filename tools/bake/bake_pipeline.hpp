@@ -16,6 +16,7 @@
 #include "bake/geometry/tessellation.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
+#include "bake/osm/osm_import.hpp"
 #include "bake/pack/pack_writer.hpp"
 #include "bake/scene/scene_builder.hpp"
 
@@ -23,6 +24,7 @@ namespace berann::bake {
 
 struct BakeInputs {
   std::string osm_path;
+  OsmImportOptions osm;  // where the import keeps the node locations (osm_import.hpp)
   std::string dem_path;
   std::string route_path;
   double corridor_m = 300.0;

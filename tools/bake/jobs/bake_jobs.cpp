@@ -365,7 +365,8 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   return plan;
 }
 
-Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads) {
+Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads,
+                                const OsmImportOptions& osm) {
   auto plan = read_plan(plan_dir);
   if (!plan.ok()) return plan.error();
   const std::string who = "job " + std::to_string(job);
@@ -382,6 +383,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, in
   BakeInputs in = plan->inputs;
   in.out_dir = dir;
   in.threads = threads;
+  in.osm = osm;
   const BakePlan& p = *plan;
   in.owns = [&p, job](int ix, int iy) { return p.job_of(ix, iy) == job; };
   auto built = build_baked_scene(in);

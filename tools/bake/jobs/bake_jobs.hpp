@@ -55,7 +55,8 @@ Result<BakePlan> read_plan(const std::string& plan_dir);
 struct JobSummary {
   std::size_t tiles = 0, triangles = 0, bytes = 0;
 };
-Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads = 0);
+Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads = 0,
+                                const OsmImportOptions& osm = {});
 
 struct MergeSummary {
   std::size_t tiles = 0;

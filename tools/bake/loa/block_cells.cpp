@@ -1,6 +1,9 @@
 #include "bake/loa/block_cells.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <utility>
 #include <vector>
@@ -8,14 +11,78 @@
 #include <clipper.hpp>
 
 #include "bake/geometry/clipper_paths.hpp"
+#include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/osm/osm_tags.hpp"
+#include "bake/parallel.hpp"
 
 namespace berann::bake {
 
+namespace {
+
+// Union-find over the pieces: the blocks are the pieces joined across square borders.
+struct Groups {
+  std::vector<std::size_t> parent;
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void join(std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the first piece stays the root
+  }
+};
+
+// Where a piece's outline runs along one side of its square: [lo, hi] along that side.
+struct BorderRun {
+  double lo, hi;
+  std::size_t piece;
+};
+
+// The runs of `ring` along the square's four sides (x = x0, x = x1, y = y0, y = y1): the
+// pieces' vertices there are the cut's, exactly on the side (Clipper cuts an axis-aligned
+// edge at its own coordinate).
+void border_runs(const Ring& ring, const Bounds2& square, std::size_t piece,
+                 std::array<std::vector<BorderRun>, 4>& runs) {
+  constexpr double kOn = 0.5 / clip::kScale;
+  for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+    const glm::dvec2 a = ring[i], b = ring[(i + 1) % n];
+    const double side_x[2] = {square.min.x, square.max.x};
+    const double side_y[2] = {square.min.y, square.max.y};
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(a.x - side_x[k]) < kOn && std::abs(b.x - side_x[k]) < kOn && a.y != b.y)
+        runs[k].push_back({std::min(a.y, b.y), std::max(a.y, b.y), piece});
+      if (std::abs(a.y - side_y[k]) < kOn && std::abs(b.y - side_y[k]) < kOn && a.x != b.x)
+        runs[2 + k].push_back({std::min(a.x, b.x), std::max(a.x, b.x), piece});
+    }
+  }
+}
+
+// Joins the pieces whose runs on the two sides of one border overlap by more than a unit.
+void join_across(std::vector<BorderRun> a, std::vector<BorderRun> b, Groups& groups) {
+  const auto by_lo = [](const BorderRun& l, const BorderRun& r) { return l.lo < r.lo; };
+  std::sort(a.begin(), a.end(), by_lo);
+  std::sort(b.begin(), b.end(), by_lo);
+  constexpr double kOverlap = 1.0 / clip::kScale;
+  std::size_t j0 = 0;
+  for (const BorderRun& r : a) {
+    while (j0 < b.size() && b[j0].hi <= r.lo + kOverlap) ++j0;
+    for (std::size_t j = j0; j < b.size() && b[j].lo < r.hi - kOverlap; ++j) {
+      if (std::min(r.hi, b[j].hi) - std::max(r.lo, b[j].lo) > kOverlap)
+        groups.join(r.piece, b[j].piece);
+    }
+  }
+}
+
+constexpr double kSeamM = 0.01;
+
+}  // namespace
+
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
-                                         const std::vector<Area>& areas, bool major_only) {
+                                         const std::vector<Area>& areas, bool major_only,
+                                         int threads, double square_m) {
   Bounds2 extent;
   for (const Building& b : buildings) {
     if (b.landmark) continue;
@@ -27,29 +94,128 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   extent.min -= glm::dvec2(5.0);
   extent.max += glm::dvec2(5.0);
 
-  std::vector<std::vector<glm::dvec2>> lines;
-  std::vector<double> half_widths;
+  // The streets of the network.
+  std::vector<const Street*> kept;
   for (const Street& s : streets) {
     if (s.tunnel || s.street_class == StreetClass::rail || s.street_class == StreetClass::path) {
       continue;
     }
     if (major_only && !osm::is_major_street(s.street_class)) continue;
-    lines.push_back(s.centerline);
-    half_widths.push_back(0.5 * s.width_m + 1.5);  // a pavement's width on each side
+    if (s.centerline.size() >= 2) kept.push_back(&s);
   }
-  const ClipperLib::Paths network = clip::buffer_lines(lines, half_widths);
-
-  Ring rect{extent.min, {extent.max.x, extent.min.y}, extent.max, {extent.min.x, extent.max.y}};
-  ClipperLib::Clipper c;
-  c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
-  c.AddPaths(network, ClipperLib::ptClip, true);
+  // The streets in runs of at most kRunSegments segments, each overlapping the next by one
+  // (so every joint is inside a run and buffered round, as along the whole street), with
+  // their reach: the run's bounds grown by its buffer (a pavement each side) and a metre.
+  constexpr std::size_t kRunSegments = 16;
+  std::vector<std::vector<glm::dvec2>> runs_of_streets;
+  std::vector<double> half_width;
+  std::vector<Bounds2> line_bounds;
+  for (const Street* street : kept) {
+    const auto& line = street->centerline;
+    for (std::size_t a = 0; a + 1 < line.size(); a += kRunSegments) {
+      const std::size_t b = std::min(line.size() - 1, a + kRunSegments + 1);
+      runs_of_streets.emplace_back(line.begin() + std::ptrdiff_t(a),
+                                   line.begin() + std::ptrdiff_t(b) + 1);
+      half_width.push_back(0.5 * street->width_m + 1.5);
+      Bounds2 bounds = ring_bounds(runs_of_streets.back());
+      bounds.min -= glm::dvec2(half_width.back() + 1.0);
+      bounds.max += glm::dvec2(half_width.back() + 1.0);
+      line_bounds.push_back(bounds);
+      if (b == line.size() - 1) break;
+    }
+  }
+  std::vector<const Area*> water;
+  std::vector<Bounds2> water_bounds;
   for (const Area& a : areas) {
-    if (a.feature_class == FeatureClass::water)
-      c.AddPaths(clip::to_paths(a.polygon), ClipperLib::ptClip, true);
+    if (a.feature_class != FeatureClass::water) continue;
+    water.push_back(&a);
+    water_bounds.push_back(ring_bounds(a.polygon.outer));
   }
-  ClipperLib::PolyTree tree;
-  c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  std::vector<Polygon> blocks = clip::to_polygons(tree);
+
+  // The blocks, square by square: each square less the streets and the water that reach into
+  // it. A block across squares comes out as pieces, joined again below where their outlines
+  // meet along a border; within a square the pieces are what one global difference gives.
+  const int nx = std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / square_m)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / square_m)));
+  // The squares' borders on Clipper's grid, each shared by the squares on its two sides.
+  std::vector<double> xs(std::size_t(nx) + 1), ys(std::size_t(ny) + 1);
+  const auto on_grid = [](double v) { return std::round(v * clip::kScale) / clip::kScale; };
+  for (int i = 0; i <= nx; ++i)
+    xs[i] = on_grid(i == nx ? extent.max.x : extent.min.x + i * square_m);
+  for (int i = 0; i <= ny; ++i)
+    ys[i] = on_grid(i == ny ? extent.max.y : extent.min.y + i * square_m);
+  const auto square_of = [&](int ix, int iy) {
+    Bounds2 q;
+    q.min = {xs[ix], ys[iy]};
+    q.max = {xs[ix + 1], ys[iy + 1]};
+    return q;
+  };
+  std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny), water_of(lines_of.size());
+  const auto squares_over = [&](const Bounds2& b, std::vector<std::vector<std::size_t>>& into,
+                                std::size_t item) {
+    if (b.empty()) return;
+    const int x0 = std::clamp(static_cast<int>(std::floor((b.min.x - extent.min.x) / square_m)) - 1,
+                              0, nx - 1);
+    const int x1 = std::clamp(static_cast<int>(std::floor((b.max.x - extent.min.x) / square_m)) + 1,
+                              0, nx - 1);
+    const int y0 = std::clamp(static_cast<int>(std::floor((b.min.y - extent.min.y) / square_m)) - 1,
+                              0, ny - 1);
+    const int y1 = std::clamp(static_cast<int>(std::floor((b.max.y - extent.min.y) / square_m)) + 1,
+                              0, ny - 1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (b.overlaps(square_of(x, y))) into[std::size_t(y) * nx + x].push_back(item);
+      }
+  };
+  for (std::size_t i = 0; i < runs_of_streets.size(); ++i)
+    squares_over(line_bounds[i], lines_of, i);
+  for (std::size_t i = 0; i < water.size(); ++i) squares_over(water_bounds[i], water_of, i);
+
+  std::vector<std::vector<Polygon>> pieces_of(lines_of.size());
+  parallel_for(pieces_of.size(), threads, [&](std::size_t t) {
+    const Bounds2 q = square_of(static_cast<int>(t % nx), static_cast<int>(t / nx));
+    // The streets cut to the square grown by their buffer and a metre, then buffered: within
+    // the square the same as the whole street buffered, at the cost of its part here.
+    std::vector<std::vector<glm::dvec2>> lines;
+    std::vector<double> widths;
+    for (const std::size_t i : lines_of[t]) {
+      const double reach = half_width[i] + 1.0;
+      const Corridor near(Bounds2{q.min - glm::dvec2(reach), q.max + glm::dvec2(reach)});
+      for (auto& piece : near.clip_line(runs_of_streets[i])) {
+        lines.push_back(std::move(piece));
+        widths.push_back(half_width[i]);
+      }
+    }
+    const ClipperLib::Paths united = clip::buffer_lines(lines, widths);
+    const Ring rect{q.min, {q.max.x, q.min.y}, q.max, {q.min.x, q.max.y}};
+    ClipperLib::Clipper c;
+    c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
+    c.AddPaths(united, ClipperLib::ptClip, true);
+    for (const std::size_t i : water_of[t])
+      c.AddPaths(clip::to_paths(water[i]->polygon), ClipperLib::ptClip, true);
+    ClipperLib::PolyTree tree;
+    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    pieces_of[t] = clip::to_polygons(tree);
+  });
+  std::vector<Polygon> blocks;  // the pieces, square by square
+  std::vector<std::array<std::vector<BorderRun>, 4>> runs(pieces_of.size());
+  for (std::size_t t = 0; t < pieces_of.size(); ++t) {
+    const Bounds2 q = square_of(static_cast<int>(t % nx), static_cast<int>(t / nx));
+    for (Polygon& p : pieces_of[t]) {
+      border_runs(p.outer, q, blocks.size(), runs[t]);
+      blocks.push_back(std::move(p));
+    }
+  }
+  pieces_of.clear();
+  Groups groups{std::vector<std::size_t>(blocks.size())};
+  for (std::size_t i = 0; i < blocks.size(); ++i) groups.parent[i] = i;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const std::size_t t = std::size_t(y) * nx + x;
+      if (x + 1 < nx) join_across(runs[t][1], runs[t + 1][0], groups);  // east | west
+      if (y + 1 < ny)
+        join_across(runs[t][3], runs[t + std::size_t(nx)][2], groups);  // north | south
+    }
 
   std::vector<Bounds2> block_bounds;
   block_bounds.reserve(blocks.size());
@@ -68,28 +234,30 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       for (long x = lo.first; x <= hi.first; ++x) buckets[{x, y}].push_back(i);
   }
   static const std::vector<std::size_t> kNone;
-  std::vector<double> weighted_height(blocks.size(), 0.0);
-  std::vector<double> weight(blocks.size(), 0.0);
-  std::vector<std::size_t> count(blocks.size(), 0);
-  std::vector<ClipperLib::Paths> reach(blocks.size());  // grown footprints per block
-  for (const Building& b : buildings) {
-    if (b.landmark || b.parts.empty()) continue;
+  // Each building's block (its centroid's piece's), footprint area, area-weighted height and
+  // grown footprint, on every thread; summed per block below in the buildings' order.
+  struct Held {
+    std::size_t block = SIZE_MAX;
+    double area = 0.0, height = 0.0;
+    ClipperLib::Paths grown;
+  };
+  std::vector<Held> held(buildings.size());
+  parallel_for(buildings.size(), threads, [&](std::size_t k) {
+    const Building& b = buildings[k];
+    if (b.landmark || b.parts.empty()) return;
     const glm::dvec2 c2 = polygon_centroid(b.parts.front().footprint);
-    double area = 0.0;
-    double height = 0.0;
-    for (const auto& part : b.parts) {
-      const double a = polygon_area(part.footprint);
-      area += a;
-      height += a * part.height_m;
-    }
     const auto found = buckets.find(bucket_of(c2));
     for (const std::size_t i : found == buckets.end() ? kNone : found->second) {
       const Bounds2& bb = block_bounds[i];
       if (c2.x < bb.min.x || c2.x > bb.max.x || c2.y < bb.min.y || c2.y > bb.max.y) continue;
       if (!point_in_polygon(blocks[i], c2)) continue;
-      weighted_height[i] += height;
-      weight[i] += area;
-      ++count[i];
+      Held& h = held[k];
+      h.block = i;
+      for (const auto& part : b.parts) {
+        const double a = polygon_area(part.footprint);
+        h.area += a;
+        h.height += a * part.height_m;
+      }
       // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it
       // more vertices than the buildings it stands for.
       ClipperLib::ClipperOffset grow(2.0);
@@ -97,17 +265,50 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
         grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
                      ClipperLib::etClosedPolygon);
       }
-      ClipperLib::Paths grown;
-      grow.Execute(grown, kCellReachM * clip::kScale);
-      reach[i].insert(reach[i].end(), grown.begin(), grown.end());
-      break;
+      grow.Execute(h.grown, kCellReachM * clip::kScale);
+      return;
     }
+  });
+  std::vector<double> weighted_height(blocks.size(), 0.0);
+  std::vector<double> weight(blocks.size(), 0.0);
+  std::vector<std::size_t> count(blocks.size(), 0);
+  std::vector<ClipperLib::Paths> reach(blocks.size());  // grown footprints per block
+  for (Held& h : held) {
+    if (h.block == SIZE_MAX) continue;
+    const std::size_t g = groups.find(h.block);
+    weighted_height[g] += h.height;
+    weight[g] += h.area;
+    ++count[g];
+    reach[g].insert(reach[g].end(), h.grown.begin(), h.grown.end());
   }
-  std::vector<BlockCell> cells;
+  held.clear();
+  std::vector<std::vector<std::size_t>> members(blocks.size());  // by a block's first piece
+  std::vector<std::size_t> roots;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    if (count[i] == 0 || weight[i] <= 0.0) continue;
+    const std::size_t g = groups.find(i);
+    members[g].push_back(i);
+    if (g == i && count[i] > 0 && weight[i] > 0.0) roots.push_back(i);
+  }
+  std::vector<std::vector<Polygon>> limited_of(roots.size());
+  parallel_for(roots.size(), threads, [&](std::size_t r) {
+    const std::size_t i = roots[r];
     ClipperLib::Clipper limit;
-    limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
+    if (members[i].size() == 1) {
+      limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
+    } else {
+      // The block's pieces together. Their cuts along a border may sit a unit apart (each
+      // square rounds the crossing street's edge from its own ends): grown by kSeamM and
+      // shrunk back, the seam closes and the outline is where it was.
+      ClipperLib::ClipperOffset grow(1e6);
+      for (const std::size_t k : members[i])
+        grow.AddPaths(clip::to_paths(blocks[k]), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+      ClipperLib::Paths grown, whole;
+      grow.Execute(grown, kSeamM * clip::kScale);
+      ClipperLib::ClipperOffset shrink(1e6);
+      shrink.AddPaths(grown, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+      shrink.Execute(whole, -kSeamM * clip::kScale);
+      limit.AddPaths(whole, ClipperLib::ptSubject, true);
+    }
     limit.AddPaths(reach[i], ClipperLib::ptClip, true);
     ClipperLib::Paths limited;
     limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
@@ -117,9 +318,13 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     tidy.AddPaths(limited, ClipperLib::ptSubject, true);
     ClipperLib::PolyTree tree_limited;
     tidy.Execute(ClipperLib::ctUnion, tree_limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-    for (Polygon& p : clip::to_polygons(tree_limited)) {
+    limited_of[r] = clip::to_polygons(tree_limited);
+  });
+  std::vector<BlockCell> cells;
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    const std::size_t i = roots[r];
+    for (Polygon& p : limited_of[r])
       cells.push_back({std::move(p), weighted_height[i] / weight[i], count[i]});
-    }
   }
   return cells;
 }

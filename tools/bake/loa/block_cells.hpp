@@ -24,8 +24,14 @@ struct BlockCell {
 // grown by kCellReachM), so a block that is open to fields or hills does not fill them.
 inline constexpr double kCellReachM = 12.0;
 inline constexpr double kCellCleanM = 0.75;  // outline points closer than this to a line merge
+// The network is united square by square (square_m, on `threads` threads), so the time
+// grows with the city's size, not faster: a block across squares is cut into pieces there
+// and joined again where the pieces' outlines meet along the border, with the same cell,
+// height and count as one united network gives.
+inline constexpr double kBlockSquareM = 1000.0;
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
-                                         const std::vector<Area>& areas, bool major_only);
+                                         const std::vector<Area>& areas, bool major_only,
+                                         int threads = 1, double square_m = kBlockSquareM);
 
 }  // namespace berann::bake

@@ -1,13 +1,19 @@
 #include "bake/osm/osm_import.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <exception>
 #include <filesystem>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
+#include <osmium/index/map/sparse_file_array.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/relations/relations_manager.hpp>
 #include <osmium/tags/tags_filter.hpp>
@@ -276,15 +282,68 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
   }
 }
 
-using LocationIndex =
-    osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+using MemoryIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+using FileIndex =
+    osmium::index::map::SparseFileArray<osmium::unsigned_object_id_type, osmium::Location>;
+
+// The second pass: nodes into `index`, ways and assembled areas into the handler.
+template <typename Index>
+void read_features(const osmium::io::File& input, Index& index, Handler& handler,
+                   osmium::area::MultipolygonManager<osmium::area::Assembler>& manager) {
+  osmium::handler::NodeLocationsForWays<Index> locations{index};
+  locations.ignore_errors();
+  osmium::io::Reader reader{input};
+  osmium::apply(reader, locations, handler,
+                manager.handler([&handler](osmium::memory::Buffer&& buffer) {
+                  osmium::apply(buffer, handler);
+                }));
+  reader.close();
+}
+
+// An unlinked file for the node index in `dir`: the fd, or an error naming the directory.
+Result<int> node_index_file(const std::string& dir_in) {
+  std::error_code ec;
+  const std::string dir =
+      dir_in.empty() ? std::filesystem::temp_directory_path(ec).string() : dir_in;
+  if (ec) return Error{"node index: no temporary directory (" + ec.message() + ")"};
+  std::string name = dir + "/berann-nodes-XXXXXX";
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0)
+    return Error{"node index: cannot create a file in " + dir + ": " + std::strerror(errno)};
+  ::unlink(name.c_str());
+  return fd;
+}
 
 }  // namespace
 
-Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
-                             ImportReport& report) {
+Result<NodeIndex> parse_node_index(const std::string& name) {
+  if (name == "auto") return NodeIndex::automatic;
+  if (name == "memory") return NodeIndex::memory;
+  if (name == "file") return NodeIndex::file;
+  return Error{"node index \"" + name + "\": expected auto, memory or file"};
+}
+
+Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, ImportReport& report,
+                             const OsmImportOptions& options) {
   if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
   const std::string file = std::filesystem::path(path).filename().string();
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+  const bool on_file =
+      options.node_index == NodeIndex::file || (options.node_index == NodeIndex::automatic &&
+                                                !size_error && bytes >= kFileNodeIndexFromBytes);
+  int fd = -1;
+  if (on_file) {
+    auto opened = node_index_file(options.node_index_dir);
+    if (!opened.ok()) return opened.error();
+    fd = *opened;
+  }
+  struct Closer {
+    int fd;
+    ~Closer() {
+      if (fd >= 0) ::close(fd);
+    }
+  } closer{fd};
   try {
     osmium::io::File input{path};
     osmium::area::Assembler::config_type config;
@@ -297,16 +356,15 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
     osmium::relations::read_relations(input, manager);
 
-    LocationIndex index;
-    osmium::handler::NodeLocationsForWays<LocationIndex> locations{index};
-    locations.ignore_errors();
     Handler handler(frame, report, file);
-    osmium::io::Reader reader{input};
-    osmium::apply(reader, locations, handler,
-                  manager.handler([&handler](osmium::memory::Buffer&& buffer) {
-                    osmium::apply(buffer, handler);
-                  }));
-    reader.close();
+    if (on_file) {
+      FileIndex index{fd};
+      read_features(input, index, handler, manager);
+      report.count("osm_node_index:file");
+    } else {
+      MemoryIndex index;
+      read_features(input, index, handler, manager);
+    }
     // Multipolygons whose member ways are not all in the extract never assemble.
     manager.for_each_incomplete_relation([&](const osmium::relations::RelationHandle& handle) {
       const TagLookup tags = lookup(handle->tags());

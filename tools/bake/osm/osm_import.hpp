@@ -7,6 +7,7 @@
 // Does not clip, triangulate or decide LoA (scene_builder.hpp does).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,22 @@ struct OsmImport {
   std::vector<std::vector<glm::dvec2>> coastlines;  // natural=coastline ways, land on the left
 };
 
-Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame,
-                             ImportReport& report);
+// Where the ways' node locations are kept while the file is read: in memory (libosmium's
+// FlexMem, sparse or dense by the ids' spread), or in a sparse index file in `node_index_dir`
+// (libosmium's SparseFileArray, 16 bytes a node, mapped: its pages are the page cache's, not
+// the bake's heap). The file is unlinked as soon as it is open, so nothing is left behind.
+// Automatic: the file for an input of kFileNodeIndexFromBytes or more.
+enum class NodeIndex { automatic, memory, file };
+inline constexpr std::uintmax_t kFileNodeIndexFromBytes = std::uintmax_t{256} << 20;
+struct OsmImportOptions {
+  NodeIndex node_index = NodeIndex::automatic;
+  std::string node_index_dir;  // "": the system's temporary directory
+};
+// "auto", "memory", "file"; anything else is an error naming it.
+Result<NodeIndex> parse_node_index(const std::string& name);
+
+Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, ImportReport& report,
+                             const OsmImportOptions& options = {});
 
 // The centre of the file's header bounding box, or of its nodes where the header has none:
 // the default scene origin when no route is given.

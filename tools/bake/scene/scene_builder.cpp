@@ -480,9 +480,9 @@ double flat_ground_z(const CityModel& model) {
 
 }  // namespace
 
-BlockCellSets compute_block_cells(const CityModel& model) {
-  return {build_block_cells(model.streets, model.buildings, model.areas, false),
-          build_block_cells(model.streets, model.buildings, model.areas, true)};
+BlockCellSets compute_block_cells(const CityModel& model, int threads) {
+  return {build_block_cells(model.streets, model.buildings, model.areas, false, threads),
+          build_block_cells(model.streets, model.buildings, model.areas, true, threads)};
 }
 
 std::size_t BakedScene::vertex_count() const {

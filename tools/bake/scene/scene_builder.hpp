@@ -30,7 +30,7 @@ namespace berann::bake {
 struct BlockCellSets {
   std::vector<BlockCell> g1, g2;
 };
-BlockCellSets compute_block_cells(const CityModel& model);
+BlockCellSets compute_block_cells(const CityModel& model, int threads = 1);
 
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
