@@ -99,6 +99,54 @@ TEST(BakeJobs, BorderRuleNoDuplicatesNoGaps) {
   EXPECT_EQ(west->tiles.size() + east->tiles.size(), all->tiles.size());
 }
 
+// A block cell wider than a tile (a coarse G2 block) stands in every tile it covers, one
+// feature cut along the tiles' borders, not whole in the tile of its centroid (where the
+// runtime would stream it, and drop it, with that one tile); a job meshes its tiles' share.
+TEST(BakeJobs, ALargeCellStandsInEveryTileItCovers) {
+  CityModel model;
+  model.buildings.push_back(test::box_building("small", 10, 10, 30, 30, 12));
+  BlockCellSets cells;
+  cells.g1.push_back({test::box_building("c", 10, 10, 30, 30, 0).parts[0].footprint, 12.0, 1});
+  Polygon wide;
+  wide.outer = test::rectangle(-640, 100, 1210, 420);  // cells -2..2 in x, 0 in y
+  cells.g2.push_back({wide, 15.0, 40});
+  SceneBuildOptions options;
+  options.tile_size_m = 500.0;
+  options.block_cells = &cells;
+  ImportReport report;
+  auto all = build_scene(model, options, report);
+  ASSERT_TRUE(all.ok()) << all.error().message;
+  std::uint32_t id = 0;
+  for (const SceneFeature& f : all->features)
+    if (f.feature_class == FeatureClass::building && f.height_m == 15.0f) id = f.id;
+  ASSERT_NE(id, 0u);
+  EXPECT_NEAR(all->features[id].area_m2, 1850.0 * 320.0, 1.0);
+  std::set<int> columns;
+  double roof = 0.0;
+  for (const BakedTile& t : all->tiles) {
+    if (t.layer != "G2") continue;
+    for (std::size_t i = 0; i + 2 < t.mesh.indices.size(); i += 3) {
+      const auto& a = t.mesh.vertices[t.mesh.indices[i]];
+      if (a.feature_id != id) continue;
+      columns.insert(t.ix);
+      const auto& b = t.mesh.vertices[t.mesh.indices[i + 1]];
+      const auto& c = t.mesh.vertices[t.mesh.indices[i + 2]];
+      if (a.normal.z > 0.9f) {  // the roof, flat at 15 m: its area
+        const glm::dvec3 u = glm::dvec3(b.position) - glm::dvec3(a.position);
+        const glm::dvec3 v = glm::dvec3(c.position) - glm::dvec3(a.position);
+        roof += 0.5 * std::abs(u.x * v.y - u.y * v.x);
+      }
+    }
+  }
+  EXPECT_EQ(columns, (std::set<int>{-2, -1, 0, 1, 2}));
+  EXPECT_NEAR(roof, 1850.0 * 320.0, 1.0);
+  options.owns = [](int ix, int) { return ix >= 1; };
+  auto east = build_scene(model, options, report);
+  ASSERT_TRUE(east.ok());
+  for (const BakedTile& t : east->tiles) EXPECT_GE(t.ix, 1) << t.layer;
+  EXPECT_EQ(east->features[id].area_m2, all->features[id].area_m2);
+}
+
 std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& dir) {
   std::map<std::string, std::vector<std::uint8_t>> out;
   for (const auto& f : fs::recursive_directory_iterator(dir))

@@ -107,6 +107,22 @@ class Builder {
     return z == 1e300 ? 0.0 : z;
   }
 
+  // `polygon` (bounds lo, hi) clipped to the square of each cell this build owns: `mesh`
+  // (piece, the cell's centre) for each piece.
+  template <typename Mesh>
+  void for_each_owned_piece(const Polygon& polygon, glm::dvec2 lo, glm::dvec2 hi, Mesh&& mesh) {
+    const double t = options_.tile_size_m;
+    const glm::ivec2 c0 = cell_of(lo), c1 = cell_of(hi);
+    for (int iy = c0.y; iy <= c1.y; ++iy) {
+      for (int ix = c0.x; ix <= c1.x; ++ix) {
+        if (options_.owns && !options_.owns(ix, iy)) continue;
+        const Corridor square(Bounds2{{ix * t, iy * t}, {(ix + 1) * t, (iy + 1) * t}});
+        for (const Polygon& piece : square.clip(polygon))
+          mesh(piece, {(ix + 0.5) * t, (iy + 0.5) * t});
+      }
+    }
+  }
+
   // One building into `layer`; reuses `id` when given (landmarks in every LoA). `max_edge_m`
   // below 0: the global budget.
   std::uint32_t add_building(const Building& b, const std::string& layer, std::uint32_t id,
@@ -184,25 +200,16 @@ class Builder {
     const double offset = water ? kWaterOffsetM : kGreenOffsetM;
     if (large) {
       scene_.features[id].area_m2 = static_cast<float>(polygon_area(a.polygon));
-      const double t = options_.tile_size_m;
-      const glm::ivec2 c0 = cell_of(lo), c1 = cell_of(hi);
-      for (int iy = c0.y; iy <= c1.y; ++iy) {
-        for (int ix = c0.x; ix <= c1.x; ++ix) {
-          if (options_.owns && !options_.owns(ix, iy)) continue;
-          const Corridor square(Bounds2{{ix * t, iy * t}, {(ix + 1) * t, (iy + 1) * t}});
-          for (const Polygon& piece : square.clip(a.polygon)) {
-            MeshBuilder out =
-                builder_for(kBaseLayer, {(ix + 0.5) * t, (iy + 0.5) * t}, id, a.feature_class);
-            auto area = add_draped_polygon(piece, options_.ground, offset, options_.max_edge_m, out,
-                                           stats());
-            if (!area.ok()) {
-              report_.count("rejected:area:triangulation");
-              report_.warn(a.source_id + " (cell " + std::to_string(ix) + "," + std::to_string(iy) +
-                           "): " + area.error().message);
-            }
-          }
+      for_each_owned_piece(a.polygon, lo, hi, [&](const Polygon& piece, glm::dvec2 at) {
+        MeshBuilder out = builder_for(kBaseLayer, at, id, a.feature_class);
+        auto area =
+            add_draped_polygon(piece, options_.ground, offset, options_.max_edge_m, out, stats());
+        if (!area.ok()) {
+          report_.count("rejected:area:triangulation");
+          report_.warn(a.source_id + " (cell at " + std::to_string(at.x) + "," +
+                       std::to_string(at.y) + "): " + area.error().message);
         }
-      }
+      });
       return;
     }
     if (!owns(c)) return;
@@ -263,11 +270,34 @@ class Builder {
     const double edge =
         budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
-      Building b;
-      b.source_id = "loa:" + layer;
-      b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
-      b.tags["building"] = kind;
-      const std::uint32_t id = add_building(b, layer, 0, edge);
+      glm::dvec2 lo(1e300), hi(-1e300);
+      for (const glm::dvec2& q : cell.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      std::uint32_t id = 0;
+      if (hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m) {
+        // A cell wider or taller than a tile (a coarse block of the major streets): clipped
+        // to each cell's square as the large areas are, every piece on the whole cell's base,
+        // so the runtime streams it with the tiles it covers (whole, it would stand in the
+        // tile of its centroid and vanish with it) and the pieces' cut walls stand inside.
+        const BuildingPart whole{cell.polygon, 0.0, cell.height_m, ""};
+        const double base_z = min_ground(cell.polygon);
+        const glm::dvec2 c = polygon_centroid(cell.polygon);
+        id = add_feature(FeatureClass::building, kind, "", cell.height_m, false, {c.x, c.y, base_z},
+                         "loa:" + layer);
+        scene_.features[id].area_m2 = static_cast<float>(polygon_area(cell.polygon));
+        for_each_owned_piece(cell.polygon, lo, hi, [&](const Polygon& piece, glm::dvec2 at) {
+          BuildingPart part = whole;
+          part.footprint = piece;
+          MeshBuilder out = builder_for(layer, at, id, FeatureClass::building);
+          if (!add_extruded_part(part, base_z, edge, out, stats()).ok())
+            report_.count("rejected:building_part:triangulation");
+        });
+      } else {
+        Building b;
+        b.source_id = "loa:" + layer;
+        b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
+        b.tags["building"] = kind;
+        id = add_building(b, layer, 0, edge);
+      }
       if (id != 0 && options_.count_features) report_.count("loa:" + layer + ":cells");
     }
   }
