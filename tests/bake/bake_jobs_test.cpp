@@ -183,14 +183,19 @@ class BakeJobsPack : public ::testing::Test {
     delete error_;
   }
   // A fresh plan of `jobs` jobs, each job run.
-  static std::string planned(const std::string& name, std::size_t jobs, int threads = 0) {
+  // batch_weight > 0: each job meshes its cells in batches of that weight.
+  static std::string planned(const std::string& name, std::size_t jobs, int threads = 0,
+                             double batch_weight = 0.0) {
     const std::string dir = test::fresh_temp_dir(name);
     auto plan = plan_bake(*inputs_, jobs);
     EXPECT_TRUE(plan.ok()) << (plan.ok() ? "" : plan.error().message);
     if (!plan.ok()) return dir;
     EXPECT_TRUE(write_plan(*plan, dir).ok());
     for (std::size_t k = 0; k < jobs; ++k) {
-      auto r = run_bake_job(dir, k, threads);
+      JobRun run;
+      run.threads = threads;
+      run.batch_weight = batch_weight;
+      auto r = run_bake_job(dir, k, run);
       EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
     }
     return dir;
@@ -207,7 +212,9 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
   const auto single = files_under(inputs_->out_dir);
   ASSERT_GT(single.size(), 20u);
   for (const std::size_t jobs : {std::size_t{3}, std::size_t{7}}) {
-    const std::string plan = planned("jobs_plan_" + std::to_string(jobs), jobs, 2);
+    // 3 jobs each in small batches of its cells; 7 in the batches the budget sizes.
+    const std::string plan =
+        planned("jobs_plan_" + std::to_string(jobs), jobs, 2, jobs == 3 ? 25.0 : 0.0);
     auto p = read_plan(plan);
     ASSERT_TRUE(p.ok()) << p.error().message;
     EXPECT_EQ(p->jobs(), jobs);

@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (job_cmd->parsed()) {
-    auto r = berann::bake::run_bake_job(plan_dir, job, in.threads, in.osm);
+    auto r =
+        berann::bake::run_bake_job(plan_dir, job, {in.threads, in.memory_budget_mb, 0.0, in.osm});
     if (!r.ok()) {
       std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
       return 1;

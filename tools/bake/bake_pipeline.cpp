@@ -273,7 +273,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   built.pack_options.tolerance_m =
       result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
   built.pack_options.threads = in.threads;
-  const bool batched = !in.owns && (in.memory_budget_mb > 0.0 || in.batch_weight > 0.0);
+  const bool batched = in.memory_budget_mb > 0.0 || in.batch_weight > 0.0;
   BlockCellSets block_cells;
   if (options.build_loas) {
     progress("block cells", 0.0);

@@ -47,9 +47,10 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
                             std::size_t first, std::size_t end, PackOptions pack, double base_mb) {
   const double heap_before = heap_in_use_mb();
   SceneBuildOptions o = options;
-  o.owns = [&grid, first, end](int ix, int iy) {
+  // A tile job's batch: the job's cells of the range.
+  o.owns = [&grid, first, end, job = options.owns](int ix, int iy) {
     const std::size_t i = grid.index_of(ix, iy);
-    return i >= first && i < end;
+    return i >= first && i < end && (!job || job(ix, iy));
   };
   o.count_features = false;
   o.progress = nullptr;
@@ -85,7 +86,19 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
                                   const SceneBuildOptions& options, BakedScene& table,
                                   ImportReport& report, BakeResult& result,
                                   const PackOptions& pack) {
-  const CellGrid grid = weigh_cells(table, in.tile_size_m);
+  CellGrid grid = weigh_cells(table, in.tile_size_m);
+  if (options.owns) {
+    // A tile job's batches: the cells of other jobs weigh nothing (and mesh nothing).
+    double sum = 0.0;
+    for (std::size_t c = 0; c < grid.cells(); ++c) {
+      const double w = grid.weight(c, c + 1);
+      const int ix = grid.ix0 + int(c % std::size_t(grid.columns));
+      const int iy = grid.iy0 + int(c / std::size_t(grid.columns));
+      grid.prefix[c] = sum;
+      if (options.owns(ix, iy)) sum += w;
+    }
+    grid.prefix.back() = sum;
+  }
   const double total = grid.prefix.back();
   const int threads = bake_threads(in.threads);
   result.base_mb = resident_mb();
@@ -106,7 +119,8 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
     for (std::size_t c = from; c < grid.cells();) {
       starts.push_back(c);
       std::size_t e = c + 1;
-      while (e < grid.cells() && grid.weight(c, e + 1) <= weight) ++e;
+      // (A job's batch takes in the other jobs' cells, which weigh nothing, up to its own.)
+      while (e < grid.cells() && (grid.weight(c, e) == 0.0 || grid.weight(c, e + 1) <= weight)) ++e;
       c = e;
     }
     starts.push_back(grid.cells());
@@ -172,6 +186,7 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
   for (const auto& [key, at] : order) {
     const PackTiles& t = at.first->tiles;
     all.entries.push_back(t.entries[at.second]);
+    all.cells.emplace_back(std::get<1>(key), std::get<2>(key));
   }
   for (const Result<BatchOut>& o : outs) {
     const PackSummary& s = o->tiles.summary;

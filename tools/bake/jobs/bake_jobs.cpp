@@ -159,6 +159,8 @@ Status check_inputs(const BakePlan& plan, const std::string& who) {
 // A bake that meshes nothing: the feature table, labels and budgets alone.
 Result<BuiltScene> build_table(BakeInputs in) {
   in.owns = [](int, int) { return false; };
+  in.memory_budget_mb = 0.0;  // nothing to mesh, in batches or at once
+  in.batch_weight = 0.0;
   return build_baked_scene(in);
 }
 
@@ -365,8 +367,7 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   return plan;
 }
 
-Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads,
-                                const OsmImportOptions& osm) {
+Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, const JobRun& run) {
   auto plan = read_plan(plan_dir);
   if (!plan.ok()) return plan.error();
   const std::string who = "job " + std::to_string(job);
@@ -382,8 +383,10 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, in
   if (ec) return Error{dir + ": " + ec.message()};
   BakeInputs in = plan->inputs;
   in.out_dir = dir;
-  in.threads = threads;
-  in.osm = osm;
+  in.threads = run.threads;
+  in.memory_budget_mb = run.memory_budget_mb;
+  in.batch_weight = run.batch_weight;
+  in.osm = run.osm;
   const BakePlan& p = *plan;
   in.owns = [&p, job](int ix, int iy) { return p.job_of(ix, iy) == job; };
   auto built = build_baked_scene(in);
@@ -392,7 +395,9 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, in
   if (scene.features.size() - 1 != plan->features ||
       feature_checksum(scene) != plan->feature_checksum)
     return Error{who + ": its feature table differs from the plan's (a different berann-bake?)"};
-  auto tiles = write_scene_tiles(scene, dir, built->pack_options);
+  // Meshed in batches within the budget (written already), else at once.
+  auto tiles = built->written ? Result<PackTiles>(std::move(*built->written))
+                              : write_scene_tiles(scene, dir, built->pack_options);
   if (!tiles.ok()) return Error{who + ": " + tiles.error().message};
   std::vector<float> areas(scene.features.size(), 0.0f);
   for (std::size_t i = 1; i < scene.features.size(); ++i) areas[i] = scene.features[i].area_m2;
@@ -403,24 +408,24 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, in
     return s.error();
   json list = json::array();
   JobSummary summary;
-  for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
+  for (std::size_t i = 0; i < tiles->entries.size(); ++i) {
     const SceneTile& e = tiles->entries[i];
-    const BakedTile& t = scene.tiles[i];
+    const auto [ix, iy] = tiles->cells[i];
     const glm::dvec3 o = e.mesh.origin_enu, lo = e.bounds_enu.min, hi = e.bounds_enu.max;
-    list.push_back({{"file", e.file},
-                    {"layer", e.layer},
-                    {"ix", t.ix},
-                    {"iy", t.iy},
-                    {"origin_enu", {o.x, o.y, o.z}},
-                    {"min", {lo.x, lo.y, lo.z}},
-                    {"max", {hi.x, hi.y, hi.z}},
-                    {"position_bits", e.position_bits},
-                    {"position_error_m", e.position_error_m},
-                    {"bytes", e.bytes},
-                    {"vertices", e.vertices},
-                    {"triangles", e.triangles},
-                    {"raw_bytes", t.mesh.vertices.size() * sizeof(MeshVertex) +
-                                      t.mesh.indices.size() * sizeof(std::uint32_t)}});
+    list.push_back(
+        {{"file", e.file},
+         {"layer", e.layer},
+         {"ix", ix},
+         {"iy", iy},
+         {"origin_enu", {o.x, o.y, o.z}},
+         {"min", {lo.x, lo.y, lo.z}},
+         {"max", {hi.x, hi.y, hi.z}},
+         {"position_bits", e.position_bits},
+         {"position_error_m", e.position_error_m},
+         {"bytes", e.bytes},
+         {"vertices", e.vertices},
+         {"triangles", e.triangles},
+         {"raw_bytes", e.vertices * sizeof(MeshVertex) + e.triangles * 3 * sizeof(std::uint32_t)}});
     ++summary.tiles;
     summary.triangles += e.triangles;
     summary.bytes += e.bytes;

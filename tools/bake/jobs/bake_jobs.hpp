@@ -55,8 +55,15 @@ Result<BakePlan> read_plan(const std::string& plan_dir);
 struct JobSummary {
   std::size_t tiles = 0, triangles = 0, bytes = 0;
 };
-Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, int threads = 0,
-                                const OsmImportOptions& osm = {});
+// How this machine runs a job (not the plan's: the plan fixes what is baked).
+struct JobRun {
+  int threads = 0;                   // BakeInputs::threads
+  double memory_budget_mb = 2048.0;  // BakeInputs::memory_budget_mb: the job's cells in batches
+  double batch_weight = 0.0;         // BakeInputs::batch_weight (tests)
+  OsmImportOptions osm;
+};
+Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job,
+                                const JobRun& run = {});
 
 struct MergeSummary {
   std::size_t tiles = 0;

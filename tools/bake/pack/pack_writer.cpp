@@ -307,6 +307,7 @@ Result<PackTiles> write_scene_tiles(const BakedScene& scene, const std::string& 
     if (Status s = write_binary_file(dir + "/" + file, bytes.data(), bytes.size()); !s.ok()) {
       return s.error();
     }
+    out.cells.emplace_back(tile.ix, tile.iy);
     SceneTile& e = out.entries.emplace_back();
     e.file = file;
     e.layer = tile.layer;

@@ -54,7 +54,8 @@ Result<std::vector<std::uint8_t>> encode_scene_tile(const Mesh& mesh,
 // The tile files of a pack and their index entries, in the scene's tile order.
 struct PackTiles {
   std::vector<SceneTile> entries;
-  PackSummary summary;  // tiles, vertices, triangles, tile and raw bytes
+  std::vector<std::pair<int, int>> cells;  // per entry: the tile's ix, iy
+  PackSummary summary;                     // tiles, vertices, triangles, tile and raw bytes
 };
 // Encodes every tile of `scene` (on options.threads) and writes it into dir/tiles. The bytes
 // are the same on any thread count.
