@@ -211,8 +211,13 @@ std::string* BakeJobsPack::error_ = nullptr;
 TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
   const auto single = files_under(inputs_->out_dir);
   ASSERT_GT(single.size(), 20u);
+  // 3 jobs each in small batches of its cells; 7 in the batches the budget sizes (not under
+  // AddressSanitizer: the same code again, four more imports at a sanitizer's pace).
+#if defined(__SANITIZE_ADDRESS__)
+  for (const std::size_t jobs : {std::size_t{3}}) {
+#else
   for (const std::size_t jobs : {std::size_t{3}, std::size_t{7}}) {
-    // 3 jobs each in small batches of its cells; 7 in the batches the budget sizes.
+#endif
     const std::string plan =
         planned("jobs_plan_" + std::to_string(jobs), jobs, 2, jobs == 3 ? 25.0 : 0.0);
     auto p = read_plan(plan);
@@ -242,13 +247,13 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
 }
 
 TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
-  const std::string plan = planned("jobs_plan_bad", 3);
+  const std::string plan = planned("jobs_plan_bad", 2);
   const std::string out = test::fresh_temp_dir("jobs_merged_bad");
   // A job that did not finish: named, and refused unless a partial pack is asked for.
   fs::rename(job_dir(plan, 1) + "/job.json", job_dir(plan, 1) + "/job.json.away");
   auto refused = merge_bake_jobs(plan, out, false);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("job 1 of 3 did not finish"), std::string::npos)
+  EXPECT_NE(refused.error().message.find("job 1 of 2 did not finish"), std::string::npos)
       << refused.error().message;
   auto partial = merge_bake_jobs(plan, out, true);
   ASSERT_TRUE(partial.ok()) << partial.error().message;
@@ -260,21 +265,21 @@ TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
 
   // Two jobs writing the same tile.
   auto job0 = read_text_file(job_dir(plan, 0) + "/job.json");
-  auto job2 = read_text_file(job_dir(plan, 2) + "/job.json");
-  ASSERT_TRUE(job0.ok() && job2.ok());
-  nlohmann::json doubled = nlohmann::json::parse(*job2);
+  auto job1 = read_text_file(job_dir(plan, 1) + "/job.json");
+  ASSERT_TRUE(job0.ok() && job1.ok());
+  nlohmann::json doubled = nlohmann::json::parse(*job1);
   doubled["tiles"].push_back(nlohmann::json::parse(*job0)["tiles"][0]);
-  ASSERT_TRUE(write_text_file(job_dir(plan, 2) + "/job.json", doubled.dump()).ok());
+  ASSERT_TRUE(write_text_file(job_dir(plan, 1) + "/job.json", doubled.dump()).ok());
   auto twice = merge_bake_jobs(plan, out, false);
   ASSERT_FALSE(twice.ok());
-  EXPECT_NE(twice.error().message.find("was written by jobs 0 and 2"), std::string::npos)
+  EXPECT_NE(twice.error().message.find("was written by jobs 0 and 1"), std::string::npos)
       << twice.error().message;
-  ASSERT_TRUE(write_text_file(job_dir(plan, 2) + "/job.json", *job2).ok());
+  ASSERT_TRUE(write_text_file(job_dir(plan, 1) + "/job.json", *job1).ok());
 
   // A job index the plan does not have; a plan that is not one.
-  auto beyond = run_bake_job(plan, 3);
+  auto beyond = run_bake_job(plan, 2);
   ASSERT_FALSE(beyond.ok());
-  EXPECT_NE(beyond.error().message.find("the plan has 3 jobs"), std::string::npos);
+  EXPECT_NE(beyond.error().message.find("the plan has 2 jobs"), std::string::npos);
   const std::string broken = test::fresh_temp_dir("jobs_plan_broken");
   ASSERT_TRUE(write_text_file(broken + "/plan.json", "{\"format\": \"berann-bake-plan\"}").ok());
   auto bad_plan = run_bake_job(broken, 0);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -34,6 +35,52 @@ TEST(Corridor, KeepsOnlyWhatLiesAlongTheRoute) {
   EXPECT_NEAR(polyline_length(model.streets[0].centerline), 200.0, 0.5);
   ASSERT_EQ(model.areas.size(), 1u);
   EXPECT_NEAR(polygon_area(model.areas[0].polygon), 200.0 * 200.0, 1.0);
+}
+
+// A coast of 4,000 points across 7 x 5 cells (and past them), cut by halving the range: each cell's
+// pieces are what clipping the whole polygon to that cell gives, their areas sum to the polygon's,
+// and only the wanted cells come back.
+TEST(Corridor, CutToCellsIsClippingToEachCell) {
+  Polygon coast;
+  for (int k = 0; k < 4000; ++k) {
+    const double a = 2.0 * 3.14159265358979 * k / 4000.0;
+    const double r = 1500.0 + 300.0 * std::sin(37.0 * a) + 90.0 * std::sin(211.0 * a);
+    coast.outer.emplace_back(1700.0 + r * std::cos(a), 1250.0 + 0.8 * r * std::sin(a));
+  }
+  std::vector<double> xs, ys;
+  for (int i = 0; i <= 7; ++i) xs.push_back(i * 500.0);
+  for (int j = 0; j <= 5; ++j) ys.push_back(j * 500.0);
+  const auto pieces = cut_to_cells(coast, xs, ys);
+  std::map<std::pair<int, int>, double> by_cell;
+  double total = 0.0;
+  for (const CellPiece& p : pieces) {
+    const Bounds2 b = ring_bounds(p.polygon.outer);
+    EXPECT_GE(b.min.x, xs[p.i] - 1e-3);
+    EXPECT_LE(b.max.x, xs[p.i + 1] + 1e-3);
+    EXPECT_GE(b.min.y, ys[p.j] - 1e-3);
+    EXPECT_LE(b.max.y, ys[p.j + 1] + 1e-3);
+    by_cell[{p.i, p.j}] += polygon_area(p.polygon);
+    total += polygon_area(p.polygon);
+  }
+  double in_grid = 0.0;  // the coast reaches past the grid: what lies on it
+  for (const Polygon& q :
+       Corridor(Bounds2{{xs.front(), ys.front()}, {xs.back(), ys.back()}}).clip(coast))
+    in_grid += polygon_area(q);
+  EXPECT_LT(in_grid, polygon_area(coast));
+  EXPECT_NEAR(total, in_grid, 1e-4 * in_grid);
+  std::size_t cells = 0;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 7; ++i) {
+      double direct = 0.0;
+      for (const Polygon& q : Corridor(Bounds2{{xs[i], ys[j]}, {xs[i + 1], ys[j + 1]}}).clip(coast))
+        direct += polygon_area(q);
+      if (direct > 0.0) ++cells;
+      EXPECT_NEAR((by_cell[{i, j}]), direct, 0.05 + 1e-6 * direct) << i << "," << j;
+    }
+  EXPECT_GT(cells, 25u);
+  const auto east = cut_to_cells(coast, xs, ys, [](int i, int) { return i >= 5; });
+  ASSERT_FALSE(east.empty());
+  for (const CellPiece& p : east) EXPECT_GE(p.i, 5);
 }
 
 // Streets every 100 m, 4 each way: 3 x 3 blocks; the outer ring secondary, the rest residential.

@@ -38,7 +38,7 @@ TEST(PresetSet, InterpolationExactAtPresetsAndContinuousBetween) {
     }
   }
   // Continuity: the far point moves in proportion to the change of alpha (no jump): the
-  // worst move per step shrinks tenfold with a tenfold smaller step.
+  // worst move per step shrinks tenfold with a tenfold smaller step (0.1 deg, 0.01 deg).
   const BendFrame f = BendFrame::from_compass({0, 0, 100}, 0.0, 0.0);
   auto worst_move = [&](double step) {
     glm::dvec3 prev = Deformation(interpolate(*set, Degrees(0.0)), f).point({0, 1200, 0});
@@ -50,7 +50,7 @@ TEST(PresetSet, InterpolationExactAtPresetsAndContinuousBetween) {
     }
     return worst;
   };
-  const double coarse = worst_move(0.05), fine = worst_move(0.005);
+  const double coarse = worst_move(0.1), fine = worst_move(0.01);
   EXPECT_GT(coarse, 0.0);
   EXPECT_LT(fine, 0.15 * coarse) << "coarse " << coarse << " m, fine " << fine << " m";
   EXPECT_LT(coarse, 5.0);

@@ -48,6 +48,56 @@ double Corridor::area_m2() const {
   return area;
 }
 
+namespace {
+
+// The pieces in cells [i0, i1] x [j0, j1] (inclusive) into `out`.
+void cut_range(std::vector<Polygon> pieces, const std::vector<double>& xs,
+               const std::vector<double>& ys, int i0, int i1, int j0, int j1,
+               const std::function<bool(int, int)>& wanted, std::vector<CellPiece>& out) {
+  if (pieces.empty()) return;
+  if (wanted) {
+    bool any = false;
+    for (int j = j0; j <= j1 && !any; ++j)
+      for (int i = i0; i <= i1 && !any; ++i) any = wanted(i, j);
+    if (!any) return;
+  }
+  if (i0 == i1 && j0 == j1) {
+    for (Polygon& p : pieces) out.push_back({i0, j0, std::move(p)});
+    return;
+  }
+  // Halve the longer side of the range (in cells), at a cell border.
+  const bool along_x = i1 - i0 >= j1 - j0;
+  const int mid = along_x ? (i0 + i1) / 2 : (j0 + j1) / 2;
+  const int ranges[2][4] = {{i0, along_x ? mid : i1, j0, along_x ? j1 : mid},
+                            {along_x ? mid + 1 : i0, i1, along_x ? j0 : mid + 1, j1}};
+  for (const auto& r : ranges) {
+    const Bounds2 half{{xs[r[0]], ys[r[2]]}, {xs[r[1] + 1], ys[r[3] + 1]}};
+    const Corridor square(half);
+    std::vector<Polygon> inside;
+    for (const Polygon& p : pieces) {
+      const Bounds2 b = ring_bounds(p.outer);
+      if (b.min.x >= half.min.x && b.max.x <= half.max.x && b.min.y >= half.min.y &&
+          b.max.y <= half.max.y) {
+        inside.push_back(p);  // whole in this half: nothing to cut
+      } else {
+        for (Polygon& q : square.clip(p)) inside.push_back(std::move(q));
+      }
+    }
+    cut_range(std::move(inside), xs, ys, r[0], r[1], r[2], r[3], wanted, out);
+  }
+}
+
+}  // namespace
+
+std::vector<CellPiece> cut_to_cells(const Polygon& polygon, const std::vector<double>& xs,
+                                    const std::vector<double>& ys,
+                                    const std::function<bool(int, int)>& wanted) {
+  std::vector<CellPiece> out;
+  if (xs.size() < 2 || ys.size() < 2) return out;
+  cut_range({polygon}, xs, ys, 0, int(xs.size()) - 2, 0, int(ys.size()) - 2, wanted, out);
+  return out;
+}
+
 std::vector<Polygon> Corridor::clip(const Polygon& polygon) const {
   if (!ring_bounds(polygon.outer).overlaps(bounds_)) return {};
   ClipperLib::Clipper c;

@@ -4,6 +4,7 @@
 // Without a route the bake keeps the extent it was given instead (clip_model_to_extent).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -31,6 +32,18 @@ class Corridor {
   std::vector<Polygon> polygons_;
   Bounds2 bounds_;
 };
+
+// `polygon` cut into the cells of a grid: cell (i, j) spans [xs[i], xs[i + 1]] x [ys[j],
+// ys[j + 1]]. The cell range is halved again and again and the pieces clipped to each half,
+// so a vertex is clipped about log2(cells) times, not once per cell (a coastline over a
+// country's cells); `wanted(i, j)` (null: every cell) prunes the halves with none wanted.
+struct CellPiece {
+  int i = 0, j = 0;
+  Polygon polygon;
+};
+std::vector<CellPiece> cut_to_cells(const Polygon& polygon, const std::vector<double>& xs,
+                                    const std::vector<double>& ys,
+                                    const std::function<bool(int i, int j)>& wanted = nullptr);
 
 // Drops or cuts everything outside; counts "corridor:dropped:<kind>" in the report.
 void clip_model(CityModel& model, const Corridor& corridor, ImportReport& report);

@@ -150,7 +150,7 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     q.max = {xs[ix + 1], ys[iy + 1]};
     return q;
   };
-  std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny), water_of(lines_of.size());
+  std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny);
   const auto squares_over = [&](const Bounds2& b, std::vector<std::vector<std::size_t>>& into,
                                 std::size_t item) {
     if (b.empty()) return;
@@ -169,7 +169,34 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   };
   for (std::size_t i = 0; i < runs_of_streets.size(); ++i)
     squares_over(line_bounds[i], lines_of, i);
-  for (std::size_t i = 0; i < water.size(); ++i) squares_over(water_bounds[i], water_of, i);
+  // The water by square: whole where it lies in one, else cut to the squares it spans (the
+  // sea: each vertex clipped a few times, not once per square).
+  std::vector<std::vector<Polygon>> water_of(lines_of.size());
+  for (std::size_t i = 0; i < water.size(); ++i) {
+    const Bounds2& b = water_bounds[i];
+    if (b.empty() || b.max.x < xs.front() || b.min.x > xs.back() || b.max.y < ys.front() ||
+        b.min.y > ys.back())
+      continue;
+    // The squares [x0, x1] x [y0, y1] its bounds touch.
+    const auto first = [](const std::vector<double>& v, double at) {
+      return std::clamp(int(std::upper_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
+                        int(v.size()) - 2);
+    };
+    const auto last = [](const std::vector<double>& v, double at) {
+      return std::clamp(int(std::lower_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
+                        int(v.size()) - 2);
+    };
+    const int x0 = first(xs, b.min.x), x1 = last(xs, b.max.x);
+    const int y0 = first(ys, b.min.y), y1 = last(ys, b.max.y);
+    if (x0 == x1 && y0 == y1) {
+      water_of[std::size_t(y0) * nx + x0].push_back(water[i]->polygon);
+      continue;
+    }
+    const std::vector<double> sx(xs.begin() + x0, xs.begin() + x1 + 2);
+    const std::vector<double> sy(ys.begin() + y0, ys.begin() + y1 + 2);
+    for (CellPiece& piece : cut_to_cells(water[i]->polygon, sx, sy))
+      water_of[std::size_t(y0 + piece.j) * nx + x0 + piece.i].push_back(std::move(piece.polygon));
+  }
 
   std::vector<std::vector<Polygon>> pieces_of(lines_of.size());
   parallel_for(pieces_of.size(), threads, [&](std::size_t t) {
@@ -191,8 +218,7 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     ClipperLib::Clipper c;
     c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
     c.AddPaths(united, ClipperLib::ptClip, true);
-    for (const std::size_t i : water_of[t])
-      c.AddPaths(clip::to_paths(water[i]->polygon), ClipperLib::ptClip, true);
+    for (const Polygon& w : water_of[t]) c.AddPaths(clip::to_paths(w), ClipperLib::ptClip, true);
     ClipperLib::PolyTree tree;
     c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
     pieces_of[t] = clip::to_polygons(tree);

@@ -113,14 +113,13 @@ class Builder {
   void for_each_owned_piece(const Polygon& polygon, glm::dvec2 lo, glm::dvec2 hi, Mesh&& mesh) {
     const double t = options_.tile_size_m;
     const glm::ivec2 c0 = cell_of(lo), c1 = cell_of(hi);
-    for (int iy = c0.y; iy <= c1.y; ++iy) {
-      for (int ix = c0.x; ix <= c1.x; ++ix) {
-        if (options_.owns && !options_.owns(ix, iy)) continue;
-        const Corridor square(Bounds2{{ix * t, iy * t}, {(ix + 1) * t, (iy + 1) * t}});
-        for (const Polygon& piece : square.clip(polygon))
-          mesh(piece, {(ix + 0.5) * t, (iy + 0.5) * t});
-      }
-    }
+    std::vector<double> xs, ys;
+    for (int ix = c0.x; ix <= c1.x + 1; ++ix) xs.push_back(ix * t);
+    for (int iy = c0.y; iy <= c1.y + 1; ++iy) ys.push_back(iy * t);
+    std::function<bool(int, int)> wanted;
+    if (options_.owns) wanted = [&](int i, int j) { return options_.owns(c0.x + i, c0.y + j); };
+    for (const CellPiece& piece : cut_to_cells(polygon, xs, ys, wanted))
+      mesh(piece.polygon, {(c0.x + piece.i + 0.5) * t, (c0.y + piece.j + 0.5) * t});
   }
 
   // One building into `layer`; reuses `id` when given (landmarks in every LoA). `max_edge_m`
