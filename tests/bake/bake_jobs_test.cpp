@@ -147,6 +147,38 @@ TEST(BakeJobs, ALargeCellStandsInEveryTileItCovers) {
   EXPECT_EQ(east->features[id].area_m2, all->features[id].area_m2);
 }
 
+// A block cell on a hillside follows the ground (its roof everywhere its height above it), a
+// cell on flat ground stands on its lowest point as before.
+TEST(BakeJobs, ACellOnASlopeFollowsTheGround) {
+  CityModel model;
+  model.buildings.push_back(test::box_building("small", 10, 10, 30, 30, 12));
+  BlockCellSets cells;
+  Polygon hillside;
+  hillside.outer = test::rectangle(0, 100, 200, 160);
+  cells.g1.push_back({hillside, 9.0, 5});
+  SceneBuildOptions options;
+  options.tile_size_m = 500.0;
+  options.max_edge_m = 10.0;
+  options.ground = [](const glm::dvec2& p) { return 0.15 * p.x; };
+  options.block_cells = &cells;
+  options.build_loas = true;
+  ImportReport report;
+  auto scene = build_scene(model, options, report);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  std::size_t roof = 0;
+  for (const BakedTile& t : scene->tiles) {
+    if (t.layer != "G1") continue;
+    for (const MeshVertex& v : t.mesh.vertices) {
+      if (v.normal.z < 0.9f) continue;
+      const glm::dvec3 p = t.mesh.origin_enu + glm::dvec3(v.position);
+      if (p.y < 99.0) continue;  // the small building's cell
+      ++roof;
+      EXPECT_NEAR(p.z, 0.15 * p.x + 9.0, 1e-2) << p.x;
+    }
+  }
+  EXPECT_GT(roof, 20u);
+}
+
 std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& dir) {
   std::map<std::string, std::vector<std::uint8_t>> out;
   for (const auto& f : fs::recursive_directory_iterator(dir))

@@ -101,6 +101,38 @@ TEST(DrapedPolygon, EveryVertexSitsOnTheGround) {
   }
 }
 
+// A block cell on a slope: the roof at the ground plus its height at every vertex, the walls
+// from below the ground to the roof, facing out; the roof's area the footprint's.
+TEST(DrapedPrism, FollowsTheGroundWithWallsReachingBelowIt) {
+  const GroundHeight slope = [](const glm::dvec2& p) { return 0.2 * p.x; };  // 20 m in 100
+  Polygon block{test::rectangle(0, 0, 100, 30), {}};
+  normalize_polygon(block);
+  Mesh mesh;
+  MeshBuilder out(mesh);
+  auto area = add_draped_prism(block, slope, 12.0, 2.0, 10.0, out, nullptr);
+  ASSERT_TRUE(area.ok());
+  EXPECT_NEAR(*area, 3000.0, 1e-6);
+  std::size_t roof = 0, top = 0, bottom = 0;
+  for (const auto& v : mesh.vertices) {
+    const float ground = 0.2f * v.position.x;
+    if (v.normal.z > 0.9f) {
+      ++roof;
+      EXPECT_NEAR(v.position.z, ground + 12.0f, 1e-3f);
+    } else {
+      // A wall: at the top of the prism or 2 m below the ground, facing away from the middle.
+      const bool at_top = std::abs(v.position.z - (ground + 12.0f)) < 1e-3f;
+      const bool at_bottom = std::abs(v.position.z - (ground - 2.0f)) < 1e-3f;
+      EXPECT_TRUE(at_top || at_bottom) << v.position.x << " " << v.position.z;
+      top += at_top, bottom += at_bottom;
+      const glm::vec2 out_dir = glm::vec2(v.position.x - 50.0f, v.position.y - 15.0f);
+      EXPECT_GT(glm::dot(glm::vec2(v.normal.x, v.normal.y), out_dir), 0.0f);
+    }
+  }
+  EXPECT_GT(roof, 10u);  // refined to 10 m, so the roof bends with the slope
+  EXPECT_EQ(top, bottom);
+  EXPECT_GT(top, 0u);
+}
+
 TEST(Surfaces, FaceNormalsFromWinding) {
   Mesh mesh;
   MeshBuilder out(mesh);

@@ -79,6 +79,41 @@ Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, doub
   return tri->area_m2();
 }
 
+Result<double> add_draped_prism(const Polygon& footprint, const GroundHeight& ground,
+                                double height_m, double sink_m, double max_edge_m, MeshBuilder& out,
+                                TessellationStats* stats) {
+  auto tri = triangulate(footprint, max_edge_m, stats);
+  if (!tri.ok()) return tri.error();
+  const glm::vec3 up{0.0f, 0.0f, 1.0f};
+  const auto h = static_cast<float>(height_m);
+  const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
+  for (const auto& p : tri->points) out.add_vertex({p.x, p.y, ground(p) + height_m}, up, h);
+  for (std::size_t t = 0; t + 2 < tri->indices.size(); t += 3)
+    out.add_triangle(first + tri->indices[t], first + tri->indices[t + 1],
+                     first + tri->indices[t + 2]);
+  const auto walls = [&](const Ring& ring) {
+    const Ring dense = densify_ring(ring, max_edge_m);
+    for (std::size_t i = 0, n = dense.size(); i < n; ++i) {
+      const glm::dvec2 a = dense[i], b = dense[(i + 1) % n];
+      const glm::dvec2 d = b - a;
+      const double length = glm::length(d);
+      if (length < 1e-6) continue;
+      const glm::vec3 normal{static_cast<float>(d.y / length), static_cast<float>(-d.x / length),
+                             0.0f};
+      const double za = ground(a), zb = ground(b);
+      const std::uint32_t v0 = out.add_vertex({a.x, a.y, za - sink_m}, normal, 0.0f);
+      const std::uint32_t v1 = out.add_vertex({b.x, b.y, zb - sink_m}, normal, 0.0f);
+      const std::uint32_t v2 = out.add_vertex({b.x, b.y, zb + height_m}, normal, h);
+      const std::uint32_t v3 = out.add_vertex({a.x, a.y, za + height_m}, normal, h);
+      out.add_triangle(v0, v1, v2);
+      out.add_triangle(v0, v2, v3);
+    }
+  };
+  walls(footprint.outer);
+  for (const Ring& hole : footprint.holes) walls(hole);
+  return tri->area_m2();
+}
+
 Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& ground,
                                   double z_offset_m, double max_edge_m, MeshBuilder& out,
                                   TessellationStats* stats) {

@@ -64,6 +64,14 @@ class MeshBuilder {
 Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, double max_edge_m,
                                  MeshBuilder& out, TessellationStats* stats);
 
+// A prism that follows the ground (a block cell on a slope): the roof at ground(p) +
+// height_m at every vertex of its triangulation (refined to max_edge_m), the walls from
+// sink_m below the ground (so the terrain between two wall vertices never shows under them)
+// to the roof. Returns the roof's area.
+Result<double> add_draped_prism(const Polygon& footprint, const GroundHeight& ground,
+                                double height_m, double sink_m, double max_edge_m, MeshBuilder& out,
+                                TessellationStats* stats);
+
 // A flat polygon (water, green, block cells' ground) draped on the ground: every vertex at
 // ground(p) + z_offset_m, normal up. Returns its triangulated area.
 Result<double> add_draped_polygon(const Polygon& polygon, const GroundHeight& ground,

@@ -19,6 +19,12 @@ namespace berann::bake {
 
 namespace {
 
+// A block cell follows the ground where it varies by more than kCellDrapeM under its outline
+// (sampled every kCellGroundSampleM), its walls reaching kCellSinkM below it.
+constexpr double kCellDrapeM = 1.0;
+constexpr double kCellGroundSampleM = 10.0;
+constexpr double kCellSinkM = 2.0;
+
 // Stacking of flat ground features above the terrain (m), so they never z-fight.
 constexpr double kFlatGroundZ = -1.0;  // below the ground features: no z-fighting far away
 constexpr double kWaterOffsetM = 0.05;
@@ -271,31 +277,50 @@ class Builder {
     for (const BlockCell& cell : cells) {
       glm::dvec2 lo(1e300), hi(-1e300);
       for (const glm::dvec2& q : cell.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
+      // On a slope a prism on its lowest ground point sinks into the hill (a coarse block
+      // across 50 m of Monaco's hillside: its roof below the ground, nothing drawn): where
+      // the ground under the outline varies by more than kCellDrapeM the cell follows it.
+      double ground_lo = 1e300, ground_hi = -1e300;
+      for (const glm::dvec2& q : densify_ring(cell.polygon.outer, kCellGroundSampleM)) {
+        const double z = options_.ground(q);
+        ground_lo = std::min(ground_lo, z), ground_hi = std::max(ground_hi, z);
+      }
+      const bool drape = ground_hi - ground_lo > kCellDrapeM;
       std::uint32_t id = 0;
-      if (hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m) {
-        // A cell wider or taller than a tile (a coarse block of the major streets): clipped
-        // to each cell's square as the large areas are, every piece on the whole cell's base,
-        // so the runtime streams it with the tiles it covers (whole, it would stand in the
-        // tile of its centroid and vanish with it) and the pieces' cut walls stand inside.
-        const BuildingPart whole{cell.polygon, 0.0, cell.height_m, ""};
-        const double base_z = min_ground(cell.polygon);
-        const glm::dvec2 c = polygon_centroid(cell.polygon);
-        id = add_feature(FeatureClass::building, kind, "", cell.height_m, false, {c.x, c.y, base_z},
-                         "loa:" + layer);
-        scene_.features[id].area_m2 = static_cast<float>(polygon_area(cell.polygon));
-        for_each_owned_piece(cell.polygon, lo, hi, [&](const Polygon& piece, glm::dvec2 at) {
-          BuildingPart part = whole;
-          part.footprint = piece;
-          MeshBuilder out = builder_for(layer, at, id, FeatureClass::building);
-          if (!add_extruded_part(part, base_z, edge, out, stats()).ok())
-            report_.count("rejected:building_part:triangulation");
-        });
-      } else {
+      if (!large && !drape) {
         Building b;
         b.source_id = "loa:" + layer;
         b.parts.push_back({cell.polygon, 0.0, cell.height_m, ""});
         b.tags["building"] = kind;
         id = add_building(b, layer, 0, edge);
+      } else {
+        const double base_z = std::min(ground_lo, min_ground(cell.polygon));
+        const glm::dvec2 c = polygon_centroid(cell.polygon);
+        id = add_feature(FeatureClass::building, kind, "", cell.height_m, false, {c.x, c.y, base_z},
+                         "loa:" + layer);
+        const auto mesh = [&](const Polygon& piece, glm::dvec2 at) -> Result<double> {
+          MeshBuilder out = builder_for(layer, at, id, FeatureClass::building);
+          auto area = drape ? add_draped_prism(piece, options_.ground, cell.height_m, kCellSinkM,
+                                               edge, out, stats())
+                            : add_extruded_part({piece, 0.0, cell.height_m, ""}, base_z, edge, out,
+                                                stats());
+          if (!area.ok()) report_.count("rejected:building_part:triangulation");
+          return area;
+        };
+        if (large) {
+          // A cell wider or taller than a tile (a coarse block of the major streets): clipped
+          // to each cell's square as the large areas are, every piece on the whole cell's
+          // base (or its ground), so the runtime streams it with the tiles it covers (whole,
+          // it would stand in the tile of its centroid and vanish with it); the pieces' cut
+          // walls stand inside.
+          scene_.features[id].area_m2 = static_cast<float>(polygon_area(cell.polygon));
+          for_each_owned_piece(cell.polygon, lo, hi,
+                               [&](const Polygon& piece, glm::dvec2 at) { (void)mesh(piece, at); });
+        } else if (owns(c)) {
+          auto area = mesh(cell.polygon, c);
+          if (area.ok()) scene_.features[id].area_m2 = static_cast<float>(*area);
+        }
       }
       if (id != 0 && options_.count_features) report_.count("loa:" + layer + ":cells");
     }
