@@ -28,12 +28,12 @@ void add_cap(const Triangulation2& tri, double z_m, double base_z_m, bool facing
   }
 }
 
-// Walls of one ring: outer rings are counter-clockwise and holes clockwise, so (dy, -dx) of
-// each edge points out of the solid in both cases.
-void add_walls(const Ring& ring, double bottom_z, double top_z, double base_z, double max_edge_m,
-               MeshBuilder& out, TessellationStats* stats) {
-  const auto bottom_above = static_cast<float>(bottom_z - base_z);
-  const auto top_above = static_cast<float>(top_z - base_z);
+// Walls of one ring from ground(p) + bottom_m to ground(p) + top_m, with the class
+// parameters bottom_above / top_above: outer rings are counter-clockwise and holes clockwise,
+// so (dy, -dx) of each edge points out of the solid in both cases.
+void add_walls(const Ring& ring, const GroundHeight& ground, double bottom_m, double top_m,
+               float bottom_above, float top_above, double max_edge_m, MeshBuilder& out,
+               TessellationStats* stats) {
   const Ring dense = densify_ring(ring, max_edge_m);
   const std::size_t n = dense.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -44,10 +44,11 @@ void add_walls(const Ring& ring, double bottom_z, double top_z, double base_z, d
     if (length < 1e-6) continue;
     const glm::vec3 normal{static_cast<float>(d.y / length), static_cast<float>(-d.x / length),
                            0.0f};
-    const std::uint32_t v0 = out.add_vertex({a.x, a.y, bottom_z}, normal, bottom_above);
-    const std::uint32_t v1 = out.add_vertex({b.x, b.y, bottom_z}, normal, bottom_above);
-    const std::uint32_t v2 = out.add_vertex({b.x, b.y, top_z}, normal, top_above);
-    const std::uint32_t v3 = out.add_vertex({a.x, a.y, top_z}, normal, top_above);
+    const double za = ground(a), zb = ground(b);
+    const std::uint32_t v0 = out.add_vertex({a.x, a.y, za + bottom_m}, normal, bottom_above);
+    const std::uint32_t v1 = out.add_vertex({b.x, b.y, zb + bottom_m}, normal, bottom_above);
+    const std::uint32_t v2 = out.add_vertex({b.x, b.y, zb + top_m}, normal, top_above);
+    const std::uint32_t v3 = out.add_vertex({a.x, a.y, za + top_m}, normal, top_above);
     out.add_triangle(v0, v1, v2);
     out.add_triangle(v0, v2, v3);
   }
@@ -72,9 +73,14 @@ Result<double> add_extruded_part(const BuildingPart& part, double base_z_m, doub
   const double top = base_z_m + std::max(part.height_m, part.min_height_m + 0.5);
   add_cap(*tri, top, base_z_m, true, out);
   if (part.min_height_m > 0.0) add_cap(*tri, bottom, base_z_m, false, out);
-  add_walls(part.footprint.outer, bottom, top, base_z_m, max_edge_m, out, stats);
+  const GroundHeight base = [base_z_m](const glm::dvec2&) { return base_z_m; };
+  const auto bottom_above = static_cast<float>(bottom - base_z_m);
+  const auto top_above = static_cast<float>(top - base_z_m);
+  add_walls(part.footprint.outer, base, bottom - base_z_m, top - base_z_m, bottom_above, top_above,
+            max_edge_m, out, stats);
   for (const Ring& hole : part.footprint.holes) {
-    add_walls(hole, bottom, top, base_z_m, max_edge_m, out, stats);
+    add_walls(hole, base, bottom - base_z_m, top - base_z_m, bottom_above, top_above, max_edge_m,
+              out, stats);
   }
   return tri->area_m2();
 }
@@ -91,26 +97,9 @@ Result<double> add_draped_prism(const Polygon& footprint, const GroundHeight& gr
   for (std::size_t t = 0; t + 2 < tri->indices.size(); t += 3)
     out.add_triangle(first + tri->indices[t], first + tri->indices[t + 1],
                      first + tri->indices[t + 2]);
-  const auto walls = [&](const Ring& ring) {
-    const Ring dense = densify_ring(ring, max_edge_m);
-    for (std::size_t i = 0, n = dense.size(); i < n; ++i) {
-      const glm::dvec2 a = dense[i], b = dense[(i + 1) % n];
-      const glm::dvec2 d = b - a;
-      const double length = glm::length(d);
-      if (length < 1e-6) continue;
-      const glm::vec3 normal{static_cast<float>(d.y / length), static_cast<float>(-d.x / length),
-                             0.0f};
-      const double za = ground(a), zb = ground(b);
-      const std::uint32_t v0 = out.add_vertex({a.x, a.y, za - sink_m}, normal, 0.0f);
-      const std::uint32_t v1 = out.add_vertex({b.x, b.y, zb - sink_m}, normal, 0.0f);
-      const std::uint32_t v2 = out.add_vertex({b.x, b.y, zb + height_m}, normal, h);
-      const std::uint32_t v3 = out.add_vertex({a.x, a.y, za + height_m}, normal, h);
-      out.add_triangle(v0, v1, v2);
-      out.add_triangle(v0, v2, v3);
-    }
-  };
-  walls(footprint.outer);
-  for (const Ring& hole : footprint.holes) walls(hole);
+  add_walls(footprint.outer, ground, -sink_m, height_m, 0.0f, h, max_edge_m, out, stats);
+  for (const Ring& hole : footprint.holes)
+    add_walls(hole, ground, -sink_m, height_m, 0.0f, h, max_edge_m, out, stats);
   return tri->area_m2();
 }
 

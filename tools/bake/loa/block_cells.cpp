@@ -77,6 +77,47 @@ void join_across(std::vector<BorderRun> a, std::vector<BorderRun> b, Groups& gro
 
 constexpr double kSeamM = 0.01;
 
+// The squares over the extent: borders on Clipper's grid, each shared by the squares on its
+// two sides (so the cuts along a border are the same on both).
+struct SquareGrid {
+  int nx = 1, ny = 1;
+  std::vector<double> xs, ys;  // nx + 1, ny + 1 borders
+  SquareGrid(const Bounds2& extent, double square_m)
+      : nx(std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / square_m)))),
+        ny(std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / square_m)))) {
+    const auto on_grid = [](double v) { return std::round(v * clip::kScale) / clip::kScale; };
+    for (int i = 0; i <= nx; ++i)
+      xs.push_back(on_grid(i == nx ? extent.max.x : extent.min.x + i * square_m));
+    for (int i = 0; i <= ny; ++i)
+      ys.push_back(on_grid(i == ny ? extent.max.y : extent.min.y + i * square_m));
+  }
+  Bounds2 square(int ix, int iy) const {
+    Bounds2 q;
+    q.min = {xs[ix], ys[iy]};
+    q.max = {xs[ix + 1], ys[iy + 1]};
+    return q;
+  }
+  // The squares [x0, x1] x [y0, y1] that `b` reaches into (empty: none).
+  struct Range {
+    int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+    bool empty() const { return x1 < x0 || y1 < y0; }
+  };
+  Range range(const Bounds2& b) const {
+    if (b.empty() || b.max.x < xs.front() || b.min.x > xs.back() || b.max.y < ys.front() ||
+        b.min.y > ys.back())
+      return {};
+    const auto first = [](const std::vector<double>& v, double at) {
+      return std::clamp(int(std::upper_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
+                        int(v.size()) - 2);
+    };
+    const auto last = [](const std::vector<double>& v, double at) {
+      return std::clamp(int(std::lower_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
+                        int(v.size()) - 2);
+    };
+    return {first(xs, b.min.x), last(xs, b.max.x), first(ys, b.min.y), last(ys, b.max.y)};
+  }
+};
+
 }  // namespace
 
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
@@ -94,29 +135,24 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   extent.min -= glm::dvec2(5.0);
   extent.max += glm::dvec2(5.0);
 
-  // The streets of the network.
-  std::vector<const Street*> kept;
-  for (const Street& s : streets) {
-    if (s.tunnel || s.street_class == StreetClass::rail || s.street_class == StreetClass::path) {
-      continue;
-    }
-    if (major_only && !osm::is_major_street(s.street_class)) continue;
-    if (s.centerline.size() >= 2) kept.push_back(&s);
-  }
-  // The streets in runs of at most kRunSegments segments, each overlapping the next by one
-  // (so every joint is inside a run and buffered round, as along the whole street), with
+  // The streets of the network in runs of at most kRunSegments segments, each overlapping the next
+  // by one (so every joint is inside a run and buffered round, as along the whole street), with
   // their reach: the run's bounds grown by its buffer (a pavement each side) and a metre.
   constexpr std::size_t kRunSegments = 16;
   std::vector<std::vector<glm::dvec2>> runs_of_streets;
   std::vector<double> half_width;
   std::vector<Bounds2> line_bounds;
-  for (const Street* street : kept) {
-    const auto& line = street->centerline;
+  for (const Street& street : streets) {
+    if (street.tunnel || street.street_class == StreetClass::rail ||
+        street.street_class == StreetClass::path)
+      continue;
+    if (major_only && !osm::is_major_street(street.street_class)) continue;
+    const auto& line = street.centerline;
     for (std::size_t a = 0; a + 1 < line.size(); a += kRunSegments) {
       const std::size_t b = std::min(line.size() - 1, a + kRunSegments + 1);
       runs_of_streets.emplace_back(line.begin() + std::ptrdiff_t(a),
                                    line.begin() + std::ptrdiff_t(b) + 1);
-      half_width.push_back(0.5 * street->width_m + 1.5);
+      half_width.push_back(0.5 * street.width_m + 1.5);
       Bounds2 bounds = ring_bounds(runs_of_streets.back());
       bounds.min -= glm::dvec2(half_width.back() + 1.0);
       bounds.max += glm::dvec2(half_width.back() + 1.0);
@@ -124,83 +160,38 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       if (b == line.size() - 1) break;
     }
   }
-  std::vector<const Area*> water;
-  std::vector<Bounds2> water_bounds;
-  for (const Area& a : areas) {
-    if (a.feature_class != FeatureClass::water) continue;
-    water.push_back(&a);
-    water_bounds.push_back(ring_bounds(a.polygon.outer));
-  }
-
   // The blocks, square by square: each square less the streets and the water that reach into
   // it. A block across squares comes out as pieces, joined again below where their outlines
   // meet along a border; within a square the pieces are what one global difference gives.
-  const int nx = std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / square_m)));
-  const int ny = std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / square_m)));
-  // The squares' borders on Clipper's grid, each shared by the squares on its two sides.
-  std::vector<double> xs(std::size_t(nx) + 1), ys(std::size_t(ny) + 1);
-  const auto on_grid = [](double v) { return std::round(v * clip::kScale) / clip::kScale; };
-  for (int i = 0; i <= nx; ++i)
-    xs[i] = on_grid(i == nx ? extent.max.x : extent.min.x + i * square_m);
-  for (int i = 0; i <= ny; ++i)
-    ys[i] = on_grid(i == ny ? extent.max.y : extent.min.y + i * square_m);
-  const auto square_of = [&](int ix, int iy) {
-    Bounds2 q;
-    q.min = {xs[ix], ys[iy]};
-    q.max = {xs[ix + 1], ys[iy + 1]};
-    return q;
-  };
+  const SquareGrid grid(extent, square_m);
+  const int nx = grid.nx, ny = grid.ny;
   std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny);
-  const auto squares_over = [&](const Bounds2& b, std::vector<std::vector<std::size_t>>& into,
-                                std::size_t item) {
-    if (b.empty()) return;
-    const int x0 = std::clamp(static_cast<int>(std::floor((b.min.x - extent.min.x) / square_m)) - 1,
-                              0, nx - 1);
-    const int x1 = std::clamp(static_cast<int>(std::floor((b.max.x - extent.min.x) / square_m)) + 1,
-                              0, nx - 1);
-    const int y0 = std::clamp(static_cast<int>(std::floor((b.min.y - extent.min.y) / square_m)) - 1,
-                              0, ny - 1);
-    const int y1 = std::clamp(static_cast<int>(std::floor((b.max.y - extent.min.y) / square_m)) + 1,
-                              0, ny - 1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        if (b.overlaps(square_of(x, y))) into[std::size_t(y) * nx + x].push_back(item);
-      }
-  };
-  for (std::size_t i = 0; i < runs_of_streets.size(); ++i)
-    squares_over(line_bounds[i], lines_of, i);
+  for (std::size_t i = 0; i < runs_of_streets.size(); ++i) {
+    const auto r = grid.range(line_bounds[i]);
+    for (int y = r.y0; y <= r.y1; ++y)
+      for (int x = r.x0; x <= r.x1; ++x) lines_of[std::size_t(y) * nx + x].push_back(i);
+  }
   // The water by square: whole where it lies in one, else cut to the squares it spans (the
   // sea: each vertex clipped a few times, not once per square).
   std::vector<std::vector<Polygon>> water_of(lines_of.size());
-  for (std::size_t i = 0; i < water.size(); ++i) {
-    const Bounds2& b = water_bounds[i];
-    if (b.empty() || b.max.x < xs.front() || b.min.x > xs.back() || b.max.y < ys.front() ||
-        b.min.y > ys.back())
-      continue;
-    // The squares [x0, x1] x [y0, y1] its bounds touch.
-    const auto first = [](const std::vector<double>& v, double at) {
-      return std::clamp(int(std::upper_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
-                        int(v.size()) - 2);
-    };
-    const auto last = [](const std::vector<double>& v, double at) {
-      return std::clamp(int(std::lower_bound(v.begin(), v.end(), at) - v.begin()) - 1, 0,
-                        int(v.size()) - 2);
-    };
-    const int x0 = first(xs, b.min.x), x1 = last(xs, b.max.x);
-    const int y0 = first(ys, b.min.y), y1 = last(ys, b.max.y);
-    if (x0 == x1 && y0 == y1) {
-      water_of[std::size_t(y0) * nx + x0].push_back(water[i]->polygon);
+  for (const Area& a : areas) {
+    if (a.feature_class != FeatureClass::water) continue;
+    const auto r = grid.range(ring_bounds(a.polygon.outer));
+    if (r.empty()) continue;
+    if (r.x0 == r.x1 && r.y0 == r.y1) {
+      water_of[std::size_t(r.y0) * nx + r.x0].push_back(a.polygon);
       continue;
     }
-    const std::vector<double> sx(xs.begin() + x0, xs.begin() + x1 + 2);
-    const std::vector<double> sy(ys.begin() + y0, ys.begin() + y1 + 2);
-    for (CellPiece& piece : cut_to_cells(water[i]->polygon, sx, sy))
-      water_of[std::size_t(y0 + piece.j) * nx + x0 + piece.i].push_back(std::move(piece.polygon));
+    const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
+    const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
+    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy))
+      water_of[std::size_t(r.y0 + piece.j) * nx + r.x0 + piece.i].push_back(
+          std::move(piece.polygon));
   }
 
   std::vector<std::vector<Polygon>> pieces_of(lines_of.size());
   parallel_for(pieces_of.size(), threads, [&](std::size_t t) {
-    const Bounds2 q = square_of(static_cast<int>(t % nx), static_cast<int>(t / nx));
+    const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
     // The streets cut to the square grown by their buffer and a metre, then buffered: within
     // the square the same as the whole street buffered, at the cost of its part here.
     std::vector<std::vector<glm::dvec2>> lines;
@@ -226,7 +217,7 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   std::vector<Polygon> blocks;  // the pieces, square by square
   std::vector<std::array<std::vector<BorderRun>, 4>> runs(pieces_of.size());
   for (std::size_t t = 0; t < pieces_of.size(); ++t) {
-    const Bounds2 q = square_of(static_cast<int>(t % nx), static_cast<int>(t / nx));
+    const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
     for (Polygon& p : pieces_of[t]) {
       border_runs(p.outer, q, blocks.size(), runs[t]);
       blocks.push_back(std::move(p));

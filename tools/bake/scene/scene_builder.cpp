@@ -14,6 +14,7 @@
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
 #include "bake/osm/osm_tags.hpp"
+#include "bake/scene/tile_meshes.hpp"
 
 namespace berann::bake {
 
@@ -113,12 +114,16 @@ class Builder {
     return z == 1e300 ? 0.0 : z;
   }
 
-  // `polygon` (bounds lo, hi) clipped to the square of each cell this build owns: `mesh`
-  // (piece, the cell's centre) for each piece.
+  bool wider_than_tile(const Bounds2& b) const {
+    return b.max.x - b.min.x > options_.tile_size_m || b.max.y - b.min.y > options_.tile_size_m;
+  }
+
+  // `polygon` (its outline's `bounds`) clipped to the square of each cell this build owns:
+  // `mesh` (piece, the cell's centre) for each piece.
   template <typename Mesh>
-  void for_each_owned_piece(const Polygon& polygon, glm::dvec2 lo, glm::dvec2 hi, Mesh&& mesh) {
+  void for_each_owned_piece(const Polygon& polygon, const Bounds2& bounds, Mesh&& mesh) {
     const double t = options_.tile_size_m;
-    const glm::ivec2 c0 = cell_of(lo), c1 = cell_of(hi);
+    const glm::ivec2 c0 = cell_of(bounds.min), c1 = cell_of(bounds.max);
     std::vector<double> xs, ys;
     for (int ix = c0.x; ix <= c1.x + 1; ++ix) xs.push_back(ix * t);
     for (int iy = c0.y; iy <= c1.y + 1; ++iy) ys.push_back(iy * t);
@@ -199,13 +204,12 @@ class Builder {
     // square and draped there, piece by piece, so that a batch of cells or a tile job meshes
     // (and holds) only its cells' share of it; its area is the polygon's, the same in every
     // build. The rest goes whole into the tile of its centroid.
-    glm::dvec2 lo(1e300), hi(-1e300);
-    for (const glm::dvec2& q : a.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
-    const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
+    const Bounds2 bounds = ring_bounds(a.polygon.outer);
+    const bool large = wider_than_tile(bounds);
     const double offset = water ? kWaterOffsetM : kGreenOffsetM;
     if (large) {
       scene_.features[id].area_m2 = static_cast<float>(polygon_area(a.polygon));
-      for_each_owned_piece(a.polygon, lo, hi, [&](const Polygon& piece, glm::dvec2 at) {
+      for_each_owned_piece(a.polygon, bounds, [&](const Polygon& piece, glm::dvec2 at) {
         MeshBuilder out = builder_for(kBaseLayer, at, id, a.feature_class);
         auto area =
             add_draped_polygon(piece, options_.ground, offset, options_.max_edge_m, out, stats());
@@ -275,9 +279,8 @@ class Builder {
     const double edge =
         budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
-      glm::dvec2 lo(1e300), hi(-1e300);
-      for (const glm::dvec2& q : cell.polygon.outer) lo = glm::min(lo, q), hi = glm::max(hi, q);
-      const bool large = hi.x - lo.x > options_.tile_size_m || hi.y - lo.y > options_.tile_size_m;
+      const Bounds2 bounds = ring_bounds(cell.polygon.outer);
+      const bool large = wider_than_tile(bounds);
       // On a slope a prism on its lowest ground point sinks into the hill (a coarse block
       // across 50 m of Monaco's hillside: its roof below the ground, nothing drawn): where
       // the ground under the outline varies by more than kCellDrapeM the cell follows it.
@@ -315,7 +318,7 @@ class Builder {
           // it would stand in the tile of its centroid and vanish with it); the pieces' cut
           // walls stand inside.
           scene_.features[id].area_m2 = static_cast<float>(polygon_area(cell.polygon));
-          for_each_owned_piece(cell.polygon, lo, hi,
+          for_each_owned_piece(cell.polygon, bounds,
                                [&](const Polygon& piece, glm::dvec2 at) { (void)mesh(piece, at); });
         } else if (owns(c)) {
           auto area = mesh(cell.polygon, c);
@@ -345,31 +348,9 @@ class Builder {
     for (const auto& [key, tile] : tiles_)
       if (std::get<0>(key) == kBaseLayer) cells.emplace_back(std::get<1>(key), std::get<2>(key));
     for (const auto& [ix, iy] : cells) {
-      const BakedTile& fine = tiles_[{kBaseLayer, ix, iy}];
       BakedTile& out = tile_at(kFarBaseLayer, ix, iy);
       MeshBuilder b(out.mesh, &out.class_params);
-      std::map<std::uint32_t, std::uint32_t> remap;
-      const auto is_terrain = [&fine](std::uint32_t v) {
-        return fine.mesh.vertices[v].feature_class == std::uint8_t(FeatureClass::terrain);
-      };
-      for (std::size_t t = 0; t + 2 < fine.mesh.indices.size(); t += 3) {
-        const std::uint32_t* tri = &fine.mesh.indices[t];
-        if (is_terrain(tri[0]) && is_terrain(tri[1]) && is_terrain(tri[2])) continue;
-        std::uint32_t v[3];
-        for (int k = 0; k < 3; ++k) {
-          auto [it, inserted] = remap.try_emplace(tri[k], 0);
-          if (inserted) {
-            const MeshVertex& mv = fine.mesh.vertices[tri[k]];
-            glm::dvec3 p = fine.mesh.origin_enu + glm::dvec3(mv.position);
-            p.z += far.ground(glm::dvec2(p)) - options_.ground(glm::dvec2(p));
-            b.set_feature(mv.feature_id, FeatureClass(mv.feature_class));
-            it->second = b.add_vertex(p, mv.normal,
-                                      fine.class_params.empty() ? 0.0f : fine.class_params[tri[k]]);
-          }
-          v[k] = it->second;
-        }
-        b.add_triangle(v[0], v[1], v[2]);
-      }
+      copy_onto_far_ground(tiles_[{kBaseLayer, ix, iy}], options_.ground, far.ground, b);
     }
     add_split_by_tile(*far.terrain_mesh, terrain_id, FeatureClass::terrain, nullptr, kFarBaseLayer);
     for (auto& [key, tile] : tiles_)
@@ -387,43 +368,6 @@ class Builder {
     return tile;
   }
 
-  // Along each edge of the tile's terrain that one triangle uses, a quad down to depth_m
-  // below it, wound to face away from that triangle, with the edge's normals.
-  static void add_skirt(BakedTile& tile, double depth_m) {
-    Mesh& mesh = tile.mesh;
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;  // undirected edge: count
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> directed;
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const std::uint32_t* tri = &mesh.indices[t];
-      if (mesh.vertices[tri[0]].feature_class != std::uint8_t(FeatureClass::terrain)) continue;
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = tri[k], c = tri[(k + 1) % 3];
-        ++uses[{std::min(a, c), std::max(a, c)}];
-        directed.emplace_back(a, c);
-      }
-    }
-    MeshBuilder b(mesh, &tile.class_params);
-    std::map<std::uint32_t, std::uint32_t> below;  // top vertex: its copy depth_m down
-    const auto down = [&](std::uint32_t v) {
-      auto [it, inserted] = below.try_emplace(v, 0);
-      if (inserted) {
-        const MeshVertex top = mesh.vertices[v];
-        b.set_feature(top.feature_id, FeatureClass(top.feature_class));
-        it->second = b.add_vertex(
-            mesh.origin_enu + glm::dvec3(top.position) - glm::dvec3(0.0, 0.0, depth_m), top.normal);
-      }
-      return it->second;
-    };
-    for (const auto& [a, c] : directed) {
-      if (uses[{std::min(a, c), std::max(a, c)}] != 1) continue;
-      // The triangle lies left of a -> c (counter-clockwise seen from above): (a, a', c) and
-      // (c, a', c') face right, away from it.
-      const std::uint32_t ad = down(a), cd = down(c);
-      b.add_triangle(a, ad, c);
-      b.add_triangle(c, ad, cd);
-    }
-  }
-
   // A mesh larger than a tile (the DEM, the sea, a forest) split by triangle centroid into
   // the base tiles, so no tile holds a whole city's worth of one feature and the runtime
   // streams it with the rest.
@@ -431,36 +375,12 @@ class Builder {
   void add_split_by_tile(const Mesh& mesh, std::uint32_t id, FeatureClass cls,
                          const std::vector<float>* class_params = nullptr,
                          const char* layer = kBaseLayer) {
-    std::map<std::pair<int, int>, std::vector<std::uint32_t>> by_tile;
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const glm::dvec3 c =
-          mesh.origin_enu + glm::dvec3(mesh.vertices[mesh.indices[t]].position +
-                                       mesh.vertices[mesh.indices[t + 1]].position +
-                                       mesh.vertices[mesh.indices[t + 2]].position) /
-                                3.0;
-      const glm::ivec2 cell = cell_of(glm::dvec2(c));
-      if (options_.owns && !options_.owns(cell.x, cell.y)) continue;
-      by_tile[{cell.x, cell.y}].push_back(static_cast<std::uint32_t>(t));
-    }
-    for (const auto& [key, triangles] : by_tile) {
+    for (const auto& [key, triangles] :
+         triangles_by_cell(mesh, options_.tile_size_m, options_.owns)) {
       const glm::dvec2 at{(key.first + 0.5) * options_.tile_size_m,
                           (key.second + 0.5) * options_.tile_size_m};
       MeshBuilder out = builder_for(layer, at, id, cls);
-      std::map<std::uint32_t, std::uint32_t> remap;
-      for (std::uint32_t t : triangles) {
-        std::uint32_t v[3];
-        for (int k = 0; k < 3; ++k) {
-          const std::uint32_t src = mesh.indices[t + k];
-          auto [it, inserted] = remap.try_emplace(src, 0);
-          if (inserted) {
-            const MeshVertex& mv = mesh.vertices[src];
-            it->second = out.add_vertex(mesh.origin_enu + glm::dvec3(mv.position), mv.normal,
-                                        class_params != nullptr ? (*class_params)[src] : 0.0f);
-          }
-          v[k] = it->second;
-        }
-        out.add_triangle(v[0], v[1], v[2]);
-      }
+      copy_triangles(mesh, triangles, class_params, out);
     }
   }
 
@@ -471,7 +391,6 @@ class Builder {
         add_feature(FeatureClass::ground, "ground", "", 0.0, false, glm::dvec3(0.0), "extent");
     const double size = options_.tile_size_m;
     const double cell = options_.max_edge_m > 0.0 ? options_.max_edge_m : size;
-    const glm::vec3 up{0.0f, 0.0f, 1.0f};
     for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y;
          ++iy) {
       for (int ix = static_cast<int>(std::floor(extent.min.x / size)); ix * size < extent.max.x;
@@ -480,26 +399,8 @@ class Builder {
         const glm::dvec2 hi = glm::min(extent.max, glm::dvec2((ix + 1) * size, (iy + 1) * size));
         if (hi.x <= lo.x || hi.y <= lo.y) continue;
         if (options_.owns && !options_.owns(ix, iy)) continue;
-        const int nx = std::max(1, static_cast<int>(std::ceil((hi.x - lo.x) / cell)));
-        const int ny = std::max(1, static_cast<int>(std::ceil((hi.y - lo.y) / cell)));
         MeshBuilder out = builder_for(kBaseLayer, 0.5 * (lo + hi), id, FeatureClass::ground);
-        const std::uint32_t first = static_cast<std::uint32_t>(out.vertex_count());
-        for (int j = 0; j <= ny; ++j) {
-          for (int i = 0; i <= nx; ++i) {
-            const glm::dvec2 p = lo + (hi - lo) * glm::dvec2(static_cast<double>(i) / nx,
-                                                             static_cast<double>(j) / ny);
-            out.add_vertex({p.x, p.y, z_m}, up);
-          }
-        }
-        const auto at = [&](int i, int j) {
-          return first + static_cast<std::uint32_t>(j * (nx + 1) + i);
-        };
-        for (int j = 0; j < ny; ++j) {
-          for (int i = 0; i < nx; ++i) {
-            out.add_triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-            out.add_triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-          }
-        }
+        add_ground_grid(lo, hi, cell, z_m, out);
       }
     }
   }
