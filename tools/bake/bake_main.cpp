@@ -114,8 +114,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (job_cmd->parsed()) {
-    auto r =
-        berann::bake::run_bake_job(plan_dir, job, {in.threads, in.memory_budget_mb, 0.0, in.osm});
+    berann::bake::JobRun run;
+    run.threads = in.threads;
+    run.memory_budget_mb = in.memory_budget_mb;
+    run.osm = in.osm;
+    auto r = berann::bake::run_bake_job(plan_dir, job, run);
     if (!r.ok()) {
       std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
       return 1;
