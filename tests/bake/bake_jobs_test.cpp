@@ -215,14 +215,14 @@ class BakeJobsPack : public ::testing::Test {
     delete error_;
   }
   // A fresh plan of `jobs` jobs, each job run.
-  // batch_weight > 0: each job meshes its cells in batches of that weight.
+  // batch_weight > 0: each job meshes its cells in batches of that weight. The halo is the
+  // least a plan allows, so that the jobs' regions hold less than the city.
   static std::string planned(const std::string& name, std::size_t jobs, int threads = 0,
-                             double batch_weight = 0.0) {
+                             double batch_weight = 0.0, double halo_m = kMinJobHaloM) {
     const std::string dir = test::fresh_temp_dir(name);
-    auto plan = plan_bake(*inputs_, jobs);
+    auto plan = plan_bake(*inputs_, jobs, dir, halo_m);
     EXPECT_TRUE(plan.ok()) << (plan.ok() ? "" : plan.error().message);
     if (!plan.ok()) return dir;
-    EXPECT_TRUE(write_plan(*plan, dir).ok());
     for (std::size_t k = 0; k < jobs; ++k) {
       JobRun run;
       run.threads = threads;
@@ -266,13 +266,19 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
       ASSERT_NE(it, got.end()) << name;
       EXPECT_TRUE(it->second == bytes) << name << " differs, " << jobs << " jobs";
     }
-    // Every job baked some of it (the cells are shared out by weight).
+    // Every job baked some of it (the cells are shared out by weight), each from its
+    // region's share of the city, not the whole of it.
     if (jobs == 3) {
       for (std::size_t k = 0; k < jobs; ++k) {
         EXPECT_GT(std::distance(fs::directory_iterator(job_dir(plan, k) + "/tiles"),
                                 fs::directory_iterator{}),
                   0)
             << "job " << k;
+        auto manifest = read_text_file(job_dir(plan, k) + "/job.json");
+        ASSERT_TRUE(manifest.ok());
+        const auto held = nlohmann::json::parse(*manifest)["region_features"].get<std::size_t>();
+        EXPECT_GT(held, 0u) << "job " << k;
+        EXPECT_LT(held, 0.8 * double(p->features)) << "job " << k;
       }
     }
   }
@@ -364,9 +370,8 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   fs::copy_file(in.route_path, copy + "/route.gpx");
   in.route_path = copy + "/route.gpx";
   const std::string dir = test::fresh_temp_dir("jobs_changed");
-  auto plan = plan_bake(in, 2);
+  auto plan = plan_bake(in, 2, dir);
   ASSERT_TRUE(plan.ok()) << plan.error().message;
-  ASSERT_TRUE(write_plan(*plan, dir).ok());
   ASSERT_TRUE(run_bake_job(dir, 0).ok());
   auto text = read_text_file(in.route_path);
   ASSERT_TRUE(text.ok());
@@ -378,6 +383,122 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   auto merged = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
   ASSERT_FALSE(merged.ok());
   EXPECT_NE(merged.error().message.find("changed since the plan"), std::string::npos);
+  // So is a plan file cut short or written over since (the block cells, the feature table).
+  ASSERT_TRUE(write_text_file(in.route_path, *text).ok());
+  ASSERT_TRUE(run_bake_job(dir, 1).ok());
+  fs::resize_file(dir + "/cells.bin", fs::file_size(dir + "/cells.bin") - 3);
+  auto cut = run_bake_job(dir, 1);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().message.find("cells.bin is not the file the plan wrote"), std::string::npos)
+      << cut.error().message;
+  ASSERT_TRUE(write_text_file(dir + "/table/index.bin", "BERANNIX").ok());
+  auto table = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
+  ASSERT_FALSE(table.ok());
+  EXPECT_NE(table.error().message.find("index.bin is not the file the plan wrote"),
+            std::string::npos)
+      << table.error().message;
+}
+
+// A job's region is its cells: the rectangles of its first row, the rows between and its last
+// row, reaching without end across the plan's sides. Every point, inside the plan's rectangle
+// or beyond it, lies in the region of the job that owns its cell, and in no other's (but on
+// the borders they share).
+TEST(BakeJobsRegion, AJobsCellsAreItsRowsRectangles) {
+  BakePlan plan;
+  plan.tile_m = 500.0;
+  plan.ix0 = -1, plan.iy0 = -2, plan.columns = 7, plan.rows = 6;
+  plan.starts = {0, 3, 6, 6, 20};  // job 2 has no cells
+  EXPECT_TRUE(plan.cells_of(2).parts.empty());
+  ASSERT_EQ(plan.cells_of(0).parts.size(), 1u);
+  EXPECT_EQ(plan.cells_of(0).parts[0].max, glm::dvec2(1000.0, -500.0));
+  EXPECT_LT(plan.cells_of(0).parts[0].min.x, -1e299);
+  EXPECT_EQ(plan.cells_of(3).parts.size(), 3u);  // row 0's last cell, row 1, row 2's first 6
+  for (double y = -3100.0; y < 3100.0; y += 97.0)
+    for (double x = -2600.0; x < 5200.0; x += 89.0) {
+      const int ix = int(std::floor(x / plan.tile_m)), iy = int(std::floor(y / plan.tile_m));
+      const std::size_t owner = plan.job_of(ix, iy);
+      for (std::size_t k = 0; k < plan.jobs(); ++k)
+        EXPECT_EQ(plan.cells_of(k).overlaps(Bounds2{{x, y}, {x, y}}), k == owner)
+            << x << "," << y << " job " << k;
+    }
+}
+
+// A building whose parts lie farther from a job's cells than the halo: the job that meshes it
+// from what its region holds (the outline, or some of the parts) has another centroid than
+// the whole input gives, and says so, naming the building and the halo; with a halo that
+// reaches the parts, the jobs are the single bake byte for byte.
+TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
+  const std::string dir = test::fresh_temp_dir("jobs_halo");
+  const GeoPoint origin{45.0, 7.0, 0.0};
+  const LocalFrame frame(origin);
+  std::string nodes, ways;
+  int next = 1;
+  // A closed way around the rectangle, with its tags.
+  const auto box = [&](int id, double x0, double y0, double x1, double y1, const char* tags) {
+    const int first = next;
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+      const GeoPoint g = frame.to_geo({x, y, 0.0});
+      char line[160];
+      std::snprintf(line, sizeof line, "<node id=\"%d\" lat=\"%.9f\" lon=\"%.9f\"/>\n", next++,
+                    g.lat_deg, g.lon_deg);
+      nodes += line;
+    }
+    ways += "<way id=\"" + std::to_string(id) + "\">";
+    for (int n = first; n < next; ++n) ways += "<nd ref=\"" + std::to_string(n) + "\"/>";
+    ways += "<nd ref=\"" + std::to_string(first) + "\"/>" + tags + "</way>\n";
+  };
+  // 1.2 km long, its parts at its two ends: their centroid at x 664 m, the outline's at 600.
+  box(100, 0, 0, 1200, 20, "<tag k=\"building\" v=\"yes\"/><tag k=\"height\" v=\"9\"/>");
+  box(101, 0, 0, 100, 20, "<tag k=\"building:part\" v=\"yes\"/>");
+  box(102, 1100, 0, 1200, 20, "<tag k=\"building:part\" v=\"yes\"/>");
+  box(103, 1150, 0, 1200, 10, "<tag k=\"building:part\" v=\"yes\"/>");
+  for (int c = -2; c <= 3; ++c)  // a small building in each cell of the row
+    if (c != 1)
+      box(200 + c, c * 500.0 + 200.0, 200, c * 500.0 + 210.0, 210,
+          "<tag k=\"building\" v=\"yes\"/>");
+  ASSERT_TRUE(write_text_file(
+                  dir + "/city.osm",
+                  "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + nodes + ways + "</osm>\n")
+                  .ok());
+  ASSERT_TRUE(write_text_file(dir + "/route.gpx",
+                              "<?xml version=\"1.0\"?><gpx version=\"1.1\" creator=\"t\"><trk>"
+                              "<trkseg><trkpt lat=\"45.0\" lon=\"7.0\"/><trkpt lat=\"45.0\" "
+                              "lon=\"7.001\"/></trkseg></trk></gpx>\n")
+                  .ok());
+  BakeInputs in;
+  in.osm_path = dir + "/city.osm";
+  in.route_path = dir + "/route.gpx";
+  in.corridor_m = 3000.0;
+  in.no_labels = true;
+  in.no_loa = true;
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.threads = 1;
+  in.out_dir = dir + "/single";
+  ASSERT_TRUE(bake(in).ok());
+  const auto run = [&](const std::string& name, double halo_m) -> Status {
+    auto plan = plan_bake(in, 6, dir + "/" + name, halo_m);
+    if (!plan.ok()) return plan.error();
+    EXPECT_EQ(plan->columns, 6);
+    for (std::size_t k = 0; k < plan->jobs(); ++k)
+      if (auto r = run_bake_job(dir + "/" + name, k); !r.ok()) return r.error();
+    auto merged = merge_bake_jobs(dir + "/" + name, dir + "/" + name + "_pack", false);
+    return merged.ok() ? ok_status() : Status(merged.error());
+  };
+  const Status near = run("near", kMinJobHaloM);
+  ASSERT_FALSE(near.ok());
+  EXPECT_NE(near.error().message.find("feature osm:way/100 (building"), std::string::npos)
+      << near.error().message;
+  EXPECT_NE(near.error().message.find("--halo-m"), std::string::npos);
+  const Status far = run("far", 1200.0);
+  ASSERT_TRUE(far.ok()) << far.error().message;
+  const auto single = files_under(in.out_dir);
+  const auto got = files_under(dir + "/far_pack");
+  ASSERT_EQ(got.size(), single.size());
+  for (const auto& [name, bytes] : single) EXPECT_TRUE(got.at(name) == bytes) << name;
+  // Too small a halo is refused by the plan.
+  auto tiny = plan_bake(in, 2, dir + "/tiny", 10.0);
+  ASSERT_FALSE(tiny.ok());
+  EXPECT_NE(tiny.error().message.find("--halo-m"), std::string::npos);
 }
 
 }  // namespace

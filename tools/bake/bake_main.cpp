@@ -77,6 +77,11 @@ int main(int argc, char** argv) {
       "split a bake into tile jobs: the bake's inputs (as above, no --out) into DIR/plan.json");
   plan->add_option("--jobs", jobs, "how many jobs")->required();
   plan->add_option("--plan", plan_dir, "plan folder")->required();
+  double halo_m = berann::bake::kJobHaloM;
+  plan->add_option("--halo-m", halo_m,
+                   "how far beyond its cells each job imports (m, at least 50): farther than any "
+                   "building reaches from its parts")
+      ->default_val(berann::bake::kJobHaloM);
   plan->fallthrough();  // the bake's own inputs
   auto* job_cmd = app.add_subcommand("job", "bake one job of a plan into DIR/job_I");
   job_cmd->add_option("--plan", plan_dir, "plan folder")->required();
@@ -123,9 +128,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "berann-bake: %s\n", r.error().message.c_str());
       return 1;
     }
-    std::printf("job %zu: %zu tiles, %zu triangles, %zu bytes in %.2f s -> %s\n", job, r->tiles,
-                r->triangles, r->bytes, seconds_since(t0),
-                berann::bake::job_dir(plan_dir, job).c_str());
+    std::printf(
+        "job %zu: %zu features of its region, %zu tiles, %zu triangles, %zu bytes in %.2f s -> "
+        "%s\n",
+        job, r->features, r->tiles, r->triangles, r->bytes, seconds_since(t0),
+        berann::bake::job_dir(plan_dir, job).c_str());
     return 0;
   }
   if (merge->parsed()) {
@@ -160,10 +167,7 @@ int main(int argc, char** argv) {
   // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
   // caught here as the last resort and reported in one line.
   if (plan->parsed()) {
-    auto p = berann::bake::plan_bake(in, jobs);
-    if (p.ok()) {
-      if (berann::Status s = berann::bake::write_plan(*p, plan_dir); !s.ok()) p = s.error();
-    }
+    auto p = berann::bake::plan_bake(in, jobs, plan_dir, halo_m);
     if (!p.ok()) {
       std::fprintf(stderr, "\nberann-bake plan: %s\n", p.error().message.c_str());
       return 1;

@@ -48,6 +48,34 @@ Bounds2 model_bounds(const CityModel& model) {
   return b;
 }
 
+// A region's share of the model: what reaches into `region`, in the model's order.
+void keep_region(CityModel& model, const Region& region, ImportReport& report) {
+  const auto outside = [&](const Bounds2& b) {
+    if (region.overlaps(b)) return false;
+    report.count("outside_region");
+    return true;
+  };
+  const auto line_bounds = [](const std::vector<glm::dvec2>& line) {
+    Bounds2 b;
+    for (const glm::dvec2& q : line) b.add(q);
+    return b;
+  };
+  std::erase_if(model.buildings, [&](const Building& b) {
+    Bounds2 bounds;
+    for (const auto& p : b.parts) {
+      for (const auto& q : p.footprint.outer) bounds.add(q);
+    }
+    return outside(bounds);
+  });
+  std::erase_if(model.streets, [&](const Street& s) { return outside(line_bounds(s.centerline)); });
+  std::erase_if(model.waterways,
+                [&](const Waterway& w) { return outside(line_bounds(w.centerline)); });
+  std::erase_if(model.areas, [&](const Area& a) { return outside(ring_bounds(a.polygon.outer)); });
+  std::erase_if(model.landmarks, [&](const Landmark& l) {
+    return outside(Bounds2{l.position, l.position});
+  });
+}
+
 #ifdef BERANN_BAKE_HAS_CITYMODEL
 Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel& model,
                        ImportReport& report) {
@@ -180,14 +208,18 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   }
   const LocalFrame frame(result.origin);
 
+  if (in.region && !in.terms) return Error{"a bake of a region needs the whole input's terms"};
   CityModel model;
   if (!in.osm_path.empty()) {
     progress("osm", 0.0);
-    auto imported = import_osm(in.osm_path, frame, report, in.osm);
+    OsmImportOptions osm = in.osm;
+    if (in.region) osm.region = *in.region;
+    auto imported = import_osm(in.osm_path, frame, report, osm);
     if (!imported.ok()) return imported.error();
     model = std::move(imported->model);
+    built.terms.osm_bounds = in.terms ? in.terms->osm_bounds : model_bounds(model);
     // The sea, where coastlines cross the data's extent.
-    for (Polygon& p : sea_polygons(imported->coastlines, model_bounds(model), report)) {
+    for (Polygon& p : sea_polygons(imported->coastlines, built.terms.osm_bounds, report)) {
       Area sea;
       sea.source_id = "osm:coastline";
       sea.feature_class = FeatureClass::water;
@@ -218,6 +250,9 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
         std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
   }
   if (corridor) clip_model(model, *corridor, report);
+  built.terms.model_bounds = in.terms ? in.terms->model_bounds : model_bounds(model);
+  built.terms.flat = in.terms ? in.terms->flat : flat_ground_of(model);
+  if (in.region) keep_region(model, *in.region, report);
 
   // Tessellation budget from the shipped presets.
   auto budget = tessellation_budget_from_presets(preset_paths_of(in));
@@ -238,7 +273,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   if (!in.dem_path.empty()) {
 #ifdef BERANN_BAKE_HAS_DEM
     progress("dem", 0.0);
-    Bounds2 extent = corridor ? corridor->bounds() : model_bounds(model);
+    Bounds2 extent = corridor ? corridor->bounds() : built.terms.model_bounds;
     if (extent.empty()) extent = Bounds2{glm::dvec2(-500.0), glm::dvec2(500.0)};
     // The terrain grid is as fine as the bend needs (and so close to the bilinear heights
     // streets are draped with); never coarser than the tile's own samples.
@@ -269,16 +304,18 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   options.build_loas = !in.no_loa;
   options.progress = in.progress;
   options.owns = in.owns;
+  options.flat_ground = built.terms.flat;
 
   built.pack_options.tolerance_m =
       result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
   built.pack_options.threads = in.threads;
   const bool batched = in.memory_budget_mb > 0.0 || in.batch_weight > 0.0;
-  BlockCellSets block_cells;
-  if (options.build_loas) {
+  if (options.build_loas && in.block_cells != nullptr) {
+    options.block_cells = in.block_cells;
+  } else if (options.build_loas) {
     progress("block cells", 0.0);
-    block_cells = compute_block_cells(model, in.threads);
-    options.block_cells = &block_cells;
+    built.block_cells = compute_block_cells(model, in.threads);
+    options.block_cells = &built.block_cells;
   }
   SceneBuildOptions table_options = options;
   if (batched) table_options.owns = [](int, int) { return false; };

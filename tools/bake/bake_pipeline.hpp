@@ -22,6 +22,14 @@
 
 namespace berann::bake {
 
+// What the whole input fixes that a bake of part of it (a tile job's region) cannot see for
+// itself: the plan's (bake_jobs.hpp).
+struct SceneTerms {
+  Bounds2 osm_bounds;    // the OSM model's, as imported: the frame the sea is assembled in
+  Bounds2 model_bounds;  // after the city models and the corridor: the DEM's extent without one
+  FlatGround flat;       // the flat ground without a DEM (scene_builder.hpp)
+};
+
 struct BakeInputs {
   std::string osm_path;
   OsmImportOptions osm;  // where the import keeps the node locations (osm_import.hpp)
@@ -50,6 +58,15 @@ struct BakeInputs {
   // builds, a tile job's (bake_jobs.hpp); null: every cell. The feature table is the whole
   // scene's either way.
   std::function<bool(int ix, int iy)> owns;
+  // A tile job's region (ENU, its cells and their halo): only what reaches into it is
+  // imported and built, with the whole input's `terms` and `block_cells` (the plan's, those
+  // reaching in), so that the job holds its region and not the input. Unset: everything.
+  std::optional<Region> region;
+  std::optional<SceneTerms> terms;
+  const BlockCellSets* block_cells = nullptr;
+  // Called on each batch's meshes (a batched bake) before their tiles are written: a tile
+  // job gives its vertices the plan's feature ids (bake_jobs.cpp). Null: none.
+  std::function<Status(BakedScene&)> renumber;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 
@@ -79,6 +96,8 @@ struct BuiltScene {
   BakedScene scene;
   PackOptions pack_options;
   std::optional<PackTiles> written;
+  SceneTerms terms;           // what this bake's whole input fixed (or the inputs' terms)
+  BlockCellSets block_cells;  // computed here (empty where inputs.block_cells gave them)
 };
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);

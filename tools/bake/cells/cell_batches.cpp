@@ -69,6 +69,9 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
   const double heap = heap_in_use_mb() - heap_before;
   out.held_mb = std::max(0.0, heap > 0.0 ? heap : resident_mb() - base_mb);
 #endif
+  if (in.renumber) {
+    if (Status s = in.renumber(*scene); !s.ok()) return s.error();
+  }
   auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
   if (!tiles.ok()) return tiles.error();
   out.tiles = std::move(tiles).value();

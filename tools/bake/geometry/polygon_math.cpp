@@ -163,6 +163,16 @@ bool Bounds2::overlaps(const Bounds2& other) const {
          other.min.y <= max.y;
 }
 
+bool Region::overlaps(const Bounds2& b) const {
+  return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
+}
+
+Region Region::grown(double m) const {
+  Region out = *this;
+  for (Bounds2& p : out.parts) p.min -= glm::dvec2(m), p.max += glm::dvec2(m);
+  return out;
+}
+
 Bounds2 ring_bounds(const Ring& ring) {
   Bounds2 b;
   for (const auto& p : ring) b.add(p);

@@ -38,6 +38,12 @@ struct Bounds2 {
   bool overlaps(const Bounds2& other) const;
 };
 Bounds2 ring_bounds(const Ring& ring);
+// A union of rectangles (a tile job's cells: bake_jobs.hpp); none: nothing.
+struct Region {
+  std::vector<Bounds2> parts;
+  bool overlaps(const Bounds2& b) const;
+  Region grown(double m) const;  // each rectangle grown by m on every side
+};
 double polyline_length(const std::vector<glm::dvec2>& line);
 
 }  // namespace berann::bake

@@ -3,18 +3,27 @@
 // single-process bake writes, byte for byte.
 //   plan:  imports the inputs once (no meshing), weighs each cell (tile_size_m square) by the
 //          features whose centroid lies in it, and cuts the cells, row by row, into N
-//          contiguous ranges of about equal weight; writes DIR/plan.json with the inputs (as
-//          absolute paths) and their checksums.
-//   job I: checks the inputs against the plan's checksums, imports them, builds the whole
-//          feature table but meshes only the cells of range I (SceneBuildOptions::owns: each
-//          triangle in exactly one cell, so no duplicates and no gaps), and writes
-//          DIR/job_I/: its tiles, areas.f32 (the feature areas it measured) and, last,
-//          job.json (its tile entries): a job without job.json has not finished.
+//          contiguous ranges of about equal weight. Writes into DIR what the jobs and the merge
+//          cannot see of the whole input from their share of it: table/ (the feature table
+//          and labels as a pack without tiles), features.keys (each feature's key and
+//          bounds), cells.bin (the LoAs' block cells), and, last, plan.json with the inputs
+//          (as absolute paths), the whole input's terms (SceneTerms) and every file's checksum.
+//   job I: checks the inputs and the plan's files against their checksums, imports only what
+//          reaches into its cells' region grown by the halo (halo_m), takes the block cells
+//          reaching in, meshes its cells (SceneBuildOptions::owns: each triangle in exactly
+//          one cell, so no duplicates and no gaps), gives each vertex the plan's id of its
+//          feature (found by key among the plan's features reaching into the cells; a meshed
+//          feature the plan does not have is an error naming it), and writes DIR/job_I/: its
+//          tiles, areas.bin (the plan's ids and the areas it measured) and, last, job.json
+//          (its tile entries): a job without job.json has not finished.
 //   merge: checks every job.json against the plan (a missing job is an error naming it, or
-//          listed as missing when allowed; a tile two jobs wrote is an error), builds the
-//          feature table once more (no meshing), takes each feature's area from the jobs, and
+//          listed as missing when allowed; a tile two jobs wrote is an error), reads the
+//          plan's feature table (no import), takes each feature's area from the jobs, and
 //          writes scene.json, index.bin and the glyph atlas with the jobs' tiles copied in.
-// A cell outside the plan's rectangle belongs to the job of the nearest cell inside it.
+// A cell outside the plan's rectangle belongs to the job of the nearest cell inside it; a
+// job's region reaches without end across the rectangle's sides its cells lie on.
+// What a job holds grows with its region (plus the coastlines, each city model file and the
+// DEM, read whole); the plan still imports the whole input.
 // Not a scheduler (no retries, no placement): the batch engine is.
 #pragma once
 
@@ -27,6 +36,12 @@
 
 namespace berann::bake {
 
+// How far beyond its cells a job imports (m): farther than any building reaches from its
+// parts (a part outside it would change its building: the job's error names it), and at
+// least the widest street's ribbon.
+inline constexpr double kJobHaloM = 500.0;
+inline constexpr double kMinJobHaloM = 50.0;
+
 struct BakePlan {
   BakeInputs inputs;  // out_dir unused; paths absolute
   struct Checksum {
@@ -35,7 +50,11 @@ struct BakePlan {
     std::uint64_t fnv1a64 = 0;
   };
   std::vector<Checksum> checksums;
+  std::vector<Checksum> files;  // the plan's own files, their paths relative to its folder
   double tile_m = 500.0;
+  double halo_m = kJobHaloM;
+  SceneTerms terms;
+  BakedScene::FarBase far_base;
   int ix0 = 0, iy0 = 0, columns = 1, rows = 1;  // the rectangle of cells, row-major
   std::vector<std::size_t> starts;              // job k: cells [starts[k], starts[k + 1])
   std::size_t features = 0;
@@ -43,17 +62,23 @@ struct BakePlan {
   std::size_t jobs() const { return starts.size(); }
   // The job a cell belongs to (cells outside the rectangle: the nearest inside).
   std::size_t job_of(int ix, int iy) const;
+  // A job's cells (ENU): the rectangles of its first row, the rows between and its last row,
+  // without end across the sides of the plan's rectangle they lie on; none for a job
+  // without cells.
+  Region cells_of(std::size_t job) const;
 };
 
 // FNV-1a 64 of a file's bytes; an unreadable file is an error naming it.
 Result<BakePlan::Checksum> checksum_file(const std::string& path);
 
-Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs);
-Status write_plan(const BakePlan& plan, const std::string& plan_dir);
+// Plans the bake into plan_dir (above); halo_m below kMinJobHaloM is an error.
+Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir,
+                           double halo_m = kJobHaloM);
 Result<BakePlan> read_plan(const std::string& plan_dir);
 
 struct JobSummary {
   std::size_t tiles = 0, triangles = 0, bytes = 0;
+  std::size_t features = 0;  // the features of its region it built (of the plan's features)
 };
 // How this machine runs a job (not the plan's: the plan fixes what is baked).
 struct JobRun {

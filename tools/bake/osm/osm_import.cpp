@@ -52,8 +52,9 @@ std::string value_or_empty(const char* v) {
 
 class Handler : public osmium::handler::Handler {
  public:
-  Handler(const LocalFrame& frame, ImportReport& report, std::string file)
-      : frame_(frame), report_(report), file_(std::move(file)) {}
+  Handler(const LocalFrame& frame, ImportReport& report, std::string file,
+          std::optional<Region> region)
+      : frame_(frame), report_(report), file_(std::move(file)), region_(std::move(region)) {}
 
   OsmImport result;
   std::vector<Building> parts;  // building:part areas, attached to their building at the end
@@ -64,10 +65,11 @@ class Handler : public osmium::handler::Handler {
     const std::string kind = osm::landmark_kind(tags);
     if (kind.empty() || osm::is_building(tags)) return;
     Landmark lm;
+    lm.position = to_enu(node.location());
+    if (outside(Bounds2{lm.position, lm.position})) return;
     lm.source_id = "osm:node/" + std::to_string(node.id());
     lm.name = value_or_empty(node.tags()["name"]);
     lm.kind = kind;
-    lm.position = to_enu(node.location());
     if (auto h = osm::parse_length_m(value_or_empty(node.tags()["height"]))) lm.height_m = *h;
     result.model.landmarks.push_back(std::move(lm));
     report_.count("landmark_point");
@@ -101,6 +103,11 @@ class Handler : public osmium::handler::Handler {
       result.coastlines.push_back(std::move(line));
       report_.count("coastline");
       return;
+    }
+    if (region_) {
+      Bounds2 bounds;
+      for (const glm::dvec2& q : line) bounds.add(q);
+      if (outside(bounds)) return;
     }
     if (waterway) {
       Waterway w;
@@ -146,6 +153,12 @@ class Handler : public osmium::handler::Handler {
                              : water  ? "water"
                                       : "green";
     std::vector<Polygon> polygons = to_polygons(area);
+    if (region_ && !polygons.empty()) {
+      Bounds2 bounds;
+      for (const Polygon& p : polygons)
+        for (const glm::dvec2& q : p.outer) bounds.add(q);
+      if (outside(bounds)) return;
+    }
     if (polygons.empty()) {
       report_.count("rejected:" + kind + ":invalid_geometry");
       report_.warn(file_ + ": " + area_source(area).substr(4) + ": " + kind +
@@ -171,6 +184,12 @@ class Handler : public osmium::handler::Handler {
   }
 
  private:
+  bool outside(const Bounds2& bounds) {
+    if (!region_ || region_->overlaps(bounds)) return false;
+    report_.count("outside_region");
+    return true;
+  }
+
   glm::dvec2 to_enu(const osmium::Location& loc) const {
     const glm::dvec3 p = frame_.to_enu({loc.lat(), loc.lon(), 0.0});
     return {p.x, p.y};
@@ -235,6 +254,7 @@ class Handler : public osmium::handler::Handler {
   const LocalFrame& frame_;
   ImportReport& report_;
   std::string file_;
+  std::optional<Region> region_;
 };
 
 // building:part replaces its building's outline: each part goes to the building whose
@@ -356,7 +376,7 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, I
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
     osmium::relations::read_relations(input, manager);
 
-    Handler handler(frame, report, file);
+    Handler handler(frame, report, file, options.region);
     if (on_file) {
       FileIndex index{fd};
       read_features(input, index, handler, manager);

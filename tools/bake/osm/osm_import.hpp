@@ -8,11 +8,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <berann/core/result.hpp>
 #include <berann/geo/local_frame.hpp>
+#include "bake/geometry/polygon_math.hpp"
 #include "bake/import_report.hpp"
 #include "bake/model.hpp"
 
@@ -33,6 +35,10 @@ inline constexpr std::uintmax_t kFileNodeIndexFromBytes = std::uintmax_t{256} <<
 struct OsmImportOptions {
   NodeIndex node_index = NodeIndex::automatic;
   std::string node_index_dir;  // "": the system's temporary directory
+  // Set: only what reaches into these rectangles (ENU) is kept, so that the import holds a tile
+  // job's region and not the whole input; the coastlines are kept whole (the sea is assembled
+  // from all of them). Counted as "outside_region". Unset: everything.
+  std::optional<Region> region;
 };
 // "auto", "memory", "file"; anything else is an error naming it.
 Result<NodeIndex> parse_node_index(const std::string& name);

@@ -48,6 +48,7 @@ class Builder {
       : options_(options), report_(report) {
     scene_.features.push_back(SceneFeature{});  // id 0: none
     scene_.source_ids.emplace_back();
+    scene_.feature_bounds.emplace_back();
     scene_.tessellation.max_edge_m = options_.max_edge_m;
     if (!options_.ground) options_.ground = [](const glm::dvec2&) { return 0.0; };
   }
@@ -60,7 +61,8 @@ class Builder {
   }
 
   std::uint32_t add_feature(FeatureClass cls, std::string kind, std::string name, double height_m,
-                            bool landmark, glm::dvec3 centroid, std::string source) {
+                            bool landmark, glm::dvec3 centroid, std::string source,
+                            const Bounds2& bounds) {
     SceneFeature f;
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
@@ -76,6 +78,7 @@ class Builder {
     f.landmark = landmark;
     f.centroid_enu = glm::vec3(centroid);
     scene_.source_ids.push_back(scene_.text->add(source));
+    scene_.feature_bounds.push_back(bounds);
     scene_.features.push_back(std::move(f));
     return scene_.features.back().id;
   }
@@ -143,7 +146,9 @@ class Builder {
     double top = 0.0;
     double area = 0.0;
     glm::dvec2 centroid{0.0};
+    Bounds2 bounds;
     for (const auto& part : b.parts) {
+      for (const glm::dvec2& q : part.footprint.outer) bounds.add(q);
       base_z = std::min(base_z, min_ground(part.footprint));
       top = std::max(top, part.height_m);
       const double a = polygon_area(part.footprint);
@@ -154,7 +159,7 @@ class Builder {
     const bool fresh = id == 0;
     if (fresh) {
       id = add_feature(FeatureClass::building, kind_of(b), b.name, top, b.landmark,
-                       {centroid.x, centroid.y, base_z}, b.source_id);
+                       {centroid.x, centroid.y, base_z}, b.source_id, bounds);
     }
     if (!owns(centroid)) return id;
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
@@ -180,8 +185,10 @@ class Builder {
   void add_landmark_point(const Landmark& l, const std::string& layer, std::uint32_t& id) {
     const double z = options_.ground(l.position);
     if (id == 0) {
+      const glm::dvec2 h(0.5 * kLandmarkPointSideM);
       id = add_feature(FeatureClass::landmark, l.kind, l.name, l.height_m, true,
-                       {l.position.x, l.position.y, z}, l.source_id);
+                       {l.position.x, l.position.y, z}, l.source_id,
+                       Bounds2{l.position - h, l.position + h});
     }
     if (!owns(l.position)) return;
     BuildingPart part;
@@ -198,13 +205,13 @@ class Builder {
     const bool water = a.feature_class == FeatureClass::water;
     // Green spaces carry their leaf type in the kind: "wood:broadleaved".
     const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
+    const Bounds2 bounds = ring_bounds(a.polygon.outer);
     const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
-                                         {c.x, c.y, options_.ground(c)}, a.source_id);
+                                         {c.x, c.y, options_.ground(c)}, a.source_id, bounds);
     // An area wider or taller than a tile (the sea, a forest) is clipped to each cell's
     // square and draped there, piece by piece, so that a batch of cells or a tile job meshes
     // (and holds) only its cells' share of it; its area is the polygon's, the same in every
     // build. The rest goes whole into the tile of its centroid.
-    const Bounds2 bounds = ring_bounds(a.polygon.outer);
     const bool large = wider_than_tile(bounds);
     const double offset = water ? kWaterOffsetM : kGreenOffsetM;
     if (large) {
@@ -240,16 +247,17 @@ class Builder {
     std::string kind = osm::street_class_name(s.street_class);
     if (s.bridge) kind += ":bridge";
     if (s.tunnel) kind += ":tunnel";
-    const std::uint32_t id = add_feature(cls, kind, s.name, 0.0, false,
-                                         {mid.x, mid.y, options_.ground(mid)}, s.source_id);
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (const glm::dvec2& q : s.centerline) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
+    const std::uint32_t id =
+        add_feature(cls, kind, s.name, 0.0, false, {mid.x, mid.y, options_.ground(mid)},
+                    s.source_id, Bounds2{lo - margin, hi + margin});
     if (!s.name.empty() && !rail) scene_.labels.push_back({s.name, id, s.centerline});
     if (s.tunnel) {
       if (options_.count_features) report_.count("street:tunnel_not_drawn");
       return;  // underground: kept in the feature table and labels, not drawn
     }
-    glm::dvec2 lo(1e300), hi(-1e300);
-    for (const glm::dvec2& q : s.centerline) lo = glm::min(lo, q), hi = glm::max(hi, q);
-    const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
     if (!owns_any(lo - margin, hi + margin)) return;
     const double offset = (rail ? kRailOffsetM : kStreetOffsetM) +
                           (s.layer > 0 ? kBridgeDeckPerLayerM * s.layer : 0.0);
@@ -265,8 +273,11 @@ class Builder {
 
   void add_waterway(const Waterway& w) {
     const glm::dvec2 mid = w.centerline[w.centerline.size() / 2];
+    Bounds2 bounds;
+    for (const glm::dvec2& q : w.centerline) bounds.add(q);
+    bounds.min -= glm::dvec2(w.width_m), bounds.max += glm::dvec2(w.width_m);
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
-                                         {mid.x, mid.y, options_.ground(mid)}, w.source_id);
+                                         {mid.x, mid.y, options_.ground(mid)}, w.source_id, bounds);
     if (!owns(mid)) return;
     MeshBuilder out = builder_for(kBaseLayer, mid, id, FeatureClass::water);
     add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m, out,
@@ -301,7 +312,7 @@ class Builder {
         const double base_z = std::min(ground_lo, min_ground(cell.polygon));
         const glm::dvec2 c = polygon_centroid(cell.polygon);
         id = add_feature(FeatureClass::building, kind, "", cell.height_m, false, {c.x, c.y, base_z},
-                         "loa:" + layer);
+                         "loa:" + layer, bounds);
         const auto mesh = [&](const Polygon& piece, glm::dvec2 at) -> Result<double> {
           MeshBuilder out = builder_for(layer, at, id, FeatureClass::building);
           auto area = drape ? add_draped_prism(piece, options_.ground, cell.height_m, kCellSinkM,
@@ -331,7 +342,8 @@ class Builder {
 
   std::uint32_t add_terrain(const Mesh& terrain) {
     const std::uint32_t id =
-        add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem");
+        add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem",
+                    Bounds2{glm::dvec2(-1e300), glm::dvec2(1e300)});
     add_split_by_tile(terrain, id, FeatureClass::terrain);
     return id;
   }
@@ -387,8 +399,8 @@ class Builder {
   // Without a DEM: a flat ground sheet over the extent, one grid per tile, cells no longer
   // than max_edge_m so it bends with the panorama like everything on it.
   void add_flat_ground(const Bounds2& extent, double z_m) {
-    const std::uint32_t id =
-        add_feature(FeatureClass::ground, "ground", "", 0.0, false, glm::dvec3(0.0), "extent");
+    const std::uint32_t id = add_feature(FeatureClass::ground, "ground", "", 0.0, false,
+                                         glm::dvec3(0.0), "extent", extent);
     const double size = options_.tile_size_m;
     const double cell = options_.max_edge_m > 0.0 ? options_.max_edge_m : size;
     for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y;
@@ -415,25 +427,33 @@ class Builder {
   std::map<std::tuple<std::string, int, int>, BakedTile> tiles_;
 };
 
+}  // namespace
+
 // Without a DEM the ground is flat: at 0 m, or under the city models, which stand at their
 // real heights (tags["base_z_m"], a building's lowest point; 400-600 m in a Swiss city): the
 // 10th percentile of their bases, so a few sunken or floating buildings do not move it.
-double flat_ground_z(const CityModel& model) {
+FlatGround flat_ground_of(const CityModel& model) {
+  FlatGround flat;
+  for (const Street& s : model.streets) {
+    for (const auto& p : s.centerline) flat.extent.add(p);
+  }
   std::vector<double> bases;
   for (const Building& b : model.buildings) {
+    for (const auto& part : b.parts) {
+      for (const auto& p : part.footprint.outer) flat.extent.add(p);
+    }
     const auto it = b.tags.find("base_z_m");
     if (it == b.tags.end()) continue;
     char* end = nullptr;
     const double z = std::strtod(it->second.c_str(), &end);
     if (end != it->second.c_str() && std::isfinite(z)) bases.push_back(z);
   }
-  if (bases.empty()) return 0.0;
+  if (bases.empty()) return flat;
   const auto at = bases.begin() + static_cast<std::ptrdiff_t>(bases.size() / 10);
   std::nth_element(bases.begin(), at, bases.end());
-  return *at;
+  flat.z_m = *at;
+  return flat;
 }
-
-}  // namespace
 
 BlockCellSets compute_block_cells(const CityModel& model, int threads) {
   return {build_block_cells(model.streets, model.buildings, model.areas, false, threads),
@@ -456,10 +476,10 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
                                ImportReport& report) {
   if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
   SceneBuildOptions options = options_in;
-  const double flat_z = flat_ground_z(model);
+  const FlatGround flat = options.flat_ground ? *options.flat_ground : flat_ground_of(model);
   if (!options.ground && options.terrain_mesh == nullptr) {
     // Streets, areas and landmarks stand on the flat ground too.
-    options.ground = [flat_z](const glm::dvec2&) { return flat_z; };
+    options.ground = [z = flat.z_m](const glm::dvec2&) { return z; };
   }
   Builder builder(options, report);
   auto progress = [&](const char* step, double f) {
@@ -469,17 +489,8 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
   std::uint32_t terrain_id = 0;
   if (options.terrain_mesh != nullptr) {
     terrain_id = builder.add_terrain(*options.terrain_mesh);
-  } else {
-    Bounds2 extent;
-    for (const Street& s : model.streets) {
-      for (const auto& p : s.centerline) extent.add(p);
-    }
-    for (const Building& b : model.buildings) {
-      for (const auto& part : b.parts) {
-        for (const auto& p : part.footprint.outer) extent.add(p);
-      }
-    }
-    if (!extent.empty()) builder.add_flat_ground(extent, flat_z + kFlatGroundZ);
+  } else if (!flat.extent.empty()) {
+    builder.add_flat_ground(flat.extent, flat.z_m + kFlatGroundZ);
   }
   progress("areas", 0.0);
   for (const Area& a : model.areas) builder.add_area(a);

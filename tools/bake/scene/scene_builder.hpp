@@ -12,12 +12,14 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <berann/core/result.hpp>
 #include <berann/scene/scene.hpp>
 #include "bake/geometry/mesh_builder.hpp"
+#include "bake/geometry/polygon_math.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
 #include "bake/loa/block_cells.hpp"
@@ -31,6 +33,15 @@ struct BlockCellSets {
   std::vector<BlockCell> g1, g2;
 };
 BlockCellSets compute_block_cells(const CityModel& model, int threads = 1);
+
+// Without a DEM the ground is flat, at z_m under the extent of the streets and buildings
+// (0 m, or the 10th percentile of the city models' building bases, which stand at their real
+// heights). A whole scene's; a bake of part of it (a tile job's region) takes the plan's.
+struct FlatGround {
+  double z_m = 0.0;
+  Bounds2 extent;
+};
+FlatGround flat_ground_of(const CityModel& model);
 
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
@@ -56,6 +67,8 @@ struct SceneBuildOptions {
   // large area and the terrain triangle by triangle in the cell of each triangle's centroid.
   // A feature meshed nowhere keeps area_m2 0.
   std::function<bool(int ix, int iy)> owns;
+  // The flat ground, when fixed by the whole scene (a tile job's region); unset: the model's.
+  std::optional<FlatGround> flat_ground;
   // The block cells, when already computed (null: build_scene computes them).
   const BlockCellSets* block_cells = nullptr;
   // false: what every build of one scene counts alike (kinds dropped, tunnels, LoA cells) is
@@ -72,8 +85,11 @@ struct BakedTile {
 };
 
 struct BakedScene {
-  std::vector<SceneFeature> features;                               // index == id, [0] = none
-  std::vector<SceneString> source_ids;                              // by id, as features
+  std::vector<SceneFeature> features;   // index == id, [0] = none
+  std::vector<SceneString> source_ids;  // by id, as features
+  // By id, as features: what each feature's geometry spans (its mesh may reach no further;
+  // the terrain: everything), where a tile job looks for the features its region may hold.
+  std::vector<Bounds2> feature_bounds;
   std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  // the features' strings
   std::string_view source_id(const SceneFeature& f) const {
     return f.id < source_ids.size() ? text->view(source_ids[f.id]) : std::string_view();
