@@ -218,9 +218,11 @@ class BakeJobsPack : public ::testing::Test {
   // batch_weight > 0: each job meshes its cells in batches of that weight. The halo is the
   // least a plan allows, so that the jobs' regions hold less than the city.
   static std::string planned(const std::string& name, std::size_t jobs, int threads = 0,
-                             double batch_weight = 0.0, double halo_m = kMinJobHaloM) {
+                             double batch_weight = 0.0, double halo_m = kMinImportHaloM) {
     const std::string dir = test::fresh_temp_dir(name);
-    auto plan = plan_bake(*inputs_, jobs, dir, halo_m);
+    BakeInputs in = *inputs_;
+    in.halo_m = halo_m;
+    auto plan = plan_bake(in, jobs, dir);
     EXPECT_TRUE(plan.ok()) << (plan.ok() ? "" : plan.error().message);
     if (!plan.ok()) return dir;
     for (std::size_t k = 0; k < jobs; ++k) {
@@ -363,6 +365,28 @@ TEST_F(BakeJobsPack, BatchesOfCellsWriteTheWholeScenesPack) {
       << t.error().message;
 }
 
+// The import keeps only what reaches within the halo of the route corridor: a narrow corridor
+// through the city bakes the same pack as the whole import cut to it, from fewer objects.
+TEST_F(BakeJobsPack, TheImportKeepsWhatReachesTheCorridor) {
+  BakeInputs in = *inputs_;
+  in.corridor_m = 60.0;
+  in.halo_m = kMinImportHaloM;
+  const std::string kept_dir = test::fresh_temp_dir("jobs_corridor_kept");
+  in.out_dir = kept_dir;
+  auto kept = bake(in);
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  in.halo_m = 1e6;  // everything reaches
+  in.out_dir = test::fresh_temp_dir("jobs_corridor_whole");
+  auto whole = bake(in);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_GT(kept->report.get("outside_region"), 100u);
+  EXPECT_EQ(whole->report.get("outside_region"), 0u);
+  EXPECT_GT(kept->features, 20u);
+  const auto a = files_under(kept_dir), b = files_under(in.out_dir);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, bytes] : b) EXPECT_TRUE(a.at(name) == bytes) << name;
+}
+
 // An input that changes between the plan and a job (or the merge) is caught by its checksum.
 TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   const std::string copy = test::fresh_temp_dir("jobs_changed_src");
@@ -476,7 +500,9 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
   in.out_dir = dir + "/single";
   ASSERT_TRUE(bake(in).ok());
   const auto run = [&](const std::string& name, double halo_m) -> Status {
-    auto plan = plan_bake(in, 6, dir + "/" + name, halo_m);
+    BakeInputs with = in;
+    with.halo_m = halo_m;
+    auto plan = plan_bake(with, 6, dir + "/" + name);
     if (!plan.ok()) return plan.error();
     EXPECT_EQ(plan->columns, 6);
     for (std::size_t k = 0; k < plan->jobs(); ++k)
@@ -484,7 +510,7 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
     auto merged = merge_bake_jobs(dir + "/" + name, dir + "/" + name + "_pack", false);
     return merged.ok() ? ok_status() : Status(merged.error());
   };
-  const Status near = run("near", kMinJobHaloM);
+  const Status near = run("near", kMinImportHaloM);
   ASSERT_FALSE(near.ok());
   EXPECT_NE(near.error().message.find("feature osm:way/100 (building"), std::string::npos)
       << near.error().message;
@@ -496,7 +522,9 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
   ASSERT_EQ(got.size(), single.size());
   for (const auto& [name, bytes] : single) EXPECT_TRUE(got.at(name) == bytes) << name;
   // Too small a halo is refused by the plan.
-  auto tiny = plan_bake(in, 2, dir + "/tiny", 10.0);
+  BakeInputs tiny_halo = in;
+  tiny_halo.halo_m = 10.0;
+  auto tiny = plan_bake(tiny_halo, 2, dir + "/tiny");
   ASSERT_FALSE(tiny.ok());
   EXPECT_NE(tiny.error().message.find("--halo-m"), std::string::npos);
 }

@@ -5,6 +5,8 @@
 #include <map>
 #include <utility>
 
+#include <glm/geometric.hpp>
+
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
@@ -40,6 +42,50 @@ TEST(Corridor, KeepsOnlyWhatLiesAlongTheRoute) {
 // A coast of 4,000 points across 7 x 5 cells (and past them), cut by halving the range: each cell's
 // pieces are what clipping the whole polygon to that cell gives, their areas sum to the polygon's,
 // and only the wanted cells come back.
+// The rectangles the import keeps objects in: every point of the corridor grown by the margin
+// lies in them (a zig-zag route with a 3 km diagonal), few points beyond; the indexed test
+// answers as testing every rectangle does.
+TEST(Corridor, ReachCoversTheCorridorGrownByTheMargin) {
+  const std::vector<glm::dvec2> route = {
+      {0, 0}, {400, 300}, {-200, 900}, {2000, 3000}, {2100, 3050}};
+  const Corridor corridor(route, 150.0);
+  const Region reach = corridor.reach(50.0);
+  Region linear;
+  linear.parts = reach.parts;                   // not indexed
+  EXPECT_GT(reach.parts.size(), route.size());  // the long diagonal in pieces
+  const auto distance_to_route = [&](glm::dvec2 p) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+      const glm::dvec2 a = route[i], d = route[i + 1] - a;
+      const double t = std::clamp(glm::dot(p - a, d) / glm::dot(d, d), 0.0, 1.0);
+      best = std::min(best, glm::length(p - (a + t * d)));
+    }
+    return best;
+  };
+  std::size_t inside = 0, beyond = 0, tested = 0;
+  for (double y = -700.0; y < 3800.0; y += 23.0)
+    for (double x = -900.0; x < 2900.0; x += 29.0) {
+      const Bounds2 point{{x, y}, {x, y}};
+      const bool in_reach = reach.overlaps(point);
+      ASSERT_EQ(in_reach, linear.overlaps(point)) << x << "," << y;
+      const double d = distance_to_route({x, y});
+      if (d <= 200.0) {
+        ++inside;
+        EXPECT_TRUE(in_reach) << x << "," << y;
+      } else if (in_reach) {
+        ++beyond;
+        EXPECT_LT(d, 200.0 * std::sqrt(2.0) * 1.6) << x << "," << y;  // a rectangle's corner
+      }
+      ++tested;
+    }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_LT(double(beyond), 0.6 * double(inside));
+  // The extent without a route: its rectangle, grown.
+  const Corridor extent(Bounds2{glm::dvec2(-100.0), glm::dvec2(100.0)});
+  EXPECT_TRUE(extent.reach(50.0).overlaps(Bounds2{glm::dvec2(140.0), glm::dvec2(160.0)}));
+  EXPECT_FALSE(extent.reach(50.0).overlaps(Bounds2{glm::dvec2(160.0), glm::dvec2(170.0)}));
+}
+
 TEST(Corridor, CutToCellsIsClippingToEachCell) {
   Polygon coast;
   for (int k = 0; k < 4000; ++k) {

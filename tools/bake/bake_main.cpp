@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--dem", in.dem_path, "SRTM .hgt or .hgt.zip");
   app.add_option("--route", in.route_path, "GPX (rte or trk) or GeoJSON LineString");
   app.add_option("--corridor-m", in.corridor_m, "keep what lies within this distance of the route");
+  app.add_option("--halo-m", in.halo_m,
+                 "the import keeps what reaches within this of the corridor (and a tile job's "
+                 "cells); at least 50 m, farther than any building reaches from its parts")
+      ->default_val(berann::bake::kImportHaloM);
   app.add_option("--extent-m", in.extent_m,
                  "without a route: keep a square of +-N m around the origin (default: everything)");
   app.add_option("--citymodel,--cityjson,--citygml", in.city_model_paths,
@@ -77,11 +81,6 @@ int main(int argc, char** argv) {
       "split a bake into tile jobs: the bake's inputs (as above, no --out) into DIR/plan.json");
   plan->add_option("--jobs", jobs, "how many jobs")->required();
   plan->add_option("--plan", plan_dir, "plan folder")->required();
-  double halo_m = berann::bake::kJobHaloM;
-  plan->add_option("--halo-m", halo_m,
-                   "how far beyond its cells each job imports (m, at least 50): farther than any "
-                   "building reaches from its parts")
-      ->default_val(berann::bake::kJobHaloM);
   plan->fallthrough();  // the bake's own inputs
   auto* job_cmd = app.add_subcommand("job", "bake one job of a plan into DIR/job_I");
   job_cmd->add_option("--plan", plan_dir, "plan folder")->required();
@@ -167,7 +166,7 @@ int main(int argc, char** argv) {
   // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
   // caught here as the last resort and reported in one line.
   if (plan->parsed()) {
-    auto p = berann::bake::plan_bake(in, jobs, plan_dir, halo_m);
+    auto p = berann::bake::plan_bake(in, jobs, plan_dir);
     if (!p.ok()) {
       std::fprintf(stderr, "\nberann-bake plan: %s\n", p.error().message.c_str());
       return 1;

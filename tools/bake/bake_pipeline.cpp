@@ -209,15 +209,39 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   const LocalFrame frame(result.origin);
 
   if (in.region && !in.terms) return Error{"a bake of a region needs the whole input's terms"};
+  if (!(in.halo_m >= kMinImportHaloM) || !(in.halo_m <= 1e6))
+    return Error{"--halo-m " + std::to_string(in.halo_m) + ": at least " +
+                 std::to_string(int(kMinImportHaloM)) +
+                 " m (the widest street's reach), at most 1000 km"};
+  std::unique_ptr<Corridor> corridor;
+  if (!route.points.empty()) {
+    const RoutePolyline line = to_enu_polyline(route, frame);
+    if (line.pos_enu.size() >= 2)
+      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
+  } else if (in.extent_m > 0.0) {
+    corridor =
+        std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
+  }
   CityModel model;
   if (!in.osm_path.empty()) {
     progress("osm", 0.0);
+    // What reaches within the halo of the corridor (and of a job's cells) is all the import
+    // keeps: the rest is dropped as libosmium hands it over.
     OsmImportOptions osm = in.osm;
-    if (in.region) osm.region = *in.region;
+    if (corridor) osm.regions.push_back(corridor->reach(in.halo_m));
+    if (in.region) osm.regions.push_back(*in.region);
     auto imported = import_osm(in.osm_path, frame, report, osm);
     if (!imported.ok()) return imported.error();
     model = std::move(imported->model);
-    built.terms.osm_bounds = in.terms ? in.terms->osm_bounds : model_bounds(model);
+    if (in.terms) {
+      built.terms.osm_bounds = in.terms->osm_bounds;
+    } else {
+      built.terms.osm_bounds = model_bounds(model);
+      if (!imported->outside_bounds.empty()) {
+        built.terms.osm_bounds.add(imported->outside_bounds.min);
+        built.terms.osm_bounds.add(imported->outside_bounds.max);
+      }
+    }
     // The sea, where coastlines cross the data's extent.
     for (Polygon& p : sea_polygons(imported->coastlines, built.terms.osm_bounds, report)) {
       Area sea;
@@ -240,15 +264,6 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
 #endif
   }
 
-  std::unique_ptr<Corridor> corridor;
-  if (!route.points.empty()) {
-    const RoutePolyline line = to_enu_polyline(route, frame);
-    if (line.pos_enu.size() >= 2)
-      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
-  } else if (in.extent_m > 0.0) {
-    corridor =
-        std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
-  }
   if (corridor) clip_model(model, *corridor, report);
   built.terms.model_bounds = in.terms ? in.terms->model_bounds : model_bounds(model);
   built.terms.flat = in.terms ? in.terms->flat : flat_ground_of(model);

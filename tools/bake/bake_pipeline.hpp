@@ -30,12 +30,19 @@ struct SceneTerms {
   FlatGround flat;       // the flat ground without a DEM (scene_builder.hpp)
 };
 
+// How far beyond what it bakes (the route corridor, a tile job's cells) the import keeps the
+// objects (m): farther than any building reaches from its parts (a building whose parts lie
+// beyond it is baked from what the halo holds), and at least the widest street's ribbon.
+inline constexpr double kImportHaloM = 500.0;
+inline constexpr double kMinImportHaloM = 50.0;
+
 struct BakeInputs {
   std::string osm_path;
   OsmImportOptions osm;  // where the import keeps the node locations (osm_import.hpp)
   std::string dem_path;
   std::string route_path;
   double corridor_m = 300.0;
+  double halo_m = kImportHaloM;  // the import keeps what reaches within this of the corridor
   double extent_m = 0.0;  // without a route: keep a square of +-extent_m around the origin (0: all)
   std::vector<std::string> city_model_paths;
   std::string city_model_crs;
@@ -58,7 +65,7 @@ struct BakeInputs {
   // builds, a tile job's (bake_jobs.hpp); null: every cell. The feature table is the whole
   // scene's either way.
   std::function<bool(int ix, int iy)> owns;
-  // A tile job's region (ENU, its cells and their halo): only what reaches into it is
+  // A tile job's region (ENU, its cells grown by halo_m): only what reaches into it is
   // imported and built, with the whole input's `terms` and `block_cells` (the plan's, those
   // reaching in), so that the job holds its region and not the input. Unset: everything.
   std::optional<Region> region;

@@ -1,6 +1,10 @@
 #include "bake/geometry/corridor.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <clipper.hpp>
+#include <glm/common.hpp>
 
 #include "bake/geometry/clipper_paths.hpp"
 
@@ -16,7 +20,8 @@ Bounds2 bounds_of(const std::vector<Polygon>& polygons) {
 }
 }  // namespace
 
-Corridor::Corridor(const std::vector<glm::dvec2>& route_enu, double half_width_m) {
+Corridor::Corridor(const std::vector<glm::dvec2>& route_enu, double half_width_m)
+    : route_(route_enu), half_width_m_(half_width_m) {
   ClipperLib::ClipperOffset offset(2.0, 0.25 * clip::kScale);
   offset.AddPath(clip::to_path(route_enu), ClipperLib::jtRound, ClipperLib::etOpenRound);
   ClipperLib::PolyTree tree;
@@ -40,6 +45,30 @@ bool Corridor::contains(const glm::dvec2& p) const {
     if (point_in_polygon(poly, p)) return true;
   }
   return false;
+}
+
+Region Corridor::reach(double margin_m) const {
+  Region region;
+  const glm::dvec2 grow(half_width_m_ + margin_m);
+  if (route_.empty()) {
+    region.parts.push_back(
+        Bounds2{bounds_.min - glm::dvec2(margin_m), bounds_.max + glm::dvec2(margin_m)});
+  } else if (route_.size() == 1) {
+    region.parts.push_back(Bounds2{route_[0] - grow, route_[0] + grow});
+  } else {
+    // A long diagonal segment in pieces no longer than the growth, so its rectangles hug it.
+    for (std::size_t i = 0; i + 1 < route_.size(); ++i) {
+      const glm::dvec2 a = route_[i], d = route_[i + 1] - route_[i];
+      const double pieces = std::min(1e4, std::ceil(std::hypot(d.x, d.y) / grow.x));
+      for (double k = 0.0; k < std::max(pieces, 1.0); k += 1.0) {
+        const glm::dvec2 p = a + d * (k / std::max(pieces, 1.0));
+        const glm::dvec2 q = a + d * ((k + 1.0) / std::max(pieces, 1.0));
+        region.parts.push_back(Bounds2{glm::min(p, q) - grow, glm::max(p, q) + grow});
+      }
+    }
+  }
+  region.index(std::max(2.0 * grow.x, 100.0));
+  return region;
 }
 
 double Corridor::area_m2() const {

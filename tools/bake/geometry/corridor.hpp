@@ -27,10 +27,15 @@ class Corridor {
   std::vector<std::vector<glm::dvec2>> clip_line(const std::vector<glm::dvec2>& line) const;
   const Bounds2& bounds() const { return bounds_; }
   double area_m2() const;
+  // Rectangles covering the corridor grown by margin_m: each route segment's, or the extent;
+  // indexed for the import's test of every object (a long route's thousands of segments).
+  Region reach(double margin_m) const;
 
  private:
   std::vector<Polygon> polygons_;
   Bounds2 bounds_;
+  std::vector<glm::dvec2> route_;  // empty: the extent rectangle
+  double half_width_m_ = 0.0;
 };
 
 // `polygon` cut into the cells of a grid: cell (i, j) spans [xs[i], xs[i + 1]] x [ys[j],

@@ -163,14 +163,62 @@ bool Bounds2::overlaps(const Bounds2& other) const {
          other.min.y <= max.y;
 }
 
+namespace {
+// A grid cell's key, and the cell range [lo, hi] of a span (clamped: far cells share keys).
+std::uint64_t cell_key(std::int64_t i, std::int64_t j) {
+  return (std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j);
+}
+constexpr double kGridReach = 1e6;  // cells beyond +-1e6 (of any size) are not gridded
+constexpr std::int64_t kMostCells = 4096;
+}  // namespace
+
 bool Region::overlaps(const Bounds2& b) const {
-  return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
+  const auto any = [&](const auto& indices) {
+    for (const std::uint32_t k : indices)
+      if (parts[k].overlaps(b)) return true;
+    return false;
+  };
+  if (cells_.empty() && endless_.empty())
+    return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
+  if (any(endless_)) return true;
+  const auto i0 = std::int64_t(std::floor(std::max(b.min.x / cell_m_, -kGridReach)));
+  const auto i1 = std::int64_t(std::floor(std::min(b.max.x / cell_m_, kGridReach)));
+  const auto j0 = std::int64_t(std::floor(std::max(b.min.y / cell_m_, -kGridReach)));
+  const auto j1 = std::int64_t(std::floor(std::min(b.max.y / cell_m_, kGridReach)));
+  if (i1 < i0 || j1 < j0) return false;
+  if ((i1 - i0 + 1) * (j1 - j0 + 1) > kMostCells)
+    return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
+  for (std::int64_t j = j0; j <= j1; ++j)
+    for (std::int64_t i = i0; i <= i1; ++i)
+      if (const auto it = cells_.find(cell_key(i, j)); it != cells_.end() && any(it->second))
+        return true;
+  return false;
 }
 
 Region Region::grown(double m) const {
-  Region out = *this;
+  Region out;
+  out.parts = parts;
   for (Bounds2& p : out.parts) p.min -= glm::dvec2(m), p.max += glm::dvec2(m);
   return out;
+}
+
+void Region::index(double cell_m) {
+  cell_m_ = cell_m;
+  cells_.clear();
+  endless_.clear();
+  for (std::uint32_t k = 0; k < parts.size(); ++k) {
+    const Bounds2& p = parts[k];
+    const double i0 = std::floor(p.min.x / cell_m), i1 = std::floor(p.max.x / cell_m);
+    const double j0 = std::floor(p.min.y / cell_m), j1 = std::floor(p.max.y / cell_m);
+    if (!(std::max({std::fabs(i0), std::fabs(i1), std::fabs(j0), std::fabs(j1)}) < kGridReach) ||
+        (i1 - i0 + 1.0) * (j1 - j0 + 1.0) > double(kMostCells)) {
+      endless_.push_back(k);
+      continue;
+    }
+    for (auto j = std::int64_t(j0); j <= std::int64_t(j1); ++j)
+      for (auto i = std::int64_t(i0); i <= std::int64_t(i1); ++i)
+        cells_[cell_key(i, j)].push_back(k);
+  }
 }
 
 Bounds2 ring_bounds(const Ring& ring) {

@@ -4,6 +4,8 @@
 // (triangulate.hpp), clipping and offsetting Clipper's (corridor.hpp).
 #pragma once
 
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -38,11 +40,20 @@ struct Bounds2 {
   bool overlaps(const Bounds2& other) const;
 };
 Bounds2 ring_bounds(const Ring& ring);
-// A union of rectangles (a tile job's cells: bake_jobs.hpp); none: nothing.
+// A union of rectangles (a tile job's cells: bake_jobs.hpp; a route corridor's segments:
+// corridor.hpp); none: nothing.
 struct Region {
   std::vector<Bounds2> parts;
   bool overlaps(const Bounds2& b) const;
-  Region grown(double m) const;  // each rectangle grown by m on every side
+  Region grown(double m) const;  // each rectangle grown by m on every side (not indexed)
+  // For many parts (a long route's segments): a grid of cell_m squares listing the parts
+  // over each, so that overlaps() tests those near b only.
+  void index(double cell_m);
+
+ private:
+  double cell_m_ = 0.0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<std::uint32_t> endless_;  // parts too large for the grid: always tested
 };
 double polyline_length(const std::vector<glm::dvec2>& line);
 

@@ -326,6 +326,7 @@ json inputs_json(const BakeInputs& in) {
           {"dem", in.dem_path},
           {"route", in.route_path},
           {"corridor_m", in.corridor_m},
+          {"halo_m", in.halo_m},
           {"extent_m", in.extent_m},
           {"citymodels", in.city_model_paths},
           {"citymodel_crs", in.city_model_crs},
@@ -351,6 +352,7 @@ BakeInputs inputs_from(const JsonValue& v) {
   in.dem_path = v["dem"].string();
   in.route_path = v["route"].string();
   in.corridor_m = v["corridor_m"].number(0.0);
+  in.halo_m = v["halo_m"].number(kMinImportHaloM, 1e6);
   in.extent_m = v["extent_m"].number(0.0);
   in.city_model_paths = strings(v["citymodels"]);
   in.city_model_crs = v["citymodel_crs"].string();
@@ -529,14 +531,10 @@ Result<BakePlan::Checksum> checksum_file(const std::string& path) {
 
 Status write_plan(const BakePlan& plan, const std::string& plan_dir);
 
-Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std::string& plan_dir,
-                           double halo_m) {
+Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
+                           const std::string& plan_dir) {
   if (jobs < 1 || jobs > 100000) return Error{"plan: --jobs must be 1..100000"};
-  if (!(halo_m >= kMinJobHaloM) || !(halo_m <= 1e6))
-    return Error{"plan: --halo-m " + std::to_string(halo_m) + ": at least " +
-                 std::to_string(int(kMinJobHaloM)) + " m (the widest street's reach)"};
   BakePlan plan;
-  plan.halo_m = halo_m;
   BakeInputs& in = plan.inputs;
   in = in_raw;
   for (std::string* p : {&in.osm_path, &in.dem_path, &in.route_path}) *p = absolute(*p);
@@ -610,7 +608,6 @@ Status write_plan(const BakePlan& plan, const std::string& plan_dir) {
                  {"inputs", inputs_json(plan.inputs)},
                  {"checksums", list(plan.checksums)},
                  {"files", list(plan.files)},
-                 {"halo_m", plan.halo_m},
                  {"terms",
                   {{"osm_bounds", bounds_json(plan.terms.osm_bounds)},
                    {"model_bounds", bounds_json(plan.terms.model_bounds)},
@@ -659,7 +656,6 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   for (const BakePlan::Checksum& f : plan.files)
     if (f.path.find("..") != std::string::npos || f.path.starts_with("/"))
       root["files"].fail("a file inside the plan's folder");
-  plan.halo_m = root["halo_m"].number(kMinJobHaloM, 1e6);
   const JsonValue terms = root["terms"];
   plan.terms.osm_bounds = bounds_from(terms["osm_bounds"]);
   plan.terms.model_bounds = bounds_from(terms["model_bounds"]);
@@ -712,7 +708,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   const BakePlan& p = *plan;
   // The job's region: its cells, and the halo its import reaches beyond them.
   const Region cells = p.cells_of(job);
-  const Region region = cells.grown(p.halo_m);
+  const Region region = cells.grown(p.inputs.halo_m);
   auto block_cells = read_block_cells(plan_dir + "/" + kCellsFile, cells);
   if (!block_cells.ok()) return Error{who + ": " + block_cells.error().message};
   auto keys = read_feature_keys(plan_dir + "/" + kKeysFile, cells);

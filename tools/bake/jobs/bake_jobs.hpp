@@ -36,12 +36,6 @@
 
 namespace berann::bake {
 
-// How far beyond its cells a job imports (m): farther than any building reaches from its
-// parts (a part outside it would change its building: the job's error names it), and at
-// least the widest street's ribbon.
-inline constexpr double kJobHaloM = 500.0;
-inline constexpr double kMinJobHaloM = 50.0;
-
 struct BakePlan {
   BakeInputs inputs;  // out_dir unused; paths absolute
   struct Checksum {
@@ -52,7 +46,6 @@ struct BakePlan {
   std::vector<Checksum> checksums;
   std::vector<Checksum> files;  // the plan's own files, their paths relative to its folder
   double tile_m = 500.0;
-  double halo_m = kJobHaloM;
   SceneTerms terms;
   BakedScene::FarBase far_base;
   int ix0 = 0, iy0 = 0, columns = 1, rows = 1;  // the rectangle of cells, row-major
@@ -71,9 +64,8 @@ struct BakePlan {
 // FNV-1a 64 of a file's bytes; an unreadable file is an error naming it.
 Result<BakePlan::Checksum> checksum_file(const std::string& path);
 
-// Plans the bake into plan_dir (above); halo_m below kMinJobHaloM is an error.
-Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir,
-                           double halo_m = kJobHaloM);
+// Plans the bake into plan_dir (above); each job imports its cells grown by inputs.halo_m.
+Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir);
 Result<BakePlan> read_plan(const std::string& plan_dir);
 
 struct JobSummary {

@@ -53,8 +53,8 @@ std::string value_or_empty(const char* v) {
 class Handler : public osmium::handler::Handler {
  public:
   Handler(const LocalFrame& frame, ImportReport& report, std::string file,
-          std::optional<Region> region)
-      : frame_(frame), report_(report), file_(std::move(file)), region_(std::move(region)) {}
+          std::vector<Region> regions)
+      : frame_(frame), report_(report), file_(std::move(file)), regions_(std::move(regions)) {}
 
   OsmImport result;
   std::vector<Building> parts;  // building:part areas, attached to their building at the end
@@ -66,7 +66,7 @@ class Handler : public osmium::handler::Handler {
     if (kind.empty() || osm::is_building(tags)) return;
     Landmark lm;
     lm.position = to_enu(node.location());
-    if (outside(Bounds2{lm.position, lm.position})) return;
+    if (outside(Bounds2{lm.position, lm.position}, false)) return;
     lm.source_id = "osm:node/" + std::to_string(node.id());
     lm.name = value_or_empty(node.tags()["name"]);
     lm.kind = kind;
@@ -104,12 +104,10 @@ class Handler : public osmium::handler::Handler {
       report_.count("coastline");
       return;
     }
-    if (region_) {
-      Bounds2 bounds;
-      for (const glm::dvec2& q : line) bounds.add(q);
-      if (outside(bounds)) return;
-    }
+    Bounds2 bounds;
+    for (const glm::dvec2& q : line) bounds.add(q);
     if (waterway) {
+      if (outside(bounds, false)) return;
       Waterway w;
       w.source_id = "osm:way/" + std::to_string(way.id());
       w.name = value_or_empty(way.tags()["name"]);
@@ -124,6 +122,7 @@ class Handler : public osmium::handler::Handler {
       report_.count("skipped:highway:" + value_or_empty(way.tags()["highway"]));
       return;
     }
+    if (outside(bounds, true)) return;
     Street s;
     s.source_id = "osm:way/" + std::to_string(way.id());
     s.name = value_or_empty(way.tags()["name"]);
@@ -153,11 +152,11 @@ class Handler : public osmium::handler::Handler {
                              : water  ? "water"
                                       : "green";
     std::vector<Polygon> polygons = to_polygons(area);
-    if (region_ && !polygons.empty()) {
+    if (!regions_.empty() && !polygons.empty()) {
       Bounds2 bounds;
       for (const Polygon& p : polygons)
         for (const glm::dvec2& q : p.outer) bounds.add(q);
-      if (outside(bounds)) return;
+      if (outside(bounds, true)) return;
     }
     if (polygons.empty()) {
       report_.count("rejected:" + kind + ":invalid_geometry");
@@ -184,10 +183,19 @@ class Handler : public osmium::handler::Handler {
   }
 
  private:
-  bool outside(const Bounds2& bounds) {
-    if (!region_ || region_->overlaps(bounds)) return false;
-    report_.count("outside_region");
-    return true;
+  // Whether `bounds` misses a region: then counted, and (`in_extent`: what the model's
+  // bounds take in) added to the bounds of what was left outside.
+  bool outside(const Bounds2& bounds, bool in_extent) {
+    for (const Region& r : regions_) {
+      if (r.overlaps(bounds)) continue;
+      report_.count("outside_region");
+      if (in_extent) {
+        result.outside_bounds.add(bounds.min);
+        result.outside_bounds.add(bounds.max);
+      }
+      return true;
+    }
+    return false;
   }
 
   glm::dvec2 to_enu(const osmium::Location& loc) const {
@@ -254,7 +262,7 @@ class Handler : public osmium::handler::Handler {
   const LocalFrame& frame_;
   ImportReport& report_;
   std::string file_;
-  std::optional<Region> region_;
+  std::vector<Region> regions_;
 };
 
 // building:part replaces its building's outline: each part goes to the building whose
@@ -376,7 +384,7 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, I
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
     osmium::relations::read_relations(input, manager);
 
-    Handler handler(frame, report, file, options.region);
+    Handler handler(frame, report, file, options.regions);
     if (on_file) {
       FileIndex index{fd};
       read_features(input, index, handler, manager);

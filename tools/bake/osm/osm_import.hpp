@@ -23,6 +23,11 @@ namespace berann::bake {
 struct OsmImport {
   CityModel model;
   std::vector<std::vector<glm::dvec2>> coastlines;  // natural=coastline ways, land on the left
+  // What the objects left outside the regions span (the buildings' outlines, the streets and
+  // the areas: what the model's bounds would have taken in), so that the sea is assembled in
+  // the same frame as without regions (a building outside whose parts replace its outline
+  // adds the outline: the frame may grow by its overhang there).
+  Bounds2 outside_bounds;
 };
 
 // Where the ways' node locations are kept while the file is read: in memory (libosmium's
@@ -35,10 +40,11 @@ inline constexpr std::uintmax_t kFileNodeIndexFromBytes = std::uintmax_t{256} <<
 struct OsmImportOptions {
   NodeIndex node_index = NodeIndex::automatic;
   std::string node_index_dir;  // "": the system's temporary directory
-  // Set: only what reaches into these rectangles (ENU) is kept, so that the import holds a tile
-  // job's region and not the whole input; the coastlines are kept whole (the sea is assembled
-  // from all of them). Counted as "outside_region". Unset: everything.
-  std::optional<Region> region;
+  // Only what reaches into each of these (ENU: a route corridor's reach, a tile job's cells
+  // and their halo), so that the import holds them and not the whole input; the coastlines
+  // are kept whole (the sea is assembled from all of them). Counted as "outside_region".
+  // None: everything.
+  std::vector<Region> regions;
 };
 // "auto", "memory", "file"; anything else is an error naming it.
 Result<NodeIndex> parse_node_index(const std::string& name);
