@@ -7,7 +7,8 @@
 //   all cores  berann-bake ... (every core: cell batches and Draco encoding on threads)
 //   4 jobs     berann-bake plan --jobs 4, the four jobs nproc at a time, berann-bake merge; the
 //              wall time from the plan's start to the merge's end, the peak RSS the largest of
-//              its processes; the merged pack compared with the single bake's, file by file.
+//              its processes (each step's own in the note: the plan holds the whole input, a
+//              job its region); the merged pack compared with the single bake's, file by file.
 // Each process's peak RSS is the kernel's (wait4's ru_maxrss). The bake's memory budget is its
 // default (2 GiB) except where the import alone exceeds it, which the CSV notes. From the two
 // largest inputs, time and memory per feature extrapolate to a 4 GB .osm.pbf extract, counted
@@ -253,17 +254,22 @@ int bench_bake(const BenchContext& context) {
           w.ok = w.ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
         }
       }
+      double job_mb = 0.0, merge_mb = 0.0;
       for (int k = 0; k < 4; ++k) {
         double rss = 0.0;
         std::ifstream(dir + "/job_" + std::to_string(k) + ".rss") >> rss;
-        w.peak_mb = std::max(w.peak_mb, rss);
+        job_mb = std::max(job_mb, rss);
       }
       if (w.ok) {
         Child m = run({bake, "merge", "--plan", dir + "/plan", "--out", dir + "/jobs"},
                       dir + "/merge.log");
         w.ok = ok(m);
-        w.peak_mb = std::max(w.peak_mb, m.peak_mb);
+        merge_mb = m.peak_mb;
       }
+      // Each step's own peak: the plan holds the whole input, a job its region.
+      w.peak_mb = std::max({p.peak_mb, job_mb, merge_mb});
+      w.note = (w.note.empty() ? "" : w.note + "; ") + "plan " + fmt(p.peak_mb, 0) +
+               " MB, largest job " + fmt(job_mb, 0) + " MB, merge " + fmt(merge_mb, 0) + " MB";
       w.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!w.ok) w.note = "failed: see " + dir + "/*.log";
       ways.push_back(w);

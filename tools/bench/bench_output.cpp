@@ -20,8 +20,19 @@ bool CsvTable::write(const std::string& path) const {
     BERANN_LOG_ERROR("cannot write %s", path.c_str());
     return false;
   }
+  // RFC 4180: a cell holding a comma, a quote or a line break is quoted, its quotes doubled.
   auto write_row = [&out](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const std::string& c = cells[i];
+      out << (i ? "," : "");
+      if (c.find_first_of(",\"\n") == std::string::npos) {
+        out << c;
+        continue;
+      }
+      out << '"';
+      for (const char ch : c) out << (ch == '"' ? "\"\"" : std::string(1, ch));
+      out << '"';
+    }
     out << '\n';
   };
   write_row(columns_);

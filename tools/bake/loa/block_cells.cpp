@@ -118,30 +118,17 @@ struct SquareGrid {
   }
 };
 
-}  // namespace
-
-std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
-                                         const std::vector<Building>& buildings,
-                                         const std::vector<Area>& areas, bool major_only,
-                                         int threads, double square_m) {
-  Bounds2 extent;
-  for (const Building& b : buildings) {
-    if (b.landmark) continue;
-    for (const auto& part : b.parts) {
-      for (const auto& p : part.footprint.outer) extent.add(p);
-    }
-  }
-  if (extent.empty()) return {};
-  extent.min -= glm::dvec2(5.0);
-  extent.max += glm::dvec2(5.0);
-
-  // The streets of the network in runs of at most kRunSegments segments, each overlapping the next
-  // by one (so every joint is inside a run and buffered round, as along the whole street), with
-  // their reach: the run's bounds grown by its buffer (a pavement each side) and a metre.
-  constexpr std::size_t kRunSegments = 16;
-  std::vector<std::vector<glm::dvec2>> runs_of_streets;
+// The streets of the network in runs of at most kRunSegments segments, each overlapping the
+// next by one (so every joint is inside a run and buffered round, as along the whole street),
+// with their reach: the run's bounds grown by its buffer (a pavement each side) and a metre.
+struct StreetRuns {
+  std::vector<std::vector<glm::dvec2>> lines;
   std::vector<double> half_width;
-  std::vector<Bounds2> line_bounds;
+  std::vector<Bounds2> reach;
+};
+StreetRuns street_runs(const std::vector<Street>& streets, bool major_only) {
+  constexpr std::size_t kRunSegments = 16;
+  StreetRuns runs;
   for (const Street& street : streets) {
     if (street.tunnel || street.street_class == StreetClass::rail ||
         street.street_class == StreetClass::path)
@@ -150,24 +137,28 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     const auto& line = street.centerline;
     for (std::size_t a = 0; a + 1 < line.size(); a += kRunSegments) {
       const std::size_t b = std::min(line.size() - 1, a + kRunSegments + 1);
-      runs_of_streets.emplace_back(line.begin() + std::ptrdiff_t(a),
-                                   line.begin() + std::ptrdiff_t(b) + 1);
-      half_width.push_back(0.5 * street.width_m + 1.5);
-      Bounds2 bounds = ring_bounds(runs_of_streets.back());
-      bounds.min -= glm::dvec2(half_width.back() + 1.0);
-      bounds.max += glm::dvec2(half_width.back() + 1.0);
-      line_bounds.push_back(bounds);
+      runs.lines.emplace_back(line.begin() + std::ptrdiff_t(a),
+                              line.begin() + std::ptrdiff_t(b) + 1);
+      runs.half_width.push_back(0.5 * street.width_m + 1.5);
+      Bounds2 bounds = ring_bounds(runs.lines.back());
+      bounds.min -= glm::dvec2(runs.half_width.back() + 1.0);
+      bounds.max += glm::dvec2(runs.half_width.back() + 1.0);
+      runs.reach.push_back(bounds);
       if (b == line.size() - 1) break;
     }
   }
-  // The blocks, square by square: each square less the streets and the water that reach into
-  // it. A block across squares comes out as pieces, joined again below where their outlines
-  // meet along a border; within a square the pieces are what one global difference gives.
-  const SquareGrid grid(extent, square_m);
+  return runs;
+}
+
+// The blocks' pieces, square by square: each square less the streets and the water that reach
+// into it. A block across squares comes out as pieces (joined again by join_pieces); within a
+// square the pieces are what one global difference gives.
+std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const StreetRuns& runs,
+                                                const std::vector<Area>& areas, int threads) {
   const int nx = grid.nx, ny = grid.ny;
   std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny);
-  for (std::size_t i = 0; i < runs_of_streets.size(); ++i) {
-    const auto r = grid.range(line_bounds[i]);
+  for (std::size_t i = 0; i < runs.lines.size(); ++i) {
+    const auto r = grid.range(runs.reach[i]);
     for (int y = r.y0; y <= r.y1; ++y)
       for (int x = r.x0; x <= r.x1; ++x) lines_of[std::size_t(y) * nx + x].push_back(i);
   }
@@ -188,7 +179,6 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
       water_of[std::size_t(r.y0 + piece.j) * nx + r.x0 + piece.i].push_back(
           std::move(piece.polygon));
   }
-
   std::vector<std::vector<Polygon>> pieces_of(lines_of.size());
   parallel_for(pieces_of.size(), threads, [&](std::size_t t) {
     const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
@@ -197,11 +187,11 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     std::vector<std::vector<glm::dvec2>> lines;
     std::vector<double> widths;
     for (const std::size_t i : lines_of[t]) {
-      const double reach = half_width[i] + 1.0;
+      const double reach = runs.half_width[i] + 1.0;
       const Corridor near(Bounds2{q.min - glm::dvec2(reach), q.max + glm::dvec2(reach)});
-      for (auto& piece : near.clip_line(runs_of_streets[i])) {
+      for (auto& piece : near.clip_line(runs.lines[i])) {
         lines.push_back(std::move(piece));
-        widths.push_back(half_width[i]);
+        widths.push_back(runs.half_width[i]);
       }
     }
     const ClipperLib::Paths united = clip::buffer_lines(lines, widths);
@@ -214,119 +204,161 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
     c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
     pieces_of[t] = clip::to_polygons(tree);
   });
-  std::vector<Polygon> blocks;  // the pieces, square by square
+  return pieces_of;
+}
+
+// The pieces in one list, and the blocks they make: pieces whose outlines meet along a
+// square's border in one group, its first piece the root.
+struct Blocks {
+  std::vector<Polygon> pieces;
+  Groups groups;
+};
+Blocks join_pieces(const SquareGrid& grid, std::vector<std::vector<Polygon>> pieces_of) {
+  const int nx = grid.nx, ny = grid.ny;
+  Blocks blocks;
   std::vector<std::array<std::vector<BorderRun>, 4>> runs(pieces_of.size());
   for (std::size_t t = 0; t < pieces_of.size(); ++t) {
     const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
     for (Polygon& p : pieces_of[t]) {
-      border_runs(p.outer, q, blocks.size(), runs[t]);
-      blocks.push_back(std::move(p));
+      border_runs(p.outer, q, blocks.pieces.size(), runs[t]);
+      blocks.pieces.push_back(std::move(p));
     }
   }
   pieces_of.clear();
-  Groups groups{std::vector<std::size_t>(blocks.size())};
-  for (std::size_t i = 0; i < blocks.size(); ++i) groups.parent[i] = i;
+  blocks.groups.parent.resize(blocks.pieces.size());
+  for (std::size_t i = 0; i < blocks.pieces.size(); ++i) blocks.groups.parent[i] = i;
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
       const std::size_t t = std::size_t(y) * nx + x;
-      if (x + 1 < nx) join_across(runs[t][1], runs[t + 1][0], groups);  // east | west
+      if (x + 1 < nx) join_across(runs[t][1], runs[t + 1][0], blocks.groups);  // east | west
       if (y + 1 < ny)
-        join_across(runs[t][3], runs[t + std::size_t(nx)][2], groups);  // north | south
+        join_across(runs[t][3], runs[t + std::size_t(nx)][2], blocks.groups);  // north | south
     }
+  return blocks;
+}
 
-  std::vector<Bounds2> block_bounds;
-  block_bounds.reserve(blocks.size());
-  for (const Polygon& b : blocks) block_bounds.push_back(ring_bounds(b.outer));
-  // The blocks by the grid squares their bounds touch, in block order, so that a building
-  // tries only the blocks around its centroid (the first that holds it, as over all of them).
+// The extent the squares cover: the (non-landmark) buildings', with a margin.
+Bounds2 building_extent(const std::vector<Building>& buildings) {
+  Bounds2 extent;
+  for (const Building& b : buildings) {
+    if (b.landmark) continue;
+    for (const auto& part : b.parts) {
+      for (const auto& p : part.footprint.outer) extent.add(p);
+    }
+  }
+  if (extent.empty()) return extent;
+  extent.min -= glm::dvec2(5.0);
+  extent.max += glm::dvec2(5.0);
+  return extent;
+}
+
+// Each building's footprint grown by kCellReachM (none for landmarks), what its cell may
+// cover: the same at every LoA, so computed once for all of them.
+std::vector<ClipperLib::Paths> grown_footprints(const std::vector<Building>& buildings,
+                                                int threads) {
+  std::vector<ClipperLib::Paths> grown(buildings.size());
+  parallel_for(buildings.size(), threads, [&](std::size_t k) {
+    const Building& b = buildings[k];
+    if (b.landmark || b.parts.empty()) return;
+    // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it more
+    // vertices than the buildings it stands for.
+    ClipperLib::ClipperOffset grow(2.0);
+    for (const auto& part : b.parts)
+      grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
+                   ClipperLib::etClosedPolygon);
+    grow.Execute(grown[k], kCellReachM * clip::kScale);
+  });
+  return grown;
+}
+
+// Each building's piece: the first (in piece order) that holds its centroid; SIZE_MAX: none.
+std::vector<std::size_t> piece_of_buildings(const Blocks& blocks, const Bounds2& extent,
+                                            const std::vector<Building>& buildings, int threads) {
+  const std::vector<Polygon>& pieces = blocks.pieces;
+  std::vector<Bounds2> piece_bounds;
+  piece_bounds.reserve(pieces.size());
+  for (const Polygon& b : pieces) piece_bounds.push_back(ring_bounds(b.outer));
+  // The pieces by the grid squares their bounds touch, in piece order, so that a building
+  // tries only the pieces around its centroid (the first that holds it, as over all of them).
   constexpr double kBucketM = 200.0;
   const auto bucket_of = [&extent](glm::dvec2 p) {
     return std::pair<long, long>{static_cast<long>(std::floor((p.x - extent.min.x) / kBucketM)),
                                  static_cast<long>(std::floor((p.y - extent.min.y) / kBucketM))};
   };
   std::map<std::pair<long, long>, std::vector<std::size_t>> buckets;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const auto lo = bucket_of(block_bounds[i].min), hi = bucket_of(block_bounds[i].max);
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const auto lo = bucket_of(piece_bounds[i].min), hi = bucket_of(piece_bounds[i].max);
     for (long y = lo.second; y <= hi.second; ++y)
       for (long x = lo.first; x <= hi.first; ++x) buckets[{x, y}].push_back(i);
   }
   static const std::vector<std::size_t> kNone;
-  // Each building's block (its centroid's piece's), footprint area, area-weighted height and
-  // grown footprint, on every thread; summed per block below in the buildings' order.
-  struct Held {
-    std::size_t block = SIZE_MAX;
-    double area = 0.0, height = 0.0;
-    ClipperLib::Paths grown;
-  };
-  std::vector<Held> held(buildings.size());
+  std::vector<std::size_t> piece(buildings.size(), SIZE_MAX);
   parallel_for(buildings.size(), threads, [&](std::size_t k) {
     const Building& b = buildings[k];
     if (b.landmark || b.parts.empty()) return;
     const glm::dvec2 c2 = polygon_centroid(b.parts.front().footprint);
     const auto found = buckets.find(bucket_of(c2));
     for (const std::size_t i : found == buckets.end() ? kNone : found->second) {
-      const Bounds2& bb = block_bounds[i];
+      const Bounds2& bb = piece_bounds[i];
       if (c2.x < bb.min.x || c2.x > bb.max.x || c2.y < bb.min.y || c2.y > bb.max.y) continue;
-      if (!point_in_polygon(blocks[i], c2)) continue;
-      Held& h = held[k];
-      h.block = i;
-      for (const auto& part : b.parts) {
-        const double a = polygon_area(part.footprint);
-        h.area += a;
-        h.height += a * part.height_m;
-      }
-      // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it
-      // more vertices than the buildings it stands for.
-      ClipperLib::ClipperOffset grow(2.0);
-      for (const auto& part : b.parts) {
-        grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
-                     ClipperLib::etClosedPolygon);
-      }
-      grow.Execute(h.grown, kCellReachM * clip::kScale);
+      if (!point_in_polygon(pieces[i], c2)) continue;
+      piece[k] = i;
       return;
     }
   });
-  std::vector<double> weighted_height(blocks.size(), 0.0);
-  std::vector<double> weight(blocks.size(), 0.0);
-  std::vector<std::size_t> count(blocks.size(), 0);
-  std::vector<ClipperLib::Paths> reach(blocks.size());  // grown footprints per block
-  for (Held& h : held) {
-    if (h.block == SIZE_MAX) continue;
-    const std::size_t g = groups.find(h.block);
-    weighted_height[g] += h.height;
-    weight[g] += h.area;
-    ++count[g];
-    reach[g].insert(reach[g].end(), h.grown.begin(), h.grown.end());
+  return piece;
+}
+
+// The cells: each block that holds buildings, limited to their grown footprints, at their
+// footprint-area-weighted height.
+std::vector<BlockCell> limit_cells(Blocks& blocks, const std::vector<std::size_t>& piece_of,
+                                   const std::vector<Building>& buildings,
+                                   const std::vector<ClipperLib::Paths>& grown, int threads) {
+  const std::size_t n = blocks.pieces.size();
+  std::vector<double> weighted_height(n, 0.0), weight(n, 0.0);
+  std::vector<std::vector<std::size_t>> held(n);  // the buildings of each block (its root)
+  for (std::size_t k = 0; k < buildings.size(); ++k) {
+    if (piece_of[k] == SIZE_MAX) continue;
+    const std::size_t g = blocks.groups.find(piece_of[k]);
+    double area = 0.0, height = 0.0;  // the building's own sums first, then the block's
+    for (const auto& part : buildings[k].parts) {
+      const double a = polygon_area(part.footprint);
+      area += a;
+      height += a * part.height_m;
+    }
+    weight[g] += area;
+    weighted_height[g] += height;
+    held[g].push_back(k);
   }
-  held.clear();
-  std::vector<std::vector<std::size_t>> members(blocks.size());  // by a block's first piece
+  std::vector<std::vector<std::size_t>> members(n);  // by a block's first piece
   std::vector<std::size_t> roots;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const std::size_t g = groups.find(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t g = blocks.groups.find(i);
     members[g].push_back(i);
-    if (g == i && count[i] > 0 && weight[i] > 0.0) roots.push_back(i);
+    if (g == i && !held[i].empty() && weight[i] > 0.0) roots.push_back(i);
   }
   std::vector<std::vector<Polygon>> limited_of(roots.size());
   parallel_for(roots.size(), threads, [&](std::size_t r) {
     const std::size_t i = roots[r];
     ClipperLib::Clipper limit;
     if (members[i].size() == 1) {
-      limit.AddPaths(clip::to_paths(blocks[i]), ClipperLib::ptSubject, true);
+      limit.AddPaths(clip::to_paths(blocks.pieces[i]), ClipperLib::ptSubject, true);
     } else {
       // The block's pieces together. Their cuts along a border may sit a unit apart (each
       // square rounds the crossing street's edge from its own ends): grown by kSeamM and
       // shrunk back, the seam closes and the outline is where it was.
       ClipperLib::ClipperOffset grow(1e6);
       for (const std::size_t k : members[i])
-        grow.AddPaths(clip::to_paths(blocks[k]), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-      ClipperLib::Paths grown, whole;
-      grow.Execute(grown, kSeamM * clip::kScale);
+        grow.AddPaths(clip::to_paths(blocks.pieces[k]), ClipperLib::jtMiter,
+                      ClipperLib::etClosedPolygon);
+      ClipperLib::Paths grown_seams, whole;
+      grow.Execute(grown_seams, kSeamM * clip::kScale);
       ClipperLib::ClipperOffset shrink(1e6);
-      shrink.AddPaths(grown, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+      shrink.AddPaths(grown_seams, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
       shrink.Execute(whole, -kSeamM * clip::kScale);
       limit.AddPaths(whole, ClipperLib::ptSubject, true);
     }
-    limit.AddPaths(reach[i], ClipperLib::ptClip, true);
+    for (const std::size_t k : held[i]) limit.AddPaths(grown[k], ClipperLib::ptClip, true);
     ClipperLib::Paths limited;
     limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
                   ClipperLib::pftNonZero);
@@ -341,9 +373,42 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
   for (std::size_t r = 0; r < roots.size(); ++r) {
     const std::size_t i = roots[r];
     for (Polygon& p : limited_of[r])
-      cells.push_back({std::move(p), weighted_height[i] / weight[i], count[i]});
+      cells.push_back({std::move(p), weighted_height[i] / weight[i], held[i].size()});
   }
   return cells;
+}
+
+// One LoA's cells from the buildings' grown footprints.
+std::vector<BlockCell> cells_of_level(const std::vector<Street>& streets,
+                                      const std::vector<Building>& buildings,
+                                      const std::vector<Area>& areas, bool major_only,
+                                      const std::vector<ClipperLib::Paths>& grown, int threads,
+                                      double square_m) {
+  const Bounds2 extent = building_extent(buildings);
+  if (extent.empty()) return {};
+  const SquareGrid grid(extent, square_m);
+  Blocks blocks =
+      join_pieces(grid, square_pieces(grid, street_runs(streets, major_only), areas, threads));
+  const std::vector<std::size_t> piece_of = piece_of_buildings(blocks, extent, buildings, threads);
+  return limit_cells(blocks, piece_of, buildings, grown, threads);
+}
+
+}  // namespace
+
+std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
+                                         const std::vector<Building>& buildings,
+                                         const std::vector<Area>& areas, bool major_only,
+                                         int threads, double square_m) {
+  return cells_of_level(streets, buildings, areas, major_only, grown_footprints(buildings, threads),
+                        threads, square_m);
+}
+
+BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
+                                    const std::vector<Building>& buildings,
+                                    const std::vector<Area>& areas, int threads, double square_m) {
+  const std::vector<ClipperLib::Paths> grown = grown_footprints(buildings, threads);
+  return {cells_of_level(streets, buildings, areas, false, grown, threads, square_m),
+          cells_of_level(streets, buildings, areas, true, grown, threads, square_m)};
 }
 
 }  // namespace berann::bake

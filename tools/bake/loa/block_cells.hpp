@@ -34,4 +34,14 @@ std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Area>& areas, bool major_only,
                                          int threads = 1, double square_m = kBlockSquareM);
 
+// Both LoAs' cells (G1: every street, G2: the major ones), the buildings' grown footprints
+// computed once for both.
+struct BlockCellSets {
+  std::vector<BlockCell> g1, g2;
+};
+BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
+                                    const std::vector<Building>& buildings,
+                                    const std::vector<Area>& areas, int threads = 1,
+                                    double square_m = kBlockSquareM);
+
 }  // namespace berann::bake

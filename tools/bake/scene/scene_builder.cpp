@@ -456,8 +456,7 @@ FlatGround flat_ground_of(const CityModel& model) {
 }
 
 BlockCellSets compute_block_cells(const CityModel& model, int threads) {
-  return {build_block_cells(model.streets, model.buildings, model.areas, false, threads),
-          build_block_cells(model.streets, model.buildings, model.areas, true, threads)};
+  return build_block_cell_sets(model.streets, model.buildings, model.areas, threads);
 }
 
 std::size_t BakedScene::vertex_count() const {

@@ -29,9 +29,6 @@ namespace berann::bake {
 
 // The LoAs' block cells of a model (G1: every street, G2: the major ones), computed once for
 // the builds of one scene's cell batches.
-struct BlockCellSets {
-  std::vector<BlockCell> g1, g2;
-};
 BlockCellSets compute_block_cells(const CityModel& model, int threads = 1);
 
 // Without a DEM the ground is flat, at z_m under the extent of the streets and buildings
