@@ -410,17 +410,98 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   // So is a plan file cut short or written over since (the block cells, the feature table).
   ASSERT_TRUE(write_text_file(in.route_path, *text).ok());
   ASSERT_TRUE(run_bake_job(dir, 1).ok());
-  fs::resize_file(dir + "/cells.bin", fs::file_size(dir + "/cells.bin") - 3);
+  auto cells = read_binary_file(dir + "/cells.bin");
+  ASSERT_TRUE(cells.ok());
+  fs::resize_file(dir + "/cells.bin", cells->size() - 3);
   auto cut = run_bake_job(dir, 1);
   ASSERT_FALSE(cut.ok());
   EXPECT_NE(cut.error().message.find("cells.bin is not the file the plan wrote"), std::string::npos)
       << cut.error().message;
+  // A plan file whose checksum was written over too (plan.json edited): the error names the
+  // file and the byte.
+  const std::string keys = dir + "/features.keys";
+  const std::string garbage = std::string("BERANNFK") + std::string(8, '\x7f') + "short";
+  ASSERT_TRUE(write_text_file(keys, garbage).ok());
+  auto plan_text = read_text_file(dir + "/plan.json");
+  ASSERT_TRUE(plan_text.ok());
+  nlohmann::json edited = nlohmann::json::parse(*plan_text);
+  auto sum = checksum_file(keys);
+  ASSERT_TRUE(sum.ok());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sum->fnv1a64));
+  for (auto& f : edited["files"])
+    if (f["path"] == "features.keys") f["bytes"] = sum->bytes, f["fnv1a64"] = hex;
+  ASSERT_TRUE(write_text_file(dir + "/plan.json", edited.dump(2)).ok());
+  ASSERT_TRUE(write_binary_file(dir + "/cells.bin", cells->data(), cells->size()).ok());
+  auto garbled = run_bake_job(dir, 1);
+  ASSERT_FALSE(garbled.ok());
+  EXPECT_NE(garbled.error().message.find("features.keys: byte 16: features:"), std::string::npos)
+      << garbled.error().message;
   ASSERT_TRUE(write_text_file(dir + "/table/index.bin", "BERANNIX").ok());
   auto table = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
   ASSERT_FALSE(table.ok());
   EXPECT_NE(table.error().message.find("index.bin is not the file the plan wrote"),
             std::string::npos)
       << table.error().message;
+}
+
+// Real data through the jobs, each holding its region: Monaco 2016 with the DEM (the far
+// ground), its coastline (the sea assembled in the plan's frame) and a route corridor; and the
+// Delft city model alone (read whole, then cut to each region). The merged packs are the
+// single bakes byte for byte, and some job held at most `most` of the features (the halo is
+// most of a small model's region).
+void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std::size_t jobs,
+                                     double most) {
+  in.threads = 1;
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.out_dir = test::fresh_temp_dir(name + "_single");
+  auto single = bake(in);
+  ASSERT_TRUE(single.ok()) << single.error().message;
+  const std::string plan_dir = test::fresh_temp_dir(name + "_plan");
+  auto plan = plan_bake(in, jobs, plan_dir);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  std::size_t least = SIZE_MAX;
+  for (std::size_t k = 0; k < jobs; ++k) {
+    auto r = run_bake_job(plan_dir, k);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    if (r->tiles > 0) least = std::min(least, r->features);
+  }
+  EXPECT_LT(double(least), most * double(plan->features)) << name;
+  const std::string out = test::fresh_temp_dir(name + "_merged");
+  ASSERT_TRUE(merge_bake_jobs(plan_dir, out, false).ok());
+  const auto a = files_under(in.out_dir), b = files_under(out);
+  ASSERT_EQ(a.size(), b.size()) << name;
+  for (const auto& [file, bytes] : a) EXPECT_TRUE(b.at(file) == bytes) << name << ": " << file;
+}
+
+TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
+  BERANN_REQUIRE_DATA(osm, "osm/monaco_2016-03-05.osm.pbf");
+  BERANN_REQUIRE_DATA(dem, "dem/N43E007.hgt.zip");
+  const std::string dir = test::fresh_temp_dir("jobs_monaco_route");
+  ASSERT_TRUE(
+      write_text_file(dir + "/route.gpx",
+                      "<?xml version=\"1.0\"?><gpx version=\"1.1\" creator=\"t\"><trk>"
+                      "<trkseg><trkpt lat=\"43.7310\" lon=\"7.4180\"/><trkpt lat=\"43.7370\" "
+                      "lon=\"7.4260\"/><trkpt lat=\"43.7440\" lon=\"7.4330\"/></trkseg>"
+                      "</trk></gpx>\n")
+          .ok());
+  BakeInputs in;
+  in.osm_path = osm;
+  in.dem_path = dem;
+  in.route_path = dir + "/route.gpx";
+  in.corridor_m = 500.0;
+  in.halo_m = 100.0;
+  expect_jobs_are_the_single_bake(in, "jobs_monaco", 3, 0.75);
+}
+
+TEST(BakeJobsRegion, ACityModelInJobs) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  BakeInputs in;
+  in.city_model_paths = {delft};
+  in.no_labels = true;
+  in.tile_size_m = 50.0;  // a small model (300 m across): cells enough to share out
+  in.halo_m = kMinImportHaloM;
+  expect_jobs_are_the_single_bake(in, "jobs_delft", 6, 0.8);
 }
 
 // A job's region is its cells: the rectangles of its first row, the rows between and its last
