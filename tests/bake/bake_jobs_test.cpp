@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -504,6 +505,40 @@ TEST(BakeJobsRegion, ACityModelInJobs) {
   expect_jobs_are_the_single_bake(in, "jobs_delft", 6, 0.8);
 }
 
+// What a job matches its features to the plan's by holds their geometry: a building with a
+// part fewer (inside the same bounds, at the same height, its centroid nearly where it was)
+// is another shape; the same model gives the same shapes every time.
+TEST(BakeJobsRegion, AFeatureShapeIsItsGeometry) {
+  CityModel whole, fewer;
+  Building b = test::box_building("b", 0, 0, 100, 20, 10);
+  b.parts.push_back(test::box_building("p", 40, 5, 41, 6, 9).parts[0]);  // 1 m2, lower
+  whole.buildings.push_back(b);
+  b.parts.pop_back();
+  fewer.buildings.push_back(b);
+  SceneBuildOptions options;
+  options.build_loas = false;
+  ImportReport report;
+  auto a = build_scene(whole, options, report), again = build_scene(whole, options, report);
+  auto c = build_scene(fewer, options, report);
+  ASSERT_TRUE(a.ok() && again.ok() && c.ok());
+  ASSERT_EQ(a->feature_shapes.size(), a->features.size());
+  const std::size_t id = a->features.size() - 1;  // the building, after the ground
+  EXPECT_EQ(a->features[id].feature_class, FeatureClass::building);
+  EXPECT_EQ(a->feature_shapes[id], again->feature_shapes[id]);
+  EXPECT_NE(a->feature_shapes[id], c->feature_shapes[id]);
+  EXPECT_EQ(a->feature_bounds[id].max, c->feature_bounds[id].max);
+  // A region tests nothing against an empty or NaN rectangle, indexed or not.
+  Region r;
+  r.parts.push_back(Bounds2{glm::dvec2(0.0), glm::dvec2(10.0)});
+  const double nan = std::nan("");
+  for (int indexed = 0; indexed < 2; ++indexed) {
+    if (indexed) r.index(5.0);
+    EXPECT_FALSE(r.overlaps(Bounds2{}));
+    EXPECT_FALSE(r.overlaps(Bounds2{{nan, 0.0}, {1.0, 1.0}}));
+    EXPECT_TRUE(r.overlaps(Bounds2{glm::dvec2(9.0), glm::dvec2(1e300)}));
+  }
+}
+
 // A job's region is its cells: the rectangles of its first row, the rows between and its last
 // row, reaching without end across the plan's sides. Every point, inside the plan's rectangle
 // or beyond it, lies in the region of the job that owns its cell, and in no other's (but on
@@ -602,6 +637,12 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
   const auto got = files_under(dir + "/far_pack");
   ASSERT_EQ(got.size(), single.size());
   for (const auto& [name, bytes] : single) EXPECT_TRUE(got.at(name) == bytes) << name;
+  // A corridor width that is not a distance is refused, naming the option.
+  BakeInputs no_width = in;
+  no_width.corridor_m = std::nan("");
+  auto refused = bake(no_width);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("--corridor-m"), std::string::npos);
   // Too small a halo is refused by the plan.
   BakeInputs tiny_halo = in;
   tiny_halo.halo_m = 10.0;

@@ -209,6 +209,10 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   const LocalFrame frame(result.origin);
 
   if (in.region && !in.terms) return Error{"a bake of a region needs the whole input's terms"};
+  if (!(std::isfinite(in.corridor_m) && in.corridor_m > 0.0))
+    return Error{"--corridor-m " + std::to_string(in.corridor_m) + ": a distance above 0 m"};
+  if (!(std::isfinite(in.extent_m) && in.extent_m >= 0.0))
+    return Error{"--extent-m " + std::to_string(in.extent_m) + ": a distance, 0 m or more"};
   if (!(in.halo_m >= kMinImportHaloM) || !(in.halo_m <= 1e6))
     return Error{"--halo-m " + std::to_string(in.halo_m) + ": at least " +
                  std::to_string(int(kMinImportHaloM)) +

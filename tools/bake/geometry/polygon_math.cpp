@@ -178,13 +178,16 @@ bool Region::overlaps(const Bounds2& b) const {
       if (parts[k].overlaps(b)) return true;
     return false;
   };
+  // Empty or not a number: nothing to overlap.
+  if (!(b.min.x <= b.max.x && b.min.y <= b.max.y)) return false;
   if (cells_.empty() && endless_.empty())
     return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
   if (any(endless_)) return true;
-  const auto i0 = std::int64_t(std::floor(std::max(b.min.x / cell_m_, -kGridReach)));
-  const auto i1 = std::int64_t(std::floor(std::min(b.max.x / cell_m_, kGridReach)));
-  const auto j0 = std::int64_t(std::floor(std::max(b.min.y / cell_m_, -kGridReach)));
-  const auto j1 = std::int64_t(std::floor(std::min(b.max.y / cell_m_, kGridReach)));
+  const auto cell = [this](double v) {
+    return std::int64_t(std::floor(std::clamp(v / cell_m_, -kGridReach, kGridReach)));
+  };
+  const std::int64_t i0 = cell(b.min.x), i1 = cell(b.max.x);
+  const std::int64_t j0 = cell(b.min.y), j1 = cell(b.max.y);
   if (i1 < i0 || j1 < j0) return false;
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > kMostCells)
     return std::any_of(parts.begin(), parts.end(), [&](const Bounds2& p) { return p.overlaps(b); });
@@ -203,9 +206,10 @@ Region Region::grown(double m) const {
 }
 
 void Region::index(double cell_m) {
-  cell_m_ = cell_m;
   cells_.clear();
   endless_.clear();
+  if (!(cell_m > 0.0 && std::isfinite(cell_m))) return;  // not indexed: every part is tested
+  cell_m_ = cell_m;
   for (std::uint32_t k = 0; k < parts.size(); ++k) {
     const Bounds2& p = parts[k];
     const double i0 = std::floor(p.min.x / cell_m), i1 = std::floor(p.max.x / cell_m);

@@ -20,6 +20,7 @@
 #include <berann/scene/scene_pack.hpp>
 #include <berann/scene/scene_pack_format.hpp>
 #include "bake/cells/cell_batches.hpp"
+#include "bake/fnv_hash.hpp"
 
 namespace berann::bake {
 namespace {
@@ -35,21 +36,6 @@ constexpr const char* kKeysFile = "features.keys";
 constexpr const char* kCellsFile = "cells.bin";
 constexpr char kKeysMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'F', 'K'};
 constexpr char kCellsMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'B', 'C'};
-constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-
-void fnv(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * kFnvPrime;
-}
-template <typename T>
-void fnv_value(std::uint64_t& h, const T& v) {
-  fnv(h, &v, sizeof v);
-}
-void fnv_text(std::uint64_t& h, std::string_view s) {
-  fnv_value(h, s.size());
-  fnv(h, s.data(), s.size());
-}
 
 std::string hex(std::uint64_t v) {
   char text[17];
@@ -59,28 +45,30 @@ std::string hex(std::uint64_t v) {
 
 // What tells a feature from every other, the same in the plan's whole scene and in a job's
 // region: everything of its row but the area (which only the job meshing it knows), and the
-// bounds of its geometry.
+// bounds and the hash of the geometry it was built from (a building with a part fewer, a
+// part the job's halo left out, is another feature).
 std::uint64_t feature_key(const BakedScene& scene, std::size_t id) {
   const SceneFeature& f = scene.features[id];
-  std::uint64_t h = kFnvOffset;
-  fnv_value(h, f.feature_class);
-  fnv_text(h, scene.text->kind(f.kind_index));
-  fnv_value(h, f.landmark);
-  fnv_value(h, f.centroid_enu);
-  fnv_value(h, f.height_m);
-  fnv_text(h, scene.text->view(f.name_text));
-  fnv_text(h, scene.source_id(f));
+  std::uint64_t h = fnv::kOffset;
+  fnv::value(h, f.feature_class);
+  fnv::text(h, scene.text->kind(f.kind_index));
+  fnv::value(h, f.landmark);
+  fnv::value(h, f.centroid_enu);
+  fnv::value(h, f.height_m);
+  fnv::text(h, scene.text->view(f.name_text));
+  fnv::text(h, scene.source_id(f));
   if (id < scene.feature_bounds.size()) {
-    fnv_value(h, scene.feature_bounds[id].min);
-    fnv_value(h, scene.feature_bounds[id].max);
+    fnv::value(h, scene.feature_bounds[id].min);
+    fnv::value(h, scene.feature_bounds[id].max);
   }
+  if (id < scene.feature_shapes.size()) fnv::value(h, scene.feature_shapes[id]);
   return h;
 }
 
 std::uint64_t feature_checksum(const BakedScene& scene) {
-  std::uint64_t h = kFnvOffset;
-  for (std::size_t i = 1; i < scene.features.size(); ++i) fnv_value(h, feature_key(scene, i));
-  fnv_value(h, scene.labels.size());
+  std::uint64_t h = fnv::kOffset;
+  for (std::size_t i = 1; i < scene.features.size(); ++i) fnv::value(h, feature_key(scene, i));
+  fnv::value(h, scene.labels.size());
   return h;
 }
 
@@ -232,7 +220,7 @@ Result<BlockCellSets> read_block_cells(const std::string& path, const Region& ce
   BlockCellSets sets;
   Status read = read_records(path, kCellsMagic, [&](Cursor& in) {
     for (std::vector<BlockCell>* out : {&sets.g1, &sets.g2}) {
-      const std::size_t n = in.count(40, "block cells");
+      const std::size_t n = in.count(32, "block cells");
       for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
         BlockCell c;
         c.height_m = in.get<double>();
@@ -428,8 +416,6 @@ struct JobTile {
 struct JobManifest {
   std::size_t job = 0;
   std::uint64_t plan_checksum = 0;
-  std::size_t features = 0;
-  std::uint64_t feature_checksum = 0;
   std::vector<JobTile> tiles;
 };
 
@@ -444,8 +430,6 @@ Result<JobManifest> read_job(const std::string& path) {
     root["format"].fail("expected \"berann-bake-job\"");
   m.job = root["job"].integer<std::size_t>();
   auto plan = parse_hex(root["plan_checksum"]);
-  m.features = root["features"].integer<std::size_t>();
-  auto features = parse_hex(root["feature_checksum"]);
   const JsonValue tiles = root["tiles"];
   for (std::size_t i = 0, n = tiles.array(); i < n && !reader.failed(); ++i) {
     const JsonValue t = tiles[i];
@@ -467,7 +451,6 @@ Result<JobManifest> read_job(const std::string& path) {
   }
   if (reader.failed()) return reader.error();
   m.plan_checksum = *plan;
-  m.feature_checksum = *features;
   return m;
 }
 
@@ -517,12 +500,12 @@ Result<BakePlan::Checksum> checksum_file(const std::string& path) {
   if (!f) return Error{path + ": cannot be read"};
   BakePlan::Checksum c;
   c.path = path;
-  c.fnv1a64 = kFnvOffset;
+  c.fnv1a64 = fnv::kOffset;
   std::vector<char> buffer(1 << 20);
   while (f) {
     f.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     const auto n = static_cast<std::size_t>(f.gcount());
-    fnv(c.fnv1a64, buffer.data(), n);
+    fnv::bytes(c.fnv1a64, buffer.data(), n);
     c.bytes += n;
   }
   if (f.bad()) return Error{path + ": read error"};
@@ -775,9 +758,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   const json doc{{"format", "berann-bake-job"},
                  {"job", job},
                  {"plan_checksum", hex(plan_text->fnv1a64)},
-                 {"features", p.features},
                  {"region_features", summary.features},
-                 {"feature_checksum", hex(p.feature_checksum)},
                  {"tiles", list}};
   if (Status s = write_atomically(dir + "/" + kJobFile, doc.dump(1) + "\n"); !s.ok())
     return s.error();
@@ -808,8 +789,6 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
     if (m->plan_checksum != plan_text->fnv1a64)
       return Error{"merge: job " + std::to_string(k) + " was baked for another plan (" + path +
                    ")"};
-    if (m->features != plan->features || m->feature_checksum != plan->feature_checksum)
-      return Error{"merge: job " + std::to_string(k) + "'s feature table differs from the plan's"};
     manifests.push_back(std::move(m).value());
   }
   if (!missing.empty() && !allow_missing) {

@@ -10,6 +10,7 @@
 
 #include <glm/common.hpp>
 
+#include "bake/fnv_hash.hpp"
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
@@ -36,6 +37,43 @@ constexpr double kRailOffsetM = 0.25;
 constexpr double kBridgeDeckPerLayerM = 6.0;
 constexpr double kLandmarkPointSideM = 8.0;
 
+// A hash of a polygon's rings (fnv_hash.hpp), added to `h`.
+void hash_polygon(std::uint64_t& h, const Polygon& p) {
+  fnv::points(h, p.outer);
+  fnv::value(h, p.holes.size());
+  for (const Ring& hole : p.holes) fnv::points(h, hole);
+}
+
+// What a building is built from: its parts (outlines, heights, roof shapes) and surfaces.
+std::uint64_t building_shape(const Building& b) {
+  std::uint64_t h = fnv::kOffset;
+  fnv::value(h, b.parts.size());
+  for (const BuildingPart& part : b.parts) {
+    hash_polygon(h, part.footprint);
+    fnv::value(h, part.min_height_m);
+    fnv::value(h, part.height_m);
+    fnv::text(h, part.roof_shape);
+  }
+  fnv::value(h, b.surfaces.size());
+  fnv::bytes(h, b.surfaces.data(), b.surfaces.size() * sizeof(Triangle));
+  return h;
+}
+
+std::uint64_t line_shape(const std::vector<glm::dvec2>& line, double width_m, int layer = 0) {
+  std::uint64_t h = fnv::kOffset;
+  fnv::points(h, line);
+  fnv::value(h, width_m);
+  fnv::value(h, layer);
+  return h;
+}
+
+std::uint64_t polygon_shape(const Polygon& p, double height_m = 0.0) {
+  std::uint64_t h = fnv::kOffset;
+  hash_polygon(h, p);
+  fnv::value(h, height_m);
+  return h;
+}
+
 std::string kind_of(const Building& b) {
   if (const auto it = b.tags.find("landmark"); it != b.tags.end()) return it->second;
   if (const auto it = b.tags.find("building"); it != b.tags.end()) return it->second;
@@ -49,6 +87,7 @@ class Builder {
     scene_.features.push_back(SceneFeature{});  // id 0: none
     scene_.source_ids.emplace_back();
     scene_.feature_bounds.emplace_back();
+    scene_.feature_shapes.emplace_back();
     scene_.tessellation.max_edge_m = options_.max_edge_m;
     if (!options_.ground) options_.ground = [](const glm::dvec2&) { return 0.0; };
   }
@@ -62,7 +101,7 @@ class Builder {
 
   std::uint32_t add_feature(FeatureClass cls, std::string kind, std::string name, double height_m,
                             bool landmark, glm::dvec3 centroid, std::string source,
-                            const Bounds2& bounds) {
+                            const Bounds2& bounds, std::uint64_t shape) {
     SceneFeature f;
     f.id = static_cast<std::uint32_t>(scene_.features.size());
     f.feature_class = cls;
@@ -79,6 +118,7 @@ class Builder {
     f.centroid_enu = glm::vec3(centroid);
     scene_.source_ids.push_back(scene_.text->add(source));
     scene_.feature_bounds.push_back(bounds);
+    scene_.feature_shapes.push_back(shape);
     scene_.features.push_back(std::move(f));
     return scene_.features.back().id;
   }
@@ -159,7 +199,7 @@ class Builder {
     const bool fresh = id == 0;
     if (fresh) {
       id = add_feature(FeatureClass::building, kind_of(b), b.name, top, b.landmark,
-                       {centroid.x, centroid.y, base_z}, b.source_id, bounds);
+                       {centroid.x, centroid.y, base_z}, b.source_id, bounds, building_shape(b));
     }
     if (!owns(centroid)) return id;
     MeshBuilder out = builder_for(layer, centroid, id, FeatureClass::building);
@@ -188,7 +228,8 @@ class Builder {
       const glm::dvec2 h(0.5 * kLandmarkPointSideM);
       id = add_feature(FeatureClass::landmark, l.kind, l.name, l.height_m, true,
                        {l.position.x, l.position.y, z}, l.source_id,
-                       Bounds2{l.position - h, l.position + h});
+                       Bounds2{l.position - h, l.position + h},
+                       line_shape({l.position}, l.height_m));
     }
     if (!owns(l.position)) return;
     BuildingPart part;
@@ -206,8 +247,9 @@ class Builder {
     // Green spaces carry their leaf type in the kind: "wood:broadleaved".
     const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
     const Bounds2 bounds = ring_bounds(a.polygon.outer);
-    const std::uint32_t id = add_feature(a.feature_class, kind, a.name, 0.0, false,
-                                         {c.x, c.y, options_.ground(c)}, a.source_id, bounds);
+    const std::uint32_t id =
+        add_feature(a.feature_class, kind, a.name, 0.0, false, {c.x, c.y, options_.ground(c)},
+                    a.source_id, bounds, polygon_shape(a.polygon));
     // An area wider or taller than a tile (the sea, a forest) is clipped to each cell's
     // square and draped there, piece by piece, so that a batch of cells or a tile job meshes
     // (and holds) only its cells' share of it; its area is the polygon's, the same in every
@@ -250,9 +292,9 @@ class Builder {
     glm::dvec2 lo(1e300), hi(-1e300);
     for (const glm::dvec2& q : s.centerline) lo = glm::min(lo, q), hi = glm::max(hi, q);
     const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
-    const std::uint32_t id =
-        add_feature(cls, kind, s.name, 0.0, false, {mid.x, mid.y, options_.ground(mid)},
-                    s.source_id, Bounds2{lo - margin, hi + margin});
+    const std::uint32_t id = add_feature(
+        cls, kind, s.name, 0.0, false, {mid.x, mid.y, options_.ground(mid)}, s.source_id,
+        Bounds2{lo - margin, hi + margin}, line_shape(s.centerline, s.width_m, s.layer));
     if (!s.name.empty() && !rail) scene_.labels.push_back({s.name, id, s.centerline});
     if (s.tunnel) {
       if (options_.count_features) report_.count("street:tunnel_not_drawn");
@@ -277,7 +319,8 @@ class Builder {
     for (const glm::dvec2& q : w.centerline) bounds.add(q);
     bounds.min -= glm::dvec2(w.width_m), bounds.max += glm::dvec2(w.width_m);
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
-                                         {mid.x, mid.y, options_.ground(mid)}, w.source_id, bounds);
+                                         {mid.x, mid.y, options_.ground(mid)}, w.source_id, bounds,
+                                         line_shape(w.centerline, w.width_m));
     if (!owns(mid)) return;
     MeshBuilder out = builder_for(kBaseLayer, mid, id, FeatureClass::water);
     add_ribbon(w.centerline, w.width_m, options_.ground, kWaterwayOffsetM, options_.max_edge_m, out,
@@ -312,7 +355,7 @@ class Builder {
         const double base_z = std::min(ground_lo, min_ground(cell.polygon));
         const glm::dvec2 c = polygon_centroid(cell.polygon);
         id = add_feature(FeatureClass::building, kind, "", cell.height_m, false, {c.x, c.y, base_z},
-                         "loa:" + layer, bounds);
+                         "loa:" + layer, bounds, polygon_shape(cell.polygon, cell.height_m));
         const auto mesh = [&](const Polygon& piece, glm::dvec2 at) -> Result<double> {
           MeshBuilder out = builder_for(layer, at, id, FeatureClass::building);
           auto area = drape ? add_draped_prism(piece, options_.ground, cell.height_m, kCellSinkM,
@@ -343,7 +386,7 @@ class Builder {
   std::uint32_t add_terrain(const Mesh& terrain) {
     const std::uint32_t id =
         add_feature(FeatureClass::terrain, "dem", "", 0.0, false, glm::dvec3(0.0), "dem",
-                    Bounds2{glm::dvec2(-1e300), glm::dvec2(1e300)});
+                    Bounds2{glm::dvec2(-1e300), glm::dvec2(1e300)}, 0);
     add_split_by_tile(terrain, id, FeatureClass::terrain);
     return id;
   }
@@ -400,7 +443,7 @@ class Builder {
   // than max_edge_m so it bends with the panorama like everything on it.
   void add_flat_ground(const Bounds2& extent, double z_m) {
     const std::uint32_t id = add_feature(FeatureClass::ground, "ground", "", 0.0, false,
-                                         glm::dvec3(0.0), "extent", extent);
+                                         glm::dvec3(0.0), "extent", extent, 0);
     const double size = options_.tile_size_m;
     const double cell = options_.max_edge_m > 0.0 ? options_.max_edge_m : size;
     for (int iy = static_cast<int>(std::floor(extent.min.y / size)); iy * size < extent.max.y;

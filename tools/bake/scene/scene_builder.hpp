@@ -87,6 +87,10 @@ struct BakedScene {
   // By id, as features: what each feature's geometry spans (its mesh may reach no further;
   // the terrain: everything), where a tile job looks for the features its region may hold.
   std::vector<Bounds2> feature_bounds;
+  // By id, as features: a hash of the geometry each was built from (fnv_hash.hpp; 0 for the
+  // terrain and the flat ground), so that a tile job tells a building with a part fewer from
+  // the whole input's.
+  std::vector<std::uint64_t> feature_shapes;
   std::shared_ptr<SceneText> text = std::make_shared<SceneText>();  // the features' strings
   std::string_view source_id(const SceneFeature& f) const {
     return f.id < source_ids.size() ? text->view(source_ids[f.id]) : std::string_view();
