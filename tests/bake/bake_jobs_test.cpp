@@ -453,6 +453,12 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
 // most of a small model's region).
 void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std::size_t jobs,
                                      double most) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The synthetic city's jobs run the same code under the sanitizers; these real inputs, five
+  // bakes each at a sanitizer's pace, are the plain build's.
+  GTEST_SKIP() << "the real-data jobs run in the plain build (the same code as the synthetic "
+                  "city's jobs)";
+#endif
   in.threads = 1;
   in.preset_paths = shipped_preset_paths(test::source_dir());
   in.out_dir = test::fresh_temp_dir(name + "_single");
