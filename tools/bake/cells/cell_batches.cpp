@@ -107,11 +107,12 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
   result.base_mb = resident_mb();
   const double budget = in.memory_budget_mb;
   if (in.batch_weight <= 0.0 && result.base_mb > 0.0 && result.base_mb >= 0.9 * budget) {
-    char text[256];
+    char text[384];
     std::snprintf(text, sizeof text,
                   "memory budget %.0f MiB: the import and the feature table alone take %.0f MiB "
-                  "(the bake holds its whole input; give --memory-mb more, or split the input "
-                  "into tile jobs with berann-bake plan)",
+                  "(the bake holds all its corridor reaches; give --memory-mb more, a narrower "
+                  "--corridor-m, or split the bake into tile jobs with berann-bake plan, each "
+                  "holding its cells)",
                   budget, result.base_mb);
     return Error{text};
   }
