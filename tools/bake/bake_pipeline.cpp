@@ -55,21 +55,10 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
     report.count("outside_region");
     return true;
   };
-  const auto line_bounds = [](const std::vector<glm::dvec2>& line) {
-    Bounds2 b;
-    for (const glm::dvec2& q : line) b.add(q);
-    return b;
-  };
-  std::erase_if(model.buildings, [&](const Building& b) {
-    Bounds2 bounds;
-    for (const auto& p : b.parts) {
-      for (const auto& q : p.footprint.outer) bounds.add(q);
-    }
-    return outside(bounds);
-  });
-  std::erase_if(model.streets, [&](const Street& s) { return outside(line_bounds(s.centerline)); });
+  std::erase_if(model.buildings, [&](const Building& b) { return outside(footprint_bounds(b)); });
+  std::erase_if(model.streets, [&](const Street& s) { return outside(ring_bounds(s.centerline)); });
   std::erase_if(model.waterways,
-                [&](const Waterway& w) { return outside(line_bounds(w.centerline)); });
+                [&](const Waterway& w) { return outside(ring_bounds(w.centerline)); });
   std::erase_if(model.areas, [&](const Area& a) { return outside(ring_bounds(a.polygon.outer)); });
   std::erase_if(model.landmarks, [&](const Landmark& l) {
     return outside(Bounds2{l.position, l.position});
@@ -340,6 +329,9 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   if (batched) table_options.owns = [](int, int) { return false; };
   auto scene = build_scene(model, table_options, report);
   if (!scene.ok()) return scene.error();
+  if (!batched && in.renumber) {
+    if (Status s = in.renumber(*scene); !s.ok()) return s.error();
+  }
   if (batched) {
     auto written =
         mesh_in_batches(in, model, options, *scene, report, built.result, built.pack_options);

@@ -71,8 +71,8 @@ struct BakeInputs {
   std::optional<Region> region;
   std::optional<SceneTerms> terms;
   const BlockCellSets* block_cells = nullptr;
-  // Called on each batch's meshes (a batched bake) before their tiles are written: a tile
-  // job gives its vertices the plan's feature ids (bake_jobs.cpp). Null: none.
+  // Called on the meshes before their tiles are written (each batch's, or the whole scene's):
+  // a tile job gives its vertices the plan's feature ids (plan_folder.hpp). Null: none.
   std::function<Status(BakedScene&)> renumber;
   std::function<void(const std::string& step, double fraction)> progress;
 };

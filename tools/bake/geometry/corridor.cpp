@@ -59,10 +59,10 @@ Region Corridor::reach(double margin_m) const {
     // A long diagonal segment in pieces no longer than the growth, so its rectangles hug it.
     for (std::size_t i = 0; i + 1 < route_.size(); ++i) {
       const glm::dvec2 a = route_[i], d = route_[i + 1] - route_[i];
-      const double pieces = std::min(1e4, std::ceil(std::hypot(d.x, d.y) / grow.x));
-      for (double k = 0.0; k < std::max(pieces, 1.0); k += 1.0) {
-        const glm::dvec2 p = a + d * (k / std::max(pieces, 1.0));
-        const glm::dvec2 q = a + d * ((k + 1.0) / std::max(pieces, 1.0));
+      const double pieces = std::clamp(std::ceil(std::hypot(d.x, d.y) / grow.x), 1.0, 1e4);
+      for (double k = 0.0; k < pieces; k += 1.0) {
+        const glm::dvec2 p = a + d * (k / pieces);
+        const glm::dvec2 q = a + d * ((k + 1.0) / pieces);
         region.parts.push_back(Bounds2{glm::min(p, q) - grow, glm::max(p, q) + grow});
       }
     }

@@ -225,6 +225,13 @@ void Region::index(double cell_m) {
   }
 }
 
+Bounds2 footprint_bounds(const Building& b) {
+  Bounds2 bounds;
+  for (const BuildingPart& part : b.parts)
+    for (const glm::dvec2& q : part.footprint.outer) bounds.add(q);
+  return bounds;
+}
+
 Bounds2 ring_bounds(const Ring& ring) {
   Bounds2 b;
   for (const auto& p : ring) b.add(p);

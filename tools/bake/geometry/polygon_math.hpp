@@ -39,7 +39,9 @@ struct Bounds2 {
   bool empty() const { return min.x > max.x; }
   bool overlaps(const Bounds2& other) const;
 };
-Bounds2 ring_bounds(const Ring& ring);
+Bounds2 ring_bounds(const Ring& ring);  // a ring's, or a line's
+// The outer rings of a building's parts.
+Bounds2 footprint_bounds(const Building& b);
 // A union of rectangles (a tile job's cells: bake_jobs.hpp; a route corridor's segments:
 // corridor.hpp); none: nothing.
 struct Region {

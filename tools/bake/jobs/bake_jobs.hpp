@@ -51,7 +51,6 @@ struct BakePlan {
   int ix0 = 0, iy0 = 0, columns = 1, rows = 1;  // the rectangle of cells, row-major
   std::vector<std::size_t> starts;              // job k: cells [starts[k], starts[k + 1])
   std::size_t features = 0;
-  std::uint64_t feature_checksum = 0;
   std::size_t jobs() const { return starts.size(); }
   // The job a cell belongs to (cells outside the rectangle: the nearest inside).
   std::size_t job_of(int ix, int iy) const;

@@ -1,4 +1,6 @@
 # Tile jobs: plan, job and merge (bake_jobs.hpp), what the batch engines' runners call.
 target_sources(berann_bake PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/bake_jobs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bake_plan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan_folder.cpp
 )

@@ -104,8 +104,7 @@ class Handler : public osmium::handler::Handler {
       report_.count("coastline");
       return;
     }
-    Bounds2 bounds;
-    for (const glm::dvec2& q : line) bounds.add(q);
+    const Bounds2 bounds = ring_bounds(line);
     if (waterway) {
       if (outside(bounds, false)) return;
       Waterway w;
@@ -271,13 +270,7 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
                   ImportReport& report) {
   std::vector<Bounds2> bounds;
   bounds.reserve(buildings.size());
-  for (const Building& b : buildings) {
-    Bounds2 bb;
-    for (const auto& part : b.parts) {
-      for (const auto& p : part.footprint.outer) bb.add(p);
-    }
-    bounds.push_back(bb);
-  }
+  for (const Building& b : buildings) bounds.push_back(footprint_bounds(b));
   std::vector<std::vector<BuildingPart>> replaced(buildings.size());
   for (Building& part : parts) {
     const glm::dvec2 c = polygon_centroid(part.parts.front().footprint);

@@ -186,9 +186,8 @@ class Builder {
     double top = 0.0;
     double area = 0.0;
     glm::dvec2 centroid{0.0};
-    Bounds2 bounds;
+    const Bounds2 bounds = footprint_bounds(b);
     for (const auto& part : b.parts) {
-      for (const glm::dvec2& q : part.footprint.outer) bounds.add(q);
       base_z = std::min(base_z, min_ground(part.footprint));
       top = std::max(top, part.height_m);
       const double a = polygon_area(part.footprint);
@@ -289,8 +288,8 @@ class Builder {
     std::string kind = osm::street_class_name(s.street_class);
     if (s.bridge) kind += ":bridge";
     if (s.tunnel) kind += ":tunnel";
-    glm::dvec2 lo(1e300), hi(-1e300);
-    for (const glm::dvec2& q : s.centerline) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const Bounds2 line = ring_bounds(s.centerline);
+    const glm::dvec2 lo = line.min, hi = line.max;
     const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
     const std::uint32_t id = add_feature(
         cls, kind, s.name, 0.0, false, {mid.x, mid.y, options_.ground(mid)}, s.source_id,
@@ -315,8 +314,7 @@ class Builder {
 
   void add_waterway(const Waterway& w) {
     const glm::dvec2 mid = w.centerline[w.centerline.size() / 2];
-    Bounds2 bounds;
-    for (const glm::dvec2& q : w.centerline) bounds.add(q);
+    Bounds2 bounds = ring_bounds(w.centerline);
     bounds.min -= glm::dvec2(w.width_m), bounds.max += glm::dvec2(w.width_m);
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
                                          {mid.x, mid.y, options_.ground(mid)}, w.source_id, bounds,

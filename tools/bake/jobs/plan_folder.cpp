@@ -1,0 +1,313 @@
+#include "bake/jobs/plan_folder.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <berann/core/file_io.hpp>
+#include "bake/fnv_hash.hpp"
+
+namespace berann::bake::plan_folder {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kKeysMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'F', 'K'};
+constexpr char kCellsMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'B', 'C'};
+static_assert(std::endian::native == std::endian::little);
+
+// Little-endian records appended to a byte string, and read back with every count checked
+// against the bytes left.
+class Bytes {
+ public:
+  template <typename T>
+  void put(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_ring(const Ring& r) {
+    put(std::uint64_t(r.size()));
+    for (const glm::dvec2& q : r) put(q.x), put(q.y);
+  }
+  std::string& str() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Cursor {
+ public:
+  Cursor(std::string path, std::istream& in, std::uint64_t size)
+      : path_(std::move(path)), in_(in), size_(size) {}
+  template <typename T>
+  T get() {
+    T v{};
+    if (take(sizeof v)) in_.read(reinterpret_cast<char*>(&v), sizeof v);
+    if (!in_) fail("read error");
+    return v;
+  }
+  // A count of records of at least `each` bytes: refused where the bytes left cannot hold it.
+  std::size_t count(std::size_t each, const char* what) {
+    const auto n = get<std::uint64_t>();
+    if (error_.empty() && n > (size_ - at_) / each)
+      fail(std::string(what) + ": " + std::to_string(n) + " cannot fit the bytes left");
+    return error_.empty() ? std::size_t(n) : 0;
+  }
+  Ring ring() {
+    Ring r(count(16, "ring points"));
+    for (glm::dvec2& q : r) q.x = get<double>(), q.y = get<double>();
+    return r;
+  }
+  bool magic(const char (&m)[8]) {
+    char have[8] = {};
+    if (take(8)) in_.read(have, 8);
+    if (error_.empty() && (!in_ || std::memcmp(have, m, 8) != 0)) fail("not a file of this kind");
+    return error_.empty();
+  }
+  void fail(const std::string& why) {
+    if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
+  }
+  bool done() const { return at_ == size_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool take(std::size_t n) {
+    if (!error_.empty()) return false;
+    if (size_ - at_ < n) {
+      fail("the file ends here (cut short)");
+      return false;
+    }
+    at_ += n;
+    return true;
+  }
+  std::string path_;
+  std::istream& in_;
+  std::uint64_t size_ = 0;
+  std::uint64_t at_ = 0;
+  std::string error_;
+};
+
+// Reads `path`, a file beginning with `magic`, front to back through `body` (holding no more
+// of it than `body` keeps), which must take every byte.
+template <typename Body>
+Status read_records(const std::string& path, const char (&magic)[8], Body&& body) {
+  std::ifstream file(path, std::ios::binary);
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (!file || ec) return Error{path + ": cannot be read"};
+  Cursor in(path, file, size);
+  if (in.magic(magic)) body(in);
+  if (in.error().empty() && !in.done()) in.fail("bytes after the last record");
+  if (!in.error().empty()) return Error{in.error()};
+  return ok_status();
+}
+
+}  // namespace
+
+std::string hex(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016" PRIx64, v);
+  return text;
+}
+
+Result<std::uint64_t> parse_hex(const JsonValue& v) {
+  const std::string text = v.string();
+  if (v.failed()) return Error{"not read"};
+  char* end = nullptr;
+  const std::uint64_t value = std::strtoull(text.c_str(), &end, 16);
+  if (text.size() != 16 || end != text.c_str() + text.size()) {
+    v.fail("expected 16 hex digits");
+    return Error{"not read"};
+  }
+  return value;
+}
+
+std::uint64_t feature_key(const BakedScene& scene, std::size_t id) {
+  const SceneFeature& f = scene.features[id];
+  std::uint64_t h = fnv::kOffset;
+  fnv::value(h, f.feature_class);
+  fnv::text(h, scene.text->kind(f.kind_index));
+  fnv::value(h, f.landmark);
+  fnv::value(h, f.centroid_enu);
+  fnv::value(h, f.height_m);
+  fnv::text(h, scene.text->view(f.name_text));
+  fnv::text(h, scene.source_id(f));
+  if (id < scene.feature_bounds.size()) {
+    fnv::value(h, scene.feature_bounds[id].min);
+    fnv::value(h, scene.feature_bounds[id].max);
+  }
+  if (id < scene.feature_shapes.size()) fnv::value(h, scene.feature_shapes[id]);
+  return h;
+}
+
+Status write_feature_keys(const BakedScene& scene, const std::string& path) {
+  Bytes out;
+  out.str().append(kKeysMagic, 8);
+  out.put(std::uint64_t(scene.features.size() - 1));
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    const Bounds2& b = scene.feature_bounds[i];
+    out.put(feature_key(scene, i));
+    for (double v : {b.min.x, b.min.y, b.max.x, b.max.y}) out.put(v);
+  }
+  return write_binary_file(path, out.str().data(), out.str().size());
+}
+
+Result<PlanKeys> read_feature_keys(const std::string& path, const Region& cells) {
+  PlanKeys keys;
+  Status read = read_records(path, kKeysMagic, [&](Cursor& in) {
+    const std::size_t n = in.count(40, "features");
+    for (std::size_t id = 1; id <= n && in.error().empty(); ++id) {
+      const auto key = in.get<std::uint64_t>();
+      Bounds2 b;
+      b.min.x = in.get<double>(), b.min.y = in.get<double>();
+      b.max.x = in.get<double>(), b.max.y = in.get<double>();
+      if (cells.overlaps(b)) keys[key].push_back(static_cast<std::uint32_t>(id));
+    }
+  });
+  if (!read.ok()) return read.error();
+  return keys;
+}
+
+Status write_block_cells(const BlockCellSets& sets, const std::string& path) {
+  Bytes out;
+  out.str().append(kCellsMagic, 8);
+  for (const std::vector<BlockCell>* cells : {&sets.g1, &sets.g2}) {
+    out.put(std::uint64_t(cells->size()));
+    for (const BlockCell& c : *cells) {
+      out.put(c.height_m);
+      out.put(std::uint64_t(c.building_count));
+      out.put(std::uint64_t(c.polygon.holes.size()));
+      out.put_ring(c.polygon.outer);
+      for (const Ring& h : c.polygon.holes) out.put_ring(h);
+    }
+  }
+  return write_binary_file(path, out.str().data(), out.str().size());
+}
+
+Result<BlockCellSets> read_block_cells(const std::string& path, const Region& cells) {
+  BlockCellSets sets;
+  Status read = read_records(path, kCellsMagic, [&](Cursor& in) {
+    for (std::vector<BlockCell>* out : {&sets.g1, &sets.g2}) {
+      const std::size_t n = in.count(32, "block cells");
+      for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
+        BlockCell c;
+        c.height_m = in.get<double>();
+        c.building_count = std::size_t(in.get<std::uint64_t>());
+        c.polygon.holes.resize(in.count(8, "holes"));
+        c.polygon.outer = in.ring();
+        for (Ring& h : c.polygon.holes) h = in.ring();
+        if (cells.overlaps(ring_bounds(c.polygon.outer))) out->push_back(std::move(c));
+      }
+    }
+  });
+  if (!read.ok()) return read.error();
+  return sets;
+}
+
+Status write_areas(const BakedScene& scene, const std::vector<std::uint32_t>& ids,
+                   const std::string& path) {
+  Bytes out;
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    if (scene.features[i].area_m2 == 0.0f || ids[i] == 0) continue;
+    out.put(ids[i]);
+    out.put(scene.features[i].area_m2);
+  }
+  return write_binary_file(path, out.str().data(), out.str().size());
+}
+
+Result<FeatureAreas> read_areas(const std::string& path) {
+  auto bytes = read_binary_file(path);
+  if (!bytes.ok()) return bytes.error();
+  constexpr std::size_t kRecord = sizeof(std::uint32_t) + sizeof(float);
+  if (bytes->size() % kRecord != 0)
+    return Error{path + ": " + std::to_string(bytes->size()) +
+                 " bytes, not a whole number of (id, area) records"};
+  FeatureAreas areas(bytes->size() / kRecord);
+  for (std::size_t k = 0; k < areas.size(); ++k) {
+    std::memcpy(&areas[k].first, bytes->data() + k * kRecord, sizeof(std::uint32_t));
+    std::memcpy(&areas[k].second, bytes->data() + k * kRecord + sizeof(std::uint32_t),
+                sizeof(float));
+  }
+  return areas;
+}
+
+const std::vector<std::uint32_t>& PlanIds::of(const BakedScene& scene) {
+  std::call_once(once_, [&] {
+    ids_.assign(scene.features.size(), 0);
+    std::unordered_map<std::uint64_t, std::size_t> taken;
+    for (std::size_t i = 1; i < scene.features.size(); ++i) {
+      const std::uint64_t key = feature_key(scene, i);
+      const auto it = keys_.find(key);
+      if (it == keys_.end()) continue;
+      std::size_t& k = taken[key];
+      if (k < it->second.size()) ids_[i] = it->second[k++];
+    }
+    keys_.clear();
+  });
+  return ids_;
+}
+
+Status PlanIds::renumber(BakedScene& scene) {
+  const std::vector<std::uint32_t>& ids = of(scene);
+  for (BakedTile& t : scene.tiles) {
+    for (MeshVertex& v : t.mesh.vertices) {
+      if (v.feature_id == 0) continue;
+      const std::uint32_t id = v.feature_id < ids.size() ? ids[v.feature_id] : 0;
+      if (id == 0) {
+        const SceneFeature& f =
+            scene.features[std::min<std::size_t>(v.feature_id, scene.features.size() - 1)];
+        return Error{"feature " + std::string(scene.source_id(f)) + " (" +
+                     std::string(feature_class_name(f.feature_class)) + ", meshed in tile " +
+                     t.layer + " " + std::to_string(t.ix) + "," + std::to_string(t.iy) +
+                     ") is not the plan's: its geometry in the job's region differs from the "
+                     "whole input's (a building reaching farther than the halo from its "
+                     "parts?); plan again with a larger --halo-m"};
+      }
+      v.feature_id = id;
+    }
+  }
+  return ok_status();
+}
+
+Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who) {
+  for (const BakePlan::Checksum& f : plan.files) {
+    auto now = checksum_file(plan_dir + "/" + f.path);
+    if (!now.ok()) return Error{who + ": " + now.error().message};
+    if (now->bytes != f.bytes || now->fnv1a64 != f.fnv1a64)
+      return Error{who + ": " + now->path + " is not the file the plan wrote (" +
+                   std::to_string(now->bytes) + " bytes, planned " + std::to_string(f.bytes) +
+                   "): plan the bake again"};
+  }
+  for (const BakePlan::Checksum& c : plan.checksums) {
+    auto now = checksum_file(c.path);
+    if (!now.ok()) return Error{who + ": " + now.error().message};
+    if (now->bytes != c.bytes || now->fnv1a64 != c.fnv1a64)
+      return Error{who + ": " + c.path + " changed since the plan (" + std::to_string(now->bytes) +
+                   " bytes, checksum " + hex(now->fnv1a64) + "; planned " +
+                   std::to_string(c.bytes) + " bytes, " + hex(c.fnv1a64) +
+                   "): plan the bake again"};
+  }
+  return ok_status();
+}
+
+Result<BuiltScene> build_table(BakeInputs in) {
+  in.owns = [](int, int) { return false; };
+  in.memory_budget_mb = 0.0;  // nothing to mesh, in batches or at once
+  in.batch_weight = 0.0;
+  return build_baked_scene(in);
+}
+
+Status write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  if (Status s = write_text_file(tmp, text); !s.ok()) return s;
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Error{path + ": " + ec.message()};
+  return ok_status();
+}
+
+}  // namespace berann::bake::plan_folder

@@ -1,0 +1,83 @@
+// What a plan's folder holds besides plan.json (bake_jobs.hpp), and the steps the plan, the
+// jobs and the merge share over it: the file names; features.keys (each feature's key and
+// bounds) and cells.bin (the block cells), written by the plan and read by a job for the
+// cells it holds; a job's areas.bin; the numbering of a job's features as the plan's
+// (PlanIds); the checks of the inputs and files against the plan's checksums. Private to
+// tools/bake/jobs.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <berann/core/json_reader.hpp>
+#include <berann/core/result.hpp>
+#include "bake/jobs/bake_jobs.hpp"
+
+namespace berann::bake::plan_folder {
+
+inline constexpr const char* kPlanFile = "plan.json";
+inline constexpr const char* kJobFile = "job.json";
+inline constexpr const char* kAreasFile = "areas.bin";
+inline constexpr const char* kTableDir = "table";
+inline constexpr const char* kKeysFile = "features.keys";
+inline constexpr const char* kCellsFile = "cells.bin";
+
+std::string hex(std::uint64_t v);                     // 16 hex digits
+Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v fails
+
+// What tells a feature from every other, the same in the plan's whole scene and in a job's
+// region: everything of its row but the area (which only the job meshing it knows), and the
+// bounds and the hash of the geometry it was built from (a building with a part fewer, a
+// part the job's halo left out, is another feature).
+std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
+
+// features.keys: per feature (ids 1..n) its key and its bounds, 40 bytes a feature.
+Status write_feature_keys(const BakedScene& scene, const std::string& path);
+// The plan's ids by key of the features whose bounds reach into `cells`, each key's in the
+// plan's order; read front to back, holding only those.
+using PlanKeys = std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>;
+Result<PlanKeys> read_feature_keys(const std::string& path, const Region& cells);
+
+// cells.bin: the G1 block cells, then the G2 ones, each its height, building count and
+// polygon; read back, the cells reaching into `cells` in the plan's order.
+Status write_block_cells(const BlockCellSets& sets, const std::string& path);
+Result<BlockCellSets> read_block_cells(const std::string& path, const Region& cells);
+
+// areas.bin: what a job measured, (u32 plan id, f32 area) pairs, by `ids` (PlanIds::of;
+// features the plan does not have are left out).
+using FeatureAreas = std::vector<std::pair<std::uint32_t, float>>;
+Status write_areas(const BakedScene& scene, const std::vector<std::uint32_t>& ids,
+                   const std::string& path);
+Result<FeatureAreas> read_areas(const std::string& path);
+
+// A job's features numbered as the plan's: the k-th of a key the k-th of the plan's features
+// with that key (among those reaching into the job's cells). Found once, on the first batch
+// (any thread).
+class PlanIds {
+ public:
+  explicit PlanIds(PlanKeys keys) : keys_(std::move(keys)) {}
+  // The plan's id of each of `scene`'s features (0: not the plan's).
+  const std::vector<std::uint32_t>& of(const BakedScene& scene);
+  // Every vertex's feature id the plan's; a meshed feature the plan does not have (its
+  // geometry here is not the whole input's) is an error naming it.
+  Status renumber(BakedScene& scene);
+
+ private:
+  PlanKeys keys_;
+  std::once_flag once_;
+  std::vector<std::uint32_t> ids_;
+};
+
+// The inputs and the plan's own files as they are now against the plan's checksums: a
+// changed file is an error, `who`'s.
+Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who);
+// A bake that meshes nothing: the feature table, labels and budgets alone.
+Result<BuiltScene> build_table(BakeInputs in);
+// `text` into `path` through a rename: never a half-written file.
+Status write_atomically(const std::string& path, const std::string& text);
+
+}  // namespace berann::bake::plan_folder
