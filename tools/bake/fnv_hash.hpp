@@ -1,5 +1,6 @@
-// FNV-1a 64, what the bake hashes with: the plan's checksums of files (bake_jobs.cpp) and the
-// features' keys and shapes (scene_builder.cpp). Not for anything adversarial.
+// FNV-1a 64, what the bake hashes with: the plan's checksums of files (jobs/bake_plan.cpp,
+// jobs/plan_folder.cpp) and the features' keys and shapes (scene_builder.cpp). Not for
+// anything adversarial.
 #pragma once
 
 #include <cstddef>
