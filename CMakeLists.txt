@@ -19,6 +19,8 @@ option(BERANN_WITH_TESTS "Build the tests" ON)
 option(BERANN_WITH_WERROR "Treat warnings as errors on Berann targets" ON)
 option(BERANN_SANITIZE
        "Build with AddressSanitizer + UndefinedBehaviorSanitizer; undefined behaviour aborts" OFF)
+option(BERANN_DEBUG_INFO
+       "Debug info (-g) where the build type has it; OFF compiles about a third faster (CI)" ON)
 
 # One INTERFACE target carries the warning policy for every target we own.
 add_library(berann_options INTERFACE)
@@ -29,6 +31,10 @@ if(BERANN_WITH_WERROR)
   # GCC 12's -Wmaybe-uninitialized gives false positives at -O3 (Release) on fixed-size
   # matrix code; it stays a warning.
   target_compile_options(berann_options INTERFACE -Werror -Wno-error=maybe-uninitialized)
+endif()
+if(NOT BERANN_DEBUG_INFO AND NOT BERANN_SANITIZE)
+  # After the build type's -g, so it wins; the code is the same (debug info changes no codegen).
+  target_compile_options(berann_options INTERFACE -g0)
 endif()
 if(BERANN_SANITIZE)
   # float-cast-overflow is not part of GCC's -fsanitize=undefined: a parsed double converted to

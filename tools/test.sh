@@ -3,6 +3,8 @@
 # tools/test.sh --sanitize [ctest args...]: the cpu-labelled tests built with
 # -DBERANN_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer at -O1 -g1, undefined behaviour
 # aborts) in build-sanitize/ (BERANN_SANITIZE_BUILD_DIR); CI runs both.
+# BERANN_DEBUG_INFO=OFF: the build without debug info (-g0), about a third faster to compile;
+# what .ci/run does (the sanitizer build keeps its line tables either way).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
@@ -20,7 +22,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   exit
 fi
 build="${BERANN_BUILD_DIR:-$root/build}"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DBERANN_DEBUG_INFO="${BERANN_DEBUG_INFO:-ON}" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 cd "$build"
 ctest --output-on-failure -j "$(nproc)" "$@"
