@@ -17,6 +17,7 @@
 #include "bake/jobs/bake_jobs.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bake_test_support.hpp"
+#include "citymodel/delft_variants.hpp"
 #include "support/test_data.hpp"
 
 namespace berann::bake {
@@ -446,13 +447,65 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
       << table.error().message;
 }
 
+// A job reads its region's extract of the OSM input, which the plan cut: it runs with the
+// input moved away (the merge, which checks every input, then names it); an extract written
+// over since is refused.
+TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
+  const std::string copy = test::fresh_temp_dir("jobs_extract_src");
+  BakeInputs in = *inputs_;
+  fs::copy_file(in.osm_path, copy + "/city.osm");
+  in.osm_path = copy + "/city.osm";
+  in.halo_m = kMinImportHaloM;
+  const std::string whole = test::fresh_temp_dir("jobs_extract_whole");
+  auto one = plan_bake(in, 1, whole);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  ASSERT_EQ(one->extract_objects.size(), 1u);
+  const std::size_t all_ways = one->extract_objects[0][1];
+  const std::string dir = test::fresh_temp_dir("jobs_extract");
+  auto plan = plan_bake(in, 3, dir);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  ASSERT_TRUE(plan->extracts);
+  ASSERT_EQ(plan->extract_objects.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GT(plan->extract_objects[k][1], 0u) << "job " << k;
+    EXPECT_LT(plan->extract_objects[k][1], 0.8 * double(all_ways)) << "job " << k;
+  }
+  fs::rename(in.osm_path, copy + "/moved.osm");
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto r = run_bake_job(dir, k);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+  }
+  const std::string out = test::fresh_temp_dir("jobs_extract_out");
+  auto missing = merge_bake_jobs(dir, out, false);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("city.osm: cannot be read"), std::string::npos)
+      << missing.error().message;
+  fs::rename(copy + "/moved.osm", in.osm_path);
+  auto merged = merge_bake_jobs(dir, out, false);
+  ASSERT_TRUE(merged.ok()) << merged.error().message;
+  const auto single = files_under(inputs_->out_dir), got = files_under(out);
+  ASSERT_EQ(got.size(), single.size());
+  for (const auto& [name, bytes] : single) {
+    const auto it = got.find(name);
+    ASSERT_NE(it, got.end()) << name;
+    EXPECT_TRUE(it->second == bytes) << name << " differs";
+  }
+  ASSERT_TRUE(write_text_file(dir + "/extracts/job_1.osm.pbf", "not an extract").ok());
+  auto garbled = run_bake_job(dir, 1);
+  ASSERT_FALSE(garbled.ok());
+  EXPECT_NE(garbled.error().message.find("extracts/job_1.osm.pbf is not the file the plan wrote"),
+            std::string::npos)
+      << garbled.error().message;
+  EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
+}
+
 // Real data through the jobs, each holding its region: Monaco 2016 with the DEM (the far
 // ground), its coastline (the sea assembled in the plan's frame) and a route corridor; and the
 // Delft city model alone (read whole, then cut to each region). The merged packs are the
 // single bakes byte for byte, and some job held at most `most` of the features (the halo is
 // most of a small model's region).
 void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std::size_t jobs,
-                                     double most) {
+                                     double most, std::vector<JobSummary>* summaries = nullptr) {
 #if defined(__SANITIZE_ADDRESS__)
   // The synthetic city's jobs run the same code under the sanitizers; these real inputs, five
   // bakes each at a sanitizer's pace, are the plain build's.
@@ -472,6 +525,7 @@ void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std
     auto r = run_bake_job(plan_dir, k);
     ASSERT_TRUE(r.ok()) << r.error().message;
     if (r->tiles > 0) least = std::min(least, r->features);
+    if (summaries != nullptr) summaries->push_back(*r);
   }
   EXPECT_LT(double(least), most * double(plan->features)) << name;
   const std::string out = test::fresh_temp_dir(name + "_merged");
@@ -509,6 +563,36 @@ TEST(BakeJobsRegion, ACityModelInJobs) {
   in.tile_size_m = 50.0;  // a small model (300 m across): cells enough to share out
   in.halo_m = kMinImportHaloM;
   expect_jobs_are_the_single_bake(in, "jobs_delft", 6, 0.8);
+}
+
+// City models in three files a kilometre and a half apart (Delft, and some of its buildings
+// moved east and north): a job reads only the files whose extent reaches into its region.
+TEST(BakeJobsRegion, AJobReadsOnlyTheCityModelFilesReachingItsRegion) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  const std::string dir = test::fresh_temp_dir("jobs_models_src");
+  const nlohmann::json doc = test::read_delft(delft);
+  BakeInputs in;
+  in.city_model_paths = {delft};
+  for (const auto& [name, offset] :
+       {std::pair{"east", glm::dvec2(1500.0, 0.0)}, std::pair{"north", glm::dvec2(0.0, 1500.0)}}) {
+    const std::string path = dir + "/" + name + ".city.json";
+    ASSERT_TRUE(
+        write_text_file(path, test::spread(doc, std::vector<glm::dvec2>(60, offset)).dump()).ok());
+    in.city_model_paths.push_back(path);
+  }
+  in.no_labels = true;
+  in.tile_size_m = 100.0;
+  in.halo_m = kMinImportHaloM;
+  std::vector<JobSummary> jobs;
+  expect_jobs_are_the_single_bake(in, "jobs_models", 4, 0.8, &jobs);
+  ASSERT_EQ(jobs.size(), 4u);
+  // A job of the south rows reads Delft and the east file, one of the north rows the north
+  // file alone; a job of the rows between reads none (it meshes the flat ground there).
+  std::set<std::size_t> skipped;
+  for (const JobSummary& j : jobs) skipped.insert(j.city_models_skipped);
+  EXPECT_TRUE(skipped.count(1)) << "no job skipped just the north file";
+  EXPECT_TRUE(skipped.count(2)) << "no job read the north file alone";
+  EXPECT_FALSE(skipped.count(0)) << "a job read every file";
 }
 
 // What a job matches its features to the plan's by holds their geometry: a building with a

@@ -66,20 +66,37 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
 }
 
 #ifdef BERANN_BAKE_HAS_CITYMODEL
+// The files in order, each replacing the OSM buildings in its extent; a region's bake, with
+// the whole input's extents (SceneTerms), reads only the files reaching into it: the others'
+// buildings would all be left outside it.
 Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel& model,
-                       ImportReport& report) {
+                       ImportReport& report, std::vector<Bounds2>& extents) {
   CityModelOptions options;
   options.crs_if_missing = in.city_model_crs;
   options.axis_order = in.city_model_axis_order;
-  for (const std::string& path : in.city_model_paths) {
-    auto buildings = import_city_model(path, frame, report, options);
-    if (!buildings.ok()) return buildings.error();
+  const std::vector<Bounds2> none;
+  const std::vector<Bounds2>& planned = in.terms ? in.terms->city_model_extents : none;
+  const bool known = in.region && planned.size() == in.city_model_paths.size();
+  extents.clear();
+  for (std::size_t i = 0; i < in.city_model_paths.size(); ++i) {
+    std::vector<Building> buildings;
     Bounds2 extent;
-    for (const Building& b : *buildings) {
-      for (const auto& part : b.parts) {
-        for (const auto& q : part.footprint.outer) extent.add(q);
+    if (known && !in.region->overlaps(planned[i])) {
+      extent = planned[i];
+      report.count("citymodel_file_outside_region");
+    } else {
+      auto read = import_city_model(in.city_model_paths[i], frame, report, options);
+      if (!read.ok()) return read.error();
+      buildings = std::move(read).value();
+      for (const Building& b : buildings) {
+        for (const auto& part : b.parts) {
+          for (const auto& q : part.footprint.outer) extent.add(q);
+        }
       }
+      if (known && (extent.min != planned[i].min || extent.max != planned[i].max))
+        return Error{in.city_model_paths[i] + ": its extent is not the plan's"};
     }
+    extents.push_back(extent);
     // City-model buildings replace OSM buildings whose centroid lies in their extent.
     std::vector<Building> kept;
     for (Building& b : model.buildings) {
@@ -94,7 +111,7 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
       }
     }
     model.buildings = std::move(kept);
-    for (Building& b : *buildings) model.buildings.push_back(std::move(b));
+    for (Building& b : buildings) model.buildings.push_back(std::move(b));
   }
   return ok_status();
 }
@@ -175,6 +192,10 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     if (!r.ok()) return r.error();
     if (r->points.empty()) return Error{in.route_path + ": route has no points"};
     route = std::move(r).value();
+  }
+  if (in.origin) {
+    result.origin = *in.origin;
+  } else if (!route.points.empty()) {
     result.origin = GeoPoint{route.points.front().lat_deg, route.points.front().lon_deg, 0.0};
   } else if (!in.osm_path.empty()) {
     auto c = osm_extent_center(in.osm_path);
@@ -226,6 +247,8 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     auto imported = import_osm(in.osm_path, frame, report, osm);
     if (!imported.ok()) return imported.error();
     model = std::move(imported->model);
+    built.osm_regions = std::move(osm.regions);
+    built.osm_relations = std::move(imported->relations);
     if (in.terms) {
       built.terms.osm_bounds = in.terms->osm_bounds;
     } else {
@@ -250,7 +273,9 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   if (!in.city_model_paths.empty()) {
 #ifdef BERANN_BAKE_HAS_CITYMODEL
     progress("citymodel", 0.0);
-    if (Status s = add_city_models(in, frame, model, report); !s.ok()) return s.error();
+    if (Status s = add_city_models(in, frame, model, report, built.terms.city_model_extents);
+        !s.ok())
+      return s.error();
     progress("citymodel", 1.0);
 #else
     return Error{"this berann-bake was built without the city model importers"};

@@ -28,6 +28,10 @@ struct SceneTerms {
   Bounds2 osm_bounds;    // the OSM model's, as imported: the frame the sea is assembled in
   Bounds2 model_bounds;  // after the city models and the corridor: the DEM's extent without one
   FlatGround flat;       // the flat ground without a DEM (scene_builder.hpp)
+  // Each city model file's extent (its buildings' footprints): a region's bake reads only the
+  // files whose extent reaches into it and, for the others, replaces the OSM buildings in
+  // their extent without reading them.
+  std::vector<Bounds2> city_model_extents;
 };
 
 // How far beyond what it bakes (the route corridor, a tile job's cells) the import keeps the
@@ -37,6 +41,9 @@ inline constexpr double kImportHaloM = 500.0;
 inline constexpr double kMinImportHaloM = 50.0;
 
 struct BakeInputs {
+  // The scene's origin; unset: the route's first point, else the OSM extent's centre, else
+  // the first city model's (a tile job takes the plan's: its input is an extract).
+  std::optional<GeoPoint> origin;
   std::string osm_path;
   OsmImportOptions osm;  // where the import keeps the node locations (osm_import.hpp)
   std::string dem_path;
@@ -105,6 +112,10 @@ struct BuiltScene {
   std::optional<PackTiles> written;
   SceneTerms terms;           // what this bake's whole input fixed (or the inputs' terms)
   BlockCellSets block_cells;  // computed here (empty where inputs.block_cells gave them)
+  // What the OSM import was restricted to (the corridor's reach, the region), and the
+  // relations it recorded (inputs.osm.record_relations): what the plan's extracts are cut by.
+  std::vector<Region> osm_regions;
+  OsmRelationReach osm_relations;
 };
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);

@@ -81,7 +81,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   if (job >= plan->jobs())
     return Error{who + ": the plan has " + std::to_string(plan->jobs()) + " jobs (0.." +
                  std::to_string(plan->jobs() - 1) + ")"};
-  if (Status s = check_inputs(*plan, plan_dir, who); !s.ok()) return s.error();
+  if (Status s = check_inputs(*plan, plan_dir, who, job); !s.ok()) return s.error();
   auto plan_text = checksum_file(plan_dir + "/" + kPlanFile);
   if (!plan_text.ok()) return plan_text.error();
   const std::string dir = job_dir(plan_dir, job);
@@ -103,6 +103,11 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   in.memory_budget_mb = run.memory_budget_mb;
   in.batch_weight = run.batch_weight;
   in.osm = run.osm;
+  in.origin = p.origin;
+  if (p.extracts) {  // its region's objects with their locations, cut by the plan
+    in.osm_path = plan_dir + "/" + extract_file(job);
+    in.osm.locations_on_ways = true;
+  }
   in.owns = [&p, job](int ix, int iy) { return p.job_of(ix, iy) == job; };
   in.region = region;
   in.terms = p.terms;
@@ -121,6 +126,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   json list = json::array();
   JobSummary summary;
   summary.features = scene.features.size() - 1;
+  summary.city_models_skipped = built->result.report.get("citymodel_file_outside_region");
   for (std::size_t i = 0; i < tiles->entries.size(); ++i) {
     const SceneTile& e = tiles->entries[i];
     const auto [ix, iy] = tiles->cells[i];
@@ -157,7 +163,7 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
                                      bool allow_missing) {
   auto plan = read_plan(plan_dir);
   if (!plan.ok()) return plan.error();
-  if (Status s = check_inputs(*plan, plan_dir, "merge"); !s.ok()) return s.error();
+  if (Status s = check_inputs(*plan, plan_dir, "merge", std::nullopt); !s.ok()) return s.error();
   auto plan_text = checksum_file(plan_dir + "/" + kPlanFile);
   if (!plan_text.ok()) return plan_text.error();
   MergeSummary summary;

@@ -6,10 +6,14 @@
 //          contiguous ranges of about equal weight. Writes into DIR what the jobs and the merge
 //          cannot see of the whole input from their share of it: table/ (the feature table
 //          and labels as a pack without tiles), features.keys (each feature's key and
-//          bounds), cells.bin (the LoAs' block cells), and, last, plan.json with the inputs
-//          (as absolute paths), the whole input's terms (SceneTerms) and every file's checksum.
-//   job I: checks the inputs and the plan's files against their checksums, imports only what
-//          reaches into its cells' region grown by the halo (halo_m), takes the block cells
+//          bounds), cells.bin (the LoAs' block cells), extracts/job_I.osm.pbf (what job I's
+//          import keeps of the OSM input, with the node locations on the ways:
+//          osm_extracts.hpp; one more pass over the input), and, last, plan.json with the
+//          inputs (as absolute paths), the origin, the whole input's terms (SceneTerms) and
+//          every file's checksum.
+//   job I: checks what it reads (the plan's files, its extract and the inputs but the OSM
+//          file) against their checksums, imports only what reaches into its cells' region
+//          grown by the halo (halo_m) from its extract, takes the block cells
 //          reaching in, meshes its cells (SceneBuildOptions::owns: each triangle in exactly
 //          one cell, so no duplicates and no gaps), gives each vertex the plan's id of its
 //          feature (found by key among the plan's features reaching into the cells; a meshed
@@ -22,11 +26,12 @@
 //          writes scene.json, index.bin and the glyph atlas with the jobs' tiles copied in.
 // A cell outside the plan's rectangle belongs to the job of the nearest cell inside it; a
 // job's region reaches without end across the rectangle's sides its cells lie on.
-// What a job holds grows with its region (plus the coastlines, each city model file and the
-// DEM, read whole); the plan still imports the whole input.
+// What a job reads and holds grows with its region (plus the coastlines, each city model file
+// and the DEM, read whole); the plan still imports the whole input.
 // Not a scheduler (no retries, no placement): the batch engine is.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,6 +56,9 @@ struct BakePlan {
   int ix0 = 0, iy0 = 0, columns = 1, rows = 1;  // the rectangle of cells, row-major
   std::vector<std::size_t> starts;              // job k: cells [starts[k], starts[k + 1])
   std::size_t features = 0;
+  GeoPoint origin;        // the scene's (BakeInputs::origin of every job)
+  bool extracts = false;  // each job reads its OSM extract (plan_folder::extract_file)
+  std::vector<std::array<std::size_t, 3>> extract_objects;  // nodes, ways, relations (plan_bake)
   std::size_t jobs() const { return starts.size(); }
   // The job a cell belongs to (cells outside the rectangle: the nearest inside).
   std::size_t job_of(int ix, int iy) const;
@@ -70,6 +78,7 @@ Result<BakePlan> read_plan(const std::string& plan_dir);
 struct JobSummary {
   std::size_t tiles = 0, triangles = 0, bytes = 0;
   std::size_t features = 0;  // the features of its region it built (of the plan's features)
+  std::size_t city_models_skipped = 0;  // city model files not reaching its region, not read
 };
 // How this machine runs a job (not the plan's: the plan fixes what is baked).
 struct JobRun {

@@ -14,6 +14,7 @@
 #include "bake/fnv_hash.hpp"
 #include "bake/jobs/bake_jobs.hpp"
 #include "bake/jobs/plan_folder.hpp"
+#include "bake/osm/osm_extracts.hpp"
 
 namespace berann::bake {
 namespace {
@@ -169,8 +170,11 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
     if (!c.ok()) return Error{"plan: " + c.error().message};
     plan.checksums.push_back(*c);
   }
-  auto built = build_table(in);
+  BakeInputs table_inputs = in;
+  table_inputs.osm.record_relations = !in.osm_path.empty();  // what the extracts keep whole
+  auto built = build_table(table_inputs);
   if (!built.ok()) return built.error();
+  plan.origin = built->result.origin;
   const BakedScene& scene = built->scene;
   plan.tile_m = in.tile_size_m;
   plan.features = scene.features.size() - 1;
@@ -198,9 +202,31 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
     return Error{"plan: " + s.error().message};
   if (Status s = write_block_cells(built->block_cells, plan_dir + "/" + kCellsFile); !s.ok())
     return Error{"plan: " + s.error().message};
-  for (const std::string& name : {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
-                                  std::string(kTableDir) + "/" + scene_pack::kIndexFile,
-                                  std::string(kKeysFile), std::string(kCellsFile)}) {
+  std::vector<std::string> names = {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
+                                    std::string(kTableDir) + "/" + scene_pack::kIndexFile,
+                                    std::string(kKeysFile), std::string(kCellsFile)};
+  if (!in.osm_path.empty()) {
+    // Each job's share of the OSM input, cut in one more pass over it.
+    if (in.progress) in.progress("extracts", 0.0);
+    fs::remove_all(plan_dir + "/extracts", ec);
+    if (Status s = make_directories(plan_dir + "/extracts"); !s.ok()) return s.error();
+    std::vector<OsmExtract> extracts(jobs);
+    for (std::size_t k = 0; k < jobs; ++k) {
+      extracts[k].region = plan.cells_of(k).grown(in.halo_m);
+      extracts[k].path = plan_dir + "/" + extract_file(k);
+    }
+    OsmImportOptions osm = in.osm;
+    osm.regions = built->osm_regions;  // the corridor's reach
+    if (Status s = write_osm_extracts(in.osm_path, LocalFrame(plan.origin), built->osm_relations,
+                                      extracts, osm);
+        !s.ok())
+      return Error{"plan: " + s.error().message};
+    for (std::size_t k = 0; k < jobs; ++k) names.push_back(extract_file(k));
+    plan.extracts = true;
+    for (const OsmExtract& e : extracts)
+      plan.extract_objects.push_back({e.nodes, e.ways, e.relations});
+  }
+  for (const std::string& name : names) {
     auto c = checksum_file(plan_dir + "/" + name);
     if (!c.ok()) return Error{"plan: " + c.error().message};
     c->path = name;
@@ -221,10 +247,20 @@ Status write_plan(const BakePlan& plan, const std::string& plan_dir) {
   for (std::size_t k = 0; k < plan.jobs(); ++k) {
     const std::size_t end =
         k + 1 < plan.jobs() ? plan.starts[k + 1] : std::size_t(plan.columns) * plan.rows;
-    jobs.push_back({{"first_cell", plan.starts[k]}, {"end_cell", end}});
+    json entry{{"first_cell", plan.starts[k]}, {"end_cell", end}};
+    if (k < plan.extract_objects.size()) {
+      const auto& [nodes, ways, relations] = plan.extract_objects[k];
+      entry["extract"] = {
+          {"path", extract_file(k)}, {"nodes", nodes}, {"ways", ways}, {"relations", relations}};
+    }
+    jobs.push_back(std::move(entry));
   }
+  json extents = json::array();
+  for (const Bounds2& b : plan.terms.city_model_extents) extents.push_back(bounds_json(b));
   const json doc{{"format", "berann-bake-plan"},
-                 {"version", 2},
+                 {"version", 3},
+                 {"origin", {plan.origin.lat_deg, plan.origin.lon_deg, plan.origin.alt_m}},
+                 {"extracts", plan.extracts},
                  {"jobs", plan.jobs()},
                  {"inputs", inputs_json(plan.inputs)},
                  {"checksums", list(plan.checksums)},
@@ -233,7 +269,8 @@ Status write_plan(const BakePlan& plan, const std::string& plan_dir) {
                   {{"osm_bounds", bounds_json(plan.terms.osm_bounds)},
                    {"model_bounds", bounds_json(plan.terms.model_bounds)},
                    {"flat_z_m", plan.terms.flat.z_m},
-                   {"flat_extent", bounds_json(plan.terms.flat.extent)}}},
+                   {"flat_extent", bounds_json(plan.terms.flat.extent)},
+                   {"city_model_extents", extents}}},
                  {"far_base",
                   {{"drawn_from_m", plan.far_base.drawn_from_m},
                    {"terrain_spacing_m", plan.far_base.terrain_spacing_m},
@@ -259,8 +296,11 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   BakePlan plan;
   if (root["format"].string() != "berann-bake-plan" && !reader.failed())
     root["format"].fail("expected \"berann-bake-plan\"");
-  if (root["version"].integer<int>() != 2 && !reader.failed())
-    root["version"].fail("this berann-bake reads plan version 2 (plan the bake again)");
+  if (root["version"].integer<int>() != 3 && !reader.failed())
+    root["version"].fail("this berann-bake reads plan version 3 (plan the bake again)");
+  const std::array<double, 3> origin = root["origin"].numbers<3>();
+  plan.origin = GeoPoint{origin[0], origin[1], origin[2]};
+  plan.extracts = root["extracts"].boolean();
   const std::size_t jobs = root["jobs"].integer<std::size_t>(1, 100000);
   plan.inputs = inputs_from(root["inputs"]);
   const auto list = [&](const JsonValue& files, std::vector<BakePlan::Checksum>& out) {
@@ -281,6 +321,12 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   plan.terms.model_bounds = bounds_from(terms["model_bounds"]);
   plan.terms.flat.z_m = terms["flat_z_m"].number();
   plan.terms.flat.extent = bounds_from(terms["flat_extent"]);
+  const JsonValue extents = terms["city_model_extents"];
+  for (std::size_t i = 0, n = extents.array(); i < n && !reader.failed(); ++i)
+    plan.terms.city_model_extents.push_back(bounds_from(extents[i]));
+  if (!reader.failed() &&
+      plan.terms.city_model_extents.size() != plan.inputs.city_model_paths.size())
+    extents.fail("one extent for each city model file");
   const JsonValue far = root["far_base"];
   plan.far_base = {far["drawn_from_m"].number(0.0), far["terrain_spacing_m"].number(0.0),
                    far["skirt_m"].number(0.0)};

@@ -273,8 +273,15 @@ Status PlanIds::renumber(BakedScene& scene) {
   return ok_status();
 }
 
-Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who) {
+std::string extract_file(std::size_t job) {
+  return "extracts/job_" + std::to_string(job) + ".osm.pbf";
+}
+
+Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who,
+                    std::optional<std::size_t> job) {
+  const std::string own = job ? extract_file(*job) : std::string();
   for (const BakePlan::Checksum& f : plan.files) {
+    if (f.path.starts_with("extracts/") && f.path != own) continue;
     auto now = checksum_file(plan_dir + "/" + f.path);
     if (!now.ok()) return Error{who + ": " + now.error().message};
     if (now->bytes != f.bytes || now->fnv1a64 != f.fnv1a64)
@@ -283,6 +290,7 @@ Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std
                    "): plan the bake again"};
   }
   for (const BakePlan::Checksum& c : plan.checksums) {
+    if (job && plan.extracts && c.path == plan.inputs.osm_path) continue;
     auto now = checksum_file(c.path);
     if (!now.ok()) return Error{who + ": " + now.error().message};
     if (now->bytes != c.bytes || now->fnv1a64 != c.fnv1a64)

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -25,6 +26,8 @@ inline constexpr const char* kAreasFile = "areas.bin";
 inline constexpr const char* kTableDir = "table";
 inline constexpr const char* kKeysFile = "features.keys";
 inline constexpr const char* kCellsFile = "cells.bin";
+// Job k's OSM extract (osm_extracts.hpp), relative to the plan's folder.
+std::string extract_file(std::size_t job);
 
 std::string hex(std::uint64_t v);                     // 16 hex digits
 Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v fails
@@ -73,8 +76,10 @@ class PlanIds {
 };
 
 // The inputs and the plan's own files as they are now against the plan's checksums: a
-// changed file is an error, `who`'s.
-Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who);
+// changed file is an error, `who`'s. A job checks what it reads: its own extract, not the
+// others' nor the OSM input it was cut from; the merge every input and no extract.
+Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who,
+                    std::optional<std::size_t> job);
 // A bake that meshes nothing: the feature table, labels and budgets alone.
 Result<BuiltScene> build_table(BakeInputs in);
 // `text` into `path` through a rename: never a half-written file.

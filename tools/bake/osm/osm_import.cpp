@@ -1,19 +1,13 @@
 #include "bake/osm/osm_import.hpp"
 
-#include <cerrno>
 #include <cstring>
 #include <exception>
 #include <filesystem>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
-#include <osmium/index/map/flex_mem.hpp>
-#include <osmium/index/map/sparse_file_array.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/relations/relations_manager.hpp>
 #include <osmium/tags/tags_filter.hpp>
@@ -21,6 +15,7 @@
 
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/osm/osm_tags.hpp"
+#include "bake/osm/osmium_common.hpp"
 
 namespace berann::bake {
 
@@ -198,8 +193,7 @@ class Handler : public osmium::handler::Handler {
   }
 
   glm::dvec2 to_enu(const osmium::Location& loc) const {
-    const glm::dvec3 p = frame_.to_enu({loc.lat(), loc.lon(), 0.0});
-    return {p.x, p.y};
+    return osmium_common::to_enu(frame_, loc);
   }
 
   Ring to_ring(const osmium::NodeRefList& nodes) const {
@@ -303,36 +297,60 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
   }
 }
 
-using MemoryIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
-using FileIndex =
-    osmium::index::map::SparseFileArray<osmium::unsigned_object_id_type, osmium::Location>;
+using osmium_common::FileIndex;
+using osmium_common::MemoryIndex;
 
-// The second pass: nodes into `index`, ways and assembled areas into the handler.
+// The first pass's record of the relations the manager takes: their member ways.
+struct RelationRecorder : osmium::handler::Handler {
+  RelationRecorder(OsmRelationReach& r, const osmium::TagsFilter& f) : reach(r), filter(f) {}
+  OsmRelationReach& reach;
+  const osmium::TagsFilter& filter;
+  void relation(const osmium::Relation& relation) {
+    if (!osmium_common::assembled_relation(relation, filter)) return;
+    const auto index = static_cast<std::uint32_t>(reach.bounds.size());
+    reach.index_of.emplace(relation.id(), index);
+    reach.bounds.emplace_back();
+    for (const osmium::RelationMember& m : relation.members())
+      if (m.type() == osmium::item_type::way) reach.of_way[m.ref()].push_back(index);
+  }
+  void prepare_for_lookup() {}
+};
+
+// The second pass's: each member way's located nodes into its relations' bounds.
+struct RelationBounds : osmium::handler::Handler {
+  RelationBounds(OsmRelationReach& r, const LocalFrame& f) : reach(r), frame(f) {}
+  OsmRelationReach& reach;
+  const LocalFrame& frame;
+  void way(const osmium::Way& way) {
+    if (reach.of_way.empty()) return;
+    const auto it = reach.of_way.find(way.id());
+    if (it == reach.of_way.end()) return;
+    const Bounds2 b = osmium_common::way_bounds(frame, way);
+    if (b.empty()) return;
+    for (const std::uint32_t r : it->second) {
+      reach.bounds[r].add(b.min);
+      reach.bounds[r].add(b.max);
+    }
+  }
+};
+
+// The second pass: nodes into `index` (unless the ways carry their locations), ways and
+// assembled areas into the handler.
 template <typename Index>
-void read_features(const osmium::io::File& input, Index& index, Handler& handler,
+void read_features(const osmium::io::File& input, Index* index, Handler& handler,
+                   RelationBounds& bounds,
                    osmium::area::MultipolygonManager<osmium::area::Assembler>& manager) {
-  osmium::handler::NodeLocationsForWays<Index> locations{index};
-  locations.ignore_errors();
   osmium::io::Reader reader{input};
-  osmium::apply(reader, locations, handler,
-                manager.handler([&handler](osmium::memory::Buffer&& buffer) {
-                  osmium::apply(buffer, handler);
-                }));
+  auto areas = manager.handler(
+      [&handler](osmium::memory::Buffer&& buffer) { osmium::apply(buffer, handler); });
+  if (index == nullptr) {
+    osmium::apply(reader, bounds, handler, areas);
+  } else {
+    osmium::handler::NodeLocationsForWays<Index> locations{*index};
+    locations.ignore_errors();
+    osmium::apply(reader, locations, bounds, handler, areas);
+  }
   reader.close();
-}
-
-// An unlinked file for the node index in `dir`: the fd, or an error naming the directory.
-Result<int> node_index_file(const std::string& dir_in) {
-  std::error_code ec;
-  const std::string dir =
-      dir_in.empty() ? std::filesystem::temp_directory_path(ec).string() : dir_in;
-  if (ec) return Error{"node index: no temporary directory (" + ec.message() + ")"};
-  std::string name = dir + "/berann-nodes-XXXXXX";
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0)
-    return Error{"node index: cannot create a file in " + dir + ": " + std::strerror(errno)};
-  ::unlink(name.c_str());
-  return fd;
 }
 
 }  // namespace
@@ -348,44 +366,41 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, I
                              const OsmImportOptions& options) {
   if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
   const std::string file = std::filesystem::path(path).filename().string();
-  std::error_code size_error;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
   const bool on_file =
-      options.node_index == NodeIndex::file || (options.node_index == NodeIndex::automatic &&
-                                                !size_error && bytes >= kFileNodeIndexFromBytes);
-  int fd = -1;
+      !options.locations_on_ways && osmium_common::node_index_on_file(path, options);
+  osmium_common::FdCloser closer;
   if (on_file) {
-    auto opened = node_index_file(options.node_index_dir);
+    auto opened = osmium_common::node_index_file(options.node_index_dir);
     if (!opened.ok()) return opened.error();
-    fd = *opened;
+    closer.fd = *opened;
   }
-  struct Closer {
-    int fd;
-    ~Closer() {
-      if (fd >= 0) ::close(fd);
-    }
-  } closer{fd};
   try {
     osmium::io::File input{path};
     osmium::area::Assembler::config_type config;
     config.create_empty_areas = true;  // broken polygons arrive empty and are counted
-    osmium::TagsFilter filter{false};
-    for (const char* key :
-         {"building", "building:part", "natural", "waterway", "landuse", "leisure", "water"}) {
-      filter.add_rule(true, osmium::TagMatcher{key});
-    }
+    const osmium::TagsFilter filter = osmium_common::area_filter();
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
-    osmium::relations::read_relations(input, manager);
+    OsmRelationReach reach;
+    RelationRecorder recorder{reach, filter};
+    if (options.record_relations) {
+      osmium::relations::read_relations(input, manager, recorder);
+    } else {
+      osmium::relations::read_relations(input, manager);
+    }
 
     Handler handler(frame, report, file, options.regions);
-    if (on_file) {
-      FileIndex index{fd};
-      read_features(input, index, handler, manager);
+    RelationBounds bounds{reach, frame};
+    if (options.locations_on_ways) {
+      read_features<MemoryIndex>(input, nullptr, handler, bounds, manager);
+    } else if (on_file) {
+      FileIndex index{closer.fd};
+      read_features(input, &index, handler, bounds, manager);
       report.count("osm_node_index:file");
     } else {
       MemoryIndex index;
-      read_features(input, index, handler, manager);
+      read_features(input, &index, handler, bounds, manager);
     }
+    handler.result.relations = std::move(reach);
     // Multipolygons whose member ways are not all in the extract never assemble.
     manager.for_each_incomplete_relation([&](const osmium::relations::RelationHandle& handle) {
       const TagLookup tags = lookup(handle->tags());

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <berann/core/result.hpp>
@@ -20,6 +21,15 @@
 
 namespace berann::bake {
 
+// The multipolygon relations the import assembles, each with the bounds (ENU) of its member
+// ways that have located nodes: what keeps a relation and all its members together in an
+// extract of a region (osm_extracts.hpp). Recorded where OsmImportOptions::record_relations.
+struct OsmRelationReach {
+  std::unordered_map<std::int64_t, std::uint32_t> index_of;             // relation id -> index
+  std::vector<Bounds2> bounds;                                          // by index
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> of_way;  // way id -> indices
+};
+
 struct OsmImport {
   CityModel model;
   std::vector<std::vector<glm::dvec2>> coastlines;  // natural=coastline ways, land on the left
@@ -28,6 +38,7 @@ struct OsmImport {
   // the same frame as without regions (a building outside whose parts replace its outline
   // adds the outline: the frame may grow by its overhang there).
   Bounds2 outside_bounds;
+  OsmRelationReach relations;  // OsmImportOptions::record_relations
 };
 
 // Where the ways' node locations are kept while the file is read: in memory (libosmium's
@@ -45,6 +56,10 @@ struct OsmImportOptions {
   // are kept whole (the sea is assembled from all of them). Counted as "outside_region".
   // None: everything.
   std::vector<Region> regions;
+  // The file carries its node locations on its ways (an extract, osm_extracts.hpp): no node
+  // index is built, and a way's node without one stays unlocated.
+  bool locations_on_ways = false;
+  bool record_relations = false;  // OsmImport::relations
 };
 // "auto", "memory", "file"; anything else is an error naming it.
 Result<NodeIndex> parse_node_index(const std::string& name);

@@ -1,0 +1,186 @@
+// OSM extracts by region (bake/osm/osm_extracts.hpp) on a hand-written file: what an extract
+// holds (a relation whole with its far member, a park around the region, every coastline,
+// the point landmarks inside), and that importing it with the region's filter gives what the
+// whole file gives; the errors name the file. The tile jobs' byte-identical packs
+// (bake_jobs_test.cpp) run them on the synthetic city and on Monaco.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <berann/core/file_io.hpp>
+#include "bake/osm/osm_extracts.hpp"
+#include "bake/osm/osm_import.hpp"
+#include "bake_test_support.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::bake {
+namespace {
+
+class OsmExtracts : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::fresh_temp_dir("osm_extracts");
+    // In the region [0, 200]^2: a street, a water multipolygon's first ring, a park's node
+    // (landmark) and an untagged way; the park's outline runs around the region.
+    line(1, {{50, 50}, {150, 50}}, "<tag k=\"highway\" v=\"residential\"/>");
+    line(2, {{5000, 0}, {5100, 0}}, "<tag k=\"highway\" v=\"residential\"/>");
+    line(3, {{9000, 0}, {9100, 0}}, "<tag k=\"natural\" v=\"coastline\"/>");
+    ring(30, 20, 20, 40, 40, "");
+    ring(31, 3000, 0, 3050, 50, "");  // the same multipolygon's second ring, far off
+    ring(32, 7000, 0, 7050, 50, "");
+    ring(40, -1000, -1000, 1000, 1000, "<tag k=\"leisure\" v=\"park\"/>");
+    line(70, {{10, 150}, {60, 150}}, "");
+    point(100, 100, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"In\"/>");
+    point(4000, 4000, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"Out\"/>");
+    relations_ +=
+        "<relation id=\"500\"><member type=\"way\" ref=\"30\" role=\"outer\"/>"
+        "<member type=\"way\" ref=\"31\" role=\"outer\"/><tag k=\"type\" v=\"multipolygon\"/>"
+        "<tag k=\"natural\" v=\"water\"/></relation>\n"
+        "<relation id=\"501\"><member type=\"way\" ref=\"32\" role=\"outer\"/>"
+        "<tag k=\"type\" v=\"multipolygon\"/><tag k=\"landuse\" v=\"grass\"/></relation>\n";
+    path_ = dir_ + "/in.osm";
+    ASSERT_TRUE(write_text_file(path_, "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + nodes_ +
+                                           ways_ + relations_ + "</osm>\n")
+                    .ok());
+    ImportReport report;
+    OsmImportOptions record;
+    record.record_relations = true;
+    auto whole = import_osm(path_, frame_, report, record);
+    ASSERT_TRUE(whole.ok()) << whole.error().message;
+    reach_ = std::move(whole->relations);
+  }
+
+  static Region rect(double x0, double y0, double x1, double y1) {
+    Region r;
+    r.parts.push_back(Bounds2{{x0, y0}, {x1, y1}});
+    return r;
+  }
+  int node(double x, double y, const std::string& tags) {
+    const GeoPoint g = frame_.to_geo({x, y, 0.0});
+    char text[160];
+    std::snprintf(text, sizeof text, "<node id=\"%d\" lat=\"%.9f\" lon=\"%.9f\"", next_, g.lat_deg,
+                  g.lon_deg);
+    nodes_ += std::string(text) + (tags.empty() ? "/>\n" : ">" + tags + "</node>\n");
+    return next_++;
+  }
+  void point(double x, double y, const std::string& tags) { node(x, y, tags); }
+  void line(int id, const std::vector<std::pair<double, double>>& points, const std::string& tags) {
+    std::string refs;
+    for (const auto& [x, y] : points)
+      refs += "<nd ref=\"" + std::to_string(node(x, y, "")) + "\"/>";
+    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+  }
+  void ring(int id, double x0, double y0, double x1, double y1, const std::string& tags) {
+    std::string refs;
+    int first = 0;
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+      const int n = node(x, y, "");
+      if (first == 0) first = n;
+      refs += "<nd ref=\"" + std::to_string(n) + "\"/>";
+    }
+    refs += "<nd ref=\"" + std::to_string(first) + "\"/>";
+    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+  }
+
+  // The import of `file` kept to `region`.
+  CityModel imported(const std::string& file, const Region& region, bool on_ways,
+                     std::size_t* coastlines) {
+    ImportReport report;
+    OsmImportOptions options;
+    options.regions = {region};
+    options.locations_on_ways = on_ways;
+    auto r = import_osm(file, frame_, report, options);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    if (!r.ok()) return {};
+    *coastlines = r->coastlines.size();
+    return std::move(r->model);
+  }
+
+  LocalFrame frame_{GeoPoint{45.0, 7.0, 0.0}};
+  std::string dir_, path_, nodes_, ways_, relations_;
+  int next_ = 1;
+  OsmRelationReach reach_;
+};
+
+TEST_F(OsmExtracts, AnExtractHoldsWhatItsRegionsImportKeeps) {
+  std::vector<OsmExtract> extracts(2);
+  extracts[0].region = rect(0, 0, 200, 200);
+  extracts[0].path = dir_ + "/near.osm.pbf";
+  extracts[1].region = rect(2990, -10, 3100, 100);  // around the multipolygon's far ring
+  extracts[1].path = dir_ + "/far.osm.pbf";
+  ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, extracts, {}).ok());
+  // Near: the street, both rings of the water (a relation is written whole), the park, the
+  // coastline; the relation; the landmark inside. Not the far street, the grass multipolygon,
+  // the untagged way or the landmark outside.
+  EXPECT_EQ(extracts[0].ways, 5u);
+  EXPECT_EQ(extracts[0].relations, 1u);
+  EXPECT_EQ(extracts[0].nodes, 1u);
+  // Far: the water's two rings and its relation, and the coastline.
+  EXPECT_EQ(extracts[1].ways, 3u);
+  EXPECT_EQ(extracts[1].relations, 1u);
+  EXPECT_EQ(extracts[1].nodes, 0u);
+  for (const OsmExtract& e : extracts) {
+    std::size_t whole_coast = 0, extract_coast = 0;
+    const CityModel whole = imported(path_, e.region, false, &whole_coast);
+    const CityModel cut = imported(e.path, e.region, true, &extract_coast);
+    EXPECT_EQ(extract_coast, whole_coast);
+    ASSERT_EQ(cut.streets.size(), whole.streets.size()) << e.path;
+    for (std::size_t i = 0; i < cut.streets.size(); ++i) {
+      EXPECT_EQ(cut.streets[i].source_id, whole.streets[i].source_id);
+      EXPECT_EQ(cut.streets[i].centerline, whole.streets[i].centerline);
+    }
+    ASSERT_EQ(cut.areas.size(), whole.areas.size()) << e.path;
+    for (std::size_t i = 0; i < cut.areas.size(); ++i) {
+      EXPECT_EQ(cut.areas[i].source_id, whole.areas[i].source_id);
+      EXPECT_EQ(cut.areas[i].polygon.outer, whole.areas[i].polygon.outer);
+    }
+    ASSERT_EQ(cut.landmarks.size(), whole.landmarks.size()) << e.path;
+    for (std::size_t i = 0; i < cut.landmarks.size(); ++i)
+      EXPECT_EQ(cut.landmarks[i].name, whole.landmarks[i].name);
+  }
+  std::size_t coast = 0;
+  const CityModel near = imported(extracts[0].path, extracts[0].region, true, &coast);
+  EXPECT_EQ(near.streets.size(), 1u);
+  EXPECT_EQ(near.areas.size(), 3u);  // the water's two rings and the park
+  EXPECT_EQ(coast, 1u);
+}
+
+TEST_F(OsmExtracts, EveryFilterMustBeReachedAndManyExtractsTakeMorePasses) {
+  OsmImportOptions corridor;
+  corridor.regions = {rect(8000, -500, 8500, 500)};  // reaches nothing but the coast's side
+  std::vector<OsmExtract> extracts(kExtractsPerPass + 1);
+  for (std::size_t k = 0; k < extracts.size(); ++k) {
+    extracts[k].region = rect(0, 0, 200, 200);
+    extracts[k].path = dir_ + "/e" + std::to_string(k) + ".osm.pbf";
+  }
+  ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, extracts, corridor).ok());
+  for (const OsmExtract& e : extracts) {
+    EXPECT_EQ(e.ways, 1u) << e.path;  // the coastline alone: every extract has all of them
+    EXPECT_EQ(e.relations, 0u);
+    EXPECT_EQ(e.nodes, 0u);
+  }
+}
+
+TEST_F(OsmExtracts, ErrorsNameTheFile) {
+  std::vector<OsmExtract> extracts(1);
+  extracts[0].region = rect(0, 0, 200, 200);
+  extracts[0].path = dir_ + "/no_such_dir/e.osm.pbf";
+  Status s = write_osm_extracts(path_, frame_, reach_, extracts, {});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("no_such_dir/e.osm.pbf: cannot be written"), std::string::npos)
+      << s.error().message;
+  extracts[0].path = dir_ + "/e.osm.pbf";
+  ASSERT_TRUE(write_text_file(dir_ + "/bad.osm", "<?xml version=\"1.0\"?>\n<osm><node id=").ok());
+  s = write_osm_extracts(dir_ + "/bad.osm", frame_, reach_, extracts, {});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("bad.osm: not a readable OSM file"), std::string::npos)
+      << s.error().message;
+  s = write_osm_extracts(dir_ + "/none.osm", frame_, reach_, extracts, {});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("none.osm: no such file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace berann::bake

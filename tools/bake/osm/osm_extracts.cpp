@@ -1,0 +1,185 @@
+#include "bake/osm/osm_extracts.hpp"
+
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/io/pbf_output.hpp>
+#include <osmium/io/writer.hpp>
+#include <osmium/visitor.hpp>
+
+#include "bake/osm/osm_tags.hpp"
+#include "bake/osm/osmium_common.hpp"
+
+namespace berann::bake {
+namespace {
+
+using osmium_common::FileIndex;
+using osmium_common::MemoryIndex;
+
+constexpr std::size_t kFlushBytes = std::size_t{4} << 20;
+
+// f(), its exception naming the extract.
+template <typename F>
+auto guard(const OsmExtract& e, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& ex) {
+    throw std::runtime_error(e.path + ": cannot be written (" + ex.what() + ")");
+  }
+}
+
+// Each object of the input into the extracts it reaches, a buffer each, written as it fills.
+class ExtractRouter : public osmium::handler::Handler {
+ public:
+  ExtractRouter(const LocalFrame& frame, const OsmRelationReach& relations,
+                const std::vector<Region>& filters, std::vector<OsmExtract*> extracts,
+                const osmium::io::Header& header)
+      : frame_(frame), relations_(relations), filters_(filters), extracts_(std::move(extracts)) {
+    for (OsmExtract* e : extracts_) {
+      regions_.push_back(e->region.grown(1.0));  // a metre more: a superset, whatever the rounding
+      osmium::io::File file{e->path, "pbf"};
+      file.set("locations_on_ways", true);
+      file.set("add_metadata", "false");
+      writers_.push_back(guard(*e, [&] {
+        return std::make_unique<osmium::io::Writer>(file, header, osmium::io::overwrite::allow);
+      }));
+      buffers_.emplace_back(kFlushBytes + (1 << 20), osmium::memory::Buffer::auto_grow::yes);
+    }
+  }
+
+  void node(const osmium::Node& node) {
+    if (node.tags().empty() || !node.location().valid()) return;
+    const glm::dvec2 p = osmium_common::to_enu(frame_, node.location());
+    for (std::size_t k = 0; k < extracts_.size(); ++k)
+      if (reaches(k, Bounds2{p, p})) add(k, node, extracts_[k]->nodes);
+  }
+
+  void way(const osmium::Way& way) {
+    const auto member = relations_.of_way.find(way.id());
+    const bool is_member = member != relations_.of_way.end();
+    if (way.tags().empty() && !is_member) return;  // nothing the import reads
+    const osm::TagLookup tags = [&way](const char* key) {
+      return way.tags().get_value_by_key(key);
+    };
+    const bool coastline = osm::is_coastline(tags);
+    const Bounds2 b = osmium_common::way_bounds(frame_, way);
+    for (std::size_t k = 0; k < extracts_.size(); ++k) {
+      bool keep = coastline || reaches(k, b);
+      if (!keep && is_member)
+        for (const std::uint32_t r : member->second)
+          if ((keep = reaches(k, relations_.bounds[r]))) break;
+      if (keep) add(k, way, extracts_[k]->ways);
+    }
+  }
+
+  void relation(const osmium::Relation& relation) {
+    const auto it = relations_.index_of.find(relation.id());
+    if (it == relations_.index_of.end()) return;
+    for (std::size_t k = 0; k < extracts_.size(); ++k)
+      if (reaches(k, relations_.bounds[it->second])) add(k, relation, extracts_[k]->relations);
+  }
+
+  void close() {
+    for (std::size_t k = 0; k < extracts_.size(); ++k) {
+      write_out(k);
+      guard(*extracts_[k], [&] {
+        writers_[k]->close();
+        return 0;
+      });
+    }
+  }
+
+ private:
+  // Whether `b` reaches extract k's region and every filter.
+  bool reaches(std::size_t k, const Bounds2& b) const {
+    if (b.empty() || !regions_[k].overlaps(b)) return false;
+    for (const Region& f : filters_)
+      if (!f.overlaps(b)) return false;
+    return true;
+  }
+
+  void add(std::size_t k, const osmium::OSMObject& object, std::size_t& count) {
+    buffers_[k].add_item(object);
+    buffers_[k].commit();
+    ++count;
+    if (buffers_[k].committed() >= kFlushBytes) write_out(k);
+  }
+
+  void write_out(std::size_t k) {
+    if (buffers_[k].committed() == 0) return;
+    osmium::memory::Buffer full{kFlushBytes + (1 << 20), osmium::memory::Buffer::auto_grow::yes};
+    std::swap(full, buffers_[k]);
+    guard(*extracts_[k], [&] {
+      (*writers_[k])(std::move(full));
+      return 0;
+    });
+  }
+
+  const LocalFrame& frame_;
+  const OsmRelationReach& relations_;
+  const std::vector<Region>& filters_;
+  std::vector<OsmExtract*> extracts_;
+  std::vector<Region> regions_;
+  std::vector<std::unique_ptr<osmium::io::Writer>> writers_;
+  std::vector<osmium::memory::Buffer> buffers_;
+};
+
+// One pass: the nodes located for the ways, every object routed.
+template <typename Index>
+void route_pass(const osmium::io::File& input, Index& index, const LocalFrame& frame,
+                const OsmRelationReach& relations, const std::vector<Region>& filters,
+                std::vector<OsmExtract*> group) {
+  osmium::io::Reader reader{input};
+  osmium::io::Header header;
+  for (const osmium::Box& box : reader.header().boxes()) header.add_box(box);
+  header.set("generator", "berann-bake plan (an extract of a tile job's region)");
+  ExtractRouter router{frame, relations, filters, std::move(group), header};
+  osmium::handler::NodeLocationsForWays<Index> locations{index};
+  locations.ignore_errors();
+  osmium::apply(reader, locations, router);
+  reader.close();
+  router.close();
+}
+
+}  // namespace
+
+Status write_osm_extracts(const std::string& path, const LocalFrame& frame,
+                          const OsmRelationReach& relations, std::vector<OsmExtract>& extracts,
+                          const OsmImportOptions& options) {
+  if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
+  const bool on_file = osmium_common::node_index_on_file(path, options);
+  try {
+    const osmium::io::File input{path};
+    for (std::size_t first = 0; first < extracts.size(); first += kExtractsPerPass) {
+      std::vector<OsmExtract*> group;
+      for (std::size_t k = first; k < std::min(extracts.size(), first + kExtractsPerPass); ++k) {
+        extracts[k].nodes = extracts[k].ways = extracts[k].relations = 0;
+        group.push_back(&extracts[k]);
+      }
+      if (on_file) {
+        auto fd = osmium_common::node_index_file(options.node_index_dir);
+        if (!fd.ok()) return fd.error();
+        const osmium_common::FdCloser closer{*fd};
+        FileIndex index{closer.fd};
+        route_pass(input, index, frame, relations, options.regions, std::move(group));
+      } else {
+        MemoryIndex index;
+        route_pass(input, index, frame, relations, options.regions, std::move(group));
+      }
+    }
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    if (what.find(": cannot be written (") != std::string::npos) return Error{what};
+    return Error{path + ": not a readable OSM file (" + what + ")"};
+  } catch (const std::exception& e) {
+    return Error{path + ": not a readable OSM file (" + e.what() + ")"};
+  }
+  return ok_status();
+}
+
+}  // namespace berann::bake
