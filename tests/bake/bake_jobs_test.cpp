@@ -15,6 +15,7 @@
 
 #include <berann/core/file_io.hpp>
 #include "bake/jobs/bake_jobs.hpp"
+#include "bake/osm/osm_extracts.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bake_test_support.hpp"
 #include "citymodel/delft_variants.hpp"
@@ -497,6 +498,18 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
             std::string::npos)
       << garbled.error().message;
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
+  // A plan of more jobs than kMaxExtracts writes none: its jobs read the whole input.
+  const std::string many = test::fresh_temp_dir("jobs_extract_many");
+  auto wide = plan_bake(in, kMaxExtracts + 1, many);
+  ASSERT_TRUE(wide.ok()) << wide.error().message;
+  EXPECT_FALSE(wide->extracts);
+  EXPECT_FALSE(fs::exists(many + "/extracts"));
+  std::size_t busy = 0;  // the first job with cells
+  while (busy < wide->jobs() && wide->cells_of(busy).parts.empty()) ++busy;
+  ASSERT_LT(busy, wide->jobs());
+  auto r = run_bake_job(many, busy);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_GT(r->features, 0u);
 }
 
 // Real data through the jobs, each holding its region: Monaco 2016 with the DEM (the far
@@ -585,6 +598,7 @@ TEST(BakeJobsRegion, AJobReadsOnlyTheCityModelFilesReachingItsRegion) {
   in.halo_m = kMinImportHaloM;
   std::vector<JobSummary> jobs;
   expect_jobs_are_the_single_bake(in, "jobs_models", 4, 0.8, &jobs);
+  if (IsSkipped()) return;  // under the sanitizers (the helper's skip)
   ASSERT_EQ(jobs.size(), 4u);
   // A job of the south rows reads Delft and the east file, one of the north rows the north
   // file alone; a job of the rows between reads none (it meshes the flat ground there).
@@ -592,6 +606,7 @@ TEST(BakeJobsRegion, AJobReadsOnlyTheCityModelFilesReachingItsRegion) {
   for (const JobSummary& j : jobs) skipped.insert(j.city_models_skipped);
   EXPECT_TRUE(skipped.count(1)) << "no job skipped just the north file";
   EXPECT_TRUE(skipped.count(2)) << "no job read the north file alone";
+  EXPECT_TRUE(skipped.count(3)) << "no job between read nothing";
   EXPECT_FALSE(skipped.count(0)) << "a job read every file";
 }
 

@@ -31,7 +31,13 @@ class OsmExtracts : public ::testing::Test {
     ring(31, 3000, 0, 3050, 50, "");  // the same multipolygon's second ring, far off
     ring(32, 7000, 0, 7050, 50, "");
     ring(40, -1000, -1000, 1000, 1000, "<tag k=\"leisure\" v=\"park\"/>");
-    line(70, {{10, 150}, {60, 150}}, "");
+    ring(50, 120, 120, 160, 160, "<tag k=\"building\" v=\"yes\"/>");
+    ring(51, 125, 125, 140, 140, "<tag k=\"building:part\" v=\"yes\"/>");  // replaces 50's outline
+    line(60, {{0, 180}, {190, 180}}, "<tag k=\"waterway\" v=\"stream\"/>");
+    line(70, {{10, 150}, {60, 150}}, "");  // (ways in the order of their ids, as libosmium wants)
+    // A street with one node of the file (the other is missing): rejected by both imports.
+    ways_ += "<way id=\"80\"><nd ref=\"999999\"/><nd ref=\"" + std::to_string(node(30, 100, "")) +
+             "\"/><tag k=\"highway\" v=\"residential\"/></way>\n";
     point(100, 100, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"In\"/>");
     point(4000, 4000, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"Out\"/>");
     relations_ +=
@@ -112,9 +118,10 @@ TEST_F(OsmExtracts, AnExtractHoldsWhatItsRegionsImportKeeps) {
   extracts[1].path = dir_ + "/far.osm.pbf";
   ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, extracts, {}).ok());
   // Near: the street, both rings of the water (a relation is written whole), the park, the
-  // coastline; the relation; the landmark inside. Not the far street, the grass multipolygon,
-  // the untagged way or the landmark outside.
-  EXPECT_EQ(extracts[0].ways, 5u);
+  // coastline, the building and its part, the stream, the street with a missing node; the
+  // relation; the landmark inside. Not the far street, the grass multipolygon, the untagged
+  // way or the landmark outside.
+  EXPECT_EQ(extracts[0].ways, 9u);
   EXPECT_EQ(extracts[0].relations, 1u);
   EXPECT_EQ(extracts[0].nodes, 1u);
   // Far: the water's two rings and its relation, and the coastline.
@@ -136,14 +143,29 @@ TEST_F(OsmExtracts, AnExtractHoldsWhatItsRegionsImportKeeps) {
       EXPECT_EQ(cut.areas[i].source_id, whole.areas[i].source_id);
       EXPECT_EQ(cut.areas[i].polygon.outer, whole.areas[i].polygon.outer);
     }
+    ASSERT_EQ(cut.buildings.size(), whole.buildings.size()) << e.path;
+    for (std::size_t i = 0; i < cut.buildings.size(); ++i) {
+      EXPECT_EQ(cut.buildings[i].source_id, whole.buildings[i].source_id);
+      ASSERT_EQ(cut.buildings[i].parts.size(), whole.buildings[i].parts.size());
+      for (std::size_t k = 0; k < cut.buildings[i].parts.size(); ++k)
+        EXPECT_EQ(cut.buildings[i].parts[k].footprint.outer,
+                  whole.buildings[i].parts[k].footprint.outer);
+    }
+    ASSERT_EQ(cut.waterways.size(), whole.waterways.size()) << e.path;
+    for (std::size_t i = 0; i < cut.waterways.size(); ++i)
+      EXPECT_EQ(cut.waterways[i].centerline, whole.waterways[i].centerline);
     ASSERT_EQ(cut.landmarks.size(), whole.landmarks.size()) << e.path;
     for (std::size_t i = 0; i < cut.landmarks.size(); ++i)
       EXPECT_EQ(cut.landmarks[i].name, whole.landmarks[i].name);
   }
   std::size_t coast = 0;
   const CityModel near = imported(extracts[0].path, extracts[0].region, true, &coast);
-  EXPECT_EQ(near.streets.size(), 1u);
-  EXPECT_EQ(near.areas.size(), 3u);  // the water's two rings and the park
+  EXPECT_EQ(near.streets.size(), 1u);  // the street with a missing node is not one
+  EXPECT_EQ(near.areas.size(), 3u);    // the water's two rings and the park
+  ASSERT_EQ(near.buildings.size(), 1u);
+  EXPECT_EQ(near.buildings[0].parts.size(), 1u);  // the part, not the outline
+  EXPECT_EQ(near.waterways.size(), 1u);
+  EXPECT_EQ(near.landmarks.size(), 1u);
   EXPECT_EQ(coast, 1u);
 }
 
@@ -156,11 +178,25 @@ TEST_F(OsmExtracts, EveryFilterMustBeReachedAndManyExtractsTakeMorePasses) {
     extracts[k].path = dir_ + "/e" + std::to_string(k) + ".osm.pbf";
   }
   ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, extracts, corridor).ok());
-  for (const OsmExtract& e : extracts) {
+  for (std::size_t k = 0; k < extracts.size(); ++k) {
+    const OsmExtract& e = extracts[k];
     EXPECT_EQ(e.ways, 1u) << e.path;  // the coastline alone: every extract has all of them
     EXPECT_EQ(e.relations, 0u);
     EXPECT_EQ(e.nodes, 0u);
+    EXPECT_EQ(e.pass, k < kExtractsPerPass ? 0u : 1u) << e.path;
   }
+  // The second pass looks the locations up in the first's index: the same extract.
+  std::vector<OsmExtract> near(kExtractsPerPass + 1);
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    near[k].region = rect(0, 0, 200, 200);
+    near[k].path = dir_ + "/n" + std::to_string(k) + ".osm.pbf";
+  }
+  ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, near, {}).ok());
+  EXPECT_EQ(near.back().pass, 1u);
+  EXPECT_EQ(near.back().ways, near.front().ways);
+  auto first = read_binary_file(near.front().path), last = read_binary_file(near.back().path);
+  ASSERT_TRUE(first.ok() && last.ok());
+  EXPECT_TRUE(*first == *last) << "the passes wrote different extracts";
 }
 
 TEST_F(OsmExtracts, ErrorsNameTheFile) {

@@ -7,13 +7,16 @@
 //   merge --plan DIR --out PACK [--allow-missing]   (tile jobs: bake_jobs.hpp)
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 
 #include "bake/bake_pipeline.hpp"
 #include "bake/jobs/bake_jobs.hpp"
+#include "bake/osm/osm_extracts.hpp"
 #include "bake/synth/synth_city.hpp"
 
 namespace {
@@ -174,6 +177,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
     std::printf("plan: %zu jobs over %d x %d cells of %.0f m, %zu features -> %s/plan.json\n",
                 p->jobs(), p->columns, p->rows, p->tile_m, p->features, plan_dir.c_str());
+    if (p->extracts) {
+      std::uint64_t bytes = 0, largest = 0;
+      for (const auto& f : p->files)
+        if (f.path.starts_with("extracts/")) bytes += f.bytes, largest = std::max(largest, f.bytes);
+      std::printf(
+          "plan: each job reads its OSM extract (%s/extracts: %.1f MB, the largest %.1f MB)\n",
+          plan_dir.c_str(), double(bytes) / 1e6, double(largest) / 1e6);
+    } else if (!in.osm_path.empty()) {
+      std::printf("plan: more than %zu jobs: each reads the whole OSM input\n",
+                  berann::bake::kMaxExtracts);
+    }
     return 0;
   }
   berann::Result<berann::bake::BakeResult> result = berann::Error{"not run"};

@@ -205,10 +205,15 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   std::vector<std::string> names = {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
                                     std::string(kTableDir) + "/" + scene_pack::kIndexFile,
                                     std::string(kKeysFile), std::string(kCellsFile)};
-  if (!in.osm_path.empty()) {
-    // Each job's share of the OSM input, cut in one more pass over it.
+  fs::remove_all(plan_dir + "/extracts", ec);  // an earlier plan's
+  if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
+    // Each job's share of the OSM input, cut in one more pass over it; the scene's table is
+    // written, so only what cuts the extracts is kept.
+    const std::vector<Region> osm_regions = std::move(built->osm_regions);
+    const OsmRelationReach relations = std::move(built->osm_relations);
+    built->scene = BakedScene{};
+    built->block_cells = BlockCellSets{};
     if (in.progress) in.progress("extracts", 0.0);
-    fs::remove_all(plan_dir + "/extracts", ec);
     if (Status s = make_directories(plan_dir + "/extracts"); !s.ok()) return s.error();
     std::vector<OsmExtract> extracts(jobs);
     for (std::size_t k = 0; k < jobs; ++k) {
@@ -216,11 +221,12 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
       extracts[k].path = plan_dir + "/" + extract_file(k);
     }
     OsmImportOptions osm = in.osm;
-    osm.regions = built->osm_regions;  // the corridor's reach
-    if (Status s = write_osm_extracts(in.osm_path, LocalFrame(plan.origin), built->osm_relations,
-                                      extracts, osm);
+    osm.regions = osm_regions;  // the corridor's reach
+    if (Status s =
+            write_osm_extracts(in.osm_path, LocalFrame(plan.origin), relations, extracts, osm);
         !s.ok())
       return Error{"plan: " + s.error().message};
+    if (in.progress) in.progress("extracts", 1.0);
     for (std::size_t k = 0; k < jobs; ++k) names.push_back(extract_file(k));
     plan.extracts = true;
     for (const OsmExtract& e : extracts)
@@ -298,8 +304,10 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
     root["format"].fail("expected \"berann-bake-plan\"");
   if (root["version"].integer<int>() != 3 && !reader.failed())
     root["version"].fail("this berann-bake reads plan version 3 (plan the bake again)");
-  const std::array<double, 3> origin = root["origin"].numbers<3>();
-  plan.origin = GeoPoint{origin[0], origin[1], origin[2]};
+  const JsonValue origin = root["origin"];
+  if (origin.array(3) == 3)
+    plan.origin = GeoPoint{origin[0].number(-90.0, 90.0), origin[1].number(-180.0, 180.0),
+                           origin[2].number(-1e5, 1e5)};
   plan.extracts = root["extracts"].boolean();
   const std::size_t jobs = root["jobs"].integer<std::size_t>(1, 100000);
   plan.inputs = inputs_from(root["inputs"]);
@@ -351,6 +359,16 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
   if (!reader.failed() && expected != total)
     ranges.fail("the jobs' cells must cover columns x rows");
   plan.features = root["features"].integer<std::size_t>();
+  // Every extract a job reads is one the plan wrote and checksummed.
+  if (plan.extracts && !reader.failed()) {
+    if (plan.inputs.osm_path.empty()) root["extracts"].fail("extracts without an OSM input");
+    for (std::size_t k = 0; k < plan.jobs() && !reader.failed(); ++k) {
+      const std::string name = extract_file(k);
+      if (std::none_of(plan.files.begin(), plan.files.end(),
+                       [&](const BakePlan::Checksum& f) { return f.path == name; }))
+        root["files"].fail("no checksum of " + name);
+    }
+  }
   if (reader.failed()) return reader.error();
   plan.inputs.tile_size_m = plan.tile_m;
   return plan;

@@ -289,8 +289,17 @@ Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std
                    std::to_string(now->bytes) + " bytes, planned " + std::to_string(f.bytes) +
                    "): plan the bake again"};
   }
+  // The city model files a job does not read: their extent misses its region.
+  std::vector<std::string> unread;
+  if (job && plan.terms.city_model_extents.size() == plan.inputs.city_model_paths.size()) {
+    const Region region = plan.cells_of(*job).grown(plan.inputs.halo_m);
+    for (std::size_t i = 0; i < plan.inputs.city_model_paths.size(); ++i)
+      if (!region.overlaps(plan.terms.city_model_extents[i]))
+        unread.push_back(plan.inputs.city_model_paths[i]);
+  }
   for (const BakePlan::Checksum& c : plan.checksums) {
     if (job && plan.extracts && c.path == plan.inputs.osm_path) continue;
+    if (std::find(unread.begin(), unread.end(), c.path) != unread.end()) continue;
     auto now = checksum_file(c.path);
     if (!now.ok()) return Error{who + ": " + now.error().message};
     if (now->bytes != c.bytes || now->fnv1a64 != c.fnv1a64)

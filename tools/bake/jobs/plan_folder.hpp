@@ -77,7 +77,8 @@ class PlanIds {
 
 // The inputs and the plan's own files as they are now against the plan's checksums: a
 // changed file is an error, `who`'s. A job checks what it reads: its own extract, not the
-// others' nor the OSM input it was cut from; the merge every input and no extract.
+// others' nor the OSM input it was cut from, nor the city model files its region does not
+// reach; the merge every input and no extract.
 Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who,
                     std::optional<std::size_t> job);
 // A bake that meshes nothing: the feature table, labels and budgets alone.

@@ -1,5 +1,6 @@
 #include "bake/osm/osm_extracts.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -23,13 +24,18 @@ using osmium_common::MemoryIndex;
 
 constexpr std::size_t kFlushBytes = std::size_t{4} << 20;
 
+// An extract that could not be written (not the input's fault).
+struct ExtractWriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // f(), its exception naming the extract.
 template <typename F>
 auto guard(const OsmExtract& e, F&& f) {
   try {
     return f();
   } catch (const std::exception& ex) {
-    throw std::runtime_error(e.path + ": cannot be written (" + ex.what() + ")");
+    throw ExtractWriteError(e.path + ": cannot be written (" + ex.what() + ")");
   }
 }
 
@@ -41,7 +47,6 @@ class ExtractRouter : public osmium::handler::Handler {
                 const osmium::io::Header& header)
       : frame_(frame), relations_(relations), filters_(filters), extracts_(std::move(extracts)) {
     for (OsmExtract* e : extracts_) {
-      regions_.push_back(e->region.grown(1.0));  // a metre more: a superset, whatever the rounding
       osmium::io::File file{e->path, "pbf"};
       file.set("locations_on_ways", true);
       file.set("add_metadata", "false");
@@ -55,8 +60,10 @@ class ExtractRouter : public osmium::handler::Handler {
   void node(const osmium::Node& node) {
     if (node.tags().empty() || !node.location().valid()) return;
     const glm::dvec2 p = osmium_common::to_enu(frame_, node.location());
+    const Bounds2 b{p, p};
+    if (!passes(b)) return;
     for (std::size_t k = 0; k < extracts_.size(); ++k)
-      if (reaches(k, Bounds2{p, p})) add(k, node, extracts_[k]->nodes);
+      if (extracts_[k]->region.overlaps(b)) add(k, node, extracts_[k]->nodes);
   }
 
   void way(const osmium::Way& way) {
@@ -68,11 +75,18 @@ class ExtractRouter : public osmium::handler::Handler {
     };
     const bool coastline = osm::is_coastline(tags);
     const Bounds2 b = osmium_common::way_bounds(frame_, way);
+    const bool own = passes(b);
+    // The relations it is a member of that pass the filters: their extracts need it too.
+    std::vector<std::uint32_t> of;
+    if (is_member)
+      for (const std::uint32_t r : member->second)
+        if (passes(relations_.bounds[r])) of.push_back(r);
+    if (!coastline && !own && of.empty()) return;
     for (std::size_t k = 0; k < extracts_.size(); ++k) {
-      bool keep = coastline || reaches(k, b);
-      if (!keep && is_member)
-        for (const std::uint32_t r : member->second)
-          if ((keep = reaches(k, relations_.bounds[r]))) break;
+      const Region& region = extracts_[k]->region;
+      bool keep = coastline || (own && region.overlaps(b));
+      for (std::size_t i = 0; i < of.size() && !keep; ++i)
+        keep = region.overlaps(relations_.bounds[of[i]]);
       if (keep) add(k, way, extracts_[k]->ways);
     }
   }
@@ -80,8 +94,10 @@ class ExtractRouter : public osmium::handler::Handler {
   void relation(const osmium::Relation& relation) {
     const auto it = relations_.index_of.find(relation.id());
     if (it == relations_.index_of.end()) return;
+    const Bounds2& b = relations_.bounds[it->second];
+    if (!passes(b)) return;
     for (std::size_t k = 0; k < extracts_.size(); ++k)
-      if (reaches(k, relations_.bounds[it->second])) add(k, relation, extracts_[k]->relations);
+      if (extracts_[k]->region.overlaps(b)) add(k, relation, extracts_[k]->relations);
   }
 
   void close() {
@@ -95,9 +111,9 @@ class ExtractRouter : public osmium::handler::Handler {
   }
 
  private:
-  // Whether `b` reaches extract k's region and every filter.
-  bool reaches(std::size_t k, const Bounds2& b) const {
-    if (b.empty() || !regions_[k].overlaps(b)) return false;
+  // Whether `b` reaches every filter (the import's own test: the extract holds no more).
+  bool passes(const Bounds2& b) const {
+    if (b.empty()) return false;
     for (const Region& f : filters_)
       if (!f.overlaps(b)) return false;
     return true;
@@ -124,26 +140,62 @@ class ExtractRouter : public osmium::handler::Handler {
   const OsmRelationReach& relations_;
   const std::vector<Region>& filters_;
   std::vector<OsmExtract*> extracts_;
-  std::vector<Region> regions_;
   std::vector<std::unique_ptr<osmium::io::Writer>> writers_;
   std::vector<osmium::memory::Buffer> buffers_;
 };
 
-// One pass: the nodes located for the ways, every object routed.
+// The ways' node locations from an index filled by an earlier pass (what
+// NodeLocationsForWays looks up, negative ids unlocated as its default store leaves them).
 template <typename Index>
-void route_pass(const osmium::io::File& input, Index& index, const LocalFrame& frame,
+struct LookUpLocations : osmium::handler::Handler {
+  explicit LookUpLocations(const Index& i) : index(i) {}
+  const Index& index;
+  void way(osmium::Way& way) const {
+    for (osmium::NodeRef& nr : way.nodes())
+      nr.set_location(
+          nr.ref() >= 0 ? index.get_noexcept(static_cast<osmium::unsigned_object_id_type>(nr.ref()))
+                        : osmium::Location{});
+  }
+};
+
+// One pass, every object routed: the first fills the node index as it locates the ways, the
+// later ones look the locations up.
+template <typename Index>
+void route_pass(const osmium::io::File& input, Index& index, bool first, const LocalFrame& frame,
                 const OsmRelationReach& relations, const std::vector<Region>& filters,
                 std::vector<OsmExtract*> group) {
   osmium::io::Reader reader{input};
+  const osmium::io::Header input_header = reader.header();  // a copy: boxes() is a reference
   osmium::io::Header header;
-  for (const osmium::Box& box : reader.header().boxes()) header.add_box(box);
+  for (const osmium::Box& box : input_header.boxes()) header.add_box(box);
   header.set("generator", "berann-bake plan (an extract of a tile job's region)");
   ExtractRouter router{frame, relations, filters, std::move(group), header};
-  osmium::handler::NodeLocationsForWays<Index> locations{index};
-  locations.ignore_errors();
-  osmium::apply(reader, locations, router);
+  if (first) {
+    osmium::handler::NodeLocationsForWays<Index> locations{index};
+    locations.ignore_errors();
+    osmium::apply(reader, locations, router);
+    index.sort();  // for the later passes' lookups, whatever the input's order
+  } else {
+    LookUpLocations<Index> locations{index};
+    osmium::apply(reader, locations, router);
+  }
   reader.close();
   router.close();
+}
+
+template <typename Index>
+void route_passes(const osmium::io::File& input, Index& index, const LocalFrame& frame,
+                  const OsmRelationReach& relations, const std::vector<Region>& filters,
+                  std::vector<OsmExtract>& extracts) {
+  for (std::size_t first = 0; first < extracts.size(); first += kExtractsPerPass) {
+    std::vector<OsmExtract*> group;
+    for (std::size_t k = first; k < std::min(extracts.size(), first + kExtractsPerPass); ++k) {
+      extracts[k].nodes = extracts[k].ways = extracts[k].relations = 0;
+      extracts[k].pass = first / kExtractsPerPass;
+      group.push_back(&extracts[k]);
+    }
+    route_pass(input, index, first == 0, frame, relations, filters, std::move(group));
+  }
 }
 
 }  // namespace
@@ -155,29 +207,21 @@ Status write_osm_extracts(const std::string& path, const LocalFrame& frame,
   const bool on_file = osmium_common::node_index_on_file(path, options);
   try {
     const osmium::io::File input{path};
-    for (std::size_t first = 0; first < extracts.size(); first += kExtractsPerPass) {
-      std::vector<OsmExtract*> group;
-      for (std::size_t k = first; k < std::min(extracts.size(), first + kExtractsPerPass); ++k) {
-        extracts[k].nodes = extracts[k].ways = extracts[k].relations = 0;
-        group.push_back(&extracts[k]);
-      }
-      if (on_file) {
-        auto fd = osmium_common::node_index_file(options.node_index_dir);
-        if (!fd.ok()) return fd.error();
-        const osmium_common::FdCloser closer{*fd};
-        FileIndex index{closer.fd};
-        route_pass(input, index, frame, relations, options.regions, std::move(group));
-      } else {
-        MemoryIndex index;
-        route_pass(input, index, frame, relations, options.regions, std::move(group));
-      }
+    if (on_file) {
+      auto fd = osmium_common::node_index_file(options.node_index_dir);
+      if (!fd.ok()) return fd.error();
+      const osmium_common::FdCloser closer{*fd};
+      FileIndex index{closer.fd};
+      route_passes(input, index, frame, relations, options.regions, extracts);
+    } else {
+      MemoryIndex index;
+      route_passes(input, index, frame, relations, options.regions, extracts);
     }
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    if (what.find(": cannot be written (") != std::string::npos) return Error{what};
-    return Error{path + ": not a readable OSM file (" + what + ")"};
+  } catch (const ExtractWriteError& e) {
+    return Error{e.what()};
   } catch (const std::exception& e) {
-    return Error{path + ": not a readable OSM file (" + e.what() + ")"};
+    return Error{path + ": not a readable OSM file, or its node index not writable (" +
+                 std::string(e.what()) + ")"};
   }
   return ok_status();
 }
