@@ -71,7 +71,9 @@ spec:
           persistentVolumeClaim:
             claimName: berann-bake-data
 ---
-# Step 2: the tile jobs, one pod per index 0..N-1 (N = "jobs" in /data/plan/plan.json).
+# Step 2: the tile jobs, one pod per index 0..N-1 (N = "jobs" in /data/plan/plan.json). A
+# job reads its OSM extract under /data/plan/extracts, not the OSM input (the DEM, the city
+# models reaching its region, the route and the presets it does read).
 apiVersion: batch/v1
 kind: Job
 metadata:

@@ -498,6 +498,7 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
             std::string::npos)
       << garbled.error().message;
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
+#if !defined(__SANITIZE_ADDRESS__)         // the whole input's import again: the plain build's
   // A plan of more jobs than kMaxExtracts writes none: its jobs read the whole input.
   const std::string many = test::fresh_temp_dir("jobs_extract_many");
   auto wide = plan_bake(in, kMaxExtracts + 1, many);
@@ -510,6 +511,7 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   auto r = run_bake_job(many, busy);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_GT(r->features, 0u);
+#endif
 }
 
 // Real data through the jobs, each holding its region: Monaco 2016 with the DEM (the far
@@ -518,7 +520,8 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
 // single bakes byte for byte, and some job held at most `most` of the features (the halo is
 // most of a small model's region).
 void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std::size_t jobs,
-                                     double most, std::vector<JobSummary>* summaries = nullptr) {
+                                     double most, std::vector<JobSummary>* summaries = nullptr,
+                                     std::string* planned = nullptr) {
 #if defined(__SANITIZE_ADDRESS__)
   // The synthetic city's jobs run the same code under the sanitizers; these real inputs, five
   // bakes each at a sanitizer's pace, are the plain build's.
@@ -531,6 +534,7 @@ void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std
   auto single = bake(in);
   ASSERT_TRUE(single.ok()) << single.error().message;
   const std::string plan_dir = test::fresh_temp_dir(name + "_plan");
+  if (planned != nullptr) *planned = plan_dir;
   auto plan = plan_bake(in, jobs, plan_dir);
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   std::size_t least = SIZE_MAX;
@@ -565,7 +569,35 @@ TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
   in.route_path = dir + "/route.gpx";
   in.corridor_m = 500.0;
   in.halo_m = 100.0;
-  expect_jobs_are_the_single_bake(in, "jobs_monaco", 3, 0.75);
+  std::string plan_dir;
+  expect_jobs_are_the_single_bake(in, "jobs_monaco", 3, 0.75, nullptr, &plan_dir);
+  if (IsSkipped()) return;
+  // The sea was assembled once, in the plan: an extract holds only the coastlines that are
+  // members of its multipolygons.
+  auto plan = read_plan(plan_dir);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  ASSERT_TRUE(fs::exists(plan_dir + "/sea.bin"));
+  EXPECT_GT(fs::file_size(plan_dir + "/sea.bin"), 1000u);
+  const LocalFrame frame(plan->origin);
+  ImportReport report;
+  auto whole = import_osm(osm, frame, report);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_GT(whole->coastlines.size(), 0u);
+  OsmImportOptions on_ways;
+  on_ways.locations_on_ways = true;
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto cut = import_osm(plan_dir + "/extracts/job_" + std::to_string(k) + ".osm.pbf", frame,
+                          report, on_ways);
+    ASSERT_TRUE(cut.ok()) << cut.error().message;
+    // Only those that are some multipolygon's members (6, 6 and 2 of the 28).
+    EXPECT_LT(cut->coastlines.size(), whole->coastlines.size() / 3) << "job " << k;
+  }
+  // A sea file written over since the plan is refused, naming it.
+  ASSERT_TRUE(write_text_file(plan_dir + "/sea.bin", "BERANNSE").ok());
+  auto job = run_bake_job(plan_dir, 0);
+  ASSERT_FALSE(job.ok());
+  EXPECT_NE(job.error().message.find("sea.bin is not the file the plan wrote"), std::string::npos)
+      << job.error().message;
 }
 
 TEST(BakeJobsRegion, ACityModelInJobs) {

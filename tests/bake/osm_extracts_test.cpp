@@ -159,6 +159,13 @@ TEST_F(OsmExtracts, AnExtractHoldsWhatItsRegionsImportKeeps) {
       EXPECT_EQ(cut.landmarks[i].name, whole.landmarks[i].name);
   }
   std::size_t coast = 0;
+  // Without the coastlines (the sea comes from the plan's sea.bin): the far one is left out.
+  std::vector<OsmExtract> inland = {extracts[0]};
+  inland[0].path = dir_ + "/inland.osm.pbf";
+  ASSERT_TRUE(write_osm_extracts(path_, frame_, reach_, inland, {}, false).ok());
+  EXPECT_EQ(inland[0].ways, extracts[0].ways - 1);
+  imported(inland[0].path, inland[0].region, true, &coast);
+  EXPECT_EQ(coast, 0u);
   const CityModel near = imported(extracts[0].path, extracts[0].region, true, &coast);
   EXPECT_EQ(near.streets.size(), 1u);  // the street with a missing node is not one
   EXPECT_EQ(near.areas.size(), 3u);    // the water's two rings and the park

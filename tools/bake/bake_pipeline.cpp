@@ -258,13 +258,15 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
         built.terms.osm_bounds.add(imported->outside_bounds.max);
       }
     }
-    // The sea, where coastlines cross the data's extent.
-    for (Polygon& p : sea_polygons(imported->coastlines, built.terms.osm_bounds, report)) {
+    // The sea, where coastlines cross the data's extent (or the plan's, assembled once).
+    built.sea =
+        in.sea ? *in.sea : sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
+    for (const Polygon& p : built.sea) {
       Area sea;
       sea.source_id = "osm:coastline";
       sea.feature_class = FeatureClass::water;
       sea.kind = "sea";
-      sea.polygon = std::move(p);
+      sea.polygon = p;
       model.areas.push_back(std::move(sea));
     }
     progress("osm", 1.0);

@@ -77,6 +77,9 @@ struct BakeInputs {
   // reaching in), so that the job holds its region and not the input. Unset: everything.
   std::optional<Region> region;
   std::optional<SceneTerms> terms;
+  // The sea the whole input's coastlines give (the plan's, those reaching the region), in
+  // place of the sea assembled from the coastlines the import finds. Unset: assembled.
+  std::optional<std::vector<Polygon>> sea;
   const BlockCellSets* block_cells = nullptr;
   // Called on the meshes before their tiles are written (each batch's, or the whole scene's):
   // a tile job gives its vertices the plan's feature ids (plan_folder.hpp). Null: none.
@@ -116,6 +119,7 @@ struct BuiltScene {
   // relations it recorded (inputs.osm.record_relations): what the plan's extracts are cut by.
   std::vector<Region> osm_regions;
   OsmRelationReach osm_relations;
+  std::vector<Polygon> sea;  // the sea's polygons, as added to the model (BakeInputs::sea)
 };
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);

@@ -3,8 +3,10 @@
 // itself: bake_plan.cpp; the plan's folder: plan_folder.hpp.
 #include "bake/jobs/bake_jobs.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -94,6 +96,13 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   const Region region = cells.grown(p.inputs.halo_m);
   auto block_cells = read_block_cells(plan_dir + "/" + kCellsFile, cells);
   if (!block_cells.ok()) return Error{who + ": " + block_cells.error().message};
+  std::optional<std::vector<Polygon>> sea;  // the plan's, where it assembled one
+  if (std::any_of(p.files.begin(), p.files.end(),
+                  [](const BakePlan::Checksum& f) { return f.path == kSeaFile; })) {
+    auto read = read_sea(plan_dir + "/" + kSeaFile, region);
+    if (!read.ok()) return Error{who + ": " + read.error().message};
+    sea = std::move(read).value();
+  }
   auto keys = read_feature_keys(plan_dir + "/" + kKeysFile, cells);
   if (!keys.ok()) return Error{who + ": " + keys.error().message};
   PlanIds ids(std::move(keys).value());
@@ -112,6 +121,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   in.region = region;
   in.terms = p.terms;
   in.block_cells = &*block_cells;
+  in.sea = std::move(sea);
   in.renumber = [&ids](BakedScene& scene) { return ids.renumber(scene); };
   auto built = build_baked_scene(in);
   if (!built.ok()) return Error{who + ": " + built.error().message};

@@ -6,14 +6,15 @@
 //          contiguous ranges of about equal weight. Writes into DIR what the jobs and the merge
 //          cannot see of the whole input from their share of it: table/ (the feature table
 //          and labels as a pack without tiles), features.keys (each feature's key and
-//          bounds), cells.bin (the LoAs' block cells), extracts/job_I.osm.pbf (what job I's
+//          bounds), cells.bin (the LoAs' block cells), sea.bin (the sea, assembled once from
+//          the coastlines), extracts/job_I.osm.pbf (what job I's
 //          import keeps of the OSM input, with the node locations on the ways:
 //          osm_extracts.hpp; one more pass over the input), and, last, plan.json with the
 //          inputs (as absolute paths), the origin, the whole input's terms (SceneTerms) and
 //          every file's checksum.
 //   job I: checks what it reads (the plan's files, its extract and the inputs but the OSM
 //          file) against their checksums, imports only what reaches into its cells' region
-//          grown by the halo (halo_m) from its extract, takes the block cells
+//          grown by the halo (halo_m) from its extract, takes the block cells and the sea
 //          reaching in, meshes its cells (SceneBuildOptions::owns: each triangle in exactly
 //          one cell, so no duplicates and no gaps), gives each vertex the plan's id of its
 //          feature (found by key among the plan's features reaching into the cells; a meshed
@@ -26,8 +27,8 @@
 //          writes scene.json, index.bin and the glyph atlas with the jobs' tiles copied in.
 // A cell outside the plan's rectangle belongs to the job of the nearest cell inside it; a
 // job's region reaches without end across the rectangle's sides its cells lie on.
-// What a job reads and holds grows with its region (plus the coastlines, each city model file
-// and the DEM, read whole); the plan still imports the whole input.
+// What a job reads and holds grows with its region (plus each sea polygon, city model file and
+// the DEM reaching it, read whole); the plan still imports the whole input.
 // Not a scheduler (no retries, no placement): the batch engine is.
 #pragma once
 

@@ -205,6 +205,11 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   std::vector<std::string> names = {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
                                     std::string(kTableDir) + "/" + scene_pack::kIndexFile,
                                     std::string(kKeysFile), std::string(kCellsFile)};
+  if (!in.osm_path.empty()) {  // the sea, assembled once: no job reads the coastlines
+    if (Status s = write_sea(built->sea, plan_dir + "/" + kSeaFile); !s.ok())
+      return Error{"plan: " + s.error().message};
+    names.push_back(kSeaFile);
+  }
   fs::remove_all(plan_dir + "/extracts", ec);  // an earlier plan's
   if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
     // Each job's share of the OSM input, cut in one more pass over it; the scene's table is
@@ -223,7 +228,8 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
     OsmImportOptions osm = in.osm;
     osm.regions = osm_regions;  // the corridor's reach
     if (Status s =
-            write_osm_extracts(in.osm_path, LocalFrame(plan.origin), relations, extracts, osm);
+            write_osm_extracts(in.osm_path, LocalFrame(plan.origin), relations, extracts, osm,
+                               /*coastlines=*/false);
         !s.ok())
       return Error{"plan: " + s.error().message};
     if (in.progress) in.progress("extracts", 1.0);

@@ -18,6 +18,7 @@ namespace fs = std::filesystem;
 
 constexpr char kKeysMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'F', 'K'};
 constexpr char kCellsMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'B', 'C'};
+constexpr char kSeaMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'S', 'E'};
 static_assert(std::endian::native == std::endian::little);
 
 // Little-endian records appended to a byte string, and read back with every count checked
@@ -32,6 +33,11 @@ class Bytes {
   void put_ring(const Ring& r) {
     put(std::uint64_t(r.size()));
     for (const glm::dvec2& q : r) put(q.x), put(q.y);
+  }
+  void put_polygon(const Polygon& p) {
+    put(std::uint64_t(p.holes.size()));
+    put_ring(p.outer);
+    for (const Ring& h : p.holes) put_ring(h);
   }
   std::string& str() { return bytes_; }
 
@@ -61,6 +67,13 @@ class Cursor {
     Ring r(count(16, "ring points"));
     for (glm::dvec2& q : r) q.x = get<double>(), q.y = get<double>();
     return r;
+  }
+  Polygon polygon() {
+    Polygon p;
+    p.holes.resize(count(8, "holes"));
+    p.outer = ring();
+    for (Ring& h : p.holes) h = ring();
+    return p;
   }
   bool magic(const char (&m)[8]) {
     char have[8] = {};
@@ -180,9 +193,7 @@ Status write_block_cells(const BlockCellSets& sets, const std::string& path) {
     for (const BlockCell& c : *cells) {
       out.put(c.height_m);
       out.put(std::uint64_t(c.building_count));
-      out.put(std::uint64_t(c.polygon.holes.size()));
-      out.put_ring(c.polygon.outer);
-      for (const Ring& h : c.polygon.holes) out.put_ring(h);
+      out.put_polygon(c.polygon);
     }
   }
   return write_binary_file(path, out.str().data(), out.str().size());
@@ -197,15 +208,34 @@ Result<BlockCellSets> read_block_cells(const std::string& path, const Region& ce
         BlockCell c;
         c.height_m = in.get<double>();
         c.building_count = std::size_t(in.get<std::uint64_t>());
-        c.polygon.holes.resize(in.count(8, "holes"));
-        c.polygon.outer = in.ring();
-        for (Ring& h : c.polygon.holes) h = in.ring();
+        c.polygon = in.polygon();
         if (cells.overlaps(ring_bounds(c.polygon.outer))) out->push_back(std::move(c));
       }
     }
   });
   if (!read.ok()) return read.error();
   return sets;
+}
+
+Status write_sea(const std::vector<Polygon>& sea, const std::string& path) {
+  Bytes out;
+  out.str().append(kSeaMagic, 8);
+  out.put(std::uint64_t(sea.size()));
+  for (const Polygon& p : sea) out.put_polygon(p);
+  return write_binary_file(path, out.str().data(), out.str().size());
+}
+
+Result<std::vector<Polygon>> read_sea(const std::string& path, const Region& region) {
+  std::vector<Polygon> sea;
+  Status read = read_records(path, kSeaMagic, [&](Cursor& in) {
+    const std::size_t n = in.count(24, "sea polygons");
+    for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
+      Polygon p = in.polygon();
+      if (region.overlaps(ring_bounds(p.outer))) sea.push_back(std::move(p));
+    }
+  });
+  if (!read.ok()) return read.error();
+  return sea;
 }
 
 Status write_areas(const BakedScene& scene, const std::vector<std::uint32_t>& ids,

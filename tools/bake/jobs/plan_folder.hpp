@@ -26,6 +26,7 @@ inline constexpr const char* kAreasFile = "areas.bin";
 inline constexpr const char* kTableDir = "table";
 inline constexpr const char* kKeysFile = "features.keys";
 inline constexpr const char* kCellsFile = "cells.bin";
+inline constexpr const char* kSeaFile = "sea.bin";
 // Job k's OSM extract (osm_extracts.hpp), relative to the plan's folder.
 std::string extract_file(std::size_t job);
 
@@ -49,6 +50,10 @@ Result<PlanKeys> read_feature_keys(const std::string& path, const Region& cells)
 // polygon; read back, the cells reaching into `cells` in the plan's order.
 Status write_block_cells(const BlockCellSets& sets, const std::string& path);
 Result<BlockCellSets> read_block_cells(const std::string& path, const Region& cells);
+// sea.bin: the sea the whole input's coastlines give (the polygons in order, each its outer
+// ring and holes), so that no job reads the coastlines; a job reads those reaching its region.
+Status write_sea(const std::vector<Polygon>& sea, const std::string& path);
+Result<std::vector<Polygon>> read_sea(const std::string& path, const Region& region);
 
 // areas.bin: what a job measured, (u32 plan id, f32 area) pairs, by `ids` (PlanIds::of;
 // features the plan does not have are left out).

@@ -43,9 +43,13 @@ auto guard(const OsmExtract& e, F&& f) {
 class ExtractRouter : public osmium::handler::Handler {
  public:
   ExtractRouter(const LocalFrame& frame, const OsmRelationReach& relations,
-                const std::vector<Region>& filters, std::vector<OsmExtract*> extracts,
-                const osmium::io::Header& header)
-      : frame_(frame), relations_(relations), filters_(filters), extracts_(std::move(extracts)) {
+                const std::vector<Region>& filters, bool coastlines,
+                std::vector<OsmExtract*> extracts, const osmium::io::Header& header)
+      : frame_(frame),
+        relations_(relations),
+        filters_(filters),
+        coastlines_(coastlines),
+        extracts_(std::move(extracts)) {
     for (OsmExtract* e : extracts_) {
       osmium::io::File file{e->path, "pbf"};
       file.set("locations_on_ways", true);
@@ -73,7 +77,11 @@ class ExtractRouter : public osmium::handler::Handler {
     const osm::TagLookup tags = [&way](const char* key) {
       return way.tags().get_value_by_key(key);
     };
-    const bool coastline = osm::is_coastline(tags);
+    // Every coastline in every extract where the sea is assembled from them; else none but
+    // the multipolygons' members.
+    const bool is_coastline = osm::is_coastline(tags);
+    if (is_coastline && !coastlines_ && !is_member) return;
+    const bool coastline = is_coastline && coastlines_;
     const Bounds2 b = osmium_common::way_bounds(frame_, way);
     const bool own = passes(b);
     // The relations it is a member of that pass the filters: their extracts need it too.
@@ -139,6 +147,7 @@ class ExtractRouter : public osmium::handler::Handler {
   const LocalFrame& frame_;
   const OsmRelationReach& relations_;
   const std::vector<Region>& filters_;
+  bool coastlines_ = true;
   std::vector<OsmExtract*> extracts_;
   std::vector<std::unique_ptr<osmium::io::Writer>> writers_;
   std::vector<osmium::memory::Buffer> buffers_;
@@ -163,13 +172,13 @@ struct LookUpLocations : osmium::handler::Handler {
 template <typename Index>
 void route_pass(const osmium::io::File& input, Index& index, bool first, const LocalFrame& frame,
                 const OsmRelationReach& relations, const std::vector<Region>& filters,
-                std::vector<OsmExtract*> group) {
+                bool coastlines, std::vector<OsmExtract*> group) {
   osmium::io::Reader reader{input};
   const osmium::io::Header input_header = reader.header();  // a copy: boxes() is a reference
   osmium::io::Header header;
   for (const osmium::Box& box : input_header.boxes()) header.add_box(box);
   header.set("generator", "berann-bake plan (an extract of a tile job's region)");
-  ExtractRouter router{frame, relations, filters, std::move(group), header};
+  ExtractRouter router{frame, relations, filters, coastlines, std::move(group), header};
   if (first) {
     osmium::handler::NodeLocationsForWays<Index> locations{index};
     locations.ignore_errors();
@@ -186,7 +195,7 @@ void route_pass(const osmium::io::File& input, Index& index, bool first, const L
 template <typename Index>
 void route_passes(const osmium::io::File& input, Index& index, const LocalFrame& frame,
                   const OsmRelationReach& relations, const std::vector<Region>& filters,
-                  std::vector<OsmExtract>& extracts) {
+                  bool coastlines, std::vector<OsmExtract>& extracts) {
   for (std::size_t first = 0; first < extracts.size(); first += kExtractsPerPass) {
     std::vector<OsmExtract*> group;
     for (std::size_t k = first; k < std::min(extracts.size(), first + kExtractsPerPass); ++k) {
@@ -194,7 +203,7 @@ void route_passes(const osmium::io::File& input, Index& index, const LocalFrame&
       extracts[k].pass = first / kExtractsPerPass;
       group.push_back(&extracts[k]);
     }
-    route_pass(input, index, first == 0, frame, relations, filters, std::move(group));
+    route_pass(input, index, first == 0, frame, relations, filters, coastlines, std::move(group));
   }
 }
 
@@ -202,7 +211,7 @@ void route_passes(const osmium::io::File& input, Index& index, const LocalFrame&
 
 Status write_osm_extracts(const std::string& path, const LocalFrame& frame,
                           const OsmRelationReach& relations, std::vector<OsmExtract>& extracts,
-                          const OsmImportOptions& options) {
+                          const OsmImportOptions& options, bool coastlines) {
   if (!std::filesystem::exists(path)) return Error{path + ": no such file"};
   const bool on_file = osmium_common::node_index_on_file(path, options);
   try {
@@ -212,10 +221,10 @@ Status write_osm_extracts(const std::string& path, const LocalFrame& frame,
       if (!fd.ok()) return fd.error();
       const osmium_common::FdCloser closer{*fd};
       FileIndex index{closer.fd};
-      route_passes(input, index, frame, relations, options.regions, extracts);
+      route_passes(input, index, frame, relations, options.regions, coastlines, extracts);
     } else {
       MemoryIndex index;
-      route_passes(input, index, frame, relations, options.regions, extracts);
+      route_passes(input, index, frame, relations, options.regions, coastlines, extracts);
     }
   } catch (const ExtractWriteError& e) {
     return Error{e.what()};

@@ -4,7 +4,9 @@
 // builds no node index. What an extract holds:
 // - the tagged nodes inside the region (the point landmarks);
 // - the tagged ways whose located nodes' bounds reach it, every coastline (the sea is
-//   assembled from all of them) and every member way of a relation it holds;
+//   assembled from all of them; where `coastlines` is false, the sea comes from elsewhere,
+//   the plan's sea.bin, and none is kept but as a multipolygon's member) and every member
+//   way of a relation it holds;
 // - the multipolygon relations the import assembles whose member ways' bounds reach it
 //   (OsmRelationReach, recorded by the import that planned the regions), whole.
 // An object must reach every region of options.regions too (the route corridor's reach), as
@@ -44,6 +46,6 @@ inline constexpr std::size_t kMaxExtracts = 1024;
 // unreadable input or an unwritable extract is an error naming it.
 Status write_osm_extracts(const std::string& path, const LocalFrame& frame,
                           const OsmRelationReach& relations, std::vector<OsmExtract>& extracts,
-                          const OsmImportOptions& options);
+                          const OsmImportOptions& options, bool coastlines = true);
 
 }  // namespace berann::bake
