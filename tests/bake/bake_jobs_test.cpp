@@ -413,17 +413,19 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   // So is a plan file cut short or written over since (the block cells, the feature table).
   ASSERT_TRUE(write_text_file(in.route_path, *text).ok());
   ASSERT_TRUE(run_bake_job(dir, 1).ok());
-  auto cells = read_binary_file(dir + "/cells.bin");
+  const std::string cells_file = dir + "/inputs/job_1/cells.bin";
+  auto cells = read_binary_file(cells_file);
   ASSERT_TRUE(cells.ok());
-  fs::resize_file(dir + "/cells.bin", cells->size() - 3);
+  fs::resize_file(cells_file, cells->size() - 3);
   auto cut = run_bake_job(dir, 1);
   ASSERT_FALSE(cut.ok());
-  EXPECT_NE(cut.error().message.find("cells.bin is not the file the plan wrote"), std::string::npos)
+  EXPECT_NE(cut.error().message.find("inputs/job_1/cells.bin is not the file the plan wrote"),
+            std::string::npos)
       << cut.error().message;
   // A plan file whose checksum was written over too (plan.json edited): the error names the
   // file and the byte.
-  const std::string keys = dir + "/features.keys";
-  const std::string garbage = std::string("BERANNFK") + std::string(8, '\x7f') + "short";
+  const std::string keys = dir + "/inputs/job_1/keys.bin";
+  const std::string garbage = std::string("BERANNJK") + std::string(8, '\x7f') + "short";
   ASSERT_TRUE(write_text_file(keys, garbage).ok());
   auto plan_text = read_text_file(dir + "/plan.json");
   ASSERT_TRUE(plan_text.ok());
@@ -433,12 +435,12 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sum->fnv1a64));
   for (auto& f : edited["files"])
-    if (f["path"] == "features.keys") f["bytes"] = sum->bytes, f["fnv1a64"] = hex;
+    if (f["path"] == "inputs/job_1/keys.bin") f["bytes"] = sum->bytes, f["fnv1a64"] = hex;
   ASSERT_TRUE(write_text_file(dir + "/plan.json", edited.dump(2)).ok());
-  ASSERT_TRUE(write_binary_file(dir + "/cells.bin", cells->data(), cells->size()).ok());
+  ASSERT_TRUE(write_binary_file(cells_file, cells->data(), cells->size()).ok());
   auto garbled = run_bake_job(dir, 1);
   ASSERT_FALSE(garbled.ok());
-  EXPECT_NE(garbled.error().message.find("features.keys: byte 16: features:"), std::string::npos)
+  EXPECT_NE(garbled.error().message.find("keys.bin: byte 16: features:"), std::string::npos)
       << garbled.error().message;
   ASSERT_TRUE(write_text_file(dir + "/table/index.bin", "BERANNIX").ok());
   auto table = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
@@ -448,9 +450,9 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
       << table.error().message;
 }
 
-// A job reads its region's extract of the OSM input, which the plan cut: it runs with the
-// input moved away (the merge, which checks every input, then names it); an extract written
-// over since is refused.
+// A job reads its region's extract of the OSM input and its share of the plan's keys, block
+// cells and sea: it runs with the input and the plan's feature table moved away (the merge,
+// which checks every input, then names the input); an extract written over since is refused.
 TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   const std::string copy = test::fresh_temp_dir("jobs_extract_src");
   BakeInputs in = *inputs_;
@@ -471,11 +473,19 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
     EXPECT_GT(plan->extract_objects[k][1], 0u) << "job " << k;
     EXPECT_LT(plan->extract_objects[k][1], 0.8 * double(all_ways)) << "job " << k;
   }
+  // Nor the plan's feature table: its own keys (under 80 % of the features, 44 bytes each),
+  // block cells and sea are in inputs/job_k/.
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_LT(double(fs::file_size(dir + "/inputs/job_" + std::to_string(k) + "/keys.bin")),
+              0.8 * 44.0 * double(plan->features))
+        << "job " << k;
   fs::rename(in.osm_path, copy + "/moved.osm");
+  fs::rename(dir + "/table", dir + "/table.moved");
   for (std::size_t k = 0; k < 3; ++k) {
     auto r = run_bake_job(dir, k);
     ASSERT_TRUE(r.ok()) << r.error().message;
   }
+  fs::rename(dir + "/table.moved", dir + "/table");
   const std::string out = test::fresh_temp_dir("jobs_extract_out");
   auto missing = merge_bake_jobs(dir, out, false);
   ASSERT_FALSE(missing.ok());
@@ -491,10 +501,10 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
     ASSERT_NE(it, got.end()) << name;
     EXPECT_TRUE(it->second == bytes) << name << " differs";
   }
-  ASSERT_TRUE(write_text_file(dir + "/extracts/job_1.osm.pbf", "not an extract").ok());
+  ASSERT_TRUE(write_text_file(dir + "/inputs/job_1/extract.osm.pbf", "not an extract").ok());
   auto garbled = run_bake_job(dir, 1);
   ASSERT_FALSE(garbled.ok());
-  EXPECT_NE(garbled.error().message.find("extracts/job_1.osm.pbf is not the file the plan wrote"),
+  EXPECT_NE(garbled.error().message.find("inputs/job_1/extract.osm.pbf is not the file the plan"),
             std::string::npos)
       << garbled.error().message;
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
@@ -504,7 +514,7 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   auto wide = plan_bake(in, kMaxExtracts + 1, many);
   ASSERT_TRUE(wide.ok()) << wide.error().message;
   EXPECT_FALSE(wide->extracts);
-  EXPECT_FALSE(fs::exists(many + "/extracts"));
+  EXPECT_FALSE(fs::exists(many + "/inputs/job_0/extract.osm.pbf"));
   std::size_t busy = 0;  // the first job with cells
   while (busy < wide->jobs() && wide->cells_of(busy).parts.empty()) ++busy;
   ASSERT_LT(busy, wide->jobs());
@@ -576,8 +586,10 @@ TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
   // members of its multipolygons.
   auto plan = read_plan(plan_dir);
   ASSERT_TRUE(plan.ok()) << plan.error().message;
-  ASSERT_TRUE(fs::exists(plan_dir + "/sea.bin"));
-  EXPECT_GT(fs::file_size(plan_dir + "/sea.bin"), 1000u);
+  std::uintmax_t sea_bytes = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+    sea_bytes += fs::file_size(plan_dir + "/inputs/job_" + std::to_string(k) + "/sea.bin");
+  EXPECT_GT(sea_bytes, 1000u);
   const LocalFrame frame(plan->origin);
   ImportReport report;
   auto whole = import_osm(osm, frame, report);
@@ -586,17 +598,18 @@ TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
   OsmImportOptions on_ways;
   on_ways.locations_on_ways = true;
   for (std::size_t k = 0; k < 3; ++k) {
-    auto cut = import_osm(plan_dir + "/extracts/job_" + std::to_string(k) + ".osm.pbf", frame,
+    auto cut = import_osm(plan_dir + "/inputs/job_" + std::to_string(k) + "/extract.osm.pbf", frame,
                           report, on_ways);
     ASSERT_TRUE(cut.ok()) << cut.error().message;
     // Only those that are some multipolygon's members (6, 6 and 2 of the 28).
     EXPECT_LT(cut->coastlines.size(), whole->coastlines.size() / 3) << "job " << k;
   }
   // A sea file written over since the plan is refused, naming it.
-  ASSERT_TRUE(write_text_file(plan_dir + "/sea.bin", "BERANNSE").ok());
+  ASSERT_TRUE(write_text_file(plan_dir + "/inputs/job_0/sea.bin", "BERANNSE").ok());
   auto job = run_bake_job(plan_dir, 0);
   ASSERT_FALSE(job.ok());
-  EXPECT_NE(job.error().message.find("sea.bin is not the file the plan wrote"), std::string::npos)
+  EXPECT_NE(job.error().message.find("inputs/job_0/sea.bin is not the file the plan wrote"),
+            std::string::npos)
       << job.error().message;
 }
 

@@ -180,9 +180,9 @@ int main(int argc, char** argv) {
     if (p->extracts) {
       std::uint64_t bytes = 0, largest = 0;
       for (const auto& f : p->files)
-        if (f.path.starts_with("extracts/")) bytes += f.bytes, largest = std::max(largest, f.bytes);
+        if (f.path.ends_with(".osm.pbf")) bytes += f.bytes, largest = std::max(largest, f.bytes);
       std::printf(
-          "plan: each job reads its OSM extract (%s/extracts: %.1f MB, the largest %.1f MB)\n",
+          "plan: each job reads its OSM extract (%s/inputs: %.1f MB, the largest %.1f MB)\n",
           plan_dir.c_str(), double(bytes) / 1e6, double(largest) / 1e6);
     } else if (!in.osm_path.empty()) {
       std::printf("plan: more than %zu jobs: each reads the whole OSM input\n",

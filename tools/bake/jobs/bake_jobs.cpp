@@ -94,16 +94,13 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   // The job's region: its cells, and the halo its import reaches beyond them.
   const Region cells = p.cells_of(job);
   const Region region = cells.grown(p.inputs.halo_m);
-  auto block_cells = read_block_cells(plan_dir + "/" + kCellsFile, cells);
+  // Its share of what the plan computed: the block cells and keys reaching into its cells,
+  // the sea reaching its region.
+  auto block_cells = read_block_cells(plan_dir + "/" + job_input(job, kCellsFile));
   if (!block_cells.ok()) return Error{who + ": " + block_cells.error().message};
-  std::optional<std::vector<Polygon>> sea;  // the plan's, where it assembled one
-  if (std::any_of(p.files.begin(), p.files.end(),
-                  [](const BakePlan::Checksum& f) { return f.path == kSeaFile; })) {
-    auto read = read_sea(plan_dir + "/" + kSeaFile, region);
-    if (!read.ok()) return Error{who + ": " + read.error().message};
-    sea = std::move(read).value();
-  }
-  auto keys = read_feature_keys(plan_dir + "/" + kKeysFile, cells);
+  auto sea = read_sea(plan_dir + "/" + job_input(job, kSeaFile));
+  if (!sea.ok()) return Error{who + ": " + sea.error().message};
+  auto keys = read_feature_keys(plan_dir + "/" + job_input(job, kKeysFile));
   if (!keys.ok()) return Error{who + ": " + keys.error().message};
   PlanIds ids(std::move(keys).value());
   BakeInputs in = p.inputs;
@@ -121,7 +118,7 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   in.region = region;
   in.terms = p.terms;
   in.block_cells = &*block_cells;
-  in.sea = std::move(sea);
+  if (!p.inputs.osm_path.empty()) in.sea = std::move(sea).value();
   in.renumber = [&ids](BakedScene& scene) { return ids.renumber(scene); };
   auto built = build_baked_scene(in);
   if (!built.ok()) return Error{who + ": " + built.error().message};

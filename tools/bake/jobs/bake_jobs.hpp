@@ -5,15 +5,16 @@
 //          features whose centroid lies in it, and cuts the cells, row by row, into N
 //          contiguous ranges of about equal weight. Writes into DIR what the jobs and the merge
 //          cannot see of the whole input from their share of it: table/ (the feature table
-//          and labels as a pack without tiles), features.keys (each feature's key and
-//          bounds), cells.bin (the LoAs' block cells), sea.bin (the sea, assembled once from
-//          the coastlines), extracts/job_I.osm.pbf (what job I's
+//          and labels as a pack without tiles), and for each job I in inputs/job_I/:
+//          keys.bin (the key, id and bounds of each feature reaching into its cells),
+//          cells.bin (the LoAs' block cells reaching in), sea.bin (the sea reaching its
+//          region, assembled once from the coastlines), extract.osm.pbf (what job I's
 //          import keeps of the OSM input, with the node locations on the ways:
 //          osm_extracts.hpp; one more pass over the input), and, last, plan.json with the
 //          inputs (as absolute paths), the origin, the whole input's terms (SceneTerms) and
 //          every file's checksum.
-//   job I: checks what it reads (the plan's files, its extract and the inputs but the OSM
-//          file) against their checksums, imports only what reaches into its cells' region
+//   job I: checks what it reads (its inputs/job_I/ and the inputs but the OSM file) against
+//          their checksums, imports only what reaches into its cells' region
 //          grown by the halo (halo_m) from its extract, takes the block cells and the sea
 //          reaching in, meshes its cells (SceneBuildOptions::owns: each triangle in exactly
 //          one cell, so no duplicates and no gaps), gives each vertex the plan's id of its

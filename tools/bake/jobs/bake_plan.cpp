@@ -198,19 +198,14 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   auto table = write_pack_index(scene, PackTiles{}, built->result.origin, GlyphAtlas{},
                                 plan_dir + "/" + kTableDir, built->pack_options);
   if (!table.ok()) return Error{"plan: " + table.error().message};
-  if (Status s = write_feature_keys(scene, plan_dir + "/" + kKeysFile); !s.ok())
-    return Error{"plan: " + s.error().message};
-  if (Status s = write_block_cells(built->block_cells, plan_dir + "/" + kCellsFile); !s.ok())
-    return Error{"plan: " + s.error().message};
   std::vector<std::string> names = {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
-                                    std::string(kTableDir) + "/" + scene_pack::kIndexFile,
-                                    std::string(kKeysFile), std::string(kCellsFile)};
-  if (!in.osm_path.empty()) {  // the sea, assembled once: no job reads the coastlines
-    if (Status s = write_sea(built->sea, plan_dir + "/" + kSeaFile); !s.ok())
-      return Error{"plan: " + s.error().message};
-    names.push_back(kSeaFile);
-  }
-  fs::remove_all(plan_dir + "/extracts", ec);  // an earlier plan's
+                                    std::string(kTableDir) + "/" + scene_pack::kIndexFile};
+  // Each job's share: its features' keys, its block cells, its sea (assembled once here, so
+  // that no job reads the coastlines).
+  fs::remove_all(plan_dir + "/inputs", ec);  // an earlier plan's
+  if (Status s = write_job_inputs(plan, scene, built->block_cells, built->sea, plan_dir, names);
+      !s.ok())
+    return Error{"plan: " + s.error().message};
   if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
     // Each job's share of the OSM input, cut in one more pass over it; the scene's table is
     // written, so only what cuts the extracts is kept.
@@ -219,7 +214,6 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
     built->scene = BakedScene{};
     built->block_cells = BlockCellSets{};
     if (in.progress) in.progress("extracts", 0.0);
-    if (Status s = make_directories(plan_dir + "/extracts"); !s.ok()) return s.error();
     std::vector<OsmExtract> extracts(jobs);
     for (std::size_t k = 0; k < jobs; ++k) {
       extracts[k].region = plan.cells_of(k).grown(in.halo_m);

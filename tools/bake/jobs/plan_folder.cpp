@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kKeysMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'F', 'K'};
+constexpr char kKeysMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'J', 'K'};
 constexpr char kCellsMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'B', 'C'};
 constexpr char kSeaMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'S', 'E'};
 static_assert(std::endian::native == std::endian::little);
@@ -157,49 +157,125 @@ std::uint64_t feature_key(const BakedScene& scene, std::size_t id) {
   return h;
 }
 
-Status write_feature_keys(const BakedScene& scene, const std::string& path) {
-  Bytes out;
-  out.str().append(kKeysMagic, 8);
-  out.put(std::uint64_t(scene.features.size() - 1));
-  for (std::size_t i = 1; i < scene.features.size(); ++i) {
-    const Bounds2& b = scene.feature_bounds[i];
-    out.put(feature_key(scene, i));
-    for (double v : {b.min.x, b.min.y, b.max.x, b.max.y}) out.put(v);
-  }
-  return write_binary_file(path, out.str().data(), out.str().size());
+namespace {
+
+// The jobs whose cells (`regions`: each job's, BakePlan::cells_of, maybe grown by `grow_m`)
+// reach `b`: tested among the jobs owning the cells b covers, a cell more round it and the
+// grown reach, clamped into the plan's rectangle (a job's region reaches without end across
+// the sides its cells lie on), in job order.
+std::vector<std::size_t> jobs_reaching(const BakePlan& plan, const std::vector<Region>& regions,
+                                       const Bounds2& b, double grow_m) {
+  std::vector<std::size_t> out;
+  if (b.empty()) return out;
+  const double reach = grow_m / plan.tile_m + 1.0;
+  const auto cell = [&](double v, int lo, int n) {
+    const double c = std::floor(v / plan.tile_m);
+    if (!(c > double(lo))) return lo;  // NaN too
+    return c >= double(lo + n - 1) ? lo + n - 1 : int(c);
+  };
+  const int x0 = cell(b.min.x - reach * plan.tile_m, plan.ix0, plan.columns);
+  const int x1 = cell(b.max.x + reach * plan.tile_m, plan.ix0, plan.columns);
+  const int y0 = cell(b.min.y - reach * plan.tile_m, plan.iy0, plan.rows);
+  const int y1 = cell(b.max.y + reach * plan.tile_m, plan.iy0, plan.rows);
+  for (int y = y0; y <= y1; ++y)
+    for (std::size_t k = plan.job_of(x0, y), last = plan.job_of(x1, y); k <= last; ++k)
+      if ((out.empty() || out.back() < k) && regions[k].overlaps(b)) out.push_back(k);
+  return out;
 }
 
-Result<PlanKeys> read_feature_keys(const std::string& path, const Region& cells) {
+void put_cells(Bytes& out, const std::vector<BlockCell>& cells) {
+  out.put(std::uint64_t(cells.size()));
+  for (const BlockCell& c : cells) {
+    out.put(c.height_m);
+    out.put(std::uint64_t(c.building_count));
+    out.put_polygon(c.polygon);
+  }
+}
+
+}  // namespace
+
+std::string job_input(std::size_t job, const char* name) {
+  return "inputs/job_" + std::to_string(job) + "/" + name;
+}
+
+Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& sets,
+                        const std::vector<Polygon>& sea, const std::string& plan_dir,
+                        std::vector<std::string>& written) {
+  const std::size_t jobs = plan.jobs();
+  std::vector<Region> cells(jobs), regions(jobs);
+  for (std::size_t k = 0; k < jobs; ++k) {
+    cells[k] = plan.cells_of(k);
+    regions[k] = cells[k].grown(plan.inputs.halo_m);
+  }
+  // Each job's records, gathered in one sweep over the features (and cells, and sea) each.
+  std::vector<Bytes> keys(jobs);
+  std::vector<std::uint64_t> key_count(jobs, 0);
+  for (std::size_t id = 1; id < scene.features.size(); ++id) {
+    const Bounds2& b = scene.feature_bounds[id];
+    const std::vector<std::size_t> to = jobs_reaching(plan, cells, b, 0.0);
+    if (to.empty()) continue;
+    const std::uint64_t key = feature_key(scene, id);
+    for (const std::size_t k : to) {
+      keys[k].put(key);
+      keys[k].put(std::uint32_t(id));
+      for (double v : {b.min.x, b.min.y, b.max.x, b.max.y}) keys[k].put(v);
+      ++key_count[k];
+    }
+  }
+  std::vector<BlockCellSets> job_cells(jobs);
+  for (const auto& [all, of] :
+       {std::pair{&sets.g1, &BlockCellSets::g1}, std::pair{&sets.g2, &BlockCellSets::g2}})
+    for (const BlockCell& c : *all)
+      for (const std::size_t k : jobs_reaching(plan, cells, ring_bounds(c.polygon.outer), 0.0))
+        (job_cells[k].*of).push_back(c);
+  std::vector<std::vector<Polygon>> job_sea(jobs);
+  for (const Polygon& p : sea)
+    for (const std::size_t k :
+         jobs_reaching(plan, regions, ring_bounds(p.outer), plan.inputs.halo_m))
+      job_sea[k].push_back(p);
+  for (std::size_t k = 0; k < jobs; ++k) {
+    if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
+    Bytes key_file, cell_file, sea_file;
+    key_file.str().append(kKeysMagic, 8);
+    key_file.put(key_count[k]);
+    key_file.str() += keys[k].str();
+    keys[k] = Bytes{};
+    cell_file.str().append(kCellsMagic, 8);
+    put_cells(cell_file, job_cells[k].g1);
+    put_cells(cell_file, job_cells[k].g2);
+    sea_file.str().append(kSeaMagic, 8);
+    sea_file.put(std::uint64_t(job_sea[k].size()));
+    for (const Polygon& p : job_sea[k]) sea_file.put_polygon(p);
+    for (const auto& [name, bytes] :
+         {std::pair{kKeysFile, &key_file}, std::pair{kCellsFile, &cell_file},
+          std::pair{kSeaFile, &sea_file}}) {
+      const std::string file = job_input(k, name);
+      if (Status s =
+              write_binary_file(plan_dir + "/" + file, bytes->str().data(), bytes->str().size());
+          !s.ok())
+        return s;
+      written.push_back(file);
+    }
+  }
+  return ok_status();
+}
+
+Result<PlanKeys> read_feature_keys(const std::string& path) {
   PlanKeys keys;
   Status read = read_records(path, kKeysMagic, [&](Cursor& in) {
-    const std::size_t n = in.count(40, "features");
-    for (std::size_t id = 1; id <= n && in.error().empty(); ++id) {
+    const std::size_t n = in.count(44, "features");
+    for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
       const auto key = in.get<std::uint64_t>();
-      Bounds2 b;
-      b.min.x = in.get<double>(), b.min.y = in.get<double>();
-      b.max.x = in.get<double>(), b.max.y = in.get<double>();
-      if (cells.overlaps(b)) keys[key].push_back(static_cast<std::uint32_t>(id));
+      const auto id = in.get<std::uint32_t>();
+      for (int v = 0; v < 4; ++v) in.get<double>();  // the bounds: what put it in this file
+      if (in.error().empty()) keys[key].push_back(id);
     }
   });
   if (!read.ok()) return read.error();
   return keys;
 }
 
-Status write_block_cells(const BlockCellSets& sets, const std::string& path) {
-  Bytes out;
-  out.str().append(kCellsMagic, 8);
-  for (const std::vector<BlockCell>* cells : {&sets.g1, &sets.g2}) {
-    out.put(std::uint64_t(cells->size()));
-    for (const BlockCell& c : *cells) {
-      out.put(c.height_m);
-      out.put(std::uint64_t(c.building_count));
-      out.put_polygon(c.polygon);
-    }
-  }
-  return write_binary_file(path, out.str().data(), out.str().size());
-}
-
-Result<BlockCellSets> read_block_cells(const std::string& path, const Region& cells) {
+Result<BlockCellSets> read_block_cells(const std::string& path) {
   BlockCellSets sets;
   Status read = read_records(path, kCellsMagic, [&](Cursor& in) {
     for (std::vector<BlockCell>* out : {&sets.g1, &sets.g2}) {
@@ -209,7 +285,7 @@ Result<BlockCellSets> read_block_cells(const std::string& path, const Region& ce
         c.height_m = in.get<double>();
         c.building_count = std::size_t(in.get<std::uint64_t>());
         c.polygon = in.polygon();
-        if (cells.overlaps(ring_bounds(c.polygon.outer))) out->push_back(std::move(c));
+        out->push_back(std::move(c));
       }
     }
   });
@@ -217,22 +293,11 @@ Result<BlockCellSets> read_block_cells(const std::string& path, const Region& ce
   return sets;
 }
 
-Status write_sea(const std::vector<Polygon>& sea, const std::string& path) {
-  Bytes out;
-  out.str().append(kSeaMagic, 8);
-  out.put(std::uint64_t(sea.size()));
-  for (const Polygon& p : sea) out.put_polygon(p);
-  return write_binary_file(path, out.str().data(), out.str().size());
-}
-
-Result<std::vector<Polygon>> read_sea(const std::string& path, const Region& region) {
+Result<std::vector<Polygon>> read_sea(const std::string& path) {
   std::vector<Polygon> sea;
   Status read = read_records(path, kSeaMagic, [&](Cursor& in) {
     const std::size_t n = in.count(24, "sea polygons");
-    for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
-      Polygon p = in.polygon();
-      if (region.overlaps(ring_bounds(p.outer))) sea.push_back(std::move(p));
-    }
+    for (std::size_t i = 0; i < n && in.error().empty(); ++i) sea.push_back(in.polygon());
   });
   if (!read.ok()) return read.error();
   return sea;
@@ -303,15 +368,13 @@ Status PlanIds::renumber(BakedScene& scene) {
   return ok_status();
 }
 
-std::string extract_file(std::size_t job) {
-  return "extracts/job_" + std::to_string(job) + ".osm.pbf";
-}
-
 Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std::string& who,
                     std::optional<std::size_t> job) {
-  const std::string own = job ? extract_file(*job) : std::string();
+  // A job reads its own inputs/job_k/ and no table; the merge the table and no job's inputs.
+  const std::string own = job ? job_input(*job, "") : std::string();
   for (const BakePlan::Checksum& f : plan.files) {
-    if (f.path.starts_with("extracts/") && f.path != own) continue;
+    const bool job_file = f.path.starts_with("inputs/");
+    if (job ? !f.path.starts_with(own) : job_file) continue;
     auto now = checksum_file(plan_dir + "/" + f.path);
     if (!now.ok()) return Error{who + ": " + now.error().message};
     if (now->bytes != f.bytes || now->fnv1a64 != f.fnv1a64)

@@ -24,11 +24,17 @@ inline constexpr const char* kPlanFile = "plan.json";
 inline constexpr const char* kJobFile = "job.json";
 inline constexpr const char* kAreasFile = "areas.bin";
 inline constexpr const char* kTableDir = "table";
-inline constexpr const char* kKeysFile = "features.keys";
+// What the plan writes for job k alone (relative to the plan's folder): its keys, block
+// cells, sea and OSM extract (osm_extracts.hpp), in inputs/job_k/, so that a job reads and
+// checks its region's share of what the plan computed, not the whole input's.
+inline constexpr const char* kKeysFile = "keys.bin";
 inline constexpr const char* kCellsFile = "cells.bin";
 inline constexpr const char* kSeaFile = "sea.bin";
-// Job k's OSM extract (osm_extracts.hpp), relative to the plan's folder.
-std::string extract_file(std::size_t job);
+inline constexpr const char* kExtractFile = "extract.osm.pbf";
+std::string job_input(std::size_t job, const char* name);  // inputs/job_k/name
+inline std::string extract_file(std::size_t job) {
+  return job_input(job, kExtractFile);
+}
 
 std::string hex(std::uint64_t v);                     // 16 hex digits
 Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v fails
@@ -39,21 +45,22 @@ Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v f
 // part the job's halo left out, is another feature).
 std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
 
-// features.keys: per feature (ids 1..n) its key and its bounds, 40 bytes a feature.
-Status write_feature_keys(const BakedScene& scene, const std::string& path);
-// The plan's ids by key of the features whose bounds reach into `cells`, each key's in the
-// plan's order; read front to back, holding only those.
+// Each job's keys.bin, cells.bin and sea.bin (below) in inputs/job_k/, appending their names
+// to `written`:
+// - keys.bin: the features whose bounds reach into the job's cells, in id order, each its
+//   key, id and bounds (44 bytes);
+// - cells.bin: the G1 block cells, then the G2 ones, reaching into its cells, each its height,
+//   building count and polygon;
+// - sea.bin: the sea the whole input's coastlines give (each polygon its outer ring and
+//   holes) reaching its region (cells grown by the halo), so that no job reads a coastline.
+Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& cells,
+                        const std::vector<Polygon>& sea, const std::string& plan_dir,
+                        std::vector<std::string>& written);
+// A job's keys.bin: the plan's ids by key, each key's in the plan's order.
 using PlanKeys = std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>;
-Result<PlanKeys> read_feature_keys(const std::string& path, const Region& cells);
-
-// cells.bin: the G1 block cells, then the G2 ones, each its height, building count and
-// polygon; read back, the cells reaching into `cells` in the plan's order.
-Status write_block_cells(const BlockCellSets& sets, const std::string& path);
-Result<BlockCellSets> read_block_cells(const std::string& path, const Region& cells);
-// sea.bin: the sea the whole input's coastlines give (the polygons in order, each its outer
-// ring and holes), so that no job reads the coastlines; a job reads those reaching its region.
-Status write_sea(const std::vector<Polygon>& sea, const std::string& path);
-Result<std::vector<Polygon>> read_sea(const std::string& path, const Region& region);
+Result<PlanKeys> read_feature_keys(const std::string& path);
+Result<BlockCellSets> read_block_cells(const std::string& path);
+Result<std::vector<Polygon>> read_sea(const std::string& path);
 
 // areas.bin: what a job measured, (u32 plan id, f32 area) pairs, by `ids` (PlanIds::of;
 // features the plan does not have are left out).

@@ -5,7 +5,7 @@
 // - the tagged nodes inside the region (the point landmarks);
 // - the tagged ways whose located nodes' bounds reach it, every coastline (the sea is
 //   assembled from all of them; where `coastlines` is false, the sea comes from elsewhere,
-//   the plan's sea.bin, and none is kept but as a multipolygon's member) and every member
+//   the plan's, and none is kept but as a multipolygon's member) and every member
 //   way of a relation it holds;
 // - the multipolygon relations the import assembles whose member ways' bounds reach it
 //   (OsmRelationReach, recorded by the import that planned the regions), whole.
