@@ -450,6 +450,22 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
       << table.error().message;
 }
 
+// The plan holds what its corridor reaches in one process: a budget it could not keep is an
+// error naming the ways out, not a budget silently passed.
+TEST_F(BakeJobsPack, APlanOverItsBudgetIsAnError) {
+  BakeInputs in = *inputs_;
+  in.memory_budget_mb = 1.0;
+  const std::string dir = test::fresh_temp_dir("jobs_budget");
+  auto plan = plan_bake(in, 2, dir);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_NE(plan.error().message.find("plan: memory budget 1 MiB: the import and the feature "
+                                      "table took"),
+            std::string::npos)
+      << plan.error().message;
+  EXPECT_NE(plan.error().message.find("--corridor-m"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/plan.json"));
+}
+
 // A job reads its region's extract of the OSM input and its share of the plan's keys, block
 // cells and sea: it runs with the input and the plan's feature table moved away (the merge,
 // which checks every input, then names the input); an extract written over since is refused.

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
+#include <string>
 #include <tuple>
 
 #include <berann/core/file_io.hpp>
@@ -22,14 +24,6 @@ namespace {
 double heap_in_use_mb() {
   const struct mallinfo2 m = mallinfo2();
   return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
-}
-
-// Resident memory of this process (MiB), from /proc/self/statm; 0 where it cannot be read.
-double resident_mb() {
-  std::ifstream statm("/proc/self/statm");
-  double pages = 0.0, resident = 0.0;
-  if (!(statm >> pages >> resident)) return 0.0;
-  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 struct BatchOut {
@@ -236,6 +230,21 @@ CellGrid weigh_cells(const BakedScene& table, double tile_m) {
     grid.prefix[c + 1] = grid.prefix[c] + 1.0 + (it == weight.end() ? 0.0 : double(it->second));
   }
   return grid;
+}
+
+double resident_mb() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0.0, resident = 0.0;
+  if (!(statm >> pages >> resident)) return 0.0;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+double peak_resident_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.starts_with("VmHWM:")) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  return 0.0;
 }
 
 }  // namespace berann::bake

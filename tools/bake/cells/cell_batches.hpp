@@ -28,6 +28,11 @@ struct CellGrid {
 };
 CellGrid weigh_cells(const BakedScene& table, double tile_m);
 
+// This process's resident memory now, and its peak so far (MiB; /proc/self): 0 where they
+// cannot be read.
+double resident_mb();
+double peak_resident_mb();
+
 // The scene's cells meshed in batches into inputs.out_dir; `table` (built without meshing)
 // gets the areas the batches measured and their tessellation counts, `report` their
 // rejections, `result` the batch count and the memory the import holds.

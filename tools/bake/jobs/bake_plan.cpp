@@ -2,6 +2,7 @@
 // and writes the plan's folder, and plan.json read back; a job's cells (BakePlan::cells_of).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -174,6 +175,18 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   table_inputs.osm.record_relations = !in.osm_path.empty();  // what the extracts keep whole
   auto built = build_table(table_inputs);
   if (!built.ok()) return built.error();
+  // The plan holds all its corridor reaches in one process: a budget it could not keep is an
+  // error, as the single bake's (cell_batches.cpp), not a budget silently passed.
+  if (const double peak = peak_resident_mb();
+      in.memory_budget_mb > 0.0 && peak >= 0.9 * in.memory_budget_mb) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "plan: memory budget %.0f MiB: the import and the feature table took %.0f MiB "
+                  "(the plan holds all its corridor reaches in one process; give --memory-mb "
+                  "more or a narrower --corridor-m)",
+                  in.memory_budget_mb, peak);
+    return Error{text};
+  }
   plan.origin = built->result.origin;
   const BakedScene& scene = built->scene;
   plan.tile_m = in.tile_size_m;
