@@ -470,6 +470,11 @@ TEST_F(BakeJobsPack, APlanOverItsBudgetIsAnError) {
 // cells and sea: it runs with the input and the plan's feature table moved away (the merge,
 // which checks every input, then names the input); an extract written over since is refused.
 TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Five plans and their jobs at a sanitizer's pace; MergedJobsAreTheSingleBakeByteForByte and
+  // the OsmExtracts tests run the extracts' code under the sanitizers.
+  GTEST_SKIP() << "the checks of what a job reads run in the plain build";
+#endif
   const std::string copy = test::fresh_temp_dir("jobs_extract_src");
   BakeInputs in = *inputs_;
   fs::copy_file(in.osm_path, copy + "/city.osm");
@@ -524,7 +529,6 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
             std::string::npos)
       << garbled.error().message;
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
-#if !defined(__SANITIZE_ADDRESS__)         // the whole input's import again: the plain build's
   // A plan of more jobs than kMaxExtracts writes none: its jobs read the whole input.
   const std::string many = test::fresh_temp_dir("jobs_extract_many");
   auto wide = plan_bake(in, kMaxExtracts + 1, many);
@@ -537,7 +541,6 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   auto r = run_bake_job(many, busy);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_GT(r->features, 0u);
-#endif
 }
 
 // Real data through the jobs, each holding its region: Monaco 2016 with the DEM (the far

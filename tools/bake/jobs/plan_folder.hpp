@@ -1,9 +1,8 @@
 // What a plan's folder holds besides plan.json (bake_jobs.hpp), and the steps the plan, the
-// jobs and the merge share over it: the file names; features.keys (each feature's key and
-// bounds) and cells.bin (the block cells), written by the plan and read by a job for the
-// cells it holds; a job's areas.bin; the numbering of a job's features as the plan's
-// (PlanIds); the checks of the inputs and files against the plan's checksums. Private to
-// tools/bake/jobs.
+// jobs and the merge share over it: the file names; each job's inputs/job_k/ (its features'
+// keys, block cells and sea), written by the plan and read by the job; a job's areas.bin; the
+// numbering of a job's features as the plan's (PlanIds); the checks of the inputs and files against
+// the plan's checksums. Private to tools/bake/jobs.
 #pragma once
 
 #include <cstdint>
