@@ -190,6 +190,25 @@ std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& 
   return out;
 }
 
+// The pack in `got` is the one in `expected`: the same files, byte for byte (`what`: the case).
+void expect_same_pack(const std::string& expected, const std::string& got,
+                      const std::string& what) {
+  const auto a = files_under(expected), b = files_under(got);
+  ASSERT_EQ(b.size(), a.size()) << what;
+  for (const auto& [name, bytes] : a) {
+    const auto it = b.find(name);
+    ASSERT_NE(it, b.end()) << what << ": " << name;
+    EXPECT_TRUE(it->second == bytes) << what << ": " << name << " differs";
+  }
+}
+
+// Job `job` of the plan in `dir` refuses to run, its error holding `text`.
+void expect_job_refused(const std::string& dir, std::size_t job, const std::string& text) {
+  auto r = run_bake_job(dir, job);
+  ASSERT_FALSE(r.ok()) << "job " << job << " ran";
+  EXPECT_NE(r.error().message.find(text), std::string::npos) << r.error().message;
+}
+
 class BakeJobsPack : public ::testing::Test {
  protected:
   // The sources and the single bake, once; a failure here fails every test of the suite
@@ -264,13 +283,7 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
     auto merged = merge_bake_jobs(plan, out, false);
     ASSERT_TRUE(merged.ok()) << merged.error().message;
     EXPECT_TRUE(merged->missing_jobs.empty());
-    const auto got = files_under(out);
-    ASSERT_EQ(got.size(), single.size()) << jobs << " jobs";
-    for (const auto& [name, bytes] : single) {
-      const auto it = got.find(name);
-      ASSERT_NE(it, got.end()) << name;
-      EXPECT_TRUE(it->second == bytes) << name << " differs, " << jobs << " jobs";
-    }
+    expect_same_pack(inputs_->out_dir, out, std::to_string(jobs) + " jobs");
     // Every job baked some of it (the cells are shared out by weight), each from its
     // region's share of the city, not the whole of it.
     if (jobs == 3) {
@@ -385,9 +398,7 @@ TEST_F(BakeJobsPack, TheImportKeepsWhatReachesTheCorridor) {
   EXPECT_GT(kept->report.get("outside_region"), 100u);
   EXPECT_EQ(whole->report.get("outside_region"), 0u);
   EXPECT_GT(kept->features, 20u);
-  const auto a = files_under(kept_dir), b = files_under(in.out_dir);
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [name, bytes] : b) EXPECT_TRUE(a.at(name) == bytes) << name;
+  expect_same_pack(in.out_dir, kept_dir, "the corridor's reach");
 }
 
 // An input that changes between the plan and a job (or the merge) is caught by its checksum.
@@ -417,11 +428,7 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
   auto cells = read_binary_file(cells_file);
   ASSERT_TRUE(cells.ok());
   fs::resize_file(cells_file, cells->size() - 3);
-  auto cut = run_bake_job(dir, 1);
-  ASSERT_FALSE(cut.ok());
-  EXPECT_NE(cut.error().message.find("inputs/job_1/cells.bin is not the file the plan wrote"),
-            std::string::npos)
-      << cut.error().message;
+  expect_job_refused(dir, 1, "inputs/job_1/cells.bin is not the file the plan wrote");
   // A plan file whose checksum was written over too (plan.json edited): the error names the
   // file and the byte.
   const std::string keys = dir + "/inputs/job_1/keys.bin";
@@ -438,10 +445,7 @@ TEST_F(BakeJobsPack, AnInputChangedSinceThePlanIsRefused) {
     if (f["path"] == "inputs/job_1/keys.bin") f["bytes"] = sum->bytes, f["fnv1a64"] = hex;
   ASSERT_TRUE(write_text_file(dir + "/plan.json", edited.dump(2)).ok());
   ASSERT_TRUE(write_binary_file(cells_file, cells->data(), cells->size()).ok());
-  auto garbled = run_bake_job(dir, 1);
-  ASSERT_FALSE(garbled.ok());
-  EXPECT_NE(garbled.error().message.find("keys.bin: byte 16: features:"), std::string::npos)
-      << garbled.error().message;
+  expect_job_refused(dir, 1, "keys.bin: byte 16: features:");
   ASSERT_TRUE(write_text_file(dir + "/table/index.bin", "BERANNIX").ok());
   auto table = merge_bake_jobs(dir, test::fresh_temp_dir("jobs_changed_out"), true);
   ASSERT_FALSE(table.ok());
@@ -515,19 +519,9 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   fs::rename(copy + "/moved.osm", in.osm_path);
   auto merged = merge_bake_jobs(dir, out, false);
   ASSERT_TRUE(merged.ok()) << merged.error().message;
-  const auto single = files_under(inputs_->out_dir), got = files_under(out);
-  ASSERT_EQ(got.size(), single.size());
-  for (const auto& [name, bytes] : single) {
-    const auto it = got.find(name);
-    ASSERT_NE(it, got.end()) << name;
-    EXPECT_TRUE(it->second == bytes) << name << " differs";
-  }
+  expect_same_pack(inputs_->out_dir, out, "jobs from their extracts");
   ASSERT_TRUE(write_text_file(dir + "/inputs/job_1/extract.osm.pbf", "not an extract").ok());
-  auto garbled = run_bake_job(dir, 1);
-  ASSERT_FALSE(garbled.ok());
-  EXPECT_NE(garbled.error().message.find("inputs/job_1/extract.osm.pbf is not the file the plan"),
-            std::string::npos)
-      << garbled.error().message;
+  expect_job_refused(dir, 1, "inputs/job_1/extract.osm.pbf is not the file the plan");
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
   // A plan of more jobs than kMaxExtracts writes none: its jobs read the whole input.
   const std::string many = test::fresh_temp_dir("jobs_extract_many");
@@ -576,9 +570,7 @@ void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std
   EXPECT_LT(double(least), most * double(plan->features)) << name;
   const std::string out = test::fresh_temp_dir(name + "_merged");
   ASSERT_TRUE(merge_bake_jobs(plan_dir, out, false).ok());
-  const auto a = files_under(in.out_dir), b = files_under(out);
-  ASSERT_EQ(a.size(), b.size()) << name;
-  for (const auto& [file, bytes] : a) EXPECT_TRUE(b.at(file) == bytes) << name << ": " << file;
+  expect_same_pack(in.out_dir, out, name);
 }
 
 TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
@@ -625,11 +617,7 @@ TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
   }
   // A sea file written over since the plan is refused, naming it.
   ASSERT_TRUE(write_text_file(plan_dir + "/inputs/job_0/sea.bin", "BERANNSE").ok());
-  auto job = run_bake_job(plan_dir, 0);
-  ASSERT_FALSE(job.ok());
-  EXPECT_NE(job.error().message.find("inputs/job_0/sea.bin is not the file the plan wrote"),
-            std::string::npos)
-      << job.error().message;
+  expect_job_refused(plan_dir, 0, "inputs/job_0/sea.bin is not the file the plan wrote");
 }
 
 TEST(BakeJobsRegion, ACityModelInJobs) {
@@ -802,10 +790,7 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
   EXPECT_NE(near.error().message.find("--halo-m"), std::string::npos);
   const Status far = run("far", 1200.0);
   ASSERT_TRUE(far.ok()) << far.error().message;
-  const auto single = files_under(in.out_dir);
-  const auto got = files_under(dir + "/far_pack");
-  ASSERT_EQ(got.size(), single.size());
-  for (const auto& [name, bytes] : single) EXPECT_TRUE(got.at(name) == bytes) << name;
+  expect_same_pack(in.out_dir, dir + "/far_pack", "a halo of the building's length");
   // A corridor width that is not a distance is refused, naming the option.
   BakeInputs no_width = in;
   no_width.corridor_m = std::nan("");

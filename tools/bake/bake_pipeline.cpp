@@ -89,9 +89,8 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
       if (!read.ok()) return read.error();
       buildings = std::move(read).value();
       for (const Building& b : buildings) {
-        for (const auto& part : b.parts) {
-          for (const auto& q : part.footprint.outer) extent.add(q);
-        }
+        const Bounds2 f = footprint_bounds(b);
+        if (!f.empty()) extent.add(f.min), extent.add(f.max);
       }
       if (known && (extent.min != planned[i].min || extent.max != planned[i].max))
         return Error{in.city_model_paths[i] + ": its extent is not the plan's"};
@@ -259,9 +258,8 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
       }
     }
     // The sea, where coastlines cross the data's extent (or the plan's, assembled once).
-    built.sea =
-        in.sea ? *in.sea : sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
-    for (const Polygon& p : built.sea) {
+    if (!in.sea) built.sea = sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
+    for (const Polygon& p : in.sea ? *in.sea : built.sea) {
       Area sea;
       sea.source_id = "osm:coastline";
       sea.feature_class = FeatureClass::water;

@@ -119,7 +119,7 @@ struct BuiltScene {
   // relations it recorded (inputs.osm.record_relations): what the plan's extracts are cut by.
   std::vector<Region> osm_regions;
   OsmRelationReach osm_relations;
-  std::vector<Polygon> sea;  // the sea's polygons, as added to the model (BakeInputs::sea)
+  std::vector<Polygon> sea;  // the sea assembled here (none where BakeInputs::sea gave it)
 };
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);

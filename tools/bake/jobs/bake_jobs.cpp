@@ -36,38 +36,33 @@ struct JobManifest {
 };
 
 Result<JobManifest> read_job(const std::string& path) {
-  auto text = read_text_file(path);
-  if (!text.ok()) return text.error();
-  JsonReader reader(path);
-  const json doc = reader.parse(*text);
-  const JsonValue root = reader.root(doc);
-  JobManifest m;
-  if (root["format"].string() != "berann-bake-job" && !reader.failed())
-    root["format"].fail("expected \"berann-bake-job\"");
-  m.job = root["job"].integer<std::size_t>();
-  auto plan = parse_hex(root["plan_checksum"]);
-  const JsonValue tiles = root["tiles"];
-  for (std::size_t i = 0, n = tiles.array(); i < n && !reader.failed(); ++i) {
-    const JsonValue t = tiles[i];
-    JobTile& j = m.tiles.emplace_back();
-    j.entry.file = t["file"].string();
-    j.entry.layer = t["layer"].string();
-    j.ix = t["ix"].integer<int>();
-    j.iy = t["iy"].integer<int>();
-    j.entry.mesh.origin_enu = t["origin_enu"].vec3();
-    j.entry.bounds_enu = {t["min"].vec3(), t["max"].vec3()};
-    j.entry.position_bits = t["position_bits"].integer<int>(1, 32);
-    j.entry.position_error_m = t["position_error_m"].number(0.0);
-    j.entry.bytes = t["bytes"].integer<std::size_t>();
-    j.entry.vertices = t["vertices"].integer<std::size_t>();
-    j.entry.triangles = t["triangles"].integer<std::size_t>();
-    j.raw_bytes = t["raw_bytes"].integer<std::size_t>();
-    if (j.entry.file.find("..") != std::string::npos || j.entry.file.starts_with("/"))
-      t["file"].fail("a tile file inside the job folder");
-  }
-  if (reader.failed()) return reader.error();
-  m.plan_checksum = *plan;
-  return m;
+  return read_manifest<JobManifest>(
+      path, "berann-bake-job", [](const JsonValue& root, const JsonReader& reader) {
+        JobManifest m;
+        m.job = root["job"].integer<std::size_t>();
+        auto plan = parse_hex(root["plan_checksum"]);
+        const JsonValue tiles = root["tiles"];
+        for (std::size_t i = 0, n = tiles.array(); i < n && !reader.failed(); ++i) {
+          const JsonValue t = tiles[i];
+          JobTile& j = m.tiles.emplace_back();
+          j.entry.file = t["file"].string();
+          j.entry.layer = t["layer"].string();
+          j.ix = t["ix"].integer<int>();
+          j.iy = t["iy"].integer<int>();
+          j.entry.mesh.origin_enu = t["origin_enu"].vec3();
+          j.entry.bounds_enu = {t["min"].vec3(), t["max"].vec3()};
+          j.entry.position_bits = t["position_bits"].integer<int>(1, 32);
+          j.entry.position_error_m = t["position_error_m"].number(0.0);
+          j.entry.bytes = t["bytes"].integer<std::size_t>();
+          j.entry.vertices = t["vertices"].integer<std::size_t>();
+          j.entry.triangles = t["triangles"].integer<std::size_t>();
+          j.raw_bytes = t["raw_bytes"].integer<std::size_t>();
+          if (j.entry.file.find("..") != std::string::npos || j.entry.file.starts_with("/"))
+            t["file"].fail("a tile file inside the job folder");
+        }
+        if (plan.ok()) m.plan_checksum = *plan;
+        return m;
+      });
 }
 
 }  // namespace

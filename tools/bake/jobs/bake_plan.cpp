@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -211,12 +212,22 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   auto table = write_pack_index(scene, PackTiles{}, built->result.origin, GlyphAtlas{},
                                 plan_dir + "/" + kTableDir, built->pack_options);
   if (!table.ok()) return Error{"plan: " + table.error().message};
-  std::vector<std::string> names = {std::string(kTableDir) + "/" + scene_pack::kSceneFile,
-                                    std::string(kTableDir) + "/" + scene_pack::kIndexFile};
+  // The plan's own files, checksummed: the table, each job's inputs, the extracts.
+  const auto add_checksum = [&](const std::string& name) -> Status {
+    auto c = checksum_file(plan_dir + "/" + name);
+    if (!c.ok()) return c.error();
+    c->path = name;
+    plan.files.push_back(*c);
+    return ok_status();
+  };
+  for (const char* name : {scene_pack::kSceneFile, scene_pack::kIndexFile})
+    if (Status s = add_checksum(std::string(kTableDir) + "/" + name); !s.ok())
+      return Error{"plan: " + s.error().message};
   // Each job's share: its features' keys, its block cells, its sea (assembled once here, so
   // that no job reads the coastlines).
   fs::remove_all(plan_dir + "/inputs", ec);  // an earlier plan's
-  if (Status s = write_job_inputs(plan, scene, built->block_cells, built->sea, plan_dir, names);
+  if (Status s =
+          write_job_inputs(plan, scene, built->block_cells, built->sea, plan_dir, plan.files);
       !s.ok())
     return Error{"plan: " + s.error().message};
   if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
@@ -240,16 +251,12 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
         !s.ok())
       return Error{"plan: " + s.error().message};
     if (in.progress) in.progress("extracts", 1.0);
-    for (std::size_t k = 0; k < jobs; ++k) names.push_back(extract_file(k));
+    for (std::size_t k = 0; k < jobs; ++k)
+      if (Status s = add_checksum(extract_file(k)); !s.ok())
+        return Error{"plan: " + s.error().message};
     plan.extracts = true;
     for (const OsmExtract& e : extracts)
       plan.extract_objects.push_back({e.nodes, e.ways, e.relations});
-  }
-  for (const std::string& name : names) {
-    auto c = checksum_file(plan_dir + "/" + name);
-    if (!c.ok()) return Error{"plan: " + c.error().message};
-    c->path = name;
-    plan.files.push_back(*c);
   }
   if (Status s = write_plan(plan, plan_dir); !s.ok()) return s.error();
   return plan;
@@ -306,85 +313,79 @@ Status write_plan(const BakePlan& plan, const std::string& plan_dir) {
 }
 
 Result<BakePlan> read_plan(const std::string& plan_dir) {
-  const std::string path = plan_dir + "/" + kPlanFile;
-  auto text = read_text_file(path);
-  if (!text.ok()) return text.error();
-  JsonReader reader(path);
-  const json doc = reader.parse(*text);
-  const JsonValue root = reader.root(doc);
-  BakePlan plan;
-  if (root["format"].string() != "berann-bake-plan" && !reader.failed())
-    root["format"].fail("expected \"berann-bake-plan\"");
-  if (root["version"].integer<int>() != 3 && !reader.failed())
-    root["version"].fail("this berann-bake reads plan version 3 (plan the bake again)");
-  const JsonValue origin = root["origin"];
-  if (origin.array(3) == 3)
-    plan.origin = GeoPoint{origin[0].number(-90.0, 90.0), origin[1].number(-180.0, 180.0),
-                           origin[2].number(-1e5, 1e5)};
-  plan.extracts = root["extracts"].boolean();
-  const std::size_t jobs = root["jobs"].integer<std::size_t>(1, 100000);
-  plan.inputs = inputs_from(root["inputs"]);
-  const auto list = [&](const JsonValue& files, std::vector<BakePlan::Checksum>& out) {
-    for (std::size_t i = 0, n = files.array(); i < n && !reader.failed(); ++i) {
-      BakePlan::Checksum& c = out.emplace_back();
-      c.path = files[i]["path"].string();
-      c.bytes = files[i]["bytes"].integer<std::uint64_t>();
-      if (auto h = parse_hex(files[i]["fnv1a64"]); h.ok()) c.fnv1a64 = *h;
-    }
-  };
-  list(root["checksums"], plan.checksums);
-  list(root["files"], plan.files);
-  for (const BakePlan::Checksum& f : plan.files)
-    if (f.path.find("..") != std::string::npos || f.path.starts_with("/"))
-      root["files"].fail("a file inside the plan's folder");
-  const JsonValue terms = root["terms"];
-  plan.terms.osm_bounds = bounds_from(terms["osm_bounds"]);
-  plan.terms.model_bounds = bounds_from(terms["model_bounds"]);
-  plan.terms.flat.z_m = terms["flat_z_m"].number();
-  plan.terms.flat.extent = bounds_from(terms["flat_extent"]);
-  const JsonValue extents = terms["city_model_extents"];
-  for (std::size_t i = 0, n = extents.array(); i < n && !reader.failed(); ++i)
-    plan.terms.city_model_extents.push_back(bounds_from(extents[i]));
-  if (!reader.failed() &&
-      plan.terms.city_model_extents.size() != plan.inputs.city_model_paths.size())
-    extents.fail("one extent for each city model file");
-  const JsonValue far = root["far_base"];
-  plan.far_base = {far["drawn_from_m"].number(0.0), far["terrain_spacing_m"].number(0.0),
-                   far["skirt_m"].number(0.0)};
-  const JsonValue cells = root["cells"];
-  plan.tile_m = cells["tile_m"].number(1.0, 1e6);
-  plan.ix0 = cells["ix0"].integer<int>();
-  plan.iy0 = cells["iy0"].integer<int>();
-  plan.columns = cells["columns"].integer<int>(1, 1 << 20);
-  plan.rows = cells["rows"].integer<int>(1, 1 << 20);
-  const JsonValue ranges = root["job_cells"];
-  const std::size_t n = ranges.array(jobs);
-  const std::size_t total = std::size_t(plan.columns) * std::size_t(plan.rows);
-  std::size_t expected = 0;
-  for (std::size_t k = 0; k < n && !reader.failed(); ++k) {
-    const std::size_t first = ranges[k]["first_cell"].integer<std::size_t>();
-    const std::size_t end = ranges[k]["end_cell"].integer<std::size_t>();
-    if (first != expected || end < first || end > total)
-      ranges[k].fail("the jobs' cells must follow each other from 0 to columns x rows");
-    plan.starts.push_back(first);
-    expected = end;
-  }
-  if (!reader.failed() && expected != total)
-    ranges.fail("the jobs' cells must cover columns x rows");
-  plan.features = root["features"].integer<std::size_t>();
-  // Every extract a job reads is one the plan wrote and checksummed.
-  if (plan.extracts && !reader.failed()) {
-    if (plan.inputs.osm_path.empty()) root["extracts"].fail("extracts without an OSM input");
-    for (std::size_t k = 0; k < plan.jobs() && !reader.failed(); ++k) {
-      const std::string name = extract_file(k);
-      if (std::none_of(plan.files.begin(), plan.files.end(),
-                       [&](const BakePlan::Checksum& f) { return f.path == name; }))
-        root["files"].fail("no checksum of " + name);
-    }
-  }
-  if (reader.failed()) return reader.error();
-  plan.inputs.tile_size_m = plan.tile_m;
-  return plan;
+  return read_manifest<BakePlan>(
+      plan_dir + "/" + kPlanFile, "berann-bake-plan",
+      [](const JsonValue& root, const JsonReader& reader) {
+        BakePlan plan;
+        if (root["version"].integer<int>() != 3 && !reader.failed())
+          root["version"].fail("this berann-bake reads plan version 3 (plan the bake again)");
+        const JsonValue origin = root["origin"];
+        if (origin.array(3) == 3)
+          plan.origin = GeoPoint{origin[0].number(-90.0, 90.0), origin[1].number(-180.0, 180.0),
+                                 origin[2].number(-1e5, 1e5)};
+        plan.extracts = root["extracts"].boolean();
+        const std::size_t jobs = root["jobs"].integer<std::size_t>(1, 100000);
+        plan.inputs = inputs_from(root["inputs"]);
+        const auto list = [&](const JsonValue& files, std::vector<BakePlan::Checksum>& out) {
+          for (std::size_t i = 0, n = files.array(); i < n && !reader.failed(); ++i) {
+            BakePlan::Checksum& c = out.emplace_back();
+            c.path = files[i]["path"].string();
+            c.bytes = files[i]["bytes"].integer<std::uint64_t>();
+            if (auto h = parse_hex(files[i]["fnv1a64"]); h.ok()) c.fnv1a64 = *h;
+          }
+        };
+        list(root["checksums"], plan.checksums);
+        list(root["files"], plan.files);
+        for (const BakePlan::Checksum& f : plan.files)
+          if (f.path.find("..") != std::string::npos || f.path.starts_with("/"))
+            root["files"].fail("a file inside the plan's folder");
+        const JsonValue terms = root["terms"];
+        plan.terms.osm_bounds = bounds_from(terms["osm_bounds"]);
+        plan.terms.model_bounds = bounds_from(terms["model_bounds"]);
+        plan.terms.flat.z_m = terms["flat_z_m"].number();
+        plan.terms.flat.extent = bounds_from(terms["flat_extent"]);
+        const JsonValue extents = terms["city_model_extents"];
+        for (std::size_t i = 0, n = extents.array(); i < n && !reader.failed(); ++i)
+          plan.terms.city_model_extents.push_back(bounds_from(extents[i]));
+        if (!reader.failed() &&
+            plan.terms.city_model_extents.size() != plan.inputs.city_model_paths.size())
+          extents.fail("one extent for each city model file");
+        const JsonValue far = root["far_base"];
+        plan.far_base = {far["drawn_from_m"].number(0.0), far["terrain_spacing_m"].number(0.0),
+                         far["skirt_m"].number(0.0)};
+        const JsonValue cells = root["cells"];
+        plan.tile_m = cells["tile_m"].number(1.0, 1e6);
+        plan.ix0 = cells["ix0"].integer<int>();
+        plan.iy0 = cells["iy0"].integer<int>();
+        plan.columns = cells["columns"].integer<int>(1, 1 << 20);
+        plan.rows = cells["rows"].integer<int>(1, 1 << 20);
+        const JsonValue ranges = root["job_cells"];
+        const std::size_t n = ranges.array(jobs);
+        const std::size_t total = std::size_t(plan.columns) * std::size_t(plan.rows);
+        std::size_t expected = 0;
+        for (std::size_t k = 0; k < n && !reader.failed(); ++k) {
+          const std::size_t first = ranges[k]["first_cell"].integer<std::size_t>();
+          const std::size_t end = ranges[k]["end_cell"].integer<std::size_t>();
+          if (first != expected || end < first || end > total)
+            ranges[k].fail("the jobs' cells must follow each other from 0 to columns x rows");
+          plan.starts.push_back(first);
+          expected = end;
+        }
+        if (!reader.failed() && expected != total)
+          ranges.fail("the jobs' cells must cover columns x rows");
+        plan.features = root["features"].integer<std::size_t>();
+        // Every extract a job reads is one the plan wrote and checksummed.
+        if (plan.extracts && !reader.failed()) {
+          if (plan.inputs.osm_path.empty()) root["extracts"].fail("extracts without an OSM input");
+          std::unordered_set<std::string> listed;
+          for (const BakePlan::Checksum& f : plan.files) listed.insert(f.path);
+          for (std::size_t k = 0; k < plan.jobs() && !reader.failed(); ++k)
+            if (!listed.contains(extract_file(k)))
+              root["files"].fail("no checksum of " + extract_file(k));
+        }
+        plan.inputs.tile_size_m = plan.tile_m;
+        return plan;
+      });
 }
 
 }  // namespace berann::bake

@@ -200,7 +200,7 @@ std::string job_input(std::size_t job, const char* name) {
 
 Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& sets,
                         const std::vector<Polygon>& sea, const std::string& plan_dir,
-                        std::vector<std::string>& written) {
+                        std::vector<BakePlan::Checksum>& files) {
   const std::size_t jobs = plan.jobs();
   std::vector<Region> cells(jobs), regions(jobs);
   for (std::size_t k = 0; k < jobs; ++k) {
@@ -249,12 +249,15 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
     for (const auto& [name, bytes] :
          {std::pair{kKeysFile, &key_file}, std::pair{kCellsFile, &cell_file},
           std::pair{kSeaFile, &sea_file}}) {
-      const std::string file = job_input(k, name);
-      if (Status s =
-              write_binary_file(plan_dir + "/" + file, bytes->str().data(), bytes->str().size());
+      BakePlan::Checksum c;  // of the bytes written: not read back
+      c.path = job_input(k, name);
+      c.bytes = bytes->str().size();
+      c.fnv1a64 = fnv::kOffset;
+      fnv::bytes(c.fnv1a64, bytes->str().data(), bytes->str().size());
+      if (Status s = write_binary_file(plan_dir + "/" + c.path, bytes->str().data(), c.bytes);
           !s.ok())
         return s;
-      written.push_back(file);
+      files.push_back(std::move(c));
     }
   }
   return ok_status();

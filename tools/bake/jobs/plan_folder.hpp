@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
 #include <berann/core/result.hpp>
 #include "bake/jobs/bake_jobs.hpp"
@@ -44,8 +45,8 @@ Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v f
 // part the job's halo left out, is another feature).
 std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
 
-// Each job's keys.bin, cells.bin and sea.bin (below) in inputs/job_k/, appending their names
-// to `written`:
+// Each job's keys.bin, cells.bin and sea.bin (below) in inputs/job_k/, appending their
+// checksums (of the bytes written) to `files`:
 // - keys.bin: the features whose bounds reach into the job's cells, in id order, each its
 //   key, id and bounds (44 bytes);
 // - cells.bin: the G1 block cells, then the G2 ones, reaching into its cells, each its height,
@@ -54,7 +55,7 @@ std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
 //   holes) reaching its region (cells grown by the halo), so that no job reads a coastline.
 Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& cells,
                         const std::vector<Polygon>& sea, const std::string& plan_dir,
-                        std::vector<std::string>& written);
+                        std::vector<BakePlan::Checksum>& files);
 // A job's keys.bin: the plan's ids by key, each key's in the plan's order.
 using PlanKeys = std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>;
 Result<PlanKeys> read_feature_keys(const std::string& path);
@@ -94,6 +95,23 @@ Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std
                     std::optional<std::size_t> job);
 // A bake that meshes nothing: the feature table, labels and budgets alone.
 Result<BuiltScene> build_table(BakeInputs in);
+// Reads the JSON manifest `path` (plan.json, job.json), whose "format" must be `format`,
+// through `read(root, reader)`; a file that is not one, or a value `read` fails, is the
+// reader's error naming the file and the field.
+template <typename T, typename Read>
+Result<T> read_manifest(const std::string& path, const std::string& format, Read&& read) {
+  auto text = read_text_file(path);
+  if (!text.ok()) return text.error();
+  JsonReader reader(path);
+  const nlohmann::json doc = reader.parse(*text);
+  const JsonValue root = reader.root(doc);
+  if (root["format"].string() != format && !reader.failed())
+    root["format"].fail("expected \"" + format + "\"");
+  T out = read(root, reader);
+  if (reader.failed()) return reader.error();
+  return out;
+}
+
 // `text` into `path` through a rename: never a half-written file.
 Status write_atomically(const std::string& path, const std::string& text);
 
