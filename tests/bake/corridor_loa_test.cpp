@@ -218,11 +218,20 @@ void expect_same_cells(const std::vector<BlockCell>& united,
   EXPECT_NEAR(area_a, area_b, 1e-3 * area_a);
 }
 
-// The network united square by square: blocks cut at the squares' borders come out whole
-// again, the same cells as with one square over everything. Squares of 37 m cut the 3 x 3
-// grid's blocks (and G2's one big block) many times over, at odd places.
-TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetwork) {
-  const std::vector<Street> streets = grid_streets();
+// Cells the same to the last bit: the same polygons in the same order, each point.
+void expect_identical_cells(const std::vector<BlockCell>& a, const std::vector<BlockCell>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("cell " + std::to_string(i));
+    EXPECT_EQ(a[i].building_count, b[i].building_count);
+    EXPECT_EQ(a[i].height_m, b[i].height_m);
+    EXPECT_EQ(a[i].polygon.outer, b[i].polygon.outer);
+    EXPECT_EQ(a[i].polygon.holes, b[i].polygon.holes);
+  }
+}
+
+// Buildings over the 3 x 3 grid's blocks at odd places, some gaps, heights 5..13 m.
+std::vector<Building> scattered_buildings() {
   std::vector<Building> buildings;
   for (int i = 0; i < 12; ++i)
     for (int j = 0; j < 12; ++j)
@@ -230,6 +239,15 @@ TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetwork) {
         buildings.push_back(test::box_building("b" + std::to_string(i * 12 + j), 8 + i * 25.3,
                                                9 + j * 24.7, 20 + i * 25.3, 19 + j * 24.7,
                                                5 + (i + j) % 9));
+  return buildings;
+}
+
+// The network united square by square: blocks cut at the squares' borders come out whole
+// again, the same cells as with one square over everything. Squares of 37 m cut the 3 x 3
+// grid's blocks (and G2's one big block) many times over, at odd places.
+TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetwork) {
+  const std::vector<Street> streets = grid_streets();
+  const std::vector<Building> buildings = scattered_buildings();
   for (const bool major : {false, true}) {
     SCOPED_TRACE(major ? "G2" : "G1");
     const auto united = build_block_cells(streets, buildings, {}, major, 1, 1e6);
@@ -251,8 +269,48 @@ TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetworkInMonaco) {
     const auto united = build_block_cells(m.streets, m.buildings, m.areas, major, 2, 1e6);
     ASSERT_GT(united.size(), major ? 20u : 200u);
     expect_same_cells(united, build_block_cells(m.streets, m.buildings, m.areas, major, 2));
-    expect_same_cells(united, build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0));
+    const auto squared = build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0);
+    expect_same_cells(united, squared);
+    // In bands of one row, bit for bit.
+    expect_identical_cells(
+        squared, build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0, 1000));
   }
+}
+
+// Band by band, the cells are the ones the whole extent at once gives, bit for bit, whatever
+// the band: a block across bands is kept open until its last piece is in. Here a dead-end
+// street splits the block in the lower rows, and its two arms join only above the street's
+// end, two bands up; water crosses many squares and bands.
+TEST(BlockCells, BandsGiveTheCellsOfTheWholeExtent) {
+  std::vector<Street> streets = grid_streets();
+  streets.push_back(test::street("dead end", {400, -200}, {400, 30}));
+  std::vector<Building> buildings = scattered_buildings();
+  buildings.push_back(test::box_building("west arm", 370, -150, 390, -130, 8));
+  buildings.push_back(test::box_building("east arm", 410, -150, 430, -130, 12));
+  buildings.push_back(test::box_building("above", 390, 60, 410, 80, 6));
+  Area lake;
+  lake.feature_class = FeatureClass::water;
+  lake.polygon.outer = {{-30, -120}, {330, -110}, {340, -60}, {150, -40}, {-25, -70}};
+  lake.polygon.holes.push_back({{100, -80}, {100, -70}, {120, -70}, {120, -80}});
+  for (const bool major : {false, true}) {
+    SCOPED_TRACE(major ? "G2" : "G1");
+    const auto whole = build_block_cells(streets, buildings, {lake}, major, 2, 37.0, 1000);
+    ASSERT_GT(whole.size(), major ? 1u : 9u);
+    for (const int rows : {1, 2, 3}) {
+      SCOPED_TRACE(std::to_string(rows) + " rows a band");
+      expect_identical_cells(whole,
+                             build_block_cells(streets, buildings, {lake}, major, 2, 37.0, rows));
+    }
+    // The dead end's block: both arms and the building above, joined two bands up.
+    const auto arms = std::find_if(whole.begin(), whole.end(), [](const BlockCell& c) {
+      return std::abs(c.height_m - (400.0 * 8 + 400.0 * 12 + 400.0 * 6) / 1200.0) < 1e-9;
+    });
+    ASSERT_NE(arms, whole.end());
+    EXPECT_EQ(arms->building_count, 3u);
+  }
+  const BlockCellSets sets = build_block_cell_sets(streets, buildings, {lake}, 1, 37.0, 1);
+  expect_identical_cells(build_block_cells(streets, buildings, {lake}, false, 1, 37.0), sets.g1);
+  expect_identical_cells(build_block_cells(streets, buildings, {lake}, true, 1, 37.0), sets.g2);
 }
 
 TEST(BlockCells, WaterIsNotFilled) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -126,20 +128,29 @@ struct StreetRuns {
   std::vector<double> half_width;
   std::vector<Bounds2> reach;
 };
-StreetRuns street_runs(const std::vector<Street>& streets, bool major_only) {
+bool in_network(const Street& street, bool major_only) {
+  if (street.tunnel || street.street_class == StreetClass::rail ||
+      street.street_class == StreetClass::path)
+    return false;
+  return !major_only || osm::is_major_street(street.street_class);
+}
+double half_width_of(const Street& street) {
+  return 0.5 * street.width_m + 1.5;
+}
+// The runs of the streets `which` (indices, in order).
+StreetRuns street_runs(const std::vector<Street>& streets, const std::vector<std::size_t>& which,
+                       bool major_only) {
   constexpr std::size_t kRunSegments = 16;
   StreetRuns runs;
-  for (const Street& street : streets) {
-    if (street.tunnel || street.street_class == StreetClass::rail ||
-        street.street_class == StreetClass::path)
-      continue;
-    if (major_only && !osm::is_major_street(street.street_class)) continue;
+  for (const std::size_t s : which) {
+    const Street& street = streets[s];
+    if (!in_network(street, major_only)) continue;
     const auto& line = street.centerline;
     for (std::size_t a = 0; a + 1 < line.size(); a += kRunSegments) {
       const std::size_t b = std::min(line.size() - 1, a + kRunSegments + 1);
       runs.lines.emplace_back(line.begin() + std::ptrdiff_t(a),
                               line.begin() + std::ptrdiff_t(b) + 1);
-      runs.half_width.push_back(0.5 * street.width_m + 1.5);
+      runs.half_width.push_back(half_width_of(street));
       Bounds2 bounds = ring_bounds(runs.lines.back());
       bounds.min -= glm::dvec2(runs.half_width.back() + 1.0);
       bounds.max += glm::dvec2(runs.half_width.back() + 1.0);
@@ -150,38 +161,92 @@ StreetRuns street_runs(const std::vector<Street>& streets, bool major_only) {
   return runs;
 }
 
-// The blocks' pieces, square by square: each square less the streets and the water that reach
-// into it. A block across squares comes out as pieces (joined again by join_pieces); within a
-// square the pieces are what one global difference gives.
-std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const StreetRuns& runs,
+// The cells are computed band by band, a band being rows [y0, y1) of squares: what reaches
+// into each band (indices into the inputs, in their order), so that a band holds its own
+// share (its pieces, its buildings' grown footprints) and the blocks still open across its
+// top border, not the whole extent's.
+struct Band {
+  int y0 = 0, y1 = 0;
+  std::vector<std::size_t> streets, water, buildings;
+};
+std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
+                           const std::vector<Street>& streets, const std::vector<Area>& areas,
+                           const std::vector<Building>& buildings) {
+  const int per = std::max(1, rows_per_band);
+  std::vector<Band> bands(std::size_t((grid.ny + per - 1) / per));
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    bands[k].y0 = int(k) * per;
+    bands[k].y1 = std::min(grid.ny, bands[k].y0 + per);
+  }
+  const auto add = [&](int y0, int y1, auto member, std::size_t i) {
+    for (int b = y0 / per; b <= y1 / per; ++b) (bands[std::size_t(b)].*member).push_back(i);
+  };
+  for (std::size_t i = 0; i < streets.size(); ++i) {
+    if (!in_network(streets[i], false)) continue;
+    // Every run's reach lies inside the street's bounds grown as much.
+    Bounds2 reach = ring_bounds(streets[i].centerline);
+    reach.min -= glm::dvec2(half_width_of(streets[i]) + 1.0);
+    reach.max += glm::dvec2(half_width_of(streets[i]) + 1.0);
+    if (const auto r = grid.range(reach); !r.empty()) add(r.y0, r.y1, &Band::streets, i);
+  }
+  for (std::size_t i = 0; i < areas.size(); ++i) {
+    if (areas[i].feature_class != FeatureClass::water) continue;
+    if (const auto r = grid.range(ring_bounds(areas[i].polygon.outer)); !r.empty())
+      add(r.y0, r.y1, &Band::water, i);
+  }
+  // A building by its centroid: the rows whose squares (borders included) hold it, those
+  // where a piece may.
+  for (std::size_t i = 0; i < buildings.size(); ++i) {
+    const Building& b = buildings[i];
+    if (b.landmark || b.parts.empty()) continue;
+    const double y = polygon_centroid(b.parts.front().footprint).y;
+    const auto row = [&](auto bound) {
+      return std::clamp(int(bound(grid.ys.begin(), grid.ys.end(), y) - grid.ys.begin()) - 1, 0,
+                        grid.ny - 1);
+    };
+    add(row([](auto f, auto l, double v) { return std::lower_bound(f, l, v); }),
+        row([](auto f, auto l, double v) { return std::upper_bound(f, l, v); }), &Band::buildings,
+        i);
+  }
+  return bands;
+}
+
+// The blocks' pieces in a band's squares (row by row, (y - y0) * nx + x): each square less
+// the streets and the water that reach into it. A block across squares comes out as pieces
+// (joined again by their border runs); within a square the pieces are what one global
+// difference gives.
+std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const Band& band,
+                                                const StreetRuns& runs,
                                                 const std::vector<Area>& areas, int threads) {
-  const int nx = grid.nx, ny = grid.ny;
-  std::vector<std::vector<std::size_t>> lines_of(std::size_t(nx) * ny);
+  const int nx = grid.nx, y0 = band.y0, y1 = band.y1;
+  const std::size_t squares = std::size_t(nx) * std::size_t(y1 - y0);
+  const auto at = [&](int x, int y) { return std::size_t(y - y0) * std::size_t(nx) + x; };
+  std::vector<std::vector<std::size_t>> lines_of(squares);
   for (std::size_t i = 0; i < runs.lines.size(); ++i) {
     const auto r = grid.range(runs.reach[i]);
-    for (int y = r.y0; y <= r.y1; ++y)
-      for (int x = r.x0; x <= r.x1; ++x) lines_of[std::size_t(y) * nx + x].push_back(i);
+    for (int y = std::max(r.y0, y0); y <= std::min(r.y1, y1 - 1); ++y)
+      for (int x = r.x0; x <= r.x1; ++x) lines_of[at(x, y)].push_back(i);
   }
   // The water by square: whole where it lies in one, else cut to the squares it spans (the
-  // sea: each vertex clipped a few times, not once per square).
-  std::vector<std::vector<Polygon>> water_of(lines_of.size());
-  for (const Area& a : areas) {
-    if (a.feature_class != FeatureClass::water) continue;
+  // sea: each vertex clipped a few times, not once per square), the band's only; the cut
+  // takes the same steps whatever the band, so the pieces are the same.
+  std::vector<std::vector<Polygon>> water_of(squares);
+  for (const std::size_t w : band.water) {
+    const Area& a = areas[w];
     const auto r = grid.range(ring_bounds(a.polygon.outer));
-    if (r.empty()) continue;
     if (r.x0 == r.x1 && r.y0 == r.y1) {
-      water_of[std::size_t(r.y0) * nx + r.x0].push_back(a.polygon);
+      water_of[at(r.x0, r.y0)].push_back(a.polygon);
       continue;
     }
     const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
     const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
-    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy))
-      water_of[std::size_t(r.y0 + piece.j) * nx + r.x0 + piece.i].push_back(
-          std::move(piece.polygon));
+    const auto wanted = [&](int, int j) { return r.y0 + j >= y0 && r.y0 + j < y1; };
+    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy, wanted))
+      water_of[at(r.x0 + piece.i, r.y0 + piece.j)].push_back(std::move(piece.polygon));
   }
-  std::vector<std::vector<Polygon>> pieces_of(lines_of.size());
-  parallel_for(pieces_of.size(), threads, [&](std::size_t t) {
-    const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
+  std::vector<std::vector<Polygon>> pieces_of(squares);
+  parallel_for(squares, threads, [&](std::size_t t) {
+    const Bounds2 q = grid.square(static_cast<int>(t % nx), y0 + static_cast<int>(t / nx));
     // The streets cut to the square grown by their buffer and a metre, then buffered: within
     // the square the same as the whole street buffered, at the cost of its part here.
     std::vector<std::vector<glm::dvec2>> lines;
@@ -207,36 +272,6 @@ std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const St
   return pieces_of;
 }
 
-// The pieces in one list, and the blocks they make: pieces whose outlines meet along a
-// square's border in one group, its first piece the root.
-struct Blocks {
-  std::vector<Polygon> pieces;
-  Groups groups;
-};
-Blocks join_pieces(const SquareGrid& grid, std::vector<std::vector<Polygon>> pieces_of) {
-  const int nx = grid.nx, ny = grid.ny;
-  Blocks blocks;
-  std::vector<std::array<std::vector<BorderRun>, 4>> runs(pieces_of.size());
-  for (std::size_t t = 0; t < pieces_of.size(); ++t) {
-    const Bounds2 q = grid.square(static_cast<int>(t % nx), static_cast<int>(t / nx));
-    for (Polygon& p : pieces_of[t]) {
-      border_runs(p.outer, q, blocks.pieces.size(), runs[t]);
-      blocks.pieces.push_back(std::move(p));
-    }
-  }
-  pieces_of.clear();
-  blocks.groups.parent.resize(blocks.pieces.size());
-  for (std::size_t i = 0; i < blocks.pieces.size(); ++i) blocks.groups.parent[i] = i;
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) {
-      const std::size_t t = std::size_t(y) * nx + x;
-      if (x + 1 < nx) join_across(runs[t][1], runs[t + 1][0], blocks.groups);  // east | west
-      if (y + 1 < ny)
-        join_across(runs[t][3], runs[t + std::size_t(nx)][2], blocks.groups);  // north | south
-    }
-  return blocks;
-}
-
 // The extent the squares cover: the (non-landmark) buildings', with a margin.
 Bounds2 building_extent(const std::vector<Building>& buildings) {
   Bounds2 extent;
@@ -252,29 +287,27 @@ Bounds2 building_extent(const std::vector<Building>& buildings) {
   return extent;
 }
 
-// Each building's footprint grown by kCellReachM (none for landmarks), what its cell may
-// cover: the same at every LoA, so computed once for all of them.
-std::vector<ClipperLib::Paths> grown_footprints(const std::vector<Building>& buildings,
-                                                int threads) {
-  std::vector<ClipperLib::Paths> grown(buildings.size());
-  parallel_for(buildings.size(), threads, [&](std::size_t k) {
-    const Building& b = buildings[k];
-    if (b.landmark || b.parts.empty()) return;
-    // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it more
-    // vertices than the buildings it stands for.
-    ClipperLib::ClipperOffset grow(2.0);
-    for (const auto& part : b.parts)
-      grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
-                   ClipperLib::etClosedPolygon);
-    grow.Execute(grown[k], kCellReachM * clip::kScale);
-  });
+// A building's footprint grown by kCellReachM, what its cell may cover: the same at every
+// LoA, so computed once for all of them.
+using Grown = std::shared_ptr<const ClipperLib::Paths>;
+Grown grown_footprint(const Building& b) {
+  // Mitred, not rounded: a cell is a symbol of its block, and round corners cost it more
+  // vertices than the buildings it stands for.
+  ClipperLib::ClipperOffset grow(2.0);
+  for (const auto& part : b.parts)
+    grow.AddPath(clip::to_path(part.footprint.outer), ClipperLib::jtMiter,
+                 ClipperLib::etClosedPolygon);
+  auto grown = std::make_shared<ClipperLib::Paths>();
+  grow.Execute(*grown, kCellReachM * clip::kScale);
   return grown;
 }
 
-// Each building's piece: the first (in piece order) that holds its centroid; SIZE_MAX: none.
-std::vector<std::size_t> piece_of_buildings(const Blocks& blocks, const Bounds2& extent,
-                                            const std::vector<Building>& buildings, int threads) {
-  const std::vector<Polygon>& pieces = blocks.pieces;
+// Each of `which`'s buildings' piece among `pieces` (index in it): the first that holds its
+// centroid; SIZE_MAX: none.
+std::vector<std::size_t> piece_of_buildings(const std::vector<Polygon>& pieces,
+                                            const Bounds2& extent,
+                                            const std::vector<Building>& buildings,
+                                            const std::vector<std::size_t>& which, int threads) {
   std::vector<Bounds2> piece_bounds;
   piece_bounds.reserve(pieces.size());
   for (const Polygon& b : pieces) piece_bounds.push_back(ring_bounds(b.outer));
@@ -292,10 +325,9 @@ std::vector<std::size_t> piece_of_buildings(const Blocks& blocks, const Bounds2&
       for (long x = lo.first; x <= hi.first; ++x) buckets[{x, y}].push_back(i);
   }
   static const std::vector<std::size_t> kNone;
-  std::vector<std::size_t> piece(buildings.size(), SIZE_MAX);
-  parallel_for(buildings.size(), threads, [&](std::size_t k) {
-    const Building& b = buildings[k];
-    if (b.landmark || b.parts.empty()) return;
+  std::vector<std::size_t> piece(which.size(), SIZE_MAX);
+  parallel_for(which.size(), threads, [&](std::size_t k) {
+    const Building& b = buildings[which[k]];
     const glm::dvec2 c2 = polygon_centroid(b.parts.front().footprint);
     const auto found = buckets.find(bucket_of(c2));
     for (const std::size_t i : found == buckets.end() ? kNone : found->second) {
@@ -309,88 +341,220 @@ std::vector<std::size_t> piece_of_buildings(const Blocks& blocks, const Bounds2&
   return piece;
 }
 
-// The cells: each block that holds buildings, limited to their grown footprints, at their
-// footprint-area-weighted height.
-std::vector<BlockCell> limit_cells(Blocks& blocks, const std::vector<std::size_t>& piece_of,
-                                   const std::vector<Building>& buildings,
-                                   const std::vector<ClipperLib::Paths>& grown, int threads) {
-  const std::size_t n = blocks.pieces.size();
-  std::vector<double> weighted_height(n, 0.0), weight(n, 0.0);
-  std::vector<std::vector<std::size_t>> held(n);  // the buildings of each block (its root)
-  for (std::size_t k = 0; k < buildings.size(); ++k) {
-    if (piece_of[k] == SIZE_MAX) continue;
-    const std::size_t g = blocks.groups.find(piece_of[k]);
-    double area = 0.0, height = 0.0;  // the building's own sums first, then the block's
-    for (const auto& part : buildings[k].parts) {
-      const double a = polygon_area(part.footprint);
-      area += a;
-      height += a * part.height_m;
-    }
-    weight[g] += area;
-    weighted_height[g] += height;
-    held[g].push_back(k);
+// A building held by a block: its footprint area and area-weighted height summed over its
+// parts, its grown footprint.
+struct Held {
+  std::size_t building = 0, piece = 0;
+  double area = 0.0, height = 0.0;
+  Grown grown;
+};
+
+// One block's cells: its pieces (in piece order) together, limited to its buildings' grown
+// footprints, at their footprint-area-weighted height. None where it holds no area.
+std::vector<BlockCell> limit_block(const std::vector<const Polygon*>& pieces,
+                                   const std::vector<const Held*>& held) {
+  double weighted_height = 0.0, weight = 0.0;  // in the buildings' order
+  for (const Held* h : held) {
+    weight += h->area;
+    weighted_height += h->height;
   }
-  std::vector<std::vector<std::size_t>> members(n);  // by a block's first piece
-  std::vector<std::size_t> roots;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t g = blocks.groups.find(i);
-    members[g].push_back(i);
-    if (g == i && !held[i].empty() && weight[i] > 0.0) roots.push_back(i);
+  if (held.empty() || !(weight > 0.0)) return {};
+  ClipperLib::Clipper limit;
+  if (pieces.size() == 1) {
+    limit.AddPaths(clip::to_paths(*pieces.front()), ClipperLib::ptSubject, true);
+  } else {
+    // The block's pieces together. Their cuts along a border may sit a unit apart (each
+    // square rounds the crossing street's edge from its own ends): grown by kSeamM and
+    // shrunk back, the seam closes and the outline is where it was.
+    ClipperLib::ClipperOffset grow(1e6);
+    for (const Polygon* p : pieces)
+      grow.AddPaths(clip::to_paths(*p), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    ClipperLib::Paths grown_seams, whole;
+    grow.Execute(grown_seams, kSeamM * clip::kScale);
+    ClipperLib::ClipperOffset shrink(1e6);
+    shrink.AddPaths(grown_seams, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    shrink.Execute(whole, -kSeamM * clip::kScale);
+    limit.AddPaths(whole, ClipperLib::ptSubject, true);
   }
-  std::vector<std::vector<Polygon>> limited_of(roots.size());
-  parallel_for(roots.size(), threads, [&](std::size_t r) {
-    const std::size_t i = roots[r];
-    ClipperLib::Clipper limit;
-    if (members[i].size() == 1) {
-      limit.AddPaths(clip::to_paths(blocks.pieces[i]), ClipperLib::ptSubject, true);
-    } else {
-      // The block's pieces together. Their cuts along a border may sit a unit apart (each
-      // square rounds the crossing street's edge from its own ends): grown by kSeamM and
-      // shrunk back, the seam closes and the outline is where it was.
-      ClipperLib::ClipperOffset grow(1e6);
-      for (const std::size_t k : members[i])
-        grow.AddPaths(clip::to_paths(blocks.pieces[k]), ClipperLib::jtMiter,
-                      ClipperLib::etClosedPolygon);
-      ClipperLib::Paths grown_seams, whole;
-      grow.Execute(grown_seams, kSeamM * clip::kScale);
-      ClipperLib::ClipperOffset shrink(1e6);
-      shrink.AddPaths(grown_seams, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-      shrink.Execute(whole, -kSeamM * clip::kScale);
-      limit.AddPaths(whole, ClipperLib::ptSubject, true);
-    }
-    for (const std::size_t k : held[i]) limit.AddPaths(grown[k], ClipperLib::ptClip, true);
-    ClipperLib::Paths limited;
-    limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
-                  ClipperLib::pftNonZero);
-    ClipperLib::CleanPolygons(limited, kCellCleanM * clip::kScale);  // near-collinear points
-    ClipperLib::Clipper tidy;
-    tidy.AddPaths(limited, ClipperLib::ptSubject, true);
-    ClipperLib::PolyTree tree_limited;
-    tidy.Execute(ClipperLib::ctUnion, tree_limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-    limited_of[r] = clip::to_polygons(tree_limited);
-  });
+  for (const Held* h : held) limit.AddPaths(*h->grown, ClipperLib::ptClip, true);
+  ClipperLib::Paths limited;
+  limit.Execute(ClipperLib::ctIntersection, limited, ClipperLib::pftNonZero,
+                ClipperLib::pftNonZero);
+  ClipperLib::CleanPolygons(limited, kCellCleanM * clip::kScale);  // near-collinear points
+  ClipperLib::Clipper tidy;
+  tidy.AddPaths(limited, ClipperLib::ptSubject, true);
+  ClipperLib::PolyTree tree_limited;
+  tidy.Execute(ClipperLib::ctUnion, tree_limited, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   std::vector<BlockCell> cells;
-  for (std::size_t r = 0; r < roots.size(); ++r) {
-    const std::size_t i = roots[r];
-    for (Polygon& p : limited_of[r])
-      cells.push_back({std::move(p), weighted_height[i] / weight[i], held[i].size()});
-  }
+  for (Polygon& p : clip::to_polygons(tree_limited))
+    cells.push_back({std::move(p), weighted_height / weight, held.size()});
   return cells;
 }
 
-// One LoA's cells from the buildings' grown footprints.
-std::vector<BlockCell> cells_of_level(const std::vector<Street>& streets,
-                                      const std::vector<Building>& buildings,
-                                      const std::vector<Area>& areas, bool major_only,
-                                      const std::vector<ClipperLib::Paths>& grown, int threads,
-                                      double square_m) {
+// One LoA's cells, built band by band (bottom to top). The pieces are numbered in square
+// order over the whole grid, a block's root being its first piece. After each band, the
+// blocks with a piece along the band's top border stay open (their pieces and buildings
+// kept); the others have all their pieces and are limited. The cells come out by root, as
+// over the whole extent at once.
+class Level {
+ public:
+  explicit Level(bool major_only, std::size_t buildings)
+      : major_only_(major_only), placed_(buildings, false) {}
+  bool placed(std::size_t building) const { return placed_[building]; }
+
+  void add_band(const SquareGrid& grid, const Bounds2& extent, const Band& band, bool last,
+                const std::vector<Street>& streets, const std::vector<Area>& areas,
+                const std::vector<Building>& buildings, const std::vector<Grown>& grown,
+                int threads) {
+    const int nx = grid.nx;
+    std::vector<std::vector<Polygon>> pieces_of =
+        square_pieces(grid, band, street_runs(streets, band.streets, major_only_), areas, threads);
+    // The band's pieces, numbered on from the last band's, with their border runs.
+    const std::size_t base = groups_.parent.size();
+    std::vector<Polygon> pieces;
+    std::vector<std::array<std::vector<BorderRun>, 4>> runs(pieces_of.size());
+    for (std::size_t t = 0; t < pieces_of.size(); ++t) {
+      const Bounds2 q = grid.square(static_cast<int>(t % nx), band.y0 + static_cast<int>(t / nx));
+      for (Polygon& p : pieces_of[t]) {
+        border_runs(p.outer, q, base + pieces.size(), runs[t]);
+        pieces.push_back(std::move(p));
+      }
+    }
+    pieces_of.clear();
+    for (std::size_t i = 0; i < pieces.size(); ++i) groups_.parent.push_back(base + i);
+    const int rows = band.y1 - band.y0;
+    for (int y = 0; y < rows; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const std::size_t t = std::size_t(y) * nx + x;
+        if (x + 1 < nx) join_across(runs[t][1], runs[t + 1][0], groups_);  // east | west
+        if (y + 1 < rows)
+          join_across(runs[t][3], runs[t + std::size_t(nx)][2], groups_);  // north | south
+      }
+    if (!north_.empty())  // the last band's top row | this band's bottom row
+      for (int x = 0; x < nx; ++x)
+        join_across(north_[std::size_t(x)], runs[std::size_t(x)][2], groups_);
+    // The band's buildings not yet placed, into its pieces.
+    std::vector<std::size_t> which;
+    std::vector<const Grown*> grown_of;
+    for (std::size_t k = 0; k < band.buildings.size(); ++k)
+      if (!placed_[band.buildings[k]]) {
+        which.push_back(band.buildings[k]);
+        grown_of.push_back(&grown[k]);
+      }
+    const std::vector<std::size_t> piece_of =
+        piece_of_buildings(pieces, extent, buildings, which, threads);
+    std::vector<Held> held = std::move(open_held_);
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      if (piece_of[k] == SIZE_MAX) continue;
+      placed_[which[k]] = true;
+      Held h{which[k], base + piece_of[k], 0.0, 0.0, *grown_of[k]};
+      for (const auto& part : buildings[which[k]].parts) {  // the building's own sums first
+        const double a = polygon_area(part.footprint);
+        h.area += a;
+        h.height += a * part.height_m;
+      }
+      held.push_back(std::move(h));
+    }
+    // The blocks still open: those with a piece along the band's top border.
+    std::set<std::size_t> open;
+    north_.clear();
+    if (!last) {
+      for (int x = 0; x < nx; ++x) {
+        std::vector<BorderRun>& top = runs[std::size_t(rows - 1) * nx + x][3];
+        for (const BorderRun& r : top) open.insert(groups_.find(r.piece));
+        north_.push_back(std::move(top));
+      }
+    }
+    // The others' pieces and buildings, by root; the open ones' kept for the next band.
+    std::map<std::size_t, std::pair<std::vector<const Polygon*>, std::vector<const Held*>>> closed;
+    std::map<std::size_t, Polygon> still_open;
+    const auto sort_piece = [&](std::size_t index, Polygon& p) {
+      const std::size_t root = groups_.find(index);
+      if (open.contains(root)) {
+        still_open.emplace(index, std::move(p));
+      } else {
+        closed[root].first.push_back(&p);
+      }
+    };
+    for (auto& [index, p] : open_pieces_) sort_piece(index, p);  // before the band's: in order
+    for (std::size_t i = 0; i < pieces.size(); ++i) sort_piece(base + i, pieces[i]);
+    std::sort(held.begin(), held.end(),
+              [](const Held& a, const Held& b) { return a.building < b.building; });
+    std::vector<Held> held_open;
+    for (const Held& h : held) {
+      const std::size_t root = groups_.find(h.piece);
+      if (!open.contains(root)) closed[root].second.push_back(&h);
+    }
+    std::vector<const std::pair<std::vector<const Polygon*>, std::vector<const Held*>>*> blocks;
+    std::vector<std::size_t> roots;
+    for (const auto& [root, block] : closed) {
+      if (block.second.empty()) continue;
+      roots.push_back(root);
+      blocks.push_back(&block);
+    }
+    std::vector<std::vector<BlockCell>> limited(roots.size());
+    parallel_for(roots.size(), threads, [&](std::size_t r) {
+      limited[r] = limit_block(blocks[r]->first, blocks[r]->second);
+    });
+    for (std::size_t r = 0; r < roots.size(); ++r)
+      if (!limited[r].empty()) cells_.emplace_back(roots[r], std::move(limited[r]));
+    for (Held& h : held)
+      if (open.contains(groups_.find(h.piece))) held_open.push_back(std::move(h));
+    open_pieces_ = std::move(still_open);
+    open_held_ = std::move(held_open);
+  }
+
+  // The cells by their block's root.
+  std::vector<BlockCell> cells() {
+    std::stable_sort(cells_.begin(), cells_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<BlockCell> out;
+    for (auto& [root, cells] : cells_)
+      for (BlockCell& c : cells) out.push_back(std::move(c));
+    return out;
+  }
+
+ private:
+  bool major_only_;
+  std::vector<bool> placed_;                    // by building: given a piece (in an earlier band)
+  Groups groups_;                               // over every piece so far
+  std::vector<std::vector<BorderRun>> north_;   // the last band's top row: each square's north side
+  std::map<std::size_t, Polygon> open_pieces_;  // the open blocks' pieces, by number
+  std::vector<Held> open_held_;                 // the open blocks' buildings
+  std::vector<std::pair<std::size_t, std::vector<BlockCell>>> cells_;
+};
+
+// The cells of the levels `major` (G1: false, G2: true), band by band; a building's grown
+// footprint computed once for all of them, in the band that places it.
+std::vector<std::vector<BlockCell>> cells_of_levels(const std::vector<Street>& streets,
+                                                    const std::vector<Building>& buildings,
+                                                    const std::vector<Area>& areas,
+                                                    const std::vector<bool>& major, int threads,
+                                                    double square_m, int rows_per_band) {
+  std::vector<std::vector<BlockCell>> out(major.size());
   const Bounds2 extent = building_extent(buildings);
-  if (extent.empty()) return {};
+  if (extent.empty()) return out;
   const SquareGrid grid(extent, square_m);
-  Blocks blocks =
-      join_pieces(grid, square_pieces(grid, street_runs(streets, major_only), areas, threads));
-  const std::vector<std::size_t> piece_of = piece_of_buildings(blocks, extent, buildings, threads);
-  return limit_cells(blocks, piece_of, buildings, grown, threads);
+  std::vector<Level> levels;
+  for (const bool m : major) levels.emplace_back(m, buildings.size());
+  std::vector<Band> bands = bands_of(grid, rows_per_band, streets, areas, buildings);
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    const Band& band = bands[k];
+    std::vector<Grown> grown(band.buildings.size());
+    parallel_for(band.buildings.size(), threads, [&](std::size_t i) {
+      for (const Level& level : levels)
+        if (!level.placed(band.buildings[i])) {
+          grown[i] = grown_footprint(buildings[band.buildings[i]]);
+          return;
+        }
+    });
+    for (Level& level : levels)
+      level.add_band(grid, extent, band, k + 1 == bands.size(), streets, areas, buildings, grown,
+                     threads);
+    bands[k] = Band{};  // its share of the inputs is spent
+  }
+  for (std::size_t i = 0; i < levels.size(); ++i) out[i] = levels[i].cells();
+  return out;
 }
 
 }  // namespace
@@ -398,17 +562,19 @@ std::vector<BlockCell> cells_of_level(const std::vector<Street>& streets,
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
                                          const std::vector<Area>& areas, bool major_only,
-                                         int threads, double square_m) {
-  return cells_of_level(streets, buildings, areas, major_only, grown_footprints(buildings, threads),
-                        threads, square_m);
+                                         int threads, double square_m, int rows_per_band) {
+  return std::move(
+      cells_of_levels(streets, buildings, areas, {major_only}, threads, square_m, rows_per_band)
+          .front());
 }
 
 BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
                                     const std::vector<Building>& buildings,
-                                    const std::vector<Area>& areas, int threads, double square_m) {
-  const std::vector<ClipperLib::Paths> grown = grown_footprints(buildings, threads);
-  return {cells_of_level(streets, buildings, areas, false, grown, threads, square_m),
-          cells_of_level(streets, buildings, areas, true, grown, threads, square_m)};
+                                    const std::vector<Area>& areas, int threads, double square_m,
+                                    int rows_per_band) {
+  auto levels =
+      cells_of_levels(streets, buildings, areas, {false, true}, threads, square_m, rows_per_band);
+  return {std::move(levels[0]), std::move(levels[1])};
 }
 
 }  // namespace berann::bake

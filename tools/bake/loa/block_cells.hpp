@@ -27,12 +27,18 @@ inline constexpr double kCellCleanM = 0.75;  // outline points closer than this 
 // The network is united square by square (square_m, on `threads` threads), so the time
 // grows with the city's size, not faster: a block across squares is cut into pieces there
 // and joined again where the pieces' outlines meet along the border, with the same cell,
-// height and count as one united network gives.
+// height and count as one united network gives. The squares are taken in bands of
+// rows_per_band rows, bottom to top: a band holds its own pieces and its buildings' grown
+// footprints, and only the blocks still open across its top border are kept for the next,
+// so the memory follows a band (and the largest block), not the extent. The cells are the
+// same whatever the band.
 inline constexpr double kBlockSquareM = 1000.0;
+inline constexpr int kBlockBandRows = 1;
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
                                          const std::vector<Area>& areas, bool major_only,
-                                         int threads = 1, double square_m = kBlockSquareM);
+                                         int threads = 1, double square_m = kBlockSquareM,
+                                         int rows_per_band = kBlockBandRows);
 
 // Both LoAs' cells (G1: every street, G2: the major ones), the buildings' grown footprints
 // computed once for both.
@@ -42,6 +48,7 @@ struct BlockCellSets {
 BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
                                     const std::vector<Building>& buildings,
                                     const std::vector<Area>& areas, int threads = 1,
-                                    double square_m = kBlockSquareM);
+                                    double square_m = kBlockSquareM,
+                                    int rows_per_band = kBlockBandRows);
 
 }  // namespace berann::bake
