@@ -1,11 +1,15 @@
 // Small hand-made inputs for the bake tests: rectangles, buildings, streets, a temp folder.
 #pragma once
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
+#include <berann/geo/local_frame.hpp>
 #include "bake/model.hpp"
 
 namespace berann::test {
@@ -47,5 +51,48 @@ inline std::string fresh_temp_dir(const std::string& name) {
   std::filesystem::create_directories(dir);
   return dir.string();
 }
+
+// A hand-written OSM XML file in local metres: nodes, ways and relations added in the order
+// of their ids (as libosmium wants), then text().
+class OsmXml {
+ public:
+  explicit OsmXml(const LocalFrame& frame) : frame_(frame) {}
+  int node(double x, double y, const std::string& tags = "") {
+    const GeoPoint g = frame_.to_geo({x, y, 0.0});
+    char text[160];
+    std::snprintf(text, sizeof text, "<node id=\"%d\" lat=\"%.9f\" lon=\"%.9f\"", next_, g.lat_deg,
+                  g.lon_deg);
+    nodes_ += std::string(text) + (tags.empty() ? "/>\n" : ">" + tags + "</node>\n");
+    return next_++;
+  }
+  void line(int id, const std::vector<std::pair<double, double>>& points, const std::string& tags) {
+    std::string refs;
+    for (const auto& [x, y] : points) refs += "<nd ref=\"" + std::to_string(node(x, y)) + "\"/>";
+    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+  }
+  // A closed way around the rectangle.
+  void ring(int id, double x0, double y0, double x1, double y1, const std::string& tags) {
+    std::string refs;
+    int first = 0;
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+      const int n = node(x, y);
+      if (first == 0) first = n;
+      refs += "<nd ref=\"" + std::to_string(n) + "\"/>";
+    }
+    refs += "<nd ref=\"" + std::to_string(first) + "\"/>";
+    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+  }
+  void way_text(const std::string& text) { ways_ += text; }
+  void relation_text(const std::string& text) { relations_ += text; }
+  std::string text() const {
+    return "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + nodes_ + ways_ + relations_ +
+           "</osm>\n";
+  }
+
+ private:
+  LocalFrame frame_;
+  std::string nodes_, ways_, relations_;
+  int next_ = 1;
+};
 
 }  // namespace berann::test

@@ -36,20 +36,19 @@ class OsmExtracts : public ::testing::Test {
     line(60, {{0, 180}, {190, 180}}, "<tag k=\"waterway\" v=\"stream\"/>");
     line(70, {{10, 150}, {60, 150}}, "");  // (ways in the order of their ids, as libosmium wants)
     // A street with one node of the file (the other is missing): rejected by both imports.
-    ways_ += "<way id=\"80\"><nd ref=\"999999\"/><nd ref=\"" + std::to_string(node(30, 100, "")) +
-             "\"/><tag k=\"highway\" v=\"residential\"/></way>\n";
+    xml_.way_text("<way id=\"80\"><nd ref=\"999999\"/><nd ref=\"" +
+                  std::to_string(node(30, 100, "")) +
+                  "\"/><tag k=\"highway\" v=\"residential\"/></way>\n");
     point(100, 100, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"In\"/>");
     point(4000, 4000, "<tag k=\"tourism\" v=\"attraction\"/><tag k=\"name\" v=\"Out\"/>");
-    relations_ +=
+    xml_.relation_text(
         "<relation id=\"500\"><member type=\"way\" ref=\"30\" role=\"outer\"/>"
         "<member type=\"way\" ref=\"31\" role=\"outer\"/><tag k=\"type\" v=\"multipolygon\"/>"
         "<tag k=\"natural\" v=\"water\"/></relation>\n"
         "<relation id=\"501\"><member type=\"way\" ref=\"32\" role=\"outer\"/>"
-        "<tag k=\"type\" v=\"multipolygon\"/><tag k=\"landuse\" v=\"grass\"/></relation>\n";
+        "<tag k=\"type\" v=\"multipolygon\"/><tag k=\"landuse\" v=\"grass\"/></relation>\n");
     path_ = dir_ + "/in.osm";
-    ASSERT_TRUE(write_text_file(path_, "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + nodes_ +
-                                           ways_ + relations_ + "</osm>\n")
-                    .ok());
+    ASSERT_TRUE(write_text_file(path_, xml_.text()).ok());
     ImportReport report;
     OsmImportOptions record;
     record.record_relations = true;
@@ -63,31 +62,13 @@ class OsmExtracts : public ::testing::Test {
     r.parts.push_back(Bounds2{{x0, y0}, {x1, y1}});
     return r;
   }
-  int node(double x, double y, const std::string& tags) {
-    const GeoPoint g = frame_.to_geo({x, y, 0.0});
-    char text[160];
-    std::snprintf(text, sizeof text, "<node id=\"%d\" lat=\"%.9f\" lon=\"%.9f\"", next_, g.lat_deg,
-                  g.lon_deg);
-    nodes_ += std::string(text) + (tags.empty() ? "/>\n" : ">" + tags + "</node>\n");
-    return next_++;
-  }
+  int node(double x, double y, const std::string& tags) { return xml_.node(x, y, tags); }
   void point(double x, double y, const std::string& tags) { node(x, y, tags); }
   void line(int id, const std::vector<std::pair<double, double>>& points, const std::string& tags) {
-    std::string refs;
-    for (const auto& [x, y] : points)
-      refs += "<nd ref=\"" + std::to_string(node(x, y, "")) + "\"/>";
-    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+    xml_.line(id, points, tags);
   }
   void ring(int id, double x0, double y0, double x1, double y1, const std::string& tags) {
-    std::string refs;
-    int first = 0;
-    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
-      const int n = node(x, y, "");
-      if (first == 0) first = n;
-      refs += "<nd ref=\"" + std::to_string(n) + "\"/>";
-    }
-    refs += "<nd ref=\"" + std::to_string(first) + "\"/>";
-    ways_ += "<way id=\"" + std::to_string(id) + "\">" + refs + tags + "</way>\n";
+    xml_.ring(id, x0, y0, x1, y1, tags);
   }
 
   // The import of `file` kept to `region`.
@@ -105,8 +86,8 @@ class OsmExtracts : public ::testing::Test {
   }
 
   LocalFrame frame_{GeoPoint{45.0, 7.0, 0.0}};
-  std::string dir_, path_, nodes_, ways_, relations_;
-  int next_ = 1;
+  test::OsmXml xml_{frame_};
+  std::string dir_, path_;
   OsmRelationReach reach_;
 };
 

@@ -13,6 +13,7 @@
 #include <osmium/io/any_input.hpp>
 #include <osmium/visitor.hpp>
 
+#include <berann/core/file_io.hpp>
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_import.hpp"
@@ -284,6 +285,48 @@ TEST(OsmImport, NodeIndexInAMissingFolderIsAnErrorNamingIt) {
   EXPECT_FALSE(parse_node_index("disk").ok());
   EXPECT_NE(parse_node_index("disk").error().message.find("\"disk\""), std::string::npos);
   EXPECT_EQ(*parse_node_index("file"), NodeIndex::file);
+}
+
+// building:part: each part to the first building (in the file's order) whose footprint holds
+// its centroid, found through the buildings' grid whatever their size; parts without one
+// stand alone, and a part does not take another part (stacked parts of an outline-less tower
+// stay buildings of their own).
+TEST(OsmImport, BuildingPartsGoToTheFirstBuildingHoldingThem) {
+  const std::string dir = test::fresh_temp_dir("osm_parts");
+  const LocalFrame frame(GeoPoint{45.0, 7.0, 0.0});
+  test::OsmXml xml(frame);
+  const std::string building = "<tag k=\"building\" v=\"yes\"/>";
+  const std::string part = "<tag k=\"building:part\" v=\"yes\"/><tag k=\"height\" v=\"30\"/>";
+  xml.ring(10, 0, 0, 100, 100, building);
+  xml.ring(11, 50, 0, 150, 100, building);         // overlaps 10
+  xml.ring(12, -900, -900, -200, -200, building);  // many grid cells
+  xml.ring(20, 60, 10, 90, 40, part);              // in 10 and 11: to 10
+  xml.ring(21, 110, 10, 140, 40, part);            // in 11 only
+  xml.ring(22, 1000, 0, 1020, 20, part);           // no building: stands alone
+  xml.ring(23, 1005, 5, 1015, 15, part);           // in 22, a part: stands alone
+  xml.ring(24, -310, -310, -290, -290, part);      // far from 12's corner, in 12
+  ASSERT_TRUE(write_text_file(dir + "/parts.osm", xml.text()).ok());
+  ImportReport report;
+  auto imported = import_osm(dir + "/parts.osm", frame, report);
+  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const std::vector<Building>& b = imported->model.buildings;
+  ASSERT_EQ(b.size(), 5u);
+  const auto centroid_x = [](const Building& one) {
+    return polygon_centroid(one.parts.front().footprint).x;
+  };
+  EXPECT_EQ(b[0].source_id, "osm:way/10");
+  ASSERT_EQ(b[0].parts.size(), 1u);
+  EXPECT_NEAR(centroid_x(b[0]), 75.0, 0.05);  // part 20's
+  EXPECT_EQ(b[0].parts[0].height_m, 30.0);
+  EXPECT_EQ(b[0].tags.at("outline_replaced_by_parts"), "yes");
+  ASSERT_EQ(b[1].parts.size(), 1u);
+  EXPECT_NEAR(centroid_x(b[1]), 125.0, 0.05);
+  ASSERT_EQ(b[2].parts.size(), 1u);
+  EXPECT_NEAR(centroid_x(b[2]), -300.0, 0.05);
+  EXPECT_EQ(b[3].source_id, "osm:way/22");
+  EXPECT_EQ(b[4].source_id, "osm:way/23");
+  EXPECT_EQ(report.counts.at("building_part:attached"), 3u);
+  EXPECT_EQ(report.counts.at("building_part:standalone"), 2u);
 }
 
 TEST(OsmImport, MissingFileIsAnErrorNamingIt) {

@@ -1,8 +1,12 @@
 #include "bake/osm/osm_import.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <unordered_map>
 
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
@@ -258,30 +262,48 @@ class Handler : public osmium::handler::Handler {
   std::vector<Region> regions_;
 };
 
-// building:part replaces its building's outline: each part goes to the building whose
-// footprint contains the part's centroid; parts without one become buildings of their own.
+// building:part replaces its building's outline: each part goes to the first building (in
+// order) whose footprint contains the part's centroid; parts without one become buildings of
+// their own (appended, and no part's building). The buildings are found through a grid of
+// their bounds, so the time grows with the parts and the buildings, not with their product.
 void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts,
                   ImportReport& report) {
+  if (parts.empty()) return;
+  const std::size_t n = buildings.size();
   std::vector<Bounds2> bounds;
-  bounds.reserve(buildings.size());
+  bounds.reserve(n);
   for (const Building& b : buildings) bounds.push_back(footprint_bounds(b));
-  std::vector<std::vector<BuildingPart>> replaced(buildings.size());
+  constexpr double kCellM = 100.0;
+  const auto cell = [](double v) { return static_cast<std::int64_t>(std::floor(v / kCellM)); };
+  const auto key = [](std::int64_t x, std::int64_t y) {
+    return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint32_t>(y);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;  // each in index order
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bounds[i].empty()) continue;
+    for (std::int64_t y = cell(bounds[i].min.y); y <= cell(bounds[i].max.y); ++y)
+      for (std::int64_t x = cell(bounds[i].min.x); x <= cell(bounds[i].max.x); ++x)
+        grid[key(x, y)].push_back(i);
+  }
+  std::vector<std::vector<BuildingPart>> replaced(n);
   for (Building& part : parts) {
     const glm::dvec2 c = polygon_centroid(part.parts.front().footprint);
-    std::size_t owner = buildings.size();
-    for (std::size_t i = 0; i < buildings.size() && owner == buildings.size(); ++i) {
-      if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
-          c.y > bounds[i].max.y) {
-        continue;
-      }
-      for (const auto& bp : buildings[i].parts) {
-        if (point_in_polygon(bp.footprint, c)) {
+    std::size_t owner = n;
+    if (const auto it = grid.find(key(cell(c.x), cell(c.y))); it != grid.end()) {
+      for (const std::size_t i : it->second) {
+        if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
+            c.y > bounds[i].max.y)
+          continue;
+        const auto& own = buildings[i].parts;
+        if (std::any_of(own.begin(), own.end(), [&](const BuildingPart& bp) {
+              return point_in_polygon(bp.footprint, c);
+            })) {
           owner = i;
           break;
         }
       }
     }
-    if (owner == buildings.size()) {
+    if (owner == n) {
       report.count("building_part:standalone");
       buildings.push_back(std::move(part));
       continue;
@@ -290,7 +312,7 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
     if (part.landmark) buildings[owner].landmark = true;
     report.count("building_part:attached");
   }
-  for (std::size_t i = 0; i < replaced.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (replaced[i].empty()) continue;
     buildings[i].parts = std::move(replaced[i]);
     buildings[i].tags["outline_replaced_by_parts"] = "yes";
