@@ -271,7 +271,7 @@ TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetworkInMonaco) {
     expect_same_cells(united, build_block_cells(m.streets, m.buildings, m.areas, major, 2));
     const auto squared = build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0);
     expect_same_cells(united, squared);
-    // In bands of one row, bit for bit.
+    // In bands of one row (the default) as in one band over everything, bit for bit.
     expect_identical_cells(
         squared, build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0, 1000));
   }

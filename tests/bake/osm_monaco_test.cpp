@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include <osmium/handler.hpp>
@@ -14,8 +15,10 @@
 #include <osmium/visitor.hpp>
 
 #include <berann/core/file_io.hpp>
+#include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/osm/coastline.hpp"
+#include "bake/osm/osm_extracts.hpp"
 #include "bake/osm/osm_import.hpp"
 #include "bake/osm/osm_tags.hpp"
 #include "bake/scene/scene_builder.hpp"
@@ -327,6 +330,99 @@ TEST(OsmImport, BuildingPartsGoToTheFirstBuildingHoldingThem) {
   EXPECT_EQ(b[4].source_id, "osm:way/23");
   EXPECT_EQ(report.counts.at("building_part:attached"), 3u);
   EXPECT_EQ(report.counts.at("building_part:standalone"), 2u);
+}
+
+// Each list of `model` strictly in ordinal order; each feature's source id by its ordinal
+// into `ids` (where given, the same as recorded there).
+template <typename T>
+void expect_ordered(const std::vector<T>& items, const char* what,
+                    std::map<std::pair<std::string, Ordinal>, std::string>* ids, bool record) {
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) {
+      EXPECT_LT(items[i - 1].ordinal, items[i].ordinal)
+          << what << " " << items[i - 1].source_id << " before " << items[i].source_id;
+    }
+    const std::pair<std::string, Ordinal> key{what, items[i].ordinal};
+    if (record) {
+      (*ids)[key] = items[i].source_id;
+    } else if (ids != nullptr) {
+      const auto it = ids->find(key);
+      ASSERT_NE(it, ids->end()) << what << " " << items[i].source_id;
+      EXPECT_EQ(it->second, items[i].source_id);
+    }
+  }
+}
+void expect_in_ordinal_order(const CityModel& m,
+                             std::map<std::pair<std::string, Ordinal>, std::string>* ids,
+                             bool record) {
+  expect_ordered(m.buildings, "building", ids, record);
+  expect_ordered(m.streets, "street", ids, record);
+  expect_ordered(m.areas, "area", ids, record);
+  expect_ordered(m.waterways, "waterway", ids, record);
+  expect_ordered(m.landmarks, "landmark", ids, record);
+}
+
+// The import's lists follow the ordinal (model.hpp), whole and in each region's extract, and
+// a feature has the same ordinal in both: what lets regions imported apart merge into the
+// whole import's order. Monaco's multipolygons come in at their last member way, its building
+// parts standing alone after the buildings; the corridor's pieces follow each other.
+void expect_ordinals_of(const std::string& path, std::size_t min_from_relations) {
+  const std::string dir = test::fresh_temp_dir("osm_ordinals");
+  const LocalFrame frame(GeoPoint{43.735, 7.42, 0.0});
+  ImportReport report;
+  OsmImportOptions record;
+  record.record_relations = true;
+  auto whole = import_osm(path, frame, report, record);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  std::map<std::pair<std::string, Ordinal>, std::string> ids;
+  expect_in_ordinal_order(whole->model, &ids, true);
+  std::size_t from_relations = 0, standalone = 0;
+  const auto from_relation = [](const Ordinal& o) {
+    return o.minor != std::numeric_limits<std::uint64_t>::max();
+  };
+  for (const Area& a : whole->model.areas) from_relations += from_relation(a.ordinal);
+  for (const Building& b : whole->model.buildings) {
+    from_relations += from_relation(b.ordinal);
+    standalone += (b.ordinal.major >> 56) == 1;
+  }
+  EXPECT_GE(from_relations, min_from_relations);
+  EXPECT_EQ(standalone, report.get("building_part:standalone"));
+  // Three regions across the city, each from its extract.
+  std::vector<OsmExtract> extracts(3);
+  for (int k = 0; k < 3; ++k) {
+    extracts[k].region.parts.push_back(
+        Bounds2{{-1500.0 + 1000.0 * k, -1500.0}, {-500.0 + 1000.0 * k, 1500.0}});
+    extracts[k].path = dir + "/" + std::to_string(k) + ".osm.pbf";
+  }
+  ASSERT_TRUE(write_osm_extracts(path, frame, whole->relations, extracts, {}).ok());
+  for (const OsmExtract& e : extracts) {
+    SCOPED_TRACE(e.path);
+    ImportReport part_report;
+    OsmImportOptions options;
+    options.regions = {e.region};
+    options.locations_on_ways = true;
+    auto part = import_osm(e.path, frame, part_report, options);
+    ASSERT_TRUE(part.ok()) << part.error().message;
+    EXPECT_GT(part->model.buildings.size(), 50u);
+    expect_in_ordinal_order(part->model, &ids, false);
+  }
+  // Through the corridor: its pieces of a street or an area follow each other.
+  CityModel clipped = whole->model;
+  clip_model(clipped, Corridor({{-800.0, -300.0}, {0.0, 200.0}, {900.0, -100.0}}, 60.0), report);
+  std::size_t pieces = 0;
+  for (const Street& s : clipped.streets) pieces += s.ordinal.piece > 0;
+  EXPECT_GT(pieces, 0u);
+  expect_in_ordinal_order(clipped, nullptr, false);
+}
+TEST(OsmImport, ListsFollowTheOrdinalWholeAndInEachRegion) {
+  BERANN_REQUIRE_DATA(path_2016, "osm/monaco_2016-03-05.osm.pbf");
+  BERANN_REQUIRE_DATA(path_2023, kMonaco);
+  {
+    SCOPED_TRACE(path_2016);
+    expect_ordinals_of(path_2016, 4);
+  }
+  SCOPED_TRACE(path_2023);
+  expect_ordinals_of(path_2023, 4);
 }
 
 TEST(OsmImport, MissingFileIsAnErrorNamingIt) {

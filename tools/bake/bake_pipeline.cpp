@@ -88,6 +88,8 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
       auto read = import_city_model(in.city_model_paths[i], frame, report, options);
       if (!read.ok()) return read.error();
       buildings = std::move(read).value();
+      for (std::size_t k = 0; k < buildings.size(); ++k)  // after the OSM buildings, by file
+        buildings[k].ordinal = {ordinal_phase(2 + i) | k, 0};
       for (const Building& b : buildings) {
         const Bounds2 f = footprint_bounds(b);
         if (!f.empty()) extent.add(f.min), extent.add(f.max);
@@ -259,13 +261,19 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     }
     // The sea, where coastlines cross the data's extent (or the plan's, assembled once).
     if (!in.sea) built.sea = sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
-    for (const Polygon& p : in.sea ? *in.sea : built.sea) {
+    const auto add_sea = [&](std::size_t index, const Polygon& p) {
       Area sea;
       sea.source_id = "osm:coastline";
+      sea.ordinal = {ordinal_phase(1) | index, 0};  // after the OSM areas
       sea.feature_class = FeatureClass::water;
       sea.kind = "sea";
       sea.polygon = p;
       model.areas.push_back(std::move(sea));
+    };
+    if (in.sea) {
+      for (const SeaPolygon& p : *in.sea) add_sea(p.index, p.polygon);
+    } else {
+      for (std::size_t i = 0; i < built.sea.size(); ++i) add_sea(i, built.sea[i]);
     }
     progress("osm", 1.0);
   }

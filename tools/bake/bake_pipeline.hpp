@@ -40,6 +40,13 @@ struct SceneTerms {
 inline constexpr double kImportHaloM = 500.0;
 inline constexpr double kMinImportHaloM = 50.0;
 
+// A polygon of the sea the whole input's coastlines give, with its place among them (its
+// ordinal, model.hpp), as a bake of a region receives it.
+struct SeaPolygon {
+  std::uint32_t index = 0;
+  Polygon polygon;
+};
+
 struct BakeInputs {
   // The scene's origin; unset: the route's first point, else the OSM extent's centre, else
   // the first city model's (a tile job takes the plan's: its input is an extract).
@@ -79,7 +86,7 @@ struct BakeInputs {
   std::optional<SceneTerms> terms;
   // The sea the whole input's coastlines give (the plan's, those reaching the region), in
   // place of the sea assembled from the coastlines the import finds. Unset: assembled.
-  std::optional<std::vector<Polygon>> sea;
+  std::optional<std::vector<SeaPolygon>> sea;
   const BlockCellSets* block_cells = nullptr;
   // Called on the meshes before their tiles are written (each batch's, or the whole scene's):
   // a tile job gives its vertices the plan's feature ids (plan_folder.hpp). Null: none.

@@ -16,6 +16,26 @@
 
 namespace berann::bake {
 
+// Where a feature stands in the order one bake of the whole input gives (each list of the
+// model is in ascending ordinal): what a bake of a region keeps of it, so that the features
+// of regions imported apart merge into that order. `major` is the phase (top 8 bits: 0 OSM,
+// 1 what follows the OSM objects of a list: standalone building parts, the sea; 2 + f city
+// model file f) and the id the import completed the feature at (an OSM node or way: a
+// multipolygon relation completes at its last member way; a city model building's place in
+// its file); `minor` the relation it was assembled from (a way's own area: the largest, after
+// the relations that way completes); `polygon` which of its outer rings (an area per ring);
+// `piece` which piece of it the corridor left.
+struct Ordinal {
+  std::uint64_t major = 0;
+  std::uint64_t minor = 0;
+  std::uint32_t polygon = 0;
+  std::uint32_t piece = 0;
+  auto operator<=>(const Ordinal&) const = default;
+};
+inline constexpr std::uint64_t ordinal_phase(std::uint64_t phase) {
+  return phase << 56;
+}
+
 // A closed ring without the closing duplicate point. Outer rings counter-clockwise, holes
 // clockwise (importers normalise winding).
 using Ring = std::vector<glm::dvec2>;
@@ -43,6 +63,7 @@ struct Triangle {
 enum class HeightSource : std::uint8_t { tagged_height, levels, model, default_value };
 
 struct Building {
+  Ordinal ordinal;
   std::string source_id;  // "osm:way/123", "cityjson:NL.IMBAG.Pand.0503...", "citygml:..."
   std::string name;
   std::vector<BuildingPart> parts;  // always set: footprint(s) with heights
@@ -67,6 +88,7 @@ enum class StreetClass : std::uint8_t {
 };
 
 struct Street {
+  Ordinal ordinal;
   std::string source_id;
   std::string name;
   StreetClass street_class = StreetClass::residential;
@@ -78,6 +100,7 @@ struct Street {
 };
 
 struct Area {  // water, green spaces, landuse
+  Ordinal ordinal;
   std::string source_id;
   std::string name;
   FeatureClass feature_class = FeatureClass::green;
@@ -87,6 +110,7 @@ struct Area {  // water, green spaces, landuse
 };
 
 struct Waterway {  // rivers and streams as lines (their areas are Areas)
+  Ordinal ordinal;
   std::string source_id;
   std::string name;
   std::vector<glm::dvec2> centerline;
@@ -94,6 +118,7 @@ struct Waterway {  // rivers and streams as lines (their areas are Areas)
 };
 
 struct Landmark {  // a point landmark without its own building (a tower, an attraction)
+  Ordinal ordinal;
   std::string source_id;
   std::string name;
   std::string kind;

@@ -176,9 +176,10 @@ void clip_lines(std::vector<T>& items, const Corridor& corridor, ImportReport& r
   for (T& item : items) {
     auto pieces = corridor.clip_line(item.centerline);
     if (pieces.empty()) report.count("corridor:dropped:" + kind);
-    for (auto& piece : pieces) {
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
       T copy = item;
-      copy.centerline = std::move(piece);
+      copy.centerline = std::move(pieces[k]);
+      copy.ordinal.piece = static_cast<std::uint32_t>(k);
       out.push_back(std::move(copy));
     }
   }
@@ -202,9 +203,10 @@ void clip_model(CityModel& model, const Corridor& corridor, ImportReport& report
   for (Area& a : model.areas) {
     auto pieces = corridor.clip(a.polygon);
     if (pieces.empty()) report.count("corridor:dropped:area");
-    for (auto& piece : pieces) {
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
       Area copy = a;
-      copy.polygon = std::move(piece);
+      copy.polygon = std::move(pieces[k]);
+      copy.ordinal.piece = static_cast<std::uint32_t>(k);
       areas.push_back(std::move(copy));
     }
   }

@@ -284,7 +284,7 @@ Status write_plan(const BakePlan& plan, const std::string& plan_dir) {
   json extents = json::array();
   for (const Bounds2& b : plan.terms.city_model_extents) extents.push_back(bounds_json(b));
   const json doc{{"format", "berann-bake-plan"},
-                 {"version", 3},
+                 {"version", 4},
                  {"origin", {plan.origin.lat_deg, plan.origin.lon_deg, plan.origin.alt_m}},
                  {"extracts", plan.extracts},
                  {"jobs", plan.jobs()},
@@ -317,8 +317,8 @@ Result<BakePlan> read_plan(const std::string& plan_dir) {
       plan_dir + "/" + kPlanFile, "berann-bake-plan",
       [](const JsonValue& root, const JsonReader& reader) {
         BakePlan plan;
-        if (root["version"].integer<int>() != 3 && !reader.failed())
-          root["version"].fail("this berann-bake reads plan version 3 (plan the bake again)");
+        if (root["version"].integer<int>() != 4 && !reader.failed())
+          root["version"].fail("this berann-bake reads plan version 4 (plan the bake again)");
         const JsonValue origin = root["origin"];
         if (origin.array(3) == 3)
           plan.origin = GeoPoint{origin[0].number(-90.0, 90.0), origin[1].number(-180.0, 180.0),

@@ -228,11 +228,11 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
     for (const BlockCell& c : *all)
       for (const std::size_t k : jobs_reaching(plan, cells, ring_bounds(c.polygon.outer), 0.0))
         (job_cells[k].*of).push_back(c);
-  std::vector<std::vector<Polygon>> job_sea(jobs);
-  for (const Polygon& p : sea)
+  std::vector<std::vector<std::uint32_t>> job_sea(jobs);
+  for (std::size_t i = 0; i < sea.size(); ++i)
     for (const std::size_t k :
-         jobs_reaching(plan, regions, ring_bounds(p.outer), plan.inputs.halo_m))
-      job_sea[k].push_back(p);
+         jobs_reaching(plan, regions, ring_bounds(sea[i].outer), plan.inputs.halo_m))
+      job_sea[k].push_back(static_cast<std::uint32_t>(i));
   for (std::size_t k = 0; k < jobs; ++k) {
     if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
     Bytes key_file, cell_file, sea_file;
@@ -245,7 +245,10 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
     put_cells(cell_file, job_cells[k].g2);
     sea_file.str().append(kSeaMagic, 8);
     sea_file.put(std::uint64_t(job_sea[k].size()));
-    for (const Polygon& p : job_sea[k]) sea_file.put_polygon(p);
+    for (const std::uint32_t i : job_sea[k]) {
+      sea_file.put(i);
+      sea_file.put_polygon(sea[i]);
+    }
     for (const auto& [name, bytes] :
          {std::pair{kKeysFile, &key_file}, std::pair{kCellsFile, &cell_file},
           std::pair{kSeaFile, &sea_file}}) {
@@ -296,11 +299,16 @@ Result<BlockCellSets> read_block_cells(const std::string& path) {
   return sets;
 }
 
-Result<std::vector<Polygon>> read_sea(const std::string& path) {
-  std::vector<Polygon> sea;
+Result<std::vector<SeaPolygon>> read_sea(const std::string& path) {
+  std::vector<SeaPolygon> sea;
   Status read = read_records(path, kSeaMagic, [&](Cursor& in) {
-    const std::size_t n = in.count(24, "sea polygons");
-    for (std::size_t i = 0; i < n && in.error().empty(); ++i) sea.push_back(in.polygon());
+    const std::size_t n = in.count(28, "sea polygons");
+    for (std::size_t i = 0; i < n && in.error().empty(); ++i) {
+      SeaPolygon p;
+      p.index = in.get<std::uint32_t>();
+      p.polygon = in.polygon();
+      sea.push_back(std::move(p));
+    }
   });
   if (!read.ok()) return read.error();
   return sea;

@@ -51,8 +51,9 @@ std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
 //   key, id and bounds (44 bytes);
 // - cells.bin: the G1 block cells, then the G2 ones, reaching into its cells, each its height,
 //   building count and polygon;
-// - sea.bin: the sea the whole input's coastlines give (each polygon its outer ring and
-//   holes) reaching its region (cells grown by the halo), so that no job reads a coastline.
+// - sea.bin: the sea the whole input's coastlines give (each polygon its index among them, its
+//   outer ring and holes) reaching its region (cells grown by the halo), so that no job reads
+//   a coastline.
 Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& cells,
                         const std::vector<Polygon>& sea, const std::string& plan_dir,
                         std::vector<BakePlan::Checksum>& files);
@@ -60,7 +61,7 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
 using PlanKeys = std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>;
 Result<PlanKeys> read_feature_keys(const std::string& path);
 Result<BlockCellSets> read_block_cells(const std::string& path);
-Result<std::vector<Polygon>> read_sea(const std::string& path);
+Result<std::vector<SeaPolygon>> read_sea(const std::string& path);
 
 // areas.bin: what a job measured, (u32 plan id, f32 area) pairs, by `ids` (PlanIds::of;
 // features the plan does not have are left out).

@@ -161,18 +161,28 @@ StreetRuns street_runs(const std::vector<Street>& streets, const std::vector<std
   return runs;
 }
 
+// The water of one square: a whole area that lies in it, or its piece of one cut to the
+// squares it spans.
+struct SquareWater {
+  std::size_t square = 0;  // in the band, row by row
+  const Polygon* whole = nullptr;
+  Polygon piece;
+  const Polygon& polygon() const { return whole != nullptr ? *whole : piece; }
+};
+
 // The cells are computed band by band, a band being rows [y0, y1) of squares: what reaches
-// into each band (indices into the inputs, in their order), so that a band holds its own
-// share (its pieces, its buildings' grown footprints) and the blocks still open across its
-// top border, not the whole extent's.
+// into each band (indices into the inputs, in their order; the water by square), so that a
+// band holds its own share (its pieces, its buildings' grown footprints) and the blocks still
+// open across its top border, not the whole extent's.
 struct Band {
   int y0 = 0, y1 = 0;
-  std::vector<std::size_t> streets, water, buildings;
+  std::vector<std::size_t> streets, buildings;
+  std::vector<SquareWater> water;  // in the areas' order
 };
 std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
                            const std::vector<Street>& streets, const std::vector<Area>& areas,
                            const std::vector<Building>& buildings) {
-  const int per = std::max(1, rows_per_band);
+  const int per = std::clamp(rows_per_band, 1, grid.ny);
   std::vector<Band> bands(std::size_t((grid.ny + per - 1) / per));
   for (std::size_t k = 0; k < bands.size(); ++k) {
     bands[k].y0 = int(k) * per;
@@ -189,10 +199,25 @@ std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
     reach.max += glm::dvec2(half_width_of(streets[i]) + 1.0);
     if (const auto r = grid.range(reach); !r.empty()) add(r.y0, r.y1, &Band::streets, i);
   }
-  for (std::size_t i = 0; i < areas.size(); ++i) {
-    if (areas[i].feature_class != FeatureClass::water) continue;
-    if (const auto r = grid.range(ring_bounds(areas[i].polygon.outer)); !r.empty())
-      add(r.y0, r.y1, &Band::water, i);
+  // The water by square: whole where it lies in one, else cut to the squares it spans once
+  // for every band and level (the sea: each vertex clipped a few times, not once per square).
+  for (const Area& a : areas) {
+    if (a.feature_class != FeatureClass::water) continue;
+    const auto r = grid.range(ring_bounds(a.polygon.outer));
+    if (r.empty()) continue;
+    const auto to_band = [&](int x, int y, const Polygon* whole, Polygon piece) {
+      Band& band = bands[std::size_t(y / per)];
+      const std::size_t square = std::size_t(y - band.y0) * std::size_t(grid.nx) + x;
+      band.water.push_back({square, whole, std::move(piece)});
+    };
+    if (r.x0 == r.x1 && r.y0 == r.y1) {
+      to_band(r.x0, r.y0, &a.polygon, {});
+      continue;
+    }
+    const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
+    const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
+    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy))
+      to_band(r.x0 + piece.i, r.y0 + piece.j, nullptr, std::move(piece.polygon));
   }
   // A building by its centroid: the rows whose squares (borders included) hold it, those
   // where a piece may.
@@ -216,8 +241,7 @@ std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
 // (joined again by their border runs); within a square the pieces are what one global
 // difference gives.
 std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const Band& band,
-                                                const StreetRuns& runs,
-                                                const std::vector<Area>& areas, int threads) {
+                                                const StreetRuns& runs, int threads) {
   const int nx = grid.nx, y0 = band.y0, y1 = band.y1;
   const std::size_t squares = std::size_t(nx) * std::size_t(y1 - y0);
   const auto at = [&](int x, int y) { return std::size_t(y - y0) * std::size_t(nx) + x; };
@@ -227,23 +251,8 @@ std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const Ba
     for (int y = std::max(r.y0, y0); y <= std::min(r.y1, y1 - 1); ++y)
       for (int x = r.x0; x <= r.x1; ++x) lines_of[at(x, y)].push_back(i);
   }
-  // The water by square: whole where it lies in one, else cut to the squares it spans (the
-  // sea: each vertex clipped a few times, not once per square), the band's only; the cut
-  // takes the same steps whatever the band, so the pieces are the same.
-  std::vector<std::vector<Polygon>> water_of(squares);
-  for (const std::size_t w : band.water) {
-    const Area& a = areas[w];
-    const auto r = grid.range(ring_bounds(a.polygon.outer));
-    if (r.x0 == r.x1 && r.y0 == r.y1) {
-      water_of[at(r.x0, r.y0)].push_back(a.polygon);
-      continue;
-    }
-    const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
-    const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
-    const auto wanted = [&](int, int j) { return r.y0 + j >= y0 && r.y0 + j < y1; };
-    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy, wanted))
-      water_of[at(r.x0 + piece.i, r.y0 + piece.j)].push_back(std::move(piece.polygon));
-  }
+  std::vector<std::vector<const Polygon*>> water_of(squares);
+  for (const SquareWater& w : band.water) water_of[w.square].push_back(&w.polygon());
   std::vector<std::vector<Polygon>> pieces_of(squares);
   parallel_for(squares, threads, [&](std::size_t t) {
     const Bounds2 q = grid.square(static_cast<int>(t % nx), y0 + static_cast<int>(t / nx));
@@ -264,7 +273,7 @@ std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const Ba
     ClipperLib::Clipper c;
     c.AddPath(clip::to_path(rect), ClipperLib::ptSubject, true);
     c.AddPaths(united, ClipperLib::ptClip, true);
-    for (const Polygon& w : water_of[t]) c.AddPaths(clip::to_paths(w), ClipperLib::ptClip, true);
+    for (const Polygon* w : water_of[t]) c.AddPaths(clip::to_paths(*w), ClipperLib::ptClip, true);
     ClipperLib::PolyTree tree;
     c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
     pieces_of[t] = clip::to_polygons(tree);
@@ -403,12 +412,11 @@ class Level {
   bool placed(std::size_t building) const { return placed_[building]; }
 
   void add_band(const SquareGrid& grid, const Bounds2& extent, const Band& band, bool last,
-                const std::vector<Street>& streets, const std::vector<Area>& areas,
-                const std::vector<Building>& buildings, const std::vector<Grown>& grown,
-                int threads) {
+                const std::vector<Street>& streets, const std::vector<Building>& buildings,
+                const std::vector<Grown>& grown, int threads) {
     const int nx = grid.nx;
     std::vector<std::vector<Polygon>> pieces_of =
-        square_pieces(grid, band, street_runs(streets, band.streets, major_only_), areas, threads);
+        square_pieces(grid, band, street_runs(streets, band.streets, major_only_), threads);
     // The band's pieces, numbered on from the last band's, with their border runs.
     const std::size_t base = groups_.parent.size();
     std::vector<Polygon> pieces;
@@ -549,8 +557,7 @@ std::vector<std::vector<BlockCell>> cells_of_levels(const std::vector<Street>& s
         }
     });
     for (Level& level : levels)
-      level.add_band(grid, extent, band, k + 1 == bands.size(), streets, areas, buildings, grown,
-                     threads);
+      level.add_band(grid, extent, band, k + 1 == bands.size(), streets, buildings, grown, threads);
     bands[k] = Band{};  // its share of the inputs is spent
   }
   for (std::size_t i = 0; i < levels.size(); ++i) out[i] = levels[i].cells();

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <unordered_map>
 
 #include <osmium/area/assembler.hpp>
@@ -49,11 +50,22 @@ std::string value_or_empty(const char* v) {
   return v != nullptr ? v : "";
 }
 
+using LastWays = std::unordered_map<osmium::object_id_type, osmium::object_id_type>;
+
+// An OSM id in an ordinal's 56 bits, in the ids' order.
+std::uint64_t ordinal_id(osmium::object_id_type id) {
+  return static_cast<std::uint64_t>(id) + (std::uint64_t{1} << 55);
+}
+
 class Handler : public osmium::handler::Handler {
  public:
   Handler(const LocalFrame& frame, ImportReport& report, std::string file,
-          std::vector<Region> regions)
-      : frame_(frame), report_(report), file_(std::move(file)), regions_(std::move(regions)) {}
+          std::vector<Region> regions, const LastWays& last_way)
+      : frame_(frame),
+        report_(report),
+        file_(std::move(file)),
+        regions_(std::move(regions)),
+        last_way_(last_way) {}
 
   OsmImport result;
   std::vector<Building> parts;  // building:part areas, attached to their building at the end
@@ -67,6 +79,7 @@ class Handler : public osmium::handler::Handler {
     lm.position = to_enu(node.location());
     if (outside(Bounds2{lm.position, lm.position}, false)) return;
     lm.source_id = "osm:node/" + std::to_string(node.id());
+    lm.ordinal = {ordinal_id(node.id()), 0};
     lm.name = value_or_empty(node.tags()["name"]);
     lm.kind = kind;
     if (auto h = osm::parse_length_m(value_or_empty(node.tags()["height"]))) lm.height_m = *h;
@@ -108,6 +121,7 @@ class Handler : public osmium::handler::Handler {
       if (outside(bounds, false)) return;
       Waterway w;
       w.source_id = "osm:way/" + std::to_string(way.id());
+      w.ordinal = {ordinal_id(way.id()), 0};
       w.name = value_or_empty(way.tags()["name"]);
       w.centerline = std::move(line);
       w.width_m = waterway_width;
@@ -123,6 +137,7 @@ class Handler : public osmium::handler::Handler {
     if (outside(bounds, true)) return;
     Street s;
     s.source_id = "osm:way/" + std::to_string(way.id());
+    s.ordinal = {ordinal_id(way.id()), 0};
     s.name = value_or_empty(way.tags()["name"]);
     s.street_class = *cls;
     s.centerline = std::move(line);
@@ -167,9 +182,13 @@ class Handler : public osmium::handler::Handler {
       report_.count(kind);
       return;
     }
-    for (Polygon& p : polygons) {
+    const Ordinal ordinal = ordinal_of(area);
+    for (std::size_t i = 0; i < polygons.size(); ++i) {
+      Polygon& p = polygons[i];
       Area a;
       a.source_id = area_source(area);
+      a.ordinal = ordinal;
+      a.ordinal.polygon = static_cast<std::uint32_t>(i);
       a.name = value_or_empty(area.tags()["name"]);
       a.feature_class = water ? FeatureClass::water : FeatureClass::green;
       a.kind = water ? water_kind : green_kind;
@@ -228,6 +247,7 @@ class Handler : public osmium::handler::Handler {
     }
     Building b;
     b.source_id = area_source(area);
+    b.ordinal = ordinal_of(area);  // a standalone part's: phase 1 (attach_parts)
     b.name = value_or_empty(area.tags()["name"]);
     b.height_source = h.source;
     b.landmark = osm::is_landmark(tags, h.height_m);
@@ -256,10 +276,22 @@ class Handler : public osmium::handler::Handler {
     }
   }
 
+  // Where an area stands in the order (model.hpp): at its relation's last member way (the
+  // second pass completes it there, after the ways before; the relations completed at one way
+  // in their order), or at its way, after the relations that way completed.
+  Ordinal ordinal_of(const osmium::Area& area) const {
+    if (area.from_way())
+      return {ordinal_id(area.orig_id()), std::numeric_limits<std::uint64_t>::max()};
+    const auto it = last_way_.find(area.orig_id());
+    const osmium::object_id_type last = it == last_way_.end() ? area.orig_id() : it->second;
+    return {ordinal_id(last), ordinal_id(area.orig_id())};
+  }
+
   const LocalFrame& frame_;
   ImportReport& report_;
   std::string file_;
   std::vector<Region> regions_;
+  const LastWays& last_way_;
 };
 
 // building:part replaces its building's outline: each part goes to the first building (in
@@ -305,6 +337,7 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
     }
     if (owner == n) {
       report.count("building_part:standalone");
+      part.ordinal.major |= ordinal_phase(1);  // after the buildings, in the parts' order
       buildings.push_back(std::move(part));
       continue;
     }
@@ -322,18 +355,25 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
 using osmium_common::FileIndex;
 using osmium_common::MemoryIndex;
 
-// The first pass's record of the relations the manager takes: their member ways.
+// The first pass's record of the relations the manager takes: the last of their member ways
+// (where the second pass completes them: their ordinal) and, where asked, all of them.
 struct RelationRecorder : osmium::handler::Handler {
-  RelationRecorder(OsmRelationReach& r, const osmium::TagsFilter& f) : reach(r), filter(f) {}
-  OsmRelationReach& reach;
+  RelationRecorder(OsmRelationReach* r, const osmium::TagsFilter& f) : reach(r), filter(f) {}
+  OsmRelationReach* reach;  // null: not asked
   const osmium::TagsFilter& filter;
+  std::unordered_map<osmium::object_id_type, osmium::object_id_type> last_way;
   void relation(const osmium::Relation& relation) {
     if (!osmium_common::assembled_relation(relation, filter)) return;
-    const auto index = static_cast<std::uint32_t>(reach.bounds.size());
-    reach.index_of.emplace(relation.id(), index);
-    reach.bounds.emplace_back();
+    osmium::object_id_type last = std::numeric_limits<osmium::object_id_type>::min();
     for (const osmium::RelationMember& m : relation.members())
-      if (m.type() == osmium::item_type::way) reach.of_way[m.ref()].push_back(index);
+      if (m.type() == osmium::item_type::way) last = std::max(last, m.ref());
+    last_way.emplace(relation.id(), last);
+    if (reach == nullptr) return;
+    const auto index = static_cast<std::uint32_t>(reach->bounds.size());
+    reach->index_of.emplace(relation.id(), index);
+    reach->bounds.emplace_back();
+    for (const osmium::RelationMember& m : relation.members())
+      if (m.type() == osmium::item_type::way) reach->of_way[m.ref()].push_back(index);
   }
   void prepare_for_lookup() {}
 };
@@ -403,14 +443,10 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, I
     const osmium::TagsFilter filter = osmium_common::area_filter();
     osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
     OsmRelationReach reach;
-    RelationRecorder recorder{reach, filter};
-    if (options.record_relations) {
-      osmium::relations::read_relations(input, manager, recorder);
-    } else {
-      osmium::relations::read_relations(input, manager);
-    }
+    RelationRecorder recorder{options.record_relations ? &reach : nullptr, filter};
+    osmium::relations::read_relations(input, manager, recorder);
 
-    Handler handler(frame, report, file, options.regions);
+    Handler handler(frame, report, file, options.regions, recorder.last_way);
     RelationBounds bounds{reach, frame};
     if (options.locations_on_ways) {
       read_features<MemoryIndex>(input, nullptr, handler, bounds, manager);
