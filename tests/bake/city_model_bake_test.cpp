@@ -49,6 +49,43 @@ TEST(CityModelBake, DelftCityJsonAloneBakesItsBuildings) {
   EXPECT_GT(building_vertices, 160u * 12u);
 }
 
+// Each city model file replaces the buildings before it, OSM's or an earlier file's, whose
+// centroid lies in its extent: 60 of Delft's buildings again replace those in their extent; a
+// copy 1.5 km east replaces nothing; the same 60 once more replace the first copy's.
+TEST(CityModelBake, ALaterFileReplacesTheBuildingsBeforeItInItsExtent) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  test::TempDir dir("replacing_files");
+  const nlohmann::json doc = test::read_delft(delft);
+  const std::string again =
+      dir.write("again.city.json", test::spread(doc, std::vector<glm::dvec2>(60)).dump());
+  const std::string east =
+      dir.write("east.city.json",
+                test::spread(doc, std::vector<glm::dvec2>(60, glm::dvec2(1500.0, 0.0))).dump());
+  const std::string once_more =
+      dir.write("once_more.city.json", test::spread(doc, std::vector<glm::dvec2>(60)).dump());
+  // The buildings baked and those replaced.
+  const auto baked = [&](std::vector<std::string> files) -> std::pair<std::size_t, std::size_t> {
+    BakeInputs in;
+    in.city_model_paths = std::move(files);
+    in.preset_paths = shipped_preset_paths(test::source_dir());
+    in.no_loa = in.no_labels = in.no_tessellation = true;
+    in.out_dir = dir.path("pack");
+    auto r = bake(in);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (!r.ok()) return {};
+    std::size_t buildings = 0;
+    for (const auto& [cls, n] : r->features_per_class)
+      if (cls == "building") buildings = n;
+    return {buildings, r->report.get("osm_building_replaced_by_city_model")};
+  };
+  const auto [two, replaced] = baked({delft, again});
+  EXPECT_GE(replaced, 60u);
+  EXPECT_EQ(two, 160u - replaced + 60u);
+  const auto [four, replaced_four] = baked({delft, again, east, once_more});
+  EXPECT_EQ(replaced_four, replaced + 60u);
+  EXPECT_EQ(four, two + 60u);
+}
+
 // Delft raised by 500 m (a Swiss or Bavarian town's altitude), baked without a DEM: the flat
 // ground used to stay at 0 m, 500 m under the buildings, and the view showed nothing.
 TEST(CityModelBake, FlatGroundStandsUnderACityModelAtItsRealAltitude) {

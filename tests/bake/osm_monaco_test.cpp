@@ -2,11 +2,13 @@
 // feature counts for the same tags, the height rule, footprint areas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
@@ -215,6 +217,35 @@ TEST_F(Monaco, SeaWhereTheCoastlineCrossesTheExtract) {
   EXPECT_TRUE(in_sea(43.7300, 7.4350)) << "open sea south-east of the port";
   EXPECT_FALSE(in_sea(43.73146, 7.42010)) << "Prince's Palace";
   EXPECT_FALSE(in_sea(43.7396, 7.4275)) << "Monte Carlo, inland";
+}
+
+// A coast in many ways in any order joins into its rings: an island of 20,000 ways shuffled,
+// and a mainland coast across the extent in 3,000 more, both in one list. The sea is the
+// extent less the island and the land south of the coast, to the square metre.
+TEST(Coastline, ThousandsOfWaysInAnyOrderJoinIntoTheCoast) {
+  constexpr int kIslandWays = 20000, kCoastWays = 3000, kSteps = 4;
+  std::vector<std::vector<glm::dvec2>> ways;
+  Ring island;
+  for (int w = 0; w < kIslandWays; ++w) {  // counter-clockwise: land on the left
+    std::vector<glm::dvec2> way;
+    for (int k = 0; k <= kSteps; ++k) {
+      const double a = 2.0 * M_PI * double(w * kSteps + k) / double(kIslandWays * kSteps);
+      way.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
+    }
+    if (w + 1 == kIslandWays) way.back() = ways.front().front();  // closed exactly
+    island.insert(island.end(), way.begin(), way.end() - 1);
+    ways.push_back(std::move(way));
+  }
+  for (int w = 0; w < kCoastWays; ++w)  // east to west at y = -3000: land (south) on the left
+    ways.push_back({{6000.0 - 4.0 * w, -3000.0}, {6000.0 - 4.0 * (w + 1), -3000.0}});
+  std::mt19937 shuffle(7);
+  std::shuffle(ways.begin(), ways.end(), shuffle);
+  ImportReport report;
+  const Bounds2 extent{{-5000.0, -5000.0}, {5000.0, 5000.0}};
+  const std::vector<Polygon> sea = sea_polygons(ways, extent, report);
+  double area = 0.0;
+  for (const Polygon& p : sea) area += polygon_area(p);
+  EXPECT_NEAR(area, 10000.0 * 8000.0 - signed_area(island), 1.0);
 }
 
 TEST(OsmImport, TruncatedPbfIsAnErrorNamingTheFile) {

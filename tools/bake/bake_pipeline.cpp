@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -66,9 +67,70 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
 }
 
 #ifdef BERANN_BAKE_HAS_CITYMODEL
-// The files in order, each replacing the OSM buildings in its extent; a region's bake, with
-// the whole input's extents (SceneTerms), reads only the files reaching into it: the others'
-// buildings would all be left outside it.
+// The city model files' extents, found by point: the last file (the highest index) whose
+// extent holds it. A grid of cells about the extents' median size; an extent over more than
+// kMaxCells of them a side is tried for every point.
+class ExtentIndex {
+ public:
+  explicit ExtentIndex(const std::vector<Bounds2>& extents) : extents_(extents) {
+    std::vector<double> sides;
+    for (const Bounds2& e : extents_)
+      if (!e.empty()) sides.push_back(std::max(e.max.x - e.min.x, e.max.y - e.min.y));
+    if (sides.empty()) return;
+    std::nth_element(sides.begin(), sides.begin() + std::ptrdiff_t(sides.size() / 2), sides.end());
+    cell_ = std::max(100.0, sides[sides.size() / 2]);
+    for (std::size_t i = extents_.size(); i-- > 0;) {  // each cell's files, last first
+      const Bounds2& e = extents_[i];
+      if (e.empty()) continue;
+      const auto [x0, y0] = cell_of(e.min);
+      const auto [x1, y1] = cell_of(e.max);
+      if (x1 - x0 >= kMaxCells || y1 - y0 >= kMaxCells) {
+        large_.push_back(i);
+        continue;
+      }
+      for (std::int64_t y = y0; y <= y1; ++y)
+        for (std::int64_t x = x0; x <= x1; ++x) cells_[{x, y}].push_back(i);
+    }
+  }
+  // The last file whose extent holds `p`; -1: none.
+  std::ptrdiff_t last_holding(const glm::dvec2& p) const {
+    std::ptrdiff_t last = -1;
+    const auto holds = [&](std::size_t i) {
+      const Bounds2& e = extents_[i];
+      return p.x >= e.min.x && p.x <= e.max.x && p.y >= e.min.y && p.y <= e.max.y;
+    };
+    for (const std::size_t i : large_)
+      if (std::ptrdiff_t(i) > last && holds(i)) {
+        last = std::ptrdiff_t(i);
+        break;
+      }
+    if (const auto it = cells_.find(cell_of(p)); it != cells_.end())
+      for (const std::size_t i : it->second) {
+        if (std::ptrdiff_t(i) <= last) break;
+        if (holds(i)) {
+          last = std::ptrdiff_t(i);
+          break;
+        }
+      }
+    return last;
+  }
+
+ private:
+  static constexpr std::int64_t kMaxCells = 64;
+  std::pair<std::int64_t, std::int64_t> cell_of(const glm::dvec2& p) const {
+    return {static_cast<std::int64_t>(std::floor(p.x / cell_)),
+            static_cast<std::int64_t>(std::floor(p.y / cell_))};
+  }
+  const std::vector<Bounds2>& extents_;
+  double cell_ = 1.0;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>> cells_;
+  std::vector<std::size_t> large_;  // last first
+};
+
+// The files in order, each replacing the buildings before it (OSM's and earlier files')
+// whose centroid lies in its extent: a building stays where no later file's extent holds it.
+// A region's bake, with the whole input's extents (SceneTerms), reads only the files reaching
+// into it: the others' buildings would all be left outside it.
 Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel& model,
                        ImportReport& report, std::vector<Bounds2>& extents) {
   CityModelOptions options;
@@ -78,8 +140,9 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
   const std::vector<Bounds2>& planned = in.terms ? in.terms->city_model_extents : none;
   const bool known = in.region && planned.size() == in.city_model_paths.size();
   extents.clear();
+  std::vector<std::vector<Building>> files(in.city_model_paths.size());
   for (std::size_t i = 0; i < in.city_model_paths.size(); ++i) {
-    std::vector<Building> buildings;
+    std::vector<Building>& buildings = files[i];
     Bounds2 extent;
     if (known && !in.region->overlaps(planned[i])) {
       extent = planned[i];
@@ -98,22 +161,25 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
         return Error{in.city_model_paths[i] + ": its extent is not the plan's"};
     }
     extents.push_back(extent);
-    // City-model buildings replace OSM buildings whose centroid lies in their extent.
-    std::vector<Building> kept;
-    for (Building& b : model.buildings) {
+  }
+  const ExtentIndex index(extents);
+  std::vector<Building> kept;
+  // The buildings of `from` (OSM's: -1, else file `from`) that no later file replaces.
+  const auto keep = [&](std::vector<Building>& buildings, std::ptrdiff_t from) {
+    for (Building& b : buildings) {
       const glm::dvec2 c =
           b.parts.empty() ? glm::dvec2(0.0) : polygon_centroid(b.parts.front().footprint);
-      const bool inside = !extent.empty() && c.x >= extent.min.x && c.x <= extent.max.x &&
-                          c.y >= extent.min.y && c.y <= extent.max.y;
-      if (inside) {
+      if (index.last_holding(c) > from) {
         report.count("osm_building_replaced_by_city_model");
       } else {
         kept.push_back(std::move(b));
       }
     }
-    model.buildings = std::move(kept);
-    for (Building& b : buildings) model.buildings.push_back(std::move(b));
-  }
+    buildings = {};
+  };
+  keep(model.buildings, -1);
+  for (std::size_t i = 0; i < files.size(); ++i) keep(files[i], std::ptrdiff_t(i));
+  model.buildings = std::move(kept);
   return ok_status();
 }
 #endif
@@ -363,7 +429,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   auto scene = build_scene(model, table_options, report);
   if (!scene.ok()) return scene.error();
   if (!batched && in.renumber) {
-    if (Status s = in.renumber(*scene); !s.ok()) return s.error();
+    if (Status s = in.renumber(*scene, *scene); !s.ok()) return s.error();
   }
   if (batched) {
     auto written =

@@ -88,9 +88,10 @@ struct BakeInputs {
   // place of the sea assembled from the coastlines the import finds. Unset: assembled.
   std::optional<std::vector<SeaPolygon>> sea;
   const BlockCellSets* block_cells = nullptr;
-  // Called on the meshes before their tiles are written (each batch's, or the whole scene's):
-  // a tile job gives its vertices the plan's feature ids (plan_folder.hpp). Null: none.
-  std::function<Status(BakedScene&)> renumber;
+  // Called on the meshes before their tiles are written (each batch's, or the whole scene's),
+  // with the scene's feature table (a batch's rows are only those it meshes): a tile job gives
+  // its vertices the plan's feature ids (plan_folder.hpp). Null: none.
+  std::function<Status(BakedScene& meshed, const BakedScene& table)> renumber;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 

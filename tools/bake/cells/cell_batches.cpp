@@ -37,8 +37,9 @@ struct BatchOut {
 
 // The cells [first, end) of `grid` meshed and their tiles written into in.out_dir.
 Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
-                            const SceneBuildOptions& options, const CellGrid& grid,
-                            std::size_t first, std::size_t end, PackOptions pack, double base_mb) {
+                            const SceneBuildOptions& options, const BakedScene& table,
+                            const CellGrid& grid, std::size_t first, std::size_t end,
+                            PackOptions pack, double base_mb) {
   const double heap_before = heap_in_use_mb();
   SceneBuildOptions o = options;
   // A tile job's batch: the job's cells of the range.
@@ -47,6 +48,7 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
     return i >= first && i < end && (!job || job(ix, iy));
   };
   o.count_features = false;
+  o.meshes_only = true;  // the table is built: rows only for what the batch meshes
   o.progress = nullptr;
   BatchOut out;
   auto scene = build_scene(model, o, out.report);
@@ -64,7 +66,7 @@ Result<BatchOut> mesh_batch(const BakeInputs& in, const CityModel& model,
   out.held_mb = std::max(0.0, heap > 0.0 ? heap : resident_mb() - base_mb);
 #endif
   if (in.renumber) {
-    if (Status s = in.renumber(*scene); !s.ok()) return s.error();
+    if (Status s = in.renumber(*scene, table); !s.ok()) return s.error();
   }
   auto tiles = write_scene_tiles(*scene, in.out_dir, pack);
   if (!tiles.ok()) return tiles.error();
@@ -130,7 +132,7 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
     starts = cut(0, in.batch_weight);
   } else {
     std::vector<std::size_t> first = cut(0, total / 32.0);
-    auto probe = mesh_batch(in, model, options, grid, 0, first[1], pack, result.base_mb);
+    auto probe = mesh_batch(in, model, options, table, grid, 0, first[1], pack, result.base_mb);
     if (!probe.ok()) return probe.error();
     const double per_weight = std::max(probe->held_mb, 1.0) / grid.weight(0, first[1]);
     const double room = 0.85 * budget - result.base_mb;
@@ -167,7 +169,7 @@ Result<PackTiles> mesh_in_batches(const BakeInputs& in, const CityModel& model,
     PackOptions one = pack;
     one.threads = 1;  // the batches themselves are the threads
     outs[probed + k] =
-        mesh_batch(in, model, options, grid, starts[k], starts[k + 1], one, result.base_mb);
+        mesh_batch(in, model, options, table, grid, starts[k], starts[k + 1], one, result.base_mb);
   });
   if (in.progress) in.progress("tiles", 1.0);
   result.batches = outs.size();

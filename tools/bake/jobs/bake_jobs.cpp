@@ -114,7 +114,9 @@ Result<JobSummary> run_bake_job(const std::string& plan_dir, std::size_t job, co
   in.terms = p.terms;
   in.block_cells = &*block_cells;
   if (!p.inputs.osm_path.empty()) in.sea = std::move(sea).value();
-  in.renumber = [&ids](BakedScene& scene) { return ids.renumber(scene); };
+  in.renumber = [&ids](BakedScene& meshed, const BakedScene& table) {
+    return ids.renumber(meshed, table);
+  };
   auto built = build_baked_scene(in);
   if (!built.ok()) return Error{who + ": " + built.error().message};
   const BakedScene& scene = built->scene;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <unordered_set>
 
 #include <berann/core/file_io.hpp>
 #include "bake/fnv_hash.hpp"
@@ -357,16 +358,16 @@ const std::vector<std::uint32_t>& PlanIds::of(const BakedScene& scene) {
   return ids_;
 }
 
-Status PlanIds::renumber(BakedScene& scene) {
-  const std::vector<std::uint32_t>& ids = of(scene);
-  for (BakedTile& t : scene.tiles) {
+Status PlanIds::renumber(BakedScene& meshed, const BakedScene& table) {
+  const std::vector<std::uint32_t>& ids = of(table);
+  for (BakedTile& t : meshed.tiles) {
     for (MeshVertex& v : t.mesh.vertices) {
       if (v.feature_id == 0) continue;
       const std::uint32_t id = v.feature_id < ids.size() ? ids[v.feature_id] : 0;
       if (id == 0) {
         const SceneFeature& f =
-            scene.features[std::min<std::size_t>(v.feature_id, scene.features.size() - 1)];
-        return Error{"feature " + std::string(scene.source_id(f)) + " (" +
+            table.features[std::min<std::size_t>(v.feature_id, table.features.size() - 1)];
+        return Error{"feature " + std::string(table.source_id(f)) + " (" +
                      std::string(feature_class_name(f.feature_class)) + ", meshed in tile " +
                      t.layer + " " + std::to_string(t.ix) + "," + std::to_string(t.iy) +
                      ") is not the plan's: its geometry in the job's region differs from the "
@@ -394,16 +395,16 @@ Status check_inputs(const BakePlan& plan, const std::string& plan_dir, const std
                    "): plan the bake again"};
   }
   // The city model files a job does not read: their extent misses its region.
-  std::vector<std::string> unread;
+  std::unordered_set<std::string> unread;
   if (job && plan.terms.city_model_extents.size() == plan.inputs.city_model_paths.size()) {
     const Region region = plan.cells_of(*job).grown(plan.inputs.halo_m);
     for (std::size_t i = 0; i < plan.inputs.city_model_paths.size(); ++i)
       if (!region.overlaps(plan.terms.city_model_extents[i]))
-        unread.push_back(plan.inputs.city_model_paths[i]);
+        unread.insert(plan.inputs.city_model_paths[i]);
   }
   for (const BakePlan::Checksum& c : plan.checksums) {
     if (job && plan.extracts && c.path == plan.inputs.osm_path) continue;
-    if (std::find(unread.begin(), unread.end(), c.path) != unread.end()) continue;
+    if (unread.contains(c.path)) continue;
     auto now = checksum_file(c.path);
     if (!now.ok()) return Error{who + ": " + now.error().message};
     if (now->bytes != c.bytes || now->fnv1a64 != c.fnv1a64)

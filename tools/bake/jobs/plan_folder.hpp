@@ -71,16 +71,17 @@ Status write_areas(const BakedScene& scene, const std::vector<std::uint32_t>& id
 Result<FeatureAreas> read_areas(const std::string& path);
 
 // A job's features numbered as the plan's: the k-th of a key the k-th of the plan's features
-// with that key (among those reaching into the job's cells). Found once, on the first batch
-// (any thread).
+// with that key (among those reaching into the job's cells). Found once, from the job's
+// feature table, on the first batch (any thread).
 class PlanIds {
  public:
   explicit PlanIds(PlanKeys keys) : keys_(std::move(keys)) {}
   // The plan's id of each of `scene`'s features (0: not the plan's).
   const std::vector<std::uint32_t>& of(const BakedScene& scene);
-  // Every vertex's feature id the plan's; a meshed feature the plan does not have (its
-  // geometry here is not the whole input's) is an error naming it.
-  Status renumber(BakedScene& scene);
+  // Every vertex's feature id in `meshed` (numbered as `table`, the job's feature table) the
+  // plan's; a meshed feature the plan does not have (its geometry here is not the whole
+  // input's) is an error naming it.
+  Status renumber(BakedScene& meshed, const BakedScene& table);
 
  private:
   PlanKeys keys_;

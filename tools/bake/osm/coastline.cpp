@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <set>
 
 #include <clipper.hpp>
 
@@ -18,20 +20,46 @@ bool same_point(const glm::dvec2& a, const glm::dvec2& b) {
   return std::abs(a.x - b.x) < 1e-3 && std::abs(a.y - b.y) < 1e-3;
 }
 
-// Joins chains whose end is another's start.
+// Joins chains whose end is another's start: each open chain in turn, while one starts where
+// it ends, takes the first such (in order) onto its end. The starts are found through a grid
+// of same_point's reach (the 3 x 3 cells around an end hold every start within it), so the
+// time grows with the chains, not with their square.
 std::vector<Line> join_chains(std::vector<Line> lines) {
-  bool merged = true;
-  while (merged) {
-    merged = false;
-    for (std::size_t i = 0; i < lines.size() && !merged; ++i) {
-      if (lines[i].empty() || same_point(lines[i].front(), lines[i].back())) continue;
-      for (std::size_t j = 0; j < lines.size(); ++j) {
-        if (i == j || lines[j].empty() || !same_point(lines[i].back(), lines[j].front())) continue;
-        lines[i].insert(lines[i].end(), lines[j].begin() + 1, lines[j].end());
-        lines[j].clear();
-        merged = true;
-        break;
+  constexpr double kCell = 1e-3;
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  const auto cell_of = [](const glm::dvec2& p) {
+    return Cell{static_cast<std::int64_t>(std::floor(p.x / kCell)),
+                static_cast<std::int64_t>(std::floor(p.y / kCell))};
+  };
+  std::map<Cell, std::set<std::size_t>> starts;  // the chains by the cell of their start
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (!lines[i].empty()) starts[cell_of(lines[i].front())].insert(i);
+  // The first chain but `i` that starts where `i` ends; lines.size(): none.
+  const auto successor = [&](std::size_t i) {
+    const glm::dvec2 end = lines[i].back();
+    const Cell c = cell_of(end);
+    std::size_t best = lines.size();
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const auto it = starts.find({c.first + dx, c.second + dy});
+        if (it == starts.end()) continue;
+        for (const std::size_t j : it->second) {
+          if (j >= best) break;
+          if (j != i && same_point(end, lines[j].front())) {
+            best = j;
+            break;
+          }
+        }
       }
+    return best;
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    while (!lines[i].empty() && !same_point(lines[i].front(), lines[i].back())) {
+      const std::size_t j = successor(i);
+      if (j == lines.size()) break;
+      lines[i].insert(lines[i].end(), lines[j].begin() + 1, lines[j].end());
+      starts[cell_of(lines[j].front())].erase(j);
+      lines[j].clear();
     }
   }
   std::vector<Line> out;

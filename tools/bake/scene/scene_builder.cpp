@@ -123,6 +123,18 @@ class Builder {
     return scene_.features.back().id;
   }
 
+  // A feature this build does not mesh (SceneBuildOptions::meshes_only): its id, an empty row.
+  std::uint32_t skip_feature() {
+    SceneFeature f;
+    f.id = static_cast<std::uint32_t>(scene_.features.size());
+    scene_.source_ids.emplace_back();
+    scene_.feature_bounds.emplace_back();
+    scene_.feature_shapes.push_back(0);
+    scene_.features.push_back(f);
+    return f.id;
+  }
+  bool skips(bool meshed) const { return options_.meshes_only && !meshed; }
+
   glm::ivec2 cell_of(const glm::dvec2& at) const {
     return {static_cast<int>(std::floor(at.x / options_.tile_size_m)),
             static_cast<int>(std::floor(at.y / options_.tile_size_m))};
@@ -182,20 +194,23 @@ class Builder {
                              double max_edge_m = -1.0) {
     const double edge = max_edge_m < 0.0 ? options_.max_edge_m : max_edge_m;
     if (b.parts.empty()) return 0;
-    double base_z = 1e300;
-    double top = 0.0;
     double area = 0.0;
     glm::dvec2 centroid{0.0};
-    const Bounds2 bounds = footprint_bounds(b);
     for (const auto& part : b.parts) {
-      base_z = std::min(base_z, min_ground(part.footprint));
-      top = std::max(top, part.height_m);
       const double a = polygon_area(part.footprint);
       centroid += a * polygon_centroid(part.footprint);
       area += a;
     }
     centroid = area > 0.0 ? centroid / area : polygon_centroid(b.parts.front().footprint);
     const bool fresh = id == 0;
+    if (fresh && skips(owns(centroid))) return skip_feature();
+    double base_z = 1e300;
+    double top = 0.0;
+    for (const auto& part : b.parts) {
+      base_z = std::min(base_z, min_ground(part.footprint));
+      top = std::max(top, part.height_m);
+    }
+    const Bounds2 bounds = footprint_bounds(b);
     if (fresh) {
       id = add_feature(FeatureClass::building, kind_of(b), b.name, top, b.landmark,
                        {centroid.x, centroid.y, base_z}, b.source_id, bounds, building_shape(b));
@@ -222,6 +237,10 @@ class Builder {
   }
 
   void add_landmark_point(const Landmark& l, const std::string& layer, std::uint32_t& id) {
+    if (id == 0 && skips(owns(l.position))) {
+      id = skip_feature();
+      return;
+    }
     const double z = options_.ground(l.position);
     if (id == 0) {
       const glm::dvec2 h(0.5 * kLandmarkPointSideM);
@@ -242,10 +261,14 @@ class Builder {
 
   void add_area(const Area& a) {
     const glm::dvec2 c = polygon_centroid(a.polygon);
+    const Bounds2 bounds = ring_bounds(a.polygon.outer);
+    if (skips(wider_than_tile(bounds) ? owns_any(bounds.min, bounds.max) : owns(c))) {
+      skip_feature();
+      return;
+    }
     const bool water = a.feature_class == FeatureClass::water;
     // Green spaces carry their leaf type in the kind: "wood:broadleaved".
     const std::string kind = a.leaf_type.empty() ? a.kind : a.kind + ":" + a.leaf_type;
-    const Bounds2 bounds = ring_bounds(a.polygon.outer);
     const std::uint32_t id =
         add_feature(a.feature_class, kind, a.name, 0.0, false, {c.x, c.y, options_.ground(c)},
                     a.source_id, bounds, polygon_shape(a.polygon));
@@ -291,10 +314,15 @@ class Builder {
     const Bounds2 line = ring_bounds(s.centerline);
     const glm::dvec2 lo = line.min, hi = line.max;
     const glm::dvec2 margin(s.width_m + 1.0);  // the ribbon's half width, its joins
+    if (skips(!s.tunnel && owns_any(lo - margin, hi + margin))) {
+      skip_feature();
+      return;
+    }
     const std::uint32_t id = add_feature(
         cls, kind, s.name, 0.0, false, {mid.x, mid.y, options_.ground(mid)}, s.source_id,
         Bounds2{lo - margin, hi + margin}, line_shape(s.centerline, s.width_m, s.layer));
-    if (!s.name.empty() && !rail) scene_.labels.push_back({s.name, id, s.centerline});
+    if (!s.name.empty() && !rail && !options_.meshes_only)
+      scene_.labels.push_back({s.name, id, s.centerline});
     if (s.tunnel) {
       if (options_.count_features) report_.count("street:tunnel_not_drawn");
       return;  // underground: kept in the feature table and labels, not drawn
@@ -314,6 +342,10 @@ class Builder {
 
   void add_waterway(const Waterway& w) {
     const glm::dvec2 mid = w.centerline[w.centerline.size() / 2];
+    if (skips(owns(mid))) {
+      skip_feature();
+      return;
+    }
     Bounds2 bounds = ring_bounds(w.centerline);
     bounds.min -= glm::dvec2(w.width_m), bounds.max += glm::dvec2(w.width_m);
     const std::uint32_t id = add_feature(FeatureClass::water, "waterway", w.name, 0.0, false,
@@ -332,6 +364,10 @@ class Builder {
         budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
       const Bounds2 bounds = ring_bounds(cell.polygon.outer);
+      if (skips(owns_any(bounds.min, bounds.max))) {  // neither its pieces nor its centroid's
+        skip_feature();
+        continue;
+      }
       const bool large = wider_than_tile(bounds);
       // On a slope a prism on its lowest ground point sinks into the hill (a coarse block
       // across 50 m of Monaco's hillside: its roof below the ground, nothing drawn): where

@@ -71,6 +71,11 @@ struct SceneBuildOptions {
   // false: what every build of one scene counts alike (kinds dropped, tunnels, LoA cells) is
   // left out of the report; a batch of cells counts only what its meshing rejects.
   bool count_features = true;
+  // true: a batch of cells of a bake whose feature table is built apart: a feature meshed in
+  // none of the owned cells gets its id and an empty row (no name, bounds, shape or label),
+  // so that the batch's time and memory follow its cells, not the scene; the ids are the
+  // table's.
+  bool meshes_only = false;
   std::function<void(const std::string& step, double fraction)> progress;
 };
 
