@@ -456,6 +456,42 @@ TEST(OsmImport, ListsFollowTheOrdinalWholeAndInEachRegion) {
   expect_ordinals_of(path_2023, 4);
 }
 
+// An import kept to no region at all (the plan's first pass) keeps no feature, yet gives the
+// whole import's frame for the sea (every object it tested) and every coastline: what the
+// plan takes from the whole input before it imports region by region.
+TEST(OsmImport, AnImportKeptToNoRegionGivesTheFrameAndTheCoastlines) {
+  BERANN_REQUIRE_DATA(path, "osm/monaco_2016-03-05.osm.pbf");
+  const LocalFrame frame(GeoPoint{43.735, 7.42, 0.0});
+  ImportReport report;
+  auto whole = import_osm(path, frame, report);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  OsmImportOptions nowhere;
+  nowhere.regions.emplace_back();
+  nowhere.regions.back().parts.push_back(Bounds2{glm::dvec2(1e9), glm::dvec2(1e9 + 1.0)});
+  ImportReport survey_report;
+  auto survey = import_osm(path, frame, survey_report, nowhere);
+  ASSERT_TRUE(survey.ok()) << survey.error().message;
+  const CityModel& m = survey->model;
+  EXPECT_TRUE(m.buildings.empty() && m.streets.empty() && m.areas.empty() && m.waterways.empty() &&
+              m.landmarks.empty());
+  EXPECT_EQ(survey->considered_bounds.min, whole->considered_bounds.min);
+  EXPECT_EQ(survey->considered_bounds.max, whole->considered_bounds.max);
+  EXPECT_EQ(survey->coastlines, whole->coastlines);
+  EXPECT_GT(survey->coastlines.size(), 20u);
+  // The frame holds what the whole import kept.
+  Bounds2 kept;
+  for (const Building& b : whole->model.buildings) {
+    const Bounds2 f = footprint_bounds(b);
+    kept.add(f.min), kept.add(f.max);
+  }
+  for (const Street& s : whole->model.streets)
+    for (const glm::dvec2& p : s.centerline) kept.add(p);
+  EXPECT_LE(whole->considered_bounds.min.x, kept.min.x);
+  EXPECT_LE(whole->considered_bounds.min.y, kept.min.y);
+  EXPECT_GE(whole->considered_bounds.max.x, kept.max.x);
+  EXPECT_GE(whole->considered_bounds.max.y, kept.max.y);
+}
+
 TEST(OsmImport, MissingFileIsAnErrorNamingIt) {
   const LocalFrame frame({43.73, 7.42, 0.0});
   ImportReport report;

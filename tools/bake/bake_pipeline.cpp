@@ -316,15 +316,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     model = std::move(imported->model);
     built.osm_regions = std::move(osm.regions);
     built.osm_relations = std::move(imported->relations);
-    if (in.terms) {
-      built.terms.osm_bounds = in.terms->osm_bounds;
-    } else {
-      built.terms.osm_bounds = model_bounds(model);
-      if (!imported->outside_bounds.empty()) {
-        built.terms.osm_bounds.add(imported->outside_bounds.min);
-        built.terms.osm_bounds.add(imported->outside_bounds.max);
-      }
-    }
+    built.terms.osm_bounds = in.terms ? in.terms->osm_bounds : imported->considered_bounds;
     // The sea, where coastlines cross the data's extent (or the plan's, assembled once).
     if (!in.sea) built.sea = sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
     const auto add_sea = [&](std::size_t index, const Polygon& p) {

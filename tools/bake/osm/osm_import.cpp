@@ -77,7 +77,7 @@ class Handler : public osmium::handler::Handler {
     if (kind.empty() || osm::is_building(tags)) return;
     Landmark lm;
     lm.position = to_enu(node.location());
-    if (outside(Bounds2{lm.position, lm.position}, false)) return;
+    if (outside(Bounds2{lm.position, lm.position})) return;
     lm.source_id = "osm:node/" + std::to_string(node.id());
     lm.ordinal = {ordinal_id(node.id()), 0};
     lm.name = value_or_empty(node.tags()["name"]);
@@ -118,7 +118,7 @@ class Handler : public osmium::handler::Handler {
     }
     const Bounds2 bounds = ring_bounds(line);
     if (waterway) {
-      if (outside(bounds, false)) return;
+      if (outside(bounds)) return;
       Waterway w;
       w.source_id = "osm:way/" + std::to_string(way.id());
       w.ordinal = {ordinal_id(way.id()), 0};
@@ -134,7 +134,8 @@ class Handler : public osmium::handler::Handler {
       report_.count("skipped:highway:" + value_or_empty(way.tags()["highway"]));
       return;
     }
-    if (outside(bounds, true)) return;
+    consider(bounds);
+    if (outside(bounds)) return;
     Street s;
     s.source_id = "osm:way/" + std::to_string(way.id());
     s.ordinal = {ordinal_id(way.id()), 0};
@@ -165,11 +166,12 @@ class Handler : public osmium::handler::Handler {
                              : water  ? "water"
                                       : "green";
     std::vector<Polygon> polygons = to_polygons(area);
-    if (!regions_.empty() && !polygons.empty()) {
+    if (!polygons.empty()) {
       Bounds2 bounds;
       for (const Polygon& p : polygons)
         for (const glm::dvec2& q : p.outer) bounds.add(q);
-      if (outside(bounds, true)) return;
+      consider(bounds);
+      if (outside(bounds)) return;
     }
     if (polygons.empty()) {
       report_.count("rejected:" + kind + ":invalid_geometry");
@@ -200,19 +202,18 @@ class Handler : public osmium::handler::Handler {
   }
 
  private:
-  // Whether `bounds` misses a region: then counted, and (`in_extent`: what the model's
-  // bounds take in) added to the bounds of what was left outside.
-  bool outside(const Bounds2& bounds, bool in_extent) {
+  // Whether `bounds` misses a region: then counted.
+  bool outside(const Bounds2& bounds) {
     for (const Region& r : regions_) {
       if (r.overlaps(bounds)) continue;
       report_.count("outside_region");
-      if (in_extent) {
-        result.outside_bounds.add(bounds.min);
-        result.outside_bounds.add(bounds.max);
-      }
       return true;
     }
     return false;
+  }
+  void consider(const Bounds2& bounds) {
+    result.considered_bounds.add(bounds.min);
+    result.considered_bounds.add(bounds.max);
   }
 
   glm::dvec2 to_enu(const osmium::Location& loc) const {

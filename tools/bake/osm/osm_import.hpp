@@ -33,11 +33,11 @@ struct OsmRelationReach {
 struct OsmImport {
   CityModel model;
   std::vector<std::vector<glm::dvec2>> coastlines;  // natural=coastline ways, land on the left
-  // What the objects left outside the regions span (the buildings' outlines, the streets and
-  // the areas: what the model's bounds would have taken in), so that the sea is assembled in
-  // the same frame as without regions (a building outside whose parts replace its outline
-  // adds the outline: the frame may grow by its overhang there).
-  Bounds2 outside_bounds;
+  // What every building (its outline and each part), street and area (its rings) the import
+  // tested spans, kept or left outside the regions: the frame the sea is assembled in, the
+  // same whatever the regions (an import kept to no region at all gives it, and the
+  // coastlines, without the model).
+  Bounds2 considered_bounds;
   OsmRelationReach relations;  // OsmImportOptions::record_relations
 };
 
