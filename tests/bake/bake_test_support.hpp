@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include <berann/geo/local_frame.hpp>
 #include "bake/model.hpp"
+#include "bake/osm/osm_import.hpp"
 
 namespace berann::test {
 
@@ -50,6 +52,21 @@ inline std::string fresh_temp_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+// The whole import of `path` with its multipolygons recorded, what extracts are cut by;
+// nullopt (the error printed) where it fails.
+inline std::optional<bake::OsmImport> import_recording_relations(
+    const std::string& path, const LocalFrame& frame, bake::ImportReport* report = nullptr) {
+  bake::ImportReport own;
+  bake::OsmImportOptions record;
+  record.record_relations = true;
+  auto whole = bake::import_osm(path, frame, report != nullptr ? *report : own, record);
+  if (!whole.ok()) {
+    std::fprintf(stderr, "%s\n", whole.error().message.c_str());
+    return std::nullopt;
+  }
+  return std::move(whole).value();
 }
 
 // A hand-written OSM XML file in local metres: nodes, ways and relations added in the order

@@ -7,9 +7,11 @@
 
 #include <glm/geometric.hpp>
 
+#include "bake/bake_pipeline.hpp"
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/loa/block_cells.hpp"
+#include "bake/osm/osm_extracts.hpp"
 #include "bake/osm/osm_import.hpp"
 #include "bake_test_support.hpp"
 #include "support/test_data.hpp"
@@ -311,6 +313,59 @@ TEST(BlockCells, BandsGiveTheCellsOfTheWholeExtent) {
   const BlockCellSets sets = build_block_cell_sets(streets, buildings, {lake}, 1, 37.0, 1);
   expect_identical_cells(build_block_cells(streets, buildings, {lake}, false, 1, 37.0), sets.g1);
   expect_identical_cells(build_block_cells(streets, buildings, {lake}, true, 1, 37.0), sets.g2);
+}
+
+// The cells fed band by band from each band's own extract, as a plan importing region by
+// region would, are bit for bit those of the whole import: each band's streets, water and
+// buildings from the import of its rows and a halo, the buildings keyed by their ordinals.
+TEST(BlockCellBands, FromEachBandsExtractTheCellsOfTheWholeImport) {
+  BERANN_REQUIRE_DATA(path, "osm/monaco_2016-03-05.osm.pbf");
+  const std::string dir = test::fresh_temp_dir("block_cell_bands");
+  const LocalFrame frame(GeoPoint{43.735, 7.42, 0.0});
+  const auto whole = test::import_recording_relations(path, frame);
+  ASSERT_TRUE(whole);
+  const CityModel& m = whole->model;
+  constexpr double kSquareM = 400.0;
+  const BlockCellSets expected =
+      build_block_cell_sets(m.streets, m.buildings, m.areas, 2, kSquareM);
+  ASSERT_GT(expected.g1.size(), 200u);
+  BlockCellBands bands(block_cell_extent(m.buildings), 2, kSquareM);
+  ASSERT_GE(bands.bands(), 5u);
+  std::vector<OsmExtract> extracts(bands.bands());
+  for (std::size_t k = 0; k < extracts.size(); ++k) {
+    const Bounds2 rows = bands.rows(k);
+    extracts[k].region.parts.push_back(
+        Bounds2{rows.min - glm::dvec2(kImportHaloM), rows.max + glm::dvec2(kImportHaloM)});
+    extracts[k].path = dir + "/band_" + std::to_string(k) + ".osm.pbf";
+  }
+  ASSERT_TRUE(write_osm_extracts(path, frame, whole->relations, extracts, {}).ok());
+  // Band 1 before band 0 is refused, naming both.
+  const Status early = bands.add(1, {}, {}, {});
+  ASSERT_FALSE(early.ok());
+  EXPECT_NE(early.error().message.find("band 1 given, band 0"), std::string::npos);
+  for (std::size_t k = 0; k < extracts.size(); ++k) {
+    SCOPED_TRACE(extracts[k].path);
+    ImportReport band_report;
+    OsmImportOptions options;
+    options.regions = {extracts[k].region};
+    options.locations_on_ways = true;
+    auto band = import_osm(extracts[k].path, frame, band_report, options);
+    ASSERT_TRUE(band.ok()) << band.error().message;
+    const CityModel& b = band->model;
+    ASSERT_LT(b.buildings.size(), m.buildings.size());
+    std::vector<const Street*> streets;
+    for (const Street& s : b.streets) streets.push_back(&s);
+    std::vector<const Area*> areas;
+    for (const Area& a : b.areas) areas.push_back(&a);
+    std::vector<BlockCellBuilding> buildings;
+    for (const Building& one : b.buildings) buildings.push_back({one.ordinal, &one});
+    const Status added = bands.add(k, streets, areas, buildings);
+    ASSERT_TRUE(added.ok()) << added.error().message;
+  }
+  const std::vector<std::vector<BlockCell>> cells = bands.cells();
+  ASSERT_EQ(cells.size(), 2u);
+  expect_identical_cells(expected.g1, cells[0]);
+  expect_identical_cells(expected.g2, cells[1]);
 }
 
 TEST(BlockCells, WaterIsNotFilled) {

@@ -401,10 +401,8 @@ void expect_ordinals_of(const std::string& path, std::size_t min_from_relations)
   const std::string dir = test::fresh_temp_dir("osm_ordinals");
   const LocalFrame frame(GeoPoint{43.735, 7.42, 0.0});
   ImportReport report;
-  OsmImportOptions record;
-  record.record_relations = true;
-  auto whole = import_osm(path, frame, report, record);
-  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  auto whole = test::import_recording_relations(path, frame, &report);
+  ASSERT_TRUE(whole);
   std::map<std::pair<std::string, Ordinal>, std::string> ids;
   expect_in_ordinal_order(whole->model, &ids, true);
   std::size_t from_relations = 0, standalone = 0;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -137,13 +138,12 @@ bool in_network(const Street& street, bool major_only) {
 double half_width_of(const Street& street) {
   return 0.5 * street.width_m + 1.5;
 }
-// The runs of the streets `which` (indices, in order).
-StreetRuns street_runs(const std::vector<Street>& streets, const std::vector<std::size_t>& which,
-                       bool major_only) {
+// The runs of the streets `which` (in order).
+StreetRuns street_runs(const std::vector<const Street*>& which, bool major_only) {
   constexpr std::size_t kRunSegments = 16;
   StreetRuns runs;
-  for (const std::size_t s : which) {
-    const Street& street = streets[s];
+  for (const Street* s : which) {
+    const Street& street = *s;
     if (!in_network(street, major_only)) continue;
     const auto& line = street.centerline;
     for (std::size_t a = 0; a + 1 < line.size(); a += kRunSegments) {
@@ -176,9 +176,52 @@ struct SquareWater {
 // open across its top border, not the whole extent's.
 struct Band {
   int y0 = 0, y1 = 0;
-  std::vector<std::size_t> streets, buildings;
+  std::vector<const Street*> streets;
+  std::vector<BlockCellBuilding> buildings;
   std::vector<SquareWater> water;  // in the areas' order
 };
+
+// The rows of squares a street's runs reach (every run's reach lies inside the street's
+// bounds grown as much); empty: none, or not of the network.
+SquareGrid::Range street_rows(const SquareGrid& grid, const Street& street) {
+  if (!in_network(street, false)) return {};
+  Bounds2 reach = ring_bounds(street.centerline);
+  reach.min -= glm::dvec2(half_width_of(street) + 1.0);
+  reach.max += glm::dvec2(half_width_of(street) + 1.0);
+  return grid.range(reach);
+}
+// The rows whose squares (borders included) hold a building's centroid, those where a piece
+// may; {1, 0}: none (a landmark, no parts).
+std::pair<int, int> building_rows(const SquareGrid& grid, const Building& b) {
+  if (b.landmark || b.parts.empty()) return {1, 0};
+  const double y = polygon_centroid(b.parts.front().footprint).y;
+  const auto row = [&](auto bound) {
+    return std::clamp(int(bound(grid.ys.begin(), grid.ys.end(), y) - grid.ys.begin()) - 1, 0,
+                      grid.ny - 1);
+  };
+  return {row([](auto f, auto l, double v) { return std::lower_bound(f, l, v); }),
+          row([](auto f, auto l, double v) { return std::upper_bound(f, l, v); })};
+}
+// A water area into the squares of rows [y0, y1) it reaches, through `to_square(x, y, whole,
+// piece)`: whole where it lies in one square, else cut to the squares it spans (the cut takes
+// the same steps whatever the rows).
+template <typename ToSquare>
+void water_to_squares(const SquareGrid& grid, const Area& a, int y0, int y1, ToSquare&& to_square) {
+  const auto r = grid.range(ring_bounds(a.polygon.outer));
+  if (r.empty() || r.y1 < y0 || r.y0 >= y1) return;
+  if (r.x0 == r.x1 && r.y0 == r.y1) {
+    to_square(r.x0, r.y0, &a.polygon, Polygon{});
+    return;
+  }
+  const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
+  const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
+  std::function<bool(int, int)> wanted;
+  if (y0 > r.y0 || y1 <= r.y1) wanted = [&](int, int j) { return r.y0 + j >= y0 && r.y0 + j < y1; };
+  for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy, wanted))
+    to_square(r.x0 + piece.i, r.y0 + piece.j, nullptr, std::move(piece.polygon));
+}
+
+// The whole inputs into bands of rows_per_band rows, each input's key its index.
 std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
                            const std::vector<Street>& streets, const std::vector<Area>& areas,
                            const std::vector<Building>& buildings) {
@@ -188,50 +231,24 @@ std::vector<Band> bands_of(const SquareGrid& grid, int rows_per_band,
     bands[k].y0 = int(k) * per;
     bands[k].y1 = std::min(grid.ny, bands[k].y0 + per);
   }
-  const auto add = [&](int y0, int y1, auto member, std::size_t i) {
-    for (int b = y0 / per; b <= y1 / per; ++b) (bands[std::size_t(b)].*member).push_back(i);
-  };
-  for (std::size_t i = 0; i < streets.size(); ++i) {
-    if (!in_network(streets[i], false)) continue;
-    // Every run's reach lies inside the street's bounds grown as much.
-    Bounds2 reach = ring_bounds(streets[i].centerline);
-    reach.min -= glm::dvec2(half_width_of(streets[i]) + 1.0);
-    reach.max += glm::dvec2(half_width_of(streets[i]) + 1.0);
-    if (const auto r = grid.range(reach); !r.empty()) add(r.y0, r.y1, &Band::streets, i);
-  }
-  // The water by square: whole where it lies in one, else cut to the squares it spans once
-  // for every band and level (the sea: each vertex clipped a few times, not once per square).
+  for (const Street& street : streets)
+    if (const auto r = street_rows(grid, street); !r.empty())
+      for (int b = r.y0 / per; b <= r.y1 / per; ++b)
+        bands[std::size_t(b)].streets.push_back(&street);
+  // The water by square: cut once for every band and level (the sea: each vertex clipped a
+  // few times, not once per square).
   for (const Area& a : areas) {
     if (a.feature_class != FeatureClass::water) continue;
-    const auto r = grid.range(ring_bounds(a.polygon.outer));
-    if (r.empty()) continue;
-    const auto to_band = [&](int x, int y, const Polygon* whole, Polygon piece) {
+    water_to_squares(grid, a, 0, grid.ny, [&](int x, int y, const Polygon* whole, Polygon piece) {
       Band& band = bands[std::size_t(y / per)];
       const std::size_t square = std::size_t(y - band.y0) * std::size_t(grid.nx) + x;
       band.water.push_back({square, whole, std::move(piece)});
-    };
-    if (r.x0 == r.x1 && r.y0 == r.y1) {
-      to_band(r.x0, r.y0, &a.polygon, {});
-      continue;
-    }
-    const std::vector<double> sx(grid.xs.begin() + r.x0, grid.xs.begin() + r.x1 + 2);
-    const std::vector<double> sy(grid.ys.begin() + r.y0, grid.ys.begin() + r.y1 + 2);
-    for (CellPiece& piece : cut_to_cells(a.polygon, sx, sy))
-      to_band(r.x0 + piece.i, r.y0 + piece.j, nullptr, std::move(piece.polygon));
+    });
   }
-  // A building by its centroid: the rows whose squares (borders included) hold it, those
-  // where a piece may.
   for (std::size_t i = 0; i < buildings.size(); ++i) {
-    const Building& b = buildings[i];
-    if (b.landmark || b.parts.empty()) continue;
-    const double y = polygon_centroid(b.parts.front().footprint).y;
-    const auto row = [&](auto bound) {
-      return std::clamp(int(bound(grid.ys.begin(), grid.ys.end(), y) - grid.ys.begin()) - 1, 0,
-                        grid.ny - 1);
-    };
-    add(row([](auto f, auto l, double v) { return std::lower_bound(f, l, v); }),
-        row([](auto f, auto l, double v) { return std::upper_bound(f, l, v); }), &Band::buildings,
-        i);
+    const auto [lo, hi] = building_rows(grid, buildings[i]);
+    for (int b = lo / per; lo <= hi && b <= hi / per; ++b)
+      bands[std::size_t(b)].buildings.push_back({Ordinal{i}, &buildings[i]});
   }
   return bands;
 }
@@ -281,8 +298,9 @@ std::vector<std::vector<Polygon>> square_pieces(const SquareGrid& grid, const Ba
   return pieces_of;
 }
 
-// The extent the squares cover: the (non-landmark) buildings', with a margin.
-Bounds2 building_extent(const std::vector<Building>& buildings) {
+}  // namespace
+
+Bounds2 block_cell_extent(const std::vector<Building>& buildings) {
   Bounds2 extent;
   for (const Building& b : buildings) {
     if (b.landmark) continue;
@@ -295,6 +313,8 @@ Bounds2 building_extent(const std::vector<Building>& buildings) {
   extent.max += glm::dvec2(5.0);
   return extent;
 }
+
+namespace {
 
 // A building's footprint grown by kCellReachM, what its cell may cover: the same at every
 // LoA, so computed once for all of them.
@@ -315,8 +335,8 @@ Grown grown_footprint(const Building& b) {
 // centroid; SIZE_MAX: none.
 std::vector<std::size_t> piece_of_buildings(const std::vector<Polygon>& pieces,
                                             const Bounds2& extent,
-                                            const std::vector<Building>& buildings,
-                                            const std::vector<std::size_t>& which, int threads) {
+                                            const std::vector<const Building*>& which,
+                                            int threads) {
   std::vector<Bounds2> piece_bounds;
   piece_bounds.reserve(pieces.size());
   for (const Polygon& b : pieces) piece_bounds.push_back(ring_bounds(b.outer));
@@ -336,7 +356,7 @@ std::vector<std::size_t> piece_of_buildings(const std::vector<Polygon>& pieces,
   static const std::vector<std::size_t> kNone;
   std::vector<std::size_t> piece(which.size(), SIZE_MAX);
   parallel_for(which.size(), threads, [&](std::size_t k) {
-    const Building& b = buildings[which[k]];
+    const Building& b = *which[k];
     const glm::dvec2 c2 = polygon_centroid(b.parts.front().footprint);
     const auto found = buckets.find(bucket_of(c2));
     for (const std::size_t i : found == buckets.end() ? kNone : found->second) {
@@ -353,7 +373,8 @@ std::vector<std::size_t> piece_of_buildings(const std::vector<Polygon>& pieces,
 // A building held by a block: its footprint area and area-weighted height summed over its
 // parts, its grown footprint.
 struct Held {
-  std::size_t building = 0, piece = 0;
+  Ordinal building;  // its place in the order (the sums follow it)
+  std::size_t piece = 0;
   double area = 0.0, height = 0.0;
   Grown grown;
 };
@@ -407,16 +428,17 @@ std::vector<BlockCell> limit_block(const std::vector<const Polygon*>& pieces,
 // over the whole extent at once.
 class Level {
  public:
-  explicit Level(bool major_only, std::size_t buildings)
-      : major_only_(major_only), placed_(buildings, false) {}
-  bool placed(std::size_t building) const { return placed_[building]; }
+  explicit Level(bool major_only) : major_only_(major_only) {}
+  // Whether the last band placed it (a building on the border between two bands comes in
+  // both: the first that holds it in a piece has it).
+  bool placed(const Ordinal& building) const { return placed_.contains(building); }
 
+  // `grown`: each of the band's buildings' grown footprint (null where every level placed it).
   void add_band(const SquareGrid& grid, const Bounds2& extent, const Band& band, bool last,
-                const std::vector<Street>& streets, const std::vector<Building>& buildings,
                 const std::vector<Grown>& grown, int threads) {
     const int nx = grid.nx;
     std::vector<std::vector<Polygon>> pieces_of =
-        square_pieces(grid, band, street_runs(streets, band.streets, major_only_), threads);
+        square_pieces(grid, band, street_runs(band.streets, major_only_), threads);
     // The band's pieces, numbered on from the last band's, with their border runs.
     const std::size_t base = groups_.parent.size();
     std::vector<Polygon> pieces;
@@ -442,21 +464,24 @@ class Level {
       for (int x = 0; x < nx; ++x)
         join_across(north_[std::size_t(x)], runs[std::size_t(x)][2], groups_);
     // The band's buildings not yet placed, into its pieces.
-    std::vector<std::size_t> which;
+    std::vector<const BlockCellBuilding*> which;
+    std::vector<const Building*> footprints;
     std::vector<const Grown*> grown_of;
     for (std::size_t k = 0; k < band.buildings.size(); ++k)
-      if (!placed_[band.buildings[k]]) {
-        which.push_back(band.buildings[k]);
+      if (!placed(band.buildings[k].key)) {
+        which.push_back(&band.buildings[k]);
+        footprints.push_back(band.buildings[k].building);
         grown_of.push_back(&grown[k]);
       }
     const std::vector<std::size_t> piece_of =
-        piece_of_buildings(pieces, extent, buildings, which, threads);
+        piece_of_buildings(pieces, extent, footprints, threads);
     std::vector<Held> held = std::move(open_held_);
+    std::set<Ordinal> placed_now;
     for (std::size_t k = 0; k < which.size(); ++k) {
       if (piece_of[k] == SIZE_MAX) continue;
-      placed_[which[k]] = true;
-      Held h{which[k], base + piece_of[k], 0.0, 0.0, *grown_of[k]};
-      for (const auto& part : buildings[which[k]].parts) {  // the building's own sums first
+      placed_now.insert(which[k]->key);
+      Held h{which[k]->key, base + piece_of[k], 0.0, 0.0, *grown_of[k]};
+      for (const auto& part : which[k]->building->parts) {  // the building's own sums first
         const double a = polygon_area(part.footprint);
         h.area += a;
         h.height += a * part.height_m;
@@ -510,6 +535,7 @@ class Level {
       if (open.contains(groups_.find(h.piece))) held_open.push_back(std::move(h));
     open_pieces_ = std::move(still_open);
     open_held_ = std::move(held_open);
+    placed_ = std::move(placed_now);
   }
 
   // The cells by their block's root.
@@ -524,7 +550,7 @@ class Level {
 
  private:
   bool major_only_;
-  std::vector<bool> placed_;                    // by building: given a piece (in an earlier band)
+  std::set<Ordinal> placed_;                    // the buildings the last band gave a piece
   Groups groups_;                               // over every piece so far
   std::vector<std::vector<BorderRun>> north_;   // the last band's top row: each square's north side
   std::map<std::size_t, Polygon> open_pieces_;  // the open blocks' pieces, by number
@@ -532,55 +558,131 @@ class Level {
   std::vector<std::pair<std::size_t, std::vector<BlockCell>>> cells_;
 };
 
-// The cells of the levels `major` (G1: false, G2: true), band by band; a building's grown
-// footprint computed once for all of them, in the band that places it.
-std::vector<std::vector<BlockCell>> cells_of_levels(const std::vector<Street>& streets,
-                                                    const std::vector<Building>& buildings,
-                                                    const std::vector<Area>& areas,
-                                                    const std::vector<bool>& major, int threads,
-                                                    double square_m, int rows_per_band) {
-  std::vector<std::vector<BlockCell>> out(major.size());
-  const Bounds2 extent = building_extent(buildings);
-  if (extent.empty()) return out;
-  const SquareGrid grid(extent, square_m);
+}  // namespace
+
+struct BlockCellBands::Impl {
+  Impl(const Bounds2& e, int t, double square_m, int rows_per_band)
+      : grid(e, square_m), extent(e), threads(t), per(std::clamp(rows_per_band, 1, grid.ny)) {}
+  SquareGrid grid;
+  Bounds2 extent;
+  int threads = 1, per = 1;
   std::vector<Level> levels;
-  for (const bool m : major) levels.emplace_back(m, buildings.size());
-  std::vector<Band> bands = bands_of(grid, rows_per_band, streets, areas, buildings);
-  for (std::size_t k = 0; k < bands.size(); ++k) {
-    const Band& band = bands[k];
+  std::size_t next = 0;  // the band to come
+  std::size_t bands() const { return std::size_t((grid.ny + per - 1) / per); }
+  Band empty_band(std::size_t k) const {
+    Band band;
+    band.y0 = int(k) * per;
+    band.y1 = std::min(grid.ny, band.y0 + per);
+    return band;
+  }
+  // The band's buildings' grown footprints (computed once for every level, in the band that
+  // places them), then each level's pieces, blocks and cells.
+  void add(const Band& band) {
     std::vector<Grown> grown(band.buildings.size());
     parallel_for(band.buildings.size(), threads, [&](std::size_t i) {
       for (const Level& level : levels)
-        if (!level.placed(band.buildings[i])) {
-          grown[i] = grown_footprint(buildings[band.buildings[i]]);
+        if (!level.placed(band.buildings[i].key)) {
+          grown[i] = grown_footprint(*band.buildings[i].building);
           return;
         }
     });
-    for (Level& level : levels)
-      level.add_band(grid, extent, band, k + 1 == bands.size(), streets, buildings, grown, threads);
-    bands[k] = Band{};  // its share of the inputs is spent
+    const bool last = next + 1 == bands();
+    for (Level& level : levels) level.add_band(grid, extent, band, last, grown, threads);
+    ++next;
   }
-  for (std::size_t i = 0; i < levels.size(); ++i) out[i] = levels[i].cells();
+};
+
+BlockCellBands::BlockCellBands(const Bounds2& extent, int threads, double square_m,
+                               int rows_per_band, const std::vector<bool>& major)
+    : impl_(std::make_unique<Impl>(
+          extent.empty() ? Bounds2{glm::dvec2(0.0), glm::dvec2(1.0)} : extent, threads, square_m,
+          rows_per_band)) {
+  if (extent.empty()) impl_->extent = Bounds2{};
+  for (const bool m : major) impl_->levels.emplace_back(m);
+}
+BlockCellBands::~BlockCellBands() = default;
+
+std::size_t BlockCellBands::bands() const {
+  return impl_->extent.empty() ? 0 : impl_->bands();
+}
+
+Bounds2 BlockCellBands::rows(std::size_t k) const {
+  const Band band = impl_->empty_band(k);
+  return Bounds2{{impl_->grid.xs.front(), impl_->grid.ys[std::size_t(band.y0)]},
+                 {impl_->grid.xs.back(), impl_->grid.ys[std::size_t(band.y1)]}};
+}
+
+Status BlockCellBands::add(std::size_t k, const std::vector<const Street*>& streets,
+                           const std::vector<const Area*>& areas,
+                           const std::vector<BlockCellBuilding>& buildings) {
+  if (k != impl_->next || k >= bands())
+    return Error{"block cells: band " + std::to_string(k) + " given, band " +
+                 std::to_string(impl_->next) + " of " + std::to_string(bands()) + " expected"};
+  const SquareGrid& grid = impl_->grid;
+  Band band = impl_->empty_band(k);
+  for (const Street* s : streets)
+    if (const auto r = street_rows(grid, *s); !r.empty() && r.y1 >= band.y0 && r.y0 < band.y1)
+      band.streets.push_back(s);
+  for (const Area* a : areas) {
+    if (a->feature_class != FeatureClass::water) continue;
+    water_to_squares(
+        grid, *a, band.y0, band.y1, [&](int x, int y, const Polygon* whole, Polygon piece) {
+          const std::size_t square = std::size_t(y - band.y0) * std::size_t(grid.nx) + x;
+          band.water.push_back({square, whole, std::move(piece)});
+        });
+  }
+  for (const BlockCellBuilding& b : buildings)
+    if (const auto [lo, hi] = building_rows(grid, *b.building);
+        lo <= hi && hi >= band.y0 && lo < band.y1)
+      band.buildings.push_back(b);
+  impl_->add(band);
+  return ok_status();
+}
+
+std::vector<std::vector<BlockCell>> BlockCellBands::cells() {
+  std::vector<std::vector<BlockCell>> out;
+  for (Level& level : impl_->levels) out.push_back(level.cells());
   return out;
 }
 
-}  // namespace
+// The cells of the levels `major` (G1: false, G2: true) of the whole inputs, band by band,
+// each building's key its index (the inputs' order), the water cut once for every band.
+class BlockCellBandsWhole {
+ public:
+  static std::vector<std::vector<BlockCell>> cells_of_levels(const std::vector<Street>& streets,
+                                                             const std::vector<Building>& buildings,
+                                                             const std::vector<Area>& areas,
+                                                             const std::vector<bool>& major,
+                                                             int threads, double square_m,
+                                                             int rows_per_band) {
+    const Bounds2 extent = block_cell_extent(buildings);
+    if (extent.empty()) return std::vector<std::vector<BlockCell>>(major.size());
+    BlockCellBands cells(extent, threads, square_m, rows_per_band, major);
+    std::vector<Band> bands =
+        bands_of(cells.impl_->grid, cells.impl_->per, streets, areas, buildings);
+    for (Band& band : bands) {
+      cells.impl_->add(band);
+      band = Band{};  // its share of the inputs is spent
+    }
+    return cells.cells();
+  }
+};
 
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
                                          const std::vector<Area>& areas, bool major_only,
                                          int threads, double square_m, int rows_per_band) {
-  return std::move(
-      cells_of_levels(streets, buildings, areas, {major_only}, threads, square_m, rows_per_band)
-          .front());
+  return std::move(BlockCellBandsWhole::cells_of_levels(streets, buildings, areas, {major_only},
+                                                        threads, square_m, rows_per_band)
+                       .front());
 }
 
 BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
                                     const std::vector<Building>& buildings,
                                     const std::vector<Area>& areas, int threads, double square_m,
                                     int rows_per_band) {
-  auto levels =
-      cells_of_levels(streets, buildings, areas, {false, true}, threads, square_m, rows_per_band);
+  auto levels = BlockCellBandsWhole::cells_of_levels(streets, buildings, areas, {false, true},
+                                                     threads, square_m, rows_per_band);
   return {std::move(levels[0]), std::move(levels[1])};
 }
 

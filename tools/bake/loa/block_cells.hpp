@@ -6,8 +6,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include <berann/core/result.hpp>
+
+#include "bake/geometry/polygon_math.hpp"
 #include "bake/model.hpp"
 
 namespace berann::bake {
@@ -50,5 +54,43 @@ BlockCellSets build_block_cell_sets(const std::vector<Street>& streets,
                                     const std::vector<Area>& areas, int threads = 1,
                                     double square_m = kBlockSquareM,
                                     int rows_per_band = kBlockBandRows);
+
+// The extent the squares cover: the (non-landmark) buildings' footprints, with a margin.
+Bounds2 block_cell_extent(const std::vector<Building>& buildings);
+
+// A building handed to BlockCellBands with its place in the whole input's order (its ordinal,
+// model.hpp): the block's heights are summed in that order.
+struct BlockCellBuilding {
+  Ordinal key;
+  const Building* building = nullptr;
+};
+
+// The cells built band by band from what the caller hands over one band at a time (a plan
+// importing region by region), the same as build_block_cell_sets over the whole inputs
+// gives: the squares over `extent` (block_cell_extent of every building, a first pass's),
+// then band after band, bottom to top, whatever reaches its rows (rows(k)): the streets and
+// water areas, each list in the inputs' order, and the buildings (their centroid in the rows
+// or on their border: a building handed to two bands is placed once). More is taken as
+// given and left: a region's import, its halo included, serves as it is.
+class BlockCellBands {
+ public:
+  BlockCellBands(const Bounds2& extent, int threads = 1, double square_m = kBlockSquareM,
+                 int rows_per_band = kBlockBandRows,
+                 const std::vector<bool>& major = {false, true});
+  ~BlockCellBands();
+  std::size_t bands() const;
+  Bounds2 rows(std::size_t k) const;  // band k's squares, the whole extent wide
+  // Band k (the next; another is an error). Nothing but the lists is read after it returns.
+  Status add(std::size_t k, const std::vector<const Street*>& streets,
+             const std::vector<const Area*>& areas,
+             const std::vector<BlockCellBuilding>& buildings);
+  // After the last band: each level's cells (G1, G2), in the whole extent's order.
+  std::vector<std::vector<BlockCell>> cells();
+
+ private:
+  friend class BlockCellBandsWhole;  // the whole inputs at once (block_cells.cpp)
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace berann::bake
