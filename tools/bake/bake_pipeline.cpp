@@ -418,7 +418,10 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   }
   SceneBuildOptions table_options = options;
   if (batched) table_options.owns = [](int, int) { return false; };
-  auto scene = build_scene(model, table_options, report);
+  // Meshed in batches the model is read again; else it is released as the scene takes it in
+  // (the plan's table: the model or the table, not both).
+  auto scene = batched ? build_scene(model, table_options, report)
+                       : build_scene(std::move(model), table_options, report);
   if (!scene.ok()) return scene.error();
   if (!batched && in.renumber) {
     if (Status s = in.renumber(*scene, *scene); !s.ok()) return s.error();

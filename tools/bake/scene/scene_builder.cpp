@@ -548,9 +548,13 @@ std::size_t BakedScene::triangle_count() const {
   return n;
 }
 
-Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options_in,
-                               ImportReport& report) {
+namespace {
+
+// build_scene; `release`: the model itself, released as it is taken in (null: kept).
+Result<BakedScene> build_scene_from(const CityModel& model, CityModel* release,
+                                    const SceneBuildOptions& options_in, ImportReport& report) {
   if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  if (options_in.build_loas && options_in.block_cells == nullptr) release = nullptr;
   SceneBuildOptions options = options_in;
   const FlatGround flat = options.flat_ground ? *options.flat_ground : flat_ground_of(model);
   if (!options.ground && options.terrain_mesh == nullptr) {
@@ -571,15 +575,33 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
   progress("areas", 0.0);
   for (const Area& a : model.areas) builder.add_area(a);
   for (const Waterway& w : model.waterways) builder.add_waterway(w);
+  if (release != nullptr) release->areas = {}, release->waterways = {};
   progress("streets", 0.0);
   for (const Street& s : model.streets) builder.add_street(s);
-  std::vector<std::pair<std::size_t, std::uint32_t>> landmark_ids;  // building index, id
+  if (release != nullptr) release->streets = {};
+  // The landmarks, drawn again in every LoA (where the model is released, kept apart).
+  std::vector<Building> kept_landmarks;
+  std::vector<std::uint32_t> kept_ids;
+  std::vector<std::pair<const Building*, std::uint32_t>> landmark_ids;  // building, id
   const std::size_t n = model.buildings.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Building& b = model.buildings[i];
     const std::uint32_t id = builder.add_building(b, "G0", 0);
-    if (b.landmark && id != 0) landmark_ids.emplace_back(i, id);
+    if (b.landmark && id != 0) {
+      if (release != nullptr) {
+        kept_landmarks.push_back(b);
+        kept_ids.push_back(id);
+      } else {
+        landmark_ids.emplace_back(&b, id);
+      }
+    }
+    if (release != nullptr) release->buildings[i] = Building{};
     if (i % 500 == 0) progress("buildings", static_cast<double>(i) / std::max<std::size_t>(n, 1));
+  }
+  if (release != nullptr) {
+    release->buildings = {};
+    for (std::size_t k = 0; k < kept_landmarks.size(); ++k)
+      landmark_ids.emplace_back(&kept_landmarks[k], kept_ids[k]);
   }
   progress("buildings", 1.0);
   std::vector<std::uint32_t> point_ids(model.landmarks.size(), 0);
@@ -610,15 +632,26 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
                                                                : options.block_cells->g1;
       builder.add_cells(cells, level.name, level.major_only ? "coarse_cell" : "block");
       // Landmarks survive every LoA: the same feature id, drawn again in this layer.
-      for (const auto& [index, id] : landmark_ids) {
-        builder.add_building(model.buildings[index], level.name, id);
-      }
+      for (const auto& [building, id] : landmark_ids)
+        builder.add_building(*building, level.name, id);
       for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
         builder.add_landmark_point(model.landmarks[i], level.name, point_ids[i]);
       }
     }
   }
   return builder.finish();
+}
+
+}  // namespace
+
+Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options,
+                               ImportReport& report) {
+  return build_scene_from(model, nullptr, options, report);
+}
+
+Result<BakedScene> build_scene(CityModel&& model, const SceneBuildOptions& options,
+                               ImportReport& report) {
+  return build_scene_from(model, &model, options, report);
 }
 
 }  // namespace berann::bake

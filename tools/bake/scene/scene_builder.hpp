@@ -116,5 +116,10 @@ struct BakedScene {
 
 Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& options,
                                ImportReport& report);
+// The same, the model released as the scene takes it in (each list once added, a building's
+// geometry once it is: a table alone, the plan's, holds the model or the table, not both).
+// With options.build_loas and no options.block_cells the cells need the model: it is kept.
+Result<BakedScene> build_scene(CityModel&& model, const SceneBuildOptions& options,
+                               ImportReport& report);
 
 }  // namespace berann::bake
