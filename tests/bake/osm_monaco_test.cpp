@@ -334,17 +334,19 @@ TEST(OsmImport, BuildingPartsGoToTheFirstBuildingHoldingThem) {
   xml.ring(10, 0, 0, 100, 100, building);
   xml.ring(11, 50, 0, 150, 100, building);         // overlaps 10
   xml.ring(12, -900, -900, -200, -200, building);  // many grid cells
+  xml.ring(13, -9000, 3000, 0, 4000, building);    // too many: tried for every part
   xml.ring(20, 60, 10, 90, 40, part);              // in 10 and 11: to 10
   xml.ring(21, 110, 10, 140, 40, part);            // in 11 only
   xml.ring(22, 1000, 0, 1020, 20, part);           // no building: stands alone
   xml.ring(23, 1005, 5, 1015, 15, part);           // in 22, a part: stands alone
   xml.ring(24, -310, -310, -290, -290, part);      // far from 12's corner, in 12
+  xml.ring(25, -4010, 3490, -3990, 3510, part);    // in 13
   ASSERT_TRUE(write_text_file(dir + "/parts.osm", xml.text()).ok());
   ImportReport report;
   auto imported = import_osm(dir + "/parts.osm", frame, report);
   ASSERT_TRUE(imported.ok()) << imported.error().message;
   const std::vector<Building>& b = imported->model.buildings;
-  ASSERT_EQ(b.size(), 5u);
+  ASSERT_EQ(b.size(), 6u);
   const auto centroid_x = [](const Building& one) {
     return polygon_centroid(one.parts.front().footprint).x;
   };
@@ -357,9 +359,11 @@ TEST(OsmImport, BuildingPartsGoToTheFirstBuildingHoldingThem) {
   EXPECT_NEAR(centroid_x(b[1]), 125.0, 0.05);
   ASSERT_EQ(b[2].parts.size(), 1u);
   EXPECT_NEAR(centroid_x(b[2]), -300.0, 0.05);
-  EXPECT_EQ(b[3].source_id, "osm:way/22");
-  EXPECT_EQ(b[4].source_id, "osm:way/23");
-  EXPECT_EQ(report.counts.at("building_part:attached"), 3u);
+  ASSERT_EQ(b[3].parts.size(), 1u);
+  EXPECT_NEAR(centroid_x(b[3]), -4000.0, 0.05);
+  EXPECT_EQ(b[4].source_id, "osm:way/22");
+  EXPECT_EQ(b[5].source_id, "osm:way/23");
+  EXPECT_EQ(report.counts.at("building_part:attached"), 4u);
   EXPECT_EQ(report.counts.at("building_part:standalone"), 2u);
 }
 
@@ -457,6 +461,36 @@ TEST(OsmImport, ListsFollowTheOrdinalWholeAndInEachRegion) {
 // An import kept to no region at all (the plan's first pass) keeps no feature, yet gives the
 // whole import's frame for the sea (every object it tested) and every coastline: what the
 // plan takes from the whole input before it imports region by region.
+// Two multipolygons completed by one way come in by that way's place among their members
+// (libosmium's order), and their ordinals follow: relation 200's way 10 is its first member,
+// relation 100's its third, so 200 comes first.
+TEST(OsmImport, RelationsCompletedAtOneWayFollowItsPlaceAmongTheirMembers) {
+  const std::string dir = test::fresh_temp_dir("osm_completion");
+  const LocalFrame frame(GeoPoint{45.0, 7.0, 0.0});
+  test::OsmXml xml(frame);
+  xml.ring(1, 0, 0, 10, 10, "");
+  xml.ring(2, 20, 0, 30, 10, "");
+  xml.ring(3, 40, 0, 50, 10, "");
+  xml.ring(10, 60, 0, 70, 10, "");
+  const auto relation = [](int id, const std::vector<int>& ways) {
+    std::string text = "<relation id=\"" + std::to_string(id) + "\">";
+    for (const int w : ways)
+      text += "<member type=\"way\" ref=\"" + std::to_string(w) + "\" role=\"outer\"/>";
+    return text + "<tag k=\"type\" v=\"multipolygon\"/><tag k=\"natural\" v=\"water\"/>" +
+           "</relation>\n";
+  };
+  xml.relation_text(relation(100, {1, 2, 10}) + relation(200, {10, 3}));
+  ASSERT_TRUE(write_text_file(dir + "/two.osm", xml.text()).ok());
+  ImportReport report;
+  auto imported = import_osm(dir + "/two.osm", frame, report);
+  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const std::vector<Area>& areas = imported->model.areas;
+  ASSERT_EQ(areas.size(), 5u);  // 3 rings of 100, 2 of 200
+  EXPECT_EQ(areas.front().source_id, "osm:relation/200");
+  EXPECT_EQ(areas.back().source_id, "osm:relation/100");
+  expect_ordered(areas, "area", nullptr, false);
+}
+
 TEST(OsmImport, AnImportKeptToNoRegionGivesTheFrameAndTheCoastlines) {
   BERANN_REQUIRE_DATA(path, "osm/monaco_2016-03-05.osm.pbf");
   const LocalFrame frame(GeoPoint{43.735, 7.42, 0.0});

@@ -152,7 +152,7 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
       if (!read.ok()) return read.error();
       buildings = std::move(read).value();
       for (std::size_t k = 0; k < buildings.size(); ++k)  // after the OSM buildings, by file
-        buildings[k].ordinal = {ordinal_phase(2 + i) | k, 0};
+        buildings[k].ordinal = {ordinal_phase(2) | (std::uint64_t(i) << 32) | k, 0};
       for (const Building& b : buildings) {
         const Bounds2 f = footprint_bounds(b);
         if (!f.empty()) extent.add(f.min), extent.add(f.max);

@@ -19,12 +19,15 @@ namespace berann::bake {
 // Where a feature stands in the order one bake of the whole input gives (each list of the
 // model is in ascending ordinal): what a bake of a region keeps of it, so that the features
 // of regions imported apart merge into that order. `major` is the phase (top 8 bits: 0 OSM,
-// 1 what follows the OSM objects of a list: standalone building parts, the sea; 2 + f city
-// model file f) and the id the import completed the feature at (an OSM node or way: a
-// multipolygon relation completes at its last member way; a city model building's place in
-// its file); `minor` the relation it was assembled from (a way's own area: the largest, after
-// the relations that way completes); `polygon` which of its outer rings (an area per ring);
-// `piece` which piece of it the corridor left.
+// 1 what follows the OSM objects of a list: standalone building parts, the sea; 2 the city
+// model files) and the id the import completed the feature at (an OSM node or way: a
+// multipolygon relation completes at its last member way; a city model building's file in
+// the 24 bits above its place in that file's 32); `minor` the relation it
+// was assembled from, after the completing way's place among its members (a way's own area:
+// the largest, after the relations that way completes); `polygon` which of its outer rings
+// (an area per ring); `piece` which piece of it the corridor left. The OSM ids are taken as
+// positive, as published extracts have them (an editor's unsaved negative ids come first
+// in libosmium's order, not in the ordinals').
 struct Ordinal {
   std::uint64_t major = 0;
   std::uint64_t minor = 0;

@@ -607,6 +607,7 @@ std::size_t BlockCellBands::bands() const {
 }
 
 Bounds2 BlockCellBands::rows(std::size_t k) const {
+  if (k >= bands()) return Bounds2{};
   const Band band = impl_->empty_band(k);
   return Bounds2{{impl_->grid.xs.front(), impl_->grid.ys[std::size_t(band.y0)]},
                  {impl_->grid.xs.back(), impl_->grid.ys[std::size_t(band.y1)]}};

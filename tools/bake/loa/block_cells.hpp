@@ -70,8 +70,10 @@ struct BlockCellBuilding {
 // gives: the squares over `extent` (block_cell_extent of every building, a first pass's),
 // then band after band, bottom to top, whatever reaches its rows (rows(k)): the streets and
 // water areas, each list in the inputs' order, and the buildings (their centroid in the rows
-// or on their border: a building handed to two bands is placed once). More is taken as
-// given and left: a region's import, its halo included, serves as it is.
+// or on their border: a building handed to two bands is placed once; within one band each
+// once). More is taken as given and left: a region's import, its halo included, serves as
+// it is. The whole-input path (build_block_cell_sets) cuts every water area spanning squares
+// once for all the bands, and so holds those pieces together.
 class BlockCellBands {
  public:
   BlockCellBands(const Bounds2& extent, int threads = 1, double square_m = kBlockSquareM,
@@ -79,7 +81,7 @@ class BlockCellBands {
                  const std::vector<bool>& major = {false, true});
   ~BlockCellBands();
   std::size_t bands() const;
-  Bounds2 rows(std::size_t k) const;  // band k's squares, the whole extent wide
+  Bounds2 rows(std::size_t k) const;  // band k's squares, the whole extent wide (empty: none)
   // Band k (the next; another is an error). Nothing but the lists is read after it returns.
   Status add(std::size_t k, const std::vector<const Street*>& streets,
              const std::vector<const Area*>& areas,

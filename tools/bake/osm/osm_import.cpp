@@ -50,7 +50,14 @@ std::string value_or_empty(const char* v) {
   return v != nullptr ? v : "";
 }
 
-using LastWays = std::unordered_map<osmium::object_id_type, osmium::object_id_type>;
+// Where each relation the manager assembles completes: its last member way (the one the
+// second pass reads last) and that way's place among the relation's members (the manager
+// completes the relations waiting on one way in that order, then in their own).
+struct Completion {
+  osmium::object_id_type way = 0;
+  std::uint64_t member = 0;
+};
+using LastWays = std::unordered_map<osmium::object_id_type, Completion>;
 
 // An OSM id in an ordinal's 56 bits, in the ids' order.
 std::uint64_t ordinal_id(osmium::object_id_type id) {
@@ -279,13 +286,15 @@ class Handler : public osmium::handler::Handler {
 
   // Where an area stands in the order (model.hpp): at its relation's last member way (the
   // second pass completes it there, after the ways before; the relations completed at one way
-  // in their order), or at its way, after the relations that way completed.
+  // by that way's place among their members, then in their own order), or at its way, after
+  // the relations that way completed.
   Ordinal ordinal_of(const osmium::Area& area) const {
     if (area.from_way())
       return {ordinal_id(area.orig_id()), std::numeric_limits<std::uint64_t>::max()};
     const auto it = last_way_.find(area.orig_id());
-    const osmium::object_id_type last = it == last_way_.end() ? area.orig_id() : it->second;
-    return {ordinal_id(last), ordinal_id(area.orig_id())};
+    const Completion at = it == last_way_.end() ? Completion{area.orig_id(), 0} : it->second;
+    return {ordinal_id(at.way),
+            (at.member << 44) | (static_cast<std::uint64_t>(area.orig_id()) & ((1ull << 44) - 1))};
   }
 
   const LocalFrame& frame_;
@@ -312,28 +321,41 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint32_t>(y);
   };
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;  // each in index order
+  std::vector<std::size_t> large;  // over more than kMaxCells a side: tried for every part
+  constexpr std::int64_t kMaxCells = 64;
   for (std::size_t i = 0; i < n; ++i) {
     if (bounds[i].empty()) continue;
-    for (std::int64_t y = cell(bounds[i].min.y); y <= cell(bounds[i].max.y); ++y)
-      for (std::int64_t x = cell(bounds[i].min.x); x <= cell(bounds[i].max.x); ++x)
-        grid[key(x, y)].push_back(i);
+    const std::int64_t x0 = cell(bounds[i].min.x), x1 = cell(bounds[i].max.x);
+    const std::int64_t y0 = cell(bounds[i].min.y), y1 = cell(bounds[i].max.y);
+    if (x1 - x0 >= kMaxCells || y1 - y0 >= kMaxCells) {
+      large.push_back(i);
+      continue;
+    }
+    for (std::int64_t y = y0; y <= y1; ++y)
+      for (std::int64_t x = x0; x <= x1; ++x) grid[key(x, y)].push_back(i);
   }
+  static const std::vector<std::size_t> kNone;
   std::vector<std::vector<BuildingPart>> replaced(n);
   for (Building& part : parts) {
     const glm::dvec2 c = polygon_centroid(part.parts.front().footprint);
+    const auto holds = [&](std::size_t i) {
+      if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
+          c.y > bounds[i].max.y)
+        return false;
+      const auto& own = buildings[i].parts;
+      return std::any_of(own.begin(), own.end(),
+                         [&](const BuildingPart& bp) { return point_in_polygon(bp.footprint, c); });
+    };
+    const auto it = grid.find(key(cell(c.x), cell(c.y)));
+    const std::vector<std::size_t>& near = it == grid.end() ? kNone : it->second;
+    // The first holding it in index order, over both lists (each in index order).
     std::size_t owner = n;
-    if (const auto it = grid.find(key(cell(c.x), cell(c.y))); it != grid.end()) {
-      for (const std::size_t i : it->second) {
-        if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
-            c.y > bounds[i].max.y)
-          continue;
-        const auto& own = buildings[i].parts;
-        if (std::any_of(own.begin(), own.end(), [&](const BuildingPart& bp) {
-              return point_in_polygon(bp.footprint, c);
-            })) {
-          owner = i;
-          break;
-        }
+    for (std::size_t a = 0, b = 0; a < near.size() || b < large.size();) {
+      const bool from_near = b == large.size() || (a < near.size() && near[a] < large[b]);
+      const std::size_t i = from_near ? near[a++] : large[b++];
+      if (holds(i)) {
+        owner = i;
+        break;
       }
     }
     if (owner == n) {
@@ -362,12 +384,16 @@ struct RelationRecorder : osmium::handler::Handler {
   RelationRecorder(OsmRelationReach* r, const osmium::TagsFilter& f) : reach(r), filter(f) {}
   OsmRelationReach* reach;  // null: not asked
   const osmium::TagsFilter& filter;
-  std::unordered_map<osmium::object_id_type, osmium::object_id_type> last_way;
+  LastWays last_way;
   void relation(const osmium::Relation& relation) {
     if (!osmium_common::assembled_relation(relation, filter)) return;
-    osmium::object_id_type last = std::numeric_limits<osmium::object_id_type>::min();
-    for (const osmium::RelationMember& m : relation.members())
-      if (m.type() == osmium::item_type::way) last = std::max(last, m.ref());
+    // The largest way id; where it is a member twice, its last place (the one that completes).
+    Completion last{std::numeric_limits<osmium::object_id_type>::min(), 0};
+    std::uint64_t n = 0;
+    for (const osmium::RelationMember& m : relation.members()) {
+      if (m.type() == osmium::item_type::way && m.ref() >= last.way) last = {m.ref(), n};
+      ++n;
+    }
     last_way.emplace(relation.id(), last);
     if (reach == nullptr) return;
     const auto index = static_cast<std::uint32_t>(reach->bounds.size());

@@ -364,7 +364,13 @@ class Builder {
         budget == options_.loa_max_edge_m.end() ? options_.max_edge_m : budget->second;
     for (const BlockCell& cell : cells) {
       const Bounds2 bounds = ring_bounds(cell.polygon.outer);
-      if (skips(owns_any(bounds.min, bounds.max))) {  // neither its pieces nor its centroid's
+      // Meshed in the cells its bounds reach (a large cell's pieces), else in its centroid's
+      // (the draped one's, or the building's it stands for, which add_building computes
+      // so): none owned, none meshed.
+      const glm::dvec2 centroid = polygon_centroid(cell.polygon);
+      const double cell_area = polygon_area(cell.polygon);
+      if (skips(owns_any(bounds.min, bounds.max) || owns(centroid) ||
+                owns(cell_area > 0.0 ? (cell_area * centroid) / cell_area : centroid))) {
         skip_feature();
         continue;
       }
