@@ -12,6 +12,7 @@
 #include <berann/core/file_io.hpp>
 #include <berann/geo/route_file.hpp>
 #include "bake/cells/cell_batches.hpp"
+#include "bake/geometry/bounds_grid.hpp"
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/labels/glyph_atlas.hpp"
@@ -67,66 +68,6 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
 }
 
 #ifdef BERANN_BAKE_HAS_CITYMODEL
-// The city model files' extents, found by point: the last file (the highest index) whose
-// extent holds it. A grid of cells about the extents' median size; an extent over more than
-// kMaxCells of them a side is tried for every point.
-class ExtentIndex {
- public:
-  explicit ExtentIndex(const std::vector<Bounds2>& extents) : extents_(extents) {
-    std::vector<double> sides;
-    for (const Bounds2& e : extents_)
-      if (!e.empty()) sides.push_back(std::max(e.max.x - e.min.x, e.max.y - e.min.y));
-    if (sides.empty()) return;
-    std::nth_element(sides.begin(), sides.begin() + std::ptrdiff_t(sides.size() / 2), sides.end());
-    cell_ = std::max(100.0, sides[sides.size() / 2]);
-    for (std::size_t i = extents_.size(); i-- > 0;) {  // each cell's files, last first
-      const Bounds2& e = extents_[i];
-      if (e.empty()) continue;
-      const auto [x0, y0] = cell_of(e.min);
-      const auto [x1, y1] = cell_of(e.max);
-      if (x1 - x0 >= kMaxCells || y1 - y0 >= kMaxCells) {
-        large_.push_back(i);
-        continue;
-      }
-      for (std::int64_t y = y0; y <= y1; ++y)
-        for (std::int64_t x = x0; x <= x1; ++x) cells_[{x, y}].push_back(i);
-    }
-  }
-  // The last file whose extent holds `p`; -1: none.
-  std::ptrdiff_t last_holding(const glm::dvec2& p) const {
-    std::ptrdiff_t last = -1;
-    const auto holds = [&](std::size_t i) {
-      const Bounds2& e = extents_[i];
-      return p.x >= e.min.x && p.x <= e.max.x && p.y >= e.min.y && p.y <= e.max.y;
-    };
-    for (const std::size_t i : large_)
-      if (std::ptrdiff_t(i) > last && holds(i)) {
-        last = std::ptrdiff_t(i);
-        break;
-      }
-    if (const auto it = cells_.find(cell_of(p)); it != cells_.end())
-      for (const std::size_t i : it->second) {
-        if (std::ptrdiff_t(i) <= last) break;
-        if (holds(i)) {
-          last = std::ptrdiff_t(i);
-          break;
-        }
-      }
-    return last;
-  }
-
- private:
-  static constexpr std::int64_t kMaxCells = 64;
-  std::pair<std::int64_t, std::int64_t> cell_of(const glm::dvec2& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x / cell_)),
-            static_cast<std::int64_t>(std::floor(p.y / cell_))};
-  }
-  const std::vector<Bounds2>& extents_;
-  double cell_ = 1.0;
-  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>> cells_;
-  std::vector<std::size_t> large_;  // last first
-};
-
 // The files in order, each replacing the buildings before it (OSM's and earlier files')
 // whose centroid lies in its extent: a building stays where no later file's extent holds it.
 // A region's bake, with the whole input's extents (SceneTerms), reads only the files reaching
@@ -162,14 +103,30 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
     }
     extents.push_back(extent);
   }
-  const ExtentIndex index(extents);
+  // The extents in a grid of cells about their median size: the last file holding a point.
+  std::vector<double> sides;
+  for (const Bounds2& e : extents)
+    if (!e.empty()) sides.push_back(std::max(e.max.x - e.min.x, e.max.y - e.min.y));
+  if (!sides.empty())
+    std::nth_element(sides.begin(), sides.begin() + std::ptrdiff_t(sides.size() / 2), sides.end());
+  const BoundsGrid index(extents, sides.empty() ? 1.0 : std::max(100.0, sides[sides.size() / 2]));
+  const auto last_holding = [&](const glm::dvec2& p) {
+    std::ptrdiff_t last = -1;
+    index.visit(p, [&](std::size_t i) {
+      const Bounds2& e = extents[i];
+      if (p.x >= e.min.x && p.x <= e.max.x && p.y >= e.min.y && p.y <= e.max.y)
+        last = std::ptrdiff_t(i);
+      return false;
+    });
+    return last;
+  };
   std::vector<Building> kept;
   // The buildings of `from` (OSM's: -1, else file `from`) that no later file replaces.
   const auto keep = [&](std::vector<Building>& buildings, std::ptrdiff_t from) {
     for (Building& b : buildings) {
       const glm::dvec2 c =
           b.parts.empty() ? glm::dvec2(0.0) : polygon_centroid(b.parts.front().footprint);
-      if (index.last_holding(c) > from) {
+      if (last_holding(c) > from) {
         report.count("osm_building_replaced_by_city_model");
       } else {
         kept.push_back(std::move(b));

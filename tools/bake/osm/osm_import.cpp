@@ -18,6 +18,7 @@
 #include <osmium/tags/tags_filter.hpp>
 #include <osmium/visitor.hpp>
 
+#include "bake/geometry/bounds_grid.hpp"
 #include "bake/geometry/polygon_math.hpp"
 #include "bake/osm/osm_tags.hpp"
 #include "bake/osm/osmium_common.hpp"
@@ -315,49 +316,22 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
   std::vector<Bounds2> bounds;
   bounds.reserve(n);
   for (const Building& b : buildings) bounds.push_back(footprint_bounds(b));
-  constexpr double kCellM = 100.0;
-  const auto cell = [](double v) { return static_cast<std::int64_t>(std::floor(v / kCellM)); };
-  const auto key = [](std::int64_t x, std::int64_t y) {
-    return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint32_t>(y);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;  // each in index order
-  std::vector<std::size_t> large;  // over more than kMaxCells a side: tried for every part
-  constexpr std::int64_t kMaxCells = 64;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (bounds[i].empty()) continue;
-    const std::int64_t x0 = cell(bounds[i].min.x), x1 = cell(bounds[i].max.x);
-    const std::int64_t y0 = cell(bounds[i].min.y), y1 = cell(bounds[i].max.y);
-    if (x1 - x0 >= kMaxCells || y1 - y0 >= kMaxCells) {
-      large.push_back(i);
-      continue;
-    }
-    for (std::int64_t y = y0; y <= y1; ++y)
-      for (std::int64_t x = x0; x <= x1; ++x) grid[key(x, y)].push_back(i);
-  }
-  static const std::vector<std::size_t> kNone;
+  const BoundsGrid grid(bounds, 100.0);
   std::vector<std::vector<BuildingPart>> replaced(n);
   for (Building& part : parts) {
     const glm::dvec2 c = polygon_centroid(part.parts.front().footprint);
-    const auto holds = [&](std::size_t i) {
+    std::size_t owner = n;
+    grid.visit(c, [&](std::size_t i) {
       if (c.x < bounds[i].min.x || c.x > bounds[i].max.x || c.y < bounds[i].min.y ||
           c.y > bounds[i].max.y)
         return false;
       const auto& own = buildings[i].parts;
-      return std::any_of(own.begin(), own.end(),
-                         [&](const BuildingPart& bp) { return point_in_polygon(bp.footprint, c); });
-    };
-    const auto it = grid.find(key(cell(c.x), cell(c.y)));
-    const std::vector<std::size_t>& near = it == grid.end() ? kNone : it->second;
-    // The first holding it in index order, over both lists (each in index order).
-    std::size_t owner = n;
-    for (std::size_t a = 0, b = 0; a < near.size() || b < large.size();) {
-      const bool from_near = b == large.size() || (a < near.size() && near[a] < large[b]);
-      const std::size_t i = from_near ? near[a++] : large[b++];
-      if (holds(i)) {
-        owner = i;
-        break;
-      }
-    }
+      if (std::none_of(own.begin(), own.end(),
+                       [&](const BuildingPart& bp) { return point_in_polygon(bp.footprint, c); }))
+        return false;
+      owner = i;
+      return true;
+    });
     if (owner == n) {
       report.count("building_part:standalone");
       part.ordinal.major |= ordinal_phase(1);  // after the buildings, in the parts' order
