@@ -182,26 +182,6 @@ TEST(BakeJobs, ACellOnASlopeFollowsTheGround) {
   EXPECT_GT(roof, 20u);
 }
 
-std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& dir) {
-  std::map<std::string, std::vector<std::uint8_t>> out;
-  for (const auto& f : fs::recursive_directory_iterator(dir))
-    if (f.is_regular_file())
-      out[fs::relative(f.path(), dir).string()] = *read_binary_file(f.path().string());
-  return out;
-}
-
-// The pack in `got` is the one in `expected`: the same files, byte for byte (`what`: the case).
-void expect_same_pack(const std::string& expected, const std::string& got,
-                      const std::string& what) {
-  const auto a = files_under(expected), b = files_under(got);
-  ASSERT_EQ(b.size(), a.size()) << what;
-  for (const auto& [name, bytes] : a) {
-    const auto it = b.find(name);
-    ASSERT_NE(it, b.end()) << what << ": " << name;
-    EXPECT_TRUE(it->second == bytes) << what << ": " << name << " differs";
-  }
-}
-
 // Job `job` of the plan in `dir` refuses to run, its error holding `text`.
 void expect_job_refused(const std::string& dir, std::size_t job, const std::string& text) {
   auto r = run_bake_job(dir, job);
@@ -265,7 +245,7 @@ BakeInputs* BakeJobsPack::inputs_ = nullptr;
 std::string* BakeJobsPack::error_ = nullptr;
 
 TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
-  const auto single = files_under(inputs_->out_dir);
+  const auto single = test::files_under(inputs_->out_dir);
   ASSERT_GT(single.size(), 20u);
   // 3 jobs each in small batches of its cells; 7 in the batches the budget sizes (not under
   // AddressSanitizer: the same code again, four more imports at a sanitizer's pace).
@@ -283,7 +263,7 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
     auto merged = merge_bake_jobs(plan, out, false);
     ASSERT_TRUE(merged.ok()) << merged.error().message;
     EXPECT_TRUE(merged->missing_jobs.empty());
-    expect_same_pack(inputs_->out_dir, out, std::to_string(jobs) + " jobs");
+    test::expect_same_pack(inputs_->out_dir, out, std::to_string(jobs) + " jobs");
     // Every job baked some of it (the cells are shared out by weight), each from its
     // region's share of the city, not the whole of it.
     if (jobs == 3) {
@@ -363,12 +343,12 @@ TEST_F(BakeJobsPack, BatchesOfCellsWriteTheWholeScenesPack) {
   EXPECT_EQ(b->pack.triangles, w->pack.triangles);
   EXPECT_EQ(b->report.get("loa:G1:cells"), w->report.get("loa:G1:cells"));
   EXPECT_EQ(b->report.summary(), w->report.summary());
-  const auto a = files_under(whole.out_dir), c = files_under(batched.out_dir);
+  const auto a = test::files_under(whole.out_dir), c = test::files_under(batched.out_dir);
   ASSERT_EQ(a.size(), c.size());
   for (const auto& [name, bytes] : a) EXPECT_TRUE(c.at(name) == bytes) << name;
   // The default budget on this small city: batches, the same pack again.
-  EXPECT_GT(files_under(inputs_->out_dir).size(), 0u);
-  for (const auto& [name, bytes] : files_under(inputs_->out_dir))
+  EXPECT_GT(test::files_under(inputs_->out_dir).size(), 0u);
+  for (const auto& [name, bytes] : test::files_under(inputs_->out_dir))
     EXPECT_TRUE(a.at(name) == bytes) << name;
 
   BakeInputs tight = *inputs_;
@@ -398,7 +378,7 @@ TEST_F(BakeJobsPack, TheImportKeepsWhatReachesTheCorridor) {
   EXPECT_GT(kept->report.get("outside_region"), 100u);
   EXPECT_EQ(whole->report.get("outside_region"), 0u);
   EXPECT_GT(kept->features, 20u);
-  expect_same_pack(in.out_dir, kept_dir, "the corridor's reach");
+  test::expect_same_pack(in.out_dir, kept_dir, "the corridor's reach");
 }
 
 // An input that changes between the plan and a job (or the merge) is caught by its checksum.
@@ -519,7 +499,7 @@ TEST_F(BakeJobsPack, AJobReadsItsExtractNotTheWholeInput) {
   fs::rename(copy + "/moved.osm", in.osm_path);
   auto merged = merge_bake_jobs(dir, out, false);
   ASSERT_TRUE(merged.ok()) << merged.error().message;
-  expect_same_pack(inputs_->out_dir, out, "jobs from their extracts");
+  test::expect_same_pack(inputs_->out_dir, out, "jobs from their extracts");
   ASSERT_TRUE(write_text_file(dir + "/inputs/job_1/extract.osm.pbf", "not an extract").ok());
   expect_job_refused(dir, 1, "inputs/job_1/extract.osm.pbf is not the file the plan");
   EXPECT_TRUE(run_bake_job(dir, 0).ok());  // another job's extract is not its business
@@ -570,7 +550,7 @@ void expect_jobs_are_the_single_bake(BakeInputs in, const std::string& name, std
   EXPECT_LT(double(least), most * double(plan->features)) << name;
   const std::string out = test::fresh_temp_dir(name + "_merged");
   ASSERT_TRUE(merge_bake_jobs(plan_dir, out, false).ok());
-  expect_same_pack(in.out_dir, out, name);
+  test::expect_same_pack(in.out_dir, out, name);
 }
 
 TEST(BakeJobsRegion, MonacoWithItsTerrainAndSeaInJobs) {
@@ -790,7 +770,7 @@ TEST(BakeJobsRegion, ABuildingBeyondTheHaloIsAnErrorNamingIt) {
   EXPECT_NE(near.error().message.find("--halo-m"), std::string::npos);
   const Status far = run("far", 1200.0);
   ASSERT_TRUE(far.ok()) << far.error().message;
-  expect_same_pack(in.out_dir, dir + "/far_pack", "a halo of the building's length");
+  test::expect_same_pack(in.out_dir, dir + "/far_pack", "a halo of the building's length");
   // A corridor width that is not a distance is refused, naming the option.
   BakeInputs no_width = in;
   no_width.corridor_m = std::nan("");

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -10,6 +11,9 @@
 
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include <berann/core/file_io.hpp>
 #include <berann/geo/local_frame.hpp>
 #include "bake/model.hpp"
 #include "bake/osm/osm_import.hpp"
@@ -52,6 +56,28 @@ inline std::string fresh_temp_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+// Every file under `dir` (its path relative to it) with its bytes.
+inline std::map<std::string, std::vector<std::uint8_t>> files_under(const std::string& dir) {
+  std::map<std::string, std::vector<std::uint8_t>> out;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(dir))
+    if (f.is_regular_file())
+      out[std::filesystem::relative(f.path(), dir).string()] = *read_binary_file(f.path().string());
+  return out;
+}
+
+// The pack (or folder) in `got` is the one in `expected`: the same files, byte for byte
+// (`what`: the case).
+inline void expect_same_pack(const std::string& expected, const std::string& got,
+                             const std::string& what) {
+  const auto a = files_under(expected), b = files_under(got);
+  ASSERT_EQ(b.size(), a.size()) << what;
+  for (const auto& [name, bytes] : a) {
+    const auto it = b.find(name);
+    ASSERT_NE(it, b.end()) << what << ": " << name;
+    EXPECT_TRUE(it->second == bytes) << what << ": " << name << " differs";
+  }
 }
 
 // The whole import of `path` with its multipolygons recorded, what extracts are cut by;

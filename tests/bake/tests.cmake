@@ -6,7 +6,7 @@ berann_add_test(berann_bake_test
   SOURCES bake/triangulate_test.cpp bake/shapes_test.cpp bake/tessellation_test.cpp
           bake/osm_tags_test.cpp bake/corridor_loa_test.cpp bake/glyph_atlas_test.cpp
           bake/synth_city_test.cpp bake/city_model_bake_test.cpp bake/bake_jobs_test.cpp
-          bake/osm_extracts_test.cpp citymodel/delft_variants.cpp
+          bake/osm_extracts_test.cpp bake/plan_strips_test.cpp citymodel/delft_variants.cpp
   LIBS berann_bake
   LABELS cpu)
 berann_add_test(berann_bake_monaco_test

@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
       "split a bake into tile jobs: the bake's inputs (as above, no --out) into DIR/plan.json");
   plan->add_option("--jobs", jobs, "how many jobs")->required();
   plan->add_option("--plan", plan_dir, "plan folder")->required();
+  double strip_m = berann::bake::kPlanStripsAuto;
+  plan->add_option("--strip-m", strip_m,
+                   "import the OSM input in strips this tall (m), one at a time; 0: at once "
+                   "(default: strips of 4000 m from a 64 MiB input on)");
   plan->fallthrough();  // the bake's own inputs
   auto* job_cmd = app.add_subcommand("job", "bake one job of a plan into DIR/job_I");
   job_cmd->add_option("--plan", plan_dir, "plan folder")->required();
@@ -169,7 +173,7 @@ int main(int argc, char** argv) {
   // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
   // caught here as the last resort and reported in one line.
   if (plan->parsed()) {
-    auto p = berann::bake::plan_bake(in, jobs, plan_dir);
+    auto p = berann::bake::plan_bake(in, jobs, plan_dir, strip_m);
     if (!p.ok()) {
       std::fprintf(stderr, "\nberann-bake plan: %s\n", p.error().message.c_str());
       return 1;
@@ -177,6 +181,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
     std::printf("plan: %zu jobs over %d x %d cells of %.0f m, %zu features -> %s/plan.json\n",
                 p->jobs(), p->columns, p->rows, p->tile_m, p->features, plan_dir.c_str());
+    if (p->strips > 0)
+      std::printf("plan: the input imported in %zu strips of %.0f m, one at a time\n", p->strips,
+                  p->strip_m);
     if (p->extracts) {
       std::uint64_t bytes = 0, largest = 0;
       for (const auto& f : p->files)

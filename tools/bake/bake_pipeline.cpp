@@ -32,8 +32,6 @@
 
 namespace berann::bake {
 
-namespace {
-
 Bounds2 model_bounds(const CityModel& model) {
   Bounds2 b;
   for (const auto& bl : model.buildings) {
@@ -49,6 +47,8 @@ Bounds2 model_bounds(const CityModel& model) {
   }
   return b;
 }
+
+namespace {
 
 // A region's share of the model: what reaches into `region`, in the model's order.
 void keep_region(CityModel& model, const Region& region, ImportReport& report) {
@@ -68,15 +68,32 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
 }
 
 #ifdef BERANN_BAKE_HAS_CITYMODEL
+// City model file i: its buildings, their ordinals (after the OSM buildings, by file), and its
+// extent (their footprints' bounds).
+Status read_city_model(const BakeInputs& in, const LocalFrame& frame, std::size_t i,
+                       ImportReport& report, std::vector<Building>& buildings, Bounds2& extent) {
+  CityModelOptions options;
+  options.crs_if_missing = in.city_model_crs;
+  options.axis_order = in.city_model_axis_order;
+  auto read = import_city_model(in.city_model_paths[i], frame, report, options);
+  if (!read.ok()) return read.error();
+  buildings = std::move(read).value();
+  for (std::size_t k = 0; k < buildings.size(); ++k)
+    buildings[k].ordinal = {ordinal_phase(2) | (std::uint64_t(i) << 32) | k, 0};
+  extent = Bounds2{};
+  for (const Building& b : buildings) {
+    const Bounds2 f = footprint_bounds(b);
+    if (!f.empty()) extent.add(f.min), extent.add(f.max);
+  }
+  return ok_status();
+}
+
 // The files in order, each replacing the buildings before it (OSM's and earlier files')
 // whose centroid lies in its extent: a building stays where no later file's extent holds it.
 // A region's bake, with the whole input's extents (SceneTerms), reads only the files reaching
 // into it: the others' buildings would all be left outside it.
 Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel& model,
                        ImportReport& report, std::vector<Bounds2>& extents) {
-  CityModelOptions options;
-  options.crs_if_missing = in.city_model_crs;
-  options.axis_order = in.city_model_axis_order;
   const std::vector<Bounds2> none;
   const std::vector<Bounds2>& planned = in.terms ? in.terms->city_model_extents : none;
   const bool known = in.region && planned.size() == in.city_model_paths.size();
@@ -89,15 +106,7 @@ Status add_city_models(const BakeInputs& in, const LocalFrame& frame, CityModel&
       extent = planned[i];
       report.count("citymodel_file_outside_region");
     } else {
-      auto read = import_city_model(in.city_model_paths[i], frame, report, options);
-      if (!read.ok()) return read.error();
-      buildings = std::move(read).value();
-      for (std::size_t k = 0; k < buildings.size(); ++k)  // after the OSM buildings, by file
-        buildings[k].ordinal = {ordinal_phase(2) | (std::uint64_t(i) << 32) | k, 0};
-      for (const Building& b : buildings) {
-        const Bounds2 f = footprint_bounds(b);
-        if (!f.empty()) extent.add(f.min), extent.add(f.max);
-      }
+      if (Status s = read_city_model(in, frame, i, report, buildings, extent); !s.ok()) return s;
       if (known && (extent.min != planned[i].min || extent.max != planned[i].max))
         return Error{in.city_model_paths[i] + ": its extent is not the plan's"};
     }
@@ -201,14 +210,27 @@ std::vector<std::string> shipped_preset_paths(const std::string& root) {
   return out;
 }
 
-Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
-  BuiltScene built;
-  BakeResult& result = built.result;
-  ImportReport& report = result.report;
-  auto progress = [&](const std::string& step, double f) {
-    if (in.progress) in.progress(step, f);
-  };
+Result<std::vector<Bounds2>> city_model_extents(const BakeInputs& in, const LocalFrame& frame,
+                                                ImportReport& report) {
+  std::vector<Bounds2> extents;
+#ifdef BERANN_BAKE_HAS_CITYMODEL
+  for (std::size_t i = 0; i < in.city_model_paths.size(); ++i) {
+    std::vector<Building> buildings;
+    Bounds2 extent;
+    if (Status s = read_city_model(in, frame, i, report, buildings, extent); !s.ok())
+      return s.error();
+    extents.push_back(extent);
+  }
+#else
+  (void)frame, (void)report;
+  if (!in.city_model_paths.empty())
+    return Error{"this berann-bake was built without the city model importers"};
+#endif
+  return extents;
+}
 
+Result<BakeSetup> bake_setup(const BakeInputs& in) {
+  BakeSetup setup;
   // Origin: the route's first point, else the OSM extent's centre, else the first city model's.
   Route route;
   if (!in.route_path.empty()) {
@@ -218,13 +240,13 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     route = std::move(r).value();
   }
   if (in.origin) {
-    result.origin = *in.origin;
+    setup.origin = *in.origin;
   } else if (!route.points.empty()) {
-    result.origin = GeoPoint{route.points.front().lat_deg, route.points.front().lon_deg, 0.0};
+    setup.origin = GeoPoint{route.points.front().lat_deg, route.points.front().lon_deg, 0.0};
   } else if (!in.osm_path.empty()) {
     auto c = osm_extent_center(in.osm_path);
     if (!c.ok()) return c.error();
-    result.origin = *c;
+    setup.origin = *c;
   } else if (!in.city_model_paths.empty()) {
 #ifdef BERANN_BAKE_HAS_CITYMODEL
     CityModelOptions options;
@@ -232,15 +254,15 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     options.axis_order = in.city_model_axis_order;
     auto extent = city_model_extent(in.city_model_paths.front(), options);
     if (!extent.ok()) return extent.error();
-    result.origin = extent->center();
-    result.origin.alt_m = 0.0;  // ENU z stays the models' orthometric height
+    setup.origin = extent->center();
+    setup.origin.alt_m = 0.0;  // ENU z stays the models' orthometric height
 #else
     return Error{"this berann-bake was built without the city model importers"};
 #endif
   } else {
     return Error{"nothing to bake: give --osm (and optionally --citymodel, --dem, --route)"};
   }
-  const LocalFrame frame(result.origin);
+  const LocalFrame frame(setup.origin);
 
   if (in.region && !in.terms) return Error{"a bake of a region needs the whole input's terms"};
   if (!(std::isfinite(in.corridor_m) && in.corridor_m > 0.0))
@@ -251,31 +273,40 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     return Error{"--halo-m " + std::to_string(in.halo_m) + ": at least " +
                  std::to_string(int(kMinImportHaloM)) +
                  " m (the widest street's reach), at most 1000 km"};
-  std::unique_ptr<Corridor> corridor;
   if (!route.points.empty()) {
     const RoutePolyline line = to_enu_polyline(route, frame);
     if (line.pos_enu.size() >= 2)
-      corridor = std::make_unique<Corridor>(line.pos_enu, in.corridor_m);
+      setup.corridor = std::make_shared<const Corridor>(line.pos_enu, in.corridor_m);
   } else if (in.extent_m > 0.0) {
-    corridor =
-        std::make_unique<Corridor>(Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
+    setup.corridor = std::make_shared<const Corridor>(
+        Bounds2{glm::dvec2(-in.extent_m), glm::dvec2(in.extent_m)});
   }
-  CityModel model;
+  return setup;
+}
+
+Result<ImportedModel> import_clipped_model(const BakeInputs& in, const BakeSetup& setup,
+                                           ImportReport& report) {
+  auto progress = [&](const std::string& step, double f) {
+    if (in.progress) in.progress(step, f);
+  };
+  const LocalFrame frame(setup.origin);
+  ImportedModel out;
+  CityModel& model = out.model;
   if (!in.osm_path.empty()) {
     progress("osm", 0.0);
     // What reaches within the halo of the corridor (and of a job's cells) is all the import
     // keeps: the rest is dropped as libosmium hands it over.
     OsmImportOptions osm = in.osm;
-    if (corridor) osm.regions.push_back(corridor->reach(in.halo_m));
+    if (setup.corridor) osm.regions.push_back(setup.corridor->reach(in.halo_m));
     if (in.region) osm.regions.push_back(*in.region);
     auto imported = import_osm(in.osm_path, frame, report, osm);
     if (!imported.ok()) return imported.error();
     model = std::move(imported->model);
-    built.osm_regions = std::move(osm.regions);
-    built.osm_relations = std::move(imported->relations);
-    built.terms.osm_bounds = in.terms ? in.terms->osm_bounds : imported->considered_bounds;
+    out.osm_regions = std::move(osm.regions);
+    out.osm_relations = std::move(imported->relations);
+    out.terms.osm_bounds = in.terms ? in.terms->osm_bounds : imported->considered_bounds;
     // The sea, where coastlines cross the data's extent (or the plan's, assembled once).
-    if (!in.sea) built.sea = sea_polygons(imported->coastlines, built.terms.osm_bounds, report);
+    if (!in.sea) out.sea = sea_polygons(imported->coastlines, out.terms.osm_bounds, report);
     const auto add_sea = [&](std::size_t index, const Polygon& p) {
       Area sea;
       sea.source_id = "osm:coastline";
@@ -288,7 +319,7 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     if (in.sea) {
       for (const SeaPolygon& p : *in.sea) add_sea(p.index, p.polygon);
     } else {
-      for (std::size_t i = 0; i < built.sea.size(); ++i) add_sea(i, built.sea[i]);
+      for (std::size_t i = 0; i < out.sea.size(); ++i) add_sea(i, out.sea[i]);
     }
     progress("osm", 1.0);
   }
@@ -296,75 +327,106 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   if (!in.city_model_paths.empty()) {
 #ifdef BERANN_BAKE_HAS_CITYMODEL
     progress("citymodel", 0.0);
-    if (Status s = add_city_models(in, frame, model, report, built.terms.city_model_extents);
-        !s.ok())
+    if (Status s = add_city_models(in, frame, model, report, out.terms.city_model_extents); !s.ok())
       return s.error();
     progress("citymodel", 1.0);
 #else
     return Error{"this berann-bake was built without the city model importers"};
 #endif
   }
+  if (setup.corridor) clip_model(model, *setup.corridor, report);
+  return out;
+}
 
-  if (corridor) clip_model(model, *corridor, report);
-  built.terms.model_bounds = in.terms ? in.terms->model_bounds : model_bounds(model);
-  built.terms.flat = in.terms ? in.terms->flat : flat_ground_of(model);
-  if (in.region) keep_region(model, *in.region, report);
-
+Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& in, const LocalFrame& frame,
+                                                  const Bounds2& dem_extent, ImportReport& report) {
+  auto progress = [&](const std::string& step, double f) {
+    if (in.progress) in.progress(step, f);
+  };
+  auto ground = std::make_unique<SceneGround>();
   // Tessellation budget from the shipped presets.
   auto budget = tessellation_budget_from_presets(preset_paths_of(in));
   if (!budget.ok()) return budget.error();
-  result.budget = *budget;
-  if (in.tolerance_m > 0.0 && result.budget.tolerance_m > 0.0) {
+  TessellationBudget& b = ground->budget;
+  b = *budget;
+  if (in.tolerance_m > 0.0 && b.tolerance_m > 0.0) {
     // edge ~ sqrt(tolerance): scale the derived budget to the requested sag.
-    const double edge_scale = std::sqrt(in.tolerance_m / result.budget.tolerance_m);
-    result.budget.max_edge_m *= edge_scale;
-    for (auto& e : result.budget.loa_edges) e.max_edge_m *= edge_scale;
-    result.budget.quantization_m *= in.tolerance_m / result.budget.tolerance_m;
-    result.budget.tolerance_m = in.tolerance_m;
+    const double edge_scale = std::sqrt(in.tolerance_m / b.tolerance_m);
+    b.max_edge_m *= edge_scale;
+    for (auto& e : b.loa_edges) e.max_edge_m *= edge_scale;
+    b.quantization_m *= in.tolerance_m / b.tolerance_m;
+    b.tolerance_m = in.tolerance_m;
   }
-  SceneBuildOptions options;
-  Mesh terrain_mesh, far_terrain_mesh;
-  TerrainGrid far_grid;
-  BakedScene::FarBase far;
+  SceneBuildOptions& options = ground->options;
   if (!in.dem_path.empty()) {
 #ifdef BERANN_BAKE_HAS_DEM
     progress("dem", 0.0);
-    Bounds2 extent = corridor ? corridor->bounds() : built.terms.model_bounds;
+    Bounds2 extent = dem_extent;
     if (extent.empty()) extent = Bounds2{glm::dvec2(-500.0), glm::dvec2(500.0)};
     // The terrain grid is as fine as the bend needs (and so close to the bilinear heights
     // streets are draped with); never coarser than the tile's own samples.
     SrtmOptions srtm;
-    if (!in.no_tessellation && result.budget.max_edge_m > 0.0)
-      srtm.spacing_m = std::max(result.budget.max_edge_m, kMinSpacing_m);  // a tiny --tolerance-m
+    if (!in.no_tessellation && b.max_edge_m > 0.0)
+      srtm.spacing_m = std::max(b.max_edge_m, kMinSpacing_m);  // a tiny --tolerance-m
     auto grid = import_srtm(in.dem_path, frame, extent.min - glm::dvec2(50.0),
                             extent.max + glm::dvec2(50.0), report, srtm);
     if (!grid.ok()) return grid.error();
-    model.terrain = std::move(grid).value();
-    terrain_mesh = build_terrain_mesh(model.terrain, 0);
-    options.terrain_mesh = &terrain_mesh;
-    const TerrainGrid* g = &model.terrain;
+    ground->terrain = std::move(grid).value();
+    ground->terrain_mesh = build_terrain_mesh(ground->terrain, 0);
+    options.terrain_mesh = &ground->terrain_mesh;
+    const TerrainGrid* g = &ground->terrain;
     options.ground = [g](const glm::dvec2& p) { return terrain_height_at(*g, p.x, p.y); };
     if (!in.no_tessellation && !in.no_far_base)
-      far = far_ground(model.terrain, result.budget, in.tile_size_m, far_grid, far_terrain_mesh,
-                       options);
+      ground->far = far_ground(ground->terrain, b, in.tile_size_m, ground->far_grid,
+                               ground->far_terrain_mesh, options);
     progress("dem", 1.0);
 #else
+    (void)frame, (void)dem_extent, (void)report;
     return Error{"this berann-bake was built without the DEM importer"};
 #endif
   }
-
-  options.max_edge_m = in.no_tessellation ? 0.0 : result.budget.max_edge_m;
+  options.max_edge_m = in.no_tessellation ? 0.0 : b.max_edge_m;
   if (!in.no_tessellation)
-    for (const auto& e : result.budget.loa_edges) options.loa_max_edge_m[e.loa] = e.max_edge_m;
+    for (const auto& e : b.loa_edges) options.loa_max_edge_m[e.loa] = e.max_edge_m;
   options.tile_size_m = in.tile_size_m;
   options.build_loas = !in.no_loa;
   options.progress = in.progress;
   options.owns = in.owns;
-  options.flat_ground = built.terms.flat;
+  ground->pack_options.tolerance_m = b.quantization_m > 0.0 ? b.quantization_m : 0.02;
+  ground->pack_options.threads = in.threads;
+  return ground;
+}
 
-  built.pack_options.tolerance_m =
-      result.budget.quantization_m > 0.0 ? result.budget.quantization_m : 0.02;
-  built.pack_options.threads = in.threads;
+Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
+  BuiltScene built;
+  BakeResult& result = built.result;
+  ImportReport& report = result.report;
+  auto progress = [&](const std::string& step, double f) {
+    if (in.progress) in.progress(step, f);
+  };
+  auto setup = bake_setup(in);
+  if (!setup.ok()) return setup.error();
+  result.origin = setup->origin;
+  auto imported = import_clipped_model(in, *setup, report);
+  if (!imported.ok()) return imported.error();
+  CityModel model = std::move(imported->model);
+  built.osm_regions = std::move(imported->osm_regions);
+  built.osm_relations = std::move(imported->osm_relations);
+  built.sea = std::move(imported->sea);
+  built.terms = std::move(imported->terms);
+  built.terms.model_bounds = in.terms ? in.terms->model_bounds : model_bounds(model);
+  built.terms.flat = in.terms ? in.terms->flat : flat_ground_of(model);
+  if (in.region) keep_region(model, *in.region, report);
+
+  auto ground =
+      scene_ground(in, LocalFrame(result.origin),
+                   setup->corridor ? setup->corridor->bounds() : built.terms.model_bounds, report);
+  if (!ground.ok()) return ground.error();
+  result.budget = (*ground)->budget;
+  SceneBuildOptions& options = (*ground)->options;
+  const BakedScene::FarBase far = (*ground)->far;
+  options.flat_ground = built.terms.flat;
+  built.pack_options = (*ground)->pack_options;
   const bool batched = in.memory_budget_mb > 0.0 || in.batch_weight > 0.0;
   if (options.build_loas && in.block_cells != nullptr) {
     options.block_cells = in.block_cells;
@@ -389,19 +451,24 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
     if (!written.ok()) return written.error();
     built.written = std::move(written).value();
   }
-  scene->far_base = far;
+  finish_built_scene(built, std::move(scene).value(), far);
+  return built;
+}
+
+void finish_built_scene(BuiltScene& built, BakedScene&& scene, const BakedScene::FarBase& far) {
+  BakeResult& result = built.result;
+  scene.far_base = far;
   result.far_base = far;
-  result.tessellation.merge(scene->tessellation);
+  result.tessellation.merge(scene.tessellation);
   result.uniform_pieces = result.tessellation.uniform_pieces(result.budget.max_edge_m);
-  result.features = scene->features.size() - 1;
-  result.labels = scene->labels.size();
+  result.features = scene.features.size() - 1;
+  result.labels = scene.labels.size();
   std::map<std::string, std::size_t> per_class;
-  for (std::size_t i = 1; i < scene->features.size(); ++i) {
-    ++per_class[class_name(scene->features[i].feature_class)];
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    ++per_class[class_name(scene.features[i].feature_class)];
   }
   result.features_per_class.assign(per_class.begin(), per_class.end());
-  built.scene = std::move(scene).value();
-  return built;
+  built.scene = std::move(scene);
 }
 
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& in, const BakedScene& scene,

@@ -7,12 +7,14 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <berann/core/result.hpp>
 #include <berann/geo/local_frame.hpp>
+#include "bake/geometry/corridor.hpp"
 #include "bake/geometry/tessellation.hpp"
 #include "bake/geometry/triangulate.hpp"
 #include "bake/import_report.hpp"
@@ -128,9 +130,57 @@ struct BuiltScene {
   std::vector<Region> osm_regions;
   OsmRelationReach osm_relations;
   std::vector<Polygon> sea;  // the sea assembled here (none where BakeInputs::sea gave it)
+  std::size_t strips = 0;    // the OSM input imported in strips (plan_strips.hpp); 0: at once
 };
 
 Result<BuiltScene> build_baked_scene(const BakeInputs& inputs);
+
+// The steps of build_baked_scene that a table built region by region takes too (the plan by
+// strips, plan_strips.hpp).
+// The scene's origin (BakeInputs::origin, the route's start, the OSM extent's centre, the
+// first city model's), the inputs' distances checked, and the corridor the import is kept to
+// (the route's, else the square of extent_m; null: everything).
+struct BakeSetup {
+  GeoPoint origin;
+  std::shared_ptr<const Corridor> corridor;
+};
+Result<BakeSetup> bake_setup(const BakeInputs& inputs);
+// What reaches within halo_m of the corridor and into inputs.region (unset: everything): the
+// OSM import with the sea (inputs.sea, else assembled from its coastlines), the city models
+// replacing the OSM buildings in their extents, clipped to the corridor. `terms` holds what
+// this import fixes (osm_bounds, city_model_extents; inputs.terms' where given).
+struct ImportedModel {
+  CityModel model;
+  std::vector<Region> osm_regions;  // what the OSM import was kept to
+  OsmRelationReach osm_relations;   // inputs.osm.record_relations
+  std::vector<Polygon> sea;         // assembled here (none where inputs.sea gave it)
+  SceneTerms terms;
+};
+Result<ImportedModel> import_clipped_model(const BakeInputs& inputs, const BakeSetup& setup,
+                                           ImportReport& report);
+// What a scene is built on and with: the tessellation budget (the presets, tolerance_m), the
+// DEM's terrain over dem_extent (grown by 50 m) and the far ground, and the options from
+// them and the inputs (flat_ground and block_cells left unset). The options point into it.
+struct SceneGround {
+  TessellationBudget budget;
+  TerrainGrid terrain, far_grid;
+  Mesh terrain_mesh, far_terrain_mesh;
+  BakedScene::FarBase far;  // drawn_from_m 0: none
+  SceneBuildOptions options;
+  PackOptions pack_options;
+  SceneGround() = default;
+  SceneGround(const SceneGround&) = delete;
+  SceneGround& operator=(const SceneGround&) = delete;
+};
+Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& inputs, const LocalFrame& frame,
+                                                  const Bounds2& dem_extent, ImportReport& report);
+// Each city model file's extent (its buildings' footprints), the files read one by one.
+Result<std::vector<Bounds2>> city_model_extents(const BakeInputs& inputs, const LocalFrame& frame,
+                                                ImportReport& report);
+// What the model spans (buildings' parts, streets, areas): the DEM's extent without a corridor.
+Bounds2 model_bounds(const CityModel& model);
+// The scene into `built`: its far ground, the result's counts.
+void finish_built_scene(BuiltScene& built, BakedScene&& scene, const BakedScene::FarBase& far);
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const BakedScene& scene,
                                ImportReport& report);
 std::string bake_summary(const BakeResult& result, double seconds);

@@ -241,6 +241,10 @@ double resident_mb() {
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+void return_freed_memory() {
+  malloc_trim(0);
+}
+
 double peak_resident_mb() {
   std::ifstream status("/proc/self/status");
   std::string line;

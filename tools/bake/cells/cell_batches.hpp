@@ -32,6 +32,9 @@ CellGrid weigh_cells(const BakedScene& table, double tile_m);
 // cannot be read.
 double resident_mb();
 double peak_resident_mb();
+// Hands the heap's free pages back to the system (glibc's malloc_trim): between steps that
+// each free what they held (a plan's strips), so that the resident memory is what is in use.
+void return_freed_memory();
 
 // The scene's cells meshed in batches into inputs.out_dir; `table` (built without meshing)
 // gets the areas the batches measured and their tessellation counts, `report` their

@@ -1,7 +1,8 @@
 // Tile jobs: a bake split into N jobs that a batch engine runs anywhere (Slurm job arrays,
 // Kubernetes Indexed Jobs; tools/slurm/, docs/bake_jobs.md), then merged into the pack the
 // single-process bake writes, byte for byte.
-//   plan:  imports the inputs once (no meshing), weighs each cell (tile_size_m square) by the
+//   plan:  imports the inputs once, or strip by strip (plan_strips.hpp), builds the feature table
+//          (no meshing), weighs each cell (tile_size_m square) by the
 //          features whose centroid lies in it, and cuts the cells, row by row, into N
 //          contiguous ranges of about equal weight. Writes into DIR what the jobs and the merge
 //          cannot see of the whole input from their share of it: table/ (the feature table
@@ -29,7 +30,8 @@
 // A cell outside the plan's rectangle belongs to the job of the nearest cell inside it; a
 // job's region reaches without end across the rectangle's sides its cells lie on.
 // What a job reads and holds grows with its region (plus each sea polygon, city model file and
-// the DEM reaching it, read whole); the plan still imports the whole input.
+// the DEM reaching it, read whole); the plan imports a large input strip by strip
+// (plan_strips.hpp), holding one strip's model and the feature table.
 // Not a scheduler (no retries, no placement): the batch engine is.
 #pragma once
 
@@ -61,6 +63,8 @@ struct BakePlan {
   GeoPoint origin;        // the scene's (BakeInputs::origin of every job)
   bool extracts = false;  // each job reads its OSM extract (plan_folder::extract_file)
   std::vector<std::array<std::size_t, 3>> extract_objects;  // nodes, ways, relations (plan_bake)
+  std::size_t strips = 0;  // the OSM input imported in this many strips of strip_m (0: at once)
+  double strip_m = 0.0;
   std::size_t jobs() const { return starts.size(); }
   // The job a cell belongs to (cells outside the rectangle: the nearest inside).
   std::size_t job_of(int ix, int iy) const;
@@ -73,8 +77,15 @@ struct BakePlan {
 // FNV-1a 64 of a file's bytes; an unreadable file is an error naming it.
 Result<BakePlan::Checksum> checksum_file(const std::string& path);
 
+// How the plan imports the OSM input (plan_strips.hpp): strip_m > 0: in strips of strip_m, one
+// at a time; 0: at once; kPlanStripsAuto: strips of kPlanStripM where the OSM input is
+// kPlanStripsFromBytes or more, else at once. City models alone are imported at once.
+inline constexpr double kPlanStripsAuto = -1.0;
+inline constexpr std::uintmax_t kPlanStripsFromBytes = std::uintmax_t{64} << 20;
+
 // Plans the bake into plan_dir (above); each job imports its cells grown by inputs.halo_m.
-Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir);
+Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir,
+                           double strip_m = kPlanStripsAuto);
 Result<BakePlan> read_plan(const std::string& plan_dir);
 
 struct JobSummary {

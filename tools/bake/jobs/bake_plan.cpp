@@ -16,6 +16,7 @@
 #include "bake/fnv_hash.hpp"
 #include "bake/jobs/bake_jobs.hpp"
 #include "bake/jobs/plan_folder.hpp"
+#include "bake/jobs/plan_strips.hpp"
 #include "bake/osm/osm_extracts.hpp"
 
 namespace berann::bake {
@@ -156,8 +157,8 @@ Result<BakePlan::Checksum> checksum_file(const std::string& path) {
 
 Status write_plan(const BakePlan& plan, const std::string& plan_dir);
 
-Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
-                           const std::string& plan_dir) {
+Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std::string& plan_dir,
+                           double strip_m) {
   if (jobs < 1 || jobs > 100000) return Error{"plan: --jobs must be 1..100000"};
   BakePlan plan;
   BakeInputs& in = plan.inputs;
@@ -174,18 +175,31 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
   }
   BakeInputs table_inputs = in;
   table_inputs.osm.record_relations = !in.osm_path.empty();  // what the extracts keep whole
-  auto built = build_table(table_inputs);
+  if (strip_m == kPlanStripsAuto) {
+    std::error_code size_ec;
+    const std::uintmax_t bytes = in.osm_path.empty() ? 0 : fs::file_size(in.osm_path, size_ec);
+    strip_m = !size_ec && bytes >= kPlanStripsFromBytes ? kPlanStripM : 0.0;
+  }
+  if (!(strip_m >= 0.0)) return Error{"plan: --strip-m must be 0 (at once) or a height in m"};
+  if (in.osm_path.empty()) strip_m = 0.0;  // city models alone: read file by file at once
+  auto built = strip_m > 0.0 ? build_table_by_strips(table_inputs, strip_m, plan_dir + "/strips")
+                             : build_table(table_inputs);
   if (!built.ok()) return built.error();
-  // The plan holds all its corridor reaches in one process: a budget it could not keep is an
-  // error, as the single bake's (cell_batches.cpp), not a budget silently passed.
+  plan.strips = built->strips;
+  plan.strip_m = plan.strips > 0 ? strip_m : 0.0;
+  // The plan holds what its corridor reaches (or a strip of it) in one process: a budget it
+  // could not keep is an error, as the single bake's (cell_batches.cpp), not a budget
+  // silently passed.
   if (const double peak = peak_resident_mb();
       in.memory_budget_mb > 0.0 && peak >= 0.9 * in.memory_budget_mb) {
     char text[320];
     std::snprintf(text, sizeof text,
                   "plan: memory budget %.0f MiB: the import and the feature table took %.0f MiB "
-                  "(the plan holds all its corridor reaches in one process; give --memory-mb "
-                  "more or a narrower --corridor-m)",
-                  in.memory_budget_mb, peak);
+                  "(%s; give --memory-mb more or a narrower --corridor-m)",
+                  in.memory_budget_mb, peak,
+                  plan.strips > 0 ? "the plan holds a strip of the input and the whole table: "
+                                    "a lower --strip-m holds less"
+                                  : "the plan holds all its corridor reaches in one process");
     return Error{text};
   }
   plan.origin = built->result.origin;
@@ -237,6 +251,7 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs,
     const OsmRelationReach relations = std::move(built->osm_relations);
     built->scene = BakedScene{};
     built->block_cells = BlockCellSets{};
+    return_freed_memory();
     if (in.progress) in.progress("extracts", 0.0);
     std::vector<OsmExtract> extracts(jobs);
     for (std::size_t k = 0; k < jobs; ++k) {

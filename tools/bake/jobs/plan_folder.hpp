@@ -5,10 +5,15 @@
 // the plan's checksums. Private to tools/bake/jobs.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <cstring>
+#include <istream>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -38,6 +43,101 @@ inline std::string extract_file(std::size_t job) {
 
 std::string hex(std::uint64_t v);                     // 16 hex digits
 Result<std::uint64_t> parse_hex(const JsonValue& v);  // 16 hex digits, else v fails
+
+static_assert(std::endian::native == std::endian::little);
+
+// Little-endian records appended to a byte string, and read back with every count checked
+// against the bytes left.
+class Bytes {
+ public:
+  template <typename T>
+  void put(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_ring(const Ring& r) {
+    put(std::uint64_t(r.size()));
+    for (const glm::dvec2& q : r) put(q.x), put(q.y);
+  }
+  void put_polygon(const Polygon& p) {
+    put(std::uint64_t(p.holes.size()));
+    put_ring(p.outer);
+    for (const Ring& h : p.holes) put_ring(h);
+  }
+  void put_text(std::string_view t) {
+    put(std::uint64_t(t.size()));
+    bytes_.append(t);
+  }
+  std::string& str() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Cursor {
+ public:
+  Cursor(std::string path, std::istream& in, std::uint64_t size)
+      : path_(std::move(path)), in_(in), size_(size) {}
+  template <typename T>
+  T get() {
+    T v{};
+    if (take(sizeof v)) in_.read(reinterpret_cast<char*>(&v), sizeof v);
+    if (!in_) fail("read error");
+    return v;
+  }
+  // A count of records of at least `each` bytes: refused where the bytes left cannot hold it.
+  std::size_t count(std::size_t each, const char* what) {
+    const auto n = get<std::uint64_t>();
+    if (error_.empty() && n > (size_ - at_) / each)
+      fail(std::string(what) + ": " + std::to_string(n) + " cannot fit the bytes left");
+    return error_.empty() ? std::size_t(n) : 0;
+  }
+  std::string text() {
+    std::string t(count(1, "text bytes"), '\0');
+    if (!t.empty() && take(t.size())) in_.read(t.data(), std::streamsize(t.size()));
+    if (!in_) fail("read error");
+    return t;
+  }
+  Ring ring() {
+    Ring r(count(16, "ring points"));
+    for (glm::dvec2& q : r) q.x = get<double>(), q.y = get<double>();
+    return r;
+  }
+  Polygon polygon() {
+    Polygon p;
+    p.holes.resize(count(8, "holes"));
+    p.outer = ring();
+    for (Ring& h : p.holes) h = ring();
+    return p;
+  }
+  bool magic(const char (&m)[8]) {
+    char have[8] = {};
+    if (take(8)) in_.read(have, 8);
+    if (error_.empty() && (!in_ || std::memcmp(have, m, 8) != 0)) fail("not a file of this kind");
+    return error_.empty();
+  }
+  void fail(const std::string& why) {
+    if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
+  }
+  bool done() const { return at_ == size_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool take(std::size_t n) {
+    if (!error_.empty()) return false;
+    if (size_ - at_ < n) {
+      fail("the file ends here (cut short)");
+      return false;
+    }
+    at_ += n;
+    return true;
+  }
+  std::string path_;
+  std::istream& in_;
+  std::uint64_t size_ = 0;
+  std::uint64_t at_ = 0;
+  std::string error_;
+};
 
 // What tells a feature from every other, the same in the plan's whole scene and in a job's
 // region: everything of its row but the area (which only the job meshing it knows), and the

@@ -3,4 +3,5 @@ target_sources(berann_bake PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/bake_jobs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bake_plan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan_folder.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan_strips.cpp
 )

@@ -107,6 +107,15 @@ std::uint32_t Builder::add_feature(FeatureClass cls, std::string kind, std::stri
   return scene_.features.back().id;
 }
 
+std::uint32_t Builder::add_row(const FeatureRow& row) {
+  const SceneFeature& f = row.feature;
+  const std::uint32_t id = add_feature(f.feature_class, row.kind, row.name, f.height_m, f.landmark,
+                                       f.centroid_enu, row.source, row.bounds, row.shape);
+  scene_.features[id].area_m2 = f.area_m2;
+  for (const SceneLabel& l : row.labels) scene_.labels.push_back({l.text, id, l.polyline_enu});
+  return id;
+}
+
 // A feature this build does not mesh (SceneBuildOptions::meshes_only): its id, an empty row.
 std::uint32_t Builder::skip_feature() {
   SceneFeature f;

@@ -40,6 +40,13 @@ class Builder {
                             bool landmark, glm::dvec3 centroid, std::string source,
                             const Bounds2& bounds, std::uint64_t shape);
 
+  // A row of another build's table (feature_row, scene_builder.hpp) as this one's next.
+  std::uint32_t add_row(const FeatureRow& row);
+  void reserve(std::size_t features) {
+    scene_.features.reserve(features), scene_.source_ids.reserve(features);
+    scene_.feature_bounds.reserve(features), scene_.feature_shapes.reserve(features);
+  }
+
   // A feature this build does not mesh (SceneBuildOptions::meshes_only): its id, an empty row.
   std::uint32_t skip_feature();
   bool skips(bool meshed) const { return options_.meshes_only && !meshed; }

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <map>
+#include <queue>
 #include <tuple>
 #include <vector>
 
@@ -25,15 +26,13 @@ using scene_features::kFlatGroundZ;
 // Without a DEM the ground is flat: at 0 m, or under the city models, which stand at their
 // real heights (tags["base_z_m"], a building's lowest point; 400-600 m in a Swiss city): the
 // 10th percentile of their bases, so a few sunken or floating buildings do not move it.
-FlatGround flat_ground_of(const CityModel& model) {
-  FlatGround flat;
+void FlatGroundTerms::add(const CityModel& model) {
   for (const Street& s : model.streets) {
-    for (const auto& p : s.centerline) flat.extent.add(p);
+    for (const auto& p : s.centerline) extent.add(p);
   }
-  std::vector<double> bases;
   for (const Building& b : model.buildings) {
     for (const auto& part : b.parts) {
-      for (const auto& p : part.footprint.outer) flat.extent.add(p);
+      for (const auto& p : part.footprint.outer) extent.add(p);
     }
     const auto it = b.tags.find("base_z_m");
     if (it == b.tags.end()) continue;
@@ -41,11 +40,22 @@ FlatGround flat_ground_of(const CityModel& model) {
     const double z = std::strtod(it->second.c_str(), &end);
     if (end != it->second.c_str() && std::isfinite(z)) bases.push_back(z);
   }
+}
+
+FlatGround FlatGroundTerms::ground() {
+  FlatGround flat;
+  flat.extent = extent;
   if (bases.empty()) return flat;
   const auto at = bases.begin() + static_cast<std::ptrdiff_t>(bases.size() / 10);
   std::nth_element(bases.begin(), at, bases.end());
   flat.z_m = *at;
   return flat;
+}
+
+FlatGround flat_ground_of(const CityModel& model) {
+  FlatGroundTerms terms;
+  terms.add(model);
+  return terms.ground();
 }
 
 BlockCellSets compute_block_cells(const CityModel& model, int threads) {
@@ -66,49 +76,41 @@ std::size_t BakedScene::triangle_count() const {
 
 namespace {
 
-// build_scene; `release`: the model itself, released as it is taken in (null: kept).
-Result<BakedScene> build_scene_from(const CityModel& model, CityModel* release,
-                                    const SceneBuildOptions& options_in, ImportReport& report) {
-  if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
-  if (options_in.build_loas && options_in.block_cells == nullptr) release = nullptr;
-  SceneBuildOptions options = options_in;
-  const FlatGround flat = options.flat_ground ? *options.flat_ground : flat_ground_of(model);
-  if (!options.ground && options.terrain_mesh == nullptr) {
-    // Streets, areas and landmarks stand on the flat ground too.
-    options.ground = [z = flat.z_m](const glm::dvec2&) { return z; };
-  }
-  Builder builder(options, report);
-  auto progress = [&](const char* step, double f) {
-    if (options.progress) options.progress(step, f);
-  };
-  progress("terrain", 0.0);
-  std::uint32_t terrain_id = 0;
-  if (options.terrain_mesh != nullptr) {
-    terrain_id = builder.add_terrain(*options.terrain_mesh);
-  } else if (!flat.extent.empty()) {
-    builder.add_flat_ground(flat.extent, flat.z_m + kFlatGroundZ);
-  }
+// What add_lists leaves for the LoAs: the landmarks (buildings, with their ids; where the
+// model is released, kept apart) and the landmark points' ids.
+struct Lists {
+  std::vector<Building> kept_landmarks;
+  std::vector<std::pair<const Building*, std::uint32_t>> landmark_ids;  // building, id
+  std::vector<std::uint32_t> point_ids;
+};
+
+// The model's lists in the table's order (areas, waterways, streets, buildings into "G0",
+// landmark points), `item(list, ordinal)` after each item; `release`: the model itself,
+// released as it is taken in (null: kept).
+template <typename Progress, typename Item>
+Lists add_lists(Builder& builder, const CityModel& model, CityModel* release, Progress&& progress,
+                Item&& item) {
+  Lists lists;
   progress("areas", 0.0);
-  for (const Area& a : model.areas) builder.add_area(a);
-  for (const Waterway& w : model.waterways) builder.add_waterway(w);
+  for (const Area& a : model.areas) builder.add_area(a), item(0, a.ordinal);
+  for (const Waterway& w : model.waterways) builder.add_waterway(w), item(1, w.ordinal);
   if (release != nullptr) release->areas = {}, release->waterways = {};
   progress("streets", 0.0);
-  for (const Street& s : model.streets) builder.add_street(s);
+  for (const Street& s : model.streets) builder.add_street(s), item(2, s.ordinal);
   if (release != nullptr) release->streets = {};
   // The landmarks, drawn again in every LoA (where the model is released, kept apart).
-  std::vector<Building> kept_landmarks;
   std::vector<std::uint32_t> kept_ids;
-  std::vector<std::pair<const Building*, std::uint32_t>> landmark_ids;  // building, id
   const std::size_t n = model.buildings.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Building& b = model.buildings[i];
     const std::uint32_t id = builder.add_building(b, "G0", 0);
+    item(3, b.ordinal);
     if (b.landmark && id != 0) {
       if (release != nullptr) {
-        kept_landmarks.push_back(b);
+        lists.kept_landmarks.push_back(b);
         kept_ids.push_back(id);
       } else {
-        landmark_ids.emplace_back(&b, id);
+        lists.landmark_ids.emplace_back(&b, id);
       }
     }
     if (release != nullptr) release->buildings[i] = Building{};
@@ -116,45 +118,91 @@ Result<BakedScene> build_scene_from(const CityModel& model, CityModel* release,
   }
   if (release != nullptr) {
     release->buildings = {};
-    for (std::size_t k = 0; k < kept_landmarks.size(); ++k)
-      landmark_ids.emplace_back(&kept_landmarks[k], kept_ids[k]);
+    for (std::size_t k = 0; k < lists.kept_landmarks.size(); ++k)
+      lists.landmark_ids.emplace_back(&lists.kept_landmarks[k], kept_ids[k]);
   }
   progress("buildings", 1.0);
-  std::vector<std::uint32_t> point_ids(model.landmarks.size(), 0);
+  lists.point_ids.assign(model.landmarks.size(), 0);
   for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
-    builder.add_landmark_point(model.landmarks[i], "G0", point_ids[i]);
+    builder.add_landmark_point(model.landmarks[i], "G0", lists.point_ids[i]);
+    item(4, model.landmarks[i].ordinal);
   }
+  return lists;
+}
+
+// The options a build runs with: on the flat ground where there is no terrain.
+SceneBuildOptions with_ground(const SceneBuildOptions& options_in, const FlatGround& flat) {
+  SceneBuildOptions options = options_in;
+  if (!options.ground && options.terrain_mesh == nullptr) {
+    // Streets, areas and landmarks stand on the flat ground too.
+    options.ground = [z = flat.z_m](const glm::dvec2&) { return z; };
+  }
+  return options;
+}
+
+// The first feature: the terrain (its id) or the flat ground (0).
+std::uint32_t add_ground(Builder& builder, const SceneBuildOptions& options,
+                         const FlatGround& flat) {
+  if (options.progress) options.progress("terrain", 0.0);
+  if (options.terrain_mesh != nullptr) return builder.add_terrain(*options.terrain_mesh);
+  if (!flat.extent.empty()) builder.add_flat_ground(flat.extent, flat.z_m + kFlatGroundZ);
+  return 0;
+}
+
+// What follows the lists: the far ground, then the LoAs (their cells: options.block_cells,
+// else computed from `model`), each with the landmarks again.
+void add_far_ground_and_loas(Builder& builder, const SceneBuildOptions& options,
+                             std::uint32_t terrain_id, const CityModel& model, const Lists& lists) {
+  auto progress = [&](const char* step, double f) {
+    if (options.progress) options.progress(step, f);
+  };
   if (options.terrain_mesh != nullptr && options.far_base.terrain_mesh != nullptr) {
     progress("far ground", 0.0);
     builder.add_far_base(terrain_id);
   }
   builder.scene().loas.push_back({"G0", "original buildings"});
-  if (options.build_loas) {
-    struct Level {
-      const char* name;
-      const char* description;
-      bool major_only;
-    };
-    for (const Level& level : {Level{"G1", "building-block cells", false},
-                               Level{"G2", "coarse cells of the major streets", true}}) {
-      progress(level.name, 0.0);
-      builder.scene().loas.push_back({level.name, level.description});
-      const std::vector<BlockCell> computed =
-          options.block_cells != nullptr
-              ? std::vector<BlockCell>{}
-              : build_block_cells(model.streets, model.buildings, model.areas, level.major_only);
-      const std::vector<BlockCell>& cells = options.block_cells == nullptr ? computed
-                                            : level.major_only             ? options.block_cells->g2
-                                                               : options.block_cells->g1;
-      builder.add_cells(cells, level.name, level.major_only ? "coarse_cell" : "block");
-      // Landmarks survive every LoA: the same feature id, drawn again in this layer.
-      for (const auto& [building, id] : landmark_ids)
-        builder.add_building(*building, level.name, id);
-      for (std::size_t i = 0; i < model.landmarks.size(); ++i) {
-        builder.add_landmark_point(model.landmarks[i], level.name, point_ids[i]);
-      }
-    }
+  if (!options.build_loas) return;
+  struct Level {
+    const char* name;
+    const char* description;
+    bool major_only;
+  };
+  for (const Level& level : {Level{"G1", "building-block cells", false},
+                             Level{"G2", "coarse cells of the major streets", true}}) {
+    progress(level.name, 0.0);
+    builder.scene().loas.push_back({level.name, level.description});
+    const std::vector<BlockCell> computed =
+        options.block_cells != nullptr
+            ? std::vector<BlockCell>{}
+            : build_block_cells(model.streets, model.buildings, model.areas, level.major_only);
+    const std::vector<BlockCell>& cells = options.block_cells == nullptr ? computed
+                                          : level.major_only             ? options.block_cells->g2
+                                                                         : options.block_cells->g1;
+    builder.add_cells(cells, level.name, level.major_only ? "coarse_cell" : "block");
+    // Landmarks survive every LoA: the same feature id, drawn again in this layer.
+    for (const auto& [building, id] : lists.landmark_ids)
+      builder.add_building(*building, level.name, id);
+    std::vector<std::uint32_t> point_ids = lists.point_ids;
+    for (std::size_t i = 0; i < point_ids.size(); ++i)
+      builder.add_landmark_point(model.landmarks[i], level.name, point_ids[i]);
   }
+}
+
+// build_scene; `release`: the model itself, released as it is taken in (null: kept).
+Result<BakedScene> build_scene_from(const CityModel& model, CityModel* release,
+                                    const SceneBuildOptions& options_in, ImportReport& report) {
+  if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  if (options_in.build_loas && options_in.block_cells == nullptr) release = nullptr;
+  const FlatGround flat = options_in.flat_ground ? *options_in.flat_ground : flat_ground_of(model);
+  const SceneBuildOptions options = with_ground(options_in, flat);
+  Builder builder(options, report);
+  auto progress = [&](const char* step, double f) {
+    if (options.progress) options.progress(step, f);
+  };
+  const std::uint32_t terrain_id = add_ground(builder, options, flat);
+  const Lists lists =
+      add_lists(builder, model, release, progress, [](std::size_t, const Ordinal&) {});
+  add_far_ground_and_loas(builder, options, terrain_id, model, lists);
   return builder.finish();
 }
 
@@ -168,6 +216,87 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
 Result<BakedScene> build_scene(CityModel&& model, const SceneBuildOptions& options,
                                ImportReport& report) {
   return build_scene_from(model, &model, options, report);
+}
+
+}  // namespace berann::bake
+
+namespace berann::bake {
+
+Result<FeatureRows> build_feature_rows(CityModel&& model, const SceneBuildOptions& options_in,
+                                       ImportReport& report) {
+  if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  if (!options_in.flat_ground) return Error{"feature rows: the flat ground is the table's"};
+  SceneBuildOptions options = with_ground(options_in, *options_in.flat_ground);
+  options.owns = [](int, int) { return false; };
+  options.progress = nullptr;
+  Builder builder(options, report);
+  FeatureRows out;
+  std::uint32_t first = 1;
+  const auto item = [&](std::size_t list, const Ordinal& ordinal) {
+    const auto end = static_cast<std::uint32_t>(builder.scene().features.size());
+    out.lists[list].push_back({ordinal, first, end});
+    first = end;
+  };
+  (void)add_lists(
+      builder, model, &model, [](const char*, double) {}, item);
+  out.rows = builder.finish();
+  return out;
+}
+
+FeatureRow feature_row(const BakedScene& scene, std::uint32_t id) {
+  FeatureRow row;
+  const SceneFeature& f = scene.features[id];
+  row.feature = f;
+  row.kind = scene.text->kind(f.kind_index);
+  row.name = scene.text->view(f.name_text);
+  row.source = scene.source_id(f);
+  row.bounds = scene.feature_bounds[id];
+  row.shape = scene.feature_shapes[id];
+  // The labels are in their features' order.
+  const auto first =
+      std::lower_bound(scene.labels.begin(), scene.labels.end(), id,
+                       [](const SceneLabel& l, std::uint32_t at) { return l.feature_id < at; });
+  for (auto it = first; it != scene.labels.end() && it->feature_id == id; ++it)
+    row.labels.push_back(*it);
+  return row;
+}
+
+Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
+                                          std::size_t rows, const SceneBuildOptions& options_in,
+                                          ImportReport& report) {
+  if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
+  if (!options_in.flat_ground) return Error{"feature table: no flat ground given"};
+  if (options_in.build_loas && options_in.block_cells == nullptr)
+    return Error{"feature table: the LoAs' block cells are not given"};
+  SceneBuildOptions options = with_ground(options_in, *options_in.flat_ground);
+  options.owns = [](int, int) { return false; };
+  Builder builder(options, report);
+  std::size_t cells = 0;
+  if (options.build_loas) cells = options.block_cells->g1.size() + options.block_cells->g2.size();
+  builder.reserve(rows + cells + 4);
+  const std::uint32_t terrain_id = add_ground(builder, options, *options.flat_ground);
+  // Each list in turn: the regions' items merged by ordinal (each region's in order).
+  using Head = std::pair<Ordinal, std::size_t>;  // the next item's ordinal, its region
+  std::vector<FeatureItem> next(regions.size());
+  for (std::size_t list = 0; list < FeatureRows::kLists; ++list) {
+    std::priority_queue<Head, std::vector<Head>, std::greater<Head>> heads;
+    const auto read = [&](std::size_t r) -> Status {
+      auto more = regions[r](list, next[r]);
+      if (!more.ok()) return more.error();
+      if (*more) heads.emplace(next[r].ordinal, r);
+      return ok_status();
+    };
+    for (std::size_t r = 0; r < regions.size(); ++r)
+      if (Status s = read(r); !s.ok()) return s.error();
+    while (!heads.empty()) {
+      const std::size_t r = heads.top().second;
+      heads.pop();
+      for (const FeatureRow& row : next[r].rows) builder.add_row(row);
+      if (Status s = read(r); !s.ok()) return s.error();
+    }
+  }
+  add_far_ground_and_loas(builder, options, terrain_id, CityModel{}, Lists{});
+  return builder.finish();
 }
 
 }  // namespace berann::bake

@@ -9,6 +9,7 @@
 // Does not import (osm/, citymodel/, dem/), clip (corridor.hpp) or write files (pack/).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -39,6 +40,14 @@ struct FlatGround {
   Bounds2 extent;
 };
 FlatGround flat_ground_of(const CityModel& model);
+// The same, of a model taken part by part (a table built region by region): each part's
+// streets and buildings added, the ground of them all.
+struct FlatGroundTerms {
+  Bounds2 extent;
+  std::vector<double> bases;  // the city models' building bases (m)
+  void add(const CityModel& model);
+  FlatGround ground();
+};
 
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
@@ -121,5 +130,50 @@ Result<BakedScene> build_scene(const CityModel& model, const SceneBuildOptions& 
 // With options.build_loas and no options.block_cells the cells need the model: it is kept.
 Result<BakedScene> build_scene(CityModel&& model, const SceneBuildOptions& options,
                                ImportReport& report);
+
+// A feature table built region by region (the plan by strips, plan_strips.hpp): each region
+// gives the rows of the features it owns (each feature owned by one region), and the table
+// is assembled from all of them in the order one model of the whole input gives (ordinals,
+// model.hpp): the same table as build_scene of that model with no cell owned.
+struct FeatureRows {
+  // Where each item of the lists (areas, waterways, streets, buildings, landmark points)
+  // left its rows in `rows`: ids [first, end) (none where the item gives no row).
+  struct Item {
+    Ordinal ordinal;
+    std::uint32_t first = 0, end = 0;
+  };
+  static constexpr std::size_t kLists = 5;
+  std::array<std::vector<Item>, kLists> lists;
+  BakedScene rows;  // no ground, far ground or LoA cells; nothing meshed
+};
+// A region's rows, the model released as they are built; options as the table's
+// (options.flat_ground given: the whole input's).
+Result<FeatureRows> build_feature_rows(CityModel&& model, const SceneBuildOptions& options,
+                                       ImportReport& report);
+// One row apart from its table, its strings and labels held (SceneFeature's id, kind_index
+// and name_text, and the labels' feature_id, are its table's).
+struct FeatureRow {
+  SceneFeature feature;
+  std::string kind, name, source;
+  Bounds2 bounds;
+  std::uint64_t shape = 0;
+  std::vector<SceneLabel> labels;
+};
+FeatureRow feature_row(const BakedScene& scene, std::uint32_t id);
+// An item of a region's lists with its rows.
+struct FeatureItem {
+  Ordinal ordinal;
+  std::vector<FeatureRow> rows;
+};
+// A region's items, list by list and each list in order (as FeatureRows holds them): the
+// next item of `list` into `item`, false past the list's last; an error ends the assembly.
+using NextFeatureItem = std::function<Result<bool>(std::size_t list, FeatureItem& item)>;
+// The table: the terrain (options.terrain_mesh) or the flat ground (options.flat_ground),
+// the regions' items list by list merged by ordinal, the far ground, then the LoAs with
+// options.block_cells. Nothing is meshed (the landmarks' copies in the LoAs are meshes
+// only). `rows`: how many the regions hold, reserved.
+Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
+                                          std::size_t rows, const SceneBuildOptions& options,
+                                          ImportReport& report);
 
 }  // namespace berann::bake

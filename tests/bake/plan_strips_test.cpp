@@ -1,0 +1,156 @@
+// The plan by strips (bake/jobs/plan_strips.hpp): the plan's folder (its table, each job's
+// keys, cells, sea and extract, plan.json) is the one the import at once gives, byte for byte,
+// on the synthetic city with its DEM, on OSM with city models replacing its buildings (the flat
+// ground under their bases), and on Monaco with the sea; the jobs of such a plan merge into
+// the single bake's pack; a strip height out of range is refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include <berann/core/file_io.hpp>
+#include "bake/citymodel/city_model_import.hpp"
+#include "bake/jobs/bake_jobs.hpp"
+#include "bake/synth/synth_city.hpp"
+#include "bake_test_support.hpp"
+#include "citymodel/delft_variants.hpp"
+#include "support/test_data.hpp"
+
+namespace berann::bake {
+namespace {
+
+// Plans `in` into `dir`/whole (at once) and `dir`/strips (strips of strip_m) and checks that
+// the two folders hold the same files, byte for byte; returns the plan by strips.
+Result<BakePlan> expect_strips_plan_the_same(const BakeInputs& in, std::size_t jobs, double strip_m,
+                                             const std::string& dir) {
+  const std::string name = std::filesystem::path(dir).filename().string();
+  auto whole = plan_bake(in, jobs, dir + "/whole", 0.0);
+  if (!whole.ok()) return whole.error();
+  auto strips = plan_bake(in, jobs, dir + "/strips", strip_m);
+  if (!strips.ok()) return strips.error();
+  EXPECT_EQ(whole->strips, 0u);
+  EXPECT_EQ(strips->features, whole->features);
+  test::expect_same_pack(dir + "/whole", dir + "/strips", name);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/strips/strips")) << "the strips' files are left";
+  return strips;
+}
+
+// The synthetic city of about `buildings` written into a fresh folder, and its bake's inputs.
+Result<BakeInputs> synth_inputs(const std::string& name, std::size_t buildings) {
+  SynthOptions synth;
+  synth.target_buildings = buildings;
+  auto files = write_synth_city(test::fresh_temp_dir(name), synth);
+  if (!files.ok()) return files.error();
+  BakeInputs in = synth_city_bake_inputs(*files);
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  return in;
+}
+
+TEST(PlanStrips, MergedJobsOfAPlanByStripsAreTheSingleBake) {
+  auto synth = synth_inputs("strips_src", 400);
+  ASSERT_TRUE(synth.ok()) << synth.error().message;
+  BakeInputs in = *synth;
+  in.threads = 1;
+  in.halo_m = kMinImportHaloM;
+  // Strips of 300 m over the city's 1.5 km: every street, block and park of some size
+  // crosses a strip's border.
+  const std::string plans = test::fresh_temp_dir("strips_synth");
+  auto plan = expect_strips_plan_the_same(in, 3, 300.0, plans);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_GE(plan->strips, 4u);
+  const std::string dir = plans + "/strips";
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto r = run_bake_job(dir, k);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+  }
+  const std::string merged = test::fresh_temp_dir("strips_merged");
+  auto m = merge_bake_jobs(dir, merged, false);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  in.out_dir = test::fresh_temp_dir("strips_single");
+  auto single = bake(in);
+  ASSERT_TRUE(single.ok()) << single.error().message;
+  test::expect_same_pack(in.out_dir, merged, "the jobs of a plan by strips");
+}
+
+// OSM around Delft: a grid of streets with a long primary street across it, buildings in
+// every block, a park and a river across many strips, a landmark; the Delft city model and a
+// copy of 60 of its buildings 1.5 km east replace the OSM buildings in their extents, and
+// their bases (some 0-40 m) set the flat ground's height.
+TEST(PlanStrips, OsmWithCityModelsGivesTheTableOfTheImportAtOnce) {
+  BERANN_REQUIRE_DATA(delft, "citymodel/delft.city.json");
+  const std::string dir = test::fresh_temp_dir("strips_delft_src");
+  const nlohmann::json doc = test::read_delft(delft);
+  const std::string east = dir + "/east.city.json";
+  ASSERT_TRUE(
+      write_text_file(east, test::spread(doc, std::vector<glm::dvec2>(60, {1500.0, 0.0})).dump())
+          .ok());
+  auto extent = city_model_extent(delft);
+  ASSERT_TRUE(extent.ok()) << extent.error().message;
+  GeoPoint centre = extent->center();
+  centre.alt_m = 0.0;
+  test::OsmXml xml{LocalFrame(centre)};
+  const auto tag = [](const char* k, const std::string& v) {
+    return "<tag k=\"" + std::string(k) + "\" v=\"" + v + "\"/>";
+  };
+  int way = 1;
+  for (int i = 0; i <= 10; ++i) {
+    const double y = -600.0 + 120.0 * i;
+    xml.line(way++, {{-700.0, y}, {2300.0, y}},
+             tag("highway", "residential") + tag("name", "Dwarsstraat " + std::to_string(i)));
+  }
+  for (int i = 0; i <= 20; ++i) {
+    const double x = -700.0 + 150.0 * i;
+    xml.line(way++, {{x, -600.0}, {x, 600.0}}, tag("highway", i % 5 == 0 ? "tertiary" : "service"));
+  }
+  xml.line(way++, {{-700.0, -600.0}, {800.0, 0.0}, {2300.0, 600.0}},
+           tag("highway", "primary") + tag("name", "Lange Weg"));
+  for (double x = -680.0; x < 2280.0; x += 75.0)
+    for (double y = -580.0; y < 580.0; y += 60.0)
+      xml.ring(way++, x + 10.0, y + 10.0, x + 40.0, y + 35.0,
+               tag("building", "yes") + tag("height", std::to_string(6 + int(x + y) % 20)));
+  xml.ring(way++, -640.0, -560.0, -420.0, 560.0, tag("leisure", "park") + tag("name", "Park"));
+  xml.line(way++, {{2000.0, -650.0}, {1980.0, 0.0}, {2010.0, 650.0}},
+           tag("waterway", "river") + tag("name", "Schie"));
+  xml.node(300.0, 250.0, tag("tourism", "attraction") + tag("name", "Toren"));
+  const std::string osm = dir + "/delft.osm";
+  ASSERT_TRUE(write_text_file(osm, xml.text()).ok());
+  BakeInputs in;
+  in.osm_path = osm;
+  in.city_model_paths = {delft, east};
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.no_labels = true;
+  in.tile_size_m = 100.0;
+  in.halo_m = kMinImportHaloM;
+  auto plan = expect_strips_plan_the_same(in, 4, 200.0, test::fresh_temp_dir("strips_delft"));
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_GE(plan->strips, 6u);
+  EXPECT_NE(plan->terms.flat.z_m, 0.0) << "the city models' bases";
+}
+
+TEST(PlanStrips, MonacoWithTheSeaAndTheDemGivesTheTableOfTheImportAtOnce) {
+  BERANN_REQUIRE_DATA(osm, "osm/monaco_2016-03-05.osm.pbf");
+  BERANN_REQUIRE_DATA(dem, "dem/N43E007.hgt.zip");
+  BakeInputs in;
+  in.osm_path = osm;
+  in.dem_path = dem;
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  in.no_labels = true;
+  in.origin = GeoPoint{43.735, 7.42, 0.0};
+  in.extent_m = 1200.0;
+  auto plan = expect_strips_plan_the_same(in, 3, 500.0, test::fresh_temp_dir("strips_monaco"));
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_GE(plan->strips, 4u);
+}
+
+TEST(PlanStrips, AStripHeightOutOfRangeIsRefused) {
+  auto in = synth_inputs("strips_bad_src", 100);
+  ASSERT_TRUE(in.ok()) << in.error().message;
+  for (const double bad : {50.0, -5.0, 1e9}) {
+    auto plan = plan_bake(*in, 2, test::fresh_temp_dir("strips_bad"), bad);
+    ASSERT_FALSE(plan.ok()) << bad;
+    EXPECT_NE(plan.error().message.find("--strip-m"), std::string::npos) << plan.error().message;
+  }
+}
+
+}  // namespace
+}  // namespace berann::bake

@@ -1,0 +1,375 @@
+#include "bake/jobs/plan_strips.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fstream>
+#include <memory>
+
+#include <berann/core/file_io.hpp>
+#include "bake/cells/cell_batches.hpp"
+#include "bake/jobs/plan_folder.hpp"
+#include "bake/loa/block_cells.hpp"
+#include "bake/osm/coastline.hpp"
+#include "bake/osm/osm_extracts.hpp"
+
+namespace berann::bake {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kEndless = 1e300;
+
+// The strips: n of height h from y0 up, the first reaching down and the last up without end.
+struct Strips {
+  double y0 = 0.0, h = 1.0;
+  std::size_t n = 1;
+  std::size_t of(double y) const {
+    const double k = std::floor((y - y0) / h);
+    if (!(k > 0.0)) return 0;  // below the first (and not a number)
+    return k >= double(n - 1) ? n - 1 : std::size_t(k);
+  }
+  Region region(std::size_t s) const {
+    Bounds2 b;
+    b.min = {-kEndless, s == 0 ? -kEndless : y0 + double(s) * h};
+    b.max = {kEndless, s + 1 == n ? kEndless : y0 + double(s + 1) * h};
+    Region r;
+    r.parts.push_back(b);
+    return r;
+  }
+};
+
+// Where a feature is owned: the bottom of these bounds (those its import and region are
+// tested with).
+Bounds2 owner_bounds(const Building& b) {
+  return footprint_bounds(b);
+}
+Bounds2 owner_bounds(const Street& s) {
+  return ring_bounds(s.centerline);
+}
+Bounds2 owner_bounds(const Waterway& w) {
+  return ring_bounds(w.centerline);
+}
+Bounds2 owner_bounds(const Area& a) {
+  return ring_bounds(a.polygon.outer);
+}
+Bounds2 owner_bounds(const Landmark& l) {
+  return Bounds2{l.position, l.position};
+}
+
+// Strip s's own features, moved out of `model` (each list in its order).
+CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
+  CityModel owned;
+  const auto take = [&](auto& from, auto& to) {
+    for (auto& item : from)
+      if (strips.of(owner_bounds(item).min.y) == s) to.push_back(std::move(item));
+    from = {};
+  };
+  take(model.buildings, owned.buildings);
+  take(model.streets, owned.streets);
+  take(model.areas, owned.areas);
+  take(model.waterways, owned.waterways);
+  take(model.landmarks, owned.landmarks);
+  return owned;
+}
+
+void add_bounds(Bounds2& to, const Bounds2& b) {
+  if (!b.empty()) to.add(b.min), to.add(b.max);
+}
+
+// What the first pass fixes of the whole input, and the strips' extracts.
+struct FirstPass {
+  SceneTerms terms;  // osm_bounds, city_model_extents
+  std::vector<Polygon> sea;
+  OsmRelationReach relations;
+  Strips strips;
+  std::vector<std::string> extracts;
+  double halo_m = 0.0;
+};
+
+Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, double strip_m,
+                             const std::string& work_dir, ImportReport& report) {
+  FirstPass first;
+  const LocalFrame frame(setup.origin);
+  if (in.progress) in.progress("first pass", 0.0);
+  OsmImportOptions nowhere = in.osm;
+  nowhere.regions.clear();
+  nowhere.regions.emplace_back();
+  nowhere.regions.back().parts.push_back(Bounds2{glm::dvec2(kEndless), glm::dvec2(kEndless)});
+  nowhere.record_relations = true;
+  ImportReport survey_report;  // the strips count the objects
+  auto survey = import_osm(in.osm_path, frame, survey_report, nowhere);
+  if (!survey.ok()) return survey.error();
+  first.terms.osm_bounds = survey->considered_bounds;
+  first.sea = sea_polygons(survey->coastlines, first.terms.osm_bounds, report);
+  first.relations = std::move(survey->relations);
+  survey->coastlines = {};
+  ImportReport extents_report;
+  auto extents = city_model_extents(in, frame, extents_report);
+  if (!extents.ok()) return extents.error();
+  first.terms.city_model_extents = std::move(extents).value();
+  // The strips over what the import considered (and the city models' extents), within the
+  // corridor's bounds.
+  Bounds2 span = first.terms.osm_bounds;
+  for (const Bounds2& e : first.terms.city_model_extents)
+    if (!e.empty()) span.add(e.min), span.add(e.max);
+  if (setup.corridor && !span.empty()) {
+    const Bounds2& c = setup.corridor->bounds();
+    span.min.y = std::max(span.min.y, c.min.y);
+    span.max.y = std::min(span.max.y, c.max.y);
+  }
+  Strips& strips = first.strips;
+  strips.h = strip_m;
+  if (!span.empty() && span.max.y > span.min.y) {
+    strips.y0 = span.min.y;
+    strips.n = std::size_t(
+        std::clamp(std::ceil((span.max.y - span.min.y) / strip_m), 1.0, double(kMaxExtracts)));
+    strips.h = std::max(strip_m, (span.max.y - span.min.y) / double(strips.n));
+  }
+  if (in.progress) in.progress("first pass", 1.0);
+  // Each strip's extract: what reaches into it grown by the halo; a band of block squares
+  // (kBlockBandRows) whose middle lies in the strip reaches at most half a band beyond it.
+  first.halo_m = std::max(in.halo_m, kImportHaloM) + 0.5 * kBlockSquareM * kBlockBandRows;
+  if (Status s = make_directories(work_dir); !s.ok()) return s.error();
+  std::vector<OsmExtract> extracts(strips.n);
+  for (std::size_t s = 0; s < strips.n; ++s) {
+    extracts[s].region = strips.region(s).grown(first.halo_m);
+    extracts[s].path = work_dir + "/strip_" + std::to_string(s) + ".osm.pbf";
+    first.extracts.push_back(extracts[s].path);
+  }
+  OsmImportOptions osm = in.osm;
+  if (setup.corridor) osm.regions = {setup.corridor->reach(in.halo_m)};
+  if (in.progress) in.progress("strips", 0.0);
+  if (Status s = write_osm_extracts(in.osm_path, frame, first.relations, extracts, osm,
+                                    /*coastlines=*/false);
+      !s.ok())
+    return s.error();
+  return first;
+}
+
+// Strip s's import: its extract, with the sea and the city models reaching into it, clipped.
+Result<CityModel> import_strip(const BakeInputs& in, const BakeSetup& setup, const FirstPass& first,
+                               std::size_t s, ImportReport& report) {
+  BakeInputs strip = in;
+  strip.origin = setup.origin;
+  strip.osm_path = first.extracts[s];
+  strip.osm.locations_on_ways = true;
+  strip.osm.record_relations = false;
+  strip.region = first.strips.region(s).grown(first.halo_m);
+  strip.terms = first.terms;
+  strip.progress = nullptr;
+  std::vector<SeaPolygon> sea;
+  for (std::size_t i = 0; i < first.sea.size(); ++i)
+    if (strip.region->overlaps(ring_bounds(first.sea[i].outer)))
+      sea.push_back({std::uint32_t(i), first.sea[i]});
+  strip.sea = std::move(sea);
+  auto imported = import_clipped_model(strip, setup, report);
+  if (!imported.ok()) return imported.error();
+  return std::move(imported->model);
+}
+
+// A strip's rows, spilled to a file of its own until the table is assembled: per list its
+// item count, then each item's ordinal, row count and rows (the row's numbers, kind, name,
+// source, bounds, shape and labels).
+constexpr char kRowsMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'F', 'R'};
+
+void put_row(plan_folder::Bytes& out, const FeatureRow& row) {
+  const SceneFeature& f = row.feature;
+  out.put(static_cast<std::uint8_t>(f.feature_class));
+  out.put(std::uint8_t{f.landmark});
+  out.put(f.height_m);
+  out.put(f.centroid_enu.x), out.put(f.centroid_enu.y), out.put(f.centroid_enu.z);
+  out.put(f.area_m2);
+  out.put_text(row.kind), out.put_text(row.name), out.put_text(row.source);
+  out.put(row.bounds.min.x), out.put(row.bounds.min.y);
+  out.put(row.bounds.max.x), out.put(row.bounds.max.y);
+  out.put(row.shape);
+  out.put(std::uint64_t(row.labels.size()));
+  for (const SceneLabel& l : row.labels) out.put_text(l.text), out.put_ring(l.polyline_enu);
+}
+
+Result<std::size_t> spill_rows(const FeatureRows& rows, const std::string& path) {
+  plan_folder::Bytes out;
+  out.str().append(kRowsMagic, 8);
+  std::size_t n = 0;
+  for (const std::vector<FeatureRows::Item>& items : rows.lists) {
+    out.put(std::uint64_t(items.size()));
+    for (const FeatureRows::Item& item : items) {
+      const Ordinal& o = item.ordinal;
+      out.put(o.major), out.put(o.minor), out.put(o.polygon), out.put(o.piece);
+      out.put(std::uint32_t(item.end - item.first));
+      for (std::uint32_t id = item.first; id < item.end; ++id)
+        put_row(out, feature_row(rows.rows, id)), ++n;
+    }
+  }
+  if (Status s = write_text_file(path, out.str()); !s.ok()) return s.error();
+  return n;
+}
+
+// A spilled strip's items read back list by list (NextFeatureItem).
+class SpilledRows {
+ public:
+  explicit SpilledRows(const std::string& path)
+      : file_(path, std::ios::binary), in_(path, file_, size_of(path)) {
+    if (!file_) in_.fail("cannot be read");
+    in_.magic(kRowsMagic);
+  }
+  Result<bool> next(std::size_t list, FeatureItem& item) {
+    constexpr std::size_t kItemBytes = 28, kLabelBytes = 16;  // the least each takes
+    while (list_ != list) {
+      if (list_ != kNone && left_ != 0) in_.fail("items left in a list");
+      left_ = in_.count(kItemBytes, "items");
+      list_ = list_ == kNone ? 0 : list_ + 1;
+      if (list_ > list) in_.fail("lists out of order");
+      if (!in_.error().empty()) return Error{in_.error()};
+    }
+    if (left_ == 0) return false;
+    --left_;
+    Ordinal& o = item.ordinal;
+    o.major = in_.get<std::uint64_t>(), o.minor = in_.get<std::uint64_t>();
+    o.polygon = in_.get<std::uint32_t>(), o.piece = in_.get<std::uint32_t>();
+    item.rows.resize(in_.get<std::uint32_t>());
+    for (FeatureRow& row : item.rows) {
+      if (!in_.error().empty()) break;
+      SceneFeature& f = row.feature;
+      f.feature_class = static_cast<FeatureClass>(in_.get<std::uint8_t>());
+      f.landmark = in_.get<std::uint8_t>() != 0;
+      f.height_m = in_.get<float>();
+      f.centroid_enu.x = in_.get<float>(), f.centroid_enu.y = in_.get<float>();
+      f.centroid_enu.z = in_.get<float>();
+      f.area_m2 = in_.get<float>();
+      row.kind = in_.text(), row.name = in_.text(), row.source = in_.text();
+      row.bounds.min.x = in_.get<double>(), row.bounds.min.y = in_.get<double>();
+      row.bounds.max.x = in_.get<double>(), row.bounds.max.y = in_.get<double>();
+      row.shape = in_.get<std::uint64_t>();
+      row.labels.resize(in_.count(kLabelBytes, "labels"));
+      for (SceneLabel& l : row.labels) l.text = in_.text(), l.polyline_enu = in_.ring();
+    }
+    if (!in_.error().empty()) return Error{in_.error()};
+    return true;
+  }
+
+ private:
+  static std::uint64_t size_of(const std::string& path) {
+    std::error_code ec;
+    const std::uint64_t size = fs::file_size(path, ec);
+    return ec ? 0 : size;
+  }
+  static constexpr std::size_t kNone = ~std::size_t{0};
+  std::ifstream file_;
+  plan_folder::Cursor in_;
+  std::size_t list_ = kNone, left_ = 0;
+};
+
+}  // namespace
+
+Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
+                                         const std::string& work_dir) {
+  if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
+  if (!(strip_m >= 100.0 && strip_m <= 1e7))
+    return Error{"--strip-m " + std::to_string(strip_m) + ": 100 m to 10,000 km"};
+  BuiltScene built;
+  BakeResult& result = built.result;
+  ImportReport& report = result.report;
+  auto setup = bake_setup(in);
+  if (!setup.ok()) return setup.error();
+  result.origin = setup->origin;
+  auto first = first_pass(in, *setup, strip_m, work_dir, report);
+  if (!first.ok()) return first.error();
+  const Strips& strips = first->strips;
+  const auto progress = [&](const char* step, std::size_t s) {
+    if (in.progress) in.progress(step, double(s) / double(strips.n));
+  };
+
+  // The whole input's terms from what each strip owns.
+  Bounds2 bounds, block_extent;
+  FlatGroundTerms flat;
+  for (std::size_t s = 0; s < strips.n; ++s) {
+    progress("strip terms", s);
+    return_freed_memory();      // the strip before's model
+    ImportReport terms_report;  // counted in the second pass
+    auto model = import_strip(in, *setup, *first, s, terms_report);
+    if (!model.ok()) return model.error();
+    const CityModel owned = take_owned(*model, strips, s);
+    add_bounds(bounds, model_bounds(owned));
+    add_bounds(block_extent, block_cell_extent(owned.buildings));
+    flat.add(owned);
+  }
+  SceneTerms& terms = built.terms;
+  terms = first->terms;
+  terms.model_bounds = bounds;
+  terms.flat = flat.ground();
+
+  auto ground =
+      scene_ground(in, LocalFrame(result.origin),
+                   setup->corridor ? setup->corridor->bounds() : terms.model_bounds, report);
+  if (!ground.ok()) return ground.error();
+  result.budget = (*ground)->budget;
+  SceneBuildOptions& options = (*ground)->options;
+  options.flat_ground = terms.flat;
+  options.owns = [](int, int) { return false; };
+  built.pack_options = (*ground)->pack_options;
+
+  // The rows and the block cells, strip by strip.
+  std::unique_ptr<BlockCellBands> cells;
+  if (options.build_loas && !block_extent.empty())
+    cells = std::make_unique<BlockCellBands>(block_extent, in.threads);
+  std::size_t band = 0, rows = 0;
+  std::vector<std::string> spilled;
+  for (std::size_t s = 0; s < strips.n; ++s) {
+    progress("strip rows", s);
+    return_freed_memory();  // the strip before's model and rows
+    auto model = import_strip(in, *setup, *first, s, report);
+    if (!model.ok()) return model.error();
+    if (cells) {
+      std::vector<const Street*> streets;
+      std::vector<const Area*> areas;
+      std::vector<BlockCellBuilding> buildings;
+      for (const Street& x : model->streets) streets.push_back(&x);
+      for (const Area& x : model->areas) areas.push_back(&x);
+      for (const Building& x : model->buildings) buildings.push_back({x.ordinal, &x});
+      for (; band < cells->bands(); ++band) {
+        const Bounds2 r = cells->rows(band);
+        if (strips.of(0.5 * (r.min.y + r.max.y)) != s) break;
+        if (Status st = cells->add(band, streets, areas, buildings); !st.ok()) return st.error();
+      }
+    }
+    auto strip_rows = build_feature_rows(take_owned(*model, strips, s), options, report);
+    if (!strip_rows.ok()) return strip_rows.error();
+    spilled.push_back(work_dir + "/rows_" + std::to_string(s) + ".bin");
+    auto n = spill_rows(*strip_rows, spilled.back());
+    if (!n.ok()) return n.error();
+    rows += *n;
+  }
+  if (cells) {
+    if (band != cells->bands()) return Error{"plan by strips: a band of block squares left out"};
+    std::vector<std::vector<BlockCell>> levels = cells->cells();
+    built.block_cells.g1 = std::move(levels[0]);
+    built.block_cells.g2 = std::move(levels[1]);
+    cells.reset();
+  }
+  if (options.build_loas) options.block_cells = &built.block_cells;
+  progress("table", 0);
+  return_freed_memory();
+  std::vector<std::unique_ptr<SpilledRows>> readers;
+  std::vector<NextFeatureItem> regions;
+  for (const std::string& path : spilled) {
+    readers.push_back(std::make_unique<SpilledRows>(path));
+    regions.push_back([r = readers.back().get()](std::size_t list, FeatureItem& item) {
+      return r->next(list, item);
+    });
+  }
+  auto table = assemble_feature_table(regions, rows, options, report);
+  readers.clear();
+  std::error_code ec;
+  fs::remove_all(work_dir, ec);
+  if (!table.ok()) return table.error();
+  if (setup->corridor) built.osm_regions = {setup->corridor->reach(in.halo_m)};
+  built.osm_relations = std::move(first->relations);
+  built.sea = std::move(first->sea);
+  built.strips = strips.n;
+  finish_built_scene(built, std::move(table).value(), (*ground)->far);
+  return built;
+}
+
+}  // namespace berann::bake
