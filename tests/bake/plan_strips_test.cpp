@@ -152,5 +152,27 @@ TEST(PlanStrips, AStripHeightOutOfRangeIsRefused) {
   }
 }
 
+// The rows of the strips are merged in the order of the objects' ids (ordinals, model.hpp),
+// which an editor's unsaved negative ids do not follow (libosmium itself refuses ids out of
+// order): such a file is refused, naming the first such object, and its plan folder holds no
+// strip files; at once it is baked as it comes.
+TEST(PlanStrips, AnInputWithIdsBelowOneIsRefusedNamingTheObject) {
+  const LocalFrame frame(GeoPoint{52.0, 4.36, 0.0});
+  test::OsmXml xml(frame);
+  xml.line(-3, {{0.0, 0.0}, {500.0, 0.0}}, "<tag k=\"highway\" v=\"residential\"/>");
+  xml.line(9, {{0.0, 300.0}, {500.0, 300.0}}, "<tag k=\"highway\" v=\"residential\"/>");
+  const std::string dir = test::fresh_temp_dir("strips_unsorted");
+  ASSERT_TRUE(write_text_file(dir + "/in.osm", xml.text()).ok());
+  BakeInputs in;
+  in.osm_path = dir + "/in.osm";
+  in.preset_paths = shipped_preset_paths(test::source_dir());
+  auto plan = plan_bake(in, 2, dir + "/plan", 100.0);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_NE(plan.error().message.find("way/-3 (an id below 1)"), std::string::npos)
+      << plan.error().message;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plan/strips"));
+  EXPECT_TRUE(plan_bake(in, 2, dir + "/at_once", 0.0).ok());
+}
+
 }  // namespace
 }  // namespace berann::bake

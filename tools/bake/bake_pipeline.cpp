@@ -32,6 +32,22 @@
 
 namespace berann::bake {
 
+Bounds2 feature_extent(const Building& b) {
+  return footprint_bounds(b);
+}
+Bounds2 feature_extent(const Street& s) {
+  return ring_bounds(s.centerline);
+}
+Bounds2 feature_extent(const Waterway& w) {
+  return ring_bounds(w.centerline);
+}
+Bounds2 feature_extent(const Area& a) {
+  return ring_bounds(a.polygon.outer);
+}
+Bounds2 feature_extent(const Landmark& l) {
+  return Bounds2{l.position, l.position};
+}
+
 Bounds2 model_bounds(const CityModel& model) {
   Bounds2 b;
   for (const auto& bl : model.buildings) {
@@ -57,14 +73,12 @@ void keep_region(CityModel& model, const Region& region, ImportReport& report) {
     report.count("outside_region");
     return true;
   };
-  std::erase_if(model.buildings, [&](const Building& b) { return outside(footprint_bounds(b)); });
-  std::erase_if(model.streets, [&](const Street& s) { return outside(ring_bounds(s.centerline)); });
-  std::erase_if(model.waterways,
-                [&](const Waterway& w) { return outside(ring_bounds(w.centerline)); });
-  std::erase_if(model.areas, [&](const Area& a) { return outside(ring_bounds(a.polygon.outer)); });
-  std::erase_if(model.landmarks, [&](const Landmark& l) {
-    return outside(Bounds2{l.position, l.position});
-  });
+  const auto out = [&](const auto& feature) { return outside(feature_extent(feature)); };
+  std::erase_if(model.buildings, out);
+  std::erase_if(model.streets, out);
+  std::erase_if(model.waterways, out);
+  std::erase_if(model.areas, out);
+  std::erase_if(model.landmarks, out);
 }
 
 #ifdef BERANN_BAKE_HAS_CITYMODEL

@@ -145,9 +145,11 @@ struct BakeSetup {
   std::shared_ptr<const Corridor> corridor;
 };
 Result<BakeSetup> bake_setup(const BakeInputs& inputs);
-// What reaches within halo_m of the corridor and into inputs.region (unset: everything): the
-// OSM import with the sea (inputs.sea, else assembled from its coastlines), the city models
-// replacing the OSM buildings in their extents, clipped to the corridor. `terms` holds what
+// The model of what the OSM import keeps (what reaches within halo_m of the corridor and into
+// inputs.region; unset: everything), with the sea (inputs.sea as given, else assembled from
+// the coastlines found), and the buildings of the city model files (those reaching
+// inputs.region, each read whole) replacing the OSM ones in their extents; all clipped to the
+// corridor, nothing dropped outside inputs.region. `terms` holds what
 // this import fixes (osm_bounds, city_model_extents; inputs.terms' where given).
 struct ImportedModel {
   CityModel model;
@@ -177,6 +179,13 @@ Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& inputs, cons
 // Each city model file's extent (its buildings' footprints), the files read one by one.
 Result<std::vector<Bounds2>> city_model_extents(const BakeInputs& inputs, const LocalFrame& frame,
                                                 ImportReport& report);
+// What a feature spans, as a region's bake keeps it by (a building's parts, a street's or
+// waterway's line, an area's outer ring, a landmark's point).
+Bounds2 feature_extent(const Building& b);
+Bounds2 feature_extent(const Street& s);
+Bounds2 feature_extent(const Waterway& w);
+Bounds2 feature_extent(const Area& a);
+Bounds2 feature_extent(const Landmark& l);
 // What the model spans (buildings' parts, streets, areas): the DEM's extent without a corridor.
 Bounds2 model_bounds(const CityModel& model);
 // The scene into `built`: its far ground, the result's counts.

@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include <fstream>
+#include <future>
 #include <memory>
+#include <optional>
 
 #include <berann/core/file_io.hpp>
 #include "bake/cells/cell_batches.hpp"
@@ -13,6 +15,7 @@
 #include "bake/loa/block_cells.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_extracts.hpp"
+#include "bake/parallel.hpp"
 
 namespace berann::bake {
 namespace {
@@ -39,30 +42,12 @@ struct Strips {
   }
 };
 
-// Where a feature is owned: the bottom of these bounds (those its import and region are
-// tested with).
-Bounds2 owner_bounds(const Building& b) {
-  return footprint_bounds(b);
-}
-Bounds2 owner_bounds(const Street& s) {
-  return ring_bounds(s.centerline);
-}
-Bounds2 owner_bounds(const Waterway& w) {
-  return ring_bounds(w.centerline);
-}
-Bounds2 owner_bounds(const Area& a) {
-  return ring_bounds(a.polygon.outer);
-}
-Bounds2 owner_bounds(const Landmark& l) {
-  return Bounds2{l.position, l.position};
-}
-
 // Strip s's own features, moved out of `model` (each list in its order).
 CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
   CityModel owned;
   const auto take = [&](auto& from, auto& to) {
     for (auto& item : from)
-      if (strips.of(owner_bounds(item).min.y) == s) to.push_back(std::move(item));
+      if (strips.of(feature_extent(item).min.y) == s) to.push_back(std::move(item));
     from = {};
   };
   take(model.buildings, owned.buildings);
@@ -100,6 +85,10 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, doubl
   ImportReport survey_report;  // the strips count the objects
   auto survey = import_osm(in.osm_path, frame, survey_report, nowhere);
   if (!survey.ok()) return survey.error();
+  if (!survey->unsorted.empty())
+    return Error{in.osm_path + ": " + survey->unsorted +
+                 ": the plan by strips merges the features in the order of their ids (sort the "
+                 "input with osmium sort, or plan with --strip-m 0: at once)"};
   first.terms.osm_bounds = survey->considered_bounds;
   first.sea = sea_polygons(survey->coastlines, first.terms.osm_bounds, report);
   first.relations = std::move(survey->relations);
@@ -123,14 +112,13 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, doubl
   if (!span.empty() && span.max.y > span.min.y) {
     strips.y0 = span.min.y;
     strips.n = std::size_t(
-        std::clamp(std::ceil((span.max.y - span.min.y) / strip_m), 1.0, double(kMaxExtracts)));
+        std::clamp(std::ceil((span.max.y - span.min.y) / strip_m), 1.0, double(kMaxStrips)));
     strips.h = std::max(strip_m, (span.max.y - span.min.y) / double(strips.n));
   }
   if (in.progress) in.progress("first pass", 1.0);
   // Each strip's extract: what reaches into it grown by the halo; a band of block squares
   // (kBlockBandRows) whose middle lies in the strip reaches at most half a band beyond it.
   first.halo_m = std::max(in.halo_m, kImportHaloM) + 0.5 * kBlockSquareM * kBlockBandRows;
-  if (Status s = make_directories(work_dir); !s.ok()) return s.error();
   std::vector<OsmExtract> extracts(strips.n);
   for (std::size_t s = 0; s < strips.n; ++s) {
     extracts[s].region = strips.region(s).grown(first.halo_m);
@@ -197,7 +185,7 @@ Result<std::size_t> spill_rows(const FeatureRows& rows, const std::string& path)
     for (const FeatureRows::Item& item : items) {
       const Ordinal& o = item.ordinal;
       out.put(o.major), out.put(o.minor), out.put(o.polygon), out.put(o.piece);
-      out.put(std::uint32_t(item.end - item.first));
+      out.put(std::uint64_t(item.end - item.first));
       for (std::uint32_t id = item.first; id < item.end; ++id)
         put_row(out, feature_row(rows.rows, id)), ++n;
     }
@@ -215,7 +203,8 @@ class SpilledRows {
     in_.magic(kRowsMagic);
   }
   Result<bool> next(std::size_t list, FeatureItem& item) {
-    constexpr std::size_t kItemBytes = 28, kLabelBytes = 16;  // the least each takes
+    // The least each takes.
+    constexpr std::size_t kItemBytes = 32, kRowBytes = 94, kLabelBytes = 16;
     while (list_ != list) {
       if (list_ != kNone && left_ != 0) in_.fail("items left in a list");
       left_ = in_.count(kItemBytes, "items");
@@ -223,12 +212,16 @@ class SpilledRows {
       if (list_ > list) in_.fail("lists out of order");
       if (!in_.error().empty()) return Error{in_.error()};
     }
-    if (left_ == 0) return false;
+    if (left_ == 0) {
+      if (list + 1 == FeatureRows::kLists && !in_.done()) in_.fail("bytes after the last list");
+      if (!in_.error().empty()) return Error{in_.error()};
+      return false;
+    }
     --left_;
     Ordinal& o = item.ordinal;
     o.major = in_.get<std::uint64_t>(), o.minor = in_.get<std::uint64_t>();
     o.polygon = in_.get<std::uint32_t>(), o.piece = in_.get<std::uint32_t>();
-    item.rows.resize(in_.get<std::uint32_t>());
+    item.rows.resize(in_.count(kRowBytes, "rows"));
     for (FeatureRow& row : item.rows) {
       if (!in_.error().empty()) break;
       SceneFeature& f = row.feature;
@@ -267,13 +260,23 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
                                          const std::string& work_dir) {
   if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
   if (!(strip_m >= 100.0 && strip_m <= 1e7))
-    return Error{"--strip-m " + std::to_string(strip_m) + ": 100 m to 10,000 km"};
+    return Error{"--strip-m " + std::to_string(std::llround(strip_m)) + ": 100 m to 10,000 km"};
   BuiltScene built;
   BakeResult& result = built.result;
   ImportReport& report = result.report;
   auto setup = bake_setup(in);
   if (!setup.ok()) return setup.error();
   result.origin = setup->origin;
+  // The strips' extracts and rows lie in work_dir until the table is assembled: removed on
+  // every way out.
+  if (Status s = make_directories(work_dir); !s.ok()) return s.error();
+  struct Remove {
+    const std::string& dir;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } remove{work_dir};
   auto first = first_pass(in, *setup, strip_m, work_dir, report);
   if (!first.ok()) return first.error();
   const Strips& strips = first->strips;
@@ -281,19 +284,38 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     if (in.progress) in.progress(step, double(s) / double(strips.n));
   };
 
-  // The whole input's terms from what each strip owns.
-  Bounds2 bounds, block_extent;
-  FlatGroundTerms flat;
-  for (std::size_t s = 0; s < strips.n; ++s) {
-    progress("strip terms", s);
-    return_freed_memory();      // the strip before's model
+  // The whole input's terms from what each strip owns: the strips on every core (one at a
+  // time where city models are read: their importers' libraries are not known to be
+  // thread-safe), each its own share, joined in strip order.
+  struct StripTerms {
+    Bounds2 bounds, block_extent;
+    FlatGroundTerms flat;
+    std::optional<Error> error;
+  };
+  std::vector<StripTerms> shares(strips.n);
+  progress("strip terms", 0);
+  parallel_for(strips.n, in.city_model_paths.empty() ? in.threads : 1, [&](std::size_t s) {
+    StripTerms& share = shares[s];
     ImportReport terms_report;  // counted in the second pass
     auto model = import_strip(in, *setup, *first, s, terms_report);
-    if (!model.ok()) return model.error();
+    if (!model.ok()) {
+      share.error = model.error();
+      return;
+    }
     const CityModel owned = take_owned(*model, strips, s);
-    add_bounds(bounds, model_bounds(owned));
-    add_bounds(block_extent, block_cell_extent(owned.buildings));
-    flat.add(owned);
+    add_bounds(share.bounds, model_bounds(owned));
+    add_bounds(share.block_extent, block_cell_extent(owned.buildings));
+    share.flat.add(owned);
+  });
+  return_freed_memory();
+  Bounds2 bounds, block_extent;
+  FlatGroundTerms flat;
+  for (StripTerms& share : shares) {
+    if (share.error) return *share.error;
+    add_bounds(bounds, share.bounds);
+    add_bounds(block_extent, share.block_extent);
+    add_bounds(flat.extent, share.flat.extent);
+    flat.bases.insert(flat.bases.end(), share.flat.bases.begin(), share.flat.bases.end());
   }
   SceneTerms& terms = built.terms;
   terms = first->terms;
@@ -316,11 +338,30 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     cells = std::make_unique<BlockCellBands>(block_extent, in.threads);
   std::size_t band = 0, rows = 0;
   std::vector<std::string> spilled;
+  // Each strip is imported while the one before is built (one import at a time: the next
+  // strip's model is held besides this one's).
+  struct Imported {
+    std::optional<Result<CityModel>> model;
+    ImportReport report;
+  };
+  const auto start = [&](std::size_t s) {
+    return std::async(std::launch::async, [&, s] {
+      Imported out;
+      out.model = import_strip(in, *setup, *first, s, out.report);
+      return out;
+    });
+  };
+  std::future<Imported> next = start(0);
   for (std::size_t s = 0; s < strips.n; ++s) {
     progress("strip rows", s);
     return_freed_memory();  // the strip before's model and rows
-    auto model = import_strip(in, *setup, *first, s, report);
+    Imported imported = next.get();
+    if (s + 1 < strips.n) next = start(s + 1);
+    report.merge(imported.report);
+    Result<CityModel>& model = *imported.model;
     if (!model.ok()) return model.error();
+    std::error_code gone;
+    fs::remove(first->extracts[s], gone);  // read for the last time
     if (cells) {
       std::vector<const Street*> streets;
       std::vector<const Area*> areas;
@@ -361,8 +402,6 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   }
   auto table = assemble_feature_table(regions, rows, options, report);
   readers.clear();
-  std::error_code ec;
-  fs::remove_all(work_dir, ec);
   if (!table.ok()) return table.error();
   if (setup->corridor) built.osm_regions = {setup->corridor->reach(in.halo_m)};
   built.osm_relations = std::move(first->relations);

@@ -5,7 +5,8 @@
 //      multipolygon relations the extracts keep whole; each city model file's extent;
 //   2. one more pass (per kExtractsPerPass strips) cuts the input into strips of strip_m
 //      (ENU y, the whole width), each grown by a halo (the larger of halo_m and 500 m, plus
-//      half a block square, kBlockSquareM), into extracts in WORK/;
+//      half a band of block squares: kBlockSquareM x kBlockBandRows / 2), into extracts in
+//      WORK/ (each removed once read for the last time, WORK/ on every way out);
 //   3. each strip imported from its extract with the sea and the city models reaching it,
 //      clipped to the corridor: the whole input's terms from the features each strip owns
 //      (model_bounds, the flat ground, the block cells' extent);
@@ -14,11 +15,12 @@
 //      features it owns built;
 //   5. the table assembled from the strips' rows, merged by ordinal (model.hpp), with the
 //      ground, the far ground and the LoAs' cells.
-// A feature belongs to the strip holding the bottom of its bounds (ENU y; below the first
-// strip: the first, above the last: the last); its import holds it whole, as every object
-// reaching into a strip. The table is the one the import at once gives, byte for byte
-// (tests: PlanStrips.*). The import's counts are the strips': an object is counted in each
-// strip whose extract holds it.
+// A feature belongs to the strip holding the bottom of its extent (feature_extent, ENU y;
+// below the first strip: the first, above the last: the last); its import holds it whole, as
+// every object reaching into a strip. The table is the one the import at once gives, byte for
+// byte (tests: PlanStrips.*), where the OSM ids are those the ordinals follow (above 0: an
+// input with others is refused, naming the first). The import's counts are the strips': an
+// object is counted in each strip whose extract holds it.
 #pragma once
 
 #include <string>
@@ -28,8 +30,11 @@
 
 namespace berann::bake {
 
-// What the plan imports at a time: strips of this height (m; BakePlan, plan_bake).
+// What the plan imports at a time: strips of this height (m; BakePlan, plan_bake), at most
+// kMaxStrips of them (taller where the input's span needs more: each strip's rows are read
+// back through a file of their own, all open at once).
 inline constexpr double kPlanStripM = 4000.0;
+inline constexpr std::size_t kMaxStrips = 256;
 
 // The plan's table strip by strip (above), its extracts in work_dir (removed after). Needs
 // an OSM input. `in` as build_table's (no cell owned, nothing meshed).

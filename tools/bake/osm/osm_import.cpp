@@ -78,7 +78,20 @@ class Handler : public osmium::handler::Handler {
   OsmImport result;
   std::vector<Building> parts;  // building:part areas, attached to their building at the end
 
+  // Whether the objects come in the order the ordinals follow (OsmImport::unsorted).
+  void in_order(const char* type, osmium::object_id_type id, osmium::object_id_type& last) {
+    if (result.unsorted.empty() && (id <= 0 || id <= last))
+      result.unsorted = std::string(type) + "/" + std::to_string(id) +
+                        (id <= 0 ? " (an id below 1)"
+                                 : " after " + std::string(type) + "/" + std::to_string(last));
+    last = std::max(last, id);
+  }
+  void relation(const osmium::Relation& relation) {
+    in_order("relation", relation.id(), last_relation_);
+  }
+
   void node(const osmium::Node& node) {
+    in_order("node", node.id(), last_node_);
     const TagLookup tags = lookup(node.tags());
     if (node.tags().empty()) return;
     const std::string kind = osm::landmark_kind(tags);
@@ -96,6 +109,7 @@ class Handler : public osmium::handler::Handler {
   }
 
   void way(const osmium::Way& way) {
+    in_order("way", way.id(), last_way_id_);
     const TagLookup tags = lookup(way.tags());
     const bool highway = osm::is_highway(tags);
     const bool railway = osm::is_railway(tags);
@@ -302,6 +316,7 @@ class Handler : public osmium::handler::Handler {
   ImportReport& report_;
   std::string file_;
   std::vector<Region> regions_;
+  osmium::object_id_type last_node_ = 0, last_way_id_ = 0, last_relation_ = 0;
   const LastWays& last_way_;
 };
 

@@ -39,6 +39,9 @@ struct OsmImport {
   // coastlines, without the model).
   Bounds2 considered_bounds;
   OsmRelationReach relations;  // OsmImportOptions::record_relations
+  // The first object out of the order the ordinals follow (model.hpp: each kind's ids
+  // ascending, each above 0; "way/-3 (an id below 1)"), "" where every one is in it.
+  std::string unsorted;
 };
 
 // Where the ways' node locations are kept while the file is read: in memory (libosmium's
