@@ -47,6 +47,10 @@ Result<BakeInputs> synth_inputs(const std::string& name, std::size_t buildings) 
 }
 
 TEST(PlanStrips, MergedJobsOfAPlanByStripsAreTheSingleBake) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the strips' code runs in the tests below; the jobs and the single bake, "
+                  "at a sanitizer's pace, are the job tests' (BakeJobsPack)";
+#endif
   auto synth = synth_inputs("strips_src", 400);
   ASSERT_TRUE(synth.ok()) << synth.error().message;
   BakeInputs in = *synth;

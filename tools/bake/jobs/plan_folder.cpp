@@ -1,6 +1,7 @@
 #include "bake/jobs/plan_folder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cinttypes>
 #include <cstdio>
@@ -99,9 +100,12 @@ std::vector<std::size_t> jobs_reaching(const BakePlan& plan, const std::vector<R
   return out;
 }
 
-void put_cells(Bytes& out, const std::vector<BlockCell>& cells) {
-  out.put(std::uint64_t(cells.size()));
-  for (const BlockCell& c : cells) {
+// The cells of `all` listed in `which`, in that order.
+void put_cells(Bytes& out, const std::vector<BlockCell>& all,
+               const std::vector<std::uint32_t>& which) {
+  out.put(std::uint64_t(which.size()));
+  for (const std::uint32_t i : which) {
+    const BlockCell& c = all[i];
     out.put(c.height_m);
     out.put(std::uint64_t(c.building_count));
     out.put_polygon(c.polygon);
@@ -138,12 +142,14 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
       ++key_count[k];
     }
   }
-  std::vector<BlockCellSets> job_cells(jobs);
-  for (const auto& [all, of] :
-       {std::pair{&sets.g1, &BlockCellSets::g1}, std::pair{&sets.g2, &BlockCellSets::g2}})
-    for (const BlockCell& c : *all)
-      for (const std::size_t k : jobs_reaching(plan, cells, ring_bounds(c.polygon.outer), 0.0))
-        (job_cells[k].*of).push_back(c);
+  // Each job's cells by their index in the LoA's list (G1, G2), not copied.
+  std::vector<std::array<std::vector<std::uint32_t>, 2>> job_cells(jobs);
+  for (const std::size_t level : {0u, 1u}) {
+    const std::vector<BlockCell>& all = level == 0 ? sets.g1 : sets.g2;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      for (const std::size_t k : jobs_reaching(plan, cells, ring_bounds(all[i].polygon.outer), 0.0))
+        job_cells[k][level].push_back(static_cast<std::uint32_t>(i));
+  }
   std::vector<std::vector<std::uint32_t>> job_sea(jobs);
   for (std::size_t i = 0; i < sea.size(); ++i)
     for (const std::size_t k :
@@ -157,8 +163,9 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
     key_file.str() += keys[k].str();
     keys[k] = Bytes{};
     cell_file.str().append(kCellsMagic, 8);
-    put_cells(cell_file, job_cells[k].g1);
-    put_cells(cell_file, job_cells[k].g2);
+    put_cells(cell_file, sets.g1, job_cells[k][0]);
+    put_cells(cell_file, sets.g2, job_cells[k][1]);
+    job_cells[k] = {};
     sea_file.str().append(kSeaMagic, 8);
     sea_file.put(std::uint64_t(job_sea[k].size()));
     for (const std::uint32_t i : job_sea[k]) {

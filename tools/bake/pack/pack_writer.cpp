@@ -4,7 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <ostream>
 #include <type_traits>
 
 #include <draco/compression/encode.h>
@@ -78,9 +80,11 @@ json feature_table(const BakedScene& scene) {
 }
 
 // The binary index (scene_pack_format.hpp, docs/scene_pack.md; read by
-// runtime/scene/pack_index.cpp): appends little-endian values.
+// runtime/scene/pack_index.cpp): appends little-endian values, handed to the file a MiB at a
+// time (a country's index is gigabytes: it is not held whole).
 class IndexWriter {
  public:
+  explicit IndexWriter(std::ostream& file) : file_(file) {}
   template <typename T>
   void value(T v) {
     static_assert(std::is_arithmetic_v<T>);
@@ -90,6 +94,14 @@ class IndexWriter {
   void string(std::string_view s) {
     value(static_cast<std::uint32_t>(s.size()));
     bytes_.append(s);
+    if (bytes_.size() >= kFlushBytes) flush();
+  }
+  // What is left handed to the file; the bytes written so far.
+  std::size_t flush() {
+    file_.write(bytes_.data(), static_cast<std::streamsize>(bytes_.size()));
+    written_ += bytes_.size();
+    bytes_.clear();
+    return written_;
   }
   // scene.json's centimetre rounding, as an integer; out of its range is the bake's error.
   Status centimetres(double v, const char* what) {
@@ -107,10 +119,12 @@ class IndexWriter {
     value(static_cast<std::uint32_t>(n));
     return ok_status();
   }
-  const std::string& bytes() const { return bytes_; }
 
  private:
+  static constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
+  std::ostream& file_;
   std::string bytes_;
+  std::size_t written_ = 0;
 };
 
 #define BERANN_TRY(expr)                \
@@ -120,10 +134,11 @@ class IndexWriter {
     }                                   \
   } while (false)
 
-Result<std::string> encode_pack_index(const BakedScene& scene,
-                                      const std::vector<SceneTile>& tiles) {
+// The index into `file`: its bytes.
+Result<std::size_t> encode_pack_index(const BakedScene& scene, const std::vector<SceneTile>& tiles,
+                                      std::ostream& file) {
   static_assert(std::endian::native == std::endian::little);
-  IndexWriter out;
+  IndexWriter out(file);
   for (char c : scene_pack::kIndexMagic) out.value(c);
   out.value(scene_pack::kIndexVersion);
   std::map<std::string, std::uint16_t, std::less<>> class_index, kind_index;
@@ -191,7 +206,7 @@ Result<std::string> encode_pack_index(const BakedScene& scene,
     }
   }
   out.value(scene_pack::kIndexLabelsEnd);
-  return out.bytes();
+  return out.flush();
 }
 
 #undef BERANN_TRY
@@ -361,12 +376,19 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
       {"tolerance_m", options.tolerance_m},
       {"loas", loas}};
   if (options.binary_index) {
-    auto index = encode_pack_index(scene, entries);
-    if (!index.ok()) return Error{dir + ": " + index.error().message};
     const std::string path = dir + "/" + scene_pack::kIndexFile;
-    if (Status s = write_binary_file(path, index->data(), index->size()); !s.ok()) return s.error();
-    summary.index_bytes = index->size();
-    root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", index->size()}};
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    if (!file) return Error{path + ": cannot be written"};
+    auto index = encode_pack_index(scene, entries, file);
+    file.close();
+    if (index.ok() && !file) index = Error{path + ": write error"};
+    if (!index.ok()) {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);  // no index but a whole one
+      return Error{dir + ": " + index.error().message};
+    }
+    summary.index_bytes = *index;
+    root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", *index}};
   } else {
     json labels = json::array();
     for (const SceneLabel& l : scene.labels) {
