@@ -1,5 +1,6 @@
 // The plan's feature table built strip by strip (bake_jobs.hpp), so that the plan holds a
-// strip of the input at a time and the table, not the whole input's model:
+// strip of the input at a time (and the next one's import) and the table, not the whole
+// input's model:
 //   1. a first pass over the OSM input, kept to no region: the frame the sea is assembled in
 //      (OsmImport::considered_bounds), every coastline (the sea, assembled once) and the
 //      multipolygon relations the extracts keep whole; each city model file's extent;
@@ -10,9 +11,9 @@
 //   3. each strip imported from its extract with the sea and the city models reaching it,
 //      clipped to the corridor: the whole input's terms from the features each strip owns
 //      (model_bounds, the flat ground, the block cells' extent);
-//   4. each strip imported again: its rows of the block squares handed to BlockCellBands
-//      (each band of squares from the strip holding its middle), and the rows of the
-//      features it owns built;
+//   4. each strip imported again (the next one while this one is built): its rows of the
+//      block squares handed to BlockCellBands (each band of squares from the strip holding
+//      its middle), and the rows of the features it owns built and written to WORK/;
 //   5. the table assembled from the strips' rows, merged by ordinal (model.hpp), with the
 //      ground, the far ground and the LoAs' cells.
 // A feature belongs to the strip holding the bottom of its extent (feature_extent, ENU y;
