@@ -157,9 +157,9 @@ TEST(PlanStrips, AStripHeightOutOfRangeIsRefused) {
 }
 
 // The rows of the strips are merged in the order of the objects' ids (ordinals, model.hpp),
-// which an editor's unsaved negative ids do not follow (libosmium itself refuses ids out of
-// order): such a file is refused, naming the first such object, and its plan folder holds no
-// strip files; at once it is baked as it comes.
+// which an editor's unsaved negative ids do not follow (libosmium itself refuses ways out of
+// order, not these): such a file is refused, naming the first such object, and its plan
+// folder holds no strip files; at once it is baked as it comes.
 TEST(PlanStrips, AnInputWithIdsBelowOneIsRefusedNamingTheObject) {
   const LocalFrame frame(GeoPoint{52.0, 4.36, 0.0});
   test::OsmXml xml(frame);

@@ -8,7 +8,7 @@
 //   4 jobs     berann-bake plan --jobs 4, the four jobs nproc at a time, berann-bake merge; the
 //              wall time from the plan's start to the merge's end, the peak RSS the largest of
 //              its processes (each step's own in the note: the plan holds the whole input, or
-//              from a 64 MiB input on a strip of it and the feature table, a job its region);
+//              from a 64 MiB input on two strips of it and the feature table, a job its region);
 //              the merged pack compared with the single bake's, file by file.
 // Each process's peak RSS is the kernel's (wait4's ru_maxrss). The bake's memory budget is its
 // default (2 GiB) except where the import alone exceeds it, which the CSV notes. From the two
@@ -267,7 +267,7 @@ int bench_bake(const BenchContext& context) {
         w.ok = ok(m);
         merge_mb = m.peak_mb;
       }
-      // Each step's own peak: the plan holds the whole input (or a strip and the table), a job
+      // Each step's own peak: the plan holds the whole input (or two strips and the table), a job
       // its region.
       w.peak_mb = std::max({p.peak_mb, job_mb, merge_mb});
       w.note = (w.note.empty() ? "" : w.note + "; ") + "plan " + fmt(p.peak_mb, 0) +

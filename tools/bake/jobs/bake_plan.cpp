@@ -197,9 +197,10 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
                   "plan: memory budget %.0f MiB: the import and the feature table took %.0f MiB "
                   "(%s; give --memory-mb more or a narrower --corridor-m)",
                   in.memory_budget_mb, peak,
-                  plan.strips > 0 ? "the plan holds a strip of the input and the whole table: "
-                                    "a lower --strip-m holds less"
-                                  : "the plan holds all its corridor reaches in one process");
+                  plan.strips > 0
+                      ? "the plan holds two strips of the input at most and the whole table: "
+                        "a lower --strip-m holds less"
+                      : "the plan holds all its corridor reaches in one process");
     return Error{text};
   }
   plan.origin = built->result.origin;

@@ -284,9 +284,9 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     if (in.progress) in.progress(step, double(s) / double(strips.n));
   };
 
-  // The whole input's terms from what each strip owns: the strips on every core (one at a
-  // time where city models are read: their importers' libraries are not known to be
-  // thread-safe), each its own share, joined in strip order.
+  // The whole input's terms from what each strip owns: two strips at a time, as the rows pass
+  // holds them (one where city models are read: their importers' libraries are not known to
+  // be thread-safe), each its own share, joined in strip order.
   struct StripTerms {
     Bounds2 bounds, block_extent;
     FlatGroundTerms flat;
@@ -294,7 +294,8 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   };
   std::vector<StripTerms> shares(strips.n);
   progress("strip terms", 0);
-  parallel_for(strips.n, in.city_model_paths.empty() ? in.threads : 1, [&](std::size_t s) {
+  const int at_once = in.city_model_paths.empty() ? std::min(bake_threads(in.threads), 2) : 1;
+  parallel_for(strips.n, at_once, [&](std::size_t s) {
     StripTerms& share = shares[s];
     ImportReport terms_report;  // counted in the second pass
     auto model = import_strip(in, *setup, *first, s, terms_report);

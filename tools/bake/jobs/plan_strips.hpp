@@ -1,6 +1,6 @@
-// The plan's feature table built strip by strip (bake_jobs.hpp), so that the plan holds a
-// strip of the input at a time (and the next one's import) and the table, not the whole
-// input's model:
+// The plan's feature table built strip by strip (bake_jobs.hpp), so that the plan holds two
+// strips of the input at most (two imported at once, or one built while the next is
+// imported) and the table, not the whole input's model:
 //   1. a first pass over the OSM input, kept to no region: the frame the sea is assembled in
 //      (OsmImport::considered_bounds), every coastline (the sea, assembled once) and the
 //      multipolygon relations the extracts keep whole; each city model file's extent;

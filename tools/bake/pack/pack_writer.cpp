@@ -381,11 +381,10 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
     if (!file) return Error{path + ": cannot be written"};
     auto index = encode_pack_index(scene, entries, file);
     file.close();
-    if (index.ok() && !file) index = Error{path + ": write error"};
-    if (!index.ok()) {
+    if (!index.ok() || !file) {
       std::error_code ec;
       std::filesystem::remove(path, ec);  // no index but a whole one
-      return Error{dir + ": " + index.error().message};
+      return Error{index.ok() ? path + ": write error" : dir + ": " + index.error().message};
     }
     summary.index_bytes = *index;
     root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", *index}};
