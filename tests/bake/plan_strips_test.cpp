@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <string>
 
 #include <berann/core/file_io.hpp>
 #include "bake/citymodel/city_model_import.hpp"
 #include "bake/jobs/bake_jobs.hpp"
+#include "bake/scene/scene_builder.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bake_test_support.hpp"
 #include "citymodel/delft_variants.hpp"
@@ -144,6 +146,120 @@ TEST(PlanStrips, MonacoWithTheSeaAndTheDemGivesTheTableOfTheImportAtOnce) {
   auto plan = expect_strips_plan_the_same(in, 3, 500.0, test::fresh_temp_dir("strips_monaco"));
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   EXPECT_GE(plan->strips, 4u);
+}
+
+// The assembly itself, on a hand-made model split into two regions whose items interleave in
+// the lists' order: a kind first seen in the second region, named streets (their labels), a
+// landmark building and point, a waterway, areas large and small, and the block cells; the
+// table is build_scene's of the whole model, row by row.
+TEST(PlanStrips, RowsOfRegionsAssembleIntoTheTableOfTheWholeModel) {
+  CityModel whole;
+  std::uint64_t next = 1;
+  const auto ordinal = [&next] { return Ordinal{next++, 0, 0, 0}; };
+  for (const double y : {100.0, 700.0, 150.0, 650.0}) {
+    Building b = test::box_building("b" + std::to_string(int(y)), 0.0, y, 30.0, y + 20.0, 12.0);
+    b.ordinal = ordinal();
+    b.tags["building"] = y == 700.0 ? "church" : "house";
+    b.landmark = y == 700.0;
+    whole.buildings.push_back(b);
+  }
+  for (const double y : {50.0, 600.0, 80.0}) {
+    Street st = test::street("Weg " + std::to_string(int(y)), {-100.0, y}, {200.0, y + 300.0});
+    st.ordinal = ordinal();
+    whole.streets.push_back(st);
+  }
+  Area park;
+  park.source_id = "park", park.kind = "park", park.ordinal = ordinal();
+  park.polygon.outer = test::rectangle(-400.0, 620.0, 400.0, 1400.0);  // wider than a tile
+  Area pond = park;
+  pond.source_id = "pond", pond.kind = "pond", pond.feature_class = FeatureClass::water;
+  pond.ordinal = Ordinal{0, 7, 0, 0};  // before the park
+  pond.polygon.outer = test::rectangle(50.0, 20.0, 80.0, 40.0);
+  whole.areas = {pond, park};
+  Waterway river;
+  river.source_id = "river", river.name = "Beek", river.ordinal = ordinal();
+  river.centerline = {{300.0, 0.0}, {310.0, 900.0}};
+  whole.waterways.push_back(river);
+  Landmark tower;
+  tower.source_id = "tower", tower.kind = "tower", tower.ordinal = ordinal();
+  tower.position = {150.0, 750.0};
+  whole.landmarks.push_back(tower);
+
+  SceneBuildOptions options;
+  options.tile_size_m = 500.0;
+  options.max_edge_m = 7.0;
+  options.flat_ground = flat_ground_of(whole);
+  const BlockCellSets cells = compute_block_cells(whole);
+  options.block_cells = &cells;
+  options.owns = [](int, int) { return false; };
+  ImportReport report;
+  auto expected = build_scene(whole, options, report);
+  ASSERT_TRUE(expected.ok()) << expected.error().message;
+
+  // The regions: below and above y = 500, by the bottom of each item's extent.
+  std::array<CityModel, 2> regions;
+  const auto split = [&](const auto& items, auto CityModel::*list) {
+    for (const auto& item : items)
+      (regions[feature_extent(item).min.y < 500.0 ? 0 : 1].*list).push_back(item);
+  };
+  split(whole.buildings, &CityModel::buildings);
+  split(whole.streets, &CityModel::streets);
+  split(whole.areas, &CityModel::areas);
+  split(whole.waterways, &CityModel::waterways);
+  split(whole.landmarks, &CityModel::landmarks);
+  std::vector<FeatureRows> rows;
+  std::size_t count = 0;
+  for (CityModel& r : regions) {
+    auto built = build_feature_rows(std::move(r), options, report);
+    ASSERT_TRUE(built.ok()) << built.error().message;
+    count += built->rows.features.size() - 1;
+    rows.push_back(std::move(built).value());
+  }
+  ASSERT_FALSE(rows[0].lists[3].empty() || rows[1].lists[3].empty());
+  std::vector<std::array<std::size_t, FeatureRows::kLists>> at(2);
+  std::vector<NextFeatureItem> next_item;
+  for (std::size_t r = 0; r < 2; ++r)
+    next_item.push_back([&, r](std::size_t list, FeatureItem& item) -> Result<bool> {
+      const auto& items = rows[r].lists[list];
+      if (at[r][list] == items.size()) return false;
+      const FeatureRows::Item& i = items[at[r][list]++];
+      item.ordinal = i.ordinal;
+      item.rows.clear();
+      for (std::uint32_t id = i.first; id < i.end; ++id)
+        item.rows.push_back(feature_row(rows[r].rows, id));
+      return true;
+    });
+  auto table = assemble_feature_table(next_item, count, options, report);
+  ASSERT_TRUE(table.ok()) << table.error().message;
+  const BakedScene& a = *expected;
+  const BakedScene& b = *table;
+  ASSERT_EQ(b.features.size(), a.features.size());
+  EXPECT_GT(a.features.size(), 14u) << "the ground, 11 items and some block cells";
+  for (std::size_t i = 1; i < a.features.size(); ++i) {
+    const SceneFeature &f = a.features[i], &g = b.features[i];
+    EXPECT_EQ(g.id, f.id);
+    EXPECT_EQ(g.feature_class, f.feature_class) << i;
+    EXPECT_EQ(g.kind_index, f.kind_index) << i;
+    EXPECT_EQ(b.text->kind(g.kind_index), a.text->kind(f.kind_index)) << i;
+    EXPECT_EQ(b.text->view(g.name_text), a.text->view(f.name_text)) << i;
+    EXPECT_EQ(b.source_id(g), a.source_id(f)) << i;
+    EXPECT_EQ(g.centroid_enu, f.centroid_enu) << i;
+    EXPECT_EQ(g.height_m, f.height_m) << i;
+    EXPECT_EQ(g.area_m2, f.area_m2) << i;
+    EXPECT_EQ(g.landmark, f.landmark) << i;
+    EXPECT_EQ(b.feature_bounds[i].min, a.feature_bounds[i].min) << i;
+    EXPECT_EQ(b.feature_bounds[i].max, a.feature_bounds[i].max) << i;
+    EXPECT_EQ(b.feature_shapes[i], a.feature_shapes[i]) << i;
+  }
+  ASSERT_EQ(b.labels.size(), a.labels.size());
+  for (std::size_t i = 0; i < a.labels.size(); ++i) {
+    EXPECT_EQ(b.labels[i].text, a.labels[i].text);
+    EXPECT_EQ(b.labels[i].feature_id, a.labels[i].feature_id);
+    EXPECT_EQ(b.labels[i].polyline_enu, a.labels[i].polyline_enu);
+  }
+  ASSERT_EQ(b.loas.size(), a.loas.size());
+  for (std::size_t i = 0; i < a.loas.size(); ++i) EXPECT_EQ(b.loas[i].name, a.loas[i].name);
+  EXPECT_GE(a.labels.size(), 3u);
 }
 
 TEST(PlanStrips, AStripHeightOutOfRangeIsRefused) {
