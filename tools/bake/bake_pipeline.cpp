@@ -352,11 +352,15 @@ Result<ImportedModel> import_clipped_model(const BakeInputs& in, const BakeSetup
   return out;
 }
 
-Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& in, const LocalFrame& frame,
-                                                  const Bounds2& dem_extent, ImportReport& report) {
+Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& in, const BakeSetup& setup,
+                                                  BuiltScene& built) {
   auto progress = [&](const std::string& step, double f) {
     if (in.progress) in.progress(step, f);
   };
+  const LocalFrame frame(setup.origin);
+  ImportReport& report = built.result.report;
+  // The DEM over the corridor, else over the whole input's model.
+  const Bounds2 dem_extent = setup.corridor ? setup.corridor->bounds() : built.terms.model_bounds;
   auto ground = std::make_unique<SceneGround>();
   // Tessellation budget from the shipped presets.
   auto budget = tessellation_budget_from_presets(preset_paths_of(in));
@@ -406,8 +410,10 @@ Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& in, const Lo
   options.build_loas = !in.no_loa;
   options.progress = in.progress;
   options.owns = in.owns;
-  ground->pack_options.tolerance_m = b.quantization_m > 0.0 ? b.quantization_m : 0.02;
-  ground->pack_options.threads = in.threads;
+  options.flat_ground = built.terms.flat;
+  built.result.budget = b;
+  built.pack_options.tolerance_m = b.quantization_m > 0.0 ? b.quantization_m : 0.02;
+  built.pack_options.threads = in.threads;
   return ground;
 }
 
@@ -432,15 +438,10 @@ Result<BuiltScene> build_baked_scene(const BakeInputs& in) {
   built.terms.flat = in.terms ? in.terms->flat : flat_ground_of(model);
   if (in.region) keep_region(model, *in.region, report);
 
-  auto ground =
-      scene_ground(in, LocalFrame(result.origin),
-                   setup->corridor ? setup->corridor->bounds() : built.terms.model_bounds, report);
+  auto ground = scene_ground(in, *setup, built);
   if (!ground.ok()) return ground.error();
-  result.budget = (*ground)->budget;
   SceneBuildOptions& options = (*ground)->options;
   const BakedScene::FarBase far = (*ground)->far;
-  options.flat_ground = built.terms.flat;
-  built.pack_options = (*ground)->pack_options;
   const bool batched = in.memory_budget_mb > 0.0 || in.batch_weight > 0.0;
   if (options.build_loas && in.block_cells != nullptr) {
     options.block_cells = in.block_cells;

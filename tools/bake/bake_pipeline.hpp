@@ -161,21 +161,20 @@ struct ImportedModel {
 Result<ImportedModel> import_clipped_model(const BakeInputs& inputs, const BakeSetup& setup,
                                            ImportReport& report);
 // What a scene is built on and with: the tessellation budget (the presets, tolerance_m), the
-// DEM's terrain over dem_extent (grown by 50 m) and the far ground, and the options from
-// them and the inputs (flat_ground and block_cells left unset). The options point into it.
+// DEM's terrain (over the corridor, else over built.terms.model_bounds, grown by 50 m) and the
+// far ground, and the options from them and the inputs (flat_ground built.terms'; block_cells
+// left unset). Sets built.result.budget and built.pack_options; counts into built's report.
+// The options point into it.
 struct SceneGround {
   TessellationBudget budget;
   TerrainGrid terrain, far_grid;
   Mesh terrain_mesh, far_terrain_mesh;
   BakedScene::FarBase far;  // drawn_from_m 0: none
   SceneBuildOptions options;
-  PackOptions pack_options;
   SceneGround() = default;
   SceneGround(const SceneGround&) = delete;
   SceneGround& operator=(const SceneGround&) = delete;
 };
-Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& inputs, const LocalFrame& frame,
-                                                  const Bounds2& dem_extent, ImportReport& report);
 // Each city model file's extent (its buildings' footprints), the files read one by one.
 Result<std::vector<Bounds2>> city_model_extents(const BakeInputs& inputs, const LocalFrame& frame,
                                                 ImportReport& report);
@@ -186,6 +185,9 @@ Bounds2 feature_extent(const Street& s);
 Bounds2 feature_extent(const Waterway& w);
 Bounds2 feature_extent(const Area& a);
 Bounds2 feature_extent(const Landmark& l);
+// The ground of the scene `built` is building (SceneGround).
+Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& inputs, const BakeSetup& setup,
+                                                  BuiltScene& built);
 // What the model spans (buildings' parts, streets, areas): the DEM's extent without a corridor.
 Bounds2 model_bounds(const CityModel& model);
 // The scene into `built`: its far ground, the result's counts.

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include <berann/core/check.hpp>
 #include <berann/core/file_io.hpp>
 #include "bake/cells/cell_batches.hpp"
 #include "bake/jobs/plan_folder.hpp"
@@ -315,23 +316,16 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     if (share.error) return *share.error;
     add_bounds(bounds, share.bounds);
     add_bounds(block_extent, share.block_extent);
-    add_bounds(flat.extent, share.flat.extent);
-    flat.bases.insert(flat.bases.end(), share.flat.bases.begin(), share.flat.bases.end());
+    flat.add(share.flat);
   }
   SceneTerms& terms = built.terms;
   terms = first->terms;
   terms.model_bounds = bounds;
   terms.flat = flat.ground();
 
-  auto ground =
-      scene_ground(in, LocalFrame(result.origin),
-                   setup->corridor ? setup->corridor->bounds() : terms.model_bounds, report);
+  auto ground = scene_ground(in, *setup, built);
   if (!ground.ok()) return ground.error();
-  result.budget = (*ground)->budget;
-  SceneBuildOptions& options = (*ground)->options;
-  options.flat_ground = terms.flat;
-  options.owns = [](int, int) { return false; };
-  built.pack_options = (*ground)->pack_options;
+  SceneBuildOptions& options = (*ground)->options;  // rows and table: nothing meshed
 
   // The rows and the block cells, strip by strip.
   std::unique_ptr<BlockCellBands> cells;
@@ -384,7 +378,8 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     rows += *n;
   }
   if (cells) {
-    if (band != cells->bands()) return Error{"plan by strips: a band of block squares left out"};
+    // The last strip reaches up without end: it holds the middle of every band left.
+    BERANN_CHECK(band == cells->bands(), "every band of block squares handed over");
     std::vector<std::vector<BlockCell>> levels = cells->cells();
     built.block_cells.g1 = std::move(levels[0]);
     built.block_cells.g2 = std::move(levels[1]);

@@ -42,6 +42,11 @@ void FlatGroundTerms::add(const CityModel& model) {
   }
 }
 
+void FlatGroundTerms::add(const FlatGroundTerms& part) {
+  if (!part.extent.empty()) extent.add(part.extent.min), extent.add(part.extent.max);
+  bases.insert(bases.end(), part.bases.begin(), part.bases.end());
+}
+
 FlatGround FlatGroundTerms::ground() {
   FlatGround flat;
   flat.extent = extent;

@@ -46,6 +46,7 @@ struct FlatGroundTerms {
   Bounds2 extent;
   std::vector<double> bases;  // the city models' building bases (m)
   void add(const CityModel& model);
+  void add(const FlatGroundTerms& part);
   FlatGround ground();
 };
 
