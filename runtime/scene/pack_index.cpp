@@ -111,6 +111,10 @@ class IndexReader {
            std::to_string(v));
     return v;
   }
+  // An error of the reader's caller (SceneIndexRows), as it is.
+  void stop(const std::string& error) {
+    if (!failed()) error_ = error;
+  }
   void end_marker(std::uint32_t marker, const char* section) {
     at(section, kNoEntry, "end");
     if (value<std::uint32_t>() != marker && !failed())
@@ -199,7 +203,8 @@ void read_dictionary(IndexReader& in, const char* name, Take take) {
   }
 }
 
-void read_features(IndexReader& in, SceneLoadOptions options, Scene& scene) {
+// The features (kept, or handed to options.rows): their count.
+std::uint64_t read_features(IndexReader& in, SceneLoadOptions options, Scene& scene) {
   std::vector<FeatureClass> classes;
   read_dictionary(in, "classes", [&](const std::string& text) {
     const std::optional<FeatureClass> c = feature_class_from_name(text);
@@ -216,15 +221,18 @@ void read_features(IndexReader& in, SceneLoadOptions options, Scene& scene) {
   });
   in.at("features");
   const std::uint64_t n = in.count(kMinFeatureBytes, std::numeric_limits<std::uint32_t>::max() - 1);
+  const SceneIndexRows* rows = options.rows;
   scene.features.clear();
-  scene.features.reserve(n + 1);
+  if (rows == nullptr) scene.features.reserve(n + 1);
   scene.features.emplace_back();  // [0]: none
-  if (options.source_ids) {
+  if (options.source_ids && rows == nullptr) {
     scene.source_ids.reserve(n + 1);
     scene.source_ids.emplace_back();  // [0]: none
   }
+  SceneFeature handed;  // a feature handed over (rows), its strings read apart
+  std::string name, source;
   for (std::uint64_t i = 0; i < n && !in.failed(); ++i) {
-    SceneFeature& f = scene.features.emplace_back();
+    SceneFeature& f = rows != nullptr ? handed : scene.features.emplace_back();
     f.id = static_cast<std::uint32_t>(i + 1);
     in.at("features", i, "class");
     f.feature_class = lookup(in, in.value<std::uint16_t>(), classes, "classes");
@@ -241,12 +249,23 @@ void read_features(IndexReader& in, SceneLoadOptions options, Scene& scene) {
     in.at("features", i, "height_m");
     f.height_m = static_cast<float>(in.centimetres());
     in.at("features", i, "name");
+    if (rows != nullptr) {
+      name = in.string();
+      in.at("features", i, "source");
+      source = in.string();
+      if (in.failed()) break;
+      if (!options.source_ids) source.clear();
+      if (Status s = rows->feature(f, scene.text->kind(f.kind_index), name, source); !s.ok())
+        in.stop(s.error().message);
+      continue;
+    }
     f.name_text = in.string_into(scene.text.get());
     in.at("features", i, "source");
     const SceneString source_id = in.string_into(options.source_ids ? scene.text.get() : nullptr);
     if (options.source_ids) scene.source_ids.push_back(source_id);
   }
   in.end_marker(scene_pack::kIndexFeaturesEnd, "features");
+  return n;
 }
 
 void read_tiles(IndexReader& in, Scene& scene) {
@@ -294,17 +313,19 @@ void read_tiles(IndexReader& in, Scene& scene) {
   in.end_marker(scene_pack::kIndexTilesEnd, "tiles");
 }
 
-void read_labels(IndexReader& in, Scene& scene) {
+// The labels of `features` features (kept, or handed to rows).
+void read_labels(IndexReader& in, std::uint64_t features, const SceneIndexRows* rows,
+                 Scene& scene) {
   in.at("labels");
   const std::uint64_t n = in.count(kMinLabelBytes, std::numeric_limits<std::uint32_t>::max());
-  scene.labels.reserve(n);
+  if (rows == nullptr) scene.labels.reserve(n);
   for (std::uint64_t i = 0; i < n && !in.failed(); ++i) {
     SceneLabel l;
     in.at("labels", i, "text");
     l.text = in.string();
     in.at("labels", i, "feature");
     l.feature_id = in.value<std::uint32_t>();
-    if (!in.failed() && l.feature_id >= scene.features.size())
+    if (!in.failed() && l.feature_id > features)
       in.fail("no such feature id " + std::to_string(l.feature_id));
     in.at("labels", i, "polyline_enu");
     const std::uint64_t points = in.count(8, std::numeric_limits<std::uint32_t>::max());
@@ -313,7 +334,11 @@ void read_labels(IndexReader& in, Scene& scene) {
       const double x = in.centimetres();
       l.polyline_enu.emplace_back(x, in.centimetres());
     }
-    scene.labels.push_back(std::move(l));
+    if (rows == nullptr) {
+      scene.labels.push_back(std::move(l));
+    } else if (!in.failed()) {
+      if (Status s = rows->label(l); !s.ok()) in.stop(s.error().message);
+    }
   }
   in.end_marker(scene_pack::kIndexLabelsEnd, "labels");
 }
@@ -344,9 +369,9 @@ Status read_pack_index(const std::string& path, std::uint64_t expected_bytes,
     in.fail("this runtime reads index version " + std::to_string(scene_pack::kIndexVersion) +
             ", the index is version " + std::to_string(version) + " (re-bake it)");
   }
-  read_features(in, options, scene);
+  const std::uint64_t features = read_features(in, options, scene);
   read_tiles(in, scene);
-  read_labels(in, scene);
+  read_labels(in, features, options.rows, scene);
   if (!in.failed() && in.remaining() != 0) {
     in.at("the end");
     in.fail(std::to_string(in.remaining()) + " bytes after the last section");

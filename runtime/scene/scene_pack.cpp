@@ -469,6 +469,16 @@ Result<Scene> load_scene_index(const std::string& dir, SceneLoadOptions options)
     read_labels(root["labels"], scene);
     read_tiles(root["tiles"], scene);
     if (r.failed()) return r.error();
+    if (const SceneIndexRows* rows = options.rows) {  // read whole, handed over as version 2's
+      for (std::size_t i = 1; i < scene.features.size(); ++i) {
+        const SceneFeature& f = scene.features[i];
+        if (Status s = rows->feature(f, scene.kind(f), scene.name(f), scene.source_id(f)); !s.ok())
+          return s.error();
+      }
+      for (const SceneLabel& l : scene.labels)
+        if (Status s = rows->label(l); !s.ok()) return s.error();
+      scene.features.resize(1), scene.labels.clear(), scene.source_ids.clear();
+    }
     return scene;
   }
   const JsonValue index = root["index"];

@@ -15,6 +15,7 @@
 
 #include <berann/core/file_io.hpp>
 #include "bake/jobs/bake_jobs.hpp"
+#include "bake/jobs/plan_table.hpp"
 #include "bake/osm/osm_extracts.hpp"
 #include "bake/synth/synth_city.hpp"
 #include "bake_test_support.hpp"
@@ -322,6 +323,41 @@ TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
   ASSERT_FALSE(bad_plan.ok());
   EXPECT_NE(bad_plan.error().message.find("plan.json"), std::string::npos)
       << bad_plan.error().message;
+}
+
+// The plan's table is taken row by row (PlanTable): from the table built at once, its rows
+// give each job the keys.bin the plan wrote, cut in one pass over the records or in passes of
+// two jobs' files; the records file is gone after.
+TEST_F(BakeJobsPack, EachJobsKeysAreTheSameCutInPassesOfFewerFiles) {
+  const std::string dir = test::fresh_temp_dir("jobs_plan_keys");
+  auto plan = plan_bake(*inputs_, 5, dir);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_FALSE(fs::exists(dir + "/keys.records"));
+  auto table = plan_folder::build_table(plan->inputs);
+  ASSERT_TRUE(table.ok()) << table.error().message;
+  for (const std::size_t at_once : {std::size_t{2}, std::size_t{256}}) {
+    const std::string again = test::fresh_temp_dir("jobs_plan_keys_" + std::to_string(at_once));
+    std::vector<BakePlan::Checksum> files;
+    {
+      PlanTable rows(again, plan->tile_m);
+      ASSERT_TRUE(rows.add_all(table->scene).ok());
+      EXPECT_EQ(rows.features(), plan->features);
+      ASSERT_TRUE(rows.write_keys(*plan, files, at_once).ok());
+    }
+    EXPECT_FALSE(fs::exists(again + "/keys.records"));
+    ASSERT_EQ(files.size(), plan->jobs());
+    std::size_t records = 0;
+    for (std::size_t k = 0; k < plan->jobs(); ++k) {
+      const std::string name = plan_folder::job_input(k, plan_folder::kKeysFile);
+      EXPECT_EQ(files[k].path, name);
+      const auto want = read_text_file(dir + "/" + name);
+      const auto have = read_text_file(again + "/" + name);
+      ASSERT_TRUE(want.ok() && have.ok()) << name;
+      EXPECT_TRUE(*want == *have) << name << ", " << at_once << " at once";
+      records += (have->size() - 16) / plan_folder::kKeyRecordBytes;
+    }
+    EXPECT_GE(records, plan->features) << "every feature in a job's keys at least";
+  }
 }
 
 // A bake meshed in batches of cells (on two threads) writes the pack the bake meshing the

@@ -323,6 +323,89 @@ TEST(ScenePack, TheBinaryIndexReadsAsTheJsonTablesDo) {
   EXPECT_EQ(a->loas.size(), b->loas.size());
 }
 
+// A table read row by row (SceneLoadOptions::rows, the bake's merge) hands over every feature
+// and label the kept load holds, in order, and keeps none; version 1's tables alike; a row's
+// error ends the load as its own; the rows written back through a PackIndexStream are the
+// index byte for byte, and leave no record file behind.
+TEST(ScenePack, ATableReadRowByRowHandsOverWhatALoadKeeps) {
+  const BakedScene baked = small_scene();
+  for (const bool binary : {true, false}) {
+    SCOPED_TRACE(binary ? "version 2" : "version 1");
+    const std::string dir = write_pack(baked, binary ? "rows_v2" : "rows_v1", 0.02, binary);
+    auto kept = load_scene_index(dir, {.source_ids = true});
+    ASSERT_TRUE(kept.ok()) << kept.error().message;
+    ASSERT_GT(kept->features.size(), 4u);
+    ASSERT_FALSE(kept->labels.empty());
+    const std::string again = test::fresh_temp_dir(binary ? "rows_v2_again" : "rows_v1_again");
+    bake::PackIndexStream stream(again);
+    std::size_t features = 0, labels = 0;
+    SceneIndexRows rows;
+    rows.feature = [&](const SceneFeature& f, std::string_view kind, std::string_view name,
+                       std::string_view source) -> Status {
+      ++features;
+      const SceneFeature& k = kept->features.at(features);
+      EXPECT_EQ(f.id, features);
+      EXPECT_EQ(f.feature_class, k.feature_class) << f.id;
+      EXPECT_EQ(kind, kept->kind(k)) << f.id;
+      EXPECT_EQ(name, kept->name(k)) << f.id;
+      EXPECT_EQ(source, kept->source_id(k)) << f.id;
+      EXPECT_EQ(f.landmark, k.landmark) << f.id;
+      EXPECT_EQ(f.height_m, k.height_m) << f.id;
+      EXPECT_EQ(f.area_m2, k.area_m2) << f.id;
+      EXPECT_EQ(f.centroid_enu, k.centroid_enu) << f.id;
+      return stream.feature(f, kind, name, source);
+    };
+    rows.label = [&](const SceneLabel& l) -> Status {
+      const SceneLabel& k = kept->labels.at(labels++);
+      EXPECT_EQ(l.text, k.text);
+      EXPECT_EQ(l.feature_id, k.feature_id);
+      EXPECT_EQ(l.polyline_enu, k.polyline_enu);
+      return stream.label(l);
+    };
+    auto streamed = load_scene_index(dir, {.source_ids = true, .rows = &rows});
+    ASSERT_TRUE(streamed.ok()) << streamed.error().message;
+    EXPECT_EQ(features + 1, kept->features.size());
+    EXPECT_EQ(labels, kept->labels.size());
+    EXPECT_EQ(streamed->features.size(), 1u);  // the "none" entry alone
+    EXPECT_TRUE(streamed->labels.empty());
+    EXPECT_EQ(streamed->tiles.size(), kept->tiles.size());
+    EXPECT_EQ(streamed->loas.size(), kept->loas.size());
+    auto bytes = stream.finish(kept->tiles, kept->loas);
+    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(again)) ++files;
+    EXPECT_EQ(files, 1u) << "index.bin alone, no record file";
+    if (binary) {
+      const auto original = read_text_file(dir + "/index.bin");
+      const auto rewritten = read_text_file(again + "/index.bin");
+      ASSERT_TRUE(original.ok() && rewritten.ok());
+      EXPECT_EQ(*bytes, original->size());
+      EXPECT_TRUE(*original == *rewritten) << "the rows written back are the index";
+    }
+    // A row's error ends the load, as it is.
+    std::size_t seen = 0;
+    SceneIndexRows failing;
+    failing.feature = [&](const SceneFeature& f, std::string_view, std::string_view,
+                          std::string_view) -> Status {
+      ++seen;
+      if (f.id == 3) return Error{"feature 3 refused"};
+      return ok_status();
+    };
+    failing.label = [](const SceneLabel&) { return ok_status(); };
+    auto refused = load_scene_index(dir, {.rows = &failing});
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().message, "feature 3 refused");
+    EXPECT_EQ(seen, 3u);
+  }
+  // A stream given up before it is finished leaves nothing behind.
+  const std::string abandoned = test::fresh_temp_dir("rows_abandoned");
+  {
+    bake::PackIndexStream stream(abandoned);
+    ASSERT_TRUE(stream.feature(baked.features[1], "", "a", "b").ok());
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(abandoned));
+}
+
 // A damaged binary index is the Result's error, naming the file, the byte offset and the
 // field; the header's checks, each table's counts and references, and what scene.json says
 // of the file.

@@ -488,19 +488,25 @@ void finish_built_scene(BuiltScene& built, BakedScene&& scene, const BakedScene:
 
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& in, const BakedScene& scene,
                                ImportReport& report) {
+  std::vector<std::string> names;  // the landmarks' names, drawn above them
+  if (!in.no_labels && !scene.labels.empty())
+    for (const SceneFeature& f : scene.features) {
+      const std::string_view name = scene.text->view(f.name_text);
+      if (f.landmark && !name.empty()) names.emplace_back(name);
+    }
+  return bake_glyphs(in, scene.labels, names, report);
+}
+
+Result<GlyphAtlas> bake_glyphs(const BakeInputs& in, const std::vector<SceneLabel>& labels,
+                               const std::vector<std::string>& names, ImportReport& report) {
   auto progress = [&](const std::string& step, double f) {
     if (in.progress) in.progress(step, f);
   };
   GlyphAtlas atlas;
   if (Status s = make_directories(in.out_dir); !s.ok()) return s.error();
-  if (!in.no_labels && !scene.labels.empty()) {
+  if (!in.no_labels && !labels.empty()) {
     progress("glyphs", 0.0);
-    std::vector<std::string> names;  // the landmarks' names, drawn above them
-    for (const SceneFeature& f : scene.features) {
-      const std::string_view name = scene.text->view(f.name_text);
-      if (f.landmark && !name.empty()) names.emplace_back(name);
-    }
-    auto a = write_glyph_atlas(scene.labels, names, in.out_dir, "glyphs.png");
+    auto a = write_glyph_atlas(labels, names, in.out_dir, "glyphs.png");
     if (a.ok()) {
       atlas = std::move(a).value();
     } else {

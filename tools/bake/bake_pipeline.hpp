@@ -192,8 +192,13 @@ Result<std::unique_ptr<SceneGround>> scene_ground(const BakeInputs& inputs, cons
 Bounds2 model_bounds(const CityModel& model);
 // The scene into `built`: its far ground, the result's counts.
 void finish_built_scene(BuiltScene& built, BakedScene&& scene, const BakedScene::FarBase& far);
+// The glyph atlas of the scene's labels and landmarks' names, into inputs.out_dir (none with
+// inputs.no_labels or no label).
 Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const BakedScene& scene,
                                ImportReport& report);
+// The same of the labels' texts (no more needed of a label) and the landmarks' names.
+Result<GlyphAtlas> bake_glyphs(const BakeInputs& inputs, const std::vector<SceneLabel>& labels,
+                               const std::vector<std::string>& names, ImportReport& report);
 std::string bake_summary(const BakeResult& result, double seconds);
 // The preset files a bake reads: inputs.preset_paths, else the shipped ones under the working
 // directory, else under the source tree.

@@ -205,33 +205,35 @@ std::size_t CellGrid::index_of(int ix, int iy) const {
   return std::size_t(cy - iy0) * std::size_t(columns) + std::size_t(cx - ix0);
 }
 
-CellGrid weigh_cells(const BakedScene& table, double tile_m) {
+void CellWeights::add(const SceneFeature& f) {
+  // The ground and the terrain, one feature over every cell, weigh in the cells' one.
+  if (f.feature_class == FeatureClass::terrain || f.feature_class == FeatureClass::ground) return;
+  const int ix = static_cast<int>(std::floor(double(f.centroid_enu.x) / tile_m_));
+  const int iy = static_cast<int>(std::floor(double(f.centroid_enu.y) / tile_m_));
+  if (weight_.empty()) x0_ = x1_ = ix, y0_ = y1_ = iy;
+  x0_ = std::min(x0_, ix), x1_ = std::max(x1_, ix), y0_ = std::min(y0_, iy),
+  y1_ = std::max(y1_, iy);
+  ++weight_[{iy, ix}];
+}
+
+CellGrid CellWeights::grid() const {
   CellGrid grid;
-  grid.tile_m = tile_m;
-  std::map<std::pair<int, int>, std::size_t> weight;  // (iy, ix): row-major
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool any = false;
-  for (std::size_t i = 1; i < table.features.size(); ++i) {
-    const SceneFeature& f = table.features[i];
-    // The ground and the terrain, one feature over every cell, weigh in the cells' one.
-    if (f.feature_class == FeatureClass::terrain || f.feature_class == FeatureClass::ground)
-      continue;
-    const int ix = static_cast<int>(std::floor(double(f.centroid_enu.x) / tile_m));
-    const int iy = static_cast<int>(std::floor(double(f.centroid_enu.y) / tile_m));
-    if (!any) x0 = x1 = ix, y0 = y1 = iy;
-    any = true;
-    x0 = std::min(x0, ix), x1 = std::max(x1, ix), y0 = std::min(y0, iy), y1 = std::max(y1, iy);
-    ++weight[{iy, ix}];
-  }
-  grid.ix0 = x0, grid.iy0 = y0, grid.columns = x1 - x0 + 1, grid.rows = y1 - y0 + 1;
+  grid.tile_m = tile_m_;
+  grid.ix0 = x0_, grid.iy0 = y0_, grid.columns = x1_ - x0_ + 1, grid.rows = y1_ - y0_ + 1;
   grid.prefix.assign(grid.cells() + 1, 0.0);
   for (std::size_t c = 0; c < grid.cells(); ++c) {
-    const int ix = x0 + int(c % std::size_t(grid.columns));
-    const int iy = y0 + int(c / std::size_t(grid.columns));
-    const auto it = weight.find({iy, ix});
-    grid.prefix[c + 1] = grid.prefix[c] + 1.0 + (it == weight.end() ? 0.0 : double(it->second));
+    const int ix = x0_ + int(c % std::size_t(grid.columns));
+    const int iy = y0_ + int(c / std::size_t(grid.columns));
+    const auto it = weight_.find({iy, ix});
+    grid.prefix[c + 1] = grid.prefix[c] + 1.0 + (it == weight_.end() ? 0.0 : double(it->second));
   }
   return grid;
+}
+
+CellGrid weigh_cells(const BakedScene& table, double tile_m) {
+  CellWeights weights(tile_m);
+  for (std::size_t i = 1; i < table.features.size(); ++i) weights.add(table.features[i]);
+  return weights.grid();
 }
 
 double resident_mb() {

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include <berann/core/result.hpp>
@@ -27,6 +29,18 @@ struct CellGrid {
   double weight(std::size_t first, std::size_t end) const { return prefix[end] - prefix[first]; }
 };
 CellGrid weigh_cells(const BakedScene& table, double tile_m);
+// The same, feature by feature (a table not held whole: the plan's, plan_table.hpp).
+class CellWeights {
+ public:
+  explicit CellWeights(double tile_m) : tile_m_(tile_m) {}
+  void add(const SceneFeature& f);
+  CellGrid grid() const;
+
+ private:
+  double tile_m_;
+  std::map<std::pair<int, int>, std::size_t> weight_;  // (iy, ix): row-major
+  int x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0;
+};
 
 // This process's resident memory now, and its peak so far (MiB; /proc/self): 0 where they
 // cannot be read.

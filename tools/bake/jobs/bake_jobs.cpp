@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -209,32 +210,17 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
     }
   BakeInputs in = plan->inputs;
   in.out_dir = out_dir;
-  // The plan's feature table and labels, each feature's area from the job that meshed it
-  // (jobs meshing parts of one large area measured the whole of it alike).
-  SceneLoadOptions load;
-  load.source_ids = true;
-  auto table = load_scene_index(plan_dir + "/" + kTableDir, load);
-  if (!table.ok()) return Error{"merge: " + table.error().message};
-  if (table->features.size() != plan->features + 1)
-    return Error{"merge: the plan's table holds " + std::to_string(table->features.size() - 1) +
-                 " features, the plan " + std::to_string(plan->features)};
-  BakedScene scene;
-  scene.features = std::move(table->features);
-  scene.source_ids = std::move(table->source_ids);
-  scene.text = table->text;
-  scene.labels = std::move(table->labels);
-  scene.loas = std::move(table->loas);
-  scene.far_base = {plan->far_base.drawn_from_m, plan->far_base.terrain_spacing_m,
-                    plan->far_base.skirt_m};
-  for (SceneFeature& f : scene.features) f.area_m2 = 0.0f;
+  // Each feature's area from the job that meshed it (jobs meshing parts of one large area
+  // measured the whole of it alike): the one thing of the table held by id.
+  std::vector<float> areas(plan->features + 1, 0.0f);
   for (const JobManifest& m : manifests) {
     const std::string path = job_dir(plan_dir, m.job) + "/" + kAreasFile;
-    auto areas = read_areas(path);
-    if (!areas.ok()) return Error{"merge: " + areas.error().message};
-    for (const auto& [id, a] : *areas) {
-      if (id == 0 || id >= scene.features.size())
+    auto job_areas = read_areas(path);
+    if (!job_areas.ok()) return Error{"merge: " + job_areas.error().message};
+    for (const auto& [id, a] : *job_areas) {
+      if (id == 0 || id >= areas.size())
         return Error{"merge: " + path + ": feature " + std::to_string(id) + " is not the plan's"};
-      float& have = scene.features[id].area_m2;
+      float& have = areas[id];
       if (have != 0.0f && have != a)
         return Error{"merge: feature " + std::to_string(id) + " has area " + std::to_string(have) +
                      " in one job and " + std::to_string(a) + " in job " + std::to_string(m.job)};
@@ -261,12 +247,47 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
     merged.summary.tile_bytes += t.entry.bytes;
     merged.summary.raw_bytes += t.raw_bytes;
   }
+  // The plan's feature table and labels read row by row into the pack's index, each feature
+  // with its area, none held; what the glyphs need (each label text and landmark name once)
+  // gathered on the way.
+  PackIndexStream rows(out_dir);
+  std::set<std::string, std::less<>> texts, names;
+  SceneIndexRows take;
+  take.feature = [&](const SceneFeature& f, std::string_view kind, std::string_view name,
+                     std::string_view source) -> Status {
+    if (f.id >= areas.size())
+      return Error{"merge: the plan's table holds more than the plan's " +
+                   std::to_string(plan->features) + " features"};
+    SceneFeature with_area = f;
+    with_area.area_m2 = areas[f.id];
+    if (f.landmark && !name.empty() && !names.contains(name)) names.emplace(name);
+    return rows.feature(with_area, kind, name, source);
+  };
+  take.label = [&](const SceneLabel& l) -> Status {
+    if (!texts.contains(l.text)) texts.insert(l.text);
+    return rows.label(l);
+  };
+  SceneLoadOptions load;
+  load.source_ids = true;
+  load.rows = &take;
+  auto table = load_scene_index(plan_dir + "/" + kTableDir, load);
+  if (!table.ok()) return Error{"merge: " + table.error().message};
+  if (rows.features() != plan->features)
+    return Error{"merge: the plan's table holds " + std::to_string(rows.features()) +
+                 " features, the plan " + std::to_string(plan->features)};
+  areas = {};
+  std::vector<SceneLabel> label_texts;
+  for (const std::string& t : texts) label_texts.push_back({t, 0, {}});
+  texts.clear();
   ImportReport report;
-  auto atlas = bake_glyphs(in, scene, report);
+  auto atlas = bake_glyphs(in, label_texts, {names.begin(), names.end()}, report);
   if (!atlas.ok()) return Error{"merge: " + atlas.error().message};
   PackOptions pack_options;
   pack_options.tolerance_m = table->tolerance_m;
-  auto pack = write_pack_index(scene, merged, table->origin, *atlas, out_dir, pack_options);
+  const BakedScene::FarBase far{plan->far_base.drawn_from_m, plan->far_base.terrain_spacing_m,
+                                plan->far_base.skirt_m};
+  auto pack = write_pack_index(rows, table->loas, far, merged, table->origin, *atlas, out_dir,
+                               pack_options);
   if (!pack.ok()) return Error{"merge: " + pack.error().message};
   summary.tiles = merged.entries.size();
   summary.pack = *pack;

@@ -17,6 +17,7 @@
 #include "bake/jobs/bake_jobs.hpp"
 #include "bake/jobs/plan_folder.hpp"
 #include "bake/jobs/plan_strips.hpp"
+#include "bake/jobs/plan_table.hpp"
 #include "bake/osm/osm_extracts.hpp"
 
 namespace berann::bake {
@@ -182,9 +183,25 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   }
   if (!(strip_m >= 0.0)) return Error{"plan: --strip-m must be 0 (at once) or a height in m"};
   if (in.osm_path.empty()) strip_m = 0.0;  // city models alone: read file by file at once
-  auto built = strip_m > 0.0 ? build_table_by_strips(table_inputs, strip_m, plan_dir + "/strips")
-                             : build_table(table_inputs);
+  if (Status s = make_directories(plan_dir); !s.ok()) return s.error();
+  std::error_code ec;
+  fs::remove(plan_dir + "/" + kPlanFile, ec);  // a folder planned again is no plan until done
+  // The table row by row into table/, the keys' records and the cells' weights; built at
+  // once, it is held until its rows are taken.
+  PlanTable table(plan_dir, in.tile_size_m);
+  auto built = strip_m > 0.0
+                   ? build_table_by_strips(table_inputs, strip_m, plan_dir + "/strips",
+                                           [&](const FeatureRow& row) { return table.add(row); })
+                   : build_table(table_inputs);
   if (!built.ok()) return built.error();
+  if (strip_m == 0.0) {
+    if (Status s = table.add_all(built->scene); !s.ok()) return Error{"plan: " + s.error().message};
+    BakedScene rest;
+    rest.loas = std::move(built->scene.loas);
+    rest.far_base = built->scene.far_base;
+    built->scene = std::move(rest);
+    return_freed_memory();
+  }
   plan.strips = built->strips;
   plan.strip_m = plan.strips > 0 ? strip_m : 0.0;
   // The plan holds what its corridor reaches (or a strip of it) in one process: a budget it
@@ -204,12 +221,11 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
     return Error{text};
   }
   plan.origin = built->result.origin;
-  const BakedScene& scene = built->scene;
   plan.tile_m = in.tile_size_m;
-  plan.features = scene.features.size() - 1;
+  plan.features = table.features();
   plan.terms = built->terms;
   plan.far_base = built->result.far_base;
-  const CellGrid grid = weigh_cells(scene, plan.tile_m);
+  const CellGrid grid = table.cells();
   plan.ix0 = grid.ix0, plan.iy0 = grid.iy0, plan.columns = grid.columns, plan.rows = grid.rows;
   const std::vector<double>& prefix = grid.prefix;
   // Job k starts at the first cell whose weight before it reaches k / jobs of the total;
@@ -221,12 +237,9 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
     plan.starts[k] = std::max(plan.starts[k - 1], std::size_t(it - prefix.begin()));
   }
   // What the jobs and the merge take from the whole input, then plan.json.
-  if (Status s = make_directories(plan_dir); !s.ok()) return s.error();
-  std::error_code ec;
-  fs::remove(plan_dir + "/" + kPlanFile, ec);  // a folder planned again is no plan until done
-  auto table = write_pack_index(scene, PackTiles{}, built->result.origin, GlyphAtlas{},
-                                plan_dir + "/" + kTableDir, built->pack_options);
-  if (!table.ok()) return Error{"plan: " + table.error().message};
+  if (Status s = table.write_table(built->scene, built->result.origin, built->pack_options);
+      !s.ok())
+    return Error{"plan: " + s.error().message};
   // The plan's own files, checksummed: the table, each job's inputs, the extracts.
   const auto add_checksum = [&](const std::string& name) -> Status {
     auto c = checksum_file(plan_dir + "/" + name);
@@ -241,16 +254,16 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   // Each job's share: its features' keys, its block cells, its sea (assembled once here, so
   // that no job reads the coastlines).
   fs::remove_all(plan_dir + "/inputs", ec);  // an earlier plan's
-  if (Status s =
-          write_job_inputs(plan, scene, built->block_cells, built->sea, plan_dir, plan.files);
+  if (Status s = table.write_keys(plan, plan.files); !s.ok())
+    return Error{"plan: " + s.error().message};
+  if (Status s = write_job_inputs(plan, built->block_cells, built->sea, plan_dir, plan.files);
       !s.ok())
     return Error{"plan: " + s.error().message};
   if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
-    // Each job's share of the OSM input, cut in one more pass over it; the scene's table is
+    // Each job's share of the OSM input, cut in one more pass over it; the table is
     // written, so only what cuts the extracts is kept.
     const std::vector<Region> osm_regions = std::move(built->osm_regions);
     const OsmRelationReach relations = std::move(built->osm_relations);
-    built->scene = BakedScene{};
     built->block_cells = BlockCellSets{};
     return_freed_memory();
     if (in.progress) in.progress("extracts", 0.0);

@@ -56,22 +56,38 @@ Result<std::uint64_t> parse_hex(const JsonValue& v) {
   return value;
 }
 
-std::uint64_t feature_key(const BakedScene& scene, std::size_t id) {
-  const SceneFeature& f = scene.features[id];
+namespace {
+
+std::uint64_t key_of(const SceneFeature& f, std::string_view kind, std::string_view name,
+                     std::string_view source, const Bounds2* bounds, const std::uint64_t* shape) {
   std::uint64_t h = fnv::kOffset;
   fnv::value(h, f.feature_class);
-  fnv::text(h, scene.text->kind(f.kind_index));
+  fnv::text(h, kind);
   fnv::value(h, f.landmark);
   fnv::value(h, f.centroid_enu);
   fnv::value(h, f.height_m);
-  fnv::text(h, scene.text->view(f.name_text));
-  fnv::text(h, scene.source_id(f));
-  if (id < scene.feature_bounds.size()) {
-    fnv::value(h, scene.feature_bounds[id].min);
-    fnv::value(h, scene.feature_bounds[id].max);
+  fnv::text(h, name);
+  fnv::text(h, source);
+  if (bounds != nullptr) {
+    fnv::value(h, bounds->min);
+    fnv::value(h, bounds->max);
   }
-  if (id < scene.feature_shapes.size()) fnv::value(h, scene.feature_shapes[id]);
+  if (shape != nullptr) fnv::value(h, *shape);
   return h;
+}
+
+}  // namespace
+
+std::uint64_t feature_key(const BakedScene& scene, std::size_t id) {
+  const SceneFeature& f = scene.features[id];
+  return key_of(f, scene.text->kind(f.kind_index), scene.text->view(f.name_text),
+                scene.source_id(f),
+                id < scene.feature_bounds.size() ? &scene.feature_bounds[id] : nullptr,
+                id < scene.feature_shapes.size() ? &scene.feature_shapes[id] : nullptr);
+}
+
+std::uint64_t feature_key(const FeatureRow& row) {
+  return key_of(row.feature, row.kind, row.name, row.source, &row.bounds, &row.shape);
 }
 
 namespace {
@@ -118,7 +134,67 @@ std::string job_input(std::size_t job, const char* name) {
   return "inputs/job_" + std::to_string(job) + "/" + name;
 }
 
-Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& sets,
+Status write_job_keys(const BakePlan& plan, const std::string& records, const std::string& plan_dir,
+                      std::vector<BakePlan::Checksum>& files, std::size_t files_at_once) {
+  BERANN_CHECK(files_at_once > 0, "a job's keys file at a time at least");
+  const std::size_t jobs = plan.jobs();
+  std::vector<Region> cells(jobs);
+  for (std::size_t k = 0; k < jobs; ++k) cells[k] = plan.cells_of(k);
+  // Jobs [first, end) at a time, each of their files open.
+  for (std::size_t first = 0; first < jobs; first += files_at_once) {
+    const std::size_t end = std::min(jobs, first + files_at_once);
+    std::vector<std::ofstream> out(end - first);
+    std::vector<std::uint64_t> count(end - first, 0);
+    for (std::size_t k = first; k < end; ++k) {
+      if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
+      const std::string path = plan_dir + "/" + job_input(k, kKeysFile);
+      std::ofstream& o = out[k - first];
+      o.open(path, std::ios::binary | std::ios::trunc);
+      o.write(kKeysMagic, 8);
+      const std::uint64_t zero = 0;  // the count, once known
+      o.write(reinterpret_cast<const char*>(&zero), sizeof zero);
+      if (!o) return Error{path + ": cannot be written"};
+    }
+    std::ifstream file(records, std::ios::binary);
+    std::error_code ec;
+    const std::uint64_t size = fs::file_size(records, ec);
+    if (!file || ec) return Error{records + ": cannot be read"};
+    Cursor in(records, file, size);
+    while (!in.done() && in.error().empty()) {
+      char record[kKeyRecordBytes];
+      const auto key = in.get<std::uint64_t>();
+      const auto id = in.get<std::uint32_t>();
+      Bounds2 b;
+      for (double* v : {&b.min.x, &b.min.y, &b.max.x, &b.max.y}) *v = in.get<double>();
+      if (!in.error().empty()) break;
+      std::memcpy(record, &key, 8);
+      std::memcpy(record + 8, &id, 4);
+      const double bounds[4] = {b.min.x, b.min.y, b.max.x, b.max.y};
+      std::memcpy(record + 12, bounds, sizeof bounds);
+      for (const std::size_t k : jobs_reaching(plan, cells, b, 0.0)) {
+        if (k < first || k >= end) continue;
+        out[k - first].write(record, sizeof record);
+        ++count[k - first];
+      }
+    }
+    if (!in.error().empty()) return Error{in.error()};
+    for (std::size_t k = first; k < end; ++k) {
+      std::ofstream& o = out[k - first];
+      o.seekp(8);
+      o.write(reinterpret_cast<const char*>(&count[k - first]), sizeof(std::uint64_t));
+      o.close();
+      const std::string name = job_input(k, kKeysFile);
+      if (!o) return Error{plan_dir + "/" + name + ": write error"};
+      auto c = checksum_file(plan_dir + "/" + name);
+      if (!c.ok()) return c.error();
+      c->path = name;
+      files.push_back(*c);
+    }
+  }
+  return ok_status();
+}
+
+Status write_job_inputs(const BakePlan& plan, const BlockCellSets& sets,
                         const std::vector<Polygon>& sea, const std::string& plan_dir,
                         std::vector<BakePlan::Checksum>& files) {
   const std::size_t jobs = plan.jobs();
@@ -127,21 +203,7 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
     cells[k] = plan.cells_of(k);
     regions[k] = cells[k].grown(plan.inputs.halo_m);
   }
-  // Each job's records, gathered in one sweep over the features (and cells, and sea) each.
-  std::vector<Bytes> keys(jobs);
-  std::vector<std::uint64_t> key_count(jobs, 0);
-  for (std::size_t id = 1; id < scene.features.size(); ++id) {
-    const Bounds2& b = scene.feature_bounds[id];
-    const std::vector<std::size_t> to = jobs_reaching(plan, cells, b, 0.0);
-    if (to.empty()) continue;
-    const std::uint64_t key = feature_key(scene, id);
-    for (const std::size_t k : to) {
-      keys[k].put(key);
-      keys[k].put(std::uint32_t(id));
-      for (double v : {b.min.x, b.min.y, b.max.x, b.max.y}) keys[k].put(v);
-      ++key_count[k];
-    }
-  }
+  // Each job's records, gathered in one sweep over the cells, and one over the sea.
   // Each job's cells by their index in the LoA's list (G1, G2), not copied.
   std::vector<std::array<std::vector<std::uint32_t>, 2>> job_cells(jobs);
   for (const std::size_t level : {0u, 1u}) {
@@ -157,11 +219,7 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
       job_sea[k].push_back(static_cast<std::uint32_t>(i));
   for (std::size_t k = 0; k < jobs; ++k) {
     if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
-    Bytes key_file, cell_file, sea_file;
-    key_file.str().append(kKeysMagic, 8);
-    key_file.put(key_count[k]);
-    key_file.str() += keys[k].str();
-    keys[k] = Bytes{};
+    Bytes cell_file, sea_file;
     cell_file.str().append(kCellsMagic, 8);
     put_cells(cell_file, sets.g1, job_cells[k][0]);
     put_cells(cell_file, sets.g2, job_cells[k][1]);
@@ -173,8 +231,7 @@ Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const Blo
       sea_file.put_polygon(sea[i]);
     }
     for (const auto& [name, bytes] :
-         {std::pair{kKeysFile, &key_file}, std::pair{kCellsFile, &cell_file},
-          std::pair{kSeaFile, &sea_file}}) {
+         {std::pair{kCellsFile, &cell_file}, std::pair{kSeaFile, &sea_file}}) {
       BakePlan::Checksum c;  // of the bytes written: not read back
       c.path = job_input(k, name);
       c.bytes = bytes->str().size();

@@ -144,17 +144,27 @@ class Cursor {
 // bounds and the hash of the geometry it was built from (a building with a part fewer, a
 // part the job's halo left out, is another feature).
 std::uint64_t feature_key(const BakedScene& scene, std::size_t id);
+std::uint64_t feature_key(const FeatureRow& row);  // the same of the row a table gives
 
-// Each job's keys.bin, cells.bin and sea.bin (below) in inputs/job_k/, appending their
+// A feature's record in keys.bin (below): its key (u64), id (u32) and bounds (4 x f64).
+inline constexpr std::size_t kKeyRecordBytes = 44;
+// Each job's keys.bin in inputs/job_k/ from `records`, a file of every feature's record in id
+// order (PlanTable's), appending their checksums to `files`: one pass over it for each
+// `files_at_once` jobs, their files open.
+inline constexpr std::size_t kKeyFilesAtOnce = 256;
+Status write_job_keys(const BakePlan& plan, const std::string& records, const std::string& plan_dir,
+                      std::vector<BakePlan::Checksum>& files,
+                      std::size_t files_at_once = kKeyFilesAtOnce);
+
+// keys.bin holds the features whose bounds reach into the job's cells, in id order, each its
+// record. Each job's cells.bin and sea.bin (below) in inputs/job_k/, appending their
 // checksums (of the bytes written) to `files`:
-// - keys.bin: the features whose bounds reach into the job's cells, in id order, each its
-//   key, id and bounds (44 bytes);
 // - cells.bin: the G1 block cells, then the G2 ones, reaching into its cells, each its height,
 //   building count and polygon;
 // - sea.bin: the sea the whole input's coastlines give (each polygon its index among them, its
 //   outer ring and holes) reaching its region (cells grown by the halo), so that no job reads
 //   a coastline.
-Status write_job_inputs(const BakePlan& plan, const BakedScene& scene, const BlockCellSets& cells,
+Status write_job_inputs(const BakePlan& plan, const BlockCellSets& cells,
                         const std::vector<Polygon>& sea, const std::string& plan_dir,
                         std::vector<BakePlan::Checksum>& files);
 // A job's keys.bin: the plan's ids by key, each key's in the plan's order.

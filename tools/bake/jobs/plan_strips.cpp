@@ -258,7 +258,7 @@ class SpilledRows {
 }  // namespace
 
 Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
-                                         const std::string& work_dir) {
+                                         const std::string& work_dir, const FeatureRowSink& row) {
   if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
   if (!(strip_m >= 100.0 && strip_m <= 1e7))
     return Error{"--strip-m " + std::to_string(std::llround(strip_m)) + ": 100 m to 10,000 km"};
@@ -331,7 +331,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   std::unique_ptr<BlockCellBands> cells;
   if (options.build_loas && !block_extent.empty())
     cells = std::make_unique<BlockCellBands>(block_extent, in.threads);
-  std::size_t band = 0, rows = 0;
+  std::size_t band = 0;
   std::vector<std::string> spilled;
   // Each strip is imported while the one before is built (one import at a time: the next
   // strip's model is held besides this one's).
@@ -373,9 +373,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     auto strip_rows = build_feature_rows(take_owned(*model, strips, s), options, report);
     if (!strip_rows.ok()) return strip_rows.error();
     spilled.push_back(work_dir + "/rows_" + std::to_string(s) + ".bin");
-    auto n = spill_rows(*strip_rows, spilled.back());
-    if (!n.ok()) return n.error();
-    rows += *n;
+    if (auto n = spill_rows(*strip_rows, spilled.back()); !n.ok()) return n.error();
   }
   if (cells) {
     // The last strip reaches up without end: it holds the middle of every band left.
@@ -396,7 +394,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
       return r->next(list, item);
     });
   }
-  auto table = assemble_feature_table(regions, rows, options, report);
+  auto table = stream_feature_table(regions, options, report, row);
   readers.clear();
   if (!table.ok()) return table.error();
   if (setup->corridor) built.osm_regions = {setup->corridor->reach(in.halo_m)};

@@ -15,7 +15,7 @@
 //      block squares handed to BlockCellBands (each band of squares from the strip holding
 //      its middle), and the rows of the features it owns built and written to WORK/;
 //   5. the table assembled from the strips' rows, merged by ordinal (model.hpp), with the
-//      ground, the far ground and the LoAs' cells.
+//      ground, the far ground and the LoAs' cells, and handed on row by row: not held.
 // A feature belongs to the strip holding the bottom of its extent (feature_extent, ENU y;
 // below the first strip: the first, above the last: the last); its import holds it whole, as
 // every object reaching into a strip. The table is the one the import at once gives, byte for
@@ -37,9 +37,11 @@ namespace berann::bake {
 inline constexpr double kPlanStripM = 4000.0;
 inline constexpr std::size_t kMaxStrips = 256;
 
-// The plan's table strip by strip (above), its extracts in work_dir (removed after). Needs
-// an OSM input. `in` as build_table's (no cell owned, nothing meshed).
+// The plan's table strip by strip (above), its extracts in work_dir (removed after), handed
+// to `row` row by row (stream_feature_table): the scene holds the rest of the table (its LoAs
+// and far ground terms), no row. Needs an OSM input. `in` as build_table's (no cell owned,
+// nothing meshed).
 Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
-                                         const std::string& work_dir);
+                                         const std::string& work_dir, const FeatureRowSink& row);
 
 }  // namespace berann::bake

@@ -4,4 +4,5 @@ target_sources(berann_bake PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/bake_plan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan_folder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan_strips.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan_table.cpp
 )

@@ -134,15 +134,38 @@ class IndexWriter {
     }                                   \
   } while (false)
 
-// The index into `file`: its bytes.
-Result<std::size_t> encode_pack_index(const BakedScene& scene, const std::vector<SceneTile>& tiles,
-                                      std::ostream& file) {
-  static_assert(std::endian::native == std::endian::little);
-  IndexWriter out(file);
-  for (char c : scene_pack::kIndexMagic) out.value(c);
-  out.value(scene_pack::kIndexVersion);
-  std::map<std::string, std::uint16_t, std::less<>> class_index, kind_index;
-  std::vector<std::string> classes, kinds;
+}  // namespace
+
+// One section's records, as they come, in DIR/index.bin.<name>.
+struct PackIndexStream::Part {
+  explicit Part(std::string p)
+      : path(std::move(p)), file(path, std::ios::binary | std::ios::trunc), out(file) {}
+  std::string path;
+  std::ofstream file;
+  IndexWriter out;
+};
+
+PackIndexStream::PackIndexStream(std::string dir) : dir_(std::move(dir)) {
+  if (Status s = make_directories(dir_); !s.ok()) {
+    error_ = s.error().message;
+    return;
+  }
+  const std::string index = dir_ + "/" + scene_pack::kIndexFile;
+  features_part_ = std::make_unique<Part>(index + ".features");
+  labels_part_ = std::make_unique<Part>(index + ".labels");
+  for (const Part* part : {features_part_.get(), labels_part_.get()})
+    if (!part->file && error_.empty()) error_ = part->path + ": cannot be written";
+}
+
+PackIndexStream::~PackIndexStream() {
+  std::error_code ec;
+  for (const std::unique_ptr<Part>& part : {std::cref(features_part_), std::cref(labels_part_)})
+    if (part) std::filesystem::remove(part->path, ec);
+}
+
+Status PackIndexStream::feature(const SceneFeature& f, std::string_view kind, std::string_view name,
+                                std::string_view source) {
+  if (!error_.empty()) return Error{error_};
   const auto intern = [](std::map<std::string, std::uint16_t, std::less<>>& index,
                          std::vector<std::string>& table, std::string_view v) {
     auto [it, inserted] =
@@ -150,64 +173,107 @@ Result<std::size_t> encode_pack_index(const BakedScene& scene, const std::vector
     if (inserted) table.emplace_back(v);
     return it->second;
   };
-  for (std::size_t i = 1; i < scene.features.size(); ++i) {
-    (void)intern(class_index, classes,
-                 std::string(feature_class_name(scene.features[i].feature_class)));
-    const std::string_view kind = scene.text->kind(scene.features[i].kind_index);
-    if (kind_index.size() == 65536 && !kind_index.contains(kind))
-      return Error{"the index holds at most 65,536 feature kinds"};
-    (void)intern(kind_index, kinds, kind);
-  }
-  for (const auto* table : {&classes, &kinds}) {
-    out.value(static_cast<std::uint32_t>(table->size()));
-    for (const std::string& v : *table) out.string(v);
-  }
-  BERANN_TRY(out.count(scene.features.size() - 1, 0xFFFFFFFEu, "features"));
-  for (std::size_t i = 1; i < scene.features.size(); ++i) {
-    const SceneFeature& f = scene.features[i];
-    out.value(class_index.find(feature_class_name(f.feature_class))->second);
-    out.value(kind_index.find(scene.text->kind(f.kind_index))->second);
-    out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
-    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
-    out.value(static_cast<std::int64_t>(std::llround(static_cast<double>(f.area_m2) * 100.0)));
-    BERANN_TRY(out.centimetres(f.height_m, "a height"));
-    out.string(scene.text->view(f.name_text));
-    out.string(scene.source_id(f));
-  }
-  out.value(scene_pack::kIndexFeaturesEnd);
-  BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
-  for (const SceneTile& t : tiles) {
-    std::uint32_t layer =
-        t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
-    for (std::size_t k = 0; k < scene.loas.size(); ++k)
-      if (scene.loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
-    BERANN_CHECK(layer != scene_pack::kIndexBaseLayer || t.layer == kBaseLayer,
-                 "a tile's layer is the base, the far base or a LoA");
-    out.value(layer);
-    out.string(t.file);
-    for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
-    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.min[a], "a tile bound"));
-    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.max[a], "a tile bound"));
-    out.value(static_cast<std::uint8_t>(t.position_bits));
-    out.value(t.position_error_m);
-    out.value(static_cast<std::uint64_t>(t.bytes));
-    out.value(static_cast<std::uint64_t>(t.vertices));
-    out.value(static_cast<std::uint64_t>(t.triangles));
-  }
-  out.value(scene_pack::kIndexTilesEnd);
-  BERANN_TRY(out.count(scene.labels.size(), 0xFFFFFFFFu, "labels"));
-  for (const SceneLabel& l : scene.labels) {
-    out.string(l.text);
-    out.value(l.feature_id);
-    BERANN_TRY(out.count(l.polyline_enu.size(), 0xFFFFFFFFu, "label points"));
-    for (const glm::dvec2& p : l.polyline_enu) {
-      BERANN_TRY(out.centimetres(p.x, "a label point"));
-      BERANN_TRY(out.centimetres(p.y, "a label point"));
-    }
-  }
-  out.value(scene_pack::kIndexLabelsEnd);
-  return out.flush();
+  if (kind_index_.size() == 65536 && !kind_index_.contains(kind))
+    return Error{"the index holds at most 65,536 feature kinds"};
+  IndexWriter& out = features_part_->out;
+  out.value(intern(class_index_, classes_, feature_class_name(f.feature_class)));
+  out.value(intern(kind_index_, kinds_, kind));
+  out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
+  for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
+  out.value(static_cast<std::int64_t>(std::llround(static_cast<double>(f.area_m2) * 100.0)));
+  BERANN_TRY(out.centimetres(f.height_m, "a height"));
+  out.string(name);
+  out.string(source);
+  ++features_;
+  return ok_status();
 }
+
+Status PackIndexStream::label(const SceneLabel& l) {
+  if (!error_.empty()) return Error{error_};
+  IndexWriter& out = labels_part_->out;
+  out.string(l.text);
+  out.value(l.feature_id);
+  BERANN_TRY(out.count(l.polyline_enu.size(), 0xFFFFFFFFu, "label points"));
+  for (const glm::dvec2& p : l.polyline_enu) {
+    BERANN_TRY(out.centimetres(p.x, "a label point"));
+    BERANN_TRY(out.centimetres(p.y, "a label point"));
+  }
+  ++labels_;
+  return ok_status();
+}
+
+Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
+                                            const std::vector<SceneLoa>& loas) {
+  static_assert(std::endian::native == std::endian::little);
+  if (!error_.empty()) return Error{error_};
+  error_ = "an index stream is spent by finish";
+  std::size_t part_bytes[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    Part& part = k == 0 ? *features_part_ : *labels_part_;
+    part_bytes[k] = part.out.flush();
+    part.file.close();
+    if (!part.file) return Error{part.path + ": write error"};
+  }
+  const std::string path = dir_ + "/" + scene_pack::kIndexFile;
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) return Error{path + ": cannot be written"};
+  // The part `k`'s records into the index, where they are.
+  const auto append = [&](int k) {
+    if (part_bytes[k] == 0) return;
+    const Part& part = k == 0 ? *features_part_ : *labels_part_;
+    std::ifstream in(part.path, std::ios::binary);
+    file << in.rdbuf();
+  };
+  const auto written = [&]() -> Result<std::size_t> {
+    IndexWriter out(file);
+    for (char c : scene_pack::kIndexMagic) out.value(c);
+    out.value(scene_pack::kIndexVersion);
+    for (const auto* table : {&classes_, &kinds_}) {
+      out.value(static_cast<std::uint32_t>(table->size()));
+      for (const std::string& v : *table) out.string(v);
+    }
+    BERANN_TRY(out.count(features_, 0xFFFFFFFEu, "features"));
+    (void)out.flush();
+    append(0);
+    out.value(scene_pack::kIndexFeaturesEnd);
+    BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
+    for (const SceneTile& t : tiles) {
+      std::uint32_t layer =
+          t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
+      for (std::size_t k = 0; k < loas.size(); ++k)
+        if (loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
+      BERANN_CHECK(layer != scene_pack::kIndexBaseLayer || t.layer == kBaseLayer,
+                   "a tile's layer is the base, the far base or a LoA");
+      out.value(layer);
+      out.string(t.file);
+      for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
+      for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.min[a], "a tile bound"));
+      for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.max[a], "a tile bound"));
+      out.value(static_cast<std::uint8_t>(t.position_bits));
+      out.value(t.position_error_m);
+      out.value(static_cast<std::uint64_t>(t.bytes));
+      out.value(static_cast<std::uint64_t>(t.vertices));
+      out.value(static_cast<std::uint64_t>(t.triangles));
+    }
+    out.value(scene_pack::kIndexTilesEnd);
+    BERANN_TRY(out.count(labels_, 0xFFFFFFFFu, "labels"));
+    (void)out.flush();
+    append(1);
+    out.value(scene_pack::kIndexLabelsEnd);
+    return out.flush() + part_bytes[0] + part_bytes[1];
+  }();
+  file.close();
+  std::error_code ec;
+  for (const Part* part : {features_part_.get(), labels_part_.get()})
+    std::filesystem::remove(part->path, ec);
+  if (!written.ok() || !file) {
+    std::filesystem::remove(path, ec);  // no index but a whole one
+    return Error{written.ok() ? path + ": write error" : dir_ + ": " + written.error().message};
+  }
+  return *written;
+}
+
+namespace {
 
 #undef BERANN_TRY
 
@@ -351,9 +417,15 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
   return write_pack_index(scene, *tiles, origin, atlas, dir, options);
 }
 
-Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& tiles,
-                                     const GeoPoint& origin, const GlyphAtlas& atlas,
-                                     const std::string& dir, const PackOptions& options) {
+namespace {
+
+// scene.json, with version 2's index.bin from `rows` (spent), or version 1's tables from
+// `scene` in it.
+Result<PackSummary> write_pack(PackIndexStream* rows, const BakedScene* scene,
+                               const std::vector<SceneLoa>& scene_loas,
+                               const BakedScene::FarBase& far_base, const PackTiles& tiles,
+                               const GeoPoint& origin, const GlyphAtlas& atlas,
+                               const std::string& dir, const PackOptions& options) {
   if (Status s = make_directories(dir); !s.ok()) return s.error();
   PackSummary summary = tiles.summary;
   const std::vector<SceneTile>& entries = tiles.entries;
@@ -365,32 +437,23 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
   if (entries.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
 
   json loas = json::array();
-  for (const SceneLoa& l : scene.loas)
+  for (const SceneLoa& l : scene_loas)
     loas.push_back({{"name", l.name}, {"description", l.description}});
-  json root{
-      {"format", scene_pack::kFormatName},
-      {"version", options.binary_index ? scene_pack::kVersion : scene_pack::kJsonIndexVersion},
-      {"origin",
-       {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
-      {"bounds_enu", bounds_json(all)},
-      {"tolerance_m", options.tolerance_m},
-      {"loas", loas}};
-  if (options.binary_index) {
-    const std::string path = dir + "/" + scene_pack::kIndexFile;
-    std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    if (!file) return Error{path + ": cannot be written"};
-    auto index = encode_pack_index(scene, entries, file);
-    file.close();
-    if (!index.ok() || !file) {
-      std::error_code ec;
-      std::filesystem::remove(path, ec);  // no index but a whole one
-      return Error{index.ok() ? path + ": write error" : dir + ": " + index.error().message};
-    }
+  json root{{"format", scene_pack::kFormatName},
+            {"version", rows != nullptr ? scene_pack::kVersion : scene_pack::kJsonIndexVersion},
+            {"origin",
+             {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}}},
+            {"bounds_enu", bounds_json(all)},
+            {"tolerance_m", options.tolerance_m},
+            {"loas", loas}};
+  if (rows != nullptr) {
+    auto index = rows->finish(entries, scene_loas);
+    if (!index.ok()) return index.error();
     summary.index_bytes = *index;
     root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", *index}};
   } else {
     json labels = json::array();
-    for (const SceneLabel& l : scene.labels) {
+    for (const SceneLabel& l : scene->labels) {
       json line = json::array();
       for (const auto& p : l.polyline_enu) line.push_back({round_cm(p.x), round_cm(p.y)});
       labels.push_back({{"text", l.text}, {"feature", l.feature_id}, {"polyline_enu", line}});
@@ -407,14 +470,14 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
                            {"position_bits", e.position_bits},
                            {"position_error_m", e.position_error_m}});
     root["tiles"] = std::move(tile_list);
-    root["features"] = feature_table(scene);
+    root["features"] = feature_table(*scene);
     root["labels"] = std::move(labels);
   }
-  if (scene.far_base.drawn_from_m > 0.0)
+  if (far_base.drawn_from_m > 0.0)
     root["far_base"] = {{"layer", kFarBaseLayer},
-                        {"drawn_from_m", scene.far_base.drawn_from_m},
-                        {"terrain_spacing_m", scene.far_base.terrain_spacing_m},
-                        {"skirt_m", scene.far_base.skirt_m}};
+                        {"drawn_from_m", far_base.drawn_from_m},
+                        {"terrain_spacing_m", far_base.terrain_spacing_m},
+                        {"skirt_m", far_base.skirt_m}};
   if (!atlas.image_file.empty()) {
     json glyphs = json::array();
     for (const GlyphInfo& g : atlas.glyphs) {
@@ -433,6 +496,35 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
     return s.error();
   }
   return summary;
+}
+
+}  // namespace
+
+Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& tiles,
+                                     const GeoPoint& origin, const GlyphAtlas& atlas,
+                                     const std::string& dir, const PackOptions& options) {
+  if (!options.binary_index)
+    return write_pack(nullptr, &scene, scene.loas, scene.far_base, tiles, origin, atlas, dir,
+                      options);
+  PackIndexStream rows(dir);
+  for (std::size_t i = 1; i < scene.features.size(); ++i) {
+    const SceneFeature& f = scene.features[i];
+    if (Status s = rows.feature(f, scene.text->kind(f.kind_index), scene.text->view(f.name_text),
+                                scene.source_id(f));
+        !s.ok())
+      return Error{dir + ": " + s.error().message};
+  }
+  for (const SceneLabel& l : scene.labels)
+    if (Status s = rows.label(l); !s.ok()) return Error{dir + ": " + s.error().message};
+  return write_pack(&rows, nullptr, scene.loas, scene.far_base, tiles, origin, atlas, dir, options);
+}
+
+Result<PackSummary> write_pack_index(PackIndexStream& rows, const std::vector<SceneLoa>& loas,
+                                     const BakedScene::FarBase& far_base, const PackTiles& tiles,
+                                     const GeoPoint& origin, const GlyphAtlas& atlas,
+                                     const std::string& dir, const PackOptions& options) {
+  BERANN_CHECK(options.binary_index, "a streamed index is version 2's");
+  return write_pack(&rows, nullptr, loas, far_base, tiles, origin, atlas, dir, options);
 }
 
 }  // namespace berann::bake

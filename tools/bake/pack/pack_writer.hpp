@@ -8,7 +8,10 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <berann/core/result.hpp>
@@ -71,5 +74,42 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
 Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& origin,
                                      const GlyphAtlas& atlas, const std::string& dir,
                                      const PackOptions& options);
+
+// index.bin written row by row, none of the rows held (a table larger than memory: the plan's,
+// plan_table.hpp): the features' and the labels' records go to DIR/index.bin.features and
+// DIR/index.bin.labels as they come, with the dictionaries gathered, then finish() writes
+// index.bin (header, dictionaries, then those records, the tiles between) and removes them.
+// The bytes are those of write_pack_index for a scene of the same rows: it writes through one.
+class PackIndexStream {
+ public:
+  explicit PackIndexStream(std::string dir);  // made where it is not there
+  ~PackIndexStream();                         // the records' files removed
+  PackIndexStream(const PackIndexStream&) = delete;
+  PackIndexStream& operator=(const PackIndexStream&) = delete;
+  // The next feature (its id the count before it, plus one): f's class, landmark flag,
+  // centroid, area and height.
+  Status feature(const SceneFeature& f, std::string_view kind, std::string_view name,
+                 std::string_view source);
+  Status label(const SceneLabel& l);  // its feature among those given, as the labels' order
+  std::size_t features() const { return features_; }
+  // index.bin with `tiles` (their layers among `loas`): its bytes; the stream is spent.
+  Result<std::size_t> finish(const std::vector<SceneTile>& tiles,
+                             const std::vector<SceneLoa>& loas);
+
+ private:
+  struct Part;
+  std::string dir_;
+  std::unique_ptr<Part> features_part_, labels_part_;
+  std::map<std::string, std::uint16_t, std::less<>> class_index_, kind_index_;
+  std::vector<std::string> classes_, kinds_;
+  std::size_t features_ = 0, labels_ = 0;
+  std::string error_;
+};
+// scene.json and index.bin for the rows of `rows` (spent), with the table's LoAs and far
+// ground terms, and `tiles` as write_pack_index's.
+Result<PackSummary> write_pack_index(PackIndexStream& rows, const std::vector<SceneLoa>& loas,
+                                     const BakedScene::FarBase& far_base, const PackTiles& tiles,
+                                     const GeoPoint& origin, const GlyphAtlas& atlas,
+                                     const std::string& dir, const PackOptions& options);
 
 }  // namespace berann::bake

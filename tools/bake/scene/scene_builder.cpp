@@ -266,20 +266,42 @@ FeatureRow feature_row(const BakedScene& scene, std::uint32_t id) {
   return row;
 }
 
-Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
-                                          std::size_t rows, const SceneBuildOptions& options_in,
-                                          ImportReport& report) {
+Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regions,
+                                        const SceneBuildOptions& options_in, ImportReport& report,
+                                        const FeatureRowSink& row_out) {
   if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
   if (!options_in.flat_ground) return Error{"feature table: no flat ground given"};
   if (options_in.build_loas && options_in.block_cells == nullptr)
     return Error{"feature table: the LoAs' block cells are not given"};
   SceneBuildOptions options = with_ground(options_in, *options_in.flat_ground);
   options.owns = [](int, int) { return false; };
-  Builder builder(options, report);
-  std::size_t cells = 0;
-  if (options.build_loas) cells = options.block_cells->g1.size() + options.block_cells->g2.size();
-  builder.reserve(rows + cells + 4);
-  const std::uint32_t terrain_id = add_ground(builder, options, *options.flat_ground);
+  // The table's kinds, as a builder's text holds them.
+  SceneText kinds;
+  const auto row = [&](const FeatureRow& r) -> Status {
+    if (kinds.add_kind(r.kind)) return row_out(r);
+    if (options.count_features) {
+      report.count("warning:kind");
+      report.warn(r.source + ": kind \"" + r.kind + "\" dropped (a scene holds " +
+                  std::to_string(SceneText::kMaxKinds) + " kinds)");
+    }
+    FeatureRow dropped = r;
+    dropped.kind.clear();
+    return row_out(dropped);
+  };
+  const auto hand_on = [&](const BakedScene& part) -> Status {
+    for (std::uint32_t id = 1; id < part.features.size(); ++id)
+      if (Status s = row(feature_row(part, id)); !s.ok()) return s;
+    return ok_status();
+  };
+  // The terrain or the flat ground first (nothing meshed: no cell owned).
+  TessellationStats ground_stats;
+  {
+    Builder ground(options, report);
+    (void)add_ground(ground, options, *options.flat_ground);
+    const BakedScene part = ground.finish();
+    ground_stats = part.tessellation;
+    if (Status s = hand_on(part); !s.ok()) return s.error();
+  }
   // Each list in turn: the regions' items merged by ordinal (each region's in order).
   using Head = std::pair<Ordinal, std::size_t>;  // the next item's ordinal, its region
   std::vector<FeatureItem> next(regions.size());
@@ -296,12 +318,41 @@ Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& re
     while (!heads.empty()) {
       const std::size_t r = heads.top().second;
       heads.pop();
-      for (const FeatureRow& row : next[r].rows) builder.add_row(row);
+      for (const FeatureRow& item_row : next[r].rows)
+        if (Status s = row(item_row); !s.ok()) return s.error();
       if (Status s = read(r); !s.ok()) return s.error();
     }
   }
-  add_far_ground_and_loas(builder, options, terrain_id, CityModel{}, Lists{});
-  return builder.finish();
+  // The far ground and the LoAs' cells (no terrain id: nothing is meshed).
+  Builder tail(options, report);
+  add_far_ground_and_loas(tail, options, 0, CityModel{}, Lists{});
+  tail.stats()->merge(ground_stats);
+  BakedScene rest = tail.finish();
+  if (Status s = hand_on(rest); !s.ok()) return s.error();
+  rest.features.resize(1), rest.source_ids.resize(1);
+  rest.feature_bounds.resize(1), rest.feature_shapes.resize(1);
+  return rest;
+}
+
+Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
+                                          std::size_t rows, const SceneBuildOptions& options,
+                                          ImportReport& report) {
+  SceneBuildOptions table_options = options;
+  table_options.owns = [](int, int) { return false; };
+  Builder builder(table_options, report);
+  std::size_t cells = 0;
+  if (options.build_loas && options.block_cells != nullptr)
+    cells = options.block_cells->g1.size() + options.block_cells->g2.size();
+  builder.reserve(rows + cells + 4);
+  auto rest = stream_feature_table(regions, options, report, [&](const FeatureRow& row) {
+    builder.add_row(row);
+    return ok_status();
+  });
+  if (!rest.ok()) return rest.error();
+  BakedScene table = builder.finish();
+  table.loas = std::move(rest->loas);
+  table.tessellation = rest->tessellation;
+  return table;
 }
 
 }  // namespace berann::bake

@@ -176,5 +176,13 @@ using NextFeatureItem = std::function<Result<bool>(std::size_t list, FeatureItem
 Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
                                           std::size_t rows, const SceneBuildOptions& options,
                                           ImportReport& report);
+// The same table handed to `row` row by row (ids 1, 2, ... in the order given; a label's
+// feature_id its table's), none of it held (the plan's table, plan_table.hpp): what it returns
+// is the rest of the table, its LoAs and tessellation counts, no row. A kind past
+// SceneText::kMaxKinds is dropped to "" and warned of, as a table's.
+using FeatureRowSink = std::function<Status(const FeatureRow& row)>;
+Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regions,
+                                        const SceneBuildOptions& options, ImportReport& report,
+                                        const FeatureRowSink& row);
 
 }  // namespace berann::bake

@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <berann/core/result.hpp>
@@ -22,11 +24,26 @@ struct LoadReport {
   std::vector<std::string> errors;  ///< one per failed tile, naming the file
 };
 
+/// A table's rows handed over one at a time instead of kept (SceneLoadOptions::rows): each
+/// feature in id order with its kind, name and source (with SceneLoadOptions::source_ids,
+/// else ""; views valid during the call), then
+/// each label. An error a call returns ends the load: it is the Result's.
+struct SceneIndexRows {
+  std::function<Status(const SceneFeature& f, std::string_view kind, std::string_view name,
+                       std::string_view source)>
+      feature;
+  std::function<Status(const SceneLabel& l)> label;
+};
+
 /// What a load keeps beyond what the view needs.
 struct SceneLoadOptions {
   /// Each feature's source id (Scene::source_ids), for the bake's checks: the view reads none,
   /// and they are most of a city's text (the 10x city: 3.5 MB of 3.7).
   bool source_ids = false;
+  /// Set: the features and labels are handed to it, not kept (Scene::features holds the
+  /// "none" entry alone, Scene::labels nothing): a bake's merge of a table larger than
+  /// memory. The same checks.
+  const SceneIndexRows* rows = nullptr;
 };
 
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report,
