@@ -360,6 +360,37 @@ TEST_F(BakeJobsPack, EachJobsKeysAreTheSameCutInPassesOfFewerFiles) {
   }
 }
 
+// berann-bake --by-jobs: the plan, its jobs in turn and the merge in one process write the
+// single bake's pack, and leave no plan folder behind, error or not; the jobs a plan takes
+// where asked for none grow with its features against the budget.
+TEST_F(BakeJobsPack, ABakeByJobsInOneProcessIsTheSingleBake) {
+  EXPECT_EQ(jobs_for_budget(1240000, 2048.0), 4u);
+  EXPECT_EQ(jobs_for_budget(1240000, 0.0), 1u);
+  EXPECT_EQ(jobs_for_budget(0, 2048.0), 1u);
+  EXPECT_EQ(jobs_for_budget(std::size_t{1} << 40, 1.0), 100000u);
+  EXPECT_EQ(jobs_for_budget(400, 1.0), 2u);
+  BakeInputs in = *inputs_;
+  in.out_dir = test::fresh_temp_dir("jobs_in_process") + "/pack";
+  in.halo_m = kMinImportHaloM;
+  EXPECT_FALSE(bake_by_jobs_by_default(in)) << "a small input is baked at once";
+#if !defined(__SANITIZE_ADDRESS__)  // the plan, jobs and merge again, as the merged jobs' test
+  auto baked = bake_by_jobs(in, 3);
+  ASSERT_TRUE(baked.ok()) << baked.error().message;
+  EXPECT_EQ(baked->jobs, 3u);
+  EXPECT_EQ(baked->merge.tiles, test::files_under(inputs_->out_dir + "/tiles").size());
+  test::expect_same_pack(inputs_->out_dir, in.out_dir, "by 3 jobs in one process");
+  EXPECT_FALSE(fs::exists(in.out_dir + ".jobs"));
+#endif
+  BakeInputs bad = in;
+  bad.osm_path = in.out_dir + "/missing.osm";
+  bad.out_dir = test::fresh_temp_dir("jobs_in_process_bad") + "/pack";
+  auto refused = bake_by_jobs(bad, 2);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("missing.osm"), std::string::npos)
+      << refused.error().message;
+  EXPECT_FALSE(fs::exists(bad.out_dir + ".jobs"));
+}
+
 // A bake meshed in batches of cells (on two threads) writes the pack the bake meshing the
 // whole scene at once writes; a memory budget the import alone exceeds is a clear error.
 TEST_F(BakeJobsPack, BatchesOfCellsWriteTheWholeScenesPack) {

@@ -3,16 +3,20 @@
 //   berann-bake synth --out DIR
 //   berann-bake --osm X [--dem Y] [--route Z --corridor-m N] [--citymodel F ...] --out PACK
 //   berann-bake --citymodel F [...] --out PACK      (city models alone)
+//   berann-bake ... --by-jobs N|0|off|auto           (through tile jobs in this process)
 //   berann-bake plan --jobs N --plan DIR <bake inputs>; job --plan DIR --job I;
 //   merge --plan DIR --out PACK [--allow-missing]   (tile jobs: bake_jobs.hpp)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "bake/bake_pipeline.hpp"
 #include "bake/jobs/bake_jobs.hpp"
@@ -68,6 +72,12 @@ int main(int argc, char** argv) {
       ->default_str("auto");
   app.add_option("--node-index-dir", in.osm.node_index_dir,
                  "folder for the node index file (default: the system's temporary folder)");
+  std::string by_jobs = "auto";
+  app.add_option("--by-jobs", by_jobs,
+                 "bake through tile jobs in this process (plan, each job in turn, merge: the "
+                 "same pack, holding a strip or a job's share at a time): N jobs, 0 (as many as "
+                 "--memory-mb needs), off, or auto (0 from a 64 MiB OSM input on, else off)")
+      ->default_str("auto");
 
   auto* synth = app.add_subcommand("synth", "write the synthetic city's OSM, GPX and DEM");
   berann::bake::SynthOptions synth_options;
@@ -170,8 +180,6 @@ int main(int argc, char** argv) {
                  seconds_since(t0));
     std::fflush(stderr);
   };
-  // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
-  // caught here as the last resort and reported in one line.
   if (plan->parsed()) {
     auto p = berann::bake::plan_bake(in, jobs, plan_dir, strip_m);
     if (!p.ok()) {
@@ -197,18 +205,50 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  std::optional<std::size_t> by_jobs_count;  // set: bake by jobs
+  if (by_jobs == "auto") {
+    if (berann::bake::bake_by_jobs_by_default(in)) by_jobs_count = 0;
+  } else if (by_jobs != "off") {
+    std::size_t n = 0;
+    const auto [end, ec] = std::from_chars(by_jobs.data(), by_jobs.data() + by_jobs.size(), n);
+    if (ec != std::errc() || end != by_jobs.data() + by_jobs.size()) {
+      std::fprintf(stderr, "berann-bake: --by-jobs: a count of jobs, off or auto, not \"%s\"\n",
+                   by_jobs.c_str());
+      return 2;
+    }
+    by_jobs_count = n;
+  }
+  // Importers return errors; a library that throws on bad input (libosmium, libcitygml) is
+  // caught here as the last resort and reported in one line. 0: done, else the exit code.
+  const auto run = [](auto&& bake, auto& result) {
+    try {
+      result = bake();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "\nberann-bake: unexpected error: %s\n", e.what());
+      return 3;
+    }
+    if (!result.ok()) {
+      std::fprintf(stderr, "\nberann-bake: %s\n", result.error().message.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "\n");
+    return 0;
+  };
+  if (by_jobs_count) {
+    berann::Result<berann::bake::JobsBakeSummary> r = berann::Error{"not run"};
+    if (const int code = run([&] { return berann::bake::bake_by_jobs(in, *by_jobs_count); }, r))
+      return code;
+    std::printf(
+        "baked by %zu job%s in this process (%zu features%s): plan %.1f s, jobs %.1f s, merge "
+        "%.1f s; %zu tiles (%zu bytes) -> %s in %.2f s\n",
+        r->jobs, r->jobs == 1 ? "" : "s", r->features,
+        r->strips > 0 ? (", the input in " + std::to_string(r->strips) + " strips").c_str() : "",
+        r->plan_s, r->jobs_s, r->merge_s, r->merge.tiles, r->merge.pack.total_bytes(),
+        in.out_dir.c_str(), seconds_since(t0));
+    return 0;
+  }
   berann::Result<berann::bake::BakeResult> result = berann::Error{"not run"};
-  try {
-    result = berann::bake::bake(in);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nberann-bake: unexpected error: %s\n", e.what());
-    return 3;
-  }
-  if (!result.ok()) {
-    std::fprintf(stderr, "\nberann-bake: %s\n", result.error().message.c_str());
-    return 1;
-  }
-  std::fprintf(stderr, "\n");
+  if (const int code = run([&] { return berann::bake::bake(in); }, result)) return code;
   std::printf("%s", berann::bake::bake_summary(*result, seconds_since(t0)).c_str());
   return 0;
 }

@@ -3,13 +3,17 @@
 // of 100,000 and 1,000,000 buildings (berann-bake synth; flat and untessellated, as the scale
 // suite's large city: a terrain grid at the bend's tessellation over tens of kilometres is more
 // than one DEM import takes), each baked three ways as a user runs them:
-//   one core   berann-bake ... --threads 1
-//   all cores  berann-bake ... (every core: cell batches and Draco encoding on threads)
+//   one core   berann-bake ... --by-jobs off --threads 1
+//   all cores  berann-bake ... --by-jobs off (every core: cell batches and Draco encoding on
+//              threads)
 //   4 jobs     berann-bake plan --jobs 4, the four jobs nproc at a time, berann-bake merge; the
 //              wall time from the plan's start to the merge's end, the peak RSS the largest of
 //              its processes (each step's own in the note: the plan holds the whole input, or
 //              from a 64 MiB input on two strips of it and the feature table, a job its region);
-//              the merged pack compared with the single bake's, file by file.
+//              the merged pack compared with the single bake's, file by file;
+//   by jobs    berann-bake ... --by-jobs 0: the same in one process, as many jobs as the
+//              budget needs, one after the other on every core (what berann-bake does by
+//              default from a 64 MiB OSM input on).
 // Each process's peak RSS is the kernel's (wait4's ru_maxrss). The bake's memory budget is its
 // default (2 GiB) except where the import alone exceeds it, which the CSV notes. From the two
 // largest inputs, time and memory per feature extrapolate to a 4 GB .osm.pbf extract, counted
@@ -206,7 +210,7 @@ int bench_bake(const BenchContext& context) {
     std::size_t features = 0;
     for (const char* way : {"one_core", "all_cores"}) {
       const bool one = std::string(way) == "one_core";
-      std::vector<std::string> extra = {"--out", dir + (one ? "/one" : "/all")};
+      std::vector<std::string> extra = {"--out", dir + (one ? "/one" : "/all"), "--by-jobs", "off"};
       if (one) extra.insert(extra.end(), {"--threads", "1"});
       extra.insert(extra.end(), budget.begin(), budget.end());
       Child c = run(bake_args(extra), dir + (one ? "/one.log" : "/all.log"));
@@ -276,8 +280,25 @@ int bench_bake(const BenchContext& context) {
       if (!w.ok) w.note = "failed: see " + dir + "/*.log";
       ways.push_back(w);
     }
+    // The plan, its jobs and the merge in one process, as many jobs as the budget needs.
+    {
+      std::vector<std::string> extra = {"--out", dir + "/byjobs", "--by-jobs", "0"};
+      extra.insert(extra.end(), budget.begin(), budget.end());
+      Child c = run(bake_args(extra), dir + "/byjobs.log");
+      Way w{"by_jobs", c.wall_s, c.peak_mb, ok(c), note};
+      if (w.ok) {
+        const std::size_t at = c.out.find("baked by ");
+        if (at != std::string::npos)
+          w.note = (w.note.empty() ? "" : w.note + "; ") +
+                   c.out.substr(at, c.out.find(" in this process", at) - at);
+      } else {
+        w.note = "failed: see " + dir + "/byjobs.log";
+      }
+      ways.push_back(w);
+    }
     const bool identical = ways[2].ok && ways[0].ok && same_files(dir + "/one", dir + "/jobs") &&
-                           (!ways[1].ok || same_files(dir + "/one", dir + "/all"));
+                           (!ways[1].ok || same_files(dir + "/one", dir + "/all")) &&
+                           (!ways[3].ok || same_files(dir + "/one", dir + "/byjobs"));
     for (const Way& w : ways) {
       by_way[w.name].push_back({input.name, fmt(input.input_mb, 2), std::to_string(features),
                                 w.name, fmt(w.wall_s, 2), fmt(w.peak_mb, 1), w.ok ? "1" : "0",
@@ -286,16 +307,16 @@ int bench_bake(const BenchContext& context) {
       std::printf("    %-10s %8.2f s  peak RSS %8.1f MB%s%s\n", w.name, w.wall_s, w.peak_mb,
                   w.ok ? "" : "  FAILED", w.note.empty() ? "" : ("  (" + w.note + ")").c_str());
     }
-    std::printf("    packs identical (all cores, 4 jobs against one core): %s\n",
+    std::printf("    packs identical (all cores, 4 jobs, by jobs against one core): %s\n",
                 identical ? "yes" : "NO");
     if (ways[1].ok) single_points.push_back({double(features), ways[1].wall_s, ways[1].peak_mb});
     // The packs are large; what the chart needs is in the CSV.
-    for (const char* sub : {"/one", "/all", "/jobs", "/plan"}) fs::remove_all(dir + sub);
+    for (const char* sub : {"/one", "/all", "/jobs", "/plan", "/byjobs"}) fs::remove_all(dir + sub);
   }
   // Extrapolation to a 4 GB .osm.pbf, counted in Monaco 2016's features per MB of .osm.pbf:
   // at Monaco 2016's own cost per feature (real data: the DEM, the bend's tessellation), and
   // along the slope between the two largest inputs (the synthetic cities: flat, untessellated).
-  for (const char* way : {"one_core", "all_cores", "4_jobs"})
+  for (const char* way : {"one_core", "all_cores", "4_jobs", "by_jobs"})
     for (auto& row : by_way[way]) table.add_row(std::move(row));
   std::sort(single_points.begin(), single_points.end(),
             [](const Point& a, const Point& b) { return a.features < b.features; });
@@ -338,13 +359,13 @@ int bench_bake(const BenchContext& context) {
       ".png'\nset datafile separator ','\nset multiplot layout 1,2\n"
       "set logscale xy\nset grid\nset key top left\nset xlabel 'features'\n"
       "set title 'berann-bake wall time (this machine)'\nset ylabel 's'\n"
-      "plot for [w in 'one_core all_cores 4_jobs'] '" +
+      "plot for [w in 'one_core all_cores 4_jobs by_jobs'] '" +
       csv +
       "' using 3:(stringcolumn(4) eq w && $7 == 1 ? $5 : 1/0) with linespoints lw 2 title w, '' "
       "using 3:(stringcolumn(1) eq 'extract_4gb' ? $5 : 1/0) with points pt 7 ps 1.5 title "
       "'4 GB extract, extrapolated'\n"
       "set title 'peak resident memory (largest process)'\nset ylabel 'MB'\n"
-      "plot for [w in 'one_core all_cores 4_jobs'] '" +
+      "plot for [w in 'one_core all_cores 4_jobs by_jobs'] '" +
       csv +
       "' using 3:(stringcolumn(4) eq w && $7 == 1 ? $6 : 1/0) with linespoints lw 2 title w, "
       "2048 with lines dt 2 lc rgb '#c03030' title 'default budget 2 GiB', '' using "

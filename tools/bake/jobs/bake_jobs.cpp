@@ -4,6 +4,7 @@
 #include "bake/jobs/bake_jobs.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -15,6 +16,7 @@
 #include <berann/core/file_io.hpp>
 #include <berann/core/json_reader.hpp>
 #include <berann/scene/scene_pack.hpp>
+#include "bake/cells/cell_batches.hpp"
 #include "bake/jobs/plan_folder.hpp"
 
 namespace berann::bake {
@@ -291,6 +293,49 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
   if (!pack.ok()) return Error{"merge: " + pack.error().message};
   summary.tiles = merged.entries.size();
   summary.pack = *pack;
+  return summary;
+}
+
+bool bake_by_jobs_by_default(const BakeInputs& in) {
+  std::error_code ec;
+  return !in.osm_path.empty() && in.memory_budget_mb > 0.0 &&
+         fs::file_size(in.osm_path, ec) >= kPlanStripsFromBytes && !ec;
+}
+
+Result<JobsBakeSummary> bake_by_jobs(const BakeInputs& in, std::size_t jobs) {
+  if (in.out_dir.empty()) return Error{"bake by jobs: no --out"};
+  const std::string work = fs::path(in.out_dir).lexically_normal().string() + ".jobs";
+  const plan_folder::RemovedOnExit remove(work);
+  JobsBakeSummary summary;
+  auto t = std::chrono::steady_clock::now();
+  const auto lap = [&t] {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+  };
+  auto plan = plan_bake(in, jobs, work);
+  if (!plan.ok()) return plan.error();
+  summary.jobs = plan->jobs(), summary.features = plan->features, summary.strips = plan->strips;
+  summary.plan_s = lap();
+  JobRun run;
+  run.threads = in.threads;
+  run.memory_budget_mb = in.memory_budget_mb;
+  run.osm = in.osm;
+  for (std::size_t k = 0; k < plan->jobs(); ++k) {
+    if (in.progress) in.progress("jobs", double(k) / double(plan->jobs()));
+    return_freed_memory();  // the plan's, the job before's
+    if (auto r = run_bake_job(work, k, run); !r.ok()) return r.error();
+  }
+  if (in.progress) in.progress("jobs", 1.0);
+  summary.jobs_s = lap();
+  return_freed_memory();
+  if (in.progress) in.progress("merge", 0.0);
+  auto merged = merge_bake_jobs(work, in.out_dir, false);
+  if (!merged.ok()) return merged.error();
+  if (in.progress) in.progress("merge", 1.0);
+  summary.merge = std::move(merged).value();
+  summary.merge_s = lap();
   return summary;
 }
 

@@ -83,7 +83,15 @@ Result<BakePlan::Checksum> checksum_file(const std::string& path);
 inline constexpr double kPlanStripsAuto = -1.0;
 inline constexpr std::uintmax_t kPlanStripsFromBytes = std::uintmax_t{64} << 20;
 
+// How many jobs a plan of `features` features takes where it is asked for none (jobs 0): about
+// kJobFeaturesPerMiB features a MiB of a job's memory budget, at least 1 (budget 0: 1). A
+// job of the 1M city's 8 holds 155k features in about 350 MB, meshing batches aside, so this
+// is half of what a budget could hold.
+inline constexpr double kJobFeaturesPerMiB = 200.0;
+std::size_t jobs_for_budget(std::size_t features, double memory_budget_mb);
+
 // Plans the bake into plan_dir (above); each job imports its cells grown by inputs.halo_m.
+// jobs 0: as many as inputs.memory_budget_mb needs (jobs_for_budget).
 Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir,
                            double strip_m = kPlanStripsAuto);
 Result<BakePlan> read_plan(const std::string& plan_dir);
@@ -113,5 +121,20 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
 
 // The job folder and its manifest: DIR/job_I, DIR/job_I/job.json.
 std::string job_dir(const std::string& plan_dir, std::size_t job);
+
+// The single bake's pack through tile jobs in this process, so that what it holds at a time is
+// a strip of the input or a job's share of it, not the whole (a large input): the plan
+// (`jobs`; 0: jobs_for_budget) in inputs.out_dir + ".jobs", each job in turn on
+// inputs.threads within inputs.memory_budget_mb, the merge into inputs.out_dir. The plan's
+// folder is removed after, error or not. The pack is the single bake's, byte for byte.
+struct JobsBakeSummary {
+  std::size_t jobs = 0, features = 0, strips = 0;
+  MergeSummary merge;
+  double plan_s = 0.0, jobs_s = 0.0, merge_s = 0.0;
+};
+Result<JobsBakeSummary> bake_by_jobs(const BakeInputs& inputs, std::size_t jobs);
+// Whether `berann-bake` bakes `inputs` by jobs unless told: an OSM input of
+// kPlanStripsFromBytes or more, with a memory budget.
+bool bake_by_jobs_by_default(const BakeInputs& inputs);
 
 }  // namespace berann::bake

@@ -158,9 +158,15 @@ Result<BakePlan::Checksum> checksum_file(const std::string& path) {
 
 Status write_plan(const BakePlan& plan, const std::string& plan_dir);
 
+std::size_t jobs_for_budget(std::size_t features, double memory_budget_mb) {
+  if (!(memory_budget_mb > 0.0)) return 1;
+  const double jobs = std::ceil(double(features) / (memory_budget_mb * kJobFeaturesPerMiB));
+  return std::size_t(std::clamp(jobs, 1.0, 100000.0));
+}
+
 Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std::string& plan_dir,
                            double strip_m) {
-  if (jobs < 1 || jobs > 100000) return Error{"plan: --jobs must be 1..100000"};
+  if (jobs > 100000) return Error{"plan: --jobs must be 1..100000, or 0 (as the budget needs)"};
   BakePlan plan;
   BakeInputs& in = plan.inputs;
   in = in_raw;
@@ -225,6 +231,7 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   plan.features = table.features();
   plan.terms = built->terms;
   plan.far_base = built->result.far_base;
+  if (jobs == 0) jobs = jobs_for_budget(plan.features, in.memory_budget_mb);
   const CellGrid grid = table.cells();
   plan.ix0 = grid.ix0, plan.iy0 = grid.iy0, plan.columns = grid.columns, plan.rows = grid.rows;
   const std::vector<double>& prefix = grid.prefix;

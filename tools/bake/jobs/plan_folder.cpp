@@ -38,6 +38,11 @@ Status read_records(const std::string& path, const char (&magic)[8], Body&& body
 
 }  // namespace
 
+RemovedOnExit::~RemovedOnExit() {
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
 std::string hex(std::uint64_t v) {
   char text[17];
   std::snprintf(text, sizeof text, "%016" PRIx64, v);

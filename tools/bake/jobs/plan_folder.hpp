@@ -224,6 +224,18 @@ Result<T> read_manifest(const std::string& path, const std::string& format, Read
   return out;
 }
 
+// A folder removed with everything in it on every way out of the scope holding this.
+class RemovedOnExit {
+ public:
+  explicit RemovedOnExit(std::string dir) : dir_(std::move(dir)) {}
+  ~RemovedOnExit();
+  RemovedOnExit(const RemovedOnExit&) = delete;
+  RemovedOnExit& operator=(const RemovedOnExit&) = delete;
+
+ private:
+  std::string dir_;
+};
+
 // `text` into `path` through a rename: never a half-written file.
 Status write_atomically(const std::string& path, const std::string& text);
 

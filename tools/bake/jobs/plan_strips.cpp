@@ -271,13 +271,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   // The strips' extracts and rows lie in work_dir until the table is assembled: removed on
   // every way out.
   if (Status s = make_directories(work_dir); !s.ok()) return s.error();
-  struct Remove {
-    const std::string& dir;
-    ~Remove() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  } remove{work_dir};
+  const plan_folder::RemovedOnExit remove(work_dir);
   auto first = first_pass(in, *setup, strip_m, work_dir, report);
   if (!first.ok()) return first.error();
   const Strips& strips = first->strips;
