@@ -21,14 +21,16 @@
 namespace berann::bake {
 namespace {
 
-// Plans `in` into `dir`/whole (at once) and `dir`/strips (strips of strip_m) and checks that
-// the two folders hold the same files, byte for byte; returns the plan by strips.
+// Plans `in` into `dir`/whole (at once) and `dir`/strips (strips of strip_m, or with
+// strip_objects of about that many objects each) and checks that the two folders hold the
+// same files, byte for byte; returns the plan by strips.
 Result<BakePlan> expect_strips_plan_the_same(const BakeInputs& in, std::size_t jobs, double strip_m,
-                                             const std::string& dir) {
+                                             const std::string& dir,
+                                             std::size_t strip_objects = 0) {
   const std::string name = std::filesystem::path(dir).filename().string();
   auto whole = plan_bake(in, jobs, dir + "/whole", 0.0);
   if (!whole.ok()) return whole.error();
-  auto strips = plan_bake(in, jobs, dir + "/strips", strip_m);
+  auto strips = plan_bake(in, jobs, dir + "/strips", strip_m, strip_objects);
   if (!strips.ok()) return strips.error();
   EXPECT_EQ(whole->strips, 0u);
   EXPECT_EQ(strips->features, whole->features);
@@ -131,6 +133,16 @@ TEST(PlanStrips, OsmWithCityModelsGivesTheTableOfTheImportAtOnce) {
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   EXPECT_GE(plan->strips, 6u);
   EXPECT_NE(plan->terms.flat.z_m, 0.0) << "the city models' bases";
+  // Strips of about 200 of the objects the first pass counts (of the 1,500 buildings and the
+  // streets and areas: more than four), each as tall as its objects need.
+  auto counted = expect_strips_plan_the_same(in, 4, kPlanStripsAuto,
+                                             test::fresh_temp_dir("strips_delft_counted"), 200);
+  ASSERT_TRUE(counted.ok()) << counted.error().message;
+  EXPECT_GE(counted->strips, 5u) << counted->strips;
+  EXPECT_EQ(counted->strip_objects, 200u);
+  EXPECT_EQ(counted->strip_m, 0.0);
+  EXPECT_FALSE(plan_bake(in, 2, test::fresh_temp_dir("strips_both"), 200.0, 300).ok())
+      << "a height and a count";
 }
 
 TEST(PlanStrips, MonacoWithTheSeaAndTheDemGivesTheTableOfTheImportAtOnce) {

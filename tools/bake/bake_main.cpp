@@ -92,12 +92,16 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand(
       "plan",
       "split a bake into tile jobs: the bake's inputs (as above, no --out) into DIR/plan.json");
-  plan->add_option("--jobs", jobs, "how many jobs")->required();
+  plan->add_option("--jobs", jobs, "how many jobs (0: as many as --memory-mb needs)")->required();
   plan->add_option("--plan", plan_dir, "plan folder")->required();
   double strip_m = berann::bake::kPlanStripsAuto;
   plan->add_option("--strip-m", strip_m,
                    "import the OSM input in strips this tall (m), one at a time; 0: at once "
-                   "(default: strips of 4000 m from a 64 MiB input on)");
+                   "(default: strips by --strip-objects from a 64 MiB input on)");
+  std::size_t strip_objects = 0;
+  plan->add_option("--strip-objects", strip_objects,
+                   "import the OSM input in strips each holding about this many buildings, "
+                   "streets and areas (default from a 64 MiB input on: 100 a MiB of --memory-mb)");
   plan->fallthrough();  // the bake's own inputs
   auto* job_cmd = app.add_subcommand("job", "bake one job of a plan into DIR/job_I");
   job_cmd->add_option("--plan", plan_dir, "plan folder")->required();
@@ -181,7 +185,7 @@ int main(int argc, char** argv) {
     std::fflush(stderr);
   };
   if (plan->parsed()) {
-    auto p = berann::bake::plan_bake(in, jobs, plan_dir, strip_m);
+    auto p = berann::bake::plan_bake(in, jobs, plan_dir, strip_m, strip_objects);
     if (!p.ok()) {
       std::fprintf(stderr, "\nberann-bake plan: %s\n", p.error().message.c_str());
       return 1;
@@ -189,9 +193,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
     std::printf("plan: %zu jobs over %d x %d cells of %.0f m, %zu features -> %s/plan.json\n",
                 p->jobs(), p->columns, p->rows, p->tile_m, p->features, plan_dir.c_str());
-    if (p->strips > 0)
+    if (p->strips > 0 && p->strip_m > 0.0)
       std::printf("plan: the input imported in %zu strips of %.0f m, one at a time\n", p->strips,
                   p->strip_m);
+    else if (p->strips > 0)
+      std::printf("plan: the input imported in %zu strips of about %zu objects, one at a time\n",
+                  p->strips, p->strip_objects);
     if (p->extracts) {
       std::uint64_t bytes = 0, largest = 0;
       for (const auto& f : p->files)

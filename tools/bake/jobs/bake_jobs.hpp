@@ -63,8 +63,11 @@ struct BakePlan {
   GeoPoint origin;        // the scene's (BakeInputs::origin of every job)
   bool extracts = false;  // each job reads its OSM extract (plan_folder::extract_file)
   std::vector<std::array<std::size_t, 3>> extract_objects;  // nodes, ways, relations (plan_bake)
-  std::size_t strips = 0;  // the OSM input imported in this many strips of strip_m (0: at once)
+  // The OSM input imported in this many strips (0: at once), each strip_m tall or (strip_m 0)
+  // holding about strip_objects of its objects.
+  std::size_t strips = 0;
   double strip_m = 0.0;
+  std::size_t strip_objects = 0;
   std::size_t jobs() const { return starts.size(); }
   // The job a cell belongs to (cells outside the rectangle: the nearest inside).
   std::size_t job_of(int ix, int iy) const;
@@ -78,8 +81,10 @@ struct BakePlan {
 Result<BakePlan::Checksum> checksum_file(const std::string& path);
 
 // How the plan imports the OSM input (plan_strips.hpp): strip_m > 0: in strips of strip_m, one
-// at a time; 0: at once; kPlanStripsAuto: strips of kPlanStripM where the OSM input is
-// kPlanStripsFromBytes or more, else at once. City models alone are imported at once.
+// at a time; 0: at once; kPlanStripsAuto: where the OSM input is kPlanStripsFromBytes or more,
+// in strips each holding about strip_objects_for_budget(inputs.memory_budget_mb) objects, else
+// at once. strip_objects > 0 (strip_m auto): strips of about that many objects, whatever the
+// input's size. City models alone are imported at once.
 inline constexpr double kPlanStripsAuto = -1.0;
 inline constexpr std::uintmax_t kPlanStripsFromBytes = std::uintmax_t{64} << 20;
 
@@ -93,7 +98,7 @@ std::size_t jobs_for_budget(std::size_t features, double memory_budget_mb);
 // Plans the bake into plan_dir (above); each job imports its cells grown by inputs.halo_m.
 // jobs 0: as many as inputs.memory_budget_mb needs (jobs_for_budget).
 Result<BakePlan> plan_bake(const BakeInputs& inputs, std::size_t jobs, const std::string& plan_dir,
-                           double strip_m = kPlanStripsAuto);
+                           double strip_m = kPlanStripsAuto, std::size_t strip_objects = 0);
 Result<BakePlan> read_plan(const std::string& plan_dir);
 
 struct JobSummary {

@@ -165,7 +165,7 @@ std::size_t jobs_for_budget(std::size_t features, double memory_budget_mb) {
 }
 
 Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std::string& plan_dir,
-                           double strip_m) {
+                           double strip_m, std::size_t strip_objects) {
   if (jobs > 100000) return Error{"plan: --jobs must be 1..100000, or 0 (as the budget needs)"};
   BakePlan plan;
   BakeInputs& in = plan.inputs;
@@ -182,25 +182,35 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   }
   BakeInputs table_inputs = in;
   table_inputs.osm.record_relations = !in.osm_path.empty();  // what the extracts keep whole
-  if (strip_m == kPlanStripsAuto) {
+  StripCut cut;                                              // none: at once
+  if (strip_objects > 0) {
+    if (strip_m != kPlanStripsAuto)
+      return Error{"plan: --strip-m and --strip-objects: one way to cut the strips"};
+    cut.objects = strip_objects;
+  } else if (strip_m == kPlanStripsAuto) {
     std::error_code size_ec;
     const std::uintmax_t bytes = in.osm_path.empty() ? 0 : fs::file_size(in.osm_path, size_ec);
-    strip_m = !size_ec && bytes >= kPlanStripsFromBytes ? kPlanStripM : 0.0;
+    if (!size_ec && bytes >= kPlanStripsFromBytes)
+      cut.objects = strip_objects_for_budget(in.memory_budget_mb);
+  } else if (!(strip_m >= 0.0)) {
+    return Error{"plan: --strip-m must be 0 (at once) or a height in m"};
+  } else {
+    cut.height_m = strip_m;
   }
-  if (!(strip_m >= 0.0)) return Error{"plan: --strip-m must be 0 (at once) or a height in m"};
-  if (in.osm_path.empty()) strip_m = 0.0;  // city models alone: read file by file at once
+  if (in.osm_path.empty()) cut = {};  // city models alone: read file by file at once
+  const bool by_strips = cut.height_m > 0.0 || cut.objects > 0;
   if (Status s = make_directories(plan_dir); !s.ok()) return s.error();
   std::error_code ec;
   fs::remove(plan_dir + "/" + kPlanFile, ec);  // a folder planned again is no plan until done
   // The table row by row into table/, the keys' records and the cells' weights; built at
   // once, it is held until its rows are taken.
   PlanTable table(plan_dir, in.tile_size_m);
-  auto built = strip_m > 0.0
-                   ? build_table_by_strips(table_inputs, strip_m, plan_dir + "/strips",
+  auto built = by_strips
+                   ? build_table_by_strips(table_inputs, cut, plan_dir + "/strips",
                                            [&](const FeatureRow& row) { return table.add(row); })
                    : build_table(table_inputs);
   if (!built.ok()) return built.error();
-  if (strip_m == 0.0) {
+  if (!by_strips) {
     if (Status s = table.add_all(built->scene); !s.ok()) return Error{"plan: " + s.error().message};
     BakedScene rest;
     rest.loas = std::move(built->scene.loas);
@@ -209,7 +219,8 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
     return_freed_memory();
   }
   plan.strips = built->strips;
-  plan.strip_m = plan.strips > 0 ? strip_m : 0.0;
+  plan.strip_m = plan.strips > 0 ? cut.height_m : 0.0;
+  plan.strip_objects = plan.strips > 0 ? cut.objects : 0;
   // The plan holds what its corridor reaches (or a strip of it) in one process: a budget it
   // could not keep is an error, as the single bake's (cell_batches.cpp), not a budget
   // silently passed.
@@ -221,8 +232,8 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
                   "(%s; give --memory-mb more or a narrower --corridor-m)",
                   in.memory_budget_mb, peak,
                   plan.strips > 0
-                      ? "the plan holds two strips of the input at most and the whole table: "
-                        "a lower --strip-m holds less"
+                      ? "the plan holds two strips of the input at most: a lower --strip-m "
+                        "or --strip-objects holds less"
                       : "the plan holds all its corridor reaches in one process");
     return Error{text};
   }

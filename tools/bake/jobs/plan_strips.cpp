@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <future>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -24,24 +25,56 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kEndless = 1e300;
 
-// The strips: n of height h from y0 up, the first reaching down and the last up without end.
+// The strips: strip s spans [borders[s - 1], borders[s]) of ENU y, the first reaching down
+// and the last up without end.
 struct Strips {
-  double y0 = 0.0, h = 1.0;
-  std::size_t n = 1;
+  std::vector<double> borders;  // ascending
+  std::size_t n() const { return borders.size() + 1; }
   std::size_t of(double y) const {
-    const double k = std::floor((y - y0) / h);
-    if (!(k > 0.0)) return 0;  // below the first (and not a number)
-    return k >= double(n - 1) ? n - 1 : std::size_t(k);
+    if (!(y == y)) return 0;  // not a number: the first
+    return std::size_t(std::upper_bound(borders.begin(), borders.end(), y) - borders.begin());
   }
   Region region(std::size_t s) const {
     Bounds2 b;
-    b.min = {-kEndless, s == 0 ? -kEndless : y0 + double(s) * h};
-    b.max = {kEndless, s + 1 == n ? kEndless : y0 + double(s + 1) * h};
+    b.min = {-kEndless, s == 0 ? -kEndless : borders[s - 1]};
+    b.max = {kEndless, s + 1 == n() ? kEndless : borders[s]};
     Region r;
     r.parts.push_back(b);
     return r;
   }
 };
+
+// Strips over [y0, y1] of the cut's height (at most kMaxStrips: taller where the span needs
+// more), or each holding about cut.objects of the objects counted in `rows` (OsmImport::rows)
+// within it, as few as that takes (at most kMaxStrips: more in each where it needs more).
+Strips cut_strips(const StripCut& cut, double y0, double y1,
+                  const std::map<std::int64_t, std::uint64_t>& rows) {
+  Strips strips;
+  if (!(y1 > y0)) return strips;
+  if (cut.height_m > 0.0) {
+    const std::size_t n =
+        std::size_t(std::clamp(std::ceil((y1 - y0) / cut.height_m), 1.0, double(kMaxStrips)));
+    const double h = std::max(cut.height_m, (y1 - y0) / double(n));
+    for (std::size_t k = 1; k < n; ++k) strips.borders.push_back(y0 + double(k) * h);
+    return strips;
+  }
+  const auto first = rows.lower_bound(std::int64_t(std::floor(y0 / kCountRowM)));
+  const auto end = rows.upper_bound(std::int64_t(std::floor(y1 / kCountRowM)));
+  // Rows into strips of `each` at most (a row holding more alone), more in each where that
+  // gives more than kMaxStrips.
+  for (std::uint64_t each = std::max<std::uint64_t>(cut.objects, 1);; each *= 2) {
+    strips.borders.clear();
+    std::uint64_t held = 0;
+    for (auto it = first; it != end; ++it) {
+      if (held > 0 && held + it->second > each) {  // this row begins the next strip
+        strips.borders.push_back(double(it->first) * kCountRowM);
+        held = 0;
+      }
+      held += it->second;
+    }
+    if (strips.n() <= kMaxStrips) return strips;
+  }
+}
 
 // Strip s's own features, moved out of `model` (each list in its order).
 CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
@@ -73,7 +106,7 @@ struct FirstPass {
   double halo_m = 0.0;
 };
 
-Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, double strip_m,
+Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, const StripCut& cut,
                              const std::string& work_dir, ImportReport& report) {
   FirstPass first;
   const LocalFrame frame(setup.origin);
@@ -83,6 +116,11 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, doubl
   nowhere.regions.emplace_back();
   nowhere.regions.back().parts.push_back(Bounds2{glm::dvec2(kEndless), glm::dvec2(kEndless)});
   nowhere.record_relations = true;
+  if (cut.height_m <= 0.0) {  // the strips cut by the objects' count: those the import keeps
+    Region everywhere;
+    everywhere.parts.push_back(Bounds2{glm::dvec2(-kEndless), glm::dvec2(kEndless)});
+    nowhere.count_rows_within = setup.corridor ? setup.corridor->reach(in.halo_m) : everywhere;
+  }
   ImportReport survey_report;  // the strips count the objects
   auto survey = import_osm(in.osm_path, frame, survey_report, nowhere);
   if (!survey.ok()) return survey.error();
@@ -109,19 +147,13 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, doubl
     span.max.y = std::min(span.max.y, c.max.y);
   }
   Strips& strips = first.strips;
-  strips.h = strip_m;
-  if (!span.empty() && span.max.y > span.min.y) {
-    strips.y0 = span.min.y;
-    strips.n = std::size_t(
-        std::clamp(std::ceil((span.max.y - span.min.y) / strip_m), 1.0, double(kMaxStrips)));
-    strips.h = std::max(strip_m, (span.max.y - span.min.y) / double(strips.n));
-  }
+  if (!span.empty()) strips = cut_strips(cut, span.min.y, span.max.y, survey->rows);
   if (in.progress) in.progress("first pass", 1.0);
   // Each strip's extract: what reaches into it grown by the halo; a band of block squares
   // (kBlockBandRows) whose middle lies in the strip reaches at most half a band beyond it.
   first.halo_m = std::max(in.halo_m, kImportHaloM) + 0.5 * kBlockSquareM * kBlockBandRows;
-  std::vector<OsmExtract> extracts(strips.n);
-  for (std::size_t s = 0; s < strips.n; ++s) {
+  std::vector<OsmExtract> extracts(strips.n());
+  for (std::size_t s = 0; s < strips.n(); ++s) {
     extracts[s].region = strips.region(s).grown(first.halo_m);
     extracts[s].path = work_dir + "/strip_" + std::to_string(s) + ".osm.pbf";
     first.extracts.push_back(extracts[s].path);
@@ -257,11 +289,17 @@ class SpilledRows {
 
 }  // namespace
 
-Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
+std::size_t strip_objects_for_budget(double memory_budget_mb) {
+  const double mb = memory_budget_mb > 0.0 ? memory_budget_mb : 2048.0;
+  return std::size_t(std::max(1000.0, mb * kStripObjectsPerMiB));
+}
+
+Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& cut,
                                          const std::string& work_dir, const FeatureRowSink& row) {
   if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
-  if (!(strip_m >= 100.0 && strip_m <= 1e7))
-    return Error{"--strip-m " + std::to_string(std::llround(strip_m)) + ": 100 m to 10,000 km"};
+  if (cut.height_m > 0.0 ? !(cut.height_m >= 100.0 && cut.height_m <= 1e7) : cut.objects == 0)
+    return Error{"--strip-m " + std::to_string(std::llround(cut.height_m)) +
+                 ": 100 m to 10,000 km"};
   BuiltScene built;
   BakeResult& result = built.result;
   ImportReport& report = result.report;
@@ -272,11 +310,11 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   // every way out.
   if (Status s = make_directories(work_dir); !s.ok()) return s.error();
   const plan_folder::RemovedOnExit remove(work_dir);
-  auto first = first_pass(in, *setup, strip_m, work_dir, report);
+  auto first = first_pass(in, *setup, cut, work_dir, report);
   if (!first.ok()) return first.error();
   const Strips& strips = first->strips;
   const auto progress = [&](const char* step, std::size_t s) {
-    if (in.progress) in.progress(step, double(s) / double(strips.n));
+    if (in.progress) in.progress(step, double(s) / double(strips.n()));
   };
 
   // The whole input's terms from what each strip owns: two strips at a time, as the rows pass
@@ -287,10 +325,10 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     FlatGroundTerms flat;
     std::optional<Error> error;
   };
-  std::vector<StripTerms> shares(strips.n);
+  std::vector<StripTerms> shares(strips.n());
   progress("strip terms", 0);
   const int at_once = in.city_model_paths.empty() ? std::min(bake_threads(in.threads), 2) : 1;
-  parallel_for(strips.n, at_once, [&](std::size_t s) {
+  parallel_for(strips.n(), at_once, [&](std::size_t s) {
     StripTerms& share = shares[s];
     ImportReport terms_report;  // counted in the second pass
     auto model = import_strip(in, *setup, *first, s, terms_report);
@@ -341,11 +379,11 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
     });
   };
   std::future<Imported> next = start(0);
-  for (std::size_t s = 0; s < strips.n; ++s) {
+  for (std::size_t s = 0; s < strips.n(); ++s) {
     progress("strip rows", s);
     return_freed_memory();  // the strip before's model and rows
     Imported imported = next.get();
-    if (s + 1 < strips.n) next = start(s + 1);
+    if (s + 1 < strips.n()) next = start(s + 1);
     report.merge(imported.report);
     Result<CityModel>& model = *imported.model;
     if (!model.ok()) return model.error();
@@ -394,7 +432,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
   if (setup->corridor) built.osm_regions = {setup->corridor->reach(in.halo_m)};
   built.osm_relations = std::move(first->relations);
   built.sea = std::move(first->sea);
-  built.strips = strips.n;
+  built.strips = strips.n();
   finish_built_scene(built, std::move(table).value(), (*ground)->far);
   return built;
 }

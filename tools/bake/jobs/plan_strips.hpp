@@ -2,10 +2,12 @@
 // strips of the input at most (two imported at once, or one built while the next is
 // imported) and the table, not the whole input's model:
 //   1. a first pass over the OSM input, kept to no region: the frame the sea is assembled in
-//      (OsmImport::considered_bounds), every coastline (the sea, assembled once) and the
-//      multipolygon relations the extracts keep whole; each city model file's extent;
-//   2. one more pass (per kExtractsPerPass strips) cuts the input into strips of strip_m
-//      (ENU y, the whole width), each grown by a halo (the larger of halo_m and 500 m, plus
+//      (OsmImport::considered_bounds), every coastline (the sea, assembled once), the
+//      multipolygon relations the extracts keep whole and the objects' count by row of ENU y
+//      (OsmImport::rows); each city model file's extent;
+//   2. one more pass (per kExtractsPerPass strips) cuts the input into strips (ENU y, the
+//      whole width; of a height, or each holding about as many of the objects the first pass
+//      counted: StripCut), each grown by a halo (the larger of halo_m and 500 m, plus
 //      half a band of block squares: kBlockSquareM x kBlockBandRows / 2), into extracts in
 //      WORK/ (each removed once read for the last time, WORK/ on every way out);
 //   3. each strip imported from its extract with the sea and the city models reaching it,
@@ -31,17 +33,29 @@
 
 namespace berann::bake {
 
-// What the plan imports at a time: strips of this height (m; BakePlan, plan_bake), at most
-// kMaxStrips of them (taller where the input's span needs more: each strip's rows are read
-// back through a file of their own, all open at once).
-inline constexpr double kPlanStripM = 4000.0;
+// What the plan imports at a time: at most kMaxStrips strips (taller where the input's span
+// needs more: each strip's rows are read back through a file of their own, all open at once).
 inline constexpr std::size_t kMaxStrips = 256;
+
+// How the input is cut: into strips height_m tall (100 m to 10,000 km), or (height_m 0) each
+// holding about `objects` of what the import keeps (the first pass counts, by the bottom of
+// each building's, street's and area's bounds, in rows of kCountRowM: a row is never cut), as
+// few as that takes.
+struct StripCut {
+  double height_m = 0.0;
+  std::size_t objects = 0;
+};
+// The objects a strip holds where it is cut by their count: kStripObjectsPerMiB a MiB of the
+// plan's memory budget (the plan holds two strips at a time; the 1M city's plan held two of
+// 103k objects in some 460 MB), and the default budget's where it has none.
+inline constexpr double kStripObjectsPerMiB = 100.0;
+std::size_t strip_objects_for_budget(double memory_budget_mb);
 
 // The plan's table strip by strip (above), its extracts in work_dir (removed after), handed
 // to `row` row by row (stream_feature_table): the scene holds the rest of the table (its LoAs
 // and far ground terms), no row. Needs an OSM input. `in` as build_table's (no cell owned,
 // nothing meshed).
-Result<BuiltScene> build_table_by_strips(const BakeInputs& in, double strip_m,
+Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& cut,
                                          const std::string& work_dir, const FeatureRowSink& row);
 
 }  // namespace berann::bake

@@ -68,12 +68,14 @@ std::uint64_t ordinal_id(osmium::object_id_type id) {
 class Handler : public osmium::handler::Handler {
  public:
   Handler(const LocalFrame& frame, ImportReport& report, std::string file,
-          std::vector<Region> regions, const LastWays& last_way)
+          std::vector<Region> regions, const LastWays& last_way,
+          std::optional<Region> count_rows_within)
       : frame_(frame),
         report_(report),
         file_(std::move(file)),
         regions_(std::move(regions)),
-        last_way_(last_way) {}
+        last_way_(last_way),
+        count_rows_within_(std::move(count_rows_within)) {}
 
   OsmImport result;
   std::vector<Building> parts;  // building:part areas, attached to their building at the end
@@ -236,6 +238,8 @@ class Handler : public osmium::handler::Handler {
   void consider(const Bounds2& bounds) {
     result.considered_bounds.add(bounds.min);
     result.considered_bounds.add(bounds.max);
+    if (count_rows_within_ && count_rows_within_->overlaps(bounds))
+      ++result.rows[static_cast<std::int64_t>(std::floor(bounds.min.y / kCountRowM))];
   }
 
   glm::dvec2 to_enu(const osmium::Location& loc) const {
@@ -318,6 +322,7 @@ class Handler : public osmium::handler::Handler {
   std::vector<Region> regions_;
   osmium::object_id_type last_node_ = 0, last_way_id_ = 0, last_relation_ = 0;
   const LastWays& last_way_;
+  std::optional<Region> count_rows_within_;
 };
 
 // building:part replaces its building's outline: each part goes to the first building (in
@@ -462,7 +467,8 @@ Result<OsmImport> import_osm(const std::string& path, const LocalFrame& frame, I
     RelationRecorder recorder{options.record_relations ? &reach : nullptr, filter};
     osmium::relations::read_relations(input, manager, recorder);
 
-    Handler handler(frame, report, file, options.regions, recorder.last_way);
+    Handler handler(frame, report, file, options.regions, recorder.last_way,
+                    options.count_rows_within);
     RelationBounds bounds{reach, frame};
     if (options.locations_on_ways) {
       read_features<MemoryIndex>(input, nullptr, handler, bounds, manager);

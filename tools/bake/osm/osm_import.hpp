@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -39,6 +40,10 @@ struct OsmImport {
   // coastlines, without the model).
   Bounds2 considered_bounds;
   OsmRelationReach relations;  // OsmImportOptions::record_relations
+  // With OsmImportOptions::count_rows_within: how many of the considered objects reaching
+  // into it begin (their bounds' bottom) in each row kCountRowM tall (ENU y: the row's index,
+  // floor(y / kCountRowM)), what the plan cuts its strips by.
+  std::map<std::int64_t, std::uint64_t> rows;
   // The first object out of the order the ordinals follow (model.hpp: each kind's ids
   // ascending, each above 0; "way/-3 (an id below 1)"), "" where every one is in it.
   std::string unsorted;
@@ -62,8 +67,10 @@ struct OsmImportOptions {
   // The file carries its node locations on its ways (an extract, osm_extracts.hpp): no node
   // index is built, and a way's node without one stays unlocated.
   bool locations_on_ways = false;
-  bool record_relations = false;  // OsmImport::relations
+  bool record_relations = false;            // OsmImport::relations
+  std::optional<Region> count_rows_within;  // OsmImport::rows
 };
+inline constexpr double kCountRowM = 100.0;
 // "auto", "memory", "file"; anything else is an error naming it.
 Result<NodeIndex> parse_node_index(const std::string& name);
 
