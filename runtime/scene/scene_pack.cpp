@@ -415,6 +415,8 @@ Result<TileRead> read_scene_tile(const std::string& dir, const SceneTile& tile,
 
 Result<Scene> load_scene_pack(const std::string& dir, LoadReport& report,
                               SceneLoadOptions options) {
+  if (options.rows != nullptr)  // the tiles' feature ids are checked against the table
+    return Error{dir + ": a table handed over row by row is load_scene_index's, not a load's"};
   auto scene = load_scene_index(dir, options);
   if (!scene.ok()) return scene.error();
   load_tiles(dir, *scene, report);

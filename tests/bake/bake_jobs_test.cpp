@@ -381,14 +381,19 @@ TEST_F(BakeJobsPack, ABakeByJobsInOneProcessIsTheSingleBake) {
   test::expect_same_pack(inputs_->out_dir, in.out_dir, "by 3 jobs in one process");
   EXPECT_FALSE(fs::exists(in.out_dir + ".jobs"));
 #endif
+  // An input the import refuses, once the plan's folder is made: named, the folder gone (a
+  // trailing slash on the pack's folder names the same one).
   BakeInputs bad = in;
-  bad.osm_path = in.out_dir + "/missing.osm";
-  bad.out_dir = test::fresh_temp_dir("jobs_in_process_bad") + "/pack";
+  const std::string bad_dir = test::fresh_temp_dir("jobs_in_process_bad");
+  bad.osm_path = bad_dir + "/garbled.osm";
+  ASSERT_TRUE(write_text_file(bad.osm_path, "<osm version=\"0.6\"><node id=\"1\" lat=").ok());
+  bad.out_dir = bad_dir + "/pack/";
   auto refused = bake_by_jobs(bad, 2);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("missing.osm"), std::string::npos)
+  EXPECT_NE(refused.error().message.find("garbled.osm"), std::string::npos)
       << refused.error().message;
-  EXPECT_FALSE(fs::exists(bad.out_dir + ".jobs"));
+  EXPECT_FALSE(fs::exists(bad_dir + "/pack.jobs"));
+  EXPECT_FALSE(fs::exists(bad_dir + "/pack/.jobs"));
 }
 
 // A bake meshed in batches of cells (on two threads) writes the pack the bake meshing the

@@ -404,6 +404,19 @@ TEST(ScenePack, ATableReadRowByRowHandsOverWhatALoadKeeps) {
     ASSERT_TRUE(stream.feature(baked.features[1], "", "a", "b").ok());
   }
   EXPECT_TRUE(std::filesystem::is_empty(abandoned));
+  // A row the index cannot hold (a centroid 30,000 km out) is an error naming the folder and
+  // the stream's from then on: no index.
+  const std::string refused_dir = test::fresh_temp_dir("rows_refused");
+  bake::PackIndexStream refused(refused_dir);
+  SceneFeature far_out = baked.features[1];
+  far_out.centroid_enu.x = 3e7f;
+  const Status first = refused.feature(far_out, "", "a", "b");
+  ASSERT_FALSE(first.ok());
+  EXPECT_NE(first.error().message.find(refused_dir), std::string::npos) << first.error().message;
+  EXPECT_NE(first.error().message.find("a centroid"), std::string::npos) << first.error().message;
+  EXPECT_FALSE(refused.feature(baked.features[1], "", "a", "b").ok());
+  EXPECT_FALSE(refused.finish({}, {}).ok());
+  EXPECT_FALSE(std::filesystem::exists(refused_dir + "/index.bin"));
 }
 
 // A damaged binary index is the Result's error, naming the file, the byte offset and the

@@ -229,6 +229,35 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
       have = a;
     }
   }
+  // The plan's feature table and labels read row by row into the pack's index, each feature
+  // with its area, none held; what the glyphs need (each label text and landmark name once)
+  // gathered on the way. Read and checked before the pack's folder is touched but for the
+  // records (PackIndexStream), which the index is written from once the tiles are in.
+  PackIndexStream rows(out_dir);
+  std::set<std::string, std::less<>> texts, names;
+  SceneIndexRows take;
+  take.feature = [&](const SceneFeature& f, std::string_view kind, std::string_view name,
+                     std::string_view source) -> Status {
+    if (f.id >= areas.size())
+      return Error{"the plan's table holds more than the plan's " + std::to_string(plan->features) +
+                   " features"};
+    SceneFeature with_area = f;
+    with_area.area_m2 = areas[f.id];
+    if (f.landmark && !name.empty() && !names.contains(name)) names.emplace(name);
+    return rows.feature(with_area, kind, name, source);
+  };
+  take.label = [&](const SceneLabel& l) -> Status {
+    if (!texts.contains(l.text)) texts.insert(l.text);
+    return rows.label(l);
+  };
+  SceneLoadOptions load;
+  load.source_ids = true;
+  load.rows = &take;
+  auto table = load_scene_index(plan_dir + "/" + kTableDir, load);
+  if (!table.ok()) return Error{"merge: " + table.error().message};
+  if (rows.features() != plan->features)
+    return Error{"merge: the plan's table holds " + std::to_string(rows.features()) +
+                 " features, the plan " + std::to_string(plan->features)};
   std::error_code ec;
   fs::remove_all(out_dir + "/tiles", ec);
   if (Status s = make_directories(out_dir + "/tiles"); !s.ok()) return s.error();
@@ -249,34 +278,6 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
     merged.summary.tile_bytes += t.entry.bytes;
     merged.summary.raw_bytes += t.raw_bytes;
   }
-  // The plan's feature table and labels read row by row into the pack's index, each feature
-  // with its area, none held; what the glyphs need (each label text and landmark name once)
-  // gathered on the way.
-  PackIndexStream rows(out_dir);
-  std::set<std::string, std::less<>> texts, names;
-  SceneIndexRows take;
-  take.feature = [&](const SceneFeature& f, std::string_view kind, std::string_view name,
-                     std::string_view source) -> Status {
-    if (f.id >= areas.size())
-      return Error{"merge: the plan's table holds more than the plan's " +
-                   std::to_string(plan->features) + " features"};
-    SceneFeature with_area = f;
-    with_area.area_m2 = areas[f.id];
-    if (f.landmark && !name.empty() && !names.contains(name)) names.emplace(name);
-    return rows.feature(with_area, kind, name, source);
-  };
-  take.label = [&](const SceneLabel& l) -> Status {
-    if (!texts.contains(l.text)) texts.insert(l.text);
-    return rows.label(l);
-  };
-  SceneLoadOptions load;
-  load.source_ids = true;
-  load.rows = &take;
-  auto table = load_scene_index(plan_dir + "/" + kTableDir, load);
-  if (!table.ok()) return Error{"merge: " + table.error().message};
-  if (rows.features() != plan->features)
-    return Error{"merge: the plan's table holds " + std::to_string(rows.features()) +
-                 " features, the plan " + std::to_string(plan->features)};
   areas = {};
   std::vector<SceneLabel> label_texts;
   for (const std::string& t : texts) label_texts.push_back({t, 0, {}});
@@ -304,7 +305,9 @@ bool bake_by_jobs_by_default(const BakeInputs& in) {
 
 Result<JobsBakeSummary> bake_by_jobs(const BakeInputs& in, std::size_t jobs) {
   if (in.out_dir.empty()) return Error{"bake by jobs: no --out"};
-  const std::string work = fs::path(in.out_dir).lexically_normal().string() + ".jobs";
+  fs::path pack = fs::path(in.out_dir).lexically_normal();
+  if (!pack.has_filename()) pack = pack.parent_path();  // "out/pack/"
+  const std::string work = pack.string() + ".jobs";
   const plan_folder::RemovedOnExit remove(work);
   JobsBakeSummary summary;
   auto t = std::chrono::steady_clock::now();

@@ -160,7 +160,16 @@ PackIndexStream::PackIndexStream(std::string dir) : dir_(std::move(dir)) {
 PackIndexStream::~PackIndexStream() {
   std::error_code ec;
   for (const std::unique_ptr<Part>& part : {std::cref(features_part_), std::cref(labels_part_)})
-    if (part) std::filesystem::remove(part->path, ec);
+    if (part) {
+      part->file.close();
+      std::filesystem::remove(part->path, ec);
+    }
+}
+
+// A row's error: the stream's from then on, naming its folder.
+Status PackIndexStream::failed(const Error& e) {
+  error_ = dir_ + ": " + e.message;
+  return Error{error_};
 }
 
 Status PackIndexStream::feature(const SceneFeature& f, std::string_view kind, std::string_view name,
@@ -174,16 +183,20 @@ Status PackIndexStream::feature(const SceneFeature& f, std::string_view kind, st
     return it->second;
   };
   if (kind_index_.size() == 65536 && !kind_index_.contains(kind))
-    return Error{"the index holds at most 65,536 feature kinds"};
+    return failed(Error{"the index holds at most 65,536 feature kinds"});
   IndexWriter& out = features_part_->out;
-  out.value(intern(class_index_, classes_, feature_class_name(f.feature_class)));
-  out.value(intern(kind_index_, kinds_, kind));
-  out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
-  for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
-  out.value(static_cast<std::int64_t>(std::llround(static_cast<double>(f.area_m2) * 100.0)));
-  BERANN_TRY(out.centimetres(f.height_m, "a height"));
-  out.string(name);
-  out.string(source);
+  const Status written = [&]() -> Status {
+    out.value(intern(class_index_, classes_, feature_class_name(f.feature_class)));
+    out.value(intern(kind_index_, kinds_, kind));
+    out.value(static_cast<std::uint32_t>(f.landmark ? 1 : 0));
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(f.centroid_enu[a], "a centroid"));
+    out.value(static_cast<std::int64_t>(std::llround(static_cast<double>(f.area_m2) * 100.0)));
+    BERANN_TRY(out.centimetres(f.height_m, "a height"));
+    out.string(name);
+    out.string(source);
+    return ok_status();
+  }();
+  if (!written.ok()) return failed(written.error());
   ++features_;
   return ok_status();
 }
@@ -191,13 +204,17 @@ Status PackIndexStream::feature(const SceneFeature& f, std::string_view kind, st
 Status PackIndexStream::label(const SceneLabel& l) {
   if (!error_.empty()) return Error{error_};
   IndexWriter& out = labels_part_->out;
-  out.string(l.text);
-  out.value(l.feature_id);
-  BERANN_TRY(out.count(l.polyline_enu.size(), 0xFFFFFFFFu, "label points"));
-  for (const glm::dvec2& p : l.polyline_enu) {
-    BERANN_TRY(out.centimetres(p.x, "a label point"));
-    BERANN_TRY(out.centimetres(p.y, "a label point"));
-  }
+  const Status written = [&]() -> Status {
+    out.string(l.text);
+    out.value(l.feature_id);
+    BERANN_TRY(out.count(l.polyline_enu.size(), 0xFFFFFFFFu, "label points"));
+    for (const glm::dvec2& p : l.polyline_enu) {
+      BERANN_TRY(out.centimetres(p.x, "a label point"));
+      BERANN_TRY(out.centimetres(p.y, "a label point"));
+    }
+    return ok_status();
+  }();
+  if (!written.ok()) return failed(written.error());
   ++labels_;
   return ok_status();
 }
@@ -217,12 +234,16 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
   const std::string path = dir_ + "/" + scene_pack::kIndexFile;
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) return Error{path + ": cannot be written"};
-  // The part `k`'s records into the index, where they are.
-  const auto append = [&](int k) {
-    if (part_bytes[k] == 0) return;
+  // The part `k`'s records into the index, where they are: all of them, or an error naming it.
+  const auto append = [&](int k) -> Status {
+    if (part_bytes[k] == 0) return ok_status();
     const Part& part = k == 0 ? *features_part_ : *labels_part_;
     std::ifstream in(part.path, std::ios::binary);
-    file << in.rdbuf();
+    const std::streamoff before = file.tellp();
+    if (in) file << in.rdbuf();
+    if (!in || !file || file.tellp() - before != std::streamoff(part_bytes[k]))
+      return Error{part.path + ": not read back whole into " + path};
+    return ok_status();
   };
   const auto written = [&]() -> Result<std::size_t> {
     IndexWriter out(file);
@@ -234,7 +255,7 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
     }
     BERANN_TRY(out.count(features_, 0xFFFFFFFEu, "features"));
     (void)out.flush();
-    append(0);
+    BERANN_TRY(append(0));
     out.value(scene_pack::kIndexFeaturesEnd);
     BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
     for (const SceneTile& t : tiles) {
@@ -258,7 +279,7 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
     out.value(scene_pack::kIndexTilesEnd);
     BERANN_TRY(out.count(labels_, 0xFFFFFFFFu, "labels"));
     (void)out.flush();
-    append(1);
+    BERANN_TRY(append(1));
     out.value(scene_pack::kIndexLabelsEnd);
     return out.flush() + part_bytes[0] + part_bytes[1];
   }();
@@ -268,7 +289,11 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
     std::filesystem::remove(part->path, ec);
   if (!written.ok() || !file) {
     std::filesystem::remove(path, ec);  // no index but a whole one
-    return Error{written.ok() ? path + ": write error" : dir_ + ": " + written.error().message};
+    if (!written.ok())
+      return written.error().message.starts_with(dir_)
+                 ? written.error()
+                 : Error{dir_ + ": " + written.error().message};
+    return Error{path + ": write error"};
   }
   return *written;
 }
@@ -512,10 +537,10 @@ Result<PackSummary> write_pack_index(const BakedScene& scene, const PackTiles& t
     if (Status s = rows.feature(f, scene.text->kind(f.kind_index), scene.text->view(f.name_text),
                                 scene.source_id(f));
         !s.ok())
-      return Error{dir + ": " + s.error().message};
+      return s.error();
   }
   for (const SceneLabel& l : scene.labels)
-    if (Status s = rows.label(l); !s.ok()) return Error{dir + ": " + s.error().message};
+    if (Status s = rows.label(l); !s.ok()) return s.error();
   return write_pack(&rows, nullptr, scene.loas, scene.far_base, tiles, origin, atlas, dir, options);
 }
 

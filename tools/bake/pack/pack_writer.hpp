@@ -87,7 +87,7 @@ class PackIndexStream {
   PackIndexStream(const PackIndexStream&) = delete;
   PackIndexStream& operator=(const PackIndexStream&) = delete;
   // The next feature (its id the count before it, plus one): f's class, landmark flag,
-  // centroid, area and height.
+  // centroid, area and height. An error (naming the folder) is the stream's from then on.
   Status feature(const SceneFeature& f, std::string_view kind, std::string_view name,
                  std::string_view source);
   Status label(const SceneLabel& l);  // its feature among those given, as the labels' order
@@ -98,6 +98,7 @@ class PackIndexStream {
 
  private:
   struct Part;
+  Status failed(const Error& e);
   std::string dir_;
   std::unique_ptr<Part> features_part_, labels_part_;
   std::map<std::string, std::uint16_t, std::less<>> class_index_, kind_index_;

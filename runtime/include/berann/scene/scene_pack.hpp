@@ -42,7 +42,7 @@ struct SceneLoadOptions {
   bool source_ids = false;
   /// Set: the features and labels are handed to it, not kept (Scene::features holds the
   /// "none" entry alone, Scene::labels nothing): a bake's merge of a table larger than
-  /// memory. The same checks.
+  /// memory; load_scene_index only (load_scene_pack refuses it). The same checks.
   const SceneIndexRows* rows = nullptr;
 };
 
