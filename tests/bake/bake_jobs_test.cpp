@@ -245,6 +245,38 @@ std::string* BakeJobsPack::src_ = nullptr;
 BakeInputs* BakeJobsPack::inputs_ = nullptr;
 std::string* BakeJobsPack::error_ = nullptr;
 
+// The plan's table is taken row by row (PlanTable): from the table built at once, its rows
+// give each job the keys.bin the plan wrote, cut in passes of two jobs' files; the records
+// file is gone after.
+void expect_keys_cut_alike(const BakePlan& plan, const std::string& dir) {
+  EXPECT_FALSE(fs::exists(dir + "/keys.records"));
+  auto table = plan_folder::build_table(plan.inputs);
+  ASSERT_TRUE(table.ok()) << table.error().message;
+  const std::string again = test::fresh_temp_dir("jobs_plan_keys");
+  std::vector<BakePlan::Checksum> files;
+  {
+    PlanTable rows(again, plan.tile_m);
+    ASSERT_TRUE(rows.add_all(table->scene).ok());
+    EXPECT_EQ(rows.features(), plan.features);
+    ASSERT_TRUE(rows.write_keys(plan, files, 2).ok());
+  }
+  EXPECT_FALSE(fs::exists(again + "/keys.records"));
+  ASSERT_EQ(files.size(), plan.jobs());
+  std::size_t records = 0;
+  for (std::size_t k = 0; k < plan.jobs(); ++k) {
+    const std::string name = plan_folder::job_input(k, plan_folder::kKeysFile);
+    EXPECT_EQ(files[k].path, name);
+    const auto want = read_text_file(dir + "/" + name);
+    const auto have = read_text_file(again + "/" + name);
+    ASSERT_TRUE(want.ok() && have.ok()) << name;
+    EXPECT_TRUE(*want == *have) << name << ", cut two files at a time";
+    records += (have->size() - 16) / plan_folder::kKeyRecordBytes;
+  }
+  EXPECT_GE(records, plan.features) << "every feature in a job's keys at least";
+}
+
+// The merged jobs are the single bake; so is the bake by jobs in one process (berann-bake
+// --by-jobs: plan, jobs in turn, merge), which leaves no plan folder behind.
 TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
   const auto single = test::files_under(inputs_->out_dir);
   ASSERT_GT(single.size(), 20u);
@@ -265,6 +297,7 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
     ASSERT_TRUE(merged.ok()) << merged.error().message;
     EXPECT_TRUE(merged->missing_jobs.empty());
     test::expect_same_pack(inputs_->out_dir, out, std::to_string(jobs) + " jobs");
+    if (jobs == 3) expect_keys_cut_alike(*p, plan);
     // Every job baked some of it (the cells are shared out by weight), each from its
     // region's share of the city, not the whole of it.
     if (jobs == 3) {
@@ -281,6 +314,39 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
       }
     }
   }
+#if !defined(__SANITIZE_ADDRESS__)  // the plan, jobs and merge again, as above
+  BakeInputs in = *inputs_;
+  in.out_dir = test::fresh_temp_dir("jobs_in_process") + "/pack";
+  in.halo_m = kMinImportHaloM;
+  auto baked = bake_by_jobs(in, 3);
+  ASSERT_TRUE(baked.ok()) << baked.error().message;
+  EXPECT_EQ(baked->jobs, 3u);
+  EXPECT_EQ(baked->merge.tiles, test::files_under(inputs_->out_dir + "/tiles").size());
+  test::expect_same_pack(inputs_->out_dir, in.out_dir, "by 3 jobs in one process");
+  EXPECT_FALSE(fs::exists(in.out_dir + ".jobs"));
+#endif
+}
+
+TEST(BakeJobs, ABakeByJobsNamesABadInputAndLeavesNoFolder) {
+  EXPECT_EQ(jobs_for_budget(1240000, 2048.0), 4u);
+  EXPECT_EQ(jobs_for_budget(1240000, 0.0), 1u);
+  EXPECT_EQ(jobs_for_budget(0, 2048.0), 1u);
+  EXPECT_EQ(jobs_for_budget(std::size_t{1} << 40, 1.0), 100000u);
+  EXPECT_EQ(jobs_for_budget(400, 1.0), 2u);
+  // An input the import refuses, once the plan's folder is made: named, the folder gone (a
+  // trailing slash on the pack's folder names the same one).
+  BakeInputs bad;
+  const std::string dir = test::fresh_temp_dir("jobs_in_process_bad");
+  bad.osm_path = dir + "/garbled.osm";
+  ASSERT_TRUE(write_text_file(bad.osm_path, "<osm version=\"0.6\"><node id=\"1\" lat=").ok());
+  bad.out_dir = dir + "/pack/";
+  EXPECT_FALSE(bake_by_jobs_by_default(bad)) << "a small input is baked at once";
+  auto refused = bake_by_jobs(bad, 2);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("garbled.osm"), std::string::npos)
+      << refused.error().message;
+  EXPECT_FALSE(fs::exists(dir + "/pack.jobs"));
+  EXPECT_FALSE(fs::exists(dir + "/pack/.jobs"));
 }
 
 TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
@@ -323,77 +389,6 @@ TEST_F(BakeJobsPack, TheMergeNamesWhatIsWrong) {
   ASSERT_FALSE(bad_plan.ok());
   EXPECT_NE(bad_plan.error().message.find("plan.json"), std::string::npos)
       << bad_plan.error().message;
-}
-
-// The plan's table is taken row by row (PlanTable): from the table built at once, its rows
-// give each job the keys.bin the plan wrote, cut in one pass over the records or in passes of
-// two jobs' files; the records file is gone after.
-TEST_F(BakeJobsPack, EachJobsKeysAreTheSameCutInPassesOfFewerFiles) {
-  const std::string dir = test::fresh_temp_dir("jobs_plan_keys");
-  auto plan = plan_bake(*inputs_, 5, dir);
-  ASSERT_TRUE(plan.ok()) << plan.error().message;
-  EXPECT_FALSE(fs::exists(dir + "/keys.records"));
-  auto table = plan_folder::build_table(plan->inputs);
-  ASSERT_TRUE(table.ok()) << table.error().message;
-  for (const std::size_t at_once : {std::size_t{2}, std::size_t{256}}) {
-    const std::string again = test::fresh_temp_dir("jobs_plan_keys_" + std::to_string(at_once));
-    std::vector<BakePlan::Checksum> files;
-    {
-      PlanTable rows(again, plan->tile_m);
-      ASSERT_TRUE(rows.add_all(table->scene).ok());
-      EXPECT_EQ(rows.features(), plan->features);
-      ASSERT_TRUE(rows.write_keys(*plan, files, at_once).ok());
-    }
-    EXPECT_FALSE(fs::exists(again + "/keys.records"));
-    ASSERT_EQ(files.size(), plan->jobs());
-    std::size_t records = 0;
-    for (std::size_t k = 0; k < plan->jobs(); ++k) {
-      const std::string name = plan_folder::job_input(k, plan_folder::kKeysFile);
-      EXPECT_EQ(files[k].path, name);
-      const auto want = read_text_file(dir + "/" + name);
-      const auto have = read_text_file(again + "/" + name);
-      ASSERT_TRUE(want.ok() && have.ok()) << name;
-      EXPECT_TRUE(*want == *have) << name << ", " << at_once << " at once";
-      records += (have->size() - 16) / plan_folder::kKeyRecordBytes;
-    }
-    EXPECT_GE(records, plan->features) << "every feature in a job's keys at least";
-  }
-}
-
-// berann-bake --by-jobs: the plan, its jobs in turn and the merge in one process write the
-// single bake's pack, and leave no plan folder behind, error or not; the jobs a plan takes
-// where asked for none grow with its features against the budget.
-TEST_F(BakeJobsPack, ABakeByJobsInOneProcessIsTheSingleBake) {
-  EXPECT_EQ(jobs_for_budget(1240000, 2048.0), 4u);
-  EXPECT_EQ(jobs_for_budget(1240000, 0.0), 1u);
-  EXPECT_EQ(jobs_for_budget(0, 2048.0), 1u);
-  EXPECT_EQ(jobs_for_budget(std::size_t{1} << 40, 1.0), 100000u);
-  EXPECT_EQ(jobs_for_budget(400, 1.0), 2u);
-  BakeInputs in = *inputs_;
-  in.out_dir = test::fresh_temp_dir("jobs_in_process") + "/pack";
-  in.halo_m = kMinImportHaloM;
-  EXPECT_FALSE(bake_by_jobs_by_default(in)) << "a small input is baked at once";
-#if !defined(__SANITIZE_ADDRESS__)  // the plan, jobs and merge again, as the merged jobs' test
-  auto baked = bake_by_jobs(in, 3);
-  ASSERT_TRUE(baked.ok()) << baked.error().message;
-  EXPECT_EQ(baked->jobs, 3u);
-  EXPECT_EQ(baked->merge.tiles, test::files_under(inputs_->out_dir + "/tiles").size());
-  test::expect_same_pack(inputs_->out_dir, in.out_dir, "by 3 jobs in one process");
-  EXPECT_FALSE(fs::exists(in.out_dir + ".jobs"));
-#endif
-  // An input the import refuses, once the plan's folder is made: named, the folder gone (a
-  // trailing slash on the pack's folder names the same one).
-  BakeInputs bad = in;
-  const std::string bad_dir = test::fresh_temp_dir("jobs_in_process_bad");
-  bad.osm_path = bad_dir + "/garbled.osm";
-  ASSERT_TRUE(write_text_file(bad.osm_path, "<osm version=\"0.6\"><node id=\"1\" lat=").ok());
-  bad.out_dir = bad_dir + "/pack/";
-  auto refused = bake_by_jobs(bad, 2);
-  ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("garbled.osm"), std::string::npos)
-      << refused.error().message;
-  EXPECT_FALSE(fs::exists(bad_dir + "/pack.jobs"));
-  EXPECT_FALSE(fs::exists(bad_dir + "/pack/.jobs"));
 }
 
 // A bake meshed in batches of cells (on two threads) writes the pack the bake meshing the

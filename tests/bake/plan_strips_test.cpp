@@ -133,16 +133,6 @@ TEST(PlanStrips, OsmWithCityModelsGivesTheTableOfTheImportAtOnce) {
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   EXPECT_GE(plan->strips, 6u);
   EXPECT_NE(plan->terms.flat.z_m, 0.0) << "the city models' bases";
-  // Strips of about 200 of the objects the first pass counts (of the 1,500 buildings and the
-  // streets and areas: more than four), each as tall as its objects need.
-  auto counted = expect_strips_plan_the_same(in, 4, kPlanStripsAuto,
-                                             test::fresh_temp_dir("strips_delft_counted"), 200);
-  ASSERT_TRUE(counted.ok()) << counted.error().message;
-  EXPECT_GE(counted->strips, 5u) << counted->strips;
-  EXPECT_EQ(counted->strip_objects, 200u);
-  EXPECT_EQ(counted->strip_m, 0.0);
-  EXPECT_FALSE(plan_bake(in, 2, test::fresh_temp_dir("strips_both"), 200.0, 300).ok())
-      << "a height and a count";
 }
 
 TEST(PlanStrips, MonacoWithTheSeaAndTheDemGivesTheTableOfTheImportAtOnce) {
@@ -272,6 +262,22 @@ TEST(PlanStrips, RowsOfRegionsAssembleIntoTheTableOfTheWholeModel) {
   ASSERT_EQ(b.loas.size(), a.loas.size());
   for (std::size_t i = 0; i < a.loas.size(); ++i) EXPECT_EQ(b.loas[i].name, a.loas[i].name);
   EXPECT_GE(a.labels.size(), 3u);
+}
+
+// Strips cut by the objects they hold (the default from a 64 MiB input on, here asked for):
+// of about 30 of the small synthetic city's buildings, streets and areas each, as tall as
+// they need, the plan at once's folder; a height and a count at once are refused.
+TEST(PlanStrips, StripsCutByTheirObjectsGiveThePlanAtOnce) {
+  auto in = synth_inputs("strips_counted_src", 100);
+  ASSERT_TRUE(in.ok()) << in.error().message;
+  auto counted = expect_strips_plan_the_same(*in, 2, kPlanStripsAuto,
+                                             test::fresh_temp_dir("strips_counted"), 30);
+  ASSERT_TRUE(counted.ok()) << counted.error().message;
+  EXPECT_GE(counted->strips, 4u) << counted->strips;
+  EXPECT_EQ(counted->strip_objects, 30u);
+  EXPECT_EQ(counted->strip_m, 0.0);
+  EXPECT_FALSE(plan_bake(*in, 2, test::fresh_temp_dir("strips_both"), 200.0, 30).ok())
+      << "a height and a count";
 }
 
 TEST(PlanStrips, AStripHeightOutOfRangeIsRefused) {

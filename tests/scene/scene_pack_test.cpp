@@ -18,6 +18,7 @@
 #include "../bake/bake_test_support.hpp"
 #include "bake/pack/pack_writer.hpp"
 #include "bake/scene/scene_builder.hpp"
+#include "support/test_data.hpp"
 
 namespace berann {
 namespace {
@@ -381,6 +382,12 @@ TEST(ScenePack, ATableReadRowByRowHandsOverWhatALoadKeeps) {
       ASSERT_TRUE(original.ok() && rewritten.ok());
       EXPECT_EQ(*bytes, original->size());
       EXPECT_TRUE(*original == *rewritten) << "the rows written back are the index";
+      // The index of this scene as the writer before the stream wrote it (the pack_index
+      // fuzz target's seed, written on 2026-12-17): the same bytes.
+      const auto golden =
+          read_text_file(test::source_dir() + "/tests/fuzz/regressions/pack_index/small_city.bin");
+      ASSERT_TRUE(golden.ok()) << golden.error().message;
+      EXPECT_TRUE(*golden == *original) << "the index written through the stream is the old one";
     }
     // A row's error ends the load, as it is.
     std::size_t seen = 0;

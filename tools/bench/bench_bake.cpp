@@ -2,7 +2,7 @@
 // Monaco 2023 and Monaco 2016 (OSM + the SRTM tile, from ../shared/data) and synthetic cities
 // of 100,000 and 1,000,000 buildings (berann-bake synth; flat and untessellated, as the scale
 // suite's large city: a terrain grid at the bend's tessellation over tens of kilometres is more
-// than one DEM import takes), each baked three ways as a user runs them:
+// than one DEM import takes), each baked four ways as a user runs them:
 //   one core   berann-bake ... --by-jobs off --threads 1
 //   all cores  berann-bake ... --by-jobs off (every core: cell batches and Draco encoding on
 //              threads)

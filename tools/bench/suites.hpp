@@ -23,7 +23,8 @@
   X(carto, "the cartographic frame feature by feature vs bare; LoA blend width vs popping")      \
   X(pacing, "phone profile: frames drawn per minute parked vs driving (frames skipped)")         \
   X(scale, "start-up, peak RSS and frame time against pack size; the tile-streaming hitch")      \
-  X(bake, "berann-bake time and peak RSS against input size: one core, all cores, 4 tile jobs")
+  X(bake,                                                                                        \
+    "berann-bake time and peak RSS against input size: one core, all cores, 4 tile jobs, by jobs")
 #else
 #define BERANN_BENCH_VIEW_SUITE(X)
 #endif
