@@ -95,6 +95,21 @@ std::uint64_t feature_key(const FeatureRow& row) {
   return key_of(row.feature, row.kind, row.name, row.source, &row.bounds, &row.shape);
 }
 
+KeyRecord key_record(std::uint64_t key, std::uint32_t id, const Bounds2& b) {
+  KeyRecord record;
+  const double bounds[4] = {b.min.x, b.min.y, b.max.x, b.max.y};
+  std::memcpy(record.data(), &key, sizeof key);
+  std::memcpy(record.data() + 8, &id, sizeof id);
+  std::memcpy(record.data() + 12, bounds, sizeof bounds);
+  return record;
+}
+
+Bounds2 key_record_bounds(const KeyRecord& record) {
+  double bounds[4];
+  std::memcpy(bounds, record.data() + 12, sizeof bounds);
+  return Bounds2{{bounds[0], bounds[1]}, {bounds[2], bounds[3]}};
+}
+
 namespace {
 
 // The jobs whose cells (`regions`: each job's, BakePlan::cells_of, maybe grown by `grow_m`)
@@ -166,19 +181,12 @@ Status write_job_keys(const BakePlan& plan, const std::string& records, const st
     if (!file || ec) return Error{records + ": cannot be read"};
     Cursor in(records, file, size);
     while (!in.done() && in.error().empty()) {
-      char record[kKeyRecordBytes];
-      const auto key = in.get<std::uint64_t>();
-      const auto id = in.get<std::uint32_t>();
-      Bounds2 b;
-      for (double* v : {&b.min.x, &b.min.y, &b.max.x, &b.max.y}) *v = in.get<double>();
+      KeyRecord record;
+      in.bytes(record.data(), record.size());
       if (!in.error().empty()) break;
-      std::memcpy(record, &key, 8);
-      std::memcpy(record + 8, &id, 4);
-      const double bounds[4] = {b.min.x, b.min.y, b.max.x, b.max.y};
-      std::memcpy(record + 12, bounds, sizeof bounds);
-      for (const std::size_t k : jobs_reaching(plan, cells, b, 0.0)) {
+      for (const std::size_t k : jobs_reaching(plan, cells, key_record_bounds(record), 0.0)) {
         if (k < first || k >= end) continue;
-        out[k - first].write(record, sizeof record);
+        out[k - first].write(record.data(), std::streamsize(record.size()));
         ++count[k - first];
       }
     }

@@ -5,6 +5,7 @@
 // the plan's checksums. Private to tools/bake/jobs.
 #pragma once
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -92,10 +93,14 @@ class Cursor {
       fail(std::string(what) + ": " + std::to_string(n) + " cannot fit the bytes left");
     return error_.empty() ? std::size_t(n) : 0;
   }
+  // `n` bytes as they are into `out`.
+  void bytes(char* out, std::size_t n) {
+    if (n > 0 && take(n)) in_.read(out, std::streamsize(n));
+    if (!in_) fail("read error");
+  }
   std::string text() {
     std::string t(count(1, "text bytes"), '\0');
-    if (!t.empty() && take(t.size())) in_.read(t.data(), std::streamsize(t.size()));
-    if (!in_) fail("read error");
+    bytes(t.data(), t.size());
     return t;
   }
   Ring ring() {
@@ -148,6 +153,9 @@ std::uint64_t feature_key(const FeatureRow& row);  // the same of the row a tabl
 
 // A feature's record in keys.bin (below): its key (u64), id (u32) and bounds (4 x f64).
 inline constexpr std::size_t kKeyRecordBytes = 44;
+using KeyRecord = std::array<char, kKeyRecordBytes>;
+KeyRecord key_record(std::uint64_t key, std::uint32_t id, const Bounds2& bounds);
+Bounds2 key_record_bounds(const KeyRecord& record);
 // Each job's keys.bin in inputs/job_k/ from `records`, a file of every feature's record in id
 // order (PlanTable's), appending their checksums to `files`: one pass over it for each
 // `files_at_once` jobs, their files open.

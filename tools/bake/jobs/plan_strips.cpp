@@ -104,11 +104,13 @@ struct FirstPass {
   Strips strips;
   std::vector<std::string> extracts;
   double halo_m = 0.0;
+  std::vector<Region> osm_regions;  // the corridor's reach (none: everything)
 };
 
 Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, const StripCut& cut,
                              const std::string& work_dir, ImportReport& report) {
   FirstPass first;
+  if (setup.corridor) first.osm_regions = {setup.corridor->reach(in.halo_m)};
   const LocalFrame frame(setup.origin);
   if (in.progress) in.progress("first pass", 0.0);
   OsmImportOptions nowhere = in.osm;
@@ -119,7 +121,7 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, const
   if (cut.height_m <= 0.0) {  // the strips cut by the objects' count: those the import keeps
     Region everywhere;
     everywhere.parts.push_back(Bounds2{glm::dvec2(-kEndless), glm::dvec2(kEndless)});
-    nowhere.count_rows_within = setup.corridor ? setup.corridor->reach(in.halo_m) : everywhere;
+    nowhere.count_rows_within = first.osm_regions.empty() ? everywhere : first.osm_regions[0];
   }
   ImportReport survey_report;  // the strips count the objects
   auto survey = import_osm(in.osm_path, frame, survey_report, nowhere);
@@ -159,7 +161,7 @@ Result<FirstPass> first_pass(const BakeInputs& in, const BakeSetup& setup, const
     first.extracts.push_back(extracts[s].path);
   }
   OsmImportOptions osm = in.osm;
-  if (setup.corridor) osm.regions = {setup.corridor->reach(in.halo_m)};
+  if (!first.osm_regions.empty()) osm.regions = first.osm_regions;
   if (in.progress) in.progress("strips", 0.0);
   if (Status s = write_osm_extracts(in.osm_path, frame, first.relations, extracts, osm,
                                     /*coastlines=*/false);
@@ -209,10 +211,9 @@ void put_row(plan_folder::Bytes& out, const FeatureRow& row) {
   for (const SceneLabel& l : row.labels) out.put_text(l.text), out.put_ring(l.polyline_enu);
 }
 
-Result<std::size_t> spill_rows(const FeatureRows& rows, const std::string& path) {
+Status spill_rows(const FeatureRows& rows, const std::string& path) {
   plan_folder::Bytes out;
   out.str().append(kRowsMagic, 8);
-  std::size_t n = 0;
   for (const std::vector<FeatureRows::Item>& items : rows.lists) {
     out.put(std::uint64_t(items.size()));
     for (const FeatureRows::Item& item : items) {
@@ -220,11 +221,10 @@ Result<std::size_t> spill_rows(const FeatureRows& rows, const std::string& path)
       out.put(o.major), out.put(o.minor), out.put(o.polygon), out.put(o.piece);
       out.put(std::uint64_t(item.end - item.first));
       for (std::uint32_t id = item.first; id < item.end; ++id)
-        put_row(out, feature_row(rows.rows, id)), ++n;
+        put_row(out, feature_row(rows.rows, id));
     }
   }
-  if (Status s = write_text_file(path, out.str()); !s.ok()) return s.error();
-  return n;
+  return write_text_file(path, out.str());
 }
 
 // A spilled strip's items read back list by list (NextFeatureItem).
@@ -297,7 +297,8 @@ std::size_t strip_objects_for_budget(double memory_budget_mb) {
 Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& cut,
                                          const std::string& work_dir, const FeatureRowSink& row) {
   if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
-  if (cut.height_m > 0.0 ? !(cut.height_m >= 100.0 && cut.height_m <= 1e7) : cut.objects == 0)
+  BERANN_CHECK(cut.height_m > 0.0 || cut.objects > 0, "strips of a height or of a count");
+  if (cut.height_m > 0.0 && !(cut.height_m >= 100.0 && cut.height_m <= 1e7))
     return Error{"--strip-m " + std::to_string(std::llround(cut.height_m)) +
                  ": 100 m to 10,000 km"};
   BuiltScene built;
@@ -405,7 +406,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
     auto strip_rows = build_feature_rows(take_owned(*model, strips, s), options, report);
     if (!strip_rows.ok()) return strip_rows.error();
     spilled.push_back(work_dir + "/rows_" + std::to_string(s) + ".bin");
-    if (auto n = spill_rows(*strip_rows, spilled.back()); !n.ok()) return n.error();
+    if (Status st = spill_rows(*strip_rows, spilled.back()); !st.ok()) return st.error();
   }
   if (cells) {
     // The last strip reaches up without end: it holds the middle of every band left.
@@ -429,7 +430,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
   auto table = stream_feature_table(regions, options, report, row);
   readers.clear();
   if (!table.ok()) return table.error();
-  if (setup->corridor) built.osm_regions = {setup->corridor->reach(in.halo_m)};
+  built.osm_regions = std::move(first->osm_regions);
   built.osm_relations = std::move(first->relations);
   built.sea = std::move(first->sea);
   built.strips = strips.n();

@@ -1,6 +1,5 @@
 #include "bake/jobs/plan_table.hpp"
 
-#include <cstring>
 #include <filesystem>
 
 #include "bake/jobs/plan_folder.hpp"
@@ -28,13 +27,8 @@ Status PlanTable::add(const FeatureRow& row) {
   if (Status s = index_.feature(f, row.kind, row.name, row.source); !s.ok()) return s;
   for (const SceneLabel& l : row.labels)
     if (Status s = index_.label({l.text, f.id, l.polyline_enu}); !s.ok()) return s;
-  char record[kKeyRecordBytes];
-  const std::uint64_t key = feature_key(row);
-  const double bounds[4] = {row.bounds.min.x, row.bounds.min.y, row.bounds.max.x, row.bounds.max.y};
-  std::memcpy(record, &key, sizeof key);
-  std::memcpy(record + 8, &f.id, sizeof f.id);
-  std::memcpy(record + 12, bounds, sizeof bounds);
-  keys_.write(record, sizeof record);
+  const KeyRecord record = key_record(feature_key(row), f.id, row.bounds);
+  keys_.write(record.data(), std::streamsize(record.size()));
   if (!keys_) return Error{records_ + ": write error"};
   weights_.add(f);
   return ok_status();

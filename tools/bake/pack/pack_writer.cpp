@@ -1,6 +1,7 @@
 #include "bake/pack/pack_writer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <filesystem>
@@ -153,13 +154,13 @@ PackIndexStream::PackIndexStream(std::string dir) : dir_(std::move(dir)) {
   const std::string index = dir_ + "/" + scene_pack::kIndexFile;
   features_part_ = std::make_unique<Part>(index + ".features");
   labels_part_ = std::make_unique<Part>(index + ".labels");
-  for (const Part* part : {features_part_.get(), labels_part_.get()})
+  for (const Part* part : parts())
     if (!part->file && error_.empty()) error_ = part->path + ": cannot be written";
 }
 
 PackIndexStream::~PackIndexStream() {
   std::error_code ec;
-  for (const std::unique_ptr<Part>& part : {std::cref(features_part_), std::cref(labels_part_)})
+  for (Part* part : parts())
     if (part) {
       part->file.close();
       std::filesystem::remove(part->path, ec);
@@ -224,9 +225,9 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
   static_assert(std::endian::native == std::endian::little);
   if (!error_.empty()) return Error{error_};
   error_ = "an index stream is spent by finish";
-  std::size_t part_bytes[2] = {};
-  for (int k = 0; k < 2; ++k) {
-    Part& part = k == 0 ? *features_part_ : *labels_part_;
+  std::array<std::size_t, 2> part_bytes{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    Part& part = *parts()[k];
     part_bytes[k] = part.out.flush();
     part.file.close();
     if (!part.file) return Error{part.path + ": write error"};
@@ -235,15 +236,19 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) return Error{path + ": cannot be written"};
   // The part `k`'s records into the index, where they are: all of them, or an error naming it.
-  const auto append = [&](int k) -> Status {
+  const auto append = [&](std::size_t k) -> Status {
     if (part_bytes[k] == 0) return ok_status();
-    const Part& part = k == 0 ? *features_part_ : *labels_part_;
+    const Part& part = *parts()[k];
     std::ifstream in(part.path, std::ios::binary);
     const std::streamoff before = file.tellp();
     if (in) file << in.rdbuf();
     if (!in || !file || file.tellp() - before != std::streamoff(part_bytes[k]))
       return Error{part.path + ": not read back whole into " + path};
     return ok_status();
+  };
+  // The index's own counts past what it holds: the pack folder's error.
+  const auto in_dir = [&](Status s) -> Status {
+    return s.ok() ? s : Error{dir_ + ": " + s.error().message};
   };
   const auto written = [&]() -> Result<std::size_t> {
     IndexWriter out(file);
@@ -253,11 +258,11 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
       out.value(static_cast<std::uint32_t>(table->size()));
       for (const std::string& v : *table) out.string(v);
     }
-    BERANN_TRY(out.count(features_, 0xFFFFFFFEu, "features"));
+    BERANN_TRY(in_dir(out.count(features_, 0xFFFFFFFEu, "features")));
     (void)out.flush();
     BERANN_TRY(append(0));
     out.value(scene_pack::kIndexFeaturesEnd);
-    BERANN_TRY(out.count(tiles.size(), 0xFFFFFFFFu, "tiles"));
+    BERANN_TRY(in_dir(out.count(tiles.size(), 0xFFFFFFFFu, "tiles")));
     for (const SceneTile& t : tiles) {
       std::uint32_t layer =
           t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
@@ -268,8 +273,10 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
       out.value(layer);
       out.string(t.file);
       for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
-      for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.min[a], "a tile bound"));
-      for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.max[a], "a tile bound"));
+      for (int a = 0; a < 3; ++a)
+        BERANN_TRY(in_dir(out.centimetres(t.bounds_enu.min[a], "a tile bound")));
+      for (int a = 0; a < 3; ++a)
+        BERANN_TRY(in_dir(out.centimetres(t.bounds_enu.max[a], "a tile bound")));
       out.value(static_cast<std::uint8_t>(t.position_bits));
       out.value(t.position_error_m);
       out.value(static_cast<std::uint64_t>(t.bytes));
@@ -277,7 +284,7 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
       out.value(static_cast<std::uint64_t>(t.triangles));
     }
     out.value(scene_pack::kIndexTilesEnd);
-    BERANN_TRY(out.count(labels_, 0xFFFFFFFFu, "labels"));
+    BERANN_TRY(in_dir(out.count(labels_, 0xFFFFFFFFu, "labels")));
     (void)out.flush();
     BERANN_TRY(append(1));
     out.value(scene_pack::kIndexLabelsEnd);
@@ -285,15 +292,10 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
   }();
   file.close();
   std::error_code ec;
-  for (const Part* part : {features_part_.get(), labels_part_.get()})
-    std::filesystem::remove(part->path, ec);
+  for (const Part* part : parts()) std::filesystem::remove(part->path, ec);
   if (!written.ok() || !file) {
     std::filesystem::remove(path, ec);  // no index but a whole one
-    if (!written.ok())
-      return written.error().message.starts_with(dir_)
-                 ? written.error()
-                 : Error{dir_ + ": " + written.error().message};
-    return Error{path + ": write error"};
+    return written.ok() ? Error{path + ": write error"} : written.error();
   }
   return *written;
 }

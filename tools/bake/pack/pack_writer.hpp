@@ -7,6 +7,7 @@
 // Format: docs/scene_pack.md. Does not build meshes (scene_builder.hpp) or glyphs (labels/).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -99,6 +100,7 @@ class PackIndexStream {
  private:
   struct Part;
   Status failed(const Error& e);
+  std::array<Part*, 2> parts() const { return {features_part_.get(), labels_part_.get()}; }
   std::string dir_;
   std::unique_ptr<Part> features_part_, labels_part_;
   std::map<std::string, std::uint16_t, std::less<>> class_index_, kind_index_;

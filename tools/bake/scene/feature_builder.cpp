@@ -83,19 +83,26 @@ BakedScene Builder::finish() {
   return std::move(scene_);
 }
 
+std::optional<std::uint16_t> add_kind_or_warn(SceneText& text, const std::string& kind,
+                                              const std::string& source, ImportReport& report,
+                                              bool count) {
+  const std::optional<std::uint16_t> index = text.add_kind(kind);
+  if (!index && count) {
+    report.count("warning:kind");
+    report.warn(source + ": kind \"" + kind + "\" dropped (a scene holds " +
+                std::to_string(SceneText::kMaxKinds) + " kinds)");
+  }
+  return index;
+}
+
 std::uint32_t Builder::add_feature(FeatureClass cls, std::string kind, std::string name,
                                    double height_m, bool landmark, glm::dvec3 centroid,
                                    std::string source, const Bounds2& bounds, std::uint64_t shape) {
   SceneFeature f;
   f.id = static_cast<std::uint32_t>(scene_.features.size());
   f.feature_class = cls;
-  const std::optional<std::uint16_t> kind_index = scene_.text->add_kind(kind);
-  if (!kind_index && options_.count_features) {
-    report_.count("warning:kind");
-    report_.warn(source + ": kind \"" + kind + "\" dropped (a scene holds " +
-                 std::to_string(SceneText::kMaxKinds) + " kinds)");
-  }
-  f.kind_index = kind_index.value_or(0);
+  f.kind_index =
+      add_kind_or_warn(*scene_.text, kind, source, report_, options_.count_features).value_or(0);
   f.name_text = scene_.text->add(name);
   f.height_m = static_cast<float>(height_m);
   f.landmark = landmark;

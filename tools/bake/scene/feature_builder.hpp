@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -21,6 +22,12 @@ namespace berann::bake::scene_features {
 
 // The flat ground below every flat ground feature (m): no z-fighting far away.
 constexpr double kFlatGroundZ = -1.0;
+
+// The index of `kind` in `text`, added where it is new; none where the text holds
+// SceneText::kMaxKinds already: the kind is dropped, and warned of (`source`'s) where `count`.
+std::optional<std::uint16_t> add_kind_or_warn(SceneText& text, const std::string& kind,
+                                              const std::string& source, ImportReport& report,
+                                              bool count);
 
 class Builder {
  public:

@@ -20,6 +20,7 @@
 
 namespace berann::bake {
 
+using scene_features::add_kind_or_warn;
 using scene_features::Builder;
 using scene_features::kFlatGroundZ;
 
@@ -278,12 +279,8 @@ Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regi
   // The table's kinds, as a builder's text holds them.
   SceneText kinds;
   const auto row = [&](const FeatureRow& r) -> Status {
-    if (kinds.add_kind(r.kind)) return row_out(r);
-    if (options.count_features) {
-      report.count("warning:kind");
-      report.warn(r.source + ": kind \"" + r.kind + "\" dropped (a scene holds " +
-                  std::to_string(SceneText::kMaxKinds) + " kinds)");
-    }
+    if (add_kind_or_warn(kinds, r.kind, r.source, report, options.count_features))
+      return row_out(r);
     FeatureRow dropped = r;
     dropped.kind.clear();
     return row_out(dropped);
