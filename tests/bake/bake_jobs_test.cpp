@@ -245,34 +245,49 @@ std::string* BakeJobsPack::src_ = nullptr;
 BakeInputs* BakeJobsPack::inputs_ = nullptr;
 std::string* BakeJobsPack::error_ = nullptr;
 
-// The plan's table is taken row by row (PlanTable): from the table built at once, its rows
-// give each job the keys.bin the plan wrote, cut in passes of two jobs' files; the records
-// file is gone after.
-void expect_keys_cut_alike(const BakePlan& plan, const std::string& dir) {
-  EXPECT_FALSE(fs::exists(dir + "/keys.records"));
+// The plan's table is taken row by row and its block cells cell by cell (PlanTable): from the
+// table built at once, its rows and cells give each job the keys.bin and cells.bin the plan
+// wrote, cut in passes of two jobs' files; the records files are gone after.
+void expect_job_files_cut_alike(const BakePlan& plan, const std::string& dir) {
+  const char* records[] = {"keys.records", "cells_g1.records", "cells_g2.records"};
+  for (const char* r : records) EXPECT_FALSE(fs::exists(dir + "/" + r)) << r;
   auto table = plan_folder::build_table(plan.inputs);
   ASSERT_TRUE(table.ok()) << table.error().message;
+  ASSERT_FALSE(table->block_cells.g1.empty() || table->block_cells.g2.empty());
   const std::string again = test::fresh_temp_dir("jobs_plan_keys");
   std::vector<BakePlan::Checksum> files;
   {
     PlanTable rows(again, plan.tile_m);
     ASSERT_TRUE(rows.add_all(table->scene).ok());
+    ASSERT_TRUE(rows.add_cells(table->block_cells).ok());
     EXPECT_EQ(rows.features(), plan.features);
-    ASSERT_TRUE(rows.write_keys(plan, files, 2).ok());
+    ASSERT_TRUE(rows.write_job_files(plan, files, 2).ok());
+    EXPECT_FALSE(rows.add_cell(0, table->block_cells.g1.front()).ok()) << "the cells are cut";
   }
-  EXPECT_FALSE(fs::exists(again + "/keys.records"));
-  ASSERT_EQ(files.size(), plan.jobs());
-  std::size_t records = 0;
+  for (const char* r : records) EXPECT_FALSE(fs::exists(again + "/" + r)) << r;
+  ASSERT_EQ(files.size(), 2 * plan.jobs());
+  std::size_t keys = 0, cells = 0;
   for (std::size_t k = 0; k < plan.jobs(); ++k) {
-    const std::string name = plan_folder::job_input(k, plan_folder::kKeysFile);
-    EXPECT_EQ(files[k].path, name);
-    const auto want = read_text_file(dir + "/" + name);
-    const auto have = read_text_file(again + "/" + name);
-    ASSERT_TRUE(want.ok() && have.ok()) << name;
-    EXPECT_TRUE(*want == *have) << name << ", cut two files at a time";
-    records += (have->size() - 16) / plan_folder::kKeyRecordBytes;
+    for (const char* file : {plan_folder::kKeysFile, plan_folder::kCellsFile}) {
+      const std::string name = plan_folder::job_input(k, file);
+      EXPECT_EQ(files[k + (file == plan_folder::kKeysFile ? 0 : plan.jobs())].path, name);
+      const auto want = read_text_file(dir + "/" + name);
+      const auto have = read_text_file(again + "/" + name);
+      ASSERT_TRUE(want.ok() && have.ok()) << name;
+      EXPECT_TRUE(*want == *have) << name << ", cut two files at a time";
+    }
+    keys +=
+        (read_text_file(again + "/" + plan_folder::job_input(k, plan_folder::kKeysFile))->size() -
+         16) /
+        plan_folder::kKeyRecordBytes;
+    auto job_cells = plan_folder::read_block_cells(
+        again + "/" + plan_folder::job_input(k, plan_folder::kCellsFile));
+    ASSERT_TRUE(job_cells.ok()) << job_cells.error().message;
+    cells += job_cells->g1.size() + job_cells->g2.size();
   }
-  EXPECT_GE(records, plan.features) << "every feature in a job's keys at least";
+  EXPECT_GE(keys, plan.features) << "every feature in a job's keys at least";
+  EXPECT_GE(cells, table->block_cells.g1.size() + table->block_cells.g2.size())
+      << "every cell in a job's cells at least";
 }
 
 // The merged jobs are the single bake; so is the bake by jobs in one process (berann-bake
@@ -297,7 +312,7 @@ TEST_F(BakeJobsPack, MergedJobsAreTheSingleBakeByteForByte) {
     ASSERT_TRUE(merged.ok()) << merged.error().message;
     EXPECT_TRUE(merged->missing_jobs.empty());
     test::expect_same_pack(inputs_->out_dir, out, std::to_string(jobs) + " jobs");
-    if (jobs == 3) expect_keys_cut_alike(*p, plan);
+    if (jobs == 3) expect_job_files_cut_alike(*p, plan);
     // Every job baked some of it (the cells are shared out by weight), each from its
     // region's share of the city, not the whole of it.
     if (jobs == 3) {

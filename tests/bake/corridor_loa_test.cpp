@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -232,6 +233,24 @@ void expect_identical_cells(const std::vector<BlockCell>& a, const std::vector<B
   }
 }
 
+// The same cells to the last bit in any order (bands of another height close the blocks in
+// another order).
+void expect_identical_cell_sets(std::vector<BlockCell> a, std::vector<BlockCell> b) {
+  const auto by_outline = [](const BlockCell& x, const BlockCell& y) {
+    const auto key = [](const BlockCell& c) {
+      return std::tuple(c.polygon.outer.front().x, c.polygon.outer.front().y, c.height_m,
+                        c.polygon.outer.size(), c.building_count);
+    };
+    return key(x) < key(y);
+  };
+  ASSERT_EQ(a.size(), b.size());
+  for (const BlockCell& c : a) ASSERT_FALSE(c.polygon.outer.empty());
+  for (const BlockCell& c : b) ASSERT_FALSE(c.polygon.outer.empty());
+  std::sort(a.begin(), a.end(), by_outline);
+  std::sort(b.begin(), b.end(), by_outline);
+  expect_identical_cells(a, b);
+}
+
 // Buildings over the 3 x 3 grid's blocks at odd places, some gaps, heights 5..13 m.
 std::vector<Building> scattered_buildings() {
   std::vector<Building> buildings;
@@ -274,7 +293,7 @@ TEST(BlockCells, SquaresGiveTheCellsOfOneUnitedNetworkInMonaco) {
     const auto squared = build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0);
     expect_same_cells(united, squared);
     // In bands of one row (the default) as in one band over everything, bit for bit.
-    expect_identical_cells(
+    expect_identical_cell_sets(
         squared, build_block_cells(m.streets, m.buildings, m.areas, major, 2, 230.0, 1000));
   }
 }
@@ -300,8 +319,8 @@ TEST(BlockCells, BandsGiveTheCellsOfTheWholeExtent) {
     ASSERT_GT(whole.size(), major ? 1u : 9u);
     for (const int rows : {1, 2, 3}) {
       SCOPED_TRACE(std::to_string(rows) + " rows a band");
-      expect_identical_cells(whole,
-                             build_block_cells(streets, buildings, {lake}, major, 2, 37.0, rows));
+      expect_identical_cell_sets(
+          whole, build_block_cells(streets, buildings, {lake}, major, 2, 37.0, rows));
     }
     // The dead end's block: both arms and the building above, joined two bands up.
     const auto arms = std::find_if(whole.begin(), whole.end(), [](const BlockCell& c) {
@@ -318,6 +337,8 @@ TEST(BlockCells, BandsGiveTheCellsOfTheWholeExtent) {
 // The cells fed band by band from each band's own extract, as a plan importing region by
 // region would, are bit for bit those of the whole import: each band's streets, water and
 // buildings from the import of its rows and a halo, the buildings keyed by their ordinals.
+// Handed to a sink, they come in that order as the bands close their blocks: most of them
+// before the last band, not all at the end; a sink's error ends its band.
 TEST(BlockCellBands, FromEachBandsExtractTheCellsOfTheWholeImport) {
   BERANN_REQUIRE_DATA(path, "osm/monaco_2016-03-05.osm.pbf");
   const std::string dir = test::fresh_temp_dir("block_cell_bands");
@@ -329,8 +350,14 @@ TEST(BlockCellBands, FromEachBandsExtractTheCellsOfTheWholeImport) {
   const BlockCellSets expected =
       build_block_cell_sets(m.streets, m.buildings, m.areas, 2, kSquareM);
   ASSERT_GT(expected.g1.size(), 200u);
-  BlockCellBands bands(block_cell_extent(m.buildings), 2, kSquareM);
+  std::vector<std::vector<BlockCell>> cells(2);
+  BlockCellBands bands(block_cell_extent(m.buildings), 2, kSquareM, kBlockBandRows, {false, true},
+                       [&cells](std::size_t level, BlockCell&& c) {
+                         cells.at(level).push_back(std::move(c));
+                         return ok_status();
+                       });
   ASSERT_GE(bands.bands(), 5u);
+  std::size_t g1_before_last = 0;
   std::vector<OsmExtract> extracts(bands.bands());
   for (std::size_t k = 0; k < extracts.size(); ++k) {
     const Bounds2 rows = bands.rows(k);
@@ -359,13 +386,52 @@ TEST(BlockCellBands, FromEachBandsExtractTheCellsOfTheWholeImport) {
     for (const Area& a : b.areas) areas.push_back(&a);
     std::vector<BlockCellBuilding> buildings;
     for (const Building& one : b.buildings) buildings.push_back({one.ordinal, &one});
+    if (k + 1 == extracts.size()) g1_before_last = cells[0].size();
     const Status added = bands.add(k, streets, areas, buildings);
     ASSERT_TRUE(added.ok()) << added.error().message;
   }
-  const std::vector<std::vector<BlockCell>> cells = bands.cells();
-  ASSERT_EQ(cells.size(), 2u);
+  for (const auto& kept : bands.cells()) EXPECT_TRUE(kept.empty()) << "every cell handed on";
   expect_identical_cells(expected.g1, cells[0]);
   expect_identical_cells(expected.g2, cells[1]);
+  // 43 %: the last band closes the network's outside, which reaches every band.
+  EXPECT_GT(g1_before_last, expected.g1.size() / 3) << "handed on as their blocks close";
+
+  // A sink that fails: the band's error, the band not given again.
+  BlockCellBands failing(block_cell_extent(m.buildings), 2, 1e6, kBlockBandRows, {false},
+                         [](std::size_t, BlockCell&&) { return Status{Error{"disk full"}}; });
+  ASSERT_EQ(failing.bands(), 1u);
+  std::vector<const Street*> all_streets;
+  for (const Street& x : m.streets) all_streets.push_back(&x);
+  std::vector<BlockCellBuilding> all_buildings;
+  for (const Building& one : m.buildings) all_buildings.push_back({one.ordinal, &one});
+  const Status failed = failing.add(0, all_streets, {}, all_buildings);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_EQ(failed.error().message, "disk full");
+  EXPECT_FALSE(failing.add(0, all_streets, {}, all_buildings).ok());
+}
+
+// A block taller than kBlockMaxSpanM is closed at the top of the band that reaches it: here a
+// row of buildings 9.5 km long with no street, 10 m tall below 7,995 m (the top of the eighth
+// band of 1 km squares) and 30 m above, gives cells of 10 m and 30 m; in one band over the
+// whole extent (where nothing stays open) it is one block at their mean height.
+TEST(BlockCells, ABlockTallerThanTheSpanIsCutAtABandsTop) {
+  std::vector<Building> buildings;
+  for (int i = 0; i < 95; ++i)
+    buildings.push_back(test::box_building("b" + std::to_string(i), 0, 100.0 * i, 10,
+                                           100.0 * i + 10, i < 80 ? 10.0 : 30.0));
+  const auto cut = build_block_cells({}, buildings, {}, false, 2);
+  ASSERT_EQ(cut.size(), 95u);
+  for (const BlockCell& c : cut) {
+    const double y = polygon_centroid(c.polygon).y;
+    EXPECT_EQ(c.building_count, y < 7995.0 ? 80u : 15u) << y;
+    EXPECT_DOUBLE_EQ(c.height_m, y < 7995.0 ? 10.0 : 30.0) << y;
+  }
+  const auto whole = build_block_cells({}, buildings, {}, false, 2, kBlockSquareM, 1000);
+  ASSERT_EQ(whole.size(), 95u);
+  for (const BlockCell& c : whole) {
+    EXPECT_EQ(c.building_count, 95u);
+    EXPECT_NEAR(c.height_m, (80 * 10.0 + 15 * 30.0) / 95.0, 1e-9);
+  }
 }
 
 TEST(BlockCells, WaterIsNotFilled) {

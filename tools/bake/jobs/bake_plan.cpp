@@ -205,13 +205,14 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   // The table row by row into table/, the keys' records and the cells' weights; built at
   // once, it is held until its rows are taken.
   PlanTable table(plan_dir, in.tile_size_m);
-  auto built = by_strips
-                   ? build_table_by_strips(table_inputs, cut, plan_dir + "/strips",
-                                           [&](const FeatureRow& row) { return table.add(row); })
-                   : build_table(table_inputs);
+  auto built = by_strips ? build_table_by_strips(table_inputs, cut, plan_dir + "/strips", table)
+                         : build_table(table_inputs);
   if (!built.ok()) return built.error();
   if (!by_strips) {
     if (Status s = table.add_all(built->scene); !s.ok()) return Error{"plan: " + s.error().message};
+    if (Status s = table.add_cells(built->block_cells); !s.ok())
+      return Error{"plan: " + s.error().message};
+    built->block_cells = BlockCellSets{};
     BakedScene rest;
     rest.loas = std::move(built->scene.loas);
     rest.far_base = built->scene.far_base;
@@ -272,17 +273,15 @@ Result<BakePlan> plan_bake(const BakeInputs& in_raw, std::size_t jobs, const std
   // Each job's share: its features' keys, its block cells, its sea (assembled once here, so
   // that no job reads the coastlines).
   fs::remove_all(plan_dir + "/inputs", ec);  // an earlier plan's
-  if (Status s = table.write_keys(plan, plan.files); !s.ok())
+  if (Status s = table.write_job_files(plan, plan.files); !s.ok())
     return Error{"plan: " + s.error().message};
-  if (Status s = write_job_inputs(plan, built->block_cells, built->sea, plan_dir, plan.files);
-      !s.ok())
+  if (Status s = write_job_sea(plan, built->sea, plan_dir, plan.files); !s.ok())
     return Error{"plan: " + s.error().message};
   if (!in.osm_path.empty() && jobs <= kMaxExtracts) {
     // Each job's share of the OSM input, cut in one more pass over it; the table is
     // written, so only what cuts the extracts is kept.
     const std::vector<Region> osm_regions = std::move(built->osm_regions);
     const OsmRelationReach relations = std::move(built->osm_relations);
-    built->block_cells = BlockCellSets{};
     return_freed_memory();
     if (in.progress) in.progress("extracts", 0.0);
     std::vector<OsmExtract> extracts(jobs);

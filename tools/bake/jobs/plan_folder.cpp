@@ -8,8 +8,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <unordered_set>
 
+#include <berann/core/check.hpp>
 #include <berann/core/file_io.hpp>
 #include "bake/fnv_hash.hpp"
 
@@ -136,95 +139,160 @@ std::vector<std::size_t> jobs_reaching(const BakePlan& plan, const std::vector<R
   return out;
 }
 
-// The cells of `all` listed in `which`, in that order.
-void put_cells(Bytes& out, const std::vector<BlockCell>& all,
-               const std::vector<std::uint32_t>& which) {
-  out.put(std::uint64_t(which.size()));
-  for (const std::uint32_t i : which) {
-    const BlockCell& c = all[i];
-    out.put(c.height_m);
-    out.put(std::uint64_t(c.building_count));
-    out.put_polygon(c.polygon);
-  }
-}
-
 }  // namespace
 
 std::string job_input(std::size_t job, const char* name) {
   return "inputs/job_" + std::to_string(job) + "/" + name;
 }
 
-Status write_job_keys(const BakePlan& plan, const std::string& records, const std::string& plan_dir,
-                      std::vector<BakePlan::Checksum>& files, std::size_t files_at_once) {
-  BERANN_CHECK(files_at_once > 0, "a job's keys file at a time at least");
+namespace {
+
+// A records file cut into each job's file: each record's bytes for the jobs' files and the
+// bounds that choose the jobs it goes to.
+struct JobRecords {
+  std::string path;
+  std::function<void(Cursor& in, std::string& bytes, Bounds2& bounds)> next;
+};
+
+// Each job's `name` in inputs/job_k/: `magic`, then each part's records whose bounds reach the
+// job's cells, behind their count (u64), in the part's order; jobs [first, end) at a time,
+// each of their files open.
+Status write_job_records(const BakePlan& plan, const char* name, const char (&magic)[8],
+                         const std::vector<JobRecords>& parts, const std::string& plan_dir,
+                         std::vector<BakePlan::Checksum>& files, std::size_t files_at_once) {
+  BERANN_CHECK(files_at_once > 0, "a job's file at a time at least");
   const std::size_t jobs = plan.jobs();
   std::vector<Region> cells(jobs);
   for (std::size_t k = 0; k < jobs; ++k) cells[k] = plan.cells_of(k);
-  // Jobs [first, end) at a time, each of their files open.
   for (std::size_t first = 0; first < jobs; first += files_at_once) {
     const std::size_t end = std::min(jobs, first + files_at_once);
     std::vector<std::ofstream> out(end - first);
-    std::vector<std::uint64_t> count(end - first, 0);
+    std::vector<std::vector<std::uint64_t>> count(end - first,
+                                                  std::vector<std::uint64_t>(parts.size(), 0));
+    std::vector<std::vector<std::streamoff>> at(end - first);  // each part's count, where
+    const auto fail = [&](std::size_t k, const char* why) {
+      return Error{plan_dir + "/" + job_input(k, name) + ": " + why};
+    };
     for (std::size_t k = first; k < end; ++k) {
       if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
-      const std::string path = plan_dir + "/" + job_input(k, kKeysFile);
       std::ofstream& o = out[k - first];
-      o.open(path, std::ios::binary | std::ios::trunc);
-      o.write(kKeysMagic, 8);
+      o.open(plan_dir + "/" + job_input(k, name), std::ios::binary | std::ios::trunc);
+      o.write(magic, 8);
+      if (!o) return fail(k, "cannot be written");
+    }
+    std::string bytes;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
       const std::uint64_t zero = 0;  // the count, once known
-      o.write(reinterpret_cast<const char*>(&zero), sizeof zero);
-      if (!o) return Error{path + ": cannot be written"};
-    }
-    std::ifstream file(records, std::ios::binary);
-    std::error_code ec;
-    const std::uint64_t size = fs::file_size(records, ec);
-    if (!file || ec) return Error{records + ": cannot be read"};
-    Cursor in(records, file, size);
-    while (!in.done() && in.error().empty()) {
-      KeyRecord record;
-      in.bytes(record.data(), record.size());
-      if (!in.error().empty()) break;
-      for (const std::size_t k : jobs_reaching(plan, cells, key_record_bounds(record), 0.0)) {
-        if (k < first || k >= end) continue;
-        out[k - first].write(record.data(), std::streamsize(record.size()));
-        ++count[k - first];
+      for (std::size_t k = first; k < end; ++k) {
+        at[k - first].push_back(out[k - first].tellp());
+        out[k - first].write(reinterpret_cast<const char*>(&zero), sizeof zero);
       }
+      std::ifstream file(parts[p].path, std::ios::binary);
+      std::error_code ec;
+      const std::uint64_t size = fs::file_size(parts[p].path, ec);
+      if (!file || ec) return Error{parts[p].path + ": cannot be read"};
+      Cursor in(parts[p].path, file, size);
+      while (!in.done() && in.error().empty()) {
+        Bounds2 bounds;
+        parts[p].next(in, bytes, bounds);
+        if (!in.error().empty()) break;
+        for (const std::size_t k : jobs_reaching(plan, cells, bounds, 0.0)) {
+          if (k < first || k >= end) continue;
+          out[k - first].write(bytes.data(), std::streamsize(bytes.size()));
+          ++count[k - first][p];
+        }
+      }
+      if (!in.error().empty()) return Error{in.error()};
     }
-    if (!in.error().empty()) return Error{in.error()};
     for (std::size_t k = first; k < end; ++k) {
       std::ofstream& o = out[k - first];
-      o.seekp(8);
-      o.write(reinterpret_cast<const char*>(&count[k - first]), sizeof(std::uint64_t));
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        o.seekp(at[k - first][p]);
+        o.write(reinterpret_cast<const char*>(&count[k - first][p]), sizeof(std::uint64_t));
+      }
       o.close();
-      const std::string name = job_input(k, kKeysFile);
-      if (!o) return Error{plan_dir + "/" + name + ": write error"};
-      auto c = checksum_file(plan_dir + "/" + name);
+      if (!o) return fail(k, "write error");
+      auto c = checksum_file(plan_dir + "/" + job_input(k, name));
       if (!c.ok()) return c.error();
-      c->path = name;
+      c->path = job_input(k, name);
       files.push_back(*c);
     }
   }
   return ok_status();
 }
 
-Status write_job_inputs(const BakePlan& plan, const BlockCellSets& sets,
-                        const std::vector<Polygon>& sea, const std::string& plan_dir,
-                        std::vector<BakePlan::Checksum>& files) {
+}  // namespace
+
+std::string block_cell_record(const BlockCell& cell) {
+  Bytes out;
+  const Bounds2 b = ring_bounds(cell.polygon.outer);
+  out.put(b.min.x), out.put(b.min.y), out.put(b.max.x), out.put(b.max.y);
+  Bytes body;
+  body.put(cell.height_m);
+  body.put(std::uint64_t(cell.building_count));
+  body.put_polygon(cell.polygon);
+  out.put(std::uint64_t(body.str().size()));
+  out.str() += body.str();
+  return std::move(out.str());
+}
+
+namespace {
+
+// A cells record's bounds and the bytes after its length (what cells.bin holds of the cell).
+Bounds2 cell_record(Cursor& in, std::string& bytes) {
+  Bounds2 b;
+  b.min.x = in.get<double>(), b.min.y = in.get<double>();
+  b.max.x = in.get<double>(), b.max.y = in.get<double>();
+  bytes.resize(in.count(1, "cell bytes"));
+  in.bytes(bytes.data(), bytes.size());
+  return b;
+}
+
+}  // namespace
+
+Result<bool> next_block_cell(Cursor& in, BlockCell& cell) {
+  if (in.done()) return false;
+  std::string bytes;
+  (void)cell_record(in, bytes);
+  if (!in.error().empty()) return Error{in.error()};
+  std::istringstream body(bytes);
+  Cursor c(in.path(), body, bytes.size());
+  cell.height_m = c.get<double>();
+  cell.building_count = std::size_t(c.get<std::uint64_t>());
+  cell.polygon = c.polygon();
+  if (c.error().empty() && !c.done()) c.fail("bytes after the cell");
+  if (!c.error().empty()) return Error{c.error()};
+  return true;
+}
+
+Status write_job_keys(const BakePlan& plan, const std::string& keys, const std::string& plan_dir,
+                      std::vector<BakePlan::Checksum>& files, std::size_t files_at_once) {
+  const JobRecords part{keys, [](Cursor& in, std::string& bytes, Bounds2& bounds) {
+                          KeyRecord record;
+                          in.bytes(record.data(), record.size());
+                          bytes.assign(record.data(), record.size());
+                          bounds = key_record_bounds(record);
+                        }};
+  return write_job_records(plan, kKeysFile, kKeysMagic, {part}, plan_dir, files, files_at_once);
+}
+
+Status write_job_cells(const BakePlan& plan, const std::array<std::string, 2>& cells,
+                       const std::string& plan_dir, std::vector<BakePlan::Checksum>& files,
+                       std::size_t files_at_once) {
+  std::vector<JobRecords> parts;
+  for (const std::string& path : cells)
+    parts.push_back({path, [](Cursor& in, std::string& bytes, Bounds2& bounds) {
+                       bounds = cell_record(in, bytes);
+                     }});
+  return write_job_records(plan, kCellsFile, kCellsMagic, parts, plan_dir, files, files_at_once);
+}
+
+Status write_job_sea(const BakePlan& plan, const std::vector<Polygon>& sea,
+                     const std::string& plan_dir, std::vector<BakePlan::Checksum>& files) {
   const std::size_t jobs = plan.jobs();
-  std::vector<Region> cells(jobs), regions(jobs);
-  for (std::size_t k = 0; k < jobs; ++k) {
-    cells[k] = plan.cells_of(k);
-    regions[k] = cells[k].grown(plan.inputs.halo_m);
-  }
-  // Each job's records, gathered in one sweep over the cells, and one over the sea.
-  // Each job's cells by their index in the LoA's list (G1, G2), not copied.
-  std::vector<std::array<std::vector<std::uint32_t>, 2>> job_cells(jobs);
-  for (const std::size_t level : {0u, 1u}) {
-    const std::vector<BlockCell>& all = level == 0 ? sets.g1 : sets.g2;
-    for (std::size_t i = 0; i < all.size(); ++i)
-      for (const std::size_t k : jobs_reaching(plan, cells, ring_bounds(all[i].polygon.outer), 0.0))
-        job_cells[k][level].push_back(static_cast<std::uint32_t>(i));
-  }
+  std::vector<Region> regions(jobs);
+  for (std::size_t k = 0; k < jobs; ++k) regions[k] = plan.cells_of(k).grown(plan.inputs.halo_m);
+  // Each job's polygons, gathered in one sweep over the sea.
   std::vector<std::vector<std::uint32_t>> job_sea(jobs);
   for (std::size_t i = 0; i < sea.size(); ++i)
     for (const std::size_t k :
@@ -232,29 +300,22 @@ Status write_job_inputs(const BakePlan& plan, const BlockCellSets& sets,
       job_sea[k].push_back(static_cast<std::uint32_t>(i));
   for (std::size_t k = 0; k < jobs; ++k) {
     if (Status s = make_directories(plan_dir + "/" + job_input(k, "")); !s.ok()) return s;
-    Bytes cell_file, sea_file;
-    cell_file.str().append(kCellsMagic, 8);
-    put_cells(cell_file, sets.g1, job_cells[k][0]);
-    put_cells(cell_file, sets.g2, job_cells[k][1]);
-    job_cells[k] = {};
+    Bytes sea_file;
     sea_file.str().append(kSeaMagic, 8);
     sea_file.put(std::uint64_t(job_sea[k].size()));
     for (const std::uint32_t i : job_sea[k]) {
       sea_file.put(i);
       sea_file.put_polygon(sea[i]);
     }
-    for (const auto& [name, bytes] :
-         {std::pair{kCellsFile, &cell_file}, std::pair{kSeaFile, &sea_file}}) {
-      BakePlan::Checksum c;  // of the bytes written: not read back
-      c.path = job_input(k, name);
-      c.bytes = bytes->str().size();
-      c.fnv1a64 = fnv::kOffset;
-      fnv::bytes(c.fnv1a64, bytes->str().data(), bytes->str().size());
-      if (Status s = write_binary_file(plan_dir + "/" + c.path, bytes->str().data(), c.bytes);
-          !s.ok())
-        return s;
-      files.push_back(std::move(c));
-    }
+    BakePlan::Checksum c;  // of the bytes written: not read back
+    c.path = job_input(k, kSeaFile);
+    c.bytes = sea_file.str().size();
+    c.fnv1a64 = fnv::kOffset;
+    fnv::bytes(c.fnv1a64, sea_file.str().data(), c.bytes);
+    if (Status s = write_binary_file(plan_dir + "/" + c.path, sea_file.str().data(), c.bytes);
+        !s.ok())
+      return s;
+    files.push_back(std::move(c));
   }
   return ok_status();
 }

@@ -125,6 +125,7 @@ class Cursor {
     if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
   }
   bool done() const { return at_ == size_; }
+  const std::string& path() const { return path_; }
   const std::string& error() const { return error_; }
 
  private:
@@ -156,25 +157,34 @@ inline constexpr std::size_t kKeyRecordBytes = 44;
 using KeyRecord = std::array<char, kKeyRecordBytes>;
 KeyRecord key_record(std::uint64_t key, std::uint32_t id, const Bounds2& bounds);
 Bounds2 key_record_bounds(const KeyRecord& record);
-// Each job's keys.bin in inputs/job_k/ from `records`, a file of every feature's record in id
-// order (PlanTable's), appending their checksums to `files`: one pass over it for each
-// `files_at_once` jobs, their files open.
+// A block cell's record in the plan's cells records (PlanTable's, one file per LoA): its
+// outline's bounds (4 x f64), then its bytes as cells.bin holds them (u64 count, then its
+// height, building count and polygon).
+std::string block_cell_record(const BlockCell& cell);
+// The next of a cells records file's cells, read back (false past its last).
+Result<bool> next_block_cell(Cursor& in, BlockCell& cell);
+
+// Each job's keys.bin and cells.bin in inputs/job_k/, cut from records files in the order they
+// were written (PlanTable's), appending their checksums to `files`: one pass over each file
+// for each `files_at_once` jobs, their files open.
+// - keys.bin: from `keys`, every feature's record in id order: the features whose bounds
+//   reach into the job's cells, each its record;
+// - cells.bin: from `cells` (G1, G2: block_cell_record's), the G1 block cells, then the G2
+//   ones, whose outline reaches into its cells, each its height, building count and polygon.
 inline constexpr std::size_t kKeyFilesAtOnce = 256;
-Status write_job_keys(const BakePlan& plan, const std::string& records, const std::string& plan_dir,
+Status write_job_keys(const BakePlan& plan, const std::string& keys, const std::string& plan_dir,
                       std::vector<BakePlan::Checksum>& files,
                       std::size_t files_at_once = kKeyFilesAtOnce);
+Status write_job_cells(const BakePlan& plan, const std::array<std::string, 2>& cells,
+                       const std::string& plan_dir, std::vector<BakePlan::Checksum>& files,
+                       std::size_t files_at_once = kKeyFilesAtOnce);
 
-// keys.bin holds the features whose bounds reach into the job's cells, in id order, each its
-// record. Each job's cells.bin and sea.bin (below) in inputs/job_k/, appending their
-// checksums (of the bytes written) to `files`:
-// - cells.bin: the G1 block cells, then the G2 ones, reaching into its cells, each its height,
-//   building count and polygon;
-// - sea.bin: the sea the whole input's coastlines give (each polygon its index among them, its
-//   outer ring and holes) reaching its region (cells grown by the halo), so that no job reads
-//   a coastline.
-Status write_job_inputs(const BakePlan& plan, const BlockCellSets& cells,
-                        const std::vector<Polygon>& sea, const std::string& plan_dir,
-                        std::vector<BakePlan::Checksum>& files);
+// Each job's sea.bin in inputs/job_k/, appending its checksum (of the bytes written) to
+// `files`: the sea the whole input's coastlines give (each polygon its index among them, its
+// outer ring and holes) reaching its region (cells grown by the halo), so that no job reads a
+// coastline.
+Status write_job_sea(const BakePlan& plan, const std::vector<Polygon>& sea,
+                     const std::string& plan_dir, std::vector<BakePlan::Checksum>& files);
 // A job's keys.bin: the plan's ids by key, each key's in the plan's order.
 using PlanKeys = std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>;
 Result<PlanKeys> read_feature_keys(const std::string& path);

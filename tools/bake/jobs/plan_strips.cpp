@@ -14,6 +14,7 @@
 #include <berann/core/file_io.hpp>
 #include "bake/cells/cell_batches.hpp"
 #include "bake/jobs/plan_folder.hpp"
+#include "bake/jobs/plan_table.hpp"
 #include "bake/loa/block_cells.hpp"
 #include "bake/osm/coastline.hpp"
 #include "bake/osm/osm_extracts.hpp"
@@ -295,7 +296,7 @@ std::size_t strip_objects_for_budget(double memory_budget_mb) {
 }
 
 Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& cut,
-                                         const std::string& work_dir, const FeatureRowSink& row) {
+                                         const std::string& work_dir, PlanTable& table) {
   if (in.osm_path.empty()) return Error{"plan by strips: no OSM input"};
   BERANN_CHECK(cut.height_m > 0.0 || cut.objects > 0, "strips of a height or of a count");
   if (cut.height_m > 0.0 && !(cut.height_m >= 100.0 && cut.height_m <= 1e7))
@@ -360,10 +361,13 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
   if (!ground.ok()) return ground.error();
   SceneBuildOptions& options = (*ground)->options;  // rows and table: nothing meshed
 
-  // The rows and the block cells, strip by strip.
+  // The rows and the block cells, strip by strip (the cells into the table's records as the
+  // bands close their blocks).
   std::unique_ptr<BlockCellBands> cells;
   if (options.build_loas && !block_extent.empty())
-    cells = std::make_unique<BlockCellBands>(block_extent, in.threads);
+    cells = std::make_unique<BlockCellBands>(
+        block_extent, in.threads, kBlockSquareM, kBlockBandRows, std::vector<bool>{false, true},
+        [&table](std::size_t level, BlockCell&& cell) { return table.add_cell(level, cell); });
   std::size_t band = 0;
   std::vector<std::string> spilled;
   // Each strip is imported while the one before is built (one import at a time: the next
@@ -408,15 +412,14 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
     spilled.push_back(work_dir + "/rows_" + std::to_string(s) + ".bin");
     if (Status st = spill_rows(*strip_rows, spilled.back()); !st.ok()) return st.error();
   }
-  if (cells) {
-    // The last strip reaches up without end: it holds the middle of every band left.
-    BERANN_CHECK(band == cells->bands(), "every band of block squares handed over");
-    std::vector<std::vector<BlockCell>> levels = cells->cells();
-    built.block_cells.g1 = std::move(levels[0]);
-    built.block_cells.g2 = std::move(levels[1]);
-    cells.reset();
+  // The last strip reaches up without end: it holds the middle of every band left.
+  BERANN_CHECK(!cells || band == cells->bands(), "every band of block squares handed over");
+  cells.reset();
+  if (options.build_loas) {
+    auto kept = table.read_cells();
+    if (!kept.ok()) return kept.error();
+    options.next_block_cell = std::move(kept).value();
   }
-  if (options.build_loas) options.block_cells = &built.block_cells;
   progress("table", 0);
   return_freed_memory();
   std::vector<std::unique_ptr<SpilledRows>> readers;
@@ -427,14 +430,15 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
       return r->next(list, item);
     });
   }
-  auto table = stream_feature_table(regions, options, report, row);
+  auto rest = stream_feature_table(regions, options, report,
+                                   [&table](const FeatureRow& row) { return table.add(row); });
   readers.clear();
-  if (!table.ok()) return table.error();
+  if (!rest.ok()) return rest.error();
   built.osm_regions = std::move(first->osm_regions);
   built.osm_relations = std::move(first->relations);
   built.sea = std::move(first->sea);
   built.strips = strips.n();
-  finish_built_scene(built, std::move(table).value(), (*ground)->far);
+  finish_built_scene(built, std::move(rest).value(), (*ground)->far);
   return built;
 }
 

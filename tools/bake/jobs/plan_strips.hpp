@@ -16,8 +16,10 @@
 //   4. each strip imported again (the next one while this one is built): its rows of the
 //      block squares handed to BlockCellBands (each band of squares from the strip holding
 //      its middle), and the rows of the features it owns built and written to WORK/;
+//      The bands hand each cell on to the table's records as their blocks close;
 //   5. the table assembled from the strips' rows, merged by ordinal (model.hpp), with the
-//      ground, the far ground and the LoAs' cells, and handed on row by row: not held.
+//      ground, the far ground and the LoAs' cells read back, and handed on row by row: not
+//      held.
 // A feature belongs to the strip holding the bottom of its extent (feature_extent, ENU y;
 // below the first strip: the first, above the last: the last); its import holds it whole, as
 // every object reaching into a strip. The table is the one the import at once gives, byte for
@@ -52,10 +54,11 @@ inline constexpr double kStripObjectsPerMiB = 100.0;
 std::size_t strip_objects_for_budget(double memory_budget_mb);
 
 // The plan's table strip by strip (above), its extracts in work_dir (removed after), handed
-// to `row` row by row (stream_feature_table): the scene holds the rest of the table (its LoAs
-// and far ground terms), no row. Needs an OSM input. `in` as build_table's (no cell owned,
-// nothing meshed).
+// to `table` row by row (stream_feature_table) and its block cells cell by cell: the scene
+// holds the rest of the table (its LoAs and far ground terms), no row and no cell. Needs an
+// OSM input. `in` as build_table's (no cell owned, nothing meshed).
+class PlanTable;
 Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& cut,
-                                         const std::string& work_dir, const FeatureRowSink& row);
+                                         const std::string& work_dir, PlanTable& table);
 
 }  // namespace berann::bake

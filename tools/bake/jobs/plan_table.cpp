@@ -1,6 +1,10 @@
 #include "bake/jobs/plan_table.hpp"
 
 #include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <berann/core/check.hpp>
 
 #include "bake/jobs/plan_folder.hpp"
 
@@ -11,14 +15,19 @@ using namespace plan_folder;
 PlanTable::PlanTable(const std::string& plan_dir, double tile_m)
     : plan_dir_(plan_dir),
       records_(plan_dir + "/keys.records"),
+      cell_records_{plan_dir + "/cells_g1.records", plan_dir + "/cells_g2.records"},
       index_(plan_dir + "/" + kTableDir),
       keys_(records_, std::ios::binary | std::ios::trunc),
+      cells_{std::ofstream(cell_records_[0], std::ios::binary | std::ios::trunc),
+             std::ofstream(cell_records_[1], std::ios::binary | std::ios::trunc)},
       weights_(tile_m) {}
 
 PlanTable::~PlanTable() {
   keys_.close();
+  for (std::ofstream& c : cells_) c.close();
   std::error_code ec;
   std::filesystem::remove(records_, ec);
+  for (const std::string& path : cell_records_) std::filesystem::remove(path, ec);
 }
 
 Status PlanTable::add(const FeatureRow& row) {
@@ -48,11 +57,60 @@ Status PlanTable::write_table(const BakedScene& rest, const GeoPoint& origin,
   return ok_status();
 }
 
-Status PlanTable::write_keys(const BakePlan& plan, std::vector<BakePlan::Checksum>& files,
-                             std::size_t files_at_once) {
+Status PlanTable::add_cell(std::size_t level, const BlockCell& cell) {
+  BERANN_CHECK(level < cells_.size(), "a block cell of G1 or G2");
+  std::ofstream& out = cells_[level];
+  const std::string record = block_cell_record(cell);
+  if (out.is_open()) out.write(record.data(), std::streamsize(record.size()));
+  if (!out.is_open() || !out) return Error{cell_records_[level] + ": write error"};
+  return ok_status();
+}
+
+Status PlanTable::add_cells(const BlockCellSets& sets) {
+  for (std::size_t level = 0; level < 2; ++level)
+    for (const BlockCell& c : level == 0 ? sets.g1 : sets.g2)
+      if (Status s = add_cell(level, c); !s.ok()) return s;
+  return ok_status();
+}
+
+Status PlanTable::close_cells() {
+  for (std::size_t level = 0; level < cells_.size(); ++level) {
+    if (!cells_[level].is_open()) continue;
+    cells_[level].close();
+    if (!cells_[level]) return Error{cell_records_[level] + ": write error"};
+  }
+  return ok_status();
+}
+
+Result<NextBlockCell> PlanTable::read_cells() {
+  if (Status s = close_cells(); !s.ok()) return s.error();
+  struct Level {
+    std::ifstream file;
+    std::optional<Cursor> in;
+  };
+  auto levels = std::make_shared<std::array<Level, 2>>();
+  for (std::size_t level = 0; level < 2; ++level) {
+    Level& l = (*levels)[level];
+    const std::string& path = cell_records_[level];
+    l.file.open(path, std::ios::binary);
+    std::error_code ec;
+    const std::uint64_t size = std::filesystem::file_size(path, ec);
+    if (!l.file || ec) return Error{path + ": cannot be read"};
+    l.in.emplace(path, l.file, size);
+  }
+  return NextBlockCell([levels](std::size_t level, BlockCell& cell) -> Result<bool> {
+    BERANN_CHECK(level < levels->size(), "a block cell of G1 or G2");
+    return next_block_cell(*(*levels)[level].in, cell);
+  });
+}
+
+Status PlanTable::write_job_files(const BakePlan& plan, std::vector<BakePlan::Checksum>& files,
+                                  std::size_t files_at_once) {
   keys_.close();
   if (!keys_) return Error{records_ + ": write error"};
-  return write_job_keys(plan, records_, plan_dir_, files, files_at_once);
+  if (Status s = close_cells(); !s.ok()) return s;
+  if (Status s = write_job_keys(plan, records_, plan_dir_, files, files_at_once); !s.ok()) return s;
+  return write_job_cells(plan, cell_records_, plan_dir_, files, files_at_once);
 }
 
 }  // namespace berann::bake

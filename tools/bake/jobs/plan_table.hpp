@@ -3,10 +3,13 @@
 // comes into table/index.bin (PackIndexStream), its weight into its cell's, and its record
 // (key, id, bounds: plan_folder.hpp) into PLAN/keys.records, which each job's keys.bin is cut
 // from once the jobs' cells are known (removed after). What the plan holds of the table is
-// the dictionaries and the cells' weights, whatever the features' count. Private to
-// tools/bake/jobs.
+// the dictionaries and the cells' weights, whatever the features' count. The LoAs' block
+// cells go the same way: each into PLAN/cells_g1.records or cells_g2.records as it comes
+// (BlockCellBands' sink, or the cells computed at once), read back for the table's cell rows
+// and cut into each job's cells.bin (removed after). Private to tools/bake/jobs.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <fstream>
 #include <string>
@@ -35,15 +38,24 @@ class PlanTable {
   CellGrid cells() const { return weights_.grid(); }
   // table/scene.json and index.bin: the rows, with `rest`'s LoAs and far ground.
   Status write_table(const BakedScene& rest, const GeoPoint& origin, const PackOptions& options);
-  // Each job's keys.bin (plan_folder::write_job_keys, `files_at_once` open), their checksums
-  // into `files`.
-  Status write_keys(const BakePlan& plan, std::vector<BakePlan::Checksum>& files,
-                    std::size_t files_at_once = plan_folder::kKeyFilesAtOnce);
+  // The next block cell of an LoA (0: G1, 1: G2), in its level's order; or every one of a
+  // set computed at once.
+  Status add_cell(std::size_t level, const BlockCell& cell);
+  Status add_cells(const BlockCellSets& sets);
+  // The cells added, level by level (SceneBuildOptions::next_block_cell): no more can be added.
+  Result<NextBlockCell> read_cells();
+  // Each job's keys.bin and cells.bin (plan_folder::write_job_keys and write_job_cells,
+  // `files_at_once` open), their checksums into `files`.
+  Status write_job_files(const BakePlan& plan, std::vector<BakePlan::Checksum>& files,
+                         std::size_t files_at_once = plan_folder::kKeyFilesAtOnce);
 
  private:
+  Status close_cells();
   std::string plan_dir_, records_;
+  std::array<std::string, 2> cell_records_;
   PackIndexStream index_;
   std::ofstream keys_;
+  std::array<std::ofstream, 2> cells_;
   CellWeights weights_;
 };
 

@@ -13,6 +13,8 @@
 
 #include <clipper.hpp>
 
+#include <berann/core/check.hpp>
+
 #include "bake/geometry/clipper_paths.hpp"
 #include "bake/geometry/corridor.hpp"
 #include "bake/geometry/polygon_math.hpp"
@@ -151,8 +153,8 @@ std::vector<BlockCell> limit_block(const std::vector<const Polygon*>& pieces,
 // One LoA's cells, built band by band (bottom to top). The pieces are numbered in square
 // order over the whole grid, a block's root being its first piece. After each band, the
 // blocks with a piece along the band's top border stay open (their pieces and buildings
-// kept); the others have all their pieces and are limited. The cells come out by root, as
-// over the whole extent at once.
+// kept); the others have all their pieces and are limited. The cells come out band by band,
+// each band's by root.
 class Level {
  public:
   explicit Level(bool major_only) : major_only_(major_only) {}
@@ -161,8 +163,10 @@ class Level {
   bool placed(const Ordinal& building) const { return placed_.contains(building); }
 
   // `grown`: each of the band's buildings' grown footprint (null where every level placed it).
-  void add_band(const SquareGrid& grid, const Bounds2& extent, const Band& band, bool last,
-                const std::vector<Grown>& grown, int threads) {
+  // The closed blocks' cells that no block to come precedes go to `sink` (as level `level`).
+  Status add_band(const SquareGrid& grid, const Bounds2& extent, const Band& band, bool last,
+                  const std::vector<Grown>& grown, int threads, std::size_t level,
+                  const BlockCellSink& sink) {
     const int nx = grid.nx;
     std::vector<std::vector<Polygon>> pieces_of =
         square_pieces(grid, band, street_runs(band.streets, major_only_), threads);
@@ -179,6 +183,7 @@ class Level {
     }
     pieces_of.clear();
     for (std::size_t i = 0; i < pieces.size(); ++i) groups_.parent.push_back(base + i);
+    band_pieces_.emplace_back(base, band.y0);
     const int rows = band.y1 - band.y0;
     for (int y = 0; y < rows; ++y)
       for (int x = 0; x < nx; ++x) {
@@ -225,6 +230,21 @@ class Level {
         north_.push_back(std::move(top));
       }
     }
+    // Those open across kBlockMaxSpanM of rows are closed here all the same: what joins them
+    // above is a block of its own, from the next band's rows on.
+    std::map<std::size_t, int> started;
+    for (auto it = open.begin(); it != open.end();) {
+      const auto again = started_.find(*it);
+      const int from = again != started_.end() ? again->second : row_of_piece(*it);
+      if (grid.ys[std::size_t(band.y1)] - grid.ys[std::size_t(from)] >= kBlockMaxSpanM) {
+        started.emplace(*it, band.y1);
+        it = open.erase(it);
+      } else {
+        if (again != started_.end()) started.emplace(*again);
+        ++it;
+      }
+    }
+    started_ = std::move(started);
     // The others' pieces and buildings, by root; the open ones' kept for the next band.
     std::map<std::size_t, std::pair<std::vector<const Polygon*>, std::vector<const Held*>>> closed;
     std::map<std::size_t, Polygon> still_open;
@@ -256,23 +276,18 @@ class Level {
     parallel_for(roots.size(), threads, [&](std::size_t r) {
       limited[r] = limit_block(blocks[r]->first, blocks[r]->second);
     });
-    for (std::size_t r = 0; r < roots.size(); ++r)
-      if (!limited[r].empty()) cells_.emplace_back(roots[r], std::move(limited[r]));
     for (Held& h : held)
       if (open.contains(groups_.find(h.piece))) held_open.push_back(std::move(h));
     open_pieces_ = std::move(still_open);
     open_held_ = std::move(held_open);
     placed_ = std::move(placed_now);
-  }
-
-  // The cells by their block's root.
-  std::vector<BlockCell> cells() {
-    std::stable_sort(cells_.begin(), cells_.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<BlockCell> out;
-    for (auto& [root, cells] : cells_)
-      for (BlockCell& c : cells) out.push_back(std::move(c));
-    return out;
+    // The band's closed blocks' cells, by root, handed on now: none is held for a block that
+    // stays open (one around the whole network's outside, reaching every band, would hold
+    // them all).
+    for (std::size_t r = 0; r < roots.size(); ++r)
+      for (BlockCell& c : limited[r])
+        if (Status s = sink(level, std::move(c)); !s.ok()) return s;
+    return ok_status();
   }
 
  private:
@@ -282,7 +297,15 @@ class Level {
   std::vector<std::vector<BorderRun>> north_;   // the last band's top row: each square's north side
   std::map<std::size_t, Polygon> open_pieces_;  // the open blocks' pieces, by number
   std::vector<Held> open_held_;                 // the open blocks' buildings
-  std::vector<std::pair<std::size_t, std::vector<BlockCell>>> cells_;
+  // Each band's first piece and first row; the blocks closed across kBlockMaxSpanM whose
+  // root goes on above, by root: the row their part above starts from.
+  std::vector<std::pair<std::size_t, int>> band_pieces_;
+  std::map<std::size_t, int> started_;
+  int row_of_piece(std::size_t piece) const {
+    const auto after = std::upper_bound(band_pieces_.begin(), band_pieces_.end(), piece,
+                                        [](std::size_t p, const auto& b) { return p < b.first; });
+    return std::prev(after)->second;
+  }
 };
 
 }  // namespace
@@ -294,7 +317,9 @@ struct BlockCellBands::Impl {
   Bounds2 extent;
   int threads = 1, per = 1;
   std::vector<Level> levels;
-  std::size_t next = 0;  // the band to come
+  BlockCellSink sink;                        // the caller's, else into `kept`
+  std::vector<std::vector<BlockCell>> kept;  // each level's, without a sink
+  std::size_t next = 0;                      // the band to come
   std::size_t bands() const { return std::size_t((grid.ny + per - 1) / per); }
   Band empty_band(std::size_t k) const {
     Band band;
@@ -304,7 +329,7 @@ struct BlockCellBands::Impl {
   }
   // The band's buildings' grown footprints (computed once for every level, in the band that
   // places them), then each level's pieces, blocks and cells.
-  void add(const Band& band) {
+  Status add(const Band& band) {
     std::vector<Grown> grown(band.buildings.size());
     parallel_for(band.buildings.size(), threads, [&](std::size_t i) {
       for (const Level& level : levels)
@@ -314,18 +339,27 @@ struct BlockCellBands::Impl {
         }
     });
     const bool last = next + 1 == bands();
-    for (Level& level : levels) level.add_band(grid, extent, band, last, grown, threads);
-    ++next;
+    ++next;  // a band that fails is not given again
+    for (std::size_t l = 0; l < levels.size(); ++l)
+      if (Status s = levels[l].add_band(grid, extent, band, last, grown, threads, l, sink); !s.ok())
+        return s;
+    return ok_status();
   }
 };
 
 BlockCellBands::BlockCellBands(const Bounds2& extent, int threads, double square_m,
-                               int rows_per_band, const std::vector<bool>& major)
+                               int rows_per_band, const std::vector<bool>& major,
+                               BlockCellSink sink)
     : impl_(std::make_unique<Impl>(
           extent.empty() ? Bounds2{glm::dvec2(0.0), glm::dvec2(1.0)} : extent, threads, square_m,
           rows_per_band)) {
   if (extent.empty()) impl_->extent = Bounds2{};
   for (const bool m : major) impl_->levels.emplace_back(m);
+  impl_->kept.resize(major.size());
+  impl_->sink = sink ? std::move(sink) : [kept = &impl_->kept](std::size_t level, BlockCell&& c) {
+    (*kept)[level].push_back(std::move(c));
+    return ok_status();
+  };
 }
 BlockCellBands::~BlockCellBands() = default;
 
@@ -363,13 +397,12 @@ Status BlockCellBands::add(std::size_t k, const std::vector<const Street*>& stre
     if (const auto [lo, hi] = building_rows(grid, *b.building);
         lo <= hi && hi >= band.y0 && lo < band.y1)
       band.buildings.push_back(b);
-  impl_->add(band);
-  return ok_status();
+  return impl_->add(band);
 }
 
 std::vector<std::vector<BlockCell>> BlockCellBands::cells() {
-  std::vector<std::vector<BlockCell>> out;
-  for (Level& level : impl_->levels) out.push_back(level.cells());
+  std::vector<std::vector<BlockCell>> out = std::move(impl_->kept);
+  out.resize(impl_->levels.size());
   return out;
 }
 
@@ -389,7 +422,8 @@ class BlockCellBandsWhole {
     std::vector<Band> bands =
         bands_of(cells.impl_->grid, cells.impl_->per, streets, areas, buildings);
     for (Band& band : bands) {
-      cells.impl_->add(band);
+      const Status kept = cells.impl_->add(band);  // into the cells' own lists
+      BERANN_CHECK(kept.ok(), "block cells kept in their lists");
       band = Band{};  // its share of the inputs is spent
     }
     return cells.cells();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -34,10 +35,15 @@ inline constexpr double kCellCleanM = 0.75;  // outline points closer than this 
 // height and count as one united network gives. The squares are taken in bands of
 // rows_per_band rows, bottom to top: a band holds its own pieces and its buildings' grown
 // footprints, and only the blocks still open across its top border are kept for the next,
-// so the memory follows a band (and the largest block), not the extent. The cells are the
-// same whatever the band.
+// so the memory follows a band (and the largest block), not the extent. A block taller than
+// kBlockMaxSpanM (the network's outside, around the whole city, or open country) is closed at
+// the top of the band that reaches that span, its part above a block of its own: the largest
+// block held is that tall, whatever the extent. The cells are the same whatever the band, bit
+// for bit, where no block is cut so; their order is the bands' (each band's closed blocks, by
+// their first piece in square order), so it follows rows_per_band.
 inline constexpr double kBlockSquareM = 1000.0;
 inline constexpr int kBlockBandRows = 1;
+inline constexpr double kBlockMaxSpanM = 8000.0;
 std::vector<BlockCell> build_block_cells(const std::vector<Street>& streets,
                                          const std::vector<Building>& buildings,
                                          const std::vector<Area>& areas, bool major_only,
@@ -65,6 +71,10 @@ struct BlockCellBuilding {
   const Building* building = nullptr;
 };
 
+// A cell of level `level` (its index in BlockCellBands' `major`) handed on as the band that
+// closes its block is done; an error ends that band.
+using BlockCellSink = std::function<Status(std::size_t level, BlockCell&& cell)>;
+
 // The cells built band by band from what the caller hands over one band at a time (a plan
 // importing region by region), the same as build_block_cell_sets over the whole inputs
 // gives: the squares over `extent` (block_cell_extent of every building, a first pass's),
@@ -74,11 +84,13 @@ struct BlockCellBuilding {
 // once). More is taken as given and left: a region's import, its halo included, serves as
 // it is. The whole-input path (build_block_cell_sets) cuts every water area spanning squares
 // once for all the bands, and so holds those pieces together.
+// With a `sink`, each level's cells are handed to it in that order as each band closes their
+// blocks, so that what is held is the open blocks, not the extent's cells.
 class BlockCellBands {
  public:
   BlockCellBands(const Bounds2& extent, int threads = 1, double square_m = kBlockSquareM,
-                 int rows_per_band = kBlockBandRows,
-                 const std::vector<bool>& major = {false, true});
+                 int rows_per_band = kBlockBandRows, const std::vector<bool>& major = {false, true},
+                 BlockCellSink sink = {});
   ~BlockCellBands();
   std::size_t bands() const;
   Bounds2 rows(std::size_t k) const;  // band k's squares, the whole extent wide (empty: none)
@@ -86,7 +98,8 @@ class BlockCellBands {
   Status add(std::size_t k, const std::vector<const Street*>& streets,
              const std::vector<const Area*>& areas,
              const std::vector<BlockCellBuilding>& buildings);
-  // After the last band: each level's cells (G1, G2), in the whole extent's order.
+  // After the last band: each level's cells (G1, G2), in the bands' order (with a sink: none,
+  // every one handed to it).
   std::vector<std::vector<BlockCell>> cells();
 
  private:

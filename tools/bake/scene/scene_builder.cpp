@@ -1,6 +1,7 @@
 #include "bake/scene/scene_builder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -155,27 +156,35 @@ std::uint32_t add_ground(Builder& builder, const SceneBuildOptions& options,
   return 0;
 }
 
+// The LoAs of merged cells (G0, the original buildings, before them): their layer, the kind
+// of their cells, and whether they are cut by the major streets only (block_cells.hpp).
+struct CellLevel {
+  const char* name;
+  const char* description;
+  const char* kind;
+  bool major_only;
+};
+constexpr std::array<CellLevel, 2> kCellLevels = {
+    CellLevel{"G1", "building-block cells", "block", false},
+    CellLevel{"G2", "coarse cells of the major streets", "coarse_cell", true}};
+
+// The far ground (a DEM's), then G0.
+void add_far_ground(Builder& builder, const SceneBuildOptions& options, std::uint32_t terrain_id) {
+  if (options.terrain_mesh != nullptr && options.far_base.terrain_mesh != nullptr) {
+    if (options.progress) options.progress("far ground", 0.0);
+    builder.add_far_base(terrain_id);
+  }
+  builder.scene().loas.push_back({"G0", "original buildings"});
+}
+
 // What follows the lists: the far ground, then the LoAs (their cells: options.block_cells,
 // else computed from `model`), each with the landmarks again.
 void add_far_ground_and_loas(Builder& builder, const SceneBuildOptions& options,
                              std::uint32_t terrain_id, const CityModel& model, const Lists& lists) {
-  auto progress = [&](const char* step, double f) {
-    if (options.progress) options.progress(step, f);
-  };
-  if (options.terrain_mesh != nullptr && options.far_base.terrain_mesh != nullptr) {
-    progress("far ground", 0.0);
-    builder.add_far_base(terrain_id);
-  }
-  builder.scene().loas.push_back({"G0", "original buildings"});
+  add_far_ground(builder, options, terrain_id);
   if (!options.build_loas) return;
-  struct Level {
-    const char* name;
-    const char* description;
-    bool major_only;
-  };
-  for (const Level& level : {Level{"G1", "building-block cells", false},
-                             Level{"G2", "coarse cells of the major streets", true}}) {
-    progress(level.name, 0.0);
+  for (const CellLevel& level : kCellLevels) {
+    if (options.progress) options.progress(level.name, 0.0);
     builder.scene().loas.push_back({level.name, level.description});
     const std::vector<BlockCell> computed =
         options.block_cells != nullptr
@@ -184,7 +193,7 @@ void add_far_ground_and_loas(Builder& builder, const SceneBuildOptions& options,
     const std::vector<BlockCell>& cells = options.block_cells == nullptr ? computed
                                           : level.major_only             ? options.block_cells->g2
                                                                          : options.block_cells->g1;
-    builder.add_cells(cells, level.name, level.major_only ? "coarse_cell" : "block");
+    builder.add_cells(cells, level.name, level.kind);
     // Landmarks survive every LoA: the same feature id, drawn again in this layer.
     for (const auto& [building, id] : lists.landmark_ids)
       builder.add_building(*building, level.name, id);
@@ -272,7 +281,7 @@ Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regi
                                         const FeatureRowSink& row_out) {
   if (!(options_in.tile_size_m > 0.0)) return Error{"scene build: tile_size_m must be positive"};
   if (!options_in.flat_ground) return Error{"feature table: no flat ground given"};
-  if (options_in.build_loas && options_in.block_cells == nullptr)
+  if (options_in.build_loas && options_in.block_cells == nullptr && !options_in.next_block_cell)
     return Error{"feature table: the LoAs' block cells are not given"};
   SceneBuildOptions options = with_ground(options_in, *options_in.flat_ground);
   options.owns = [](int, int) { return false; };
@@ -320,14 +329,46 @@ Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regi
       if (Status s = read(r); !s.ok()) return s.error();
     }
   }
-  // The far ground and the LoAs' cells (no terrain id: nothing is meshed).
+  // The far ground (no terrain id: nothing is meshed), then the LoAs' cells, a builder for
+  // each kCellRowsAtOnce of them (their rows' ids are the sink's), no landmark drawn again:
+  // nothing is meshed.
   Builder tail(options, report);
-  add_far_ground_and_loas(tail, options, 0, CityModel{}, Lists{});
-  tail.stats()->merge(ground_stats);
+  add_far_ground(tail, options, 0);
   BakedScene rest = tail.finish();
   if (Status s = hand_on(rest); !s.ok()) return s.error();
   rest.features.resize(1), rest.source_ids.resize(1);
   rest.feature_bounds.resize(1), rest.feature_shapes.resize(1);
+  rest.tessellation.merge(ground_stats);
+  if (!options.build_loas) return rest;
+  NextBlockCell next_cell = options.next_block_cell;
+  if (!next_cell)
+    next_cell = [sets = options.block_cells, at = std::array<std::size_t, 2>{}](
+                    std::size_t level, BlockCell& cell) mutable -> Result<bool> {
+      const std::vector<BlockCell>& all = level == 0 ? sets->g1 : sets->g2;
+      if (at[level] == all.size()) return false;
+      cell = all[at[level]++];
+      return true;
+    };
+  for (std::size_t l = 0; l < kCellLevels.size(); ++l) {
+    const CellLevel& level = kCellLevels[l];
+    if (options.progress) options.progress(level.name, 0.0);
+    rest.loas.push_back({level.name, level.description});
+    for (bool more = true; more;) {
+      std::vector<BlockCell> cells;
+      while (cells.size() < kCellRowsAtOnce) {
+        BlockCell cell;
+        auto got = next_cell(l, cell);
+        if (!got.ok()) return got.error();
+        if (!(more = *got)) break;
+        cells.push_back(std::move(cell));
+      }
+      Builder part(options, report);
+      part.add_cells(cells, level.name, level.kind);
+      const BakedScene rows = part.finish();
+      rest.tessellation.merge(rows.tessellation);
+      if (Status s = hand_on(rows); !s.ok()) return s.error();
+    }
+  }
   return rest;
 }
 

@@ -50,6 +50,10 @@ struct FlatGroundTerms {
   FlatGround ground();
 };
 
+// The LoAs' block cells one at a time, each level's in its order (0: G1, 1: G2): the next of
+// `level` into `cell`, false past its last; an error ends the table.
+using NextBlockCell = std::function<Result<bool>(std::size_t level, BlockCell& cell)>;
+
 struct SceneBuildOptions {
   double max_edge_m = 0.0;  // longest horizontal edge the bend allows (tessellation.hpp)
   // The block cells of a LoA drawn only from some distance on (TessellationBudget::loa_edges):
@@ -78,6 +82,9 @@ struct SceneBuildOptions {
   std::optional<FlatGround> flat_ground;
   // The block cells, when already computed (null: build_scene computes them).
   const BlockCellSets* block_cells = nullptr;
+  // Or, for a table alone (stream_feature_table), the cells one at a time, read where they
+  // were kept (the plan's, plan_table.hpp): none of them held.
+  NextBlockCell next_block_cell;
   // false: what every build of one scene counts alike (kinds dropped, tunnels, LoA cells) is
   // left out of the report; a batch of cells counts only what its meshing rejects.
   bool count_features = true;
@@ -171,16 +178,18 @@ struct FeatureItem {
 using NextFeatureItem = std::function<Result<bool>(std::size_t list, FeatureItem& item)>;
 // The table: the terrain (options.terrain_mesh) or the flat ground (options.flat_ground),
 // the regions' items list by list merged by ordinal, the far ground, then the LoAs with
-// options.block_cells. Nothing is meshed (the landmarks' copies in the LoAs are meshes
-// only). `rows`: how many the regions hold, reserved.
+// options.block_cells (or options.next_block_cell's). Nothing is meshed (the landmarks' copies in
+// the LoAs are meshes only). `rows`: how many the regions hold, reserved.
 Result<BakedScene> assemble_feature_table(const std::vector<NextFeatureItem>& regions,
                                           std::size_t rows, const SceneBuildOptions& options,
                                           ImportReport& report);
 // The same table handed to `row` row by row (ids 1, 2, ... in the order given; a label's
 // feature_id its table's), none of it held (the plan's table, plan_table.hpp): what it returns
-// is the rest of the table, its LoAs and tessellation counts, no row. A kind past
+// is the rest of the table, its LoAs and tessellation counts, no row (the cells' rows too are
+// handed on kCellRowsAtOnce at a time). A kind past
 // SceneText::kMaxKinds is dropped to "" and warned of, as a table's.
 using FeatureRowSink = std::function<Status(const FeatureRow& row)>;
+inline constexpr std::size_t kCellRowsAtOnce = 4096;
 Result<BakedScene> stream_feature_table(const std::vector<NextFeatureItem>& regions,
                                         const SceneBuildOptions& options, ImportReport& report,
                                         const FeatureRowSink& row);
