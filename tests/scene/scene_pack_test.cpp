@@ -371,7 +371,9 @@ TEST(ScenePack, ATableReadRowByRowHandsOverWhatALoadKeeps) {
     EXPECT_TRUE(streamed->labels.empty());
     EXPECT_EQ(streamed->tiles.size(), kept->tiles.size());
     EXPECT_EQ(streamed->loas.size(), kept->loas.size());
-    auto bytes = stream.finish(kept->tiles, kept->loas);
+    for (const SceneTile& t : kept->tiles) ASSERT_TRUE(stream.tile(t, kept->loas).ok());
+    EXPECT_EQ(stream.tiles(), kept->tiles.size());
+    auto bytes = stream.finish();
     ASSERT_TRUE(bytes.ok()) << bytes.error().message;
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(again)) ++files;
@@ -422,8 +424,20 @@ TEST(ScenePack, ATableReadRowByRowHandsOverWhatALoadKeeps) {
   EXPECT_NE(first.error().message.find(refused_dir), std::string::npos) << first.error().message;
   EXPECT_NE(first.error().message.find("a centroid"), std::string::npos) << first.error().message;
   EXPECT_FALSE(refused.feature(baked.features[1], "", "a", "b").ok());
-  EXPECT_FALSE(refused.finish({}, {}).ok());
+  EXPECT_FALSE(refused.finish().ok());
   EXPECT_FALSE(std::filesystem::exists(refused_dir + "/index.bin"));
+  // So is a tile of no layer the pack has, naming the tile and its layer.
+  const std::string no_layer_dir = test::fresh_temp_dir("rows_no_layer");
+  bake::PackIndexStream no_layer(no_layer_dir);
+  SceneTile odd;
+  odd.file = "tiles/G7_0_0.drc";
+  odd.layer = "G7";
+  const Status layer = no_layer.tile(odd, {{"G0", ""}, {"G1", ""}});
+  ASSERT_FALSE(layer.ok());
+  EXPECT_NE(layer.error().message.find("layer G7 is not the base"), std::string::npos)
+      << layer.error().message;
+  EXPECT_FALSE(no_layer.finish().ok());
+  EXPECT_FALSE(std::filesystem::exists(no_layer_dir + "/index.bin"));
 }
 
 // A damaged binary index is the Result's error, naming the file, the byte offset and the

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -67,6 +68,96 @@ Result<JobManifest> read_job(const std::string& path) {
         return m;
       });
 }
+
+// The jobs' tiles as the merge reads them, none held but its key: each entry into `path` as it
+// comes, then sorted by key into the single bake's order (layer, ix, iy), and handed on in it.
+class TileRecords {
+ public:
+  explicit TileRecords(std::string path)
+      : path_(std::move(path)), out_(path_, std::ios::binary | std::ios::trunc) {}
+  Status add(const JobTile& t, std::size_t job) {
+    auto [layer, fresh] = layer_index_.try_emplace(t.entry.layer, layers_.size());
+    if (fresh) layers_.push_back(t.entry.layer);
+    plan_folder::Bytes b;
+    b.put_text(t.entry.file);
+    for (int a = 0; a < 3; ++a) b.put(t.entry.mesh.origin_enu[a]);
+    for (int a = 0; a < 3; ++a) b.put(t.entry.bounds_enu.min[a]);
+    for (int a = 0; a < 3; ++a) b.put(t.entry.bounds_enu.max[a]);
+    b.put(std::int32_t(t.entry.position_bits));
+    b.put(t.entry.position_error_m);
+    for (const std::size_t v : {t.entry.bytes, t.entry.vertices, t.entry.triangles, t.raw_bytes})
+      b.put(std::uint64_t(v));
+    keys_.push_back({std::uint32_t(layer->second), t.ix, t.iy, std::uint32_t(job), at_,
+                     std::uint32_t(b.str().size())});
+    out_.write(b.str().data(), std::streamsize(b.str().size()));
+    at_ += b.str().size();
+    if (!out_) return Error{path_ + ": write error"};
+    return ok_status();
+  }
+  // Into order; a tile two jobs wrote is an error naming it and them.
+  Status sort() {
+    out_.close();
+    if (!out_) return Error{path_ + ": write error"};
+    std::vector<std::uint32_t> rank(layers_.size());  // each layer's place among their names
+    std::vector<std::size_t> by_name(layers_.size());
+    for (std::size_t i = 0; i < by_name.size(); ++i) by_name[i] = i;
+    std::sort(by_name.begin(), by_name.end(),
+              [&](std::size_t a, std::size_t b) { return layers_[a] < layers_[b]; });
+    for (std::size_t i = 0; i < by_name.size(); ++i) rank[by_name[i]] = std::uint32_t(i);
+    const auto place = [&](const Key& k) { return std::tuple(rank[k.layer], k.ix, k.iy); };
+    std::sort(keys_.begin(), keys_.end(), [&](const Key& a, const Key& b) {
+      return std::tuple(place(a), a.job) < std::tuple(place(b), b.job);
+    });
+    for (std::size_t i = 1; i < keys_.size(); ++i)
+      if (place(keys_[i - 1]) == place(keys_[i]))
+        return Error{"tile " + layers_[keys_[i].layer] + " " + std::to_string(keys_[i].ix) + "," +
+                     std::to_string(keys_[i].iy) + " was written by jobs " +
+                     std::to_string(keys_[i - 1].job) + " and " + std::to_string(keys_[i].job)};
+    return ok_status();
+  }
+  // Each tile in order, read back, to `take` with the job that wrote it.
+  template <typename Take>
+  Status each(Take&& take) {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) return Error{path_ + ": cannot be read"};
+    for (const Key& k : keys_) {
+      in.seekg(std::streamoff(k.at));
+      plan_folder::Cursor c(path_, in, k.bytes);
+      JobTile t;
+      t.entry.layer = layers_[k.layer];
+      t.ix = k.ix, t.iy = k.iy;
+      t.entry.file = c.text();
+      for (int a = 0; a < 3; ++a) t.entry.mesh.origin_enu[a] = c.get<double>();
+      for (int a = 0; a < 3; ++a) t.entry.bounds_enu.min[a] = c.get<double>();
+      for (int a = 0; a < 3; ++a) t.entry.bounds_enu.max[a] = c.get<double>();
+      t.entry.position_bits = c.get<std::int32_t>();
+      t.entry.position_error_m = c.get<decltype(t.entry.position_error_m)>();
+      t.entry.bytes = std::size_t(c.get<std::uint64_t>());
+      t.entry.vertices = std::size_t(c.get<std::uint64_t>());
+      t.entry.triangles = std::size_t(c.get<std::uint64_t>());
+      t.raw_bytes = std::size_t(c.get<std::uint64_t>());
+      if (c.error().empty() && !c.done()) c.fail("bytes after the tile");
+      if (!c.error().empty()) return Error{c.error()};
+      if (Status s = take(t, std::size_t(k.job)); !s.ok()) return s;
+    }
+    return ok_status();
+  }
+
+ private:
+  struct Key {
+    std::uint32_t layer;
+    std::int32_t ix, iy;
+    std::uint32_t job;
+    std::uint64_t at;
+    std::uint32_t bytes;
+  };
+  std::string path_;
+  std::ofstream out_;
+  std::uint64_t at_ = 0;
+  std::vector<Key> keys_;
+  std::map<std::string, std::size_t> layer_index_;
+  std::vector<std::string> layers_;
+};
 
 }  // namespace
 
@@ -174,23 +265,15 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
   auto plan_text = checksum_file(plan_dir + "/" + kPlanFile);
   if (!plan_text.ok()) return plan_text.error();
   MergeSummary summary;
-  std::vector<JobManifest> manifests;
+  std::vector<std::size_t> done;  // the jobs that finished
   std::vector<std::string> missing;
   for (std::size_t k = 0; k < plan->jobs(); ++k) {
-    const std::string path = job_dir(plan_dir, k) + "/" + kJobFile;
-    if (!fs::exists(path)) {
+    if (fs::exists(job_dir(plan_dir, k) + "/" + kJobFile)) {
+      done.push_back(k);
+    } else {
       summary.missing_jobs.push_back(k);
       missing.push_back(std::to_string(k));
-      continue;
     }
-    auto m = read_job(path);
-    if (!m.ok()) return Error{"merge: " + m.error().message};
-    if (m->job != k)
-      return Error{"merge: " + path + " is the manifest of job " + std::to_string(m->job)};
-    if (m->plan_checksum != plan_text->fnv1a64)
-      return Error{"merge: job " + std::to_string(k) + " was baked for another plan (" + path +
-                   ")"};
-    manifests.push_back(std::move(m).value());
   }
   if (!missing.empty() && !allow_missing) {
     std::string list;
@@ -200,23 +283,33 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
                  " in its folder): run " + (missing.size() > 1 ? "them" : "it") +
                  " again, or merge with --allow-missing"};
   }
-  // The tiles, each from the one job that wrote it, in the single bake's order.
-  std::map<std::tuple<std::string, int, int>, std::pair<const JobTile*, std::size_t>> tiles;
-  for (const JobManifest& m : manifests)
-    for (const JobTile& t : m.tiles) {
-      auto [it, fresh] = tiles.try_emplace({t.entry.layer, t.ix, t.iy}, &t, m.job);
-      if (!fresh)
-        return Error{"merge: tile " + t.entry.layer + " " + std::to_string(t.ix) + "," +
-                     std::to_string(t.iy) + " was written by jobs " +
-                     std::to_string(it->second.second) + " and " + std::to_string(m.job)};
-    }
+  // The tiles, each job's manifest read in turn: each tile's entry into a records file in the
+  // pack's folder (removed after), its key held (32 bytes a tile). Sorted, the keys give the
+  // single bake's order (layer, ix, iy), and two jobs writing one tile sit side by side.
+  if (Status s = make_directories(out_dir); !s.ok()) return s.error();
+  const std::string tile_records = out_dir + "/tiles.records";
+  const plan_folder::RemovedOnExit remove_records(tile_records);
+  TileRecords tiles(tile_records);
+  for (const std::size_t k : done) {
+    const std::string path = job_dir(plan_dir, k) + "/" + kJobFile;
+    auto m = read_job(path);
+    if (!m.ok()) return Error{"merge: " + m.error().message};
+    if (m->job != k)
+      return Error{"merge: " + path + " is the manifest of job " + std::to_string(m->job)};
+    if (m->plan_checksum != plan_text->fnv1a64)
+      return Error{"merge: job " + std::to_string(k) + " was baked for another plan (" + path +
+                   ")"};
+    for (const JobTile& t : m->tiles)
+      if (Status s = tiles.add(t, k); !s.ok()) return Error{"merge: " + s.error().message};
+  }
+  if (Status s = tiles.sort(); !s.ok()) return Error{"merge: " + s.error().message};
   BakeInputs in = plan->inputs;
   in.out_dir = out_dir;
   // Each feature's area from the job that meshed it (jobs meshing parts of one large area
   // measured the whole of it alike): the one thing of the table held by id.
   std::vector<float> areas(plan->features + 1, 0.0f);
-  for (const JobManifest& m : manifests) {
-    const std::string path = job_dir(plan_dir, m.job) + "/" + kAreasFile;
+  for (const std::size_t job : done) {
+    const std::string path = job_dir(plan_dir, job) + "/" + kAreasFile;
     auto job_areas = read_areas(path);
     if (!job_areas.ok()) return Error{"merge: " + job_areas.error().message};
     for (const auto& [id, a] : *job_areas) {
@@ -225,7 +318,7 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
       float& have = areas[id];
       if (have != 0.0f && have != a)
         return Error{"merge: feature " + std::to_string(id) + " has area " + std::to_string(have) +
-                     " in one job and " + std::to_string(a) + " in job " + std::to_string(m.job)};
+                     " in one job and " + std::to_string(a) + " in job " + std::to_string(job)};
       have = a;
     }
   }
@@ -261,23 +354,25 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
   std::error_code ec;
   fs::remove_all(out_dir + "/tiles", ec);
   if (Status s = make_directories(out_dir + "/tiles"); !s.ok()) return s.error();
+  // Each tile copied in order, its entry into the index (none held).
   PackTiles merged;
-  for (const auto& [key, at] : tiles) {
-    const JobTile& t = *at.first;
-    const std::string from = job_dir(plan_dir, at.second) + "/" + t.entry.file;
+  const Status copied = tiles.each([&](const JobTile& t, std::size_t job) -> Status {
+    const std::string from = job_dir(plan_dir, job) + "/" + t.entry.file;
     const std::string to = out_dir + "/" + t.entry.file;
     if (fs::file_size(from, ec) != t.entry.bytes || ec)
-      return Error{"merge: " + from + ": not the " + std::to_string(t.entry.bytes) + " bytes job " +
-                   std::to_string(at.second) + " wrote"};
+      return Error{from + ": not the " + std::to_string(t.entry.bytes) + " bytes job " +
+                   std::to_string(job) + " wrote"};
     fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-    if (ec) return Error{"merge: " + to + ": " + ec.message()};
-    merged.entries.push_back(t.entry);
+    if (ec) return Error{to + ": " + ec.message()};
+    if (Status s = rows.tile(t.entry, table->loas); !s.ok()) return s;
     ++merged.summary.tiles;
     merged.summary.vertices += t.entry.vertices;
     merged.summary.triangles += t.entry.triangles;
     merged.summary.tile_bytes += t.entry.bytes;
     merged.summary.raw_bytes += t.raw_bytes;
-  }
+    return ok_status();
+  });
+  if (!copied.ok()) return Error{"merge: " + copied.error().message};
   areas = {};
   std::vector<SceneLabel> label_texts;
   for (const std::string& t : texts) label_texts.push_back({t, 0, {}});
@@ -292,7 +387,7 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
   auto pack = write_pack_index(rows, table->loas, far, merged, table->origin, *atlas, out_dir,
                                pack_options);
   if (!pack.ok()) return Error{"merge: " + pack.error().message};
-  summary.tiles = merged.entries.size();
+  summary.tiles = merged.summary.tiles;
   summary.pack = *pack;
   return summary;
 }

@@ -153,6 +153,7 @@ PackIndexStream::PackIndexStream(std::string dir) : dir_(std::move(dir)) {
   }
   const std::string index = dir_ + "/" + scene_pack::kIndexFile;
   features_part_ = std::make_unique<Part>(index + ".features");
+  tiles_part_ = std::make_unique<Part>(index + ".tiles");
   labels_part_ = std::make_unique<Part>(index + ".labels");
   for (const Part* part : parts())
     if (!part->file && error_.empty()) error_ = part->path + ": cannot be written";
@@ -202,6 +203,40 @@ Status PackIndexStream::feature(const SceneFeature& f, std::string_view kind, st
   return ok_status();
 }
 
+Status PackIndexStream::tile(const SceneTile& t, const std::vector<SceneLoa>& loas) {
+  if (!error_.empty()) return Error{error_};
+  std::uint32_t layer =
+      t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
+  for (std::size_t k = 0; k < loas.size(); ++k)
+    if (loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
+  if (layer == scene_pack::kIndexBaseLayer && t.layer != kBaseLayer)
+    return failed(
+        Error{"tile " + t.file + ": layer " + t.layer + " is not the base, the far base or a LoA"});
+  IndexWriter& out = tiles_part_->out;
+  const Status written = [&]() -> Status {
+    out.value(layer);
+    out.string(t.file);
+    for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.min[a], "a tile bound"));
+    for (int a = 0; a < 3; ++a) BERANN_TRY(out.centimetres(t.bounds_enu.max[a], "a tile bound"));
+    out.value(static_cast<std::uint8_t>(t.position_bits));
+    out.value(t.position_error_m);
+    out.value(static_cast<std::uint64_t>(t.bytes));
+    out.value(static_cast<std::uint64_t>(t.vertices));
+    out.value(static_cast<std::uint64_t>(t.triangles));
+    return ok_status();
+  }();
+  if (!written.ok()) return failed(written.error());
+  tile_bounds_.min = glm::min(tile_bounds_.min, t.bounds_enu.min);
+  tile_bounds_.max = glm::max(tile_bounds_.max, t.bounds_enu.max);
+  ++tiles_;
+  return ok_status();
+}
+
+Aabb PackIndexStream::tile_bounds() const {
+  return tiles_ == 0 ? Aabb{glm::dvec3(0.0), glm::dvec3(0.0)} : tile_bounds_;
+}
+
 Status PackIndexStream::label(const SceneLabel& l) {
   if (!error_.empty()) return Error{error_};
   IndexWriter& out = labels_part_->out;
@@ -220,13 +255,12 @@ Status PackIndexStream::label(const SceneLabel& l) {
   return ok_status();
 }
 
-Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
-                                            const std::vector<SceneLoa>& loas) {
+Result<std::size_t> PackIndexStream::finish() {
   static_assert(std::endian::native == std::endian::little);
   if (!error_.empty()) return Error{error_};
   error_ = "an index stream is spent by finish";
-  std::array<std::size_t, 2> part_bytes{};
-  for (std::size_t k = 0; k < 2; ++k) {
+  std::array<std::size_t, 3> part_bytes{};
+  for (std::size_t k = 0; k < part_bytes.size(); ++k) {
     Part& part = *parts()[k];
     part_bytes[k] = part.out.flush();
     part.file.close();
@@ -262,33 +296,15 @@ Result<std::size_t> PackIndexStream::finish(const std::vector<SceneTile>& tiles,
     (void)out.flush();
     BERANN_TRY(append(0));
     out.value(scene_pack::kIndexFeaturesEnd);
-    BERANN_TRY(in_dir(out.count(tiles.size(), 0xFFFFFFFFu, "tiles")));
-    for (const SceneTile& t : tiles) {
-      std::uint32_t layer =
-          t.layer == kFarBaseLayer ? scene_pack::kIndexFarBaseLayer : scene_pack::kIndexBaseLayer;
-      for (std::size_t k = 0; k < loas.size(); ++k)
-        if (loas[k].name == t.layer) layer = static_cast<std::uint32_t>(k + 1);
-      BERANN_CHECK(layer != scene_pack::kIndexBaseLayer || t.layer == kBaseLayer,
-                   "a tile's layer is the base, the far base or a LoA");
-      out.value(layer);
-      out.string(t.file);
-      for (int a = 0; a < 3; ++a) out.value(t.mesh.origin_enu[a]);
-      for (int a = 0; a < 3; ++a)
-        BERANN_TRY(in_dir(out.centimetres(t.bounds_enu.min[a], "a tile bound")));
-      for (int a = 0; a < 3; ++a)
-        BERANN_TRY(in_dir(out.centimetres(t.bounds_enu.max[a], "a tile bound")));
-      out.value(static_cast<std::uint8_t>(t.position_bits));
-      out.value(t.position_error_m);
-      out.value(static_cast<std::uint64_t>(t.bytes));
-      out.value(static_cast<std::uint64_t>(t.vertices));
-      out.value(static_cast<std::uint64_t>(t.triangles));
-    }
+    BERANN_TRY(in_dir(out.count(tiles_, 0xFFFFFFFFu, "tiles")));
+    (void)out.flush();
+    BERANN_TRY(append(1));
     out.value(scene_pack::kIndexTilesEnd);
     BERANN_TRY(in_dir(out.count(labels_, 0xFFFFFFFFu, "labels")));
     (void)out.flush();
-    BERANN_TRY(append(1));
+    BERANN_TRY(append(2));
     out.value(scene_pack::kIndexLabelsEnd);
-    return out.flush() + part_bytes[0] + part_bytes[1];
+    return out.flush() + part_bytes[0] + part_bytes[1] + part_bytes[2];
   }();
   file.close();
   std::error_code ec;
@@ -457,11 +473,17 @@ Result<PackSummary> write_pack(PackIndexStream* rows, const BakedScene* scene,
   PackSummary summary = tiles.summary;
   const std::vector<SceneTile>& entries = tiles.entries;
   Aabb all{glm::dvec3(1e300), glm::dvec3(-1e300)};
-  for (const SceneTile& e : entries) {
-    all.min = glm::min(all.min, e.bounds_enu.min);
-    all.max = glm::max(all.max, e.bounds_enu.max);
+  if (rows != nullptr) {  // after those it was given
+    for (const SceneTile& e : entries)
+      if (Status s = rows->tile(e, scene_loas); !s.ok()) return s.error();
+    all = rows->tile_bounds();
+  } else {
+    for (const SceneTile& e : entries) {
+      all.min = glm::min(all.min, e.bounds_enu.min);
+      all.max = glm::max(all.max, e.bounds_enu.max);
+    }
+    if (entries.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
   }
-  if (entries.empty()) all = {glm::dvec3(0.0), glm::dvec3(0.0)};
 
   json loas = json::array();
   for (const SceneLoa& l : scene_loas)
@@ -474,7 +496,7 @@ Result<PackSummary> write_pack(PackIndexStream* rows, const BakedScene* scene,
             {"tolerance_m", options.tolerance_m},
             {"loas", loas}};
   if (rows != nullptr) {
-    auto index = rows->finish(entries, scene_loas);
+    auto index = rows->finish();
     if (!index.ok()) return index.error();
     summary.index_bytes = *index;
     root["index"] = {{"file", scene_pack::kIndexFile}, {"bytes", *index}};

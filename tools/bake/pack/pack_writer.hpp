@@ -77,9 +77,9 @@ Result<PackSummary> write_scene_pack(const BakedScene& scene, const GeoPoint& or
                                      const PackOptions& options);
 
 // index.bin written row by row, none of the rows held (a table larger than memory: the plan's,
-// plan_table.hpp): the features' and the labels' records go to DIR/index.bin.features and
-// DIR/index.bin.labels as they come, with the dictionaries gathered, then finish() writes
-// index.bin (header, dictionaries, then those records, the tiles between) and removes them.
+// plan_table.hpp; the merge's tiles): the features', tiles' and labels' records go to
+// DIR/index.bin.features, .tiles and .labels as they come, with the dictionaries gathered,
+// then finish() writes index.bin (header, dictionaries, then those records) and removes them.
 // The bytes are those of write_pack_index for a scene of the same rows: it writes through one.
 class PackIndexStream {
  public:
@@ -92,24 +92,31 @@ class PackIndexStream {
   Status feature(const SceneFeature& f, std::string_view kind, std::string_view name,
                  std::string_view source);
   Status label(const SceneLabel& l);  // its feature among those given, as the labels' order
+  // The next tile of the pack's order, its layer the base, the far base or one of `loas`.
+  Status tile(const SceneTile& t, const std::vector<SceneLoa>& loas);
   std::size_t features() const { return features_; }
-  // index.bin with `tiles` (their layers among `loas`): its bytes; the stream is spent.
-  Result<std::size_t> finish(const std::vector<SceneTile>& tiles,
-                             const std::vector<SceneLoa>& loas);
+  std::size_t tiles() const { return tiles_; }
+  // The tiles' bounds together (all zero: no tile).
+  Aabb tile_bounds() const;
+  // index.bin: its bytes; the stream is spent.
+  Result<std::size_t> finish();
 
  private:
   struct Part;
   Status failed(const Error& e);
-  std::array<Part*, 2> parts() const { return {features_part_.get(), labels_part_.get()}; }
+  std::array<Part*, 3> parts() const {
+    return {features_part_.get(), tiles_part_.get(), labels_part_.get()};
+  }
   std::string dir_;
-  std::unique_ptr<Part> features_part_, labels_part_;
+  std::unique_ptr<Part> features_part_, tiles_part_, labels_part_;
   std::map<std::string, std::uint16_t, std::less<>> class_index_, kind_index_;
   std::vector<std::string> classes_, kinds_;
-  std::size_t features_ = 0, labels_ = 0;
+  std::size_t features_ = 0, tiles_ = 0, labels_ = 0;
+  Aabb tile_bounds_{glm::dvec3(1e300), glm::dvec3(-1e300)};
   std::string error_;
 };
 // scene.json and index.bin for the rows of `rows` (spent), with the table's LoAs and far
-// ground terms, and `tiles` as write_pack_index's.
+// ground terms, and `tiles` as write_pack_index's (after those `rows` was given).
 Result<PackSummary> write_pack_index(PackIndexStream& rows, const std::vector<SceneLoa>& loas,
                                      const BakedScene::FarBase& far_base, const PackTiles& tiles,
                                      const GeoPoint& origin, const GlyphAtlas& atlas,
