@@ -312,5 +312,59 @@ TEST(PlanStrips, AnInputWithIdsBelowOneIsRefusedNamingTheObject) {
   EXPECT_TRUE(plan_bake(in, 2, dir + "/at_once", 0.0).ok());
 }
 
+// A building 3 km tall whose parts replace its outline at both ends: each strip's import holds
+// the parts within its halo (1 km with --halo-m 100), so the strip owning the building would
+// build it of its bottom part and the top strip of its top part, twice and wrong: refused,
+// naming the building and the halo. Below it, one of its parts lies beyond its own strip's halo
+// only: refused too. With a halo that reaches the parts, the plan by strips is the plan at once.
+TEST(PlanStrips, ABuildingBeyondTheStripsHaloIsRefusedNamingIt) {
+  const LocalFrame frame(GeoPoint{52.0, 4.36, 0.0});
+  const auto inputs = [&](const std::string& name, bool parts_below) {
+    test::OsmXml xml(frame);
+    xml.line(1, {{-200.0, -100.0}, {-200.0, 3100.0}}, "<tag k=\"highway\" v=\"residential\"/>");
+    const std::string part = "<tag k=\"building:part\" v=\"yes\"/><tag k=\"height\" v=\"9\"/>";
+    xml.ring(100, 0, 0, 20, 3000, "<tag k=\"building\" v=\"yes\"/>");
+    if (parts_below) {
+      xml.ring(101, 0, 0, 20, 100, part);
+      xml.ring(102, 0, 2900, 20, 3000, part);
+    } else {  // the bottom part within every halo of the strip owning it, the other beyond
+      xml.ring(101, 0, 0, 20, 2000, part);
+      xml.ring(102, 0, 2900, 20, 3000, part);
+    }
+    for (int k = 0; k < 7; ++k)
+      xml.ring(200 + k, 100, 500.0 * k, 110, 500.0 * k + 10, "<tag k=\"building\" v=\"yes\"/>");
+    const std::string dir = test::fresh_temp_dir(name);
+    EXPECT_TRUE(write_text_file(dir + "/in.osm", xml.text()).ok());
+    BakeInputs in;
+    in.osm_path = dir + "/in.osm";
+    in.preset_paths = shipped_preset_paths(test::source_dir());
+    in.no_labels = true;
+    in.halo_m = 100.0;
+    return std::pair{in, dir};
+  };
+  {
+    const auto [in, dir] = inputs("strips_long_building", true);
+    auto plan = plan_bake(in, 2, dir + "/plan", 500.0);
+    ASSERT_FALSE(plan.ok());
+    const std::string& why = plan.error().message;
+    EXPECT_NE(why.find("building osm:way/100 reaches farther than a strip's halo (1000 m)"),
+              std::string::npos)
+        << why;
+    EXPECT_NE(why.find("each build it"), std::string::npos) << why;
+    EXPECT_NE(why.find("--halo-m"), std::string::npos) << why;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/plan/strips"));
+    BakeInputs wide = in;
+    wide.halo_m = 3000.0;
+    auto same = expect_strips_plan_the_same(wide, 2, 500.0, dir + "/wide");
+    ASSERT_TRUE(same.ok()) << same.error().message;
+    EXPECT_GE(same->strips, 6u);
+  }
+  const auto [in, dir] = inputs("strips_long_part", false);
+  auto plan = plan_bake(in, 2, dir + "/plan", 500.0);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_NE(plan.error().message.find("strip 0 builds it of 1 part, strip"), std::string::npos)
+      << plan.error().message;
+}
+
 }  // namespace
 }  // namespace berann::bake

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -70,7 +71,11 @@ struct Building {
   std::string source_id;  // "osm:way/123", "cityjson:NL.IMBAG.Pand.0503...", "citygml:..."
   std::string name;
   std::vector<BuildingPart> parts;  // always set: footprint(s) with heights
-  std::vector<Triangle> surfaces;   // set for LoD2 models; empty = extrude the parts
+  // Where building:part areas replaced the outline (OSM): the outline's ENU y span (lowest,
+  // highest), how far the building reaches across the plan's strips; unset where the parts are
+  // the outline.
+  std::optional<std::pair<double, double>> outline_y;
+  std::vector<Triangle> surfaces;  // set for LoD2 models; empty = extrude the parts
   HeightSource height_source = HeightSource::default_value;
   bool landmark = false;
   std::map<std::string, std::string> tags;  // the source's attributes worth keeping

@@ -9,10 +9,12 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include <berann/core/check.hpp>
 #include <berann/core/file_io.hpp>
 #include "bake/cells/cell_batches.hpp"
+#include "bake/fnv_hash.hpp"
 #include "bake/jobs/plan_folder.hpp"
 #include "bake/jobs/plan_table.hpp"
 #include "bake/loa/block_cells.hpp"
@@ -91,6 +93,78 @@ CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
   take(model.waterways, owned.waterways);
   take(model.landmarks, owned.landmarks);
   return owned;
+}
+
+// A building whose outline (parts replaced it) crosses its strip's borders, as that strip's
+// import holds it: each part's hash (footprint and heights), and whether the strip owns it.
+// Each strip sees the parts within its halo; the one owning the building must hold them all.
+struct PartsView {
+  Ordinal ordinal;
+  std::size_t strip = 0;
+  bool owned = false;
+  std::string source;
+  std::vector<std::uint64_t> parts;  // sorted
+};
+
+std::vector<PartsView> parts_views(const CityModel& model, const Strips& strips, std::size_t s) {
+  const Region own = strips.region(s);
+  const Bounds2& r = own.parts.front();
+  std::vector<PartsView> views;
+  for (const Building& b : model.buildings) {
+    if (!b.outline_y) continue;
+    const auto& [lo, hi] = *b.outline_y;
+    if (lo >= r.min.y && hi < r.max.y) continue;  // within the strip: its parts too
+    PartsView& v = views.emplace_back();
+    v.ordinal = b.ordinal;
+    v.strip = s;
+    v.owned = strips.of(feature_extent(b).min.y) == s;
+    v.source = b.source_id;
+    for (const BuildingPart& part : b.parts) {
+      std::uint64_t h = fnv::kOffset;
+      fnv::points(h, part.footprint.outer);
+      for (const Ring& hole : part.footprint.holes) fnv::points(h, hole);
+      fnv::value(h, part.min_height_m);
+      fnv::value(h, part.height_m);
+      v.parts.push_back(h);
+    }
+    std::sort(v.parts.begin(), v.parts.end());
+  }
+  return views;
+}
+
+// Every building across strips is built, by one strip, of all the parts any strip holds: else
+// an error naming it, the strips and the halo (what the import at once would have built).
+Status check_parts_views(std::vector<PartsView> views, double halo_m) {
+  std::sort(views.begin(), views.end(), [](const PartsView& a, const PartsView& b) {
+    return std::tie(a.ordinal, a.strip) < std::tie(b.ordinal, b.strip);
+  });
+  for (std::size_t i = 0; i < views.size();) {
+    std::size_t end = i;
+    while (end < views.size() && views[end].ordinal == views[i].ordinal) ++end;
+    const PartsView* owner = nullptr;
+    for (std::size_t k = i; k < end; ++k) {
+      if (!views[k].owned) continue;
+      if (owner != nullptr)
+        return Error{"plan by strips: building " + views[k].source + " reaches farther than a " +
+                     "strip's halo (" + std::to_string(std::llround(halo_m)) + " m): strips " +
+                     std::to_string(owner->strip) + " and " + std::to_string(views[k].strip) +
+                     " each build it of the parts they hold (plan with a larger --halo-m, or "
+                     "import at once: --strip-m 0)"};
+      owner = &views[k];
+    }
+    for (std::size_t k = i; k < end && owner != nullptr; ++k)
+      if (!std::includes(owner->parts.begin(), owner->parts.end(), views[k].parts.begin(),
+                         views[k].parts.end()))
+        return Error{"plan by strips: building " + owner->source + " reaches farther than a " +
+                     "strip's halo (" + std::to_string(std::llround(halo_m)) + " m): strip " +
+                     std::to_string(owner->strip) + " builds it of " +
+                     std::to_string(owner->parts.size()) +
+                     (owner->parts.size() == 1 ? " part" : " parts") + ", strip " +
+                     std::to_string(views[k].strip) + " holds one it lacks (plan with a larger " +
+                     "--halo-m, or import at once: --strip-m 0)"};
+    i = end;
+  }
+  return ok_status();
 }
 
 void add_bounds(Bounds2& to, const Bounds2& b) {
@@ -325,6 +399,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
   struct StripTerms {
     Bounds2 bounds, block_extent;
     FlatGroundTerms flat;
+    std::vector<PartsView> views;
     std::optional<Error> error;
   };
   std::vector<StripTerms> shares(strips.n());
@@ -338,6 +413,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
       share.error = model.error();
       return;
     }
+    share.views = parts_views(*model, strips, s);
     const CityModel owned = take_owned(*model, strips, s);
     add_bounds(share.bounds, model_bounds(owned));
     add_bounds(share.block_extent, block_cell_extent(owned.buildings));
@@ -346,12 +422,15 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
   return_freed_memory();
   Bounds2 bounds, block_extent;
   FlatGroundTerms flat;
+  std::vector<PartsView> views;
   for (StripTerms& share : shares) {
     if (share.error) return *share.error;
     add_bounds(bounds, share.bounds);
     add_bounds(block_extent, share.block_extent);
     flat.add(share.flat);
+    for (PartsView& v : share.views) views.push_back(std::move(v));
   }
+  if (Status s = check_parts_views(std::move(views), first->halo_m); !s.ok()) return s.error();
   SceneTerms& terms = built.terms;
   terms = first->terms;
   terms.model_bounds = bounds;

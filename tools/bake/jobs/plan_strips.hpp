@@ -22,8 +22,10 @@
 //      held.
 // A feature belongs to the strip holding the bottom of its extent (feature_extent, ENU y;
 // below the first strip: the first, above the last: the last); its import holds it whole, as
-// every object reaching into a strip. The table is the one the import at once gives, byte for
-// byte (tests: PlanStrips.*), where the OSM ids are those the ordinals follow (above 0: an
+// every object reaching into a strip. A building whose parts reach farther across strips than
+// their halo (its owner would hold fewer parts than another strip, or two strips would own it)
+// is an error naming it, the strips and the halo. The table is the one the import at once gives,
+// byte for byte (tests: PlanStrips.*), where the OSM ids are those the ordinals follow (above 0: an
 // input with others is refused, naming the first). The import's counts are the strips': an
 // object is counted in each strip whose extract holds it.
 #pragma once

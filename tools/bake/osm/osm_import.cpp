@@ -365,6 +365,7 @@ void attach_parts(std::vector<Building>& buildings, std::vector<Building>& parts
   for (std::size_t i = 0; i < n; ++i) {
     if (replaced[i].empty()) continue;
     buildings[i].parts = std::move(replaced[i]);
+    buildings[i].outline_y = {bounds[i].min.y, bounds[i].max.y};
     buildings[i].tags["outline_replaced_by_parts"] = "yes";
   }
 }
