@@ -432,6 +432,31 @@ TEST(BlockCells, ABlockTallerThanTheSpanIsCutAtABandsTop) {
     EXPECT_EQ(c.building_count, 95u);
     EXPECT_NEAR(c.height_m, (80 * 10.0 + 15 * 30.0) / 95.0, 1e-9);
   }
+  // A block cut so and begun again joins, above, a block open since below the cut: the two
+  // count from the older one's rows. Here the east block, walled off by a street from 2.5 km
+  // to 9.5 km, joins the west one (cut at 8 km) at 9.5 km: cut there, 8 km up from its
+  // bottom, not 8 km up from the west block's cut.
+  std::vector<Building> two;
+  for (int i = 0; i < 120; ++i) {
+    two.push_back(test::box_building("w" + std::to_string(i), 240, 100.0 * i, 250, 100.0 * i + 10,
+                                     5.0 + i % 7));
+    if (i >= 26)
+      two.push_back(test::box_building("e" + std::to_string(i), 1000, 100.0 * i, 1010,
+                                       100.0 * i + 10, 6.0 + i % 5));
+  }
+  const std::vector<Street> wall{test::street("south wall", {2000.0, 2500.0}, {500.0, 2500.0}),
+                                 test::street("west wall", {500.0, 2500.0}, {500.0, 9500.0})};
+  std::map<std::pair<std::size_t, double>, std::pair<double, double>> spans;  // per block
+  for (const BlockCell& c : build_block_cells(wall, two, {}, false, 2)) {
+    const double y = polygon_centroid(c.polygon).y;
+    auto [it, fresh] = spans.try_emplace({c.building_count, c.height_m}, y, y);
+    it->second.first = std::min(it->second.first, y);
+    it->second.second = std::max(it->second.second, y);
+  }
+  EXPECT_EQ(spans.size(), 3u);  // west to 8 km; east and west to 10 km; west above
+  for (const auto& [block, span] : spans)
+    EXPECT_LT(span.second - span.first, kBlockMaxSpanM)
+        << block.first << " buildings from " << span.first << " to " << span.second << " m";
 }
 
 TEST(BlockCells, WaterIsNotFilled) {

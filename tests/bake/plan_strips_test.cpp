@@ -315,20 +315,24 @@ TEST(PlanStrips, AnInputWithIdsBelowOneIsRefusedNamingTheObject) {
 // A building 3 km tall whose parts replace its outline at both ends: each strip's import holds
 // the parts within its halo (1 km with --halo-m 100), so the strip owning the building would
 // build it of its bottom part and the top strip of its top part, twice and wrong: refused,
-// naming the building and the halo. Below it, one of its parts lies beyond its own strip's halo
-// only: refused too. With a halo that reaches the parts, the plan by strips is the plan at once.
+// naming the building and the halo. With a halo that reaches the parts, the plan by strips is
+// the plan at once. Refused too: a part reaching the top strip's halo, the strip owning the
+// building holding only it; and a part at the top alone, the owner holding the bare outline.
 TEST(PlanStrips, ABuildingBeyondTheStripsHaloIsRefusedNamingIt) {
   const LocalFrame frame(GeoPoint{52.0, 4.36, 0.0});
-  const auto inputs = [&](const std::string& name, bool parts_below) {
+  enum class Parts { both_ends, long_bottom, top_only };
+  const auto inputs = [&](const std::string& name, Parts parts) {
     test::OsmXml xml(frame);
     xml.line(1, {{-200.0, -100.0}, {-200.0, 3100.0}}, "<tag k=\"highway\" v=\"residential\"/>");
     const std::string part = "<tag k=\"building:part\" v=\"yes\"/><tag k=\"height\" v=\"9\"/>";
     xml.ring(100, 0, 0, 20, 3000, "<tag k=\"building\" v=\"yes\"/>");
-    if (parts_below) {
+    if (parts == Parts::both_ends) {
       xml.ring(101, 0, 0, 20, 100, part);
       xml.ring(102, 0, 2900, 20, 3000, part);
-    } else {  // the bottom part within every halo of the strip owning it, the other beyond
+    } else if (parts == Parts::long_bottom) {  // reaching the top strip's halo, the top beyond
       xml.ring(101, 0, 0, 20, 2000, part);
+      xml.ring(102, 0, 2900, 20, 3000, part);
+    } else {  // the top's alone: the strip owning the outline holds no part of it
       xml.ring(102, 0, 2900, 20, 3000, part);
     }
     for (int k = 0; k < 7; ++k)
@@ -343,7 +347,7 @@ TEST(PlanStrips, ABuildingBeyondTheStripsHaloIsRefusedNamingIt) {
     return std::pair{in, dir};
   };
   {
-    const auto [in, dir] = inputs("strips_long_building", true);
+    const auto [in, dir] = inputs("strips_long_building", Parts::both_ends);
     auto plan = plan_bake(in, 2, dir + "/plan", 500.0);
     ASSERT_FALSE(plan.ok());
     const std::string& why = plan.error().message;
@@ -359,10 +363,18 @@ TEST(PlanStrips, ABuildingBeyondTheStripsHaloIsRefusedNamingIt) {
     ASSERT_TRUE(same.ok()) << same.error().message;
     EXPECT_GE(same->strips, 6u);
   }
-  const auto [in, dir] = inputs("strips_long_part", false);
+  {
+    const auto [in, dir] = inputs("strips_long_part", Parts::long_bottom);
+    auto plan = plan_bake(in, 2, dir + "/plan", 500.0);
+    ASSERT_FALSE(plan.ok());
+    EXPECT_NE(plan.error().message.find("strip 0 builds it of 1 part, strip"), std::string::npos)
+        << plan.error().message;
+  }
+  // The strip owning the outline builds it bare, the top strip of its part: refused too.
+  const auto [in, dir] = inputs("strips_top_part", Parts::top_only);
   auto plan = plan_bake(in, 2, dir + "/plan", 500.0);
   ASSERT_FALSE(plan.ok());
-  EXPECT_NE(plan.error().message.find("strip 0 builds it of 1 part, strip"), std::string::npos)
+  EXPECT_NE(plan.error().message.find("building osm:way/100 reaches farther"), std::string::npos)
       << plan.error().message;
 }
 

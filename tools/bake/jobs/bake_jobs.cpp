@@ -76,6 +76,7 @@ class TileRecords {
   explicit TileRecords(std::string path)
       : path_(std::move(path)), out_(path_, std::ios::binary | std::ios::trunc) {}
   Status add(const JobTile& t, std::size_t job) {
+    if (!out_.is_open()) return Error{path_ + ": cannot be written"};
     auto [layer, fresh] = layer_index_.try_emplace(t.entry.layer, layers_.size());
     if (fresh) layers_.push_back(t.entry.layer);
     plan_folder::Bytes b;
@@ -324,8 +325,8 @@ Result<MergeSummary> merge_bake_jobs(const std::string& plan_dir, const std::str
   }
   // The plan's feature table and labels read row by row into the pack's index, each feature
   // with its area, none held; what the glyphs need (each label text and landmark name once)
-  // gathered on the way. Read and checked before the pack's folder is touched but for the
-  // records (PackIndexStream), which the index is written from once the tiles are in.
+  // gathered on the way. Read and checked before the pack's tiles are touched (the folder
+  // holds the tiles' and the index's records so far, removed after).
   PackIndexStream rows(out_dir);
   std::set<std::string, std::less<>> texts, names;
   SceneIndexRows take;

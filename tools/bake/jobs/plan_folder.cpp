@@ -256,7 +256,7 @@ Result<bool> next_block_cell(Cursor& in, BlockCell& cell) {
   (void)cell_record(in, bytes);
   if (!in.error().empty()) return Error{in.error()};
   std::istringstream body(bytes);
-  Cursor c(in.path(), body, bytes.size());
+  Cursor c(in.path() + " (a cell's bytes)", body, bytes.size());
   cell.height_m = c.get<double>();
   cell.building_count = std::size_t(c.get<std::uint64_t>());
   cell.polygon = c.polygon();

@@ -158,8 +158,8 @@ using KeyRecord = std::array<char, kKeyRecordBytes>;
 KeyRecord key_record(std::uint64_t key, std::uint32_t id, const Bounds2& bounds);
 Bounds2 key_record_bounds(const KeyRecord& record);
 // A block cell's record in the plan's cells records (PlanTable's, one file per LoA): its
-// outline's bounds (4 x f64), then its bytes as cells.bin holds them (u64 count, then its
-// height, building count and polygon).
+// outline's bounds (4 x f64), the length of what follows (u64), then its bytes as cells.bin
+// holds them (its height, building count and polygon).
 std::string block_cell_record(const BlockCell& cell);
 // The next of a cells records file's cells, read back (false past its last).
 Result<bool> next_block_cell(Cursor& in, BlockCell& cell);

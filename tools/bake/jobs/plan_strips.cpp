@@ -95,29 +95,40 @@ CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
   return owned;
 }
 
-// A building whose outline (parts replaced it) crosses its strip's borders, as that strip's
-// import holds it: each part's hash (footprint and heights), and whether the strip owns it.
-// Each strip sees the parts within its halo; the one owning the building must hold them all.
+// A building that may be built of other parts in another strip, as this strip's import holds
+// it: each part's hash (footprint and heights), whether the strip owns it, and whether its
+// parts are its outline here (bare: no building:part attached). Each strip sees the parts
+// within its halo; the one owning the building must hold them all, and no other own it.
 struct PartsView {
   Ordinal ordinal;
   std::size_t strip = 0;
-  bool owned = false;
+  bool owned = false, bare = false;
   std::string source;
   std::vector<std::uint64_t> parts;  // sorted
 };
 
-std::vector<PartsView> parts_views(const CityModel& model, const Strips& strips, std::size_t s) {
-  const Region own = strips.region(s);
-  const Bounds2& r = own.parts.front();
+// The views of strip s (its extract grown by halo_m): the buildings whose parts replaced their
+// outline where the outline or the parts cross the strip's borders; and those whose outline
+// alone it holds reaching past its halo, where parts the extract left out may lie. A few a
+// strip: the buildings along its borders that have parts, and those longer than the halo.
+std::vector<PartsView> parts_views(const CityModel& model, const Strips& strips, std::size_t s,
+                                   double halo_m) {
+  const Bounds2 own = strips.region(s).parts.front();
+  const auto within = [](double lo, double hi, double from, double to) {
+    return lo >= from && hi < to;
+  };
   std::vector<PartsView> views;
   for (const Building& b : model.buildings) {
-    if (!b.outline_y) continue;
-    const auto& [lo, hi] = *b.outline_y;
-    if (lo >= r.min.y && hi < r.max.y) continue;  // within the strip: its parts too
+    const Bounds2 e = feature_extent(b);
+    if (b.outline_y ? within(b.outline_y->first, b.outline_y->second, own.min.y, own.max.y) &&
+                          within(e.min.y, e.max.y, own.min.y, own.max.y)
+                    : within(e.min.y, e.max.y, own.min.y - halo_m, own.max.y + halo_m))
+      continue;
     PartsView& v = views.emplace_back();
     v.ordinal = b.ordinal;
     v.strip = s;
-    v.owned = strips.of(feature_extent(b).min.y) == s;
+    v.owned = strips.of(e.min.y) == s;
+    v.bare = !b.outline_y;
     v.source = b.source_id;
     for (const BuildingPart& part : b.parts) {
       std::uint64_t h = fnv::kOffset;
@@ -153,8 +164,8 @@ Status check_parts_views(std::vector<PartsView> views, double halo_m) {
       owner = &views[k];
     }
     for (std::size_t k = i; k < end && owner != nullptr; ++k)
-      if (!std::includes(owner->parts.begin(), owner->parts.end(), views[k].parts.begin(),
-                         views[k].parts.end()))
+      if (!views[k].bare && !std::includes(owner->parts.begin(), owner->parts.end(),
+                                           views[k].parts.begin(), views[k].parts.end()))
         return Error{"plan by strips: building " + owner->source + " reaches farther than a " +
                      "strip's halo (" + std::to_string(std::llround(halo_m)) + " m): strip " +
                      std::to_string(owner->strip) + " builds it of " +
@@ -413,7 +424,7 @@ Result<BuiltScene> build_table_by_strips(const BakeInputs& in, const StripCut& c
       share.error = model.error();
       return;
     }
-    share.views = parts_views(*model, strips, s);
+    share.views = parts_views(*model, strips, s, first->halo_m);
     const CityModel owned = take_owned(*model, strips, s);
     add_bounds(share.bounds, model_bounds(owned));
     add_bounds(share.block_extent, block_cell_extent(owned.buildings));

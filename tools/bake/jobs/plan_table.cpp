@@ -75,9 +75,8 @@ Status PlanTable::add_cells(const BlockCellSets& sets) {
 
 Status PlanTable::close_cells() {
   for (std::size_t level = 0; level < cells_.size(); ++level) {
-    if (!cells_[level].is_open()) continue;
-    cells_[level].close();
-    if (!cells_[level]) return Error{cell_records_[level] + ": write error"};
+    if (cells_[level].is_open()) cells_[level].close();
+    if (!cells_[level]) return Error{cell_records_[level] + ": write error"};  // now or before
   }
   return ok_status();
 }

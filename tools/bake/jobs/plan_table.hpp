@@ -6,7 +6,8 @@
 // the dictionaries and the cells' weights, whatever the features' count. The LoAs' block
 // cells go the same way: each into PLAN/cells_g1.records or cells_g2.records as it comes
 // (BlockCellBands' sink, or the cells computed at once), read back for the table's cell rows
-// and cut into each job's cells.bin (removed after). Private to tools/bake/jobs.
+// (by strips: the table at once has its own) and cut into each job's cells.bin (removed
+// after). Private to tools/bake/jobs.
 #pragma once
 
 #include <array>

@@ -230,21 +230,22 @@ class Level {
         north_.push_back(std::move(top));
       }
     }
-    // Those open across kBlockMaxSpanM of rows are closed here all the same: what joins them
-    // above is a block of its own, from the next band's rows on.
-    std::map<std::size_t, int> started;
-    for (auto it = open.begin(); it != open.end();) {
-      const auto again = started_.find(*it);
-      const int from = again != started_.end() ? again->second : row_of_piece(*it);
-      if (grid.ys[std::size_t(band.y1)] - grid.ys[std::size_t(from)] >= kBlockMaxSpanM) {
-        started.emplace(*it, band.y1);
-        it = open.erase(it);
-      } else {
-        if (again != started_.end()) started.emplace(*again);
-        ++it;
-      }
-    }
-    started_ = std::move(started);
+    // Those open across kBlockMaxSpanM of rows, from the lowest row of the pieces each holds,
+    // are closed here all the same: what joins one of them above holds none of its pieces, and
+    // its rows count from its own (a block joining an older one takes that one's rows).
+    std::map<std::size_t, int> lowest;  // each open block's lowest row
+    const auto reach = [&](std::size_t index) {
+      const std::size_t root = groups_.find(index);
+      if (!open.contains(root)) return;
+      const int row = row_of_piece(index);
+      if (auto [it, fresh] = lowest.try_emplace(root, row); !fresh)
+        it->second = std::min(it->second, row);
+    };
+    for (const auto& [index, p] : open_pieces_) reach(index);
+    for (std::size_t i = 0; i < pieces.size(); ++i) reach(base + i);
+    for (const auto& [root, row] : lowest)
+      if (grid.ys[std::size_t(band.y1)] - grid.ys[std::size_t(row)] >= kBlockMaxSpanM)
+        open.erase(root);
     // The others' pieces and buildings, by root; the open ones' kept for the next band.
     std::map<std::size_t, std::pair<std::vector<const Polygon*>, std::vector<const Held*>>> closed;
     std::map<std::size_t, Polygon> still_open;
@@ -297,10 +298,7 @@ class Level {
   std::vector<std::vector<BorderRun>> north_;   // the last band's top row: each square's north side
   std::map<std::size_t, Polygon> open_pieces_;  // the open blocks' pieces, by number
   std::vector<Held> open_held_;                 // the open blocks' buildings
-  // Each band's first piece and first row; the blocks closed across kBlockMaxSpanM whose
-  // root goes on above, by root: the row their part above starts from.
-  std::vector<std::pair<std::size_t, int>> band_pieces_;
-  std::map<std::size_t, int> started_;
+  std::vector<std::pair<std::size_t, int>> band_pieces_;  // each band's first piece and row
   int row_of_piece(std::size_t piece) const {
     const auto after = std::upper_bound(band_pieces_.begin(), band_pieces_.end(), piece,
                                         [](std::size_t p, const auto& b) { return p < b.first; });
