@@ -100,11 +100,8 @@ class TileRecords {
     out_.close();
     if (!out_) return Error{path_ + ": write error"};
     std::vector<std::uint32_t> rank(layers_.size());  // each layer's place among their names
-    std::vector<std::size_t> by_name(layers_.size());
-    for (std::size_t i = 0; i < by_name.size(); ++i) by_name[i] = i;
-    std::sort(by_name.begin(), by_name.end(),
-              [&](std::size_t a, std::size_t b) { return layers_[a] < layers_[b]; });
-    for (std::size_t i = 0; i < by_name.size(); ++i) rank[by_name[i]] = std::uint32_t(i);
+    std::uint32_t next = 0;
+    for (const auto& [name, layer] : layer_index_) rank[layer] = next++;  // the map's: by name
     const auto place = [&](const Key& k) { return std::tuple(rank[k.layer], k.ix, k.iy); };
     std::sort(keys_.begin(), keys_.end(), [&](const Key& a, const Key& b) {
       return std::tuple(place(a), a.job) < std::tuple(place(b), b.job);

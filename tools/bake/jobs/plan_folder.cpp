@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <unordered_set>
 
 #include <berann/core/check.hpp>
@@ -28,11 +27,9 @@ constexpr char kSeaMagic[8] = {'B', 'E', 'R', 'A', 'N', 'N', 'S', 'E'};
 // of it than `body` keeps), which must take every byte.
 template <typename Body>
 Status read_records(const std::string& path, const char (&magic)[8], Body&& body) {
-  std::ifstream file(path, std::ios::binary);
-  std::error_code ec;
-  const std::uint64_t size = fs::file_size(path, ec);
-  if (!file || ec) return Error{path + ": cannot be read"};
-  Cursor in(path, file, size);
+  RecordFile file(path);
+  if (Status s = file.opened(); !s.ok()) return s;
+  Cursor& in = file.in();
   if (in.magic(magic)) body(in);
   if (in.error().empty() && !in.done()) in.fail("bytes after the last record");
   if (!in.error().empty()) return Error{in.error()};
@@ -40,6 +37,25 @@ Status read_records(const std::string& path, const char (&magic)[8], Body&& body
 }
 
 }  // namespace
+
+namespace {
+std::uint64_t size_of(const std::string& path, bool& sized) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  sized = !ec;
+  return sized ? size : 0;
+}
+}  // namespace
+
+RecordFile::RecordFile(const std::string& path)
+    : path_(path), file_(path, std::ios::binary), in_(path, file_, size_of(path, sized_)) {
+  if (!file_ || !sized_) in_.fail("cannot be read");
+}
+
+Status RecordFile::opened() const {
+  if (!file_.is_open() || !sized_) return Error{path_ + ": cannot be read"};
+  return ok_status();
+}
 
 RemovedOnExit::~RemovedOnExit() {
   std::error_code ec;
@@ -187,11 +203,9 @@ Status write_job_records(const BakePlan& plan, const char* name, const char (&ma
         at[k - first].push_back(out[k - first].tellp());
         out[k - first].write(reinterpret_cast<const char*>(&zero), sizeof zero);
       }
-      std::ifstream file(parts[p].path, std::ios::binary);
-      std::error_code ec;
-      const std::uint64_t size = fs::file_size(parts[p].path, ec);
-      if (!file || ec) return Error{parts[p].path + ": cannot be read"};
-      Cursor in(parts[p].path, file, size);
+      RecordFile file(parts[p].path);
+      if (Status s = file.opened(); !s.ok()) return s;
+      Cursor& in = file.in();
       while (!in.done() && in.error().empty()) {
         Bounds2 bounds;
         parts[p].next(in, bytes, bounds);
@@ -252,16 +266,13 @@ Bounds2 cell_record(Cursor& in, std::string& bytes) {
 
 Result<bool> next_block_cell(Cursor& in, BlockCell& cell) {
   if (in.done()) return false;
-  std::string bytes;
-  (void)cell_record(in, bytes);
+  for (int v = 0; v < 4; ++v) in.get<double>();  // the bounds: what the jobs are cut by
+  const std::uint64_t bytes = in.count(1, "cell bytes"), from = in.at();
+  cell.height_m = in.get<double>();
+  cell.building_count = std::size_t(in.get<std::uint64_t>());
+  cell.polygon = in.polygon();
+  if (in.error().empty() && in.at() - from != bytes) in.fail("a cell not of its length");
   if (!in.error().empty()) return Error{in.error()};
-  std::istringstream body(bytes);
-  Cursor c(in.path() + " (a cell's bytes)", body, bytes.size());
-  cell.height_m = c.get<double>();
-  cell.building_count = std::size_t(c.get<std::uint64_t>());
-  cell.polygon = c.polygon();
-  if (c.error().empty() && !c.done()) c.fail("bytes after the cell");
-  if (!c.error().empty()) return Error{c.error()};
   return true;
 }
 

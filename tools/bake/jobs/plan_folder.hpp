@@ -9,6 +9,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <istream>
 #include <mutex>
 #include <optional>
@@ -125,7 +126,7 @@ class Cursor {
     if (error_.empty()) error_ = path_ + ": byte " + std::to_string(at_) + ": " + why;
   }
   bool done() const { return at_ == size_; }
-  const std::string& path() const { return path_; }
+  std::uint64_t at() const { return at_; }  // the bytes taken so far
   const std::string& error() const { return error_; }
 
  private:
@@ -143,6 +144,23 @@ class Cursor {
   std::uint64_t size_ = 0;
   std::uint64_t at_ = 0;
   std::string error_;
+};
+
+// A file read front to back through its Cursor, over its whole size. One that cannot be opened
+// or sized fails opened() ("PATH: cannot be read") and its Cursor from the first byte.
+class RecordFile {
+ public:
+  explicit RecordFile(const std::string& path);
+  RecordFile(const RecordFile&) = delete;
+  RecordFile& operator=(const RecordFile&) = delete;
+  Status opened() const;
+  Cursor& in() { return in_; }
+
+ private:
+  std::string path_;
+  std::ifstream file_;
+  bool sized_ = false;
+  Cursor in_;
 };
 
 // What tells a feature from every other, the same in the plan's whole scene and in a job's

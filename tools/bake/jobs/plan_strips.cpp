@@ -14,7 +14,6 @@
 #include <berann/core/check.hpp>
 #include <berann/core/file_io.hpp>
 #include "bake/cells/cell_batches.hpp"
-#include "bake/fnv_hash.hpp"
 #include "bake/jobs/plan_folder.hpp"
 #include "bake/jobs/plan_table.hpp"
 #include "bake/loa/block_cells.hpp"
@@ -96,7 +95,7 @@ CityModel take_owned(CityModel& model, const Strips& strips, std::size_t s) {
 }
 
 // A building that may be built of other parts in another strip, as this strip's import holds
-// it: each part's hash (footprint and heights), whether the strip owns it, and whether its
+// it: each part's hash (building_part_shape), whether the strip owns it, and whether its
 // parts are its outline here (bare: no building:part attached). Each strip sees the parts
 // within its halo; the one owning the building must hold them all, and no other own it.
 struct PartsView {
@@ -130,14 +129,7 @@ std::vector<PartsView> parts_views(const CityModel& model, const Strips& strips,
     v.owned = strips.of(e.min.y) == s;
     v.bare = !b.outline_y;
     v.source = b.source_id;
-    for (const BuildingPart& part : b.parts) {
-      std::uint64_t h = fnv::kOffset;
-      fnv::points(h, part.footprint.outer);
-      for (const Ring& hole : part.footprint.holes) fnv::points(h, hole);
-      fnv::value(h, part.min_height_m);
-      fnv::value(h, part.height_m);
-      v.parts.push_back(h);
-    }
+    for (const BuildingPart& part : b.parts) v.parts.push_back(building_part_shape(part));
     std::sort(v.parts.begin(), v.parts.end());
   }
   return views;
@@ -149,6 +141,11 @@ Status check_parts_views(std::vector<PartsView> views, double halo_m) {
   std::sort(views.begin(), views.end(), [](const PartsView& a, const PartsView& b) {
     return std::tie(a.ordinal, a.strip) < std::tie(b.ordinal, b.strip);
   });
+  const auto refused = [&](const PartsView& v, const std::string& strips) {
+    return Error{"plan by strips: building " + v.source + " reaches farther than a strip's halo (" +
+                 std::to_string(std::llround(halo_m)) + " m): " + strips +
+                 " (plan with a larger --halo-m, or import at once: --strip-m 0)"};
+  };
   for (std::size_t i = 0; i < views.size();) {
     std::size_t end = i;
     while (end < views.size() && views[end].ordinal == views[i].ordinal) ++end;
@@ -156,23 +153,18 @@ Status check_parts_views(std::vector<PartsView> views, double halo_m) {
     for (std::size_t k = i; k < end; ++k) {
       if (!views[k].owned) continue;
       if (owner != nullptr)
-        return Error{"plan by strips: building " + views[k].source + " reaches farther than a " +
-                     "strip's halo (" + std::to_string(std::llround(halo_m)) + " m): strips " +
-                     std::to_string(owner->strip) + " and " + std::to_string(views[k].strip) +
-                     " each build it of the parts they hold (plan with a larger --halo-m, or "
-                     "import at once: --strip-m 0)"};
+        return refused(views[k], "strips " + std::to_string(owner->strip) + " and " +
+                                     std::to_string(views[k].strip) +
+                                     " each build it of the parts they hold");
       owner = &views[k];
     }
     for (std::size_t k = i; k < end && owner != nullptr; ++k)
       if (!views[k].bare && !std::includes(owner->parts.begin(), owner->parts.end(),
                                            views[k].parts.begin(), views[k].parts.end()))
-        return Error{"plan by strips: building " + owner->source + " reaches farther than a " +
-                     "strip's halo (" + std::to_string(std::llround(halo_m)) + " m): strip " +
-                     std::to_string(owner->strip) + " builds it of " +
-                     std::to_string(owner->parts.size()) +
-                     (owner->parts.size() == 1 ? " part" : " parts") + ", strip " +
-                     std::to_string(views[k].strip) + " holds one it lacks (plan with a larger " +
-                     "--halo-m, or import at once: --strip-m 0)"};
+        return refused(*owner, "strip " + std::to_string(owner->strip) + " builds it of " +
+                                   std::to_string(owner->parts.size()) +
+                                   (owner->parts.size() == 1 ? " part" : " parts") + ", strip " +
+                                   std::to_string(views[k].strip) + " holds one it lacks");
     i = end;
   }
   return ok_status();
@@ -316,9 +308,7 @@ Status spill_rows(const FeatureRows& rows, const std::string& path) {
 // A spilled strip's items read back list by list (NextFeatureItem).
 class SpilledRows {
  public:
-  explicit SpilledRows(const std::string& path)
-      : file_(path, std::ios::binary), in_(path, file_, size_of(path)) {
-    if (!file_) in_.fail("cannot be read");
+  explicit SpilledRows(const std::string& path) : file_(path), in_(file_.in()) {
     in_.magic(kRowsMagic);
   }
   Result<bool> next(std::size_t list, FeatureItem& item) {
@@ -362,14 +352,9 @@ class SpilledRows {
   }
 
  private:
-  static std::uint64_t size_of(const std::string& path) {
-    std::error_code ec;
-    const std::uint64_t size = fs::file_size(path, ec);
-    return ec ? 0 : size;
-  }
   static constexpr std::size_t kNone = ~std::size_t{0};
-  std::ifstream file_;
-  plan_folder::Cursor in_;
+  plan_folder::RecordFile file_;
+  plan_folder::Cursor& in_;
   std::size_t list_ = kNone, left_ = 0;
 };
 

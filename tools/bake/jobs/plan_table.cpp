@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 
 #include <berann/core/check.hpp>
 
@@ -83,23 +82,14 @@ Status PlanTable::close_cells() {
 
 Result<NextBlockCell> PlanTable::read_cells() {
   if (Status s = close_cells(); !s.ok()) return s.error();
-  struct Level {
-    std::ifstream file;
-    std::optional<Cursor> in;
-  };
-  auto levels = std::make_shared<std::array<Level, 2>>();
-  for (std::size_t level = 0; level < 2; ++level) {
-    Level& l = (*levels)[level];
-    const std::string& path = cell_records_[level];
-    l.file.open(path, std::ios::binary);
-    std::error_code ec;
-    const std::uint64_t size = std::filesystem::file_size(path, ec);
-    if (!l.file || ec) return Error{path + ": cannot be read"};
-    l.in.emplace(path, l.file, size);
+  auto levels = std::make_shared<std::array<std::unique_ptr<RecordFile>, 2>>();
+  for (std::size_t level = 0; level < levels->size(); ++level) {
+    (*levels)[level] = std::make_unique<RecordFile>(cell_records_[level]);
+    if (Status s = (*levels)[level]->opened(); !s.ok()) return s.error();
   }
   return NextBlockCell([levels](std::size_t level, BlockCell& cell) -> Result<bool> {
     BERANN_CHECK(level < levels->size(), "a block cell of G1 or G2");
-    return next_block_cell(*(*levels)[level].in, cell);
+    return next_block_cell((*levels)[level]->in(), cell);
   });
 }
 

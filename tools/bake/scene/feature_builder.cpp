@@ -38,16 +38,19 @@ void hash_polygon(std::uint64_t& h, const Polygon& p) {
   for (const Ring& hole : p.holes) fnv::points(h, hole);
 }
 
+// A part's outline, heights and roof shape, added to `h`.
+void hash_part(std::uint64_t& h, const BuildingPart& part) {
+  hash_polygon(h, part.footprint);
+  fnv::value(h, part.min_height_m);
+  fnv::value(h, part.height_m);
+  fnv::text(h, part.roof_shape);
+}
+
 // What a building is built from: its parts (outlines, heights, roof shapes) and surfaces.
 std::uint64_t building_shape(const Building& b) {
   std::uint64_t h = fnv::kOffset;
   fnv::value(h, b.parts.size());
-  for (const BuildingPart& part : b.parts) {
-    hash_polygon(h, part.footprint);
-    fnv::value(h, part.min_height_m);
-    fnv::value(h, part.height_m);
-    fnv::text(h, part.roof_shape);
-  }
+  for (const BuildingPart& part : b.parts) hash_part(h, part);
   fnv::value(h, b.surfaces.size());
   fnv::bytes(h, b.surfaces.data(), b.surfaces.size() * sizeof(Triangle));
   return h;
@@ -475,3 +478,13 @@ void Builder::add_flat_ground(const Bounds2& extent, double z_m) {
 }
 
 }  // namespace berann::bake::scene_features
+
+namespace berann::bake {
+
+std::uint64_t building_part_shape(const BuildingPart& part) {
+  std::uint64_t h = fnv::kOffset;
+  scene_features::hash_part(h, part);
+  return h;
+}
+
+}  // namespace berann::bake

@@ -168,6 +168,9 @@ struct FeatureRow {
   std::vector<SceneLabel> labels;
 };
 FeatureRow feature_row(const BakedScene& scene, std::uint32_t id);
+// A hash of what a building part is built from (its outline, heights and roof shape), as a
+// building's shape hashes each of its parts.
+std::uint64_t building_part_shape(const BuildingPart& part);
 // An item of a region's lists with its rows.
 struct FeatureItem {
   Ordinal ordinal;
